@@ -1,0 +1,80 @@
+"""The named analyses and how to find them.
+
+Each analysis lives in its own module, which defines
+
+* ``NAME`` (str) and ``SUMMARY`` (one line),
+* ``PARAMS``: a tuple of :class:`~analyses.params.ParamSpec`,
+* ``validate(params)`` (optional): relations between parameters, raising
+  :class:`~analyses.errors.ParamError`,
+* ``run(params, ctx) -> Result``.
+
+Modules import their heavy dependencies (sympy, Pinocchio) inside ``run`` or
+in kernel modules that ``run`` imports, so listing analyses stays fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass, field
+from types import ModuleType
+from typing import Any, Callable, Mapping
+
+from .errors import UnknownNameError
+from .params import Params, resolve
+
+#: analysis name -> module path, in report order
+ANALYSES: dict[str, str] = {
+    "rp-model": "analyses.rp_model",
+    "h-extrema": "analyses.h_extrema",
+    "collision-episodes": "analyses.collision_episodes",
+}
+
+
+def available() -> list[str]:
+    """Names of the analyses whose module is present, in report order."""
+    names = []
+    for name, module in ANALYSES.items():
+        if importlib.util.find_spec(module) is not None:
+            names.append(name)
+    return names
+
+
+def load(name: str) -> ModuleType:
+    """The module of analysis ``name``; unknown names list the valid ones."""
+    if name not in available():
+        raise UnknownNameError("analysis", name, available())
+    return importlib.import_module(ANALYSES[name])
+
+
+def resolve_params(module: ModuleType, config=None, options=None, config_where=None) -> Params:
+    """Validated parameters for ``module`` from config and options."""
+    return resolve(module.PARAMS, config, options, config_where=config_where,
+                   validate=getattr(module, "validate", None))
+
+
+def _no_progress(message: str, done: int | None = None, total: int | None = None) -> None:
+    return None
+
+
+@dataclass
+class RunContext:
+    """What the caller hands an analysis besides its parameters.
+
+    ``executor`` is a :class:`concurrent.futures.Executor` for parallel work
+    (episodes, submissions), or None to work serially; analyses never create
+    pools of their own.  ``progress(message, done, total)`` reports progress;
+    analyses call it instead of printing.  ``workdir`` is a directory the
+    analysis may be told to reference for side outputs (e.g. CSV traces the
+    CLI writes); analyses themselves never write.
+    """
+
+    executor: Any = None
+    progress: Callable[..., None] = _no_progress
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+    def map(self, fn, items):
+        """``map`` over items with the executor if there is one, in order."""
+        items = list(items)
+        if self.executor is None or len(items) <= 1:
+            return [fn(x) for x in items]
+        return list(self.executor.map(fn, items))

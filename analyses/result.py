@@ -1,0 +1,273 @@
+"""The result model: what every analysis returns and every report renders.
+
+An analysis is a pure function ``run(params, ctx) -> Result``.  The same
+:class:`Result` is rendered to HTML, PDF, JSON and Markdown, and is what
+grading compares a submission against.  Keep it one model.
+
+Two kinds of verdicts are kept apart on purpose:
+
+* :class:`Check` -- a claim *the tool* makes about its own computation
+  (e.g. "the Lagrange and Kane derivations agree").  A failed check is a
+  failure of the tool and makes the command exit with status 1.
+* :class:`Claim` -- a statement of the *official solution* (e.g. "eq. (8)").
+  A claim that does not hold is a finding of the report, not a failure; only
+  ``--strict-claims`` turns it into exit status 1.
+
+Examples
+--------
+>>> r = Result(analysis="demo", title="Demo")
+>>> r.checks.append(Check("one", "1 + 1 == 2", passed=True, method="arithmetic"))
+>>> r.status
+'passed'
+>>> r.checks.append(Check("two", "1 == 2", passed=False, method="arithmetic"))
+>>> r.status
+'failed'
+"""
+
+from __future__ import annotations
+
+import enum
+import io
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+SCHEMA_VERSION = "1.0"
+
+
+class Verdict(str, enum.Enum):
+    """Verdict on one statement of the official solution."""
+
+    HOLDS = "holds"
+    DOES_NOT_HOLD = "does not hold"
+    HOLDS_APPROXIMATELY = "holds approximately"
+    UNDECIDED = "undecided"
+
+    def __str__(self) -> str:  # the value is what users read
+        return self.value
+
+
+@dataclass(frozen=True)
+class Param:
+    """One validated input of a run.
+
+    ``value`` is a float, int, str, bool or a tuple of those; ``default_text``
+    says how the default was formed (``"L2/2"``) when it depends on others.
+    """
+
+    name: str
+    value: Any
+    unit: str
+    meaning: str
+    source: str = "default"  # "default", "config" or "option"
+
+
+@dataclass
+class Quantity:
+    """A named result.
+
+    ``value`` may be a sympy expression or matrix (serialised as sympy
+    ``str()`` text over the documented symbol names), a number, or a
+    (nested) sequence / numpy array of numbers.
+    """
+
+    key: str
+    value: Any
+    meaning: str
+    unit: str = ""
+    #: optional left-hand side for rendering, as LaTeX (e.g. ``r"M(q)"``);
+    #: the key is used when empty
+    lhs: str = ""
+
+    @property
+    def is_symbolic(self) -> bool:
+        return _is_sympy(self.value)
+
+
+@dataclass
+class Check:
+    """A verifiable statement about the tool's own computation.
+
+    ``passed`` is True, False, or None (undecided: could not be evaluated).
+    ``evidence`` holds residuals, tolerances, seeds and sample points; it
+    must be JSON-serialisable after :func:`plain`.
+    """
+
+    id: str
+    statement: str
+    passed: bool | None
+    method: str
+    evidence: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class Claim:
+    """A statement of the official solution, with our verdict on it."""
+
+    id: str
+    source: str  # e.g. "eq. (3)" or "text after eq. (8)"
+    statement: str
+    verdict: Verdict
+    method: str = ""
+    evidence: dict[str, Any] = field(default_factory=dict)
+    #: one or two sentences saying plainly what we found
+    finding: str = ""
+
+
+@dataclass
+class Figure:
+    """A figure rendered to SVG text (deterministic, no timestamp)."""
+
+    id: str
+    title: str
+    caption: str
+    svg: str
+
+    @classmethod
+    def from_matplotlib(cls, fig, id: str, title: str, caption: str) -> "Figure":
+        """Render a matplotlib figure to SVG in memory and close it.
+
+        The SVG is made byte-reproducible: fixed hash salt for element ids,
+        no date metadata, text kept as paths so no font is needed to view it.
+        """
+        import matplotlib
+        import matplotlib.pyplot as plt
+
+        buf = io.StringIO()
+        with matplotlib.rc_context({"svg.hashsalt": "robocheck", "svg.fonttype": "path"}):
+            fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "robocheck"},
+                        bbox_inches="tight")
+        plt.close(fig)
+        svg = buf.getvalue()
+        # drop the XML prolog and DOCTYPE so the SVG can be inlined in HTML
+        start = svg.find("<svg")
+        return cls(id=id, title=title, caption=caption, svg=svg[start:])
+
+
+@dataclass
+class Table:
+    """A table of plain values; ``columns`` are (key, heading) pairs.
+
+    Rows are dicts keyed by column key, so JSON output keeps named fields.
+    """
+
+    id: str
+    title: str
+    columns: list[tuple[str, str]]
+    rows: list[dict[str, Any]]
+    caption: str = ""
+
+
+@dataclass
+class Section:
+    """Narrative text generated from the numbers: a title and paragraphs."""
+
+    id: str
+    title: str
+    paragraphs: list[str]
+
+
+@dataclass
+class Result:
+    """Everything one analysis run produced."""
+
+    analysis: str
+    title: str
+    summary: str = ""
+    params: list[Param] = field(default_factory=list)
+    quantities: list[Quantity] = field(default_factory=list)
+    checks: list[Check] = field(default_factory=list)
+    claims: list[Claim] = field(default_factory=list)
+    figures: list[Figure] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
+    sections: list[Section] = field(default_factory=list)
+    #: extra machine-readable data an analysis exposes (e.g. per-episode
+    #: records); must be plain after :func:`plain`
+    data: dict[str, Any] = field(default_factory=dict)
+
+    # -- look-ups -------------------------------------------------------
+    def quantity(self, key: str) -> Quantity:
+        for q in self.quantities:
+            if q.key == key:
+                return q
+        raise KeyError(f"no quantity {key!r} in result of {self.analysis!r}")
+
+    def check(self, id: str) -> Check:
+        for c in self.checks:
+            if c.id == id:
+                return c
+        raise KeyError(f"no check {id!r} in result of {self.analysis!r}")
+
+    def claim(self, id: str) -> Claim:
+        for c in self.claims:
+            if c.id == id:
+                return c
+        raise KeyError(f"no claim {id!r} in result of {self.analysis!r}")
+
+    # -- status ---------------------------------------------------------
+    @property
+    def failed_checks(self) -> list[Check]:
+        return [c for c in self.checks if c.passed is False]
+
+    @property
+    def failed_claims(self) -> list[Claim]:
+        return [c for c in self.claims if c.verdict is Verdict.DOES_NOT_HOLD]
+
+    @property
+    def status(self) -> str:
+        """``"failed"`` if any check failed, else ``"passed"``."""
+        return "failed" if self.failed_checks else "passed"
+
+
+def _is_sympy(value: Any) -> bool:
+    try:
+        from sympy import Basic
+        from sympy.matrices import MatrixBase
+    except ImportError:  # pragma: no cover - sympy is a dependency
+        return False
+    return isinstance(value, (Basic, MatrixBase))
+
+
+def plain(value: Any) -> Any:
+    """Convert a value to JSON-ready plain Python data.
+
+    sympy objects become their ``str()`` text, numpy scalars and arrays
+    become floats and lists, tuples become lists, enums their value.
+    Non-finite floats become the strings ``"nan"``, ``"inf"``, ``"-inf"``
+    so the JSON stays standard.
+
+    >>> plain({"a": (1, 2.5), "b": float("inf")})
+    {'a': [1, 2.5], 'b': 'inf'}
+    """
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, enum.Enum):
+        return value.value
+    if isinstance(value, int):
+        return value
+    if isinstance(value, float):
+        if math.isfinite(value):
+            return value
+        return "nan" if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    if _is_sympy(value):
+        return str(value)
+    if isinstance(value, dict):
+        return {str(k): plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    try:
+        import numpy as np
+    except ImportError:  # pragma: no cover
+        np = None
+    if np is not None:
+        if isinstance(value, np.ndarray):
+            return plain(value.tolist())
+        if isinstance(value, np.bool_):
+            return bool(value)
+        if isinstance(value, np.integer):
+            return int(value)
+        if isinstance(value, np.floating):
+            return plain(float(value))
+    if hasattr(value, "__fspath__"):
+        return str(value)
+    raise TypeError(f"cannot make {type(value).__name__} plain data")

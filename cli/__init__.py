@@ -1,0 +1,1 @@
+"""The robocheck command line: parsing options, calling analyses and reports; no science."""

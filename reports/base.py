@@ -1,0 +1,63 @@
+"""The exporter interface and the registry of formats.
+
+One document model (:class:`~analyses.result.Result`), many formats: each
+exporter subclass names its format, file extension and MIME type, and turns
+a list of Results into bytes.  The same input must give the same bytes.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import ClassVar, Sequence
+
+from analyses.errors import UnknownNameError
+from analyses.result import Result
+
+
+class Exporter:
+    """Base class: subclasses set the class attributes and ``render``."""
+
+    name: ClassVar[str]
+    extension: ClassVar[str]
+    mime: ClassVar[str]
+
+    def render(self, result: Result) -> bytes:
+        """The file contents for one Result."""
+        raise NotImplementedError
+
+
+#: format name -> "module:Class", in the order formats are written
+FORMATS: dict[str, str] = {
+    "json": "reports.json_report:JsonExporter",
+    "md": "reports.markdown:MarkdownExporter",
+    "html": "reports.html:HtmlExporter",
+    "pdf": "reports.pdf:PdfExporter",
+}
+
+
+def exporter(name: str) -> Exporter:
+    """An exporter instance by format name; unknown names list the valid ones."""
+    if name not in FORMATS:
+        raise UnknownNameError("format", name, FORMATS)
+    module, _, cls = FORMATS[name].partition(":")
+    return getattr(importlib.import_module(module), cls)()
+
+
+def parse_formats(text: str) -> list[str]:
+    """``"html,pdf"`` -> ``["html", "pdf"]``, validated, duplicates dropped.
+
+    >>> parse_formats("pdf, json,pdf")
+    ['pdf', 'json']
+    """
+    out: list[str] = []
+    for item in text.split(","):
+        item = item.strip().lower()
+        if not item:
+            continue
+        if item not in FORMATS:
+            raise UnknownNameError("format", item, FORMATS)
+        if item not in out:
+            out.append(item)
+    if not out:
+        raise UnknownNameError("format", text, FORMATS)
+    return out
