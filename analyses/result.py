@@ -168,6 +168,19 @@ class Section:
 
 
 @dataclass
+class Attachment:
+    """A side file a report writes next to itself (e.g. a CSV trace).
+
+    ``name`` is a relative path such as ``"collision-episodes/free.csv"``
+    (forward slashes, no ``..``); ``text`` is its full contents.
+    """
+
+    name: str
+    text: str
+    media_type: str = "text/csv"
+
+
+@dataclass
 class Result:
     """Everything one analysis run produced."""
 
@@ -184,6 +197,7 @@ class Result:
     #: extra machine-readable data an analysis exposes (e.g. per-episode
     #: records); must be plain after :func:`plain`
     data: dict[str, Any] = field(default_factory=dict)
+    attachments: list[Attachment] = field(default_factory=list)
 
     # -- look-ups -------------------------------------------------------
     def quantity(self, key: str) -> Quantity:

@@ -1,0 +1,55 @@
+"""Print robocheck's speed table: ``make bench``.
+
+Every ``benchmarks/bench_*.py`` module defines ``BENCHMARKS``, a list of
+``(label, target_seconds_or_None, fn)``; ``fn()`` does the work once and may
+return a dict of extra figures (e.g. ``{"steps/s": 31000}``) to print.  Each
+case is timed as the best of a few repeats (wall clock), because on shared
+machines the minimum is the most repeatable figure.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+REPEATS = 3
+
+
+def _load(path: Path):
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def main(argv: list[str]) -> int:
+    only = argv[1:]  # optional substrings selecting cases
+    rows = []
+    for path in sorted(HERE.glob("bench_*.py")):
+        module = _load(path)
+        for label, target, fn in module.BENCHMARKS:
+            if only and not any(o in label for o in only):
+                continue
+            best, extra = float("inf"), {}
+            for _ in range(REPEATS):
+                t0 = time.perf_counter()
+                extra = fn() or {}
+                best = min(best, time.perf_counter() - t0)
+            ok = "" if target is None else ("yes" if best <= target else "NO")
+            rows.append((label, best, target, ok, extra))
+            print(f"  measured {label}: {best:.3f} s", file=sys.stderr)
+    width = max([len(r[0]) for r in rows] + [9])
+    print(f"{'benchmark':<{width}}  {'best [s]':>9}  {'target [s]':>10}  {'met':>3}  notes")
+    for label, best, target, ok, extra in rows:
+        tgt = "-" if target is None else f"{target:.2f}"
+        notes = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
+                          for k, v in extra.items())
+        print(f"{label:<{width}}  {best:>9.3f}  {tgt:>10}  {ok:>3}  {notes}")
+    return 1 if any(r[3] == "NO" for r in rows) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
