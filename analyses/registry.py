@@ -15,6 +15,7 @@ in kernel modules that ``run`` imports, so listing analyses stays fast.
 from __future__ import annotations
 
 import importlib
+import importlib.util
 from dataclasses import dataclass, field
 from types import ModuleType
 from typing import Any, Callable, Mapping

@@ -61,3 +61,13 @@ def parse_formats(text: str) -> list[str]:
     if not out:
         raise UnknownNameError("format", text, FORMATS)
     return out
+
+
+def tool_version() -> str:
+    """robocheck's version, as installed."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("robocheck")
+    except PackageNotFoundError:  # running from a source tree without install
+        return "0+unknown"

@@ -1,0 +1,135 @@
+"""The control laws of states A, B, C (eqs. 11, 12, 13) and the desired task.
+
+The laws are pure functions of the dynamic and kinematic terms already
+evaluated at the measured state (the simulator evaluates them once per
+control period and shares them with the residual observer):
+
+* :func:`law_a` -- eq. (11), Cartesian feedback linearisation on the 6-D task;
+* :func:`law_b` -- eq. (12), position task with the 3x3 task inertia
+  ``Lambda = (J_p M^-1 J_p^T)^-1`` plus ``N^T tau_0`` in the dynamically
+  consistent null space, ``N^T = I - J_p^T Lambda J_p M^-1`` (the printed
+  eq. (12) writes the full ``J`` there: see :func:`printed_projector`);
+* :func:`law_c` -- eq. (13), ``tau = g + K_r r`` (optional joint damping).
+
+Notation: ``n = C(q, qdot) qdot + g(q)``, ``tau_f`` the modelled friction.
+
+Examples
+--------
+>>> tau = law_c(np.ones(6), np.zeros(6), np.full(6, 2.0), np.zeros(6), 0.0)
+>>> tau.tolist()   # at rest, no residual: pure gravity compensation
+[1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.linalg.lapack import dgesv
+
+from .task import orientation_error
+
+
+def solve(A, b) -> np.ndarray:
+    """``A^-1 b`` by LAPACK ``dgesv`` (about 4x faster than ``np.linalg.solve`` on 6x6)."""
+    _, _, x, info = dgesv(A, b)
+    if info != 0:
+        raise np.linalg.LinAlgError(f"singular matrix in solve (dgesv info {info})")
+    return x
+
+
+def task_error(x_d, x) -> np.ndarray:
+    """``x_d - x`` with the orientation part wrapped into (-pi, pi]."""
+    e = x_d - x
+    e[3:] = orientation_error(x_d[3:], x[3:])
+    return e
+
+
+def law_a(M, n, tau_f, J, jdqd, x, xdot, xd, xd_dot, xd_ddot, KP, KD) -> np.ndarray:
+    """Eq. (11): ``tau = M J^-1 (xdd_d + K_D edot + K_P e - Jdot qdot) + C qdot + g + tau_f``.
+
+    Closed loop (exact model, no contact): ``xddot = xdd_d + K_D edot + K_P e``.
+    """
+    a = xd_ddot + KD * (xd_dot - xdot) + KP * task_error(xd, x) - jdqd
+    return M @ solve(J, a) + n + tau_f
+
+
+@dataclass
+class LawB:
+    """The torque of eq. (12) and its parts (for the null-space audit)."""
+
+    tau: np.ndarray
+    tau_null: np.ndarray  # N^T tau_0
+    Minv: np.ndarray
+    Lambda: np.ndarray
+
+
+def law_b(M, n, tau_f, Jp, jpdqd, p, pdot, pd, pd_dot, pd_ddot, KPp, KDp, tau0) -> LawB:
+    """Eq. (12) in its dynamically consistent form.
+
+    ``tau = J_p^T Lambda (pdd_d + K_D,p edot + K_P,p e - Jdot_p qdot + J_p M^-1 (n + tau_f))
+    + N^T tau_0`` with ``N^T = I - J_p^T Lambda J_p M^-1``, so that
+    ``J_p M^-1 N^T tau_0 = 0``: the null-space torque gives no end-effector
+    acceleration.
+    """
+    Minv = solve(M, np.eye(6))
+    JMinv = Jp @ Minv
+    Lambda = solve(JMinv @ Jp.T, np.eye(3))
+    a = pd_ddot + KDp * (pd_dot - pdot) + KPp * (pd - p) - jpdqd + JMinv @ (n + tau_f)
+    JtL = Jp.T @ Lambda
+    tau_null = tau0 - JtL @ (JMinv @ tau0)
+    return LawB(JtL @ a + tau_null, tau_null, Minv, Lambda)
+
+
+def law_c(g, r, Kr, qdot, damping) -> np.ndarray:
+    """Eq. (13): ``tau = g + K_r r - K_v qdot`` (``K_v = damping``, 0 in the exam)."""
+    return g + Kr * r - damping * qdot
+
+
+def printed_projector(J, Lambda3, Minv):
+    """What the printed eq. (12) projector ``I - J^T Lambda J M^-1`` gives.
+
+    With the full 6x6 ``J`` and the 3x3 ``Lambda`` the product ``J^T Lambda``
+    is undefined.  Returns ``(defined, message, residual6)``: whether the
+    printed product is defined, the NumPy error, and ``||I - J^T Lambda6 J
+    M^-1||`` for the 6x6 task inertia ``Lambda6 = (J M^-1 J^T)^-1`` -- the
+    only reading with matching dimensions, which is the zero matrix when J
+    is square and nonsingular (no null space is left for ``tau_0``).
+    """
+    try:
+        J.T @ Lambda3 @ J @ Minv
+        defined, message = True, ""
+    except ValueError as exc:
+        defined, message = False, str(exc)
+    Lambda6 = np.linalg.inv(J @ Minv @ J.T)
+    residual6 = float(np.linalg.norm(np.eye(6) - J.T @ Lambda6 @ J @ Minv))
+    return defined, message, residual6
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """The desired task ``x_d(t) = x0 + a * s(w t)``, per component.
+
+    ``mode="rest"``: ``s = 1 - cos`` (starts at rest, ``xdot_d(0) = 0``);
+    ``mode="moving"``: ``s = sin`` (starts at speed ``a w``).
+    ``amplitude`` [m, m, m, rad, rad, rad], ``frequency`` [Hz].
+
+    >>> tr = Trajectory(np.zeros(6), np.ones(6), 0.25, "moving")
+    >>> [round(float(v), 6) for v in tr.at(0.0)[1][:2]]   # a * 2 pi f
+    [1.570796, 1.570796]
+    """
+
+    x0: np.ndarray
+    amplitude: np.ndarray
+    frequency: float
+    mode: str = "rest"
+
+    def at(self, t: float):
+        """``(x_d, xdot_d, xddot_d)`` at time ``t`` [s]."""
+        w = 2 * math.pi * self.frequency
+        c, s = math.cos(w * t), math.sin(w * t)
+        a = self.amplitude
+        if self.mode == "moving":
+            return self.x0 + a * s, a * (w * c), a * (-w * w * s)
+        return self.x0 + a * (1 - c), a * (w * s), a * (w * w * c)

@@ -1,0 +1,56 @@
+"""Joint friction ``tau_f(qdot)`` of eq. (1): viscous plus smooth Coulomb.
+
+    tau_f,i = F_v,i qdot_i + F_c,i tanh(qdot_i / v_s)
+
+Each term has the sign of ``qdot_i``, so ``qdot . tau_f >= 0``: friction
+only dissipates.  ``tanh`` smooths the Coulomb step over ``|qdot| ~ v_s`` so
+the plant stays a smooth ODE that RK4 integrates accurately.
+
+Examples
+--------
+>>> f = Friction(viscous=(0.5,) * 6, coulomb=(0.2,) * 6, v_smooth=0.05)
+>>> f.torque(np.zeros(6)).tolist()
+[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+>>> round(float(f.torque(np.full(6, 1.0))[0]), 6)   # 0.5 + 0.2 tanh(20)
+0.7
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+#: friction of the built-in arm [N m s/rad], [N m], [rad/s]
+DEFAULT_VISCOUS = (0.6, 0.6, 0.35, 0.08, 0.05, 0.01)
+DEFAULT_COULOMB = (0.5, 0.5, 0.3, 0.06, 0.04, 0.008)
+DEFAULT_V_SMOOTH = 0.05
+
+
+@dataclass(frozen=True)
+class Friction:
+    """Viscous ``F_v`` [N m s/rad] and smooth Coulomb ``F_c`` [N m] per joint."""
+
+    viscous: tuple = DEFAULT_VISCOUS
+    coulomb: tuple = DEFAULT_COULOMB
+    v_smooth: float = DEFAULT_V_SMOOTH
+
+    def __post_init__(self):
+        if len(self.viscous) != 6 or len(self.coulomb) != 6:
+            raise ValueError("friction needs 6 viscous and 6 Coulomb coefficients")
+        if min(self.viscous) < 0 or min(self.coulomb) < 0 or not self.v_smooth > 0:
+            raise ValueError("friction coefficients must be >= 0 and v_smooth > 0")
+        object.__setattr__(self, "_fv", np.asarray(self.viscous, float))
+        object.__setattr__(self, "_fc", np.asarray(self.coulomb, float))
+
+    def torque(self, qdot) -> np.ndarray:
+        """``tau_f(qdot)`` [N m], shape (6,)."""
+        return self._fv * qdot + self._fc * np.tanh(qdot / self.v_smooth)
+
+    def scaled(self, factor: float) -> "Friction":
+        """The same law with every coefficient multiplied by ``factor``."""
+        return Friction(tuple(factor * v for v in self.viscous),
+                        tuple(factor * c for c in self.coulomb), self.v_smooth)
+
+
+NO_FRICTION = Friction((0.0,) * 6, (0.0,) * 6, DEFAULT_V_SMOOTH)

@@ -1,0 +1,211 @@
+"""The 6R arm: loading a URDF with Pinocchio, and its rigid-body quantities.
+
+The robot description (:class:`Robot`: a Pinocchio ``Model``, the file it came
+from, the end-effector frame) is kept apart from any simulation state.  The
+kernels are named after the quantity they return and compute everything
+they need from their arguments (no hidden call order):
+
+* :func:`inertia_matrix` ``M(q)`` (``crba``, symmetrised),
+* :func:`coriolis_matrix` ``C(q, qdot)`` (``computeCoriolisMatrix``, the
+  factorisation with ``Mdot - 2C`` skew-symmetric, which eq. (9) needs),
+* :func:`gravity_torques` ``g(q)`` (``computeGeneralizedGravity``),
+* :func:`forward_dynamics` ``qddot`` (``aba``).
+
+Examples
+--------
+>>> robot = load_robot()
+>>> robot.model.nq, robot.ee_frame
+(6, 'tool0')
+>>> wrist_is_spherical(robot)
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from ..errors import InputError
+
+#: the built-in arm shipped with robocheck
+DEFAULT_URDF = Path(__file__).resolve().parents[2] / "examples" / "robots" / "lwr6r.urdf"
+DEFAULT_EE_FRAME = "tool0"
+#: a nominal configuration of the built-in arm (elbow and wrist bent, ZYX
+#: pitch q2 + q3 + q5 = 0.7 rad, far from every singularity)
+HOME = (0.0, 0.5, 1.2, 0.0, -1.0, 0.0)
+
+
+@dataclass
+class Robot:
+    """A 6-DOF serial arm: Pinocchio model plus the end-effector frame."""
+
+    model: object
+    path: str
+    ee_frame: str
+    ee_id: int
+    #: names of the links (BODY frames) a contact may be applied to
+    links: tuple[str, ...] = field(default_factory=tuple)
+
+    def new_data(self):
+        """A fresh Pinocchio ``Data`` workspace for this model."""
+        return self.model.createData()
+
+    def frame_id(self, name: str) -> int:
+        return self.model.getFrameId(name)
+
+
+def display_path(path: Path) -> str:
+    """The path as the user would write it (relative to the cwd if inside)."""
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> Robot:
+    """Load a 6-DOF serial arm from a URDF file and check it.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        URDF file; the built-in ``examples/robots/lwr6r.urdf`` when empty.
+    ee_frame : str, optional
+        Name of the end-effector frame (default ``tool0``).
+
+    Raises
+    ------
+    InputError
+        One line naming the file and what is wrong: unreadable or malformed
+        URDF, not 6 revolute/prismatic 1-DOF joints in a serial chain, or no
+        frame of that name.
+    """
+    p = Path(path) if path else DEFAULT_URDF
+    ee = ee_frame or DEFAULT_EE_FRAME
+    where = display_path(p)
+    if not p.is_file():
+        raise InputError(f"{where}: robot file not found")
+    try:
+        model = pin.buildModelFromUrdf(str(p))
+    except Exception as exc:  # Pinocchio raises ValueError/RuntimeError with long text
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        raise InputError(f"{where}: not a readable URDF robot ({first[:120]})") from None
+    if model.nq != 6 or model.nv != 6 or model.njoints != 7:
+        raise InputError(
+            f"{where}: not a 6-DOF arm: {model.njoints - 1} joints, nq={model.nq}, nv={model.nv} "
+            "(need 6 one-DOF joints; continuous joints are not supported)")
+    for i in range(1, model.njoints):
+        if model.parents[i] != i - 1:
+            raise InputError(f"{where}: not a serial chain: joint {model.names[i]} hangs from "
+                             f"{model.names[model.parents[i]]}, not {model.names[i - 1]}")
+        if model.joints[i].nq != 1:
+            raise InputError(f"{where}: joint {model.names[i]} is not a 1-DOF joint")
+    if not model.existFrame(ee):
+        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+        raise InputError(f"{where}: no frame {ee!r} (links: {', '.join(bodies)})")
+    links = tuple(f.name for f in model.frames if f.type == pin.FrameType.BODY)
+    return Robot(model=model, path=where, ee_frame=ee, ee_id=model.getFrameId(ee), links=links)
+
+
+# ---------------------------------------------------------------------------
+# rigid-body quantities (each computes what it needs)
+
+
+def inertia_matrix(robot: Robot, data, q) -> np.ndarray:
+    """The 6x6 joint-space inertia matrix ``M(q)`` [kg m^2], symmetric."""
+    M = pin.crba(robot.model, data, np.asarray(q, dtype=float))
+    return symmetrised(M)
+
+
+def symmetrised(M: np.ndarray) -> np.ndarray:
+    """Fill the strictly lower triangle of ``M`` from the upper one (in place).
+
+    ``crba`` fills only the upper triangle.  Copying by index is several
+    times faster than ``np.triu(M) + np.triu(M, 1).T`` on a 6x6.
+
+    >>> symmetrised(np.array([[1.0, 2.0], [0.0, 3.0]])).tolist()
+    [[1.0, 2.0], [2.0, 3.0]]
+    """
+    il = np.tril_indices(M.shape[0], -1)
+    M[il] = M.T[il]
+    return M
+
+
+def coriolis_matrix(robot: Robot, data, q, qdot) -> np.ndarray:
+    """``C(q, qdot)`` [N m s] with ``Mdot - 2C`` skew-symmetric (Christoffel)."""
+    return pin.computeCoriolisMatrix(robot.model, data, np.asarray(q, float),
+                                     np.asarray(qdot, float)).copy()
+
+
+def gravity_torques(robot: Robot, data, q) -> np.ndarray:
+    """``g(q)`` [N m], the gradient of the potential energy."""
+    return pin.computeGeneralizedGravity(robot.model, data, np.asarray(q, float)).copy()
+
+
+def forward_dynamics(robot: Robot, data, q, qdot, tau) -> np.ndarray:
+    """Joint accelerations [rad/s^2] from ``M qddot + C qdot + g = tau`` (ABA)."""
+    return pin.aba(robot.model, data, np.asarray(q, float), np.asarray(qdot, float),
+                   np.asarray(tau, float)).copy()
+
+
+# ---------------------------------------------------------------------------
+# structure
+
+
+def joint_axes(robot: Robot, q) -> list[tuple[np.ndarray, np.ndarray]]:
+    """World (point, unit direction) of each joint axis at configuration ``q``."""
+    model, data = robot.model, robot.new_data()
+    pin.forwardKinematics(model, data, np.asarray(q, float))
+    axes = []
+    for i in range(1, model.njoints):
+        M = data.oMi[i]
+        # the motion subspace of a 1-DOF revolute joint, in the joint frame
+        S = model.joints[i].shortname()
+        if S.endswith("RX"):
+            local = np.array([1.0, 0, 0])
+        elif S.endswith("RY"):
+            local = np.array([0, 1.0, 0])
+        elif S.endswith("RZ"):
+            local = np.array([0, 0, 1.0])
+        else:  # unaligned revolute or other: read the axis from the Jacobian
+            J = pin.computeJointJacobian(model, data, np.asarray(q, float), i)
+            local = M.rotation.T @ J[3:, i - 1]
+            n = np.linalg.norm(local)
+            local = local / n if n > 0 else local
+        axes.append((M.translation.copy(), M.rotation @ local))
+    return axes
+
+
+def wrist_is_spherical(robot: Robot, q=None, tol: float = 1e-9) -> bool:
+    """Whether the axes of joints 4, 5, 6 meet at one point.
+
+    The common point is the least-squares closest point to the three lines;
+    the wrist is spherical when its distance to each line is below ``tol``
+    [m] and the axes are not all parallel.
+
+    >>> wrist_is_spherical(load_robot(), q=HOME)
+    True
+    """
+    return wrist_centre_distance(robot, q) < tol
+
+
+def wrist_centre_distance(robot: Robot, q=None) -> float:
+    """Largest distance [m] of the best common point from the axes 4, 5, 6."""
+    q = np.asarray(HOME if q is None else q, float)
+    axes = joint_axes(robot, q)[3:6]
+    A = np.zeros((3, 3))
+    b = np.zeros(3)
+    dirs = []
+    for point, d in axes:
+        if not np.any(d):  # prismatic-like axis: not a wrist
+            return float("inf")
+        P = np.eye(3) - np.outer(d, d)
+        A += P
+        b += P @ point
+        dirs.append(d)
+    if np.linalg.matrix_rank(np.array(dirs), tol=1e-9) < 2:
+        return float("inf")
+    c = np.linalg.solve(A, b)
+    return float(max(np.linalg.norm((np.eye(3) - np.outer(d, d)) @ (c - p)) for p, d in axes))

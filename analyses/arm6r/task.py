@@ -1,0 +1,164 @@
+"""The end-effector task of Exercise 2: ``x = (p, phi) = f(q)`` and eq. (2).
+
+Minimal orientation: ZYX Euler angles ``phi = (yaw, pitch, roll)`` with
+``R = Rz(yaw) Ry(pitch) Rx(roll)``.  The angular velocity is
+``omega = T(phi) phidot`` with
+
+    T(phi) = [[0, -sin(yaw), cos(yaw) cos(pitch)],
+              [0,  cos(yaw), sin(yaw) cos(pitch)],
+              [1,  0,        -sin(pitch)]],
+
+``det T = -cos(pitch)``: the representation is singular at
+``pitch = +-pi/2`` (tool x-axis vertical), where yaw and roll are not
+distinguished.  The analytic Jacobian is ``J = (J_p; T^-1 J_omega)`` and
+
+    Jdot qdot = (a_p ; T^-1 (alpha - Tdot phidot))
+
+where ``a_p`` and ``alpha`` are the classical linear and the angular
+accelerations of the end-effector frame at ``qddot = 0`` (Pinocchio,
+world-aligned), i.e. the velocity-product terms, exact, no differencing.
+
+Examples
+--------
+>>> import numpy as np
+>>> from analyses.arm6r.robot import load_robot, HOME
+>>> robot = load_robot()
+>>> x = task_pose(robot, robot.new_data(), HOME)
+>>> np.round(x[3:], 6).tolist()   # yaw, pitch = q2 + q3 + q5, roll
+[0.0, 0.7, 0.0]
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_ZERO6 = np.zeros(6)
+
+
+def zyx_angles(R) -> np.ndarray:
+    """ZYX Euler angles ``(yaw, pitch, roll)`` [rad] of a rotation matrix.
+
+    ``pitch`` is in [-pi/2, pi/2], yaw and roll in (-pi, pi].
+
+    >>> zyx_angles(np.eye(3)).tolist()
+    [0.0, -0.0, 0.0]
+    """
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
+    roll = math.atan2(R[2, 1], R[2, 2])
+    return np.array([yaw, pitch, roll])
+
+
+def zyx_matrix(phi) -> np.ndarray:
+    """``R = Rz(yaw) Ry(pitch) Rx(roll)``.
+
+    >>> phi = np.array([0.3, -0.4, 1.1])
+    >>> bool(np.allclose(zyx_angles(zyx_matrix(phi)), phi))
+    True
+    """
+    a, b, c = phi
+    ca, sa, cb, sb, cc, sc = (math.cos(a), math.sin(a), math.cos(b), math.sin(b),
+                              math.cos(c), math.sin(c))
+    return np.array([[ca * cb, ca * sb * sc - sa * cc, ca * sb * cc + sa * sc],
+                     [sa * cb, sa * sb * sc + ca * cc, sa * sb * cc - ca * sc],
+                     [-sb, cb * sc, cb * cc]])
+
+
+def zyx_rate_matrix(phi) -> np.ndarray:
+    """``T(phi)`` with ``omega = T(phi) phidot`` (world frame)."""
+    a, b = phi[0], phi[1]
+    ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+    return np.array([[0.0, -sa, ca * cb], [0.0, ca, sa * cb], [1.0, 0.0, -sb]])
+
+
+def zyx_rate_matrix_inverse(phi) -> np.ndarray:
+    """``T(phi)^-1`` in closed form (singular at ``cos(pitch) = 0``).
+
+    >>> phi = np.array([0.3, -0.4, 1.1])
+    >>> bool(np.allclose(zyx_rate_matrix_inverse(phi) @ zyx_rate_matrix(phi), np.eye(3)))
+    True
+    """
+    a, b = phi[0], phi[1]
+    ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+    k = 1.0 / cb
+    return np.array([[ca * sb * k, sa * sb * k, 1.0],
+                     [-sa, ca, 0.0],
+                     [ca * k, sa * k, 0.0]])
+
+
+def zyx_rate_matrix_dot(phi, phidot) -> np.ndarray:
+    """``d T(phi) / dt`` along ``phidot``."""
+    a, b = phi[0], phi[1]
+    da, db = phidot[0], phidot[1]
+    ca, sa, cb, sb = math.cos(a), math.sin(a), math.cos(b), math.sin(b)
+    return np.array([[0.0, -ca * da, -sa * cb * da - ca * sb * db],
+                     [0.0, -sa * da, ca * cb * da - sa * sb * db],
+                     [0.0, 0.0, -cb * db]])
+
+
+def task_pose(robot, data, q) -> np.ndarray:
+    """``x = (f_p(q), f_phi(q))``: position [m] and ZYX angles [rad], shape (6,)."""
+    q = np.asarray(q, float)
+    pin.framesForwardKinematics(robot.model, data, q)
+    M = data.oMf[robot.ee_id]
+    return np.concatenate([M.translation, zyx_angles(M.rotation)])
+
+
+def analytic_jacobian(robot, data, q) -> np.ndarray:
+    """The 6x6 analytic Jacobian ``J = (J_p; J_phi)`` of eq. (2)."""
+    return task_terms(robot, data, q, _ZERO6)[1]
+
+
+def jdot_qdot(robot, data, q, qdot) -> np.ndarray:
+    """``Jdot(q, qdot) qdot`` of the analytic Jacobian, shape (6,)."""
+    return task_terms(robot, data, q, qdot)[2]
+
+
+def task_terms(robot, data, q, qdot):
+    """Everything the control laws need from the task, in one kinematics pass.
+
+    Returns
+    -------
+    x : (6,) ndarray
+        ``(p, phi)``.
+    J : (6, 6) ndarray
+        Analytic Jacobian.
+    jdqd : (6,) ndarray
+        ``Jdot qdot``.
+    xdot : (6,) ndarray
+        ``J qdot``.
+    """
+    model, fid = robot.model, robot.ee_id
+    q = np.asarray(q, float)
+    qdot = np.asarray(qdot, float)
+    pin.forwardKinematics(model, data, q, qdot, _ZERO6)
+    pin.computeJointJacobians(model, data)
+    oMf = pin.updateFramePlacement(model, data, fid)
+    Jg = pin.getFrameJacobian(model, data, fid, _LWA)
+    acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA)
+    phi = zyx_angles(oMf.rotation)
+    Tinv = zyx_rate_matrix_inverse(phi)
+    J = np.empty((6, 6))
+    J[:3] = Jg[:3]
+    J[3:] = Tinv @ Jg[3:]
+    xdot = J @ qdot
+    phidot = xdot[3:]
+    jdqd = np.empty(6)
+    jdqd[:3] = acc.linear
+    jdqd[3:] = Tinv @ (acc.angular - zyx_rate_matrix_dot(phi, phidot) @ phidot)
+    x = np.concatenate([oMf.translation, phi])
+    return x, J, jdqd, xdot
+
+
+def orientation_error(phi_d, phi) -> np.ndarray:
+    """``phi_d - phi`` with each angle difference wrapped into (-pi, pi].
+
+    >>> orientation_error(np.array([3.1, 0, 0]), np.array([-3.1, 0, 0])).round(4).tolist()
+    [-0.0832, 0.0, 0.0]
+    """
+    e = np.asarray(phi_d, float) - np.asarray(phi, float)
+    return (e + math.pi) % (2 * math.pi) - math.pi

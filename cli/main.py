@@ -1,0 +1,259 @@
+"""The ``robocheck`` command: thin commands that parse, look up, run, render.
+
+Exit status: 0 every check holds; 1 a check failed (or, with
+``--strict-claims``, a claim of the official solution does not hold);
+2 bad usage or bad input, reported as one line on stderr.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import click
+
+from analyses.errors import InputError, RobocheckError
+
+from .progress import Progress
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+DEFAULT_FORMATS = "html,pdf,json"
+
+
+class RobocheckGroup(click.Group):
+    """A group whose errors are one line on stderr and exit status 2."""
+
+    def main(self, args=None, prog_name=None, **extra):
+        extra.pop("standalone_mode", None)
+        try:
+            rv = super().main(args=args, prog_name=prog_name or "robocheck",
+                              standalone_mode=False, **extra)
+        except click.exceptions.Exit as exc:  # --help, --version
+            sys.exit(exc.exit_code)
+        except click.UsageError as exc:
+            _fail(_usage_line(exc))
+        except click.ClickException as exc:
+            _fail(exc.format_message())
+        except RobocheckError as exc:
+            _fail(str(exc))
+        except click.Abort:
+            click.echo("robocheck: aborted", err=True)
+            sys.exit(130)
+        except KeyboardInterrupt:
+            click.echo("robocheck: interrupted", err=True)
+            sys.exit(130)
+        sys.exit(rv if isinstance(rv, int) else EXIT_OK)
+
+
+def _usage_line(exc: click.UsageError) -> str:
+    cmd = exc.ctx.command_path if exc.ctx is not None else "robocheck"
+    return f"{exc.format_message()} (see '{cmd} --help')"
+
+
+def _fail(message: str) -> None:
+    message = " ".join(str(message).split())  # exactly one line
+    click.echo(f"robocheck: error: {message}", err=True)
+    sys.exit(EXIT_USAGE)
+
+
+def _version() -> str:
+    from reports.base import tool_version
+
+    return tool_version()
+
+
+@click.group(cls=RobocheckGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(version=None, package_name="robocheck", prog_name="robocheck",
+                      message="%(prog)s %(version)s")
+@click.option("-q", "--quiet", is_flag=True, help="Print nothing but errors.")
+@click.option("-v", "--verbose", is_flag=True, help="Print every step and the paths written.")
+@click.pass_context
+def cli(ctx: click.Context, quiet: bool, verbose: bool) -> None:
+    """Derive, verify, report and grade the Robotics II exam of 21 September 2017.
+
+    \b
+    Examples:
+      robocheck list
+      robocheck run rp-model --format html,pdf --out out/
+      robocheck run h-extrema -p ratios=50,20,10,1,0.1,0.01 -p m2=1 -p L2=0.5
+      robocheck report --out out/
+    """
+    if quiet and verbose:
+        raise click.UsageError("--quiet and --verbose exclude each other")
+    ctx.obj = {"quiet": quiet, "verbose": verbose}
+
+
+@cli.command("list")
+def list_cmd() -> int:
+    """List every analysis with its parameters (name, default, unit, meaning).
+
+    \b
+    Example:
+      robocheck list
+    """
+    from analyses import registry
+
+    for name in registry.available():
+        module = registry.load(name)
+        click.echo(f"{name}: {module.SUMMARY}")
+        rows = [(s.name, s.describe_default(), s.unit or "-", s.meaning, s.allowed)
+                for s in module.PARAMS]
+        widths = [max(len(r[i]) for r in rows + [("name", "default", "unit", "", "")])
+                  for i in range(3)]
+        for pname, default, unit, meaning, allowed in rows:
+            click.echo(f"  {pname:<{widths[0]}}  {default:<{widths[1]}}  {unit:<{widths[2]}}  "
+                       f"{meaning}" + (f" ({allowed})" if allowed else ""))
+        click.echo("")
+    return EXIT_OK
+
+
+_out_option = click.option(
+    "-o", "--out", "out_dir", default="out", show_default=True,
+    type=click.Path(file_okay=False, path_type=Path), help="Folder to write the reports into.")
+_format_option = click.option(
+    "-f", "--format", "formats", default=DEFAULT_FORMATS, show_default=True,
+    help="Comma-separated formats: html, pdf, json, md.")
+_strict_option = click.option(
+    "--strict-claims", is_flag=True,
+    help="Exit 1 also when a claim of the official solution does not hold.")
+_jobs_option = click.option(
+    "-j", "--jobs", type=click.IntRange(min=1, max=256), default=None,
+    help="Parallel worker processes for episodes (default: all cores).")
+
+
+@cli.command("run")
+@click.argument("name")
+@click.option("-p", "--param", "assignments", multiple=True, metavar="KEY=VALUE",
+              help="Set a parameter; overrides the config file. Repeatable.")
+@click.option("-c", "--config", "config_file", type=click.Path(dir_okay=False, path_type=Path),
+              help="YAML file of parameter values; overrides the defaults.")
+@_out_option
+@_format_option
+@_strict_option
+@_jobs_option
+@click.pass_context
+def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs) -> int:
+    """Run one analysis NAME and write its report.
+
+    Parameters come from the defaults, then --config, then -p (each overriding
+    the one before); see 'robocheck list' for the names. Numbers may be
+    written as arithmetic of numbers and pi, e.g. -p alpha=pi/6.
+
+    \b
+    Examples:
+      robocheck run rp-model
+      robocheck run rp-model -p alpha=pi/4 --format json --out results/
+      robocheck run h-extrema -p ratios=0.01:100:50:log
+    """
+    from analyses import registry
+    from analyses.params import load_config, parse_assignments
+    from reports.base import parse_formats
+
+    module = registry.load(name)
+    fmts = parse_formats(formats)
+    config, where = load_config(config_file) if config_file else ({}, {})
+    params = registry.resolve_params(module, config, parse_assignments(assignments), where)
+    return _run_and_write(ctx, [(module, params)], fmts, out_dir, strict_claims, jobs, index=False)
+
+
+@cli.command("report")
+@_out_option
+@_format_option
+@_strict_option
+@_jobs_option
+@click.pass_context
+def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
+    """Run every analysis with its defaults and write all reports and an index.
+
+    This is what 'make report' calls. out/index.html links every file.
+
+    \b
+    Example:
+      robocheck report --out out/ --format html,pdf,json
+    """
+    from analyses import registry
+    from reports.base import parse_formats
+
+    fmts = parse_formats(formats)
+    work = [(registry.load(n), None) for n in registry.available()]
+    work = [(m, registry.resolve_params(m)) for m, _ in work]
+    return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True)
+
+
+def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> int:
+    from analyses.registry import RunContext
+    from reports.writer import render_files, write_files
+
+    quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
+    _check_out_dir(out_dir)
+    progress = Progress(enabled=not quiet, verbose=verbose)
+    results = []
+    with _executor(jobs) as executor:
+        for module, params in work:
+            progress.start(module.NAME)
+            run_ctx = RunContext(executor=executor, progress=progress.update)
+            results.append(module.run(params, run_ctx))
+            progress.done(module.NAME, results[-1].status)
+    progress.start("rendering " + ",".join(formats))
+    files = render_files(results, formats, index=index)
+    written = write_files(out_dir, files)
+    progress.done("rendering", "written")
+    code = EXIT_OK
+    for r in results:
+        if r.failed_checks or (strict_claims and r.failed_claims):
+            code = EXIT_FAILED
+        if not quiet:
+            click.echo(_summary_line(r), err=False)
+    if not quiet:
+        main_files = [p for p in written if p.parent == Path(out_dir)]
+        shown = written if verbose else main_files
+        for p in shown:
+            click.echo(f"  wrote {p}")
+    return code
+
+
+def _summary_line(result) -> str:
+    n_fail = len(result.failed_checks)
+    claims = ""
+    if result.claims:
+        claims = (f"; claims: {len(result.claims) - len(result.failed_claims)} of "
+                  f"{len(result.claims)} hold or hold approximately")
+    return (f"{result.analysis}: {len(result.checks) - n_fail}/{len(result.checks)} checks "
+            f"pass{claims}" + (" -- CHECKS FAILED" if n_fail else ""))
+
+
+def _check_out_dir(out_dir: Path) -> None:
+    """Refuse an --out that exists as a file or sits under a read-only folder."""
+    if out_dir.exists() and not out_dir.is_dir():
+        raise InputError(f"--out {out_dir}: exists and is not a folder")
+    probe = out_dir
+    while not probe.exists():
+        probe = probe.parent
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"--out {out_dir}: {probe} is not writable")
+
+
+class _executor:
+    """A process pool for parallel analyses (None when one job suffices)."""
+
+    def __init__(self, jobs):
+        self.jobs = jobs if jobs is not None else (os.cpu_count() or 1)
+        self.pool = None
+
+    def __enter__(self):
+        if self.jobs > 1:
+            from concurrent.futures import ProcessPoolExecutor
+
+            self.pool = ProcessPoolExecutor(max_workers=self.jobs)
+        return self.pool
+
+    def __exit__(self, *exc):
+        if self.pool is not None:
+            self.pool.shutdown(wait=True, cancel_futures=True)
+        return False
+
+
+def main() -> None:
+    """Console-script entry point."""
+    cli.main()

@@ -1,0 +1,73 @@
+"""JSON: the machine form of a Result (schema documented in the README)."""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from analyses.result import SCHEMA_VERSION, Result, plain
+
+from .base import Exporter
+from .present import check_counts, check_status, verdict_counts
+
+
+def figure_path(result: Result, figure_id: str) -> str:
+    """Where the writer puts a figure's SVG, relative to the output folder."""
+    return f"{result.analysis}/figures/{figure_id}.svg"
+
+
+def result_document(result: Result) -> dict[str, Any]:
+    """The Result as plain data: the JSON schema, version ``SCHEMA_VERSION``."""
+    from .notation import latex
+
+    quantities = []
+    for q in result.quantities:
+        entry: dict[str, Any] = {"key": q.key, "meaning": q.meaning, "unit": q.unit}
+        if q.is_symbolic:
+            entry["expr"] = str(q.value)
+            entry["latex"] = latex(q.value)
+        else:
+            entry["value"] = plain(q.value)
+        quantities.append(entry)
+    return {
+        "schema_version": SCHEMA_VERSION,
+        "analysis": result.analysis,
+        "title": result.title,
+        "summary": result.summary,
+        "status": result.status,
+        "counts": {"checks": check_counts(result.checks),
+                   "claims": verdict_counts(result.claims)},
+        "params": [{"name": p.name, "value": plain(p.value), "unit": p.unit,
+                    "meaning": p.meaning, "source": p.source} for p in result.params],
+        "quantities": quantities,
+        "checks": [{"id": c.id, "statement": c.statement, "passed": c.passed,
+                    "status": check_status(c), "method": c.method,
+                    "evidence": plain(c.evidence)} for c in result.checks],
+        "claims": [{"id": c.id, "source": c.source, "statement": c.statement,
+                    "verdict": c.verdict.value, "method": c.method, "finding": c.finding,
+                    "evidence": plain(c.evidence)} for c in result.claims],
+        "tables": [{"id": t.id, "title": t.title, "caption": t.caption,
+                    "columns": [{"key": k, "heading": h} for k, h in t.columns],
+                    "rows": plain(t.rows)} for t in result.tables],
+        "figures": [{"id": f.id, "title": f.title, "caption": f.caption,
+                     "file": figure_path(result, f.id)} for f in result.figures],
+        "sections": [{"id": s.id, "title": s.title, "paragraphs": list(s.paragraphs)}
+                     for s in result.sections],
+        "data": plain(result.data),
+        "attachments": [{"name": a.name, "media_type": a.media_type}
+                        for a in result.attachments],
+    }
+
+
+def dumps(document: Any) -> str:
+    """Canonical JSON text: stable key order, two-space indent, final newline."""
+    return json.dumps(document, indent=2, ensure_ascii=False, allow_nan=False) + "\n"
+
+
+class JsonExporter(Exporter):
+    name = "json"
+    extension = ".json"
+    mime = "application/json"
+
+    def render(self, result: Result) -> bytes:
+        return dumps(result_document(result)).encode("utf-8")

@@ -1,0 +1,98 @@
+"""Writing rendered reports to a folder: everything or nothing.
+
+All files are rendered in memory first, then written to temporary files
+beside their targets, then renamed into place; if anything fails on the way,
+the temporary files are removed and no partial output is left.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path, PurePosixPath
+from typing import Sequence
+
+from analyses.errors import InputError
+from analyses.result import Result
+
+from .base import exporter
+from .json_report import figure_path
+
+_LABELS = {"html": "HTML", "pdf": "PDF", "json": "JSON", "md": "Markdown"}
+
+
+def _safe_relative(name: str) -> PurePosixPath:
+    rel = PurePosixPath(name)
+    if rel.is_absolute() or ".." in rel.parts or not rel.parts or "\\" in name:
+        raise ValueError(f"attachment name {name!r} must be a relative path inside the output folder")
+    return rel
+
+
+def render_files(results: Sequence[Result], formats: Sequence[str],
+                 index: bool = False) -> dict[str, bytes]:
+    """Every output file as ``relative path -> bytes``, nothing written yet."""
+    files: dict[str, bytes] = {}
+    links: dict[str, list[tuple[str, str]]] = {}
+    exporters = [exporter(f) for f in formats]
+    for result in results:
+        links[result.analysis] = []
+        for exp in exporters:
+            name = f"{result.analysis}{exp.extension}"
+            files[name] = exp.render(result)
+            links[result.analysis].append((_LABELS.get(exp.name, exp.name), name))
+        for fig in result.figures:
+            files[figure_path(result, fig.id)] = fig.svg.encode("utf-8")
+        for att in result.attachments:
+            files[str(_safe_relative(att.name))] = att.text.encode("utf-8")
+    if index:
+        from .html import render_index
+
+        files["index.html"] = render_index(list(results), links)
+    return files
+
+
+def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Path]:
+    """Write ``files`` under ``out_dir`` atomically; return the paths written.
+
+    Raises :class:`InputError` (one line, naming the folder) if the folder
+    cannot be created or written; nothing is left half-written.
+    """
+    out = Path(out_dir)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot create the folder ({exc.strerror or exc})") from None
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise InputError(f"--out {out}: the folder is not writable")
+    staged: list[tuple[str, Path]] = []
+    created_dirs: list[Path] = []
+    try:
+        for rel, data in files.items():
+            target = out / rel
+            parent = target.parent
+            missing = []
+            p = parent
+            while not p.exists():
+                missing.append(p)
+                p = p.parent
+            parent.mkdir(parents=True, exist_ok=True)
+            created_dirs.extend(reversed(missing))
+            fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=parent)
+            staged.append((tmp, target))
+            with os.fdopen(fd, "wb") as fh:
+                fh.write(data)
+        for tmp, target in staged:
+            os.replace(tmp, target)
+    except OSError as exc:
+        for tmp, _ in staged:
+            try:
+                os.unlink(tmp)
+            except FileNotFoundError:
+                pass
+        for d in reversed(created_dirs):
+            try:
+                d.rmdir()
+            except OSError:
+                pass
+        raise InputError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
+    return [target for _, target in staged]

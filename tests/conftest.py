@@ -1,0 +1,32 @@
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+TESTS = Path(__file__).resolve().parent
+if str(TESTS) not in sys.path:
+    sys.path.insert(0, str(TESTS))
+
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+#: strings that would break out of a naive template in some format
+HOSTILE = [
+    '<script>alert("x")</script>',
+    '#import "evil.typ": *',
+    '$ x $ ] [ *bold* _it_ `code`',
+    '"\\ back\\slash',
+    '{{ 7*7 }} {% raw %}',
+    'line\nbreak | pipe',
+    '#sys.inputs <!-- --> &amp;',
+]
+
+
+@pytest.fixture
+def demo_registered(monkeypatch):
+    """Register tests/demo_analysis.py as the analysis 'demo'."""
+    from analyses import registry
+
+    monkeypatch.setitem(registry.ANALYSES, "demo", "demo_analysis")
+    return "demo"

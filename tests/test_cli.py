@@ -1,0 +1,168 @@
+"""End-to-end tests of every command through click's CliRunner."""
+
+import json
+import os
+import stat
+
+import pytest
+from click.testing import CliRunner
+
+from cli.main import cli
+
+
+def invoke(*args):
+    return CliRunner().invoke(cli, list(args), catch_exceptions=False)
+
+
+def one_line_error(result, *fragments):
+    assert result.exit_code == 2, (result.exit_code, result.output)
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1, result.stderr
+    assert lines[0].startswith("robocheck: error: ")
+    assert "Traceback" not in result.output
+    for f in fragments:
+        assert f in lines[0], (f, lines[0])
+
+
+@pytest.mark.parametrize("args", [[], ["list"], ["run"], ["report"]])
+def test_every_help_shows_an_example(args):
+    result = invoke(*args, "--help")
+    assert result.exit_code == 0
+    assert "Usage:" in result.output
+    assert "Example" in result.output
+
+
+def test_version():
+    result = invoke("--version")
+    assert result.exit_code == 0
+    assert result.output.startswith("robocheck ")
+
+
+def test_list_shows_parameters(demo_registered):
+    result = invoke("list")
+    assert result.exit_code == 0
+    assert "demo: test analysis" in result.output
+    assert "x/2" in result.output  # a derived default is described, not evaluated
+    assert "> 0" in result.output
+
+
+def test_run_writes_every_format(demo_registered, tmp_path):
+    out = tmp_path / "o"
+    result = invoke("run", "demo", "--out", str(out), "--format", "json,md,html")
+    assert result.exit_code == 0, result.output
+    names = sorted(p.name for p in out.iterdir())
+    assert names == ["demo", "demo.html", "demo.json", "demo.md"]
+    doc = json.loads((out / "demo.json").read_text())
+    assert doc["status"] == "passed"
+    assert (out / "demo" / "figures" / "curve.svg").read_text().startswith("<svg")
+
+
+def test_param_layers_option_over_config_over_default(demo_registered, tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text("x: 4\ny: 1\n")
+    out = tmp_path / "o"
+    result = invoke("run", "demo", "-c", str(cfg), "-p", "x=pi", "--out", str(out), "-f", "json")
+    assert result.exit_code == 0, result.output
+    params = {p["name"]: p for p in json.loads((out / "demo.json").read_text())["params"]}
+    assert params["x"]["value"] == pytest.approx(3.141592653589793)
+    assert params["x"]["source"] == "option"
+    assert params["y"]["value"] == 1.0 and params["y"]["source"] == "config"
+    assert params["fail"]["source"] == "default"
+
+
+def test_failed_check_exits_1_and_still_writes(demo_registered, tmp_path):
+    out = tmp_path / "o"
+    result = invoke("run", "demo", "-p", "fail=true", "--out", str(out), "-f", "json")
+    assert result.exit_code == 1
+    assert json.loads((out / "demo.json").read_text())["status"] == "failed"
+
+
+def test_false_claim_only_fails_with_strict_claims(demo_registered, tmp_path):
+    args = ["run", "demo", "-p", "claim_false=yes", "--out", str(tmp_path), "-f", "json"]
+    assert invoke(*args).exit_code == 0
+    assert invoke(*args, "--strict-claims").exit_code == 1
+
+
+def test_report_writes_index(demo_registered, tmp_path, monkeypatch):
+    from analyses import registry
+
+    monkeypatch.setattr(registry, "available", lambda: ["demo"])
+    result = invoke("report", "--out", str(tmp_path), "-f", "html,json")
+    assert result.exit_code == 0, result.output
+    index = (tmp_path / "index.html").read_text()
+    assert 'href="demo.html"' in index and 'href="demo.json"' in index
+
+
+@pytest.mark.parametrize("args, fragments", [
+    (["run", "nosuch"], ["unknown analysis 'nosuch'"]),
+    (["run", "demo", "-p", "z=1"], ["unknown parameter 'z'", "valid:"]),
+    (["run", "demo", "-p", "x=abc"], ["parameter x", "expected a number"]),
+    (["run", "demo", "-p", "x=-1"], ["parameter x", "must be > 0"]),
+    (["run", "demo", "-p", "x=__import__('os').system('true')"], ["parameter x"]),
+    (["run", "demo", "-p", "x"], ["expected key=value"]),
+    (["run", "demo", "-p", "x=1", "-p", "y=2"], ["parameter y", "must be <= x"]),
+    (["run", "demo", "-p", "fail=maybe"], ["parameter fail", "true or false"]),
+    (["run", "demo", "--format", "docx"], ["unknown format 'docx'"]),
+    (["run", "demo", "--config", "/nonexistent/c.yaml"], ["config file not found"]),
+    (["frobnicate"], ["No such command"]),
+    (["-q", "-v", "list"], ["exclude each other"]),
+])
+def test_bad_input_is_one_line_and_exit_2(demo_registered, tmp_path, args, fragments):
+    out = tmp_path / "o"
+    result = invoke(*args, "--out", str(out)) if args[0] == "run" else invoke(*args)
+    one_line_error(result, *fragments)
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("content, fragments", [
+    ("x: [1, 2\n", ["c.yaml:", "malformed YAML"]),
+    ("- 1\n- 2\n", ["c.yaml:1", "expected a mapping"]),
+    ("x: 1\nq: 2\n", ["c.yaml:2", "unknown parameter 'q'"]),
+    ("y: 0.5\nx: -3\n", ["c.yaml:2", "parameter x", "must be > 0"]),
+    ("x: !!python/object/apply:os.system ['true']\n", ["c.yaml", "malformed YAML"]),
+])
+def test_bad_config_names_file_and_line(demo_registered, tmp_path, content, fragments):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(content)
+    out = tmp_path / "o"
+    one_line_error(invoke("run", "demo", "-c", str(cfg), "--out", str(out)), *fragments)
+    assert not out.exists()
+
+
+def test_binary_config_is_refused(demo_registered, tmp_path):
+    cfg = tmp_path / "c.yaml"
+    cfg.write_bytes(b"\xff\xfe\x00garbage")
+    one_line_error(invoke("run", "demo", "-c", str(cfg), "--out", str(tmp_path / "o")), "c.yaml")
+
+
+def test_out_is_a_file(demo_registered, tmp_path):
+    target = tmp_path / "file"
+    target.write_text("keep me")
+    one_line_error(invoke("run", "demo", "--out", str(target)), "is a file")
+    assert target.read_text() == "keep me"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root can write anywhere")
+def test_out_unwritable_as_user(demo_registered, tmp_path):
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(stat.S_IRUSR | stat.S_IXUSR)
+    one_line_error(invoke("run", "demo", "--out", str(ro / "o")), "not writable")
+
+
+def test_out_unwritable_even_as_root(demo_registered, tmp_path):
+    # /proc is not writable for anyone, root included
+    one_line_error(invoke("run", "demo", "-f", "json", "--out", "/proc/robocheck-out"), "--out")
+
+
+def test_render_failure_leaves_no_partial_files(demo_registered, tmp_path, monkeypatch):
+    from reports import html
+
+    def broken(self, result):
+        raise RuntimeError("renderer exploded")
+
+    monkeypatch.setattr(html.HtmlExporter, "render", broken)
+    out = tmp_path / "o"
+    with pytest.raises(RuntimeError):
+        invoke("run", "demo", "--out", str(out), "-f", "json,html")
+    assert not out.exists() or not any(out.rglob("*"))
