@@ -108,6 +108,22 @@ def list_cmd() -> int:
     return EXIT_OK
 
 
+def _set_verbosity(ctx: click.Context, param: click.Parameter, value: bool) -> bool:
+    if value:
+        ctx.ensure_object(dict)[param.name] = True
+        if ctx.obj.get("quiet") and ctx.obj.get("verbose"):
+            raise click.UsageError("--quiet and --verbose exclude each other")
+    return value
+
+
+def _verbosity(fn):
+    """-q/-v accepted after the command name too (``robocheck run X -v``)."""
+    fn = click.option("-q", "--quiet", is_flag=True, expose_value=False, callback=_set_verbosity,
+                      help="Print nothing but errors.")(fn)
+    return click.option("-v", "--verbose", is_flag=True, expose_value=False,
+                        callback=_set_verbosity, help="Print every step and the paths written.")(fn)
+
+
 _out_option = click.option(
     "-o", "--out", "out_dir", default="out", show_default=True,
     type=click.Path(file_okay=False, path_type=Path), help="Folder to write the reports into.")
@@ -124,6 +140,7 @@ _jobs_option = click.option(
 
 @cli.command("run")
 @click.argument("name")
+@_verbosity
 @click.option("-p", "--param", "assignments", multiple=True, metavar="KEY=VALUE",
               help="Set a parameter; overrides the config file. Repeatable.")
 @click.option("-c", "--config", "config_file", type=click.Path(dir_okay=False, path_type=Path),
@@ -158,6 +175,7 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
 
 
 @cli.command("report")
+@_verbosity
 @_out_option
 @_format_option
 @_strict_option

@@ -37,15 +37,23 @@ def _css() -> str:
     return (templates.ROOT / "html" / "style.css").read_text(encoding="utf-8")
 
 
-def mathml(expr) -> Markup:
+def mathml(expr, lhs: str = "") -> Markup:
     """Display MathML of a sympy expression, with dots over q.
 
-    The LaTeX comes from sympy's printer over our notation and is converted
-    by latex2mathml; it never contains user text.
+    ``lhs`` is LaTeX for the left-hand side (``r"M(q)"``). The LaTeX comes
+    from sympy's printer over our notation and from the analyses, and is
+    converted by latex2mathml; it never contains user text.
     """
     import latex2mathml.converter
 
-    return Markup(latex2mathml.converter.convert(latex(expr), display="block"))
+    body = latex(expr)
+    if lhs:
+        body = f"{lhs} = {body}"
+    return Markup(latex2mathml.converter.convert(body, display="block"))
+
+
+def _latex_text(key: str) -> str:
+    return key.replace("_", r"\_")
 
 
 def _svg(figure: Figure) -> Markup:
@@ -60,7 +68,8 @@ def _quantity_views(result: Result) -> list[dict[str, Any]]:
     for q in result.quantities:
         view = {"key": q.key, "meaning": q.meaning, "unit": q.unit}
         if q.is_symbolic:
-            view.update(mathml=mathml(q.value), expr=str(q.value))
+            view.update(mathml=mathml(q.value, q.lhs or rf"\mathrm{{{_latex_text(q.key)}}}"),
+                        expr=str(q.value))
         else:
             view.update(mathml=None, text=fmt_value(q.value, max_items=24))
         views.append(view)
