@@ -134,8 +134,9 @@ class TangentialGain:
     @property
     def q2_max_rod(self) -> sp.Piecewise:
         """``q2_max`` for the uniform rod."""
-        return sp.Piecewise((self.q2_plus.subs(ROD), sp.Le(I1, 23 * m2 * L2**2 / 12)),
-                            (L2, True))
+        cond = self.interior_condition.subs(ROD)  # increasing in I1 on the left
+        boundary = sp.solve(sp.Eq(cond.lhs, cond.rhs), I1)[0]
+        return sp.Piecewise((self.q2_plus.subs(ROD), sp.Le(I1, boundary)), (L2, True))
 
     @property
     def h_at_interior_max(self) -> sp.Expr:
@@ -170,6 +171,11 @@ class TangentialGain:
         return sp.simplify(self.crossover_ratio.subs(ROD))
 
     @property
+    def second_root_margin(self) -> sp.Expr:
+        """``I1 + I2 - m2 L2 (L2 - 2 d_c2)``: positive exactly when ``q2_minus < -L2``."""
+        return I1 + I2 - m2 * L2 * (L2 - 2 * d_c2)
+
+    @property
     def second_root_condition(self) -> sp.Expr:
         """``q2_minus < -L2`` rewritten without the square root."""
         return sp.Gt(I1 + I2, m2 * L2 * (L2 - 2 * d_c2))
@@ -177,7 +183,9 @@ class TangentialGain:
     @property
     def q2_max_limit_I1_to_0(self) -> sp.Piecewise:
         """``lim q2_max`` as ``I1 -> 0`` for a general link 2."""
-        q = sp.limit(self.q2_plus, I1, 0)
+        # q2_plus is continuous in I1 >= 0, so the limit is the value at I1 = 0
+        # (the check ``limit-I1-to-0`` confirms it with sympy.limit)
+        q = self.q2_plus.subs(I1, 0)
         return sp.Piecewise((q, sp.Le(I2, m2 * L2 * (L2 + 2 * d_c2))), (L2, True))
 
     @property
@@ -336,10 +344,35 @@ def _golden_max(f, a, b, iterations: int):
         x1, x2, f1, f2 = (np.where(left, x_new, x2), np.where(left, x1, x_new),
                           np.where(left, f_new, f2), np.where(left, f1, f_new))
     # the interval ends can beat the midpoint when the maximum is at a bound
-    cands = np.stack([a, 0.5 * (a + b), b])
-    vals = f(cands)
-    best = np.argmax(vals, axis=0)
-    return np.take_along_axis(cands, best[None], 0)[0]
+    cands = np.stack([a, 0.5 * (a + b), b], axis=1)  # (n, 3): rows stay rows
+    best = np.argmax(f(cands), axis=1)
+    return cands[np.arange(len(best)), best]
+
+
+def _zoom_bracket(f, a, b, points: int = 21, levels: int = 6):
+    """Shrink brackets ``[a, b]`` (arrays) around the best of ``points`` samples, ``levels`` times.
+
+    Each level keeps one sample step either side of the best sample, so a
+    peak narrower than the outer grid step is still resolved before the
+    golden section (which needs a unimodal bracket) takes over.  ``f`` takes
+    an array of shape ``(n, points)``.
+    """
+    t = np.linspace(0.0, 1.0, points)
+    for _ in range(levels):
+        x = a[:, None] + (b - a)[:, None] * t[None, :]
+        k = np.argmax(f(x), axis=1)
+        a, b = (x[np.arange(len(k)), np.maximum(k - 1, 0)],
+                x[np.arange(len(k)), np.minimum(k + 1, points - 1)])
+    return a, b
+
+
+def _row_function(sign, I1, I2, m2, d_c2):
+    """``sign * h`` with per-row parameters, for x of shape (n,) or (n, k)."""
+    def f(x):
+        if x.ndim == 2:
+            return sign * h_values(x, I1[:, None], I2[:, None], m2[:, None], d_c2[:, None])
+        return sign * h_values(x, I1, I2, m2, d_c2)
+    return f
 
 
 def grid_maximum(I1, I2, m2, d_c2, L2, *, points: int = 1001, iterations: int = 48,
@@ -347,11 +380,12 @@ def grid_maximum(I1, I2, m2, d_c2, L2, *, points: int = 1001, iterations: int = 
     """Maximise ``h`` over ``[-L2, L2]`` numerically, vectorised over parameter sets.
 
     A dense grid of ``points`` samples locates the best sample on each side
-    of ``q2 = 0`` (the two local maxima of ``h`` can never be on the same
-    side); a golden-section search refines each within one grid step either
-    side, and the better of the two wins.  Nothing of the closed form is
-    used.  Arguments broadcast to one shape ``(n,)``; returns
-    ``(q2_arg, h_max)`` arrays.
+    of ``q2 = 0`` (the two local maxima of ``h`` are never on the same side:
+    ``q2_plus >= 0 >= -d_c2 >= q2_minus``); zoomed local grids, then a
+    golden-section search, refine each within one grid step either side,
+    and the better of the two wins.  Nothing of the closed form is used.
+    Arguments broadcast to one shape ``(n,)``; returns ``(q2_arg, h_max)``
+    arrays.
 
     >>> q, hm = grid_maximum(0.01 * 0.25 / 12, 0.25 / 12, 1.0, 0.25, 0.5)
     >>> round(float(q[0]), 6)
@@ -377,7 +411,9 @@ def grid_maximum(I1, I2, m2, d_c2, L2, *, points: int = 1001, iterations: int = 
             sb = np.minimum(s[k] + step, s[idx[-1]])
             e = ell[:, 0]
             args = (i1[:, 0], i2[:, 0], m[:, 0], d[:, 0])
-            q = _golden_max(lambda x: h_values(x, *args), sa * e, sb * e, iterations)
+            f = _row_function(1.0, *args)
+            za, zb = _zoom_bracket(f, sa * e, sb * e)
+            q = _golden_max(f, za, zb, iterations)
             hv = h_values(q, *args)
             if best_q is None:
                 best_q, best_h = q, hv
@@ -390,12 +426,38 @@ def grid_maximum(I1, I2, m2, d_c2, L2, *, points: int = 1001, iterations: int = 
     return q_out, h_out
 
 
+def grid_minimum(I1, I2, m2, d_c2, L2, *, points: int = 1001, iterations: int = 60):
+    """Minimise ``h`` over ``[-L2, L2]``: a dense grid, then golden section.
+
+    Vectorised over parameter sets like :func:`grid_maximum`; returns
+    ``(q2_arg, h_min)`` arrays.
+
+    >>> q, hmin = grid_minimum(1.0, 0.02, 1.0, 0.1, 0.5)
+    >>> round(float(q[0]), 9), float(hmin[0]) < 1e-15
+    (-0.1, True)
+    """
+    I1, I2, m2, d_c2, L2 = (np.atleast_1d(np.asarray(x, dtype=float))
+                            for x in np.broadcast_arrays(I1, I2, m2, d_c2, L2))
+    s = np.linspace(-1.0, 1.0, points)
+    step = s[1] - s[0]
+    hg = h_values(s[None, :] * L2[:, None], I1[:, None], I2[:, None], m2[:, None],
+                  d_c2[:, None])
+    k = np.argmin(hg, axis=1)
+    a = np.maximum(s[k] - step, -1.0) * L2
+    b = np.minimum(s[k] + step, 1.0) * L2
+    f = _row_function(-1.0, I1, I2, m2, d_c2)
+    a, b = _zoom_bracket(f, a, b)
+    q = _golden_max(f, a, b, iterations)
+    return q, h_values(q, I1, I2, m2, d_c2)
+
+
 def scipy_maximum(I1: float, I2: float, m2: float, d_c2: float, L2: float, *,
                   points: int = 4001) -> tuple[float, float]:
     """Maximise ``h`` over ``[-L2, L2]`` with a dense grid and scipy.
 
-    Every local maximum of the grid (ends included) is refined by
-    :func:`scipy.optimize.minimize_scalar` (bounded, within one grid step
+    Every local maximum of the grid (ends included) is resampled on a local
+    grid one step either side, then refined by
+    :func:`scipy.optimize.minimize_scalar` (bounded, within one local step
     either side); the best refined point wins.  Returns ``(q2_arg, h_max)``.
     """
     from scipy.optimize import minimize_scalar
@@ -407,13 +469,44 @@ def scipy_maximum(I1: float, I2: float, m2: float, d_c2: float, L2: float, *,
     step = qg[1] - qg[0]
     best = (float(qg[np.argmax(hg)]), float(hg.max()))
     for k in peaks:
-        a, b = max(qg[k] - step, -L2), min(qg[k] + step, L2)
+        # a local grid first: the bracket must hold one peak for Brent's method
+        local = np.linspace(max(qg[k] - step, -L2), min(qg[k] + step, L2), 201)
+        j = int(np.argmax(h_values(local, I1, I2, m2, d_c2)))
+        a, b = local[max(j - 1, 0)], local[min(j + 1, 200)]
         res = minimize_scalar(lambda x: -h_values(x, I1, I2, m2, d_c2), bounds=(a, b),
                               method="bounded", options={"xatol": 1e-13 * L2})
         for x in (res.x, a, b):
             hx = float(h_values(x, I1, I2, m2, d_c2))
             if hx > best[1]:
                 best = (float(x), hx)
+    return best
+
+
+def brute_force_H(I1: float, I2: float, m2: float, d_c2: float, L2: float, Tmax: float,
+                  Fmax: float, *, points: int = 10001, zoom_levels: int = 3) -> float:
+    """Largest ``||pdd0||^2`` found by brute force over q2, q1, tau and F.
+
+    Evaluates :func:`accel_norm_sq` (the dynamics, not ``h``) on a grid of
+    ``points`` values of q2 in [-L2, L2], q1 in {0, 1.1} rad, 5 values of tau
+    in [-Tmax, Tmax] and 5 of F in [-Fmax, Fmax]; then re-grids q2 (201
+    points) one step either side of the best sample, ``zoom_levels`` times.
+    Nothing of the closed form is used.
+
+    >>> round(brute_force_H(50 * 0.25 / 12, 0.25 / 12, 1.0, 0.25, 0.5, 1.0, 1.0), 9)
+    1.326530612
+    """
+    q1 = np.array([0.0, 1.1])[None, :, None, None]
+    tau = np.linspace(-Tmax, Tmax, 5)[None, None, :, None]
+    force = np.linspace(-Fmax, Fmax, 5)[None, None, None, :]
+    q = np.linspace(-L2, L2, points)
+    best = -np.inf
+    for level in range(zoom_levels + 1):
+        vals = accel_norm_sq(q1, q[:, None, None, None], tau, force, I1, I2, m2, d_c2)
+        per_q = vals.reshape(len(q), -1).max(axis=1)
+        k = int(np.argmax(per_q))
+        best = max(best, float(per_q[k]))
+        if level < zoom_levels:
+            q = np.linspace(q[max(k - 1, 0)], q[min(k + 1, len(q) - 1)], 201)
     return best
 
 
@@ -432,9 +525,10 @@ def compare_maxima(q_closed, h_closed, q_numeric, h_numeric, L2, d_c2, *, tol: f
     >>> bool(compare_maxima([0.0417], [1.0], [0.039035], [1.0], 0.5, 0.25)["ok"][0])
     False
     """
-    qc, hc, qn, hn, ell, d = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in
-                                                    (q_closed, h_closed, q_numeric, h_numeric,
-                                                     L2, d_c2)))
+    qc, hc, qn, hn, ell, d = np.broadcast_arrays(*(np.atleast_1d(np.asarray(x, dtype=float))
+                                                   for x in
+                                                   (q_closed, h_closed, q_numeric, h_numeric,
+                                                    L2, d_c2)))
     pos = np.abs(qc - qn) / ell
     pos = np.where(d == 0.0, np.minimum(pos, np.abs(qc + qn) / ell), pos)
     val = np.abs(hc - hn) / np.abs(hn)

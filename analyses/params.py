@@ -251,6 +251,8 @@ def real_list(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=Non
     def convert(raw):
         if isinstance(raw, (int, float, str)) and not isinstance(raw, bool):
             text = str(raw).strip()
+            if not text:
+                raise ValueError("expected at least one value, got an empty list")
             if allow_range and ":" in text:
                 values = _parse_range(text, max_count)
             else:

@@ -40,7 +40,7 @@ def result_document(result: Result) -> dict[str, Any]:
         "params": [{"name": p.name, "value": plain(p.value), "unit": p.unit,
                     "meaning": p.meaning, "source": p.source} for p in result.params],
         "quantities": quantities,
-        "checks": [{"id": c.id, "statement": c.statement, "passed": c.passed,
+        "checks": [{"id": c.id, "statement": c.statement, "passed": plain(c.passed),
                     "status": check_status(c), "method": c.method,
                     "evidence": plain(c.evidence)} for c in result.checks],
         "claims": [{"id": c.id, "source": c.source, "statement": c.statement,
