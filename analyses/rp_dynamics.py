@@ -35,8 +35,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import (F, I1, I2, L2, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0, m2, q1,
-                      q2, tau)
+from .symbols import F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
 
 Q = sp.Matrix([q1, q2])
 DQ = sp.Matrix([dq1, dq2])
@@ -267,9 +266,11 @@ def lagrange_model() -> RPDynamics:
     # squares), then evaluated at qdd0: the route of eqs. (6)-(7)
     norm2 = at_acceleration(squared_norm(pdd_rest), qdd0)
     q2_min = minimiser_over_q2(norm2.subs(alpha, 0))
-    return RPDynamics(T=T, U=U, M=M, christoffel=christoffel, C=C, c=c, g=g, qdd0=qdd0,
-                      p=p, pdot=pdot, pdd0=pdd0, pdd0_norm2=norm2, q2_min=q2_min,
-                      g_from_U=generalized_gravity(U))
+    frozen = sp.ImmutableMatrix  # the cached model is shared: keep it immutable
+    return RPDynamics(T=T, U=U, M=frozen(M), christoffel=christoffel, C=frozen(C),
+                      c=frozen(c), g=frozen(g), qdd0=frozen(qdd0), p=frozen(p),
+                      pdot=frozen(pdot), pdd0=frozen(pdd0), pdd0_norm2=norm2,
+                      q2_min=q2_min, g_from_U=frozen(generalized_gravity(U)))
 
 
 #: argument order of every numeric function made by :func:`numeric`
@@ -294,4 +295,165 @@ __all__ = ["RPDynamics", "lagrange_model", "numeric", "NUMERIC_ARGS", "com_posit
            "inertia_matrix", "christoffel_symbols", "coriolis_matrix",
            "lagrange_equations", "split_equations", "generalized_gravity",
            "rest_joint_acceleration", "ee_acceleration_at_rest", "squared_norm", "at_acceleration",
-           "minimiser_over_q2", "time_derivative", "pythagoras", "L2"]
+           "minimiser_over_q2", "time_derivative", "pythagoras",
+           "mass_matrix_leading_minors", "mass_matrix_time_derivative",
+           "skew_symmetry_residual", "factorisation_residual", "q1_derivative",
+           "energy_balance", "normal_form"]
+
+
+# ---------------------------------------------------------------------------
+# structural properties (each returns residuals, so a wrong model shows)
+
+
+def normal_form(expr) -> sp.Expr:
+    """A canonical form for zero tests: ``numerator / denominator`` with the
+    numerator reduced modulo ``sin(q1)**2 + cos(q1)**2 - 1``.
+
+    The numerator of the combined fraction is expanded as a polynomial in
+    ``s = sin(q1)``, ``c = cos(q1)`` and the other symbols, and replaced by
+    its remainder on division by ``s**2 + c**2 - 1`` in ``s`` (degree <= 1
+    in ``s``).  That remainder is zero iff the numerator vanishes as a
+    function, so the result is 0 exactly when ``expr`` is identically 0
+    (for the rational expressions in q2, sin(q1), cos(q1) and the
+    parameters that this model produces; q1 is its only angle besides
+    alpha, which enters through sin(alpha) alone).  Cheaper than
+    ``simplify`` or ``cancel`` on the larger expressions.
+
+    >>> normal_form(sp.sin(q1)**2 / (1 - sp.cos(q1)**2) - 1)
+    0
+    >>> normal_form(sp.sin(q1)**4 - sp.cos(q1)**4 + 2*sp.cos(q1)**2 - 1)
+    0
+    >>> normal_form(sp.sin(q1)**3 + sp.cos(q1))
+    -sin(q1)*cos(q1)**2 + sin(q1) + cos(q1)
+    """
+    num, den = sp.fraction(sp.together(expr))
+    s, c = sp.Dummy("s"), sp.Dummy("c")
+    poly = sp.expand(num.subs({sp.sin(q1): s, sp.cos(q1): c}))
+    if poly == 0:
+        return sp.S.Zero
+    if poly.has(s):
+        poly = sp.rem(poly, s**2 + c**2 - 1, s)
+    poly = sp.expand(poly)
+    if poly == 0:
+        return sp.S.Zero
+    back = {s: sp.sin(q1), c: sp.cos(q1)}
+    return poly.subs(back) / den if den != 1 else poly.subs(back)
+
+
+def _simplified(m) -> sp.Matrix:
+    return sp.Matrix(m).applyfunc(normal_form)
+
+
+def mass_matrix_leading_minors(M) -> list[sp.Expr]:
+    """The leading principal minors of M, simplified.
+
+    M is symmetric positive definite iff M = M^T and every minor is > 0
+    (Sylvester's criterion); with the parameters declared positive, sympy
+    decides the signs (``minor.is_positive``).
+
+    >>> mass_matrix_leading_minors(lagrange_model().M)
+    [I1 + I2 + m2*q2**2, m2*(I1 + I2 + m2*q2**2)]
+    """
+    n = M.shape[0]
+    return [sp.factor(M[:k, :k].det()) for k in range(1, n + 1)]
+
+
+def mass_matrix_time_derivative(M) -> sp.Matrix:
+    """dM/dt along a motion (2x2)."""
+    return time_derivative(M)
+
+
+def skew_symmetry_residual(M, C) -> sp.Matrix:
+    """``N + N^T`` with ``N = dM/dt - 2 C``: zero iff N is skew-symmetric."""
+    N = mass_matrix_time_derivative(M) - 2 * C
+    return _simplified(N + N.T)
+
+
+def factorisation_residual(c, C) -> sp.Matrix:
+    """``c - C dq`` simplified: zero iff C is a factorisation of c."""
+    return _simplified(sp.Matrix(c) - C * DQ)
+
+
+def q1_derivative(expr, at_alpha=None, *, reduce=True) -> sp.Expr:
+    """``d expr / d q1``, at ``alpha = at_alpha`` when given, in normal form
+    (unless ``reduce`` is false: for numeric evaluation only)."""
+    e = expr if at_alpha is None else expr.subs(alpha, at_alpha)
+    d = sp.diff(e, q1)
+    return normal_form(d) if reduce else d
+
+
+# ---------------------------------------------------------------------------
+# energy balance along an integrated motion
+
+
+def energy_balance(dynamics, params: dict, *, q0=(0.3, 0.1), dq0=(0.5, -0.2),
+                   t_end: float = 2.0, amplitudes=(1.0, 1.0), points: int = 201,
+                   M=None, c=None, g=None) -> dict:
+    """Integrate the dynamics under inputs and compare d(T+U)/dt with dq.u.
+
+    The inputs are ``tau(t) = A_tau cos(3 t)``, ``F(t) = A_F cos(2 t)``.
+    The motion is integrated with :func:`scipy.integrate.solve_ivp`
+    (DOP853, rtol = atol = 1e-12) using ``M``, ``c``, ``g`` (the model's by
+    default; pass others to test a wrong model), with the input work
+    ``W(t) = int dq.u dt`` as an extra state.  Two residuals are reported,
+    both relative to ``max(max|W|, max|E - E0|, T(0))``:
+
+    * ``integral``: ``max_t |E(t) - E(0) - W(t)|``;
+    * ``pointwise``: ``max_t |dE/dt - dq.u|`` with dE/dt by the chain rule
+      from T and U (scaled by the time span).
+
+    ``T`` and ``U`` always come from ``dynamics``: a dynamic model that does
+    not derive from them breaks the balance.
+
+    Returns a dict with ``integral``, ``pointwise``, ``scale`` and the
+    integration figures (``nfev``, ``points``, ``t_end``).
+    """
+    import numpy as np
+    from scipy.integrate import solve_ivp
+
+    M = dynamics.M if M is None else M
+    c = dynamics.c if c is None else c
+    g = dynamics.g if g is None else g
+    accel = M.LUsolve(U_IN - c - g)
+    E = dynamics.T + dynamics.U
+    dE = time_derivative(E)  # linear in ddq
+    pars = [params[k] for k in ("I1", "I2", "m2", "d_c2", "g0", "alpha")]
+    f_acc = numeric(accel)
+    f_E = numeric(E)
+    f_T = numeric(dynamics.T)
+    from .symbols import BY_NAME
+
+    f_dE = sp.lambdify([BY_NAME[n] for n in NUMERIC_ARGS] + [ddq1, ddq2], dE, "numpy")
+    a_tau, a_F = amplitudes
+
+    def inputs(t):
+        return a_tau * np.cos(3.0 * t), a_F * np.cos(2.0 * t)
+
+    def rhs(t, x):
+        u = inputs(t)
+        acc = np.asarray(f_acc(x[0], x[1], x[2], x[3], u[0], u[1], *pars), float).ravel()
+        return [x[2], x[3], acc[0], acc[1], x[2] * u[0] + x[3] * u[1]]
+
+    ts = np.linspace(0.0, t_end, points)
+    sol = solve_ivp(rhs, (0.0, t_end), [*q0, *dq0, 0.0], method="DOP853",
+                    rtol=1e-12, atol=1e-12, t_eval=ts)
+    if not sol.success:  # pragma: no cover - smooth, non-stiff dynamics
+        raise ArithmeticError(f"integration failed: {sol.message}")
+    x = sol.y
+    energy = np.array([f_E(*x[:4, k], 0, 0, *pars) for k in range(len(ts))], float)
+    work = x[4]
+    delta = energy - energy[0]
+    rates, powers = [], []
+    for k, t in enumerate(ts):
+        u = inputs(t)
+        acc = np.asarray(f_acc(*x[:4, k], u[0], u[1], *pars), float).ravel()
+        rates.append(float(f_dE(*x[:4, k], u[0], u[1], *pars, acc[0], acc[1])))
+        powers.append(x[2, k] * u[0] + x[3, k] * u[1])
+    scale = max(float(np.max(np.abs(work))), float(np.max(np.abs(delta))),
+                float(f_T(*x[:4, 0], 0, 0, *pars)))
+    integral = float(np.max(np.abs(delta - work))) / scale
+    pointwise = float(np.max(np.abs(np.array(rates) - np.array(powers)))) * t_end / scale
+    return {"integral": integral, "pointwise": pointwise, "scale": scale,
+            "nfev": int(sol.nfev), "points": points, "t_end": t_end,
+            "inputs": f"tau = {a_tau:g} cos(3 t) N m, F = {a_F:g} cos(2 t) N",
+            "q0": list(q0), "dq0": list(dq0)}

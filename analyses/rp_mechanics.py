@@ -81,7 +81,8 @@ def kane_model() -> KaneDynamics:
     passive = forcing.subs(inputs)
     g = (-passive.subs({dq1: 0, dq2: 0})).applyfunc(sp.expand)
     c = (-passive - g).applyfunc(sp.expand)
-    return KaneDynamics(M=M, c=c, g=g, input_matrix=B)
+    frozen = sp.ImmutableMatrix  # the cached model is shared: keep it immutable
+    return KaneDynamics(M=frozen(M), c=frozen(c), g=frozen(g), input_matrix=frozen(B))
 
 
 def symbolic_differences(lagrange, kane: KaneDynamics) -> dict[str, sp.Matrix]:
@@ -91,8 +92,10 @@ def symbolic_differences(lagrange, kane: KaneDynamics) -> dict[str, sp.Matrix]:
     :class:`~analyses.rp_dynamics.RPDynamics`).  Every entry is zero when the
     two derivations agree.
     """
+    from .rp_dynamics import normal_form
+
     def diff(a, b):
-        return (sp.Matrix(a) - sp.Matrix(b)).applyfunc(lambda e: sp.simplify(sp.expand(e)))
+        return (sp.Matrix(a) - sp.Matrix(b)).applyfunc(normal_form)
 
     return {
         "M": diff(lagrange.M, kane.M),

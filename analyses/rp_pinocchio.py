@@ -135,14 +135,17 @@ def symbolic_evaluator(dynamics) -> Callable[..., dict[str, np.ndarray]]:
 # sampling and comparison
 
 
-def draw_samples(seed: int, count: int) -> list[dict[str, Any]]:
+def draw_samples(seed: int, count: int,
+                 params: Mapping[str, float] | None = None) -> list[dict[str, Any]]:
     """``count`` random (parameters, state, input) draws from ``seed``.
 
     Parameters span a few orders of magnitude around the exam's example
     (m2 = 1 kg, L2 = 0.5 m): I1 in [1e-3, 1] kg m^2 (log-uniform), m2 in
     [0.2, 5] kg, L2 in [0.2, 1] m, d_c2 in [0, L2], I2 = k m2 L2^2/12 with
     k in [0.2, 2], g0 in [0, 12] m/s^2, alpha in [0, pi/2]; q1 in [-pi, pi],
-    q2 in [-L2, L2], velocities in [-2, 2], tau, F in [-5, 5].
+    q2 in [-L2, L2], velocities in [-2, 2], tau, F in [-5, 5].  With
+    ``params`` (keys I1 I2 m2 d_c2 g0 alpha L2), those fixed parameters are
+    used and only the states and inputs are drawn.
 
     >>> s = draw_samples(2017, 3)
     >>> len(s), sorted(s[0])
@@ -153,12 +156,15 @@ def draw_samples(seed: int, count: int) -> list[dict[str, Any]]:
     for _ in range(count):
         m2 = rng.uniform(0.2, 5.0)
         L2 = rng.uniform(0.2, 1.0)
-        params = dict(
+        drawn = dict(
             I1=10 ** rng.uniform(-3, 0), I2=rng.uniform(0.2, 2.0) * m2 * L2**2 / 12,
             m2=m2, d_c2=rng.uniform(0, L2), g0=rng.uniform(0, 12.0),
             alpha=rng.uniform(0, math.pi / 2), L2=L2)
+        if params is not None:
+            drawn = {k: float(params[k]) for k in (*ROBOT_PARAMS, "L2")}
+            L2 = drawn["L2"]
         samples.append(dict(
-            params=params,
+            params=drawn,
             q=(rng.uniform(-math.pi, math.pi), rng.uniform(-L2, L2)),
             dq=tuple(rng.uniform(-2, 2, size=2)),
             u=tuple(rng.uniform(-5, 5, size=2))))
@@ -189,6 +195,8 @@ class CrosscheckReport:
     worst_sample: dict[str, int] = field(default_factory=dict)
     #: for the worst sample of each quantity: both values, for the message
     worst_values: dict[str, dict[str, Any]] = field(default_factory=dict)
+    #: largest |z| of Pinocchio's end-effector acceleration (0 for a planar robot)
+    max_abs_pdd0_z: float = 0.0
 
     @property
     def passed(self) -> bool:
@@ -212,6 +220,7 @@ def crosscheck(reference: Callable[..., dict[str, np.ndarray]],
         robot = build(**robot_params)
         pin_terms = pinocchio_terms(robot, s["q"], s["dq"], s["u"])
         ref_terms = reference(s["params"], s["q"], s["dq"], s["u"])
+        report.max_abs_pdd0_z = max(report.max_abs_pdd0_z, abs(float(pin_terms["pdd0"][2])))
         for key in QUANTITIES:
             r = relative_residual(pin_terms[key], ref_terms[key])
             if key not in report.worst or r > report.worst[key]:
