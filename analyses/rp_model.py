@@ -627,7 +627,7 @@ def narrative(result: Result, p) -> list[Section]:
             "Along a motion integrated with scipy under time-varying inputs, the energy "
             f"balance holds to a relative {max(energy['integral'], energy['pointwise']):.2g} "
             f"(tolerance {energy['rtol']:g})."]),
-        Section("claims", "Claims of the official solution", [
+        Section("findings", "Findings on the official solution", [
             f"Hold: {', '.join(holding) or 'none'}. "
             f"Do not hold: {', '.join(failing) or 'none'}.",
             "Eq. (8) and the statement that the squared norm depends only on q2 are made "

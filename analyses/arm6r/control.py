@@ -15,7 +15,7 @@ Notation: ``n = C(q, qdot) qdot + g(q)``, ``tau_f`` the modelled friction.
 
 Examples
 --------
->>> tau = law_c(np.ones(6), np.zeros(6), np.full(6, 2.0), np.zeros(6), 0.0)
+>>> tau = law_c(np.ones(6), np.zeros(6), np.full(6, 2.0), np.zeros(6), 0.0, np.eye(6))
 >>> tau.tolist()   # at rest, no residual: pure gravity compensation
 [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
 """
@@ -28,7 +28,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.linalg.lapack import dgesv
 
-from .task import orientation_error
+
+_EYE6 = np.eye(6)
+_EYE3 = np.eye(3)
 
 
 def solve(A, b) -> np.ndarray:
@@ -40,19 +42,26 @@ def solve(A, b) -> np.ndarray:
 
 
 def task_error(x_d, x) -> np.ndarray:
-    """``x_d - x`` with the orientation part wrapped into (-pi, pi]."""
+    """``x_d - x`` with the orientation part wrapped into (-pi, pi].
+
+    >>> task_error(np.array([0, 0, 0, 3.1, 0, 0]), np.array([0, 0, 0, -3.1, 0, 0])).round(4).tolist()
+    [0.0, 0.0, 0.0, -0.0832, 0.0, 0.0]
+    """
     e = x_d - x
-    e[3:] = orientation_error(x_d[3:], x[3:])
+    for i in (3, 4, 5):
+        if not -math.pi < e[i] <= math.pi:
+            e[i] = (e[i] + math.pi) % (2 * math.pi) - math.pi
     return e
 
 
-def law_a(M, n, tau_f, J, jdqd, x, xdot, xd, xd_dot, xd_ddot, KP, KD) -> np.ndarray:
+def law_a(M, n, tau_f, J, jdqd, e, edot, xd_ddot, KP, KD) -> np.ndarray:
     """Eq. (11): ``tau = M J^-1 (xdd_d + K_D edot + K_P e - Jdot qdot) + C qdot + g + tau_f``.
 
-    Closed loop (exact model, no contact): ``xddot = xdd_d + K_D edot + K_P e``.
+    ``e = x_d - f(q)`` (orientation part wrapped, :func:`task_error`) and
+    ``edot = xdot_d - J qdot``.  Closed loop (exact model, no contact):
+    ``xddot = xdd_d + K_D edot + K_P e``.
     """
-    a = xd_ddot + KD * (xd_dot - xdot) + KP * task_error(xd, x) - jdqd
-    return M @ solve(J, a) + n + tau_f
+    return M @ solve(J, xd_ddot + KD * edot + KP * e - jdqd) + n + tau_f
 
 
 @dataclass
@@ -65,26 +74,44 @@ class LawB:
     Lambda: np.ndarray
 
 
-def law_b(M, n, tau_f, Jp, jpdqd, p, pdot, pd, pd_dot, pd_ddot, KPp, KDp, tau0) -> LawB:
+def law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0,
+          compensate_null: bool = True) -> LawB:
     """Eq. (12) in its dynamically consistent form.
 
     ``tau = J_p^T Lambda (pdd_d + K_D,p edot + K_P,p e - Jdot_p qdot + J_p M^-1 (n + tau_f))
-    + N^T tau_0`` with ``N^T = I - J_p^T Lambda J_p M^-1``, so that
-    ``J_p M^-1 N^T tau_0 = 0``: the null-space torque gives no end-effector
-    acceleration.
+    + N^T tau_0`` with ``N^T = I - J_p^T Lambda J_p M^-1``, ``e = p_d - f_p(q)``,
+    ``edot = pdot_d - J_p qdot``; then ``J_p M^-1 N^T tau_0 = 0``: the
+    null-space torque gives no end-effector acceleration.
+
+    As printed, eq. (12) cancels ``n + tau_f`` only through ``J_p^T Lambda
+    J_p M^-1``, i.e. in the task space: in the null space gravity acts
+    uncompensated and the self-motion falls.  With ``compensate_null`` (the
+    default) the null-space torque is ``N^T (tau_0 + n + tau_f)``, which
+    makes the whole law ``J_p^T Lambda a + n + tau_f + N^T tau_0`` -- the
+    same task-space behaviour, a gravity-free self-motion; ``False`` is the
+    literal law.
     """
-    Minv = solve(M, np.eye(6))
+    Minv = solve(M, _EYE6)
     JMinv = Jp @ Minv
-    Lambda = solve(JMinv @ Jp.T, np.eye(3))
-    a = pd_ddot + KDp * (pd_dot - pdot) + KPp * (pd - p) - jpdqd + JMinv @ (n + tau_f)
+    Lambda = solve(JMinv @ Jp.T, _EYE3)
+    nf = n + tau_f
+    a = pd_ddot + KDp * epdot + KPp * ep - jpdqd + JMinv @ nf
     JtL = Jp.T @ Lambda
-    tau_null = tau0 - JtL @ (JMinv @ tau0)
+    t0 = tau0 + nf if compensate_null else tau0
+    tau_null = t0 - JtL @ (JMinv @ t0)
     return LawB(JtL @ a + tau_null, tau_null, Minv, Lambda)
 
 
-def law_c(g, r, Kr, qdot, damping) -> np.ndarray:
-    """Eq. (13): ``tau = g + K_r r - K_v qdot`` (``K_v = damping``, 0 in the exam)."""
-    return g + Kr * r - damping * qdot
+def law_c(g, r, Kr, qdot, damping, M) -> np.ndarray:
+    """Eq. (13): ``tau = g + K_r r``, plus the optional joint damping ``- d M qdot``.
+
+    ``damping`` ``d`` [1/s] is a rate (0 in the exam): scaling by ``M``
+    damps every joint alike, however light, so it cannot destabilise the
+    sampled loop of a light wrist joint.
+    """
+    if damping:
+        return g + Kr * r - damping * (M @ qdot)
+    return g + Kr * r
 
 
 def printed_projector(J, Lambda3, Minv):
@@ -124,6 +151,16 @@ class Trajectory:
     amplitude: np.ndarray
     frequency: float
     mode: str = "rest"
+
+    def sampled(self, t):
+        """``(x_d, xdot_d, xddot_d)`` at the times ``t`` (array), each of shape (len(t), 6)."""
+        w = 2 * math.pi * self.frequency
+        wt = np.asarray(t, float)[:, None] * w
+        c, s = np.cos(wt), np.sin(wt)
+        a = self.amplitude[None, :]
+        if self.mode == "moving":
+            return self.x0 + a * s, a * w * c, -a * w * w * s
+        return self.x0 + a * (1 - c), a * w * s, a * w * w * c
 
     def at(self, t: float):
         """``(x_d, xdot_d, xddot_d)`` at time ``t`` [s]."""

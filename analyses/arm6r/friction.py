@@ -22,9 +22,12 @@ from dataclasses import dataclass
 import numpy as np
 
 #: friction of the built-in arm [N m s/rad], [N m], [rad/s]
-DEFAULT_VISCOUS = (0.6, 0.6, 0.35, 0.08, 0.05, 0.01)
-DEFAULT_COULOMB = (0.5, 0.5, 0.3, 0.06, 0.04, 0.008)
-DEFAULT_V_SMOOTH = 0.05
+#: (of the order of harmonic-drive joints of a lightweight arm; v_smooth keeps
+#: the slope at rest, M^-1 (F_v + F_c / v_s), below about 650 1/s so RK4 at
+#: 1 kHz stays accurate)
+DEFAULT_VISCOUS = (1.5, 1.5, 0.8, 0.2, 0.1, 0.02)
+DEFAULT_COULOMB = (1.0, 1.0, 0.6, 0.15, 0.08, 0.01)
+DEFAULT_V_SMOOTH = 0.1
 
 
 @dataclass(frozen=True)

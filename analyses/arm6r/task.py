@@ -121,6 +121,9 @@ def jdot_qdot(robot, data, q, qdot) -> np.ndarray:
 def task_terms(robot, data, q, qdot):
     """Everything the control laws need from the task, in one kinematics pass.
 
+    Written for speed (it runs every control period): Pinocchio does the
+    kinematics, the 3x3 Euler-angle algebra is done on Python floats.
+
     Returns
     -------
     x : (6,) ndarray
@@ -133,24 +136,31 @@ def task_terms(robot, data, q, qdot):
         ``J qdot``.
     """
     model, fid = robot.model, robot.ee_id
-    q = np.asarray(q, float)
-    qdot = np.asarray(qdot, float)
     pin.forwardKinematics(model, data, q, qdot, _ZERO6)
     pin.computeJointJacobians(model, data)
     oMf = pin.updateFramePlacement(model, data, fid)
-    Jg = pin.getFrameJacobian(model, data, fid, _LWA)
-    acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA)
-    phi = zyx_angles(oMf.rotation)
-    Tinv = zyx_rate_matrix_inverse(phi)
-    J = np.empty((6, 6))
-    J[:3] = Jg[:3]
-    J[3:] = Tinv @ Jg[3:]
+    J = pin.getFrameJacobian(model, data, fid, _LWA)
+    acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector
+    R = oMf.rotation
+    r00, r10, r20, r21, r22 = R[0, 0], R[1, 0], R[2, 0], R[2, 1], R[2, 2]
+    yaw = math.atan2(r10, r00)
+    pitch = math.atan2(-r20, math.hypot(r00, r10))
+    roll = math.atan2(r21, r22)
+    ca, sa, cb, sb = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
+    k = 1.0 / cb
+    Tinv = np.array([[ca * sb * k, sa * sb * k, 1.0], [-sa, ca, 0.0], [ca * k, sa * k, 0.0]])
+    J[3:] = Tinv @ J[3:]
     xdot = J @ qdot
-    phidot = xdot[3:]
+    da, db = xdot[3], xdot[4]
+    dc = xdot[5]
+    # Tdot phidot, from zyx_rate_matrix_dot
+    tdp = np.array([-ca * da * db + (-sa * cb * da - ca * sb * db) * dc,
+                    -sa * da * db + (ca * cb * da - sa * sb * db) * dc,
+                    -cb * db * dc])
     jdqd = np.empty(6)
-    jdqd[:3] = acc.linear
-    jdqd[3:] = Tinv @ (acc.angular - zyx_rate_matrix_dot(phi, phidot) @ phidot)
-    x = np.concatenate([oMf.translation, phi])
+    jdqd[:3] = acc[:3]
+    jdqd[3:] = Tinv @ (acc[3:] - tdp)
+    x = np.array([*oMf.translation, yaw, pitch, roll])
     return x, J, jdqd, xdot
 
 
