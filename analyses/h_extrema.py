@@ -343,6 +343,7 @@ class _Study:
     # -----------------------------------------------------------------
     def numeric_checks(self):
         from .result import Check
+        from .rp_pinocchio import build_model
 
         np, K = self.np, self.K
         checks = []
@@ -450,11 +451,12 @@ class _Study:
         rng = np.random.default_rng(seed)
         worst = 0.0
         for k in range(min(len(self.ratios), 3)):
-            model, fid = K.rp_pinocchio_model(self.i1[k], self.i2, self.m, self.d)
+            robot = build_model(I1=self.i1[k], I2=self.i2, m2=self.m, d_c2=self.d,
+                                g0=9.81, alpha=0.0)
             for _ in range(8):
                 q1v, q2v = rng.uniform(-math.pi, math.pi), rng.uniform(-self.ell, self.ell)
                 tv, fv = rng.uniform(-1, 1) * self.p["Tmax"], rng.uniform(-1, 1) * self.p["Fmax"]
-                ref = K.accel_norm_sq_pinocchio(model, fid, q1v, q2v, tv, fv)
+                ref = K.accel_norm_sq_pinocchio(robot, q1v, q2v, tv, fv)
                 via_h = fv**2 / self.m**2 + tv**2 * float(
                     K.h_values(q2v, self.i1[k], self.i2, self.m, self.d))
                 worst = max(worst, abs(ref - via_h) / max(ref, 1e-300))

@@ -288,39 +288,15 @@ def accel_norm_sq(q1, q2, tau, F, I1, I2, m2, d_c2):
     return ax * ax + ay * ay
 
 
-def rp_pinocchio_model(I1: float, I2: float, m2: float, d_c2: float):
-    """The RP robot as a Pinocchio model, with an ``"ee"`` frame.
+def accel_norm_sq_pinocchio(robot, q1, q2, tau, F) -> float:
+    """``||pdd0||^2`` at rest from Pinocchio's ABA and frame acceleration.
 
-    Joint 1 revolute about z; joint 2 prismatic along the link's x axis,
-    its coordinate the position of the centre of mass of link 2, whose
-    rotational inertia about z is ``I2``; the end effector at ``d_c2``
-    further along x.  Returns ``(model, frame_id)``.
+    ``robot`` is the RP robot of :func:`analyses.rp_pinocchio.build_model`
+    (at ``alpha = 0``, the setting of eq. (8)).
     """
-    import pinocchio as pin
+    from .rp_pinocchio import pinocchio_terms
 
-    model = pin.Model()
-    j1 = model.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "joint1")
-    model.appendBodyToJoint(j1, pin.Inertia(0.0, np.zeros(3), np.diag([0.0, 0.0, I1])),
-                            pin.SE3.Identity())
-    j2 = model.addJoint(j1, pin.JointModelPX(), pin.SE3.Identity(), "joint2")
-    model.appendBodyToJoint(j2, pin.Inertia(m2, np.zeros(3), np.diag([0.0, 0.0, I2])),
-                            pin.SE3.Identity())
-    placement = pin.SE3(np.eye(3), np.array([d_c2, 0.0, 0.0]))
-    fid = model.addFrame(pin.Frame("ee", j2, placement, pin.FrameType.OP_FRAME))
-    return model, fid
-
-
-def accel_norm_sq_pinocchio(model, frame_id, q1, q2, tau, F) -> float:
-    """``||pdd0||^2`` at rest from Pinocchio's ABA and frame acceleration."""
-    import pinocchio as pin
-
-    data = model.createData()
-    q = np.array([q1, q2], dtype=float)
-    v = np.zeros(2)
-    a = pin.aba(model, data, q, v, np.array([tau, F], dtype=float))
-    pin.forwardKinematics(model, data, q, v, a)
-    acc = pin.getFrameClassicalAcceleration(model, data, frame_id,
-                                            pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear
+    acc = pinocchio_terms(robot, [q1, q2], [0.0, 0.0], [tau, F])["pdd0"]
     return float(acc @ acc)
 
 

@@ -173,14 +173,15 @@ def test_random_parameter_sets_are_reproducible():
 
 
 def test_accel_norm_sq_matches_pinocchio_and_h():
-    pytest.importorskip("pinocchio")
+    from analyses.rp_pinocchio import build_model
+
     rng = np.random.default_rng(5)
     for i1, i2, m, d in [(0.3, 0.02, 1.0, 0.25), (0.01, 0.2, 2.5, 0.0), (2.0, 0.1, 0.4, 0.7)]:
-        model, fid = K.rp_pinocchio_model(i1, i2, m, d)
+        robot = build_model(I1=i1, I2=i2, m2=m, d_c2=d, g0=9.81, alpha=0.0)
         for _ in range(5):
             a, b = rng.uniform(-3, 3), rng.uniform(-0.8, 0.8)
             t, f = rng.uniform(-2, 2), rng.uniform(-2, 2)
-            ref = K.accel_norm_sq_pinocchio(model, fid, a, b, t, f)
+            ref = K.accel_norm_sq_pinocchio(robot, a, b, t, f)
             assert float(K.accel_norm_sq(a, b, t, f, i1, i2, m, d)) == pytest.approx(ref, rel=1e-10)
             assert f**2 / m**2 + t**2 * float(K.h_values(b, i1, i2, m, d)) == pytest.approx(
                 ref, rel=1e-10)
