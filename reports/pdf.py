@@ -1,0 +1,427 @@
+"""PDF: Typst source from a jinja2 template, compiled by the typst package.
+
+No LaTeX and no system fonts: the typst package bundles its fonts and the
+compiler is told to ignore the system's, and ``#set document(date: none)``
+keeps the timestamp out, so the same Result gives the same bytes anywhere.
+
+Every string of the Result reaches Typst as a string literal (the
+:func:`typst_str` / :func:`typst_lit` filters), never as markup.  Quantities
+are printed by :mod:`reports.typst_printer`; this module only decides how
+to lay them out (long matrices entry by entry, long sums over several
+lines) and computes no science.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from analyses.result import Quantity, Result, plain
+
+from .base import Exporter, tool_version
+from .present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
+
+# reports.typst_printer subclasses sympy's Printer, so it (and sympy) is
+# imported inside the functions: importing this module stays cheap.
+
+__all__ = ["PdfExporter", "typst_source", "compile_typst", "typst_str", "typst_lit",
+           "latex_lhs_to_typst"]
+
+#: significant digits of numbers in equations (as ``%.6g`` elsewhere)
+DIGITS = 6
+#: a display line longer than this many visible characters is split
+LINE_CHARS = 80
+#: numeric arrays longer than this are shown cut, with a count
+MAX_ITEMS = 10
+#: evidence values longer than this many characters are cut (the JSON has them whole)
+MAX_EVIDENCE_CHARS = 240
+
+
+def evidence_lines(evidence: dict[str, Any]) -> list[str]:
+    """Evidence as short ``"key: value"`` lines; long lists and texts are cut.
+
+    >>> evidence_lines({"residual": 1.23456789e-12, "points": list(range(20))})
+    ['residual: 1.23457e-12', 'points: [0, 1, 2, 3, 4, 5, 6, 7, … (20 items)]']
+    >>> evidence_lines({"expr": "x" * 300})[0][-22:]
+    'xxx … (300 characters)'
+    """
+    lines = []
+    for key, text in evidence_items(evidence, max_items=8):
+        if len(text) > MAX_EVIDENCE_CHARS:
+            text = f"{text[:MAX_EVIDENCE_CHARS]} … ({len(text)} characters)"
+        lines.append(f"{key}: {text}")
+    return lines
+
+
+def typst_lit(text: Any) -> str:
+    """A Typst string literal for code positions: ``"..."``.
+
+    >>> typst_lit('a "b"')
+    '"a \\\\"b\\\\""'
+    """
+    from .typst_printer import typst_string
+
+    return typst_string("" if text is None else text)
+
+
+def typst_str(text: Any) -> str:
+    """A Typst string literal for markup positions: ``#"..."``.
+
+    >>> typst_str('#import "x"')
+    '#"#import \\\\"x\\\\""'
+    """
+    return "#" + typst_lit(text)
+
+
+@functools.lru_cache(maxsize=1)
+def _environment():
+    import jinja2
+
+    import templates
+
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates.ROOT / "typst")),
+        autoescape=False,
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
+    env.filters["typst_str"] = typst_str
+    env.filters["typst_lit"] = typst_lit
+    return env
+
+
+# -- left-hand sides ---------------------------------------------------------------
+_LATEX_TOKEN = re.compile(r"\\[A-Za-z]+|\\.|[A-Za-z]|\d+|\s+|.", re.S)
+_LATEX_ACCENTS = {"dot": "dot", "ddot": "dot.double", "hat": "hat", "tilde": "tilde",
+                  "bar": "overline", "vec": "arrow", "mathbf": "bold", "boldsymbol": "bold",
+                  "bm": "bold", "mathrm": "upright", "operatorname": "upright",
+                  "text": "upright", "textrm": "upright"}
+#: LaTeX operator names that Typst math knows under the same name
+_LATEX_OPERATORS = frozenset({"max", "min", "sup", "inf", "lim", "sin", "cos", "tan", "log",
+                              "ln", "exp", "det", "arg"})
+_LATEX_SYMBOLS = {"|": "||", "{": "{", "}": "}", ",": "\\,", "!": "", ";": " ", ":": " ",
+                  " ": " ", "quad": "quad", "infty": "oo", "partial": "partial",
+                  "cdot": "dot", "times": "times", "ell": "ell", "nabla": "nabla",
+                  "top": "top", "star": "star", "prime": "prime"}
+
+
+class _NotSimpleLatex(ValueError):
+    pass
+
+
+def latex_lhs_to_typst(lhs: str) -> str:
+    """Typst math for a simple LaTeX left-hand side such as ``r"\\dot{q}_{1}"``.
+
+    Only a small, safe subset is understood (letters, digits, parentheses,
+    ``_`` and ``^`` with braces, Greek letters, ``\\dot``/``\\ddot``/
+    ``\\mathbf``...); anything else is shown as literal text.
+
+    >>> latex_lhs_to_typst(r"M(q)"), latex_lhs_to_typst(r"\\ddot{q}_{0}")
+    ('M(q)', 'dot.double(q)_0')
+    >>> latex_lhs_to_typst(r"\\|\\ddot{\\boldsymbol{p}}_0\\|^2")
+    '||dot.double(bold(p))_0||^2'
+    >>> latex_lhs_to_typst(r"\\Gamma_{ij}^{k}"), latex_lhs_to_typst(r"q^*_{2,max}")
+    ('Gamma_(i j)^k', 'q^*_(2\\\\,"max")')
+    >>> latex_lhs_to_typst(r"q^*_{\\max}"), latex_lhs_to_typst(r"\\text{KE}")
+    ('q^*_(max)', 'upright("KE")')
+    >>> print(latex_lhs_to_typst(r"\\input{x}"))
+    "\\\\input{x}"
+    """
+    from .typst_printer import typst_string
+
+    tokens = _LATEX_TOKEN.findall(lhs)
+    try:
+        out, rest = _latex_seq(tokens, 0, closing=None)
+        if rest != len(tokens):
+            raise _NotSimpleLatex(lhs)
+        if out.count("(") != out.count(")") or not out.strip():
+            raise _NotSimpleLatex(lhs)
+        return out
+    except _NotSimpleLatex:
+        return typst_string(lhs)
+
+
+def _latex_group(tokens: list[str], i: int) -> tuple[str, int]:
+    """One argument: ``{...}`` or a single token."""
+    while i < len(tokens) and tokens[i].isspace():
+        i += 1
+    if i >= len(tokens):
+        raise _NotSimpleLatex("missing argument")
+    if tokens[i] == "{":
+        return _latex_seq(tokens, i + 1, closing="}")
+    return _latex_atom(tokens, i)
+
+
+def _latex_atom(tokens: list[str], i: int) -> tuple[str, int]:
+    tok = tokens[i]
+    if len(tok) == 1 and tok.isascii() and tok.isalpha():
+        return tok, i + 1
+    if tok.isdigit():
+        return tok, i + 1
+    if tok in ("(", ")", "[", "]", "+", "-", "=", "<", ">", "|", "'", "*"):
+        return tok, i + 1
+    if tok.isspace():
+        return " ", i + 1
+    if tok == ",":
+        return "\\,", i + 1
+    if tok.startswith("\\"):
+        from .typst_printer import GREEK, typst_string
+
+        name = tok[1:]
+        if name in GREEK:
+            return f"{name} ", i + 1
+        if name in ("left", "right"):
+            return "", i + 1
+        if name in _LATEX_OPERATORS:
+            return f"{name} ", i + 1
+        if name in _LATEX_ACCENTS:
+            inner, j = _latex_group(tokens, i + 1)
+            if _LATEX_ACCENTS[name] == "upright" and re.fullmatch(r"[A-Za-z ]+", inner):
+                return f'upright({typst_string(inner.replace(" ", ""))})', j
+            return f"{_LATEX_ACCENTS[name]}({inner.strip()})", j
+        if name in _LATEX_SYMBOLS:
+            return _LATEX_SYMBOLS[name], i + 1
+    raise _NotSimpleLatex(tok)
+
+
+#: words that read upright in a sub- or superscript
+SCRIPT_WORDS = frozenset({"max", "min", "sat", "ref", "des", "tot", "ext", "cmd", "eff", "nom"})
+
+
+def _script_word(m: re.Match) -> str:
+    from .typst_printer import typst_string
+
+    word = m.group(0).replace(" ", "")
+    return typst_string(word) if word in SCRIPT_WORDS else m.group(0)
+
+
+def _latex_seq(tokens: list[str], i: int, closing: str | None) -> tuple[str, int]:
+    parts: list[str] = []
+    while i < len(tokens):
+        tok = tokens[i]
+        if closing and tok == closing:
+            return _join_latex(parts), i + 1
+        if tok in ("_", "^"):
+            inner, i = _latex_group(tokens, i + 1)
+            # a word in a script reads upright, as T_"max" does: "s a t" -> "sat";
+            # other letters stay italic indices, c_(k i j)
+            inner = re.sub(r"(?<![A-Za-z(])[A-Za-z](?: [A-Za-z]){2,}(?![A-Za-z(])",
+                           _script_word, inner.strip())
+            braced = len(inner) > 1 and not re.fullmatch(r'"[A-Za-z]+"', inner)
+            parts.append(f"{tok}({inner})" if braced else f"{tok}{inner}")
+            continue
+        if tok == "{":
+            inner, i = _latex_seq(tokens, i + 1, closing="}")
+            parts.append(inner)
+            continue
+        text, i = _latex_atom(tokens, i)
+        parts.append(text)
+    if closing:
+        raise _NotSimpleLatex("unclosed brace")
+    return _join_latex(parts), i
+
+
+def _join_latex(parts: list[str]) -> str:
+    # letters side by side must not fuse into a Typst identifier: "ij" -> "i j"
+    out = ""
+    for p in parts:
+        if out and p and (out[-1].isalnum() and p[0].isalpha()
+                          or out[-1].isalpha() and p[0].isdigit() and not out.endswith(("_", "^"))):
+            out += " "
+        out += p
+    return re.sub(r" +", " ", out).replace(" _", "_").replace(" ^", "^").strip()
+
+
+def _lhs(q: Quantity, printer) -> str:
+    from .typst_printer import typst_string
+
+    if q.lhs:
+        return latex_lhs_to_typst(q.lhs)
+    if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", q.key):
+        return printer.name(q.key)
+    return typst_string(q.key)
+
+
+# -- quantity layout -------------------------------------------------------------
+def _visible(text: str) -> int:
+    """Rough printed width of Typst math source, in characters."""
+    text = re.sub(r'mat\(delim: ("[^"]*"|#none),?', "", text)
+    text = re.sub(r"dot\.double\(|dot\(|sqrt\(|abs\(|upright\(|bold\(", "", text)
+    return len(re.sub(r'[_^()" ]|\\,', "", text))
+
+
+def _is_simple(lhs: str) -> bool:
+    from .typst_printer import GREEK
+
+    return bool(re.fullmatch(r"[A-Za-z]|[A-Za-z]+", lhs)) and (len(lhs) == 1 or lhs in GREEK)
+
+
+def _indexed(lhs: str, index: str) -> str:
+    """``M`` -> ``M_(1 2)``; a compound left-hand side gets brackets first."""
+    return f"{lhs}_({index})" if _is_simple(lhs) else f"[{lhs}]_({index})"
+
+
+def _lines(lhs: str, expr, printer) -> list[str]:
+    """``lhs = expr``, broken over several aligned lines if it is a long sum."""
+    text = printer.doprint(expr)
+    if _visible(lhs) + _visible(text) <= LINE_CHARS or not getattr(expr, "is_Add", False):
+        return [f"{lhs} = {text}"]
+    rows: list[list[str]] = [[]]
+    width = 0
+    for term in printer.add_terms(expr):
+        w = _visible(term)
+        if rows[-1] and width + w > LINE_CHARS - 8:
+            rows.append([])
+            width = 0
+        rows[-1].append(term)
+        width += w
+    # the empty string keeps the leading sign of a continued line binary
+    body = ' \\\n  & quad "" '.join(" ".join(r) for r in rows)
+    return [f"{lhs} & = {body}"]
+
+
+def _sympy_equations(lhs: str, value, printer) -> list[str]:
+    from sympy import MatrixBase, NDimArray
+
+    whole = printer.doprint(value)
+    if _visible(lhs) + _visible(whole) <= LINE_CHARS:
+        return [f"{lhs} = {whole}"]
+    if isinstance(value, MatrixBase) and value.rows * value.cols > 1:
+        eqs = []
+        vector = value.cols == 1 or value.rows == 1
+        for i in range(value.rows):
+            for j in range(value.cols):
+                index = str(max(i, j) + 1) if vector else f"{i + 1} {j + 1}"
+                eqs += _lines(_indexed(lhs, index), value[i, j], printer)
+        return eqs
+    if isinstance(value, NDimArray) and value.rank() >= 3:
+        eqs = []
+        rest = tuple(slice(None) for _ in value.shape[1:])
+        for k in range(value.shape[0]):
+            eqs.append(f"{_indexed(lhs, str(k + 1))} = {printer.doprint(value[(k,) + rest])}")
+        return eqs
+    return _lines(lhs, value, printer)
+
+
+def _number(x: Any, printer) -> str:
+    from .typst_printer import typst_string
+
+    if isinstance(x, bool) or x is None or isinstance(x, str):
+        return typst_string(fmt_value(x))
+    if isinstance(x, (int, float)):
+        return printer.doprint(x)
+    return typst_string(fmt_value(x))
+
+
+def _row(items: list, printer) -> list[str]:
+    if len(items) <= MAX_ITEMS:
+        return [_number(x, printer) for x in items]
+    head = [_number(x, printer) for x in items[:MAX_ITEMS - 2]]
+    return head + ["dots.h"] + [_number(x, printer) for x in items[-1:]]
+
+
+def _numeric_value(value: Any, printer) -> str:
+    """A number, a list or a 2-D array of numbers as Typst math."""
+    from .typst_printer import typst_string
+
+    data = plain(value)
+    if isinstance(data, list) and data and all(isinstance(r, list) for r in data):
+        widths = {len(r) for r in data}
+        if len(widths) == 1 and all(not isinstance(x, list) for r in data for x in r):
+            rows = [_row(r, printer) for r in data[:MAX_ITEMS]]
+            if len(data) > MAX_ITEMS:
+                rows = rows[:MAX_ITEMS - 2] + [["dots.v"] * len(rows[0])] + [_row(data[-1], printer)]
+            note = (f' quad "({len(data)} × {widths.pop()})"' if len(data) > MAX_ITEMS
+                    or len(data[0]) > MAX_ITEMS else "")
+            return 'mat(delim: "[", ' + "; ".join(", ".join(r) for r in rows) + ")" + note
+        return typst_string(fmt_value(data, max_items=MAX_ITEMS))
+    if isinstance(data, list):
+        if all(not isinstance(x, (list, dict)) for x in data):
+            note = f' quad "({len(data)} values)"' if len(data) > MAX_ITEMS else ""
+            return "(" + ", ".join(_row(data, printer)) + ")" + note
+        return typst_string(fmt_value(data, max_items=MAX_ITEMS))
+    return _number(data, printer)
+
+
+def _quantity_view(q: Quantity, printer) -> dict[str, Any]:
+    lhs = _lhs(q, printer)
+    if q.is_symbolic:
+        equations = _sympy_equations(lhs, q.value, printer)
+    else:
+        equations = [f"{lhs} = {_numeric_value(q.value, printer)}"]
+    return {"key": q.key, "meaning": q.meaning, "unit": q.unit, "equations": equations}
+
+
+# -- source and compilation --------------------------------------------------------
+@dataclass(frozen=True)
+class TypstDocument:
+    """Typst source of a report and the side files it includes (SVG figures)."""
+
+    source: str
+    files: dict[str, str]
+
+
+def typst_source(result: Result) -> TypstDocument:
+    """The Typst document for ``result`` (main source plus figure files)."""
+    import templates
+
+    from .typst_printer import TypstPrinter
+
+    printer = TypstPrinter({"float_digits": DIGITS, "mat_delim": "("})
+    figures = []
+    files = {"preamble.typ": (templates.ROOT / "typst" / "preamble.typ").read_text("utf-8")}
+    for n, f in enumerate(result.figures, start=1):
+        if not f.svg.lstrip().startswith("<svg"):
+            raise ValueError(f"figure {f.id!r} does not hold SVG text")
+        name = f"fig-{n}.svg"
+        files[name] = f.svg
+        figures.append({"file": name, "title": f.title, "caption": f.caption})
+    source = _environment().get_template("report.typ.j2").render(
+        r=result,
+        quantities=[_quantity_view(q, printer) for q in result.quantities],
+        figures=figures,
+        checks_count=check_counts(result.checks),
+        claims_count=verdict_counts(result.claims),
+        status_label="PASS" if result.status == "passed" else "FAIL",
+        footer=f"robocheck {tool_version()} · {result.analysis}",
+        evidence=evidence_lines,
+        value=fmt_value,
+        status=check_status,
+    )
+    return TypstDocument(source=source, files=files)
+
+
+def compile_typst(doc: TypstDocument) -> bytes:
+    """Compile a :class:`TypstDocument` to PDF bytes in a temporary directory.
+
+    Raises ``typst.TypstError`` (with Typst's own message) if the source is
+    invalid, which is a bug of this exporter, never of the user's input.
+    """
+    import tempfile
+
+    import typst
+
+    with tempfile.TemporaryDirectory(prefix="robocheck-typst-") as tmp:
+        root = Path(tmp)
+        for name, text in doc.files.items():
+            (root / name).write_text(text, encoding="utf-8")
+        main = root / "main.typ"
+        main.write_text(doc.source, encoding="utf-8")
+        return typst.compile(str(main), root=str(root), format="pdf",
+                             font_paths=[], ignore_system_fonts=True)
+
+
+class PdfExporter(Exporter):
+    """A4 PDF report compiled with Typst (fonts embedded, reproducible bytes)."""
+
+    name = "pdf"
+    extension = ".pdf"
+    mime = "application/pdf"
+
+    def render(self, result: Result) -> bytes:
+        return compile_typst(typst_source(result))
