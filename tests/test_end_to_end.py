@@ -1,0 +1,82 @@
+"""The real analyses through the real command line, every format."""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOCHECK = str(Path(sys.executable).with_name("robocheck"))
+
+RP_KEYS = {"T", "U", "M", "christoffel", "C", "c", "g", "qdd0", "p", "pdot", "pdd0",
+           "pdd0_norm2", "q2_min"}
+
+
+def robocheck(*args, cwd=ROOT):
+    return subprocess.run([ROBOCHECK, *args], cwd=cwd, capture_output=True, text=True,
+                          timeout=600)
+
+
+@pytest.fixture(scope="module")
+def rp_out(tmp_path_factory):
+    runs = []
+    for name in ("a", "b"):
+        out = tmp_path_factory.mktemp(name)
+        proc = robocheck("run", "rp-model", "--format", "html,pdf,json,md", "--out", str(out))
+        assert proc.returncode == 0, proc.stderr
+        runs.append(out)
+    return runs
+
+
+def test_rp_model_json_has_the_documented_keys(rp_out):
+    doc = json.loads((rp_out[0] / "rp-model.json").read_text())
+    assert doc["schema_version"] == "1.0" and doc["status"] == "passed"
+    assert {q["key"] for q in doc["quantities"]} == RP_KEYS
+    # eq. (3) of the exam, re-read from the machine form with plain Symbols
+    import sympy as sp
+
+    names = "q1 q2 dq1 dq2 I1 I2 m2 d_c2 L2 g0 alpha tau F".split()
+    local = {n: sp.Symbol(n) for n in names}
+    M = sp.Matrix(sp.sympify(next(q["expr"] for q in doc["quantities"] if q["key"] == "M"),
+                             locals=local))
+    I1, I2, m2, q2 = (local[n] for n in ("I1", "I2", "m2", "q2"))
+    assert sp.simplify(M - sp.Matrix([[I1 + I2 + m2 * q2 ** 2, 0], [0, m2]])) == sp.zeros(2, 2)
+
+
+def test_same_command_gives_the_same_bytes(rp_out):
+    a, b = rp_out
+    files_a = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
+    files_b = sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file())
+    assert files_a == files_b and files_a
+    for rel in files_a:
+        assert (a / rel).read_bytes() == (b / rel).read_bytes(), rel
+
+
+def test_pdf_opens_with_pages(rp_out):
+    from pypdf import PdfReader
+
+    data = (rp_out[0] / "rp-model.pdf").read_bytes()
+    assert data.startswith(b"%PDF-")
+    reader = PdfReader(rp_out[0] / "rp-model.pdf")
+    assert len(reader.pages) >= 2
+    text = " ".join(page.extract_text() for page in reader.pages)
+    assert "pinocchio-crosscheck" in text
+
+
+def test_html_is_self_contained(rp_out):
+    page = (rp_out[0] / "rp-model.html").read_text()
+    assert page.count("<math") >= len(RP_KEYS)
+    assert page.count("<svg") >= 2
+    assert not re.search(r'(src|href)\s*=\s*"(https?:)?//', page)
+    assert "<script" not in page and "<link" not in page
+
+
+def test_bad_parameter_through_the_real_cli(tmp_path):
+    proc = robocheck("run", "rp-model", "-p", "alpha=2", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "alpha" in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not (tmp_path / "o").exists()
