@@ -31,6 +31,7 @@ import math
 
 from .errors import ParamError
 from .params import integer, real, real_list
+from .rp_params import D_C2, I2, L2, M2, validate_link2
 from .result import Verdict
 
 NAME = "h-extrema"
@@ -47,13 +48,7 @@ TOL = 1e-6
 H_GRID_RATIOS = 50
 
 PARAMS = (
-    real("m2", 1.0, "kg", "mass of link 2", gt=0),
-    real("L2", 0.5, "m", "length of link 2; the stroke is q2 in [-L2, L2]", gt=0),
-    real("d_c2", lambda p: p["L2"] / 2, "m",
-         "distance from the centre of mass of link 2 to the end effector (in [0, L2])",
-         ge=0, default_text="L2/2"),
-    real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
-         "inertia of link 2 about its centre of mass", gt=0, default_text="m2*L2^2/12"),
+    M2, L2, D_C2, I2,
     real_list("ratios", EXAM_RATIOS, "", "inertia ratios I1/I2 to study", gt=0,
               max_count=1000),
     real("Tmax", 1.0, "N m", "torque bound of motor 1, |tau| <= Tmax", gt=0),
@@ -74,9 +69,7 @@ _VERDICT_LEAD = {
 
 def validate(params) -> None:
     """Relations between parameters: ``0 <= d_c2 <= L2`` and ``I2 > 0``."""
-    d, ell = params["d_c2"], params["L2"]
-    if not (0.0 <= d <= ell):
-        raise ParamError("d_c2", f"must be in [0, L2] = [0, {ell:g}] m, got {d:g}")
+    validate_link2(params)
     if not params["I2"] > 0:
         raise ParamError("I2", f"must be > 0, got {params['I2']:g}")
 

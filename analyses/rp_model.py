@@ -20,8 +20,8 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
-from .errors import ParamError
 from .params import integer, real
+from .rp_params import D_C2, I2, L2, M2, validate_link2
 from .result import Check, Claim, Quantity, Result, Section, Table, Verdict
 
 NAME = "rp-model"
@@ -29,14 +29,9 @@ SUMMARY = ("Dynamic model of the planar RP robot (Exercise 1): Lagrange derivati
            "Kane and Pinocchio cross-checks, claims of eqs. (3)-(8)")
 
 PARAMS = (
-    real("m2", 1.0, "kg", "mass of link 2", gt=0),
-    real("L2", 0.5, "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]", gt=0),
-    real("d_c2", lambda p: p["L2"] / 2, "m",
-         "distance from link 2's centre of mass to the end effector (in [0, L2])",
-         ge=0, default_text="L2/2"),
+    M2, L2, D_C2,
     real("I1", 0.1, "kg m^2", "inertia of link 1 about the joint-1 axis", gt=0),
-    real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
-         "inertia of link 2 about its centre of mass", gt=0, default_text="m2*L2^2/12"),
+    I2,
     real("g0", 9.81, "m/s^2", "gravity acceleration", ge=0),
     real("alpha", math.pi / 6, "rad",
          "tilt of the plane (x0, y0) about x0, for the tilted-plane figure and checks",
@@ -66,9 +61,7 @@ def validate(params: Mapping[str, Any]) -> None:
     ...
     analyses.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.6
     """
-    L2, d = params["L2"], params["d_c2"]
-    if not 0 <= d <= L2:
-        raise ParamError("d_c2", f"must be in [0, L2] = [0, {L2:g}] m, got {d:g}")
+    validate_link2(params)
 
 
 # ---------------------------------------------------------------------------

@@ -8,7 +8,7 @@ a list of Results into bytes.  The same input must give the same bytes.
 from __future__ import annotations
 
 import importlib
-from typing import ClassVar, Sequence
+from typing import ClassVar
 
 from analyses.errors import UnknownNameError
 from analyses.result import Result
@@ -61,6 +61,26 @@ def parse_formats(text: str) -> list[str]:
     if not out:
         raise UnknownNameError("format", text, FORMATS)
     return out
+
+
+def template_environment(folder: str, *, autoescape: bool):
+    """A jinja2 environment over ``templates/<folder>``: strict, whitespace-trimmed.
+
+    HTML autoescapes; Typst does not, and escapes text itself through its
+    string-literal filters.
+    """
+    import jinja2
+
+    import templates
+
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(templates.ROOT / folder)),
+        autoescape=autoescape,
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
 
 
 def tool_version() -> str:

@@ -9,26 +9,14 @@ from markupsafe import Markup
 
 from analyses.result import SCHEMA_VERSION, Figure, Result
 
-from .base import Exporter, tool_version
+from .base import Exporter, template_environment, tool_version
 from .notation import latex
 from .present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
 
 
 @functools.lru_cache(maxsize=1)
 def _environment():
-    import jinja2
-
-    import templates
-
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates.ROOT / "html")),
-        autoescape=True,
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-    )
-    return env
+    return template_environment("html", autoescape=True)
 
 
 def _css() -> str:

@@ -21,7 +21,7 @@ from typing import Any
 
 from analyses.result import Quantity, Result, plain
 
-from .base import Exporter, tool_version
+from .base import Exporter, template_environment, tool_version
 from .present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
 
 # reports.typst_printer subclasses sympy's Printer, so it (and sympy) is
@@ -78,18 +78,7 @@ def typst_str(text: Any) -> str:
 
 @functools.lru_cache(maxsize=1)
 def _environment():
-    import jinja2
-
-    import templates
-
-    env = jinja2.Environment(
-        loader=jinja2.FileSystemLoader(str(templates.ROOT / "typst")),
-        autoescape=False,
-        undefined=jinja2.StrictUndefined,
-        trim_blocks=True,
-        lstrip_blocks=True,
-        keep_trailing_newline=True,
-    )
+    env = template_environment("typst", autoescape=False)
     env.filters["typst_str"] = typst_str
     env.filters["typst_lit"] = typst_lit
     return env

@@ -338,7 +338,7 @@ class TypstPrinter(Printer):
         return out
 
     def _print_Mul(self, expr) -> str:
-        from sympy import Mul, Number, S
+        from sympy import Number, S
         from sympy.simplify import fraction
 
         args = expr.args
@@ -480,7 +480,6 @@ class TypstPrinter(Printer):
     def _print_Integral(self, expr) -> str:
         out = ""
         for lim in reversed(expr.limits):
-            var = lim[0]
             out += "integral"
             if len(lim) == 3:
                 out += f"_{_group(self._print(lim[1]))}^{_group(self._print(lim[2]))}"

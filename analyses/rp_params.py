@@ -1,0 +1,38 @@
+"""Parameters of the RP robot's link 2, shared by rp-model and h-extrema.
+
+Defaults describe the exam's uniform thin rod: m2 = 1 kg, L2 = 0.5 m,
+d_c2 = L2/2, I2 = m2 L2^2 / 12.
+
+>>> from analyses.params import resolve
+>>> p = resolve((M2, L2, D_C2, I2), options={"L2": "1.2"}, validate=validate_link2)
+>>> p["d_c2"], round(p["I2"], 12)
+(0.6, 0.12)
+"""
+
+from __future__ import annotations
+
+from typing import Any, Mapping
+
+from .errors import ParamError
+from .params import real
+
+M2 = real("m2", 1.0, "kg", "mass of link 2", gt=0)
+L2 = real("L2", 0.5, "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]", gt=0)
+D_C2 = real("d_c2", lambda p: p["L2"] / 2, "m",
+            "distance from link 2's centre of mass to the end effector (in [0, L2])",
+            ge=0, default_text="L2/2")
+I2 = real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
+          "inertia of link 2 about its centre of mass", gt=0, default_text="m2*L2^2/12")
+
+
+def validate_link2(params: Mapping[str, Any]) -> None:
+    """``0 <= d_c2 <= L2``: the end effector lies on the link.
+
+    >>> validate_link2({"L2": 0.5, "d_c2": 0.6})
+    Traceback (most recent call last):
+    ...
+    analyses.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.6
+    """
+    L2_, d = params["L2"], params["d_c2"]
+    if not 0 <= d <= L2_:
+        raise ParamError("d_c2", f"must be in [0, L2] = [0, {L2_:g}] m, got {d:g}")
