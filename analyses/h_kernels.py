@@ -40,7 +40,6 @@ I1/I2 = 0.01:
 from __future__ import annotations
 
 import math
-from functools import cached_property
 
 import numpy as np
 import sympy as sp
