@@ -166,3 +166,20 @@ def test_render_failure_leaves_no_partial_files(demo_registered, tmp_path, monke
     with pytest.raises(RuntimeError):
         invoke("run", "demo", "--out", str(out), "-f", "json,html")
     assert not out.exists() or not any(out.rglob("*"))
+
+
+def test_list_loads_no_heavy_library():
+    """`robocheck list` and `--help` stay fast: no sympy, Pinocchio or matplotlib."""
+    import subprocess
+    import sys
+
+    code = ("import sys\n"
+            "from click.testing import CliRunner\n"
+            "from cli.main import cli\n"
+            "r = CliRunner().invoke(cli, ['list'])\n"
+            "assert r.exit_code == 0, r.output\n"
+            "heavy = [m for m in ('sympy', 'pinocchio', 'matplotlib', 'scipy') if m in sys.modules]\n"
+            "print(','.join(heavy))\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.strip() == ""
