@@ -58,6 +58,7 @@ class ResidualObserver:
         self.method = method
         self.include_initial_momentum = include_initial_momentum
         self._den = 1.0 + self.K * (self.dt / 2)
+        self._Kd = self.K / self._den
 
     def start(self, p0, beta0) -> np.ndarray:
         """Initialise at ``t = 0`` with the momentum ``p0`` and ``beta0``; returns ``r_0``."""
@@ -72,7 +73,7 @@ class ResidualObserver:
         dt = self.dt
         if self.method == "trapezoidal":
             S = self.S + dt * tau_prev + (dt / 2) * (self.beta + beta + self.r)
-            r = self.K * (p - self.p0 - S) / self._den
+            r = self._Kd * (p - self.p0 - S)
             self.S = S + (dt / 2) * r
         else:
             self.S = self.S + dt * (tau_prev + self.beta + self.r)

@@ -140,27 +140,26 @@ def task_terms(robot, data, q, qdot):
     pin.computeJointJacobians(model, data)
     oMf = pin.updateFramePlacement(model, data, fid)
     J = pin.getFrameJacobian(model, data, fid, _LWA)
-    acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector
-    R = oMf.rotation
-    r00, r10, r20, r21, r22 = R[0, 0], R[1, 0], R[2, 0], R[2, 1], R[2, 2]
+    acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector.tolist()
+    (r00, _, _), (r10, _, _), (r20, r21, r22) = oMf.rotation.tolist()
     yaw = math.atan2(r10, r00)
     pitch = math.atan2(-r20, math.hypot(r00, r10))
     roll = math.atan2(r21, r22)
     ca, sa, cb, sb = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
     k = 1.0 / cb
-    Tinv = np.array([[ca * sb * k, sa * sb * k, 1.0], [-sa, ca, 0.0], [ca * k, sa * k, 0.0]])
+    # T^-1 (zyx_rate_matrix_inverse), written out
+    Tinv = np.array(((ca * sb * k, sa * sb * k, 1.0), (-sa, ca, 0.0), (ca * k, sa * k, 0.0)))
     J[3:] = Tinv @ J[3:]
     xdot = J @ qdot
-    da, db = xdot[3], xdot[4]
-    dc = xdot[5]
-    # Tdot phidot, from zyx_rate_matrix_dot
-    tdp = np.array([-ca * da * db + (-sa * cb * da - ca * sb * db) * dc,
-                    -sa * da * db + (ca * cb * da - sa * sb * db) * dc,
-                    -cb * db * dc])
-    jdqd = np.empty(6)
-    jdqd[:3] = acc[:3]
-    jdqd[3:] = Tinv @ (acc[3:] - tdp)
-    x = np.array([*oMf.translation, yaw, pitch, roll])
+    da, db, dc = xdot[3:].tolist()
+    # w = alpha - Tdot phidot (zyx_rate_matrix_dot), then T^-1 w, on floats
+    w0 = acc[3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
+    w1 = acc[4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
+    w2 = acc[5] + cb * db * dc
+    u = (ca * w0 + sa * w1) * k
+    jdqd = np.array((acc[0], acc[1], acc[2], u * sb + w2, -sa * w0 + ca * w1, u))
+    p = oMf.translation.tolist()
+    x = np.array((p[0], p[1], p[2], yaw, pitch, roll))
     return x, J, jdqd, xdot
 
 

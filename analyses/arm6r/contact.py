@@ -1,0 +1,158 @@
+"""External contacts: a force at a point of a named link, with a time profile.
+
+The joint torque of a contact is ``tau_c = J_c(q)^T F`` with ``J_c`` the
+3x6 world-aligned linear Jacobian of the contact point, so the simulator
+knows ``tau_c`` exactly (the residual audit compares ``r`` with it).
+
+Profiles (``F`` a world-frame vector [N], times [s]):
+
+* ``ramp`` -- smooth ramp up over ``rise``, hold for ``hold``, smooth
+  release over ``fall``; an optional relative ``ripple`` at
+  ``ripple_frequency`` [Hz] modulates the hold (a residual hovering around a
+  threshold);
+* ``pulse`` -- a half-sine impulse of peak ``F`` and duration ``width``;
+* ``spring`` -- a unilateral wall of stiffness ``stiffness`` [N/m] whose
+  plane passes through the contact point's position at ``start`` shifted by
+  ``offset`` along the unit ``normal`` (the direction the wall pushes); the
+  force is ``k max(0, (x_wall - x) . n) n`` until ``end``.
+
+Examples
+--------
+>>> ramp_level(0.05, start=0.0, rise=0.1, hold=1.0, fall=0.1)   # mid-rise
+0.5
+>>> ramp_level(0.6, 0.0, 0.1, 1.0, 0.1), ramp_level(1.3, 0.0, 0.1, 1.0, 0.1)
+(1.0, 0.0)
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+PROFILES = ("ramp", "pulse", "spring")
+
+
+def smoothstep(s: float) -> float:
+    """``3 s^2 - 2 s^3`` on [0, 1], clamped: a C1 ramp from 0 to 1."""
+    if s <= 0.0:
+        return 0.0
+    if s >= 1.0:
+        return 1.0
+    return s * s * (3.0 - 2.0 * s)
+
+
+def ramp_level(t, start, rise, hold, fall, ripple=0.0, ripple_frequency=0.0) -> float:
+    """Relative level (0..1, times the ripple) of a ramp-hold-release profile at ``t``."""
+    u = t - start
+    if u <= 0.0:
+        return 0.0
+    if u < rise:
+        return smoothstep(u / rise)
+    u -= rise
+    if u <= hold:
+        return 1.0 + ripple * math.sin(2 * math.pi * ripple_frequency * u)
+    u -= hold
+    return 1.0 - smoothstep(u / fall) if u < fall else 0.0
+
+
+def pulse_level(t, start, width) -> float:
+    """Half-sine pulse: ``sin(pi (t - start) / width)`` inside the pulse, else 0."""
+    u = t - start
+    if u <= 0.0 or u >= width:
+        return 0.0
+    return math.sin(math.pi * u / width)
+
+
+@dataclass
+class Contact:
+    """One contact of an episode, attached to a Pinocchio model by :meth:`attach`."""
+
+    link: str
+    point: tuple  # in the link frame [m]
+    profile: str
+    force: tuple = (0.0, 0.0, 0.0)  # peak force, world frame [N] (ramp, pulse)
+    start: float = 0.0
+    rise: float = 0.05
+    hold: float = 0.5
+    fall: float = 0.05
+    width: float = 0.05
+    ripple: float = 0.0
+    ripple_frequency: float = 0.0
+    stiffness: float = 0.0
+    normal: tuple = (0.0, 0.0, 1.0)
+    offset: float = 0.0
+    end: float = math.inf
+
+    def attach(self, model) -> None:
+        """Add an operational frame at the contact point to ``model``."""
+        body = model.getFrameId(self.link)
+        parent = model.frames[body]
+        placement = parent.placement * pin.SE3(np.eye(3), np.asarray(self.point, float))
+        self.frame_id = model.addFrame(pin.Frame(f"contact:{self.link}:{id(self)}", parent.parentJoint,
+                                                 body, placement, pin.FrameType.OP_FRAME))
+        self._F = np.asarray(self.force, float)
+        n = np.asarray(self.normal, float)
+        self._n = n / np.linalg.norm(n)
+        self.wall = None  # set at ``start`` for a spring
+        self.t_end = self.active_until()
+
+    def active_until(self) -> float:
+        if self.profile == "ramp":
+            return self.start + self.rise + self.hold + self.fall
+        if self.profile == "pulse":
+            return self.start + self.width
+        return self.end
+
+    def time_scale(self) -> float:
+        """The shortest time over which the force profile changes [s] (inf for a spring)."""
+        if self.profile == "ramp":
+            scales = [self.rise, self.fall]
+            if self.ripple > 0 and self.ripple_frequency > 0:
+                scales.append(1.0 / (4 * self.ripple_frequency))
+            return min(scales)
+        if self.profile == "pulse":
+            return self.width / 2
+        return math.inf
+
+    def may_act(self, t: float) -> bool:
+        """Whether the contact can exert a force at time ``t`` (cheap)."""
+        return self.start < t < self.t_end
+
+    def arm_spring(self, model, data, q) -> None:
+        """Place the wall of a spring contact (call at ``t = start``)."""
+        pin.framesForwardKinematics(model, data, q)
+        self.wall = data.oMf[self.frame_id].translation + self.offset * self._n
+
+    def force_at(self, t: float, x) -> np.ndarray:
+        """World force [N] at time ``t`` with the contact point at ``x``."""
+        if self.profile == "ramp":
+            return self._F * ramp_level(t, self.start, self.rise, self.hold, self.fall,
+                                        self.ripple, self.ripple_frequency)
+        if self.profile == "pulse":
+            return self._F * pulse_level(t, self.start, self.width)
+        if self.wall is None:
+            return np.zeros(3)
+        pen = float((self.wall - x) @ self._n)
+        return (self.stiffness * pen) * self._n if pen > 0.0 else np.zeros(3)
+
+    def torque(self, model, data, t: float, q):
+        """``(tau_c, F)``: joint torque ``J_c^T F`` [N m] and the force [N]."""
+        J = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)
+        F = self.force_at(t, data.oMf[self.frame_id].translation)
+        return J[:3].T @ F, F
+
+
+def contact_torque(contacts, model, data, t: float, q):
+    """Sum of ``J_c^T F`` over the contacts active at ``t``; ``(tau_c, |F| total)``."""
+    tau = None
+    fmag = 0.0
+    for c in contacts:
+        if c.may_act(t):
+            tc, F = c.torque(model, data, t, q)
+            tau = tc if tau is None else tau + tc
+            fmag += math.sqrt(float(F @ F))
+    return (np.zeros(6) if tau is None else tau), fmag

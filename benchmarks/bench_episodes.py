@@ -1,0 +1,69 @@
+"""Speed of the collision-episodes simulation (``make bench``).
+
+* one episode on one core: control steps per second and the real-time factor
+  at 1 kHz (target: at least 10x faster than real time, aim 25x);
+* the whole analysis (built-in suite, audits, figures, CSV) with one job and
+  with one job per core, through a process pool as the CLI hands it in.
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+from analyses import collision_episodes as ce
+from analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+from analyses.arm6r.robot import load_robot
+from analyses.arm6r.simulator import simulate
+from analyses.registry import RunContext, resolve_params
+
+_ROBOT = load_robot()
+_FREE = load_episode(BUILTIN_DIR / "free-motion-noise.yaml")
+_CONTACT = load_episode(BUILTIN_DIR / "mild-forearm-contact.yaml")
+TARGET_RT = 10.0  # x real time
+
+
+def _one(spec):
+    steps = int(round(spec["duration"] * 1000)) + 1
+    t0, c0 = time.perf_counter(), time.process_time()
+    simulate(_ROBOT, spec, control_rate=1000.0)
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+    return {"steps/s": steps / wall, "real-time factor": spec["duration"] / wall,
+            "real-time factor (CPU time)": spec["duration"] / cpu, "us/step": 1e6 * wall / steps}
+
+
+def free_episode():
+    return _one(_FREE)
+
+
+def contact_episode():
+    return _one(_CONTACT)
+
+
+def _suite(jobs: int):
+    params = resolve_params(ce)
+    if jobs == 1:
+        res = ce.run(params, RunContext())
+    else:
+        with ProcessPoolExecutor(jobs) as pool:
+            res = ce.run(params, RunContext(executor=pool))
+    simulated = sum(e["duration"] for e in res.data["episodes"])
+    return {"episodes": len(res.data["episodes"]), "simulated s": simulated, "jobs": jobs}
+
+
+def suite_one_job():
+    return _suite(1)
+
+
+def suite_all_jobs():
+    return _suite(os.cpu_count() or 1)
+
+
+BENCHMARKS = [
+    (f"episode {_FREE['name']}, 1 core, 1 kHz", _FREE["duration"] / TARGET_RT, free_episode),
+    (f"episode {_CONTACT['name']} (A-B-A), 1 core, 1 kHz", _CONTACT["duration"] / TARGET_RT,
+     contact_episode),
+    ("collision-episodes suite, 1 job", None, suite_one_job),
+    (f"collision-episodes suite, {os.cpu_count()} jobs", None, suite_all_jobs),
+]

@@ -1,0 +1,25 @@
+# A contact on the wrist whose residual hovers around r_mild (a rippling push
+# plus encoder noise).  B -> A when ||r|| < r_low: the band [r_low, r_mild) absorbs the ripple and the noise.
+# The twin file hover-no-hysteresis.yaml is the same episode with the other rule.
+name: hover-hysteresis
+description: rippling 2 Hz push on the wrist, ||r|| around r_mild; B -> A at r_low
+duration: 3.0
+expected_states: [A, B, A]
+thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
+b_to_a: r_low
+sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 100}
+contacts:
+  - link: wrist2_link
+    point: [0.0, 0.05, 0.0]
+    profile: ramp
+    force: [0.0, 0.0, -2.5]
+    start: 0.5
+    rise: 0.2
+    hold: 1.6
+    fall: 0.2
+    ripple: 0.25
+    ripple_frequency: 2.0
+audit:
+  # encoder noise through the 100 Hz filter, and the torque steps at each
+  # switch (seen through the differentiated velocity), add to r - r_ref
+  residual_tolerance: 1.0

@@ -1,0 +1,187 @@
+"""The collision-episodes analysis end to end: the built-in suite, the JSON
+records the issue asks for, the claims, the CSV traces, bad inputs, the
+process pool, and a cheap import."""
+
+import csv
+import io
+import json
+import subprocess
+import sys
+from concurrent.futures import ProcessPoolExecutor
+
+import pytest
+
+from analyses import collision_episodes as ce
+from analyses.errors import InputError
+from analyses.registry import RunContext, resolve_params
+from analyses.result import Verdict, plain
+
+SHORT = """name: short-{n}
+duration: 0.4
+expected_states: [A, B, A]
+thresholds: {{r_low: 1.0, r_mild: 2.0, r_severe: 6.0}}
+sensors: {{noise_std: 5.0e-7, velocity_filter_hz: 100}}
+audit: {{residual_tolerance: 1.0}}
+contacts:
+  - {{link: forearm_link, point: [0.06, 0, 0.1], profile: ramp, force: [0, 0, -10], start: 0.05, rise: 0.05, hold: 0.1, fall: 0.05}}
+"""
+
+
+@pytest.fixture(scope="module")
+def suite():
+    seen = []
+    ctx = RunContext(progress=lambda m, d=None, t=None: seen.append((m, d, t)))
+    res = ce.run(resolve_params(ce), ctx)
+    return res, seen
+
+
+def test_every_check_passes_and_every_expected_sequence_is_met(suite):
+    res, _ = suite
+    assert res.status == "passed", [c.id for c in res.failed_checks]
+    for rec in res.data["episodes"]:
+        assert rec["audit"]["expected_states_matched"], rec["name"]
+        assert rec["audit"]["passed"], rec["name"]
+
+
+def test_suite_level_checks_are_present(suite):
+    res, _ = suite
+    for cid in ("free-motion-residual", "integration-error", "kinematics-fd", "dynamics-rnea"):
+        assert res.check(cid).passed, cid
+    assert res.check("integration-error").evidence["max_abs_dq"] < 1e-6
+    names = [e["name"] for e in res.data["episodes"]]
+    for n in names:
+        for kind in ("expected-states", "replay", "residual", "control"):
+            assert res.check(f"{n}:{kind}").passed
+    assert any(c.id.endswith(":null-space") for c in res.checks)
+
+
+def test_episode_records_have_the_fields_of_the_issue(suite):
+    res, _ = suite
+    recs = res.data["episodes"]
+    assert len(recs) >= 8
+    for rec in recs:
+        for key in ("name", "expected_states", "states", "transitions", "r_low", "r_mild",
+                    "r_severe", "audit", "metrics", "trace"):
+            assert key in rec, key
+        assert rec["trace"] == f"collision-episodes/{rec['name']}.csv"
+        assert "passed" in rec["audit"]
+        for tr in rec["transitions"]:
+            assert set(tr) == {"t", "from", "to", "norm_r", "condition"}
+        for key in ("detection_delay", "transition_times", "peak_force", "false_alarms",
+                    "switches", "noise_floor"):
+            assert key in rec["metrics"]
+    json.dumps(plain(res.data))  # JSON-ready
+
+
+def test_transitions_fire_on_the_exam_conditions(suite):
+    res, _ = suite
+    for rec in res.data["episodes"]:
+        for tr in rec["transitions"]:
+            n = tr["norm_r"]
+            if tr["to"] == "C":
+                assert n >= rec["r_severe"]
+            elif tr["to"] == "B":
+                assert rec["r_mild"] <= n < rec["r_severe"]
+            else:
+                assert n < (rec["r_low"] if rec["b_to_a"] == "r_low" else rec["r_mild"])
+
+
+def test_claims(suite):
+    res, _ = suite
+    assert res.claim("eq12-projector").verdict is Verdict.DOES_NOT_HOLD
+    assert "mismatch" in res.claim("eq12-projector").evidence["numpy_error"]
+    assert res.claim("eq12-projector").evidence["norm_projector_with_6x6_Lambda"] < 1e-9
+    eq9 = res.claim("eq9-initial-momentum")
+    assert eq9.verdict is Verdict.DOES_NOT_HOLD
+    assert eq9.evidence["norm_r0_without_p0"] > eq9.evidence["r_severe"]
+    assert eq9.evidence["norm_r0_with_p0"] == 0.0
+    hy = res.claim("hysteresis")
+    assert hy.verdict is Verdict.HOLDS
+    pair = hy.evidence["pairs"][0]
+    assert pair["switches_r_mild"] > pair["switches_r_low"] == 2
+    assert res.claim("eq13-stop").verdict is Verdict.HOLDS
+    assert res.claim("eq10-first-order").verdict is Verdict.HOLDS_APPROXIMATELY
+
+
+def test_free_motion_residual_is_second_order_and_small(suite):
+    res, _ = suite
+    q = {x.key: x.value for x in res.quantities}
+    assert q["free_motion_residual"] < 1e-2 * 1.0
+    assert 1.6 < q["observer_order"] < 2.4 and 0.8 < q["observer_order_euler"] < 1.2
+    assert q["free_motion_residual_euler"] > 10 * q["free_motion_residual"]
+    assert q["wrist_axes_distance"] < 1e-9
+
+
+def test_csv_traces(suite):
+    res, _ = suite
+    names = {a.name for a in res.attachments}
+    assert names == {rec["trace"] for rec in res.data["episodes"]}
+    att = res.attachments[0]
+    rows = list(csv.reader(io.StringIO(att.text)))
+    head = rows[0]
+    assert head[:3] == ["t", "state", "norm_r"]
+    for group in ("r", "tau_c", "q", "qdot", "tau"):
+        assert [f"{group}_{i}" for i in range(1, 7)] == [h for h in head if h.rsplit("_", 1)[0] == group]
+    assert "e_px" in head and "e_roll" in head
+    assert all(len(r) == len(head) for r in rows[1:])
+    assert {r[1] for r in rows[1:]} <= {"A", "B", "C"}
+
+
+def test_figures_tables_sections_progress(suite):
+    res, seen = suite
+    assert len(res.figures) == len(res.data["episodes"])
+    assert all(len(f.svg) < 400_000 for f in res.figures)
+    rows = res.tables[0].rows
+    assert [r["name"] for r in rows] == [e["name"] for e in res.data["episodes"]]
+    assert any("spherical" in p for s in res.sections for p in s.paragraphs)
+    assert seen[-1][1] == seen[-1][2] and any(m.startswith("episode ") for m, _, _ in seen)
+
+
+def test_process_pool_gives_the_same_bytes(tmp_path):
+    files = []
+    for n in (1, 2):
+        p = tmp_path / f"short-{n}.yaml"
+        p.write_text(SHORT.format(n=n))
+        files.append(str(p))
+    params = resolve_params(ce, options={"episodes": ",".join(files)})
+    serial = ce.run(params, RunContext())
+    with ProcessPoolExecutor(2) as pool:
+        parallel = ce.run(params, RunContext(executor=pool))
+    assert json.dumps(plain(serial.data)) == json.dumps(plain(parallel.data))
+    assert [a.text for a in serial.attachments] == [a.text for a in parallel.attachments]
+    assert [f.svg for f in serial.figures] == [f.svg for f in parallel.figures]
+    assert serial.data["episodes"][0]["states"] == ["A", "B", "A"]
+
+
+@pytest.mark.parametrize("options, words", [
+    ({"robot": "missing.urdf"}, "robot file not found"),
+    ({"ee_frame": "gripper"}, "no frame 'gripper'"),
+])
+def test_bad_robot_inputs(options, words):
+    with pytest.raises(InputError, match=words):
+        resolve_params(ce, options=options)
+
+
+def test_bad_episode_files(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(SHORT.format(n=1).replace("r_mild: 2.0", "r_mild: 0.3"))
+    with pytest.raises(InputError) as err:
+        resolve_params(ce, options={"episodes": str(bad)})
+    assert "bad.yaml: thresholds.r_mild: must be > r_low (1), got 0.3" in str(err.value)
+    link = tmp_path / "link.yaml"
+    link.write_text(SHORT.format(n=1).replace("forearm_link", "elbow_link"))
+    with pytest.raises(InputError, match=r"link.yaml: contacts\[0\].link: unknown link 'elbow_link'"):
+        resolve_params(ce, options={"episodes": str(link)})
+    twin = tmp_path / "twin.yaml"
+    twin.write_text(SHORT.format(n=1))
+    one = tmp_path / "one.yaml"
+    one.write_text(SHORT.format(n=1))
+    with pytest.raises(InputError, match="names must differ"):
+        resolve_params(ce, options={"episodes": f"{twin},{one}"})
+
+
+def test_import_is_cheap():
+    code = ("import sys, analyses.collision_episodes; "
+            "print(sorted(m for m in ('numpy', 'pinocchio', 'matplotlib', 'sympy') if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
