@@ -51,6 +51,12 @@ def render_files(results: Sequence[Result], formats: Sequence[str],
     return files
 
 
+def _umask() -> int:
+    current = os.umask(0)
+    os.umask(current)
+    return current
+
+
 def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Path]:
     """Write ``files`` under ``out_dir`` atomically; return the paths written.
 
@@ -66,6 +72,7 @@ def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Pat
         raise InputError(f"--out {out}: the folder is not writable")
     staged: list[tuple[str, Path]] = []
     created_dirs: list[Path] = []
+    mode = 0o666 & ~_umask()  # mkstemp makes 0600 files; reports are for sharing
     try:
         for rel, data in files.items():
             target = out / rel
@@ -81,6 +88,7 @@ def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Pat
             staged.append((tmp, target))
             with os.fdopen(fd, "wb") as fh:
                 fh.write(data)
+            os.chmod(tmp, mode)
         for tmp, target in staged:
             os.replace(tmp, target)
     except OSError as exc:

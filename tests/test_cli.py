@@ -183,3 +183,12 @@ def test_list_loads_no_heavy_library():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip() == ""
+
+
+def test_written_files_follow_the_umask(demo_registered, tmp_path):
+    old = os.umask(0o022)
+    try:
+        assert invoke("run", "demo", "-f", "json", "--out", str(tmp_path)).exit_code == 0
+    finally:
+        os.umask(old)
+    assert stat.S_IMODE((tmp_path / "demo.json").stat().st_mode) == 0o644
