@@ -145,12 +145,17 @@ _jobs_option = click.option(
               help="Set a parameter; overrides the config file. Repeatable.")
 @click.option("-c", "--config", "config_file", type=click.Path(dir_okay=False, path_type=Path),
               help="YAML file of parameter values; overrides the defaults.")
+@click.option("--robot", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="URDF of another 6-DOF arm (collision-episodes); same as -p robot=FILE.")
+@click.option("--ee-frame", default=None, metavar="NAME",
+              help="End-effector frame of --robot; same as -p ee_frame=NAME.")
 @_out_option
 @_format_option
 @_strict_option
 @_jobs_option
 @click.pass_context
-def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs) -> int:
+def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
+            robot, ee_frame) -> int:
     """Run one analysis NAME and write its report.
 
     Parameters come from the defaults, then --config, then -p (each overriding
@@ -162,6 +167,7 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
       robocheck run rp-model
       robocheck run rp-model -p alpha=pi/4 --format json --out results/
       robocheck run h-extrema -p ratios=0.01:100:50:log
+      robocheck run collision-episodes --robot arm.urdf --ee-frame tool0 --jobs 2
     """
     from analyses import registry
     from analyses.params import load_config, parse_assignments
@@ -170,7 +176,13 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
     module = registry.load(name)
     fmts = parse_formats(formats)
     config, where = load_config(config_file) if config_file else ({}, {})
-    params = registry.resolve_params(module, config, parse_assignments(assignments), where)
+    options = parse_assignments(assignments)
+    for flag, key, value in (("--robot", "robot", robot), ("--ee-frame", "ee_frame", ee_frame)):
+        if value is not None:
+            if key not in {s.name for s in module.PARAMS}:
+                raise click.UsageError(f"{flag} applies to analyses with a robot file, not {name}")
+            options[key] = str(value)
+    params = registry.resolve_params(module, config, options, where)
     return _run_and_write(ctx, [(module, params)], fmts, out_dir, strict_claims, jobs, index=False)
 
 

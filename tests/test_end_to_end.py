@@ -80,3 +80,21 @@ def test_bad_parameter_through_the_real_cli(tmp_path):
     assert proc.stderr.count("\n") == 1 and "alpha" in proc.stderr
     assert "Traceback" not in proc.stderr
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("content", [
+    "garbage<<",                                   # not XML: the C++ parser complains on fd 2
+    '<robot name="x"><link name="a"/></robot>',   # valid URDF, no joints
+])
+def test_bad_robot_file_is_one_line_even_from_native_code(tmp_path, content):
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(content)
+    proc = robocheck("run", "collision-episodes", "--robot", str(urdf), "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "arm.urdf" in proc.stderr, proc.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_robot_option_refused_where_it_does_not_apply(tmp_path):
+    proc = robocheck("run", "rp-model", "--robot", "x.urdf", "--out", str(tmp_path / "o"))
+    assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "--robot" in proc.stderr

@@ -22,6 +22,9 @@ True
 
 from __future__ import annotations
 
+import contextlib
+import os
+import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -65,6 +68,25 @@ def display_path(path: Path) -> str:
         return str(path)
 
 
+@contextlib.contextmanager
+def _native_stderr_silenced():
+    """Send what C++ code writes to file descriptor 2 to /dev/null meanwhile.
+
+    Our own message says what is wrong in one line; the parser's multi-line
+    diagnostics would break that promise.
+    """
+    sys.stderr.flush()
+    saved = os.dup(2)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    try:
+        os.dup2(devnull, 2)
+        yield
+    finally:
+        os.dup2(saved, 2)
+        os.close(saved)
+        os.close(devnull)
+
+
 def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> Robot:
     """Load a 6-DOF serial arm from a URDF file and check it.
 
@@ -87,8 +109,11 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
     where = display_path(p)
     if not p.is_file():
         raise InputError(f"{where}: robot file not found")
+    if p.stat().st_size > 10_000_000:
+        raise InputError(f"{where}: robot file larger than 10 MB")
     try:
-        model = pin.buildModelFromUrdf(str(p))
+        with _native_stderr_silenced():  # urdfdom prints parse errors on fd 2
+            model = pin.buildModelFromUrdf(str(p))
     except Exception as exc:  # Pinocchio raises ValueError/RuntimeError with long text
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise InputError(f"{where}: not a readable URDF robot ({first[:120]})") from None
