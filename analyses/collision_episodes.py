@@ -100,27 +100,6 @@ def run(params, ctx=None):
 # ---------------------------------------------------------------------------
 
 
-def _map_with_progress(ctx, fn, jobs, labels):
-    """Run ``fn`` over ``jobs`` with the caller's executor (or serially),
-    reporting progress as each job completes; results in job order."""
-    total = len(jobs)
-    if ctx.executor is None or total <= 1:
-        out = []
-        for i, job in enumerate(jobs):
-            out.append(fn(job))
-            ctx.progress(labels[i], i + 1, total)
-        return out
-    from concurrent.futures import as_completed
-
-    futures = {ctx.executor.submit(fn, job): i for i, job in enumerate(jobs)}
-    out = [None] * total
-    for done, fut in enumerate(as_completed(futures), start=1):
-        i = futures[fut]
-        out[i] = fut.result()
-        ctx.progress(labels[i], done, total)
-    return out
-
-
 class _Run:
     def __init__(self, params, ctx):
         self.p = params
@@ -170,7 +149,7 @@ class _Run:
             self._extra(jobs, labels, "nofriction", dict(base, spec=nf,
                         seed=episode_seed(self.p["seed"], c_spec["name"])))
         self.b_spec, self.c_spec = b_spec, c_spec
-        outs = _map_with_progress(self.ctx, run_job, jobs, labels)
+        outs = self.ctx.map(run_job, jobs, labels)
         self.outs = outs[: len(self.specs)]
         for key, idx in self.extra.items():
             self.extra[key] = outs[idx]

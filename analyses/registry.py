@@ -4,8 +4,9 @@ Each analysis lives in its own module, which defines
 
 * ``NAME`` (str) and ``SUMMARY`` (one line),
 * ``PARAMS``: a tuple of :class:`~analyses.params.ParamSpec`,
-* ``validate(params)`` (optional): relations between parameters, raising
-  :class:`~analyses.errors.ParamError`,
+* ``validate(params)`` (optional): relations between parameters and checks of
+  the files they name, raising :class:`~analyses.errors.InputError` (for a
+  single parameter, its subclass :class:`~analyses.errors.ParamError`),
 * ``run(params, ctx) -> Result``.
 
 Modules import their heavy dependencies (sympy, Pinocchio) inside ``run`` or
@@ -73,9 +74,33 @@ class RunContext:
     progress: Callable[..., None] = _no_progress
     options: Mapping[str, Any] = field(default_factory=dict)
 
-    def map(self, fn, items):
-        """``map`` over items with the executor if there is one, in order."""
+    def map(self, fn, items, labels=None):
+        """``fn`` over ``items``, results in item order.
+
+        With an executor the items run in parallel; either way ``progress``
+        hears of each one as it completes (``labels[i]`` names item ``i``).
+        ``fn`` and the items must be picklable for a process pool.
+        """
         items = list(items)
-        if self.executor is None or len(items) <= 1:
-            return [fn(x) for x in items]
-        return list(self.executor.map(fn, items))
+        total = len(items)
+        labels = list(labels) if labels is not None else [f"item {i + 1}" for i in range(total)]
+        if self.executor is None or total <= 1:
+            out = []
+            for i, item in enumerate(items):
+                out.append(fn(item))
+                self.progress(labels[i], i + 1, total)
+            return out
+        from concurrent.futures import as_completed
+
+        futures = {self.executor.submit(fn, item): i for i, item in enumerate(items)}
+        out = [None] * total
+        try:
+            for done, future in enumerate(as_completed(futures), start=1):
+                i = futures[future]
+                out[i] = future.result()
+                self.progress(labels[i], done, total)
+        except BaseException:
+            for future in futures:
+                future.cancel()
+            raise
+        return out

@@ -1,0 +1,55 @@
+"""The analysis registry and the run context handed to analyses."""
+
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import pytest
+
+from analyses import registry
+from analyses.errors import UnknownNameError
+from analyses.registry import RunContext
+
+
+def slow_square(x):
+    time.sleep(0.02 * (5 - x))  # later items finish first
+    return x * x
+
+
+@pytest.mark.parametrize("parallel", [False, True])
+def test_map_keeps_order_and_reports_each_item(parallel):
+    calls = []
+    with ThreadPoolExecutor(5) as pool:
+        ctx = RunContext(executor=pool if parallel else None,
+                         progress=lambda m, d, t: calls.append((m, d, t)))
+        out = ctx.map(slow_square, range(5), labels=[f"n{i}" for i in range(5)])
+    assert out == [0, 1, 4, 9, 16]
+    assert [d for _, d, _ in calls] == [1, 2, 3, 4, 5]
+    assert {t for _, _, t in calls} == {5}
+    assert sorted(m for m, _, _ in calls) == [f"n{i}" for i in range(5)]
+    if parallel:  # the first to finish is the last submitted
+        assert calls[0][0] == "n4"
+
+
+def test_map_propagates_a_worker_error():
+    def boom(x):
+        raise ValueError(f"bad {x}")
+
+    with ThreadPoolExecutor(2) as pool:
+        with pytest.raises(ValueError, match="bad"):
+            RunContext(executor=pool).map(boom, [1, 2, 3])
+
+
+def test_every_registered_analysis_declares_the_protocol():
+    assert registry.available() == list(registry.ANALYSES)
+    for name in registry.available():
+        module = registry.load(name)
+        assert module.NAME == name
+        assert module.SUMMARY and "\n" not in module.SUMMARY
+        names = [s.name for s in module.PARAMS]
+        assert len(names) == len(set(names))
+        registry.resolve_params(module)  # the defaults are valid
+
+
+def test_unknown_analysis_suggests_a_close_name():
+    with pytest.raises(UnknownNameError, match="did you mean 'rp-model'"):
+        registry.load("rp-modle")
