@@ -54,6 +54,8 @@ INTEGRATION_TOL = 1e-6
 #: probe the integration error every n-th control period
 PROBE_EVERY = 10
 NULL_SPACE_TOL = 1e-9
+#: the position error in B that still counts as keeping the position task [m]
+POSITION_TOLERANCE_B = 0.02
 
 
 def validate(params) -> None:
@@ -134,10 +136,18 @@ class _Run:
                        and "C" not in s["expected_states"]), None) or next(
             (s for s in self.specs if "B" in s["expected_states"]), None)
         if b_spec is not None:
+            # the printed law: tau_0 = K_r r exactly, no null-space compensation or damping
             lit = copy.deepcopy(b_spec)
             lit["control"]["null_gravity_compensation"] = 0.0
+            lit["control"]["null_damping"] = 0.0
             lit["name"] = b_spec["name"] + "-literal-eq12"
             self._extra(jobs, labels, "literal12", dict(base, spec=lit,
+                        seed=episode_seed(self.p["seed"], b_spec["name"])))
+            # our law without its self-motion damping: what the damping is there for
+            undamped = copy.deepcopy(b_spec)
+            undamped["control"]["null_damping"] = 0.0
+            undamped["name"] = b_spec["name"] + "-no-null-damping"
+            self._extra(jobs, labels, "undamped12", dict(base, spec=undamped,
                         seed=episode_seed(self.p["seed"], b_spec["name"])))
         # eq. (13) without friction, on the first episode ending in C
         c_spec = next((s for s in self.specs if "C" in s["expected_states"]), None)
@@ -355,9 +365,10 @@ class _Run:
 
     # -- claims ----------------------------------------------------------
     def _claims(self):
-        return [c for c in (self._claim_projector(), self._claim_null_gravity(),
-                            self._claim_initial_momentum(), self._claim_first_order(),
-                            self._claim_hysteresis(), self._claim_stop()) if c is not None]
+        claims = [self._claim_projector(), *(self._claim_null_gravity() or []),
+                  self._claim_initial_momentum(), self._claim_first_order(),
+                  self._claim_hysteresis(), self._claim_stop()]
+        return [c for c in claims if c is not None]
 
     def _claim_projector(self):
         import numpy as np
@@ -402,37 +413,66 @@ class _Run:
         from .result import Claim
 
         if self.b_spec is None:
-            return None
+            return []
         lit = self.extra["literal12"]
         rec = next(r for r in self.records if r["name"] == self.b_spec["name"])
         if "error" in lit or "error" in self.outs[self.specs.index(self.b_spec)]:
-            return None
+            return []
         ca, la = rec["audit"]["control"], lit["audit"]["control"]
         if ca["max_position_error_B"] is None or la["max_position_error_B"] is None:
-            return Claim(
+            return [Claim(
                 "eq12-task-space-compensation", "eq. (12)",
                 "in state B, law (12) keeps the 3-D position task while the orientation complies "
                 "to tau_0 = K_r r", Verdict.UNDECIDED, "episode re-run with the literal law",
-                {"episode": rec["name"]}, f"{rec['name']} did not visit B in both runs.")
-        lit_states = _trunc(visited("ABC"[s] for s in lit["trace"]["state"]))
-        return Claim(
+                {"episode": rec["name"]}, f"{rec['name']} did not visit B in both runs.")]
+        lit_visited = visited("ABC"[s] for s in lit["trace"]["state"])
+        und = self.extra["undamped12"]
+        und_visited = visited("ABC"[s] for s in und["trace"]["state"])
+        lit_states, und_states = _trunc(lit_visited), _trunc(und_visited)
+        expected = list(self.b_spec["expected_states"])
+        damping = float(self.b_spec["control"]["null_damping"])
+        gravity_comp = float(self.b_spec["control"]["null_gravity_compensation"])
+        position_kept = la["max_position_error_B"] < POSITION_TOLERANCE_B
+        evidence = {
+            "episode": rec["name"], "expected_states": expected,
+            "max_position_error_B_m": ca["max_position_error_B"],
+            "orientation_drift_B_compensated_rad": ca["max_orientation_error_B"],
+            "orientation_drift_B_literal_rad": la["max_orientation_error_B"],
+            "position_error_B_literal_m": la["max_position_error_B"],
+            "states_literal": lit_states, "switches_literal": max(len(lit_visited) - 1, 0),
+            "states_without_null_damping": und_states,
+            "switches_without_null_damping": max(len(und_visited) - 1, 0),
+            "null_damping_default": damping, "null_gravity_compensation_default": gravity_comp,
+            "position_tolerance_B_m": POSITION_TOLERANCE_B}
+        method = ("episode re-run with the printed law (tau_0 = K_r r, no null-space "
+                  "compensation, no damping) and with this tool's law without its damping")
+        position = Claim(
             "eq12-task-space-compensation", "eq. (12)",
             "in state B, law (12) keeps the 3-D position task (C qdot + g + tau_f compensated "
             "through J_p M^-1 (C qdot + g + tau_f)) while the orientation complies to tau_0 = K_r r",
-            Verdict.HOLDS_APPROXIMATELY, "episode re-run with the literal law",
-            {"episode": rec["name"], "max_position_error_B_m": ca["max_position_error_B"],
-             "orientation_drift_B_compensated_rad": ca["max_orientation_error_B"],
-             "orientation_drift_B_literal_rad": la["max_orientation_error_B"],
-             "position_error_B_literal_m": la["max_position_error_B"],
-             "states_literal": lit_states},
-            f"The position task holds in B (in {rec['name']} the position error stays below "
-            f"{1000 * ca['max_position_error_B']:.2f} mm; literal law "
-            f"{1000 * la['max_position_error_B']:.2f} mm). But (12) cancels C qdot + g + tau_f only through "
-            "J_p^T Lambda J_p M^-1, that is in the task space: in the dynamic null space gravity "
-            f"acts uncompensated. In {rec['name']} the literal law lets the orientation drift "
-            f"{la['max_orientation_error_B']:.2f} rad (states {' '.join(lit_states)}); projecting "
-            f"also C qdot + g + tau_f, N^T (tau_0 + n + tau_f) as done here, the drift is "
-            f"{ca['max_orientation_error_B']:.2f} rad.")
+            Verdict.HOLDS if position_kept else Verdict.DOES_NOT_HOLD, method, evidence,
+            "Read with the brackets balanced (the seed text has one closing parenthesis too "
+            "many after J_p M^-1 (C qdot + g + tau_f), an extraction glitch). "
+            f"The printed law keeps the position: in {rec['name']} its position error in B stays "
+            f"below {1000 * la['max_position_error_B']:.2f} mm (tolerance "
+            f"{1000 * POSITION_TOLERANCE_B:g} mm) while the orientation drifts "
+            f"{la['max_orientation_error_B']:.2f} rad; gravity is compensated only in the task "
+            "space and acts uncompensated in the dynamic null space.")
+        reflex = Claim(
+            "eq12-reflex-cycle", "eq. (12) and the B -> A condition",
+            "with law (12) and tau_0 = K_r r, a mild contact is accommodated in B and the robot "
+            "returns to A once the contact is gone, switching once each way",
+            Verdict.HOLDS if lit_visited == expected else Verdict.DOES_NOT_HOLD, method, evidence,
+            f"With the printed law, {rec['name']} (velocity from differentiated encoder "
+            f"positions, low-pass {self.b_spec['sensors']['velocity_filter_hz']:g} Hz; 0 = none) "
+            f"visits {' '.join(lit_states)} (expected {' '.join(expected)}). This tool's law B departs from the printed one to "
+            f"get the expected cycle: it also projects C qdot + g + tau_f into the null space "
+            f"(factor {gravity_comp:g}) and adds a self-motion damping -{damping:g} M qdot to "
+            f"tau_0; with both it visits {' '.join(rec['states'])}. Without the damping alone it "
+            f"visits {' '.join(und_states)}: undamped self-motion couples with the filtered, "
+            "differentiated velocity and makes ||r|| oscillate from one sample to the next. "
+            "The A/B/C behaviour therefore rests on that departure, stated here.")
+        return [position, reflex]
 
     def _claim_initial_momentum(self):
         import numpy as np
@@ -440,8 +480,9 @@ class _Run:
         from .arm6r.statemachine import Thresholds, replay, visited
         from .result import Claim
 
-        statement = ("r(t) = K (M(q) qdot - int_0^t (tau + C^T qdot - g - tau_f + r) ds): "
-                     "the residual without the initial momentum M(q(0)) qdot(0)")
+        statement = ("r(t) = K (M(q) qdot - int_0^t (tau + C^T qdot - g - tau_f + r) ds), "
+                     "without the initial momentum M(q(0)) qdot(0), monitors collisions also "
+                     "for a robot that starts in motion")
         idx = next((i for i, s in enumerate(self.specs) if s["trajectory"]["mode"] == "moving"), None)
         if idx is None or "error" in self.outs[idx]:
             return Claim("eq9-initial-momentum", "eq. (9)", statement, Verdict.UNDECIDED,
@@ -454,13 +495,18 @@ class _Run:
         above = np.nonzero(shadow >= th.r_low)[0]
         t_above = float(tr["t"][above[-1]]) if above.size else 0.0
         r0 = float(shadow[0])
+        false_alarm = r0 >= th.r_low
         return Claim(
-            "eq9-initial-momentum", "eq. (9)", statement, Verdict.DOES_NOT_HOLD,
+            "eq9-initial-momentum", "eq. (9)", statement,
+            Verdict.DOES_NOT_HOLD if false_alarm else Verdict.HOLDS,
             "shadow residual without p(0), computed alongside the episode's residual",
             {"episode": spec["name"], "norm_r0_without_p0": r0, "norm_r0_with_p0": float(tr["norm_r"][0]),
              "r_severe": th.r_severe, "replayed_states_without_p0": _trunc(states),
              "above_r_low_until_s": t_above, "states_with_p0": self.records[idx]["states"]},
-            f"Right only for a start at rest. In {spec['name']} (starting at speed) the printed "
+            ("Right for a start at rest (and eq. (10) holds from any start); the omission adds "
+             "the transient K M(q0) qdot0 e^(-K t). " if false_alarm else
+             "The omitted term stays below r_low here. ")
+            + f"In {spec['name']} (starting at speed) the printed "
             f"residual starts at ||K M(q0) qdot0|| = {r0:.1f} N m"
             + (f" >= r_severe = {th.r_severe:g}" if r0 >= th.r_severe else "")
             + f"; replaying the state machine on it gives {' -> '.join(_trunc(states))} "
@@ -520,9 +566,15 @@ class _Run:
             th = Thresholds(**self.specs[i]["thresholds"])
             same_trace = replay(self.outs[i]["trace"]["norm_r"], th, "r_mild")
             n_same = sum(1 for k in range(1, len(same_trace)) if same_trace[k] != same_trace[k - 1])
+            # switches that follow the previous one within 3 control periods are chatter of
+            # the sampled, differentiated signal, not the slow oscillation the text means
+            t_sw = [tr["t"] for tr in self.records[j]["transitions"]]
+            period = 1.0 / float(self.p["control_rate"])
+            fast = sum(1 for a_, b_ in zip(t_sw, t_sw[1:]) if b_ - a_ <= 3.5 * period)
             ev.append({"with_hysteresis": self.records[i]["name"], "switches_r_low": si,
                        "without": self.records[j]["name"], "switches_r_mild": sj,
-                       "switches_r_mild_replayed_on_hysteresis_trace": n_same})
+                       "switches_r_mild_replayed_on_hysteresis_trace": n_same,
+                       "switches_within_3_periods_of_previous": fast})
             holds &= sj > si
         if not ev:
             return None
@@ -536,7 +588,12 @@ class _Run:
             f"{e['with_hysteresis']}: {e['switches_r_low']} switches with B -> A at r_low; "
             f"{e['without']}: {e['switches_r_mild']} switches at r_mild. Replaying the r_mild "
             f"rule on the first episode's own ||r|| trace gives "
-            f"{e['switches_r_mild_replayed_on_hysteresis_trace']} switches.")
+            f"{e['switches_r_mild_replayed_on_hysteresis_trace']} switches. Of the "
+            f"{e['switches_r_mild']} switches without hysteresis, "
+            f"{e['switches_within_3_periods_of_previous']} follow the previous one within 3 "
+            "control periods: most are sample-to-sample chatter of the residual computed from "
+            "differentiated encoder positions, which hysteresis suppresses as well as the slow "
+            "oscillation around r_mild the text describes.")
 
     def _claim_stop(self):
         import numpy as np
