@@ -431,18 +431,20 @@ def exam_claims(dyn) -> list[Claim]:
                       "the height q2 sin q1 of link 2's centre of mass.",
         fails_finding="Does not hold: the derived potential energy differs."))
 
-    # The printed underbrace labels the factor (g0 sin alpha) with "q2 sin q1".
+    # The seed text shows an underbrace labelling (g0 sin alpha) with "q2 sin q1", the factor
+    # that follows it: most likely the PDF-to-text extraction misplaced the label. A label is
+    # no mathematical statement, so the verdict stays undecided; the product is claim U2.
     label = _difference(g0 * sa, q2 * s1)[0]
     claims.append(Claim(
         "eq-4-underbrace", "underbrace before eq. (4)",
         "the factor (g0 sin alpha) is labelled, by an underbrace, as q2 sin q1",
-        Verdict.HOLDS if label == 0 else Verdict.DOES_NOT_HOLD,
+        Verdict.HOLDS if label == 0 else Verdict.UNDECIDED,
         method="symbolic: labelled factor minus label",
         evidence={"labelled": g0 * sa, "label": q2 * s1, "difference": label},
-        finding=("Does not hold as printed: g0 sin(alpha) (an acceleration, m/s^2) is not "
-                 "q2 sin q1 (a coordinate, m). The label is misplaced: q2 sin q1 is the "
-                 "factor that follows, the height of link 2's centre of mass; the product "
-                 "U2 = m2 g0 sin(alpha) q2 sin q1 is right (claim U2).")
+        finding=("Undecided: most likely a text-extraction artefact. Read literally the label "
+                 "is wrong (g0 sin(alpha), an acceleration, is not q2 sin q1, a length), but "
+                 "q2 sin q1 is the factor that follows the brace, the height of link 2's centre "
+                 "of mass, and the product U2 = m2 g0 sin(alpha) q2 sin q1 is right (claim U2).")
         if label != 0 else "Holds."))
 
     exam_g = m2 * g0 * sa * sp.Matrix([q2 * c1, s1])
@@ -601,6 +603,7 @@ def narrative(result: Result, p) -> list[Section]:
     worst = max(cross["worst_relative_residual"].values())
     holding = [c.id for c in result.claims if c.verdict is Verdict.HOLDS]
     failing = [c.id for c in result.claims if c.verdict is Verdict.DOES_NOT_HOLD]
+    undecided = [c.id for c in result.claims if c.verdict is Verdict.UNDECIDED]
     return [
         Section("derivation", "Derivation", [
             "The model is derived by Lagrange from the kinematics: the position of link "
@@ -622,10 +625,11 @@ def narrative(result: Result, p) -> list[Section]:
             f"(tolerance {energy['rtol']:g})."]),
         Section("findings", "Findings on the official solution", [
             f"Hold: {', '.join(holding) or 'none'}. "
-            f"Do not hold: {', '.join(failing) or 'none'}.",
+            f"Do not hold: {', '.join(failing) or 'none'}."
+            + (f" Undecided: {', '.join(undecided)}." if undecided else ""),
             "Eq. (8) and the statement that the squared norm depends only on q2 are made "
             "for alpha = 0 and hold there; on a tilted plane gravity adds q1-dependent "
             "terms. The minimiser q2 = -d_c2 needs tau != 0.",
             *[f"{c.id} ({c.source}): {c.finding}" for c in result.claims
-              if c.verdict is Verdict.DOES_NOT_HOLD]]),
+              if c.verdict in (Verdict.DOES_NOT_HOLD, Verdict.UNDECIDED)]]),
     ]

@@ -141,7 +141,9 @@ def test_claim_verdicts(result):
     for id in ("T", "eq-3", "c", "U2", "eq-4", "eq-5", "eq-6", "eq-7", "eq-8",
                "eq-8-addends", "eq-8-q2-only", "q2-min"):
         assert verdicts[id] is Verdict.HOLDS, id
-    assert verdicts["eq-4-underbrace"] is Verdict.DOES_NOT_HOLD
+    # read literally the label is wrong (g0 sin(alpha) is not q2 sin q1), but it is most
+    # likely an extraction artefact of the seed text: the tool must not call it settled
+    assert verdicts["eq-4-underbrace"] is Verdict.UNDECIDED
     for c in result.claims:
         assert c.finding and c.method and c.source
 
