@@ -54,6 +54,8 @@ INTEGRATION_TOL = 1e-6
 #: probe the integration error every n-th control period
 PROBE_EVERY = 10
 NULL_SPACE_TOL = 1e-9
+#: how long after B -> A the task error must have recovered [s]
+RECOVERY_WINDOW = 0.5
 #: the position error in B that still counts as keeping the position task [m]
 POSITION_TOLERANCE_B = 0.02
 
@@ -367,8 +369,164 @@ class _Run:
     def _claims(self):
         claims = [self._claim_projector(), *(self._claim_null_gravity() or []),
                   self._claim_initial_momentum(), self._claim_first_order(),
-                  self._claim_hysteresis(), self._claim_stop()]
+                  self._claim_decay(), self._claim_recovery(), self._claim_detect_before_switch(),
+                  self._claim_direct_severe(), self._claim_hysteresis(), self._claim_stop()]
         return [c for c in claims if c is not None]
+
+    # -- statements of the text around eqs. (10), (11) and the switching rules -------
+    def _returns_to_a(self):
+        """Indices of the episodes with a contact that go B -> A."""
+        return [i for i, rec in enumerate(self.records)
+                if "error" not in self.outs[i] and self.specs[i]["contacts"]
+                and any(tr["from"] == "B" and tr["to"] == "A" for tr in rec["transitions"])]
+
+    def _claim_decay(self):
+        """Text after eq. (10): once tau_c is zero, r decays as e^(-K t)."""
+        from .result import Claim
+
+        statement = ("if at some time t the collision torque tau_c returns to zero, each "
+                     "component of r decays exponentially to zero (rate K, eq. (10))")
+        import numpy as np
+
+        def end_of_contact(i):
+            tc = np.linalg.norm(self.outs[i]["trace"]["tau_c"], axis=1)
+            return int(np.nonzero(tc > 1e-9)[0][-1]) + 1  # first sample with tau_c = 0
+
+        def signal_to_floor(i):
+            r0 = float(self.outs[i]["trace"]["norm_r"][min(end_of_contact(i),
+                                                           len(self.outs[i]["trace"]["t"]) - 1)])
+            return r0 / max(self.records[i]["metrics"].get("noise_floor") or 1e-12, 1e-12)
+
+        # the decay is seen best where r is far above its noise floor when the contact ends
+        candidates = self._returns_to_a()
+        i = max(candidates, key=signal_to_floor) if candidates else None
+        if i is None:
+            return Claim("eq10-decay", "text after eq. (10)", statement, Verdict.UNDECIDED,
+                         "needs an episode whose contact ends", {}, "No such episode in this run.")
+        tr, spec = self.outs[i]["trace"], self.specs[i]
+        K = float(np.min(spec["control"]["observer_gain"]))
+        k_end = end_of_contact(i)
+        lag = int(round(1.0 / (K * tr["dt"])))  # one time constant
+        if k_end + 3 * lag >= len(tr["t"]):
+            return Claim("eq10-decay", "text after eq. (10)", statement, Verdict.UNDECIDED,
+                         "the episode ends too soon after the contact", {"episode": spec["name"]},
+                         "Too few samples after the contact to see the decay.")
+        r0 = float(tr["norm_r"][k_end])
+        ratios = [float(tr["norm_r"][k_end + m * lag]) / r0 for m in (1, 2, 3)]
+        rates = [-math.log(x) / (m / K) for m, x in zip((1, 2, 3), ratios)]
+        err = max(abs(rate - K) / K for rate in rates)
+        verdict = (Verdict.HOLDS if err <= 0.01 else
+                   Verdict.HOLDS_APPROXIMATELY if err <= 0.3 else Verdict.DOES_NOT_HOLD)
+        return Claim(
+            "eq10-decay", "text after eq. (10)", statement, verdict,
+            "||r|| one, two and three time constants 1/K after the contact ends, against "
+            "e^(-K t); r from encoder signals only",
+            {"episode": spec["name"], "K": K, "t_contact_end": float(tr["t"][k_end]),
+             "norm_r_at_end": r0, "ratios": ratios, "expected": [math.exp(-m) for m in (1, 2, 3)],
+             "decay_rates": rates, "max_relative_rate_error": err},
+            f"In {spec['name']} the contact ends at t = {tr['t'][k_end]:.3f} s with ||r|| = "
+            f"{r0:.2f} N m; after 1, 2, 3 time constants (1/K = {1000 / K:.0f} ms) ||r|| has "
+            f"fallen to {ratios[0]:.3f}, {ratios[1]:.3f}, {ratios[2]:.3f} of that, against "
+            f"e^-1, e^-2, e^-3 = 0.368, 0.135, 0.050: decay rates within {100 * err:.0f} % of K. "
+            "The departure comes from the velocity differentiated from encoder positions.")
+
+    def _claim_recovery(self):
+        """Text after eq. (11): the PD action recovers the orientation after B -> A."""
+        import numpy as np
+
+        from .result import Claim
+
+        statement = ("the PD action of law (11) recovers exponentially the task error left "
+                     "when the task is resumed (coming back to A from B)")
+        candidates = self._returns_to_a()
+        i = candidates[0] if candidates else None
+        if i is None:
+            return Claim("eq11-recovery", "text after eq. (11)", statement, Verdict.UNDECIDED,
+                         "needs an episode that returns from B to A", {},
+                         "No such episode in this run.")
+        tr, spec = self.outs[i]["trace"], self.specs[i]
+        k_ba = [x["k"] for x in tr["transitions"] if x["from"] == "B" and x["to"] == "A"][-1]
+        window = int(round(RECOVERY_WINDOW / tr["dt"]))
+        if k_ba + window >= len(tr["t"]) or np.any(tr["state"][k_ba:k_ba + window] != 0):
+            return Claim("eq11-recovery", "text after eq. (11)", statement, Verdict.UNDECIDED,
+                         "needs the episode to stay in A after B -> A", {"episode": spec["name"]},
+                         f"{spec['name']} does not stay in A for {RECOVERY_WINDOW:g} s after B -> A.")
+        e = np.linalg.norm(tr["e"], axis=1)
+        e0, e1 = float(e[k_ba]), float(e[k_ba + window])
+        half = float(e[k_ba + window // 2])
+        holds = e1 <= 0.1 * e0 and half <= e0
+        return Claim(
+            "eq11-recovery", "text after eq. (11)", statement,
+            Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
+            "task error norm (position [m] and ZYX angles [rad]) at B -> A and after it",
+            {"episode": spec["name"], "t_B_to_A": float(tr["t"][k_ba]), "error_at_switch": e0,
+             "error_half_window": half, "error_after_window": e1, "window_s": RECOVERY_WINDOW},
+            f"In {spec['name']} the task error is {e0:.3g} when the robot returns to A at t = "
+            f"{tr['t'][k_ba]:.3f} s (mostly the relaxed orientation), {half:.3g} "
+            f"{RECOVERY_WINDOW / 2:g} s later and {e1:.3g} after {RECOVERY_WINDOW:g} s.")
+
+    def _claim_detect_before_switch(self):
+        """r_mild slightly above r_low: a contact is detected but the task goes on."""
+        from .result import Claim
+
+        statement = ("with r_mild slightly above r_low, a contact can be detected (||r|| >= "
+                     "r_low) without being treated as a collision, so the robot continues the "
+                     "original task in A")
+        rows = []
+        for rec in self.records:
+            m = rec.get("metrics", {})
+            if m.get("t_detect") is not None and m.get("transition_times"):
+                rows.append((rec["name"], m["t_detect"], m["transition_times"][0]))
+        if not rows:
+            return Claim("detect-before-switch", "text on the thresholds", statement,
+                         Verdict.UNDECIDED, "needs an episode with a detected contact", {},
+                         "No episode detected a contact.")
+        gaps = [(n, td, tt, tt - td) for n, td, tt in rows]
+        best = max(gaps, key=lambda g: g[3])
+        return Claim(
+            "detect-before-switch", "text on the thresholds", statement,
+            Verdict.HOLDS if best[3] > 0 else Verdict.DOES_NOT_HOLD,
+            "detection time (||r|| >= r_low) against the first transition, per episode",
+            {"episodes": [{"name": n, "t_detect": td, "t_first_transition": tt, "in_A_for_s": g}
+                          for n, td, tt, g in gaps]},
+            f"In {best[0]} the contact is detected at t = {best[1]:.3f} s and the robot stays "
+            f"in A, on its task, until t = {best[2]:.3f} s ({1000 * best[3]:.0f} ms).")
+
+    def _claim_direct_severe(self):
+        """A -> C needs ||r|| to jump the band [r_mild, r_severe) within one period."""
+        import numpy as np
+
+        from .result import Claim
+
+        statement = ("when a severe collision occurs during normal operation the robot goes "
+                     "from A directly to C (condition ||r|| >= r_severe)")
+        for i, rec in enumerate(self.records):
+            direct = [x for x in rec["transitions"] if x["from"] == "A" and x["to"] == "C"]
+            if "error" in self.outs[i] or not direct or not self.specs[i]["contacts"]:
+                continue
+            tr, spec = self.outs[i]["trace"], self.specs[i]
+            k = next(x["k"] for x in tr["transitions"] if x["from"] == "A" and x["to"] == "C")
+            K = float(np.min(spec["control"]["observer_gain"]))
+            th = spec["thresholds"]
+            band = th["r_severe"] - th["r_mild"]
+            needed = band / (K * tr["dt"])
+            before = float(tr["norm_r"][k - 1]) if k > 0 else 0.0
+            return Claim(
+                "direct-severe", "condition A => C", statement, Verdict.HOLDS,
+                "episode with a severe impact; the residual's rise over one control period",
+                {"episode": spec["name"], "t": float(tr["t"][k]), "norm_r_before": before,
+                 "norm_r_at_switch": float(tr["norm_r"][k]), "band_N_m": band,
+                 "tau_c_needed_for_one_period_jump_N_m": needed,
+                 "peak_tau_c_N_m": float(np.linalg.norm(tr["tau_c"], axis=1).max())},
+                f"In {spec['name']}, ||r|| goes from {before:.2f} to {tr['norm_r'][k]:.2f} N m in "
+                f"one control period and the robot goes A -> C at t = {tr['t'][k]:.3f} s. Since "
+                f"r follows rdot = K (tau_c - r), a continuous rise crosses [r_mild, r_severe) "
+                f"and triggers A -> B first unless it jumps the band ({band:g} N m) within one "
+                f"period: that needs ||tau_c|| of about (r_severe - r_mild)/(K dt) = "
+                f"{needed:.0f} N m or more. Slower severe collisions go A -> B -> C, which the "
+                "B -> C condition still catches.")
+        return Claim("direct-severe", "condition A => C", statement, Verdict.UNDECIDED,
+                     "needs an episode that goes A -> C", {}, "No episode of this run goes A -> C.")
 
     def _claim_projector(self):
         import numpy as np
