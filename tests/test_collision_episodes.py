@@ -185,3 +185,44 @@ def test_import_is_cheap():
             "print(sorted(m for m in ('numpy', 'pinocchio', 'matplotlib', 'sympy') if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_claims_on_the_text_around_the_switching_rules(suite):
+    """Expected values from the episode files and the exam's eq. (10), not the code."""
+    import math
+
+    import yaml
+
+    from analyses.arm6r.episodes import BUILTIN_DIR
+
+    res, _ = suite
+    severe = yaml.safe_load((BUILTIN_DIR / "severe-ee-impact.yaml").read_text())
+    th = severe["thresholds"]
+    direct = res.claim("direct-severe")
+    assert direct.verdict is Verdict.HOLDS and direct.evidence["episode"] == "severe-ee-impact"
+    # (r_severe - r_mild) / (K dt) with K = 50 /s (the default observer gain) at 1 kHz
+    assert direct.evidence["tau_c_needed_for_one_period_jump_N_m"] == pytest.approx(
+        (th["r_severe"] - th["r_mild"]) / (50.0 * 1e-3))
+    assert direct.evidence["norm_r_before"] < th["r_mild"] <= th["r_severe"] <= \
+        direct.evidence["norm_r_at_switch"]
+
+    decay = res.claim("eq10-decay")
+    assert decay.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    for m, ratio in zip((1, 2, 3), decay.evidence["ratios"]):
+        assert ratio == pytest.approx(math.exp(-m), rel=0.8)  # eq. (10): e^(-K t)
+    assert decay.evidence["ratios"][0] > decay.evidence["ratios"][1] > decay.evidence["ratios"][2]
+
+    rec = res.claim("eq11-recovery")
+    assert rec.verdict is Verdict.HOLDS
+    assert rec.evidence["error_after_window"] < 0.1 * rec.evidence["error_at_switch"]
+
+    det = res.claim("detect-before-switch")
+    assert det.verdict is Verdict.HOLDS
+    assert any(e["t_detect"] < e["t_first_transition"] for e in det.evidence["episodes"])
+
+    # the printed law (12) keeps the position but not the A-B-A cycle in this set-up
+    assert res.claim("eq12-task-space-compensation").verdict is Verdict.HOLDS
+    cycle = res.claim("eq12-reflex-cycle")
+    assert cycle.evidence["null_damping_default"] > 0
+    assert (cycle.verdict is Verdict.HOLDS) == (
+        cycle.evidence["states_literal"] == cycle.evidence["expected_states"])
