@@ -685,6 +685,39 @@ class _Study:
             f"Holds: the upper root is always positive, and as I1 -> 0 it tends to "
             f"{lim_over:.4f} L2 for the uniform rod (in general to -d_c2 + sqrt(d_c2^2 + "
             "I2/m2), below L2 unless I2 > m2 L2 (L2 + 2 d_c2))."))
+        # the two printed lines of dh/dq2 for the rod, typed from the exam's text
+        from .symbols import q2
+
+        D = I1 + m2 * (L2**2 / 12 + q2**2)
+        u = (q2 + L2 / 2) / D
+        exam_line1 = 2 * u * (D - 2 * m2 * q2 * (q2 + L2 / 2)) / D**2
+        exam_line2 = (q2 + L2 / 2) * (m2 * q2**2 + m2 * L2 * q2 - (I1 + m2 * L2**2 / 12)) / D**3
+        true_dh = sp.diff(g.h_rod, q2)
+        line1_ok = sp.simplify(exam_line1 - true_dh) == 0
+        factor = sp.simplify(exam_line2 / true_dh)
+        out.append(Claim(
+            "dh-printed", "derivative of h after eq. (8)",
+            "dh/dq2 = 2 (q2 + L2/2)/D * (D - 2 m2 q2 (q2 + L2/2))/D^2 = 0  <=>  (q2 + L2/2) "
+            "(m2 q2^2 + m2 L2 q2 - (I1 + m2 L2^2/12)) / D^3 = 0, D = I1 + m2 (L2^2/12 + q2^2)",
+            Verdict.HOLDS if line1_ok and factor.is_number and factor != 0
+            else Verdict.DOES_NOT_HOLD,
+            "symbolic: both printed lines against the derivative of h for the rod",
+            {"line1_minus_dh": str(sp.simplify(exam_line1 - true_dh)),
+             "line2_over_dh": str(factor)},
+            f"Holds as a condition: the first line is dh/dq2 exactly; the second is "
+            f"{factor} times dh/dq2 (not dh/dq2 itself), which has the same zeros, so the "
+            "'<=> ... = 0' is right while the expression alone is not the derivative."))
+
+        out.append(Claim(
+            "H-max", "text after eq. (8)",
+            "H = Fmax^2/m2^2 + max over q2 in [-L2, L2] of (q2 + d_c2)^2/(I1 + I2 + m2 q2^2)^2 "
+            "Tmax^2 is the largest ||pdd0||^2 under the input bounds",
+            backed(Verdict.HOLDS, "H-vs-brute-force"),
+            "numeric: brute-force grid over q2, q1 and the input bounds (check H-vs-brute-force)",
+            {"H": str(g.H)},
+            "Holds: the two addends are driven by separate inputs, each squared term is largest "
+            "at its bound, and the grid over q1, q2, tau and F never exceeds H."))
+
         for c in out:
             if c.verdict is Verdict.UNDECIDED and not c.finding.startswith("Undecided"):
                 c.finding = ("Undecided: a check this verdict rests on failed, so the "

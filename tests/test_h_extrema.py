@@ -273,3 +273,18 @@ def test_dc2_validation_property(ell, frac):
     else:
         with pytest.raises(ParamError, match="d_c2"):
             resolve(H.PARAMS, options=options, validate=H.validate)
+
+
+def test_printed_derivative_lines(exam_result):
+    """The exam's second line of dh/dq2 is -1/2 times the derivative: same zeros."""
+    import sympy as sp
+
+    q, i1, m, ell = sp.symbols("q2 I1 m2 L2", positive=True)
+    h = ((q + ell / 2) / (i1 + m * (ell**2 / 12 + q**2))) ** 2  # the exam's rod form of h
+    line2 = ((q + ell / 2) * (m * q**2 + m * ell * q - (i1 + m * ell**2 / 12))
+             / (i1 + m * (ell**2 / 12 + q**2)) ** 3)
+    ratio = sp.simplify(line2 / sp.diff(h, q))
+    claim = exam_result.claim("dh-printed")
+    assert claim.verdict is Verdict.HOLDS
+    assert sp.Rational(claim.evidence["line2_over_dh"]) == ratio == sp.Rational(-1, 2)
+    assert exam_result.claim("H-max").verdict is Verdict.HOLDS
