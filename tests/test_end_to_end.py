@@ -98,3 +98,28 @@ def test_bad_robot_file_is_one_line_even_from_native_code(tmp_path, content):
 def test_robot_option_refused_where_it_does_not_apply(tmp_path):
     proc = robocheck("run", "rp-model", "--robot", "x.urdf", "--out", str(tmp_path / "o"))
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1 and "--robot" in proc.stderr
+
+
+@pytest.mark.parametrize("analysis, assignment, fragment", [
+    ("rp-model", "m2=0", "parameter m2"),
+    ("rp-model", "L2=-1", "parameter L2"),
+    ("rp-model", "alpha=pi", "parameter alpha"),
+    ("rp-model", "d_c2=0.6", "parameter d_c2"),
+    ("rp-model", "I1=heavy", "parameter I1"),
+    ("h-extrema", "ratios=", "parameter ratios"),
+    ("h-extrema", "ratios=10,-1", "parameter ratios"),
+    ("h-extrema", "m2=-2", "parameter m2"),
+    ("h-extrema", "d_c2=1", "parameter d_c2"),
+    ("collision-episodes", "control_rate=0", "parameter control_rate"),
+    ("collision-episodes", "episodes=/nonexistent.yaml", "no such file"),
+])
+def test_physically_impossible_parameters_are_refused(tmp_path, analysis, assignment, fragment):
+    from click.testing import CliRunner
+
+    from cli.main import cli
+
+    out = tmp_path / "o"
+    result = CliRunner().invoke(cli, ["run", analysis, "-p", assignment, "--out", str(out)])
+    assert result.exit_code == 2, result.output
+    assert len(result.stderr.strip().splitlines()) == 1 and fragment in result.stderr
+    assert not out.exists()
