@@ -419,6 +419,38 @@ def parse_assignments(items) -> dict[str, str]:
     return out
 
 
+def read_yaml(path: str | Path, kind: str, where: str | None = None):
+    """Read a YAML file safely: ``(data, root node)``.
+
+    ``kind`` names the file in messages ("config file", "episode file");
+    ``where`` is how to show the path (default: as given).  Every problem --
+    missing, unreadable, not UTF-8, over 1 MB, malformed -- raises
+    :class:`InputError` with one line naming the file (and line).  Only the
+    safe loader is used: no Python tags, no code.
+    """
+    import yaml
+
+    path = Path(path)
+    where = where or str(path)
+    try:
+        text_ = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError(f"{where}: {kind} not found") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise InputError(f"{where}: cannot read {kind} ({exc.__class__.__name__})") from None
+    if len(text_) > 1_000_000:
+        raise InputError(f"{where}: {kind} larger than 1 MB")
+    try:
+        node = yaml.compose(text_, Loader=yaml.SafeLoader)
+        data = yaml.safe_load(text_)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        line = f":{mark.line + 1}" if mark is not None else ""
+        problem = getattr(exc, "problem", None) or "invalid YAML"
+        raise InputError(f"{where}{line}: malformed YAML: {problem}") from None
+    return data, node
+
+
 def load_config(path: str | Path) -> tuple[dict[str, Any], dict[str, str]]:
     """Read a YAML mapping of parameter values.
 
@@ -427,23 +459,7 @@ def load_config(path: str | Path) -> tuple[dict[str, Any], dict[str, str]]:
     """
     import yaml
 
-    path = Path(path)
-    try:
-        text_ = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{path}: config file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path}: cannot read config file ({exc.__class__.__name__})") from None
-    if len(text_) > 1_000_000:
-        raise InputError(f"{path}: config file larger than 1 MB")
-    try:
-        node = yaml.compose(text_, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text_)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise InputError(f"{path}{line}: malformed YAML: {problem}") from None
+    data, node = read_yaml(path, "config file")
     if data is None:
         return {}, {}
     if not isinstance(data, dict) or not isinstance(node, yaml.MappingNode):

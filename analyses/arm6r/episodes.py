@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..params import to_real
+from ..params import read_yaml, to_real
 from .contact import PROFILES
 from .friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS
 from .robot import HOME, display_path
@@ -88,25 +88,9 @@ def builtin_paths() -> list[Path]:
 
 def load_episode(path: str | Path) -> dict:
     """Read and validate one episode file; see the module docstring."""
-    import yaml
-
     p = Path(path)
     where = display_path(p)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{where}: episode file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{where}: cannot read episode file ({type(exc).__name__})") from None
-    if len(text) > 1_000_000:
-        raise InputError(f"{where}: episode file larger than 1 MB")
-    try:
-        data = yaml.safe_load(text)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise InputError(f"{where}{line}: malformed YAML: {problem}") from None
+    data, _ = read_yaml(p, "episode file", where)
     spec = parse_episode(data, where)
     spec["source"] = where
     return spec
