@@ -1,7 +1,9 @@
 """Speed of the collision-episodes simulation (``make bench``).
 
 * one episode on one core: control steps per second and the real-time factor
-  at 1 kHz (target: at least 10x faster than real time, aim 25x);
+  at 1 kHz (target: at least 10x faster than real time, aim 25x) -- free
+  motion (law A), a contact A-B-A, and the slowest path: mostly law B under
+  a rippling contact (sub-stepped RK4, a contact Jacobian per stage);
 * the whole analysis (built-in suite, audits, figures, CSV) with one job and
   with one job per core, through a process pool as the CLI hands it in.
 """
@@ -21,6 +23,7 @@ from analyses.registry import RunContext, resolve_params
 _ROBOT = load_robot()
 _FREE = load_episode(BUILTIN_DIR / "free-motion-noise.yaml")
 _CONTACT = load_episode(BUILTIN_DIR / "mild-forearm-contact.yaml")
+_HOVER = load_episode(BUILTIN_DIR / "hover-hysteresis.yaml")
 TARGET_RT = 10.0  # x real time
 
 
@@ -39,6 +42,10 @@ def free_episode():
 
 def contact_episode():
     return _one(_CONTACT)
+
+
+def hover_episode():
+    return _one(_HOVER)
 
 
 def _suite(jobs: int):
@@ -64,6 +71,8 @@ BENCHMARKS = [
     (f"episode {_FREE['name']}, 1 core, 1 kHz", _FREE["duration"] / TARGET_RT, free_episode),
     (f"episode {_CONTACT['name']} (A-B-A), 1 core, 1 kHz", _CONTACT["duration"] / TARGET_RT,
      contact_episode),
+    # no target (yet): the heaviest path, shown so that its speed is tracked
+    (f"episode {_HOVER['name']} (mostly B), 1 core, 1 kHz", None, hover_episode),
     ("collision-episodes suite, 1 job", None, suite_one_job),
     (f"collision-episodes suite, {os.cpu_count()} jobs", None, suite_all_jobs),
 ]

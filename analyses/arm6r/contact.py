@@ -142,8 +142,12 @@ class Contact:
     def torque(self, model, data, t: float, q):
         """``(tau_c, F)``: joint torque ``J_c^T F`` [N m] and the force [N]."""
         J = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)
-        F = self.force_at(t, data.oMf[self.frame_id].translation)
-        return J[:3].T @ F, F
+        # only a spring reads the point's position (``data.oMf[i]`` costs a
+        # copy of the placement); computeFrameJacobian has just updated it
+        x = data.oMf[self.frame_id].translation if self.profile == "spring" else None
+        F = self.force_at(t, x)
+        # F J_p, i.e. J_p^T F, without the transposed-operand dispatch of ``@``
+        return F.dot(J[:3]), F
 
 
 def contact_torque(contacts, model, data, t: float, q):

@@ -48,9 +48,10 @@ def task_error(x_d, x) -> np.ndarray:
     [0.0, 0.0, 0.0, -0.0832, 0.0, 0.0]
     """
     e = x_d - x
-    for i in (3, 4, 5):
-        if not -math.pi < e[i] <= math.pi:
-            e[i] = (e[i] + math.pi) % (2 * math.pi) - math.pi
+    # the test on Python floats: indexing a NumPy array yields slow scalars
+    for i, ei in enumerate(e[3:].tolist(), 3):
+        if not -math.pi < ei <= math.pi:
+            e[i] = (ei + math.pi) % (2 * math.pi) - math.pi
     return e
 
 
@@ -61,7 +62,7 @@ def law_a(M, n, tau_f, J, jdqd, e, edot, xd_ddot, KP, KD) -> np.ndarray:
     ``edot = xdot_d - J qdot``.  Closed loop (exact model, no contact):
     ``xddot = xdd_d + K_D edot + K_P e``.
     """
-    return M @ solve(J, xd_ddot + KD * edot + KP * e - jdqd) + n + tau_f
+    return M.dot(solve(J, xd_ddot + KD * edot + KP * e - jdqd)) + n + tau_f
 
 
 @dataclass
@@ -72,6 +73,7 @@ class LawB:
     tau_null: np.ndarray  # N^T tau_0
     Minv: np.ndarray
     Lambda: np.ndarray
+    JMinv: np.ndarray | None = None  # J_p M^-1, (3, 6)
 
 
 def law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0,
@@ -91,15 +93,17 @@ def law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0,
     same task-space behaviour, a gravity-free self-motion; ``False`` is the
     literal law.
     """
+    # ``ndarray.dot`` rather than ``@`` throughout: the same BLAS products,
+    # with a third of the dispatch cost on these 3x6 and 6x6 operands
     Minv = solve(M, _EYE6)
-    JMinv = Jp @ Minv
-    Lambda = solve(JMinv @ Jp.T, _EYE3)
+    JMinv = Jp.dot(Minv)
+    Lambda = solve(JMinv.dot(Jp.T), _EYE3)
     nf = n + tau_f
-    a = pd_ddot + KDp * epdot + KPp * ep - jpdqd + JMinv @ nf
-    JtL = Jp.T @ Lambda
+    a = pd_ddot + KDp * epdot + KPp * ep - jpdqd + JMinv.dot(nf)
+    JtL = Jp.T.dot(Lambda)
     t0 = tau0 + nf if compensate_null else tau0
-    tau_null = t0 - JtL @ (JMinv @ t0)
-    return LawB(JtL @ a + tau_null, tau_null, Minv, Lambda)
+    tau_null = t0 - JtL.dot(JMinv.dot(t0))
+    return LawB(JtL.dot(a) + tau_null, tau_null, Minv, Lambda, JMinv)
 
 
 def law_c(g, r, Kr, qdot, damping, M) -> np.ndarray:
@@ -110,7 +114,7 @@ def law_c(g, r, Kr, qdot, damping, M) -> np.ndarray:
     sampled loop of a light wrist joint.
     """
     if damping:
-        return g + Kr * r - damping * (M @ qdot)
+        return g + Kr * r - damping * M.dot(qdot)
     return g + Kr * r
 
 

@@ -32,6 +32,7 @@ Examples
 from __future__ import annotations
 
 import numpy as np
+from scipy.linalg.blas import daxpy
 
 
 class ResidualObserver:
@@ -59,6 +60,7 @@ class ResidualObserver:
         self.include_initial_momentum = include_initial_momentum
         self._den = 1.0 + self.K * (self.dt / 2)
         self._Kd = self.K / self._den
+        self._n = len(self.K)
 
     def start(self, p0, beta0) -> np.ndarray:
         """Initialise at ``t = 0`` with the momentum ``p0`` and ``beta0``; returns ``r_0``."""
@@ -72,9 +74,13 @@ class ResidualObserver:
         """Advance one period: momentum ``p``, ``beta`` at ``t_k``, torque held over ``[t_{k-1}, t_k)``."""
         dt = self.dt
         if self.method == "trapezoidal":
-            S = self.S + dt * tau_prev + (dt / 2) * (self.beta + beta + self.r)
+            # S + dt tau_prev + dt/2 (beta_prev + beta + r_prev), then S + dt/2 r;
+            # each ``y + c x`` one BLAS daxpy (it overwrites y: the copy), as
+            # this runs every control period and NumPy costs ~0.3 us per op
+            n = self._n
+            S = daxpy(self.beta + beta + self.r, daxpy(tau_prev, self.S.copy(), n, dt), n, dt / 2)
             r = self._Kd * (p - self.p0 - S)
-            self.S = S + (dt / 2) * r
+            self.S = daxpy(r, S, n, dt / 2)
         else:
             self.S = self.S + dt * (tau_prev + self.beta + self.r)
             r = self.K * (p - self.p0 - self.S)

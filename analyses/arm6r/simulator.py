@@ -29,12 +29,13 @@ import math
 
 import numpy as np
 import pinocchio as pin
+from scipy.linalg.blas import daxpy
 
 from . import control as ctl
 from .contact import Contact
 from .friction import Friction
 from .observer import ResidualObserver
-from .robot import Robot
+from .robot import Robot, symmetrised
 from .statemachine import COND_AB, COND_BA, COND_C, Thresholds
 from .task import task_terms
 
@@ -111,7 +112,10 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
     fv_true, fc_true, vs_true = (np.asarray(true_friction.viscous), np.asarray(true_friction.coulomb),
                                  true_friction.v_smooth)
     fv_model, fc_model = np.asarray(model_friction.viscous), np.asarray(model_friction.coulomb)
-    inv_vs_model = 1.0 / model_friction.v_smooth
+    # 1 / v_smooth as a vector: a Python-float operand costs a scalar
+    # conversion on every NumPy call (here and wherever constants multiply a
+    # 6-vector in the loop below)
+    inv_vs_model = np.full(6, 1.0 / model_friction.v_smooth)
 
     KP, KD = np.asarray(ctrl["kp"], float), np.asarray(ctrl["kd"], float)
     KPp, KDp = np.asarray(ctrl["kp_pos"], float), np.asarray(ctrl["kd_pos"], float)
@@ -168,55 +172,26 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
     tau_prev = np.zeros(6)
     t_stop = None
     slow_since = None
-    inv_vs = 1.0 / vs_true
-    il = np.tril_indices(6, -1)
     springs = [c for c in contacts if c.profile == "spring"]
     th_mild, th_severe = th.r_mild, th.r_severe
-    inv_res = 1.0 / res if res > 0 else 0.0
-    aba = pin.aba
+    res_v = np.full(6, res)
+    inv_res = np.full(6, 1.0 / res if res > 0 else 0.0)
     tanh = np.tanh
+    # sample times as Python floats: NumPy scalars make every comparison and
+    # every sum with them (contact windows, RK4 stage times) several times slower
+    times = rec_t.tolist()
 
-    def accel(t, qq, vv, tau, tc=None):
-        """Joint accelerations of the true plant under the held torque ``tau``;
-        ``tc``: the contact torque at (t, qq) if already known (``False``: none)."""
-        tt = tau - fv_true * vv
-        tt -= fc_true * tanh(vv * inv_vs)
-        if tc is None:
-            for c in contacts:
-                if c.may_act(t):
-                    tt = tt + c.torque(plant, pdata, t, qq)[0]
-        elif tc is not False:
-            tt = tt + tc
-        return aba(plant, pdata, qq, vv, tt)
-
-    def rk4(t, q, v, tau, nsub, tc0=None):
-        """The plant over [t, t + dt] with ``tau`` held: ``nsub`` classical RK4
-        steps on (q, qdot), the q update written as q + h v + h^2/6 (a1 + a2 + a3)
-        (the same scheme, fewer vector operations)."""
-        h = dt / nsub
-        h2, h6, hh6 = h / 2, h / 6, h * h / 6
-        for s_ in range(nsub):
-            ts = t + s_ * h
-            a1 = accel(ts, q, v, tau, tc0 if s_ == 0 else None)
-            v2 = v + h2 * a1
-            a2 = accel(ts + h2, q + h2 * v, v2, tau)
-            v3 = v + h2 * a2
-            a3 = accel(ts + h2, q + h2 * v2, v3, tau)
-            v4 = v + h * a3
-            a4 = accel(ts + h, q + h * v3, v4, tau)
-            q = q + h * v + hh6 * (a1 + a2 + a3)
-            v = v + h6 * (a1 + 2.0 * (a2 + a3) + a4)
-        return q, v
+    rk4 = plant_rk4(plant, pdata, fv_true, fc_true, vs_true, contacts, dt)
 
     fast = [(c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
             for c in contacts if c.time_scale() < 4 * dt]
     probe_err = 0.0
     probed = 0
-    c_new = alpha * 0.5 / dt
+    c_new, c_old, three = (np.full(6, c) for c in (alpha * 0.5 / dt, 1.0 - alpha, 3.0))
     d_prev = qm1 - qm2
     p0 = None
     for k in range(n):
-        t = rec_t[k]
+        t = times[k]
         for c in springs:
             if c.wall is None and t >= c.start:
                 c.arm_spring(plant, pdata, q)
@@ -224,25 +199,26 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
         if ideal_sensors:
             qm, vm = q, v
         else:
-            qm = np.rint(q * inv_res) * res if res > 0 else q.copy()
+            qm = np.rint(q * inv_res) * res_v if res > 0 else q.copy()
             if noise is not None:
                 qm += noise[k]
             # (3 q_k - 4 q_k-1 + q_k-2) / (2 dt) = (3 d_k - d_k-1) / (2 dt), d_k = q_k - q_k-1
             d = qm - qm1
             if alpha < 1.0:
-                vf = (1.0 - alpha) * vf + c_new * (3.0 * d - d_prev)
+                vf = c_old * vf + c_new * (three * d - d_prev)
             else:
-                vf = c_new * (3.0 * d - d_prev)
+                vf = c_new * (three * d - d_prev)
             vm = vf
             d_prev, qm1 = d, qm
         # 2. model terms at the measured state (controller's model)
-        M = pin.crba(cmodel, cdata, qm)
-        M[il] = M.T[il]
+        # (``ndarray.dot`` below rather than ``@``: the same BLAS product with
+        # a third of the dispatch cost on 6-vectors)
+        M = symmetrised(pin.crba(cmodel, cdata, qm))
         C = pin.computeCoriolisMatrix(cmodel, cdata, qm, vm)
         g = pin.computeGeneralizedGravity(cmodel, cdata, qm)
         tf = fv_model * vm + fc_model * tanh(vm * inv_vs_model)  # model_friction.torque(vm)
-        mom = M @ vm
-        beta = vm @ C - g - tf  # C^T qdot - g - tau_f
+        mom = M.dot(vm)
+        beta = vm.dot(C) - g - tf  # C^T qdot - g - tau_f
         # 3. residual
         if k == 0:
             p0 = mom.copy()
@@ -253,7 +229,7 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
             r = obs.update(mom, beta, tau_prev)
             if obs_euler is not None:
                 r_eu = obs_euler.update(mom, beta, tau_prev)
-        nr = math.sqrt(r @ r)
+        nr = math.sqrt(r.dot(r))
         # state machine (the rules of statemachine.next_state, inlined for
         # speed; the replay audit re-runs the reference implementation)
         new = state
@@ -275,21 +251,22 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
         x, J, jdqd, xdot = task_terms(crobot, cdata, qm, vm)
         e = ctl.task_error(XD[k], x)
         if state == "A":
-            nvec = C @ vm + g
+            nvec = C.dot(vm) + g
             tau = ctl.law_a(M, nvec, tf, J, jdqd, e, XD_DOT[k] - xdot, XD_DDOT[k], KP, KD)
             rec_state[k] = 0
         elif state == "B":
-            nvec = C @ vm + g
+            nvec = C.dot(vm) + g
             lb = ctl.law_b(M, nvec, tf, J[:3], jdqd[:3], e[:3], XD_DOT[k, :3] - xdot[:3],
                            XD_DDOT[k, :3], KPp, KDp, Kr * r - null_damping * mom, compensate_null)
             tau = lb.tau
-            rec_null[k] = np.max(np.abs(J[:3] @ (lb.Minv @ lb.tau_null)))
+            # the task acceleration of the null-space torque, J_p M^-1 N^T tau_0 (~0)
+            rec_null[k] = np.abs(lb.JMinv.dot(lb.tau_null)).max()
             rec_state[k] = 1
         else:
             tau = ctl.law_c(g, r, Kr, vm, damping, M)
             rec_state[k] = 2
             if t_stop is None:
-                if math.sqrt(vm @ vm) < stop_speed:
+                if math.sqrt(vm.dot(vm)) < stop_speed:
                     slow_since = t if slow_since is None else slow_since
                     if t - slow_since >= stop_hold:
                         t_stop = float(slow_since)
@@ -302,12 +279,12 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
             if c.may_act(t):
                 tci, F = c.torque(plant, pdata, t, q)
                 tc = tci if tc is None else tc + tci
-                fmag += math.sqrt(F @ F)
+                fmag += math.sqrt(F.dot(F))
         if tc is not None:
             rec_tc[k] = tc
         rec_norm[k] = nr
         if obs_euler is not None:
-            rec_norm_euler[k] = math.sqrt(r_eu @ r_eu)
+            rec_norm_euler[k] = math.sqrt(r_eu.dot(r_eu))
         rec_force[k] = fmag
         rec_r[k] = r
         rec_q[k] = q
@@ -331,7 +308,7 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
             probe_err = max(probe_err, float(np.max(np.abs(q2 - qn))))
             probed += 1
         q, v = qn, vn
-        if not math.isfinite(v @ v):
+        if not math.isfinite(v.dot(v)):
             raise FloatingPointError(f"episode {spec['name']}: the simulation diverged at t = {t:.4f} s")
 
     # eq. (9) as printed (no p(0)): the difference d = r' - r obeys the
@@ -359,6 +336,70 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
     }
     out.update(rec)
     return out
+
+
+def plant_rk4(plant, pdata, viscous, coulomb, v_smooth: float, contacts, dt: float):
+    """The true plant over one control period, as ``rk4(t, q, v, tau, nsub, tc0=None)``.
+
+    ``M qdd + C qd + g = tau - tau_f(qd) + sum J_c^T F`` with ``tau`` [N m],
+    shape (6,), held over ``[t, t + dt]``, integrated by ``nsub`` classical
+    RK4 steps on ``(q, qdot)`` (Pinocchio's ABA for ``qdd``); returns the new
+    ``(q, qdot)``.  ``tc0`` is the contact torque at ``(t, q)`` if already
+    known (``False``: none acts), which saves one Jacobian per period.
+
+    ``viscous``, ``coulomb`` (6,) [N m s/rad], [N m] and ``v_smooth`` [rad/s]
+    are the true friction (:class:`.friction.Friction`, inlined).  Written for
+    speed -- the accelerations are evaluated four times per RK4 step, and each
+    NumPy call on a 6-vector (~0.3 us) costs more than its arithmetic:
+
+    * only the contacts whose window meets the period are tested at each
+      stage (most periods have none);
+    * ``1 / v_smooth`` is a 6-vector, so ``v * inv_vs`` is a vector product
+      (a Python-float operand costs a scalar conversion on every call);
+    * every ``y + c x`` of the stages is one BLAS ``daxpy`` call (``axpy(x,
+      y, nv, c)`` overwrites and returns ``y``, hence the copies) instead of
+      two NumPy operations: half the time, the same values up to rounding;
+    * the q update is written ``q + h v + h^2/6 (a1 + a2 + a3)``, the same
+      scheme as ``q + h/6 (v1 + 2 v2 + 2 v3 + v4)`` in fewer operations.
+    """
+    fv = np.asarray(viscous, float)
+    fc = np.asarray(coulomb, float)
+    nv = plant.nv
+    inv_vs = np.full(nv, 1.0 / v_smooth)
+    aba, tanh, axpy = pin.aba, np.tanh, daxpy
+
+    def accel(t, q, v, tau, acting, tc):
+        """``qdd`` at ``(t, q, v)``; ``tc`` the known contact torque, or None: sum ``acting``."""
+        tt = tau - fv * v
+        tt -= fc * tanh(v * inv_vs)
+        if tc is None:
+            for c in acting:
+                if c.start < t < c.t_end:  # c.may_act(t)
+                    tt += c.torque(plant, pdata, t, q)[0]
+        elif tc is not False:
+            tt += tc
+        return aba(plant, pdata, q, v, tt)
+
+    def rk4(t, q, v, tau, nsub, tc0=None):
+        h = dt / nsub
+        h2, h6, hh6 = h / 2, h / 6, h * h / 6
+        # stage times stay within [t, t + dt]: a margin of dt either side is safe
+        acting = [c for c in contacts if c.start < t + 2 * dt and c.t_end > t - dt] if contacts else ()
+        for s_ in range(nsub):
+            ts = t + s_ * h
+            a1 = accel(ts, q, v, tau, acting, tc0 if s_ == 0 else None)
+            v2 = axpy(a1, v.copy(), nv, h2)  # v + h/2 a1
+            a2 = accel(ts + h2, axpy(v, q.copy(), nv, h2), v2, tau, acting, None)  # q + h/2 v
+            v3 = axpy(a2, v.copy(), nv, h2)  # v + h/2 a2
+            a3 = accel(ts + h2, axpy(v2, q.copy(), nv, h2), v3, tau, acting, None)  # q + h/2 v2
+            v4 = axpy(a3, v.copy(), nv, h)  # v + h a3
+            a4 = accel(ts + h, axpy(v3, q.copy(), nv, h), v4, tau, acting, None)  # q + h v3
+            # q + h v + h^2/6 (a1 + a2 + a3);  v + h/6 ((a1 + a4) + 2 (a2 + a3))
+            q = axpy(a1 + a2 + a3, axpy(v, q.copy(), nv, h), nv, hh6)
+            v = axpy(axpy(a2 + a3, a1 + a4, nv, 2.0), v.copy(), nv, h6)
+        return q, v
+
+    return rk4
 
 
 # ---------------------------------------------------------------------------

@@ -141,16 +141,18 @@ def task_terms(robot, data, q, qdot):
     oMf = pin.updateFramePlacement(model, data, fid)
     J = pin.getFrameJacobian(model, data, fid, _LWA)
     acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector.tolist()
-    (r00, _, _), (r10, _, _), (r20, r21, r22) = oMf.rotation.tolist()
+    # rotation and translation in one conversion (each property is a copy)
+    (r00, _, _, px), (r10, _, _, py), (r20, r21, r22, pz), _ = oMf.homogeneous.tolist()
     yaw = math.atan2(r10, r00)
     pitch = math.atan2(-r20, math.hypot(r00, r10))
     roll = math.atan2(r21, r22)
     ca, sa, cb, sb = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
     k = 1.0 / cb
-    # T^-1 (zyx_rate_matrix_inverse), written out
-    Tinv = np.array(((ca * sb * k, sa * sb * k, 1.0), (-sa, ca, 0.0), (ca * k, sa * k, 0.0)))
-    J[3:] = Tinv @ J[3:]
-    xdot = J @ qdot
+    # T^-1 (zyx_rate_matrix_inverse), written out; ``ndarray.dot`` rather than
+    # ``@``: the same BLAS product with less dispatch on small matrices
+    Tinv = np.array((ca * sb * k, sa * sb * k, 1.0, -sa, ca, 0.0, ca * k, sa * k, 0.0)).reshape(3, 3)
+    J[3:] = Tinv.dot(J[3:])
+    xdot = J.dot(qdot)
     da, db, dc = xdot[3:].tolist()
     # w = alpha - Tdot phidot (zyx_rate_matrix_dot), then T^-1 w, on floats
     w0 = acc[3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
@@ -158,8 +160,7 @@ def task_terms(robot, data, q, qdot):
     w2 = acc[5] + cb * db * dc
     u = (ca * w0 + sa * w1) * k
     jdqd = np.array((acc[0], acc[1], acc[2], u * sb + w2, -sa * w0 + ca * w1, u))
-    p = oMf.translation.tolist()
-    x = np.array((p[0], p[1], p[2], yaw, pitch, roll))
+    x = np.array((px, py, pz, yaw, pitch, roll))
     return x, J, jdqd, xdot
 
 
