@@ -363,6 +363,10 @@ class _Run:
                   "M(q) qdd + C(q, qdot) qdot + g(q) from crba, computeCoriolisMatrix and "
                   "computeGeneralizedGravity equals Pinocchio's RNEA at the same states",
                   bool(x["dynamics_rnea"] < 1e-9), "cross-check of Pinocchio algorithms", ev),
+            Check("coriolis-skew",
+                  "Mdot = C + C^T at 5 states of an episode (the property the residual (9) "
+                  "uses through C^T qdot), Mdot from central differences of crba along qdot",
+                  bool(x["mdot_c_ct_fd"] < 1e-6), "finite differences (h = 1e-6) of M(q)", ev),
         ]
 
     # -- claims ----------------------------------------------------------

@@ -95,3 +95,20 @@ def test_threshold_validation_accepts_exactly_the_ordered_positive(a, b, c):
     else:
         with pytest.raises(InputError, match=r"^h\.yaml: thresholds\.r_"):
             parse_episode(data, "h.yaml")
+
+
+def test_coriolis_skew_property_holds_and_catches_a_wrong_C(monkeypatch):
+    """Mdot = C + C^T for Pinocchio's C; a C scaled by 1.1 must break it."""
+    import numpy as np
+
+    from analyses.arm6r import robot as robot_module
+    from analyses.arm6r.audit import model_crosscheck
+    from analyses.arm6r.robot import load_robot
+
+    arm = load_robot(None, None)
+    rng = np.random.default_rng(3)
+    qs, vs = rng.uniform(-2, 2, (3, 6)), rng.uniform(-2, 2, (3, 6))
+    assert model_crosscheck(arm, qs, vs)["mdot_c_ct_fd"] < 1e-6
+    real = robot_module.coriolis_matrix
+    monkeypatch.setattr(robot_module, "coriolis_matrix", lambda *a: 1.1 * real(*a))
+    assert model_crosscheck(arm, qs, vs)["mdot_c_ct_fd"] > 1e-3

@@ -204,7 +204,9 @@ def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
 
     * the analytic Jacobian against central differences of ``(f_p, f_phi)``;
     * ``Jdot qdot`` against central differences of ``J`` along ``qdot``;
-    * ``M qdd + C qd + g`` against Pinocchio's RNEA, for a random ``qdd``.
+    * ``M qdd + C qd + g`` against Pinocchio's RNEA, for a random ``qdd``;
+    * ``Mdot = C + C^T`` (the property the residual's ``C^T qdot`` rests on),
+      ``Mdot`` from central differences of ``M`` along ``qdot``.
 
     Returns the largest absolute error of each, relative to the size of the
     quantity (``max |a - b| / max(1, max |b|)``).
@@ -216,7 +218,7 @@ def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
 
     data = robot.new_data()
     rng = np.random.default_rng(0)
-    err_j = err_jd = err_dyn = 0.0
+    err_j = err_jd = err_dyn = err_skew = 0.0
     for q, v in zip(qs, vs):
         q, v = np.asarray(q, float), np.asarray(v, float)
         J = analytic_jacobian(robot, data, q)
@@ -237,5 +239,9 @@ def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
                + gravity_torques(robot, data, q))
         rhs = pin.rnea(robot.model, robot.new_data(), q, v, a)
         err_dyn = max(err_dyn, float(np.max(np.abs(lhs - rhs)) / max(1.0, np.max(np.abs(rhs)))))
+        Mdot = (inertia_matrix(robot, data, q + h * v) - inertia_matrix(robot, data, q - h * v)) / (2 * h)
+        C = coriolis_matrix(robot, data, q, v)
+        err_skew = max(err_skew, float(np.max(np.abs(Mdot - C - C.T))
+                                       / max(1.0, np.max(np.abs(Mdot)))))
     return {"jacobian_fd": err_j, "jdot_qdot_fd": err_jd, "dynamics_rnea": err_dyn,
-            "samples": len(qs)}
+            "mdot_c_ct_fd": err_skew, "samples": len(qs)}
