@@ -314,7 +314,10 @@ class _Run:
                     f"in {n}, the null-space torque of law (12) gives no end-effector position "
                     f"acceleration, |J_p M^-1 N^T tau_0| <= {NULL_SPACE_TOL:g}, at each of the "
                     f"{ca['null_space_samples']} samples in B",
-                    ca["passed_null_space"], "evaluated at every control step in B",
+                    ca["passed_null_space"],
+                    "at every control step in B: J_p times the difference of two forward "
+                    "dynamics (Pinocchio's ABA) with and without N^T tau_0, independent of the "
+                    "law's own M^-1",
                     {"max": ca["null_space_max"], "tolerance": NULL_SPACE_TOL,
                      "samples": ca["null_space_samples"]}))
         checks += self._model_checks()

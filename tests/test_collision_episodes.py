@@ -226,3 +226,30 @@ def test_claims_on_the_text_around_the_switching_rules(suite):
     assert cycle.evidence["null_damping_default"] > 0
     assert (cycle.verdict is Verdict.HOLDS) == (
         cycle.evidence["states_literal"] == cycle.evidence["expected_states"])
+
+
+def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
+    """With N^T = I - J_p^T Lambda J_p (no M^-1: not dynamically consistent) the
+    null-space torque accelerates the end effector, and the audit -- which uses
+    Pinocchio's forward dynamics, not the law's M^-1 -- must say so."""
+    import numpy as np
+
+    from analyses.arm6r import control
+
+    real = control.law_b
+
+    def inconsistent(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0,
+                     compensate_null=True):
+        good = real(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0, compensate_null)
+        t0 = tau0 + n + tau_f if compensate_null else tau0
+        bad_null = t0 - Jp.T.dot(good.Lambda).dot(Jp.dot(t0))
+        return control.LawB(good.tau - good.tau_null + bad_null, bad_null, good.Minv,
+                            good.Lambda, good.JMinv)
+
+    monkeypatch.setattr(control, "law_b", inconsistent)
+    f = tmp_path / "short-0.yaml"
+    f.write_text(SHORT.format(n=0))
+    res = ce.run(resolve_params(ce, options={"episodes": str(f)}), RunContext())
+    check = res.check("short-0:null-space")
+    assert check.passed is False
+    assert check.evidence["max"] > 1e-6 and np.isfinite(check.evidence["max"])

@@ -105,6 +105,7 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
     pdata = plant.createData()
     cmodel = scaled_model(robot.model, mism["mass_scale"])
     cdata = cmodel.createData()
+    adata = cmodel.createData()  # for the null-space audit's forward dynamics
     crobot = Robot(cmodel, robot.path, robot.ee_frame, robot.ee_id, robot.links)
     fr = spec["friction"]
     true_friction = Friction(tuple(fr["viscous"]), tuple(fr["coulomb"]), fr["v_smooth"])
@@ -259,8 +260,12 @@ def simulate(robot: Robot, spec: dict, *, control_rate: float = 1000.0, substeps
             lb = ctl.law_b(M, nvec, tf, J[:3], jdqd[:3], e[:3], XD_DOT[k, :3] - xdot[:3],
                            XD_DDOT[k, :3], KPp, KDp, Kr * r - null_damping * mom, compensate_null)
             tau = lb.tau
-            # the task acceleration of the null-space torque, J_p M^-1 N^T tau_0 (~0)
-            rec_null[k] = np.abs(lb.JMinv.dot(lb.tau_null)).max()
+            # the task acceleration of the null-space torque, J_p M^-1 N^T tau_0 (~0), by
+            # another route than the law's own M^-1: the difference of two forward
+            # dynamics (ABA) of the controller's model with and without N^T tau_0
+            qdd_with = pin.aba(cmodel, adata, qm, vm, tau).copy()
+            qdd_without = pin.aba(cmodel, adata, qm, vm, tau - lb.tau_null)
+            rec_null[k] = np.abs(J[:3].dot(qdd_with - qdd_without)).max()
             rec_state[k] = 1
         else:
             tau = ctl.law_c(g, r, Kr, vm, damping, M)
