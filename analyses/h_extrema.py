@@ -134,8 +134,6 @@ class _Study:
         result.checks.extend(self.symbolic_checks())
         self.step("numeric checks (scipy, Pinocchio, grids)", 2)
         result.checks.extend(self.numeric_checks())
-        for c in result.checks:  # numpy booleans are not JSON booleans
-            c.passed = None if c.passed is None else bool(c.passed)
         self.step("claims of the official solution", 3)
         result.claims.extend(self.claims({c.id: c.passed for c in result.checks}))
         self.step("table and narrative", 4)
@@ -310,7 +308,9 @@ class _Study:
         lim = sp.limit(g.q2_plus.subs(ROD), I1, 0)
         target = L2 * (1 / sp.sqrt(3) - sp.Rational(1, 2))
         lim_gen = sp.limit(g.q2_plus, I1, 0)
-        ok = (sp.simplify(lim - target) == 0 and sp.simplify(lim - g.q2_max_limit_I1_to_0_rod) == 0
+        # the reported quantity against the hand-derived target, not against itself
+        ok = (sp.simplify(lim - target) == 0
+              and sp.simplify(g.q2_max_limit_I1_to_0_rod - target) == 0
               and sp.simplify(lim_gen - g.q2_plus.subs(I1, 0)) == 0)
         checks.append(Check(
             "limit-I1-to-0-symbolic",

@@ -99,6 +99,11 @@ class Check:
     method: str
     evidence: dict[str, Any] = field(default_factory=dict)
 
+    def __post_init__(self):
+        # numpy booleans are not ``False`` under ``is``: normalise once, here
+        if self.passed is not None:
+            self.passed = bool(self.passed)
+
 
 @dataclass
 class Claim:

@@ -105,3 +105,12 @@ def test_markdown_has_every_part(result):
         assert heading in text
     assert "$$" in text and "\\dot{q}_{1}" in text
     assert "](demo/figures/curve.svg)" in text
+
+
+def test_check_verdicts_are_plain_booleans():
+    import numpy as np
+
+    from analyses.result import Check, Result
+
+    r = Result("x", "x", checks=[Check("a", "s", np.bool_(False), "m")])
+    assert r.checks[0].passed is False and r.status == "failed"
