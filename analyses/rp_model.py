@@ -71,15 +71,13 @@ def validate(params: Mapping[str, Any]) -> None:
 def run(params: Mapping[str, Any], ctx=None) -> Result:
     """Derive, verify and claim-check the RP robot's dynamic model."""
     from . import rp_dynamics as rd
+    from .registry import RunContext
 
-    progress = getattr(ctx, "progress", None) or (lambda *a, **k: None)
+    ctx = ctx or RunContext()
+    progress = ctx.progress
     progress("deriving the model by Lagrange", 0, 6)
     dyn = rd.lagrange_model()
     p = dict(params)
-    # The figures (matplotlib import and SVG rendering) are independent of the
-    # checks: with an executor from the caller they are drawn in parallel.
-    executor = getattr(ctx, "executor", None)
-    figures_future = executor.submit(figures_job, p) if executor is not None else None
 
     checks: list[Check] = []
     progress("deriving the model by Kane's method", 1, 6)
@@ -95,14 +93,14 @@ def run(params: Mapping[str, Any], ctx=None) -> Result:
     checks += [check_norm_q1_independence(dyn, p), check_norm_minimum(dyn, p)]
     claims = exam_claims(dyn)
     progress("figures", 5, 6)
-    figures = _collect_figures(figures_future, dyn, p)
+    figures = make_figures(dyn, p)
     progress("done", 6, 6)
 
     result = Result(
         analysis=NAME,
         title="Exercise 1: dynamic model of the planar RP robot",
         summary=SUMMARY,
-        params=params.records() if hasattr(params, "records") else [],
+        params=params.records(),
         quantities=quantities(dyn),
         checks=checks,
         claims=claims,
@@ -563,34 +561,13 @@ def exam_claims(dyn) -> list[Claim]:
 # figures and narrative
 
 
-def _collect_figures(future, dyn, p) -> list:
-    """The figures from the executor's job, or drawn here without an executor.
-
-    A job that failed is redone here: a broken pool then costs time, not the
-    run, and a genuine error in the figure code is raised from this process.
-    """
-    if future is not None:
-        try:
-            return future.result()
-        except Exception:  # noqa: BLE001 - redone below, so real errors still surface
-            pass
-    return make_figures(dyn, p)
-
-
-def figures_job(p: dict) -> list:
-    """The figures for parameters ``p``, as an executor job (picklable in and out)."""
-    from .rp_dynamics import lagrange_model
-
-    return make_figures(lagrange_model(), p)
-
-
 def make_figures(dyn, p) -> list:
+    """The two figures of ||pdd0||^2 for the parameters ``p``."""
     from .rp_dynamics import numeric
     from .rp_figures import norm_along_q2, norm_over_configurations
-
-    norm2 = numeric(dyn.pdd0_norm2)
     from .symbols import BY_NAME
 
+    norm2 = numeric(dyn.pdd0_norm2)
     q2_min = float(dyn.q2_min.subs({BY_NAME[k]: p[k] for k in ("d_c2", "L2", "m2", "I1", "I2")}))
     return [norm_over_configurations(norm2, p), norm_along_q2(norm2, p, q2_min)]
 

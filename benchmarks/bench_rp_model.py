@@ -2,8 +2,6 @@
 
 * ``run()`` in-process with the derivation caches cleared (the symbolic
   work, Kane, the Pinocchio cross-check, the energy balance, the figures);
-* the same with a 2-process pool as the CLI hands in (the figures are drawn
-  in a worker while the checks run), pool start and shutdown included;
 * the serial run in a fresh interpreter, imports included, with the Result turned
   into JSON text: the floor under ``robocheck run rp-model --format json``
   (the lead's CLI-level figure adds click and the exporter).
@@ -40,21 +38,6 @@ def _in_process():
     return {"checks": len(result.checks), "status": result.status}
 
 
-def _in_process_pooled():
-    from concurrent.futures import ProcessPoolExecutor
-
-    from analyses import registry, rp_model
-    from analyses.rp_dynamics import lagrange_model
-    from analyses.rp_mechanics import kane_model
-
-    lagrange_model.cache_clear()
-    kane_model.cache_clear()
-    with ProcessPoolExecutor(max_workers=2) as pool:
-        result = rp_model.run(registry.resolve_params(rp_model),
-                              registry.RunContext(executor=pool))
-    return {"checks": len(result.checks), "status": result.status}
-
-
 def _fresh_interpreter():
     out = subprocess.run([sys.executable, "-c", _FRESH], capture_output=True, text=True,
                          check=True, cwd=ROOT)
@@ -64,6 +47,5 @@ def _fresh_interpreter():
 
 BENCHMARKS = [
     ("rp-model run() in-process, caches cleared", None, _in_process),
-    ("rp-model run() in-process, 2-process pool", None, _in_process_pooled),
     ("rp-model run() + JSON, fresh interpreter", None, _fresh_interpreter),
 ]

@@ -215,26 +215,12 @@ def test_run_is_deterministic(result):
     assert json.dumps(plain(asdict(again))) == json.dumps(plain(asdict(result)))
 
 
-def test_figures_drawn_by_an_executor_are_the_same_bytes(result):
+def test_an_executor_changes_nothing(result):
     from concurrent.futures import ProcessPoolExecutor
 
     with ProcessPoolExecutor(max_workers=1) as pool:
         pooled = rp_model.run(params(), registry.RunContext(executor=pool))
-    assert [f.svg for f in pooled.figures] == [f.svg for f in result.figures]
     assert json.dumps(plain(asdict(pooled))) == json.dumps(plain(asdict(result)))
-
-
-def test_a_failed_figure_job_is_redone_in_process(result):
-    from concurrent.futures import Future
-
-    class Broken:
-        def submit(self, fn, *args):
-            future = Future()
-            future.set_exception(RuntimeError("worker died"))
-            return future
-
-    again = rp_model.run(params(), registry.RunContext(executor=Broken()))
-    assert [f.svg for f in again.figures] == [f.svg for f in result.figures]
 
 
 def test_a_flat_plane_run_also_passes():
