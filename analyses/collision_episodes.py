@@ -202,6 +202,7 @@ class _Run:
 
     # -- per-episode record ------------------------------------------------
     def _record(self, spec, out):
+        from .arm6r.audit import states_of
         from .arm6r.statemachine import visited
 
         name = spec["name"]
@@ -216,7 +217,7 @@ class _Run:
                         "metrics": {}})
             return rec
         tr = out["trace"]
-        rec["states"] = visited("ABC"[s] for s in tr["state"])
+        rec["states"] = visited(states_of(tr))
         rec["transitions"] = [{"t": x["t"], "from": x["from"], "to": x["to"], "norm_r": x["norm_r"],
                                "condition": x["condition"]} for x in tr["transitions"]]
         rec["audit"] = out["audit"]
@@ -574,6 +575,7 @@ class _Run:
             f"tau_0 would be discarded.{consistent}")
 
     def _claim_null_gravity(self):
+        from .arm6r.audit import states_of
         from .arm6r.statemachine import visited
         from .result import Claim
 
@@ -590,9 +592,9 @@ class _Run:
                 "in state B, law (12) keeps the 3-D position task while the orientation complies "
                 "to tau_0 = K_r r", Verdict.UNDECIDED, "episode re-run with the literal law",
                 {"episode": rec["name"]}, f"{rec['name']} did not visit B in both runs.")]
-        lit_visited = visited("ABC"[s] for s in lit["trace"]["state"])
+        lit_visited = visited(states_of(lit["trace"]))
         und = self.extra["undamped12"]
-        und_visited = visited("ABC"[s] for s in und["trace"]["state"])
+        und_visited = visited(states_of(und["trace"]))
         lit_states, und_states = _trunc(lit_visited), _trunc(und_visited)
         expected = list(self.b_spec["expected_states"])
         damping = float(self.b_spec["control"]["null_damping"])

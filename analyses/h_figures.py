@@ -10,20 +10,11 @@ from __future__ import annotations
 import numpy as np
 
 from . import h_kernels as K
-from .result import Figure
+from .result import Figure, pyplot
 
 #: most curves drawn in one panel; more ratios are thinned evenly
 MAX_CURVES = 8
 SIZE = (6.4, 3.5)
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _thin(values, limit: int = MAX_CURVES):
@@ -45,7 +36,7 @@ def h_profiles_figure(ratios, *, m2, L2, d_c2, I2) -> Figure:
     Each curve is labelled with its ratio, its maximum over the stroke is
     marked, and the stroke ends ``+-L2`` are drawn.
     """
-    plt = _pyplot()
+    plt = pyplot()
     ratios = sorted(set(float(r) for r in ratios), reverse=True)
     groups = [("high ratios I1/I2 > 1", [r for r in ratios if r > 1]),
               ("low ratios I1/I2 <= 1", [r for r in ratios if r <= 1])]
@@ -88,7 +79,7 @@ def h_profiles_figure(ratios, *, m2, L2, d_c2, I2) -> Figure:
 
 def regime_map_figure(ratios, crossover, *, m2, L2, d_c2, I2) -> Figure:
     """``q2_max / L2`` against I1/I2 on a log axis: the two regimes and the crossover."""
-    plt = _pyplot()
+    plt = pyplot()
     ratios = np.asarray(ratios, dtype=float)
     lo = min(ratios.min(), crossover if crossover > 0 else ratios.min(), 1e-3) / 3
     hi = max(ratios.max(), crossover, 1e2) * 3
@@ -133,7 +124,7 @@ def regime_map_figure(ratios, crossover, *, m2, L2, d_c2, I2) -> Figure:
 
 def dc2_family_figure(ratio, *, m2, L2, d_c2, I2) -> Figure:
     """``h(q2)`` for ``d_c2 = 0, L2/4, L2/2`` (and this run's ``d_c2``) at one ratio."""
-    plt = _pyplot()
+    plt = pyplot()
     values = sorted({0.0, L2 / 4, L2 / 2, float(d_c2)})
     q = np.linspace(-L2, L2, 801)
     i1 = ratio * I2

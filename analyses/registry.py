@@ -17,9 +17,9 @@ from __future__ import annotations
 
 import importlib
 import importlib.util
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from types import ModuleType
-from typing import Any, Callable, Mapping
+from typing import Any, Callable
 
 from .errors import UnknownNameError
 from .params import Params, resolve
@@ -65,14 +65,11 @@ class RunContext:
     ``executor`` is a :class:`concurrent.futures.Executor` for parallel work
     (episodes, submissions), or None to work serially; analyses never create
     pools of their own.  ``progress(message, done, total)`` reports progress;
-    analyses call it instead of printing.  ``workdir`` is a directory the
-    analysis may be told to reference for side outputs (e.g. CSV traces the
-    CLI writes); analyses themselves never write.
+    analyses call it instead of printing.
     """
 
     executor: Any = None
     progress: Callable[..., None] = _no_progress
-    options: Mapping[str, Any] = field(default_factory=dict)
 
     def map(self, fn, items, labels=None):
         """``fn`` over ``items``, results in item order.

@@ -119,6 +119,16 @@ class Claim:
     finding: str = ""
 
 
+def pyplot():
+    """matplotlib's pyplot on the Agg backend (no display needed), imported lazily."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 @dataclass
 class Figure:
     """A figure rendered to SVG text (deterministic, no timestamp)."""

@@ -13,18 +13,9 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .result import Figure
+from .result import Figure, pyplot
 
 FIGSIZE = (6.4, 3.5)
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _evaluate(norm2: Callable, params: Mapping[str, float], q1, q2, alpha: float):
@@ -41,7 +32,7 @@ def norm_over_configurations(norm2: Callable, params: Mapping[str, float], *,
     Left: the horizontal plane (alpha = 0), where the map has no q1
     dependence; right: the tilted plane at the run's ``alpha``.
     """
-    plt = _pyplot()
+    plt = pyplot()
     L2 = params["L2"]
     q1 = np.linspace(-math.pi, math.pi, n1)
     q2 = np.linspace(-L2, L2, n2)
@@ -74,7 +65,7 @@ def norm_along_q2(norm2: Callable, params: Mapping[str, float], q2_min: float, *
                   n2: int = 401) -> Figure:
     """||pdd0||^2 along q2 in [-L2, L2]: alpha = 0 (any q1), with q2 = -d_c2 marked,
     and the tilted plane at q1 = 0 and q1 = pi/2 for comparison."""
-    plt = _pyplot()
+    plt = pyplot()
     L2 = params["L2"]
     q2 = np.linspace(-L2, L2, n2)
     tilt = params["alpha"]

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from analyses.result import Check, Claim, Quantity, Verdict, plain
+from analyses.result import Check, Claim, Verdict, plain
 
 STATUS_LABEL = {True: "pass", False: "FAIL", None: "undecided"}
 
@@ -18,15 +18,6 @@ def check_status(check: Check) -> str:
     """``"pass"``, ``"FAIL"`` or ``"undecided"``."""
     return STATUS_LABEL[check.passed]
 
-
-def verdict_class(claim: Claim) -> str:
-    """A CSS-friendly class for a claim's verdict.
-
-    >>> from analyses.result import Claim, Verdict
-    >>> verdict_class(Claim("x", "eq. (1)", "s", Verdict.DOES_NOT_HOLD))
-    'does-not-hold'
-    """
-    return claim.verdict.value.replace(" ", "-")
 
 
 def fmt_number(x: Any, digits: int = 6) -> str:
@@ -75,12 +66,6 @@ def evidence_items(evidence: dict[str, Any], max_items: int = 8) -> list[tuple[s
     """Evidence as (key, short text) pairs, in the order given."""
     return [(str(k), fmt_value(v, max_items)) for k, v in evidence.items()]
 
-
-def quantity_number(q: Quantity) -> str | None:
-    """Short text for a numeric quantity, or None if it is symbolic."""
-    if q.is_symbolic:
-        return None
-    return fmt_value(q.value)
 
 
 def verdict_counts(claims: list[Claim]) -> dict[str, int]:

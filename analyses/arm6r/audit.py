@@ -30,6 +30,7 @@ STATE_NAMES = "ABC"
 
 
 def states_of(out) -> list[str]:
+    """The state letter of every sample of a trace (``out["state"]`` holds 0, 1, 2)."""
     return [STATE_NAMES[s] for s in out["state"]]
 
 

@@ -55,11 +55,9 @@ def _shade_states(ax, t, state, bins: int = 400):
 
 def episode_figure(record: dict, trace: dict, r_ref):
     """The 2x2 figure of one episode; ``record`` is its JSON record."""
-    import matplotlib
+    from ..result import pyplot
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = pyplot()
     t = trace["t"]
     state = trace["state"]
     nr = trace["norm_r"]
@@ -132,9 +130,10 @@ def _short(states, n=9):
 def episode_svg(spec: dict, trace: dict, r_ref) -> str:
     """The episode figure as SVG text (made in the worker process that ran the episode)."""
     from ..result import Figure
+    from .audit import states_of
     from .statemachine import visited
 
-    record = {"name": spec["name"], "states": visited("ABC"[s] for s in trace["state"]),
+    record = {"name": spec["name"], "states": visited(states_of(trace)),
               **spec["thresholds"]}
     fig = episode_figure(record, trace, r_ref)
     return Figure.from_matplotlib(fig, "episode", "", "").svg

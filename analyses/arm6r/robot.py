@@ -56,9 +56,6 @@ class Robot:
         """A fresh Pinocchio ``Data`` workspace for this model."""
         return self.model.createData()
 
-    def frame_id(self, name: str) -> int:
-        return self.model.getFrameId(name)
-
 
 def display_path(path: Path) -> str:
     """The path as the user would write it (relative to the cwd if inside)."""

@@ -39,9 +39,6 @@ from .robot import Robot, symmetrised
 from .statemachine import COND_AB, COND_BA, COND_C, Thresholds
 from .task import task_terms
 
-STATE_CODE = {"A": 0, "B": 1, "C": 2}
-STATE_NAME = "ABC"
-
 
 def scaled_model(model, mass_scale: float):
     """A copy of ``model`` with every link's mass and rotational inertia scaled."""

@@ -163,12 +163,3 @@ def task_terms(robot, data, q, qdot):
     x = np.array((px, py, pz, yaw, pitch, roll))
     return x, J, jdqd, xdot
 
-
-def orientation_error(phi_d, phi) -> np.ndarray:
-    """``phi_d - phi`` with each angle difference wrapped into (-pi, pi].
-
-    >>> orientation_error(np.array([3.1, 0, 0]), np.array([-3.1, 0, 0])).round(4).tolist()
-    [-0.0832, 0.0, 0.0]
-    """
-    e = np.asarray(phi_d, float) - np.asarray(phi, float)
-    return (e + math.pi) % (2 * math.pi) - math.pi
