@@ -440,14 +440,18 @@ def read_yaml(path: str | Path, kind: str, where: str | None = None):
         raise InputError(f"{where}: cannot read {kind} ({exc.__class__.__name__})") from None
     if len(text_) > 1_000_000:
         raise InputError(f"{where}: {kind} larger than 1 MB")
+    loader = yaml.SafeLoader(text_)
     try:
-        node = yaml.compose(text_, Loader=yaml.SafeLoader)
-        data = yaml.safe_load(text_)
+        # what yaml.safe_load does, keeping the node tree for line numbers: one parse
+        node = loader.get_single_node()
+        data = loader.construct_document(node) if node is not None else None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         line = f":{mark.line + 1}" if mark is not None else ""
         problem = getattr(exc, "problem", None) or "invalid YAML"
         raise InputError(f"{where}{line}: malformed YAML: {problem}") from None
+    finally:
+        loader.dispose()
     return data, node
 
 

@@ -184,12 +184,15 @@ def episode_metrics(out, spec) -> dict:
     return m
 
 
-def audit_episode(out, spec) -> dict:
-    """All audits of one episode; ``passed`` only if each passes and the states match."""
+def audit_episode(out, spec, resid=None) -> dict:
+    """All audits of one episode; ``passed`` only if each passes and the states match.
+
+    ``resid`` is :func:`residual_audit`'s result if the caller already has it.
+    """
     seq = visited(states_of(out))
     expected_ok = matches_expected(seq, spec["expected_states"])
     rep = replay_audit(out, spec)
-    resid = residual_audit(out, spec)
+    resid = resid if resid is not None else residual_audit(out, spec)
     ctrl = control_audit(out, spec)
     return {
         "passed": bool(expected_ok and rep["passed"] and resid["passed"] and ctrl["passed"]),

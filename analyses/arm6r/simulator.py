@@ -445,9 +445,10 @@ def run_job(job: dict) -> dict:
     out = {"job": {k: v for k, v in job.items() if k != "spec"}, "name": spec["name"],
            "trace": trace}
     if job.get("audit", True):
-        out["audit"] = audit_episode(trace, spec)
+        resid = residual_audit(trace, spec)  # a loop over every sample: once
+        out["audit"] = audit_episode(trace, spec, resid)
         out["metrics"] = episode_metrics(trace, spec)
-        out["r_ref"] = residual_audit(trace, spec)["r_ref"]
+        out["r_ref"] = resid["r_ref"]
         if job.get("figure", False):
             from .figures import episode_svg
 
