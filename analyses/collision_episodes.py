@@ -139,37 +139,29 @@ class _Run:
             (s for s in self.specs if "B" in s["expected_states"]), None)
         if b_spec is not None:
             # the printed law: tau_0 = K_r r exactly, no null-space compensation or damping
-            lit = copy.deepcopy(b_spec)
-            lit["control"]["null_gravity_compensation"] = 0.0
-            lit["control"]["null_damping"] = 0.0
-            lit["name"] = b_spec["name"] + "-literal-eq12"
-            self._extra(jobs, labels, "literal12", dict(base, spec=lit,
-                        seed=episode_seed(self.p["seed"], b_spec["name"])))
+            self._variant(jobs, labels, base, "literal12", b_spec, "-literal-eq12",
+                          control={"null_gravity_compensation": 0.0, "null_damping": 0.0})
             # our law without its self-motion damping: what the damping is there for
-            undamped = copy.deepcopy(b_spec)
-            undamped["control"]["null_damping"] = 0.0
-            undamped["name"] = b_spec["name"] + "-no-null-damping"
-            self._extra(jobs, labels, "undamped12", dict(base, spec=undamped,
-                        seed=episode_seed(self.p["seed"], b_spec["name"])))
+            self._variant(jobs, labels, base, "undamped12", b_spec, "-no-null-damping",
+                          control={"null_damping": 0.0})
         # eq. (13) without friction, on the first episode ending in C
         c_spec = next((s for s in self.specs if "C" in s["expected_states"]), None)
         if c_spec is not None:
-            nf = copy.deepcopy(c_spec)
-            nf["friction"]["viscous"] = [0.0] * 6
-            nf["friction"]["coulomb"] = [0.0] * 6
-            nf["name"] = c_spec["name"] + "-no-friction"
-            self._extra(jobs, labels, "nofriction", dict(base, spec=nf,
-                        seed=episode_seed(self.p["seed"], c_spec["name"])))
+            self._variant(jobs, labels, base, "nofriction", c_spec, "-no-friction",
+                          friction={"viscous": [0.0] * 6, "coulomb": [0.0] * 6})
         self.b_spec, self.c_spec = b_spec, c_spec
         outs = self.ctx.map(run_job, jobs, labels)
         self.outs = outs[: len(self.specs)]
         for key, idx in self.extra.items():
             self.extra[key] = outs[idx]
 
+        self.records = [self._record(spec, out) for spec, out in zip(self.specs, self.outs)]
+        # derived once, before the parts of the Result that report them
+        self.order = self._observer_order()
+        self.integration_error, self.integration_episode, _ = self._integration_error()
         res = Result(analysis=NAME, title="Collision-aware control of a 6R arm: episodes",
                      summary=self._summary_line())
         res.params = self.p.records()
-        self.records = [self._record(spec, out) for spec, out in zip(self.specs, self.outs)]
         res.data["episodes"] = self.records
         res.data["robot"] = {"file": self.robot.path, "ee_frame": self.robot.ee_frame,
                              "spherical_wrist": bool(self.spherical_distance < 1e-9),
@@ -181,8 +173,17 @@ class _Run:
         res.figures = self._figures()
         res.attachments = self._attachments()
         res.sections = self._sections()
-        res.summary = self._summary_line()
         return res
+
+    def _variant(self, jobs, labels, base, key, spec, suffix, **sections):
+        """Queue a copy of episode ``spec`` with some fields of its sections changed,
+        under the same seed, as the extra job ``key``."""
+        variant = copy.deepcopy(spec)
+        variant["name"] = spec["name"] + suffix
+        for section, changes in sections.items():
+            variant[section].update(changes)
+        self._extra(jobs, labels, key, dict(base, spec=variant,
+                                            seed=episode_seed(self.p["seed"], spec["name"])))
 
     def _extra(self, jobs, labels, key, job):
         self.extra[key] = len(jobs)
@@ -250,9 +251,7 @@ class _Run:
     def _quantities(self):
         from .result import Quantity
 
-        o = self._observer_order()
-        self.order = o
-        self.integration_error, self.integration_episode, _ = self._integration_error()
+        o = self.order
         return [
             Quantity("wrist_axes_distance", self.spherical_distance,
                      "largest distance of the best common point from the axes of joints 4, 5, 6 "
@@ -966,9 +965,7 @@ class _Run:
                 Section("episodes", "The episodes", suite)]
 
     def _summary_line(self):
-        recs = getattr(self, "records", None)
-        if not recs:
-            return "6R arm of Exercise 2 simulated through scripted contact episodes."
+        recs = self.records
         ok = sum(1 for r in recs if r["audit"].get("passed"))
         return (f"{len(recs)} episodes on {self.robot.path}: {ok} with every audit passed; "
                 f"states matched in {sum(1 for r in recs if r['audit'].get('expected_states_matched'))}.")
