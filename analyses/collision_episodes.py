@@ -53,7 +53,6 @@ FREE_MOTION_FRACTION = 0.01
 INTEGRATION_TOL = 1e-6
 #: probe the integration error every n-th control period
 PROBE_EVERY = 10
-NULL_SPACE_TOL = 1e-9
 #: how long after B -> A the task error must have recovered [s]
 RECOVERY_WINDOW = 0.5
 #: the position error in B that still counts as keeping the position task [m]
@@ -273,6 +272,7 @@ class _Run:
 
     # -- checks ----------------------------------------------------------
     def _checks(self):
+        from .arm6r.audit import NULL_SPACE_TOL
         from .result import Check
 
         checks = []
@@ -537,16 +537,14 @@ class _Run:
 
     def _claim_projector(self):
         import numpy as np
-        import pinocchio as pin
-
         from .arm6r.control import printed_projector, solve
+        from .arm6r.robot import inertia_matrix
         from .arm6r.task import task_terms
         from .result import Claim
 
         q = np.asarray(self.specs[0]["initial"]["q"], float)
         data = self.robot.new_data()
-        M = pin.crba(self.robot.model, data, q)
-        M = np.triu(M) + np.triu(M, 1).T
+        M = inertia_matrix(self.robot, data, q)
         _, J, _, _ = task_terms(self.robot, data, q, np.zeros(6))
         Minv = solve(M, np.eye(6))
         Lambda3 = solve(J[:3] @ Minv @ J[:3].T, np.eye(3))

@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 
-from .errors import ParamError
 from .params import integer, real, real_list
 from .rp_params import D_C2, I2, L2, M2, validate_link2
 from .result import Verdict
@@ -67,11 +66,8 @@ _VERDICT_LEAD = {
 }
 
 
-def validate(params) -> None:
-    """Relations between parameters: ``0 <= d_c2 <= L2`` and ``I2 > 0``."""
-    validate_link2(params)
-    if not params["I2"] > 0:
-        raise ParamError("I2", f"must be > 0, got {params['I2']:g}")
+#: relations between parameters: 0 <= d_c2 <= L2 (the end effector lies on the link)
+validate = validate_link2
 
 
 # ---------------------------------------------------------------------------

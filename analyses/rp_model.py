@@ -52,16 +52,8 @@ PINOCCHIO_RTOL = 1e-9
 ENERGY_RTOL = 1e-8
 
 
-def validate(params: Mapping[str, Any]) -> None:
-    """Relations between parameters: ``0 <= d_c2 <= L2``.
-
-    >>> validate({"L2": 0.5, "d_c2": 0.25})
-    >>> validate({"L2": 0.5, "d_c2": 0.6})
-    Traceback (most recent call last):
-    ...
-    analyses.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.6
-    """
-    validate_link2(params)
+#: relations between parameters: 0 <= d_c2 <= L2 (the end effector lies on the link)
+validate = validate_link2
 
 
 # ---------------------------------------------------------------------------

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import click
 
-from analyses.errors import InputError, RobocheckError
+from analyses.errors import RobocheckError
 
 from .progress import Progress
 
@@ -213,10 +213,10 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
 
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> int:
     from analyses.registry import RunContext
-    from reports.writer import render_files, write_files
+    from reports.writer import check_writable, render_files, write_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
-    _check_out_dir(out_dir)
+    check_writable(out_dir)
     progress = Progress(enabled=not quiet, verbose=verbose)
     results = []
     with _executor(jobs) as executor:
@@ -251,17 +251,6 @@ def _summary_line(result) -> str:
                   f"{len(result.claims)} hold or hold approximately")
     return (f"{result.analysis}: {len(result.checks) - n_fail}/{len(result.checks)} checks "
             f"pass{claims}" + (" -- CHECKS FAILED" if n_fail else ""))
-
-
-def _check_out_dir(out_dir: Path) -> None:
-    """Refuse an --out that exists as a file or sits under a read-only folder."""
-    if out_dir.exists() and not out_dir.is_dir():
-        raise InputError(f"--out {out_dir}: exists and is not a folder")
-    probe = out_dir
-    while not probe.exists():
-        probe = probe.parent
-    if not os.access(probe, os.W_OK | os.X_OK):
-        raise InputError(f"--out {out_dir}: {probe} is not writable")
 
 
 class _executor:

@@ -57,6 +57,22 @@ def _umask() -> int:
     return current
 
 
+def check_writable(out_dir: str | os.PathLike) -> None:
+    """Refuse, before any work, an output folder that could not be written.
+
+    Raises :class:`InputError` if it exists as a file or if the nearest
+    existing folder on its path is not writable.
+    """
+    out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise InputError(f"--out {out}: exists and is not a folder")
+    probe = out
+    while not probe.exists():
+        probe = probe.parent
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise InputError(f"--out {out}: {probe} is not writable")
+
+
 def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Path]:
     """Write ``files`` under ``out_dir`` atomically; return the paths written.
 
@@ -64,12 +80,11 @@ def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Pat
     cannot be created or written; nothing is left half-written.
     """
     out = Path(out_dir)
+    check_writable(out)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise InputError(f"--out {out}: cannot create the folder ({exc.strerror or exc})") from None
-    if not os.access(out, os.W_OK | os.X_OK):
-        raise InputError(f"--out {out}: the folder is not writable")
     staged: list[tuple[str, Path]] = []
     created_dirs: list[Path] = []
     mode = 0o666 & ~_umask()  # mkstemp makes 0600 files; reports are for sharing

@@ -29,6 +29,10 @@ from .statemachine import Thresholds, condition_holds, matches_expected, replay,
 STATE_NAMES = "ABC"
 
 
+#: the largest end-effector acceleration the null-space torque may cause [m/s^2]
+NULL_SPACE_TOL = 1e-9
+
+
 def states_of(out) -> list[str]:
     """The state letter of every sample of a trace (``out["state"]`` holds 0, 1, 2)."""
     return [STATE_NAMES[s] for s in out["state"]]
@@ -140,7 +144,7 @@ def control_audit(out, spec) -> dict:
     null = out["null_space_accel"][inB]
     res["null_space_max"] = float(null.max()) if inB.any() else None
     res["null_space_samples"] = int(inB.sum())
-    okN = not inB.any() or res["null_space_max"] <= 1e-9
+    okN = not inB.any() or res["null_space_max"] <= NULL_SPACE_TOL
     if inC.any():
         t_c = float(t[np.argmax(inC)])
         res["t_enter_C"] = t_c
