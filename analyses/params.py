@@ -155,7 +155,14 @@ def _bounds_message(gt, ge, lt, le) -> str:
     return " and ".join(parts)
 
 
-def _check_bounds(x: float, gt, ge, lt, le) -> float:
+def check_bounds(x: float, gt=None, ge=None, lt=None, le=None) -> float:
+    """``x`` if it meets every given bound, else ``ValueError`` saying which.
+
+    >>> check_bounds(2.0, gt=0, le=1)
+    Traceback (most recent call last):
+    ...
+    ValueError: must be > 0 and <= 1, got 2
+    """
     ok = ((gt is None or x > gt) and (ge is None or x >= ge)
           and (lt is None or x < lt) and (le is None or x <= le))
     if not ok:
@@ -187,7 +194,7 @@ def real(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=None,
     """A real parameter with optional bounds (``gt``, ``ge``, ``lt``, ``le``)."""
 
     def convert(raw):
-        return _check_bounds(to_real(raw), gt, ge, lt, le)
+        return check_bounds(to_real(raw), gt, ge, lt, le)
 
     return ParamSpec(name, default, unit, meaning, convert, "real", default_text,
                      _bounds_message(gt, ge, lt, le) or "any real")
@@ -205,7 +212,7 @@ def integer(name, default, unit, meaning, *, ge=None, le=None) -> ParamSpec:
             x = int(raw.strip())
         else:
             raise ValueError(f"expected an integer, got {raw!r}")
-        _check_bounds(x, None, ge, None, le)
+        check_bounds(x, None, ge, None, le)
         return x
 
     return ParamSpec(name, default, unit, meaning, convert, "integer", "",
@@ -269,7 +276,7 @@ def real_list(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=Non
         if len(values) > max_count:
             raise ValueError(f"at most {max_count} values, got {len(values)}")
         for v in values:
-            _check_bounds(v, gt, ge, lt, le)
+            check_bounds(v, gt, ge, lt, le)
         return tuple(values)
 
     forms = "list a,b,c" + (" or start:stop:count[:log]" if allow_range else "")

@@ -71,7 +71,7 @@ def test_defaults_and_text_numbers(tmp_path):
     ({"contacts": [{"link": "forearm_link", "profile": "ramp"}]}, "contacts[0].force: a ramp contact needs a nonzero force"),
     ({"contacts": [{"link": "tool0", "profile": "spring", "normal": [1, 0, 0]}]}, "contacts[0].stiffness: a spring contact needs stiffness > 0"),
     ({"contacts": [{"link": "tool0", "profile": "pulse", "force": [1, 0, 0], "start": 5}]}, "contacts[0].start: must be < duration (1), got 5"),
-    ({"contacts": [{"link": "tool0", "profile": "pulse", "force": [1, 0, 0], "ripple": 1.5}]}, "contacts[0].ripple: must be < 1"),
+    ({"contacts": [{"link": "tool0", "profile": "pulse", "force": [1, 0, 0], "ripple": 1.5}]}, "contacts[0].ripple: must be >= 0 and < 1, got 1.5"),
     ({"mismatch": {"mass_scale": 0}}, "mismatch.mass_scale: must be > 0"),
     ({"sensors": {"noise_std": -1e-6}}, "sensors.noise_std: must be >= 0"),
     ({"control": {"kp": [1, 2]}}, "control.kp: expected a list of 6 numbers"),

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
-from ..params import read_yaml, to_real
+from ..params import check_bounds, read_yaml, to_real
 from .contact import PROFILES
 from .friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS
 from .robot import HOME, display_path
@@ -271,14 +271,9 @@ def _mapping(data: dict, key: str, valid) -> dict:
 
 def _real(raw, field: str, *, gt=None, ge=None, lt=None, le=None) -> float:
     try:
-        x = to_real(raw)
+        return check_bounds(to_real(raw), gt, ge, lt, le)
     except ValueError as exc:
         raise _Bad(field, str(exc)) from None
-    for bound, ok, word in ((gt, lambda b: x > b, ">"), (ge, lambda b: x >= b, ">="),
-                            (lt, lambda b: x < b, "<"), (le, lambda b: x <= b, "<=")):
-        if bound is not None and not ok(bound):
-            raise _Bad(field, f"must be {word} {bound:g}, got {x:g}")
-    return x
 
 
 def _vector(raw, field: str, size: int, broadcast: bool = False, **bounds) -> list[float]:
