@@ -182,12 +182,13 @@ class _Run:
         for section, changes in sections.items():
             variant[section].update(changes)
         self._extra(jobs, labels, key, dict(base, spec=variant,
-                                            seed=episode_seed(self.p["seed"], spec["name"])))
+                                            seed=episode_seed(self.p["seed"], spec["name"])),
+                    label=f"variant {variant['name']}")
 
-    def _extra(self, jobs, labels, key, job):
+    def _extra(self, jobs, labels, key, job, label=""):
         self.extra[key] = len(jobs)
         jobs.append(job)
-        labels.append(f"{key.replace('_', ' ')} run")
+        labels.append(label or f"{key.replace('_', ' ')} run")
 
     def _free_spec(self):
         from .arm6r.episodes import parse_episode
