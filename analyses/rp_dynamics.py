@@ -35,6 +35,7 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .rp_params import ROBOT_PARAMS
 from .symbols import F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
 
 Q = sp.Matrix([q1, q2])
@@ -417,7 +418,7 @@ def energy_balance(dynamics, params: dict, *, q0=(0.3, 0.1), dq0=(0.5, -0.2),
     accel = M.LUsolve(U_IN - c - g)
     E = dynamics.T + dynamics.U
     dE = time_derivative(E)  # linear in ddq
-    pars = [params[k] for k in ("I1", "I2", "m2", "d_c2", "g0", "alpha")]
+    pars = [params[k] for k in ROBOT_PARAMS]
     f_acc = numeric(accel)
     f_E = numeric(E)
     f_T = numeric(dynamics.T)

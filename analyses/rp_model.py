@@ -21,7 +21,7 @@ import math
 from typing import Any, Mapping
 
 from .params import integer, real
-from .rp_params import D_C2, I2, L2, M2, validate_link2
+from .rp_params import D_C2, I2, L2, M2, ROBOT_PARAMS, validate_link2
 from .result import Check, Claim, Quantity, Result, Section, Table, Verdict
 
 NAME = "rp-model"
@@ -265,7 +265,7 @@ def check_energy_balance(dyn, p, **model) -> Check:
     """d(T+U)/dt = dq . (tau, F) along a motion integrated with scipy."""
     from .rp_dynamics import energy_balance
 
-    robot = {k: p[k] for k in ("I1", "I2", "m2", "d_c2", "g0", "alpha")}
+    robot = {k: p[k] for k in ROBOT_PARAMS}
     ev = energy_balance(dyn, robot, amplitudes=(p["tau"], p["F"]), **model)
     return Check(
         "energy-balance",
@@ -291,8 +291,7 @@ def check_norm_q1_independence(dyn, p) -> Check:
         pars = dict(s["params"], g0=max(s["params"]["g0"], 1.0),
                     alpha=max(s["params"]["alpha"], 0.1))
         values = dict(q1=s["q"][0], q2=s["q"][1], dq1=0.0, dq2=0.0, tau=s["u"][0],
-                      F=s["u"][1], **{k: pars[k] for k in ("I1", "I2", "m2", "d_c2",
-                                                           "g0", "alpha")})
+                      F=s["u"][1], **{k: pars[k] for k in ROBOT_PARAMS})
         worst = max(worst, abs(float(tilted(*[values[n] for n in NUMERIC_ARGS]))))
     depends_when_tilted = bool(np.isfinite(worst) and worst > 1e-6)
     return Check(

@@ -25,6 +25,10 @@ I2 = real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
           "inertia of link 2 about its centre of mass", gt=0, default_text="m2*L2^2/12")
 
 
+#: the parameters of one RP robot's dynamics (SI units), in the numeric functions' order
+ROBOT_PARAMS = ("I1", "I2", "m2", "d_c2", "g0", "alpha")
+
+
 def validate_link2(params: Mapping[str, Any]) -> None:
     """``0 <= d_c2 <= L2``: the end effector lies on the link.
 

@@ -28,10 +28,10 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from .rp_params import ROBOT_PARAMS
+
 #: the quantities compared, in report order
 QUANTITIES = ("M", "c", "g", "qdd0", "pdd0")
-#: the parameters of one robot (SI units)
-ROBOT_PARAMS = ("I1", "I2", "m2", "d_c2", "g0", "alpha")
 
 
 @dataclass(frozen=True)
