@@ -508,12 +508,14 @@ class _Run:
 
         statement = ("when a severe collision occurs during normal operation the robot goes "
                      "from A directly to C (condition ||r|| >= r_severe)")
-        for i, rec in enumerate(self.records):
-            direct = [x for x in rec["transitions"] if x["from"] == "A" and x["to"] == "C"]
-            if "error" in self.outs[i] or not direct or not self.specs[i]["contacts"]:
+        for i in range(len(self.records)):
+            if "error" in self.outs[i] or not self.specs[i]["contacts"]:
                 continue
             tr, spec = self.outs[i]["trace"], self.specs[i]
-            k = next(x["k"] for x in tr["transitions"] if x["from"] == "A" and x["to"] == "C")
+            k = next((x["k"] for x in tr["transitions"] if x["from"] == "A" and x["to"] == "C"),
+                     None)
+            if k is None:
+                continue
             K = float(np.min(spec["control"]["observer_gain"]))
             th = spec["thresholds"]
             band = th["r_severe"] - th["r_mild"]
