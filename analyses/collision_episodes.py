@@ -15,7 +15,7 @@ Importing this module is cheap: NumPy, Pinocchio and matplotlib load inside
 
 Examples
 --------
->>> from analyses.params import resolve
+>>> from robocheck.analyses.core.params import resolve
 >>> p = resolve(PARAMS, options={"control_rate": "500"})
 >>> p["control_rate"], p["seed"], p["episodes"]
 (500.0, 2017, ())
@@ -27,9 +27,9 @@ import copy
 import math
 import zlib
 
-from .errors import InputError
-from .params import integer, path_list, real, text
-from .result import Verdict
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.core.params import integer, path_list, real, text
+from robocheck.analyses.core.result import Verdict
 
 NAME = "collision-episodes"
 SUMMARY = ("6R arm of Ex. 2 through contact: laws (11)-(13), residual (9), states A/B/C; "
@@ -65,8 +65,8 @@ def validate(params) -> None:
 
 
 def _load_inputs(params):
-    from .arm6r.episodes import builtin_paths, check_links, load_episode
-    from .arm6r.robot import load_robot
+    from robocheck.analyses.arm6r.episodes import builtin_paths, check_links, load_episode
+    from robocheck.analyses.arm6r.robot import load_robot
 
     robot = load_robot(params["robot"] or None, params["ee_frame"] or None)
     paths = list(params["episodes"]) or builtin_paths()
@@ -94,7 +94,7 @@ def episode_seed(seed: int, name: str) -> int:
 
 
 def run(params, ctx=None):
-    from .registry import RunContext
+    from robocheck.analyses.core.registry import RunContext
 
     ctx = ctx or RunContext()
     return _Run(params, ctx).result()
@@ -112,9 +112,9 @@ class _Run:
     def result(self):
         import numpy as np
 
-        from .arm6r.robot import wrist_centre_distance
-        from .arm6r.simulator import run_job
-        from .result import Result
+        from robocheck.analyses.arm6r.robot import wrist_centre_distance
+        from robocheck.analyses.arm6r.simulator import run_job
+        from robocheck.analyses.core.result import Result
 
         self.np = np
         self.robot, self.specs = _load_inputs(self.p)
@@ -191,7 +191,7 @@ class _Run:
         labels.append(label or f"{key.replace('_', ' ')} run")
 
     def _free_spec(self):
-        from .arm6r.episodes import parse_episode
+        from robocheck.analyses.arm6r.episodes import parse_episode
 
         th = self.specs[0]["thresholds"]
         spec = parse_episode({"name": "observer-order", "duration": 1.0,
@@ -203,8 +203,8 @@ class _Run:
 
     # -- per-episode record ------------------------------------------------
     def _record(self, spec, out):
-        from .arm6r.audit import states_of
-        from .arm6r.statemachine import visited
+        from robocheck.analyses.arm6r.audit import states_of
+        from robocheck.analyses.arm6r.statemachine import visited
 
         name = spec["name"]
         rec = {"name": name, "source": spec.get("source", ""), "description": spec["description"],
@@ -249,7 +249,7 @@ class _Run:
         return max(errs) if errs else (float("nan"), "", 0)
 
     def _quantities(self):
-        from .result import Quantity
+        from robocheck.analyses.core.result import Quantity
 
         o = self.order
         return [
@@ -273,8 +273,8 @@ class _Run:
 
     # -- checks ----------------------------------------------------------
     def _checks(self):
-        from .arm6r.audit import NULL_SPACE_TOL
-        from .result import Check
+        from robocheck.analyses.arm6r.audit import NULL_SPACE_TOL
+        from robocheck.analyses.core.result import Check
 
         checks = []
         for rec, out in zip(self.records, self.outs):
@@ -347,8 +347,8 @@ class _Run:
         return checks
 
     def _model_checks(self):
-        from .arm6r.audit import model_crosscheck
-        from .result import Check
+        from robocheck.analyses.arm6r.audit import model_crosscheck
+        from robocheck.analyses.core.result import Check
 
         out = next((o for o in self.outs if "error" not in o), None)
         if out is None:
@@ -390,7 +390,7 @@ class _Run:
 
     def _claim_decay(self):
         """Text after eq. (10): once tau_c is zero, r decays as e^(-K t)."""
-        from .result import Claim
+        from robocheck.analyses.core.result import Claim
 
         statement = ("if at some time t the collision torque tau_c returns to zero, each "
                      "component of r decays exponentially to zero (rate K, eq. (10))")
@@ -442,7 +442,7 @@ class _Run:
         """Text after eq. (11): the PD action recovers the orientation after B -> A."""
         import numpy as np
 
-        from .result import Claim
+        from robocheck.analyses.core.result import Claim
 
         statement = ("the PD action of law (11) recovers exponentially the task error left "
                      "when the task is resumed (coming back to A from B)")
@@ -475,7 +475,7 @@ class _Run:
 
     def _claim_detect_before_switch(self):
         """r_mild slightly above r_low: a contact is detected but the task goes on."""
-        from .result import Claim
+        from robocheck.analyses.core.result import Claim
 
         statement = ("with r_mild slightly above r_low, a contact can be detected (||r|| >= "
                      "r_low) without being treated as a collision, so the robot continues the "
@@ -504,7 +504,7 @@ class _Run:
         """A -> C needs ||r|| to jump the band [r_mild, r_severe) within one period."""
         import numpy as np
 
-        from .result import Claim
+        from robocheck.analyses.core.result import Claim
 
         statement = ("when a severe collision occurs during normal operation the robot goes "
                      "from A directly to C (condition ||r|| >= r_severe)")
@@ -540,10 +540,10 @@ class _Run:
 
     def _claim_projector(self):
         import numpy as np
-        from .arm6r.control import printed_projector, solve
-        from .arm6r.robot import inertia_matrix
-        from .arm6r.task import task_terms
-        from .result import Claim
+        from robocheck.analyses.arm6r.control import printed_projector, solve
+        from robocheck.analyses.arm6r.robot import inertia_matrix
+        from robocheck.analyses.arm6r.task import task_terms
+        from robocheck.analyses.core.result import Claim
 
         q = np.asarray(self.specs[0]["initial"]["q"], float)
         data = self.robot.new_data()
@@ -575,9 +575,9 @@ class _Run:
             f"tau_0 would be discarded.{consistent}")
 
     def _claim_null_gravity(self):
-        from .arm6r.audit import states_of
-        from .arm6r.statemachine import visited
-        from .result import Claim
+        from robocheck.analyses.arm6r.audit import states_of
+        from robocheck.analyses.arm6r.statemachine import visited
+        from robocheck.analyses.core.result import Claim
 
         if self.b_spec is None:
             return []
@@ -644,8 +644,8 @@ class _Run:
     def _claim_initial_momentum(self):
         import numpy as np
 
-        from .arm6r.statemachine import Thresholds, replay, visited
-        from .result import Claim
+        from robocheck.analyses.arm6r.statemachine import Thresholds, replay, visited
+        from robocheck.analyses.core.result import Claim
 
         statement = ("r(t) = K (M(q) qdot - int_0^t (tau + C^T qdot - g - tau_f + r) ds), "
                      "without the initial momentum M(q(0)) qdot(0), monitors collisions also "
@@ -682,7 +682,7 @@ class _Run:
             f"{' '.join(self.records[idx]['states'])}.")
 
     def _claim_first_order(self):
-        from .result import Claim
+        from robocheck.analyses.core.result import Claim
 
         errs = [(r["name"], r["audit"]["residual"]["max_error"], r["audit"]["residual"]["peak_tau_c"],
                  r["audit"]["residual"]["max_error_t"])
@@ -710,8 +710,8 @@ class _Run:
             "velocity lags fast changes of torque." if worst else "No episode ran.")
 
     def _claim_hysteresis(self):
-        from .arm6r.statemachine import Thresholds, replay
-        from .result import Claim
+        from robocheck.analyses.arm6r.statemachine import Thresholds, replay
+        from robocheck.analyses.core.result import Claim
 
         statement = ("using r_low for B -> A (rather than r_mild) introduces hysteresis, so the "
                      "robot avoids switching several times between A and B when ||r|| oscillates "
@@ -765,7 +765,7 @@ class _Run:
     def _claim_stop(self):
         import numpy as np
 
-        from .result import Claim
+        from robocheck.analyses.core.result import Claim
 
         statement = ("in state C, with tau = g + K_r r, once the contact is lost r goes to zero "
                      "and, thanks to friction, the robot comes to a stop in zero gravity")
@@ -816,7 +816,7 @@ class _Run:
 
     # -- table, figures, attachments, sections ----------------------------
     def _suite_table(self):
-        from .result import Table
+        from robocheck.analyses.core.result import Table
 
         cols = [("name", "episode"), ("expected", "expected"), ("visited", "visited"),
                 ("detection_delay_ms", "detection delay [ms]"), ("switches", "switches"),
@@ -843,7 +843,7 @@ class _Run:
                      "whether every audit passed.")
 
     def _figures(self):
-        from .result import Figure
+        from robocheck.analyses.core.result import Figure
 
         figs = []
         for rec, out in zip(self.records, self.outs):
@@ -859,7 +859,7 @@ class _Run:
         return figs
 
     def _attachments(self):
-        from .result import Attachment
+        from robocheck.analyses.core.result import Attachment
 
         np = self.np
         atts = []
@@ -887,7 +887,7 @@ class _Run:
         return atts
 
     def _sections(self):
-        from .result import Section
+        from robocheck.analyses.core.result import Section
 
         o = self.order
         sph = self.spherical_distance < 1e-9

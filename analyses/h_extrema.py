@@ -15,23 +15,23 @@ matplotlib load inside :func:`run`.
 
 Examples
 --------
->>> from analyses.params import resolve
+>>> from robocheck.analyses.core.params import resolve
 >>> p = resolve(PARAMS, options={"ratios": "50,0.01"}, validate=validate)
 >>> p["d_c2"], round(p["I2"], 6), p["ratios"]
 (0.25, 0.020833, (50.0, 0.01))
 >>> resolve(PARAMS, options={"d_c2": "0.7"}, validate=validate)
 Traceback (most recent call last):
 ...
-analyses.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.7
+robocheck.analyses.core.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.7
 """
 
 from __future__ import annotations
 
 import math
 
-from .params import integer, real, real_list
-from .rp_params import D_C2, I2, L2, M2, validate_link2
-from .result import Verdict
+from robocheck.analyses.core.params import integer, real, real_list
+from robocheck.analyses.rp.params import D_C2, I2, L2, M2, validate_link2
+from robocheck.analyses.core.result import Verdict
 
 NAME = "h-extrema"
 SUMMARY = "Extrema of h(q2) = ((q2+d_c2)/(I1+I2+m2 q2^2))^2: q2_min, q2_max, H, regimes (Ex. 1b)"
@@ -75,8 +75,8 @@ validate = validate_link2
 
 def run(params, ctx=None):
     """Derive, check and report the extrema of ``h``; returns a Result."""
-    from .registry import RunContext
-    from .result import Result
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.analyses.core.result import Result
 
     ctx = ctx if ctx is not None else RunContext()
     study = _Study(params, ctx)
@@ -100,7 +100,7 @@ class _Study:
     def __init__(self, params, ctx):
         import numpy as np
 
-        from . import h_kernels as K
+        from robocheck.analyses.rp import h_kernels as K
 
         self.np, self.K, self.ctx = np, K, ctx
         self.p = params
@@ -146,8 +146,8 @@ class _Study:
     def quantities(self):
         import sympy as sp
 
-        from .result import Quantity
-        from .symbols import L2
+        from robocheck.analyses.core.result import Quantity
+        from robocheck.analyses.core.symbols import L2
 
         g = self.g
         limit_rod = g.q2_max_limit_I1_to_0_rod
@@ -217,9 +217,9 @@ class _Study:
     def symbolic_checks(self):
         import sympy as sp
 
-        from .result import Check
-        from .symbols import F, I1, I2, L2, d_c2, m2, q1, q2, tau
-        from .h_kernels import ROD
+        from robocheck.analyses.core.result import Check
+        from robocheck.analyses.core.symbols import F, I1, I2, L2, d_c2, m2, q1, q2, tau
+        from robocheck.analyses.rp.h_kernels import ROD
 
         g = self.g
         dn = sp.Symbol("d_c2", nonnegative=True)  # local: 0 <= d_c2 for the proofs
@@ -331,8 +331,8 @@ class _Study:
 
     # -----------------------------------------------------------------
     def numeric_checks(self):
-        from .result import Check
-        from .rp_pinocchio import build_model
+        from robocheck.analyses.core.result import Check
+        from robocheck.analyses.rp.pinocchio_check import build_model
 
         np, K = self.np, self.K
         checks = []
@@ -522,9 +522,9 @@ class _Study:
         ours is UNDECIDED, since the tool cannot then vouch for it."""
         import sympy as sp
 
-        from .result import Claim, Verdict
-        from .h_kernels import ROD
-        from .symbols import I1, L2, d_c2, m2
+        from robocheck.analyses.core.result import Claim, Verdict
+        from robocheck.analyses.rp.h_kernels import ROD
+        from robocheck.analyses.core.symbols import I1, L2, d_c2, m2
 
         g = self.g
         e = EXAM
@@ -682,7 +682,7 @@ class _Study:
             f"{lim_over:.4f} L2 for the uniform rod (in general to -d_c2 + sqrt(d_c2^2 + "
             "I2/m2), below L2 unless I2 > m2 L2 (L2 + 2 d_c2))."))
         # the two printed lines of dh/dq2 for the rod, typed from the exam's text
-        from .symbols import q2
+        from robocheck.analyses.core.symbols import q2
 
         D = I1 + m2 * (L2**2 / 12 + q2**2)
         u = (q2 + L2 / 2) / D
@@ -722,7 +722,7 @@ class _Study:
 
     # -----------------------------------------------------------------
     def table(self):
-        from .result import Table
+        from robocheck.analyses.core.result import Table
 
         rows = []
         for r, i1, q, qp, hm, end, ht in zip(self.ratios, self.i1, self.q_max, self.q_plus,
@@ -747,7 +747,7 @@ class _Study:
 
     # -----------------------------------------------------------------
     def sections(self):
-        from .result import Section
+        from robocheck.analyses.core.result import Section
 
         m, ell, d, i2 = self.m, self.ell, self.d, self.i2
         budget = m * ell * (ell + 2 * d)
@@ -820,7 +820,7 @@ class _Study:
 
     # -----------------------------------------------------------------
     def figures(self):
-        from . import h_figures as HF
+        from robocheck.analyses.rp import h_figures as HF
 
         common = dict(m2=self.m, L2=self.ell, d_c2=self.d, I2=self.i2)
         return [

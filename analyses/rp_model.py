@@ -20,9 +20,9 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
-from .params import integer, real
-from .rp_params import D_C2, I2, L2, M2, ROBOT_PARAMS, validate_link2
-from .result import Check, Claim, Quantity, Result, Section, Table, Verdict
+from robocheck.analyses.core.params import integer, real
+from robocheck.analyses.rp.params import D_C2, I2, L2, M2, ROBOT_PARAMS, validate_link2
+from robocheck.analyses.core.result import Check, Claim, Quantity, Result, Section, Table, Verdict
 
 NAME = "rp-model"
 SUMMARY = ("Dynamic model of the planar RP robot (Exercise 1): Lagrange derivation, "
@@ -62,8 +62,8 @@ validate = validate_link2
 
 def run(params: Mapping[str, Any], ctx=None) -> Result:
     """Derive, verify and claim-check the RP robot's dynamic model."""
-    from . import rp_dynamics as rd
-    from .registry import RunContext
+    from robocheck.analyses.rp import dynamics as rd
+    from robocheck.analyses.core.registry import RunContext
 
     ctx = ctx or RunContext()
     progress = ctx.progress
@@ -145,7 +145,7 @@ def _nonzero(matrix) -> list[str]:
 
 def check_lagrange_vs_mechanics(dyn, kane=None) -> Check:
     """Lagrange (ours) against Kane's method (sympy.physics.mechanics)."""
-    from .rp_mechanics import kane_model, symbolic_differences
+    from robocheck.analyses.rp.kane import kane_model, symbolic_differences
 
     kane = kane_model() if kane is None else kane
     diffs = symbolic_differences(dyn, kane)
@@ -162,7 +162,7 @@ def check_lagrange_vs_mechanics(dyn, kane=None) -> Check:
 
 def check_pinocchio(dyn, p, *, build=None) -> tuple[Check, Table]:
     """M, c, g, qdd0 and the EE acceleration at rest against Pinocchio."""
-    from . import rp_pinocchio as rpp
+    from robocheck.analyses.rp import pinocchio_check as rpp
 
     samples = rpp.draw_samples(p["seed"], p["samples"])
     own = rpp.draw_samples(p["seed"] + 1, 4, params=p)  # the run's own robot too
@@ -207,7 +207,7 @@ def _pin_version() -> str:
 
 def check_mass_matrix_spd(dyn) -> Check:
     """M = M^T and Sylvester's criterion with the parameters positive."""
-    from .rp_dynamics import mass_matrix_leading_minors, normal_form
+    from robocheck.analyses.rp.dynamics import mass_matrix_leading_minors, normal_form
 
     M = dyn.M
     symmetric = all(normal_form(e) == 0 for e in (M - M.T))
@@ -223,7 +223,7 @@ def check_mass_matrix_spd(dyn) -> Check:
 
 
 def check_skew_symmetry(dyn) -> Check:
-    from .rp_dynamics import skew_symmetry_residual
+    from robocheck.analyses.rp.dynamics import skew_symmetry_residual
 
     residual = skew_symmetry_residual(dyn.M, dyn.C)
     return Check(
@@ -234,7 +234,7 @@ def check_skew_symmetry(dyn) -> Check:
 
 
 def check_factorisation(dyn) -> Check:
-    from .rp_dynamics import factorisation_residual
+    from robocheck.analyses.rp.dynamics import factorisation_residual
 
     residual = factorisation_residual(dyn.c, dyn.C)
     return Check(
@@ -250,7 +250,7 @@ def check_factorisation(dyn) -> Check:
 def check_gravity_from_potential(dyn) -> Check:
     import sympy as sp
 
-    from .rp_dynamics import normal_form
+    from robocheck.analyses.rp.dynamics import normal_form
 
     residual = (dyn.g - dyn.g_from_U).applyfunc(normal_form)
     return Check(
@@ -263,7 +263,7 @@ def check_gravity_from_potential(dyn) -> Check:
 
 def check_energy_balance(dyn, p, **model) -> Check:
     """d(T+U)/dt = dq . (tau, F) along a motion integrated with scipy."""
-    from .rp_dynamics import energy_balance
+    from robocheck.analyses.rp.dynamics import energy_balance
 
     robot = {k: p[k] for k in ROBOT_PARAMS}
     ev = energy_balance(dyn, robot, amplitudes=(p["tau"], p["F"]), **model)
@@ -281,8 +281,8 @@ def check_norm_q1_independence(dyn, p) -> Check:
     """d||pdd0||^2/dq1 is identically 0 at alpha = 0 and not at alpha > 0."""
     import numpy as np
 
-    from .rp_dynamics import NUMERIC_ARGS, numeric, q1_derivative
-    from .rp_pinocchio import draw_samples
+    from robocheck.analyses.rp.dynamics import NUMERIC_ARGS, numeric, q1_derivative
+    from robocheck.analyses.rp.pinocchio_check import draw_samples
 
     flat = q1_derivative(dyn.pdd0_norm2, 0)
     tilted = numeric(q1_derivative(dyn.pdd0_norm2, reduce=False))
@@ -309,7 +309,7 @@ def check_norm_minimum(dyn, p, *, norm2=None) -> Check:
     import numpy as np
     from scipy.optimize import minimize_scalar
 
-    from .rp_dynamics import numeric
+    from robocheck.analyses.rp.dynamics import numeric
 
     f = numeric(dyn.pdd0_norm2 if norm2 is None else norm2)
     rng = np.random.default_rng(p["seed"] + 3)
@@ -361,7 +361,7 @@ def _difference(ours, exam):
     """Entries of ours - exam in normal form (a list; all 0 when equal)."""
     import sympy as sp
 
-    from .rp_dynamics import normal_form
+    from robocheck.analyses.rp.dynamics import normal_form
 
     if isinstance(ours, sp.MatrixBase) or isinstance(exam, sp.MatrixBase):
         return [normal_form(e) for e in (sp.Matrix(ours) - sp.Matrix(exam))]
@@ -385,8 +385,8 @@ def exam_claims(dyn) -> list[Claim]:
     """The official solution's statements, typed as printed, against the derivation."""
     import sympy as sp
 
-    from .rp_dynamics import ee_position, minimiser_over_q2, normal_form
-    from .symbols import F, I1, I2, alpha, d_c2, dq1, dq2, g0, m2, q1, q2, tau
+    from robocheck.analyses.rp.dynamics import ee_position, minimiser_over_q2, normal_form
+    from robocheck.analyses.core.symbols import F, I1, I2, alpha, d_c2, dq1, dq2, g0, m2, q1, q2, tau
 
     s1, c1, sa = sp.sin(q1), sp.cos(q1), sp.sin(alpha)
     M11 = I1 + I2 + m2 * q2**2
@@ -554,9 +554,9 @@ def exam_claims(dyn) -> list[Claim]:
 
 def make_figures(dyn, p) -> list:
     """The two figures of ||pdd0||^2 for the parameters ``p``."""
-    from .rp_dynamics import numeric
-    from .rp_figures import norm_along_q2, norm_over_configurations
-    from .symbols import BY_NAME
+    from robocheck.analyses.rp.dynamics import numeric
+    from robocheck.analyses.rp.figures import norm_along_q2, norm_over_configurations
+    from robocheck.analyses.core.symbols import BY_NAME
 
     norm2 = numeric(dyn.pdd0_norm2)
     q2_min = float(dyn.q2_min.subs({BY_NAME[k]: p[k] for k in ("d_c2", "L2", "m2", "I1", "I2")}))

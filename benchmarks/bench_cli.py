@@ -30,8 +30,8 @@ _RESULT = []
 
 def _rp_result():
     if not _RESULT:
-        from analyses import registry
-        from analyses.registry import RunContext
+        from robocheck.analyses.core import registry
+        from robocheck.analyses.core.registry import RunContext
 
         module = registry.load("rp-model")
         _RESULT.append(module.run(registry.resolve_params(module), RunContext()))
@@ -40,7 +40,7 @@ def _rp_result():
 
 def _renderer(fmt):
     def render():
-        from reports.base import exporter
+        from robocheck.reports.base import exporter
 
         result = _rp_result()
         size = len(exporter(fmt).render(result))

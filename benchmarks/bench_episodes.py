@@ -14,11 +14,11 @@ import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
-from analyses import collision_episodes as ce
-from analyses.arm6r.episodes import BUILTIN_DIR, load_episode
-from analyses.arm6r.robot import load_robot
-from analyses.arm6r.simulator import simulate
-from analyses.registry import RunContext, resolve_params
+from robocheck.analyses import collision_episodes as ce
+from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+from robocheck.analyses.arm6r.robot import load_robot
+from robocheck.analyses.arm6r.simulator import simulate
+from robocheck.analyses.core.registry import RunContext, resolve_params
 
 _ROBOT = load_robot()
 _FREE = load_episode(BUILTIN_DIR / "free-motion-noise.yaml")

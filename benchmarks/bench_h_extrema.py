@@ -7,7 +7,7 @@ check (dense grid and golden-section refinement, also vectorised) over
 
 import numpy as np
 
-from analyses import h_kernels as K
+from robocheck.analyses.rp import h_kernels as K
 
 RATIOS = np.logspace(-3, 3, 10_000)
 ROD = dict(m2=1.0, L2=0.5, d_c2=0.25, I2=0.5**2 / 12)
@@ -22,8 +22,8 @@ def sweep_10k():
 
 
 def full_run():
-    from analyses import h_extrema as H
-    from analyses.params import resolve
+    from robocheck.analyses import h_extrema as H
+    from robocheck.analyses.core.params import resolve
 
     result = H.run(resolve(H.PARAMS, validate=H.validate))
     return {"checks": len(result.checks), "status": result.status}

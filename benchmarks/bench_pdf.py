@@ -34,14 +34,14 @@ def _result():
 
 
 def render_pdf():
-    from reports.pdf import PdfExporter
+    from robocheck.reports.pdf import PdfExporter
 
     pdf = PdfExporter().render(_result())
     return {"kB": len(pdf) / 1000}
 
 
 def typst_source_only():
-    from reports.pdf import typst_source
+    from robocheck.reports.pdf import typst_source
 
     doc = typst_source(_result())
     return {"source chars": len(doc.source)}

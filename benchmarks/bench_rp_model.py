@@ -19,8 +19,9 @@ _FRESH = """
 import json, time
 from dataclasses import asdict
 t0 = time.perf_counter()
-from analyses import registry, rp_model
-from analyses.result import plain
+from robocheck.analyses.core import registry
+from robocheck.analyses import rp_model
+from robocheck.analyses.core.result import plain
 r = rp_model.run(registry.resolve_params(rp_model), registry.RunContext())
 text = json.dumps(plain(asdict(r)))
 print(len(text), r.status)
@@ -28,9 +29,10 @@ print(len(text), r.status)
 
 
 def _in_process():
-    from analyses import registry, rp_model
-    from analyses.rp_dynamics import lagrange_model
-    from analyses.rp_mechanics import kane_model
+    from robocheck.analyses.core import registry
+    from robocheck.analyses import rp_model
+    from robocheck.analyses.rp.dynamics import lagrange_model
+    from robocheck.analyses.rp.kane import kane_model
 
     lagrange_model.cache_clear()
     kane_model.cache_clear()

@@ -13,9 +13,9 @@ from pathlib import Path
 
 import click
 
-from analyses.errors import RobocheckError
+from robocheck.analyses.core.errors import RobocheckError
 
-from .progress import Progress
+from robocheck.cli.progress import Progress
 
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 DEFAULT_FORMATS = "html,pdf,json"
@@ -58,7 +58,7 @@ def _fail(message: str) -> None:
 
 
 def _version() -> str:
-    from reports.base import tool_version
+    from robocheck.reports.base import tool_version
 
     return tool_version()
 
@@ -92,7 +92,7 @@ def list_cmd() -> int:
     Example:
       robocheck list
     """
-    from analyses import registry
+    from robocheck.analyses.core import registry
 
     for name in registry.available():
         module = registry.load(name)
@@ -169,9 +169,9 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
       robocheck run h-extrema -p ratios=0.01:100:50:log
       robocheck run collision-episodes --robot arm.urdf --ee-frame tool0 --jobs 2
     """
-    from analyses import registry
-    from analyses.params import load_config, parse_assignments
-    from reports.base import parse_formats
+    from robocheck.analyses.core import registry
+    from robocheck.analyses.core.params import load_config, parse_assignments
+    from robocheck.reports.base import parse_formats
 
     module = registry.load(name)
     fmts = parse_formats(formats)
@@ -202,8 +202,8 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
     Example:
       robocheck report --out out/ --format html,pdf,json
     """
-    from analyses import registry
-    from reports.base import parse_formats
+    from robocheck.analyses.core import registry
+    from robocheck.reports.base import parse_formats
 
     fmts = parse_formats(formats)
     work = [(registry.load(n), None) for n in registry.available()]
@@ -211,9 +211,35 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
     return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True)
 
 
+@cli.command("examples")
+@click.argument("dest", type=click.Path(path_type=Path))
+@_verbosity
+@click.pass_context
+def examples_cmd(ctx, dest) -> int:
+    """Copy the built-in episodes and robot into DEST, to start one's own from.
+
+    DEST must be new or an empty folder; nothing is overwritten. The copies
+    are plain files: edit an episode, then run it with
+    'robocheck run collision-episodes -p episodes=DEST/episodes/NAME.yaml'.
+
+    \b
+    Example:
+      robocheck examples my-episodes/
+    """
+    from robocheck.analyses.core.data import copy_examples
+
+    written = copy_examples(dest)
+    if not ctx.obj["quiet"]:
+        click.echo(f"copied {len(written)} files into {dest}")
+        if ctx.obj["verbose"]:
+            for p in written:
+                click.echo(f"  wrote {p}")
+    return EXIT_OK
+
+
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> int:
-    from analyses.registry import RunContext
-    from reports.writer import check_writable, render_files, write_files
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.reports.writer import check_writable, render_files, write_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     check_writable(out_dir)

@@ -10,8 +10,8 @@ from __future__ import annotations
 import importlib
 from typing import ClassVar
 
-from analyses.errors import UnknownNameError
-from analyses.result import Result
+from robocheck.analyses.core.errors import UnknownNameError
+from robocheck.analyses.core.result import Result
 
 
 class Exporter:
@@ -28,10 +28,10 @@ class Exporter:
 
 #: format name -> "module:Class", in the order formats are written
 FORMATS: dict[str, str] = {
-    "json": "reports.json_report:JsonExporter",
-    "md": "reports.markdown:MarkdownExporter",
-    "html": "reports.html:HtmlExporter",
-    "pdf": "reports.pdf:PdfExporter",
+    "json": "robocheck.reports.json_report:JsonExporter",
+    "md": "robocheck.reports.markdown:MarkdownExporter",
+    "html": "robocheck.reports.html:HtmlExporter",
+    "pdf": "robocheck.reports.pdf:PdfExporter",
 }
 
 
@@ -71,7 +71,7 @@ def template_environment(folder: str, *, autoescape: bool):
     """
     import jinja2
 
-    import templates
+    from robocheck import templates
 
     return jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates.ROOT / folder)),

@@ -7,11 +7,11 @@ from typing import Any
 
 from markupsafe import Markup
 
-from analyses.result import SCHEMA_VERSION, Figure, Result
+from robocheck.analyses.core.result import SCHEMA_VERSION, Figure, Result
 
-from .base import Exporter, template_environment, tool_version
-from .notation import latex
-from .present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
+from robocheck.reports.base import Exporter, template_environment, tool_version
+from robocheck.reports.notation import latex
+from robocheck.reports.present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
 
 
 @functools.lru_cache(maxsize=1)
@@ -20,7 +20,7 @@ def _environment():
 
 
 def _css() -> str:
-    import templates
+    from robocheck import templates
 
     return (templates.ROOT / "html" / "style.css").read_text(encoding="utf-8")
 

@@ -5,10 +5,10 @@ from __future__ import annotations
 import json
 from typing import Any
 
-from analyses.result import SCHEMA_VERSION, Result, plain
+from robocheck.analyses.core.result import SCHEMA_VERSION, Result, plain
 
-from .base import Exporter
-from .present import check_counts, check_status, verdict_counts
+from robocheck.reports.base import Exporter
+from robocheck.reports.present import check_counts, check_status, verdict_counts
 
 
 def figure_path(result: Result, figure_id: str) -> str:
@@ -18,7 +18,7 @@ def figure_path(result: Result, figure_id: str) -> str:
 
 def result_document(result: Result) -> dict[str, Any]:
     """The Result as plain data: the JSON schema, version ``SCHEMA_VERSION``."""
-    from .notation import latex
+    from robocheck.reports.notation import latex
 
     quantities = []
     for q in result.quantities:

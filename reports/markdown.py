@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import re
 
-from analyses.result import Result
+from robocheck.analyses.core.result import Result
 
-from .base import Exporter
-from .json_report import figure_path
-from .notation import latex
-from .present import check_status, evidence_items, fmt_value
+from robocheck.reports.base import Exporter
+from robocheck.reports.json_report import figure_path
+from robocheck.reports.notation import latex
+from robocheck.reports.present import check_status, evidence_items, fmt_value
 
 _MD_SPECIAL = re.compile(r"([\\`*_{}\[\]()#+!|~>-])")
 

@@ -19,10 +19,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from analyses.result import Quantity, Result, plain
+from robocheck.analyses.core.result import Quantity, Result, plain
 
-from .base import Exporter, template_environment, tool_version
-from .present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
+from robocheck.reports.base import Exporter, template_environment, tool_version
+from robocheck.reports.present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
 
 # reports.typst_printer subclasses sympy's Printer, so it (and sympy) is
 # imported inside the functions: importing this module stays cheap.
@@ -62,7 +62,7 @@ def typst_lit(text: Any) -> str:
     >>> typst_lit('a "b"')
     '"a \\\\"b\\\\""'
     """
-    from .typst_printer import typst_string
+    from robocheck.reports.typst_printer import typst_string
 
     return typst_string("" if text is None else text)
 
@@ -121,7 +121,7 @@ def latex_lhs_to_typst(lhs: str) -> str:
     >>> print(latex_lhs_to_typst(r"\\input{x}"))
     "\\\\input{x}"
     """
-    from .typst_printer import typst_string
+    from robocheck.reports.typst_printer import typst_string
 
     tokens = _LATEX_TOKEN.findall(lhs)
     try:
@@ -159,7 +159,7 @@ def _latex_atom(tokens: list[str], i: int) -> tuple[str, int]:
     if tok == ",":
         return "\\,", i + 1
     if tok.startswith("\\"):
-        from .typst_printer import GREEK, typst_string
+        from robocheck.reports.typst_printer import GREEK, typst_string
 
         name = tok[1:]
         if name in GREEK:
@@ -183,7 +183,7 @@ SCRIPT_WORDS = frozenset({"max", "min", "sat", "ref", "des", "tot", "ext", "cmd"
 
 
 def _script_word(m: re.Match) -> str:
-    from .typst_printer import typst_string
+    from robocheck.reports.typst_printer import typst_string
 
     word = m.group(0).replace(" ", "")
     return typst_string(word) if word in SCRIPT_WORDS else m.group(0)
@@ -227,7 +227,7 @@ def _join_latex(parts: list[str]) -> str:
 
 
 def _lhs(q: Quantity, printer) -> str:
-    from .typst_printer import typst_string
+    from robocheck.reports.typst_printer import typst_string
 
     if q.lhs:
         return latex_lhs_to_typst(q.lhs)
@@ -245,7 +245,7 @@ def _visible(text: str) -> int:
 
 
 def _is_simple(lhs: str) -> bool:
-    from .typst_printer import GREEK
+    from robocheck.reports.typst_printer import GREEK
 
     return bool(re.fullmatch(r"[A-Za-z]|[A-Za-z]+", lhs)) and (len(lhs) == 1 or lhs in GREEK)
 
@@ -298,7 +298,7 @@ def _sympy_equations(lhs: str, value, printer) -> list[str]:
 
 
 def _number(x: Any, printer) -> str:
-    from .typst_printer import typst_string
+    from robocheck.reports.typst_printer import typst_string
 
     if isinstance(x, bool) or x is None or isinstance(x, str):
         return typst_string(fmt_value(x))
@@ -316,7 +316,7 @@ def _row(items: list, printer) -> list[str]:
 
 def _numeric_value(value: Any, printer) -> str:
     """A number, a list or a 2-D array of numbers as Typst math."""
-    from .typst_printer import typst_string
+    from robocheck.reports.typst_printer import typst_string
 
     data = plain(value)
     if isinstance(data, list) and data and all(isinstance(r, list) for r in data):
@@ -357,9 +357,9 @@ class TypstDocument:
 
 def typst_source(result: Result) -> TypstDocument:
     """The Typst document for ``result`` (main source plus figure files)."""
-    import templates
+    from robocheck import templates
 
-    from .typst_printer import TypstPrinter
+    from robocheck.reports.typst_printer import TypstPrinter
 
     printer = TypstPrinter({"float_digits": DIGITS, "mat_delim": "("})
     figures = []

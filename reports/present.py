@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from analyses.result import Check, Claim, Verdict, plain
+from robocheck.analyses.core.result import Check, Claim, Verdict, plain
 
 STATUS_LABEL = {True: "pass", False: "FAIL", None: "undecided"}
 

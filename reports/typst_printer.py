@@ -26,7 +26,7 @@ Choices, so the output reads like sympy's LaTeX:
 
 Examples
 --------
->>> from analyses.symbols import q1, q2, dq1, ddq2, d_c2, m2, Tmax
+>>> from robocheck.analyses.core.symbols import q1, q2, dq1, ddq2, d_c2, m2, Tmax
 >>> typst(q1**2)
 'q_1^2'
 >>> typst(m2*d_c2*dq1**2)
@@ -49,7 +49,7 @@ from typing import Any
 from sympy.printing.precedence import PRECEDENCE, precedence_traditional
 from sympy.printing.printer import Printer
 
-from .notation import split_name
+from robocheck.reports.notation import split_name
 
 __all__ = ["TypstPrinter", "typst", "typst_string"]
 
@@ -296,7 +296,7 @@ class TypstPrinter(Printer):
         Joined with spaces they give :meth:`_print_Add`; the PDF report uses
         them to break a long sum over several lines.
 
-        >>> from analyses.symbols import q1, q2
+        >>> from robocheck.analyses.core.symbols import q1, q2
         >>> TypstPrinter().add_terms(q1 - 2*q2 + 1)
         ['q_1', '- 2 q_2', '+ 1']
         """
@@ -565,7 +565,7 @@ def typst(expr, **settings) -> str:
     """Typst math markup for ``expr`` (like :func:`sympy.latex`).
 
     >>> import sympy as sp
-    >>> from analyses.symbols import q1, alpha, g0
+    >>> from robocheck.analyses.core.symbols import q1, alpha, g0
     >>> typst(sp.sin(q1)**2 + g0*sp.cos(alpha))
     'g_0 cos(alpha) + sin^2(q_1)'
     >>> typst(sp.Float(2.5e-7), float_digits=6)

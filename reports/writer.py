@@ -12,11 +12,11 @@ import tempfile
 from pathlib import Path, PurePosixPath
 from typing import Sequence
 
-from analyses.errors import InputError
-from analyses.result import Result
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.core.result import Result
 
-from .base import exporter
-from .json_report import figure_path
+from robocheck.reports.base import exporter
+from robocheck.reports.json_report import figure_path
 
 _LABELS = {"html": "HTML", "pdf": "PDF", "json": "JSON", "md": "Markdown"}
 
@@ -45,7 +45,7 @@ def render_files(results: Sequence[Result], formats: Sequence[str],
         for att in result.attachments:
             files[str(_safe_relative(att.name))] = att.text.encode("utf-8")
     if index:
-        from .html import render_index
+        from robocheck.reports.html import render_index
 
         files["index.html"] = render_index(list(results), links)
     return files

@@ -26,7 +26,7 @@ HOSTILE = [
 @pytest.fixture
 def demo_registered(monkeypatch):
     """Register tests/demo_analysis.py as the analysis 'demo'."""
-    from analyses import registry
+    from robocheck.analyses.core import registry
 
     monkeypatch.setitem(registry.ANALYSES, "demo", "demo_analysis")
     return "demo"

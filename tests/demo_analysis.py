@@ -5,7 +5,7 @@ with ``-p fail=true``; its claim can be made false with ``-p claim_false=true``.
 Text fields can carry hostile strings via ``-p label=...``.
 """
 
-from analyses.params import boolean, real, text
+from robocheck.analyses.core.params import boolean, real, text
 
 NAME = "demo"
 SUMMARY = "test analysis: x^2 computed two ways"
@@ -19,7 +19,7 @@ PARAMS = (
 
 
 def validate(params):
-    from analyses.errors import ParamError
+    from robocheck.analyses.core.errors import ParamError
 
     if params["y"] > params["x"]:
         raise ParamError("y", f"must be <= x ({params['x']:g}), got {params['y']:g}")
@@ -32,8 +32,8 @@ def run(params, ctx):
     import matplotlib.pyplot as plt
     import sympy as sp
 
-    from analyses.result import Check, Claim, Figure, Quantity, Result, Section, Table, Verdict
-    from analyses.symbols import dq1, q2
+    from robocheck.analyses.core.result import Check, Claim, Figure, Quantity, Result, Section, Table, Verdict
+    from robocheck.analyses.core.symbols import dq1, q2
 
     x = params["x"]
     square = x * x + (1.0 if params["fail"] else 0.0)

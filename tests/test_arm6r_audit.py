@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from analyses.arm6r import audit
-from analyses.arm6r.episodes import parse_episode
-from analyses.errors import InputError
+from robocheck.analyses.arm6r import audit
+from robocheck.analyses.arm6r.episodes import parse_episode
+from robocheck.analyses.core.errors import InputError
 
 DT = 1e-3
 K = np.full(6, 50.0)
@@ -26,7 +26,7 @@ def make_trace():
                           "contacts": [{"link": "forearm_link", "profile": "ramp", "force": [0, 0, -1],
                                         "start": 0.1, "rise": 0.001, "hold": 0.198, "fall": 0.001}]},
                          "syn.yaml")
-    from analyses.arm6r.statemachine import Thresholds, next_state
+    from robocheck.analyses.arm6r.statemachine import Thresholds, next_state
     th = Thresholds(1.0, 2.0, 6.0)
     state, states, trans = "A", [], []
     for k, x in enumerate(norm):
@@ -101,9 +101,9 @@ def test_coriolis_skew_property_holds_and_catches_a_wrong_C(monkeypatch):
     """Mdot = C + C^T for Pinocchio's C; a C scaled by 1.1 must break it."""
     import numpy as np
 
-    from analyses.arm6r import robot as robot_module
-    from analyses.arm6r.audit import model_crosscheck
-    from analyses.arm6r.robot import load_robot
+    from robocheck.analyses.arm6r import robot as robot_module
+    from robocheck.analyses.arm6r.audit import model_crosscheck
+    from robocheck.analyses.arm6r.robot import load_robot
 
     arm = load_robot(None, None)
     rng = np.random.default_rng(3)

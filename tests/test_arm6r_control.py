@@ -6,10 +6,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from analyses.arm6r import control as ctl
-from analyses.arm6r.friction import Friction
-from analyses.arm6r.robot import HOME, load_robot
-from analyses.arm6r.task import task_pose, task_terms
+from robocheck.analyses.arm6r import control as ctl
+from robocheck.analyses.arm6r.friction import Friction
+from robocheck.analyses.arm6r.robot import HOME, load_robot
+from robocheck.analyses.arm6r.task import task_pose, task_terms
 
 RNG = np.random.default_rng(11)
 FRICTION = Friction()

@@ -4,9 +4,9 @@ naming the file and the field."""
 import pytest
 import yaml
 
-from analyses.arm6r import episodes as ep
-from analyses.arm6r.robot import load_robot
-from analyses.errors import InputError
+from robocheck.analyses.arm6r import episodes as ep
+from robocheck.analyses.arm6r.robot import load_robot
+from robocheck.analyses.core.errors import InputError
 
 GOOD = {"name": "x", "duration": 1.0, "expected_states": ["A", "B", "A"],
         "thresholds": {"r_low": 1.0, "r_mild": 2.0, "r_severe": 6.0},

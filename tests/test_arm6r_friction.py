@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
-from analyses.arm6r.friction import Friction, NO_FRICTION
+from robocheck.analyses.arm6r.friction import Friction, NO_FRICTION
 
 speeds = st.lists(st.floats(-20, 20, allow_nan=False), min_size=6, max_size=6)
 

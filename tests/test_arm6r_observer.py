@@ -11,9 +11,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from analyses.arm6r.friction import Friction
-from analyses.arm6r.observer import ResidualObserver
-from analyses.arm6r.robot import HOME, load_robot
+from robocheck.analyses.arm6r.friction import Friction
+from robocheck.analyses.arm6r.observer import ResidualObserver
+from robocheck.analyses.arm6r.robot import HOME, load_robot
 
 FRICTION = Friction()
 K = np.full(6, 50.0)

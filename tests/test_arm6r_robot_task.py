@@ -5,9 +5,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from analyses.arm6r import robot as rb
-from analyses.arm6r import task as tk
-from analyses.errors import InputError
+from robocheck.analyses.arm6r import robot as rb
+from robocheck.analyses.arm6r import task as tk
+from robocheck.analyses.core.errors import InputError
 
 RNG = np.random.default_rng(5)
 

@@ -6,11 +6,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from analyses.arm6r.contact import Contact, contact_torque, pulse_level, ramp_level
-from analyses.arm6r.episodes import parse_episode
-from analyses.arm6r.robot import HOME, load_robot
-from analyses.arm6r.simulator import simulate
-from analyses.arm6r.task import task_terms
+from robocheck.analyses.arm6r.contact import Contact, contact_torque, pulse_level, ramp_level
+from robocheck.analyses.arm6r.episodes import parse_episode
+from robocheck.analyses.arm6r.robot import HOME, load_robot
+from robocheck.analyses.arm6r.simulator import simulate
+from robocheck.analyses.arm6r.task import task_terms
 
 TH = {"r_low": 1.0, "r_mild": 2.0, "r_severe": 6.0}
 

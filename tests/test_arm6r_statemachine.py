@@ -3,7 +3,7 @@
 import pytest
 from hypothesis import given, strategies as st
 
-from analyses.arm6r import statemachine as sm
+from robocheck.analyses.arm6r import statemachine as sm
 
 positive = st.floats(1e-3, 1e3, allow_nan=False)
 

@@ -7,7 +7,7 @@ import stat
 import pytest
 from click.testing import CliRunner
 
-from cli.main import cli
+from robocheck.cli.main import cli
 
 
 def invoke(*args):
@@ -84,7 +84,7 @@ def test_false_claim_only_fails_with_strict_claims(demo_registered, tmp_path):
 
 
 def test_report_writes_index(demo_registered, tmp_path, monkeypatch):
-    from analyses import registry
+    from robocheck.analyses.core import registry
 
     monkeypatch.setattr(registry, "available", lambda: ["demo"])
     result = invoke("report", "--out", str(tmp_path), "-f", "html,json")
@@ -156,7 +156,7 @@ def test_out_unwritable_even_as_root(demo_registered, tmp_path):
 
 
 def test_render_failure_leaves_no_partial_files(demo_registered, tmp_path, monkeypatch):
-    from reports import html
+    from robocheck.reports import html
 
     def broken(self, result):
         raise RuntimeError("renderer exploded")

@@ -11,10 +11,10 @@ from concurrent.futures import ProcessPoolExecutor
 
 import pytest
 
-from analyses import collision_episodes as ce
-from analyses.errors import InputError
-from analyses.registry import RunContext, resolve_params
-from analyses.result import Verdict, plain
+from robocheck.analyses import collision_episodes as ce
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.core.registry import RunContext, resolve_params
+from robocheck.analyses.core.result import Verdict, plain
 
 SHORT = """name: short-{n}
 duration: 0.4
@@ -193,7 +193,7 @@ def test_claims_on_the_text_around_the_switching_rules(suite):
 
     import yaml
 
-    from analyses.arm6r.episodes import BUILTIN_DIR
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR
 
     res, _ = suite
     severe = yaml.safe_load((BUILTIN_DIR / "severe-ee-impact.yaml").read_text())
@@ -234,7 +234,7 @@ def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
     Pinocchio's forward dynamics, not the law's M^-1 -- must say so."""
     import numpy as np
 
-    from analyses.arm6r import control
+    from robocheck.analyses.arm6r import control
 
     real = control.law_b
 

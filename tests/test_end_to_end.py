@@ -116,7 +116,7 @@ def test_robot_option_refused_where_it_does_not_apply(tmp_path):
 def test_physically_impossible_parameters_are_refused(tmp_path, analysis, assignment, fragment):
     from click.testing import CliRunner
 
-    from cli.main import cli
+    from robocheck.cli.main import cli
 
     out = tmp_path / "o"
     result = CliRunner().invoke(cli, ["run", analysis, "-p", assignment, "--out", str(out)])

@@ -12,9 +12,9 @@ import re
 import pytest
 from conftest import HOSTILE
 
-from analyses.params import resolve
-from analyses.registry import RunContext
-from reports.base import FORMATS, exporter
+from robocheck.analyses.core.params import resolve
+from robocheck.analyses.core.registry import RunContext
+from robocheck.reports.base import FORMATS, exporter
 
 
 def demo_result(label="demo", **options):
@@ -88,7 +88,7 @@ def test_json_schema_fields(result):
     # expr is sympy str() text over the documented names; it re-parses to the same matrix
     import sympy as sp
 
-    from analyses.symbols import BY_NAME, dq1, q2
+    from robocheck.analyses.core.symbols import BY_NAME, dq1, q2
 
     parsed = sp.sympify(expr["expr"], locals=BY_NAME)  # trusted: our own output
     assert sp.simplify(parsed - sp.Matrix([dq1 ** 2 * q2, sp.sin(q2)])) == sp.zeros(2, 1)
@@ -110,7 +110,7 @@ def test_markdown_has_every_part(result):
 def test_check_verdicts_are_plain_booleans():
     import numpy as np
 
-    from analyses.result import Check, Result
+    from robocheck.analyses.core.result import Check, Result
 
     r = Result("x", "x", checks=[Check("a", "s", np.bool_(False), "m")])
     assert r.checks[0].passed is False and r.status == "failed"

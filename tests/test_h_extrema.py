@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 from scipy.optimize import minimize_scalar
 
-from analyses import h_extrema as H
-from analyses.errors import InputError, ParamError, UnknownNameError
-from analyses.params import resolve
-from analyses.result import Verdict, plain
+from robocheck.analyses import h_extrema as H
+from robocheck.analyses.core.errors import InputError, ParamError, UnknownNameError
+from robocheck.analyses.core.params import resolve
+from robocheck.analyses.core.result import Verdict, plain
 
 EXPECTED_CHECKS = {
     "eq8-symbolic", "derivative-factorisation", "stationary-points", "h-at-interior-max",
@@ -90,7 +90,7 @@ def test_rows_in_data_are_json_objects(exam_result):
 def test_symbolic_quantities_reparse(exam_result):
     import sympy as sp
 
-    from analyses.symbols import BY_NAME, I1, I2, L2, d_c2, m2
+    from robocheck.analyses.core.symbols import BY_NAME, I1, I2, L2, d_c2, m2
 
     # our own machine output, parsed with the documented symbols only
     q = sp.parse_expr(str(exam_result.quantity("q2_max").value), local_dict=dict(BY_NAME))
@@ -159,7 +159,7 @@ def test_figures(exam_result):
 
 
 def test_figures_are_deterministic():
-    from analyses import h_figures as HF
+    from robocheck.analyses.rp import h_figures as HF
 
     kw = dict(m2=1.0, L2=0.5, d_c2=0.25, I2=0.25 / 12)
     assert HF.dc2_family_figure(1.0, **kw).svg == HF.dc2_family_figure(1.0, **kw).svg
@@ -187,7 +187,7 @@ def test_log_range_of_ratios():
 
 
 def test_wrong_closed_form_makes_the_check_fail(monkeypatch):
-    from analyses import h_kernels as K
+    from robocheck.analyses.rp import h_kernels as K
 
     right = K.q2_max_values
     monkeypatch.setattr(K, "q2_max_values",

@@ -11,8 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 
-from analyses import h_kernels as K
-from analyses.symbols import F, I1, I2, L2, d_c2, m2, q1, q2, tau
+from robocheck.analyses.rp import h_kernels as K
+from robocheck.analyses.core.symbols import F, I1, I2, L2, d_c2, m2, q1, q2, tau
 
 # the exam's numerical example: uniform rod, m2 = 1 kg, L2 = 0.5 m
 M, L = 1.0, 0.5
@@ -173,7 +173,7 @@ def test_random_parameter_sets_are_reproducible():
 
 
 def test_accel_norm_sq_matches_pinocchio_and_h():
-    from analyses.rp_pinocchio import build_model
+    from robocheck.analyses.rp.pinocchio_check import build_model
 
     rng = np.random.default_rng(5)
     for i1, i2, m, d in [(0.3, 0.02, 1.0, 0.25), (0.01, 0.2, 2.5, 0.0), (2.0, 0.1, 0.4, 0.7)]:
@@ -217,7 +217,7 @@ def test_q2_max_piecewise_agrees_with_numbers(g):
 
 
 def test_h_max_and_H(g):
-    from analyses.symbols import Fmax, Tmax
+    from robocheck.analyses.core.symbols import Fmax, Tmax
 
     vals = {I1: 0.1, I2: J2, m2: M, d_c2: D, L2: L, Tmax: 2.0, Fmax: 3.0}
     h_ref = reference_max(0.1, J2, M, D, L)[1]
@@ -250,7 +250,7 @@ def test_second_root_condition_sampled(g):
 
 
 def test_expressions_are_over_documented_symbols(g):
-    from analyses.symbols import BY_NAME
+    from robocheck.analyses.core.symbols import BY_NAME
 
     for expr in (g.h, g.dh_dq2, g.q2_max, g.H, g.crossover_ratio, g.q2_max_limit_I1_to_0):
         assert {s.name for s in expr.free_symbols} <= set(BY_NAME)

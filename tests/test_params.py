@@ -6,8 +6,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analyses.errors import InputError, ParamError, UnknownNameError
-from analyses.params import (boolean, integer, load_config, parse_assignments, parse_number,
+from robocheck.analyses.core.errors import InputError, ParamError, UnknownNameError
+from robocheck.analyses.core.params import (boolean, integer, load_config, parse_assignments, parse_number,
                              path_list, real, real_list, resolve)
 
 

@@ -21,9 +21,9 @@ def sample_result(label: str = "demo"):
     import numpy as np
     import sympy as sp
 
-    from analyses.result import (Check, Claim, Figure, Param, Quantity, Result, Section,
+    from robocheck.analyses.core.result import (Check, Claim, Figure, Param, Quantity, Result, Section,
                                  Table, Verdict)
-    from analyses.symbols import (F, I1, I2, L2, alpha, d_c2, dq1, dq2, g0, m2, q1, q2,
+    from robocheck.analyses.core.symbols import (F, I1, I2, L2, alpha, d_c2, dq1, dq2, g0, m2, q1, q2,
                                   tau)
 
     M = sp.Matrix([[I1 + I2 + m2 * q2 ** 2, 0], [0, m2]])
@@ -89,7 +89,7 @@ def _flat(text: str) -> str:
 
 @pytest.fixture(scope="module")
 def pdf():
-    from reports.pdf import PdfExporter
+    from robocheck.reports.pdf import PdfExporter
 
     return PdfExporter().render(sample_result())
 
@@ -105,7 +105,7 @@ def test_is_a4_pdf_with_pages(pdf):
 
 
 def test_same_bytes_twice(pdf):
-    from reports.pdf import PdfExporter
+    from robocheck.reports.pdf import PdfExporter
 
     assert PdfExporter().render(sample_result()) == pdf
 
@@ -150,7 +150,7 @@ def test_every_element_text_is_present(pdf):
     wanted += [c.id for c in r.checks] + [c.statement for c in r.checks] + [c.method for c in r.checks]
     wanted += ["PASS", "FAIL", "UNDECIDED", "residual:0", "…(30items)"]
     wanted += [c.source for c in r.claims] + [c.statement for c in r.claims] + [c.finding for c in r.claims]
-    wanted += [v.value for v in __import__("analyses.result").result.Verdict]
+    wanted += [v.value for v in __import__("robocheck.analyses.core.result", fromlist=["Verdict"]).Verdict]
     wanted += [f.title for f in r.figures] + [f.caption for f in r.figures]
     wanted += [t.title for t in r.tables] + [t.caption for t in r.tables] + ["Ahead", "Bhead", "0.666667"]
     wanted += [s.title for s in r.sections] + [p for s in r.sections for p in s.paragraphs]
@@ -159,7 +159,7 @@ def test_every_element_text_is_present(pdf):
 
 
 def test_status_and_verdicts_are_coloured():
-    from reports.pdf import typst_source
+    from robocheck.reports.pdf import typst_source
 
     src = typst_source(sample_result()).source
     assert '#badge("FAIL")' in src and '#badge("PASS")' in src and '#badge("UNDECIDED")' in src
@@ -167,7 +167,7 @@ def test_status_and_verdicts_are_coloured():
 
 
 def test_hostile_strings_are_literal():
-    from reports.pdf import PdfExporter
+    from robocheck.reports.pdf import PdfExporter
 
     for hostile in TYPST_HOSTILE:
         pdf = PdfExporter().render(sample_result(hostile))
@@ -181,7 +181,7 @@ def test_hostile_strings_are_literal():
 def test_big_matrix_is_split_and_stays_on_the_page(pdf):
     from pypdf import PdfReader
 
-    from reports.pdf import typst_source
+    from robocheck.reports.pdf import typst_source
 
     src = typst_source(sample_result()).source
     # the long 2x2 matrix is shown entry by entry, long sums over aligned lines
@@ -202,7 +202,7 @@ def test_big_matrix_is_split_and_stays_on_the_page(pdf):
 
 
 def test_equations_use_the_exam_notation():
-    from reports.pdf import typst_source
+    from robocheck.reports.pdf import typst_source
 
     src = typst_source(sample_result()).source
     assert "$ M(q) = mat(" in src
@@ -212,7 +212,7 @@ def test_equations_use_the_exam_notation():
 
 
 def test_numeric_values_are_formatted():
-    from reports.pdf import typst_source
+    from robocheck.reports.pdf import typst_source
 
     src = typst_source(sample_result()).source
     assert "h_max" not in src or "0.123457" in src
@@ -222,7 +222,7 @@ def test_numeric_values_are_formatted():
 
 
 def test_hostile_text_only_inside_string_literals():
-    from reports.pdf import typst_source
+    from robocheck.reports.pdf import typst_source
 
     src = typst_source(sample_result("#sys.inputs *bold* $x$ ]")).source
     outside = re.sub(r'"(?:[^"\\\n]|\\.)*"', '""', src)
@@ -232,8 +232,8 @@ def test_hostile_text_only_inside_string_literals():
 def test_minimal_and_odd_results_render():
     import numpy as np
 
-    from analyses.result import Quantity, Result
-    from reports.pdf import PdfExporter
+    from robocheck.analyses.core.result import Quantity, Result
+    from robocheck.reports.pdf import PdfExporter
 
     assert PdfExporter().render(Result(analysis="empty", title="")).startswith(b"%PDF")
     odd = Result(analysis="odd", title="odd values", quantities=[

@@ -5,9 +5,9 @@ from concurrent.futures import ThreadPoolExecutor
 
 import pytest
 
-from analyses import registry
-from analyses.errors import UnknownNameError
-from analyses.registry import RunContext
+from robocheck.analyses.core import registry
+from robocheck.analyses.core.errors import UnknownNameError
+from robocheck.analyses.core.registry import RunContext
 
 
 def slow_square(x):

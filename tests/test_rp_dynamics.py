@@ -8,9 +8,9 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from analyses import rp_dynamics as rd
-from analyses.rp_mechanics import KaneDynamics, kane_model, symbolic_differences
-from analyses.symbols import (BY_NAME, F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2,
+from robocheck.analyses.rp import dynamics as rd
+from robocheck.analyses.rp.kane import KaneDynamics, kane_model, symbolic_differences
+from robocheck.analyses.core.symbols import (BY_NAME, F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2,
                               g0, m2, q1, q2, tau)
 
 

@@ -12,11 +12,12 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from analyses import registry, rp_model
-from analyses.errors import ParamError
-from analyses.params import resolve
-from analyses.result import Verdict, plain
-from analyses.symbols import BY_NAME, alpha, d_c2, g0, m2, q1, q2, tau
+from robocheck.analyses.core import registry
+from robocheck.analyses import rp_model
+from robocheck.analyses.core.errors import ParamError
+from robocheck.analyses.core.params import resolve
+from robocheck.analyses.core.result import Verdict, plain
+from robocheck.analyses.core.symbols import BY_NAME, alpha, d_c2, g0, m2, q1, q2, tau
 
 KEYS = {"T", "U", "M", "christoffel", "C", "c", "g", "qdd0", "p", "pdot", "pdd0",
         "pdd0_norm2", "q2_min"}
@@ -234,13 +235,13 @@ def test_a_flat_plane_run_also_passes():
 
 @pytest.fixture(scope="module")
 def dyn():
-    from analyses.rp_dynamics import lagrange_model
+    from robocheck.analyses.rp.dynamics import lagrange_model
 
     return lagrange_model()
 
 
 def test_pinocchio_check_fails_on_a_perturbed_robot(dyn):
-    from analyses.rp_pinocchio import build_model
+    from robocheck.analyses.rp.pinocchio_check import build_model
 
     def heavier(**p):
         return build_model(**dict(p, m2=p["m2"] * 1.0001))
@@ -263,7 +264,7 @@ def test_minimum_check_fails_on_a_wrong_norm(dyn):
 
 
 def test_mechanics_check_fails_on_a_wrong_kane_model(dyn):
-    from analyses.rp_mechanics import KaneDynamics, kane_model
+    from robocheck.analyses.rp.kane import KaneDynamics, kane_model
 
     k = kane_model()
     wrong = KaneDynamics(M=k.M, c=k.c, g=-k.g, input_matrix=k.input_matrix)

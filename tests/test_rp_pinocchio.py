@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 
-from analyses import rp_pinocchio as rpp
-from analyses.rp_dynamics import lagrange_model
+from robocheck.analyses.rp import pinocchio_check as rpp
+from robocheck.analyses.rp.dynamics import lagrange_model
 
 pin = pytest.importorskip("pinocchio")
 

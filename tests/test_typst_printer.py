@@ -4,9 +4,9 @@
 import pytest
 import sympy as sp
 
-from analyses.symbols import (F, I1, I2, L2, Tmax, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0,
+from robocheck.analyses.core.symbols import (F, I1, I2, L2, Tmax, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0,
                               m2, q1, q2, t, tau)
-from reports.typst_printer import TypstPrinter, typst, typst_string
+from robocheck.reports.typst_printer import TypstPrinter, typst, typst_string
 
 # -- hand-written expectations -------------------------------------------------
 EXPECTED = [

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .statemachine import Thresholds, condition_holds, matches_expected, replay, visited
+from robocheck.analyses.arm6r.statemachine import Thresholds, condition_holds, matches_expected, replay, visited
 
 STATE_NAMES = "ABC"
 
@@ -221,8 +221,8 @@ def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
     """
     import pinocchio as pin
 
-    from .robot import coriolis_matrix, gravity_torques, inertia_matrix
-    from .task import analytic_jacobian, jdot_qdot, task_pose
+    from robocheck.analyses.arm6r.robot import coriolis_matrix, gravity_torques, inertia_matrix
+    from robocheck.analyses.arm6r.task import analytic_jacobian, jdot_qdot, task_pose
 
     data = robot.new_data()
     rng = np.random.default_rng(0)

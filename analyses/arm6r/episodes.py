@@ -23,7 +23,7 @@ Examples
 ...                "expected_states": ["A"]}, "x.yaml")
 Traceback (most recent call last):
 ...
-analyses.errors.InputError: x.yaml: thresholds.r_mild: must be > r_low (1), got 0.5
+robocheck.analyses.core.errors.InputError: x.yaml: thresholds.r_mild: must be > r_low (1), got 0.5
 """
 
 from __future__ import annotations
@@ -33,15 +33,16 @@ import re
 from pathlib import Path
 from typing import Any
 
-from ..errors import InputError
-from ..params import check_bounds, read_yaml, to_real
-from .contact import PROFILES
-from .friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS
-from .robot import HOME, display_path
-from .statemachine import B_TO_A, STATES, Thresholds
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.core.params import check_bounds, read_yaml, to_real
+from robocheck.analyses.arm6r.contact import PROFILES
+from robocheck.analyses.arm6r.friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS
+from robocheck.analyses.arm6r.robot import HOME
+from robocheck.analyses.core.data import builtin_path, display_path
+from robocheck.analyses.arm6r.statemachine import B_TO_A, STATES, Thresholds
 
 #: the built-in suite
-BUILTIN_DIR = Path(__file__).resolve().parents[2] / "examples" / "episodes"
+BUILTIN_DIR = builtin_path("episodes")
 
 DEFAULTS: dict[str, Any] = {
     "description": "",

@@ -55,7 +55,7 @@ def _shade_states(ax, t, state, bins: int = 400):
 
 def episode_figure(record: dict, trace: dict, r_ref):
     """The 2x2 figure of one episode; ``record`` is its JSON record."""
-    from ..result import pyplot
+    from robocheck.analyses.core.result import pyplot
 
     plt = pyplot()
     t = trace["t"]
@@ -129,9 +129,9 @@ def _short(states, n=9):
 
 def episode_svg(spec: dict, trace: dict, r_ref) -> str:
     """The episode figure as SVG text (made in the worker process that ran the episode)."""
-    from ..result import Figure
-    from .audit import states_of
-    from .statemachine import visited
+    from robocheck.analyses.core.result import Figure
+    from robocheck.analyses.arm6r.audit import states_of
+    from robocheck.analyses.arm6r.statemachine import visited
 
     record = {"name": spec["name"], "states": visited(states_of(trace)),
               **spec["thresholds"]}

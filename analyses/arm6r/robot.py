@@ -31,10 +31,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from ..errors import InputError
+from robocheck.analyses.core.data import builtin_path, display_path
+from robocheck.analyses.core.errors import InputError
 
 #: the built-in arm shipped with robocheck
-DEFAULT_URDF = Path(__file__).resolve().parents[2] / "examples" / "robots" / "lwr6r.urdf"
+DEFAULT_URDF = builtin_path("robots", "lwr6r.urdf")
 DEFAULT_EE_FRAME = "tool0"
 #: a nominal configuration of the built-in arm (elbow and wrist bent, ZYX
 #: pitch q2 + q3 + q5 = 0.7 rad, far from every singularity)
@@ -55,14 +56,6 @@ class Robot:
     def new_data(self):
         """A fresh Pinocchio ``Data`` workspace for this model."""
         return self.model.createData()
-
-
-def display_path(path: Path) -> str:
-    """The path as the user would write it (relative to the cwd if inside)."""
-    try:
-        return str(path.resolve().relative_to(Path.cwd()))
-    except ValueError:
-        return str(path)
 
 
 @contextlib.contextmanager

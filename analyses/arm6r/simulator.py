@@ -31,13 +31,13 @@ import numpy as np
 import pinocchio as pin
 from scipy.linalg.blas import daxpy
 
-from . import control as ctl
-from .contact import Contact
-from .friction import Friction
-from .observer import ResidualObserver
-from .robot import Robot, symmetrised
-from .statemachine import COND_AB, COND_BA, COND_C, Thresholds
-from .task import task_terms
+from robocheck.analyses.arm6r import control as ctl
+from robocheck.analyses.arm6r.contact import Contact
+from robocheck.analyses.arm6r.friction import Friction
+from robocheck.analyses.arm6r.observer import ResidualObserver
+from robocheck.analyses.arm6r.robot import Robot, symmetrised
+from robocheck.analyses.arm6r.statemachine import COND_AB, COND_BA, COND_C, Thresholds
+from robocheck.analyses.arm6r.task import task_terms
 
 
 def scaled_model(model, mass_scale: float):
@@ -411,7 +411,7 @@ _ROBOTS: dict = {}
 
 
 def _robot(path: str, ee_frame: str) -> Robot:
-    from .robot import load_robot
+    from robocheck.analyses.arm6r.robot import load_robot
 
     key = (path, ee_frame)
     if key not in _ROBOTS:
@@ -430,7 +430,7 @@ def run_job(job: dict) -> dict:
     ``{"job": ..., "trace": arrays, "audit": ..., "metrics": ...}`` or, if the
     simulation diverged, ``{"job": ..., "error": text}``.
     """
-    from .audit import audit_episode, episode_metrics, residual_audit
+    from robocheck.analyses.arm6r.audit import audit_episode, episode_metrics, residual_audit
 
     robot = _robot(job.get("robot", ""), job.get("ee_frame", ""))
     spec = job["spec"]
@@ -450,7 +450,7 @@ def run_job(job: dict) -> dict:
         out["metrics"] = episode_metrics(trace, spec)
         out["r_ref"] = resid["r_ref"]
         if job.get("figure", False):
-            from .figures import episode_svg
+            from robocheck.analyses.arm6r.figures import episode_svg
 
             out["figure_svg"] = episode_svg(spec, trace, out["r_ref"])
     return out

@@ -21,7 +21,7 @@ world-aligned), i.e. the velocity-product terms, exact, no differencing.
 Examples
 --------
 >>> import numpy as np
->>> from analyses.arm6r.robot import load_robot, HOME
+>>> from robocheck.analyses.arm6r.robot import load_robot, HOME
 >>> robot = load_robot()
 >>> x = task_pose(robot, robot.new_data(), HOME)
 >>> np.round(x[3:], 6).tolist()   # yaw, pitch = q2 + q3 + q5, roll

@@ -21,14 +21,14 @@ from dataclasses import dataclass
 from types import ModuleType
 from typing import Any, Callable
 
-from .errors import UnknownNameError
-from .params import Params, resolve
+from robocheck.analyses.core.errors import UnknownNameError
+from robocheck.analyses.core.params import Params, resolve
 
 #: analysis name -> module path, in report order
 ANALYSES: dict[str, str] = {
-    "rp-model": "analyses.rp_model",
-    "h-extrema": "analyses.h_extrema",
-    "collision-episodes": "analyses.collision_episodes",
+    "rp-model": "robocheck.analyses.rp_model",
+    "h-extrema": "robocheck.analyses.h_extrema",
+    "collision-episodes": "robocheck.analyses.collision_episodes",
 }
 
 

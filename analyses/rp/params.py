@@ -3,7 +3,7 @@
 Defaults describe the exam's uniform thin rod: m2 = 1 kg, L2 = 0.5 m,
 d_c2 = L2/2, I2 = m2 L2^2 / 12.
 
->>> from analyses.params import resolve
+>>> from robocheck.analyses.core.params import resolve
 >>> p = resolve((M2, L2, D_C2, I2), options={"L2": "1.2"}, validate=validate_link2)
 >>> p["d_c2"], round(p["I2"], 12)
 (0.6, 0.12)
@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from typing import Any, Mapping
 
-from .errors import ParamError
-from .params import real
+from robocheck.analyses.core.errors import ParamError
+from robocheck.analyses.core.params import real
 
 M2 = real("m2", 1.0, "kg", "mass of link 2", gt=0)
 L2 = real("L2", 0.5, "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]", gt=0)
@@ -35,7 +35,7 @@ def validate_link2(params: Mapping[str, Any]) -> None:
     >>> validate_link2({"L2": 0.5, "d_c2": 0.6})
     Traceback (most recent call last):
     ...
-    analyses.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.6
+    robocheck.analyses.core.errors.ParamError: parameter d_c2: must be in [0, L2] = [0, 0.5] m, got 0.6
     """
     L2_, d = params["L2"], params["d_c2"]
     if not 0 <= d <= L2_:

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import h_kernels as K
-from .result import Figure, pyplot
+from robocheck.analyses.rp import h_kernels as K
+from robocheck.analyses.core.result import Figure, pyplot
 
 #: most curves drawn in one panel; more ratios are thinned evenly
 MAX_CURVES = 8

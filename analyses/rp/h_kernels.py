@@ -44,7 +44,7 @@ import math
 import numpy as np
 import sympy as sp
 
-from .symbols import Fmax, I1, I2, L2, Tmax, d_c2, m2, q2
+from robocheck.analyses.core.symbols import Fmax, I1, I2, L2, Tmax, d_c2, m2, q2
 
 #: uniform thin rod: CoM at mid-length, I2 about the CoM
 ROD = {d_c2: L2 / 2, I2: m2 * L2**2 / 12}
@@ -293,7 +293,7 @@ def accel_norm_sq_pinocchio(robot, q1, q2, tau, F) -> float:
     ``robot`` is the RP robot of :func:`analyses.rp_pinocchio.build_model`
     (at ``alpha = 0``, the setting of eq. (8)).
     """
-    from .rp_pinocchio import pinocchio_terms
+    from robocheck.analyses.rp.pinocchio_check import pinocchio_terms
 
     acc = pinocchio_terms(robot, [q1, q2], [0.0, 0.0], [tau, F])["pdd0"]
     return float(acc @ acc)

@@ -17,7 +17,7 @@ Examples
 >>> resolve(specs, options={"m2": "-1"})
 Traceback (most recent call last):
 ...
-analyses.errors.ParamError: parameter m2 (option -p): must be > 0, got -1
+robocheck.analyses.core.errors.ParamError: parameter m2 (option -p): must be > 0, got -1
 """
 
 from __future__ import annotations
@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
-from .errors import InputError, ParamError, UnknownNameError
-from .result import Param
+from robocheck.analyses.core.errors import InputError, ParamError, UnknownNameError
+from robocheck.analyses.core.result import Param
 
 # ---------------------------------------------------------------------------
 # safe arithmetic

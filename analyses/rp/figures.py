@@ -13,7 +13,7 @@ from typing import Callable, Mapping
 
 import numpy as np
 
-from .result import Figure, pyplot
+from robocheck.analyses.core.result import Figure, pyplot
 
 FIGSIZE = (6.4, 3.5)
 

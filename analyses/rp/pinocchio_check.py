@@ -28,7 +28,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from .rp_params import ROBOT_PARAMS
+from robocheck.analyses.rp.params import ROBOT_PARAMS
 
 #: the quantities compared, in report order
 QUANTITIES = ("M", "c", "g", "qdd0", "pdd0")
@@ -114,7 +114,7 @@ def symbolic_evaluator(dynamics) -> Callable[..., dict[str, np.ndarray]]:
     (an :class:`~analyses.rp_dynamics.RPDynamics`); the planar ``pdd0`` gets
     a zero z component so it compares with Pinocchio's 3-vector.
     """
-    from .rp_dynamics import numeric
+    from robocheck.analyses.rp.dynamics import numeric
 
     fns = {k: numeric(getattr(dynamics, k)) for k in QUANTITIES}
 

@@ -16,7 +16,7 @@ The kernels are small pure functions named after what they return; the
 
 Examples
 --------
->>> from analyses.symbols import q1, q2, d_c2
+>>> from robocheck.analyses.core.symbols import q1, q2, d_c2
 >>> ee_position(q1, q2, d_c2).T
 Matrix([[d_c2*cos(q1) + q2*cos(q1), d_c2*sin(q1) + q2*sin(q1), 0]])
 >>> model = lagrange_model()
@@ -35,8 +35,8 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .rp_params import ROBOT_PARAMS
-from .symbols import F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
+from robocheck.analyses.rp.params import ROBOT_PARAMS
+from robocheck.analyses.core.symbols import F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
 
 Q = sp.Matrix([q1, q2])
 DQ = sp.Matrix([dq1, dq2])
@@ -285,7 +285,7 @@ def numeric(expr):
     >>> f(0, 2.0, 0, 0, 0, 0, 1.0, 0.5, 3.0, 0.1, 9.81, 0.0).tolist()
     [[13.5, 0.0], [0.0, 3.0]]
     """
-    from .symbols import BY_NAME
+    from robocheck.analyses.core.symbols import BY_NAME
 
     args = [BY_NAME[n] for n in NUMERIC_ARGS]
     return sp.lambdify(args, expr, modules="numpy", cse=True)
@@ -422,7 +422,7 @@ def energy_balance(dynamics, params: dict, *, q0=(0.3, 0.1), dq0=(0.5, -0.2),
     f_acc = numeric(accel)
     f_E = numeric(E)
     f_T = numeric(dynamics.T)
-    from .symbols import BY_NAME
+    from robocheck.analyses.core.symbols import BY_NAME
 
     f_dE = sp.lambdify([BY_NAME[n] for n in NUMERIC_ARGS] + [ddq1, ddq2], dE, "numpy")
     a_tau, a_F = amplitudes

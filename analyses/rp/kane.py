@@ -24,7 +24,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from .symbols import F, I1, I2, alpha, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
+from robocheck.analyses.core.symbols import F, I1, I2, alpha, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
 
 
 @dataclass(frozen=True)
@@ -92,7 +92,7 @@ def symbolic_differences(lagrange, kane: KaneDynamics) -> dict[str, sp.Matrix]:
     :class:`~analyses.rp_dynamics.RPDynamics`).  Every entry is zero when the
     two derivations agree.
     """
-    from .rp_dynamics import normal_form
+    from robocheck.analyses.rp.dynamics import normal_form
 
     def diff(a, b):
         return (sp.Matrix(a) - sp.Matrix(b)).applyfunc(normal_form)

@@ -1,0 +1,75 @@
+"""The built-in data shipped with robocheck: the robot and the episode suite.
+
+They are package data of ``robocheck.examples`` (the top-level ``examples/``
+folder of the checkout), found with :mod:`importlib.resources`, so an
+installed wheel finds them wherever it lives.  Reports name a built-in file
+as ``examples/...`` whatever the working directory, so the same command
+gives the same bytes from a checkout and from an install.
+
+>>> builtin_path("robots", "lwr6r.urdf").name
+'lwr6r.urdf'
+>>> display_path(builtin_path("episodes", "hover-hysteresis.yaml"))
+'examples/episodes/hover-hysteresis.yaml'
+"""
+
+from __future__ import annotations
+
+import shutil
+from importlib.resources import files
+from pathlib import Path
+
+from robocheck.analyses.core.errors import InputError
+
+#: the folders of built-in data, as copied out by ``robocheck examples``
+BUILTIN_FOLDERS = ("episodes", "robots")
+
+
+def builtin_root() -> Path:
+    """The folder holding the built-in data (a real directory: robocheck installs unzipped)."""
+    return Path(str(files("robocheck.examples")))
+
+
+def builtin_path(*parts: str) -> Path:
+    """The path of one built-in file or folder, e.g. ``builtin_path("robots", "lwr6r.urdf")``."""
+    return builtin_root().joinpath(*parts)
+
+
+def display_path(path: str | Path) -> str:
+    """The path as a reader should see it.
+
+    Built-in files read ``examples/<folder>/<file>``; other files are shown
+    relative to the working directory when inside it, else as given.
+    """
+    p = Path(path)
+    try:
+        return "examples/" + p.resolve().relative_to(builtin_root().resolve()).as_posix()
+    except ValueError:
+        pass
+    try:
+        return str(p.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(p)
+
+
+def copy_examples(dest: str | Path) -> list[Path]:
+    """Copy the built-in episodes and robot into ``dest`` (created; must be absent or empty).
+
+    Returns the files written.  Raises :class:`InputError` if ``dest`` is a
+    file or a folder that is not empty, so nothing of the user's is overwritten.
+    """
+    dest = Path(dest)
+    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
+        what = "a file" if not dest.is_dir() else "a folder that is not empty"
+        raise InputError(f"{dest}: is {what}; give a new or empty folder")
+    written = []
+    try:
+        for folder in BUILTIN_FOLDERS:
+            for f in sorted(builtin_path(folder).iterdir()):
+                if f.is_file() and f.suffix in (".yaml", ".urdf"):
+                    target = dest / folder / f.name
+                    target.parent.mkdir(parents=True, exist_ok=True)
+                    shutil.copyfile(f, target)
+                    written.append(target)
+    except OSError as exc:
+        raise InputError(f"{dest}: cannot copy the examples there ({exc.strerror or exc})") from None
+    return written
