@@ -25,18 +25,21 @@ def _css() -> str:
     return (templates.ROOT / "html" / "style.css").read_text(encoding="utf-8")
 
 
-def mathml(expr, lhs: str = "") -> Markup:
+def mathml(expr, lhs=None, key: str = "") -> Markup:
     """Display MathML of a sympy expression, with dots over q.
 
-    ``lhs`` is LaTeX for the left-hand side (``r"M(q)"``). The LaTeX comes
-    from sympy's printer over our notation and from the analyses, and is
-    converted by latex2mathml; it never contains user text.
+    ``lhs`` is the left-hand side, a sympy object (``named("M", q)``),
+    printed like the expression by our LaTeX printer over the notation table;
+    without one, ``key`` (a quantity key of the code) is shown upright.  The
+    LaTeX is converted by latex2mathml; it never contains user text.
     """
     import latex2mathml.converter
 
     body = latex(expr)
-    if lhs:
-        body = f"{lhs} = {body}"
+    if lhs is not None:
+        body = f"{latex(lhs)} = {body}"
+    elif key:
+        body = rf"\mathrm{{{_latex_text(key)}}} = {body}"
     return Markup(latex2mathml.converter.convert(body, display="block"))
 
 
@@ -56,7 +59,7 @@ def _quantity_views(result: Result) -> list[dict[str, Any]]:
     for q in result.quantities:
         view = {"key": q.key, "meaning": q.meaning, "unit": q.unit}
         if q.is_symbolic:
-            view.update(mathml=mathml(q.value, q.lhs or rf"\mathrm{{{_latex_text(q.key)}}}"),
+            view.update(mathml=mathml(q.value, q.lhs, q.key),
                         expr=str(q.value))
         else:
             view.update(mathml=None, text=fmt_value(q.value, max_items=24))

@@ -27,8 +27,7 @@ from robocheck.reports.present import check_counts, check_status, evidence_items
 # reports.typst_printer subclasses sympy's Printer, so it (and sympy) is
 # imported inside the functions: importing this module stays cheap.
 
-__all__ = ["PdfExporter", "typst_source", "compile_typst", "typst_str", "typst_lit",
-           "latex_lhs_to_typst"]
+__all__ = ["PdfExporter", "typst_source", "compile_typst", "typst_str", "typst_lit"]
 
 #: significant digits of numbers in equations (as ``%.6g`` elsewhere)
 DIGITS = 6
@@ -85,152 +84,11 @@ def _environment():
 
 
 # -- left-hand sides ---------------------------------------------------------------
-_LATEX_TOKEN = re.compile(r"\\[A-Za-z]+|\\.|[A-Za-z]|\d+|\s+|.", re.S)
-_LATEX_ACCENTS = {"dot": "dot", "ddot": "dot.double", "hat": "hat", "tilde": "tilde",
-                  "bar": "overline", "vec": "arrow", "mathbf": "bold", "boldsymbol": "bold",
-                  "bm": "bold", "mathrm": "upright", "operatorname": "upright",
-                  "text": "upright", "textrm": "upright"}
-#: LaTeX operator names that Typst math knows under the same name
-_LATEX_OPERATORS = frozenset({"max", "min", "sup", "inf", "lim", "sin", "cos", "tan", "log",
-                              "ln", "exp", "det", "arg"})
-_LATEX_SYMBOLS = {"|": "||", "{": "{", "}": "}", ",": "\\,", "!": "", ";": " ", ":": " ",
-                  " ": " ", "quad": "quad", "infty": "oo", "partial": "partial",
-                  "cdot": "dot", "times": "times", "ell": "ell", "nabla": "nabla",
-                  "top": "top", "star": "star", "prime": "prime"}
-
-
-class _NotSimpleLatex(ValueError):
-    pass
-
-
-def latex_lhs_to_typst(lhs: str) -> str:
-    """Typst math for a simple LaTeX left-hand side such as ``r"\\dot{q}_{1}"``.
-
-    Only a small, safe subset is understood (letters, digits, parentheses,
-    ``_`` and ``^`` with braces, Greek letters, ``\\dot``/``\\ddot``/
-    ``\\mathbf``...); anything else is shown as literal text.
-
-    >>> latex_lhs_to_typst(r"M(q)"), latex_lhs_to_typst(r"\\ddot{q}_{0}")
-    ('M(q)', 'dot.double(q)_0')
-    >>> latex_lhs_to_typst(r"\\|\\ddot{\\boldsymbol{p}}_0\\|^2")
-    '||dot.double(bold(p))_0||^2'
-    >>> latex_lhs_to_typst(r"\\Gamma_{ij}^{k}"), latex_lhs_to_typst(r"q^*_{2,max}")
-    ('Gamma_(i j)^k', 'q^*_(2\\\\,"max")')
-    >>> latex_lhs_to_typst(r"q^*_{\\max}"), latex_lhs_to_typst(r"\\text{KE}")
-    ('q^*_(max)', 'upright("KE")')
-    >>> print(latex_lhs_to_typst(r"\\input{x}"))
-    "\\\\input{x}"
-    """
-    from robocheck.reports.typst_printer import typst_string
-
-    tokens = _LATEX_TOKEN.findall(lhs)
-    try:
-        out, rest = _latex_seq(tokens, 0, closing=None)
-        if rest != len(tokens):
-            raise _NotSimpleLatex(lhs)
-        if out.count("(") != out.count(")") or not out.strip():
-            raise _NotSimpleLatex(lhs)
-        return out
-    except _NotSimpleLatex:
-        return typst_string(lhs)
-
-
-def _latex_group(tokens: list[str], i: int) -> tuple[str, int]:
-    """One argument: ``{...}`` or a single token."""
-    while i < len(tokens) and tokens[i].isspace():
-        i += 1
-    if i >= len(tokens):
-        raise _NotSimpleLatex("missing argument")
-    if tokens[i] == "{":
-        return _latex_seq(tokens, i + 1, closing="}")
-    return _latex_atom(tokens, i)
-
-
-def _latex_atom(tokens: list[str], i: int) -> tuple[str, int]:
-    tok = tokens[i]
-    if len(tok) == 1 and tok.isascii() and tok.isalpha():
-        return tok, i + 1
-    if tok.isdigit():
-        return tok, i + 1
-    if tok in ("(", ")", "[", "]", "+", "-", "=", "<", ">", "|", "'", "*"):
-        return tok, i + 1
-    if tok.isspace():
-        return " ", i + 1
-    if tok == ",":
-        return "\\,", i + 1
-    if tok.startswith("\\"):
-        from robocheck.reports.typst_printer import GREEK, typst_string
-
-        name = tok[1:]
-        if name in GREEK:
-            return f"{name} ", i + 1
-        if name in ("left", "right"):
-            return "", i + 1
-        if name in _LATEX_OPERATORS:
-            return f"{name} ", i + 1
-        if name in _LATEX_ACCENTS:
-            inner, j = _latex_group(tokens, i + 1)
-            if _LATEX_ACCENTS[name] == "upright" and re.fullmatch(r"[A-Za-z ]+", inner):
-                return f'upright({typst_string(inner.replace(" ", ""))})', j
-            return f"{_LATEX_ACCENTS[name]}({inner.strip()})", j
-        if name in _LATEX_SYMBOLS:
-            return _LATEX_SYMBOLS[name], i + 1
-    raise _NotSimpleLatex(tok)
-
-
-#: words that read upright in a sub- or superscript
-SCRIPT_WORDS = frozenset({"max", "min", "sat", "ref", "des", "tot", "ext", "cmd", "eff", "nom"})
-
-
-def _script_word(m: re.Match) -> str:
-    from robocheck.reports.typst_printer import typst_string
-
-    word = m.group(0).replace(" ", "")
-    return typst_string(word) if word in SCRIPT_WORDS else m.group(0)
-
-
-def _latex_seq(tokens: list[str], i: int, closing: str | None) -> tuple[str, int]:
-    parts: list[str] = []
-    while i < len(tokens):
-        tok = tokens[i]
-        if closing and tok == closing:
-            return _join_latex(parts), i + 1
-        if tok in ("_", "^"):
-            inner, i = _latex_group(tokens, i + 1)
-            # a word in a script reads upright, as T_"max" does: "s a t" -> "sat";
-            # other letters stay italic indices, c_(k i j)
-            inner = re.sub(r"(?<![A-Za-z(])[A-Za-z](?: [A-Za-z]){2,}(?![A-Za-z(])",
-                           _script_word, inner.strip())
-            braced = len(inner) > 1 and not re.fullmatch(r'"[A-Za-z]+"', inner)
-            parts.append(f"{tok}({inner})" if braced else f"{tok}{inner}")
-            continue
-        if tok == "{":
-            inner, i = _latex_seq(tokens, i + 1, closing="}")
-            parts.append(inner)
-            continue
-        text, i = _latex_atom(tokens, i)
-        parts.append(text)
-    if closing:
-        raise _NotSimpleLatex("unclosed brace")
-    return _join_latex(parts), i
-
-
-def _join_latex(parts: list[str]) -> str:
-    # letters side by side must not fuse into a Typst identifier: "ij" -> "i j"
-    out = ""
-    for p in parts:
-        if out and p and (out[-1].isalnum() and p[0].isalpha()
-                          or out[-1].isalpha() and p[0].isdigit() and not out.endswith(("_", "^"))):
-            out += " "
-        out += p
-    return re.sub(r" +", " ", out).replace(" _", "_").replace(" ^", "^").strip()
-
-
 def _lhs(q: Quantity, printer) -> str:
     from robocheck.reports.typst_printer import typst_string
 
-    if q.lhs:
-        return latex_lhs_to_typst(q.lhs)
+    if q.lhs is not None:
+        return printer.doprint(q.lhs)
     if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", q.key):
         return printer.name(q.key)
     return typst_string(q.key)
@@ -245,7 +103,7 @@ def _visible(text: str) -> int:
 
 
 def _is_simple(lhs: str) -> bool:
-    from robocheck.reports.typst_printer import GREEK
+    from robocheck.reports.notation import GREEK
 
     return bool(re.fullmatch(r"[A-Za-z]|[A-Za-z]+", lhs)) and (len(lhs) == 1 or lhs in GREEK)
 

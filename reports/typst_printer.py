@@ -49,18 +49,9 @@ from typing import Any
 from sympy.printing.precedence import PRECEDENCE, precedence_traditional
 from sympy.printing.printer import Printer
 
-from robocheck.reports.notation import split_name
+from robocheck.reports.notation import GREEK, is_word, script_parts, split_name
 
-__all__ = ["TypstPrinter", "typst", "typst_string"]
-
-#: Greek letter names Typst math knows as symbols (same spelling as sympy)
-GREEK = frozenset({
-    "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota",
-    "kappa", "lambda", "mu", "nu", "xi", "omicron", "pi", "rho", "sigma", "tau",
-    "upsilon", "phi", "chi", "psi", "omega", "Alpha", "Beta", "Gamma", "Delta",
-    "Epsilon", "Zeta", "Eta", "Theta", "Iota", "Kappa", "Lambda", "Mu", "Nu", "Xi",
-    "Omicron", "Pi", "Rho", "Sigma", "Tau", "Upsilon", "Phi", "Chi", "Psi", "Omega",
-})
+__all__ = ["GREEK", "TypstPrinter", "typst", "typst_string"]
 
 #: sympy function name -> Typst math operator (upright, built into Typst)
 OPERATORS = {
@@ -167,25 +158,43 @@ class TypstPrinter(Printer):
         return self._print(item)
 
     def name(self, name: str) -> str:
-        """Typst for a symbol name, following :func:`~reports.notation.split_name`.
+        """Typst for a name, following :func:`~robocheck.reports.notation.split_name`.
 
         >>> p = TypstPrinter()
         >>> [p.name(n) for n in ("dq1", "ddq2", "d_c2", "I1", "alpha", "Tmax", "g0")]
         ['dot(q)_1', 'dot.double(q)_2', 'd_(c 2)', 'I_1', 'alpha', 'T_"max"', 'g_0']
+        >>> [p.name(n) for n in ("q_2,max^*", "rho^*", "h_rod", "q_2,max,rod^(1)")]
+        ['q_(2, "max")^*', 'rho^*', 'h_"rod"', 'q_(2, "max", "rod")^((1))']
         >>> p.name("speed")
         '"speed"'
         """
-        dots, base, sub = split_name(name)
+        dots, base, sub, sup = split_name(name)
         body = self._word(base, italic_single=True)
         if dots == 1:
             body = f"dot({body})"
         elif dots == 2:
             body = f"dot.double({body})"
         if sub:
-            tokens = [self._word(tok, italic_single=True) for tok in _TOKEN.findall(sub)]
-            script = " ".join(tokens)
-            body += "_" + (script if len(tokens) == 1 else f"({script})")
+            body += "_" + self._script(sub)
+        if sup:
+            body += "^" + self._script(sup)
         return body
+
+    def _script(self, script: str) -> str:
+        """A sub- or superscript: comma-separated parts of indices and upright words."""
+        parts = [re.sub(r"\( | \)", lambda m: m.group(0).strip(),
+                        " ".join(self._script_token(tok) for tok in part))
+                 for part in script_parts(script)]
+        text = ", ".join(parts)
+        simple = len(parts) == 1 and re.fullmatch(r"""\w+|"\w+"|[*'+-]""", text)
+        return text if simple else f"({text})"
+
+    def _script_token(self, tok: str) -> str:
+        if tok in ("*", "'", "+", "-", "(", ")"):
+            return tok  # math as Typst reads it: asterisk, prime, signs, parentheses
+        if is_word(tok) or not tok.isalnum():
+            return typst_string(tok)
+        return self._word(tok, italic_single=True)
 
     @staticmethod
     def _word(word: str, italic_single: bool) -> str:
@@ -423,13 +432,16 @@ class TypstPrinter(Printer):
                 return f"{head}^{_group(exp)}({self._args(expr.args)})"
             return f"{head}({self._args(expr.args)})"
         base = split_name(fname)[1]
-        if re.match(r"^[A-Za-z][A-Za-z0-9_]*$", fname) and (len(base) == 1 or base in GREEK):
+        if re.match(r"^[A-Za-z][A-Za-z0-9_,^*()'+-]*$", fname) and (len(base) == 1 or base in GREEK):
             head = self.name(fname)
         else:
             head = f"op({typst_string(fname)})"
         gap = " " if ("_" in head or "^" in head or head.startswith("op(")) else ""
         text = f"{head}{gap}({self._args(expr.args)})"
         return f"{text}^{_group(exp)}" if exp is not None else text
+
+    def _print_Norm(self, expr) -> str:
+        return f"norm({self._print(expr.args[0])})"
 
     def _print_Abs(self, expr) -> str:
         return f"abs({self._print(expr.args[0])})"

@@ -24,7 +24,7 @@ def sample_result(label: str = "demo"):
     from robocheck.analyses.core.result import (Check, Claim, Figure, Param, Quantity, Result, Section,
                                  Table, Verdict)
     from robocheck.analyses.core.symbols import (F, I1, I2, L2, alpha, d_c2, dq1, dq2, g0, m2, q1, q2,
-                                  tau)
+                                  tau, named)
 
     M = sp.Matrix([[I1 + I2 + m2 * q2 ** 2, 0], [0, m2]])
     c = sp.Matrix([2 * m2 * q2 * dq1 * dq2, -m2 * q2 * dq1 ** 2])
@@ -49,16 +49,16 @@ def sample_result(label: str = "demo"):
                 Param("label", label, "", f"a label {label}", "option"),
                 Param("seeds", (1, 2, 3), "", "seeds", "config")],
         quantities=[
-            Quantity("M", M, "inertia matrix", "kg m^2", lhs=r"M(q)"),
-            Quantity("c", c, "Coriolis and centrifugal vector", lhs=r"c(q, \dot{q})"),
+            Quantity("M", M, "inertia matrix", "kg m^2", lhs=named("M", sp.Symbol("q"))),
+            Quantity("c", c, "Coriolis and centrifugal vector", lhs=named("c", sp.Symbol("q"), sp.Symbol("dq"))),
             Quantity("g", g, "gravity vector", "N"),
             Quantity("Gamma", christoffel, "Christoffel symbols"),
-            Quantity("big", big, "a matrix with long entries", lhs="B"),
-            Quantity("tau_sat", sat, "saturated torque", lhs=r"\tau_{sat}"),
+            Quantity("big", big, "a matrix with long entries", lhs=named("B")),
+            Quantity("tau_sat", sat, "saturated torque", lhs=named("tau_sat")),
             Quantity("h_max", 0.123456789, "a float", "m/s^2"),
             Quantity("samples", np.linspace(0, 1, 25), "a long numeric array"),
             Quantity("J", np.array([[1.0, 2.0], [3.0, 4.5]]), "a numeric matrix"),
-            Quantity(f"odd {label}", 3, f"odd key {label}", lhs=r"\input{evil}"),
+            Quantity(f"odd {label}", 3, f"odd key {label}", lhs=named(r"\input{evil}")),
         ],
         checks=[Check("c-pass", f"passes {label}", True, "symbolic identity",
                       {"residual": 0.0, "points": list(range(30)), "label": label}),
@@ -206,9 +206,9 @@ def test_equations_use_the_exam_notation():
 
     src = typst_source(sample_result()).source
     assert "$ M(q) = mat(" in src
-    assert "c(q\\, dot(q)) = mat(" in src and "dot(q)_1 dot(q)_2" in src
-    assert "tau_(s a t)" in src or 'tau_("sat")' in src or "tau_(sat)" not in src
-    assert '"\\\\input{evil}" = 3' in src  # unknown LaTeX is shown as text
+    assert "c(q, dot(q)) = mat(" in src and "dot(q)_1 dot(q)_2" in src
+    assert 'tau_"sat"' in src  # a word in a subscript reads upright
+    assert '"\\\\input{evil}" = 3' in src  # a name outside the grammar is shown as text
 
 
 def test_numeric_values_are_formatted():

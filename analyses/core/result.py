@@ -75,9 +75,11 @@ class Quantity:
     value: Any
     meaning: str
     unit: str = ""
-    #: optional left-hand side for rendering, as LaTeX (e.g. ``r"M(q)"``);
-    #: the key is used when empty
-    lhs: str = ""
+    #: optional left-hand side for rendering: a sympy object over the names of
+    #: the notation grammar (``named("M", Symbol("q"))`` in
+    #: :mod:`~robocheck.analyses.core.symbols`), typeset by every report's
+    #: own printer; the key is shown when None
+    lhs: Any = None
 
     @property
     def is_symbolic(self) -> bool:
