@@ -147,7 +147,7 @@ class _Study:
         import sympy as sp
 
         from robocheck.analyses.core.result import Quantity
-        from robocheck.analyses.core.symbols import L2
+        from robocheck.analyses.core.symbols import I1, L2, d_c2, named, q2
 
         g = self.g
         limit_rod = g.q2_max_limit_I1_to_0_rod
@@ -155,62 +155,62 @@ class _Study:
         Q = Quantity
         return [
             Q("h", g.h, "tangential gain of motor 1: ||pdd0||^2 = F^2/m2^2 + tau^2 h(q2)",
-              "1/(kg^2 m^2)", r"h(q_2)"),
+              "1/(kg^2 m^2)", named("h", q2)),
             Q("h_rod", g.h_rod, "h for the uniform thin rod (d_c2 = L2/2, I2 = m2 L2^2/12)",
-              "1/(kg^2 m^2)", r"h_{\mathrm{rod}}(q_2)"),
+              "1/(kg^2 m^2)", named("h_rod", q2)),
             Q("dh_dq2", g.dh_dq2, "derivative of h: a linear times a quadratic factor",
-              "1/(kg^2 m^3)", r"h'(q_2)"),
+              "1/(kg^2 m^3)", sp.Derivative(named("h", q2), q2)),
             Q("stationary_points", sp.Matrix(g.stationary_points),
               "zeros of dh/dq2: -d_c2 (the minimum), then the two roots of the quadratic "
-              "factor", "m", r"q_2^{\mathrm{stat}}"),
+              "factor", "m", named("q_2^stat")),
             Q("q2_min", g.q2_min, "minimiser of h: the end effector on the axis of joint 1",
-              "m", r"q^*_{2,min}"),
+              "m", named("q_2,min^*")),
             Q("q2_max", g.q2_max, "maximiser of h over [-L2, L2]: the upper root clipped "
-              "to the stroke end", "m", r"q^*_{2,max}"),
+              "to the stroke end", "m", named("q_2,max^*")),
             Q("q2_max_rod", g.q2_max_rod, "q2_max for the uniform rod", "m",
-              r"q^*_{2,max,\mathrm{rod}}"),
+              named("q_2,max,rod^*")),
             Q("h_max", g.h_max, "maximum of h over the stroke", "1/(kg^2 m^2)",
-              r"h(q^*_{2,max})"),
+              named("h", named("q_2,max^*"))),
             Q("H", g.H, "maximum of ||pdd0||^2 under |tau| <= Tmax, |F| <= Fmax",
-              "m^2/s^4", "H"),
+              "m^2/s^4", named("H")),
             Q("second_root_margin", g.second_root_margin,
               "the lower root of the quadratic factor lies below -L2 exactly when this "
-              "margin is > 0 (always for the uniform rod)", "kg m^2", r"\Delta_-"),
+              "margin is > 0 (always for the uniform rod)", "kg m^2", named("Delta_-")),
             Q("crossover_ratio", g.crossover_ratio,
-              "I1/I2 at which q2_max reaches L2 (general link 2)", "", r"\rho^*"),
+              "I1/I2 at which q2_max reaches L2 (general link 2)", "", named("rho^*")),
             Q("crossover_ratio_rod_inertia", g.crossover_ratio_rod_inertia,
               "crossover ratio with I2 = m2 L2^2/12, d_c2 free", "",
-              r"\rho^*(d_{c2})"),
+              named("rho^*", d_c2)),
             Q("crossover_ratio_rod", g.crossover_ratio_rod,
               "crossover ratio for the uniform rod (any m2, L2)", "",
-              r"\rho^*_{\mathrm{rod}}"),
+              named("rho_rod^*")),
             Q("crossover_ratio_value", self.crossover,
-              "crossover ratio for this run's parameters", "", r"\rho^*"),
+              "crossover ratio for this run's parameters", "", named("rho^*")),
             Q("q2_max_limit_I1_to_0", g.q2_max_limit_I1_to_0,
               "limit of q2_max as I1 -> 0 (general link 2)", "m",
-              r"q^*_{2,max}(I_1 = 0)"),
+              named("q_2,max^*", sp.Eq(I1, 0, evaluate=False))),
             Q("q2_max_limit_I1_to_0_rod", limit_rod,
               "limit of q2_max as I1 -> 0 for the uniform rod", "m",
-              r"q^*_{2,max,\mathrm{rod}}(I_1 = 0)"),
+              named("q_2,max,rod^*", sp.Eq(I1, 0, evaluate=False))),
             Q("q2_max_limit_I1_to_0_value",
               float(self.K.q2_max_values(0.0, self.i2, self.m, self.d, self.ell)),
               "limit of q2_max as I1 -> 0 for this run's parameters", "m",
-              r"q^*_{2,max}(I_1 = 0)"),
+              named("q_2,max^*", sp.Eq(I1, 0, evaluate=False))),
             Q("exam_taylor_estimate", g.exam_taylor_estimate,
               "the exam's estimate for small I1: first-order Taylor expansion of "
               "sqrt(L2^2/4 + eps) about eps = 0, with I1/m2 dropped and eps = L2^2/12",
-              "m", r"q^{\mathrm{Taylor}}_{2,max}"),
+              "m", named("q_2,max^Taylor")),
             Q("exam_taylor_relative_error", rel,
               "relative error of L2/12 against the exact limit L2 (1/sqrt(3) - 1/2)", "",
-              r"\epsilon_{\mathrm{Taylor}}"),
+              named("epsilon_Taylor")),
             Q("q2_max_series_in_I1_rod", g.q2_max_series_in_I1_rod,
               "the correct first-order expansion of the rod's q2_max in I1 about 0", "m",
-              r"q^{(1)}_{2,max,\mathrm{rod}}"),
+              named("q_2,max,rod^(1)")),
             Q("h_dc2_zero", g.h_dc2_zero, "h with the centre of mass at the tip (d_c2 = 0)",
-              "1/(kg^2 m^2)", r"h(q_2)|_{d_{c2}=0}"),
+              "1/(kg^2 m^2)", sp.Subs(named("h", q2), d_c2, 0)),
             Q("q2_max_dc2_zero", g.q2_max_dc2_zero,
               "|q2_max| for d_c2 = 0: maxima at +-q2_max", "m",
-              r"|q^*_{2,max}|_{d_{c2}=0}"),
+              sp.Abs(named("q_2,max^*", sp.Eq(d_c2, 0, evaluate=False)))),
         ]
 
     # -----------------------------------------------------------------

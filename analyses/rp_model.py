@@ -105,30 +105,31 @@ def run(params: Mapping[str, Any], ctx=None) -> Result:
 
 def quantities(dyn) -> list[Quantity]:
     """The derived quantities, under the stable keys of :data:`QUANTITY_KEYS`."""
+    from robocheck.analyses.core.symbols import Norm, dq_display, named, q_display
     return [
-        Quantity("T", dyn.T, "kinetic energy T = T1 + T2", "J", "T"),
+        Quantity("T", dyn.T, "kinetic energy T = T1 + T2", "J", named("T")),
         Quantity("U", dyn.U, "potential energy of gravity in the plane tilted by alpha "
-                 "(zero at the origin)", "J", "U"),
-        Quantity("M", dyn.M, "inertia matrix M(q)", "kg m^2 (M11), kg (M22)", r"M(q)"),
+                 "(zero at the origin)", "J", named("U")),
+        Quantity("M", dyn.M, "inertia matrix M(q)", "kg m^2 (M11), kg (M22)", named("M", q_display)),
         Quantity("christoffel", dyn.christoffel,
                  "Christoffel symbols c[k][i][j] (nested list k, i, j, shape 2x2x2): "
-                 "c_k = sum_ij c[k][i][j] dq_i dq_j", "kg m", r"c_{kij}"),
+                 "c_k = sum_ij c[k][i][j] dq_i dq_j", "kg m", named("c_k,i,j")),
         Quantity("C", dyn.C, "factorisation C(q, dq) from the Christoffel symbols, "
                  "c = C dq, dM/dt - 2C skew-symmetric", "kg m^2/s, kg m/s",
-                 r"C(q,\dot{q})"),
+                 named("C", q_display, dq_display)),
         Quantity("c", dyn.c, "Coriolis and centrifugal vector", "N m, N",
-                 r"c(q,\dot{q})"),
-        Quantity("g", dyn.g, "gravity vector (dU/dq)^T", "N m, N", r"g(q)"),
+                 named("c", q_display, dq_display)),
+        Quantity("g", dyn.g, "gravity vector (dU/dq)^T", "N m, N", named("g", q_display)),
         Quantity("qdd0", dyn.qdd0, "joint acceleration from rest, M^-1 ((tau, F) - g)",
-                 "rad/s^2, m/s^2", r"\ddot{q}_0"),
-        Quantity("p", dyn.p, "end-effector position in the plane", "m", r"p"),
-        Quantity("pdot", dyn.pdot, "end-effector velocity", "m/s", r"\dot{p}"),
+                 "rad/s^2, m/s^2", named("ddq_0")),
+        Quantity("p", dyn.p, "end-effector position in the plane", "m", named("p")),
+        Quantity("pdot", dyn.pdot, "end-effector velocity", "m/s", named("dp")),
         Quantity("pdd0", dyn.pdd0, "end-effector acceleration from rest (dq = 0, "
-                 "ddq = qdd0)", "m/s^2", r"\ddot{p}_0"),
+                 "ddq = qdd0)", "m/s^2", named("ddp_0")),
         Quantity("pdd0_norm2", dyn.pdd0_norm2, "squared norm of pdd0 for general alpha "
-                 "(reduces to eq. (8) at alpha = 0)", "m^2/s^4", r"\|\ddot{p}_0\|^2"),
+                 "(reduces to eq. (8) at alpha = 0)", "m^2/s^4", Norm(named("ddp_0"))**2),
         Quantity("q2_min", dyn.q2_min, "q2 minimising ||pdd0||^2 at alpha = 0 (tau != 0)",
-                 "m", r"q^*_{2,min}"),
+                 "m", named("q_2,min^*")),
     ]
 
 
