@@ -1,16 +1,30 @@
 """The named analyses and how to find them.
 
-Each analysis lives in its own module, which defines
+Every analysis is one subpackage of :mod:`robocheck.analyses` with one
+shape, so a reader finds any behaviour by following one path::
 
-* ``NAME`` (str) and ``SUMMARY`` (one line),
-* ``PARAMS``: a tuple of :class:`~analyses.params.ParamSpec`,
+    analyses/<name>/__init__.py   NAME, SUMMARY, PARAMS, validate(params),
+                                  run(params, ctx) -> Result, reference(params) -> dict
+    analyses/<name>/compute.py    the science: params -> one evidence object
+    analyses/<name>/checks.py     evidence -> [Check]   (the tool's own verifications)
+    analyses/<name>/claims.py     evidence -> [Claim]   (the official solution's statements)
+    analyses/<name>/narrative.py  evidence -> summary, sections, tables (prose from numbers)
+    analyses/<name>/figures.py    evidence -> [Figure]
+
+* ``NAME`` (str) and ``SUMMARY`` (one line);
+* ``PARAMS``: a tuple of :class:`~robocheck.analyses.core.params.ParamSpec`;
 * ``validate(params)`` (optional): relations between parameters and checks of
-  the files they name, raising :class:`~analyses.errors.InputError` (for a
-  single parameter, its subclass :class:`~analyses.errors.ParamError`),
-* ``run(params, ctx) -> Result``.
+  the files they name, raising :class:`~robocheck.analyses.core.errors.InputError`
+  (for a single parameter, its subclass ``ParamError``);
+* ``run(params, ctx) -> Result``;
+* ``reference(params) -> dict``: the quantities only (sympy objects and
+  numbers, under the keys the JSON uses), without checks, claims or
+  figures: what grading compares a submission with.
 
-Modules import their heavy dependencies (sympy, Pinocchio) inside ``run`` or
-in kernel modules that ``run`` imports, so listing analyses stays fast.
+Adding an analysis is one subpackage of that shape and one line in
+:data:`ANALYSES`.  The ``__init__`` modules import nothing heavy (sympy,
+Pinocchio, matplotlib load inside ``run`` and ``reference``), so listing
+analyses stays fast.
 """
 
 from __future__ import annotations
@@ -46,6 +60,22 @@ def load(name: str) -> ModuleType:
     if name not in available():
         raise UnknownNameError("analysis", name, available())
     return importlib.import_module(ANALYSES[name])
+
+
+def reference(name: str, params=None, *, config=None, options=None) -> dict[str, Any]:
+    """The reference quantities of analysis ``name``, keyed as in its JSON output.
+
+    ``params`` is a resolved :class:`~robocheck.analyses.core.params.Params`;
+    without it the parameters are resolved from ``config`` and ``options``
+    over the defaults, exactly as ``robocheck run`` does.
+
+    >>> sorted(reference("rp-model"))[:3]
+    ['C', 'M', 'T']
+    """
+    module = load(name)
+    if params is None:
+        params = resolve_params(module, config, options)
+    return module.reference(params)
 
 
 def resolve_params(module: ModuleType, config=None, options=None, config_where=None) -> Params:
