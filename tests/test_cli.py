@@ -24,7 +24,7 @@ def one_line_error(result, *fragments):
         assert f in lines[0], (f, lines[0])
 
 
-@pytest.mark.parametrize("args", [[], ["list"], ["run"], ["report"]])
+@pytest.mark.parametrize("args", [[], ["list"], ["run"], ["report"], ["examples"]])
 def test_every_help_shows_an_example(args):
     result = invoke(*args, "--help")
     assert result.exit_code == 0
@@ -192,3 +192,35 @@ def test_written_files_follow_the_umask(demo_registered, tmp_path):
     finally:
         os.umask(old)
     assert stat.S_IMODE((tmp_path / "demo.json").stat().st_mode) == 0o644
+
+
+def test_examples_copies_the_suite_and_robot(tmp_path):
+    from robocheck.analyses.core import registry
+
+    dest = tmp_path / "mine"
+    result = invoke("examples", str(dest))
+    assert result.exit_code == 0, result.output
+    episodes = sorted(p.name for p in (dest / "episodes").glob("*.yaml"))
+    assert "hover-hysteresis.yaml" in episodes and len(episodes) >= 8
+    assert (dest / "robots" / "lwr6r.urdf").read_text().lstrip().startswith("<?xml")
+    # the copies are valid episode and robot files from their new place
+    module = registry.load("collision-episodes")
+    params = registry.resolve_params(module, options={
+        "episodes": str(dest / "episodes" / "hover-hysteresis.yaml"),
+        "robot": str(dest / "robots" / "lwr6r.urdf")})
+    assert params["episodes"] == (str(dest / "episodes" / "hover-hysteresis.yaml"),)
+
+
+@pytest.mark.parametrize("setup", ["non-empty folder", "file"])
+def test_examples_never_overwrites(tmp_path, setup):
+    dest = tmp_path / "taken"
+    if setup == "file":
+        dest.write_text("mine")
+    else:
+        dest.mkdir()
+        (dest / "notes.txt").write_text("mine")
+    result = invoke("examples", str(dest))
+    one_line_error(result, str(dest))
+    assert (dest.read_text() if setup == "file" else (dest / "notes.txt").read_text()) == "mine"
+    if setup != "file":
+        assert sorted(p.name for p in dest.iterdir()) == ["notes.txt"]
