@@ -16,7 +16,6 @@ from pathlib import Path
 import pytest
 
 from robocheck.analyses.core import registry
-from robocheck.analyses.core.data import builtin_path
 from robocheck.reports.json_report import JsonExporter
 
 PINS = Path(__file__).resolve().parent / "pinned"
@@ -24,9 +23,11 @@ PINS = Path(__file__).resolve().parent / "pinned"
 REDUCED = {
     "rp-model": {"samples": "20", "alpha": "pi/5"},
     "h-extrema": {"ratios": "50,23,1,0.01", "samples": "200", "seed": "3"},
-    "collision-episodes": {"episodes": ",".join(str(builtin_path("episodes", f)) for f in (
-        "hover-hysteresis.yaml", "severe-ee-impact.yaml")), "seed": "7"},
+    # relative to the checkout (the test runs there), so the pin holds in any clone
+    "collision-episodes": {"episodes": "examples/episodes/hover-hysteresis.yaml,"
+                                       "examples/episodes/severe-ee-impact.yaml", "seed": "7"},
 }
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def reduced_json(name: str) -> dict:
@@ -59,7 +60,8 @@ def test_differences_sees_a_change():
 
 
 @pytest.mark.parametrize("name", sorted(REDUCED))
-def test_json_is_pinned(name):
+def test_json_is_pinned(name, monkeypatch):
+    monkeypatch.chdir(ROOT)
     got = reduced_json(name)
     pin = PINS / f"{name}.json"
     if os.environ.get("ROBOCHECK_WRITE_PINS") == "1":
