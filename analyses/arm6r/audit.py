@@ -21,27 +21,25 @@ Examples
 
 from __future__ import annotations
 
-
 import numpy as np
 
-from robocheck.analyses.arm6r.statemachine import Thresholds, condition_holds, matches_expected, replay, visited
-
-STATE_NAMES = "ABC"
-
+from robocheck.analyses.arm6r.statemachine import condition_holds, matches_expected, replay, visited
+from robocheck.analyses.arm6r.trace import STATE_NAMES  # noqa: F401  (re-exported)
 
 #: the largest end-effector acceleration the null-space torque may cause [m/s^2]
 NULL_SPACE_TOL = 1e-9
 
 
-def states_of(out) -> list[str]:
-    """The state letter of every sample of a trace (``out["state"]`` holds 0, 1, 2)."""
-    return [STATE_NAMES[s] for s in out["state"]]
+def states_of(trace) -> list[str]:
+    """The state letter of every sample of a :class:`.trace.Trace`."""
+    return trace.states()
 
 
 def first_order_response(tau_c, K, dt) -> np.ndarray:
     """Eq. (10) discretised by the trapezoidal rule, from ``r(0) = 0``.
 
-    ``r_k (1 + K dt/2) = r_{k-1} (1 - K dt/2) + K dt/2 (tau_c,k-1 + tau_c,k)``.
+    ``r_k (1 + K dt/2) = r_{k-1} (1 - K dt/2) + K dt/2 (tau_c,k-1 + tau_c,k)``;
+    ``tau_c`` (n, m) [N m], ``K`` (m,) [1/s], ``dt`` [s]; returns (n, m).
     """
     tau_c = np.asarray(tau_c, float)
     K = np.asarray(K, float)
@@ -53,42 +51,46 @@ def first_order_response(tau_c, K, dt) -> np.ndarray:
     return r
 
 
-def replay_audit(out, spec) -> dict:
-    th = Thresholds(**spec["thresholds"])
-    recorded = states_of(out)
-    replayed = replay(out["norm_r"], th, spec["b_to_a"])
+def replay_audit(trace, episode) -> dict:
+    """Re-run :func:`.statemachine.replay` over the recorded ``||r||``: the same state
+    at every sample, and every recorded transition's condition true at its sample."""
+    th = episode.thresholds
+    recorded = trace.states()
+    replayed = replay(trace.norm_r, th, episode.b_to_a)
     bad = [k for k, (a, b) in enumerate(zip(recorded, replayed)) if a != b]
     failed_tr = []
-    for tr in out["transitions"]:
-        k = tr["k"]
+    for tr in trace.transitions:
+        k = tr.k
         before = recorded[k - 1] if k > 0 else "A"
-        ok = (condition_holds(tr["condition"], out["norm_r"][k], th)
-              and before == tr["from"] and recorded[k] == tr["to"])
+        ok = (condition_holds(tr.condition, trace.norm_r[k], th)
+              and before == tr.from_state and recorded[k] == tr.to_state)
         if not ok:
-            failed_tr.append(tr["t"])
+            failed_tr.append(tr.t)
     # every change of the recorded state is a recorded transition
     changes = sum(1 for k in range(1, len(recorded)) if recorded[k] != recorded[k - 1])
     return {
-        "passed": not bad and not failed_tr and changes == len(out["transitions"]),
+        "passed": not bad and not failed_tr and changes == len(trace.transitions),
         "samples": len(recorded),
         "mismatched_samples": len(bad),
-        "first_mismatch_t": float(out["t"][bad[0]]) if bad else None,
-        "transitions_checked": len(out["transitions"]),
+        "first_mismatch_t": float(trace.t[bad[0]]) if bad else None,
+        "transitions_checked": len(trace.transitions),
         "transitions_failed": failed_tr,
     }
 
 
-def residual_audit(out, spec) -> dict:
-    r_ref = first_order_response(out["tau_c"], out["observer_gain"], out["dt"])
-    err = np.linalg.norm(out["r"] - r_ref, axis=1)
-    peak = float(np.linalg.norm(out["tau_c"], axis=1).max())
-    tol = float(spec["audit"]["residual_tolerance"]) + float(
-        spec["audit"]["residual_relative_tolerance"]) * peak
+def residual_audit(trace, episode) -> dict:
+    """``r`` against :func:`first_order_response` of the true ``tau_c``, within the
+    episode's tolerance; the reference response is returned as ``r_ref`` (n, 6)."""
+    r_ref = first_order_response(trace.tau_c, trace.observer_gain, trace.dt)
+    err = np.linalg.norm(trace.r - r_ref, axis=1)
+    peak = float(np.linalg.norm(trace.tau_c, axis=1).max())
+    tol = float(episode.audit.residual_tolerance) + float(
+        episode.audit.residual_relative_tolerance) * peak
     k = int(np.argmax(err))
     return {
         "passed": bool(err.max() <= tol),
         "max_error": float(err.max()),
-        "max_error_t": float(out["t"][k]),
+        "max_error_t": float(trace.t[k]),
         "rms_error": float(np.sqrt(np.mean(err ** 2))),
         "tolerance": tol,
         "peak_tau_c": peak,
@@ -96,61 +98,54 @@ def residual_audit(out, spec) -> dict:
     }
 
 
-def _contact_windows(spec, out) -> list[tuple[float, float]]:
-    wins = []
-    for c in spec["contacts"]:
-        if c["profile"] == "ramp":
-            end = c["start"] + c["rise"] + c["hold"] + c["fall"]
-        elif c["profile"] == "pulse":
-            end = c["start"] + c["width"]
-        else:
-            end = c["end"]
-        wins.append((c["start"], min(end, out["t"][-1] + 1.0)))
-    return wins
+def _contact_windows(episode, trace) -> list[tuple[float, float]]:
+    return [(c.start, min(c.t_end, trace.t[-1] + 1.0)) for c in episode.contacts]
 
 
-def quiet_mask(out, spec) -> np.ndarray:
+def quiet_mask(trace, episode) -> np.ndarray:
     """Samples with no contact acting now or within ``5 / min(K)`` before (residual settled), in A."""
-    t = out["t"]
-    settle = 5.0 / float(np.min(out["observer_gain"]))
+    t = trace.t
+    settle = 5.0 / float(np.min(trace.observer_gain))
     quiet = np.ones(len(t), bool)
-    for a, b in _contact_windows(spec, out):
+    for a, b in _contact_windows(episode, trace):
         quiet &= ~((t > a) & (t < b + settle))
-    quiet &= out["force"] == 0
-    quiet &= out["state"] == 0
+    quiet &= trace.force == 0
+    quiet &= trace.state == 0
     return quiet
 
 
-def control_audit(out, spec) -> dict:
-    au = spec["audit"]
-    t, st, e = out["t"], out["state"], out["e"]
+def control_audit(trace, episode) -> dict:
+    """Tracking in A (away from contacts and recoveries), bounded position error
+    in B, the null-space property at every B sample, a stop in C."""
+    au = episode.audit
+    t, st, e = trace.t, trace.state, trace.e
     ep = np.linalg.norm(e[:, :3], axis=1)
     eo = np.max(np.abs(e[:, 3:]), axis=1)
     # A: tracking away from contacts and from the recovery after B -> A
-    inA = quiet_mask(out, spec)
-    for tr in out["transitions"]:
-        if tr["from"] == "B" and tr["to"] == "A":
-            inA &= ~((t >= tr["t"]) & (t < tr["t"] + 1.0))
+    inA = quiet_mask(trace, episode)
+    for tr in trace.transitions:
+        if tr.from_state == "B" and tr.to_state == "A":
+            inA &= ~((t >= tr.t) & (t < tr.t + 1.0))
     inB = st == 1
     inC = st == 2
     res = {"tracking_samples_A": int(inA.sum())}
     res["max_position_error_A"] = float(ep[inA].max()) if inA.any() else None
     res["max_orientation_error_A"] = float(eo[inA].max()) if inA.any() else None
-    okA = not inA.any() or (res["max_position_error_A"] <= au["tracking_tolerance"]
-                            and res["max_orientation_error_A"] <= au["orientation_tolerance"])
+    okA = not inA.any() or (res["max_position_error_A"] <= au.tracking_tolerance
+                            and res["max_orientation_error_A"] <= au.orientation_tolerance)
     res["max_position_error_B"] = float(ep[inB].max()) if inB.any() else None
     res["max_orientation_error_B"] = float(eo[inB].max()) if inB.any() else None
-    okB = not inB.any() or res["max_position_error_B"] <= au["position_tolerance_b"]
-    null = out["null_space_accel"][inB]
+    okB = not inB.any() or res["max_position_error_B"] <= au.position_tolerance_b
+    null = trace.null_space_accel[inB]
     res["null_space_max"] = float(null.max()) if inB.any() else None
     res["null_space_samples"] = int(inB.sum())
     okN = not inB.any() or res["null_space_max"] <= NULL_SPACE_TOL
     if inC.any():
         t_c = float(t[np.argmax(inC)])
         res["t_enter_C"] = t_c
-        res["t_stop"] = out["t_stop"]
-        res["time_to_stop"] = None if out["t_stop"] is None else out["t_stop"] - t_c
-        okC = out["t_stop"] is not None
+        res["t_stop"] = trace.t_stop
+        res["time_to_stop"] = None if trace.t_stop is None else trace.t_stop - t_c
+        okC = trace.t_stop is not None
     else:
         okC = True
     res.update({"passed_A": bool(okA), "passed_B": bool(okB), "passed_null_space": bool(okN),
@@ -159,45 +154,46 @@ def control_audit(out, spec) -> dict:
     return res
 
 
-def episode_metrics(out, spec) -> dict:
-    th = spec["thresholds"]
-    t, nr = out["t"], out["norm_r"]
-    wins = _contact_windows(spec, out)
+def episode_metrics(trace, episode) -> dict:
+    """Detection delay, transition times, switches, peak force, false alarms, noise floor."""
+    th = episode.thresholds
+    t, nr = trace.t, trace.norm_r
+    wins = _contact_windows(episode, trace)
     m: dict = {}
     t0 = min((a for a, _ in wins), default=None)
     m["contact_start"] = t0
     if t0 is not None:
-        hit = np.nonzero((t >= t0) & (nr >= th["r_low"]))[0]
+        hit = np.nonzero((t >= t0) & (nr >= th.r_low))[0]
         m["t_detect"] = float(t[hit[0]]) if hit.size else None
         m["detection_delay"] = float(t[hit[0]] - t0) if hit.size else None
     else:
         m["t_detect"] = m["detection_delay"] = None
-    m["transition_times"] = [tr["t"] for tr in out["transitions"]]
-    m["switches"] = len(out["transitions"])
-    m["peak_force"] = float(out["force"].max())
-    quiet = quiet_mask(out, spec)
-    above = quiet & (nr >= th["r_low"])
+    m["transition_times"] = [tr.t for tr in trace.transitions]
+    m["switches"] = len(trace.transitions)
+    m["peak_force"] = float(trace.force.max())
+    quiet = quiet_mask(trace, episode)
+    above = quiet & (nr >= th.r_low)
     m["false_alarms"] = int(np.sum(above[1:] & ~above[:-1]) + (1 if above[0] else 0))
     m["noise_floor"] = float(nr[quiet].max()) if quiet.any() else None
     m["noise_floor_rms"] = float(np.sqrt(np.mean(nr[quiet] ** 2))) if quiet.any() else None
-    m["noise_floor_over_r_low"] = (m["noise_floor"] / th["r_low"]) if quiet.any() else None
-    m["t_stop"] = out["t_stop"]
+    m["noise_floor_over_r_low"] = (m["noise_floor"] / th.r_low) if quiet.any() else None
+    m["t_stop"] = trace.t_stop
     m["duration"] = float(t[-1])
-    m["integration_error"] = out.get("integration_error")
-    m["integration_probes"] = out.get("integration_probes")
+    m["integration_error"] = trace.integration_error
+    m["integration_probes"] = trace.integration_probes
     return m
 
 
-def audit_episode(out, spec, resid=None) -> dict:
+def audit_episode(trace, episode, resid=None) -> dict:
     """All audits of one episode; ``passed`` only if each passes and the states match.
 
     ``resid`` is :func:`residual_audit`'s result if the caller already has it.
     """
-    seq = visited(states_of(out))
-    expected_ok = matches_expected(seq, spec["expected_states"])
-    rep = replay_audit(out, spec)
-    resid = resid if resid is not None else residual_audit(out, spec)
-    ctrl = control_audit(out, spec)
+    seq = visited(trace.states())
+    expected_ok = matches_expected(seq, episode.expected_states)
+    rep = replay_audit(trace, episode)
+    resid = resid if resid is not None else residual_audit(trace, episode)
+    ctrl = control_audit(trace, episode)
     return {
         "passed": bool(expected_ok and rep["passed"] and resid["passed"] and ctrl["passed"]),
         "expected_states_matched": bool(expected_ok),

@@ -27,13 +27,11 @@ Examples
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-PROFILES = ("ramp", "pulse", "spring")
 
 
 def smoothstep(s: float) -> float:
@@ -67,56 +65,31 @@ def pulse_level(t, start, width) -> float:
     return math.sin(math.pi * u / width)
 
 
-@dataclass
 class Contact:
-    """One contact of an episode, attached to a Pinocchio model by :meth:`attach`."""
+    """One contact of an episode while it runs: its spec, the plant frame at
+    its point, and (a spring) the wall placed at ``start``.
 
-    link: str
-    point: tuple  # in the link frame [m]
-    profile: str
-    force: tuple = (0.0, 0.0, 0.0)  # peak force, world frame [N] (ramp, pulse)
-    start: float = 0.0
-    rise: float = 0.05
-    hold: float = 0.5
-    fall: float = 0.05
-    width: float = 0.05
-    ripple: float = 0.0
-    ripple_frequency: float = 0.0
-    stiffness: float = 0.0
-    normal: tuple = (0.0, 0.0, 1.0)
-    offset: float = 0.0
-    end: float = math.inf
+    This is per-episode state: the plant's model is only read.  Made by
+    :meth:`.plant.Plant.contacts`; the spec's fields are copied to
+    attributes because the simulator reads ``start`` and ``t_end`` at every
+    RK4 stage.
+    """
 
-    def attach(self, model) -> None:
-        """Add an operational frame at the contact point to ``model``."""
-        body = model.getFrameId(self.link)
-        parent = model.frames[body]
-        placement = parent.placement * pin.SE3(np.eye(3), np.asarray(self.point, float))
-        self.frame_id = model.addFrame(pin.Frame(f"contact:{self.link}:{id(self)}", parent.parentJoint,
-                                                 body, placement, pin.FrameType.OP_FRAME))
-        self._F = np.asarray(self.force, float)
-        n = np.asarray(self.normal, float)
+    def __init__(self, spec, frame_id: int):
+        self.spec = spec
+        for name in ("link", "point", "profile", "start", "rise", "hold", "fall", "width", "ripple",
+                     "ripple_frequency", "stiffness", "offset", "end"):
+            setattr(self, name, getattr(spec, name))
+        self.frame_id = frame_id
+        self._F = np.asarray(spec.force, float)
+        n = np.asarray(spec.normal, float)
         self._n = n / np.linalg.norm(n)
         self.wall = None  # set at ``start`` for a spring
-        self.t_end = self.active_until()
-
-    def active_until(self) -> float:
-        if self.profile == "ramp":
-            return self.start + self.rise + self.hold + self.fall
-        if self.profile == "pulse":
-            return self.start + self.width
-        return self.end
+        self.t_end = spec.t_end
 
     def time_scale(self) -> float:
         """The shortest time over which the force profile changes [s] (inf for a spring)."""
-        if self.profile == "ramp":
-            scales = [self.rise, self.fall]
-            if self.ripple > 0 and self.ripple_frequency > 0:
-                scales.append(1.0 / (4 * self.ripple_frequency))
-            return min(scales)
-        if self.profile == "pulse":
-            return self.width / 2
-        return math.inf
+        return self.spec.time_scale()
 
     def may_act(self, t: float) -> bool:
         """Whether the contact can exert a force at time ``t`` (cheap)."""
@@ -128,7 +101,7 @@ class Contact:
         self.wall = data.oMf[self.frame_id].translation + self.offset * self._n
 
     def force_at(self, t: float, x) -> np.ndarray:
-        """World force [N] at time ``t`` with the contact point at ``x``."""
+        """World force [N], (3,), at time ``t`` with the contact point at ``x`` (3,) [m]."""
         if self.profile == "ramp":
             return self._F * ramp_level(t, self.start, self.rise, self.hold, self.fall,
                                         self.ripple, self.ripple_frequency)
@@ -140,7 +113,7 @@ class Contact:
         return (self.stiffness * pen) * self._n if pen > 0.0 else np.zeros(3)
 
     def torque(self, model, data, t: float, q):
-        """``(tau_c, F)``: joint torque ``J_c^T F`` [N m] and the force [N]."""
+        """``(tau_c, F)``: joint torque ``J_c^T F`` [N m], (6,), and the force [N], (3,)."""
         J = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)
         # only a spring reads the point's position (``data.oMf[i]`` costs a
         # copy of the placement); computeFrameJacobian has just updated it

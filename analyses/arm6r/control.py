@@ -11,6 +11,17 @@ control period and shares them with the residual observer):
   eq. (12) writes the full ``J`` there: see :func:`printed_projector`);
 * :func:`law_c` -- eq. (13), ``tau = g + K_r r`` (optional joint damping).
 
+A :class:`Controller` bundles the three laws with an episode's gains; the
+simulator calls it and nothing else, so a law is swapped by injecting
+another controller, never by patching a module.  The named controllers
+(:data:`CONTROLLERS`, chosen by ``control.law_b`` in an episode file):
+
+* ``tool`` (:class:`ToolController`, the default) -- this tool's law B:
+  ``tau_0 = K_r r - d_0 M qdot`` (self-motion damping) and ``C qdot + g +
+  tau_f`` projected into the null space too (``null_gravity_compensation``);
+* ``printed`` (:class:`PrintedController`) -- eq. (12) as printed, read with
+  ``J_p`` in the projector: ``tau_0 = K_r r``, no null-space compensation.
+
 Notation: ``n = C(q, qdot) qdot + g(q)``, ``tau_f`` the modelled friction.
 
 Examples
@@ -24,6 +35,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar, Protocol
 
 import numpy as np
 from scipy.linalg.lapack import dgesv
@@ -116,6 +128,90 @@ def law_c(g, r, Kr, qdot, damping, M) -> np.ndarray:
     if damping:
         return g + Kr * r - damping * M.dot(qdot)
     return g + Kr * r
+
+
+class Controller(Protocol):
+    """The torques of states A, B, C from terms evaluated at the measured state.
+
+    ``M`` (6, 6) [kg m^2], ``n = C qdot + g`` and ``tau_f`` (6,) [N m], ``J``
+    (6, 6) the analytic Jacobian, ``jdqd = Jdot qdot`` (6,), ``e``, ``edot``,
+    ``xd_ddot`` the task error, its rate and the desired acceleration (6,);
+    law B takes their position rows (3,), the residual ``r`` (6,) [N m] and
+    the momentum ``p = M qdot`` (6,).
+    """
+
+    name: str
+
+    def law_a(self, M, n, tau_f, J, jdqd, e, edot, xd_ddot) -> np.ndarray: ...
+
+    def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p) -> LawB: ...
+
+    def law_c(self, g, r, qdot, M) -> np.ndarray: ...
+
+
+@dataclass(frozen=True, eq=False)
+class ToolController:
+    """This tool's laws: (11), (12) with ``tau_0 = K_r r - d_0 p`` and the
+    null-space compensation switch, (13) with the optional damping.
+
+    Gains as in :class:`.episodes.ControlSpec`, as arrays: ``kp``, ``kd``
+    (6,), ``kp_pos``, ``kd_pos`` (3,).
+
+    >>> c = ToolController.from_spec(__import__("robocheck.analyses.arm6r.episodes",
+    ...                              fromlist=["ControlSpec"]).ControlSpec())
+    >>> c.name, c.reaction_gain, c.null_damping, c.compensate_null
+    ('tool', 0.5, 20.0, True)
+    """
+
+    name: ClassVar[str] = "tool"
+    kp: np.ndarray
+    kd: np.ndarray
+    kp_pos: np.ndarray
+    kd_pos: np.ndarray
+    reaction_gain: float
+    damping: float
+    null_damping: float
+    compensate_null: bool
+
+    @classmethod
+    def from_spec(cls, control) -> "ToolController":
+        """From an episode's :class:`.episodes.ControlSpec`."""
+        return cls(np.asarray(control.kp, float), np.asarray(control.kd, float),
+                   np.asarray(control.kp_pos, float), np.asarray(control.kd_pos, float),
+                   float(control.reaction_gain), float(control.damping),
+                   float(control.null_damping), bool(control.null_gravity_compensation))
+
+    def law_a(self, M, n, tau_f, J, jdqd, e, edot, xd_ddot) -> np.ndarray:
+        return law_a(M, n, tau_f, J, jdqd, e, edot, xd_ddot, self.kp, self.kd)
+
+    def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p) -> LawB:
+        # tau_0 = K_r r - d_0 M qdot: the exam's tau_0 plus a damping of the self-motion
+        return law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, self.kp_pos, self.kd_pos,
+                     self.reaction_gain * r - self.null_damping * p, self.compensate_null)
+
+    def law_c(self, g, r, qdot, M) -> np.ndarray:
+        return law_c(g, r, self.reaction_gain, qdot, self.damping, M)
+
+
+@dataclass(frozen=True, eq=False)
+class PrintedController(ToolController):
+    """Eq. (12) as printed: ``tau_0 = K_r r``, gravity compensated in the task
+    space only (``null_damping`` and ``compensate_null`` are not used)."""
+
+    name: ClassVar[str] = "printed"
+
+    def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p) -> LawB:
+        return law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, self.kp_pos, self.kd_pos,
+                     self.reaction_gain * r, False)
+
+
+#: the controllers an episode file may name in ``control.law_b``
+CONTROLLERS: dict[str, type] = {"tool": ToolController, "printed": PrintedController}
+
+
+def controller_for(control) -> Controller:
+    """The controller an episode's :class:`.episodes.ControlSpec` names, with its gains."""
+    return CONTROLLERS[control.law_b].from_spec(control)
 
 
 def printed_projector(J, Lambda3, Minv):

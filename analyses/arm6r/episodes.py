@@ -1,24 +1,28 @@
 """Episode files: YAML descriptions of one scripted contact episode each.
 
 An episode names its duration, thresholds, desired motion, contacts,
-sensors, model mismatch and the ``expected_states`` sequence.  Every field
-but ``thresholds`` and ``expected_states`` has a default (see
-:data:`DEFAULTS`); numbers may be written as text such as ``pi/6`` (read by
-the safe :func:`analyses.params.to_real`, never evaluated).  Any problem
-raises :class:`~analyses.errors.InputError` with one line naming the file
-and the field::
+sensors, model mismatch, controller and the ``expected_states`` sequence.
+Every field but ``thresholds`` and ``expected_states`` has a default (the
+defaults of the dataclasses below); numbers may be written as text such as
+``pi/6`` (read by the safe :func:`analyses.params.to_real`, never
+evaluated).  Any problem raises :class:`~analyses.errors.InputError` with
+one line naming the file and the field::
 
     examples/episodes/x.yaml: thresholds.r_mild: must be > r_low (0.5), got 0.3
 
-:func:`load_episode` returns the episode as plain data (a dict of lists and
-numbers), ready to be sent to a worker process.
+The file is parsed here and nowhere else: :func:`parse_episode` returns an
+:class:`Episode`, a frozen dataclass of frozen sections (picklable, so it
+can be sent to a worker process).  A variant of an episode is
+``dataclasses.replace(episode, control=replace(episode.control, law_b="printed"))``.
 
 Examples
 --------
->>> spec = parse_episode({"thresholds": {"r_low": 1, "r_mild": 1.5, "r_severe": 8},
-...                       "expected_states": ["A"]}, "demo.yaml")
->>> spec["name"], spec["duration"], spec["b_to_a"]
-('demo', 2.0, 'r_low')
+>>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 1.5, "r_severe": 8},
+...                     "expected_states": ["A"]}, "demo.yaml")
+>>> ep.name, ep.duration, ep.b_to_a, ep.control.law_b
+('demo', 2.0, 'r_low', 'tool')
+>>> ep.audit.residual_tolerance      # default: r_low / 2 [N m]
+0.5
 >>> parse_episode({"thresholds": {"r_low": 1, "r_mild": 0.5, "r_severe": 8},
 ...                "expected_states": ["A"]}, "x.yaml")
 Traceback (most recent call last):
@@ -28,53 +32,184 @@ robocheck.analyses.core.errors.InputError: x.yaml: thresholds.r_mild: must be > 
 
 from __future__ import annotations
 
-import copy
+import math
 import re
+from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+from robocheck.analyses.arm6r.control import CONTROLLERS
+from robocheck.analyses.arm6r.friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS, Friction
+from robocheck.analyses.arm6r.robot import HOME
+from robocheck.analyses.arm6r.statemachine import B_TO_A, STATES, Thresholds
+from robocheck.analyses.core.data import builtin_path, display_path
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.params import check_bounds, read_yaml, to_real
-from robocheck.analyses.arm6r.contact import PROFILES
-from robocheck.analyses.arm6r.friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS
-from robocheck.analyses.arm6r.robot import HOME
-from robocheck.analyses.core.data import builtin_path, display_path
-from robocheck.analyses.arm6r.statemachine import B_TO_A, STATES, Thresholds
 
 #: the built-in suite
 BUILTIN_DIR = builtin_path("episodes")
+#: the force profiles of a contact (see :mod:`.contact`)
+PROFILES = ("ramp", "pulse", "spring")
 
-DEFAULTS: dict[str, Any] = {
-    "description": "",
-    "duration": 2.0,
-    "b_to_a": "r_low",
-    "initial": {"q": list(HOME)},
-    "trajectory": {"amplitude": [0.05, 0.05, -0.04, 0.0, 0.1, 0.1], "frequency": 0.5, "mode": "rest"},
-    "contacts": [],
-    # link-side encoder resolution of a motor encoder seen through the gearbox
-    "sensors": {"encoder_resolution": 1e-7, "noise_std": 0.0, "velocity_filter_hz": 0.0},
-    "mismatch": {"mass_scale": 1.0, "friction_scale": 1.0},
-    "friction": {"viscous": list(DEFAULT_VISCOUS), "coulomb": list(DEFAULT_COULOMB),
-                 "v_smooth": DEFAULT_V_SMOOTH},
-    "control": {"kp": [400.0] * 3 + [100.0] * 3, "kd": [40.0] * 3 + [20.0] * 3, "kp_pos": [400.0] * 3, "kd_pos": [40.0] * 3,
-                "observer_gain": [50.0] * 6, "reaction_gain": 0.5, "damping": 0.0,
-                "null_damping": 20.0, "null_gravity_compensation": 1.0,
-                "stop_speed": 0.01, "stop_hold": 0.1},
-    # residual audit: max ||r - r_ref|| <= residual_tolerance (default r_low / 2)
-    # + residual_relative_tolerance * max ||tau_c||
-    "audit": {"residual_tolerance": None, "residual_relative_tolerance": 0.05,
-              "tracking_tolerance": 0.01,
-              "orientation_tolerance": 0.05, "position_tolerance_b": 0.05},
-}
 
-CONTACT_DEFAULTS = {"point": [0.0, 0.0, 0.0], "force": [0.0, 0.0, 0.0], "start": 0.0,
-                    "rise": 0.05, "hold": 0.5, "fall": 0.05, "width": 0.05, "ripple": 0.0,
-                    "ripple_frequency": 0.0, "stiffness": 0.0, "normal": [0.0, 0.0, 1.0],
-                    "offset": 0.0, "end": None}
+@dataclass(frozen=True)
+class TrajectorySpec:
+    """The desired task ``x_d(t) = x0 + a s(2 pi f t)`` (see :class:`.control.Trajectory`).
+
+    ``amplitude`` (6,) [m, m, m, rad, rad, rad], ``frequency`` [Hz], ``mode``
+    ``"rest"`` (starts at rest) or ``"moving"`` (starts at speed ``a 2 pi f``).
+    """
+
+    amplitude: tuple[float, ...] = (0.05, 0.05, -0.04, 0.0, 0.1, 0.1)
+    frequency: float = 0.5
+    mode: str = "rest"
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    """One contact: a force profile at ``point`` [m] of link ``link`` (see :mod:`.contact`).
+
+    ``force`` and ``normal`` are world-frame (3,) vectors [N], [-]; times [s];
+    ``stiffness`` [N/m]; ``end`` ends a spring (inf: never).
+    """
+
+    link: str
+    profile: str
+    point: tuple[float, ...] = (0.0, 0.0, 0.0)
+    force: tuple[float, ...] = (0.0, 0.0, 0.0)
+    start: float = 0.0
+    rise: float = 0.05
+    hold: float = 0.5
+    fall: float = 0.05
+    width: float = 0.05
+    ripple: float = 0.0
+    ripple_frequency: float = 0.0
+    stiffness: float = 0.0
+    normal: tuple[float, ...] = (0.0, 0.0, 1.0)
+    offset: float = 0.0
+    end: float = math.inf
+
+    @property
+    def t_end(self) -> float:
+        """When the force is zero for good [s] (the spring's ``end``; inf if never)."""
+        if self.profile == "ramp":
+            return self.start + self.rise + self.hold + self.fall
+        if self.profile == "pulse":
+            return self.start + self.width
+        return self.end
+
+    def time_scale(self) -> float:
+        """The shortest time over which the force profile changes [s] (inf for a spring).
+
+        >>> ContactSpec("tool0", "pulse", width=0.002).time_scale()
+        0.001
+        """
+        if self.profile == "ramp":
+            scales = [self.rise, self.fall]
+            if self.ripple > 0 and self.ripple_frequency > 0:
+                scales.append(1.0 / (4 * self.ripple_frequency))
+            return min(scales)
+        if self.profile == "pulse":
+            return self.width / 2
+        return math.inf
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    """Encoder resolution [rad] (0: exact), Gaussian noise std [rad], velocity low-pass [Hz] (0: none)."""
+
+    # link-side resolution of a motor encoder seen through the gearbox
+    encoder_resolution: float = 1e-7
+    noise_std: float = 0.0
+    velocity_filter_hz: float = 0.0
+
+
+@dataclass(frozen=True)
+class MismatchSpec:
+    """The controller's model against the plant: link masses and friction scaled by these factors."""
+
+    mass_scale: float = 1.0
+    friction_scale: float = 1.0
+
+
+@dataclass(frozen=True)
+class ControlSpec:
+    """Gains of laws (11)-(13), the observer and the stop detection; the law B to use.
+
+    ``kp``, ``kd`` (6,) [1/s^2], [1/s]; ``kp_pos``, ``kd_pos`` (3,);
+    ``observer_gain`` (6,) [1/s]; ``reaction_gain`` K_r [-]; ``damping`` of
+    law (13) and ``null_damping`` d_0 of tau_0 [1/s];
+    ``null_gravity_compensation`` (0 or 1: project C qdot + g + tau_f into
+    the null space too); ``stop_speed`` [rad/s] held ``stop_hold`` [s]
+    counts as stopped; ``law_b`` names the controller (:data:`.control.CONTROLLERS`:
+    ``tool``, this tool's law; ``printed``, eq. (12) as printed, which
+    ignores ``null_damping`` and ``null_gravity_compensation``).
+    """
+
+    kp: tuple[float, ...] = (400.0,) * 3 + (100.0,) * 3
+    kd: tuple[float, ...] = (40.0,) * 3 + (20.0,) * 3
+    kp_pos: tuple[float, ...] = (400.0,) * 3
+    kd_pos: tuple[float, ...] = (40.0,) * 3
+    observer_gain: tuple[float, ...] = (50.0,) * 6
+    reaction_gain: float = 0.5
+    damping: float = 0.0
+    null_damping: float = 20.0
+    null_gravity_compensation: float = 1.0
+    stop_speed: float = 0.01
+    stop_hold: float = 0.1
+    law_b: str = "tool"
+
+
+@dataclass(frozen=True)
+class AuditSpec:
+    """Tolerances of the audits: ``max ||r - r_ref|| <= residual_tolerance
+    + residual_relative_tolerance * max ||tau_c||`` [N m]; tracking in A
+    [m], [rad]; position error in B [m]."""
+
+    residual_tolerance: float | None = None  # None: r_low / 2, filled by the parser
+    residual_relative_tolerance: float = 0.05
+    tracking_tolerance: float = 0.01
+    orientation_tolerance: float = 0.05
+    position_tolerance_b: float = 0.05
+
+
+@dataclass(frozen=True)
+class Episode:
+    """One validated episode (see the module docstring); ``initial_q`` (6,) [rad]."""
+
+    name: str
+    expected_states: tuple[str, ...]
+    thresholds: Thresholds
+    description: str = ""
+    duration: float = 2.0
+    b_to_a: str = "r_low"
+    initial_q: tuple[float, ...] = tuple(HOME)
+    trajectory: TrajectorySpec = field(default_factory=TrajectorySpec)
+    contacts: tuple[ContactSpec, ...] = ()
+    sensors: SensorSpec = field(default_factory=SensorSpec)
+    mismatch: MismatchSpec = field(default_factory=MismatchSpec)
+    friction: Friction = field(default_factory=lambda: Friction(DEFAULT_VISCOUS, DEFAULT_COULOMB,
+                                                                DEFAULT_V_SMOOTH))
+    control: ControlSpec = field(default_factory=ControlSpec)
+    audit: AuditSpec = field(default_factory=AuditSpec)
+    #: the file it was read from, as shown in messages ("" if parsed from data)
+    source: str = ""
+
+    @property
+    def where(self) -> str:
+        """How messages name the episode: its file, else its name."""
+        return self.source or self.name
+
+
+def _names(cls) -> tuple[str, ...]:
+    return tuple(f.name for f in fields(cls))
+
 
 _TOP = ("name", "description", "duration", "expected_states", "thresholds", "b_to_a", "initial",
         "trajectory", "contacts", "sensors", "mismatch", "friction", "control", "audit")
+_CONTACT_KEYS = ("link", "profile", *(n for n in _names(ContactSpec) if n not in ("link", "profile")))
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
+_SIZES = {"kp": 6, "kd": 6, "kp_pos": 3, "kd_pos": 3, "observer_gain": 6}
 
 
 class _Bad(Exception):
@@ -87,17 +222,21 @@ def builtin_paths() -> list[Path]:
     return sorted(BUILTIN_DIR.glob("*.yaml"))
 
 
-def load_episode(path: str | Path) -> dict:
+def load_episode(path: str | Path) -> Episode:
     """Read and validate one episode file; see the module docstring."""
     p = Path(path)
     where = display_path(p)
     data, _ = read_yaml(p, "episode file", where)
-    spec = parse_episode(data, where)
-    spec["source"] = where
-    return spec
+    return _with_source(parse_episode(data, where), where)
 
 
-def parse_episode(data: Any, where: str) -> dict:
+def _with_source(ep: Episode, where: str) -> Episode:
+    from dataclasses import replace
+
+    return replace(ep, source=where)
+
+
+def parse_episode(data: Any, where: str) -> Episode:
     """Validate an episode mapping (already read from YAML); fill the defaults."""
     try:
         return _parse(data, where)
@@ -105,36 +244,60 @@ def parse_episode(data: Any, where: str) -> dict:
         raise InputError(f"{where}: {bad.field}: {bad.message}") from None
 
 
-def check_links(spec: dict, robot) -> None:
+def check_links(episode: Episode, robot) -> None:
     """Raise :class:`InputError` if a contact names a link the robot lacks."""
-    for i, c in enumerate(spec["contacts"]):
-        if c["link"] not in robot.links:
-            raise InputError(f"{spec.get('source', spec['name'])}: contacts[{i}].link: unknown link "
-                             f"{c['link']!r} (links of {robot.path}: {', '.join(robot.links)})")
+    for i, c in enumerate(episode.contacts):
+        if c.link not in robot.links:
+            raise InputError(f"{episode.where}: contacts[{i}].link: unknown link "
+                             f"{c.link!r} (links of {robot.path}: {', '.join(robot.links)})")
 
 
 # ---------------------------------------------------------------------------
 
 
-def _parse(data, where) -> dict:
+def _parse(data, where) -> Episode:
     if data is None:
         raise _Bad("(top)", "empty file; expected a mapping with thresholds and expected_states")
     if not isinstance(data, dict):
         raise _Bad("(top)", f"expected a mapping, got {type(data).__name__}")
     _no_unknown(data, _TOP, "")
-    spec = copy.deepcopy(DEFAULTS)
-    stem = Path(where).stem
-    name = data.get("name", stem)
+    name = data.get("name", Path(where).stem)
     if not isinstance(name, str) or not _NAME.match(name):
         raise _Bad("name", f"expected letters, digits, '-', '_' or '.', got {name!r}")
-    spec["name"] = name
+    out: dict[str, Any] = {"name": name}
     if "description" in data:
         if not isinstance(data["description"], str):
             raise _Bad("description", "expected text")
-        spec["description"] = data["description"].strip()
-    if "duration" in data:
-        spec["duration"] = _real(data["duration"], "duration", gt=0, le=60)
-    # expected states
+        out["description"] = data["description"].strip()
+    duration = _real(data["duration"], "duration", gt=0, le=60) if "duration" in data else 2.0
+    out["duration"] = duration
+    out["expected_states"] = _expected_states(data)
+    thresholds = _thresholds(data)
+    out["thresholds"] = thresholds
+    if "b_to_a" in data:
+        if data["b_to_a"] not in B_TO_A:
+            raise _Bad("b_to_a", f"expected r_low (hysteresis) or r_mild, got {data['b_to_a']!r}")
+        out["b_to_a"] = data["b_to_a"]
+    ini = _mapping(data, "initial", ("q",))
+    if "q" in ini:
+        out["initial_q"] = tuple(_vector(ini["q"], "initial.q", 6))
+    out["trajectory"] = _trajectory(data)
+    out["sensors"] = SensorSpec(**{key: _real(val, f"sensors.{key}", ge=0)
+                                   for key, val in _mapping(data, "sensors", _names(SensorSpec)).items()})
+    out["mismatch"] = _mismatch(data)
+    out["friction"] = _friction(data)
+    out["control"] = _control(data)
+    out["audit"] = _audit(data, thresholds)
+    cs = data.get("contacts", [])
+    if cs is None:
+        cs = []
+    if not isinstance(cs, list):
+        raise _Bad("contacts", f"expected a list of contacts, got {type(cs).__name__}")
+    out["contacts"] = tuple(_contact(c, i, duration) for i, c in enumerate(cs))
+    return Episode(**out)
+
+
+def _expected_states(data) -> tuple[str, ...]:
     if "expected_states" not in data:
         raise _Bad("expected_states", "missing (e.g. [A, B, A])")
     exp = data["expected_states"]
@@ -145,8 +308,10 @@ def _parse(data, where) -> dict:
             raise _Bad(f"expected_states[{i}]", f"expected A, B or C (or a final '...'), got {s!r}")
     if exp[0] != "A":
         raise _Bad("expected_states[0]", f"episodes start in state A, got {exp[0]!r}")
-    spec["expected_states"] = list(exp)
-    # thresholds
+    return tuple(exp)
+
+
+def _thresholds(data) -> Thresholds:
     th = data.get("thresholds")
     if not isinstance(th, dict):
         raise _Bad("thresholds", "missing or not a mapping of r_low, r_mild, r_severe")
@@ -157,101 +322,103 @@ def _parse(data, where) -> dict:
             raise _Bad(f"thresholds.{key}", "missing")
         vals[key] = _real(th[key], f"thresholds.{key}")
     try:
-        Thresholds(**vals)
+        return Thresholds(**vals)
     except ValueError as exc:
-        field, _, message = str(exc).partition(": ")
-        raise _Bad(f"thresholds.{field}", message) from None
-    spec["thresholds"] = vals
-    if "b_to_a" in data:
-        if data["b_to_a"] not in B_TO_A:
-            raise _Bad("b_to_a", f"expected r_low (hysteresis) or r_mild, got {data['b_to_a']!r}")
-        spec["b_to_a"] = data["b_to_a"]
-    # sub-mappings
-    ini = _mapping(data, "initial", ("q",))
-    if "q" in ini:
-        spec["initial"]["q"] = _vector(ini["q"], "initial.q", 6)
-    tr = _mapping(data, "trajectory", ("amplitude", "frequency", "mode"))
+        field_, _, message = str(exc).partition(": ")
+        raise _Bad(f"thresholds.{field_}", message) from None
+
+
+def _trajectory(data) -> TrajectorySpec:
+    tr = _mapping(data, "trajectory", _names(TrajectorySpec))
+    out = {}
     if "amplitude" in tr:
-        spec["trajectory"]["amplitude"] = _vector(tr["amplitude"], "trajectory.amplitude", 6)
+        out["amplitude"] = tuple(_vector(tr["amplitude"], "trajectory.amplitude", 6))
     if "frequency" in tr:
-        spec["trajectory"]["frequency"] = _real(tr["frequency"], "trajectory.frequency", ge=0, le=50)
+        out["frequency"] = _real(tr["frequency"], "trajectory.frequency", ge=0, le=50)
     if "mode" in tr:
         if tr["mode"] not in ("rest", "moving"):
             raise _Bad("trajectory.mode", f"expected rest or moving, got {tr['mode']!r}")
-        spec["trajectory"]["mode"] = tr["mode"]
-    se = _mapping(data, "sensors", ("encoder_resolution", "noise_std", "velocity_filter_hz"))
-    for key in se:
-        spec["sensors"][key] = _real(se[key], f"sensors.{key}", ge=0)
-    mm = _mapping(data, "mismatch", ("mass_scale", "friction_scale"))
+        out["mode"] = tr["mode"]
+    return TrajectorySpec(**out)
+
+
+def _mismatch(data) -> MismatchSpec:
+    mm = _mapping(data, "mismatch", _names(MismatchSpec))
+    out = {}
     if "mass_scale" in mm:
-        spec["mismatch"]["mass_scale"] = _real(mm["mass_scale"], "mismatch.mass_scale", gt=0, le=10)
+        out["mass_scale"] = _real(mm["mass_scale"], "mismatch.mass_scale", gt=0, le=10)
     if "friction_scale" in mm:
-        spec["mismatch"]["friction_scale"] = _real(mm["friction_scale"], "mismatch.friction_scale",
-                                                   ge=0, le=10)
+        out["friction_scale"] = _real(mm["friction_scale"], "mismatch.friction_scale", ge=0, le=10)
+    return MismatchSpec(**out)
+
+
+def _friction(data) -> Friction:
     fr = _mapping(data, "friction", ("viscous", "coulomb", "v_smooth"))
+    out = {"viscous": DEFAULT_VISCOUS, "coulomb": DEFAULT_COULOMB, "v_smooth": DEFAULT_V_SMOOTH}
     for key in ("viscous", "coulomb"):
         if key in fr:
-            spec["friction"][key] = _vector(fr[key], f"friction.{key}", 6, ge=0)
+            out[key] = tuple(_vector(fr[key], f"friction.{key}", 6, ge=0))
     if "v_smooth" in fr:
-        spec["friction"]["v_smooth"] = _real(fr["v_smooth"], "friction.v_smooth", gt=0)
-    co = _mapping(data, "control", tuple(DEFAULTS["control"]))
-    sizes = {"kp": 6, "kd": 6, "kp_pos": 3, "kd_pos": 3, "observer_gain": 6}
+        out["v_smooth"] = _real(fr["v_smooth"], "friction.v_smooth", gt=0)
+    return Friction(**out)
+
+
+def _control(data) -> ControlSpec:
+    co = _mapping(data, "control", _names(ControlSpec))
+    out: dict[str, Any] = {}
     for key, val in co.items():
-        if key in sizes:
-            spec["control"][key] = _vector(val, f"control.{key}", sizes[key], gt=0, broadcast=True)
+        if key == "law_b":
+            if val not in CONTROLLERS:
+                raise _Bad("control.law_b", f"expected one of {', '.join(CONTROLLERS)}, got {val!r}")
+            out[key] = val
+        elif key in _SIZES:
+            out[key] = tuple(_vector(val, f"control.{key}", _SIZES[key], gt=0, broadcast=True))
         elif key in ("stop_speed",):
-            spec["control"][key] = _real(val, f"control.{key}", gt=0)
+            out[key] = _real(val, f"control.{key}", gt=0)
         else:
-            spec["control"][key] = _real(val, f"control.{key}", ge=0)
-    au = _mapping(data, "audit", tuple(DEFAULTS["audit"]))
-    for key, val in au.items():
-        spec["audit"][key] = _real(val, f"audit.{key}", gt=0)
-    if spec["audit"]["residual_tolerance"] is None:
-        spec["audit"]["residual_tolerance"] = 0.5 * vals["r_low"]
-    # contacts
-    cs = data.get("contacts", [])
-    if cs is None:
-        cs = []
-    if not isinstance(cs, list):
-        raise _Bad("contacts", f"expected a list of contacts, got {type(cs).__name__}")
-    spec["contacts"] = [_contact(c, i, spec["duration"]) for i, c in enumerate(cs)]
-    return spec
+            out[key] = _real(val, f"control.{key}", ge=0)
+    return ControlSpec(**out)
 
 
-def _contact(c, i, duration) -> dict:
+def _audit(data, thresholds: Thresholds) -> AuditSpec:
+    au = _mapping(data, "audit", _names(AuditSpec))
+    out = {key: _real(val, f"audit.{key}", gt=0) for key, val in au.items()}
+    if out.get("residual_tolerance") is None:
+        out["residual_tolerance"] = 0.5 * thresholds.r_low
+    return AuditSpec(**out)
+
+
+def _contact(c, i, duration) -> ContactSpec:
     f = f"contacts[{i}]"
     if not isinstance(c, dict):
         raise _Bad(f, "expected a mapping with link and profile")
-    _no_unknown(c, ("link", "profile", *CONTACT_DEFAULTS), f + ".")
-    out = dict(CONTACT_DEFAULTS)
+    _no_unknown(c, _CONTACT_KEYS, f + ".")
     if not isinstance(c.get("link"), str) or not c["link"]:
         raise _Bad(f + ".link", "missing or not a link name")
-    out["link"] = c["link"]
     if c.get("profile") not in PROFILES:
         raise _Bad(f + ".profile", f"expected one of {', '.join(PROFILES)}, got {c.get('profile')!r}")
-    out["profile"] = c["profile"]
+    out: dict[str, Any] = {"link": c["link"], "profile": c["profile"]}
     for key in ("point", "force", "normal"):
         if key in c:
-            out[key] = _vector(c[key], f"{f}.{key}", 3)
+            out[key] = tuple(_vector(c[key], f"{f}.{key}", 3))
     for key, kw in (("start", {"ge": 0}), ("rise", {"gt": 0}), ("hold", {"ge": 0}),
                     ("fall", {"gt": 0}), ("width", {"gt": 0}), ("ripple", {"ge": 0, "lt": 1}),
                     ("ripple_frequency", {"ge": 0}), ("stiffness", {"ge": 0}), ("offset", {})):
         if key in c:
             out[key] = _real(c[key], f"{f}.{key}", **kw)
+    spec = ContactSpec(**out)
     if "end" in c and c["end"] is not None:
-        out["end"] = _real(c["end"], f"{f}.end", gt=out["start"])
-    if out["profile"] == "spring":
-        if not out["stiffness"] > 0:
+        spec = ContactSpec(**out, end=_real(c["end"], f"{f}.end", gt=spec.start))
+    if spec.profile == "spring":
+        if not spec.stiffness > 0:
             raise _Bad(f + ".stiffness", "a spring contact needs stiffness > 0 [N/m]")
-        if not any(out["normal"]):
+        if not any(spec.normal):
             raise _Bad(f + ".normal", "must not be the zero vector")
-    elif not any(out["force"]):
-        raise _Bad(f + ".force", f"a {out['profile']} contact needs a nonzero force [N]")
-    if out["start"] >= duration:
-        raise _Bad(f + ".start", f"must be < duration ({duration:g}), got {out['start']:g}")
-    if out["end"] is None:
-        out["end"] = float("inf")
-    return out
+    elif not any(spec.force):
+        raise _Bad(f + ".force", f"a {spec.profile} contact needs a nonzero force [N]")
+    if spec.start >= duration:
+        raise _Bad(f + ".start", f"must be < duration ({duration:g}), got {spec.start:g}")
+    return spec
 
 
 def _no_unknown(d: dict, valid, prefix: str) -> None:

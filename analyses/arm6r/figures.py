@@ -53,14 +53,19 @@ def _shade_states(ax, t, state, bins: int = 400):
             ax.axvspan(tt[a], tt[b], color=STATE_COLOURS[s], linewidth=0, zorder=0)
 
 
-def episode_figure(record: dict, trace: dict, r_ref):
-    """The 2x2 figure of one episode; ``record`` is its JSON record."""
+def episode_figure(record: dict, trace):
+    """The 2x2 figure of one episode (a matplotlib Figure).
+
+    ``record`` holds the episode's ``name``, visited ``states`` and
+    thresholds ``r_low``, ``r_mild``, ``r_severe`` [N m]; ``trace`` is its
+    :class:`.trace.Trace`.
+    """
     from robocheck.analyses.core.result import pyplot
 
     plt = pyplot()
-    t = trace["t"]
-    state = trace["state"]
-    nr = trace["norm_r"]
+    t = trace.t
+    state = trace.state
+    nr = trace.norm_r
     fig, axes = plt.subplots(2, 2, figsize=(9.0, 5.2), sharex=True)
     # (1) ||r|| with bands
     ax = axes[0, 0]
@@ -80,14 +85,14 @@ def episode_figure(record: dict, trace: dict, r_ref):
     # every n-th sample, plus the peaks of ||tau_c||, ||r|| and ||tau|| (short impacts)
     j = np.unique(np.concatenate([
         np.arange(0, len(t), step),
-        peak_decimate(t, np.linalg.norm(trace["tau_c"], axis=1), MAX_POINTS // 2),
-        peak_decimate(t, np.linalg.norm(trace["r"], axis=1), MAX_POINTS // 2),
-        peak_decimate(t, np.linalg.norm(trace["tau"], axis=1), MAX_POINTS // 2)]))
+        peak_decimate(t, np.linalg.norm(trace.tau_c, axis=1), MAX_POINTS // 2),
+        peak_decimate(t, np.linalg.norm(trace.r, axis=1), MAX_POINTS // 2),
+        peak_decimate(t, np.linalg.norm(trace.tau, axis=1), MAX_POINTS // 2)]))
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k in range(6):
-        ax.plot(t[j], trace["tau_c"][j, k], color=colours[k], linewidth=0.8, linestyle="--",
+        ax.plot(t[j], trace.tau_c[j, k], color=colours[k], linewidth=0.8, linestyle="--",
                 rasterized=True)
-        ax.plot(t[j], trace["r"][j, k], color=colours[k], linewidth=0.8, label=f"{k + 1}",
+        ax.plot(t[j], trace.r[j, k], color=colours[k], linewidth=0.8, label=f"{k + 1}",
                 rasterized=True)
     ax.set_ylabel("[N m]")
     ax.set_title(r"$r$ (solid) and true $\tau_c$ (dashed) per joint", fontsize=9)
@@ -95,7 +100,7 @@ def episode_figure(record: dict, trace: dict, r_ref):
               title_fontsize=6)
     # (3) task errors
     ax = axes[1, 0]
-    e = trace["e"]
+    e = trace.e
     ax.plot(t[j], 1000 * np.linalg.norm(e[j, :3], axis=1), color="#1f4e9c", linewidth=0.9,
             label=r"$\|e_p\|$ [mm]")
     ax2 = ax.twinx()
@@ -108,7 +113,7 @@ def episode_figure(record: dict, trace: dict, r_ref):
     # (4) torques
     ax = axes[1, 1]
     for k in range(6):
-        ax.plot(t[j], trace["tau"][j, k], color=colours[k], linewidth=0.8, label=f"{k + 1}",
+        ax.plot(t[j], trace.tau[j, k], color=colours[k], linewidth=0.8, label=f"{k + 1}",
                 rasterized=True)
     ax.set_ylabel(r"$\tau$ [N m]")
     ax.set_xlabel("t [s]")
@@ -125,15 +130,3 @@ def episode_figure(record: dict, trace: dict, r_ref):
 
 def _short(states, n=9):
     return states if len(states) <= n else states[:n] + ["…"]
-
-
-def episode_svg(spec: dict, trace: dict, r_ref) -> str:
-    """The episode figure as SVG text (made in the worker process that ran the episode)."""
-    from robocheck.analyses.core.result import Figure
-    from robocheck.analyses.arm6r.audit import states_of
-    from robocheck.analyses.arm6r.statemachine import visited
-
-    record = {"name": spec["name"], "states": visited(states_of(trace)),
-              **spec["thresholds"]}
-    fig = episode_figure(record, trace, r_ref)
-    return Figure.from_matplotlib(fig, "episode", "", "").svg

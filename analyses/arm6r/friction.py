@@ -45,10 +45,18 @@ class Friction:
             raise ValueError("friction coefficients must be >= 0 and v_smooth > 0")
         object.__setattr__(self, "_fv", np.asarray(self.viscous, float))
         object.__setattr__(self, "_fc", np.asarray(self.coulomb, float))
+        # 1 / v_s as a 6-vector: a Python-float operand costs a scalar
+        # conversion on every NumPy call, and this runs every control period
+        object.__setattr__(self, "_inv_vs", np.full(6, 1.0 / self.v_smooth))
 
     def torque(self, qdot) -> np.ndarray:
-        """``tau_f(qdot)`` [N m], shape (6,)."""
-        return self._fv * qdot + self._fc * np.tanh(qdot / self.v_smooth)
+        """``tau_f(qdot)`` [N m], shape (6,), for ``qdot`` (6,) [rad/s]."""
+        return self._fv * qdot + self._fc * np.tanh(qdot * self._inv_vs)
+
+    def vectors(self):
+        """``(F_v, F_c, 1 / v_s)`` as (6,) arrays, for a loop that inlines :meth:`torque`
+        (the plant's RK4 does; a test holds it equal to :meth:`torque`)."""
+        return self._fv, self._fc, self._inv_vs
 
     def scaled(self, factor: float) -> "Friction":
         """The same law with every coefficient multiplied by ``factor``."""

@@ -124,6 +124,21 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
     return Robot(model=model, path=where, ee_frame=ee, ee_id=model.getFrameId(ee), links=links)
 
 
+def scaled_model(model, mass_scale: float):
+    """A copy of ``model`` with every link's mass and rotational inertia scaled.
+
+    >>> m = scaled_model(load_robot().model, 2.0)
+    >>> round(m.inertias[1].mass / load_robot().model.inertias[1].mass, 12)
+    2.0
+    """
+    m = pin.Model(model)
+    if mass_scale != 1.0:
+        for i in range(1, m.njoints):
+            I = m.inertias[i]
+            m.inertias[i] = pin.Inertia(I.mass * mass_scale, I.lever.copy(), I.inertia * mass_scale)
+    return m
+
+
 # ---------------------------------------------------------------------------
 # rigid-body quantities (each computes what it needs)
 

@@ -40,3 +40,11 @@ class UnknownNameError(InputError):
         super().__init__(
             f"{prefix}unknown {kind} {name!r}{hint} (valid: {', '.join(valid)})"
         )
+
+
+class SimulationDiverged(RobocheckError):
+    """A simulation whose state stopped being finite (or met a singular matrix).
+
+    The message names the episode and the time; an analysis that must go on
+    records the episode as failed instead of stopping.
+    """

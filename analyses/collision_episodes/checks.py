@@ -1,0 +1,115 @@
+"""The tool's checks on its own computation, each family a function of the evidence."""
+
+from __future__ import annotations
+
+from robocheck.analyses.collision_episodes.narrative import truncated
+from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, INTEGRATION_TOL
+from robocheck.analyses.core.result import Check
+
+
+def all_checks(ev) -> list[Check]:
+    """Per-episode checks in episode order, then the model and suite-level checks."""
+    checks = []
+    for ep, rec, out in zip(ev.episodes, ev.records, ev.outcomes):
+        checks += episode_checks(rec, out)
+    return checks + model_checks(ev) + [free_motion_check(ev), integration_check(ev)]
+
+
+def episode_checks(rec, out) -> list[Check]:
+    """Expected states, replay, residual, control and (if B was visited) null space."""
+    from robocheck.analyses.arm6r.audit import NULL_SPACE_TOL
+
+    n = rec["name"]
+    if not out.ok:
+        return [Check(f"{n}:simulation", f"episode {n} simulates to its end", False,
+                      "simulation", {"error": out.error})]
+    au = rec["audit"]
+    rp, rs, ca = au["replay"], au["residual"], au["control"]
+    checks = [
+        Check(f"{n}:expected-states", f"episode {n} visits {' -> '.join(rec['expected_states'])}",
+              au["expected_states_matched"], "simulation, sequence of visited states",
+              {"expected": rec["expected_states"], "visited": truncated(rec["states"]),
+               "switches": rec["metrics"]["switches"]}),
+        Check(f"{n}:replay",
+              f"replaying the transition rules over the recorded ||r|| of {n} gives the recorded "
+              f"state at all {rp['samples']} samples, and each of the {rp['transitions_checked']} "
+              "recorded transitions' conditions holds at its sample",
+              rp["passed"], "replay audit (statemachine.replay against the simulator's states)", rp),
+        Check(f"{n}:residual",
+              f"in {n}, r follows the first-order response of eq. (10) to the true tau_c within "
+              f"{rs['tolerance']:.3g} N m",
+              rs["passed"], "residual audit: r against the trapezoidal solution of "
+              "rdot = K (tau_c - r) driven by tau_c = J_c^T F from the simulation", rs),
+        Check(f"{n}:control", f"in {n}: task tracking in A, bounded position error in B, stop in C",
+              ca["passed"], "control audit", {k: v for k, v in ca.items()}),
+    ]
+    if ca["null_space_samples"]:
+        checks.append(Check(
+            f"{n}:null-space",
+            f"in {n}, the null-space torque of law (12) gives no end-effector position "
+            f"acceleration, |J_p M^-1 N^T tau_0| <= {NULL_SPACE_TOL:g}, at each of the "
+            f"{ca['null_space_samples']} samples in B",
+            ca["passed_null_space"],
+            "at every control step in B: J_p times the difference of two forward "
+            "dynamics (Pinocchio's ABA) with and without N^T tau_0, independent of the "
+            "law's own M^-1",
+            {"max": ca["null_space_max"], "tolerance": NULL_SPACE_TOL,
+             "samples": ca["null_space_samples"]}))
+    return checks
+
+
+def model_checks(ev) -> list[Check]:
+    """The kinematic and dynamic kernels cross-checked at 5 states of the first episode that ran."""
+    import numpy as np
+
+    from robocheck.analyses.arm6r.audit import model_crosscheck
+
+    out = next((o for o in ev.outcomes if o.ok), None)
+    if out is None:
+        return []
+    tr = out.trace
+    idx = np.linspace(0, len(tr.t) - 1, 5).astype(int)
+    x = model_crosscheck(ev.robot, tr.q[idx], tr.qdot[idx])
+    evidence = dict(x, episode=out.name, times=[float(tr.t[k]) for k in idx])
+    return [
+        Check("kinematics-fd",
+              "the analytic Jacobian J = (J_p; J_phi) of eq. (2) and Jdot qdot match central "
+              "differences of f = (f_p, f_phi) and of J at 5 states of an episode",
+              bool(x["jacobian_fd"] < 1e-6 and x["jdot_qdot_fd"] < 1e-5),
+              "finite differences (h = 1e-6), relative error", evidence),
+        Check("dynamics-rnea",
+              "M(q) qdd + C(q, qdot) qdot + g(q) from crba, computeCoriolisMatrix and "
+              "computeGeneralizedGravity equals Pinocchio's RNEA at the same states",
+              bool(x["dynamics_rnea"] < 1e-9), "cross-check of Pinocchio algorithms", evidence),
+        Check("coriolis-skew",
+              "Mdot = C + C^T at 5 states of an episode (the property the residual (9) "
+              "uses through C^T qdot), Mdot from central differences of crba along qdot",
+              bool(x["mdot_c_ct_fd"] < 1e-6), "finite differences (h = 1e-6) of M(q)", evidence),
+    ]
+
+
+def free_motion_check(ev) -> Check:
+    """The residual's discretisation error: small and second order in dt."""
+    o = ev.order
+    bound = FREE_MOTION_FRACTION * min(ep.thresholds.r_low for ep in ev.episodes)
+    return Check(
+        "free-motion-residual",
+        f"in free motion with the exact model and exact signals, max ||r|| "
+        f"({o.trapezoidal[0]:.3g} N m) is below {FREE_MOTION_FRACTION:g} r_low "
+        f"({bound:.3g} N m) and second order in dt",
+        bool(o.trapezoidal[0] <= bound and 1.6 <= o.order_trapezoidal <= 2.4),
+        "free-motion run at dt and 2 dt, ideal sensors",
+        {"max_norm_r": o.trapezoidal, "order": o.order_trapezoidal,
+         "euler_max_norm_r": o.euler, "euler_order": o.order_euler,
+         "max_joint_speed": o.max_joint_speed, "bound": bound})
+
+
+def integration_check(ev) -> Check:
+    """The plant's one-period RK4 error by step doubling, below its tolerance."""
+    return Check(
+        "integration-error",
+        f"the plant's one-period RK4 integration error, against twice the steps from the same "
+        f"state, stays below {INTEGRATION_TOL:g} rad at every probed period",
+        bool(ev.integration_error <= INTEGRATION_TOL), "step doubling, one period at a time",
+        {"max_abs_dq": ev.integration_error, "episode": ev.integration_episode,
+         "tolerance": INTEGRATION_TOL, "per_episode_max_and_probes": ev.integration_probes})

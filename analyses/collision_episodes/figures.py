@@ -1,0 +1,29 @@
+"""The episode figures: drawn in the worker that ran the episode (SVG text),
+captioned here from the episode's record."""
+
+from __future__ import annotations
+
+from robocheck.analyses.core.result import Figure
+
+
+def episode_svg(episode, trace) -> str:
+    """One episode's 2x2 figure (:func:`analyses.arm6r.figures.episode_figure`) as SVG text."""
+    from robocheck.analyses.arm6r.figures import episode_figure
+    from robocheck.analyses.arm6r.statemachine import visited
+
+    th = episode.thresholds
+    record = {"name": episode.name, "states": visited(trace.states()),
+              "r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe}
+    return Figure.from_matplotlib(episode_figure(record, trace), "episode", "", "").svg
+
+
+def episode_figures(ev) -> list[Figure]:
+    """The figure of every episode that ran, with its caption."""
+    return [Figure(
+        f"episode-{rec['name']}", f"Episode {rec['name']}",
+        f"{rec['description'] or rec['name']}. Top left: ||r|| with the thresholds "
+        f"r_low = {rec['r_low']:g}, r_mild = {rec['r_mild']:g}, r_severe = "
+        f"{rec['r_severe']:g} N m, time in B shaded yellow, in C red. Top right: r (solid) "
+        "and the true collision torque tau_c (dashed) per joint. Bottom: task errors "
+        "(position, orientation) and joint torques.", out.figure_svg)
+        for _, _, rec, out in ev.simulated()]

@@ -1,0 +1,194 @@
+"""What the report says: the summary, the quantities, the suite table, the
+sections and the CSV traces -- prose built here from the evidence's numbers."""
+
+from __future__ import annotations
+
+from robocheck.analyses.collision_episodes.plan import PROBE_EVERY
+from robocheck.analyses.core.result import Attachment, Quantity, Section, Table
+
+
+def truncated(states, n: int = 12) -> list:
+    """A visited-state sequence cut to ``n`` entries plus a count of the switches.
+
+    >>> truncated(list("ABABABABABABAB"), 4)
+    ['A', 'B', 'A', 'B', '... (13 switches)']
+    """
+    states = list(states)
+    return states if len(states) <= n else states[:n] + [f"... ({len(states) - 1} switches)"]
+
+
+def summary_line(ev) -> str:
+    recs = ev.records
+    ok = sum(1 for r in recs if r["audit"].get("passed"))
+    return (f"{len(recs)} episodes on {ev.robot.path}: {ok} with every audit passed; "
+            f"states matched in {sum(1 for r in recs if r['audit'].get('expected_states_matched'))}.")
+
+
+def data(ev) -> dict:
+    """The Result's machine-readable data: the episode records and the robot."""
+    return {"episodes": ev.records,
+            "robot": {"file": ev.robot.path, "ee_frame": ev.robot.ee_frame,
+                      "spherical_wrist": bool(ev.spherical_distance < 1e-9),
+                      "wrist_axes_distance_m": ev.spherical_distance}}
+
+
+def quantities(ev) -> list[Quantity]:
+    o = ev.order
+    return [
+        Quantity("wrist_axes_distance", ev.spherical_distance,
+                 "largest distance of the best common point from the axes of joints 4, 5, 6 "
+                 "(0: spherical wrist)", "m"),
+        Quantity("free_motion_residual", o.trapezoidal[0],
+                 f"max ||r|| in free motion, exact model and signals, trapezoidal eq. (9) at "
+                 f"{1 / o.dt:g} Hz (discretisation error only)", "N m"),
+        Quantity("free_motion_residual_euler", o.euler[0],
+                 "the same with a forward-Euler sum", "N m"),
+        Quantity("observer_order", o.order_trapezoidal,
+                 "log2 of the error ratio between periods 2 dt and dt (trapezoidal)"),
+        Quantity("observer_order_euler", o.order_euler,
+                 "log2 of the error ratio between periods 2 dt and dt (forward Euler)"),
+        Quantity("integration_error", ev.integration_error,
+                 "largest one-period |q| difference between the plant's RK4 and RK4 with twice "
+                 f"the steps, from the same state (every {PROBE_EVERY}th period and every period "
+                 f"of a fast contact, all episodes; largest in {ev.integration_episode})", "rad"),
+    ]
+
+
+def suite_table(ev) -> Table:
+    cols = [("name", "episode"), ("expected", "expected"), ("visited", "visited"),
+            ("detection_delay_ms", "detection delay [ms]"), ("switches", "switches"),
+            ("peak_force", "peak force [N]"), ("noise_floor", "noise floor [N m]"),
+            ("time_to_stop", "stop after C [s]"), ("audit", "audit")]
+    rows = []
+    for rec in ev.records:
+        m = rec.get("metrics", {})
+        ctrl = rec.get("audit", {}).get("control", {})
+        dd = m.get("detection_delay")
+        rows.append({
+            "name": rec["name"], "expected": " ".join(rec["expected_states"]),
+            "visited": " ".join(truncated(rec["states"])),
+            "detection_delay_ms": None if dd is None else round(1000 * dd, 1),
+            "switches": m.get("switches"),
+            "peak_force": None if not m else round(m["peak_force"], 1),
+            "noise_floor": None if m.get("noise_floor") is None else round(m["noise_floor"], 3),
+            "time_to_stop": None if ctrl.get("time_to_stop") is None else round(ctrl["time_to_stop"], 2),
+            "audit": "passed" if rec["audit"].get("passed") else "FAILED"})
+    return Table("suite", "Episode suite", cols, rows,
+                 "One row per episode: the expected and the visited state sequences, the delay "
+                 "from contact start to ||r|| >= r_low, number of switches, peak contact force, "
+                 "noise floor of ||r|| away from contacts, time to stop after entering C, and "
+                 "whether every audit passed.")
+
+
+_CSV_HEAD = (["t", "state", "norm_r"] + [f"r_{i}" for i in range(1, 7)]
+             + [f"tau_c_{i}" for i in range(1, 7)] + [f"q_{i}" for i in range(1, 7)]
+             + [f"qdot_{i}" for i in range(1, 7)]
+             + ["e_px", "e_py", "e_pz", "e_yaw", "e_pitch", "e_roll"]
+             + [f"tau_{i}" for i in range(1, 7)])
+
+
+def csv_trace(trace, stride: int) -> str:
+    """Every ``stride``-th sample of a trace, plus both sides of every transition and the last."""
+    import numpy as np
+
+    n = len(trace.t)
+    keep = set(range(0, n, stride)) | {x.k for x in trace.transitions}
+    keep |= {x.k - 1 for x in trace.transitions if x.k > 0} | {n - 1}
+    idx = np.array(sorted(keep))
+    num = np.hstack([trace.r[idx], trace.tau_c[idx], trace.q[idx], trace.qdot[idx],
+                     trace.e[idx], trace.tau[idx]])
+    lines = [",".join(_CSV_HEAD)]
+    for row, k in zip(num, idx):
+        lines.append(f"{trace.t[k]:.4f},{'ABC'[trace.state[k]]},{trace.norm_r[k]:.6g},"
+                     + ",".join(f"{v:.6g}" for v in row))
+    return "\n".join(lines) + "\n"
+
+
+def csv_attachments(ev) -> list[Attachment]:
+    stride = int(ev.params["csv_stride"])
+    return [Attachment(name=rec["trace"], text=csv_trace(out.trace, stride))
+            for _, _, rec, out in ev.simulated()]
+
+
+def sections(ev) -> list[Section]:
+    return [Section("robot", "The robot and the task", _robot_paragraphs(ev)),
+            Section("design", "Residual, plant and control: what was built", _design_paragraphs(ev)),
+            Section("episodes", "The episodes", [_episode_paragraph(rec) for rec in ev.records])]
+
+
+def _robot_paragraphs(ev) -> list[str]:
+    d = ev.spherical_distance
+    return [
+        f"Robot: {ev.robot.path}, end-effector frame {ev.robot.ee_frame}, 6 revolute "
+        "joints in a serial chain, rigid-body dynamics from Pinocchio (crba, "
+        "computeCoriolisMatrix, computeGeneralizedGravity, aba). "
+        + (f"The wrist is spherical: the axes of joints 4, 5 and 6 meet in one point "
+           f"(distance {d:.1e} m)." if d < 1e-9 else
+           f"The wrist is not spherical: the axes of joints 4, 5 and 6 miss a common point by "
+           f"{d:.3g} m."),
+        "Task: p = f_p(q), and phi = f_phi(q) as ZYX Euler angles (yaw, pitch, roll), "
+        "R = Rz(yaw) Ry(pitch) Rx(roll). omega = T(phi) phidot with det T = -cos(pitch): the "
+        "representation is singular at pitch = +-pi/2 (tool x-axis vertical); the episodes stay "
+        "far from it. J = (J_p; T^-1 J_omega) is the analytic Jacobian of eq. (2); Jdot qdot "
+        "comes from Pinocchio's classical frame acceleration at qddot = 0, without differencing.",
+        "Friction tau_f = F_v qdot + F_c tanh(qdot / v_s) per joint (viscous plus smooth "
+        "Coulomb, dissipative).",
+    ]
+
+
+def _design_paragraphs(ev) -> list[str]:
+    o = ev.order
+    return [
+        "Residual: eq. (9) at the control rate from measured signals only: encoder positions "
+        "(quantised, optional Gaussian noise), velocities by a second-order backward difference "
+        "and an optional first-order low-pass filter. With the torque held over each period the "
+        "torque integral is exact; the state-dependent terms and r are integrated by the "
+        "trapezoidal rule (r implicitly, K being diagonal). The initial momentum M(q0) qdot0 "
+        "is subtracted (see the claim on eq. (9)).",
+        f"In free motion with the exact model and exact signals, max ||r|| is "
+        f"{o.trapezoidal[0]:.2e} N m at {1 / o.dt:g} Hz (joint speeds up to "
+        f"{o.max_joint_speed:.2f} rad/s), against {o.euler[0]:.2e} N m for a "
+        f"forward-Euler sum; halving the rate multiplies them by "
+        f"{o.trapezoidal[1] / o.trapezoidal[0]:.2f} and {o.euler[1] / o.euler[0]:.2f} "
+        f"(orders {o.order_trapezoidal:.2f} and {o.order_euler:.2f}).",
+        f"Plant: RK4 with {ev.params['substeps']} step(s) per control period, more (up to 64) "
+        "while a contact whose force changes faster than 4 control periods acts. Integrating "
+        "a period again with twice the steps from the same state changes q by at most "
+        f"{ev.integration_error:.1e} rad ({ev.integration_episode}). Whole trajectories "
+        "are not compared: a discrete switch one sample earlier or later makes them part "
+        "ways for reasons that are not integration error.",
+        "Law (12) is implemented in the dynamically consistent form N^T = I - J_p^T Lambda J_p "
+        "M^-1, with N^T applied to tau_0 + C qdot + g + tau_f (so gravity is compensated in the "
+        "null space too; the literal law is re-run for the claim). tau_0 = K_r r - d_0 M qdot: "
+        "the exam's K_r r plus a damping of the self-motion (control.null_damping, 0 gives the "
+        "exam's tau_0). The optional joint damping of law (13) is written -d M(q) qdot so a light "
+        "wrist joint cannot be destabilised by the sampled loop.",
+        "A severe impact can only go A -> C directly if ||r|| jumps over the band "
+        "[r_mild, r_severe) within one control period; r rises at most by about K dt ||tau_c|| "
+        "per period, and the differentiated velocity sees a torque step one or two samples late, "
+        "so a slower impact passes through B for a few milliseconds (A -> B -> C).",
+    ]
+
+
+def _episode_paragraph(rec) -> str:
+    m = rec.get("metrics", {})
+    if not m:
+        return f"{rec['name']}: the simulation failed ({rec['audit'].get('error')})."
+    parts = [f"{rec['name']}: visited {' -> '.join(truncated(rec['states']))} "
+             f"(expected {' -> '.join(rec['expected_states'])})"]
+    if m.get("detection_delay") is not None:
+        parts.append(f"contact detected {1000 * m['detection_delay']:.0f} ms after it began")
+    if m["switches"]:
+        parts.append(f"{m['switches']} switch(es), first at t = {m['transition_times'][0]:.3f} s")
+    if m["peak_force"]:
+        parts.append(f"peak contact force {m['peak_force']:.1f} N")
+    if m.get("noise_floor") is not None:
+        parts.append(f"noise floor of ||r|| {m['noise_floor']:.3f} N m "
+                     f"({100 * m['noise_floor_over_r_low']:.0f} % of r_low)")
+    if m.get("false_alarms"):
+        parts.append(f"{m['false_alarms']} false alarm(s)")
+    ctrl = rec["audit"]["control"]
+    if ctrl.get("time_to_stop") is not None:
+        parts.append(f"stopped {ctrl['time_to_stop']:.2f} s after entering C")
+    parts.append("all audits passed" if rec["audit"]["passed"] else "an audit FAILED")
+    return "; ".join(parts) + "."

@@ -1,0 +1,162 @@
+"""The inputs and the jobs of a run: which episodes and variants are simulated, how.
+
+A :class:`Job` is one simulation (an :class:`~analyses.arm6r.episodes.Episode`
+plus the run's settings), picklable for a process pool; :func:`plan_jobs`
+lists the suite's episodes first, then the extra runs the quantities and
+claims need, each under a key (:class:`Plan`).
+
+>>> episode_seed(2017, "free") == episode_seed(2017, "free") != episode_seed(2018, "free")
+True
+"""
+
+from __future__ import annotations
+
+import zlib
+from dataclasses import dataclass, field, replace
+
+from robocheck.analyses.core.errors import InputError
+
+#: the free-motion residual must stay below this fraction of r_low
+FREE_MOTION_FRACTION = 0.01
+#: the plant's one-period integration error (RK4, against twice the steps) tolerated [rad]
+INTEGRATION_TOL = 1e-6
+#: probe the integration error every n-th control period
+PROBE_EVERY = 10
+#: how long after B -> A the task error must have recovered [s]
+RECOVERY_WINDOW = 0.5
+#: the position error in B that still counts as keeping the position task [m]
+POSITION_TOLERANCE_B = 0.02
+
+
+@dataclass(frozen=True)
+class Job:
+    """One simulation: an episode and how to run it (see :func:`.worker.run_job`).
+
+    ``robot`` and ``ee_frame`` name the arm (empty: the built-in one);
+    ``control_rate`` [Hz]; ``audit`` runs the audits and metrics, ``figure``
+    also draws the episode's figure.
+    """
+
+    episode: object
+    robot: str
+    ee_frame: str
+    control_rate: float
+    substeps: int
+    seed: int
+    ideal_sensors: bool = False
+    euler_shadow: bool = False
+    probe_every: int = 0
+    audit: bool = True
+    figure: bool = False
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The jobs in order, their progress labels, and where the extra runs are.
+
+    ``jobs[:n_episodes]`` are the suite's episodes; ``extras`` maps a key
+    (``order_dt``, ``order_2dt``, ``literal12``, ``undamped12``,
+    ``nofriction``) to its job's index.
+    """
+
+    jobs: tuple
+    labels: tuple
+    n_episodes: int
+    extras: dict = field(default_factory=dict)
+    b_episode: object = None
+    c_episode: object = None
+
+
+def load_inputs(params):
+    """``(robot, episodes)``: the arm and the validated episode files; ``InputError`` otherwise."""
+    from robocheck.analyses.arm6r.episodes import builtin_paths, check_links, load_episode
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    robot = load_robot(params["robot"] or None, params["ee_frame"] or None)
+    paths = list(params["episodes"]) or builtin_paths()
+    if not paths:
+        raise InputError("no episode files: the built-in suite examples/episodes/ is empty")
+    episodes, seen = [], {}
+    for p in paths:
+        ep = load_episode(p)
+        check_links(ep, robot)
+        if ep.name in seen:
+            raise InputError(f"{ep.source}: name: {ep.name!r} is also the name of "
+                             f"{seen[ep.name]} (episode names must differ)")
+        seen[ep.name] = ep.source
+        episodes.append(ep)
+    return robot, episodes
+
+
+def episode_seed(seed: int, name: str) -> int:
+    """The noise seed of one episode: the run's seed mixed with the name."""
+    return (int(seed) * 1_000_003 + zlib.crc32(name.encode())) % 2**32
+
+
+def free_motion_episode(first):
+    """Free motion from the first episode's start, exact encoders: the observer-order runs."""
+    from robocheck.analyses.arm6r.episodes import parse_episode
+
+    th = first.thresholds
+    ep = parse_episode({"name": "observer-order", "duration": 1.0, "expected_states": ["A"],
+                        "thresholds": {"r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe},
+                        "initial": {"q": list(first.initial_q)}}, "(built-in free motion)")
+    return replace(ep, sensors=replace(ep.sensors, encoder_resolution=0.0))
+
+
+def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
+    """The jobs of a run: every episode (audited, with its figure), then the extras.
+
+    ``quantities_only`` plans what :func:`..reference` needs: the episodes
+    unaudited and without figures, and the two observer-order runs.
+    """
+    base = {"robot": params["robot"], "ee_frame": params["ee_frame"],
+            "control_rate": float(params["control_rate"]), "substeps": int(params["substeps"])}
+    full = not quantities_only
+    jobs = [Job(ep, seed=episode_seed(params["seed"], ep.name), probe_every=PROBE_EVERY,
+                audit=full, figure=full, **base) for ep in episodes]
+    labels = [f"episode {ep.name}" for ep in episodes]
+    extras: dict[str, int] = {}
+
+    def extra(key, job, label=""):
+        extras[key] = len(jobs)
+        jobs.append(job)
+        labels.append(label or f"{key.replace('_', ' ')} run")
+
+    # observer exactness and order: free motion, exact model, ideal sensors, dt and 2 dt
+    free = free_motion_episode(episodes[0])
+    for key, rate in (("order_dt", base["control_rate"]), ("order_2dt", base["control_rate"] / 2)):
+        extra(key, Job(free, **dict(base, control_rate=rate), seed=0, ideal_sensors=True,
+                       euler_shadow=True, audit=False))
+    b_ep, c_ep = _b_episode(episodes), next((e for e in episodes if "C" in e.expected_states), None)
+    if full:
+        for key, ep, suffix, changes in _variants(b_ep, c_ep):
+            variant = replace(ep, name=ep.name + suffix, **changes)
+            extra(key, Job(variant, seed=episode_seed(params["seed"], ep.name), **base),
+                  f"variant {variant.name}")
+    return Plan(tuple(jobs), tuple(labels), len(episodes), extras, b_ep, c_ep)
+
+
+def _b_episode(episodes):
+    """The first episode visiting B but not C, else the first visiting B."""
+    return next((e for e in episodes if "B" in e.expected_states and "C" not in e.expected_states),
+                None) or next((e for e in episodes if "B" in e.expected_states), None)
+
+
+def _variants(b_ep, c_ep):
+    """``(key, episode, name suffix, changed sections)`` of the claims' re-runs."""
+    from robocheck.analyses.arm6r.friction import Friction
+
+    out = []
+    if b_ep is not None:
+        # eq. (12) as printed: tau_0 = K_r r exactly, no null-space compensation or damping
+        out.append(("literal12", b_ep, "-literal-eq12",
+                    {"control": replace(b_ep.control, law_b="printed")}))
+        # our law without its self-motion damping: what the damping is there for
+        out.append(("undamped12", b_ep, "-no-null-damping",
+                    {"control": replace(b_ep.control, null_damping=0.0)}))
+    if c_ep is not None:
+        # eq. (13) without friction, on the first episode ending in C
+        out.append(("nofriction", c_ep, "-no-friction",
+                    {"friction": Friction((0.0,) * 6, (0.0,) * 6, c_ep.friction.v_smooth)}))
+    return out

@@ -1,0 +1,94 @@
+"""One job in a worker process: simulate, then audit and draw -- outside the kernel.
+
+:func:`run_job` is what the process pool runs (picklable in and out).  A
+simulation that diverges raises :class:`~analyses.core.errors.SimulationDiverged`
+in the kernel; this is the one place that catches it, and the episode
+becomes a :class:`FailedEpisode` (the analysis reports it as a failing
+check and goes on with the others).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+from robocheck.analyses.core.errors import SimulationDiverged
+
+#: per worker process: robots by (file, frame), plants by (robot, friction, sites)
+_ROBOTS: dict = {}
+_PLANTS: dict = {}
+
+
+@dataclass(frozen=True)
+class SimulatedEpisode:
+    """A job that ran to its end: its trace, and (if audited) audits, metrics, figure."""
+
+    job: Any
+    trace: Any
+    audit: dict | None = None
+    metrics: dict | None = None
+    r_ref: Any = None
+    figure_svg: str | None = None
+    ok = True
+
+    @property
+    def name(self) -> str:
+        return self.job.episode.name
+
+
+@dataclass(frozen=True)
+class FailedEpisode:
+    """A job whose simulation failed, with the one-line reason."""
+
+    job: Any
+    error: str
+    ok = False
+
+    @property
+    def name(self) -> str:
+        return self.job.episode.name
+
+
+def robot_for(path: str, ee_frame: str):
+    """The arm of a job, loaded once per process."""
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    key = (path, ee_frame)
+    if key not in _ROBOTS:
+        _ROBOTS[key] = load_robot(path or None, ee_frame or None)
+    return _ROBOTS[key]
+
+
+def plant_for(job):
+    """The plant of a job's episode, built once per process for each distinct set-up."""
+    from robocheck.analyses.arm6r.plant import Plant
+
+    ep = job.episode
+    key = (job.robot, job.ee_frame, ep.friction, tuple((c.link, c.point) for c in ep.contacts))
+    if key not in _PLANTS:
+        _PLANTS[key] = Plant.for_episode(robot_for(job.robot, job.ee_frame), ep)
+    return _PLANTS[key]
+
+
+def run_job(job) -> SimulatedEpisode | FailedEpisode:
+    """Simulate one :class:`.plan.Job`; audit it and draw it if the job asks."""
+    from robocheck.analyses.arm6r.audit import audit_episode, episode_metrics, residual_audit
+    from robocheck.analyses.arm6r.simulator import simulate
+
+    ep = job.episode
+    try:
+        trace = simulate(plant_for(job), ep, control_rate=job.control_rate, substeps=job.substeps,
+                         seed=job.seed, ideal_sensors=job.ideal_sensors,
+                         euler_shadow=job.euler_shadow, probe_every=job.probe_every)
+    except SimulationDiverged as exc:
+        return FailedEpisode(job, str(exc))
+    if not job.audit:
+        return SimulatedEpisode(job, trace)
+    resid = residual_audit(trace, ep)  # a loop over every sample: once
+    svg = None
+    if job.figure:
+        from robocheck.analyses.collision_episodes.figures import episode_svg
+
+        svg = episode_svg(ep, trace)
+    return SimulatedEpisode(job, trace, audit_episode(trace, ep, resid), episode_metrics(trace, ep),
+                            resid["r_ref"], svg)
