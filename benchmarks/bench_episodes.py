@@ -70,11 +70,11 @@ def suite_all_jobs():
 
 
 BENCHMARKS = [
-    (f"episode {_FREE['name']}, 1 core, 1 kHz", _FREE.duration / TARGET_RT, free_episode),
-    (f"episode {_CONTACT['name']} (A-B-A), 1 core, 1 kHz", _CONTACT.duration / TARGET_RT,
+    (f"episode {_FREE.name}, 1 core, 1 kHz", _FREE.duration / TARGET_RT, free_episode),
+    (f"episode {_CONTACT.name} (A-B-A), 1 core, 1 kHz", _CONTACT.duration / TARGET_RT,
      contact_episode),
     # no target (yet): the heaviest path, shown so that its speed is tracked
-    (f"episode {_HOVER['name']} (mostly B), 1 core, 1 kHz", None, hover_episode),
+    (f"episode {_HOVER.name} (mostly B), 1 core, 1 kHz", None, hover_episode),
     ("collision-episodes suite, 1 job", None, suite_one_job),
     (f"collision-episodes suite, {os.cpu_count()} jobs", None, suite_all_jobs),
 ]
