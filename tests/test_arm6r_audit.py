@@ -1,12 +1,15 @@
 """The audits can fail: a synthetic trace, then the same trace corrupted."""
 
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from hypothesis import given, strategies as st
 
 from robocheck.analyses.arm6r import audit
 from robocheck.analyses.arm6r.episodes import parse_episode
+from robocheck.analyses.arm6r.trace import Trace, Transition
 from robocheck.analyses.core.errors import InputError
 
 DT = 1e-3
@@ -32,13 +35,16 @@ def make_trace():
     for k, x in enumerate(norm):
         new, cond = next_state(state, x, th)
         if new != state:
-            trans.append({"k": k, "t": t[k], "from": state, "to": new, "norm_r": x, "condition": cond})
+            trans.append(Transition(k, t[k], state, new, x, cond))
             state = new
         states.append("ABC".index(state))
-    out = {"t": t, "dt": DT, "state": np.array(states, np.int8), "norm_r": norm, "r": r,
-           "tau_c": tau_c, "observer_gain": K, "transitions": trans, "e": np.zeros((n, 6)),
-           "force": (np.abs(tau_c[:, 0]) > 0) * 1.0, "null_space_accel": np.where(
-               np.array(states) == 1, 1e-15, np.nan), "t_stop": None}
+    z = np.zeros((n, 6))
+    out = Trace(name="syn", dt=DT, t=t, state=np.array(states, np.int8), norm_r=norm,
+                norm_r_no_initial_momentum=norm, norm_r_euler=None, p0=np.zeros(6),
+                force=(np.abs(tau_c[:, 0]) > 0) * 1.0,
+                null_space_accel=np.where(np.array(states) == 1, 1e-15, np.nan),
+                transitions=tuple(trans), t_stop=None, integration_error=0.0, integration_probes=0,
+                observer_gain=K, r=r, tau_c=tau_c, q=z, qdot=z, qdot_m=z, e=np.zeros((n, 6)), tau=z)
     return out, spec
 
 
@@ -54,7 +60,7 @@ def test_a_consistent_trace_passes():
 
 def test_replay_audit_catches_a_wrong_state():
     out, spec = make_trace()
-    out["state"][400] = 1
+    out.state[400] = 1
     rep = audit.replay_audit(out, spec)
     assert not rep["passed"] and rep["mismatched_samples"] == 1
     assert rep["first_mismatch_t"] == pytest.approx(0.4)
@@ -62,13 +68,14 @@ def test_replay_audit_catches_a_wrong_state():
 
 def test_replay_audit_catches_a_wrong_condition():
     out, spec = make_trace()
-    out["transitions"][0]["condition"] = "||r|| >= r_severe"
+    bad = replace(out.transitions[0], condition="||r|| >= r_severe")
+    out = replace(out, transitions=(bad,) + out.transitions[1:])
     assert not audit.replay_audit(out, spec)["passed"]
 
 
 def test_residual_audit_catches_a_biased_residual():
     out, spec = make_trace()
-    out["r"] = out["r"] + np.array([1.0, 0, 0, 0, 0, 0])   # tolerance 0.5 + 0.05 * 3
+    out = replace(out, r=out.r + np.array([1.0, 0, 0, 0, 0, 0]))   # tolerance 0.5 + 0.05 * 3
     res = audit.residual_audit(out, spec)
     assert not res["passed"] and res["max_error"] == pytest.approx(1.0)
     assert res["tolerance"] == pytest.approx(0.65)
@@ -76,13 +83,13 @@ def test_residual_audit_catches_a_biased_residual():
 
 def test_null_space_audit_catches_a_violation():
     out, spec = make_trace()
-    out["null_space_accel"][200] = 1e-6
+    out.null_space_accel[200] = 1e-6
     assert not audit.control_audit(out, spec)["passed_null_space"]
 
 
 def test_c_without_stop_fails():
     out, spec = make_trace()
-    out["state"][500:] = 2
+    out.state[500:] = 2
     assert not audit.control_audit(out, spec)["passed_C"]
 
 
@@ -91,7 +98,8 @@ def test_threshold_validation_accepts_exactly_the_ordered_positive(a, b, c):
     data = {"expected_states": ["A"], "thresholds": {"r_low": a, "r_mild": b, "r_severe": c}}
     ok = 0 < a < b < c
     if ok:
-        assert parse_episode(data, "h.yaml")["thresholds"] == {"r_low": a, "r_mild": b, "r_severe": c}
+        th = parse_episode(data, "h.yaml").thresholds
+        assert (th.r_low, th.r_mild, th.r_severe) == (a, b, c)
     else:
         with pytest.raises(InputError, match=r"^h\.yaml: thresholds\.r_"):
             parse_episode(data, "h.yaml")

@@ -118,3 +118,64 @@ def test_trajectory_derivatives():
     X, XD, XDD = tr.sampled(np.array([0.0, t]))
     np.testing.assert_allclose(X[1], x); np.testing.assert_allclose(XDD[1], xdd)
     np.testing.assert_allclose(XD[0], 0.0)
+
+
+def _printed_eq12(M, n, tf, Jp, jpdqd, ep, epdot, pdd_d, KPp, KDp, Kr, r):
+    """Eq. (12) as printed, with J_p in the projector, written out with np.linalg.inv:
+    tau = J_p^T Lambda (pdd_d + K_D edot + K_P e - Jdot_p qdot + J_p M^-1 (n + tau_f))
+          + (I - J_p^T Lambda J_p M^-1) K_r r,   Lambda = (J_p M^-1 J_p^T)^-1."""
+    Minv = np.linalg.inv(M)
+    Lam = np.linalg.inv(Jp @ Minv @ Jp.T)
+    a = pdd_d + KDp * epdot + KPp * ep - jpdqd + Jp @ Minv @ (n + tf)
+    return Jp.T @ Lam @ a + (np.eye(6) - Jp.T @ Lam @ Jp @ Minv) @ (Kr * r)
+
+
+def _terms(robot):
+    q, v = random_state()
+    M, nle, _ = dynamics(robot, q, v)
+    _, J, jdqd, _ = task_terms(robot, robot.new_data(), q, v)
+    return M, nle, FRICTION.torque(v), J, jdqd, v
+
+
+def test_printed_controller_gives_the_printed_law(robot):
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+
+    spec = ControlSpec(law_b="printed", reaction_gain=0.7)
+    law = ctl.controller_for(spec)
+    assert isinstance(law, ctl.PrintedController) and law.name == "printed"
+    for _ in range(3):
+        M, nle, tf, J, jdqd, v = _terms(robot)
+        ep, epdot, pdd, r = RNG.normal(0, 0.01, 3), RNG.normal(0, 0.1, 3), RNG.normal(0, 1, 3), RNG.normal(0, 3, 6)
+        got = law.law_b(M, nle, tf, J[:3], jdqd[:3], ep, epdot, pdd, r, M @ v).tau
+        want = _printed_eq12(M, nle, tf, J[:3], jdqd[:3], ep, epdot, pdd, np.full(3, 400.0),
+                             np.full(3, 40.0), 0.7, r)
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+
+
+def test_tool_controller_adds_null_compensation_and_damping(robot):
+    """The tool's law: the printed law plus N^T (n + tau_f) and - N^T d_0 M qdot."""
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+
+    law = ctl.controller_for(ControlSpec())
+    assert isinstance(law, ctl.ToolController) and law.name == "tool"
+    M, nle, tf, J, jdqd, v = _terms(robot)
+    ep, epdot, pdd, r = RNG.normal(0, 0.01, 3), RNG.normal(0, 0.1, 3), RNG.normal(0, 1, 3), RNG.normal(0, 3, 6)
+    Jp = J[:3]
+    Minv = np.linalg.inv(M)
+    NT = np.eye(6) - Jp.T @ np.linalg.inv(Jp @ Minv @ Jp.T) @ Jp @ Minv
+    want = (_printed_eq12(M, nle, tf, Jp, jdqd[:3], ep, epdot, pdd, np.full(3, 400.0), np.full(3, 40.0),
+                          0.5, r) + NT @ (nle + tf) - NT @ (20.0 * M @ v))
+    got = law.law_b(M, nle, tf, Jp, jdqd[:3], ep, epdot, pdd, r, M @ v).tau
+    np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+
+
+def test_the_episode_file_names_the_controller():
+    from robocheck.analyses.arm6r.episodes import parse_episode
+    from robocheck.analyses.core.errors import InputError
+
+    base = {"expected_states": ["A"], "thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 3}}
+    assert parse_episode(base, "a.yaml").control.law_b == "tool"
+    ep = parse_episode(dict(base, control={"law_b": "printed"}), "a.yaml")
+    assert type(ctl.controller_for(ep.control)) is ctl.PrintedController
+    with pytest.raises(InputError, match=r"^a\.yaml: control\.law_b: expected one of tool, printed, got 'eq12'$"):
+        parse_episode(dict(base, control={"law_b": "eq12"}), "a.yaml")

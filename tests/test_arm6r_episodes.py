@@ -21,34 +21,34 @@ def write(tmp_path, data, name="x.yaml"):
 
 def test_builtin_suite_covers_the_issue():
     specs = [ep.load_episode(p) for p in ep.builtin_paths()]
-    names = {s["name"] for s in specs}
+    names = {s.name for s in specs}
     assert len(specs) >= 8
-    seqs = {s["name"]: s["expected_states"] for s in specs}
+    seqs = {s.name: list(s.expected_states) for s in specs}
     assert ["A"] in seqs.values()                      # free motion / mismatch / start in motion
     assert ["A", "B", "A"] in seqs.values()
     assert ["A", "C"] in seqs.values()
     assert ["A", "B", "C"] in seqs.values()
-    assert any(s["trajectory"]["mode"] == "moving" for s in specs)
-    assert any(s["mismatch"]["mass_scale"] != 1.0 for s in specs)
-    assert {s["b_to_a"] for s in specs} == {"r_low", "r_mild"}
-    links = {c["link"] for s in specs for c in s["contacts"]}
+    assert any(s.trajectory.mode == "moving" for s in specs)
+    assert any(s.mismatch.mass_scale != 1.0 for s in specs)
+    assert {s.b_to_a for s in specs} == {"r_low", "r_mild"}
+    links = {c.link for s in specs for c in s.contacts}
     assert {"forearm_link", "wrist2_link", "tool0"} <= links
     robot = load_robot()
     for s in specs:
         ep.check_links(s, robot)
-        assert s["duration"] <= 4.0        # keep tests and the suite quick
+        assert s.duration <= 4.0        # keep tests and the suite quick
     assert len(names) == len(specs)
 
 
 def test_defaults_and_text_numbers(tmp_path):
     data = dict(GOOD, duration="pi/2")
     s = ep.load_episode(write(tmp_path, data))
-    assert abs(s["duration"] - 1.5707963) < 1e-6
-    assert s["control"]["observer_gain"] == [50.0] * 6
-    assert s["audit"]["residual_tolerance"] == 0.5
-    assert s["contacts"][0]["hold"] == ep.CONTACT_DEFAULTS["hold"]
+    assert abs(s.duration - 1.5707963) < 1e-6
+    assert s.control.observer_gain == (50.0,) * 6
+    assert s.audit.residual_tolerance == 0.5
+    assert s.contacts[0].hold == 0.5 and s.contacts[0].point == (0.0, 0.0, 0.0)  # the documented defaults
     s = ep.parse_episode(dict(GOOD, control={"observer_gain": 80}), "y.yaml")
-    assert s["control"]["observer_gain"] == [80.0] * 6
+    assert s.control.observer_gain == (80.0,) * 6
 
 
 @pytest.mark.parametrize("change, field", [
@@ -110,3 +110,19 @@ def test_unknown_link_names_file_field_and_links(tmp_path):
 def test_missing_file(tmp_path):
     with pytest.raises(InputError, match="episode file not found"):
         ep.load_episode(tmp_path / "none.yaml")
+
+
+def test_episodes_are_frozen_picklable_and_varied_by_replace():
+    import pickle
+    from dataclasses import FrozenInstanceError, replace
+
+    s = ep.parse_episode(GOOD, "x.yaml")
+    assert pickle.loads(pickle.dumps(s)) == s
+    with pytest.raises(FrozenInstanceError):
+        s.duration = 3.0
+    v = replace(s, name="x-printed", control=replace(s.control, law_b="printed"))
+    assert v.control.law_b == "printed" and s.control.law_b == "tool" and v.contacts == s.contacts
+    assert isinstance(s.contacts[0], ep.ContactSpec) and isinstance(s.sensors, ep.SensorSpec)
+    assert isinstance(s.control, ep.ControlSpec) and isinstance(s.audit, ep.AuditSpec)
+    # a ramp's end: start + rise + hold + fall (the defaults 0.05, 0.5, 0.05)
+    assert s.contacts[0].t_end == pytest.approx(0.2 + 0.05 + 0.5 + 0.05)

@@ -231,25 +231,65 @@ def test_claims_on_the_text_around_the_switching_rules(suite):
 def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
     """With N^T = I - J_p^T Lambda J_p (no M^-1: not dynamically consistent) the
     null-space torque accelerates the end effector, and the audit -- which uses
-    Pinocchio's forward dynamics, not the law's M^-1 -- must say so."""
+    Pinocchio's forward dynamics, not the law's M^-1 -- must say so.  The wrong law
+    is an injected controller, named in the episode file like any other."""
     import numpy as np
 
     from robocheck.analyses.arm6r import control
 
-    real = control.law_b
+    class Inconsistent(control.ToolController):
+        name = "inconsistent"
 
-    def inconsistent(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0,
-                     compensate_null=True):
-        good = real(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, KPp, KDp, tau0, compensate_null)
-        t0 = tau0 + n + tau_f if compensate_null else tau0
-        bad_null = t0 - Jp.T.dot(good.Lambda).dot(Jp.dot(t0))
-        return control.LawB(good.tau - good.tau_null + bad_null, bad_null, good.Minv,
-                            good.Lambda, good.JMinv)
+        def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p):
+            good = super().law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p)
+            tau0 = self.reaction_gain * r - self.null_damping * p
+            t0 = tau0 + n + tau_f if self.compensate_null else tau0
+            bad_null = t0 - Jp.T.dot(good.Lambda).dot(Jp.dot(t0))
+            return control.LawB(good.tau - good.tau_null + bad_null, bad_null, good.Minv,
+                                good.Lambda, good.JMinv)
 
-    monkeypatch.setattr(control, "law_b", inconsistent)
+    monkeypatch.setitem(control.CONTROLLERS, "inconsistent", Inconsistent)
     f = tmp_path / "short-0.yaml"
-    f.write_text(SHORT.format(n=0))
+    f.write_text(SHORT.format(n=0) + "control: {law_b: inconsistent}\n")
     res = ce.run(resolve_params(ce, options={"episodes": str(f)}), RunContext())
     check = res.check("short-0:null-space")
     assert check.passed is False
     assert check.evidence["max"] > 1e-6 and np.isfinite(check.evidence["max"])
+
+
+def test_reference_gives_the_run_s_quantities(suite):
+    """reference() runs only what the quantities need, and gives the same numbers."""
+    res, _ = suite
+    seen = []
+    ref = ce.reference(resolve_params(ce), RunContext(progress=lambda m, d=None, t=None: seen.append(m)))
+    assert ref == {q.key: q.value for q in res.quantities}
+    assert all(isinstance(v, float) for v in ref.values())
+    assert not any(m.startswith("variant ") for m in seen)     # no claim re-runs
+    assert len(seen) == len(res.data["episodes"]) + 2           # the episodes and two order runs
+
+
+DIVERGING = """name: blow-up
+duration: 0.1
+expected_states: [A]
+thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
+contacts:
+  - {link: tool0, profile: spring, stiffness: 1.0e15, normal: [-1, 0, 0], start: 0.01, offset: 0.01}
+"""
+
+
+def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
+    """A simulation that diverges (a 1e15 N/m wall: explicit RK4 is unstable on it) is
+    one failing check, NAME:simulation, with the one-line reason; the other episode is
+    still simulated and audited."""
+    bad, good = tmp_path / "blow-up.yaml", tmp_path / "short-1.yaml"
+    bad.write_text(DIVERGING)
+    good.write_text(SHORT.format(n=1))
+    res = ce.run(resolve_params(ce, options={"episodes": f"{bad},{good}"}), RunContext())
+    check = res.check("blow-up:simulation")
+    assert check.passed is False
+    assert check.evidence["error"].startswith("episode blow-up: ") and "\n" not in check.evidence["error"]
+    rec = res.data["episodes"][0]
+    assert rec["audit"] == {"passed": False, "error": check.evidence["error"]} and rec["states"] == []
+    assert res.check("short-1:replay").passed
+    assert [f.id for f in res.figures] == ["episode-short-1"]
+    assert any("blow-up: the simulation failed" in p for s in res.sections for p in s.paragraphs)
