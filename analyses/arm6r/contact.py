@@ -124,12 +124,18 @@ class Contact:
 
 
 def contact_torque(contacts, model, data, t: float, q):
-    """Sum of ``J_c^T F`` over the contacts active at ``t``; ``(tau_c, |F| total)``."""
+    """``(tau_c, total |F|)``: the sum of ``J_c^T F`` [N m], (6,), over the contacts
+    that may act at ``t``, and of their force magnitudes [N].
+
+    ``tau_c`` is None when no contact may act (the simulator then skips the
+    contact term of its RK4 stage at ``t``); the simulator records both at
+    every sample through this function.
+    """
     tau = None
     fmag = 0.0
     for c in contacts:
-        if c.may_act(t):
+        if c.start < t < c.t_end:  # c.may_act(t), without the call
             tc, F = c.torque(model, data, t, q)
             tau = tc if tau is None else tau + tc
-            fmag += math.sqrt(float(F @ F))
-    return (np.zeros(6) if tau is None else tau), fmag
+            fmag += math.sqrt(F.dot(F))
+    return tau, fmag

@@ -63,31 +63,53 @@ class Sensors:
         self._inv_res = np.full(6, 1.0 / res if res > 0 else 0.0)
         self._c_new, self._c_old, self._three = (np.full(6, c) for c in
                                                  (self.alpha * 0.5 / dt, 1.0 - self.alpha, 3.0))
+        self.encoder = self._encoder()
 
     def encoder(self, q, k: int) -> np.ndarray:
-        """The encoder reading (6,) [rad] of the true ``q`` at sample ``k``."""
-        qm = np.rint(q * self._inv_res) * self._res_v if self.resolution > 0 else q.copy()
-        if self.noise is not None:
-            qm += self.noise[k]
-        return qm
+        """The encoder reading (6,) [rad] of the true ``q`` (6,) [rad] at sample ``k``
+        (replaced in ``__init__`` by the closure of :meth:`_encoder`)."""
+        return self._encoder()(q, k)
+
+    def _encoder(self):
+        """The one quantisation (and noise) of the encoders, as a closure over its constants."""
+        rint, res, inv_res, res_v, noise = np.rint, self.resolution, self._inv_res, self._res_v, self.noise
+
+        def encoder(q, k):
+            qm = rint(q * inv_res) * res_v if res > 0 else q.copy()
+            if noise is not None:
+                qm += noise[k]
+            return qm
+
+        return encoder
 
     def start(self, q0, v0) -> None:
-        """The encoder history before ``t = 0``: the motion at constant speed ``v0``."""
+        """The encoder history before ``t = 0`` (the motion at constant speed ``v0``);
+        after it, ``read(k, q, v)`` gives the measured ``(q_m, qdot_m)`` of sample ``k``."""
         dt = self.dt
         qm2, qm1 = self.encoder(q0 - 2 * dt * v0, 0), self.encoder(q0 - dt * v0, 0)
-        self._vf = v0.copy()
-        self._d_prev = qm1 - qm2
-        self._qm1 = qm1
+        self.read = self._reader(qm1, qm1 - qm2, v0.copy())
 
     def read(self, k: int, q, v):
-        """``(q_m, qdot_m)`` (6,), (6,) at sample ``k`` of the true state ``(q, v)``."""
+        """``(q_m, qdot_m)`` (6,), (6,) at sample ``k`` of the true state ``(q, v)``
+        (after :meth:`start`, which replaces this by the episode's reader)."""
+        raise RuntimeError("Sensors.read before Sensors.start")
+
+    def _reader(self, qm1, d_prev, vf):
+        """``read`` as a closure over the history (locals, not attributes: it runs every period)."""
         if self.ideal:
-            return q, v
-        qm = self.encoder(q, k)
-        d = qm - self._qm1
-        if self.alpha < 1.0:
-            vf = self._c_old * self._vf + self._c_new * (self._three * d - self._d_prev)
-        else:
-            vf = self._c_new * (self._three * d - self._d_prev)
-        self._vf, self._d_prev, self._qm1 = vf, d, qm
-        return qm, vf
+            return lambda k, q, v: (q, v)
+        encoder, filtered = self.encoder, self.alpha < 1.0
+        c_new, c_old, three = self._c_new, self._c_old, self._three
+
+        def read(k, q, v):
+            nonlocal qm1, d_prev, vf
+            qm = encoder(q, k)
+            d = qm - qm1
+            if filtered:
+                vf = c_old * vf + c_new * (three * d - d_prev)
+            else:
+                vf = c_new * (three * d - d_prev)
+            d_prev, qm1 = d, qm
+            return qm, vf
+
+        return read

@@ -32,6 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from robocheck.analyses.arm6r import control as ctl
+from robocheck.analyses.arm6r.contact import contact_torque
 from robocheck.analyses.arm6r.observer import ResidualObserver
 from robocheck.analyses.arm6r.robot import Robot, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
@@ -93,10 +94,10 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     n = int(round((episode.duration if duration is None else duration) * control_rate)) + 1
     times = np.arange(n) * dt
     rec = {key: np.zeros((n, 6)) for key in _RECORDS}
-    loop = ControlLoop(plant.robot, episode, controller or ctl.controller_for(episode.control),
-                       dt, times, rec, euler_shadow)
     q = np.asarray(episode.initial_q, float).copy()
-    v = loop.initial_velocity(q)
+    loop = ControlLoop(plant.robot, episode, controller or ctl.controller_for(episode.control),
+                       dt, times, rec, q, euler_shadow)
+    v = loop.v0
     sensors = Sensors(episode.sensors, dt, n, seed, ideal_sensors)
     sensors.start(q, v)
     try:
@@ -129,7 +130,7 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
             for c in contacts if c.time_scale() < 4 * dt]
     rec_tc, rec_q, rec_v, rec_vm = rec["tau_c"], rec["q"], rec["qdot"], rec["qdot_m"]
     force = np.zeros(n)
-    step, read, sqrt = loop.step, sensors.read, math.sqrt
+    step, read = loop.step, sensors.read
     probe_err, probed = 0.0, 0
     # sample times as Python floats: NumPy scalars make every comparison and
     # every sum with them (contact windows, RK4 stage times) several times slower
@@ -140,12 +141,7 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
         qm, vm = read(k, q, v)
         tau = step(k, t, qm, vm)
         # the true contact torque at the sample, recorded (and reused by RK4 below)
-        fmag, tc = 0.0, None
-        for c in contacts:
-            if c.start < t < c.t_end:  # c.may_act(t)
-                tci, F = c.torque(model, data, t, q)
-                tc = tci if tc is None else tc + tci
-                fmag += sqrt(F.dot(F))
+        tc, fmag = contact_torque(contacts, model, data, t, q) if contacts else (None, 0.0)
         if tc is not None:
             rec_tc[k] = tc
         force[k] = fmag
@@ -178,7 +174,7 @@ class ControlLoop:
     (n, 6)) and keeps ``||r||``, the states and the transitions.
     """
 
-    def __init__(self, robot: Robot, episode, controller, dt: float, times, rec,
+    def __init__(self, robot: Robot, episode, controller, dt: float, times, rec, q0,
                  euler_shadow: bool = False):
         self.dt = dt
         n = len(times)
@@ -196,21 +192,25 @@ class ControlLoop:
         self.transitions: list[Transition] = []
         self.t_stop = None
         self.p0 = None
+        self.desired, self.v0 = self._desired_motion(q0)
         self.step = self._step_function(euler_shadow, dt)
 
-    def initial_velocity(self, q) -> np.ndarray:
-        """``qdot(0)`` (6,) [rad/s]: the task velocity of the desired motion (0 from rest);
-        also samples the desired motion at every control time."""
+    def _desired_motion(self, q0):
+        """``((x_d, xdot_d, xddot_d) at every sample, each (n, 6); qdot(0) (6,) [rad/s])``:
+        the task starts at ``f(q0)``; ``qdot(0)`` is its task velocity (0 from rest)."""
         tr = self.episode.trajectory
-        x0, J0, _, _ = task_terms(self.robot, self.data, q, np.zeros(6))
+        x0, J0, _, _ = task_terms(self.robot, self.data, q0, np.zeros(6))
         traj = ctl.Trajectory(x0, np.asarray(tr.amplitude, float), float(tr.frequency), tr.mode)
-        self.desired = traj.sampled(self.times)
         _, xd_dot0, _ = traj.at(0.0)
-        return ctl.solve(J0, xd_dot0) if traj.mode == "moving" else np.zeros(6)
+        v0 = ctl.solve(J0, xd_dot0) if traj.mode == "moving" else np.zeros(6)
+        return traj.sampled(self.times), v0
 
     def _step_function(self, euler_shadow: bool, dt: float):
         """``step(k, t, qm, vm) -> tau`` as a closure (locals, not attributes, in the hot path)."""
-        ep, law, log = self.episode, self.controller, self
+        ep, log = self.episode, self
+        law_a, law_b, law_c = self.controller.law_a, self.controller.law_b, self.controller.law_c
+        # rows as lists: indexing a list costs a fifth of making a NumPy row view
+        XD, XD_DOT, XD_DDOT = (list(a) for a in self.desired)
         cmodel, cdata, crobot = self.robot.model, self.data, self.robot
         adata = cmodel.createData()  # for the null-space audit's forward dynamics
         friction_torque = self.friction.torque
@@ -224,10 +224,10 @@ class ControlLoop:
         state, tau_prev = "A", np.zeros(6)
         crba, coriolis, gravity, aba = (pin.crba, pin.computeCoriolisMatrix,
                                         pin.computeGeneralizedGravity, pin.aba)
+        task_error, sqrt = ctl.task_error, math.sqrt
 
         def step(k, t, qm, vm):
             nonlocal state, tau_prev
-            XD, XD_DOT, XD_DDOT = log.desired
             # model terms at the measured state (``ndarray.dot`` rather than ``@``:
             # the same BLAS product with a third of the dispatch cost on 6-vectors)
             M = symmetrised(crba(cmodel, cdata, qm))
@@ -243,18 +243,18 @@ class ControlLoop:
             else:
                 r = obs.update(mom, beta, tau_prev)
                 r_eu = obs_euler.update(mom, beta, tau_prev) if obs_euler is not None else None
-            nr = math.sqrt(r.dot(r))
+            nr = sqrt(r.dot(r))
             new, cond = next_state(state, nr, th, b_to_a)
             if new != state:
                 log.transitions.append(Transition(k, float(t), state, new, float(nr), cond))
                 state = new
             x, J, jdqd, xdot = task_terms(crobot, cdata, qm, vm)
-            e = ctl.task_error(XD[k], x)
+            e = task_error(XD[k], x)
             if state == "A":
-                tau = law.law_a(M, C.dot(vm) + g, tf, J, jdqd, e, XD_DOT[k] - xdot, XD_DDOT[k])
+                tau = law_a(M, C.dot(vm) + g, tf, J, jdqd, e, XD_DOT[k] - xdot, XD_DDOT[k])
             elif state == "B":
-                lb = law.law_b(M, C.dot(vm) + g, tf, J[:3], jdqd[:3], e[:3], XD_DOT[k, :3] - xdot[:3],
-                               XD_DDOT[k, :3], r, mom)
+                lb = law_b(M, C.dot(vm) + g, tf, J[:3], jdqd[:3], e[:3], XD_DOT[k][:3] - xdot[:3],
+                               XD_DDOT[k][:3], r, mom)
                 tau = lb.tau
                 # the task acceleration of the null-space torque, J_p M^-1 N^T tau_0 (~0), by
                 # another route than the law's own M^-1: the difference of two forward
@@ -264,13 +264,13 @@ class ControlLoop:
                 null[k] = np.abs(J[:3].dot(qdd_with - qdd_without)).max()
                 codes[k] = 1
             else:
-                tau = law.law_c(g, r, vm, M)
+                tau = law_c(g, r, vm, M)
                 codes[k] = 2
                 if log.t_stop is None:
                     log.t_stop = stop.update(t, vm)
             norms[k] = nr
             if r_eu is not None:
-                euler[k] = math.sqrt(r_eu.dot(r_eu))
+                euler[k] = sqrt(r_eu.dot(r_eu))
             rec_r[k], rec_e[k], rec_tau[k] = r, e, tau
             tau_prev = tau
             return tau

@@ -61,7 +61,11 @@ class Thresholds:
 
 
 def next_state(state: str, norm_r: float, th: Thresholds, b_to_a: str = "r_low"):
-    """The state after observing ``norm_r`` in ``state``, and the condition that fired (or None)."""
+    """The state after observing ``norm_r`` [N m] in ``state``, and the condition that fired (or None).
+
+    The one implementation of the rules: the simulator calls it at every
+    control period, the replay audit over a recorded trace.
+    """
     if state == "A":
         if norm_r >= th.r_severe:
             return "C", COND_C
@@ -71,7 +75,8 @@ def next_state(state: str, norm_r: float, th: Thresholds, b_to_a: str = "r_low")
     if state == "B":
         if norm_r >= th.r_severe:
             return "C", COND_C
-        if norm_r < th.release(b_to_a):
+        # th.release(b_to_a), written out: the simulator calls this every period
+        if norm_r < (th.r_low if b_to_a == "r_low" else th.r_mild):
             return "A", COND_BA[b_to_a]
         return "B", None
     if state == "C":
