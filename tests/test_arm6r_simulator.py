@@ -246,3 +246,20 @@ def test_an_injected_controller_is_the_one_that_runs(robot):
     base = simulate(robot, s, ideal_sensors=True)
     biased = simulate(robot, s, ideal_sensors=True, controller=Biased.from_spec(s.control))
     np.testing.assert_allclose((biased.tau - base.tau)[0], np.eye(6)[0], atol=1e-9)
+
+
+def test_skipping_symmetrised_is_an_identity(robot, monkeypatch):
+    """The loop skips symmetrised() when this Pinocchio's crba is already symmetric;
+    forcing it back in changes no bit of the trace."""
+    from robocheck.analyses.arm6r import robot as robot_module
+
+    s = parse_episode(B_EPISODE, "b.yaml")
+    fast = simulate(robot, s, seed=2, duration=0.15)
+    monkeypatch.setattr(robot_module, "_CRBA_FULL", [False])
+    slow = simulate(robot, s, seed=2, duration=0.15)
+    for key in ("r", "q", "tau"):
+        np.testing.assert_array_equal(getattr(fast, key), getattr(slow, key))
+    q = np.random.default_rng(4).uniform(-2, 2, 6)
+    M = pin.crba(robot.model, robot.new_data(), q)
+    monkeypatch.setattr(robot_module, "_CRBA_FULL", [])
+    assert robot_module.crba_fills_both_triangles(robot.model) == bool(np.array_equal(M, M.T))

@@ -172,6 +172,22 @@ def symmetrised(M: np.ndarray) -> np.ndarray:
     return M
 
 
+def crba_fills_both_triangles(model) -> bool:
+    """Whether this Pinocchio's Python ``crba`` returns ``M`` already symmetric.
+
+    A property of the binding, not of the robot: checked once per process at
+    a generic configuration of ``model`` (an upper-triangle-only result is not
+    symmetric there).  The simulator then skips :func:`symmetrised`, an
+    identity on a symmetric matrix, in its loop.
+    """
+    if not _CRBA_FULL:
+        q = np.random.default_rng(0).uniform(-2.0, 2.0, model.nq)
+        M = pin.crba(model, model.createData(), q)
+        _CRBA_FULL.append(bool(np.array_equal(M, M.T) and np.count_nonzero(np.tril(M, -1))))
+    return _CRBA_FULL[0]
+
+
+_CRBA_FULL: list = []
 _TRIANGLES: dict = {}
 
 

@@ -34,7 +34,7 @@ import pinocchio as pin
 from robocheck.analyses.arm6r import control as ctl
 from robocheck.analyses.arm6r.contact import contact_torque
 from robocheck.analyses.arm6r.observer import ResidualObserver
-from robocheck.analyses.arm6r.robot import Robot, scaled_model, symmetrised
+from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
 from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
@@ -224,13 +224,15 @@ class ControlLoop:
         state, tau_prev = "A", np.zeros(6)
         crba, coriolis, gravity, aba = (pin.crba, pin.computeCoriolisMatrix,
                                         pin.computeGeneralizedGravity, pin.aba)
+        if not crba_fills_both_triangles(cmodel):
+            crba = lambda model, data, q: symmetrised(pin.crba(model, data, q))  # noqa: E731
         task_error, sqrt = ctl.task_error, math.sqrt
 
         def step(k, t, qm, vm):
             nonlocal state, tau_prev
             # model terms at the measured state (``ndarray.dot`` rather than ``@``:
             # the same BLAS product with a third of the dispatch cost on 6-vectors)
-            M = symmetrised(crba(cmodel, cdata, qm))
+            M = crba(cmodel, cdata, qm)  # symmetric (see crba_fills_both_triangles)
             C = coriolis(cmodel, cdata, qm, vm)
             g = gravity(cmodel, cdata, qm)
             tf = friction_torque(vm)
