@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -227,13 +227,7 @@ def load_episode(path: str | Path) -> Episode:
     p = Path(path)
     where = display_path(p)
     data, _ = read_yaml(p, "episode file", where)
-    return _with_source(parse_episode(data, where), where)
-
-
-def _with_source(ep: Episode, where: str) -> Episode:
-    from dataclasses import replace
-
-    return replace(ep, source=where)
+    return replace(parse_episode(data, where), source=where)
 
 
 def parse_episode(data: Any, where: str) -> Episode:

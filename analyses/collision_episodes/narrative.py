@@ -18,6 +18,7 @@ def truncated(states, n: int = 12) -> list:
 
 
 def summary_line(ev) -> str:
+    """One line: how many episodes, how many passed every audit, how many matched their states."""
     recs = ev.records
     ok = sum(1 for r in recs if r["audit"].get("passed"))
     return (f"{len(recs)} episodes on {ev.robot.path}: {ok} with every audit passed; "
@@ -33,6 +34,7 @@ def data(ev) -> dict:
 
 
 def quantities(ev) -> list[Quantity]:
+    """The run's named numbers (what :func:`..reference` returns by key)."""
     o = ev.order
     return [
         Quantity("wrist_axes_distance", ev.spherical_distance,
@@ -55,6 +57,7 @@ def quantities(ev) -> list[Quantity]:
 
 
 def suite_table(ev) -> Table:
+    """One row per episode: expected and visited states, delays, forces, audit verdict."""
     cols = [("name", "episode"), ("expected", "expected"), ("visited", "visited"),
             ("detection_delay_ms", "detection delay [ms]"), ("switches", "switches"),
             ("peak_force", "peak force [N]"), ("noise_floor", "noise floor [N m]"),
@@ -105,12 +108,14 @@ def csv_trace(trace, stride: int) -> str:
 
 
 def csv_attachments(ev) -> list[Attachment]:
+    """The CSV trace of every episode that ran (its record's ``trace`` names the file)."""
     stride = int(ev.params["csv_stride"])
     return [Attachment(name=rec["trace"], text=csv_trace(out.trace, stride))
             for _, _, rec, out in ev.simulated()]
 
 
 def sections(ev) -> list[Section]:
+    """The robot and task, what was built, and one paragraph per episode."""
     return [Section("robot", "The robot and the task", _robot_paragraphs(ev)),
             Section("design", "Residual, plant and control: what was built", _design_paragraphs(ev)),
             Section("episodes", "The episodes", [_episode_paragraph(rec) for rec in ev.records])]
