@@ -263,3 +263,9 @@ def test_skipping_symmetrised_is_an_identity(robot, monkeypatch):
     M = pin.crba(robot.model, robot.new_data(), q)
     monkeypatch.setattr(robot_module, "_CRBA_FULL", [])
     assert robot_module.crba_fills_both_triangles(robot.model) == bool(np.array_equal(M, M.T))
+
+
+def test_a_plant_without_the_episode_s_sites_says_so(robot):
+    s = spec(contacts=[{"link": "tool0", "profile": "pulse", "force": [1, 0, 0], "start": 0.1}])
+    with pytest.raises(ValueError, match="no contact site"):
+        simulate_on_plant(Plant(robot), s)

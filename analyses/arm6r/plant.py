@@ -67,8 +67,11 @@ class Plant:
         return cls(robot, episode.friction, [(c.link, c.point) for c in episode.contacts])
 
     def frame_of(self, link: str, point) -> int:
-        """The frame id of a contact site; ``KeyError`` if the plant lacks it."""
-        return self._frames[(link, tuple(float(x) for x in point))]
+        """The frame id of a contact site; ``ValueError`` if the plant lacks it."""
+        key = (link, tuple(float(x) for x in point))
+        if key not in self._frames:
+            raise ValueError(f"the plant has no contact site {key} (build it with Plant.for_episode)")
+        return self._frames[key]
 
     def workspace(self):
         """A fresh Pinocchio ``Data`` for this plant's model (one per episode)."""
