@@ -32,6 +32,8 @@ import numpy as np
 import pinocchio as pin
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+# a module-level name: one look-up instead of two, at every RK4 stage with a contact
+_frame_jacobian = pin.computeFrameJacobian
 
 
 def smoothstep(s: float) -> float:
@@ -114,7 +116,7 @@ class Contact:
 
     def torque(self, model, data, t: float, q):
         """``(tau_c, F)``: joint torque ``J_c^T F`` [N m], (6,), and the force [N], (3,)."""
-        J = pin.computeFrameJacobian(model, data, q, self.frame_id, _LWA)
+        J = _frame_jacobian(model, data, q, self.frame_id, _LWA)
         # only a spring reads the point's position (``data.oMf[i]`` costs a
         # copy of the placement); computeFrameJacobian has just updated it
         x = data.oMf[self.frame_id].translation if self.profile == "spring" else None

@@ -43,6 +43,7 @@ from scipy.linalg.lapack import dgesv
 
 _EYE6 = np.eye(6)
 _EYE3 = np.eye(3)
+_PI = math.pi
 
 
 def solve(A, b) -> np.ndarray:
@@ -62,8 +63,8 @@ def task_error(x_d, x) -> np.ndarray:
     e = x_d - x
     # the test on Python floats: indexing a NumPy array yields slow scalars
     for i, ei in enumerate(e[3:].tolist(), 3):
-        if not -math.pi < ei <= math.pi:
-            e[i] = (ei + math.pi) % (2 * math.pi) - math.pi
+        if not -_PI < ei <= _PI:
+            e[i] = (ei + _PI) % (2 * _PI) - _PI
     return e
 
 

@@ -130,7 +130,7 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
             for c in contacts if c.time_scale() < 4 * dt]
     rec_tc, rec_q, rec_v, rec_vm = rec["tau_c"], rec["q"], rec["qdot"], rec["qdot_m"]
     force = np.zeros(n)
-    step, read = loop.step, sensors.read
+    step, read, isfinite = loop.step, sensors.read, math.isfinite
     probe_err, probed = 0.0, 0
     # sample times as Python floats: NumPy scalars make every comparison and
     # every sum with them (contact windows, RK4 stage times) several times slower
@@ -159,7 +159,7 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
             probe_err = max(probe_err, float(np.max(np.abs(q2 - qn))))
             probed += 1
         q, v = qn, vn
-        if not math.isfinite(v.dot(v)):
+        if not isfinite(v.dot(v)):
             raise SimulationDiverged(f"episode {episode.name}: the simulation diverged at t = {t:.4f} s")
     return force, (probe_err, probed)
 

@@ -136,21 +136,21 @@ def task_terms(robot, data, q, qdot):
         ``J qdot``.
     """
     model, fid = robot.model, robot.ee_id
-    pin.forwardKinematics(model, data, q, qdot, _ZERO6)
-    pin.computeJointJacobians(model, data)
-    oMf = pin.updateFramePlacement(model, data, fid)
-    J = pin.getFrameJacobian(model, data, fid, _LWA)
-    acc = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector.tolist()
+    _fk(model, data, q, qdot, _ZERO6)
+    _jacobians(model, data)
+    oMf = _placement(model, data, fid)
+    J = _frame_jacobian(model, data, fid, _LWA)
+    acc = _classical_acceleration(model, data, fid, _LWA).vector.tolist()
     # rotation and translation in one conversion (each property is a copy)
     (r00, _, _, px), (r10, _, _, py), (r20, r21, r22, pz), _ = oMf.homogeneous.tolist()
-    yaw = math.atan2(r10, r00)
-    pitch = math.atan2(-r20, math.hypot(r00, r10))
-    roll = math.atan2(r21, r22)
-    ca, sa, cb, sb = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
+    yaw = _atan2(r10, r00)
+    pitch = _atan2(-r20, _hypot(r00, r10))
+    roll = _atan2(r21, r22)
+    ca, sa, cb, sb = _cos(yaw), _sin(yaw), _cos(pitch), _sin(pitch)
     k = 1.0 / cb
     # T^-1 (zyx_rate_matrix_inverse), written out; ``ndarray.dot`` rather than
     # ``@``: the same BLAS product with less dispatch on small matrices
-    Tinv = np.array((ca * sb * k, sa * sb * k, 1.0, -sa, ca, 0.0, ca * k, sa * k, 0.0)).reshape(3, 3)
+    Tinv = _array((ca * sb * k, sa * sb * k, 1.0, -sa, ca, 0.0, ca * k, sa * k, 0.0)).reshape(3, 3)
     J[3:] = Tinv.dot(J[3:])
     xdot = J.dot(qdot)
     da, db, dc = xdot[3:].tolist()
@@ -159,7 +159,13 @@ def task_terms(robot, data, q, qdot):
     w1 = acc[4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
     w2 = acc[5] + cb * db * dc
     u = (ca * w0 + sa * w1) * k
-    jdqd = np.array((acc[0], acc[1], acc[2], u * sb + w2, -sa * w0 + ca * w1, u))
-    x = np.array((px, py, pz, yaw, pitch, roll))
+    jdqd = _array((acc[0], acc[1], acc[2], u * sb + w2, -sa * w0 + ca * w1, u))
+    x = _array((px, py, pz, yaw, pitch, roll))
     return x, J, jdqd, xdot
 
+
+# module-level names for the per-period kernel above: a global look-up is one
+# dictionary probe, ``pin.x`` / ``math.x`` two
+_fk, _jacobians, _placement = pin.forwardKinematics, pin.computeJointJacobians, pin.updateFramePlacement
+_frame_jacobian, _classical_acceleration = pin.getFrameJacobian, pin.getFrameClassicalAcceleration
+_atan2, _hypot, _cos, _sin, _array = math.atan2, math.hypot, math.cos, math.sin, np.array
