@@ -124,6 +124,21 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
     return Robot(model=model, path=where, ee_frame=ee, ee_id=model.getFrameId(ee), links=links)
 
 
+def scaled_model(model, mass_scale: float):
+    """A copy of ``model`` with every link's mass and rotational inertia scaled.
+
+    >>> m = scaled_model(load_robot().model, 2.0)
+    >>> round(m.inertias[1].mass / load_robot().model.inertias[1].mass, 12)
+    2.0
+    """
+    m = pin.Model(model)
+    if mass_scale != 1.0:
+        for i in range(1, m.njoints):
+            I = m.inertias[i]
+            m.inertias[i] = pin.Inertia(I.mass * mass_scale, I.lever.copy(), I.inertia * mass_scale)
+    return m
+
+
 # ---------------------------------------------------------------------------
 # rigid-body quantities (each computes what it needs)
 
@@ -157,6 +172,22 @@ def symmetrised(M: np.ndarray) -> np.ndarray:
     return M
 
 
+def crba_fills_both_triangles(model) -> bool:
+    """Whether this Pinocchio's Python ``crba`` returns ``M`` already symmetric.
+
+    A property of the binding, not of the robot: checked once per process at
+    a generic configuration of ``model`` (an upper-triangle-only result is not
+    symmetric there).  The simulator then skips :func:`symmetrised`, an
+    identity on a symmetric matrix, in its loop.
+    """
+    if not _CRBA_FULL:
+        q = np.random.default_rng(0).uniform(-2.0, 2.0, model.nq)
+        M = pin.crba(model, model.createData(), q)
+        _CRBA_FULL.append(bool(np.array_equal(M, M.T) and np.count_nonzero(np.tril(M, -1))))
+    return _CRBA_FULL[0]
+
+
+_CRBA_FULL: list = []
 _TRIANGLES: dict = {}
 
 
