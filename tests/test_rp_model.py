@@ -14,6 +14,9 @@ from hypothesis import strategies as st
 
 from robocheck.analyses.core import registry
 from robocheck.analyses import rp_model
+from robocheck.analyses.core.compare import equivalent
+from robocheck.analyses.rp.domain import EXAM_DOMAIN
+from robocheck.analyses.rp_model import checks, claims, compute, narrative
 from robocheck.analyses.core.errors import ParamError
 from robocheck.analyses.core.params import resolve
 from robocheck.analyses.core.result import Verdict, plain
@@ -90,7 +93,7 @@ def test_edge_values_are_accepted():
 
 
 def test_importing_the_module_stays_light():
-    code = ("import sys, analyses.rp_model; "
+    code = ("import sys, robocheck.analyses.rp_model; "
             "print(sorted(m for m in ('sympy', 'pinocchio', 'matplotlib', 'scipy') "
             "if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
@@ -246,33 +249,97 @@ def test_pinocchio_check_fails_on_a_perturbed_robot(dyn):
     def heavier(**p):
         return build_model(**dict(p, m2=p["m2"] * 1.0001))
 
-    check, table = rp_model.check_pinocchio(dyn, dict(params()), build=heavier)
+    ev = compute.pinocchio_evidence(dyn, dict(params()), build=heavier)
+    check, table = checks.pinocchio(ev), narrative.pinocchio_table(ev)
     assert check.passed is False
     assert "M" in check.evidence["failed"]
     assert not all(r["ok"] for r in table.rows)
 
 
 def test_energy_check_fails_on_a_wrong_coriolis_vector(dyn):
-    check = rp_model.check_energy_balance(dyn, dict(params()), c=2 * dyn.c)
+    check = checks.energy_balance(compute.energy_evidence(dyn, dict(params()), c=2 * dyn.c))
     assert check.passed is False
 
 
 def test_minimum_check_fails_on_a_wrong_norm(dyn):
     wrong = dyn.pdd0_norm2.subs(d_c2, 2 * d_c2)
-    check = rp_model.check_norm_minimum(dyn, dict(params(samples=20)), norm2=wrong)
+    check = checks.norm_minimum(compute.norm_study(dyn, dict(params(samples=20)), norm2=wrong))
     assert check.passed is False
 
 
 def test_mechanics_check_fails_on_a_wrong_kane_model(dyn):
-    from robocheck.analyses.rp.kane import KaneDynamics, kane_model
+    from robocheck.analyses.rp.kane import KaneDynamics, kane_model, symbolic_differences
 
     k = kane_model()
     wrong = KaneDynamics(M=k.M, c=k.c, g=-k.g, input_matrix=k.input_matrix)
-    check = rp_model.check_lagrange_vs_mechanics(dyn, kane=wrong)
+    check = checks.lagrange_vs_mechanics(symbolic_differences(dyn, wrong), wrong)
     assert check.passed is False and "g" in check.evidence["nonzero_differences"]
 
 
 def test_claim_comparison_can_fail():
-    claim = rp_model._claim("x", "eq. (x)", "M11 = m2 q2", m2 * q2**2, m2 * q2,
-                            holds_finding="h", fails_finding="f")
+    st = claims.Statement("x", "eq. (x)", "M11 = m2 q2", holds="h", fails="f")
+    comparison = equivalent(m2 * q2**2, m2 * q2, EXAM_DOMAIN)
+    claim = claims.compared(st, m2 * q2, comparison)
     assert claim.verdict is Verdict.DOES_NOT_HOLD and claim.finding == "f"
+    assert claim.evidence["comparison"]["counterexample"]["q2"] != 1.0
+
+
+def test_claim_without_a_proof_is_undecided():
+    # agreement at every point but no proof within the budget: not a "holds"
+    st = claims.Statement("x", "eq. (x)", "sin^2 + cos^2 = 1", holds="h", fails="f")
+    comparison = equivalent(sp.sin(q1) ** 2 + sp.cos(q1) ** 2, 1, EXAM_DOMAIN, budget=0)
+    claim = claims.compared(st, 1, comparison)
+    assert claim.verdict is Verdict.UNDECIDED and "32 test points" in claim.finding
+
+
+# -- reference(): the quantities for grading ---------------------------------------------
+
+
+def test_reference_has_the_run_quantities(result):
+    ref = rp_model.reference(params())
+    assert list(ref) == [q.key for q in result.quantities]
+    for q in result.quantities:
+        assert ref[q.key] == q.value, q.key
+
+
+def test_reference_matches_the_exam_printed_forms():
+    from robocheck.analyses.core.symbols import F, I1, I2, dq1, dq2
+
+    ref = rp_model.reference(params())
+    M11 = I1 + I2 + m2 * q2**2
+    # eq. (3) and the text after it, typed from the seed text
+    assert ref["M"] == sp.Matrix([[M11, 0], [0, m2]])
+    assert equivalent(ref["c"], sp.Matrix([2 * m2 * q2 * dq1 * dq2, -m2 * q2 * dq1**2])).proved
+    # eq. (8): at alpha = 0, ||pdd0||^2 = F^2/m2^2 + (q2 + d_c2)^2 tau^2 / M11^2
+    eq8 = F**2 / m2**2 + (q2 + d_c2) ** 2 * tau**2 / M11**2
+    assert equivalent(ref["pdd0_norm2"].subs(alpha, 0), eq8, EXAM_DOMAIN).proved
+    assert ref["q2_min"] == -d_c2
+
+
+def test_reference_with_the_com_at_the_tip():
+    # d_c2 = 0: by hand, M = [[I1 + I2 + m2 q2^2, 0], [0, m2]] and p = q2 (cos q1, sin q1)
+    from robocheck.analyses.core.symbols import I1, I2
+
+    ref = rp_model.reference(params(d_c2=0))
+    assert ref["M"].subs(d_c2, 0) == sp.Matrix([[I1 + I2 + m2 * q2**2, 0], [0, m2]])
+    assert ref["p"].subs(d_c2, 0) == sp.Matrix([q2 * sp.cos(q1), q2 * sp.sin(q1)])
+
+
+def test_reference_is_fast_and_cannot_be_corrupted():
+    import time
+
+    p = params()
+    rp_model.reference(p)
+    t0 = time.perf_counter()
+    first = rp_model.reference(p)
+    assert time.perf_counter() - t0 < 1.0
+    first["M"] = "spoiled"
+    first.clear()
+    assert rp_model.reference(p)["M"] == sp.Matrix([[sp.Symbol("I1", positive=True)
+                                                     + sp.Symbol("I2", positive=True)
+                                                     + m2 * q2**2, 0], [0, m2]])
+
+
+def test_reference_validates_its_parameters():
+    with pytest.raises(ParamError, match="d_c2"):
+        rp_model.reference({"L2": 0.5, "d_c2": 0.6})

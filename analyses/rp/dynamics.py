@@ -35,7 +35,7 @@ from functools import lru_cache
 
 import sympy as sp
 
-from robocheck.analyses.rp.params import ROBOT_PARAMS
+from robocheck.analyses.rp.params import NUMERIC_ARGS, numeric_args
 from robocheck.analyses.core.symbols import F, I1, I2, alpha, d_c2, ddq1, ddq2, dq1, dq2, g0, m2, q1, q2, tau
 
 Q = sp.Matrix([q1, q2])
@@ -274,15 +274,14 @@ def lagrange_model() -> RPDynamics:
                       q2_min=q2_min, g_from_U=frozen(generalized_gravity(U)))
 
 
-#: argument order of every numeric function made by :func:`numeric`
-NUMERIC_ARGS = ("q1", "q2", "dq1", "dq2", "tau", "F", "I1", "I2", "m2", "d_c2", "g0", "alpha")
-
-
 def numeric(expr):
     """A numpy function of :data:`NUMERIC_ARGS` evaluating ``expr``.
 
     >>> f = numeric(lagrange_model().M)
     >>> f(0, 2.0, 0, 0, 0, 0, 1.0, 0.5, 3.0, 0.1, 9.81, 0.0).tolist()
+    [[13.5, 0.0], [0.0, 3.0]]
+    >>> f(*numeric_args(dict(I1=1.0, I2=0.5, m2=3.0, d_c2=0.1, g0=9.81, alpha=0.0),
+    ...                 q1=0, q2=2.0, dq1=0, dq2=0, tau=0, F=0)).tolist()
     [[13.5, 0.0], [0.0, 3.0]]
     """
     from robocheck.analyses.core.symbols import BY_NAME
@@ -291,7 +290,7 @@ def numeric(expr):
     return sp.lambdify(args, expr, modules="numpy", cse=True)
 
 
-__all__ = ["RPDynamics", "lagrange_model", "numeric", "NUMERIC_ARGS", "com_position",
+__all__ = ["RPDynamics", "lagrange_model", "numeric", "NUMERIC_ARGS", "numeric_args", "com_position",
            "ee_position", "gravity_vector", "kinetic_energy", "potential_energy",
            "inertia_matrix", "christoffel_symbols", "coriolis_matrix",
            "lagrange_equations", "split_equations", "generalized_gravity",
@@ -327,18 +326,9 @@ def normal_form(expr) -> sp.Expr:
     >>> normal_form(sp.sin(q1)**3 + sp.cos(q1))
     -sin(q1)*cos(q1)**2 + sin(q1) + cos(q1)
     """
-    num, den = sp.fraction(sp.together(expr))
-    s, c = sp.Dummy("s"), sp.Dummy("c")
-    poly = sp.expand(num.subs({sp.sin(q1): s, sp.cos(q1): c}))
-    if poly == 0:
-        return sp.S.Zero
-    if poly.has(s):
-        poly = sp.rem(poly, s**2 + c**2 - 1, s)
-    poly = sp.expand(poly)
-    if poly == 0:
-        return sp.S.Zero
-    back = {s: sp.sin(q1), c: sp.cos(q1)}
-    return poly.subs(back) / den if den != 1 else poly.subs(back)
+    from robocheck.analyses.core.compare import trig_normal_form
+
+    return trig_normal_form(expr, angles=(q1,))
 
 
 def _simplified(m) -> sp.Matrix:
@@ -418,7 +408,9 @@ def energy_balance(dynamics, params: dict, *, q0=(0.3, 0.1), dq0=(0.5, -0.2),
     accel = M.LUsolve(U_IN - c - g)
     E = dynamics.T + dynamics.U
     dE = time_derivative(E)  # linear in ddq
-    pars = [params[k] for k in ROBOT_PARAMS]
+    def args(x, u):
+        return numeric_args(params, q1=x[0], q2=x[1], dq1=x[2], dq2=x[3], tau=u[0], F=u[1])
+
     f_acc = numeric(accel)
     f_E = numeric(E)
     f_T = numeric(dynamics.T)
@@ -432,7 +424,7 @@ def energy_balance(dynamics, params: dict, *, q0=(0.3, 0.1), dq0=(0.5, -0.2),
 
     def rhs(t, x):
         u = inputs(t)
-        acc = np.asarray(f_acc(x[0], x[1], x[2], x[3], u[0], u[1], *pars), float).ravel()
+        acc = np.asarray(f_acc(*args(x, u)), float).ravel()
         return [x[2], x[3], acc[0], acc[1], x[2] * u[0] + x[3] * u[1]]
 
     ts = np.linspace(0.0, t_end, points)
@@ -441,17 +433,17 @@ def energy_balance(dynamics, params: dict, *, q0=(0.3, 0.1), dq0=(0.5, -0.2),
     if not sol.success:  # pragma: no cover - smooth, non-stiff dynamics
         raise ArithmeticError(f"integration failed: {sol.message}")
     x = sol.y
-    energy = np.array([f_E(*x[:4, k], 0, 0, *pars) for k in range(len(ts))], float)
+    energy = np.array([f_E(*args(x[:4, k], (0, 0))) for k in range(len(ts))], float)
     work = x[4]
     delta = energy - energy[0]
     rates, powers = [], []
     for k, t in enumerate(ts):
         u = inputs(t)
-        acc = np.asarray(f_acc(*x[:4, k], u[0], u[1], *pars), float).ravel()
-        rates.append(float(f_dE(*x[:4, k], u[0], u[1], *pars, acc[0], acc[1])))
+        acc = np.asarray(f_acc(*args(x[:4, k], u)), float).ravel()
+        rates.append(float(f_dE(*args(x[:4, k], u), acc[0], acc[1])))
         powers.append(x[2, k] * u[0] + x[3, k] * u[1])
     scale = max(float(np.max(np.abs(work))), float(np.max(np.abs(delta))),
-                float(f_T(*x[:4, 0], 0, 0, *pars)))
+                float(f_T(*args(x[:4, 0], (0, 0)))))
     integral = float(np.max(np.abs(delta - work))) / scale
     pointwise = float(np.max(np.abs(np.array(rates) - np.array(powers)))) * t_end / scale
     return {"integral": integral, "pointwise": pointwise, "scale": scale,

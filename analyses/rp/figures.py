@@ -1,6 +1,6 @@
 """Figures of the rp-model analysis: ||pdd0||^2 over the configurations.
 
-Each function takes a numeric function of :data:`analyses.rp_dynamics.NUMERIC_ARGS`
+Each function takes a numeric function of :data:`analyses.rp.params.NUMERIC_ARGS`
 (the lambdified squared norm) and the run's parameters, and returns an
 :class:`analyses.result.Figure` (SVG text).  matplotlib is imported inside
 the functions, with the Agg backend.
@@ -14,14 +14,14 @@ from typing import Callable, Mapping
 import numpy as np
 
 from robocheck.analyses.core.result import Figure, pyplot
+from robocheck.analyses.rp.params import numeric_args
 
 FIGSIZE = (6.4, 3.5)
 
 
 def _evaluate(norm2: Callable, params: Mapping[str, float], q1, q2, alpha: float):
     """The squared norm on arrays q1, q2 (broadcast) at the given alpha."""
-    value = norm2(q1, q2, 0.0, 0.0, params["tau"], params["F"], params["I1"],
-                  params["I2"], params["m2"], params["d_c2"], params["g0"], alpha)
+    value = norm2(*numeric_args(params, q1=q1, q2=q2, dq1=0.0, dq2=0.0, alpha=alpha))
     return np.broadcast_to(np.asarray(value, dtype=float), np.broadcast(q1, q2).shape)
 
 

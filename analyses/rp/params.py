@@ -27,6 +27,20 @@ I2 = real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
 
 #: the parameters of one RP robot's dynamics (SI units), in the numeric functions' order
 ROBOT_PARAMS = ("I1", "I2", "m2", "d_c2", "g0", "alpha")
+#: the state and inputs, then the robot: the argument order of every numeric function
+#: of the model (:func:`analyses.rp.dynamics.numeric`)
+NUMERIC_ARGS = ("q1", "q2", "dq1", "dq2", "tau", "F") + ROBOT_PARAMS
+
+
+def numeric_args(params: Mapping[str, Any], **values) -> tuple:
+    """The arguments of a numeric function of the model, in :data:`NUMERIC_ARGS`
+    order: each from ``values`` when given there, else from ``params``.
+
+    >>> numeric_args(dict(I1=1, I2=2, m2=3, d_c2=4, g0=5, alpha=6, tau=7, F=8),
+    ...              q1=0.1, q2=0.2, dq1=0, dq2=0, alpha=0)
+    (0.1, 0.2, 0, 0, 7, 8, 1, 2, 3, 4, 5, 0)
+    """
+    return tuple(values[n] if n in values else params[n] for n in NUMERIC_ARGS)
 
 
 def validate_link2(params: Mapping[str, Any]) -> None:

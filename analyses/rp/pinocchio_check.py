@@ -28,7 +28,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from robocheck.analyses.rp.params import ROBOT_PARAMS
+from robocheck.analyses.rp.params import ROBOT_PARAMS, numeric_args
 
 #: the quantities compared, in report order
 QUANTITIES = ("M", "c", "g", "qdd0", "pdd0")
@@ -119,8 +119,7 @@ def symbolic_evaluator(dynamics) -> Callable[..., dict[str, np.ndarray]]:
     fns = {k: numeric(getattr(dynamics, k)) for k in QUANTITIES}
 
     def evaluate(params, q, dq, u):
-        args = (q[0], q[1], dq[0], dq[1], u[0], u[1], params["I1"], params["I2"],
-                params["m2"], params["d_c2"], params["g0"], params["alpha"])
+        args = numeric_args(params, q1=q[0], q2=q[1], dq1=dq[0], dq2=dq[1], tau=u[0], F=u[1])
         out = {k: np.asarray(f(*args), dtype=float) for k, f in fns.items()}
         out["M"] = out["M"].reshape(2, 2)
         for k in ("c", "g", "qdd0"):

@@ -1,0 +1,185 @@
+"""The official solution's statements of Exercise 1 (point a), as Claims.
+
+Each claim is a function of the evidence (:class:`.compute.ModelEvidence`);
+its verdict is read from the comparator's evidence
+(:func:`analyses.core.compare.equivalent`): proved or equal -> holds, a
+counterexample -> does not hold, numeric agreement without a proof ->
+undecided.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from robocheck.analyses.core.compare import POINTS
+from robocheck.analyses.core.result import Claim, Verdict
+
+#: how every compared claim is decided
+METHOD = ("expression comparator: structural identity, else derived and printed forms "
+          f"evaluated at {POINTS} seeded points of the exam's domain (q2 in [-L2, L2], "
+          "d_c2 in [0, L2], alpha in [0, pi/2], masses and inertias > 0), then a symbolic "
+          "proof that derived minus printed is 0 (expand; numerator modulo "
+          "sin(q1)^2 + cos(q1)^2 - 1; cancel; simplify)")
+
+
+@dataclass(frozen=True)
+class Statement:
+    """A compared statement: where it is printed, what it says, what we say of it."""
+
+    id: str
+    source: str
+    statement: str
+    holds: str
+    fails: str
+
+
+STATEMENTS = (
+    Statement("T", "text before eq. (3)", "T = T1 + T2 with T1 = I1 dq1^2/2, "
+              "T2 = (I2 + m2 q2^2) dq1^2/2 + m2 dq2^2/2",
+              "Holds: link 2 translates with its centre of mass and spins at dq1.",
+              "Does not hold: the derived kinetic energy differs."),
+    Statement("eq-3", "eq. (3)", "M(q) = [[I1 + I2 + m2 q2^2, 0], [0, m2]] (diagonal)",
+              "Holds: the derived inertia matrix is the printed one.",
+              "Does not hold: the derived inertia matrix differs."),
+    Statement("c", "text after eq. (3)", "c(q, dq) = (2 m2 q2 dq1 dq2, -m2 q2 dq1^2)",
+              "Holds: Coriolis (joint 1) and centrifugal (joint 2) terms as printed.",
+              "Does not hold: the derived Coriolis/centrifugal vector differs."),
+    Statement("U2", "text before eq. (4)", "U1 = 0, U2 = m2 (g0 sin alpha) q2 sin q1 "
+              "(up to a constant)",
+              "Holds: only the in-plane gravity component g0 sin(alpha) acts, on "
+              "the height q2 sin q1 of link 2's centre of mass.",
+              "Does not hold: the derived potential energy differs."),
+    Statement("eq-4", "eq. (4)", "g(q) = m2 g0 sin(alpha) (q2 cos q1, sin q1)",
+              "Holds for every alpha in [0, pi/2]; g vanishes at alpha = 0.",
+              "Does not hold: the derived gravity vector differs."),
+    Statement("eq-5", "eq. (5)", "qdd0 = ((tau - m2 g0 sin(alpha) q2 cos q1) / "
+              "(I1 + I2 + m2 q2^2), (F - m2 g0 sin(alpha) sin q1) / m2)",
+              "Holds: M is diagonal, so each joint acceleration from rest is its "
+              "net generalized force over its own inertia.",
+              "Does not hold: the derived joint acceleration from rest differs."),
+    Statement("eq-6", "eq. (6) (first line; the rest is garbled in the text)",
+              "pdd0 = qdd2 (cos q1, sin q1) + (q2 + d_c2) qdd1 (-sin q1, cos q1) "
+              "= R(q1) (qdd2, (q2 + d_c2) qdd1)",
+              "Holds with qdd from eq. (5): a radial part driven by qdd2 and a "
+              "tangential part driven by qdd1, rotated by R(q1).",
+              "Does not hold: the derived end-effector acceleration differs."),
+    Statement("eq-7", "eq. (7)", "||pdd0||^2 = (q2 + d_c2)^2 qdd1^2 + qdd2^2",
+              "Holds for every alpha (R(q1) preserves norms), with qdd from eq. (5).",
+              "Does not hold: the derived squared norm differs."),
+    Statement("eq-8", "eq. (8)", "at alpha = 0: ||pdd0||^2 = F^2/m2^2 + (q2 + d_c2)^2 "
+              "tau^2 / (I1 + I2 + m2 q2^2)^2",
+              "Holds at alpha = 0, the condition under which it is stated. It does "
+              "not hold on a tilted plane: for alpha > 0 gravity adds q1-dependent "
+              "terms (see the quantity pdd0_norm2).",
+              "Does not hold at alpha = 0: the derived squared norm differs."),
+    Statement("eq-8-addends", "text after eq. (8)",
+              "at alpha = 0 the two addends of eq. (8) are a radial acceleration F/m2 and a "
+              "tangential one (q2 + d_c2) tau / (I1 + I2 + m2 q2^2), each driven by one motor",
+              "Holds at alpha = 0: in link axes pdd0 = (F/m2, (q2 + d_c2) tau/M11), "
+              "the radial part set by F alone and independent of q, the tangential "
+              "part by tau alone.",
+              "Does not hold: the radial and tangential components differ."),
+)
+BY_ID = {s.id: s for s in STATEMENTS}
+
+
+def all_claims(ev) -> list[Claim]:
+    """The claims of a run, in report order."""
+    out = [compared(BY_ID[k], ev.claims.printed[k], ev.claims.comparisons[k])
+           for k in ("T", "eq-3", "c", "U2")]
+    out.append(underbrace(ev))
+    out += [compared(BY_ID[k], ev.claims.printed[k], ev.claims.comparisons[k])
+            for k in ("eq-4", "eq-5", "eq-6", "eq-7")]
+    out += [eq8(ev), compared(BY_ID["eq-8-addends"], ev.claims.printed["eq-8-addends"],
+                              ev.claims.comparisons["eq-8-addends"]),
+            q2_only(ev), q2_min(ev)]
+    return out
+
+
+def verdict_of(comparison) -> Verdict:
+    """The claim verdict a comparator's evidence supports."""
+    if comparison.proved:
+        return Verdict.HOLDS
+    return Verdict.DOES_NOT_HOLD if comparison.equivalent is False else Verdict.UNDECIDED
+
+
+def _undecided(comparison) -> str:
+    return (f"Undecided: the derived and printed forms agree at {comparison.points_tested} "
+            "test points, but their difference was not reduced to 0 within the budget.")
+
+
+def compared(st: Statement, printed, comparison, *, holds: str | None = None,
+             extra: dict | None = None) -> Claim:
+    """A claim that the derived form equals ``printed``, decided by ``comparison``."""
+    verdict = verdict_of(comparison)
+    finding = {Verdict.HOLDS: st.holds if holds is None else holds,
+               Verdict.DOES_NOT_HOLD: st.fails}.get(verdict) or _undecided(comparison)
+    # the derived side is in the quantities; the evidence keeps the printed side
+    evidence = {"exam": printed, "comparison": comparison.as_dict(), **(extra or {})}
+    return Claim(st.id, st.source, st.statement, verdict, method=METHOD,
+                 evidence=evidence, finding=finding)
+
+
+def underbrace(ev) -> Claim:
+    # The seed text shows an underbrace labelling (g0 sin alpha) with "q2 sin q1", the factor
+    # that follows it: most likely the PDF-to-text extraction misplaced the label. A label is
+    # no mathematical statement, so the verdict stays undecided; the product is claim U2.
+    labelled, label = ev.claims.printed["eq-4-underbrace"]
+    comparison = ev.claims.comparisons["eq-4-underbrace"]
+    same = comparison.proved
+    return Claim(
+        "eq-4-underbrace", "underbrace before eq. (4)",
+        "the factor (g0 sin alpha) is labelled, by an underbrace, as q2 sin q1",
+        Verdict.HOLDS if same else Verdict.UNDECIDED,
+        method="labelled factor against label, with the " + METHOD,
+        evidence={"labelled": labelled, "label": label, "comparison": comparison.as_dict()},
+        finding=("Undecided: most likely a text-extraction artefact. Read literally the label "
+                 "is wrong (g0 sin(alpha), an acceleration, is not q2 sin q1, a length), but "
+                 "q2 sin q1 is the factor that follows the brace, the height of link 2's centre "
+                 "of mass, and the product U2 = m2 g0 sin(alpha) q2 sin q1 is right (claim U2).")
+        if not same else "Holds.")
+
+
+def eq8(ev) -> Claim:
+    c = ev.claims
+    general = c.eq8_general.equivalent is not True  # differs for general alpha
+    return compared(BY_ID["eq-8"], c.printed["eq-8"], c.comparisons["eq-8"],
+                    holds=None if general else "Holds, even for alpha > 0.",
+                    extra={"general_alpha_minus_eq_8": c.eq8_general_gap})
+
+
+def q2_only(ev) -> Claim:
+    d = ev.claims.q2_only
+    only_q2 = d["d_dq1_alpha_0"] == 0 and d["d_dq2_alpha_0"] != 0
+    return Claim(
+        "eq-8-q2-only", "text after eq. (8)",
+        "||pdd0||^2 shows an actual dependence only on the prismatic variable q2",
+        Verdict.HOLDS if only_q2 else Verdict.DOES_NOT_HOLD,
+        method="symbolic partial derivatives of the derived squared norm",
+        evidence=dict(d),
+        finding=("Holds at alpha = 0 (the setting of eq. (8)): d/dq1 = 0, d/dq2 != 0. "
+                 "On a tilted plane (alpha > 0) the squared norm also depends on q1."
+                 if only_q2 else "Does not hold: the derived squared norm depends on q1 "
+                 "at alpha = 0, or not on q2."))
+
+
+def q2_min(ev) -> Claim:
+    m = ev.claims.q2_min
+    holds = (m["comparison"].proved and not m["depends_on"]
+             and m["comparison_ee_at_origin"].proved)
+    evidence = {k: (v.as_dict() if k.startswith("comparison") else v) for k, v in m.items()}
+    return Claim(
+        "q2-min", "text after eq. (8)",
+        "the minimum of ||pdd0||^2 is at q2 = -d_c2 (arbitrary q1), where the end "
+        "effector is at the origin; this value is independent of m2, I1 and I2",
+        Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
+        method="symbolic: the tau-term of eq. (8) is (q2 + d_c2)^2 tau^2 / M11^2 >= 0; "
+               "its zero in q2 is derived (polynomial roots) and compared with -d_c2",
+        evidence=evidence,
+        finding=("Holds at alpha = 0 with caveats: it needs tau != 0 (with tau = 0 the "
+                 "squared norm is F^2/m2^2 for every q2, so every q2 is a minimiser), and "
+                 "-d_c2 lies in the stroke [-L2, L2] because 0 <= d_c2 <= L2. On a tilted "
+                 "plane q1 is no longer arbitrary, and for fixed q1 the squared norm "
+                 "reaches the same minimum also where tau = m2 g0 sin(alpha) q2 cos q1."
+                 if holds else "Does not hold: the derived minimiser differs from -d_c2 "
+                 "or depends on m2, I1, I2."))

@@ -1,0 +1,66 @@
+"""The prose and tables of an rp-model Result, built from the numbers."""
+
+from __future__ import annotations
+
+from robocheck.analyses.core.result import Section, Table, Verdict
+
+#: the Pinocchio algorithm each cross-checked quantity is compared with
+PINOCCHIO_FUNCTIONS = {"M": "crba", "c": "nonLinearEffects - computeGeneralizedGravity",
+                       "g": "computeGeneralizedGravity", "qdd0": "aba at dq = 0",
+                       "pdd0": "getFrameClassicalAcceleration (LOCAL_WORLD_ALIGNED)"}
+
+
+def pinocchio_table(pin) -> Table:
+    """Worst relative residual per quantity of the Pinocchio cross-check."""
+    from robocheck.analyses.rp.pinocchio_check import QUANTITIES
+
+    report, rtol = pin.report, pin.rtol
+    return Table(
+        "pinocchio-residuals", "Pinocchio cross-check: worst relative residual per quantity",
+        [("quantity", "quantity"), ("pinocchio", "Pinocchio algorithm"),
+         ("worst", "worst relative residual"), ("sample", "worst sample"),
+         ("rtol", "tolerance"), ("ok", "within tolerance")],
+        [{"quantity": k, "pinocchio": PINOCCHIO_FUNCTIONS[k], "worst": report.worst[k],
+          "sample": report.worst_sample[k], "rtol": rtol,
+          "ok": report.worst[k] <= rtol} for k in QUANTITIES],
+        caption=f"{report.count} samples, seed {pin.seed}; residual = max|a - b| / "
+                f"max(max|a|, max|b|).")
+
+
+def sections(ev, checks, claims) -> list[Section]:
+    """Derivation, verification and findings, from the evidence and the verdicts."""
+    p = ev.params
+    passed = sum(1 for c in checks if c.passed)
+    pin, energy = ev.pinocchio, ev.energy
+    worst = max(pin.report.worst.values())
+    by = {v: [c.id for c in claims if c.verdict is v] for v in Verdict}
+    undecided = by[Verdict.UNDECIDED]
+    return [
+        Section("derivation", "Derivation", [
+            "The model is derived by Lagrange from the kinematics: the position of link "
+            "2's centre of mass q2 (cos q1, sin q1), the end effector d_c2 beyond it, and "
+            "gravity g0 (0, -sin alpha, -cos alpha) in base coordinates for the plane "
+            "tilted by alpha about x0. M is the Hessian of T in the joint velocities, the "
+            "Christoffel symbols of M give the factorisation C, and g = (dU/dq)^T.",
+            "The derivation is symbolic; the numeric parameters (m2 = "
+            f"{p['m2']:g} kg, L2 = {p['L2']:g} m, d_c2 = {p['d_c2']:g} m, I1 = {p['I1']:g} "
+            f"kg m^2, I2 = {p['I2']:.4g} kg m^2, alpha = {p['alpha']:.4g} rad) feed only "
+            "the figures and the numeric checks."]),
+        Section("verification", "Verification", [
+            f"{passed} of {len(checks)} checks pass. A second derivation with Kane's "
+            "method (sympy.physics.mechanics) agrees symbolically. Pinocchio agrees at "
+            f"{pin.report.count} states and parameter sets (seed {pin.seed}) with a "
+            f"worst relative residual of {worst:.2g} (tolerance {pin.rtol:g}).",
+            "Along a motion integrated with scipy under time-varying inputs, the energy "
+            f"balance holds to a relative {max(energy['integral'], energy['pointwise']):.2g} "
+            f"(tolerance {energy['rtol']:g})."]),
+        Section("findings", "Findings on the official solution", [
+            f"Hold: {', '.join(by[Verdict.HOLDS]) or 'none'}. "
+            f"Do not hold: {', '.join(by[Verdict.DOES_NOT_HOLD]) or 'none'}."
+            + (f" Undecided: {', '.join(undecided)}." if undecided else ""),
+            "Eq. (8) and the statement that the squared norm depends only on q2 are made "
+            "for alpha = 0 and hold there; on a tilted plane gravity adds q1-dependent "
+            "terms. The minimiser q2 = -d_c2 needs tau != 0.",
+            *[f"{c.id} ({c.source}): {c.finding}" for c in claims
+              if c.verdict in (Verdict.DOES_NOT_HOLD, Verdict.UNDECIDED)]]),
+    ]
