@@ -239,7 +239,7 @@ def test_dc2_ends_of_the_link_are_accepted():
 
 
 def test_importing_the_module_is_light():
-    code = ("import sys, analyses.h_extrema; "
+    code = ("import sys, robocheck.analyses.h_extrema; "
             "print(any(m in sys.modules for m in ('sympy', 'matplotlib', 'pinocchio', 'scipy')))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
@@ -288,3 +288,52 @@ def test_printed_derivative_lines(exam_result):
     assert claim.verdict is Verdict.HOLDS
     assert sp.Rational(claim.evidence["line2_over_dh"]) == ratio == sp.Rational(-1, 2)
     assert exam_result.claim("H-max").verdict is Verdict.HOLDS
+
+
+# -- reference(): the quantities for grading ---------------------------------------
+
+
+def test_reference_has_the_run_quantities(exam_result):
+    ref = H.reference(params(ratios="50,20,10,1,0.1,0.01", m2=1, L2=0.5))
+    assert list(ref) == [q.key for q in exam_result.quantities]
+    for q in exam_result.quantities:
+        assert ref[q.key] == q.value, q.key
+
+
+def test_reference_matches_the_exam_formulas():
+    import sympy as sp
+
+    from robocheck.analyses.core.compare import equivalent
+    from robocheck.analyses.core.symbols import I1, I2, L2, d_c2, m2, q2
+    from robocheck.analyses.rp.domain import EXAM_DOMAIN
+
+    ref = H.reference(params())
+    # h as printed after eq. (8), and the exam's q*_2,max for the uniform rod
+    assert equivalent(ref["h"], ((q2 + d_c2) / (I1 + I2 + m2 * q2**2)) ** 2, EXAM_DOMAIN).proved
+    rod = ref["stationary_points"][1].subs({d_c2: L2 / 2, I2: m2 * L2**2 / 12})
+    printed = -L2 / 2 + sp.sqrt((L2 / 2) ** 2 + I1 / m2 + L2**2 / 12)
+    assert equivalent(rod, printed, EXAM_DOMAIN).proved
+    assert ref["q2_min"] == -d_c2 and ref["crossover_ratio_rod"] == 23
+    # the run's numbers: crossover 23 for the exam's rod, limit L2 (1/sqrt(3) - 1/2)
+    assert ref["crossover_ratio_value"] == pytest.approx(23.0)
+    assert ref["q2_max_limit_I1_to_0_value"] == pytest.approx(0.5 * (1 / math.sqrt(3) - 0.5))
+
+
+def test_reference_follows_the_parameters_and_is_fresh():
+    import time
+
+    tip = H.reference(params(d_c2=0))
+    assert tip["crossover_ratio_value"] == pytest.approx(11.0)  # m2 L2^2 / I2 - 1
+    H.reference(params())
+    t0 = time.perf_counter()
+    ref = H.reference(params())
+    assert time.perf_counter() - t0 < 1.0
+    ref["stationary_points"][0] = 99
+    ref.clear()
+    again = H.reference(params())
+    assert again["stationary_points"][0] != 99 and "h" in again
+
+
+def test_reference_validates_its_parameters():
+    with pytest.raises(ParamError, match="d_c2"):
+        H.reference({"m2": 1.0, "L2": 0.5, "d_c2": 0.6, "I2": 0.02})

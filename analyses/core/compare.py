@@ -280,6 +280,22 @@ class Evidence:
                 "defaulted_symbols": list(self.defaulted_symbols), "budget_s": self.budget}
 
 
+def claim_verdict(evidence: Evidence):
+    """The verdict on a printed statement "derived = printed" that ``evidence``
+    supports: equal or proved -> holds, not equivalent -> does not hold, agreement
+    without a proof (or no evaluable point) -> undecided.
+
+    >>> x = sp.Symbol("x")
+    >>> claim_verdict(equivalent(x, x)).value
+    'holds'
+    """
+    from robocheck.analyses.core.result import Verdict
+
+    if evidence.proved:
+        return Verdict.HOLDS
+    return Verdict.DOES_NOT_HOLD if evidence.equivalent is False else Verdict.UNDECIDED
+
+
 # ---------------------------------------------------------------------------
 # the comparator
 
@@ -474,7 +490,7 @@ def _cancel(d):
 
 
 #: the proof stages, cheapest first: (name, function of a - b)
-STAGES = (("expand", sp.expand), ("trig normal form", trig_normal_form),
+STAGES = (("expand", sp.expand), ("normal form", trig_normal_form),
           ("cancel", _cancel), ("simplify", sp.simplify))
 
 
@@ -536,5 +552,5 @@ def _child_simplify(d, conn) -> None:  # pragma: no cover - runs in the child
     conn.close()
 
 
-__all__ = ["ANYWHERE", "Domain", "Evidence", "Outcome", "Range", "equivalent",
+__all__ = ["ANYWHERE", "Domain", "Evidence", "Outcome", "Range", "claim_verdict", "equivalent",
            "log_uniform", "trig_normal_form"]

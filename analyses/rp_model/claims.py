@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from robocheck.analyses.core.compare import POINTS
+from robocheck.analyses.core.compare import POINTS, claim_verdict
 from robocheck.analyses.core.result import Claim, Verdict
 
 #: how every compared claim is decided
@@ -96,13 +96,6 @@ def all_claims(ev) -> list[Claim]:
     return out
 
 
-def verdict_of(comparison) -> Verdict:
-    """The claim verdict a comparator's evidence supports."""
-    if comparison.proved:
-        return Verdict.HOLDS
-    return Verdict.DOES_NOT_HOLD if comparison.equivalent is False else Verdict.UNDECIDED
-
-
 def _undecided(comparison) -> str:
     return (f"Undecided: the derived and printed forms agree at {comparison.points_tested} "
             "test points, but their difference was not reduced to 0 within the budget.")
@@ -111,7 +104,7 @@ def _undecided(comparison) -> str:
 def compared(st: Statement, printed, comparison, *, holds: str | None = None,
              extra: dict | None = None) -> Claim:
     """A claim that the derived form equals ``printed``, decided by ``comparison``."""
-    verdict = verdict_of(comparison)
+    verdict = claim_verdict(comparison)
     finding = {Verdict.HOLDS: st.holds if holds is None else holds,
                Verdict.DOES_NOT_HOLD: st.fails}.get(verdict) or _undecided(comparison)
     # the derived side is in the quantities; the evidence keeps the printed side

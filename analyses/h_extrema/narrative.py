@@ -1,0 +1,122 @@
+"""The prose and the table of an h-extrema Result, built from the numbers."""
+
+from __future__ import annotations
+
+import math
+
+from robocheck.analyses.core.result import Section, Table
+from robocheck.analyses.h_extrema import EXAM
+
+#: columns of the ratios table: (key, heading)
+COLUMNS = [("ratio", "I1/I2"), ("I1", "I1 [kg m^2]"), ("q2_min", "q2_min [m]"),
+           ("q2_max", "q2_max [m]"), ("q2_max_over_L2", "q2_max/L2"),
+           ("h_max", "h(q2_max) [1/(kg^2 m^2)]"), ("regime", "maximum"),
+           ("H_tangential", "Tmax^2 h_max [m^2/s^4]"),
+           ("H_radial", "Fmax^2/m2^2 [m^2/s^4]"), ("H", "H [m^2/s^4]")]
+
+
+def table(ev) -> Table:
+    """The extrema of h for each inertia ratio of the run."""
+    nb, p = ev.numbers, ev.params
+    rows = []
+    for r, i1, q, qp, hm, end, ht in zip(nb.ratios, nb.i1, nb.q_max, nb.q_plus,
+                                         nb.h_max, nb.stroke_end, nb.h_tangential):
+        rows.append({
+            "ratio": float(r), "I1": float(i1), "q2_min": -nb.d, "q2_max": float(q),
+            "q2_max_over_L2": float(q) / nb.ell, "q2_plus": float(qp),
+            "h_max": float(hm), "regime": "stroke end" if end else "interior",
+            "H_tangential": float(ht), "H_radial": nb.h_radial,
+            "H": float(ht) + nb.h_radial,
+        })
+    return Table("ratios", "Extrema of h for each inertia ratio", COLUMNS, rows,
+                 caption=(f"m2 = {nb.m:g} kg, L2 = {nb.ell:g} m, d_c2 = {nb.d:g} m, "
+                          f"I2 = {nb.i2:.6g} kg m^2, Tmax = {p['Tmax']:g} N m, "
+                          f"Fmax = {p['Fmax']:g} N; the maximum is at the stroke "
+                          f"end for I1/I2 >= {nb.crossover:.6g}."))
+
+
+def sections(ev) -> list[Section]:
+    """Point b: how q2_min and q2_max move with I1/I2, and why."""
+    nb = ev.numbers
+    paras = _balance(nb)
+    items = list(zip(nb.ratios, nb.i1, nb.q_max, nb.stroke_end))
+    if len(items) > 12:
+        paras.append(_many_ratios(nb, len(items)))
+        items = items[:: max(1, len(items) // 6)][:6]
+    paras += [_regime(nb, *item) for item in items]
+    paras += _against_the_exam(ev)
+    return [Section("point-b", "Point b: how q2_min and q2_max move with I1/I2", paras)]
+
+
+def _balance(nb) -> list[str]:
+    budget = nb.m * nb.ell * (nb.ell + 2 * nb.d)
+    return [
+        "h(q2) is the squared tangential acceleration of the end effector per unit "
+        "torque of motor 1. Its logarithmic derivative is 1/(q2 + d_c2) - "
+        "2 m2 q2/(I1 + I2 + m2 q2^2): the relative growth of the lever arm minus the "
+        "relative growth of the inertia seen by motor 1. The maximum sits where the two "
+        "balance, q2 = -d_c2 + sqrt(d_c2^2 + (I1 + I2)/m2), unless the stroke ends first.",
+        f"For this link 2 (m2 = {nb.m:g} kg, L2 = {nb.ell:g} m, d_c2 = {nb.d:g} m, "
+        f"I2 = {nb.i2:.4g} kg m^2) the balance point reaches the stroke end when the constant "
+        f"inertia I1 + I2 equals m2 L2 (L2 + 2 d_c2) = {budget:.4g} kg m^2, i.e. at "
+        f"I1/I2 = {nb.crossover:.6g}"
+        + (" (exactly 23 for any uniform rod)." if nb.is_rod else "."),
+    ]
+
+
+def _many_ratios(nb, count: int) -> str:
+    n_end = int(nb.stroke_end.sum())
+    return (
+        f"Of the {count} ratios from {nb.ratios.min():.4g} to "
+        f"{nb.ratios.max():.4g}, {n_end} put the maximum at the stroke end and "
+        f"{count - n_end} inside the stroke"
+        + (f" (interior maxima from {nb.q_max[~nb.stroke_end].min():.4g} m to "
+           f"{nb.q_max[~nb.stroke_end].max():.4g} m)" if n_end < count else "")
+        + "; a sample of them follows.")
+
+
+def _regime(nb, r, i1, q, end) -> str:
+    m, ell, d = nb.m, nb.ell, nb.d
+    A = i1 + nb.i2
+    if end:
+        lever = 1 / (ell + d)
+        inert = 2 * m * ell / (A + m * ell**2)
+        return (
+            f"I1/I2 = {r:g} (I1 = {i1:.4g} kg m^2): stroke-end regime. The constant "
+            f"inertia I1 + I2 = {A:.4g} kg m^2 is {A / (m * ell**2):.3g} times the "
+            f"m2 L2^2 = {m * ell**2:.4g} kg m^2 that extending link 2 adds, so it "
+            f"dominates the effort of motor 1: even at the stroke end the lever arm "
+            f"still grows faster (1/(L2 + d_c2) = {lever:.4g} 1/m) than the inertia "
+            f"(2 m2 L2/(I1 + I2 + m2 L2^2) = {inert:.4g} 1/m), h is still increasing, "
+            f"and the maximum is the fully stretched link, q2 = L2 = {ell:g} m.")
+    share = m * q**2 / (A + m * q**2)
+    return (
+        f"I1/I2 = {r:g} (I1 = {i1:.4g} kg m^2): interior regime, q2_max = "
+        f"{q:.4g} m = {q / ell:.3f} L2. Here the trade-off decides: extending link "
+        f"2 lengthens the lever arm q2 + d_c2 but adds m2 q2^2 to the inertia seen "
+        f"by motor 1, {100 * share:.1f}% of it at the peak; beyond q2_max the "
+        f"inertia grows faster than the lever arm and the tangential acceleration "
+        f"falls.")
+
+
+def _against_the_exam(ev) -> list[str]:
+    nb, e = ev.numbers, ev.exam
+    interior_high = [f"{r:g} ({q / EXAM['L2']:.3f} L2)"
+                     for r, q, end in zip(e["ratios"], e["q2_max"], e["stroke_end"])
+                     if not end and r >= 10]
+    cross0 = nb.m * nb.ell**2 / nb.i2 - 1
+    return [
+        "The minimum is at q2 = -d_c2 for every ratio: there the end effector is on the "
+        "axis of joint 1 and motor 1 cannot accelerate it at all, whatever I1, I2, m2.",
+        "Against the exam's grouping (uniform rod, m2 = 1 kg, L2 = 0.5 m): only ratios "
+        "above 23 are 'large' in the sense that matters; of 50, 20, 10 only 50 gives the "
+        "stretched link, " + " and ".join(interior_high) + " peak inside the stroke, "
+        "close to its end. For small ratios the peak does not go to L2/12 but to "
+        f"L2 (1/sqrt(3) - 1/2) = {1 / math.sqrt(3) - 0.5:.4f} L2.",
+        "With the centre of mass at the tip (d_c2 = 0) h becomes even in q2: the minimum "
+        "moves to q2 = 0 and the maximum splits into two equal maxima at "
+        "+-sqrt((I1 + I2)/m2), clipped to +-L2 once (I1 + I2)/m2 > L2^2"
+        + (f", i.e. for I1/I2 > {cross0:.6g} with this I2." if cross0 > 0 else
+           ", which with this I2 is the case for every ratio.")
+        + " The two regimes and their explanation are unchanged.",
+    ]
