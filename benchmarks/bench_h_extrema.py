@@ -24,12 +24,26 @@ def sweep_10k():
 def full_run():
     from robocheck.analyses import h_extrema as H
     from robocheck.analyses.core.params import resolve
+    from robocheck.analyses.h_extrema import compute
 
+    # the parameter-free symbolic work is cached per process: time it every repeat
+    compute._symbolic_values.cache_clear()
+    compute._symbolic_identities.cache_clear()
     result = H.run(resolve(H.PARAMS, validate=H.validate))
     return {"checks": len(result.checks), "status": result.status}
+
+
+def reference_warm():
+    from robocheck.analyses import h_extrema as H
+    from robocheck.analyses.core.params import resolve
+
+    p = resolve(H.PARAMS, validate=H.validate)
+    H.reference(p)  # warm
+    return {"keys": len(H.reference(p))}
 
 
 BENCHMARKS = [
     ("h-extrema: sweep of 10,000 ratios (closed form + grid check)", 2.0, sweep_10k),
     ("h-extrema: full run, exam parameters (incl. figures)", None, full_run),
+    ("h-extrema: reference(params), warm", 1.0, reference_warm),
 ]

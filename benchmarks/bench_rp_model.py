@@ -47,7 +47,17 @@ def _fresh_interpreter():
     return {"json bytes": int(size), "status": status}
 
 
+def _reference_warm():
+    from robocheck.analyses import rp_model
+    from robocheck.analyses.core import registry
+
+    p = registry.resolve_params(rp_model)
+    rp_model.reference(p)  # warm
+    return {"keys": len(rp_model.reference(p))}
+
+
 BENCHMARKS = [
     ("rp-model run() in-process, caches cleared", None, _in_process),
     ("rp-model run() + JSON, fresh interpreter", None, _fresh_interpreter),
+    ("rp-model reference(params), warm", 1.0, _reference_warm),
 ]
