@@ -16,8 +16,8 @@ from robocheck.analyses.h_extrema import TOL
 def all_checks(ev) -> list[Check]:
     """The checks of a run, in report order: symbolic, then numeric."""
     s, n = ev.symbolic, ev.numeric
-    return [eq8_symbolic(s), derivative_factorisation(s), stationary_points(s),
-            h_at_interior_max(s), crossover_exact(s), second_root_symbolic(s),
+    return [residual_zero(s, "eq8-symbolic"), residual_zero(s, "derivative-factorisation"),
+            stationary_points(s), residual_zero(s, "h-at-interior-max"), crossover_exact(s), second_root_symbolic(s),
             q2_min_symbolic(s), limit_symbolic(s), tip_symbolic(s),
             scipy_ratios(n, ev.numbers), scipy_random(n, ev.params),
             second_root_sampled(n, ev.params), q2_min_numeric(n, ev.params),
@@ -29,22 +29,25 @@ def all_checks(ev) -> list[Check]:
 # symbolic
 
 
-def eq8_symbolic(s) -> Check:
-    resid = s["eq8-symbolic"]["residual"]
-    return Check(
-        "eq8-symbolic",
+#: the symbolic identities whose evidence is their simplified residual: id -> (statement, method)
+RESIDUAL_IDENTITIES = {
+    "eq8-symbolic": (
         "||J(q) M(q)^-1 (tau, F)||^2 = F^2/m2^2 + tau^2 h(q2), independent of q1",
-        resid == 0, "symbolic identity (sympy simplify of the difference)",
-        {"residual": str(resid)})
-
-
-def derivative_factorisation(s) -> Check:
-    resid = s["derivative-factorisation"]["residual"]
-    return Check(
-        "derivative-factorisation",
+        "symbolic identity (sympy simplify of the difference)"),
+    "derivative-factorisation": (
         "dh/dq2 = 2 (q2 + d_c2)(I1 + I2 - m2 q2^2 - 2 m2 d_c2 q2)/(I1 + I2 + m2 q2^2)^3",
-        resid == 0, "symbolic identity (sympy diff, then simplify of the difference)",
-        {"residual": str(resid)})
+        "symbolic identity (sympy diff, then simplify of the difference)"),
+    "h-at-interior-max": (
+        "h(q2_plus) = (d_c2 + sqrt(d_c2^2 + (I1 + I2)/m2))^2 / (4 (I1 + I2)^2)",
+        "symbolic identity"),
+}
+
+
+def residual_zero(s, id: str) -> Check:
+    """The identity ``id`` of :data:`RESIDUAL_IDENTITIES`: holds when its residual is 0."""
+    statement, method = RESIDUAL_IDENTITIES[id]
+    resid = s[id]["residual"]
+    return Check(id, statement, resid == 0, method, {"residual": str(resid)})
 
 
 def stationary_points(s) -> Check:
@@ -56,14 +59,6 @@ def stationary_points(s) -> Check:
         e["matched"] and len(solved) == len(expected),
         "sympy solve of the numerator of dh/dq2, compared term by term",
         {"solved": [str(x) for x in solved], "expected": [str(x) for x in expected]})
-
-
-def h_at_interior_max(s) -> Check:
-    resid = s["h-at-interior-max"]["residual"]
-    return Check(
-        "h-at-interior-max",
-        "h(q2_plus) = (d_c2 + sqrt(d_c2^2 + (I1 + I2)/m2))^2 / (4 (I1 + I2)^2)",
-        resid == 0, "symbolic identity", {"residual": str(resid)})
 
 
 def crossover_exact(s) -> Check:
