@@ -100,6 +100,22 @@ def test_hard_limit_runs_simplify_in_a_child_process():
     assert ev.verdict is Outcome.PROVED and ev.proof == "simplify"
 
 
+def test_the_budget_is_enforced_by_the_hard_limit():
+    # an identity that only simplify proves, and takes it a good fraction of a second
+    b = (sp.sin(3 * x + y) + sp.cos(2 * x - y)) ** 3
+    a = sp.expand_trig(b)
+    quick = equivalent(a, b, BOX, budget=0.05, hard_limit=True)
+    assert quick.verdict is Outcome.NUMERIC_ONLY and quick.points_tested == 32
+    assert quick.elapsed < 1.0  # numbers, cheap stages, then a child killed at the deadline
+    assert equivalent(a, b, BOX, budget=30, hard_limit=True).verdict is Outcome.PROVED
+
+
+def test_a_zero_budget_stops_before_any_stage():
+    b = (sp.sin(3 * x + y) + sp.cos(2 * x - y)) ** 3
+    ev = equivalent(sp.expand_trig(b), b, BOX, budget=0)
+    assert ev.verdict is Outcome.NUMERIC_ONLY and ev.residual is not None
+
+
 # -- Piecewise, Min, Max ---------------------------------------------------------------
 
 

@@ -20,15 +20,16 @@ declared :class:`Domain`, in three layers, cheapest first:
 
 The budget
 ----------
-The budget (seconds, for the proof layer of one call) is enforced
-*cooperatively*: before each stage and each matrix entry the elapsed time is
-checked, and a stage is only started while time remains.  A stage that has
+The budget (seconds, for the proof layer of one call; its clock starts when
+the numeric layer has agreed) is enforced *cooperatively*: before each stage
+of each matrix entry the time spent on the proof is checked, and a stage is
+only started while time remains.  A stage that has
 started is not interrupted (sympy cannot be), so one stage may overrun; to
 bound that, ``simplify`` -- the only open-ended stage -- is attempted only on
 differences of at most :data:`SIMPLIFY_MAX_OPS` operations.  Callers that
 need a hard wall-clock limit pass ``hard_limit=True``: ``simplify`` then runs
-in a forked child process that is killed at the deadline (POSIX only; about
-10 ms of overhead per call).  The cheap stages always run in-process.
+in a forked child process that is killed at the deadline (POSIX only; a fork
+per simplify, about 0.1 s on this project's machines).  The cheap stages always run in-process.
 Elapsed time is in :attr:`Evidence.elapsed` but not in :meth:`Evidence.as_dict`,
 so that results stay byte-for-byte reproducible.
 
@@ -326,8 +327,8 @@ def equivalent(a, b, domain: Domain = ANYWHERE, *, seed: int = 0, points: int = 
     points : int
         Number of random points of the numeric layer.
     budget : float
-        Seconds for the symbolic proof (see the module notes on how it is
-        enforced); 0 skips the proof.
+        Seconds for the symbolic proof, counted from its start (see the module
+        notes on how it is enforced); 0 skips the proof.
     rtol, atol : float
         A point disagrees when ``|a - b| > atol + rtol * max(|a|, |b|)``.
     hard_limit : bool
@@ -367,7 +368,9 @@ def equivalent(a, b, domain: Domain = ANYWHERE, *, seed: int = 0, points: int = 
         return Evidence(Outcome.NOT_EQUIVALENT, "numeric", counterexample=counter,
                         reason="the two sides differ at a test point",
                         elapsed=time.perf_counter() - t0, **common)
-    proof, residual = _symbolic_layer(ea, eb, domain.assumed(symbols), t0, budget, hard_limit)
+    # the budget is the proof's alone: it starts now, after the numbers
+    proof, residual = _symbolic_layer(ea, eb, domain.assumed(symbols), time.perf_counter(),
+                                      budget, hard_limit)
     if proof:
         return Evidence(Outcome.PROVED, "symbolic", proof=proof, residual=sp.S.Zero,
                         elapsed=time.perf_counter() - t0, **common)
@@ -513,6 +516,8 @@ def _prove_zero(d, t0, budget, hard_limit):
         if time.perf_counter() - t0 >= budget:
             break
         if name == "simplify":
+            # the cheap stages may have grown the difference: simplify the smaller form
+            residual = min((d, residual), key=sp.count_ops)
             if sp.count_ops(residual) > SIMPLIFY_MAX_OPS:
                 break
             if hard_limit:
