@@ -44,11 +44,12 @@ def test_an_expression_equals_itself(e):
 @settings(max_examples=40, deadline=None)
 @given(expressions)
 def test_a_tiny_perturbation_is_caught(e):
-    ev = equivalent(e, e * (1 + sp.Rational(1, 10**6)) + sp.Rational(1, 10**6), BOX, seed=5)
+    # relative size >= 2e-6 wherever e is finite, and never 0
+    ev = equivalent(e, e + sp.Rational(1, 10**6) * (1 + e**2), BOX, seed=5)
     assert ev.verdict is Outcome.NOT_EQUIVALENT and ev.layer == "numeric"
     cx = ev.counterexample
     assert abs(cx["a"] - cx["b"]) > 1e-9 * max(abs(cx["a"]), abs(cx["b"]))
-    assert -2 <= cx.get("x", 0) <= 2 and -2 <= cx.get("y", 0) <= 2
+    assert -2 <= cx["point"].get("x", 0) <= 2 and -2 <= cx["point"].get("y", 0) <= 2
 
 
 @settings(max_examples=30, deadline=None)
@@ -81,7 +82,7 @@ def test_a_false_identity_true_at_the_special_points_is_caught():
         assert all(a.subs(x, v) == 0 for v in (-1, 0, 1))
         ev = equivalent(a, b, BOX, seed=0)
         assert ev.verdict is Outcome.NOT_EQUIVALENT
-        assert ev.counterexample["x"] not in (-1.0, 0.0, 1.0)
+        assert ev.counterexample["point"]["x"] not in (-1.0, 0.0, 1.0)
 
 
 def test_trig_normal_form_is_zero_exactly_for_identities():
@@ -95,7 +96,7 @@ def test_numeric_only_when_the_budget_is_zero():
     assert ev.points_tested == 32 and "budget" in ev.reason
 
 
-def test_hard_limit_runs_simplify_in_a_child_process():
+def test_hard_limit_runs_the_proof_in_a_child_process():
     ev = equivalent(sp.sin(2 * x), 2 * sp.sin(x) * sp.cos(x), BOX, hard_limit=True)
     assert ev.verdict is Outcome.PROVED and ev.proof == "simplify"
 
@@ -104,9 +105,11 @@ def test_the_budget_is_enforced_by_the_hard_limit():
     # an identity that only simplify proves, and takes it a good fraction of a second
     b = (sp.sin(3 * x + y) + sp.cos(2 * x - y)) ** 3
     a = sp.expand_trig(b)
+    equivalent(a, b, BOX, budget=0)  # warm the numeric layer (lambdify)
     quick = equivalent(a, b, BOX, budget=0.05, hard_limit=True)
     assert quick.verdict is Outcome.NUMERIC_ONLY and quick.points_tested == 32
-    assert quick.elapsed < 1.0  # numbers, cheap stages, then a child killed at the deadline
+    assert "hard limit" in quick.reason and quick.residual is None
+    assert quick.elapsed < 0.5  # the numbers, then a child killed at the deadline
     assert equivalent(a, b, BOX, budget=30, hard_limit=True).verdict is Outcome.PROVED
 
 
@@ -174,8 +177,8 @@ def test_the_domain_decides_sqrt_of_a_square():
     ev = equivalent(sp.sqrt(q2**2), q2, half)
     assert ev.verdict is Outcome.PROVED
     ev = equivalent(sp.sqrt(q2**2), q2, whole, seed=1)
-    assert ev.verdict is Outcome.NOT_EQUIVALENT and ev.counterexample["q2"] < 0
-    assert abs(ev.counterexample["q2"]) <= ev.counterexample["L2"]
+    assert ev.verdict is Outcome.NOT_EQUIVALENT and ev.counterexample["point"]["q2"] < 0
+    assert abs(ev.counterexample["point"]["q2"]) <= ev.counterexample["point"]["L2"]
 
 
 def test_dependent_bounds_and_conditions_are_respected():
@@ -194,7 +197,7 @@ def test_cyclic_bounds_are_an_error():
 def test_undeclared_symbols_are_drawn_from_their_assumptions_and_listed():
     z = sp.Symbol("z", positive=True)
     ev = equivalent(sp.sqrt(z**2), -z, BOX)
-    assert ev.verdict is Outcome.NOT_EQUIVALENT and ev.counterexample["z"] > 0
+    assert ev.verdict is Outcome.NOT_EQUIVALENT and ev.counterexample["point"]["z"] > 0
     assert ev.defaulted_symbols == ("z",)
 
 
@@ -216,6 +219,14 @@ def test_the_exam_domain_keeps_the_end_effector_on_the_link():
 
 
 # -- the evidence ----------------------------------------------------------------------
+
+
+def test_a_symbol_named_like_a_side_keeps_its_value():
+    a_, b_ = sp.symbols("a b", positive=True)
+    ev = equivalent(a_ + b_, a_ - b_, seed=4)
+    cx = ev.counterexample
+    assert cx["a"] == pytest.approx(cx["point"]["a"] + cx["point"]["b"])
+    assert cx["b"] == pytest.approx(cx["point"]["a"] - cx["point"]["b"])
 
 
 def test_same_seed_same_evidence_and_plain_json():

@@ -281,7 +281,7 @@ def test_claim_comparison_can_fail():
     comparison = equivalent(m2 * q2**2, m2 * q2, EXAM_DOMAIN)
     claim = claims.compared(st, m2 * q2, comparison)
     assert claim.verdict is Verdict.DOES_NOT_HOLD and claim.finding == "f"
-    assert claim.evidence["comparison"]["counterexample"]["q2"] != 1.0
+    assert claim.evidence["comparison"]["counterexample"]["point"]["q2"] not in (0.0, 1.0)
 
 
 def test_claim_without_a_proof_is_undecided():

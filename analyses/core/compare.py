@@ -23,13 +23,15 @@ The budget
 The budget (seconds, for the proof layer of one call; its clock starts when
 the numeric layer has agreed) is enforced *cooperatively*: before each stage
 of each matrix entry the time spent on the proof is checked, and a stage is
-only started while time remains.  A stage that has
-started is not interrupted (sympy cannot be), so one stage may overrun; to
-bound that, ``simplify`` -- the only open-ended stage -- is attempted only on
-differences of at most :data:`SIMPLIFY_MAX_OPS` operations.  Callers that
-need a hard wall-clock limit pass ``hard_limit=True``: ``simplify`` then runs
-in a forked child process that is killed at the deadline (POSIX only; a fork
-per simplify, about 0.1 s on this project's machines).  The cheap stages always run in-process.
+only started while time remains.  A stage that has started is not
+interrupted (sympy cannot be), so one stage may overrun: the normal form of a
+large expanded trigonometric difference can take a second; ``simplify``, the
+only open-ended stage, is attempted only on differences of at most
+:data:`SIMPLIFY_MAX_OPS` operations.  The exam's comparisons are decided in
+milliseconds, well inside the default budget.  Callers that
+need a hard wall-clock limit pass ``hard_limit=True``: the whole proof layer
+then runs in a forked child process that is killed at the deadline (POSIX
+only; one fork per call, some tens of milliseconds).
 Elapsed time is in :attr:`Evidence.elapsed` but not in :meth:`Evidence.as_dict`,
 so that results stay byte-for-byte reproducible.
 
@@ -236,9 +238,10 @@ class Evidence:
     ``"symbolic"`` or ``"shape"``; ``proof`` the symbolic stage that reached
     0 (or ``""``).  ``max_deviation`` is the largest relative difference
     ``|a - b| / max(|a|, |b|)`` over the tested points; ``counterexample``
-    the first point (symbol name -> value, plus both sides) where they
-    differ.  ``residual`` is ``a - b`` in the last canonical form reached
-    (0 when proved, None when no stage ran).
+    the first point where they differ, as ``{"point": {name: value},
+    "entry": flat index, "a": value, "b": value}`` (the point includes the
+    symbols its bounds depend on).  ``residual`` is ``a - b`` in the last
+    canonical form reached (0 when proved, None when no stage ran).
     """
 
     verdict: Outcome
@@ -332,7 +335,7 @@ def equivalent(a, b, domain: Domain = ANYWHERE, *, seed: int = 0, points: int = 
     rtol, atol : float
         A point disagrees when ``|a - b| > atol + rtol * max(|a|, |b|)``.
     hard_limit : bool
-        Run ``simplify`` in a forked process killed at the deadline.
+        Run the proof in a forked process killed at the deadline.
 
     Returns
     -------
@@ -375,8 +378,9 @@ def equivalent(a, b, domain: Domain = ANYWHERE, *, seed: int = 0, points: int = 
         return Evidence(Outcome.PROVED, "symbolic", proof=proof, residual=sp.S.Zero,
                         elapsed=time.perf_counter() - t0, **common)
     verdict = Outcome.NUMERIC_ONLY if tested else Outcome.UNDECIDED
-    reason = ("no stage of the proof reduced a - b to 0 within the budget" if tested else
-              "no test point could be evaluated and no proof was found")
+    reason = ("no test point could be evaluated and no proof was found" if not tested else
+              "the proof was cut off at the hard limit" if residual is None else
+              "no stage of the proof reduced a - b to 0 within the budget")
     return Evidence(verdict, "numeric" if tested else "none", residual=residual,
                     reason=reason, elapsed=time.perf_counter() - t0, **common)
 
@@ -434,9 +438,8 @@ def _confirm(ea, eb, point, rtol, atol):
         if not (np.isfinite(xa) and np.isfinite(xb)):
             continue
         if abs(xa - xb) > atol + rtol * max(abs(xa), abs(xb)):
-            out: dict[str, Any] = {s.name: v for s, v in point.items()}
-            out.update(entry=i, a=_real_or_text(xa), b=_real_or_text(xb))
-            return out
+            return {"point": {s.name: v for s, v in sorted(point.items(), key=str)},
+                    "entry": i, "a": _real_or_text(xa), "b": _real_or_text(xb)}
     return None
 
 
@@ -498,11 +501,15 @@ STAGES = (("expand", sp.expand), ("normal form", trig_normal_form),
 
 
 def _symbolic_layer(ea, eb, assumed, t0, budget, hard_limit):
-    """(name of the last stage needed, or "" when unproved; residual)."""
+    """(name of the last stage needed, or "" when unproved; residual or None)."""
+    if hard_limit:
+        outcome = _in_child(_symbolic_layer, (ea, eb, assumed, t0, budget, False),
+                            t0 + budget - time.perf_counter())
+        return outcome if outcome is not None else ("", None)
     used, residual = [], sp.S.Zero
     for x, y in zip(ea, eb):
         d = (x - y).xreplace(assumed) if assumed else x - y
-        stage, residual = _prove_zero(d, t0, budget, hard_limit)
+        stage, residual = _prove_zero(d, t0, budget)
         if not stage:
             return "", residual.xreplace({v: k for k, v in assumed.items()})
         used.append(stage)
@@ -510,7 +517,7 @@ def _symbolic_layer(ea, eb, assumed, t0, budget, hard_limit):
     return max(used, key=names.index), sp.S.Zero
 
 
-def _prove_zero(d, t0, budget, hard_limit):
+def _prove_zero(d, t0, budget):
     residual = d
     for name, stage in STAGES:
         if time.perf_counter() - t0 >= budget:
@@ -520,9 +527,6 @@ def _prove_zero(d, t0, budget, hard_limit):
             residual = min((d, residual), key=sp.count_ops)
             if sp.count_ops(residual) > SIMPLIFY_MAX_OPS:
                 break
-            if hard_limit:
-                ok = _in_child(residual, t0 + budget - time.perf_counter())
-                return (name, sp.S.Zero) if ok else ("", residual)
         try:
             reduced = stage(residual)
         except (sp.PolynomialError, NotImplementedError, TypeError):
@@ -534,26 +538,30 @@ def _prove_zero(d, t0, budget, hard_limit):
     return "", residual
 
 
-def _in_child(d, seconds: float) -> bool:
-    """``simplify(d) == 0`` in a forked process, killed after ``seconds``."""
+def _in_child(fn, args, seconds: float):
+    """``fn(*args)`` in a forked process killed after ``seconds``; None if cut off."""
     import multiprocessing as mp
 
     if seconds <= 0:
-        return False
+        return None
     ctx = mp.get_context("fork")
     parent, child = ctx.Pipe(duplex=False)
-    proc = ctx.Process(target=_child_simplify, args=(d, child), daemon=True)
+    proc = ctx.Process(target=_child_run, args=(fn, args, child), daemon=True)
     proc.start()
     child.close()
-    ok = bool(parent.poll(seconds) and parent.recv())
-    if proc.is_alive():
-        proc.kill()
-    proc.join()
-    return ok
+    try:
+        return parent.recv() if parent.poll(seconds) else None
+    except EOFError:  # the child died without an answer
+        return None
+    finally:
+        if proc.is_alive():
+            proc.kill()
+        proc.join()
+        parent.close()
 
 
-def _child_simplify(d, conn) -> None:  # pragma: no cover - runs in the child
-    conn.send(bool(sp.simplify(d) == 0))
+def _child_run(fn, args, conn) -> None:  # pragma: no cover - runs in the child
+    conn.send(fn(*args))
     conn.close()
 
 
