@@ -17,8 +17,8 @@ def all_checks(ev) -> list[Check]:
     """The checks of a run, in report order: symbolic, then numeric."""
     s, n = ev.symbolic, ev.numeric
     return [residual_zero(s, "eq8-symbolic"), residual_zero(s, "derivative-factorisation"),
-            stationary_points(s), residual_zero(s, "h-at-interior-max"), crossover_exact(s), second_root_symbolic(s),
-            q2_min_symbolic(s), limit_symbolic(s), tip_symbolic(s),
+            stationary_points(s), residual_zero(s, "h-at-interior-max"), crossover_exact(s),
+            second_root_symbolic(s), q2_min_symbolic(s), limit_symbolic(s), tip_symbolic(s),
             scipy_ratios(n, ev.numbers), scipy_random(n, ev.params),
             second_root_sampled(n, ev.params), q2_min_numeric(n, ev.params),
             h_brute_force(n, ev.numbers), eq8_pinocchio(n, ev.params),

@@ -172,8 +172,10 @@ def _crossover_identity(g) -> dict:
     dn = sp.Symbol("d_c2", nonnegative=True)  # local: 0 <= d_c2 for the proofs
     lhs = sp.expand(((L2 + d_c2) ** 2 - g.root_offset**2) * m2)
     rhs = sp.expand(m2 * L2 * (L2 + 2 * d_c2) - (I1 + I2))
-    rad = sp.factor(sp.expand(g.root_offset.subs(I1, g.crossover_ratio * I2).subs(d_c2, dn) ** 2))
-    return {"difference": sp.simplify(lhs - rhs), "at_crossover": sp.simplify(-dn + sp.sqrt(rad) - L2),
+    at_ratio = g.root_offset.subs(I1, g.crossover_ratio * I2).subs(d_c2, dn)
+    rad = sp.factor(sp.expand(at_ratio**2))
+    return {"difference": sp.simplify(lhs - rhs),
+            "at_crossover": sp.simplify(-dn + sp.sqrt(rad) - L2),
             "crossover_ratio_rod": g.crossover_ratio_rod}
 
 

@@ -44,8 +44,8 @@ def printed_forms() -> dict[str, sp.Basic]:
     }
 
 
-#: the link frame's axes in the base frame: radial (along link 2) and tangential
 def link_axes() -> tuple[sp.Matrix, sp.Matrix]:
-    """(radial, tangential) unit vectors of the link frame, 2x1 each."""
+    """(radial, tangential) unit vectors of the link frame in the base frame, 2x1 each:
+    along link 2, and perpendicular to it (the exam's decomposition after eq. (8))."""
     s1, c1 = sp.sin(q1), sp.cos(q1)
     return sp.Matrix([c1, s1]), sp.Matrix([-s1, c1])
