@@ -85,6 +85,15 @@ class Quantity:
     def is_symbolic(self) -> bool:
         return _is_sympy(self.value)
 
+    @classmethod
+    def from_table(cls, table, values: dict) -> list["Quantity"]:
+        """The quantities of a run, from rows ``(key, meaning, unit, lhs)`` and values keyed alike.
+
+        >>> [q.key for q in Quantity.from_table([("x", "a number", "m", None)], {"x": 2.0})]
+        ['x']
+        """
+        return [cls(key, values[key], meaning, unit, lhs) for key, meaning, unit, lhs in table]
+
 
 @dataclass
 class Check:
