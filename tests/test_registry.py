@@ -53,3 +53,26 @@ def test_every_registered_analysis_declares_the_protocol():
 def test_unknown_analysis_suggests_a_close_name():
     with pytest.raises(UnknownNameError, match="did you mean 'rp-model'"):
         registry.load("rp-modle")
+
+
+def test_reference_by_name_gives_the_quantities_without_a_report():
+    import sympy as sp
+
+    from robocheck.analyses.core.symbols import I1, I2, m2, q2
+
+    rp = registry.reference("rp-model")
+    # eq. (3) of the official solution
+    assert sp.simplify(rp["M"] - sp.Matrix([[I1 + I2 + m2 * q2**2, 0], [0, m2]])) == sp.zeros(2, 2)
+    # by hand: q2_max = L2 when I1/I2 >= m2 L2 (L2 + 2 d_c2) / I2 - 1 = 24 - 1 for the uniform rod
+    h = registry.reference("h-extrema", options={"m2": "2", "L2": "0.3"})
+    assert h["crossover_ratio_rod"] == 23
+    assert h["crossover_ratio_value"] == pytest.approx(23)
+
+
+def test_reference_refuses_bad_names_and_parameters():
+    from robocheck.analyses.core.errors import ParamError
+
+    with pytest.raises(UnknownNameError, match="rp-model"):
+        registry.reference("rp-mode")
+    with pytest.raises(ParamError, match="m2"):
+        registry.reference("h-extrema", options={"m2": "-1"})
