@@ -11,10 +11,12 @@ checkout cannot leak in: every robocheck module must come from the wheel.
 
 import json
 import os
+import shutil
 import subprocess
 import sys
 import sysconfig
 import venv
+import zipfile
 from pathlib import Path
 
 import pytest
@@ -28,12 +30,35 @@ def _run(args, cwd, timeout=600):
                           timeout=timeout)
 
 
+#: what a build must not see: setuptools reuses an old build/ folder, whose stale
+#: modules would end up in the wheel
+NOT_SOURCE = shutil.ignore_patterns(".git", ".venv", "build", "dist", "out", "*.egg-info",
+                                    "__pycache__", ".hypothesis", ".pytest_cache")
+
+
 @pytest.fixture(scope="module")
-def installed(tmp_path_factory):
-    tmp = tmp_path_factory.mktemp("install")
-    built = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", ROOT, "-w", tmp / "dist"], tmp)
+def wheel(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("wheel")
+    src = tmp / "src"
+    shutil.copytree(ROOT, src, ignore=NOT_SOURCE)
+    built = _run([sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", src, "-w", tmp / "dist"], tmp)
     assert built.returncode == 0, built.stderr[-2000:]
-    wheel = next((tmp / "dist").glob("robocheck-*.whl"))
+    return next((tmp / "dist").glob("robocheck-*.whl"))
+
+
+def test_the_wheel_holds_exactly_the_sources(wheel):
+    with zipfile.ZipFile(wheel) as z:
+        shipped = {n for n in z.namelist() if n.endswith(".py")}
+    folders = {"cli": "robocheck/cli", "analyses": "robocheck/analyses", "reports": "robocheck/reports",
+               "templates": "robocheck/templates", "examples": "robocheck/examples"}
+    sources = {f"{folders[p.relative_to(ROOT).parts[0]]}/{p.relative_to(ROOT / p.relative_to(ROOT).parts[0]).as_posix()}"
+               for folder in folders for p in (ROOT / folder).rglob("*.py") if "__pycache__" not in p.parts}
+    assert shipped == sources
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory, wheel):
+    tmp = tmp_path_factory.mktemp("install")
     env_dir = tmp / "venv"
     venv.EnvBuilder(with_pip=False).create(env_dir)
     py = env_dir / "bin" / "python"
