@@ -216,7 +216,7 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
 @_verbosity
 @click.pass_context
 def examples_cmd(ctx, dest) -> int:
-    """Copy the built-in episodes and robot into DEST, to start one's own from.
+    """Copy the built-in episodes, robot and example submissions into DEST, to start from.
 
     DEST must be new or an empty folder; nothing is overwritten. The copies
     are plain files: edit an episode, then run it with

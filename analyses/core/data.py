@@ -20,8 +20,9 @@ from pathlib import Path
 
 from robocheck.analyses.core.errors import InputError
 
-#: the folders of built-in data, as copied out by ``robocheck examples``
-BUILTIN_FOLDERS = ("episodes", "robots")
+#: the folders of built-in data (episodes, the robot, example exam submissions), as
+#: copied out by ``robocheck examples``
+BUILTIN_FOLDERS = ("episodes", "robots", "submissions")
 
 
 def builtin_root() -> Path:
@@ -52,7 +53,7 @@ def display_path(path: str | Path) -> str:
 
 
 def copy_examples(dest: str | Path) -> list[Path]:
-    """Copy the built-in episodes and robot into ``dest`` (created; must be absent or empty).
+    """Copy the built-in data folders into ``dest`` (created; must be absent or empty).
 
     Returns the files written.  Raises :class:`InputError` if ``dest`` is a
     file or a folder that is not empty, so nothing of the user's is overwritten.
