@@ -167,7 +167,7 @@ _REFUSED = {
     ast.IfExp: "if-expressions", ast.NamedExpr: "assignments", ast.Await: "await",
     ast.Yield: "yield", ast.YieldFrom: "yield", ast.Slice: "slices",
 }
-_OPERATOR_TEXT = {ast.Mod: "%", ast.FloorDiv: "//", ast.LShift: "<<", ast.RShift: ">>",
+_OPERATOR_TEXT = {ast.Pow: "**", ast.BitXor: "^", ast.Mod: "%", ast.FloorDiv: "//", ast.LShift: "<<", ast.RShift: ">>",
                   ast.BitOr: "|", ast.BitAnd: "&", ast.MatMult: "@", ast.Invert: "~",
                   ast.Not: "not", ast.Or: "or", ast.Eq: "==", ast.NotEq: "!=",
                   ast.Is: "is", ast.IsNot: "is not", ast.In: "in", ast.NotIn: "not in"}
