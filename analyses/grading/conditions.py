@@ -1,0 +1,355 @@
+"""Transition conditions: parsed, evaluated on arrays of ||r||, and judged on a grid.
+
+A condition answer (``trans_AB`` ...) is a comparison, a chained comparison
+or an ``and`` of them over ``norm_r r_low r_mild r_severe`` and plain
+numbers (``+ - * /`` allowed in the operands, e.g. ``0.5*(r_low + r_mild)``);
+``or`` and ``not`` are refused on purpose: no condition of the exam needs
+them, and a refusal with a reason teaches more than a grid verdict on a
+tangle.
+
+Judging compares the answer with the reference as *sets of ||r|| values*:
+both are evaluated on a grid that straddles each threshold (the thresholds
+themselves, values a relative 1e-6 below and above, midpoints, zero and
+well above ``r_severe``) for several threshold triples ``r_low < r_mild <
+r_severe``; the first point where they disagree is reported with what each
+side says.  Recognised slips get their own feedback: a condition without its
+upper (or lower) bound, one that differs only at a threshold itself (``<``
+for ``<=``), and for B -> A the variant ``norm_r < r_mild`` that the exam
+allows, accepted with a note that it removes the hysteresis.
+
+>>> judge_condition("trans_AB", "norm_r >= r_mild and norm_r < r_severe").verdict
+<Verdict.CORRECT: 'correct'>
+>>> j = judge_condition("trans_AB", "norm_r >= r_mild")
+>>> j.verdict, j.evidence["recognised"]
+(<Verdict.INCORRECT: 'incorrect'>, 'missing_upper_bound')
+>>> judge_condition("trans_BA", "norm_r < r_mild").evidence["outcome"]
+'accepted_variant'
+"""
+
+from __future__ import annotations
+
+import ast
+import difflib
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Mapping, Union
+
+import numpy as np
+
+from robocheck.analyses.grading.parse import (ParseError, literal_number, read_tree, refuse,
+                                              refuse_node, refuse_operator)
+from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+
+#: the names a condition may use
+CONDITION_NAMES = ("norm_r", "r_low", "r_mild", "r_severe")
+
+
+@dataclass(frozen=True)
+class Var:
+    """One of :data:`CONDITION_NAMES`."""
+
+    name: str
+
+
+@dataclass(frozen=True)
+class Const:
+    """A plain number."""
+
+    value: Fraction
+
+
+@dataclass(frozen=True)
+class Arith:
+    """``left op right`` with ``op`` one of ``+ - * /``."""
+
+    op: str
+    left: "Operand"
+    right: "Operand"
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """``left op right`` with ``op`` one of ``< <= > >=``."""
+
+    left: "Operand"
+    op: str
+    right: "Operand"
+
+
+@dataclass(frozen=True)
+class AllOf:
+    """All of ``parts`` (an ``and``, or a chained comparison)."""
+
+    parts: tuple
+
+
+Operand = Union[Var, Const, Arith]
+Condition = Union[Comparison, AllOf]
+
+_COMPARE = {ast.Lt: "<", ast.LtE: "<=", ast.Gt: ">", ast.GtE: ">="}
+_ARITH = {ast.Add: "+", ast.Sub: "-", ast.Mult: "*", ast.Div: "/"}
+
+
+def parse_condition(text) -> Condition:
+    """A condition answer as a :data:`Condition`; :class:`~robocheck.analyses.grading.parse.ParseError` if refused.
+
+    >>> parse_condition("r_mild <= norm_r < r_severe")  # doctest: +NORMALIZE_WHITESPACE
+    AllOf(parts=(Comparison(left=Var(name='r_mild'), op='<=', right=Var(name='norm_r')),
+                 Comparison(left=Var(name='norm_r'), op='<', right=Var(name='r_severe'))))
+    >>> parse_condition("not norm_r < r_low")
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: operator 'not' not allowed; use < <= > >= and 'and': "not norm_r < r_low"
+    """
+    node, source = read_tree(text)
+    return _condition(node, source)
+
+
+def _condition(node, source: str) -> Condition:
+    if isinstance(node, ast.BoolOp):
+        if not isinstance(node.op, ast.And):
+            raise refuse_operator(node, node.op, source, "; only and")
+        parts = []
+        for value in node.values:
+            part = _condition(value, source)
+            parts.extend(part.parts if isinstance(part, AllOf) else (part,))
+        return AllOf(tuple(parts))
+    if isinstance(node, ast.Compare):
+        parts, left = [], _operand(node.left, source)
+        for op, right_node in zip(node.ops, node.comparators):
+            if type(op) not in _COMPARE:
+                raise refuse_operator(node, op, source, "; use < <= > >=")
+            right = _operand(right_node, source)
+            parts.append(Comparison(left, _COMPARE[type(op)], right))
+            left = right
+        return parts[0] if len(parts) == 1 else AllOf(tuple(parts))
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
+        raise refuse_operator(node, node.op, source, "; use < <= > >= and 'and'")
+    raise refuse(node, source, "a condition compares ||r|| with thresholds, e.g. norm_r < r_low")
+
+
+def _operand(node, source: str) -> Operand:
+    if isinstance(node, ast.Name):
+        if node.id in CONDITION_NAMES:
+            return Var(node.id)
+        close = difflib.get_close_matches(node.id, CONDITION_NAMES, n=1)
+        hint = f"; did you mean {close[0]}?" if close else ""
+        raise refuse(node, source, f"unknown name (a condition uses {', '.join(CONDITION_NAMES)}){hint}")
+    if isinstance(node, ast.Constant):
+        return Const(literal_number(node, source))
+    if isinstance(node, ast.UnaryOp) and isinstance(node.op, (ast.USub, ast.UAdd)):
+        inner = _operand(node.operand, source)
+        return Arith("-", Const(Fraction(0)), inner) if isinstance(node.op, ast.USub) else inner
+    if isinstance(node, ast.BinOp):
+        if type(node.op) not in _ARITH:
+            raise refuse_operator(node, node.op, source)
+        return Arith(_ARITH[type(node.op)], _operand(node.left, source), _operand(node.right, source))
+    if isinstance(node, (ast.Compare, ast.BoolOp)):
+        raise refuse(node, source, "a comparison inside a comparison")
+    raise refuse_node(node, source)
+
+
+def holds(condition: Condition, values: Mapping[str, np.ndarray]) -> np.ndarray:
+    """Where ``condition`` holds, for arrays (or numbers) of the four names.
+
+    >>> holds(parse_condition("r_mild <= norm_r < r_severe"),
+    ...       {"norm_r": np.array([1.0, 2.0, 3.0]), "r_low": 1, "r_mild": 2, "r_severe": 3})
+    array([False,  True, False])
+    """
+    if isinstance(condition, AllOf):
+        out = np.ones(np.shape(values["norm_r"]), dtype=bool)
+        for part in condition.parts:
+            out &= holds(part, values)
+        return out
+    a, b = _value(condition.left, values), _value(condition.right, values)
+    compare = {"<": np.less, "<=": np.less_equal, ">": np.greater, ">=": np.greater_equal}
+    return np.broadcast_to(compare[condition.op](a, b), np.shape(values["norm_r"])).copy()
+
+
+def _value(operand: Operand, values):
+    if isinstance(operand, Var):
+        return np.asarray(values[operand.name], dtype=float)
+    if isinstance(operand, Const):
+        return float(operand.value)
+    a, b = _value(operand.left, values), _value(operand.right, values)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return {"+": np.add, "-": np.subtract, "*": np.multiply, "/": np.divide}[operand.op](a, b)
+
+
+def condition_text(condition: Condition) -> str:
+    """The condition as answer text.
+
+    >>> condition_text(parse_condition("norm_r >= r_mild and norm_r < r_severe"))
+    'norm_r >= r_mild and norm_r < r_severe'
+    """
+    if isinstance(condition, AllOf):
+        return " and ".join(condition_text(p) for p in condition.parts)
+    return f"{_operand_text(condition.left)} {condition.op} {_operand_text(condition.right)}"
+
+
+def _operand_text(operand: Operand) -> str:
+    if isinstance(operand, Var):
+        return operand.name
+    if isinstance(operand, Const):
+        v = operand.value
+        return str(v.numerator) if v.denominator == 1 else f"({v.numerator}/{v.denominator})"
+    return f"({_operand_text(operand.left)} {operand.op} {_operand_text(operand.right)})"
+
+
+# ---------------------------------------------------------------------------
+# judging
+
+#: the reference conditions of the official solution
+REFERENCE = {
+    "trans_AB": "r_mild <= norm_r < r_severe",
+    "trans_AC": "norm_r >= r_severe",
+    "trans_BC": "norm_r >= r_severe",
+    "trans_BA": "norm_r < r_low",
+}
+#: key -> (condition text, feedback) the exam accepts besides the reference
+ACCEPTED_VARIANTS = {
+    "trans_BA": ("norm_r < r_mild",
+                 "accepted, as the exam allows; but returning to A below r_mild instead of r_low "
+                 "removes the hysteresis: with ||r|| hovering around r_mild the robot switches "
+                 "A <-> B again and again (compare the hover-hysteresis episode)"),
+}
+#: threshold triples (r_low, r_mild, r_severe) of the grid: close and far apart
+THRESHOLDS = ((1.0, 2.0, 4.0), (0.1, 0.12, 0.5), (2.0, 5.0, 6.0), (0.5, 3.0, 100.0))
+_STRADDLE = 1e-6
+
+
+def grid(thresholds=THRESHOLDS) -> dict[str, np.ndarray]:
+    """The grid: for each triple, ||r|| at 0, each threshold, just below/above it, midpoints, far above.
+
+    Returns arrays ``norm_r r_low r_mild r_severe`` of one length, ordered
+    by triple then ||r||; ``at_threshold`` marks the points equal to a threshold.
+
+    >>> g = grid(((1.0, 2.0, 4.0),))
+    >>> g["norm_r"][:5].tolist()
+    [0.0, 0.5, 0.999999, 1.0, 1.000001]
+    """
+    columns = {k: [] for k in (*CONDITION_NAMES, "at_threshold")}
+    for triple in thresholds:
+        low, mild, severe = triple
+        if not 0 < low < mild < severe:
+            raise ValueError(f"thresholds must satisfy 0 < r_low < r_mild < r_severe, got {triple}")
+        points = {0.0, low / 2, 2 * severe, 10 * severe, (low + mild) / 2, (mild + severe) / 2}
+        for t in triple:
+            points |= {t, t * (1 - _STRADDLE), t * (1 + _STRADDLE)}
+        for p in sorted(points):
+            for name, value in zip(CONDITION_NAMES, (p, low, mild, severe)):
+                columns[name].append(value)
+            columns["at_threshold"].append(p in triple)
+    return {k: np.array(v) for k, v in columns.items()}
+
+
+@dataclass(frozen=True)
+class Disagreement:
+    """A grid point where answer and reference differ, and what each says there."""
+
+    norm_r: float
+    r_low: float
+    r_mild: float
+    r_severe: float
+    answer: bool
+    reference: bool
+
+    def describe(self) -> str:
+        """One sentence naming the point and both values."""
+        says = {True: "true", False: "false"}
+        return (f"at ||r|| = {self.norm_r:g} (r_low = {self.r_low:g}, r_mild = {self.r_mild:g}, "
+                f"r_severe = {self.r_severe:g}) your condition is {says[self.answer]}, "
+                f"the reference is {says[self.reference]}")
+
+
+@dataclass(frozen=True)
+class ConditionComparison:
+    """The outcome of comparing two conditions on the grid."""
+
+    agree: bool
+    points: int
+    first: Disagreement | None = None
+    #: every disagreement is at a threshold itself (< written for <=, or the reverse)
+    at_thresholds_only: bool = False
+
+
+def compare_conditions(answer: Condition, reference: Condition,
+                       thresholds=THRESHOLDS) -> ConditionComparison:
+    """Compare two conditions as sets of ||r|| values on :func:`grid`.
+
+    >>> c = compare_conditions(parse_condition("norm_r > r_severe"), parse_condition("norm_r >= r_severe"))
+    >>> c.agree, c.at_thresholds_only, c.first.norm_r
+    (False, True, 4.0)
+    """
+    g = grid(thresholds)
+    a, r = holds(answer, g), holds(reference, g)
+    differ = np.flatnonzero(a != r)
+    if differ.size == 0:
+        return ConditionComparison(True, a.size)
+    k = int(differ[0])
+    first = Disagreement(*(float(g[n][k]) for n in CONDITION_NAMES), bool(a[k]), bool(r[k]))
+    return ConditionComparison(False, a.size, first, bool(g["at_threshold"][differ].all()))
+
+
+def _drop(condition: Condition, upper: bool) -> Condition | None:
+    """``condition`` without the parts bounding ``norm_r`` from above (or below), if any."""
+    parts = condition.parts if isinstance(condition, AllOf) else (condition,)
+
+    def bounds(part):
+        below = part.op in ("<", "<=")
+        if part.left == Var("norm_r"):
+            return below == upper
+        return part.right == Var("norm_r") and below != upper
+
+    kept = tuple(p for p in parts if not bounds(p))
+    if len(kept) == len(parts) or not kept:
+        return None
+    return kept[0] if len(kept) == 1 else AllOf(kept)
+
+
+def judge_condition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement:
+    """Judge a condition answer (text or :data:`Condition`) for ``key`` against :data:`REFERENCE`.
+
+    The verdict is ``correct`` (``evidence["outcome"]`` ``"correct"`` or
+    ``"accepted_variant"``), ``incorrect`` (with the first disagreeing point
+    in ``evidence["first_disagreement"]`` and, when recognised,
+    ``evidence["recognised"]``: ``missing_upper_bound``,
+    ``missing_lower_bound`` or ``boundary``), or ``invalid`` (refused text).
+    """
+    try:
+        condition = parse_condition(answer) if isinstance(answer, str) else answer
+    except ParseError as exc:
+        return AnswerJudgement.invalid(key, exc.reason, max_score)
+    reference = parse_condition(REFERENCE[key])
+    result = compare_conditions(condition, reference)
+    evidence = {"reference": REFERENCE[key], "points": result.points}
+    if result.agree:
+        return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid", "correct",
+                               {**evidence, "outcome": "correct"})
+    if key in ACCEPTED_VARIANTS:
+        variant, feedback = ACCEPTED_VARIANTS[key]
+        if compare_conditions(condition, parse_condition(variant)).agree:
+            return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid", feedback,
+                                   {**evidence, "outcome": "accepted_variant", "variant": variant})
+    first = result.first
+    evidence.update(outcome="incorrect", first_disagreement=first.__dict__.copy())
+    recognised, hint = _recognise(condition, reference, result)
+    if recognised:
+        evidence["recognised"] = recognised
+    feedback = f"{first.describe()}; the reference is {REFERENCE[key]}" + (f". {hint}" if hint else "")
+    return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "grid", feedback, evidence)
+
+
+def _recognise(condition: Condition, reference: Condition, result: ConditionComparison):
+    """A recognised slip, as ``(name, feedback)``, or ``("", "")``."""
+    for upper, name, hint in ((True, "missing_upper_bound",
+                               "A condition without its upper bound: it also holds where a stronger "
+                               "reaction is required"),
+                              (False, "missing_lower_bound", "A condition without its lower bound")):
+        loose = _drop(reference, upper)
+        if loose is not None and compare_conditions(condition, loose).agree:
+            return name, hint
+    if result.at_thresholds_only:
+        return "boundary", "It differs only at a threshold itself: check < against <="
+    return "", ""
+
