@@ -197,6 +197,15 @@ _WHITELIST = (sp.Symbol, sp.Rational, sp.Add, sp.Mul, sp.Pow, sp.sin, sp.cos, sp
               sp.StrictGreaterThan, sp.logic.boolalg.BooleanTrue, type(sp.pi))
 
 
+def _sympy_reading(text):
+    """The test's oracle: sympy's own reading of the text its printer wrote.
+
+    Not always ``expr`` itself: ``(q1 + q2)/(-q1)`` prints as ``-(q1 + q2)/q1``, which
+    sympy (and Python's operators) read as ``(-q1 - q2)/q1``; the parser must read it so too.
+    """
+    return sp.parse_expr(text, local_dict={**{s.name: s for s in SYMBOLS}, "pi": sp.pi})
+
+
 def _printable_by_the_whitelist(expr) -> bool:
     """sympy's evaluation may bring functions outside the grammar (Abs, atan, I): skip those."""
     for node in sp.preorder_traversal(expr):
@@ -214,7 +223,7 @@ def _printable_by_the_whitelist(expr) -> bool:
 def test_printed_expressions_parse_back_to_the_same_object(expr):
     text = str(expr)
     assume(_printable_by_the_whitelist(expr) and len(text) <= MAX_TEXT)
-    assert parse_expression(text) == expr, text
+    assert parse_expression(text) == _sympy_reading(text), text
 
 
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
@@ -222,4 +231,4 @@ def test_printed_expressions_parse_back_to_the_same_object(expr):
 def test_printed_matrices_parse_back(rows):
     m = sp.ImmutableMatrix(rows)
     assume(all(_printable_by_the_whitelist(e) for e in m) and len(str(m)) <= MAX_TEXT)
-    assert parse_expression(str(m)) == m
+    assert parse_expression(str(m)) == _sympy_reading(str(m))

@@ -34,8 +34,8 @@ from functools import reduce
 import sympy as sp
 
 from robocheck.analyses.core.symbols import BY_NAME
-from robocheck.analyses.grading.parse import (MAX_DEPTH, MAX_DIGITS, MAX_EXPONENT, MAX_TEXT,
-                                              Built, ParseError, checked, echo, matrix, power)
+from robocheck.analyses.grading.parse import (MAX_DEPTH, MAX_DIGITS, MAX_EXPONENT, Built, ParseError,
+                                              bounded_text, checked, echo, matrix, power)
 
 _Q = r"\s*_\s*\{?\s*([12])\s*\}?"
 #: the exam's LaTeX spellings -> placeholder names the Lark grammar reads as one symbol
@@ -131,14 +131,7 @@ def _closing(text: str, start: int) -> int:
 
 
 def _check_text(text: str) -> str:
-    if not isinstance(text, str):
-        raise ParseError(f"a LaTeX answer must be text, got {type(text).__name__}")
-    source = text.strip()
-    if not source:
-        raise ParseError("empty answer")
-    if len(source) > MAX_TEXT:
-        raise ParseError(f"answer longer than {MAX_TEXT} characters ({len(source)} given)")
-    mapped = _map_spellings(source)
+    mapped = _map_spellings(bounded_text(text, "a LaTeX answer"))
     for ch in mapped:
         if not _ALLOWED_CHARS.fullmatch(ch):
             raise ParseError(f"character {echo(ch)} not allowed in a LaTeX answer")

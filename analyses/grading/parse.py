@@ -110,6 +110,22 @@ def echo(text: str, limit: int = ECHO) -> str:
     return f'"{body}{"..." if len(text) > limit else ""}"'
 
 
+def bounded_text(text: Any, what: str = "an answer") -> str:
+    """``text`` stripped, if it is text of 1 to :data:`MAX_TEXT` characters; else :class:`ParseError`.
+
+    >>> bounded_text("  q1 ")
+    'q1'
+    """
+    if not isinstance(text, str):
+        raise ParseError(f"{what} must be text, got {type(text).__name__}")
+    source = text.strip()
+    if not source:
+        raise ParseError("empty answer")
+    if len(source) > MAX_TEXT:
+        raise ParseError(f"answer longer than {MAX_TEXT} characters ({len(source)} given)")
+    return source
+
+
 def read_tree(text: Any) -> tuple[ast.expr, str]:
     """The bounded :mod:`ast` tree of an answer text, and the stripped text.
 
@@ -123,13 +139,7 @@ def read_tree(text: Any) -> tuple[ast.expr, str]:
     ...
     robocheck.analyses.grading.parse.ParseError: not a formula: too many nested parentheses
     """
-    if not isinstance(text, str):
-        raise ParseError(f"an answer must be text, got {type(text).__name__}")
-    source = text.strip()
-    if not source:
-        raise ParseError("empty answer")
-    if len(source) > MAX_TEXT:
-        raise ParseError(f"answer longer than {MAX_TEXT} characters ({len(source)} given)")
+    source = bounded_text(text)
     try:
         tree = ast.parse(source, mode="eval")
     except SyntaxError as exc:

@@ -118,6 +118,7 @@ def _read(path: Path, where: str) -> Submission:
         raise InputError(f"{where}: cannot read ({exc.strerror or exc})") from None
     if size > MAX_BYTES:
         raise InputError(f"{where}: larger than {MAX_BYTES // 1000} kB ({size} bytes)")
+    _check_flow_depth(path, where)
     data, node = read_yaml(path, "submission", where)
     _check_nodes(node, where)
     if not isinstance(data, dict):
@@ -147,6 +148,24 @@ def _read(path: Path, where: str) -> Submission:
         except ValueError as exc:
             problems[key] = f"{line}: {exc}"
     return Submission(where, student, exam, answers, tuple(unknown), problems)
+
+
+#: deepest nesting of [ and { in the text (quoted or not) before YAML sees it
+MAX_FLOW_DEPTH = 100
+
+
+def _check_flow_depth(path: Path, where: str) -> None:
+    """Refuse ``[[[[...`` before the YAML composer recurses into it (slow, then RecursionError)."""
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise InputError(f"{where}: cannot read ({exc.strerror or exc})") from None
+    depth = line = 0
+    for k, byte in enumerate(raw):
+        depth += (byte in b"[{") - (byte in b"]}")
+        if depth > MAX_FLOW_DEPTH:
+            line = raw.count(b"\n", 0, k) + 1
+            raise InputError(f"{where}:{line}: nested too deeply to be a submission")
 
 
 def _check_nodes(root, where: str) -> None:
