@@ -31,6 +31,13 @@ def test_the_exam_spellings_read_to_the_documented_symbols(text, expected):
     assert parse_latex_answer(text) == expected
 
 
+@pytest.fixture(scope="module", autouse=True)
+def lark_grammar_built():
+    # the Lark grammar is built on the first LaTeX answer of a process (about 0.8 s here, once);
+    # the limits below are on reading an answer, so that one-time cost is paid first
+    parse_latex_answer("q_1")
+
+
 HOSTILE = {
     "tower": r"10^{10^{10}}",
     "big exponent": r"2^{100}",
