@@ -38,5 +38,5 @@ def test_the_keys_of_issue_9_and_their_kinds():
     assert {k for k, v in KEYS.items() if v.kind is Kind.LAW} == {"rdot", "tau_A", "tau_B", "tau_C"}
     assert KEYS["M"].shape == (2, 2) and KEYS["qdd0"].shape == (2, 1)
     assert all(v.exercise == (1 if v.kind.grammar == "ex1" else 2) for v in KEYS.values())
-    with pytest.raises(UnknownNameError, match="did you mean 'trans_AB'"):
-        answer_key("trans_Ab")
+    with pytest.raises(UnknownNameError, match="did you mean 'crossover_ratio'"):
+        answer_key("crossover")
