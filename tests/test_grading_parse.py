@@ -174,6 +174,16 @@ _leaves = st.one_of(st.sampled_from(SYMBOLS), st.integers(-50, 50).map(sp.Intege
                     st.just(sp.pi))
 
 
+def _try(make):
+    """sympy refuses some combinations (Min of a complex number): those become nan, then skipped."""
+    def build(args):
+        try:
+            return make(args)
+        except (ValueError, TypeError):
+            return sp.nan
+    return build
+
+
 def _extend(children):
     return st.one_of(
         st.tuples(children, children).map(lambda t: t[0] + t[1]),
@@ -183,11 +193,11 @@ def _extend(children):
         st.tuples(children, st.integers(-4, 4)).map(lambda t: t[0] ** t[1]),
         st.tuples(children, st.sampled_from([sp.Rational(1, 2), sp.Rational(-3, 2)])).map(lambda t: t[0] ** t[1]),
         children.map(sp.sin), children.map(sp.cos), children.map(sp.tan), children.map(sp.sqrt),
-        st.tuples(children, children).map(lambda t: sp.atan2(t[0], t[1])),
-        st.tuples(children, children).map(lambda t: sp.Min(t[0], t[1])),
-        st.tuples(children, children).map(lambda t: sp.Max(t[0], t[1])),
+        st.tuples(children, children).map(_try(lambda t: sp.atan2(t[0], t[1]))),
+        st.tuples(children, children).map(_try(lambda t: sp.Min(t[0], t[1]))),
+        st.tuples(children, children).map(_try(lambda t: sp.Max(t[0], t[1]))),
         st.tuples(children, children, st.sampled_from(SYMBOLS)).map(
-            lambda t: sp.Piecewise((t[0], t[2] > 1), (t[1], True))),
+            _try(lambda t: sp.Piecewise((t[0], t[2] > 1), (t[1], True)))),
     )
 
 
