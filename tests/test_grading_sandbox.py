@@ -116,7 +116,8 @@ def failing_judge(key, answer, max_score=1.0):
 def _judge_in_a_pool_worker(seconds):
     # a fresh sandbox in a (daemonic) pool worker: multiprocessing could not start a child here
     daemon = multiprocessing.current_process().daemon
-    with Sandbox(timeout=1.0, preload=()) as box:
+    # preload this module: unpickling the first call would import it (and sympy) inside the limit
+    with Sandbox(timeout=1.0, preload=(__name__,)) as box:
         fast = box.call(divmod, 9, 4)
         slow = box.call(sleeper, seconds)
     return daemon, fast.value, slow.status

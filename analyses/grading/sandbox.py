@@ -93,8 +93,10 @@ class Sandbox:
     startup_timeout : float
         Limit on starting the worker (importing ``preload``), seconds.
     preload : tuple of str
-        Modules the worker imports before its first call (so their import
-        time does not count against a call's limit).
+        Modules the worker imports before its first call, so their import
+        time does not count against a call's limit.  Include the module of
+        the judge: unpickling the first call imports it otherwise, inside
+        the limit.
     memory_mb : int or None
         Address-space limit of the worker (``RLIMIT_AS``), MiB.
 
