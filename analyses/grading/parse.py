@@ -434,6 +434,8 @@ class _Ex1:
             raise refuse(node, self.source, f"{fname} takes {count} argument{'s' * (most > 1)}, "
                                             f"{len(node.args)} given")
         if fname == "Rational":
+            if not all(isinstance(a, (ast.Constant, ast.UnaryOp)) for a in node.args):
+                raise refuse(node, self.source, "Rational takes two integers, the second not zero")
             value = plain_number(node, self.source)
             return Built(sp.Rational(value.numerator, value.denominator),
                          len(str(abs(value.numerator))) + len(str(value.denominator)))

@@ -1,0 +1,62 @@
+"""Speed of the grading foundations: ``make bench`` (or ``.venv/bin/python benchmarks/run.py grading``).
+
+- a sandbox worker's start (Python + sympy + the parser imported once);
+- 200 sandboxed calls of a trivial function (the pipe round trip per call);
+- 200 hostile condition answers judged ``invalid`` through the sandbox (``9**9**9``,
+  ``__import__('os')``, deep nesting ...): the issue's target is under 1 s each;
+- a timeout: a 10 s sleep stopped at 0.5 s, and the fresh worker after it.
+"""
+
+from robocheck.analyses.grading.conditions import judge_condition
+from robocheck.analyses.grading.sandbox import Sandbox, judge_in_sandbox
+from robocheck.analyses.grading.verdict import Verdict
+
+HOSTILE = ["9**9**9", "__import__('os').system('true')", "(" * 900 + "q1" + ")" * 900,
+           "2^99999", "().__class__", "q1+" * 1000]
+_BOX = None
+
+
+def _box() -> Sandbox:
+    global _BOX
+    if _BOX is None:
+        _BOX = Sandbox(timeout=5.0, preload=("sympy", "robocheck.analyses.grading.conditions"))
+        _BOX.call(divmod, 1, 1)
+    return _BOX
+
+
+def start():
+    with Sandbox(preload=("sympy", "robocheck.analyses.grading.parse")) as box:
+        box.call(divmod, 1, 1)
+
+
+def round_trips():
+    box = _box()
+    for _ in range(200):
+        box.call(divmod, 7, 2)
+    return {"calls": 200}
+
+
+def hostile():
+    box = _box()
+    for k in range(200):
+        # a library judge (this file is loaded by path, so the worker could not import a judge of its own)
+        j = judge_in_sandbox(judge_condition, "trans_BA", HOSTILE[k % len(HOSTILE)], sandbox=box)
+        if j.verdict is not Verdict.INVALID:
+            raise AssertionError(f"{HOSTILE[k % len(HOSTILE)][:20]!r} was not invalid")
+    return {"answers": 200}
+
+
+def timeout():
+    box = _box()
+    out = box.call(__import__("time").sleep, 10, timeout=0.5)
+    if out.status != "timeout":
+        raise AssertionError(out)
+    box.call(divmod, 1, 1)
+
+
+BENCHMARKS = [
+    ("grading: sandbox worker start (sympy and the parser imported)", None, start),
+    ("grading: 200 sandboxed calls of a trivial function", None, round_trips),
+    ("grading: 200 hostile answers judged invalid in the sandbox", 200 * 1.0, hostile),
+    ("grading: a 10 s sleep stopped at 0.5 s, then a fresh worker", 0.5 + 2.0, timeout),
+]
