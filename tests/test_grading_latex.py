@@ -63,6 +63,13 @@ def test_hostile_latex_is_refused_fast(text):
     assert time.perf_counter() - start < 1.0
 
 
+def test_a_long_latex_answer_is_refused_before_the_slow_parser_runs():
+    start = time.perf_counter()
+    with pytest.raises(ParseError, match="LaTeX answer longer than 300 characters"):
+        parse_latex_answer(r"\frac{q_1}{q_2} + " * 30)
+    assert time.perf_counter() - start < 0.05
+
+
 def test_an_ambiguous_reading_is_refused_with_a_hint():
     # the Lark grammar reads "\sin(\alpha) \cdot q_2" both as sin(alpha*q2) and sin(alpha)*q2
     with pytest.raises(ParseError, match="ambiguous"):

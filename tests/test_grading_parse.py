@@ -59,6 +59,7 @@ HOSTILE = {
     "not text": 42,
     "matrix power": "[[q1, q2], [q2, q1]]**64",
     "ragged matrix": "[[q1, q2], [q1]]",
+    "big matrix product": "[" + ",".join(["[" + ",".join(["q1"] * 20) + "]"] * 20) + "]" + "*[[q2]*20]*20" * 3,
 }
 
 

@@ -1,9 +1,9 @@
 r"""LaTeX answers: sympy's Lark-based LaTeX parser, then the whitelist of the text parser.
 
 A student may answer an Exercise 1 key in LaTeX (``{latex: "..."}`` in the
-submission, or text in ``$...$``).  The text is bounded like any answer
-(:data:`~robocheck.analyses.grading.parse.MAX_TEXT` characters, nesting
-depth, digits), its commands checked against a short list, the exam's
+submission, or text in ``$...$``).  The text is bounded like any answer, more
+tightly (:data:`MAX_LATEX` characters, :data:`MAX_LATEX_DEPTH` levels: the
+Lark parser is slow, see there; digits as for text), its commands checked against a short list, the exam's
 spellings mapped to the documented symbols (``q_1``, ``\dot{q}_1``,
 ``\ddot{q}_2``, ``I_1``, ``m_2``, ``d_{c2}``, ``L_2``, ``g_0``, ``\alpha``,
 ``\tau``, ``F``, ``T_{max}``, ``F_{max}``, ``\pi``), and it is parsed by
@@ -130,8 +130,21 @@ def _closing(text: str, start: int) -> int:
     raise ParseError("unbalanced parentheses in a LaTeX answer")
 
 
+#: longest LaTeX answer accepted, in characters.  Lower than for text answers on purpose:
+#: the Lark (Earley) parser takes about 5 ms per character here (measured: 163 characters
+#: nested 20 deep 0.8-1.4 s, 543 characters 1.8 s), so 300 covers the exam's answers in
+#: LaTeX (qdd0 as a pmatrix is about 150) and keeps a parse near a second
+MAX_LATEX = 300
+#: deepest nesting of { ( [ in a LaTeX answer (the exam's need at most 4)
+MAX_LATEX_DEPTH = 12
+
+
 def _check_text(text: str) -> str:
-    mapped = _map_spellings(bounded_text(text, "a LaTeX answer"))
+    source = bounded_text(text, "a LaTeX answer")
+    if len(source) > MAX_LATEX:
+        raise ParseError(f"LaTeX answer longer than {MAX_LATEX} characters ({len(source)} given); "
+                         "write a long answer as text")
+    mapped = _map_spellings(source)
     for ch in mapped:
         if not _ALLOWED_CHARS.fullmatch(ch):
             raise ParseError(f"character {echo(ch)} not allowed in a LaTeX answer")
@@ -146,8 +159,8 @@ def _check_text(text: str) -> str:
     depth = 0
     for ch in mapped:
         depth += ch in "{([" and 1 or -(ch in "})]")
-        if depth > MAX_DEPTH:
-            raise ParseError(f"formula nested too deeply (more than {MAX_DEPTH} levels)")
+        if depth > MAX_LATEX_DEPTH:
+            raise ParseError(f"formula nested too deeply (more than {MAX_LATEX_DEPTH} levels)")
     return mapped
 
 

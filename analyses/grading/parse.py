@@ -83,6 +83,8 @@ MAX_EXPONENT = 64
 MAX_DIGITS = 30
 #: most digits any number built from the answer may reach
 MAX_NUMBER_DIGITS = 3000
+#: most rows and columns of a matrix (products of large symbolic matrices grow fast)
+MAX_MATRIX = 6
 #: characters of offending text echoed in a message
 ECHO = 40
 
@@ -324,6 +326,9 @@ def matrix(rows: list[list[Built]]) -> Built:
     widths = {len(r) for r in rows}
     if len(widths) != 1 or 0 in widths:
         raise ParseError("a matrix needs rows of equal, nonzero length")
+    if len(rows) > MAX_MATRIX or len(rows[0]) > MAX_MATRIX:
+        raise ParseError(f"a matrix of at most {MAX_MATRIX} x {MAX_MATRIX} entries "
+                         "(Exercise 1 asks for 2-vectors and 2 x 2 matrices)")
     for r in rows:
         for e in r:
             if not isinstance(e.value, sp.Expr):
