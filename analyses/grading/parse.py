@@ -112,8 +112,8 @@ def echo(text: str, limit: int = ECHO) -> str:
     return f'"{body}{"..." if len(text) > limit else ""}"'
 
 
-def bounded_text(text: Any, what: str = "an answer") -> str:
-    """``text`` stripped, if it is text of 1 to :data:`MAX_TEXT` characters; else :class:`ParseError`.
+def bounded_text(text: Any, what: str = "an answer", limit: int = MAX_TEXT) -> str:
+    """``text`` stripped, if it is text of 1 to ``limit`` characters; else :class:`ParseError`.
 
     >>> bounded_text("  q1 ")
     'q1'
@@ -123,12 +123,12 @@ def bounded_text(text: Any, what: str = "an answer") -> str:
     source = text.strip()
     if not source:
         raise ParseError("empty answer")
-    if len(source) > MAX_TEXT:
-        raise ParseError(f"answer longer than {MAX_TEXT} characters ({len(source)} given)")
+    if len(source) > limit:
+        raise ParseError(f"answer longer than {limit} characters ({len(source)} given)")
     return source
 
 
-def read_tree(text: Any) -> tuple[ast.expr, str]:
+def read_tree(text: Any, limit: int = MAX_TEXT) -> tuple[ast.expr, str]:
     """The bounded :mod:`ast` tree of an answer text, and the stripped text.
 
     Refuses (:class:`ParseError`) a non-string, an empty text, one over
@@ -141,7 +141,7 @@ def read_tree(text: Any) -> tuple[ast.expr, str]:
     ...
     robocheck.analyses.grading.parse.ParseError: not a formula: too many nested parentheses
     """
-    source = bounded_text(text)
+    source = bounded_text(text, limit=limit)
     try:
         tree = ast.parse(source, mode="eval")
     except SyntaxError as exc:
@@ -362,7 +362,9 @@ def parse_expression(text: Any) -> sp.Basic:
     # ^ is a power, as students write it; as Python's xor it would bind looser than + and *
     # (m2*q2^2 read as (m2*q2)^2), so it becomes ** before parsing; no text literal survives
     # the parser anyway, so the rewrite cannot change a string
-    node, source = read_tree(text.replace("^", "**") if isinstance(text, str) else text)
+    # (the length limit applies to the text as written)
+    written = bounded_text(text)
+    node, source = read_tree(written.replace("^", "**"), limit=2 * MAX_TEXT)
     return finish(_Ex1(source).build(node), source)
 
 
