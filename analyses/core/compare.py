@@ -503,7 +503,9 @@ STAGES = (("expand", sp.expand), ("normal form", trig_normal_form),
 def _symbolic_layer(ea, eb, assumed, t0, budget, hard_limit):
     """(name of the last stage needed, or "" when unproved; residual or None)."""
     if hard_limit:
-        outcome = _in_child(_symbolic_layer, (ea, eb, assumed, t0, budget, False),
+        # the child runs every stage with no soft budget of its own: only the kill at the
+        # deadline stops it (a soft check racing the kill made the outcome depend on timing)
+        outcome = _in_child(_symbolic_layer, (ea, eb, assumed, t0, math.inf, False),
                             t0 + budget - time.perf_counter())
         return outcome if outcome is not None else ("", None)
     used, residual = [], sp.S.Zero
