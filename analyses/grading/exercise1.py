@@ -1,0 +1,332 @@
+"""Judging Exercise 1 answers against the derived references, entry by entry.
+
+Each answer is parsed safely (:func:`~robocheck.analyses.grading.parse.parse_answer`),
+what the question fixes is substituted (``alpha = 0`` for ``pdd0_norm2``;
+the uniform thin rod ``d_c2 = L2/2``, ``I2 = m2 L2^2/12`` for ``q2_max`` and
+``crossover_ratio``), and each entry is compared with the reference through
+:func:`~robocheck.analyses.core.compare.equivalent` over
+:data:`~robocheck.analyses.rp.domain.EXAM_DOMAIN`.  The references come from
+the analyses (``rp-model``, ``h-extrema``) through
+:func:`~robocheck.analyses.core.registry.reference`, never from a table here.
+
+What is accepted, and why
+-------------------------
+- ``c``: the vector; ``C`` (a matrix) is judged through ``C dq = c``.
+- ``q2_max``: the exam's question (point iii) asks for the maximiser of
+  h(q2) for the rod and the printed solution gives the interior root
+  ``-L2/2 + sqrt(L2^2/3 + I1/m2)``.  That root is accepted, and so is the
+  maximiser clipped to the stroke (``Min(L2, ...)`` or the ``Piecewise``
+  with the crossover at ``I1 = 23 I2``), and either in the general
+  ``d_c2, I2`` form.  The interior root earns full marks with a note that
+  it leaves the stroke for ``I1 > 23 I2`` (recognised id
+  ``boundary_case_ignored``, which a rubric may penalise; the default
+  does not, since the exam writes that root).  The bare Taylor estimate
+  ``L2/12`` is refused (``taylor_estimate``).
+- ``crossover_ratio``: ``23`` or the general expression
+  ``L2 m2 (L2 + 2 d_c2)/I2 - 1``.
+
+Recognised common errors (ids in ``evidence["recognised"]``, used by the
+rubric): ``coriolis_factor_2``, ``gravity_sign``, ``offdiagonal_M``,
+``I2_forgotten``, ``scalar_for_vector``, ``taylor_estimate``,
+``boundary_case_ignored``.
+
+Seeds come from the exam, the key and the answer's text, so a regrade
+draws the same points and gives the same verdicts.
+
+>>> judge_exercise1("q2_min", "-d_c2").verdict.value
+'correct'
+>>> j = judge_exercise1("c", "[m2*q2*dq1*dq2, -m2*q2*dq1**2]")
+>>> j.verdict.value, j.score, j.evidence["recognised"]
+('incorrect', 0.5, ['coriolis_factor_2'])
+"""
+
+from __future__ import annotations
+
+import functools
+import zlib
+from typing import Any
+
+import sympy as sp
+
+from robocheck.analyses.core.compare import equivalent
+from robocheck.analyses.core.symbols import I1, I2, L2, alpha, d_c2, dq1, dq2, m2
+from robocheck.analyses.grading.keys import answer_key
+from robocheck.analyses.grading.parse import ParseError, parse_answer
+from robocheck.analyses.grading.submission import EXAM, Latex
+from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+from robocheck.analyses.rp.domain import EXAM_DOMAIN
+
+#: seconds of symbolic proof per entry (the sandbox's hard limit sits above)
+BUDGET = 2.0
+#: random test points per entry
+POINTS = 24
+#: the uniform thin rod of point iii
+ROD = {d_c2: L2 / 2, I2: m2 * L2**2 / 12}
+
+#: recognised error id -> what the student is told
+RECOGNISED = {
+    "coriolis_factor_2": "the Coriolis term 2 m2 q2 dq1 dq2 has lost its factor 2 "
+                         "(it collects the two equal Christoffel terms of joint 1)",
+    "gravity_sign": "gravity has the wrong sign: g = dU/dq with U = m2 g0 sin(alpha) q2 sin(q1)",
+    "offdiagonal_M": "M of this RP robot is diagonal: the prismatic axis passes through the "
+                     "revolute axis, so there is no inertial coupling",
+    "I2_forgotten": "the inertia I2 of link 2 about the joint axis is missing",
+    "scalar_for_vector": "a single expression where a vector is asked",
+    "taylor_estimate": "L2/12 is the first-order (Taylor) estimate of the maximiser, not the "
+                       "maximiser; solve dh/dq2 = 0 exactly",
+    "boundary_case_ignored": "accepted as the exam writes it; note that for I1 > 23 I2 the "
+                             "interior root leaves the stroke and the maximiser is q2 = L2",
+}
+
+
+def answer_seed(key: str, answer: Any) -> int:
+    """A seed from the exam, the key and the answer's text (a regrade draws the same points).
+
+    >>> answer_seed("M", "m2") == answer_seed("M", "m2") != answer_seed("M", "m2 ")
+    True
+    """
+    text = answer.latex if isinstance(answer, Latex) else str(answer)
+    return zlib.crc32(f"{EXAM}|{key}|{text}".encode())
+
+
+@functools.lru_cache(maxsize=1)
+def references() -> dict[str, Any]:
+    """The Exercise 1 reference of every key, as compared (question's values substituted)."""
+    from robocheck.analyses.core.registry import reference
+
+    rp, h = reference("rp-model"), reference("h-extrema")
+    return {
+        "M": rp["M"], "c": rp["c"], "C": rp["c"], "g": rp["g"], "qdd0": rp["qdd0"],
+        "pdd0_norm2": rp["pdd0_norm2"].subs(alpha, 0), "q2_min": rp["q2_min"],
+        # the interior root for the rod, and the clipped maximiser
+        "q2_max": h["q2_max_rod"].args[0][0], "q2_max_clipped": h["q2_max_rod"],
+        "crossover_ratio": sp.Integer(h["crossover_ratio_rod"]),
+        "crossover_ratio_general": h["crossover_ratio"],
+    }
+
+
+def _as_matrix(x):
+    if isinstance(x, sp.MatrixBase):
+        return sp.Matrix(x)
+    return None
+
+
+def _substituted(key: str, x):
+    if key == "pdd0_norm2":
+        return x.subs(alpha, 0)
+    if key in ("q2_max", "crossover_ratio"):
+        return x.subs(ROD)
+    return x
+
+
+def _describe_point(counter: dict) -> str:
+    if not counter["point"]:
+        return f"your answer is {counter['a']}, the reference {counter['b']}"
+    point = ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
+                      for k, v in counter["point"].items())
+
+    def value(v):
+        return f"{v:.6g}" if isinstance(v, float) else str(v)
+    return f"at {point} your answer gives {value(counter['a'])}, the reference {value(counter['b'])}"
+
+
+@functools.lru_cache(maxsize=256)
+def _compare(a, b, seed: int):
+    # cached: q2_max and crossover_ratio try the same comparison more than once
+    return equivalent(a, b, EXAM_DOMAIN, seed=seed, points=POINTS, budget=BUDGET)
+
+
+def _agrees(ev) -> bool:
+    """Proved, or agreeing at every test point (the proof may run out of budget on Min/Piecewise)."""
+    return ev.equivalent is True or (ev.equivalent is None and bool(ev.points_tested))
+
+
+def _same(a, b, seed: int) -> bool:
+    return _agrees(_compare(a, b, seed))
+
+
+def judge_exercise1(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudgement:
+    """Judge one Exercise 1 answer (raw text or :class:`Latex`) for ``key``.
+
+    Returns an :class:`AnswerJudgement` whose ``method`` is the deciding
+    layer of the comparator (``structural``, ``numeric``, ``symbolic``,
+    ``shape``); vectors and matrices are judged entry by entry and score
+    ``max_score`` times the fraction of right entries.  ``evidence`` holds
+    ``entries`` (one record per entry), ``recognised`` (error ids) and
+    ``seed``.  Raises nothing for bad text: a refused answer is ``invalid``.
+    """
+    spec = answer_key(key)
+    try:
+        value = parse_answer(key, answer)
+    except ParseError as exc:
+        return AnswerJudgement.invalid(key, exc.reason, max_score)
+    seed = answer_seed(key, answer)
+    refs = references()
+    if key == "C":
+        return _judge_C(value, refs["c"], max_score, seed)
+    if key == "q2_max":
+        return _judge_q2_max(_substituted(key, value), refs, max_score, seed)
+    if key == "crossover_ratio":
+        return _judge_crossover(value, refs, max_score, seed)
+    if spec.shape is None:
+        return _judge_scalar(key, _substituted(key, value), refs[key], max_score, seed)
+    return _judge_entries(key, _substituted(key, value), refs[key], spec.shape, max_score, seed)
+
+
+def _judge_scalar(key, value, ref, max_score, seed, *, recognised=(), note=""):
+    if isinstance(value, sp.MatrixBase):
+        return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape",
+                               f"a scalar is asked, the answer is a {value.shape[0]}x{value.shape[1]} "
+                               "matrix", {"seed": seed, "recognised": []})
+    ev = _compare(value, ref, seed)
+    evidence = {"seed": seed, "comparison": ev.as_dict(), "recognised": list(recognised)}
+    evidence["comparison"]["residual"] = str(ev.residual)
+    if _agrees(ev):
+        feedback = "correct" if ev.proved else "agrees at every test point (not proved symbolically)"
+        return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, ev.layer,
+                               feedback + (f"; {note}" if note else ""), evidence)
+    if ev.equivalent is None:
+        return AnswerJudgement.undecided(key, ev.reason, max_score, method=ev.layer)
+    found = _recognise_scalar(key, value, seed)
+    evidence["recognised"] = found
+    detail = _describe_point(ev.counterexample) if ev.counterexample else ev.reason
+    feedback = "; ".join([RECOGNISED[r] for r in found] + [detail])
+    return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, ev.layer, feedback, evidence)
+
+
+def _recognise_scalar(key, value, seed) -> list[str]:
+    refs = references()
+    if key == "pdd0_norm2" and _same(value, refs[key].subs(I2, 0), seed):
+        return ["I2_forgotten"]
+    return []
+
+
+def _entry_ref_variants(key: str, ref: sp.Matrix, i: int, j: int) -> dict[str, sp.Expr]:
+    """error id -> what entry (i, j) would be with that error."""
+    e = ref[i, j]
+    out = {}
+    if key == "c" and i == 0:
+        out["coriolis_factor_2"] = e / 2
+    if key == "g":
+        out["gravity_sign"] = -e
+    if e.has(I2):
+        out["I2_forgotten"] = e.subs(I2, 0)
+    return out
+
+
+def _judge_entries(key, value, ref, shape, max_score, seed):
+    ref = sp.Matrix(ref)
+    matrix = _as_matrix(value)
+    if matrix is None:
+        return _scalar_for_vector(key, value, ref, max_score, seed)
+    if matrix.shape == (shape[1], shape[0]) and shape[1] == 1:
+        matrix = matrix.T
+    if matrix.shape != ref.shape:
+        return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape",
+                               f"shape {matrix.shape[0]}x{matrix.shape[1]}, the question asks for "
+                               f"{ref.shape[0]}x{ref.shape[1]}", {"seed": seed, "recognised": []})
+    entries, found, wrong, layers = [], [], [], []
+    for i in range(ref.rows):
+        for j in range(ref.cols):
+            ev = _compare(matrix[i, j], ref[i, j], seed + 7919 * (i * ref.cols + j))
+            layers.append(ev.layer)
+            name = f"{key}[{i + 1}]" if ref.cols == 1 else f"{key}[{i + 1},{j + 1}]"
+            ok = _agrees(ev)
+            record = {"entry": name, "correct": ok, "layer": ev.layer}
+            if not ok:
+                hits = [r for r, v in _entry_ref_variants(key, ref, i, j).items()
+                        if _same(matrix[i, j], v, seed)]
+                if key == "M" and ref[i, j] == 0:
+                    hits.append("offdiagonal_M")
+                record["recognised"] = hits
+                found += [h for h in hits if h not in found]
+                why = _describe_point(ev.counterexample) if ev.counterexample else ev.reason
+                wrong.append(f"{name} is wrong ({why})")
+            entries.append(record)
+    right = sum(e["correct"] for e in entries)
+    evidence = {"seed": seed, "entries": entries, "recognised": found}
+    method = _deciding_layer(layers, [e["correct"] for e in entries])
+    if right == len(entries):
+        return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, method, "correct", evidence)
+    score = max_score * right / len(entries)
+    feedback = "; ".join([RECOGNISED[r] for r in found] + wrong)
+    if right:
+        feedback += f" ({right} of {len(entries)} entries right)"
+    return AnswerJudgement(key, Verdict.INCORRECT, score, max_score, method, feedback, evidence)
+
+
+def _deciding_layer(layers, oks) -> str:
+    """The layer that decided: that of the first wrong entry, else the strongest used."""
+    for layer, ok in zip(layers, oks):
+        if not ok:
+            return layer
+    for layer in ("symbolic", "numeric", "structural"):
+        if layer in layers:
+            return layer
+    return layers[0] if layers else "none"
+
+
+def _scalar_for_vector(key, value, ref, max_score, seed):
+    which = [k for k in range(len(ref)) if _same(value, ref[k], seed)]
+    also = f"; it equals entry {which[0] + 1} of the vector" if which else ""
+    return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape",
+                           f"{RECOGNISED['scalar_for_vector']}: {key} has {len(ref)} entries{also}",
+                           {"seed": seed, "recognised": ["scalar_for_vector"],
+                            "equals_entry": which[0] + 1 if which else None})
+
+
+def _judge_C(value, c_ref, max_score, seed):
+    matrix = _as_matrix(value)
+    if matrix is None or matrix.shape != (2, 2):
+        shape = "a scalar" if matrix is None else f"shape {matrix.shape[0]}x{matrix.shape[1]}"
+        return AnswerJudgement("C", Verdict.INCORRECT, 0.0, max_score, "shape",
+                               f"C is a 2x2 matrix with C dq = c; the answer is {shape}",
+                               {"seed": seed, "recognised": []})
+    j = _judge_entries("c", matrix * sp.Matrix([dq1, dq2]), c_ref, (2, 1), max_score, seed)
+    feedback = j.feedback if j.verdict is Verdict.CORRECT else f"C dq != c: {j.feedback}"
+    return AnswerJudgement("C", j.verdict, j.score, max_score, j.method,
+                           feedback.replace("c[", "(C dq)["), {**j.evidence, "through": "C dq = c"})
+
+
+def _judge_q2_max(value, refs, max_score, seed):
+    if isinstance(value, sp.MatrixBase):
+        return _judge_scalar("q2_max", value, refs["q2_max"], max_score, seed)
+    if _same(value, refs["q2_max"], seed):
+        return _judge_scalar("q2_max", value, refs["q2_max"], max_score, seed,
+                             recognised=["boundary_case_ignored"],
+                             note=RECOGNISED["boundary_case_ignored"])
+    if _same(value, refs["q2_max_clipped"], seed):
+        return _judge_scalar("q2_max", value, refs["q2_max_clipped"], max_score, seed)
+    j = _judge_scalar("q2_max", value, refs["q2_max"], max_score, seed)
+    if j.verdict is Verdict.INCORRECT and _same(value, L2 / 12, seed):
+        feedback = f"{RECOGNISED['taylor_estimate']}; {j.feedback}"
+        return AnswerJudgement("q2_max", j.verdict, 0.0, max_score, j.method, feedback,
+                               {**j.evidence, "recognised": ["taylor_estimate"]})
+    return j
+
+
+def _judge_crossover(value, refs, max_score, seed):
+    if not isinstance(value, sp.MatrixBase) and _same(value, refs["crossover_ratio_general"], seed):
+        return _judge_scalar("crossover_ratio", value, refs["crossover_ratio_general"], max_score,
+                             seed)
+    return _judge_scalar("crossover_ratio", _substituted("crossover_ratio", value),
+                         refs["crossover_ratio"], max_score, seed)
+
+
+def reference_texts() -> dict[str, str]:
+    """The Exercise 1 references as answer text the parser reads back (``c``, not ``C``)."""
+    refs = references()
+    out = {}
+    for key in ("M", "c", "g", "qdd0", "pdd0_norm2", "q2_min", "q2_max", "crossover_ratio"):
+        ref = refs[key]
+        if isinstance(ref, sp.MatrixBase):
+            out[key] = _list_text(ref.tolist(), ref.cols == 1)
+        else:
+            out[key] = sp.sstr(ref)
+    return out
+
+
+def _list_text(rows, vector: bool) -> str:
+    if vector:
+        return "[" + ", ".join(sp.sstr(r[0]) for r in rows) + "]"
+    return "[" + ", ".join("[" + ", ".join(sp.sstr(e) for e in r) + "]" for r in rows) + "]"
