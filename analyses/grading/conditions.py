@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import ast
 import difflib
+import functools
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Mapping, Union
@@ -353,3 +354,50 @@ def _recognise(condition: Condition, reference: Condition, result: ConditionComp
         return "boundary", "It differs only at a threshold itself: check < against <="
     return "", ""
 
+
+
+# ---------------------------------------------------------------------------
+# the hover episode behind the note on B -> A at r_mild
+
+#: the built-in episode whose B -> A rule is ``norm_r < r_mild``
+HOVER_EPISODE = "hover-no-hysteresis"
+
+
+@functools.lru_cache(maxsize=1)
+def hover_switches() -> tuple[int, float]:
+    """``(switches, duration [s])`` of the built-in hover episode without hysteresis (B -> A at r_mild).
+
+    A run of :data:`HOVER_EPISODE` exactly as the collision-episodes analysis
+    plans it (same robot, rate and seed), unaudited; about a second, once per
+    process.
+    """
+    from dataclasses import replace
+
+    from robocheck.analyses.arm6r.episodes import builtin_paths
+    from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
+    from robocheck.analyses.collision_episodes.worker import run_job
+    from robocheck.analyses.core.registry import load, resolve_params
+
+    path = next(p for p in builtin_paths() if p.stem == HOVER_EPISODE)
+    params = resolve_params(load("collision-episodes"), options={"episodes": [str(path)]})
+    _, episodes = load_inputs(params)
+    job = plan_jobs(params, episodes, quantities_only=True).jobs[0]
+    out = run_job(replace(job, audit=False))
+    return len(out.trace.transitions), float(episodes[0].duration)
+
+
+def judge_transition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement:
+    """:func:`judge_condition`, with the hover episode's switch count in the note on the accepted variant.
+
+    >>> j = judge_transition("trans_BA", "norm_r < r_mild")
+    >>> j.verdict.value, j.evidence["hover_switches"] == hover_switches()[0] > 3
+    ('correct', True)
+    """
+    j = judge_condition(key, answer, max_score)
+    if j.evidence.get("outcome") != "accepted_variant":
+        return j
+    n, duration = hover_switches()
+    feedback = (f"{j.feedback}; in the built-in {HOVER_EPISODE} episode it switches {n} times "
+                f"in {duration:g} s")
+    return AnswerJudgement(j.key, j.verdict, j.score, j.max_score, j.method, feedback,
+                           {**j.evidence, "hover_switches": n, "recognised": ["no_hysteresis"]})
