@@ -22,7 +22,7 @@ from robocheck.analyses.core.errors import InputError
 
 #: the folders of built-in data (episodes, the robot, example exam submissions), as
 #: copied out by ``robocheck examples``
-BUILTIN_FOLDERS = ("episodes", "robots", "submissions")
+BUILTIN_FOLDERS = ("episodes", "robots", "submissions", "rubrics")
 
 
 def builtin_root() -> Path:

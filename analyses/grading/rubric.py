@@ -1,0 +1,195 @@
+"""Rubrics: points per answer key and partial-credit rules, read from YAML and validated.
+
+A rubric file (the default is ``examples/rubrics/default.yaml``)::
+
+    name: default
+    keys:
+      c:
+        points: 2
+        partial: entry          # or none (all or nothing); entry is the default
+        rules:
+          - {when: coriolis_factor_2, score: 0.5, feedback: "Half credit: ..."}
+
+Every key of the exam except ``C`` must be listed (``c`` covers an answer
+given as ``C``).  ``rules`` are tried in order; the first whose ``when``
+names an error the judge recognised (``evidence["recognised"]``) gives
+``score`` (a fraction of ``points``) instead of the judged score and adds
+its ``feedback``: a potential response tree of depth one, as in STACK, and
+no more, so a rubric stays easy to read.  A rule never applies to a
+correct answer, and never lowers a score.
+
+>>> r = default_rubric()
+>>> r.name, r.max_score
+('default', 25.0)
+>>> r.points("c"), r.keys["c"].rules[0].when
+(2.0, 'coriolis_factor_2')
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.grading.keys import KEYS
+from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+
+#: the keys a rubric gives points to (``C`` is scored as ``c``)
+SCORED_KEYS = tuple(k for k in KEYS if k != "C")
+#: every error id a judge may recognise, so a rule's ``when`` can be checked
+RECOGNISED_IDS = ("coriolis_factor_2", "gravity_sign", "offdiagonal_M", "I2_forgotten",
+                  "scalar_for_vector", "taylor_estimate", "boundary_case_ignored",
+                  "sign_error_10", "missing_jdot_dq", "projector_full_J",
+                  "projector_not_dynamically_consistent", "gravity_missing_13",
+                  "missing_upper_bound", "missing_lower_bound", "boundary", "no_hysteresis")
+PARTIAL = ("entry", "none")
+MAX_RULES = 10
+
+
+@dataclass(frozen=True)
+class Rule:
+    """If the judge recognised ``when``, give ``score`` x points and add ``feedback``."""
+
+    when: str
+    score: float
+    feedback: str = ""
+
+
+@dataclass(frozen=True)
+class KeyRubric:
+    """The points of one key, how partial credit is given, and its rules."""
+
+    points: float
+    partial: str = "entry"
+    rules: tuple[Rule, ...] = ()
+
+
+@dataclass(frozen=True)
+class Rubric:
+    """A validated rubric: ``name``, ``keys`` (key -> :class:`KeyRubric`), ``source`` (file)."""
+
+    name: str
+    keys: dict
+    source: str = ""
+
+    @property
+    def max_score(self) -> float:
+        """The points of a perfect submission."""
+        return float(sum(k.points for k in self.keys.values()))
+
+    def points(self, key: str) -> float:
+        """The points of ``key`` (``C`` has those of ``c``)."""
+        return self.keys["c" if key == "C" else key].points
+
+    def apply(self, judgement: AnswerJudgement) -> AnswerJudgement:
+        """``judgement`` scored by this rubric (partial credit, then the first matching rule).
+
+        >>> from robocheck.analyses.grading.verdict import Verdict
+        >>> j = AnswerJudgement("c", Verdict.INCORRECT, 1.0, 2.0, "numeric", "c[1] is wrong",
+        ...                     {"recognised": ["coriolis_factor_2"]})
+        >>> default_rubric().apply(j).score
+        1.0
+        """
+        spec = self.keys["c" if judgement.key == "C" else judgement.key]
+        j = judgement
+        if j.max_score != spec.points:
+            scale = spec.points / j.max_score if j.max_score else 0.0
+            j = replace(j, score=j.score * scale, max_score=spec.points)
+        if j.verdict is Verdict.CORRECT:
+            return replace(j, score=spec.points)
+        if spec.partial == "none":
+            j = replace(j, score=0.0)
+        recognised = j.evidence.get("recognised") or []
+        for rule in spec.rules:
+            if rule.when in recognised:
+                score = max(j.score, rule.score * spec.points)
+                feedback = f"{j.feedback}. {rule.feedback}" if rule.feedback else j.feedback
+                return replace(j, score=score, feedback=feedback,
+                               evidence={**j.evidence, "rule": rule.when})
+        return j
+
+
+def default_rubric() -> Rubric:
+    """The built-in rubric, ``examples/rubrics/default.yaml``."""
+    from robocheck.analyses.core.data import builtin_path
+
+    return load_rubric(builtin_path("rubrics", "default.yaml"))
+
+
+def load_rubric(path: str | Path) -> Rubric:
+    """Read and validate a rubric file; :class:`InputError` (one line naming file and field) if bad."""
+    from robocheck.analyses.core.data import display_path
+    from robocheck.analyses.core.params import read_yaml
+
+    where = display_path(path)
+    data, _ = read_yaml(path, "rubric file", where)
+    return parse_rubric(data, where)
+
+
+def parse_rubric(data, where: str = "rubric") -> Rubric:
+    """A :class:`Rubric` from parsed YAML data; :class:`InputError` naming ``where`` and the field.
+
+    >>> parse_rubric({"name": "x", "keys": {"M": {"points": -1}}}, "r.yaml")
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.core.errors.InputError: r.yaml: keys.M.points: must be a number >= 0, got -1
+    """
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: a rubric is a mapping with 'name' and 'keys'")
+    unknown = sorted(set(map(str, data)) - {"name", "keys"})
+    if unknown:
+        raise InputError(f"{where}: unknown field {unknown[0]!r} (valid: name, keys)")
+    name = data.get("name", "")
+    if not isinstance(name, str) or not name.strip() or len(name) > 100:
+        raise InputError(f"{where}: name: must be a nonempty text of at most 100 characters")
+    keys = data.get("keys")
+    if not isinstance(keys, dict):
+        raise InputError(f"{where}: keys: must be a mapping of answer keys to their points")
+    for key in keys:
+        if key not in SCORED_KEYS:
+            hint = " (C is scored as c)" if key == "C" else ""
+            raise InputError(f"{where}: keys.{str(key)[:40]}: not an answer key{hint} "
+                             f"(valid: {', '.join(SCORED_KEYS)})")
+    missing = [k for k in SCORED_KEYS if k not in keys]
+    if missing:
+        raise InputError(f"{where}: keys: missing {', '.join(missing)}")
+    parsed = {k: _key(keys[k], f"{where}: keys.{k}") for k in SCORED_KEYS}
+    return Rubric(name.strip(), parsed, where)
+
+
+def _key(spec, where: str) -> KeyRubric:
+    if not isinstance(spec, dict):
+        raise InputError(f"{where}: must be a mapping with points (and partial, rules)")
+    unknown = sorted(set(map(str, spec)) - {"points", "partial", "rules"})
+    if unknown:
+        raise InputError(f"{where}: unknown field {unknown[0]!r} (valid: points, partial, rules)")
+    points = spec.get("points")
+    if isinstance(points, bool) or not isinstance(points, (int, float)) or not 0 <= points <= 1000:
+        raise InputError(f"{where}.points: must be a number >= 0, got {str(points)[:20]}")
+    partial = spec.get("partial", "entry")
+    if partial not in PARTIAL:
+        raise InputError(f"{where}.partial: must be one of {', '.join(PARTIAL)}, got {str(partial)[:20]}")
+    rules = spec.get("rules", [])
+    if not isinstance(rules, list) or len(rules) > MAX_RULES:
+        raise InputError(f"{where}.rules: must be a list of at most {MAX_RULES} rules")
+    return KeyRubric(float(points), partial, tuple(_rule(r, f"{where}.rules[{i + 1}]")
+                                                   for i, r in enumerate(rules)))
+
+
+def _rule(spec, where: str) -> Rule:
+    if not isinstance(spec, dict):
+        raise InputError(f"{where}: must be a mapping with when, score (and feedback)")
+    unknown = sorted(set(map(str, spec)) - {"when", "score", "feedback"})
+    if unknown:
+        raise InputError(f"{where}: unknown field {unknown[0]!r} (valid: when, score, feedback)")
+    when = spec.get("when")
+    if when not in RECOGNISED_IDS:
+        raise InputError(f"{where}.when: not a recognised error: {str(when)[:40]} "
+                         f"(valid: {', '.join(RECOGNISED_IDS)})")
+    score = spec.get("score")
+    if isinstance(score, bool) or not isinstance(score, (int, float)) or not 0 <= score <= 1:
+        raise InputError(f"{where}.score: must be a fraction of the points in [0, 1], got {str(score)[:20]}")
+    feedback = spec.get("feedback", "")
+    if not isinstance(feedback, str) or len(feedback) > 500:
+        raise InputError(f"{where}.feedback: must be a text of at most 500 characters")
+    return Rule(when, float(score), feedback)
