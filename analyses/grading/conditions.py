@@ -31,7 +31,7 @@ from __future__ import annotations
 import ast
 import difflib
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from fractions import Fraction
 from typing import Mapping, Union
 
@@ -371,8 +371,6 @@ def hover_switches() -> tuple[int, float]:
     plans it (same robot, rate and seed), unaudited; about a second, once per
     process.
     """
-    from dataclasses import replace
-
     from robocheck.analyses.arm6r.episodes import builtin_paths
     from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
     from robocheck.analyses.collision_episodes.worker import run_job
@@ -389,13 +387,17 @@ def hover_switches() -> tuple[int, float]:
 def judge_transition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement:
     """:func:`judge_condition`, with the hover episode's switch count in the note on the accepted variant.
 
+    ``evidence["recognised"]`` is a list of error ids, as from the other judges.
+
     >>> j = judge_transition("trans_BA", "norm_r < r_mild")
     >>> j.verdict.value, j.evidence["hover_switches"] == hover_switches()[0] > 3
     ('correct', True)
     """
     j = judge_condition(key, answer, max_score)
     if j.evidence.get("outcome") != "accepted_variant":
-        return j
+        # recognised slips as a list, as the other judges give them (the rubric reads that)
+        found = j.evidence.get("recognised")
+        return replace(j, evidence={**j.evidence, "recognised": [found] if found else []})
     n, duration = hover_switches()
     feedback = (f"{j.feedback}; in the built-in {HOVER_EPISODE} episode it switches {n} times "
                 f"in {duration:g} s")

@@ -1,0 +1,337 @@
+"""Grading submissions and batches: every answer judged in the sandbox, scored by a rubric.
+
+- :func:`judge_answer` dispatches one answer by its key's kind (Exercise 1
+  expressions, Exercise 2 laws, conditions);
+- :func:`grade_submission` judges each answer of one read submission in a
+  :class:`~robocheck.analyses.grading.sandbox.Sandbox` worker under a hard
+  per-answer time limit and scores it with a
+  :class:`~robocheck.analyses.grading.rubric.Rubric`;
+- :func:`grade_batch` reads files or folders of ``.yaml`` submissions and
+  grades them through ``ctx.map`` (the executor handed in by the caller; no
+  pool is created here); a file that cannot be read is ``unreadable`` with
+  the reason and never stops the batch;
+- :func:`answer_keys` gives the reference answers in the submission format.
+
+The JSON of a batch (:meth:`ClassResult.as_json`) is the issue's::
+
+    {"submissions": [{"file", "student", "status", "error", "score", "max_score",
+                      "entries": [{"key", "verdict", "score", "max_score", "method", "feedback"}]}],
+     "summary": {...}}
+"""
+
+from __future__ import annotations
+
+import json
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable
+
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.grading.keys import KEYS, Kind, answer_key
+from robocheck.analyses.grading.rubric import SCORED_KEYS, Rubric, default_rubric
+from robocheck.analyses.grading.sandbox import DEFAULT_TIMEOUT, Sandbox, judge_in_sandbox, shared_sandbox
+from robocheck.analyses.grading.submission import EXAM, Submission, Unreadable, read_submission
+from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+
+#: points are rounded to this many decimals in the results (no float noise in the JSON)
+DIGITS = 4
+#: bins of the score histogram (fractions of the maximum)
+HISTOGRAM_BINS = 10
+#: most submission files one batch accepts
+MAX_FILES = 5000
+
+
+def judge_answer(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudgement:
+    """Judge one raw answer for ``key`` by its kind (runs in the sandbox worker).
+
+    >>> judge_answer("trans_AC", "norm_r >= r_severe").verdict.value
+    'correct'
+    """
+    kind = answer_key(key).kind
+    if kind is Kind.LAW:
+        from robocheck.analyses.grading.exercise2 import judge_exercise2
+
+        return judge_exercise2(key, answer, max_score)
+    if kind is Kind.CONDITION:
+        from robocheck.analyses.grading.conditions import judge_transition
+
+        return judge_transition(key, answer, max_score)
+    from robocheck.analyses.grading.exercise1 import judge_exercise1
+
+    return judge_exercise1(key, answer, max_score)
+
+
+def warm_up() -> None:
+    """Derive the references, load the arm and run the hover episode once in this process.
+
+    Called in the sandbox worker before the answers, outside their time
+    limits, so a limit measures the judging of the answer alone.
+    """
+    from robocheck.analyses.grading.conditions import hover_switches
+    from robocheck.analyses.grading.exercise1 import references
+    from robocheck.analyses.grading.exercise2 import random_states
+
+    references()
+    random_states(0, 1)
+    hover_switches()
+
+
+#: seconds allowed for :func:`warm_up` in a fresh worker
+WARM_UP_TIMEOUT = 300.0
+
+
+@dataclass(frozen=True)
+class GradedSubmission:
+    """One graded (or unreadable) submission file.
+
+    Parameters
+    ----------
+    file : str
+        The file as given (or found in a folder).
+    student : str
+        The student's name ("" when unreadable).
+    status : str
+        ``"graded"`` or ``"unreadable"``.
+    error : str
+        Why the file is unreadable (``file:line: reason``), else "".
+    score, max_score : float
+        Points earned and possible (the rubric's total).
+    entries : list of AnswerJudgement
+        One per scored key, in the exam's order (``C`` in the place of ``c``
+        when the submission answers ``C`` and not ``c``).
+    unknown_keys : tuple of str
+        Keys of the file that are not in the exam (reported, ignored).
+    """
+
+    file: str
+    student: str
+    status: str
+    error: str
+    score: float
+    max_score: float
+    entries: list = field(default_factory=list)
+    unknown_keys: tuple = ()
+
+    def as_record(self) -> dict[str, Any]:
+        """The submission's JSON record, exactly the issue's fields."""
+        return {"file": self.file, "student": self.student, "status": self.status,
+                "error": self.error, "score": self.score, "max_score": self.max_score,
+                "entries": [_entry_record(e) for e in self.entries]}
+
+
+def _entry_record(j: AnswerJudgement) -> dict[str, Any]:
+    record = j.as_record()
+    record["score"] = round(record["score"], DIGITS)
+    return record
+
+
+def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None, *,
+                     sandbox: Sandbox | None = None,
+                     timeout: float = DEFAULT_TIMEOUT) -> GradedSubmission:
+    """Grade one read submission: every scored key judged in ``sandbox``, scored by ``rubric``.
+
+    Parameters
+    ----------
+    sub : Submission or Unreadable
+        What :func:`~robocheck.analyses.grading.submission.read_submission` gave.
+    rubric : Rubric, optional
+        Default: :func:`~robocheck.analyses.grading.rubric.default_rubric`.
+    sandbox : Sandbox, optional
+        Default: this process's :func:`~robocheck.analyses.grading.sandbox.shared_sandbox`.
+    timeout : float
+        Hard limit per answer, seconds; past it the answer is ``undecided``.
+
+    Returns
+    -------
+    GradedSubmission
+    """
+    rubric = rubric or default_rubric()
+    if isinstance(sub, Unreadable):
+        return GradedSubmission(sub.file, "", "unreadable", sub.reason, 0.0, rubric.max_score)
+    box = sandbox if sandbox is not None else shared_sandbox()
+    entries = []
+    for key in SCORED_KEYS:
+        answered = key if key in sub.answers or key in sub.problems else None
+        if key == "c" and answered is None and ("C" in sub.answers or "C" in sub.problems):
+            answered = "C"
+        points = rubric.points(key)
+        if answered is None:
+            entries.append(AnswerJudgement.missing(key, points))
+        elif answered in sub.problems:
+            entries.append(AnswerJudgement.invalid(answered, sub.problems[answered], points,
+                                                   method="submission"))
+        else:
+            box.call(warm_up, timeout=WARM_UP_TIMEOUT)
+            judged = judge_in_sandbox(judge_answer, answered, sub.answers[answered], sandbox=box,
+                                      timeout=timeout, max_score=points)
+            entries.append(rubric.apply(judged))
+    score = round(sum(e.score for e in entries), DIGITS)
+    return GradedSubmission(sub.file, sub.student, "graded", "", score, rubric.max_score, entries,
+                            tuple(sub.unknown_keys))
+
+
+def submission_files(paths: Iterable[str | Path]) -> list[str]:
+    """The ``.yaml`` files named by ``paths`` (files as given, folders' ``*.yaml`` sorted).
+
+    Raises :class:`InputError` for a path that does not exist (bad usage,
+    not a bad submission) or more than :data:`MAX_FILES` files.
+    """
+    files: list[str] = []
+    for p in paths:
+        path = Path(p)
+        if path.is_dir():
+            files += [str(f) for f in sorted(path.iterdir())
+                      if f.suffix in (".yaml", ".yml") and f.is_file()]
+        elif path.exists():
+            files.append(str(path))
+        else:
+            raise InputError(f"{p}: no such file or folder")
+        if len(files) > MAX_FILES:
+            raise InputError(f"more than {MAX_FILES} submission files; grade them in parts")
+    return files
+
+
+def _grade_file(job: tuple) -> GradedSubmission:
+    """Read and grade one file (a ``ctx.map`` item; runs in a pool worker or here)."""
+    path, rubric, timeout = job
+    return grade_submission(read_submission(path), rubric, timeout=timeout)
+
+
+def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=None, *,
+                timeout: float = DEFAULT_TIMEOUT) -> "ClassResult":
+    """Grade every submission file of ``paths`` (files or folders of ``.yaml``).
+
+    Parameters
+    ----------
+    paths : iterable of str or Path
+    rubric : Rubric, optional
+        Default: the built-in rubric.
+    ctx : RunContext, optional
+        Its ``map`` runs the files (in parallel with an executor); default serial.
+    timeout : float
+        Hard limit per judged answer, seconds.
+
+    Returns
+    -------
+    ClassResult
+        One :class:`GradedSubmission` per file, in file order; an unreadable
+        file is listed with its reason and the others are graded.
+    """
+    from robocheck.analyses.core.registry import RunContext
+
+    rubric = rubric or default_rubric()
+    ctx = ctx or RunContext()
+    files = submission_files(paths)
+    graded = ctx.map(_grade_file, [(f, rubric, timeout) for f in files], labels=files)
+    return ClassResult(graded, rubric.name, rubric.max_score)
+
+
+@dataclass(frozen=True)
+class ClassResult:
+    """The graded batch and its class summary.
+
+    Parameters
+    ----------
+    submissions : list of GradedSubmission
+        In file order.
+    rubric_name : str
+    max_score : float
+        Points of a perfect submission.
+
+    Attributes
+    ----------
+    success_rates : dict
+        key -> fraction of graded submissions whose answer is ``correct``.
+    frequent_errors : list of (str, int)
+        Recognised error ids by how many answers show them, most frequent first.
+    histogram : dict
+        ``{"edges": [...], "counts": [...]}``: scores of the graded submissions
+        in :data:`HISTOGRAM_BINS` equal bins from 0 to ``max_score``.
+    """
+
+    submissions: list
+    rubric_name: str
+    max_score: float
+
+    @property
+    def graded(self) -> list:
+        """The submissions with status ``graded``."""
+        return [s for s in self.submissions if s.status == "graded"]
+
+    @property
+    def success_rates(self) -> dict[str, float]:
+        graded = self.graded
+        rates = {}
+        for key in SCORED_KEYS:
+            correct = sum(1 for s in graded for e in s.entries
+                          if (e.key == key or (key == "c" and e.key == "C"))
+                          and e.verdict is Verdict.CORRECT)
+            rates[key] = round(correct / len(graded), DIGITS) if graded else 0.0
+        return rates
+
+    @property
+    def frequent_errors(self) -> list[tuple[str, int]]:
+        # notes on accepted answers (no_hysteresis, boundary_case_ignored) count too
+        counts = Counter(r for s in self.graded for e in s.entries
+                         for r in (e.evidence.get("recognised") or []))
+        return sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
+
+    @property
+    def histogram(self) -> dict[str, list]:
+        top = self.max_score or 1.0
+        edges = [round(top * k / HISTOGRAM_BINS, DIGITS) for k in range(HISTOGRAM_BINS + 1)]
+        counts = [0] * HISTOGRAM_BINS
+        for s in self.graded:
+            counts[min(int(s.score / top * HISTOGRAM_BINS), HISTOGRAM_BINS - 1)] += 1
+        return {"edges": edges, "counts": counts}
+
+    def summary(self) -> dict[str, Any]:
+        """The class summary block of the JSON."""
+        graded = self.graded
+        scores = [s.score for s in graded]
+        return {
+            "rubric": self.rubric_name, "max_score": self.max_score,
+            "submissions": len(self.submissions), "graded": len(graded),
+            "unreadable": len(self.submissions) - len(graded),
+            "mean_score": round(sum(scores) / len(scores), DIGITS) if scores else 0.0,
+            "success_rates": self.success_rates,
+            "frequent_errors": [{"id": k, "count": n} for k, n in self.frequent_errors],
+            "histogram": self.histogram,
+            "undecided": [{"file": s.file, "key": e.key} for s in graded for e in s.entries
+                          if e.verdict is Verdict.UNDECIDED],
+            "unknown_keys": {s.file: list(s.unknown_keys) for s in graded if s.unknown_keys},
+        }
+
+    def as_json(self) -> dict[str, Any]:
+        """``{"submissions": [...], "summary": {...}}``, plain JSON data."""
+        return {"submissions": [s.as_record() for s in self.submissions], "summary": self.summary()}
+
+    def json_text(self) -> str:
+        """:meth:`as_json` as text, the same bytes for the same inputs."""
+        return json.dumps(self.as_json(), indent=1, sort_keys=False, ensure_ascii=False) + "\n"
+
+
+def answer_keys() -> dict[str, str]:
+    """The reference answers in the submission format, by key in the exam's order.
+
+    Each text is what the parser reads back and the judges grade ``correct``
+    (``c`` rather than ``C``; ``q2_max`` the rod's interior root).
+
+    >>> answer_keys()["tau_C"], answer_keys()["trans_BA"]
+    ('g + K_r @ r', 'norm_r < r_low')
+    """
+    from robocheck.analyses.grading.conditions import REFERENCE as CONDITIONS
+    from robocheck.analyses.grading.exercise1 import reference_texts
+    from robocheck.analyses.grading.exercise2 import REFERENCE as LAWS
+
+    texts = {**reference_texts(), **LAWS, **CONDITIONS}
+    return {k: texts[k] for k in KEYS if k in texts}
+
+
+def answer_keys_yaml(student: str = "Answer keys (robocheck reference)") -> str:
+    """:func:`answer_keys` as a whole submission file (YAML) that scores full marks."""
+    import yaml
+
+    doc = {"student": student, "exam": EXAM, "answers": answer_keys()}
+    return yaml.safe_dump(doc, sort_keys=False, width=1000, allow_unicode=True)
