@@ -1,7 +1,8 @@
 # A weaker submission: I2 forgotten in M (and so in qdd0), the bare Taylor estimate for
 # q2_max, gravity missing from (13), a sign error in (10), A -> B without its upper
-# bound, the projector of (12) copied from the text with the 6x6 J, and a scalar where
-# a vector is asked.  pdd0_norm2 is written in LaTeX, as students write it.
+# bound, the projector of (12) copied from the text with the 6x6 J, a scalar where a
+# vector is asked, and the crossover ratio off by one (24).  pdd0_norm2 is written in
+# LaTeX, as students write it.
 student: "Bruno Example"
 exam: robotics2-2017-09-21
 answers:
