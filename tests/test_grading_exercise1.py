@@ -130,16 +130,21 @@ def _first(key):
     return value[0] if isinstance(value, sp.MatrixBase) else value
 
 
+def _with_first(key, expr):
+    """The answer text of ``key`` with ``expr`` as its scalar or first entry (vectors only here)."""
+    value = parse_expression(EXAM[key])
+    if isinstance(value, sp.MatrixBase):
+        return "[" + ", ".join([sp.sstr(expr)] + [sp.sstr(e) for e in list(value)[1:]]) + "]"
+    return sp.sstr(expr)
+
+
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(st.sampled_from(PROPERTY_KEYS), st.lists(st.sampled_from(REWRITES), min_size=1, max_size=2))
 def test_rewritten_references_are_correct(key, rewrites):
     expr = _first(key)
     for rewrite in rewrites:
         expr = rewrite(expr)
-    value = parse_expression(EXAM[key])
-    text = sp.sstr(expr)
-    if isinstance(value, sp.MatrixBase):
-        text = "[" + ", ".join([text] + [sp.sstr(e) for e in list(value)[1:]]) + "]"
+    text = _with_first(key, expr)
     assert judge_exercise1(key, text).verdict.value == "correct", text
 
 
@@ -152,8 +157,5 @@ def test_single_term_mutations_are_not_correct(key, which, how):
     mutated = {"double": expr + term, "drop": expr - term, "negate": expr - 2 * term}[how]
     if len(terms) == 1 and how == "drop":
         mutated = expr + 1
-    value = parse_expression(EXAM[key])
-    text = sp.sstr(mutated)
-    if isinstance(value, sp.MatrixBase):
-        text = "[" + ", ".join([text] + [sp.sstr(e) for e in list(value)[1:]]) + "]"
+    text = _with_first(key, mutated)
     assert judge_exercise1(key, text).verdict.value != "correct", text

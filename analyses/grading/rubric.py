@@ -129,7 +129,7 @@ def load_rubric(path: str | Path) -> Rubric:
 def parse_rubric(data, where: str = "rubric") -> Rubric:
     """A :class:`Rubric` from parsed YAML data; :class:`InputError` naming ``where`` and the field.
 
-    >>> parse_rubric({"name": "x", "keys": {"M": {"points": -1}}}, "r.yaml")
+    >>> parse_rubric({"name": "x", "keys": {k: {"points": -1} for k in SCORED_KEYS}}, "r.yaml")
     Traceback (most recent call last):
     ...
     robocheck.analyses.core.errors.InputError: r.yaml: keys.M.points: must be a number >= 0, got -1
@@ -157,12 +157,18 @@ def parse_rubric(data, where: str = "rubric") -> Rubric:
     return Rubric(name.strip(), parsed, where)
 
 
-def _key(spec, where: str) -> KeyRubric:
+def _mapping(spec, where: str, required: str, optional: tuple[str, ...]) -> None:
+    """Check that ``spec`` is a mapping of the fields ``required`` and ``optional`` only."""
     if not isinstance(spec, dict):
-        raise InputError(f"{where}: must be a mapping with points (and partial, rules)")
-    unknown = sorted(set(map(str, spec)) - {"points", "partial", "rules"})
+        raise InputError(f"{where}: must be a mapping with {required} (and {', '.join(optional)})")
+    valid = (*required.split(", "), *optional)
+    unknown = sorted(set(map(str, spec)) - set(valid))
     if unknown:
-        raise InputError(f"{where}: unknown field {unknown[0]!r} (valid: points, partial, rules)")
+        raise InputError(f"{where}: unknown field {unknown[0][:40]!r} (valid: {', '.join(valid)})")
+
+
+def _key(spec, where: str) -> KeyRubric:
+    _mapping(spec, where, "points", ("partial", "rules"))
     points = spec.get("points")
     if isinstance(points, bool) or not isinstance(points, (int, float)) or not 0 <= points <= 1000:
         raise InputError(f"{where}.points: must be a number >= 0, got {str(points)[:20]}")
@@ -177,11 +183,7 @@ def _key(spec, where: str) -> KeyRubric:
 
 
 def _rule(spec, where: str) -> Rule:
-    if not isinstance(spec, dict):
-        raise InputError(f"{where}: must be a mapping with when, score (and feedback)")
-    unknown = sorted(set(map(str, spec)) - {"when", "score", "feedback"})
-    if unknown:
-        raise InputError(f"{where}: unknown field {unknown[0]!r} (valid: when, score, feedback)")
+    _mapping(spec, where, "when, score", ("feedback",))
     when = spec.get("when")
     if when not in RECOGNISED_IDS:
         raise InputError(f"{where}.when: not a recognised error: {str(when)[:40]} "
