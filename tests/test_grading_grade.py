@@ -145,14 +145,22 @@ def test_a_hostile_answer_is_invalid_in_under_a_second(tmp_path):
     assert elapsed < 4 * 1.0 and not (tmp_path / "pwned").exists()
 
 
-def test_a_hanging_answer_is_undecided_not_zero(monkeypatch, tmp_path):
+def hanging_judge(key, answer, max_score=1.0):
+    """A judge that hangs (a simplification that never ends)."""
+    time.sleep(60)
+
+
+def test_a_hanging_answer_is_undecided_not_zero(tmp_path):
     p = tmp_path / "slow.yaml"
     p.write_text(yaml.safe_dump({"student": "S", "exam": "robotics2-2017-09-21",
                                  "answers": {"q2_min": "-d_c2"}}))
+    start = time.perf_counter()
     with Sandbox() as box:
-        graded = grade_submission(read_submission(p), sandbox=box, timeout=1e-3)
+        graded = grade_submission(read_submission(p), sandbox=box, timeout=0.5, judge=hanging_judge)
     e = next(e for e in graded.entries if e.key == "q2_min")
-    assert e.verdict.value == "undecided" and "review" in e.feedback
+    assert e.verdict.value == "undecided" and "review" in e.feedback and e.score == 0.0
+    assert next(e for e in graded.entries if e.key == "M").verdict.value == "missing"
+    assert time.perf_counter() - start < 30
 
 
 def test_the_answer_keys_reread_to_full_marks(tmp_path):

@@ -127,8 +127,8 @@ def _entry_record(j: AnswerJudgement) -> dict[str, Any]:
 
 
 def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None, *,
-                     sandbox: Sandbox | None = None,
-                     timeout: float = DEFAULT_TIMEOUT) -> GradedSubmission:
+                     sandbox: Sandbox | None = None, timeout: float = DEFAULT_TIMEOUT,
+                     judge=judge_answer) -> GradedSubmission:
     """Grade one read submission: every scored key judged in ``sandbox``, scored by ``rubric``.
 
     Parameters
@@ -141,6 +141,9 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
         Default: this process's :func:`~robocheck.analyses.grading.sandbox.shared_sandbox`.
     timeout : float
         Hard limit per answer, seconds; past it the answer is ``undecided``.
+    judge : callable, optional
+        ``judge(key, answer, max_score) -> AnswerJudgement``, importable by
+        module name (it runs in the worker); default :func:`judge_answer`.
 
     Returns
     -------
@@ -163,7 +166,7 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
                                                    method="submission"))
         else:
             box.call(warm_up, timeout=WARM_UP_TIMEOUT)
-            judged = judge_in_sandbox(judge_answer, answered, sub.answers[answered], sandbox=box,
+            judged = judge_in_sandbox(judge, answered, sub.answers[answered], sandbox=box,
                                       timeout=timeout, max_score=points)
             entries.append(rubric.apply(judged))
     score = round(sum(e.score for e in entries), DIGITS)
