@@ -11,10 +11,10 @@ import yaml
 from robocheck.analyses.core.data import builtin_path
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.registry import RunContext
-from robocheck.analyses.grading.grade import (answer_keys, answer_keys_yaml, grade_batch,
-                                              grade_submission)
+from robocheck.analyses.grading.grade import (WARM_UP_TIMEOUT, answer_keys, answer_keys_yaml,
+                                              grade_batch, grade_submission, judge_answer, warm_up)
 from robocheck.analyses.grading.rubric import SCORED_KEYS, default_rubric
-from robocheck.analyses.grading.sandbox import Sandbox
+from robocheck.analyses.grading.sandbox import Sandbox, judge_in_sandbox
 from robocheck.analyses.grading.submission import read_submission
 
 SUBMISSIONS = builtin_path("submissions")
@@ -131,18 +131,17 @@ def test_a_missing_path_is_bad_usage():
 
 
 def test_a_hostile_answer_is_invalid_in_under_a_second(tmp_path):
-    p = tmp_path / "h.yaml"
-    p.write_text(yaml.safe_dump({"student": "H", "exam": "robotics2-2017-09-21", "answers": {
-        "M": "__import__('os').system('touch " + str(tmp_path / "pwned") + "')",
-        "q2_max": "9**9**9", "tau_B": "().__class__.__bases__", "trans_AB": "(" * 900 + "norm_r" + ")" * 900}}))
+    hostile = {"M": "__import__('os').system('touch " + str(tmp_path / "pwned") + "')",
+               "q2_max": "9**9**9", "tau_B": "().__class__.__bases__",
+               "trans_AB": "(" * 900 + "norm_r" + ")" * 900, "g": "[q1**(10**9), (lambda: q1)()]"}
     with Sandbox() as box:
-        grade_submission(read_submission(p), sandbox=box)  # warm: references derived once
-        start = time.perf_counter()
-        graded = grade_submission(read_submission(p), sandbox=box)
-        elapsed = time.perf_counter() - start
-    v = _verdicts(graded)
-    assert v["M"] == v["q2_max"] == v["tau_B"] == v["trans_AB"] == "invalid"
-    assert elapsed < 4 * 1.0 and not (tmp_path / "pwned").exists()
+        box.call(warm_up, timeout=WARM_UP_TIMEOUT)
+        for key, text in hostile.items():
+            start = time.perf_counter()
+            j = judge_in_sandbox(judge_answer, key, text, sandbox=box, timeout=5.0)
+            assert j.verdict.value == "invalid", (key, j.feedback)
+            assert time.perf_counter() - start < 1.0, key
+    assert not (tmp_path / "pwned").exists()
 
 
 def hanging_judge(key, answer, max_score=1.0):
