@@ -237,6 +237,84 @@ def examples_cmd(ctx, dest) -> int:
     return EXIT_OK
 
 
+@cli.command("grade")
+@click.argument("paths", nargs=-1, required=True, type=click.Path(path_type=Path))
+@_verbosity
+@click.option("--rubric", "rubric_file", type=click.Path(dir_okay=False, path_type=Path),
+              help="YAML rubric (points per question, partial-credit rules); default: the built-in one.")
+@click.option("-o", "--out", "out_dir", default="out/grades", show_default=True,
+              type=click.Path(file_okay=False, path_type=Path), help="Folder to write the grades into.")
+@click.option("-f", "--format", "formats", default="csv,json,html", show_default=True,
+              help="Comma-separated: csv, json, html, gradescope.")
+@_jobs_option
+@click.option("--min-score", type=click.FloatRange(min=0), default=None, metavar="X",
+              help="Exit 1 when a submission scores below X points.")
+@click.option("--timeout", type=click.FloatRange(min=0.5, max=600), default=None, metavar="S",
+              help="Hard time limit per judged answer, seconds (default 10).")
+@click.pass_context
+def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeout) -> int:
+    """Grade exam submissions (YAML files, or folders of them) against the reference results.
+
+    Every answer is read by a safe parser (never evaluated), judged in a worker
+    process under a hard time limit, and scored by the rubric. A file that cannot
+    be read is listed as unreadable with the reason; the others are graded and
+    every output is written. Exit 0 when every file was graded (and scored at
+    least --min-score), 1 otherwise, 2 for bad usage.
+
+    \b
+    Examples:
+      robocheck grade submissions/ --out grades/
+      robocheck grade a.yaml b.yaml --format csv,gradescope --min-score 10
+      robocheck answer-keys > key.yaml
+    """
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.analyses.grading.grade import DEFAULT_TIMEOUT, grade_batch, submission_files
+    from robocheck.analyses.grading.rubric import default_rubric, load_rubric
+    from robocheck.reports.grades import parse_grade_formats, render_grade_files
+    from robocheck.reports.writer import check_writable, write_files
+
+    quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
+    fmts = parse_grade_formats(formats)
+    rubric = load_rubric(rubric_file) if rubric_file else default_rubric()
+    files = submission_files(paths)  # a missing path is bad usage: before any work
+    if not files:
+        raise click.UsageError(f"no .yaml submission files in {', '.join(map(str, paths))}")
+    check_writable(out_dir)
+    progress = Progress(enabled=not quiet, verbose=verbose)
+    progress.start(f"grading {len(files)} submission{'' if len(files) == 1 else 's'}")
+    with _executor(jobs) as executor:
+        batch = grade_batch(files, rubric, RunContext(executor=executor, progress=progress.update),
+                            timeout=timeout or DEFAULT_TIMEOUT)
+    progress.done("grading", "done")
+    doc = batch.as_json()
+    written = write_files(out_dir, render_grade_files(doc, fmts))
+    low = [s for s in batch.graded if min_score is not None and s.score < min_score]
+    unreadable = [s for s in batch.submissions if s.status != "graded"]
+    if not quiet:
+        s = doc["summary"]
+        click.echo(f"graded {s['graded']} of {s['submissions']} submissions (mean {s['mean_score']:g} "
+                   f"of {s['max_score']:g})" + (f"; {len(unreadable)} unreadable" if unreadable else "")
+                   + (f"; {len(low)} below {min_score:g}" if low else ""))
+        for p in (written if verbose else [p for p in written if p.parent == Path(out_dir)]):
+            click.echo(f"  wrote {p}")
+    return EXIT_FAILED if unreadable or low else EXIT_OK
+
+
+@cli.command("answer-keys")
+@_verbosity
+def answer_keys_cmd() -> int:
+    """Print the reference answers as a submission file (YAML) that scores full marks.
+
+    \b
+    Example:
+      robocheck answer-keys > key.yaml && robocheck grade key.yaml
+    """
+    from robocheck.analyses.grading.grade import answer_keys_yaml
+
+    click.echo(answer_keys_yaml(), nl=False)
+    return EXIT_OK
+
+
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> int:
     from robocheck.analyses.core.registry import RunContext
     from robocheck.reports.writer import check_writable, render_files, write_files

@@ -124,13 +124,16 @@ def page_names(doc: Mapping[str, Any]) -> list[str]:
     return names
 
 
-def class_summary(doc: Mapping[str, Any], bins: int = 10) -> dict[str, Any]:
-    """Counts for the summary page: verdicts per key, and the score histogram.
+def class_summary(doc: Mapping[str, Any]) -> dict[str, Any]:
+    """What the summary page shows: the batch's own summary, plus verdict counts per key.
 
-    Rates are of the graded submissions; the histogram has ``bins`` equal bins of
-    the score as a fraction of the maximum.
+    Success rates, the histogram and the frequent errors are the batch's
+    (``doc["summary"]``, computed once where the grading is); only the
+    verdicts per question are tallied here, for the table.
     """
+    summary = doc.get("summary", {})
     graded = [s for s in doc["submissions"] if s["status"] == "graded"]
+    rates = summary.get("success_rates", {})
     per_key = []
     for key in keys_of(doc):
         counts = {v: 0 for v in VERDICTS}
@@ -138,14 +141,14 @@ def class_summary(doc: Mapping[str, Any], bins: int = 10) -> dict[str, Any]:
             for e in s["entries"]:
                 if e["key"] == key:
                     counts[e["verdict"]] = counts.get(e["verdict"], 0) + 1
-        n = sum(counts.values())
-        per_key.append({"key": key, "counts": counts, "rate": counts["correct"] / n if n else None})
-    hist = [0] * bins
-    for s in graded:
-        frac = (s["score"] / s["max_score"]) if s.get("max_score") else 0.0
-        hist[min(bins - 1, int(frac * bins))] += 1
+        per_key.append({"key": key, "counts": counts, "rate": rates.get(key)})
+    hist = summary.get("histogram", {"edges": [], "counts": []})
     return {"graded": len(graded), "unreadable": len(doc["submissions"]) - len(graded),
-            "per_key": per_key, "histogram": hist}
+            "mean": summary.get("mean_score"), "max_score": summary.get("max_score"),
+            "per_key": per_key, "histogram": list(hist.get("counts", [])),
+            "edges": list(hist.get("edges", [])),
+            "frequent_errors": list(summary.get("frequent_errors", [])),
+            "undecided": list(summary.get("undecided", []))}
 
 
 def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str]) -> dict[str, bytes]:
@@ -164,7 +167,7 @@ def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str]) -> dict[s
 
         summary = class_summary(doc)
         files["index.html"] = render_page("grades.html.j2", doc=doc, names=names, summary=summary,
-                                          peak=max(summary["histogram"]) or 1)
+                                          peak=max(summary["histogram"], default=0) or 1)
         for name, sub in zip(names, doc["submissions"]):
             files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub)
     return files

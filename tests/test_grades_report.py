@@ -25,7 +25,13 @@ def batch(names=("Ada", "Bruno")):
     subs.append({"file": "sub/broken.yaml", "student": "", "status": "unreadable",
                  "error": "broken.yaml: line 3: mapping values are not allowed here",
                  "score": 0.0, "max_score": 4.0, "entries": []})
-    return {"submissions": subs}
+    counts = [0] * 10
+    counts[7] = len(names)
+    summary = {"max_score": 4.0, "mean_score": 3.0, "success_rates": {"M": 1.0, "c": 0.0},
+               "histogram": {"edges": [0.4 * k for k in range(11)], "counts": counts},
+               "frequent_errors": [{"id": "coriolis_factor_2", "count": len(names)}],
+               "undecided": []}
+    return {"submissions": subs, "summary": summary}
 
 
 def test_csv_has_a_row_per_submission_and_a_column_per_key():
@@ -82,9 +88,10 @@ def test_summary_counts_by_hand():
     s = class_summary(batch(names=("A", "B", "C")))
     assert s["graded"] == 3 and s["unreadable"] == 1
     by_key = {k["key"]: k for k in s["per_key"]}
-    assert by_key["M"]["rate"] == 1.0 and by_key["c"]["rate"] == 0.0
-    assert by_key["c"]["counts"]["incorrect"] == 3
-    assert s["histogram"][7] == 3 and sum(s["histogram"]) == 3  # 3/4 of the maximum
+    assert by_key["M"]["counts"]["correct"] == 3 and by_key["c"]["counts"]["incorrect"] == 3
+    assert by_key["M"]["rate"] == 1.0  # the batch's own rate, shown as given
+    page = render_grade_files(batch(names=("A", "B", "C")), ["html"])["index.html"].decode()
+    assert "coriolis_factor_2" in page and "mean score 3 of 4" in page
 
 
 def test_same_batch_same_bytes():
