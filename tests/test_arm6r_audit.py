@@ -75,10 +75,91 @@ def test_replay_audit_catches_a_wrong_condition():
 
 def test_residual_audit_catches_a_biased_residual():
     out, spec = make_trace()
-    out = replace(out, r=out.r + np.array([1.0, 0, 0, 0, 0, 0]))   # tolerance 0.5 + 0.05 * 3
+    out = replace(out, r=out.r + np.array([1.0, 0, 0, 0, 0, 0]))
     res = audit.residual_audit(out, spec)
     assert not res["passed"] and res["max_error"] == pytest.approx(1.0)
-    assert res["tolerance"] == pytest.approx(0.65)
+    assert res["tolerance"] == pytest.approx(0.5)   # half the band [r_low, r_mild) = 1 N m
+
+
+def with_r(trace, r):
+    """The trace with another residual (and its norm)."""
+    return replace(trace, r=r, norm_r=np.linalg.norm(r, axis=1))
+
+
+def test_residual_audit_fails_an_error_that_can_flip_a_state():
+    """0.95 N m against a 1 N m band [r_low, r_mild): fails, however large tau_c is
+    (no tolerance grows with the contact torque)."""
+    out, spec = make_trace()
+    big = replace(out, tau_c=out.tau_c * 100.0, r=out.r * 100.0)   # a 300 N m contact
+    big = with_r(big, big.r + np.array([0.0, 0.95, 0, 0, 0, 0]))
+    res = audit.residual_audit(big, spec)
+    assert res["passed"] is False and res["tolerance"] == pytest.approx(0.5)
+
+
+def test_residual_audit_leaves_out_only_samples_where_no_error_can_flip_a_state():
+    out, spec = make_trace()
+    big = replace(out, tau_c=out.tau_c * 100.0, r=out.r * 100.0)
+    bias = np.zeros_like(big.r)
+    bias[150:300, 0] = 5.0     # well above r_severe on both: every rule says C there
+    res = audit.residual_audit(with_r(big, big.r + bias), spec)
+    assert res["passed"] and res["samples_above_r_severe_excluded"] > 100
+    assert res["max_error_above_r_severe"] == pytest.approx(5.0)
+    bias[590, 0] = 0.6        # long after the contact, near 0: counted, and too large
+    assert not audit.residual_audit(with_r(big, big.r + bias), spec)["passed"]
+
+
+def test_residual_audit_with_a_mismatched_model_is_not_exercised():
+    out, spec = make_trace()
+    spec = replace(spec, mismatch=replace(spec.mismatch, mass_scale=1.01))
+    res = audit.residual_audit(out, spec)
+    assert res["passed"] is None and res["reason"].startswith("not exercised")
+
+
+def test_states_never_visited_are_not_exercised_not_passed():
+    out, spec = make_trace()
+    c = audit.control_audit(out, spec)
+    assert c["passed_C"] is None and "not exercised" in c["reason_C"]
+    assert c["passed_B"] is True and c["passed_null_space"] is True
+    only_a = replace(out, state=np.zeros_like(out.state), transitions=())
+    c = audit.control_audit(only_a, spec)
+    assert c["passed_B"] is None and c["passed_null_space"] is None and c["passed_C"] is None
+    assert "never visited B" in c["reason_null_space"]
+
+
+def test_false_alarms_count_a_jump_out_of_a_without_contact():
+    out, spec = make_trace()
+    assert audit.false_alarms(out, spec) == 0
+    # the same trace with its contact declared 0.3 s later: the A -> B at 0.1 s has no contact
+    late = replace(spec, contacts=(replace(spec.contacts[0], start=0.45),))
+    quiet_force = replace(out, force=np.zeros_like(out.force))
+    assert audit.false_alarms(quiet_force, late) >= 1
+    # a jump straight to C from a quiet A, no slow drift through r_low first
+    state = np.zeros_like(out.state)
+    state[550:] = 2
+    norm = np.zeros_like(out.norm_r)
+    norm[550:] = 9.0
+    jump = replace(out, force=np.zeros_like(out.force), state=state, norm_r=norm, transitions=(
+        Transition(550, 0.55, "A", "C", 9.0, "||r|| >= r_severe"),))
+    assert audit.false_alarms(jump, replace(spec, contacts=())) == 1
+
+
+def test_limits_audit_names_joint_time_and_value():
+    from robocheck.analyses.arm6r.robot import load_robot
+    from robocheck.analyses.arm6r.simulator import joint_limits
+
+    out, spec = make_trace()
+    out = replace(out, limits=joint_limits(load_robot()))
+    assert audit.limits_audit(out, spec)["passed"]
+    q = out.q.copy()
+    q[321, 4] = -2.3                                  # joint_5's URDF range is +-2.0 rad
+    v = out.qdot.copy()
+    v[100, 2] = 5.0                                   # 1.9 rad/s
+    lim = audit.limits_audit(replace(out, q=q, qdot=v), spec)
+    assert lim["passed"] is False
+    got = {(x["joint"], x["kind"]): (x["t"], x["value"], x["limit"]) for x in lim["violations"]}
+    assert got[("joint_5", "position")] == pytest.approx((0.321, -2.3, -2.0))
+    assert got[("joint_3", "velocity")] == pytest.approx((0.1, 5.0, 1.9))
+    assert audit.limits_audit(replace(out, limits=None), spec)["passed"] is None
 
 
 def test_null_space_audit_catches_a_violation():
@@ -120,3 +201,30 @@ def test_coriolis_skew_property_holds_and_catches_a_wrong_C(monkeypatch):
     real = robot_module.coriolis_matrix
     monkeypatch.setattr(robot_module, "coriolis_matrix", lambda *a: 1.1 * real(*a))
     assert model_crosscheck(arm, qs, vs)["mdot_c_ct_fd"] > 1e-3
+
+
+def test_inertia_matches_the_kinetic_energy_and_catches_a_wrong_M(monkeypatch):
+    from robocheck.analyses.arm6r import robot as robot_module
+    from robocheck.analyses.arm6r.audit import model_crosscheck
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    arm = load_robot(None, None)
+    rng = np.random.default_rng(4)
+    qs, vs = rng.uniform(-2, 2, (2, 6)), rng.uniform(-2, 2, (2, 6))
+    assert model_crosscheck(arm, qs, vs)["inertia_kinetic_energy"] < 1e-9
+    real = robot_module.inertia_matrix
+    monkeypatch.setattr(robot_module, "inertia_matrix", lambda *a: real(*a) + 1e-3 * np.eye(6))
+    assert model_crosscheck(arm, qs, vs)["inertia_kinetic_energy"] > 1e-4
+
+
+def test_energy_balance_holds_and_catches_a_wrong_coriolis_matrix():
+    """d/dt (T + U) = qdot . tau along a frictionless motion; 0.9 C breaks it
+    (C qdot does work unless it is the true Coriolis term: qdot^T (Mdot/2 - C) qdot = 0)."""
+    from robocheck.analyses.arm6r.robot import HOME, coriolis_matrix, load_robot
+
+    arm = load_robot(None, None)
+    good = audit.energy_balance(arm, np.array(HOME), duration=0.2)
+    assert good["relative_error"] < 1e-6 and good["max_energy_change_J"] > 1.0
+    bad = audit.energy_balance(arm, np.array(HOME), duration=0.2,
+                               coriolis=lambda *a: 0.9 * coriolis_matrix(*a))
+    assert bad["relative_error"] > 1e-3

@@ -45,7 +45,13 @@ def test_defaults_and_text_numbers(tmp_path):
     s = ep.load_episode(write(tmp_path, data))
     assert abs(s.duration - 1.5707963) < 1e-6
     assert s.control.observer_gain == (50.0,) * 6
-    assert s.audit.residual_tolerance == 0.5
+    # half of min(r_low, r_mild - r_low, r_severe - r_mild) = min(1, 1, 4) / 2
+    assert s.audit.residual_tolerance == 0.5 and s.audit.residual_tolerance_reason == ""
+    s = ep.parse_episode(dict(GOOD, thresholds={"r_low": 1.0, "r_mild": 1.2, "r_severe": 6.0}), "t.yaml")
+    assert s.audit.residual_tolerance == pytest.approx(0.1)   # the band [r_low, r_mild) is 0.2 wide
+    s = ep.parse_episode(dict(GOOD, audit={"residual_tolerance": 0.3,
+                                           "residual_tolerance_reason": " tighter on purpose "}), "t.yaml")
+    assert (s.audit.residual_tolerance, s.audit.residual_tolerance_reason) == (0.3, "tighter on purpose")
     assert s.contacts[0].hold == 0.5 and s.contacts[0].point == (0.0, 0.0, 0.0)  # the documented defaults
     s = ep.parse_episode(dict(GOOD, control={"observer_gain": 80}), "y.yaml")
     assert s.control.observer_gain == (80.0,) * 6
@@ -62,6 +68,17 @@ def test_defaults_and_text_numbers(tmp_path):
     ({"expected_states": ["A", "D"]}, "expected_states[1]: expected A, B or C"),
     ({"expected_states": ["B"]}, "expected_states[0]: episodes start in state A"),
     ({"expected_states": []}, "expected_states: expected a non-empty list"),
+    # sequences that cannot happen: C is final, a visited sequence never repeats a state
+    ({"expected_states": ["A", "C", "A"]}, "expected_states[2]: cannot happen: C is final"),
+    ({"expected_states": ["A", "B", "C", "B"]}, "expected_states[3]: cannot happen: C is final"),
+    ({"expected_states": ["A", "C", "..."]}, "expected_states[2]: cannot happen: C is final"),
+    ({"expected_states": ["A", "B", "B"]}, "expected_states[2]: cannot happen"),
+    # a residual tolerance wider than half the narrowest band (1 N m here) can flip a state
+    ({"audit": {"residual_tolerance": 0.95, "residual_tolerance_reason": "noise"}},
+     "audit.residual_tolerance: must be <= 0.5 N m, half the narrowest threshold band"),
+    ({"audit": {"residual_tolerance": 17}}, "audit.residual_tolerance: must be <= 0.5 N m"),
+    ({"audit": {"residual_tolerance": 0.4}}, "audit.residual_tolerance_reason: missing"),
+    ({"audit": {"residual_relative_tolerance": 0.05}}, "audit.residual_relative_tolerance: unknown key"),
     ({"duration": -1}, "duration: must be > 0"),
     ({"b_to_a": "r_severe"}, "b_to_a: expected r_low (hysteresis) or r_mild"),
     ({"durations": 2}, "durations: unknown key"),

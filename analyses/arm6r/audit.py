@@ -80,19 +80,35 @@ def replay_audit(trace, episode) -> dict:
 
 def residual_audit(trace, episode) -> dict:
     """``r`` against :func:`first_order_response` of the true ``tau_c``, within the
-    episode's tolerance; the reference response is returned as ``r_ref`` (n, 6)."""
+    episode's absolute tolerance; the reference response is returned as ``r_ref`` (n, 6).
+
+    Samples where both ``||r||`` and ``||r_ref||`` are at or above ``r_severe``
+    are left out of the maximum (every rule classifies them alike, C, so no
+    error there can flip a state); their number and largest error are
+    reported.  With a model mismatch, eq. (10) does not apply (the model error
+    is part of ``r``): ``passed`` is None, the deviation is still measured.
+    """
+    th = episode.thresholds
     r_ref = first_order_response(trace.tau_c, trace.observer_gain, trace.dt)
     err = np.linalg.norm(trace.r - r_ref, axis=1)
+    above = (trace.norm_r >= th.r_severe) & (np.linalg.norm(r_ref, axis=1) >= th.r_severe)
+    judged = np.where(above, 0.0, err)
     peak = float(np.linalg.norm(trace.tau_c, axis=1).max())
-    tol = float(episode.audit.residual_tolerance) + float(
-        episode.audit.residual_relative_tolerance) * peak
-    k = int(np.argmax(err))
+    tol = float(episode.audit.residual_tolerance)
+    k = int(np.argmax(judged))
+    mm = episode.mismatch
+    exact_model = mm.mass_scale == 1.0 and mm.friction_scale == 1.0
     return {
-        "passed": bool(err.max() <= tol),
-        "max_error": float(err.max()),
+        "passed": bool(judged.max() <= tol) if exact_model else None,
+        "reason": "" if exact_model else ("not exercised: the controller's model is mismatched on "
+                                          "purpose, and eq. (10) assumes the exact model"),
+        "max_error": float(judged.max()),
         "max_error_t": float(trace.t[k]),
         "rms_error": float(np.sqrt(np.mean(err ** 2))),
         "tolerance": tol,
+        "tolerance_reason": episode.audit.residual_tolerance_reason,
+        "samples_above_r_severe_excluded": int(above.sum()),
+        "max_error_above_r_severe": float(err[above].max()) if above.any() else None,
         "peak_tau_c": peak,
         "r_ref": r_ref,
     }
@@ -114,9 +130,19 @@ def quiet_mask(trace, episode) -> np.ndarray:
     return quiet
 
 
+NOT_EXERCISED = "not exercised: the episode never visited {state}"
+
+
 def control_audit(trace, episode) -> dict:
     """Tracking in A (away from contacts and recoveries), bounded position error
-    in B, the null-space property at every B sample, a stop in C."""
+    in B, the null-space property at every B sample, a stop in C.
+
+    Each part's ``passed_*`` is None when its state was never visited (with
+    the reason under ``reason_*``): not exercised is not passed.  ``passed``
+    holds when every exercised part passed (None if none was).  The tracking
+    during contacts in A (a contact below r_mild, the exam's "detect but
+    continue") is a metric, ``max_position_error_A_contact``, not judged.
+    """
     au = episode.audit
     t, st, e = trace.t, trace.state, trace.e
     ep = np.linalg.norm(e[:, :3], axis=1)
@@ -126,32 +152,59 @@ def control_audit(trace, episode) -> dict:
     for tr in trace.transitions:
         if tr.from_state == "B" and tr.to_state == "A":
             inA &= ~((t >= tr.t) & (t < tr.t + 1.0))
+    contactA = (st == 0) & ~quiet_mask(trace, episode) & (trace.force > 0)
     inB = st == 1
     inC = st == 2
     res = {"tracking_samples_A": int(inA.sum())}
     res["max_position_error_A"] = float(ep[inA].max()) if inA.any() else None
     res["max_orientation_error_A"] = float(eo[inA].max()) if inA.any() else None
-    okA = not inA.any() or (res["max_position_error_A"] <= au.tracking_tolerance
-                            and res["max_orientation_error_A"] <= au.orientation_tolerance)
+    res["contact_samples_A"] = int(contactA.sum())
+    res["max_position_error_A_contact"] = float(ep[contactA].max()) if contactA.any() else None
+    res["max_orientation_error_A_contact"] = float(eo[contactA].max()) if contactA.any() else None
+    okA = None if not inA.any() else (res["max_position_error_A"] <= au.tracking_tolerance
+                                      and res["max_orientation_error_A"] <= au.orientation_tolerance)
     res["max_position_error_B"] = float(ep[inB].max()) if inB.any() else None
     res["max_orientation_error_B"] = float(eo[inB].max()) if inB.any() else None
-    okB = not inB.any() or res["max_position_error_B"] <= au.position_tolerance_b
+    okB = None if not inB.any() else res["max_position_error_B"] <= au.position_tolerance_b
     null = trace.null_space_accel[inB]
     res["null_space_max"] = float(null.max()) if inB.any() else None
     res["null_space_samples"] = int(inB.sum())
-    okN = not inB.any() or res["null_space_max"] <= NULL_SPACE_TOL
+    okN = None if not inB.any() else res["null_space_max"] <= NULL_SPACE_TOL
+    okC = None
     if inC.any():
         t_c = float(t[np.argmax(inC)])
         res["t_enter_C"] = t_c
         res["t_stop"] = trace.t_stop
         res["time_to_stop"] = None if trace.t_stop is None else trace.t_stop - t_c
         okC = trace.t_stop is not None
-    else:
-        okC = True
-    res.update({"passed_A": bool(okA), "passed_B": bool(okB), "passed_null_space": bool(okN),
-                "passed_C": bool(okC)})
-    res["passed"] = bool(okA and okB and okN and okC)
+    parts = {"A": okA, "B": okB, "null_space": okN, "C": okC}
+    for key, ok in parts.items():
+        res[f"passed_{key}"] = None if ok is None else bool(ok)
+        res[f"reason_{key}"] = "" if ok is not None else NOT_EXERCISED.format(
+            state="A away from contacts" if key == "A" else "B" if key == "null_space" else key)
+    decided = [ok for ok in parts.values() if ok is not None]
+    res["passed"] = bool(all(decided)) if decided else None
     return res
+
+
+def false_alarms(trace, episode, quiet=None) -> int:
+    """Every departure from A without contact: a rise of ``||r||`` to r_low in A away
+    from contacts, and a transition out of A away from contacts (a jump straight to B
+    or C), counted once per excursion above r_low."""
+    th, t, nr = episode.thresholds, trace.t, trace.norm_r
+    quiet = quiet_mask(trace, episode) if quiet is None else quiet
+    above = quiet & (nr >= th.r_low)
+    count = int(np.sum(above[1:] & ~above[:-1]) + (1 if above[0] else 0))
+    settle = 5.0 / float(np.min(trace.observer_gain))
+    for tr in trace.transitions:
+        if tr.from_state != "A":
+            continue
+        in_contact = any(a < tr.t < b + settle for a, b in _contact_windows(episode, trace))
+        k = tr.k
+        seen = k > 0 and above[k - 1]  # the same excursion, already counted
+        if not in_contact and trace.force[k] == 0 and not seen:
+            count += 1
+    return count
 
 
 def episode_metrics(trace, episode) -> dict:
@@ -172,8 +225,7 @@ def episode_metrics(trace, episode) -> dict:
     m["switches"] = len(trace.transitions)
     m["peak_force"] = float(trace.force.max())
     quiet = quiet_mask(trace, episode)
-    above = quiet & (nr >= th.r_low)
-    m["false_alarms"] = int(np.sum(above[1:] & ~above[:-1]) + (1 if above[0] else 0))
+    m["false_alarms"] = false_alarms(trace, episode, quiet)
     m["noise_floor"] = float(nr[quiet].max()) if quiet.any() else None
     m["noise_floor_rms"] = float(np.sqrt(np.mean(nr[quiet] ** 2))) if quiet.any() else None
     m["noise_floor_over_r_low"] = (m["noise_floor"] / th.r_low) if quiet.any() else None
@@ -182,6 +234,84 @@ def episode_metrics(trace, episode) -> dict:
     m["integration_error"] = trace.integration_error
     m["integration_probes"] = trace.integration_probes
     return m
+
+
+#: the ZYX pitch may come no closer than this to +-pi/2 [rad]
+PITCH_MARGIN = 0.1
+#: the geometric Jacobian's smallest singular value may fall no lower than this
+SIGMA_MIN_MARGIN = 0.02
+
+
+def limits_audit(trace, episode) -> dict:
+    """The URDF's joint position, velocity and effort limits at every sample.
+
+    Every violated limit is listed once, at its worst sample: joint, kind,
+    time [s], value and limit.  Position and velocity are the true ones,
+    effort the commanded torque.  Without recorded limits (``trace.limits``
+    None) the audit is not exercised (``passed`` None).
+    """
+    lim = trace.limits
+    if lim is None:
+        return {"passed": None, "reason": "not exercised: the trace carries no joint limits",
+                "violations": []}
+    lo, hi = np.asarray(lim["lower"]), np.asarray(lim["upper"])
+    checks = (("position", trace.q, lo, hi), ("velocity", trace.qdot, -np.asarray(lim["velocity"]),
+                                               np.asarray(lim["velocity"])),
+              ("effort", trace.tau, -np.asarray(lim["effort"]), np.asarray(lim["effort"])))
+    out = []
+    worst = {}
+    for kind, x, a, b in checks:
+        over = np.maximum(x - b, a - x)  # > 0 where the limit is left
+        for j in range(x.shape[1]):
+            if not np.isfinite(b[j]) or over[:, j].max() <= 0:
+                worst[f"{kind}_{lim['names'][j]}"] = float(np.max(np.abs(x[:, j])))
+                continue
+            k = int(np.argmax(over[:, j]))
+            out.append({"joint": lim["names"][j], "kind": kind, "t": float(trace.t[k]),
+                        "value": float(x[k, j]), "limit": float(b[j] if x[k, j] > 0 else a[j])})
+    return {"passed": not out, "violations": out,
+            "largest_fraction_of_limit": _fractions(checks)}
+
+
+def _fractions(checks) -> dict:
+    """How close each kind came to its limit: max over joints and samples of |x| / limit."""
+    out = {}
+    for kind, x, a, b in checks:
+        span = np.where(np.abs(b) > 0, np.abs(b), np.inf)
+        if kind == "position":
+            mid = (a + b) / 2
+            half = np.where((b - a) > 0, (b - a) / 2, np.inf)
+            out[kind] = float(np.max(np.abs(x - mid) / half))
+        else:
+            out[kind] = float(np.max(np.abs(x) / span))
+    return out
+
+
+def singularity_watch(trace) -> dict:
+    """The actual motion against the kinematic and the ZYX representation singularity.
+
+    ``sigma_min`` of the geometric Jacobian (sampled) and ``|pitch|``; a
+    sample closer than :data:`SIGMA_MIN_MARGIN` or :data:`PITCH_MARGIN` is
+    reported (time, value) -- a report, not a failure: a reaction in C may
+    legitimately go there.
+    """
+    w = trace.watch
+    if w is None:
+        return {"watched": False}
+    pitch = np.asarray(w["pitch"])
+    kp = int(np.argmax(np.abs(pitch)))
+    res = {"watched": True, "max_abs_pitch": float(abs(pitch[kp])), "max_abs_pitch_t": float(trace.t[kp]),
+           "pitch_margin_rad": float(np.pi / 2 - abs(pitch[kp]))}
+    near_p = np.nonzero(np.abs(pitch) >= np.pi / 2 - PITCH_MARGIN)[0]
+    res["near_pitch_singularity_t"] = float(trace.t[near_p[0]]) if near_p.size else None
+    if w["k"]:
+        s = np.asarray(w["sigma_min"])
+        i = int(np.argmin(s))
+        res["min_sigma"] = float(s[i])
+        res["min_sigma_t"] = float(trace.t[w["k"][i]])
+        near = np.nonzero(s <= SIGMA_MIN_MARGIN)[0]
+        res["near_kinematic_singularity_t"] = float(trace.t[w["k"][near[0]]]) if near.size else None
+    return res
 
 
 def audit_episode(trace, episode, resid=None) -> dict:
@@ -194,13 +324,92 @@ def audit_episode(trace, episode, resid=None) -> dict:
     rep = replay_audit(trace, episode)
     resid = resid if resid is not None else residual_audit(trace, episode)
     ctrl = control_audit(trace, episode)
+    lim = limits_audit(trace, episode)
+    # not exercised (None) is not a failure, and not a pass either: it is listed
+    decided = [x for x in (resid["passed"], ctrl["passed"], lim["passed"]) if x is not None]
     return {
-        "passed": bool(expected_ok and rep["passed"] and resid["passed"] and ctrl["passed"]),
+        "passed": bool(expected_ok and rep["passed"] and all(decided)),
         "expected_states_matched": bool(expected_ok),
         "replay": rep,
         "residual": {k: v for k, v in resid.items() if k != "r_ref"},
         "control": ctrl,
+        "limits": lim,
+        "singularity": singularity_watch(trace),
     }
+
+
+def inertia_from_kinetic_energy(robot, data, q) -> np.ndarray:
+    """``M(q)`` read off the kinetic energy, ``T(q, v) = 1/2 v^T M v`` being quadratic in v:
+    ``M_ii = 2 T(e_i)``, ``M_ij = T(e_i + e_j) - T(e_i) - T(e_j)`` (exact polarisation).
+
+    ``T`` comes from Pinocchio's ``computeKineticEnergy`` (the bodies' spatial
+    velocities and inertias), a route independent of CRBA.
+    """
+    import pinocchio as pin
+
+    q = np.asarray(q, float)
+    E = np.eye(6)
+    T1 = [pin.computeKineticEnergy(robot.model, data, q, E[i]) for i in range(6)]
+    M = np.diag([2.0 * x for x in T1])
+    for i in range(6):
+        for j in range(i + 1, 6):
+            M[i, j] = M[j, i] = pin.computeKineticEnergy(robot.model, data, q, E[i] + E[j]) - T1[i] - T1[j]
+    return M
+
+
+def energy_balance(robot, q0, duration: float = 0.4, dt: float = 1e-3, coriolis=None) -> dict:
+    """Integrate ``M qdd + C qd + g = tau`` (no friction) with this tool's kernels and
+    compare ``d/dt (T + U) = qdot . tau`` along the motion.
+
+    ``T`` and ``U`` are Pinocchio's ``computeKineticEnergy`` and
+    ``computePotentialEnergy`` (independent of CRBA, the Coriolis matrix and
+    the gravity vector); the torque is a smooth, known ``tau(t)``.  Returns the
+    largest ``|E(t) - E(0) - int_0^t qdot . tau|`` relative to the largest
+    ``|E(t) - E(0)|`` (``relative_error``).  ``coriolis`` replaces the Coriolis
+    kernel (a test plants a wrong one).
+    """
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.robot import coriolis_matrix, gravity_torques, inertia_matrix
+
+    coriolis = coriolis or coriolis_matrix
+    data = robot.new_data()
+    amp, w = np.array([3.0, 4.0, 2.0, 0.05, 0.03, 0.01]), np.array([3.0, 2.0, 4.0, 5.0, 6.0, 7.0])
+
+    def tau(t):
+        return amp * np.sin(w * t) + gravity_torques(robot, data, q0) * 0.5
+
+    def f(t, q, v):
+        M = inertia_matrix(robot, data, q)
+        return v, np.linalg.solve(M, tau(t) - coriolis(robot, data, q, v).dot(v) - gravity_torques(robot, data, q))
+
+    def energy(q, v):
+        return (pin.computeKineticEnergy(robot.model, data, q, v)
+                + pin.computePotentialEnergy(robot.model, data, q))
+
+    q, v = np.asarray(q0, float).copy(), np.zeros(6)
+    E0, work, worst, swing = energy(q, v), 0.0, 0.0, 0.0
+    p_prev = v.dot(tau(0.0))
+    n = int(round(duration / dt))
+    for k in range(n):
+        t = k * dt
+        k1q, k1v = f(t, q, v)
+        k2q, k2v = f(t + dt / 2, q + dt / 2 * k1q, v + dt / 2 * k1v)
+        k3q, k3v = f(t + dt / 2, q + dt / 2 * k2q, v + dt / 2 * k2v)
+        k4q, k4v = f(t + dt, q + dt * k3q, v + dt * k3v)
+        # the power at the RK4 stages, Simpson-weighted: the work over the step
+        p_mid = ((v + dt / 2 * k1v).dot(tau(t + dt / 2)) + (v + dt / 2 * k2v).dot(tau(t + dt / 2))) / 2
+        q = q + dt / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        p_new = v.dot(tau(t + dt))
+        work += dt / 6 * (p_prev + 4 * p_mid + p_new)
+        p_prev = p_new
+        dE = energy(q, v) - E0
+        worst, swing = max(worst, abs(dE - work)), max(swing, abs(dE))
+    worst, swing = float(worst), float(swing)
+    return {"max_imbalance_J": worst, "max_energy_change_J": swing,
+            "relative_error": worst / swing if swing > 0 else float("nan"),
+            "duration_s": duration, "dt_s": dt, "max_joint_speed": float(np.max(np.abs(v)))}
 
 
 def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
@@ -208,21 +417,19 @@ def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
 
     * the analytic Jacobian against central differences of ``(f_p, f_phi)``;
     * ``Jdot qdot`` against central differences of ``J`` along ``qdot``;
-    * ``M qdd + C qd + g`` against Pinocchio's RNEA, for a random ``qdd``;
+    * ``M(q)`` from CRBA against ``M`` read off the kinetic energy
+      (:func:`inertia_from_kinetic_energy`, another Pinocchio route);
     * ``Mdot = C + C^T`` (the property the residual's ``C^T qdot`` rests on),
       ``Mdot`` from central differences of ``M`` along ``qdot``.
 
     Returns the largest absolute error of each, relative to the size of the
     quantity (``max |a - b| / max(1, max |b|)``).
     """
-    import pinocchio as pin
-
-    from robocheck.analyses.arm6r.robot import coriolis_matrix, gravity_torques, inertia_matrix
+    from robocheck.analyses.arm6r.robot import coriolis_matrix, inertia_matrix
     from robocheck.analyses.arm6r.task import analytic_jacobian, jdot_qdot, task_pose
 
     data = robot.new_data()
-    rng = np.random.default_rng(0)
-    err_j = err_jd = err_dyn = err_skew = 0.0
+    err_j = err_jd = err_m = err_skew = 0.0
     for q, v in zip(qs, vs):
         q, v = np.asarray(q, float), np.asarray(v, float)
         J = analytic_jacobian(robot, data, q)
@@ -238,14 +445,12 @@ def model_crosscheck(robot, qs, vs, h: float = 1e-6) -> dict:
         ref = Jd @ v
         err_jd = max(err_jd, float(np.max(np.abs(jdot_qdot(robot, data, q, v) - ref))
                                    / max(1.0, np.max(np.abs(ref)))))
-        a = rng.normal(size=6)
-        lhs = (inertia_matrix(robot, data, q) @ a + coriolis_matrix(robot, data, q, v) @ v
-               + gravity_torques(robot, data, q))
-        rhs = pin.rnea(robot.model, robot.new_data(), q, v, a)
-        err_dyn = max(err_dyn, float(np.max(np.abs(lhs - rhs)) / max(1.0, np.max(np.abs(rhs)))))
+        Mke = inertia_from_kinetic_energy(robot, data, q)
+        err_m = max(err_m, float(np.max(np.abs(inertia_matrix(robot, data, q) - Mke))
+                                 / max(1.0, np.max(np.abs(Mke)))))
         Mdot = (inertia_matrix(robot, data, q + h * v) - inertia_matrix(robot, data, q - h * v)) / (2 * h)
         C = coriolis_matrix(robot, data, q, v)
         err_skew = max(err_skew, float(np.max(np.abs(Mdot - C - C.T))
                                        / max(1.0, np.max(np.abs(Mdot)))))
-    return {"jacobian_fd": err_j, "jdot_qdot_fd": err_jd, "dynamics_rnea": err_dyn,
+    return {"jacobian_fd": err_j, "jdot_qdot_fd": err_jd, "inertia_kinetic_energy": err_m,
             "mdot_c_ct_fd": err_skew, "samples": len(qs)}

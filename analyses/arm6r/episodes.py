@@ -21,8 +21,8 @@ Examples
 ...                     "expected_states": ["A"]}, "demo.yaml")
 >>> ep.name, ep.duration, ep.b_to_a, ep.control.law_b
 ('demo', 2.0, 'r_low', 'tool')
->>> ep.audit.residual_tolerance      # default: r_low / 2 [N m]
-0.5
+>>> ep.audit.residual_tolerance      # default: half the narrowest band, min(r_low, 0.5, 6.5) / 2 [N m]
+0.25
 >>> parse_episode({"thresholds": {"r_low": 1, "r_mild": 0.5, "r_severe": 8},
 ...                "expected_states": ["A"]}, "x.yaml")
 Traceback (most recent call last):
@@ -162,12 +162,18 @@ class ControlSpec:
 
 @dataclass(frozen=True)
 class AuditSpec:
-    """Tolerances of the audits: ``max ||r - r_ref|| <= residual_tolerance
-    + residual_relative_tolerance * max ||tau_c||`` [N m]; tracking in A
-    [m], [rad]; position error in B [m]."""
+    """Tolerances of the audits: ``max ||r - r_ref|| <= residual_tolerance`` [N m]
+    (absolute: never scaled by the contact torque); tracking in A [m], [rad];
+    position error in B [m].
 
-    residual_tolerance: float | None = None  # None: r_low / 2, filled by the parser
-    residual_relative_tolerance: float = 0.05
+    ``residual_tolerance`` defaults to half the narrowest threshold band
+    :func:`guarded_band` and may never exceed it (an error that large could
+    flip a state); a value set in the file needs ``residual_tolerance_reason``,
+    which the report prints.
+    """
+
+    residual_tolerance: float | None = None  # None: guarded_band / 2, filled by the parser
+    residual_tolerance_reason: str = ""
     tracking_tolerance: float = 0.01
     orientation_tolerance: float = 0.05
     position_tolerance_b: float = 0.05
@@ -302,6 +308,13 @@ def _expected_states(data) -> tuple[str, ...]:
             raise _Bad(f"expected_states[{i}]", f"expected A, B or C (or a final '...'), got {s!r}")
     if exp[0] != "A":
         raise _Bad("expected_states[0]", f"episodes start in state A, got {exp[0]!r}")
+    for i in range(1, len(exp)):
+        if exp[i - 1] == "C":
+            raise _Bad(f"expected_states[{i}]", f"cannot happen: C is final (nothing follows it), "
+                       f"got {exp[i]!r} after C")
+        if exp[i] == exp[i - 1]:
+            raise _Bad(f"expected_states[{i}]", f"cannot happen: a visited-state sequence never "
+                       f"repeats a state ({exp[i]!r} twice in a row)")
     return tuple(exp)
 
 
@@ -374,11 +387,35 @@ def _control(data) -> ControlSpec:
     return ControlSpec(**out)
 
 
+def guarded_band(th: Thresholds) -> float:
+    """The narrowest band an error of ``||r||`` could jump, ``min(r_low, r_mild - r_low,
+    r_severe - r_mild)`` [N m]: an error of half of it can already flip a state.
+
+    >>> guarded_band(Thresholds(1.0, 2.0, 6.0))
+    1.0
+    """
+    return min(th.r_low, th.r_mild - th.r_low, th.r_severe - th.r_mild)
+
+
 def _audit(data, thresholds: Thresholds) -> AuditSpec:
     au = _mapping(data, "audit", _names(AuditSpec))
-    out = {key: _real(val, f"audit.{key}", gt=0) for key, val in au.items()}
+    reason = au.get("residual_tolerance_reason", "")
+    if not isinstance(reason, str):
+        raise _Bad("audit.residual_tolerance_reason", "expected text")
+    out = {key: _real(val, f"audit.{key}", gt=0) for key, val in au.items()
+           if key != "residual_tolerance_reason"}
+    cap = 0.5 * guarded_band(thresholds)
     if out.get("residual_tolerance") is None:
-        out["residual_tolerance"] = 0.5 * thresholds.r_low
+        out["residual_tolerance"] = cap
+    else:
+        if out["residual_tolerance"] > cap:
+            raise _Bad("audit.residual_tolerance",
+                       f"must be <= {cap:g} N m, half the narrowest threshold band "
+                       f"(an error that large can flip a state), got {out['residual_tolerance']:g}")
+        if not reason.strip():
+            raise _Bad("audit.residual_tolerance_reason",
+                       "missing: a residual_tolerance set in the file needs its reason (printed in the report)")
+    out["residual_tolerance_reason"] = reason.strip()
     return AuditSpec(**out)
 
 

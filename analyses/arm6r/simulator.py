@@ -46,7 +46,8 @@ _RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 
 def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1, seed: int = 0,
              ideal_sensors: bool = False, duration: float | None = None,
-             euler_shadow: bool = False, probe_every: int = 0, controller=None) -> Trace:
+             euler_shadow: bool = False, probe_every: int = 0, controller=None,
+             watch_every: int = 10) -> Trace:
     """Run one episode.
 
     Parameters
@@ -77,6 +78,10 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         is recorded (``integration_error``; 0 turns the probe off).
     controller : Controller, optional
         The laws (default: the one the episode's ``control.law_b`` names).
+    watch_every : int
+        Sample the smallest singular value of the geometric Jacobian along the
+        actual motion every ``watch_every`` samples (0: not watched; the ZYX
+        pitch is recorded at every sample either way).
 
     While a contact whose profile changes faster than ``4 dt`` may act, the
     period is split into at least ``4 dt / time_scale`` RK4 steps (up to 64),
@@ -115,7 +120,28 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         norm_r_euler=loop.norm_r_euler, p0=loop.p0, force=force,
         null_space_accel=loop.null_space_accel, transitions=tuple(loop.transitions),
         t_stop=loop.t_stop, integration_error=probe[0], integration_probes=probe[1],
-        observer_gain=K, **rec)
+        observer_gain=K, limits=joint_limits(plant.robot),
+        watch=_watch(plant.robot, rec["q"], loop.desired[0][:, 4] - rec["e"][:, 4], watch_every),
+        **rec)
+
+
+def joint_limits(robot) -> dict:
+    """The URDF's joint limits as plain lists (names, lower, upper [rad], velocity [rad/s],
+    effort [N m])."""
+    m = robot.model
+    return {"names": list(m.names)[1:], "lower": m.lowerPositionLimit.tolist(),
+            "upper": m.upperPositionLimit.tolist(), "velocity": m.velocityLimit.tolist(),
+            "effort": m.effortLimit.tolist()}
+
+
+def _watch(robot, q, pitch, every: int) -> dict:
+    """The singularity watch of :class:`.trace.Trace` (``watch``)."""
+    from robocheck.analyses.arm6r.task import smallest_singular_value
+
+    ks = list(range(0, len(q), every)) if every else []
+    data = robot.new_data()
+    return {"k": ks, "sigma_min": [smallest_singular_value(robot, data, q[k]) for k in ks],
+            "pitch": pitch}
 
 
 def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every):

@@ -169,3 +169,12 @@ def task_terms(robot, data, q, qdot):
 _fk, _jacobians, _placement = pin.forwardKinematics, pin.computeJointJacobians, pin.updateFramePlacement
 _frame_jacobian, _classical_acceleration = pin.getFrameJacobian, pin.getFrameClassicalAcceleration
 _atan2, _hypot, _cos, _sin, _array = math.atan2, math.hypot, math.cos, math.sin, np.array
+
+
+def smallest_singular_value(robot, data, q) -> float:
+    """The smallest singular value of the geometric Jacobian ``(J_p; J_omega)`` at ``q``
+    (world-aligned frame, [m] and [-] mixed as in eq. (2)): 0 at a kinematic singularity,
+    independent of the Euler-angle representation."""
+    q = np.asarray(q, float)
+    Jg = pin.computeFrameJacobian(robot.model, data, q, robot.ee_id, pin.LOCAL_WORLD_ALIGNED)
+    return float(np.linalg.svd(Jg, compute_uv=False)[-1])

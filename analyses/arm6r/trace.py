@@ -64,6 +64,13 @@ class Trace:
     r, tau_c, q, qdot, qdot_m, e, tau : (n, 6) ndarray
         Residual and true contact torque [N m], true and measured joint
         state [rad], [rad/s], task error [m, rad], commanded torque [N m].
+    limits : dict or None
+        The robot's joint limits (``names``, ``lower``, ``upper`` [rad],
+        ``velocity`` [rad/s], ``effort`` [N m], each a list of 6), or None.
+    watch : dict or None
+        Singularity watch along the actual motion: ``k`` (sampled indices),
+        ``sigma_min`` (smallest singular value of J there), ``pitch`` [rad]
+        (the ZYX pitch at every sample), or None if not watched.
     """
 
     name: str
@@ -88,6 +95,8 @@ class Trace:
     qdot_m: np.ndarray
     e: np.ndarray
     tau: np.ndarray
+    limits: dict | None = None
+    watch: dict | None = None
 
     def states(self) -> list[str]:
         """The state letter of every sample.

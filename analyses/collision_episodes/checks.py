@@ -16,7 +16,11 @@ def all_checks(ev) -> list[Check]:
 
 
 def episode_checks(rec, out) -> list[Check]:
-    """Expected states, replay, residual, control and (if B was visited) null space."""
+    """Expected states, replay, residual, control per state, null space, joint limits.
+
+    A part whose state the episode never visited is a check with ``passed``
+    None and the reason "not exercised", never a pass.
+    """
     from robocheck.analyses.arm6r.audit import NULL_SPACE_TOL
 
     n = rec["name"]
@@ -24,7 +28,9 @@ def episode_checks(rec, out) -> list[Check]:
         return [Check(f"{n}:simulation", f"episode {n} simulates to its end", False,
                       "simulation", {"error": out.error})]
     au = rec["audit"]
-    rp, rs, ca = au["replay"], au["residual"], au["control"]
+    rp, rs, ca, lim = au["replay"], au["residual"], au["control"], au["limits"]
+    loosened = (f" (set in the episode file: {rs['tolerance_reason']})"
+                if rs.get("tolerance_reason") else " (half the narrowest threshold band)")
     checks = [
         Check(f"{n}:expected-states", f"episode {n} visits {' -> '.join(rec['expected_states'])}",
               au["expected_states_matched"], "simulation, sequence of visited states",
@@ -37,24 +43,37 @@ def episode_checks(rec, out) -> list[Check]:
               rp["passed"], "replay audit (statemachine.replay against the simulator's states)", rp),
         Check(f"{n}:residual",
               f"in {n}, r follows the first-order response of eq. (10) to the true tau_c within "
-              f"{rs['tolerance']:.3g} N m",
+              f"{rs['tolerance']:.3g} N m{loosened}, at every sample where an error could flip "
+              f"a state ({rs['samples_above_r_severe_excluded']} samples with both above "
+              "r_severe left out)",
               rs["passed"], "residual audit: r against the trapezoidal solution of "
               "rdot = K (tau_c - r) driven by tau_c = J_c^T F from the simulation", rs),
-        Check(f"{n}:control", f"in {n}: task tracking in A, bounded position error in B, stop in C",
-              ca["passed"], "control audit", {k: v for k, v in ca.items()}),
     ]
-    if ca["null_space_samples"]:
-        checks.append(Check(
-            f"{n}:null-space",
-            f"in {n}, the null-space torque of law (12) gives no end-effector position "
-            f"acceleration, |J_p M^-1 N^T tau_0| <= {NULL_SPACE_TOL:g}, at each of the "
-            f"{ca['null_space_samples']} samples in B",
-            ca["passed_null_space"],
-            "at every control step in B: J_p times the difference of two forward "
-            "dynamics (Pinocchio's ABA) with and without N^T tau_0, independent of the "
-            "law's own M^-1",
-            {"max": ca["null_space_max"], "tolerance": NULL_SPACE_TOL,
-             "samples": ca["null_space_samples"]}))
+    parts = (("A", "task tracking in A away from contacts", "max_position_error_A"),
+             ("B", "position error in B bounded", "max_position_error_B"),
+             ("C", "the arm stops in C", "time_to_stop"))
+    for key, what, _ in parts:
+        checks.append(Check(f"{n}:control-{key}", f"in {n}: {what}", ca[f"passed_{key}"],
+                            "control audit", dict(ca, reason=ca[f"reason_{key}"])))
+    checks.append(Check(
+        f"{n}:null-space",
+        f"in {n}, the null-space torque of law (12) gives no end-effector position "
+        f"acceleration, |J_p M^-1 N^T tau_0| <= {NULL_SPACE_TOL:g}, at each of the "
+        f"{ca['null_space_samples']} samples in B",
+        ca["passed_null_space"],
+        "at every control step in B: J_p times the difference of two forward "
+        "dynamics (Pinocchio's ABA) with and without N^T tau_0, independent of the "
+        "law's own M^-1",
+        {"max": ca["null_space_max"], "tolerance": NULL_SPACE_TOL,
+         "samples": ca["null_space_samples"], "reason": ca["reason_null_space"]}))
+    bad = "; ".join(f"{v['joint']} {v['kind']} {v['value']:.3g} at t = {v['t']:.3f} s "
+                    f"(limit {v['limit']:.3g})" for v in lim["violations"])
+    checks.append(Check(
+        f"{n}:joint-limits",
+        f"in {n}, every joint stays within the URDF's position, velocity and effort limits"
+        + (f"; violated: {bad}" if bad else ""),
+        lim["passed"], "true q, qdot and commanded tau at every sample against the URDF limits",
+        lim))
     return checks
 
 
@@ -77,15 +96,37 @@ def model_checks(ev) -> list[Check]:
               "differences of f = (f_p, f_phi) and of J at 5 states of an episode",
               bool(x["jacobian_fd"] < 1e-6 and x["jdot_qdot_fd"] < 1e-5),
               "finite differences (h = 1e-6), relative error", evidence),
-        Check("dynamics-rnea",
-              "M(q) qdd + C(q, qdot) qdot + g(q) from crba, computeCoriolisMatrix and "
-              "computeGeneralizedGravity equals Pinocchio's RNEA at the same states",
-              bool(x["dynamics_rnea"] < 1e-9), "cross-check of Pinocchio algorithms", evidence),
+        Check("inertia-kinetic-energy",
+              "M(q) from CRBA equals the inertia read off the kinetic energy "
+              "T = 1/2 qdot^T M qdot (polarisation of Pinocchio's computeKineticEnergy, from "
+              "the bodies' spatial velocities) at 5 states of an episode",
+              bool(x["inertia_kinetic_energy"] < 1e-9), "independent route: kinetic energy",
+              evidence),
+        energy_check(ev),
         Check("coriolis-skew",
               "Mdot = C + C^T at 5 states of an episode (the property the residual (9) "
               "uses through C^T qdot), Mdot from central differences of crba along qdot",
               bool(x["mdot_c_ct_fd"] < 1e-6), "finite differences (h = 1e-6) of M(q)", evidence),
     ]
+
+
+#: the energy balance's largest imbalance, relative to the energy change
+ENERGY_TOL = 1e-6
+
+
+def energy_check(ev) -> Check:
+    """d/dt (T + U) = qdot . tau along a motion integrated with this tool's M, C, g."""
+    from robocheck.analyses.arm6r.audit import energy_balance
+
+    x = energy_balance(ev.robot, ev.episodes[0].initial_q)
+    return Check(
+        "dynamics-energy-balance",
+        f"along a {x['duration_s']:g} s motion without friction driven by a known torque and "
+        "integrated with this tool's M(q), C(q, qdot) and g(q), the energy T + U "
+        "(Pinocchio's computeKineticEnergy and computePotentialEnergy) changes by the work "
+        f"int qdot . tau, within {ENERGY_TOL:g} of the energy change",
+        bool(x["relative_error"] < ENERGY_TOL),
+        "energy balance, RK4 at 1 ms, work by Simpson's rule over each step", x)
 
 
 def free_motion_check(ev) -> Check:

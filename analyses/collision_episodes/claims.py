@@ -19,7 +19,11 @@ def all_claims(ev) -> list[Claim]:
     claims = [projector(ev), *null_space_gravity(ev), initial_momentum(ev), first_order(ev),
               decay(ev), recovery(ev), detect_before_switch(ev), direct_severe(ev),
               hysteresis(ev), stop(ev)]
-    return [c for c in claims if c is not None]
+    # a builder that finds no evidence returns an undecided claim, never nothing
+    missing = [c for c in claims if not isinstance(c, Claim)]
+    if missing:
+        raise TypeError(f"a claim builder returned {missing[0]!r} instead of a Claim")
+    return claims
 
 
 def _returns_to_a(ev) -> list[int]:
@@ -84,7 +88,11 @@ def null_space_gravity(ev) -> list[Claim]:
 
     runs = _b_runs(ev)
     if runs is None:
-        return []
+        why = ("No episode of this run visits B." if ev.b_episode is None else
+               f"The runs of {ev.b_episode.name} (as given or with the printed law) did not finish.")
+        return [Claim(cid, "eq. (12)", statement, Verdict.UNDECIDED,
+                      "needs an episode that visits B, re-run with the printed law", {}, why)
+                for cid, statement in _B_STATEMENTS]
     rec, lit, und = runs
     b = ev.b_episode
     ca, la = rec["audit"]["control"], lit.audit["control"]
@@ -110,6 +118,14 @@ def null_space_gravity(ev) -> list[Claim]:
     return [_task_space_claim(rec, la, evidence),
             _reflex_cycle_claim(rec, b, lit_visited == list(b.expected_states), evidence)]
 
+
+_B_STATEMENTS = (
+    ("eq12-task-space-compensation",
+     "in state B, law (12) keeps the 3-D position task (C qdot + g + tau_f compensated "
+     "through J_p M^-1 (C qdot + g + tau_f)) while the orientation complies to tau_0 = K_r r"),
+    ("eq12-reflex-cycle",
+     "with law (12) and tau_0 = K_r r, a mild contact is accommodated in B and the robot "
+     "returns to A once the contact is gone, switching once each way"))
 
 _B_METHOD = ("episode re-run with the printed law (tau_0 = K_r r, no null-space "
              "compensation, no damping) and with this tool's law without its damping")
@@ -394,7 +410,7 @@ def _hysteresis_pair(ev, i, j) -> dict:
             "switches_within_3_periods_of_previous": fast}
 
 
-def hysteresis(ev) -> Claim | None:
+def hysteresis(ev) -> Claim:
     """B -> A at r_low rather than r_mild: fewer switches, on paired episodes."""
     statement = ("using r_low for B -> A (rather than r_mild) introduces hysteresis, so the "
                  "robot avoids switching several times between A and B when ||r|| oscillates "
@@ -408,7 +424,10 @@ def hysteresis(ev) -> Claim | None:
                      "No such pair of episodes in this run.")
     found = [_hysteresis_pair(ev, i, j) for i, j in pairs if ev.outcomes[i].ok and ev.outcomes[j].ok]
     if not found:
-        return None
+        return Claim("hysteresis", "text after the switching conditions", statement,
+                     Verdict.UNDECIDED, "paired episodes differing only in b_to_a",
+                     {"pairs": [[ev.episodes[i].name, ev.episodes[j].name] for i, j in pairs]},
+                     "The paired episodes did not simulate to their end.")
     holds = all(e["switches_r_mild"] > e["switches_r_low"] for e in found)
     e = found[0]
     return Claim(

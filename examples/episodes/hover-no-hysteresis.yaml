@@ -1,5 +1,7 @@
 # A contact on the wrist whose residual hovers around r_mild (a rippling push
 # plus encoder noise).  B -> A when ||r|| < r_mild (the exam's alternative): no hysteresis, the robot chatters between A and B.
+# The velocity filter is at 300 Hz: at 100 Hz its lag alone puts r - r_ref near
+# 1 N m, the width of [r_low, r_mild), enough to flip a state.
 # The twin file hover-hysteresis.yaml is the same episode with the other rule.
 name: hover-no-hysteresis
 description: rippling 2 Hz push on the wrist, ||r|| around r_mild; B -> A at r_mild
@@ -7,7 +9,7 @@ duration: 3.0
 expected_states: [A, B, A, B, '...']
 thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 b_to_a: r_mild
-sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 100}
+sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 300}
 contacts:
   - link: wrist2_link
     point: [0.0, 0.05, 0.0]
@@ -19,7 +21,3 @@ contacts:
     fall: 0.2
     ripple: 0.25
     ripple_frequency: 2.0
-audit:
-  # encoder noise through the 100 Hz filter, and the torque steps at each
-  # switch (seen through the differentiated velocity), add to r - r_ref
-  residual_tolerance: 1.0

@@ -9,5 +9,4 @@ thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 mismatch: {mass_scale: 1.01, friction_scale: 0.8}
 sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 100}
 audit:
-  residual_tolerance: 1.0       # the mismatch itself shows up in r
   orientation_tolerance: 0.2    # feedback linearisation with a wrong model tracks worse
