@@ -21,17 +21,22 @@ duration: 0.4
 expected_states: [A, B, A]
 thresholds: {{r_low: 1.0, r_mild: 2.0, r_severe: 6.0}}
 sensors: {{noise_std: 5.0e-7, velocity_filter_hz: 100}}
-audit: {{residual_tolerance: 1.0}}
 contacts:
   - {{link: forearm_link, point: [0.06, 0, 0.1], profile: ramp, force: [0, 0, -10], start: 0.05, rise: 0.05, hold: 0.1, fall: 0.05}}
 """
 
 
+#: the suite's studies with 3 noise seeds rather than 20 (the sweeps unchanged), in 2 processes
+SUITE = {"study_seeds": "3"}
+NO_STUDIES = {"studies": "0"}
+
+
 @pytest.fixture(scope="module")
 def suite():
     seen = []
-    ctx = RunContext(progress=lambda m, d=None, t=None: seen.append((m, d, t)))
-    res = ce.run(resolve_params(ce), ctx)
+    with ProcessPoolExecutor(2) as pool:
+        ctx = RunContext(executor=pool, progress=lambda m, d=None, t=None: seen.append((m, d, t)))
+        res = ce.run(resolve_params(ce, options=SUITE), ctx)
     return res, seen
 
 
@@ -143,11 +148,14 @@ def test_process_pool_gives_the_same_bytes(tmp_path):
         p = tmp_path / f"short-{n}.yaml"
         p.write_text(SHORT.format(n=n))
         files.append(str(p))
-    params = resolve_params(ce, options={"episodes": ",".join(files)})
+    params = resolve_params(ce, options={"episodes": ",".join(files), "study_seeds": "1"})
     serial = ce.run(params, RunContext())
     with ProcessPoolExecutor(2) as pool:
         parallel = ce.run(params, RunContext(executor=pool))
     assert json.dumps(plain(serial.data)) == json.dumps(plain(parallel.data))
+    # the study runs went through the pool too, and decide the same verdicts
+    assert [(c.id, c.verdict, plain(c.evidence)) for c in serial.claims] == \
+        [(c.id, c.verdict, plain(c.evidence)) for c in parallel.claims]
     assert [a.text for a in serial.attachments] == [a.text for a in parallel.attachments]
     assert [f.svg for f in serial.figures] == [f.svg for f in parallel.figures]
     assert serial.data["episodes"][0]["states"] == ["A", "B", "A"]
@@ -251,7 +259,7 @@ def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
     monkeypatch.setitem(control.CONTROLLERS, "inconsistent", Inconsistent)
     f = tmp_path / "short-0.yaml"
     f.write_text(SHORT.format(n=0) + "control: {law_b: inconsistent}\n")
-    res = ce.run(resolve_params(ce, options={"episodes": str(f)}), RunContext())
+    res = ce.run(resolve_params(ce, options={"episodes": str(f), **NO_STUDIES}), RunContext())
     check = res.check("short-0:null-space")
     assert check.passed is False
     assert check.evidence["max"] > 1e-6 and np.isfinite(check.evidence["max"])
@@ -284,7 +292,7 @@ def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
     bad, good = tmp_path / "blow-up.yaml", tmp_path / "short-1.yaml"
     bad.write_text(DIVERGING)
     good.write_text(SHORT.format(n=1))
-    res = ce.run(resolve_params(ce, options={"episodes": f"{bad},{good}"}), RunContext())
+    res = ce.run(resolve_params(ce, options={"episodes": f"{bad},{good}", **NO_STUDIES}), RunContext())
     check = res.check("blow-up:simulation")
     assert check.passed is False
     assert check.evidence["error"].startswith("episode blow-up: ") and "\n" not in check.evidence["error"]

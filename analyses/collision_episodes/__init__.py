@@ -47,6 +47,10 @@ PARAMS = (
             le=2**32 - 1),
     integer("csv_stride", 10, "", "CSV traces keep every n-th sample (plus every transition)",
             ge=1, le=1000),
+    integer("study_seeds", 20, "", "noise seeds of each claim's study (plus its ideal-sensing "
+            "run and one-factor sweeps)", ge=0, le=200),
+    integer("studies", 1, "", "run the claims' studies (0: skip them; the studied claims are "
+            "then undecided, with the reason)", ge=0, le=1),
 )
 
 
@@ -72,7 +76,7 @@ def run(params, ctx=None):
     res.quantities = narrative.quantities(ev)
     res.checks = checks.all_checks(ev)
     res.claims = claims.all_claims(ev)
-    res.tables = [narrative.suite_table(ev)]
+    res.tables = [narrative.suite_table(ev), *claims.robustness_tables(ev)]
     res.figures = figures.episode_figures(ev)
     res.attachments = narrative.csv_attachments(ev)
     res.sections = narrative.sections(ev)

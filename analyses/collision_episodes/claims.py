@@ -9,8 +9,8 @@ from __future__ import annotations
 import math
 
 from robocheck.analyses.collision_episodes.narrative import truncated
-from robocheck.analyses.collision_episodes.plan import (FREE_MOTION_FRACTION, POSITION_TOLERANCE_B,
-                                                        RECOVERY_WINDOW)
+from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
+from robocheck.analyses.collision_episodes.studies import DECAY_TOL, RECOVERY_TOL
 from robocheck.analyses.core.result import Claim, Verdict
 
 
@@ -70,53 +70,68 @@ def projector(ev) -> Claim:
         f"tau_0 would be discarded.{consistent}")
 
 
-def _b_runs(ev):
-    """``(record, literal, undamped)`` of the B episode and its two re-runs, or None."""
-    b = ev.b_episode
-    if b is None:
+def _study(ev, study: str, claim: str):
+    """``(rows, base name, duration, verdict, conditions)`` of one claim's study, or None."""
+    from robocheck.analyses.collision_episodes.studies import decide, rows_of
+
+    results = ev.studies.get(study) or []
+    if not results:
         return None
-    lit = ev.extra["literal12"]
-    i = ev.episodes.index(b)
-    if not lit.ok or not ev.outcomes[i].ok:
+    rows = rows_of(results, claim)
+    if not any(r["holds"] is not None for r in rows):
         return None
-    return ev.records[i], lit, ev.extra["undamped12"]
+    verdict, conditions, _ = decide(rows)
+    name, duration = ev.study_bases.get(study, (None, None))
+    return rows, name, duration, verdict, conditions
+
+
+def _study_evidence(ev, study, rows, name, duration, conditions, metric) -> dict:
+    """What a studied claim's evidence lists: its runs (seed, sensing, factor, value,
+    outcome and the metric), the base episode, and the conditions."""
+    from robocheck.analyses.collision_episodes.studies import SWEEPS
+
+    return {"study": study, "base_episode": name, "duration_s": duration,
+            "conditions": conditions,
+            "ideal_sensing": next((r for r in rows if r["factor"] == "ideal"), None),
+            "realistic": next((r for r in rows if r["factor"] == "realistic"), None),
+            "seeds": [{"seed": r["seed"], "holds": r["holds"], metric: r.get(metric)}
+                      for r in rows if r["factor"] == "seed"],
+            "sweeps": {f: [{"value": r["value"], "holds": r["holds"], metric: r.get(metric)}
+                           for r in rows if r["factor"] == f] for f, _ in SWEEPS[study]},
+            "runs": len(rows)}
+
+
+def _no_study(cid, source, statement, why, ev=None) -> Claim:
+    if ev is not None and not int(ev.params["studies"]):
+        why = "The studies were not run (parameter studies = 0)."
+    elif ev is not None and ev.studies.get(_CLAIM_STUDY.get(cid, "")):
+        why = "The study's runs decided nothing (every run failed or lacked the event)."
+    return Claim(cid, source, statement, Verdict.UNDECIDED, "study", {}, why)
+
+
+_CLAIM_STUDY = {"eq12-reflex-cycle": "eq12", "eq12-task-space-compensation": "eq12",
+                "eq10-decay": "decay", "eq9-initial-momentum": "eq9", "direct-severe": "direct",
+                "eq11-recovery": "recovery"}
 
 
 def null_space_gravity(ev) -> list[Claim]:
-    """Law (12) as printed against this tool's law B: the position task and the A-B-A cycle."""
-    from robocheck.analyses.arm6r.statemachine import visited
-
-    runs = _b_runs(ev)
-    if runs is None:
-        why = ("No episode of this run visits B." if ev.b_episode is None else
-               f"The runs of {ev.b_episode.name} (as given or with the printed law) did not finish.")
-        return [Claim(cid, "eq. (12)", statement, Verdict.UNDECIDED,
-                      "needs an episode that visits B, re-run with the printed law", {}, why)
-                for cid, statement in _B_STATEMENTS]
-    rec, lit, und = runs
-    b = ev.b_episode
-    ca, la = rec["audit"]["control"], lit.audit["control"]
-    if ca["max_position_error_B"] is None or la["max_position_error_B"] is None:
-        return [Claim(
-            "eq12-task-space-compensation", "eq. (12)",
-            "in state B, law (12) keeps the 3-D position task while the orientation complies "
-            "to tau_0 = K_r r", Verdict.UNDECIDED, "episode re-run with the literal law",
-            {"episode": rec["name"]}, f"{rec['name']} did not visit B in both runs.")]
-    lit_visited, und_visited = visited(lit.trace.states()), visited(und.trace.states())
-    evidence = {
-        "episode": rec["name"], "expected_states": list(b.expected_states),
-        "max_position_error_B_m": ca["max_position_error_B"],
-        "orientation_drift_B_compensated_rad": ca["max_orientation_error_B"],
-        "orientation_drift_B_literal_rad": la["max_orientation_error_B"],
-        "position_error_B_literal_m": la["max_position_error_B"],
-        "states_literal": truncated(lit_visited), "switches_literal": max(len(lit_visited) - 1, 0),
-        "states_without_null_damping": truncated(und_visited),
-        "switches_without_null_damping": max(len(und_visited) - 1, 0),
-        "null_damping_default": float(b.control.null_damping),
-        "null_gravity_compensation_default": float(b.control.null_gravity_compensation),
-        "position_tolerance_B_m": POSITION_TOLERANCE_B}
-    return [_task_space_claim(rec, la, evidence),
-            _reflex_cycle_claim(rec, b, lit_visited == list(b.expected_states), evidence)]
+    """Law (12) as printed: the position task and the A-B-A cycle, decided by the eq12 study."""
+    claims = []
+    for cid, statement in _B_STATEMENTS:
+        st = _study(ev, "eq12", cid)
+        if st is None:
+            claims.append(_no_study(cid, "eq. (12)", statement,
+                                    "No episode of this run visits B: nothing to study.", ev))
+            continue
+        rows, name, duration, verdict, conditions = st
+        metric = "states" if cid == "eq12-reflex-cycle" else "orientation_drift_B_rad"
+        evidence = _study_evidence(ev, "eq12", rows, name, duration, conditions, metric)
+        finding = (_reflex_finding(rows, name, conditions) if cid == "eq12-reflex-cycle"
+                   else _task_space_finding(rows, name, conditions))
+        claims.append(Claim(cid, "eq. (12)" if cid != "eq12-reflex-cycle" else
+                            "eq. (12) and the B -> A condition", statement, verdict, _B_METHOD,
+                            evidence, finding))
+    return claims
 
 
 _B_STATEMENTS = (
@@ -127,90 +142,89 @@ _B_STATEMENTS = (
      "with law (12) and tau_0 = K_r r, a mild contact is accommodated in B and the robot "
      "returns to A once the contact is gone, switching once each way"))
 
-_B_METHOD = ("episode re-run with the printed law (tau_0 = K_r r, no null-space "
-             "compensation, no damping) and with this tool's law without its damping")
+_B_METHOD = ("study of the printed law (tau_0 = K_r r, no null-space compensation, no damping) "
+             "on the B episode: ideal sensing, the episode's sensing, noise seeds, and one "
+             "factor at a time: velocity filter, K, r_low, noise, and each of the tool's two "
+             "departures (null damping, null-space gravity compensation) alone and together")
 
 
-def _task_space_claim(rec, la, evidence) -> Claim:
-    position_kept = la["max_position_error_B"] < POSITION_TOLERANCE_B
-    return Claim(
-        "eq12-task-space-compensation", "eq. (12)",
-        "in state B, law (12) keeps the 3-D position task (C qdot + g + tau_f compensated "
-        "through J_p M^-1 (C qdot + g + tau_f)) while the orientation complies to tau_0 = K_r r",
-        Verdict.HOLDS if position_kept else Verdict.DOES_NOT_HOLD, _B_METHOD, evidence,
-        "Read with the brackets balanced (the seed text has one closing parenthesis too "
-        "many after J_p M^-1 (C qdot + g + tau_f), an extraction glitch). "
-        f"The printed law keeps the position: in {rec['name']} its position error in B stays "
-        f"below {1000 * la['max_position_error_B']:.2f} mm (tolerance "
-        f"{1000 * POSITION_TOLERANCE_B:g} mm) while the orientation drifts "
-        f"{la['max_orientation_error_B']:.2f} rad; gravity is compensated only in the task "
-        "space and acts uncompensated in the dynamic null space.")
+def _row(rows, factor, value=None):
+    return next((r for r in rows if r["factor"] == factor and (value is None or r["value"] == value)),
+                None)
 
 
-def _reflex_cycle_claim(rec, b, cycle_kept: bool, evidence) -> Claim:
-    lit_states, und_states = evidence["states_literal"], evidence["states_without_null_damping"]
-    expected = evidence["expected_states"]
-    return Claim(
-        "eq12-reflex-cycle", "eq. (12) and the B -> A condition",
-        "with law (12) and tau_0 = K_r r, a mild contact is accommodated in B and the robot "
-        "returns to A once the contact is gone, switching once each way",
-        Verdict.HOLDS if cycle_kept else Verdict.DOES_NOT_HOLD, _B_METHOD, evidence,
-        f"With the printed law, {rec['name']} (velocity from differentiated encoder "
-        f"positions, low-pass {b.sensors.velocity_filter_hz:g} Hz; 0 = none) "
-        f"visits {' '.join(lit_states)} (expected {' '.join(expected)}). This tool's law B departs from the printed one to "
-        f"get the expected cycle: it also projects C qdot + g + tau_f into the null space "
-        f"(factor {evidence['null_gravity_compensation_default']:g}) and adds a self-motion damping "
-        f"-{evidence['null_damping_default']:g} M qdot to "
-        f"tau_0; with both it visits {' '.join(rec['states'])}. Without the damping alone it "
-        f"visits {' '.join(und_states)}: undamped self-motion couples with the filtered, "
-        "differentiated velocity and makes ||r|| oscillate from one sample to the next. "
-        "The A/B/C behaviour therefore rests on that departure, stated here.")
+def _reflex_finding(rows, name, conditions) -> str:
+    ideal, real = _row(rows, "ideal"), _row(rows, "realistic")
+    laws = [r for r in rows if r["factor"] == "law"]
+    law_text = "; ".join(f"{r['value']}: {r.get('states', 'failed')}" for r in laws)
+    return (f"On {name} with the printed law: ideal sensing visits {ideal.get('states', '?')}, "
+            f"the episode's sensing {real.get('states', '?')}. Conditions: {conditions}. "
+            f"The law's variants: {law_text}. Where the cycle breaks it is the velocity "
+            "estimate (first-order filter lag against the fast self-motion) or the margins, "
+            "not law (12) itself, whenever the ideal-sensing run keeps the cycle.")
+
+
+def _task_space_finding(rows, name, conditions) -> str:
+    printed = _row(rows, "law", "printed")
+    comp = _row(rows, "law", "printed + null gravity compensation")
+    ideal = _row(rows, "ideal")
+
+    def num(r, k, scale=1.0, fmt=".3g"):
+        v = None if r is None else r.get(k)
+        return "n/a" if v is None else format(scale * v, fmt)
+
+    sag = ""
+    if printed and comp and printed.get("orientation_drift_B_rad") and comp.get("orientation_drift_B_rad"):
+        ratio = printed["orientation_drift_B_rad"] / max(comp["orientation_drift_B_rad"], 1e-12)
+        sag = (f" With gravity compensated in the null space too the drift is "
+               f"{num(comp, 'orientation_drift_B_rad')} rad (elbow travel "
+               f"{num(comp, 'elbow_travel_B_rad')} rad), {ratio:.1f} times less than without "
+               f"({num(printed, 'orientation_drift_B_rad')} rad, elbow travel "
+               f"{num(printed, 'elbow_travel_B_rad')} rad): "
+               + ("most of the printed law's drift is gravity sag in the null space, not "
+                  "compliance to tau_0." if ratio > 2 else
+                  "the drift is mostly compliance to tau_0, not gravity sag."))
+    return ("Read with the brackets balanced (the seed text has one closing parenthesis too "
+            f"many after J_p M^-1 (C qdot + g + tau_f), an extraction glitch). On {name} the "
+            f"printed law's position error in B is {num(ideal, 'position_error_B_m', 1000, '.2f')} mm "
+            f"with ideal sensing. Conditions: {conditions}.{sag}")
 
 
 def initial_momentum(ev) -> Claim:
-    """Eq. (9) without p(0), on an episode that starts in motion (its shadow residual)."""
-    import numpy as np
-
-    from robocheck.analyses.arm6r.statemachine import replay, visited
-
+    """Eq. (9) without p(0), decided by the eq9 study (start speed and K swept)."""
     statement = ("r(t) = K (M(q) qdot - int_0^t (tau + C^T qdot - g - tau_f + r) ds), "
-                 "without the initial momentum M(q(0)) qdot(0), monitors collisions also "
-                 "for a robot that starts in motion")
-    idx = next((i for i, ep in enumerate(ev.episodes) if ep.trajectory.mode == "moving"), None)
-    if idx is None or not ev.outcomes[idx].ok:
-        return Claim("eq9-initial-momentum", "eq. (9)", statement, Verdict.UNDECIDED,
-                     "needs an episode that starts in motion (trajectory.mode: moving)", {},
-                     "No episode of this run starts in motion.")
-    ep, tr = ev.episodes[idx], ev.outcomes[idx].trace
-    th = ep.thresholds
-    shadow = tr.norm_r_no_initial_momentum
-    states = visited(["A"] + replay(shadow, th, ep.b_to_a))
-    above = np.nonzero(shadow >= th.r_low)[0]
-    t_above = float(tr.t[above[-1]]) if above.size else 0.0
-    r0 = float(shadow[0])
-    false_alarm = r0 >= th.r_low
+                 "without the initial momentum M(q(0)) qdot(0), monitors collisions without "
+                 "false alarms from the start of the motion")
+    st = _study(ev, "eq9", "eq9-initial-momentum")
+    if st is None:
+        return _no_study("eq9-initial-momentum", "eq. (9)", statement,
+                         "No episode of this run starts in motion (trajectory.mode: moving).", ev)
+    rows, name, duration, verdict, conditions = st
+    ev_ = _study_evidence(ev, "eq9", rows, name, duration, conditions, "norm_r0_without_p0")
+    ideal = _row(rows, "ideal")
+    rest = _row(rows, "speed_scale", 0.0)
+    r0 = ideal.get("norm_r0_without_p0")
+    th = next(e for e in ev.episodes if e.name == name).thresholds
     return Claim(
-        "eq9-initial-momentum", "eq. (9)", statement,
-        Verdict.DOES_NOT_HOLD if false_alarm else Verdict.HOLDS,
-        "shadow residual without p(0), computed alongside the episode's residual",
-        {"episode": ep.name, "norm_r0_without_p0": r0, "norm_r0_with_p0": float(tr.norm_r[0]),
-         "r_severe": th.r_severe, "replayed_states_without_p0": truncated(states),
-         "above_r_low_until_s": t_above, "states_with_p0": ev.records[idx]["states"]},
-        ("Right for a start at rest (and eq. (10) holds from any start); the omission adds "
-         "the transient K M(q0) qdot0 e^(-K t). " if false_alarm else
-         "The omitted term stays below r_low here. ")
-        + f"In {ep.name} (starting at speed) the printed "
-        f"residual starts at ||K M(q0) qdot0|| = {r0:.1f} N m"
+        "eq9-initial-momentum", "eq. (9)", statement, verdict,
+        "study of the shadow residual without p(0) (exact in closed form alongside the "
+        "residual): ideal sensing, seeds, start speed and K swept", ev_,
+        f"Exact for a start at rest (speed x 0: ||r(0)|| = "
+        f"{rest.get('norm_r0_without_p0', float('nan')):.2g} N m) and eq. (10) holds from any "
+        f"start; from a start in motion the omission adds the transient K M(q0) qdot0 e^(-K t): "
+        f"on {name}, ||K M(q0) qdot0|| = {r0:.1f} N m"
         + (f" >= r_severe = {th.r_severe:g}" if r0 >= th.r_severe else "")
-        + f"; replaying the state machine on it gives {' -> '.join(truncated(states))} "
-        f"at t = 0 (a false collision), and it stays above r_low until t = {t_above:.3f} s "
-        f"(decay e^(-K t)). Subtracting M(q0) qdot0, ||r(0)|| = 0 and the episode stays in "
-        f"{' '.join(ev.records[idx]['states'])}.")
+        + f", and the state machine on it gives {ideal.get('states_without_p0', '?')} at t = 0, "
+        f"a false collision (with p(0) subtracted: {ideal.get('states_with_p0', '?')}). "
+        f"Conditions: {conditions}. It holds exactly when the robot starts at rest, or more "
+        "generally while ||K M(q0) qdot0|| < r_low.")
 
 
 def first_order(ev) -> Claim:
     """Eq. (10): r a first-order estimate of tau_c (residual audits, free-motion run)."""
-    audited = [r for r in ev.records if "residual" in r.get("audit", {})]
+    # a residual audit that was not exercised (a mismatched model) decides nothing here
+    audited = [r for r in ev.records if "residual" in r.get("audit", {})
+               and r["audit"]["residual"]["passed"] is not None]
     errs = [(r["name"], r["audit"]["residual"]["max_error"], r["audit"]["residual"]["peak_tau_c"],
              r["audit"]["residual"]["max_error_t"]) for r in audited]
     o = ev.order
@@ -236,92 +250,61 @@ def first_order(ev) -> Claim:
         "velocity lags fast changes of torque." if worst else "No episode ran.")
 
 
-def _end_of_contact(trace) -> int:
-    """The first sample with tau_c = 0 after the last contact."""
-    import numpy as np
-
-    tc = np.linalg.norm(trace.tau_c, axis=1)
-    return int(np.nonzero(tc > 1e-9)[0][-1]) + 1
-
-
 def decay(ev) -> Claim:
-    """Text after eq. (10): once tau_c is zero, r decays as e^(-K t)."""
-    import numpy as np
-
+    """Text after eq. (10): once tau_c is zero, r decays as e^(-K t); the decay study."""
     statement = ("if at some time t the collision torque tau_c returns to zero, each "
                  "component of r decays exponentially to zero (rate K, eq. (10))")
+    st = _study(ev, "decay", "eq10-decay")
+    if st is None:
+        return _no_study("eq10-decay", "text after eq. (10)", statement,
+                         "No episode of this run has a contact that ends and returns to A.", ev)
+    rows, name, duration, verdict, conditions = st
+    ev_ = _study_evidence(ev, "decay", rows, name, duration, conditions, "max_relative_rate_error")
+    ideal, real = _row(rows, "ideal"), _row(rows, "realistic")
 
-    def signal_to_floor(i):
-        tr = ev.outcomes[i].trace
-        r0 = float(tr.norm_r[min(_end_of_contact(tr), len(tr.t) - 1)])
-        return r0 / max(ev.records[i]["metrics"].get("noise_floor") or 1e-12, 1e-12)
+    def rate(r):
+        rates = (r or {}).get("decay_rates")
+        return "n/a" if not rates else f"{rates[0]:.2f}, {rates[1]:.2f}, {rates[2]:.2f}"
 
-    # the decay is seen best where r is far above its noise floor when the contact ends
-    candidates = _returns_to_a(ev)
-    if not candidates:
-        return Claim("eq10-decay", "text after eq. (10)", statement, Verdict.UNDECIDED,
-                     "needs an episode whose contact ends", {}, "No such episode in this run.")
-    i = max(candidates, key=signal_to_floor)
-    tr, ep = ev.outcomes[i].trace, ev.episodes[i]
-    K = float(np.min(ep.control.observer_gain))
-    k_end = _end_of_contact(tr)
-    lag = int(round(1.0 / (K * tr.dt)))  # one time constant
-    if k_end + 3 * lag >= len(tr.t):
-        return Claim("eq10-decay", "text after eq. (10)", statement, Verdict.UNDECIDED,
-                     "the episode ends too soon after the contact", {"episode": ep.name},
-                     "Too few samples after the contact to see the decay.")
-    r0 = float(tr.norm_r[k_end])
-    ratios = [float(tr.norm_r[k_end + m * lag]) / r0 for m in (1, 2, 3)]
-    rates = [-math.log(x) / (m / K) for m, x in zip((1, 2, 3), ratios)]
-    err = max(abs(rate - K) / K for rate in rates)
-    verdict = (Verdict.HOLDS if err <= 0.01 else
-               Verdict.HOLDS_APPROXIMATELY if err <= 0.3 else Verdict.DOES_NOT_HOLD)
     return Claim(
         "eq10-decay", "text after eq. (10)", statement, verdict,
         "||r|| one, two and three time constants 1/K after the contact ends, against "
-        "e^(-K t); r from encoder signals only",
-        {"episode": ep.name, "K": K, "t_contact_end": float(tr.t[k_end]),
-         "norm_r_at_end": r0, "ratios": ratios, "expected": [math.exp(-m) for m in (1, 2, 3)],
-         "decay_rates": rates, "max_relative_rate_error": err},
-        f"In {ep.name} the contact ends at t = {tr.t[k_end]:.3f} s with ||r|| = "
-        f"{r0:.2f} N m; after 1, 2, 3 time constants (1/K = {1000 / K:.0f} ms) ||r|| has "
-        f"fallen to {ratios[0]:.3f}, {ratios[1]:.3f}, {ratios[2]:.3f} of that, against "
-        f"e^-1, e^-2, e^-3 = 0.368, 0.135, 0.050: decay rates within {100 * err:.0f} % of K. "
-        "The departure comes from the velocity differentiated from encoder positions.")
+        f"e^(-K t) (within {100 * DECAY_TOL:g} % of K): ideal sensing, the episode's sensing, "
+        "seeds, velocity filter, K and noise swept", ev_,
+        f"On {name} (K = {ideal.get('K', float('nan')):g} 1/s) the decay rates over 1, 2, 3 time "
+        f"constants are {rate(ideal)} with ideal sensing and {rate(real)} with the episode's "
+        f"sensing. Conditions: {conditions}. (9) => (10) is exact in continuous time for any "
+        "p(0); a gap appears only through the velocity estimated from encoder positions.")
 
 
 def recovery(ev) -> Claim:
-    """Text after eq. (11): the PD action recovers the orientation after B -> A."""
-    import numpy as np
-
+    """Text after eq. (11): the recovery against the closed-form error dynamics; the study."""
     statement = ("the PD action of law (11) recovers exponentially the task error left "
                  "when the task is resumed (coming back to A from B)")
-    candidates = _returns_to_a(ev)
-    if not candidates:
-        return Claim("eq11-recovery", "text after eq. (11)", statement, Verdict.UNDECIDED,
-                     "needs an episode that returns from B to A", {},
-                     "No such episode in this run.")
-    i = candidates[0]
-    tr, ep = ev.outcomes[i].trace, ev.episodes[i]
-    k_ba = [x.k for x in tr.transitions if x.from_state == "B" and x.to_state == "A"][-1]
-    window = int(round(RECOVERY_WINDOW / tr.dt))
-    if k_ba + window >= len(tr.t) or np.any(tr.state[k_ba:k_ba + window] != 0):
-        return Claim("eq11-recovery", "text after eq. (11)", statement, Verdict.UNDECIDED,
-                     "needs the episode to stay in A after B -> A", {"episode": ep.name},
-                     f"{ep.name} does not stay in A for {RECOVERY_WINDOW:g} s after B -> A.")
-    e = np.linalg.norm(tr.e, axis=1)
-    e0, e1 = float(e[k_ba]), float(e[k_ba + window])
-    half = float(e[k_ba + window // 2])
-    holds = e1 <= 0.1 * e0 and half <= e0
+    st = _study(ev, "recovery", "eq11-recovery")
+    if st is None:
+        return _no_study("eq11-recovery", "text after eq. (11)", statement,
+                         "No episode of this run returns from B to A.", ev)
+    rows, name, duration, verdict, conditions = st
+    ev_ = _study_evidence(ev, "recovery", rows, name, duration, conditions, "relative_deviation")
+    ideal, real = _row(rows, "ideal"), _row(rows, "realistic")
+
+    def dev(r):
+        d = (r or {}).get("relative_deviation")
+        return "n/a" if d is None else f"{100 * d:.1f} %"
+
     return Claim(
-        "eq11-recovery", "text after eq. (11)", statement,
-        Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
-        "task error norm (position [m] and ZYX angles [rad]) at B -> A and after it",
-        {"episode": ep.name, "t_B_to_A": float(tr.t[k_ba]), "error_at_switch": e0,
-         "error_half_window": half, "error_after_window": e1, "window_s": RECOVERY_WINDOW},
-        f"In {ep.name} the task error is {e0:.3g} when the robot returns to A at t = "
-        f"{tr.t[k_ba]:.3f} s (mostly the relaxed orientation), {half:.3g} "
-        f"{RECOVERY_WINDOW / 2:g} s later and {e1:.3g} after {RECOVERY_WINDOW:g} s.")
+        "eq11-recovery", "text after eq. (11)", statement, verdict,
+        f"the task error over the {RECOVERY_WINDOW:g} s after B -> A against the closed-form "
+        "solution of e'' + K_D e' + K_P e = 0 from the error and its rate at the switch "
+        f"(largest gap, relative to the error at the switch, within {100 * RECOVERY_TOL:g} %); "
+        "ideal sensing, the episode's sensing, seeds, velocity filter, noise and the gains swept",
+        ev_,
+        f"On {name} the task error is {ideal.get('error_at_switch', float('nan')):.3g} when the "
+        f"robot returns to A (t = {ideal.get('t_B_to_A', float('nan')):.3f} s) and "
+        f"{ideal.get('error_after_window', float('nan')):.3g} {RECOVERY_WINDOW:g} s later; the "
+        f"recorded error departs from the closed form by at most {dev(ideal)} with ideal "
+        f"sensing and {dev(real)} with the episode's sensing. Conditions: {conditions}.")
 
 
 def detect_before_switch(ev) -> Claim:
@@ -351,39 +334,35 @@ def detect_before_switch(ev) -> Claim:
 
 
 def direct_severe(ev) -> Claim:
-    """A -> C needs ||r|| to jump the band [r_mild, r_severe) within one period."""
-    import numpy as np
-
+    """A -> C needs ||r|| to jump the band [r_mild, r_severe) within one period; the study
+    sweeps the impact force and K against that prediction."""
     statement = ("when a severe collision occurs during normal operation the robot goes "
                  "from A directly to C (condition ||r|| >= r_severe)")
-    for i, ep, _, out in ev.simulated():
-        if not ep.contacts:
-            continue
-        tr = out.trace
-        k = next((x.k for x in tr.transitions if x.from_state == "A" and x.to_state == "C"), None)
-        if k is None:
-            continue
-        K = float(np.min(ep.control.observer_gain))
-        th = ep.thresholds
-        band = th.r_severe - th.r_mild
-        needed = band / (K * tr.dt)
-        before = float(tr.norm_r[k - 1]) if k > 0 else 0.0
-        return Claim(
-            "direct-severe", "condition A => C", statement, Verdict.HOLDS,
-            "episode with a severe impact; the residual's rise over one control period",
-            {"episode": ep.name, "t": float(tr.t[k]), "norm_r_before": before,
-             "norm_r_at_switch": float(tr.norm_r[k]), "band_N_m": band,
-             "tau_c_needed_for_one_period_jump_N_m": needed,
-             "peak_tau_c_N_m": float(np.linalg.norm(tr.tau_c, axis=1).max())},
-            f"In {ep.name}, ||r|| goes from {before:.2f} to {tr.norm_r[k]:.2f} N m in "
-            f"one control period and the robot goes A -> C at t = {tr.t[k]:.3f} s. Since "
-            f"r follows rdot = K (tau_c - r), a continuous rise crosses [r_mild, r_severe) "
-            f"and triggers A -> B first unless it jumps the band ({band:g} N m) within one "
-            f"period: that needs ||tau_c|| of about (r_severe - r_mild)/(K dt) = "
-            f"{needed:.0f} N m or more. Slower severe collisions go A -> B -> C, which the "
-            "B -> C condition still catches.")
-    return Claim("direct-severe", "condition A => C", statement, Verdict.UNDECIDED,
-                 "needs an episode that goes A -> C", {}, "No episode of this run goes A -> C.")
+    st = _study(ev, "direct", "direct-severe")
+    if st is None:
+        return _no_study("direct-severe", "condition A => C", statement,
+                         "No episode of this run is expected to go A -> C.", ev)
+    rows, name, duration, verdict, conditions = st
+    ev_ = _study_evidence(ev, "direct", rows, name, duration, conditions, "states")
+    decided = [r for r in rows if r["holds"] is not None and "predicted_direct" in r]
+    agree = sum(1 for r in decided if r["predicted_direct"] == r["holds"])
+    ev_["prediction_agrees"] = f"{agree} of {len(decided)}"
+    ideal = _row(rows, "ideal")
+    slow = [r for r in ev.records if "B" in r["states"] and "C" in r["states"]
+            and r["states"].index("B") < r["states"].index("C")]
+    needed = ideal.get("tau_c_needed_N_m", float("nan"))
+    verdict = Verdict.HOLDS_APPROXIMATELY if verdict is Verdict.HOLDS and slow else verdict
+    return Claim(
+        "direct-severe", "condition A => C", statement, verdict,
+        "study of the severe impact: ideal sensing, seeds, impact force and K swept; each "
+        "run's first switch out of A against the one-period prediction "
+        "||tau_c|| >= (r_severe - r_mild) / (K dt)", ev_,
+        f"A severe collision goes A -> C directly only if ||r|| jumps the band [r_mild, r_severe) "
+        f"within one control period, which needs ||tau_c|| of about (r_severe - r_mild)/(K dt) = "
+        f"{needed:.0f} N m on {name}; otherwise it goes A -> B -> C and the B -> C condition "
+        f"catches it. The prediction matches {agree} of {len(decided)} runs that reached C. "
+        f"Conditions: {conditions}."
+        + (f" In the suite, {', '.join(r['name'] for r in slow)} go A -> B -> C." if slow else ""))
 
 
 def _same_but_b_to_a(a, b) -> bool:
@@ -501,3 +480,25 @@ def stop(ev) -> Claim:
         "; ".join(f"{s['name']} stops {s['time_to_stop']:.2f} s after entering C"
                   if s["time_to_stop"] is not None else f"{s['name']} does not stop"
                   for s in stops) + "." + text_nf)
+
+
+#: the study metric each studied claim's robustness table shows
+_TABLE_METRIC = {"eq12-reflex-cycle": ("eq12", "states", "visited states"),
+                 "eq12-task-space-compensation": ("eq12", "orientation_drift_B_rad",
+                                                  "orientation drift in B [rad]"),
+                 "eq10-decay": ("decay", "max_relative_rate_error", "decay-rate error (rel.)"),
+                 "eq9-initial-momentum": ("eq9", "norm_r0_without_p0", "||r(0)|| without p(0) [N m]"),
+                 "direct-severe": ("direct", "states", "visited states"),
+                 "eq11-recovery": ("recovery", "relative_deviation", "gap to the closed form (rel.)")}
+
+
+def robustness_tables(ev) -> list:
+    """One robustness table (parameters x outcome) per studied claim that has a study."""
+    from robocheck.analyses.collision_episodes.studies import robustness_table, rows_of
+
+    out = []
+    for cid, (study, metric, heading) in _TABLE_METRIC.items():
+        results = ev.studies.get(study) or []
+        if results:
+            out.append(robustness_table(cid, rows_of(results, cid), metric, heading))
+    return out

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
-from robocheck.analyses.collision_episodes.worker import run_job
+from robocheck.analyses.collision_episodes.worker import run_any
 
 
 @dataclass(frozen=True)
@@ -53,6 +53,10 @@ class Evidence:
     integration_error: float
     integration_episode: str
     integration_probes: dict = field(default_factory=dict)
+    #: the study results by study (:func:`.worker.run_study_job`), and each study's
+    #: base episode name and duration
+    studies: dict = field(default_factory=dict)
+    study_bases: dict = field(default_factory=dict)
 
     def simulated(self):
         """``(i, episode, record, outcome)`` of every episode that ran to its end."""
@@ -66,7 +70,9 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
 
     robot, episodes = load_inputs(params)
     plan = plan_jobs(params, episodes, quantities_only=quantities_only)
-    outs = ctx.map(run_job, plan.jobs, plan.labels)
+    labels = list(plan.labels) + [f"study {s.study}: {s.factor} = {s.value}" for s in plan.studies]
+    allouts = ctx.map(run_any, list(plan.jobs) + list(plan.studies), labels)
+    outs, study_results = allouts[: len(plan.jobs)], allouts[len(plan.jobs):]
     outcomes = outs[: plan.n_episodes]
     extra = {key: outs[i] for key, i in plan.extras.items()}
     records = [] if quantities_only else [episode_record(ep, out, int(params["csv_stride"]))
@@ -79,7 +85,9 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
         order=observer_order(extra["order_dt"], extra["order_2dt"], float(params["control_rate"])),
         integration_error=err, integration_episode=where,
         integration_probes={o.name: [o.trace.integration_error, o.trace.integration_probes]
-                            for o in outcomes if o.ok})
+                            for o in outcomes if o.ok},
+        studies={st: [r for r in study_results if r["study"] == st] for st in plan.study_bases},
+        study_bases={st: (None if ep is None else ep.name, d) for st, (ep, d) in plan.study_bases.items()})
 
 
 def episode_record(episode, outcome, stride: int) -> dict:

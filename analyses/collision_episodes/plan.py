@@ -11,6 +11,7 @@ True
 
 from __future__ import annotations
 
+import math
 import zlib
 from dataclasses import dataclass, field, replace
 
@@ -48,6 +49,9 @@ class Job:
     probe_every: int = 0
     audit: bool = True
     figure: bool = False
+    #: simulated time [s] (None: the episode's); singularity watch every n samples (0: off)
+    duration: float | None = None
+    watch_every: int = 10
 
 
 @dataclass(frozen=True)
@@ -55,8 +59,7 @@ class Plan:
     """The jobs in order, their progress labels, and where the extra runs are.
 
     ``jobs[:n_episodes]`` are the suite's episodes; ``extras`` maps a key
-    (``order_dt``, ``order_2dt``, ``literal12``, ``undamped12``,
-    ``nofriction``) to its job's index.
+    (``order_dt``, ``order_2dt``, ``nofriction``) to its job's index.
     """
 
     jobs: tuple
@@ -65,6 +68,9 @@ class Plan:
     extras: dict = field(default_factory=dict)
     b_episode: object = None
     c_episode: object = None
+    #: the study jobs (:class:`.studies.StudyJob`), run after ``jobs``, and their base episodes
+    studies: tuple = ()
+    study_bases: dict = field(default_factory=dict)
 
 
 def load_inputs(params):
@@ -129,12 +135,56 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
         extra(key, Job(free, **dict(base, control_rate=rate), seed=0, ideal_sensors=True,
                        euler_shadow=True, audit=False))
     b_ep, c_ep = _b_episode(episodes), next((e for e in episodes if "C" in e.expected_states), None)
+    studies, bases = (), {}
     if full:
         for key, ep, suffix, changes in _variants(b_ep, c_ep):
             variant = replace(ep, name=ep.name + suffix, **changes)
             extra(key, Job(variant, seed=episode_seed(params["seed"], ep.name), **base),
                   f"variant {variant.name}")
-    return Plan(tuple(jobs), tuple(labels), len(episodes), extras, b_ep, c_ep)
+        from robocheck.analyses.collision_episodes.studies import plan_studies
+
+        bases = study_bases(episodes, b_ep)
+
+        def job_for(ep, seed, ideal, duration):
+            return Job(ep, seed=seed, ideal_sensors=ideal, audit=False, duration=duration,
+                       watch_every=0, **base)
+
+        if int(params["studies"]):
+            studies = tuple(plan_studies(params, bases, job_for))
+    return Plan(tuple(jobs), tuple(labels), len(episodes), extras, b_ep, c_ep, studies, bases)
+
+
+def study_bases(episodes, b_ep) -> dict:
+    """``{study: (base episode or None, duration or None)}`` (see :mod:`.studies`).
+
+    eq12: the B episode with the printed law; decay and recovery: the episode
+    with the strongest contact that ends, expected to go B -> A; eq9: the
+    first that starts in motion, 0.3 s; direct: the first expected to go
+    A -> C, cut 0.1 s after its first contact starts.
+    """
+    def returns(e):
+        seq = e.expected_states
+        return e.contacts and any(seq[i] == "B" and seq[i + 1] == "A" for i in range(len(seq) - 1)) \
+            and all(math.isfinite(c.t_end) for c in e.contacts)
+
+    back = [e for e in episodes if returns(e)]
+    ret = max(back, key=lambda e: max(math.hypot(*c.force) for c in e.contacts), default=None)
+    moving = next((e for e in episodes if e.trajectory.mode == "moving"), None)
+    direct = next((e for e in episodes if tuple(e.expected_states[:2]) == ("A", "C") and e.contacts),
+                  None)
+    decay_end = None
+    if ret is not None:
+        K = min(ret.control.observer_gain)
+        decay_end = min(ret.duration, max(c.t_end for c in ret.contacts) + 5.0 / K + 0.02)
+    return {
+        "eq12": (None if b_ep is None else replace(b_ep, control=replace(b_ep.control, law_b="printed")),
+                 None),
+        "decay": (ret, decay_end),
+        "eq9": (moving, None if moving is None else min(moving.duration, 0.3)),
+        "direct": (direct, None if direct is None else
+                   min(direct.duration, min(c.start for c in direct.contacts) + 0.1)),
+        "recovery": (ret, None),
+    }
 
 
 def _b_episode(episodes):
@@ -148,13 +198,7 @@ def _variants(b_ep, c_ep):
     from robocheck.analyses.arm6r.friction import Friction
 
     out = []
-    if b_ep is not None:
-        # eq. (12) as printed: tau_0 = K_r r exactly, no null-space compensation or damping
-        out.append(("literal12", b_ep, "-literal-eq12",
-                    {"control": replace(b_ep.control, law_b="printed")}))
-        # our law without its self-motion damping: what the damping is there for
-        out.append(("undamped12", b_ep, "-no-null-damping",
-                    {"control": replace(b_ep.control, null_damping=0.0)}))
+    # the B variants (printed law, no null damping) are runs of the eq12 study now
     if c_ep is not None:
         # eq. (13) without friction, on the first episode ending in C
         out.append(("nofriction", c_ep, "-no-friction",

@@ -79,7 +79,8 @@ def run_job(job) -> SimulatedEpisode | FailedEpisode:
     try:
         trace = simulate(plant_for(job), ep, control_rate=job.control_rate, substeps=job.substeps,
                          seed=job.seed, ideal_sensors=job.ideal_sensors,
-                         euler_shadow=job.euler_shadow, probe_every=job.probe_every)
+                         euler_shadow=job.euler_shadow, probe_every=job.probe_every,
+                         duration=job.duration, watch_every=job.watch_every)
     except SimulationDiverged as exc:
         return FailedEpisode(job, str(exc))
     if not job.audit:
@@ -92,3 +93,25 @@ def run_job(job) -> SimulatedEpisode | FailedEpisode:
         svg = episode_svg(ep, trace)
     return SimulatedEpisode(job, trace, audit_episode(trace, ep, resid), episode_metrics(trace, ep),
                             resid["r_ref"], svg)
+
+
+def run_study_job(sj) -> dict:
+    """Simulate one :class:`.studies.StudyJob` and reduce its trace to the outcomes of
+    its study's claims (numbers only travel back); a diverged run is ``ok`` False."""
+    from robocheck.analyses.collision_episodes.studies import OUTCOMES
+
+    out = run_job(sj.job)
+    res = {"study": sj.study, "factor": sj.factor, "value": sj.value, "seed": sj.job.seed,
+           "ideal_sensors": sj.job.ideal_sensors, "ok": out.ok}
+    if not out.ok:
+        res.update({"error": out.error, "outcomes": {}})
+    else:
+        res["outcomes"] = OUTCOMES[sj.study](out.trace, sj.job.episode)
+    return res
+
+
+def run_any(item):
+    """A plan's job or a study job, through the one ``ctx.map`` of a run."""
+    from robocheck.analyses.collision_episodes.studies import StudyJob
+
+    return run_study_job(item) if isinstance(item, StudyJob) else run_job(item)

@@ -1,0 +1,133 @@
+"""The studies behind the Exercise 2 verdicts: the deciding rule, the closed form of
+(11)'s error dynamics, a planted defect the study must find, and claims that are
+never dropped."""
+
+import math
+
+import numpy as np
+import pytest
+
+from robocheck.analyses import collision_episodes as ce
+from robocheck.analyses.collision_episodes import studies
+from robocheck.analyses.core.registry import RunContext, resolve_params
+from robocheck.analyses.core.result import Verdict
+
+SHORT = """name: short-study
+duration: 0.5
+expected_states: [A, B, A]
+thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
+sensors: {noise_std: 5.0e-7, velocity_filter_hz: 300}
+contacts:
+  - {link: forearm_link, point: [0.06, 0, 0.1], profile: ramp, force: [0, 0, -10], start: 0.05, rise: 0.05, hold: 0.1, fall: 0.05}
+"""
+
+
+def rows(*pairs):
+    return [{"factor": f, "value": v, "holds": h} for f, v, h in pairs]
+
+
+def test_decide_states_the_verdict_with_its_conditions():
+    v, cond, _ = studies.decide(rows(("ideal", "exact", True), ("realistic", "as given", True),
+                                     ("seed", 0, True), ("seed", 1, True)))
+    assert v is Verdict.HOLDS and "holds in 2 of 2 noise seeds" in cond
+    v, cond, _ = studies.decide(rows(("ideal", "exact", True), ("seed", 0, False), ("seed", 1, True),
+                                     ("velocity_filter_hz", 50.0, False),
+                                     ("velocity_filter_hz", 300.0, True)))
+    assert v is Verdict.HOLDS_APPROXIMATELY
+    assert cond == ("holds with ideal sensing; holds in 1 of 2 noise seeds; velocity filter [Hz]: "
+                    "holds for 300, fails for 50")
+    v, cond, _ = studies.decide(rows(("ideal", "exact", False), ("speed_scale", 0.0, True)))
+    assert v is Verdict.DOES_NOT_HOLD and cond.startswith("fails with ideal sensing")
+    assert studies.decide(rows(("ideal", "exact", None)))[0] is Verdict.UNDECIDED
+    assert studies.decide([])[0] is Verdict.UNDECIDED
+
+
+def test_closed_form_error_against_hand_solutions():
+    t = np.linspace(0, 2, 9)
+    # e'' + e = 0 from e(0) = 1, e'(0) = 0: cos t;  e'' + 4 e' + 4 e = 0 from 1, 0: (1 + 2t) e^-2t
+    got = studies.closed_form_error(np.array([1.0, 1.0]), np.array([0.0, 0.0]),
+                                    np.array([1.0, 4.0]), np.array([0.0, 4.0]), t)
+    assert got[:, 0] == pytest.approx(np.cos(t), abs=1e-12)
+    assert got[:, 1] == pytest.approx((1 + 2 * t) * np.exp(-2 * t), abs=1e-12)
+
+
+def test_study_plan_has_ideal_realistic_seeds_and_one_factor_sweeps(tmp_path):
+    f = tmp_path / "short-study.yaml"
+    f.write_text(SHORT)
+    params = resolve_params(ce, options={"episodes": str(f), "study_seeds": "4"})
+    from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
+
+    _, eps = load_inputs(params)
+    plan = plan_jobs(params, eps)
+    eq12 = [s for s in plan.studies if s.study == "eq12"]
+    factors = [s.factor for s in eq12]
+    assert factors.count("ideal") == 1 and factors.count("realistic") == 1 and factors.count("seed") == 4
+    assert all(s.job.ideal_sensors == (s.factor == "ideal") for s in eq12)
+    assert len({s.job.seed for s in eq12 if s.factor == "seed"}) == 4
+    # one factor at a time: a filter run differs from the base only in its filter
+    base = next(s for s in eq12 if s.factor == "realistic").job.episode
+    f50 = next(s for s in eq12 if s.factor == "velocity_filter_hz" and s.value == 50.0).job.episode
+    assert f50.sensors.velocity_filter_hz == 50.0 and f50.control == base.control
+    assert base.control.law_b == "printed"
+    # no study where the suite lacks its event: no start in motion, no A -> C here
+    assert not [s for s in plan.studies if s.study in ("eq9", "direct")]
+
+
+def _short_run(tmp_path, **options):
+    f = tmp_path / "short-study.yaml"
+    f.write_text(SHORT)
+    return ce.run(resolve_params(ce, options={"episodes": str(f), "study_seeds": "2", **options}),
+                  RunContext())
+
+
+def test_a_planted_defect_in_law_b_is_found_by_the_study(tmp_path, monkeypatch):
+    """The printed law B replaced by one that applies no torque at all (the arm falls
+    under gravity, 1/2 g t^2 = 5 cm in 0.1 s): the study must find the position lost in B
+    with ideal sensing, so
+    eq12-task-space-compensation does not hold; with the true law it holds."""
+    from robocheck.analyses.arm6r import control
+
+    res = _short_run(tmp_path)
+    good = res.claim("eq12-task-space-compensation")
+    assert good.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    assert good.evidence["ideal_sensing"]["holds"] is True
+    assert len(good.evidence["seeds"]) == 2 and good.evidence["sweeps"]["velocity_filter_hz"]
+    assert any(t.id == "robustness-eq12-task-space-compensation" for t in res.tables)
+
+    class Limp(control.PrintedController):
+        def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p):
+            zero = np.zeros(6)
+            return control.LawB(zero, zero, np.linalg.inv(M), np.eye(3))
+
+    monkeypatch.setitem(control.CONTROLLERS, "printed", Limp)
+    bad = _short_run(tmp_path).claim("eq12-task-space-compensation")
+    assert bad.verdict is Verdict.DOES_NOT_HOLD
+    assert bad.evidence["ideal_sensing"]["holds"] is False
+    assert bad.evidence["ideal_sensing"]["position_error_B_m"] > \
+        good.evidence["ideal_sensing"]["position_error_B_m"]
+
+
+def test_the_decay_study_finds_eq10_exact_with_ideal_sensing(tmp_path):
+    """(9) => (10) is exact in continuous time: with exact signals the decay rate after the
+    contact is K = 50 /s (the default observer gain) to within 1 %."""
+    decay = _short_run(tmp_path).claim("eq10-decay")
+    rates = decay.evidence["ideal_sensing"]["decay_rates"]
+    assert rates == pytest.approx([50.0] * 3, rel=0.01)
+    assert {r["value"] for r in decay.evidence["sweeps"]["observer_gain"]} == {20.0, 50.0, 100.0}
+    k100 = next(r for r in decay.evidence["sweeps"]["observer_gain"] if r["value"] == 100.0)
+    assert k100["max_relative_rate_error"] is not None
+
+
+def test_claims_without_evidence_are_undecided_and_listed(tmp_path):
+    f = tmp_path / "quiet.yaml"
+    f.write_text("name: quiet\nduration: 0.2\nexpected_states: [A]\n"
+                 "thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}\n")
+    res = ce.run(resolve_params(ce, options={"episodes": str(f), "studies": "0"}), RunContext())
+    ids = [c.id for c in res.claims]
+    for cid in ("eq12-task-space-compensation", "eq12-reflex-cycle", "eq9-initial-momentum",
+                "eq10-decay", "eq11-recovery", "direct-severe", "hysteresis", "eq13-stop",
+                "detect-before-switch", "eq10-first-order", "eq12-projector"):
+        assert cid in ids, cid
+    undecided = {c.id: c.finding for c in res.claims if c.verdict is Verdict.UNDECIDED}
+    assert "studies = 0" in undecided["eq10-decay"] and undecided["hysteresis"]
+    assert not math.isnan(len(undecided))
