@@ -4,13 +4,14 @@
   at 1 kHz (target: at least 10x faster than real time, aim 25x) -- free
   motion (law A), a contact A-B-A, and the slowest path: mostly law B under
   a rippling contact (sub-stepped RK4, a contact Jacobian per stage);
-* the whole analysis (built-in suite, audits, figures, CSV) with one job and
-  with one job per core, through a process pool as the CLI hands it in.
+* the whole claim suite (the built-in episodes, their audits, figures and CSV,
+  and every claim's study: ideal sensing, 20 noise seeds, the one-factor
+  sweeps) with one job and with two, through a process pool as the CLI hands
+  it in (issue 10: "the time of the whole claim suite with 1 and 2 jobs").
 """
 
 from __future__ import annotations
 
-import os
 import time
 from concurrent.futures import ProcessPoolExecutor
 
@@ -58,15 +59,19 @@ def _suite(jobs: int):
         with ProcessPoolExecutor(jobs) as pool:
             res = ce.run(params, RunContext(executor=pool))
     simulated = sum(e["duration"] for e in res.data["episodes"])
-    return {"episodes": len(res.data["episodes"]), "simulated s": simulated, "jobs": jobs}
+    runs = sum(len(c.evidence.get("seeds", [])) and c.evidence.get("runs", 0) or 0
+               for c in res.claims if c.id in ("eq12-reflex-cycle", "eq10-decay", "eq9-initial-momentum",
+                                               "direct-severe", "eq11-recovery"))
+    return {"episodes": len(res.data["episodes"]), "episode s": simulated, "study runs": runs,
+            "claims": len(res.claims), "jobs": jobs}
 
 
 def suite_one_job():
     return _suite(1)
 
 
-def suite_all_jobs():
-    return _suite(os.cpu_count() or 1)
+def suite_two_jobs():
+    return _suite(2)
 
 
 BENCHMARKS = [
@@ -75,6 +80,7 @@ BENCHMARKS = [
      contact_episode),
     # no target (yet): the heaviest path, shown so that its speed is tracked
     (f"episode {_HOVER.name} (mostly B), 1 core, 1 kHz", None, hover_episode),
-    ("collision-episodes suite, 1 job", None, suite_one_job),
-    (f"collision-episodes suite, {os.cpu_count()} jobs", None, suite_all_jobs),
+    ("collision-episodes claim suite (episodes + studies, 20 seeds), 1 job", None, suite_one_job),
+    ("collision-episodes claim suite (episodes + studies, 20 seeds), 2 jobs", 120.0,
+     suite_two_jobs),
 ]

@@ -40,24 +40,45 @@ def suite():
     return res, seen
 
 
-def test_every_check_passes_and_every_expected_sequence_is_met(suite):
+#: the built-in suite's failures, on purpose (issue 10): law (12)'s dynamically consistent
+#: position control makes the light wrist take the corrections in B, and an impact strong
+#: enough to jump [r_mild, r_severe) in one period spins it: both leave the URDF's 1.9 rad/s
+#: (and +-2 rad) limits of joint 5; the no-hysteresis twin's 200 switches put r - r_ref at
+#: 0.55 N m, over half its 1 N m band.  No tuning of these episodes tried so far respected
+#: the limits and still exercised its purpose: the audits say so.
+KNOWN_FAILURES = {"growing-contact:joint-limits", "hover-hysteresis:joint-limits",
+                  "hover-no-hysteresis:joint-limits", "hover-no-hysteresis:residual",
+                  "severe-ee-impact:joint-limits"}
+
+
+def test_every_check_passes_but_the_known_failures_and_every_expected_sequence_is_met(suite):
     res, _ = suite
-    assert res.status == "passed", [c.id for c in res.failed_checks]
+    assert {c.id for c in res.failed_checks} == KNOWN_FAILURES
+    failing = {cid.split(":")[0] for cid in KNOWN_FAILURES}
     for rec in res.data["episodes"]:
         assert rec["audit"]["expected_states_matched"], rec["name"]
-        assert rec["audit"]["passed"], rec["name"]
+        assert rec["audit"]["passed"] is (rec["name"] not in failing), rec["name"]
 
 
 def test_suite_level_checks_are_present(suite):
     res, _ = suite
-    for cid in ("free-motion-residual", "integration-error", "kinematics-fd", "dynamics-rnea"):
+    for cid in ("free-motion-residual", "integration-error", "kinematics-fd",
+                "inertia-kinetic-energy", "dynamics-energy-balance"):
         assert res.check(cid).passed, cid
+    assert "dynamics-rnea" not in [c.id for c in res.checks]   # Pinocchio against itself: gone
     assert res.check("integration-error").evidence["max_abs_dq"] < 1e-6
-    names = [e["name"] for e in res.data["episodes"]]
-    for n in names:
-        for kind in ("expected-states", "replay", "residual", "control"):
-            assert res.check(f"{n}:{kind}").passed
-    assert any(c.id.endswith(":null-space") for c in res.checks)
+    recs = {e["name"]: e for e in res.data["episodes"]}
+    for n, rec in recs.items():
+        for kind in ("expected-states", "replay", "joint-limits"):
+            assert res.check(f"{n}:{kind}").passed is (f"{n}:{kind}" not in KNOWN_FAILURES), (n, kind)
+        # a part whose state was never visited is not exercised (None), never passed
+        for key, state in (("control-B", "B"), ("null-space", "B"), ("control-C", "C")):
+            c = res.check(f"{n}:{key}")
+            if state in rec["states"]:
+                assert c.passed is True, (n, key)
+            else:
+                assert c.passed is None and "not exercised" in c.evidence["reason"], (n, key)
+    assert res.check("model-mismatch:residual").passed is None
 
 
 def test_episode_records_have_the_fields_of_the_issue(suite):
@@ -98,14 +119,21 @@ def test_claims(suite):
     assert res.claim("eq12-projector").evidence["norm_projector_with_6x6_Lambda"] < 1e-9
     eq9 = res.claim("eq9-initial-momentum")
     assert eq9.verdict is Verdict.DOES_NOT_HOLD
-    assert eq9.evidence["norm_r0_without_p0"] > eq9.evidence["r_severe"]
-    assert eq9.evidence["norm_r0_with_p0"] == 0.0
+    # from the start at speed the printed residual starts above r_severe (6 N m in the file) ...
+    assert eq9.evidence["ideal_sensing"]["norm_r0_without_p0"] > 6.0
+    assert eq9.evidence["ideal_sensing"]["states_with_p0"] == "A"
+    # ... and from rest it is exact: the condition is in the sweep
+    rest = next(r for r in eq9.evidence["sweeps"]["speed_scale"] if r["value"] == 0.0)
+    assert rest["holds"] is True and rest["norm_r0_without_p0"] == 0.0
     hy = res.claim("hysteresis")
     assert hy.verdict is Verdict.HOLDS
     pair = hy.evidence["pairs"][0]
     assert pair["switches_r_mild"] > pair["switches_r_low"] == 2
     assert res.claim("eq13-stop").verdict is Verdict.HOLDS
-    assert res.claim("eq10-first-order").verdict is Verdict.HOLDS_APPROXIMATELY
+    # eq. (10) from encoder signals fails where a decided residual audit fails
+    resid = [res.check(f"{e['name']}:residual").passed for e in res.data["episodes"]]
+    assert res.claim("eq10-first-order").verdict is (
+        Verdict.DOES_NOT_HOLD if False in resid else Verdict.HOLDS_APPROXIMATELY)
 
 
 def test_free_motion_residual_is_second_order_and_small(suite):
@@ -186,6 +214,21 @@ def test_bad_episode_files(tmp_path):
     one.write_text(SHORT.format(n=1))
     with pytest.raises(InputError, match="names must differ"):
         resolve_params(ce, options={"episodes": f"{twin},{one}"})
+    # a desired motion through the ZYX pitch singularity is refused up front, with time and q
+    pitch = tmp_path / "pitch.yaml"
+    pitch.write_text(SHORT.format(n=1) + "trajectory: {amplitude: [0, 0, 0, 0, 0.6, 0], "
+                     "frequency: 2.0}\n")
+    with pytest.raises(InputError) as err:
+        resolve_params(ce, options={"episodes": str(pitch)})
+    msg = str(err.value)
+    assert msg.startswith(f"{pitch}: trajectory: the desired ZYX pitch reaches") or \
+        "pitch.yaml: trajectory: the desired ZYX pitch reaches" in msg
+    assert "at t = " in msg and "initial.q = [0, 0.5, 1.2, 0, -1, 0]" in msg and "\n" not in msg
+    # a start at a kinematic singularity (elbow stretched: q3 = 0, wrist q5 = 0) is refused too
+    sing = tmp_path / "sing.yaml"
+    sing.write_text(SHORT.format(n=1) + "initial: {q: [0, 0, 0, 0, 0, 0]}\n")
+    with pytest.raises(InputError, match=r"initial\.q: \[0, 0, 0, 0, 0, 0\] is within .* kinematic singularity"):
+        resolve_params(ce, options={"episodes": str(sing)})
 
 
 def test_import_is_cheap():
@@ -207,33 +250,49 @@ def test_claims_on_the_text_around_the_switching_rules(suite):
     severe = yaml.safe_load((BUILTIN_DIR / "severe-ee-impact.yaml").read_text())
     th = severe["thresholds"]
     direct = res.claim("direct-severe")
-    assert direct.verdict is Verdict.HOLDS and direct.evidence["episode"] == "severe-ee-impact"
+    # growing-contact is a severe collision that goes A -> B -> C: a condition, not a flat holds
+    assert direct.verdict is Verdict.HOLDS_APPROXIMATELY
+    assert direct.evidence["base_episode"] == "severe-ee-impact"
     # (r_severe - r_mild) / (K dt) with K = 50 /s (the default observer gain) at 1 kHz
-    assert direct.evidence["tau_c_needed_for_one_period_jump_N_m"] == pytest.approx(
+    assert direct.evidence["ideal_sensing"]["tau_c_needed_N_m"] == pytest.approx(
         (th["r_severe"] - th["r_mild"]) / (50.0 * 1e-3))
-    assert direct.evidence["norm_r_before"] < th["r_mild"] <= th["r_severe"] <= \
-        direct.evidence["norm_r_at_switch"]
+    forces = direct.evidence["sweeps"]["force_scale"]
+    weakest, full = forces[0], forces[-1]
+    assert full["holds"] is True and weakest["holds"] is not True
+    assert "growing-contact" in direct.finding
 
     decay = res.claim("eq10-decay")
+    # eq. (10): with exact signals the decay rate is K = 50 /s
+    assert decay.evidence["ideal_sensing"]["decay_rates"] == pytest.approx([50.0] * 3, rel=0.01)
     assert decay.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
-    for m, ratio in zip((1, 2, 3), decay.evidence["ratios"]):
-        assert ratio == pytest.approx(math.exp(-m), rel=0.8)  # eq. (10): e^(-K t)
-    assert decay.evidence["ratios"][0] > decay.evidence["ratios"][1] > decay.evidence["ratios"][2]
+    assert len(decay.evidence["seeds"]) == 3
 
     rec = res.claim("eq11-recovery")
-    assert rec.verdict is Verdict.HOLDS
-    assert rec.evidence["error_after_window"] < 0.1 * rec.evidence["error_at_switch"]
+    assert rec.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    ideal = rec.evidence["ideal_sensing"]
+    assert ideal["relative_deviation"] < 0.1
+    assert ideal["error_after_window"] < 0.1 * ideal["error_at_switch"]
 
     det = res.claim("detect-before-switch")
     assert det.verdict is Verdict.HOLDS
     assert any(e["t_detect"] < e["t_first_transition"] for e in det.evidence["episodes"])
 
-    # the printed law (12) keeps the position but not the A-B-A cycle in this set-up
-    assert res.claim("eq12-task-space-compensation").verdict is Verdict.HOLDS
+    # the printed law (12) keeps the position with ideal sensing; the cycle's verdict and
+    # its conditions come from the study's runs, each listed
+    task = res.claim("eq12-task-space-compensation")
+    assert task.evidence["ideal_sensing"]["holds"] is True
     cycle = res.claim("eq12-reflex-cycle")
-    assert cycle.evidence["null_damping_default"] > 0
-    assert (cycle.verdict is Verdict.HOLDS) == (
-        cycle.evidence["states_literal"] == cycle.evidence["expected_states"])
+    assert cycle.evidence["ideal_sensing"]["states"] == "A B A"
+    assert cycle.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    laws = {r["value"]: r for r in cycle.evidence["sweeps"]["law"]}
+    assert set(laws) == {"printed", "printed + null damping", "printed + null gravity compensation",
+                         "tool (both)"}
+    assert "facto" not in cycle.finding and "-0 M qdot" not in cycle.finding
+    for cid in ("eq12-reflex-cycle", "eq12-task-space-compensation", "eq10-decay",
+                "eq9-initial-momentum", "direct-severe", "eq11-recovery"):
+        c = res.claim(cid)
+        assert c.evidence["conditions"] in c.finding
+        assert any(t.id == f"robustness-{cid}" for t in res.tables), cid
 
 
 def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):

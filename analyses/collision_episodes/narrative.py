@@ -133,12 +133,35 @@ def _robot_paragraphs(ev) -> list[str]:
            f"{d:.3g} m."),
         "Task: p = f_p(q), and phi = f_phi(q) as ZYX Euler angles (yaw, pitch, roll), "
         "R = Rz(yaw) Ry(pitch) Rx(roll). omega = T(phi) phidot with det T = -cos(pitch): the "
-        "representation is singular at pitch = +-pi/2 (tool x-axis vertical); the episodes stay "
-        "far from it. J = (J_p; T^-1 J_omega) is the analytic Jacobian of eq. (2); Jdot qdot "
+        "representation is singular at pitch = +-pi/2 (tool x-axis vertical). " + _singularity_sentence(ev)
+        + " J = (J_p; T^-1 J_omega) is the analytic Jacobian of eq. (2); Jdot qdot "
         "comes from Pinocchio's classical frame acceleration at qddot = 0, without differencing.",
         "Friction tau_f = F_v qdot + F_c tanh(qdot / v_s) per joint (viscous plus smooth "
         "Coulomb, dissipative).",
     ]
+
+
+def _singularity_sentence(ev) -> str:
+    """How close the actual motions came to the two singularities, from the watch."""
+    from robocheck.analyses.arm6r.audit import PITCH_MARGIN, SIGMA_MIN_MARGIN
+
+    watched = [(rec["name"], rec["audit"]["singularity"]) for rec in ev.records
+               if rec.get("audit", {}).get("singularity", {}).get("watched")]
+    if not watched:
+        return "No actual motion was watched for singularities."
+    name_p, wp = max(watched, key=lambda x: x[1]["max_abs_pitch"])
+    with_sigma = [(n, w) for n, w in watched if "min_sigma" in w]
+    near = [n for n, w in watched if w.get("near_pitch_singularity_t") is not None
+            or w.get("near_kinematic_singularity_t") is not None]
+    text = (f"Along the actual motions |pitch| reached at most {wp['max_abs_pitch']:.2f} rad "
+            f"({name_p}, {wp['pitch_margin_rad']:.2f} rad from pi/2)")
+    if with_sigma:
+        name_s, ws = min(with_sigma, key=lambda x: x[1]["min_sigma"])
+        text += (f" and the smallest singular value of the geometric Jacobian fell to "
+                 f"{ws['min_sigma']:.3f} ({name_s}, t = {ws['min_sigma_t']:.2f} s)")
+    text += (f"; margins {PITCH_MARGIN:g} rad and {SIGMA_MIN_MARGIN:g}: "
+             + (f"{', '.join(near)} came within them." if near else "no episode came within them."))
+    return text + " Desired motions within the margins are refused before any run."
 
 
 def _design_paragraphs(ev) -> list[str]:
@@ -195,5 +218,18 @@ def _episode_paragraph(rec) -> str:
     ctrl = rec["audit"]["control"]
     if ctrl.get("time_to_stop") is not None:
         parts.append(f"stopped {ctrl['time_to_stop']:.2f} s after entering C")
+    for v in rec["audit"].get("limits", {}).get("violations", []):
+        parts.append(f"left the {v['kind']} limit of {v['joint']}: {v['value']:.3g} at t = "
+                     f"{v['t']:.3f} s (limit {v['limit']:.3g})")
+    sing = rec["audit"].get("singularity", {})
+    if sing.get("near_pitch_singularity_t") is not None:
+        parts.append(f"came within the margin of the ZYX pitch singularity at t = "
+                     f"{sing['near_pitch_singularity_t']:.3f} s")
+    if sing.get("near_kinematic_singularity_t") is not None:
+        parts.append(f"came within the margin of a kinematic singularity at t = "
+                     f"{sing['near_kinematic_singularity_t']:.3f} s")
+    if rec["audit"]["residual"].get("tolerance_reason"):
+        parts.append(f"residual tolerance {rec['audit']['residual']['tolerance']:g} N m set in the "
+                     f"file: {rec['audit']['residual']['tolerance_reason']}")
     parts.append("all audits passed" if rec["audit"]["passed"] else "an audit FAILED")
     return "; ".join(parts) + "."

@@ -90,8 +90,43 @@ def load_inputs(params):
             raise InputError(f"{ep.source}: name: {ep.name!r} is also the name of "
                              f"{seen[ep.name]} (episode names must differ)")
         seen[ep.name] = ep.source
+        check_desired_motion(ep, robot)
         episodes.append(ep)
     return robot, episodes
+
+
+def check_desired_motion(ep, robot) -> None:
+    """Refuse (``InputError``, one line) an episode whose start is within the margin of a
+    kinematic singularity, or whose desired ZYX pitch comes within the margin of +-pi/2.
+
+    The desired pitch is ``phi_d(t) = phi(q0) + a s(t)`` sampled at 1 ms; the
+    Jacobian's smallest singular value is checked at ``initial.q`` (the desired
+    joint path is not known before the run; the actual one is watched).
+    """
+    import numpy as np
+
+    from robocheck.analyses.arm6r.audit import PITCH_MARGIN, SIGMA_MIN_MARGIN
+    from robocheck.analyses.arm6r.control import Trajectory
+    from robocheck.analyses.arm6r.task import smallest_singular_value, task_pose
+
+    data = robot.new_data()
+    q0 = np.asarray(ep.initial_q, float)
+    qtext = "[" + ", ".join(f"{x:.3g}" for x in q0) + "]"
+    sigma = smallest_singular_value(robot, data, q0)
+    if sigma <= SIGMA_MIN_MARGIN:
+        raise InputError(f"{ep.where}: initial.q: {qtext} is within {SIGMA_MIN_MARGIN:g} of a "
+                         f"kinematic singularity (smallest singular value of J {sigma:.3g})")
+    tr = ep.trajectory
+    traj = Trajectory(task_pose(robot, data, q0), np.asarray(tr.amplitude, float),
+                      float(tr.frequency), tr.mode)
+    t = np.arange(0.0, ep.duration + 5e-4, 1e-3)
+    pitch = traj.sampled(t)[0][:, 4]
+    near = np.nonzero(np.abs(pitch) >= np.pi / 2 - PITCH_MARGIN)[0]
+    if near.size:
+        k = int(near[0])
+        raise InputError(f"{ep.where}: trajectory: the desired ZYX pitch reaches {pitch[k]:.3f} rad "
+                         f"at t = {t[k]:.3f} s, within {PITCH_MARGIN:g} rad of the representation "
+                         f"singularity +-pi/2 (from initial.q = {qtext})")
 
 
 def episode_seed(seed: int, name: str) -> int:
