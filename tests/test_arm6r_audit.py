@@ -186,10 +186,14 @@ def test_threshold_validation_accepts_exactly_the_ordered_positive(a, b, c):
             parse_episode(data, "h.yaml")
 
 
-def test_coriolis_skew_property_holds_and_catches_a_wrong_C(monkeypatch):
-    """Mdot = C + C^T for Pinocchio's C; a C scaled by 1.1 must break it."""
-    import numpy as np
-
+@pytest.mark.parametrize("kernel, corrupt, key, good, bad", [
+    # Mdot = C + C^T for Pinocchio's C; a C scaled by 1.1 must break it
+    ("coriolis_matrix", lambda real: lambda *a: 1.1 * real(*a), "mdot_c_ct_fd", 1e-6, 1e-3),
+    # CRBA's M against M read off the kinetic energy; M + 1e-3 I must break it
+    ("inertia_matrix", lambda real: lambda *a: real(*a) + 1e-3 * np.eye(6), "inertia_kinetic_energy",
+     1e-9, 1e-4),
+])
+def test_model_crosscheck_holds_and_catches_a_wrong_kernel(monkeypatch, kernel, corrupt, key, good, bad):
     from robocheck.analyses.arm6r import robot as robot_module
     from robocheck.analyses.arm6r.audit import model_crosscheck
     from robocheck.analyses.arm6r.robot import load_robot
@@ -197,24 +201,9 @@ def test_coriolis_skew_property_holds_and_catches_a_wrong_C(monkeypatch):
     arm = load_robot(None, None)
     rng = np.random.default_rng(3)
     qs, vs = rng.uniform(-2, 2, (3, 6)), rng.uniform(-2, 2, (3, 6))
-    assert model_crosscheck(arm, qs, vs)["mdot_c_ct_fd"] < 1e-6
-    real = robot_module.coriolis_matrix
-    monkeypatch.setattr(robot_module, "coriolis_matrix", lambda *a: 1.1 * real(*a))
-    assert model_crosscheck(arm, qs, vs)["mdot_c_ct_fd"] > 1e-3
-
-
-def test_inertia_matches_the_kinetic_energy_and_catches_a_wrong_M(monkeypatch):
-    from robocheck.analyses.arm6r import robot as robot_module
-    from robocheck.analyses.arm6r.audit import model_crosscheck
-    from robocheck.analyses.arm6r.robot import load_robot
-
-    arm = load_robot(None, None)
-    rng = np.random.default_rng(4)
-    qs, vs = rng.uniform(-2, 2, (2, 6)), rng.uniform(-2, 2, (2, 6))
-    assert model_crosscheck(arm, qs, vs)["inertia_kinetic_energy"] < 1e-9
-    real = robot_module.inertia_matrix
-    monkeypatch.setattr(robot_module, "inertia_matrix", lambda *a: real(*a) + 1e-3 * np.eye(6))
-    assert model_crosscheck(arm, qs, vs)["inertia_kinetic_energy"] > 1e-4
+    assert model_crosscheck(arm, qs, vs)[key] < good
+    monkeypatch.setattr(robot_module, kernel, corrupt(getattr(robot_module, kernel)))
+    assert model_crosscheck(arm, qs, vs)[key] > bad
 
 
 def test_energy_balance_holds_and_catches_a_wrong_coriolis_matrix():

@@ -40,24 +40,25 @@ def suite():
     return res, seen
 
 
-#: the built-in suite's failures, on purpose (issue 10): law (12)'s dynamically consistent
-#: position control makes the light wrist take the corrections in B, and an impact strong
-#: enough to jump [r_mild, r_severe) in one period spins it: both leave the URDF's 1.9 rad/s
-#: (and +-2 rad) limits of joint 5; the no-hysteresis twin's 200 switches put r - r_ref at
-#: 0.55 N m, over half its 1 N m band.  No tuning of these episodes tried so far respected
-#: the limits and still exercised its purpose: the audits say so.
-KNOWN_FAILURES = {"growing-contact:joint-limits", "hover-hysteresis:joint-limits",
-                  "hover-no-hysteresis:joint-limits", "hover-no-hysteresis:residual",
-                  "severe-ee-impact:joint-limits"}
-
-
-def test_every_check_passes_but_the_known_failures_and_every_expected_sequence_is_met(suite):
+def test_every_check_passes_and_every_expected_sequence_is_met(suite):
     res, _ = suite
-    assert {c.id for c in res.failed_checks} == KNOWN_FAILURES
-    failing = {cid.split(":")[0] for cid in KNOWN_FAILURES}
+    assert res.status == "passed", [c.id for c in res.failed_checks]
     for rec in res.data["episodes"]:
         assert rec["audit"]["expected_states_matched"], rec["name"]
-        assert rec["audit"]["passed"] is (rec["name"] not in failing), rec["name"]
+        assert rec["audit"]["passed"], rec["name"]
+        assert rec["audit"]["limits"]["passed"] and not rec["audit"]["limits"]["violations"]
+
+
+def test_a_contact_below_r_mild_is_detected_and_the_task_goes_on(suite):
+    """push-below-mild: ||r|| crosses r_low, never r_mild: detect but continue, in A
+    throughout, tracking judged away from the contact and reported during it."""
+    res, _ = suite
+    rec = next(e for e in res.data["episodes"] if e["name"] == "push-below-mild")
+    assert rec["states"] == ["A"] and rec["metrics"]["t_detect"] is not None
+    assert rec["metrics"]["false_alarms"] == 0
+    ctrl = rec["audit"]["control"]
+    assert ctrl["passed_A"] is True and ctrl["contact_samples_A"] > 0
+    assert ctrl["max_position_error_A_contact"] > ctrl["max_position_error_A"]
 
 
 def test_suite_level_checks_are_present(suite):
@@ -70,7 +71,7 @@ def test_suite_level_checks_are_present(suite):
     recs = {e["name"]: e for e in res.data["episodes"]}
     for n, rec in recs.items():
         for kind in ("expected-states", "replay", "joint-limits"):
-            assert res.check(f"{n}:{kind}").passed is (f"{n}:{kind}" not in KNOWN_FAILURES), (n, kind)
+            assert res.check(f"{n}:{kind}").passed, (n, kind)
         # a part whose state was never visited is not exercised (None), never passed
         for key, state in (("control-B", "B"), ("null-space", "B"), ("control-C", "C")):
             c = res.check(f"{n}:{key}")

@@ -51,6 +51,27 @@ def first_order_response(tau_c, K, dt) -> np.ndarray:
     return r
 
 
+def period_mean_response(tau_mean, K, dt) -> np.ndarray:
+    """Eq. (10) by the same trapezoidal step, driven by each period's mean ``tau_c``:
+    ``r_k (1 + K dt/2) = r_{k-1} (1 - K dt/2) + K dt mean_{k-1}``, ``r(0) = 0``.
+
+    With ``mean_{k-1} = (tau_c,k-1 + tau_c,k) / 2`` it is :func:`first_order_response`;
+    with the true period mean it also holds for a pulse shorter than a period (the
+    residual sees the pulse through the momentum, whole).
+
+    >>> period_mean_response(np.array([[1.0], [1.0], [0.0]]), np.array([10.0]), 0.1).round(4).tolist()
+    [[0.0], [0.6667], [0.8889]]
+    """
+    tau_mean = np.asarray(tau_mean, float)
+    K = np.asarray(K, float)
+    a = (1 - K * dt / 2) / (1 + K * dt / 2)
+    b = (K * dt) / (1 + K * dt / 2)
+    r = np.zeros_like(tau_mean)
+    for k in range(1, len(tau_mean)):
+        r[k] = a * r[k - 1] + b * tau_mean[k - 1]
+    return r
+
+
 def replay_audit(trace, episode) -> dict:
     """Re-run :func:`.statemachine.replay` over the recorded ``||r||``: the same state
     at every sample, and every recorded transition's condition true at its sample."""
@@ -89,7 +110,10 @@ def residual_audit(trace, episode) -> dict:
     is part of ``r``): ``passed`` is None, the deviation is still measured.
     """
     th = episode.thresholds
-    r_ref = first_order_response(trace.tau_c, trace.observer_gain, trace.dt)
+    if trace.tau_c_mean is not None:
+        r_ref = period_mean_response(trace.tau_c_mean, trace.observer_gain, trace.dt)
+    else:
+        r_ref = first_order_response(trace.tau_c, trace.observer_gain, trace.dt)
     err = np.linalg.norm(trace.r - r_ref, axis=1)
     above = (trace.norm_r >= th.r_severe) & (np.linalg.norm(r_ref, axis=1) >= th.r_severe)
     judged = np.where(above, 0.0, err)

@@ -106,7 +106,8 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     sensors = Sensors(episode.sensors, dt, n, seed, ideal_sensors)
     sensors.start(q, v)
     try:
-        force, probe = _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
+        force, probe, tc_mean = _run(plant, episode, loop, sensors, q, v, times, rec, substeps,
+                                     probe_every)
     except np.linalg.LinAlgError as exc:
         raise SimulationDiverged(f"episode {episode.name}: {exc}") from None
     K = loop.observer_gain
@@ -120,7 +121,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         norm_r_euler=loop.norm_r_euler, p0=loop.p0, force=force,
         null_space_accel=loop.null_space_accel, transitions=tuple(loop.transitions),
         t_stop=loop.t_stop, integration_error=probe[0], integration_probes=probe[1],
-        observer_gain=K, limits=joint_limits(plant.robot),
+        observer_gain=K, limits=joint_limits(plant.robot), tau_c_mean=tc_mean,
         watch=_watch(plant.robot, rec["q"], loop.desired[0][:, 4] - rec["e"][:, 4], watch_every),
         **rec)
 
@@ -156,6 +157,9 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
             for c in contacts if c.time_scale() < 4 * dt]
     rec_tc, rec_q, rec_v, rec_vm = rec["tau_c"], rec["q"], rec["qdot"], rec["qdot_m"]
     force = np.zeros(n)
+    # the mean contact torque over each period, where a fast contact acts (else from the
+    # samples, below): what the momentum sees of a pulse shorter than a few periods
+    tc_mean, fast_k = np.zeros((n, 6)), np.zeros(n, bool)
     step, read, isfinite = loop.step, sensors.read, math.isfinite
     probe_err, probed = 0.0, 0
     # sample times as Python floats: NumPy scalars make every comparison and
@@ -178,6 +182,9 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
         for c, nf in fast:
             if c.start - dt < t < c.t_end:
                 nsub = max(nsub, nf)
+        if nsub > substeps:
+            fast_k[k] = True
+            tc_mean[k] = _period_mean_torque(contacts, model, data, t, dt, q, MEAN_POINTS)
         tc0 = False if tc is None else tc
         qn, vn = rk4(t, q, v, tau, nsub, tc0)
         if probe_every and (k % probe_every == 0 or nsub > substeps):
@@ -187,7 +194,24 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
         q, v = qn, vn
         if not isfinite(v.dot(v)):
             raise SimulationDiverged(f"episode {episode.name}: the simulation diverged at t = {t:.4f} s")
-    return force, (probe_err, probed)
+    slow = ~fast_k[:-1]
+    tc_mean[:-1][slow] = 0.5 * (rec_tc[:-1][slow] + rec_tc[1:][slow])
+    return force, (probe_err, probed), tc_mean
+
+
+#: sub-samples of the period mean of a fast contact's torque (midpoint rule)
+MEAN_POINTS = 32
+
+
+def _period_mean_torque(contacts, model, data, t, dt, q, m):
+    """The mean of ``J_c(q)^T F(s)`` over ``s`` in ``[t, t + dt]`` (midpoint rule, ``m``
+    points, the configuration held at the sample's ``q``) [N m], (6,)."""
+    total = np.zeros(6)
+    for i in range(m):
+        tc, _ = contact_torque(contacts, model, data, t + (i + 0.5) * dt / m, q)
+        if tc is not None:
+            total += tc
+    return total / m
 
 
 class ControlLoop:

@@ -67,6 +67,9 @@ class Trace:
     limits : dict or None
         The robot's joint limits (``names``, ``lower``, ``upper`` [rad],
         ``velocity`` [rad/s], ``effort`` [N m], each a list of 6), or None.
+    tau_c_mean : (n, 6) ndarray or None
+        Row k: the mean true contact torque over ``[t_k, t_k+1]`` [N m] (a fast
+        contact's by quadrature, else the mean of the two samples).
     watch : dict or None
         Singularity watch along the actual motion: ``k`` (sampled indices),
         ``sigma_min`` (smallest singular value of J there), ``pitch`` [rad]
@@ -97,6 +100,7 @@ class Trace:
     tau: np.ndarray
     limits: dict | None = None
     watch: dict | None = None
+    tau_c_mean: np.ndarray | None = None
 
     def states(self) -> list[str]:
         """The state letter of every sample.

@@ -101,6 +101,17 @@ def _study_evidence(ev, study, rows, name, duration, conditions, metric) -> dict
             "runs": len(rows)}
 
 
+def _studied(ev, study, cid, source, statement, why, metric):
+    """``(rows, base name, verdict, conditions, evidence)`` of a studied claim, or, without
+    a study that decides anything, its undecided :class:`Claim` (``why`` the reason)."""
+    st = _study(ev, study, cid)
+    if st is None:
+        return _no_study(cid, source, statement, why, ev)
+    rows, name, duration, verdict, conditions = st
+    return rows, name, verdict, conditions, _study_evidence(ev, study, rows, name, duration,
+                                                            conditions, metric)
+
+
 def _no_study(cid, source, statement, why, ev=None) -> Claim:
     if ev is not None and not int(ev.params["studies"]):
         why = "The studies were not run (parameter studies = 0)."
@@ -159,9 +170,11 @@ def _reflex_finding(rows, name, conditions) -> str:
     law_text = "; ".join(f"{r['value']}: {r.get('states', 'failed')}" for r in laws)
     return (f"On {name} with the printed law: ideal sensing visits {ideal.get('states', '?')}, "
             f"the episode's sensing {real.get('states', '?')}. Conditions: {conditions}. "
-            f"The law's variants: {law_text}. Where the cycle breaks it is the velocity "
-            "estimate (first-order filter lag against the fast self-motion) or the margins, "
-            "not law (12) itself, whenever the ideal-sensing run keeps the cycle.")
+            f"The law's variants: {law_text}. "
+            + ("The ideal-sensing run keeps the cycle, so where it breaks above it is the "
+               "sensing or the margin swept there, not law (12) itself."
+               if ideal.get("holds") else
+               "The cycle breaks even with ideal sensing: law (12) itself, in this set-up."))
 
 
 def _task_space_finding(rows, name, conditions) -> str:
@@ -195,12 +208,11 @@ def initial_momentum(ev) -> Claim:
     statement = ("r(t) = K (M(q) qdot - int_0^t (tau + C^T qdot - g - tau_f + r) ds), "
                  "without the initial momentum M(q(0)) qdot(0), monitors collisions without "
                  "false alarms from the start of the motion")
-    st = _study(ev, "eq9", "eq9-initial-momentum")
-    if st is None:
-        return _no_study("eq9-initial-momentum", "eq. (9)", statement,
-                         "No episode of this run starts in motion (trajectory.mode: moving).", ev)
-    rows, name, duration, verdict, conditions = st
-    ev_ = _study_evidence(ev, "eq9", rows, name, duration, conditions, "norm_r0_without_p0")
+    got = _studied(ev, "eq9", "eq9-initial-momentum", "eq. (9)", statement,
+                   "No episode of this run starts in motion (trajectory.mode: moving).", "norm_r0_without_p0")
+    if isinstance(got, Claim):
+        return got
+    rows, name, verdict, conditions, ev_ = got
     ideal = _row(rows, "ideal")
     rest = _row(rows, "speed_scale", 0.0)
     r0 = ideal.get("norm_r0_without_p0")
@@ -254,12 +266,11 @@ def decay(ev) -> Claim:
     """Text after eq. (10): once tau_c is zero, r decays as e^(-K t); the decay study."""
     statement = ("if at some time t the collision torque tau_c returns to zero, each "
                  "component of r decays exponentially to zero (rate K, eq. (10))")
-    st = _study(ev, "decay", "eq10-decay")
-    if st is None:
-        return _no_study("eq10-decay", "text after eq. (10)", statement,
-                         "No episode of this run has a contact that ends and returns to A.", ev)
-    rows, name, duration, verdict, conditions = st
-    ev_ = _study_evidence(ev, "decay", rows, name, duration, conditions, "max_relative_rate_error")
+    got = _studied(ev, "decay", "eq10-decay", "text after eq. (10)", statement,
+                   "No episode of this run has a contact that ends and returns to A.", "max_relative_rate_error")
+    if isinstance(got, Claim):
+        return got
+    rows, name, verdict, conditions, ev_ = got
     ideal, real = _row(rows, "ideal"), _row(rows, "realistic")
 
     def rate(r):
@@ -281,12 +292,11 @@ def recovery(ev) -> Claim:
     """Text after eq. (11): the recovery against the closed-form error dynamics; the study."""
     statement = ("the PD action of law (11) recovers exponentially the task error left "
                  "when the task is resumed (coming back to A from B)")
-    st = _study(ev, "recovery", "eq11-recovery")
-    if st is None:
-        return _no_study("eq11-recovery", "text after eq. (11)", statement,
-                         "No episode of this run returns from B to A.", ev)
-    rows, name, duration, verdict, conditions = st
-    ev_ = _study_evidence(ev, "recovery", rows, name, duration, conditions, "relative_deviation")
+    got = _studied(ev, "recovery", "eq11-recovery", "text after eq. (11)", statement,
+                   "No episode of this run returns from B to A.", "relative_deviation")
+    if isinstance(got, Claim):
+        return got
+    rows, name, verdict, conditions, ev_ = got
     ideal, real = _row(rows, "ideal"), _row(rows, "realistic")
 
     def dev(r):
@@ -338,12 +348,11 @@ def direct_severe(ev) -> Claim:
     sweeps the impact force and K against that prediction."""
     statement = ("when a severe collision occurs during normal operation the robot goes "
                  "from A directly to C (condition ||r|| >= r_severe)")
-    st = _study(ev, "direct", "direct-severe")
-    if st is None:
-        return _no_study("direct-severe", "condition A => C", statement,
-                         "No episode of this run is expected to go A -> C.", ev)
-    rows, name, duration, verdict, conditions = st
-    ev_ = _study_evidence(ev, "direct", rows, name, duration, conditions, "states")
+    got = _studied(ev, "direct", "direct-severe", "condition A => C", statement,
+                   "No episode of this run is expected to go A -> C.", "states")
+    if isinstance(got, Claim):
+        return got
+    rows, name, verdict, conditions, ev_ = got
     decided = [r for r in rows if r["holds"] is not None and "predicted_direct" in r]
     agree = sum(1 for r in decided if r["predicted_direct"] == r["holds"])
     ev_["prediction_agrees"] = f"{agree} of {len(decided)}"

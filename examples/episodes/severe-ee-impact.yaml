@@ -1,16 +1,23 @@
 # A severe impact at the end effector: ||r|| jumps above r_severe within one
 # control period, the robot abandons the task (A -> C), reacts with K_r r and
-# comes to rest by joint friction alone (no damping).
+# comes to rest (friction plus a joint damping d = 10 1/s in C).
+# The force acts along the line from the wrist centre to the tool point, so it
+# puts no torque on the light wrist joints; 500 N for about 1.25 ms is enough to
+# jump the band [r_mild, r_severe) in one period (||tau_c|| ~ 80 N m or more)
+# and keeps every joint within the URDF's limits (a 1000 N, 5 ms blow across
+# the tool spun joint 5 to 93 rad/s).
 name: severe-ee-impact
-description: 1000 N, 5 ms impact on the end effector, then free
+description: 500 N, 1.25 ms impact on the end effector towards the wrist centre, then free
 duration: 3.0
 expected_states: [A, C]
 thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
+control:
+  damping: 10.0
 contacts:
   - link: tool0
     profile: ramp
-    force: [-1000.0, 0.0, 0.0]
+    force: [-322.5, 0.0, -382.0]   # N: 500 N along -(0.645, 0, 0.764)
     start: 0.5
-    rise: 0.0005
-    hold: 0.003
-    fall: 0.002
+    rise: 0.00025
+    hold: 0.001
+    fall: 0.00025
