@@ -474,7 +474,8 @@ def stop(ev) -> Claim:
         text_nf = f" Without friction the simulation of {nf_ev['episode']} diverged."
     elif nf_ev:
         grew = nf_ev["max_joint_speed"] > 1.5 * nf_ev["joint_speed_50ms_into_C"]
-        text_nf = (f" The same episode without friction does not stop: ||qdot|| is "
+        text_nf = (f" The same episode without friction (and without the joint damping) "
+                   f"does not stop: ||qdot|| is "
                    f"{nf_ev['joint_speed_50ms_into_C']:.3g} rad/s 50 ms into C and still "
                    f"{nf_ev['final_joint_speed']:.3g} rad/s at the end"
                    + (f" (up to {nf_ev['max_joint_speed']:.3g} rad/s: with nothing to "

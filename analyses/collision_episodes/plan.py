@@ -235,7 +235,9 @@ def _variants(b_ep, c_ep):
     out = []
     # the B variants (printed law, no null damping) are runs of the eq12 study now
     if c_ep is not None:
-        # eq. (13) without friction, on the first episode ending in C
+        # eq. (13) without friction (and without the optional joint damping: nothing
+        # dissipates), on the first episode ending in C
         out.append(("nofriction", c_ep, "-no-friction",
-                    {"friction": Friction((0.0,) * 6, (0.0,) * 6, c_ep.friction.v_smooth)}))
+                    {"friction": Friction((0.0,) * 6, (0.0,) * 6, c_ep.friction.v_smooth),
+                     "control": replace(c_ep.control, damping=0.0)}))
     return out
