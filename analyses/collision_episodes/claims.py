@@ -267,7 +267,8 @@ def decay(ev) -> Claim:
     statement = ("if at some time t the collision torque tau_c returns to zero, each "
                  "component of r decays exponentially to zero (rate K, eq. (10))")
     got = _studied(ev, "decay", "eq10-decay", "text after eq. (10)", statement,
-                   "No episode of this run has a contact that ends and returns to A.", "max_relative_rate_error")
+                   "No episode of this run has a contact that ends and returns to A.",
+                   "max_relative_rate_error")
     if isinstance(got, Claim):
         return got
     rows, name, verdict, conditions, ev_ = got
