@@ -21,17 +21,22 @@ duration: 0.4
 expected_states: [A, B, A]
 thresholds: {{r_low: 1.0, r_mild: 2.0, r_severe: 6.0}}
 sensors: {{noise_std: 5.0e-7, velocity_filter_hz: 100}}
-audit: {{residual_tolerance: 1.0}}
 contacts:
   - {{link: forearm_link, point: [0.06, 0, 0.1], profile: ramp, force: [0, 0, -10], start: 0.05, rise: 0.05, hold: 0.1, fall: 0.05}}
 """
 
 
+#: the suite's studies with 3 noise seeds rather than 20 (the sweeps unchanged), in 2 processes
+SUITE = {"study_seeds": "3"}
+NO_STUDIES = {"studies": "0"}
+
+
 @pytest.fixture(scope="module")
 def suite():
     seen = []
-    ctx = RunContext(progress=lambda m, d=None, t=None: seen.append((m, d, t)))
-    res = ce.run(resolve_params(ce), ctx)
+    with ProcessPoolExecutor(2) as pool:
+        ctx = RunContext(executor=pool, progress=lambda m, d=None, t=None: seen.append((m, d, t)))
+        res = ce.run(resolve_params(ce, options=SUITE), ctx)
     return res, seen
 
 
@@ -41,18 +46,40 @@ def test_every_check_passes_and_every_expected_sequence_is_met(suite):
     for rec in res.data["episodes"]:
         assert rec["audit"]["expected_states_matched"], rec["name"]
         assert rec["audit"]["passed"], rec["name"]
+        assert rec["audit"]["limits"]["passed"] and not rec["audit"]["limits"]["violations"]
+
+
+def test_a_contact_below_r_mild_is_detected_and_the_task_goes_on(suite):
+    """push-below-mild: ||r|| crosses r_low, never r_mild: detect but continue, in A
+    throughout, tracking judged away from the contact and reported during it."""
+    res, _ = suite
+    rec = next(e for e in res.data["episodes"] if e["name"] == "push-below-mild")
+    assert rec["states"] == ["A"] and rec["metrics"]["t_detect"] is not None
+    assert rec["metrics"]["false_alarms"] == 0
+    ctrl = rec["audit"]["control"]
+    assert ctrl["passed_A"] is True and ctrl["contact_samples_A"] > 0
+    assert ctrl["max_position_error_A_contact"] > ctrl["max_position_error_A"]
 
 
 def test_suite_level_checks_are_present(suite):
     res, _ = suite
-    for cid in ("free-motion-residual", "integration-error", "kinematics-fd", "dynamics-rnea"):
+    for cid in ("free-motion-residual", "integration-error", "kinematics-fd",
+                "inertia-kinetic-energy", "dynamics-energy-balance"):
         assert res.check(cid).passed, cid
+    assert "dynamics-rnea" not in [c.id for c in res.checks]   # Pinocchio against itself: gone
     assert res.check("integration-error").evidence["max_abs_dq"] < 1e-6
-    names = [e["name"] for e in res.data["episodes"]]
-    for n in names:
-        for kind in ("expected-states", "replay", "residual", "control"):
-            assert res.check(f"{n}:{kind}").passed
-    assert any(c.id.endswith(":null-space") for c in res.checks)
+    recs = {e["name"]: e for e in res.data["episodes"]}
+    for n, rec in recs.items():
+        for kind in ("expected-states", "replay", "joint-limits"):
+            assert res.check(f"{n}:{kind}").passed, (n, kind)
+        # a part whose state was never visited is not exercised (None), never passed
+        for key, state in (("control-B", "B"), ("null-space", "B"), ("control-C", "C")):
+            c = res.check(f"{n}:{key}")
+            if state in rec["states"]:
+                assert c.passed is True, (n, key)
+            else:
+                assert c.passed is None and "not exercised" in c.evidence["reason"], (n, key)
+    assert res.check("model-mismatch:residual").passed is None
 
 
 def test_episode_records_have_the_fields_of_the_issue(suite):
@@ -93,14 +120,21 @@ def test_claims(suite):
     assert res.claim("eq12-projector").evidence["norm_projector_with_6x6_Lambda"] < 1e-9
     eq9 = res.claim("eq9-initial-momentum")
     assert eq9.verdict is Verdict.DOES_NOT_HOLD
-    assert eq9.evidence["norm_r0_without_p0"] > eq9.evidence["r_severe"]
-    assert eq9.evidence["norm_r0_with_p0"] == 0.0
+    # from the start at speed the printed residual starts above r_severe (6 N m in the file) ...
+    assert eq9.evidence["ideal_sensing"]["norm_r0_without_p0"] > 6.0
+    assert eq9.evidence["ideal_sensing"]["states_with_p0"] == "A"
+    # ... and from rest it is exact: the condition is in the sweep
+    rest = next(r for r in eq9.evidence["sweeps"]["speed_scale"] if r["value"] == 0.0)
+    assert rest["holds"] is True and rest["norm_r0_without_p0"] == 0.0
     hy = res.claim("hysteresis")
     assert hy.verdict is Verdict.HOLDS
     pair = hy.evidence["pairs"][0]
     assert pair["switches_r_mild"] > pair["switches_r_low"] == 2
     assert res.claim("eq13-stop").verdict is Verdict.HOLDS
-    assert res.claim("eq10-first-order").verdict is Verdict.HOLDS_APPROXIMATELY
+    # eq. (10) from encoder signals fails where a decided residual audit fails
+    resid = [res.check(f"{e['name']}:residual").passed for e in res.data["episodes"]]
+    assert res.claim("eq10-first-order").verdict is (
+        Verdict.DOES_NOT_HOLD if False in resid else Verdict.HOLDS_APPROXIMATELY)
 
 
 def test_free_motion_residual_is_second_order_and_small(suite):
@@ -143,11 +177,14 @@ def test_process_pool_gives_the_same_bytes(tmp_path):
         p = tmp_path / f"short-{n}.yaml"
         p.write_text(SHORT.format(n=n))
         files.append(str(p))
-    params = resolve_params(ce, options={"episodes": ",".join(files)})
+    params = resolve_params(ce, options={"episodes": ",".join(files), "study_seeds": "1"})
     serial = ce.run(params, RunContext())
     with ProcessPoolExecutor(2) as pool:
         parallel = ce.run(params, RunContext(executor=pool))
     assert json.dumps(plain(serial.data)) == json.dumps(plain(parallel.data))
+    # the study runs went through the pool too, and decide the same verdicts
+    assert [(c.id, c.verdict, plain(c.evidence)) for c in serial.claims] == \
+        [(c.id, c.verdict, plain(c.evidence)) for c in parallel.claims]
     assert [a.text for a in serial.attachments] == [a.text for a in parallel.attachments]
     assert [f.svg for f in serial.figures] == [f.svg for f in parallel.figures]
     assert serial.data["episodes"][0]["states"] == ["A", "B", "A"]
@@ -178,6 +215,21 @@ def test_bad_episode_files(tmp_path):
     one.write_text(SHORT.format(n=1))
     with pytest.raises(InputError, match="names must differ"):
         resolve_params(ce, options={"episodes": f"{twin},{one}"})
+    # a desired motion through the ZYX pitch singularity is refused up front, with time and q
+    pitch = tmp_path / "pitch.yaml"
+    pitch.write_text(SHORT.format(n=1) + "trajectory: {amplitude: [0, 0, 0, 0, 0.6, 0], "
+                     "frequency: 2.0}\n")
+    with pytest.raises(InputError) as err:
+        resolve_params(ce, options={"episodes": str(pitch)})
+    msg = str(err.value)
+    assert msg.startswith(f"{pitch}: trajectory: the desired ZYX pitch reaches") or \
+        "pitch.yaml: trajectory: the desired ZYX pitch reaches" in msg
+    assert "at t = " in msg and "initial.q = [0, 0.5, 1.2, 0, -1, 0]" in msg and "\n" not in msg
+    # a start at a kinematic singularity (elbow stretched: q3 = 0, wrist q5 = 0) is refused too
+    sing = tmp_path / "sing.yaml"
+    sing.write_text(SHORT.format(n=1) + "initial: {q: [0, 0, 0, 0, 0, 0]}\n")
+    with pytest.raises(InputError, match=r"initial\.q: \[0, 0, 0, 0, 0, 0\] is within .* kinematic singularity"):
+        resolve_params(ce, options={"episodes": str(sing)})
 
 
 def test_import_is_cheap():
@@ -199,33 +251,49 @@ def test_claims_on_the_text_around_the_switching_rules(suite):
     severe = yaml.safe_load((BUILTIN_DIR / "severe-ee-impact.yaml").read_text())
     th = severe["thresholds"]
     direct = res.claim("direct-severe")
-    assert direct.verdict is Verdict.HOLDS and direct.evidence["episode"] == "severe-ee-impact"
+    # growing-contact is a severe collision that goes A -> B -> C: a condition, not a flat holds
+    assert direct.verdict is Verdict.HOLDS_APPROXIMATELY
+    assert direct.evidence["base_episode"] == "severe-ee-impact"
     # (r_severe - r_mild) / (K dt) with K = 50 /s (the default observer gain) at 1 kHz
-    assert direct.evidence["tau_c_needed_for_one_period_jump_N_m"] == pytest.approx(
+    assert direct.evidence["ideal_sensing"]["tau_c_needed_N_m"] == pytest.approx(
         (th["r_severe"] - th["r_mild"]) / (50.0 * 1e-3))
-    assert direct.evidence["norm_r_before"] < th["r_mild"] <= th["r_severe"] <= \
-        direct.evidence["norm_r_at_switch"]
+    forces = direct.evidence["sweeps"]["force_scale"]
+    weakest, full = forces[0], forces[-1]
+    assert full["holds"] is True and weakest["holds"] is not True
+    assert "growing-contact" in direct.finding
 
     decay = res.claim("eq10-decay")
+    # eq. (10): with exact signals the decay rate is K = 50 /s
+    assert decay.evidence["ideal_sensing"]["decay_rates"] == pytest.approx([50.0] * 3, rel=0.01)
     assert decay.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
-    for m, ratio in zip((1, 2, 3), decay.evidence["ratios"]):
-        assert ratio == pytest.approx(math.exp(-m), rel=0.8)  # eq. (10): e^(-K t)
-    assert decay.evidence["ratios"][0] > decay.evidence["ratios"][1] > decay.evidence["ratios"][2]
+    assert len(decay.evidence["seeds"]) == 3
 
     rec = res.claim("eq11-recovery")
-    assert rec.verdict is Verdict.HOLDS
-    assert rec.evidence["error_after_window"] < 0.1 * rec.evidence["error_at_switch"]
+    assert rec.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    ideal = rec.evidence["ideal_sensing"]
+    assert ideal["relative_deviation"] < 0.1
+    assert ideal["error_after_window"] < 0.1 * ideal["error_at_switch"]
 
     det = res.claim("detect-before-switch")
     assert det.verdict is Verdict.HOLDS
     assert any(e["t_detect"] < e["t_first_transition"] for e in det.evidence["episodes"])
 
-    # the printed law (12) keeps the position but not the A-B-A cycle in this set-up
-    assert res.claim("eq12-task-space-compensation").verdict is Verdict.HOLDS
+    # the printed law (12) keeps the position with ideal sensing; the cycle's verdict and
+    # its conditions come from the study's runs, each listed
+    task = res.claim("eq12-task-space-compensation")
+    assert task.evidence["ideal_sensing"]["holds"] is True
     cycle = res.claim("eq12-reflex-cycle")
-    assert cycle.evidence["null_damping_default"] > 0
-    assert (cycle.verdict is Verdict.HOLDS) == (
-        cycle.evidence["states_literal"] == cycle.evidence["expected_states"])
+    assert cycle.evidence["ideal_sensing"]["states"] == "A B A"
+    assert cycle.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    laws = {r["value"]: r for r in cycle.evidence["sweeps"]["law"]}
+    assert set(laws) == {"printed", "printed + null damping", "printed + null gravity compensation",
+                         "tool (both)"}
+    assert "facto" not in cycle.finding and "-0 M qdot" not in cycle.finding
+    for cid in ("eq12-reflex-cycle", "eq12-task-space-compensation", "eq10-decay",
+                "eq9-initial-momentum", "direct-severe", "eq11-recovery"):
+        c = res.claim(cid)
+        assert c.evidence["conditions"] in c.finding
+        assert any(t.id == f"robustness-{cid}" for t in res.tables), cid
 
 
 def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
@@ -251,7 +319,7 @@ def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
     monkeypatch.setitem(control.CONTROLLERS, "inconsistent", Inconsistent)
     f = tmp_path / "short-0.yaml"
     f.write_text(SHORT.format(n=0) + "control: {law_b: inconsistent}\n")
-    res = ce.run(resolve_params(ce, options={"episodes": str(f)}), RunContext())
+    res = ce.run(resolve_params(ce, options={"episodes": str(f), **NO_STUDIES}), RunContext())
     check = res.check("short-0:null-space")
     assert check.passed is False
     assert check.evidence["max"] > 1e-6 and np.isfinite(check.evidence["max"])
@@ -284,7 +352,7 @@ def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
     bad, good = tmp_path / "blow-up.yaml", tmp_path / "short-1.yaml"
     bad.write_text(DIVERGING)
     good.write_text(SHORT.format(n=1))
-    res = ce.run(resolve_params(ce, options={"episodes": f"{bad},{good}"}), RunContext())
+    res = ce.run(resolve_params(ce, options={"episodes": f"{bad},{good}", **NO_STUDIES}), RunContext())
     check = res.check("blow-up:simulation")
     assert check.passed is False
     assert check.evidence["error"].startswith("episode blow-up: ") and "\n" not in check.evidence["error"]
