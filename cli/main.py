@@ -348,13 +348,17 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> i
 
 
 def _summary_line(result) -> str:
-    n_fail = len(result.failed_checks)
+    """``rp-model: 9 of 9 checks pass; claims: 12 hold, 1 undecided`` (nothing counted twice)."""
+    from robocheck.reports.present import check_counts, verdict_counts
+
+    c = check_counts(result.checks)
+    checks = f"{c['pass']} of {len(result.checks)} checks pass"
+    if c["undecided"]:
+        checks += f", {c['undecided']} not exercised or undecided"
     claims = ""
     if result.claims:
-        claims = (f"; claims: {len(result.claims) - len(result.failed_claims)} of "
-                  f"{len(result.claims)} hold or hold approximately")
-    return (f"{result.analysis}: {len(result.checks) - n_fail}/{len(result.checks)} checks "
-            f"pass{claims}" + (" -- CHECKS FAILED" if n_fail else ""))
+        claims = "; claims: " + ", ".join(f"{n} {v}" for v, n in verdict_counts(result.claims).items() if n)
+    return f"{result.analysis}: {checks}{claims}" + (f" -- {c['FAIL']} CHECKS FAILED" if c["FAIL"] else "")
 
 
 class _executor:

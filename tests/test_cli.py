@@ -224,3 +224,15 @@ def test_examples_never_overwrites(tmp_path, setup):
     assert (dest.read_text() if setup == "file" else (dest / "notes.txt").read_text()) == "mine"
     if setup != "file":
         assert sorted(p.name for p in dest.iterdir()) == ["notes.txt"]
+
+
+def test_summary_line_counts_each_check_once():
+    from robocheck.analyses.core.result import Check, Claim, Result, Verdict
+    from robocheck.cli.main import _summary_line
+
+    r = Result("demo", "Demo")
+    r.checks = [Check("a", "x", True, "m"), Check("b", "y", None, "m"), Check("c", "z", False, "m")]
+    r.claims = [Claim("k", "eq. (1)", "s", Verdict.HOLDS), Claim("u", "eq. (2)", "s", Verdict.UNDECIDED)]
+    line = _summary_line(r)
+    assert line.startswith("demo: 1 of 3 checks pass, 1 not exercised or undecided")
+    assert "claims: 1 holds, 1 undecided" in line and line.endswith("-- 1 CHECKS FAILED")
