@@ -43,23 +43,27 @@ def exporter(name: str) -> Exporter:
     return getattr(importlib.import_module(module), cls)()
 
 
-def parse_formats(text: str) -> list[str]:
+def parse_formats(text: str, valid=None, what: str = "format") -> list[str]:
     """``"html,pdf"`` -> ``["html", "pdf"]``, validated, duplicates dropped.
+
+    ``valid`` are the allowed names (default: the report formats); an unknown
+    name is an :class:`UnknownNameError` that lists them.
 
     >>> parse_formats("pdf, json,pdf")
     ['pdf', 'json']
     """
+    valid = FORMATS if valid is None else valid
     out: list[str] = []
     for item in text.split(","):
         item = item.strip().lower()
         if not item:
             continue
-        if item not in FORMATS:
-            raise UnknownNameError("format", item, FORMATS)
+        if item not in valid:
+            raise UnknownNameError(what, item, valid)
         if item not in out:
             out.append(item)
     if not out:
-        raise UnknownNameError("format", text, FORMATS)
+        raise UnknownNameError(what, text, valid)
     return out
 
 

@@ -39,19 +39,9 @@ def parse_grade_formats(text: str) -> list[str]:
     >>> parse_grade_formats("json, csv,json")
     ['json', 'csv']
     """
-    from robocheck.analyses.core.errors import UnknownNameError
+    from robocheck.reports.base import parse_formats
 
-    out: list[str] = []
-    for item in (t.strip().lower() for t in text.split(",")):
-        if not item:
-            continue
-        if item not in GRADE_FORMATS:
-            raise UnknownNameError("grade format", item, GRADE_FORMATS)
-        if item not in out:
-            out.append(item)
-    if not out:
-        raise UnknownNameError("grade format", text, GRADE_FORMATS)
-    return out
+    return parse_formats(text, GRADE_FORMATS, "grade format")
 
 
 def spreadsheet_safe(text: Any) -> str:
