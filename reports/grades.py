@@ -25,6 +25,8 @@ import json
 import re
 from typing import Any, Mapping, Sequence
 
+from robocheck.reports.present import fmt_number
+
 #: formats of ``robocheck grade --format``, in the order they are written
 GRADE_FORMATS = ("csv", "json", "html", "gradescope")
 #: characters that make a spreadsheet read a cell as a formula
@@ -55,9 +57,7 @@ def spreadsheet_safe(text: Any) -> str:
 
 
 def _number(x: Any) -> str:
-    if isinstance(x, float) and x.is_integer():
-        return str(int(x))
-    return "" if x is None else f"{x:g}" if isinstance(x, float) else str(x)
+    return "" if x is None else fmt_number(x)
 
 
 def keys_of(doc: Mapping[str, Any]) -> list[str]:

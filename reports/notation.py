@@ -144,10 +144,12 @@ def latex(expr) -> str:
     >>> latex(Norm(sp.Symbol("ddp_0"))**2)
     '\\\\left\\\\| \\\\ddot{p}_{0} \\\\right\\\\|^{2}'
     """
-    return _NotationLatexPrinter({"mat_delim": "("}).doprint(expr)
+    return _latex_printer_class()({"mat_delim": "("}).doprint(expr)
 
 
+@functools.lru_cache(maxsize=1)
 def _latex_printer_class():
+    """The printer class, built on first use so that importing this module stays light."""
     from sympy.printing.latex import LatexPrinter
 
     class NotationLatexPrinter(LatexPrinter):
@@ -175,17 +177,3 @@ def _latex_printer_class():
             return rf"\left. {self._print(expr)} \right|_{{{at}}}"
 
     return NotationLatexPrinter
-
-
-class _LazyPrinter:
-    """Build the printer class on first use, so importing this module stays light."""
-
-    _cls = None
-
-    def __call__(self, settings):
-        if _LazyPrinter._cls is None:
-            _LazyPrinter._cls = _latex_printer_class()
-        return _LazyPrinter._cls(settings)
-
-
-_NotationLatexPrinter = _LazyPrinter()

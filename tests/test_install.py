@@ -49,10 +49,13 @@ def wheel(tmp_path_factory):
 def test_the_wheel_holds_exactly_the_sources(wheel):
     with zipfile.ZipFile(wheel) as z:
         shipped = {n for n in z.namelist() if n.endswith(".py")}
-    folders = {"cli": "robocheck/cli", "analyses": "robocheck/analyses", "reports": "robocheck/reports",
-               "templates": "robocheck/templates", "examples": "robocheck/examples"}
-    sources = {f"{folders[p.relative_to(ROOT).parts[0]]}/{p.relative_to(ROOT / p.relative_to(ROOT).parts[0]).as_posix()}"
-               for folder in folders for p in (ROOT / folder).rglob("*.py") if "__pycache__" not in p.parts}
+    # the installed name of each folder, from pyproject's package-dir (robocheck.cli -> cli)
+    import tomllib
+
+    mapping = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-dir"]
+    sources = {f"{name.replace('.', '/')}/{p.relative_to(ROOT / folder).as_posix()}"
+               for name, folder in mapping.items() for p in (ROOT / folder).rglob("*.py")
+               if "__pycache__" not in p.parts}
     assert shipped == sources
 
 
