@@ -112,8 +112,27 @@ def test_claim_verdicts(exam_result):
     assert v["small-ratio-taylor"] is Verdict.HOLDS_APPROXIMATELY
     assert v["ratio-0.01-value"] is Verdict.HOLDS_APPROXIMATELY
     for cid in ("q2max-formula", "q2min-independent", "second-root-below-stroke",
-                "large-ratio-stroke-end", "ratio-50-stroke-end", "dc2-zero", "peak-between"):
+                "large-ratio-stroke-end", "ratio-50-stroke-end", "dc2-zero", "peak-between",
+                "h-rod"):
         assert v[cid] is Verdict.HOLDS, cid
+
+
+def test_h_rod_claim(exam_result, monkeypatch):
+    import sympy as sp
+    from robocheck.analyses.core.symbols import I1, I2, L2, m2, q2
+    from robocheck.analyses.h_extrema import claims, compute
+
+    assert exam_result.claim("h-rod").verdict is Verdict.HOLDS
+    # the exam's own statement ii): a uniform thin rod has I2 = m2 L2^2/12
+    assert compute.uniform_rod()[I2] == m2 * L2**2 / 12
+    # planted defect: a rod form with the centre of mass taken at the tip (d_c2 = 0)
+    general, _ = compute.printed_h()
+    wrong = (q2 / (I1 + m2 * (L2**2 / 12 + q2**2))) ** 2
+    monkeypatch.setattr(compute, "printed_h", lambda: (general, wrong))
+    ev = type("Ev", (), {"exam": {"h_rod": compute.h_rod_evidence(seed=3)}})()
+    bad = claims.h_rod(ev)
+    assert bad.verdict is Verdict.DOES_NOT_HOLD and "rod form" in bad.finding
+    assert "d_c2" in {s.name for s in sp.sympify(bad.evidence["derived_h"]).free_symbols}
 
 
 def test_taylor_claim_numbers(exam_result):

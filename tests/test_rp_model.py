@@ -20,7 +20,7 @@ from robocheck.analyses.rp_model import checks, claims, compute, narrative
 from robocheck.analyses.core.errors import ParamError
 from robocheck.analyses.core.params import resolve
 from robocheck.analyses.core.result import Verdict, plain
-from robocheck.analyses.core.symbols import BY_NAME, alpha, d_c2, g0, m2, q1, q2, tau
+from robocheck.analyses.core.symbols import BY_NAME, alpha, d_c2, dq1, dq2, g0, m2, q1, q2, tau
 
 KEYS = {"T", "U", "M", "christoffel", "C", "c", "g", "qdd0", "p", "pdot", "pdd0",
         "pdd0_norm2", "q2_min"}
@@ -142,7 +142,7 @@ def test_quantities_reparse_over_documented_symbols(result):
 
 def test_claim_verdicts(result):
     verdicts = {c.id: c.verdict for c in result.claims}
-    for id in ("T", "eq-3", "c", "U2", "eq-4", "eq-5", "eq-6", "eq-7", "eq-8",
+    for id in ("T", "eq-3", "c", "U2", "eq-4", "eq-5", "p", "pdot", "eq-6", "eq-7", "eq-8",
                "eq-8-addends", "eq-8-q2-only", "q2-min"):
         assert verdicts[id] is Verdict.HOLDS, id
     # read literally the label is wrong (g0 sin(alpha) is not q2 sin q1), but it is most
@@ -150,6 +150,20 @@ def test_claim_verdicts(result):
     assert verdicts["eq-4-underbrace"] is Verdict.UNDECIDED
     for c in result.claims:
         assert c.finding and c.method and c.source
+
+
+def test_velocity_claim_can_fail():
+    """The p / pdot claims are decided by the comparator, so a printed velocity with the
+    tangential lever q2 (the CoM's, not the end effector's) must be refused."""
+    from robocheck.analyses.rp.dynamics import lagrange_model
+
+    dyn = lagrange_model()
+    wrong = sp.Matrix([dq2 * sp.cos(q1) - q2 * dq1 * sp.sin(q1),
+                       dq2 * sp.sin(q1) + q2 * dq1 * sp.cos(q1)])
+    claim = claims.compared(claims.BY_ID["pdot"], wrong, equivalent(dyn.pdot, wrong, EXAM_DOMAIN, seed=1))
+    assert claim.verdict is Verdict.DOES_NOT_HOLD
+    # and the end effector at q2 = -d_c2 is on joint 1's axis (the exam's q2_min remark)
+    assert sp.simplify(dyn.p.subs(q2, -d_c2)) == sp.zeros(2, 1)
 
 
 def test_claims_state_their_conditions(result):

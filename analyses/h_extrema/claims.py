@@ -28,7 +28,7 @@ def all_claims(ev, passed: dict) -> list[Claim]:
     def backed(verdict, *check_ids):
         return verdict if all(passed.get(c) for c in check_ids) else Verdict.UNDECIDED
 
-    out = [q2max_formula(ev), q2min_independent(ev, backed), second_root(ev, backed),
+    out = [h_rod(ev), q2max_formula(ev), q2min_independent(ev, backed), second_root(ev, backed),
            large_ratio(ev, backed), ratio_50(ev), small_ratio_taylor(ev, backed),
            ratio_001(ev, backed), tip(ev, backed), peak_between(ev), dh_printed(ev),
            h_max_claim(ev, backed)]
@@ -37,6 +37,42 @@ def all_claims(ev, passed: dict) -> list[Claim]:
             c.finding = ("Undecided: a check this verdict rests on failed, so the "
                          "computation cannot vouch for it. It found: " + c.finding)
     return out
+
+
+def h_rod(ev) -> Claim:
+    e = ev.exam["h_rod"]
+    general, rod = claim_verdict(e["general"]), claim_verdict(e["rod"])
+    if not e["rod_matches_substitution"]:
+        rod = Verdict.DOES_NOT_HOLD
+    verdicts = (general, rod)
+    verdict = (Verdict.HOLDS if all(v is Verdict.HOLDS for v in verdicts) else
+               Verdict.DOES_NOT_HOLD if Verdict.DOES_NOT_HOLD in verdicts else
+               Verdict.UNDECIDED)
+    findings = {
+        Verdict.HOLDS: "Holds: h is the tau^2 coefficient of the derived ||pdd0||^2 at "
+                       "alpha = 0, and integrating along a uniform rod gives the tip "
+                       "d_c2 = L2/2 beyond the centre of mass and I2 = m2 L2^2/12 about "
+                       "it, the substitution the exam makes.",
+        Verdict.DOES_NOT_HOLD: "Does not hold: " + (
+            "the general h is not the tau^2 coefficient of ||pdd0||^2. "
+            if general is Verdict.DOES_NOT_HOLD else "") + (
+            "the rod form is not the general h with the uniform rod's d_c2 and I2."
+            if rod is Verdict.DOES_NOT_HOLD else ""),
+        Verdict.UNDECIDED: "Undecided: the forms agree at every test point, but the "
+                           "difference was not reduced to 0 within the budget.",
+    }
+    return Claim(
+        "h-rod", "text after eq. (8), h(q2)",
+        "h(q2) = ((q2 + d_c2)/(I1 + I2 + m2 q2^2))^2 = ((q2 + L2/2)/(I1 + m2 (L2^2/12 + "
+        "q2^2)))^2 for the uniform thin rod (d_c2 = L2/2, I2 = m2 L2^2/12)",
+        verdict,
+        "symbolic: h against the tau^2 coefficient of the Lagrange model's ||pdd0||^2 at "
+        "alpha = 0, by " + COMPARATOR + "; the rod's d_c2 and I2 by integration along the "
+        "rod",
+        {"derived_h": e["derived_h"], "rod_from_integrals":
+         {str(k): v for k, v in e["rod_from_integrals"].items()},
+         "comparison_general": e["general"].as_dict(), "comparison_rod": e["rod"].as_dict()},
+        findings[verdict])
 
 
 def q2max_formula(ev) -> Claim:

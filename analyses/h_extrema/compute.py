@@ -347,6 +347,44 @@ def printed_dh_lines():
     return line1, line2
 
 
+def uniform_rod() -> dict:
+    """``d_c2`` and ``I2`` of a uniform thin rod of mass m2 and length L2, by integration
+    along the rod (s from the joint-side end, density m2/L2): the centre of mass, the tip
+    beyond it (the end effector), and the inertia about the centre of mass.
+
+    >>> uniform_rod() == {d_c2: L2 / 2, I2: m2 * L2**2 / 12}
+    True
+    """
+    s = sp.Symbol("s", nonnegative=True)
+    density = m2 / L2
+    com = sp.integrate(s * density, (s, 0, L2)) / m2
+    return {d_c2: sp.simplify(L2 - com),
+            I2: sp.simplify(sp.integrate(density * (s - com) ** 2, (s, 0, L2)))}
+
+
+def printed_h():
+    """The exam's two forms of h(q2): the general one and the one for the rod."""
+    general = ((q2 + d_c2) / (I1 + I2 + m2 * q2**2)) ** 2
+    rod = ((q2 + L2 / 2) / (I1 + m2 * (L2**2 / 12 + q2**2))) ** 2
+    return general, rod
+
+
+def h_rod_evidence(seed: int) -> dict:
+    """The printed h against the tau^2 coefficient of the derived ||pdd0||^2 at alpha = 0
+    (Lagrange model), generally and with the rod's d_c2, I2 obtained by integration."""
+    from robocheck.analyses.core.symbols import alpha
+    from robocheck.analyses.rp.dynamics import lagrange_model
+
+    flat = lagrange_model().pdd0_norm2.subs(alpha, 0)
+    derived = sp.diff(flat, tau, 2) / 2
+    rod = uniform_rod()
+    general, printed_rod = printed_h()
+    return {"derived_h": sp.factor(derived), "rod_from_integrals": rod,
+            "rod_matches_substitution": rod == ROD,
+            "general": equivalent(derived, general, EXAM_DOMAIN, seed=seed),
+            "rod": equivalent(derived.subs(rod), printed_rod, EXAM_DOMAIN, seed=seed)}
+
+
 def exam_evidence(n: Numbers, seed: int) -> dict:
     """The exam's numbers, and the printed formulas against the derived ones."""
     g = K.TangentialGain()
@@ -371,4 +409,5 @@ def exam_evidence(n: Numbers, seed: int) -> dict:
         "q2_plus_positive": bool(sp.expand(g.root_offset**2 - d_c2**2).is_positive),
         "dh_line1": equivalent(line1, true_dh, EXAM_DOMAIN, seed=seed),
         "dh_line2_over_dh": sp.simplify(line2 / true_dh), "H": g.H,
+        "h_rod": h_rod_evidence(seed),
     }

@@ -57,6 +57,15 @@ STATEMENTS = (
               "Holds: M is diagonal, so each joint acceleration from rest is its "
               "net generalized force over its own inertia.",
               "Does not hold: the derived joint acceleration from rest differs."),
+    Statement("p", "text before eq. (6)", "p = (q2 + d_c2) (cos q1, sin q1)",
+              "Holds: the end effector lies on link 2's axis, d_c2 beyond its centre of "
+              "mass, at distance q2 + d_c2 from joint 1.",
+              "Does not hold: the derived end-effector position differs."),
+    Statement("pdot", "text before eq. (6)",
+              "pdot = dq2 (cos q1, sin q1) + (q2 + d_c2) dq1 (-sin q1, cos q1)",
+              "Holds: a radial part dq2 along the link and a tangential part "
+              "(q2 + d_c2) dq1 normal to it.",
+              "Does not hold: the derived end-effector velocity differs."),
     Statement("eq-6", "eq. (6) (first line; the rest is garbled in the text)",
               "pdd0 = qdd2 (cos q1, sin q1) + (q2 + d_c2) qdd1 (-sin q1, cos q1) "
               "= R(q1) (qdd2, (q2 + d_c2) qdd1)",
@@ -89,7 +98,7 @@ def all_claims(ev) -> list[Claim]:
            for k in ("T", "eq-3", "c", "U2")]
     out.append(underbrace(ev))
     out += [compared(BY_ID[k], ev.claims.printed[k], ev.claims.comparisons[k])
-            for k in ("eq-4", "eq-5", "eq-6", "eq-7")]
+            for k in ("eq-4", "eq-5", "p", "pdot", "eq-6", "eq-7")]
     out += [eq8(ev), compared(BY_ID["eq-8-addends"], ev.claims.printed["eq-8-addends"],
                               ev.claims.comparisons["eq-8-addends"]),
             q2_only(ev), q2_min(ev)]

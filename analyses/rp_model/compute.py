@@ -229,7 +229,7 @@ def derived_forms(dyn) -> dict:
     radial, tangential = link_axes()
     rotated = sp.Matrix([(dyn.pdd0.T * radial)[0], (dyn.pdd0.T * tangential)[0]])
     return {"T": dyn.T, "eq-3": dyn.M, "c": dyn.c, "U2": dyn.U, "eq-4": dyn.g,
-            "eq-5": dyn.qdd0, "eq-6": dyn.pdd0, "eq-7": dyn.pdd0_norm2,
+            "p": dyn.p, "pdot": dyn.pdot, "eq-5": dyn.qdd0, "eq-6": dyn.pdd0, "eq-7": dyn.pdd0_norm2,
             "eq-8": dyn.pdd0_norm2.subs(alpha, 0), "eq-8-addends": rotated.subs(alpha, 0)}
 
 

@@ -33,6 +33,8 @@ def printed_forms() -> dict[str, sp.Basic]:
         "c": sp.ImmutableMatrix([2 * m2 * q2 * dq1 * dq2, -m2 * q2 * dq1**2]),
         "U2": m2 * g0 * sa * q2 * s1,
         "eq-4": sp.ImmutableMatrix(m2 * g0 * sa * sp.Matrix([q2 * c1, s1])),
+        "p": sp.ImmutableMatrix((q2 + d_c2) * radial),
+        "pdot": sp.ImmutableMatrix(dq2 * radial + (q2 + d_c2) * dq1 * tangential),
         "eq-5": qdd0,
         "eq-6": sp.ImmutableMatrix(qdd0[1] * radial + (q2 + d_c2) * qdd0[0] * tangential),
         "eq-7": (q2 + d_c2) ** 2 * qdd0[0] ** 2 + qdd0[1] ** 2,
