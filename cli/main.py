@@ -26,6 +26,7 @@ class RobocheckGroup(click.Group):
 
     def main(self, args=None, prog_name=None, **extra):
         extra.pop("standalone_mode", None)
+        _stop_on_sigterm()
         try:
             rv = super().main(args=args, prog_name=prog_name or "robocheck",
                               standalone_mode=False, **extra)
@@ -38,12 +39,54 @@ class RobocheckGroup(click.Group):
         except RobocheckError as exc:
             _fail(str(exc))
         except click.Abort:
-            click.echo("robocheck: aborted", err=True)
+            click.echo("\nrobocheck: aborted", err=True)
             sys.exit(130)
         except KeyboardInterrupt:
-            click.echo("robocheck: interrupted", err=True)
+            click.echo("\nrobocheck: aborted", err=True)
             sys.exit(130)
+        except Terminated:
+            click.echo("robocheck: terminated", err=True)
+            sys.exit(143)
         sys.exit(rv if isinstance(rv, int) else EXIT_OK)
+
+
+class Terminated(BaseException):
+    """SIGTERM, raised in the main process so that pools and files are cleaned up
+    exactly as for Ctrl-C."""
+
+
+def _raise_terminated(signum, frame):
+    raise Terminated()
+
+
+def _stop_on_sigterm() -> None:
+    import signal
+
+    try:
+        signal.signal(signal.SIGTERM, _raise_terminated)
+    except ValueError:  # not the main thread (an embedding caller): leave it alone
+        pass
+
+
+def _worker_init(quiet_numerics: bool = True) -> None:
+    """Pool workers leave Ctrl-C and SIGTERM to the main process, which stops them,
+    and keep NumPy's floating-point warnings to themselves as the main process does."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if quiet_numerics:
+        _quiet_numerics()
+
+
+def _quiet_numerics() -> None:
+    """No RuntimeWarning (overflow, invalid value) on stderr: a non-finite number is
+    the analyses' business -- a simulation that diverges is reported as diverged, a
+    check whose numbers are not finite fails -- not a stray line for the user.
+    ``--verbose`` shows them."""
+    import warnings
+
+    warnings.filterwarnings("ignore", category=RuntimeWarning)
 
 
 def _usage_line(exc: click.UsageError) -> str:
@@ -321,9 +364,11 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> i
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     check_writable(out_dir)
+    if not verbose:
+        _quiet_numerics()
     progress = Progress(enabled=not quiet, verbose=verbose)
     results = []
-    with _executor(jobs) as executor:
+    with _executor(jobs, quiet_numerics=not verbose) as executor:
         for module, params in work:
             progress.start(module.NAME)
             run_ctx = RunContext(executor=executor, progress=progress.update)
@@ -364,19 +409,31 @@ def _summary_line(result) -> str:
 class _executor:
     """A process pool for parallel analyses (None when one job suffices)."""
 
-    def __init__(self, jobs):
+    def __init__(self, jobs, quiet_numerics: bool = True):
         self.jobs = jobs if jobs is not None else (os.cpu_count() or 1)
+        self.quiet_numerics = quiet_numerics
         self.pool = None
 
     def __enter__(self):
         if self.jobs > 1:
             from concurrent.futures import ProcessPoolExecutor
 
-            self.pool = ProcessPoolExecutor(max_workers=self.jobs)
+            self.pool = ProcessPoolExecutor(max_workers=self.jobs, initializer=_worker_init,
+                                            initargs=(self.quiet_numerics,))
         return self.pool
 
-    def __exit__(self, *exc):
-        if self.pool is not None:
+    def __exit__(self, exc_type, exc, tb):
+        if self.pool is None:
+            return False
+        if exc_type is not None and not issubclass(exc_type, Exception):
+            # interrupted (Ctrl-C, SIGTERM): stop the workers now, do not wait for them
+            processes = list((getattr(self.pool, "_processes", None) or {}).values())
+            self.pool.shutdown(wait=False, cancel_futures=True)
+            for p in processes:
+                p.terminate()
+            for p in processes:
+                p.join(timeout=5)
+        else:
             self.pool.shutdown(wait=True, cancel_futures=True)
         return False
 

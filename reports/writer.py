@@ -106,7 +106,7 @@ def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Pat
             os.chmod(tmp, mode)
         for tmp, target in staged:
             os.replace(tmp, target)
-    except OSError as exc:
+    except BaseException as exc:  # an OSError, or an interrupt: leave nothing behind
         for tmp, _ in staged:
             try:
                 os.unlink(tmp)
@@ -117,5 +117,7 @@ def write_files(out_dir: str | os.PathLike, files: dict[str, bytes]) -> list[Pat
                 d.rmdir()
             except OSError:
                 pass
-        raise InputError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
+        if isinstance(exc, OSError):
+            raise InputError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
+        raise
     return [target for _, target in staged]

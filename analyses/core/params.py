@@ -63,20 +63,20 @@ def parse_number(text: str) -> float:
     ValueError: not a number: "__import__('os')"
     """
     if not isinstance(text, str):
-        raise ValueError(f"not a number: {text!r}")
+        raise ValueError(f"not a number: {shown(text)}")
     stripped = text.strip()
     if not stripped or len(stripped) > _MAX_TEXT:
-        raise ValueError(f"not a number: {text!r}" if stripped else "empty value")
+        raise ValueError(f"not a number: {shown(text)}" if stripped else "empty value")
     try:
         tree = ast.parse(stripped, mode="eval")
     except SyntaxError:
-        raise ValueError(f'not a number: "{text}"') from None
+        raise ValueError(f"not a number: {shown(text)}") from None
     try:
         value = _eval_node(tree.body)
     except (ArithmeticError, _Rejected):
-        raise ValueError(f'not a number: "{text}"') from None
+        raise ValueError(f"not a number: {shown(text)}") from None
     if not math.isfinite(value):
-        raise ValueError(f'not a finite number: "{text}"')
+        raise ValueError(f"not a finite number: {shown(text)}")
     return value
 
 
@@ -136,6 +136,25 @@ class ParamSpec:
         return _fmt(d)
 
 
+#: at most this many characters of a user's value are echoed in a message
+ECHO_CHARS = 60
+
+
+def shown(value: Any, limit: int = ECHO_CHARS) -> str:
+    """``repr(value)``, cut to about ``limit`` characters with a count: an error
+    message never echoes a 100 kB value.
+
+    >>> shown("x" * 100)
+    "'xxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxxx'... (100 characters)"
+    >>> shown(0.5)
+    '0.5'
+    """
+    if isinstance(value, str) and len(value) > limit:
+        return f"{value[:limit - 5]!r}... ({len(value)} characters)"
+    text_ = repr(value)
+    return text_ if len(text_) <= limit else f"{text_[:limit]}... ({len(text_)} characters)"
+
+
 def _fmt(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:g}"
@@ -173,11 +192,11 @@ def check_bounds(x: float, gt=None, ge=None, lt=None, le=None) -> float:
 def to_real(raw: Any) -> float:
     """Convert a raw value (YAML number or text) to a finite float."""
     if isinstance(raw, bool):
-        raise ValueError(f"expected a number, got {raw!r}")
+        raise ValueError(f"expected a number, got {shown(raw)}")
     if isinstance(raw, (int, float)):
         x = float(raw)
         if not math.isfinite(x):
-            raise ValueError(f"expected a finite number, got {raw!r}")
+            raise ValueError(f"expected a finite number, got {shown(raw)}")
         return x
     if isinstance(raw, str):
         if not raw.strip():
@@ -185,7 +204,7 @@ def to_real(raw: Any) -> float:
         try:
             return parse_number(raw)
         except ValueError:
-            raise ValueError(f"expected a number (e.g. 0.5, pi/6), got {raw!r}") from None
+            raise ValueError(f"expected a number (e.g. 0.5, pi/6), got {shown(raw)}") from None
     raise ValueError(f"expected a number, got {type(raw).__name__}")
 
 
@@ -205,13 +224,14 @@ def integer(name, default, unit, meaning, *, ge=None, le=None) -> ParamSpec:
 
     def convert(raw):
         if isinstance(raw, bool):
-            raise ValueError(f"expected an integer, got {raw!r}")
+            raise ValueError(f"expected an integer, got {shown(raw)}")
         if isinstance(raw, int):
             x = raw
-        elif isinstance(raw, str) and raw.strip().lstrip("+-").isdigit() and len(raw) < 20:
+        elif (isinstance(raw, str) and raw.strip().lstrip("+-").isascii()
+              and raw.strip().lstrip("+-").isdigit() and len(raw) < 20):
             x = int(raw.strip())
         else:
-            raise ValueError(f"expected an integer, got {raw!r}")
+            raise ValueError(f"expected an integer, got {shown(raw)}")
         check_bounds(x, None, ge, None, le)
         return x
 
@@ -225,7 +245,7 @@ def choice(name, default, meaning, options) -> ParamSpec:
 
     def convert(raw):
         if not isinstance(raw, str) or raw not in options:
-            raise ValueError(f"expected one of {', '.join(options)}, got {raw!r}")
+            raise ValueError(f"expected one of {', '.join(options)}, got {shown(raw)}")
         return raw
 
     return ParamSpec(name, default, "", meaning, convert, "choice", "", " | ".join(options))
@@ -242,7 +262,7 @@ def boolean(name, default, meaning) -> ParamSpec:
             return True
         if text in ("false", "no", "off", "0"):
             return False
-        raise ValueError(f"expected true or false, got {raw!r}")
+        raise ValueError(f"expected true or false, got {shown(raw)}")
 
     return ParamSpec(name, default, "", meaning, convert, "boolean", "", "true | false")
 
@@ -265,7 +285,7 @@ def real_list(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=Non
             else:
                 items = [t for t in text.split(",")]
                 if any(not t.strip() for t in items):
-                    raise ValueError(f"expected a comma-separated list of numbers, got {raw!r}")
+                    raise ValueError(f"expected a comma-separated list of numbers, got {shown(raw)}")
                 values = [to_real(t) for t in items]
         elif isinstance(raw, (list, tuple)):
             values = [to_real(v) for v in raw]
@@ -288,15 +308,15 @@ def real_list(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=Non
 def _parse_range(text: str, max_count: int) -> list[float]:
     parts = text.split(":")
     if len(parts) not in (3, 4) or (len(parts) == 4 and parts[3].strip() not in ("log", "lin")):
-        raise ValueError(f"expected start:stop:count or start:stop:count:log, got {text!r}")
+        raise ValueError(f"expected start:stop:count or start:stop:count:log, got {shown(text)}")
     start, stop = to_real(parts[0]), to_real(parts[1])
     count_text = parts[2].strip()
     if not count_text.isdigit() or not (1 <= int(count_text) <= max_count):
-        raise ValueError(f"range count must be a whole number from 1 to {max_count}, got {parts[2]!r}")
+        raise ValueError(f"range count must be a whole number from 1 to {max_count}, got {shown(parts[2])}")
     count = int(count_text)
     log = len(parts) == 4 and parts[3].strip() == "log"
     if log and (start <= 0 or stop <= 0):
-        raise ValueError(f"a log range needs positive ends, got {text!r}")
+        raise ValueError(f"a log range needs positive ends, got {shown(text)}")
     if count == 1:
         return [start]
     if log:
@@ -314,9 +334,9 @@ def path_list(name, default, meaning, *, suffixes=(".yaml", ".yml")) -> ParamSpe
         elif isinstance(raw, (list, tuple)) and all(isinstance(t, str) for t in raw):
             items = [t.strip() for t in raw]
         else:
-            raise ValueError(f"expected comma-separated file paths, got {raw!r}")
+            raise ValueError(f"expected comma-separated file paths, got {shown(raw)}")
         if not items or any(not t for t in items):
-            raise ValueError(f"expected comma-separated file paths, got {raw!r}")
+            raise ValueError(f"expected comma-separated file paths, got {shown(raw)}")
         paths = []
         for t in items:
             p = Path(t)
@@ -421,7 +441,7 @@ def parse_assignments(items) -> dict[str, str]:
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or not key:
-            raise InputError(f"option -p: expected key=value, got {item!r}")
+            raise InputError(f"option -p: expected key=value, got {shown(item)}")
         out[key] = value
     return out
 
@@ -431,35 +451,15 @@ def read_yaml(path: str | Path, kind: str, where: str | None = None):
 
     ``kind`` names the file in messages ("config file", "episode file");
     ``where`` is how to show the path (default: as given).  Every problem --
-    missing, unreadable, not UTF-8, over 1 MB, malformed -- raises
-    :class:`InputError` with one line naming the file (and line).  Only the
-    safe loader is used: no Python tags, no code.
+    missing, a folder or a device rather than a regular file, unreadable, not
+    UTF-8, over 1 MB, malformed, nested too deep, aliases that expand too far,
+    a key given twice -- raises :class:`InputError` with one line naming the
+    file (and line).  Only the safe loader is used: no Python tags, no code.
+    The bounds are in :mod:`analyses.core.yamlsafe`.
     """
-    import yaml
+    from robocheck.analyses.core.yamlsafe import load
 
-    path = Path(path)
-    where = where or str(path)
-    try:
-        text_ = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError(f"{where}: {kind} not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise InputError(f"{where}: cannot read {kind} ({exc.__class__.__name__})") from None
-    if len(text_) > 1_000_000:
-        raise InputError(f"{where}: {kind} larger than 1 MB")
-    loader = yaml.SafeLoader(text_)
-    try:
-        # what yaml.safe_load does, keeping the node tree for line numbers: one parse
-        node = loader.get_single_node()
-        data = loader.construct_document(node) if node is not None else None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        line = f":{mark.line + 1}" if mark is not None else ""
-        problem = getattr(exc, "problem", None) or "invalid YAML"
-        raise InputError(f"{where}{line}: malformed YAML: {problem}") from None
-    finally:
-        loader.dispose()
-    return data, node
+    return load(path, kind, where)
 
 
 def load_config(path: str | Path) -> tuple[dict[str, Any], dict[str, str]]:
@@ -480,5 +480,5 @@ def load_config(path: str | Path) -> tuple[dict[str, Any], dict[str, str]]:
         where[str(key_node.value)] = f"{path}:{key_node.start_mark.line + 1}"
     for key in data:
         if not isinstance(key, str):
-            raise InputError(f"{path}: parameter names must be text, got {key!r}")
+            raise InputError(f"{path}: parameter names must be text, got {shown(key)}")
     return data, where

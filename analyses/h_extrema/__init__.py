@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 
 from robocheck.analyses.core.params import integer, real, real_list
-from robocheck.analyses.rp.params import D_C2, I2, L2, M2, validate_link2
+from robocheck.analyses.rp.params import D_C2, EFFORT, I2, L2, M2, validate_link2
 from robocheck.analyses.core.result import Quantity, Result
 
 NAME = "h-extrema"
@@ -55,11 +55,14 @@ H_GRID_RATIOS = 50
 
 PARAMS = (
     M2, L2, D_C2, I2,
-    real_list("ratios", EXAM_RATIOS, "", "inertia ratios I1/I2 to study", gt=0,
+    real_list("ratios", EXAM_RATIOS, "", "inertia ratios I1/I2 to study", ge=1e-6, le=1e6,
               max_count=1000),
-    real("Tmax", 1.0, "N m", "torque bound of motor 1, |tau| <= Tmax", gt=0),
-    real("Fmax", 1.0, "N", "force bound of motor 2, |F| <= Fmax", gt=0),
-    real("family_ratio", 1.0, "", "I1/I2 of the d_c2-family figure", gt=0),
+    real("Tmax", 1.0, "N m", "torque bound of motor 1, |tau| <= Tmax", gt=0,
+         le=EFFORT["le"]),
+    real("Fmax", 1.0, "N", "force bound of motor 2, |F| <= Fmax", gt=0,
+         le=EFFORT["le"]),
+    real("family_ratio", 1.0, "", "I1/I2 of the d_c2-family figure", ge=1e-6,
+         le=1e6),
     integer("samples", 200, "", "random parameter sets checked against scipy",
             ge=200, le=20000),
     integer("seed", 0, "", "seed of the random parameter sets", ge=0),

@@ -16,13 +16,21 @@ from typing import Any, Mapping
 from robocheck.analyses.core.errors import ParamError
 from robocheck.analyses.core.params import real
 
-M2 = real("m2", 1.0, "kg", "mass of link 2", gt=0)
-L2 = real("L2", 0.5, "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]", gt=0)
+#: physically meaningful ranges (SI): from a gram to ten tonnes, a millimetre to 100 m,
+#: ... so that every computation stays far from float over- and underflow
+MASS = dict(ge=1e-3, le=1e4)
+LENGTH = dict(ge=1e-3, le=100.0)
+INERTIA = dict(ge=1e-9, le=1e5)
+EFFORT = dict(ge=-1e6, le=1e6)
+
+M2 = real("m2", 1.0, "kg", "mass of link 2", **MASS)
+L2 = real("L2", 0.5, "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]",
+          **LENGTH)
 D_C2 = real("d_c2", lambda p: p["L2"] / 2, "m",
             "distance from link 2's centre of mass to the end effector (in [0, L2])",
             ge=0, default_text="L2/2")
 I2 = real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
-          "inertia of link 2 about its centre of mass", gt=0, default_text="m2*L2^2/12")
+          "inertia of link 2 about its centre of mass", **INERTIA, default_text="m2*L2^2/12")
 
 
 #: the parameters of one RP robot's dynamics (SI units), in the numeric functions' order
