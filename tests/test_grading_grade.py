@@ -84,7 +84,9 @@ def test_the_json_has_exactly_the_issues_fields(examples):
     for s in data["submissions"]:
         assert list(s) == ["file", "student", "status", "error", "score", "max_score", "entries"]
         for e in s["entries"]:
-            assert list(e) == ["key", "verdict", "score", "max_score", "method", "feedback"]
+            # the issue's fields first, then the texts added for the feedback pages
+            assert list(e) == ["key", "verdict", "score", "max_score", "method", "feedback",
+                               "answer", "answer_format", "reference"]
     summary = data["summary"]
     assert summary["graded"] == 4 and summary["success_rates"]["q2_min"] == 1.0
     assert sum(summary["histogram"]["counts"]) == 4
@@ -169,3 +171,26 @@ def test_the_answer_keys_reread_to_full_marks(tmp_path):
     p.write_text(answer_keys_yaml())
     graded = grade_batch([p]).submissions[0]
     assert graded.score == graded.max_score, [(e.key, e.feedback) for e in graded.entries]
+
+
+def test_entries_carry_the_texts_and_what_the_parser_built(examples):
+    import sympy as sp
+
+    from robocheck.analyses.core.symbols import I1, I2, dq1, dq2, m2, q2
+
+    ada = {e.key: e for e in examples[0]["ada-example.yaml"].entries}
+    m = ada["M"]
+    assert m.answer == "Matrix([[m2*q2^2 + I2 + I1, 0], [0, m2]])"  # verbatim, as in the file
+    expected = sp.Matrix([[I1 + I2 + m2 * q2**2, 0], [0, m2]])  # the exam's M
+    assert sp.Matrix(m.answer_parsed) == expected == sp.Matrix(m.reference_parsed)
+    assert m.reference is not None and "I1" in m.reference
+    chiara = {e.key: e for e in examples[0]["chiara-example.yaml"].entries}
+    assert chiara["g"].answer == "__import__('os').system('echo pwned')"
+    assert chiara["g"].answer_parsed is None and chiara["g"].reference_parsed is not None
+    assert chiara["qdd0"].answer is None and chiara["qdd0"].answer_parsed is None
+    # the C answer is shown beside a factorisation whose C dq is the exam's c
+    c_ref = sp.Matrix(chiara["C"].reference_parsed) * sp.Matrix([dq1, dq2])
+    assert sp.simplify(c_ref - sp.Matrix([2 * m2 * q2 * dq1 * dq2, -m2 * q2 * dq1**2])) == sp.zeros(2, 1)
+    bruno = {e.key: e for e in examples[0]["bruno-example.yaml"].entries}
+    assert bruno["pdd0_norm2"].answer_format == "latex" and "\\frac" in bruno["pdd0_norm2"].answer
+    assert type(bruno["tau_C"].answer_parsed).__name__ == "MatMul"  # K_r @ r, a law tree

@@ -97,6 +97,8 @@ def references() -> dict[str, Any]:
     rp, h = reference("rp-model"), reference("h-extrema")
     return {
         "M": rp["M"], "c": rp["c"], "C": rp["c"], "g": rp["g"], "qdd0": rp["qdd0"],
+        # C is judged through C dq = c; this factorisation is only shown beside a C answer
+        "C_factorisation": rp["C"],
         "pdd0_norm2": rp["pdd0_norm2"].subs(alpha, 0), "q2_min": rp["q2_min"],
         # the interior root for the rod, and the clipped maximiser
         "q2_max": h["q2_max_rod"].args[0][0], "q2_max_clipped": h["q2_max_rod"],
@@ -324,6 +326,14 @@ def reference_texts() -> dict[str, str]:
         else:
             out[key] = sp.sstr(ref)
     return out
+
+
+def reference_C_text() -> str:
+    """The reference factorisation ``C`` (Christoffel symbols of rp-model) as answer text.
+
+    Any ``C`` with ``C dq = c`` is accepted; this one is what a ``C`` answer is shown beside.
+    """
+    return _list_text(sp.Matrix(references()["C_factorisation"]).tolist(), False)
 
 
 def _list_text(rows, vector: bool) -> str:

@@ -12,18 +12,25 @@
   the reason and never stops the batch;
 - :func:`answer_keys` gives the reference answers in the submission format.
 
-The JSON of a batch (:meth:`ClassResult.as_json`) is the issue's::
+The JSON of a batch (:meth:`ClassResult.as_json`) is the issue's, each
+entry with the submitted text and the reference added::
 
     {"submissions": [{"file", "student", "status", "error", "score", "max_score",
-                      "entries": [{"key", "verdict", "score", "max_score", "method", "feedback"}]}],
+                      "entries": [{"key", "verdict", "score", "max_score", "method", "feedback",
+                                   "answer", "answer_format", "reference"}]}],
      "summary": {...}}
+
+The entries (:class:`~robocheck.analyses.grading.verdict.AnswerJudgement`)
+also carry what the safe parser built from both texts, for the feedback
+pages to typeset; that stays out of the JSON.
 """
 
 from __future__ import annotations
 
 import json
+import os
 from collections import Counter
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -31,7 +38,7 @@ from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.grading.keys import KEYS, Kind, answer_key
 from robocheck.analyses.grading.rubric import SCORED_KEYS, Rubric, default_rubric
 from robocheck.analyses.grading.sandbox import DEFAULT_TIMEOUT, Sandbox, judge_in_sandbox, shared_sandbox
-from robocheck.analyses.grading.submission import EXAM, Submission, Unreadable, read_submission
+from robocheck.analyses.grading.submission import EXAM, Latex, Submission, Unreadable, read_submission
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: points are rounded to this many decimals in the results (no float noise in the JSON)
@@ -45,9 +52,27 @@ MAX_FILES = 5000
 def judge_answer(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudgement:
     """Judge one raw answer for ``key`` by its kind (runs in the sandbox worker).
 
-    >>> judge_answer("trans_AC", "norm_r >= r_severe").verdict.value
-    'correct'
+    The judgement carries what the safe parser built from the answer
+    (``answer_parsed``), for the feedback page to typeset; an answer that
+    could not be read has none.
+
+    >>> j = judge_answer("trans_AC", "norm_r >= r_severe")
+    >>> j.verdict.value, type(j.answer_parsed).__name__
+    ('correct', 'Comparison')
     """
+    from robocheck.analyses.grading.parse import ParseError, parse_answer
+
+    judged = _judge_by_kind(key, answer, max_score)
+    if judged.verdict is Verdict.INVALID:
+        return judged
+    try:
+        parsed = parse_answer(key, answer)  # cached: the judge has just parsed it
+    except ParseError:
+        return judged
+    return replace(judged, answer_parsed=parsed)
+
+
+def _judge_by_kind(key: str, answer: Any, max_score: float) -> AnswerJudgement:
     kind = answer_key(key).kind
     if kind is Kind.LAW:
         from robocheck.analyses.grading.exercise2 import judge_exercise2
@@ -79,6 +104,57 @@ def warm_up() -> None:
 
 #: seconds allowed for :func:`warm_up` in a fresh worker
 WARM_UP_TIMEOUT = 300.0
+
+
+def reference_answers() -> dict[str, tuple[str, Any]]:
+    """key -> (reference text in the submission format, what the safe parser builds from it).
+
+    Every key of the exam, ``C`` included (the factorisation of rp-model,
+    shown beside a ``C`` answer).  Runs in the sandbox worker after
+    :func:`warm_up`; the texts are the tool's own, parsed like any answer.
+
+    >>> refs = reference_answers()
+    >>> refs["tau_C"][0], type(refs["M"][1]).__name__
+    ('g + K_r @ r', 'ImmutableDenseMatrix')
+    """
+    from robocheck.analyses.grading.exercise1 import reference_C_text
+    from robocheck.analyses.grading.parse import parse_answer
+
+    texts = {**answer_keys(), "C": reference_C_text()}
+    return {k: (texts[k], parse_answer(k, texts[k])) for k in KEYS if k in texts}
+
+
+#: pid -> :func:`reference_answers` as computed by that process's sandbox
+_REFERENCES: dict[int, dict] = {}
+
+
+def _references(box: Sandbox) -> dict[str, tuple[str, Any]]:
+    """:func:`reference_answers`, asked once per process of the sandbox (which has them cached).
+
+    A failure leaves the entries without a reference (the page then shows
+    none); it never stops the grading.
+    """
+    pid = os.getpid()
+    if pid not in _REFERENCES:
+        box.call(warm_up, timeout=WARM_UP_TIMEOUT)
+        outcome = box.call(reference_answers, timeout=WARM_UP_TIMEOUT)
+        if not outcome.ok:
+            return {}
+        _REFERENCES.clear()  # a fork inherits the parent's entry
+        _REFERENCES[pid] = outcome.value
+    return _REFERENCES[pid]
+
+
+def _with_texts(j: AnswerJudgement, raw: Any, refs: dict) -> AnswerJudgement:
+    """``j`` with the submitted text and the reference (text and parsed) filled in."""
+    text, fmt = None, "text"
+    if isinstance(raw, Latex):
+        text, fmt = raw.latex, "latex"
+    elif isinstance(raw, str):
+        text = raw
+    ref_text, ref_parsed = refs.get(j.key, (None, None))
+    return replace(j, answer=text, answer_format=fmt, reference=ref_text,
+                   reference_parsed=ref_parsed)
 
 
 @dataclass(frozen=True)
@@ -153,6 +229,7 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
     if isinstance(sub, Unreadable):
         return GradedSubmission(sub.file, "", "unreadable", sub.reason, 0.0, rubric.max_score)
     box = sandbox if sandbox is not None else shared_sandbox()
+    refs = _references(box)
     entries = []
     for key in SCORED_KEYS:
         answered = key if key in sub.answers or key in sub.problems else None
@@ -169,6 +246,7 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
             judged = judge_in_sandbox(judge, answered, sub.answers[answered], sandbox=box,
                                       timeout=timeout, max_score=points)
             entries.append(rubric.apply(judged))
+    entries = [_with_texts(e, sub.answers.get(e.key), refs) for e in entries]
     score = round(sum(e.score for e in entries), DIGITS)
     return GradedSubmission(sub.file, sub.student, "graded", "", score, rubric.max_score, entries,
                             tuple(sub.unknown_keys))

@@ -61,6 +61,7 @@ from __future__ import annotations
 
 import ast
 import difflib
+import functools
 import re
 from dataclasses import dataclass
 from fractions import Fraction
@@ -522,6 +523,25 @@ def parse_answer(key: str, raw: Any):
     >>> parse_answer("q2_min", "$-\\\\frac{L_2}{2}$")
     -L2/2
     """
+    return _parse_answer(key, raw) if _hashable(raw) else _parse_uncached(key, raw)
+
+
+def _hashable(raw: Any) -> bool:
+    try:
+        hash(raw)
+    except TypeError:
+        return False
+    return True
+
+
+@functools.lru_cache(maxsize=64)
+def _parse_answer(key: str, raw: Any):
+    # cached: a judged answer is parsed again for typesetting (LaTeX takes ~0.3 s);
+    # the objects built are immutable (sympy, frozen dataclasses), so sharing is safe
+    return _parse_uncached(key, raw)
+
+
+def _parse_uncached(key: str, raw: Any):
     from robocheck.analyses.grading.keys import answer_key
 
     grammar = answer_key(key).kind.grammar

@@ -50,6 +50,19 @@ class AnswerJudgement:
         One or a few sentences for the student.
     evidence : mapping
         What the verdict rests on (points, values, reasons), JSON-friendly.
+    answer : str or None
+        The submitted text, verbatim (untrusted: escape it wherever it is
+        shown); None when the key is missing or its answer is not text.
+    answer_format : str
+        ``"text"``, or ``"latex"`` for a ``{latex: ...}`` answer.
+    reference : str or None
+        The reference answer in the submission format.
+    answer_parsed, reference_parsed : object or None
+        What the safe parser built from ``answer`` and ``reference`` (a
+        sympy object, a law tree of :mod:`~robocheck.analyses.grading.laws`
+        or a condition of :mod:`~robocheck.analyses.grading.conditions`),
+        for typesetting; None when the text was not read (invalid, timed
+        out, missing).  Not part of the JSON, not compared.
     """
 
     key: str
@@ -59,6 +72,11 @@ class AnswerJudgement:
     method: str = ""
     feedback: str = ""
     evidence: Mapping[str, Any] = field(default_factory=dict)
+    answer: str | None = None
+    answer_format: str = "text"
+    reference: str | None = None
+    answer_parsed: Any = field(default=None, compare=False, repr=False)
+    reference_parsed: Any = field(default=None, compare=False, repr=False)
 
     def __post_init__(self):
         if not isinstance(self.verdict, Verdict):
@@ -91,6 +109,9 @@ class AnswerJudgement:
                    {"reason": reason})
 
     def as_record(self) -> dict[str, Any]:
-        """The JSON entry of this judgement (``key verdict score max_score method feedback``)."""
+        """The JSON entry: the issue's ``key verdict score max_score method feedback``, then
+        ``answer answer_format reference`` (text; the parsed objects stay out)."""
         return {"key": self.key, "verdict": self.verdict.value, "score": self.score,
-                "max_score": self.max_score, "method": self.method, "feedback": self.feedback}
+                "max_score": self.max_score, "method": self.method, "feedback": self.feedback,
+                "answer": self.answer, "answer_format": self.answer_format,
+                "reference": self.reference}
