@@ -245,7 +245,7 @@ def examples_cmd(ctx, dest) -> int:
 @click.option("-o", "--out", "out_dir", default="out/grades", show_default=True,
               type=click.Path(file_okay=False, path_type=Path), help="Folder to write the grades into.")
 @click.option("-f", "--format", "formats", default="csv,json,html", show_default=True,
-              help="Comma-separated: csv, json, html, gradescope.")
+              help="Comma-separated: csv, json, html, pdf, gradescope.")
 @_jobs_option
 @click.option("--min-score", type=click.FloatRange(min=0), default=None, metavar="X",
               help="Exit 1 when a submission scores below X points.")
@@ -265,6 +265,7 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeou
     Examples:
       robocheck grade submissions/ --out grades/
       robocheck grade a.yaml b.yaml --format csv,gradescope --min-score 10
+      robocheck grade submissions/ --format pdf     # a feedback PDF per student
       robocheck answer-keys > key.yaml
     """
     from robocheck.analyses.core.registry import RunContext
@@ -287,7 +288,7 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeou
                             timeout=timeout or DEFAULT_TIMEOUT)
     progress.done("grading", "done")
     doc = batch.as_json()
-    written = write_files(out_dir, render_grade_files(doc, fmts))
+    written = write_files(out_dir, render_grade_files(doc, fmts, batch.parsed()))
     low = [s for s in batch.graded if min_score is not None and s.score < min_score]
     unreadable = [s for s in batch.submissions if s.status != "graded"]
     if not quiet:

@@ -20,6 +20,7 @@ a.yaml,'=HYPERLINK(1),graded,1,1,2,
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import json
 import re
@@ -28,7 +29,7 @@ from typing import Any, Mapping, Sequence
 from robocheck.reports.present import fmt_number
 
 #: formats of ``robocheck grade --format``, in the order they are written
-GRADE_FORMATS = ("csv", "json", "html", "gradescope")
+GRADE_FORMATS = ("csv", "json", "html", "pdf", "gradescope")
 #: characters that make a spreadsheet read a cell as a formula
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 #: verdicts in the order the summary lists them
@@ -141,10 +142,251 @@ def class_summary(doc: Mapping[str, Any]) -> dict[str, Any]:
             "undecided": list(summary.get("undecided", []))}
 
 
-def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str]) -> dict[str, bytes]:
-    """Every output file of a graded batch as ``relative path -> bytes``."""
+# -- answers typeset as math ----------------------------------------------------------
+
+#: Exercise 2 names the name grammar of reports.notation does not give: (LaTeX, Typst)
+_LAW_DISPLAY = {
+    "Jdot": (r"\dot{J}", "dot(J)"),
+    "Jdot_p": (r"\dot{J}_{p}", "dot(J)_p"),
+    "dx_d": (r"\dot{x}_{d}", "dot(x)_d"),
+    "ddx_d": (r"\ddot{x}_{d}", "dot.double(x)_d"),
+    "K_Pp": (r"K_{Pp}", "K_(P p)"),
+    "K_Dp": (r"K_{Dp}", "K_(D p)"),
+    "norm_r": (r"\left\| r \right\|", "norm(r)"),
+}
+_SUM, _PRODUCT, _UNARY, _SCRIPT, _ATOM = range(5)
+#: a law longer than this many characters (answer or reference) is laid out full width
+WIDE_LAW = 40
+
+
+class TreeMath:
+    """Exercise 2 law and condition trees as LaTeX or Typst math, terms in the order written.
+
+    The trees (:mod:`robocheck.analyses.grading.laws`,
+    :mod:`robocheck.analyses.grading.conditions`) hold only whitelisted names
+    and numbers, so the output holds no submitted text.
+
+    >>> from robocheck.analyses.grading.laws import parse_law
+    >>> law = parse_law("J_p.T @ Lambda @ (ddp_d - Jdot_p @ dq) + 0.5*inv(M) @ tau_0")
+    >>> print(TreeMath("latex")(law))
+    J_{p}^{T} \\Lambda \\left(\\ddot{p}_{d} - \\dot{J}_{p} \\dot{q}\\right) + \\frac{1}{2} M^{-1} \\tau_{0}
+    >>> print(TreeMath("typst")(law))
+    J_p^T Lambda (dot.double(p)_d - dot(J)_p dot(q)) + frac(1, 2) M^(-1) tau_0
+    >>> from robocheck.analyses.grading.conditions import parse_condition
+    >>> print(TreeMath("typst")(parse_condition("norm_r >= r_mild and norm_r < r_severe")))
+    norm(r) >= r_"mild" and norm(r) < r_"severe"
+    >>> print(TreeMath("latex")(parse_condition("r_mild <= norm_r < r_severe")))
+    r_{\\mathrm{mild}} \\le \\left\\| r \\right\\| < r_{\\mathrm{severe}}
+    """
+
+    _COMPARE = {"latex": {"<": "<", "<=": r"\le", ">": ">", ">=": r"\ge"},
+                "typst": {"<": "<", "<=": "<=", ">": ">", ">=": ">="}}
+
+    def __init__(self, target: str):
+        if target not in self._COMPARE:
+            raise ValueError(f"target must be latex or typst, got {target!r}")
+        self.target = target
+        self.latex = target == "latex"
+
+    def __call__(self, tree) -> str:
+        return self._tree(tree)[0]
+
+    def name(self, name: str) -> str:
+        if name in _LAW_DISPLAY:
+            return _LAW_DISPLAY[name][0 if self.latex else 1]
+        if self.latex:
+            from robocheck.reports.notation import latex_name
+
+            return latex_name(name)
+        return _typst_printer().name(name)
+
+    def _paren(self, text: str) -> str:
+        return rf"\left({text}\right)" if self.latex else f"({text})"
+
+    def _wrap(self, tree, least: int) -> str:
+        text, level = self._tree(tree)
+        return text if level >= least else self._paren(text)
+
+    def _fraction(self, f) -> tuple[str, int]:
+        p, q = abs(f.numerator), f.denominator
+        body = str(p) if q == 1 else (rf"\frac{{{p}}}{{{q}}}" if self.latex else f"frac({p}, {q})")
+        return (f"-{body}", _UNARY) if f < 0 else (body, _ATOM)
+
+    def _script(self, tree, script: str) -> tuple[str, int]:
+        base = self._wrap(tree, _ATOM)
+        return (f"{base}^{{{script}}}" if self.latex else f"{base}^({script})" if len(script) > 1
+                else f"{base}^{script}"), _SCRIPT
+
+    def _tree(self, tree) -> tuple[str, int]:
+        method = getattr(self, "_" + type(tree).__name__, None)
+        if method is None:
+            raise TypeError(f"not a law or condition tree: {type(tree).__name__}")
+        return method(tree)
+
+    # laws
+    def _Name(self, t):
+        return self.name(t.name), _ATOM
+
+    def _Transpose(self, t):
+        return self._script(t.arg, "T")
+
+    def _Inv(self, t):
+        return self._script(t.arg, "-1")
+
+    def _negated(self, tree) -> tuple[str, int]:
+        text, level = self._tree(tree)
+        return "-" + (self._paren(text) if level < _PRODUCT or text.startswith("-") else text), _UNARY
+
+    def _Neg(self, t):
+        return self._negated(t.arg)
+
+    def _Scale(self, t):
+        number, _ = self._fraction(abs(t.factor))
+        text = f"{number} {self._wrap(t.arg, _PRODUCT)}"
+        return ("-" + text, _UNARY) if t.factor < 0 else (text, _PRODUCT)
+
+    def _MatMul(self, t):
+        first = self._wrap(t.factors[0], _PRODUCT)
+        return " ".join([first] + [self._wrap(f, _SCRIPT) for f in t.factors[1:]]), _PRODUCT
+
+    def _Add(self, t):
+        parts = [self._wrap(t.terms[0], _PRODUCT)]
+        for term in t.terms[1:]:
+            text, level = self._tree(term)
+            if level >= _PRODUCT and text.startswith("-"):  # -x, or a product led by -a
+                parts.append(f"- {text[1:]}")
+            else:
+                parts.append(f"+ {text if level >= _PRODUCT else self._paren(text)}")
+        return " ".join(parts), _SUM
+
+    # conditions
+    def _Var(self, t):
+        return self.name(t.name), _ATOM
+
+    def _Const(self, t):
+        return self._fraction(t.value)
+
+    def _Arith(self, t):
+        from robocheck.analyses.grading.conditions import Const
+
+        if t.op == "/":
+            a, b = self(t.left), self(t.right)
+            return (rf"\frac{{{a}}}{{{b}}}" if self.latex else f"frac({a}, {b})"), _ATOM
+        if t.op == "*":
+            joint = " " if isinstance(t.left, Const) and not isinstance(t.right, Const) \
+                else (r" \cdot " if self.latex else " dot.c ")
+            return self._wrap(t.left, _PRODUCT) + joint + self._wrap(t.right, _SCRIPT), _PRODUCT
+        if t.op == "-" and t.left == Const(0):
+            return self._negated(t.right)
+        right = self._wrap(t.right, _PRODUCT if t.op == "-" else _UNARY)
+        return f"{self._wrap(t.left, _SUM)} {t.op} {right}", _SUM
+
+    def _Comparison(self, t):
+        op = self._COMPARE[self.target][t.op]
+        return f"{self(t.left)} {op} {self(t.right)}", _SUM
+
+    def _AllOf(self, t):
+        # a chain a < b <= c is shown as written; other parts are joined by "and"
+        text = self(t.parts[0])
+        for prev, part in zip(t.parts, t.parts[1:]):
+            if part.left == prev.right:
+                text += f" {self._COMPARE[self.target][part.op]} {self(part.right)}"
+            else:
+                text += (r" \;\wedge\; " if self.latex else " and ") + self(part)
+        return text, _SUM
+
+
+@functools.lru_cache(maxsize=1)
+def _typst_printer():
+    from robocheck.reports.typst_printer import TypstPrinter
+
+    return TypstPrinter({"float_digits": 6, "mat_delim": "("})
+
+
+def _is_tree(obj: Any) -> bool:
+    from robocheck.analyses.grading import conditions, laws
+
+    return isinstance(obj, (laws.Name, laws.Add, laws.Neg, laws.Scale, laws.MatMul, laws.Inv,
+                            laws.Transpose, conditions.Comparison, conditions.AllOf))
+
+
+def math_latex(obj: Any) -> str:
+    """LaTeX of what the safe parser built: a sympy object, a law or a condition tree."""
+    if _is_tree(obj):
+        return TreeMath("latex")(obj)
+    from robocheck.reports.notation import latex
+
+    return latex(obj)
+
+
+def math_typst(obj: Any) -> str:
+    """Typst math (the body of ``$ ... $``) of what the safe parser built."""
+    if _is_tree(obj):
+        return TreeMath("typst")(obj)
+    return _typst_printer().doprint(obj)
+
+
+def _typeset(obj: Any, printer) -> str | None:
+    """``printer(obj)``, or None when there is nothing to typeset (the page then shows the text)."""
+    if obj is None:
+        return None
+    try:
+        return printer(obj)
+    except Exception:  # a printer gap must not cost the batch its pages: the raw text is shown
+        return None
+
+
+def _mathml(obj: Any):
+    from markupsafe import Markup
+
+    body = _typeset(obj, math_latex)
+    if body is None:
+        return None
+    import latex2mathml.converter
+
+    try:
+        return Markup(latex2mathml.converter.convert(body, display="block"))
+    except Exception:  # as above: the text is shown instead
+        return None
+
+
+def entry_views(sub: Mapping[str, Any], parsed: Mapping[str, tuple] | None,
+                target: str) -> list[dict[str, Any]]:
+    """The entries of one submission with their meaning and the math of both answers.
+
+    ``parsed`` maps a key to ``(answer object, reference object)`` as the
+    safe parser built them (None or a missing key: nothing typeset, the
+    texts are shown as they are).  ``target`` is ``"html"`` (MathML) or
+    ``"typst"`` (Typst math source).
+    """
+    from robocheck.analyses.grading.keys import KEYS, Kind
+
+    render = _mathml if target == "html" else (lambda o: _typeset(o, math_typst))
+    views = []
+    for e in sub.get("entries", []):
+        answer_obj, reference_obj = (parsed or {}).get(e["key"], (None, None))
+        spec = KEYS.get(e["key"])
+        longest = max(len(e.get("answer") or ""), len(e.get("reference") or ""))
+        views.append({**e, "meaning": spec.meaning if spec else "",
+                      # a long law reads better with the reference below the answer than beside it
+                      "wide": bool(spec and spec.kind is Kind.LAW and longest > WIDE_LAW),
+                      "answer": e.get("answer"), "reference": e.get("reference"),
+                      "answer_format": e.get("answer_format", "text"),
+                      "answer_math": render(answer_obj), "reference_math": render(reference_obj)})
+    return views
+
+
+def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str],
+                       parsed: Sequence[Mapping[str, tuple]] | None = None) -> dict[str, bytes]:
+    """Every output file of a graded batch as ``relative path -> bytes``.
+
+    ``parsed`` (one mapping per submission, see :func:`entry_views`; from
+    :meth:`~robocheck.analyses.grading.grade.ClassResult.parsed`) lets the
+    feedback pages typeset the answers; without it they show the texts.
+    """
     files: dict[str, bytes] = {}
     names = page_names(doc)
+    parsed = list(parsed) if parsed is not None else [None] * len(doc["submissions"])
     if "csv" in formats:
         files["grades.csv"] = grade_csv(doc)
     if "json" in formats:
@@ -158,6 +400,61 @@ def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str]) -> dict[s
         summary = class_summary(doc)
         files["index.html"] = render_page("grades.html.j2", doc=doc, names=names, summary=summary,
                                           peak=max(summary["histogram"], default=0) or 1)
-        for name, sub in zip(names, doc["submissions"]):
-            files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub)
+        for name, sub, objs in zip(names, doc["submissions"], parsed):
+            files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub,
+                                                         entries=entry_views(sub, objs, "html"))
+    if "pdf" in formats:
+        files.update(grade_pdfs(doc, names, parsed))
+    return files
+
+
+# -- PDF -----------------------------------------------------------------------------
+
+#: verdict -> colour of its label in the PDF (the HTML's colours)
+VERDICT_COLOURS = {"correct": "#1a7f37", "incorrect": "#cf222e", "invalid": "#57606a",
+                   "undecided": "#9a6700", "missing": "#57606a"}
+
+
+@functools.lru_cache(maxsize=1)
+def _typst_environment():
+    from robocheck.reports.base import template_environment
+    from robocheck.reports.pdf import typst_lit, typst_str
+
+    env = template_environment("typst", autoescape=False)
+    env.filters["typst_str"] = typst_str
+    env.filters["typst_lit"] = typst_lit
+    return env
+
+
+def _typst_document(template: str, **context: Any):
+    from robocheck import templates
+    from robocheck.reports.base import tool_version
+    from robocheck.reports.pdf import TypstDocument
+
+    source = _typst_environment().get_template(template).render(
+        version=tool_version(), number=_number, colours=VERDICT_COLOURS, **context)
+    preamble = (templates.ROOT / "typst" / "preamble.typ").read_text("utf-8")
+    return TypstDocument(source=source, files={"preamble.typ": preamble})
+
+
+def student_typst(sub: Mapping[str, Any], parsed: Mapping[str, tuple] | None = None):
+    """The Typst document of one student's feedback sheet (see :func:`entry_views`)."""
+    return _typst_document("student.typ.j2", sub=sub, entries=entry_views(sub, parsed, "typst"))
+
+
+def summary_typst(doc: Mapping[str, Any]):
+    """The Typst document of the class summary."""
+    summary = class_summary(doc)
+    return _typst_document("grades.typ.j2", doc=doc, summary=summary,
+                           peak=max(summary["histogram"], default=0) or 1)
+
+
+def grade_pdfs(doc: Mapping[str, Any], names: Sequence[str],
+               parsed: Sequence[Mapping[str, tuple] | None]) -> dict[str, bytes]:
+    """``grades.pdf`` (the class summary) and ``students/NAME.pdf`` per submission."""
+    from robocheck.reports.pdf import compile_typst
+
+    files = {"grades.pdf": compile_typst(summary_typst(doc))}
+    for name, sub, objs in zip(names, doc["submissions"], parsed):
+        files[f"students/{name}.pdf"] = compile_typst(student_typst(sub, objs))
     return files

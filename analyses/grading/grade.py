@@ -388,6 +388,14 @@ class ClassResult:
         """``{"submissions": [...], "summary": {...}}``, plain JSON data."""
         return {"submissions": [s.as_record() for s in self.submissions], "summary": self.summary()}
 
+    def parsed(self) -> list[dict[str, tuple]]:
+        """Per submission, key -> (answer object, reference object) as the safe parser built them.
+
+        Not JSON (sympy objects and law trees): what the feedback pages typeset.
+        """
+        return [{e.key: (e.answer_parsed, e.reference_parsed) for e in s.entries}
+                for s in self.submissions]
+
     def json_text(self) -> str:
         """:meth:`as_json` as text, the same bytes for the same inputs."""
         return json.dumps(self.as_json(), indent=1, sort_keys=False, ensure_ascii=False) + "\n"
