@@ -8,12 +8,16 @@ import shutil
 from pathlib import Path
 
 import pytest
+import yaml
 from click.testing import CliRunner
+from pypdf import PdfReader
 
 from robocheck.cli.main import cli
 
 ROOT = Path(__file__).resolve().parents[1]
 SUBMISSIONS = ROOT / "examples" / "submissions"
+HOSTILE_NAME = '$x$ #eval("1") <b>'
+HOSTILE_ANSWER = '<b>&"\'#['
 
 
 def invoke(*args):
@@ -34,7 +38,10 @@ def graded(tmp_path_factory):
     for f in SUBMISSIONS.glob("*.yaml"):
         shutil.copy(f, folder / f.name)
     (folder / "zz-broken.yaml").write_text("student: [unclosed\nanswers: {M: 1\n")
-    result = invoke("grade", folder, "-o", out, "-f", "csv,json,html,gradescope", "-j", "1", "-q")
+    (folder / "zz-hostile.yaml").write_text(yaml.safe_dump(
+        {"student": HOSTILE_NAME, "exam": "robotics2-2017-09-21",
+         "answers": {"M": HOSTILE_ANSWER, "q2_min": "-d_c2"}}))
+    result = invoke("grade", folder, "-o", out, "-f", "csv,json,html,pdf,gradescope", "-j", "1", "-q")
     return result, out, json.loads((out / "grades.json").read_text())
 
 
@@ -49,6 +56,71 @@ def test_a_batch_with_an_unreadable_file_grades_the_rest_and_exits_1(graded):
         assert (out / name).stat().st_size > 100
     assert len(list((out / "gradescope").glob("*/results.json"))) == len(doc["submissions"])
     assert len(list((out / "students").glob("*.html"))) == len(doc["submissions"])
+    assert len(list((out / "students").glob("*.pdf"))) == len(doc["submissions"])
+    assert (out / "grades.pdf").read_bytes().startswith(b"%PDF")
+
+
+def _pdf_text(path) -> str:
+    return " ".join(" ".join(p.extract_text() for p in PdfReader(path).pages).replace("\u200b", "").split())
+
+
+def _answer_block(page: str, key: str) -> tuple[str, str]:
+    """The "your answer" and "reference" halves of one answer's block on a student page."""
+    block = re.search(rf'<article class="answer" id="answer-{key}">(.*?)</article>', page, re.S).group(1)
+    given, _, reference = block.partition('class="answer-side answer-reference"')
+    return given, reference
+
+
+def test_the_student_page_typesets_both_answers_of_M(graded):
+    _, out, _ = graded
+    page = next((out / "students").glob("*ada-example.html")).read_text()
+    for half in _answer_block(page, "M"):
+        [math] = re.findall(r"<math.*?</math>", half, re.S)
+        # M = [[I1 + I2 + m2 q2^2, 0], [0, m2]] (the exam): a 2x2 table over I, m and q
+        assert math.count("<mtr>") == 2 and math.count("<mtd") == 4
+        identifiers = set(re.findall(r"<mi>(\w)</mi>", math))
+        assert {"I", "m", "q"} <= identifiers, identifiers
+        assert "<msubsup><mi>q</mi><mn>2</mn><mn>2</mn></msubsup>" in math or "<mi>q</mi>" in math
+    assert "as written: <code>Matrix([[m2*q2^2 + I2 + I1, 0], [0, m2]])</code>" in page
+
+
+def test_every_read_answer_is_typeset(graded):
+    _, out, doc = graded
+    checked = 0
+    for sub, page in ((s, p) for s in doc["submissions"] if s["status"] == "graded"
+                      for p in (out / "students").glob(f"*{Path(s['file']).stem}.html")):
+        text = page.read_text()
+        for e in sub["entries"]:
+            given, reference = _answer_block(text, e["key"])
+            assert "<math" in reference, (sub["file"], e["key"])
+            read = e["verdict"] not in ("invalid", "missing", "undecided")
+            assert ("<math" in given) == read, (sub["file"], e["key"], e["verdict"])
+            checked += read
+    assert checked >= 40  # four example files and the hostile one, most answers read
+
+
+def test_format_pdf_writes_one_pdf_per_submission_and_nothing_else(tmp_path):
+    out = tmp_path / "out"
+    done = invoke("grade", SUBMISSIONS / "official.yaml", SUBMISSIONS / "chiara-example.yaml",
+                  "-o", out, "-f", "pdf", "-q", "-j", "1")
+    assert done.exit_code == 0, done.output
+    written = sorted(str(p.relative_to(out)) for p in out.rglob("*") if p.is_file())
+    assert written == ["grades.pdf", "students/001-official.pdf", "students/002-chiara-example.pdf"]
+    assert _pdf_text(out / "students" / "002-chiara-example.pdf").startswith("Chiara <Example> & co")
+
+
+def test_a_hostile_name_and_answer_are_shown_literally_and_never_run(graded):
+    _, out, doc = graded
+    sub = next(s for s in doc["submissions"] if s["file"].endswith("zz-hostile.yaml"))
+    m = next(e for e in sub["entries"] if e["key"] == "M")
+    assert sub["student"] == HOSTILE_NAME and m["answer"] == HOSTILE_ANSWER and m["verdict"] == "invalid"
+    page = next((out / "students").glob("*zz-hostile.html")).read_text()
+    assert "<b>" not in page and "&lt;b&gt;&amp;&#34;&#39;#[" in page
+    given, _ = _answer_block(page, "M")
+    assert "<math" not in given  # never typeset from a failed parse
+    text = _pdf_text(next((out / "students").glob("*zz-hostile.pdf")))
+    assert text.startswith(HOSTILE_NAME) and HOSTILE_ANSWER in text
+    assert HOSTILE_NAME in _pdf_text(out / "grades.pdf")
 
 
 def test_the_official_solution_scores_full_marks(graded):
@@ -97,6 +169,7 @@ def test_answer_keys_grade_to_full_marks(tmp_path):
     (["grade", "no/such/folder"], "no/such/folder"),
     (["grade", str(SUBMISSIONS / "official.yaml"), "--rubric", "no-rubric.yaml"], "no-rubric.yaml"),
     (["grade", str(SUBMISSIONS / "official.yaml"), "-f", "xlsx"], "xlsx"),
+    (["grade", str(SUBMISSIONS / "official.yaml"), "-f", "pdf,xlsx"], "xlsx"),
 ])
 def test_bad_usage_is_one_line_exit_2_and_writes_nothing(tmp_path, args, fragment):
     out = tmp_path / "out"
