@@ -58,6 +58,12 @@ TABLE = [
     ("crossover_ratio", "23", "correct", []),
     ("crossover_ratio", "L2*m2*(L2 + 2*d_c2)/I2 - 1", "correct", []),
     ("crossover_ratio", "24", "incorrect", []),
+    # decimals are exact: 0.5 is 1/2; a coefficient off by 1e-10 (under the test points'
+    # tolerance) is still wrong, its nonzero rational residual disproves it
+    ("pdd0_norm2", "(F/m2)**2 + 1.0*tau**2*(0.5*(2*q2 + 2*d_c2)/(I1 + I2 + m2*q2**2))**2", "correct", []),
+    ("pdd0_norm2", "(F/m2)**2 + 0.9999999999*tau**2*((q2 + d_c2)/(I1 + I2 + m2*q2**2))**2",
+     "incorrect", []),
+    ("M", "[[I1 + I2 + 1.0000000001*m2*q2**2, 0], [0, m2]]", "incorrect", []),
 ]
 
 

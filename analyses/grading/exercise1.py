@@ -138,9 +138,43 @@ def _compare(a, b, seed: int):
     return equivalent(a, b, EXAM_DOMAIN, seed=seed, points=POINTS, budget=BUDGET)
 
 
+#: largest residual (sympy operation count) that :func:`_disproved` puts in canonical form
+DISPROOF_MAX_OPS = 400
+
+
+def _disproved(ev) -> bool:
+    """Agreeing at the test points, but a - b is a nonzero rational function: not equivalent.
+
+    The test points accept a relative difference under the comparator's
+    tolerance (1e-9): ``0.9999999999*tau**2`` for ``tau**2`` agrees at every
+    point.  Decimals are read exactly, so such a residual is a rational
+    function with exact coefficients, whose canonical form (``cancel``) is 0
+    exactly when it is identically 0: a nonzero one disproves the answer.
+    (Residuals with roots, trigonometric functions, Min or Piecewise prove
+    nothing this way and stay numeric agreements.)
+    """
+    r = ev.residual
+    if ev.equivalent is not None or not isinstance(r, sp.Expr) or r == 0:
+        return False
+    if sp.count_ops(r) > DISPROOF_MAX_OPS or not r.is_rational_function():
+        return False
+    return sp.cancel(r) != 0
+
+
 def _agrees(ev) -> bool:
     """Proved, or agreeing at every test point (the proof may run out of budget on Min/Piecewise)."""
-    return ev.equivalent is True or (ev.equivalent is None and bool(ev.points_tested))
+    return ev.equivalent is True or (ev.equivalent is None and bool(ev.points_tested)
+                                     and not _disproved(ev))
+
+
+def _why(ev) -> str:
+    """Why an entry is wrong: the test point and both values, or the nonzero difference."""
+    if ev.counterexample:
+        return _describe_point(ev.counterexample)
+    if _disproved(ev):
+        return ("it agrees with the reference at every test point only to within rounding, but "
+                "the difference is not zero (check decimal coefficients)")
+    return ev.reason
 
 
 def _same(a, b, seed: int) -> bool:
@@ -187,13 +221,14 @@ def _judge_scalar(key, value, ref, max_score, seed, *, recognised=(), note=""):
         feedback = "correct" if ev.proved else "agrees at every test point (not proved symbolically)"
         return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, ev.layer,
                                feedback + (f"; {note}" if note else ""), evidence)
-    if ev.equivalent is None:
+    disproved = _disproved(ev)
+    if ev.equivalent is None and not disproved:
         return AnswerJudgement.undecided(key, ev.reason, max_score, method=ev.layer)
     found = _recognise_scalar(key, value, seed)
     evidence["recognised"] = found
-    detail = _describe_point(ev.counterexample) if ev.counterexample else ev.reason
-    feedback = "; ".join([RECOGNISED[r] for r in found] + [detail])
-    return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, ev.layer, feedback, evidence)
+    feedback = "; ".join([RECOGNISED[r] for r in found] + [_why(ev)])
+    return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score,
+                           "symbolic" if disproved else ev.layer, feedback, evidence)
 
 
 def _recognise_scalar(key, value, seed) -> list[str]:
@@ -231,10 +266,11 @@ def _judge_entries(key, value, ref, shape, max_score, seed):
     for i in range(ref.rows):
         for j in range(ref.cols):
             ev = _compare(matrix[i, j], ref[i, j], seed + 7919 * (i * ref.cols + j))
-            layers.append(ev.layer)
             name = f"{key}[{i + 1}]" if ref.cols == 1 else f"{key}[{i + 1},{j + 1}]"
             ok = _agrees(ev)
-            record = {"entry": name, "correct": ok, "layer": ev.layer}
+            layer = "symbolic" if not ok and ev.equivalent is None and ev.points_tested else ev.layer
+            layers.append(layer)
+            record = {"entry": name, "correct": ok, "layer": layer}
             if not ok:
                 hits = [r for r, v in _entry_ref_variants(key, ref, i, j).items()
                         if _same(matrix[i, j], v, seed)]
@@ -242,8 +278,7 @@ def _judge_entries(key, value, ref, shape, max_score, seed):
                     hits.append("offdiagonal_M")
                 record["recognised"] = hits
                 found += [h for h in hits if h not in found]
-                why = _describe_point(ev.counterexample) if ev.counterexample else ev.reason
-                wrong.append(f"{name} is wrong ({why})")
+                wrong.append(f"{name} is wrong ({_why(ev)})")
             entries.append(record)
     right = sum(e["correct"] for e in entries)
     evidence = {"seed": seed, "entries": entries, "recognised": found}
