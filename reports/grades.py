@@ -336,6 +336,26 @@ def _typeset(obj: Any, printer) -> str | None:
         return None
 
 
+def _cached(render):
+    """``render`` memoised on the (hashable, immutable) parsed object: a class repeats its
+    answers, and every page shows the same references (a 200-submission batch renders
+    about 7000 formulas, most of them alike)."""
+    cached = functools.lru_cache(maxsize=2048)(render)
+
+    def call(obj):
+        try:
+            return cached(obj)
+        except TypeError:  # unhashable: render it afresh
+            return render(obj)
+    return call
+
+
+@_cached
+def _typst_math(obj: Any) -> str | None:
+    return _typeset(obj, math_typst)
+
+
+@_cached
 def _mathml(obj: Any):
     from markupsafe import Markup
 
@@ -361,7 +381,7 @@ def entry_views(sub: Mapping[str, Any], parsed: Mapping[str, tuple] | None,
     """
     from robocheck.analyses.grading.keys import KEYS, Kind
 
-    render = _mathml if target == "html" else (lambda o: _typeset(o, math_typst))
+    render = _mathml if target == "html" else _typst_math
     views = []
     for e in sub.get("entries", []):
         answer_obj, reference_obj = (parsed or {}).get(e["key"], (None, None))
