@@ -1,5 +1,7 @@
 """The verdict model and the table of answer keys."""
 
+from dataclasses import replace
+
 import pytest
 
 from robocheck.analyses.core.errors import UnknownNameError
@@ -21,7 +23,13 @@ def test_a_judgement_checks_its_score_and_verdict():
 def test_the_record_is_the_json_entry_of_issue_9():
     j = AnswerJudgement("c", Verdict.INCORRECT, 0.5, 2.0, "test point", "entry 2 is wrong", {"point": {}})
     assert j.as_record() == {"key": "c", "verdict": "incorrect", "score": 0.5, "max_score": 2.0,
-                             "method": "test point", "feedback": "entry 2 is wrong"}
+                             "method": "test point", "feedback": "entry 2 is wrong",
+                             "answer": None, "answer_format": "text", "reference": None}
+    # the texts are added; what the parser built stays out of the JSON
+    k = AnswerJudgement("M", Verdict.CORRECT, 2.0, 2.0, answer="m2", reference="m2",
+                        answer_parsed=object(), reference_parsed=object())
+    assert (k.as_record()["answer"], k.as_record()["reference"]) == ("m2", "m2")
+    assert "answer_parsed" not in k.as_record() and k == replace(k, answer_parsed=None)
 
 
 def test_missing_invalid_undecided_score_nothing_and_say_why():
