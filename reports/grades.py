@@ -418,10 +418,11 @@ def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str],
         from robocheck.reports.html import render_page
 
         summary = class_summary(doc)
+        pdf = "pdf" in formats  # the pages then link to their PDFs
         files["index.html"] = render_page("grades.html.j2", doc=doc, names=names, summary=summary,
-                                          peak=max(summary["histogram"], default=0) or 1)
+                                          peak=max(summary["histogram"], default=0) or 1, pdf=pdf)
         for name, sub, objs in zip(names, doc["submissions"], parsed):
-            files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub,
+            files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub, name=name, pdf=pdf,
                                                          entries=entry_views(sub, objs, "html"))
     if "pdf" in formats:
         files.update(grade_pdfs(doc, names, parsed))

@@ -58,6 +58,9 @@ def test_a_batch_with_an_unreadable_file_grades_the_rest_and_exits_1(graded):
     assert len(list((out / "students").glob("*.html"))) == len(doc["submissions"])
     assert len(list((out / "students").glob("*.pdf"))) == len(doc["submissions"])
     assert (out / "grades.pdf").read_bytes().startswith(b"%PDF")
+    index = (out / "index.html").read_text()
+    for href in re.findall(r'href="([^"#]+)"', index):  # every link of the summary page resolves
+        assert (out / href).is_file(), href
 
 
 def _pdf_text(path) -> str:
