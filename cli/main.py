@@ -13,7 +13,7 @@ from pathlib import Path
 
 import click
 
-from robocheck.analyses.core.errors import RobocheckError
+from robocheck.analyses.core.errors import InputError, RobocheckError
 
 from robocheck.cli.progress import Progress
 
@@ -179,6 +179,35 @@ _strict_option = click.option(
 _jobs_option = click.option(
     "-j", "--jobs", type=click.IntRange(min=1, max=256), default=None,
     help="Parallel worker processes for episodes (default: all cores).")
+_junit_option = click.option(
+    "--junit", "junit_file", type=click.Path(dir_okay=False, path_type=Path), default=None,
+    envvar="ROBOCHECK_JUNIT", show_envvar=True, metavar="FILE",
+    help="Also write the checks and claims as JUnit XML to FILE (for a CI test tab).")
+_github_option = click.option(
+    "--github/--no-github", "github", default=None,
+    help="GitHub Actions: append a job summary to $GITHUB_STEP_SUMMARY and print "
+         "::error/::warning annotations (default: on when GITHUB_ACTIONS=true).")
+
+
+def _github_mode(flag) -> bool:
+    return flag if flag is not None else os.environ.get("GITHUB_ACTIONS") == "true"
+
+
+class _annotated_errors:
+    """In GitHub mode, a bad-input error is also an ::error at the file and line it names."""
+
+    def __init__(self, github: bool):
+        self.github = github
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, exc, tb):
+        if self.github and isinstance(exc, RobocheckError):
+            from robocheck.reports.github import error_annotation
+
+            click.echo(error_annotation(" ".join(str(exc).split())))
+        return False
 
 
 @cli.command("run")
@@ -196,9 +225,11 @@ _jobs_option = click.option(
 @_format_option
 @_strict_option
 @_jobs_option
+@_junit_option
+@_github_option
 @click.pass_context
 def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-            robot, ee_frame) -> int:
+            robot, ee_frame, junit_file, github) -> int:
     """Run one analysis NAME and write its report.
 
     Parameters come from the defaults, then --config, then -p (each overriding
@@ -211,7 +242,15 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
       robocheck run rp-model -p alpha=pi/4 --format json --out results/
       robocheck run h-extrema -p ratios=0.01:100:50:log
       robocheck run collision-episodes --robot arm.urdf --ee-frame tool0 --jobs 2
+      robocheck run rp-model --junit out/junit.xml --github
     """
+    with _annotated_errors(_github_mode(github)):
+        return _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
+                        robot, ee_frame, _CiOutputs(junit_file, _github_mode(github)))
+
+
+def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
+             robot, ee_frame, ci) -> int:
     from robocheck.analyses.core import registry
     from robocheck.analyses.core.params import load_config, parse_assignments
     from robocheck.reports.base import parse_formats
@@ -226,7 +265,8 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
                 raise click.UsageError(f"{flag} applies to analyses with a robot file, not {name}")
             options[key] = str(value)
     params = registry.resolve_params(module, config, options, where)
-    return _run_and_write(ctx, [(module, params)], fmts, out_dir, strict_claims, jobs, index=False)
+    return _run_and_write(ctx, [(module, params)], fmts, out_dir, strict_claims, jobs, index=False,
+                          ci=ci)
 
 
 @cli.command("report")
@@ -235,8 +275,10 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
 @_format_option
 @_strict_option
 @_jobs_option
+@_junit_option
+@_github_option
 @click.pass_context
-def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
+def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github) -> int:
     """Run every analysis with its defaults and write all reports and an index.
 
     This is what 'make report' calls. out/index.html links every file.
@@ -244,14 +286,17 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs) -> int:
     \b
     Example:
       robocheck report --out out/ --format html,pdf,json
+      ROBOCHECK_JUNIT=out/junit.xml make report
     """
     from robocheck.analyses.core import registry
     from robocheck.reports.base import parse_formats
 
-    fmts = parse_formats(formats)
-    work = [(registry.load(n), None) for n in registry.available()]
-    work = [(m, registry.resolve_params(m)) for m, _ in work]
-    return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True)
+    with _annotated_errors(_github_mode(github)):
+        fmts = parse_formats(formats)
+        work = [(registry.load(n), None) for n in registry.available()]
+        work = [(m, registry.resolve_params(m)) for m, _ in work]
+        return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True,
+                              ci=_CiOutputs(junit_file, _github_mode(github)))
 
 
 @cli.command("examples")
@@ -358,12 +403,108 @@ def answer_keys_cmd() -> int:
     return EXIT_OK
 
 
-def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> int:
+class _CiOutputs:
+    """The CI side outputs of a run: a JUnit file, GitHub annotations and job summary."""
+
+    def __init__(self, junit: Path | None, github: bool):
+        self.junit, self.github = junit, github
+
+    def check(self) -> None:
+        """Refuse, before any work, a JUnit path that could not be written."""
+        from robocheck.reports.writer import check_writable
+
+        if self.junit is None:
+            return
+        if self.junit.is_dir():
+            raise InputError(f"--junit {self.junit}: is a folder")
+        try:
+            check_writable(self.junit.parent)
+        except InputError as exc:
+            raise InputError(f"--junit {self.junit}: cannot be written "
+                                 f"({str(exc).split(': ', 1)[-1]})") from None
+
+    def write(self, results, written: list[Path], strict_claims: bool) -> list[Path]:
+        """Write the JUnit file, print the annotations, append the job summary."""
+        from robocheck.reports.writer import write_files
+
+        if self.junit is not None:
+            from robocheck.reports.junit import junit_document
+
+            written = written + write_files(self.junit.parent or Path("."),
+                                            {self.junit.name: junit_document(results, strict_claims)})
+        if self.github:
+            from robocheck.reports.github import annotations, job_summary
+
+            for line in annotations(results, strict_claims):
+                click.echo(line)
+            _append_summary(job_summary(results, written, strict_claims))
+        return written
+
+
+def _append_summary(text: str) -> None:
+    from robocheck.reports.github import append_summary
+
+    try:
+        append_summary(text)
+    except OSError as exc:  # the reports are written: say so, but do not fail the run for it
+        click.echo(f"robocheck: warning: cannot append the job summary to $GITHUB_STEP_SUMMARY "
+                   f"({exc.strerror or exc.__class__.__name__})", err=True)
+
+
+@cli.command("diff")
+@click.argument("old", type=click.Path(path_type=Path))
+@click.argument("new", type=click.Path(path_type=Path))
+@_verbosity
+@click.option("-f", "--format", "fmt", type=click.Choice(["md", "json"]), default="md",
+              show_default=True, help="Markdown for people, JSON for machines.")
+@click.option("--rtol", type=click.FloatRange(min=0, max=1), default=1e-6, show_default=True,
+              help="Relative tolerance for numbers (quantities, episode metrics, parameters).")
+@click.option("--atol", type=click.FloatRange(min=0), default=1e-12, show_default=True,
+              help="Absolute tolerance for numbers.")
+@_github_option
+@click.pass_context
+def diff_cmd(ctx, old, new, fmt, rtol, atol, github) -> int:
+    """Show what changed from the results OLD to NEW; exit 1 on a regression.
+
+    OLD and NEW are result JSON files or output folders (NAME.json or
+    NAME/NAME.json inside).  A regression: a check that now fails, a claim
+    whose verdict changed, a quantity that is a different expression (compared
+    symbolically, not as text), or a check, claim, quantity or analysis that
+    disappeared.  Numbers that moved beyond --rtol/--atol and changed episode
+    states are listed but are no regression.
+
+    \b
+    Examples:
+      robocheck diff baseline/ out/
+      robocheck diff old/rp-model.json out/rp-model.json --format json
+    """
+    from robocheck.reports.diff import diff_results, load_results, render_json, render_markdown
+
+    github = _github_mode(github)
+    with _annotated_errors(github):
+        changes = diff_results(load_results(old), load_results(new), rtol=rtol, atol=atol)
+    render = render_json if fmt == "json" else render_markdown
+    if not ctx.obj["quiet"]:
+        click.echo(render(changes, str(old), str(new), rtol), nl=False)
+    if github:
+        from robocheck.reports.github import workflow_command
+
+        for c in (c for c in changes if c.regression):
+            click.echo(workflow_command("error", f"{c.kind} {c.key}: {c.old} -> {c.new} ({c.note})",
+                                        title=f"robocheck diff: {c.analysis} regression"))
+        _append_summary(render_markdown(changes, str(old), str(new), rtol))
+    return EXIT_FAILED if any(c.regression for c in changes) else EXIT_OK
+
+
+def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
+                   ci: _CiOutputs | None = None) -> int:
     from robocheck.analyses.core.registry import RunContext
     from robocheck.reports.writer import check_writable, render_files, write_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
+    ci = ci or _CiOutputs(None, False)
     check_writable(out_dir)
+    ci.check()
     if not verbose:
         _quiet_numerics()
     progress = Progress(enabled=not quiet, verbose=verbose)
@@ -376,7 +517,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> i
             progress.done(module.NAME, results[-1].status)
     progress.start("rendering " + ",".join(formats))
     files = render_files(results, formats, index=index)
-    written = write_files(out_dir, files)
+    written = ci.write(results, write_files(out_dir, files), strict_claims)
     progress.done("rendering", "written")
     code = EXIT_OK
     for r in results:
@@ -385,7 +526,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> i
         if not quiet:
             click.echo(_summary_line(r), err=False)
     if not quiet:
-        main_files = [p for p in written if p.parent == Path(out_dir)]
+        main_files = [p for p in written if p.parent == Path(out_dir) or p == ci.junit]
         shown = written if verbose else main_files
         for p in shown:
             click.echo(f"  wrote {p}")
