@@ -63,9 +63,19 @@ def _cut(text: str) -> str:
 def workflow_command(kind: str, message: str, *, file: str | None = None,
                      line: int | None = None, title: str | None = None) -> str:
     """One ``::kind props::message`` line; properties that are None are left out."""
+    file = _relative(file) if file is not None else None
     props = [(k, v) for k, v in (("file", file), ("line", line), ("title", title)) if v is not None]
     head = ",".join(f"{k}={escape_property(_cut(v) if k == 'title' else v)}" for k, v in props)
     return f"::{kind}{' ' + head if head else ''}::{escape_data(_cut(message))}"
+
+
+def _relative(file: str) -> str:
+    """A path relative to the working folder (the checkout) when it lies inside it,
+    since the runner links annotations by path in the repository."""
+    try:
+        return Path(file).resolve().relative_to(Path.cwd().resolve()).as_posix()
+    except (ValueError, OSError):
+        return str(file)
 
 
 # -- where a finding comes from -------------------------------------------------
