@@ -68,6 +68,8 @@ class Change:
     new: Any
     note: str = ""
     regression: bool = False
+    #: for a symbolic quantity that changed: ``new - old`` as sympy text
+    difference: str = ""
 
 
 # -- reading ------------------------------------------------------------------
@@ -185,7 +187,7 @@ def moved(old: Any, new: Any, rtol: float = RTOL, atol: float = ATOL) -> bool:
         return len(old) != len(new) or any(moved(x, y, rtol, atol) for x, y in zip(old, new))
     if isinstance(old, dict) and isinstance(new, dict):
         return old.keys() != new.keys() or any(moved(old[k], new[k], rtol, atol) for k in old)
-    return old != new
+    return type(old) is not type(new) or old != new  # true is not 1
 
 
 def _parse(text: str):
@@ -214,8 +216,8 @@ def difference(a, b) -> str:
     return _shown(str(d))
 
 
-def compare_expressions(old: str, new: str) -> tuple[str, bool]:
-    """(note, regression) for two expression texts that differ.
+def compare_expressions(old: str, new: str) -> tuple[str, bool, str]:
+    """(note, regression, new - old or "") for two expression texts that differ.
 
     Both are read by the safe parser; text it refuses is compared as text (a
     regression, since nothing shows they agree).  Then the comparator decides
@@ -224,7 +226,7 @@ def compare_expressions(old: str, new: str) -> tuple[str, bool]:
     reported but no regression.
 
     >>> compare_expressions("2*q2", "q2 + q2")
-    ('rewritten, the same expression', False)
+    ('rewritten, the same expression', False, '')
     >>> compare_expressions("m2*q2", "m2*q2**2")[1]
     True
     """
@@ -235,41 +237,45 @@ def compare_expressions(old: str, new: str) -> tuple[str, bool]:
     try:
         a, b = _parse(old), _parse(new)
     except ParseError as exc:
-        return f"changed (compared as text: {exc.reason})", True
+        return f"changed (compared as text: {exc.reason})", True, ""
     if a == b:
-        return "rewritten, the same expression", False
+        return "rewritten, the same expression", False, ""
     ev = equivalent(a, b, EXAM_DOMAIN, seed=0, budget=PROOF_BUDGET, hard_limit=True)
     if ev.equivalent:
-        return f"rewritten, proved equal ({ev.proof or ev.layer})", False
+        how = f"proved equal ({ev.proof})" if ev.proof else "equal after expansion"
+        return f"rewritten, {how}", False, ""
     if ev.equivalent is None:
-        return f"rewritten; agrees at {ev.points_tested} points, not proved ({ev.reason})", False
-    return f"changed: new - old = {difference(a, b)}", True
+        return f"rewritten; agrees at {ev.points_tested} points, not proved ({ev.reason})", False, ""
+    d = difference(a, b)
+    return f"changed: new - old = {d}", True, d
 
 
 def _keyed(analysis, kind, old: dict, new: dict, regress_removed: bool):
     """Changes for keys present on one side only."""
-    for k in old.keys() - new.keys():
+    for k in sorted(old.keys() - new.keys()):
         yield Change(analysis, kind, k, "present", "removed",
                      "disappeared: it can no longer fail" if regress_removed else "", regress_removed)
-    for k in new.keys() - old.keys():
+    for k in sorted(new.keys() - old.keys()):
         yield Change(analysis, kind, k, "absent", "added")
 
 
 def _checks(analysis, old, new) -> list[Change]:
-    changes = list(_keyed(analysis, "check", old, new, True))
-    for k in old.keys() & new.keys():
+    changes = []
+    for c in _keyed(analysis, "check", old, new, True):
+        if c.new == "added" and new[c.key].get("passed") is False:
+            c.new, c.note, c.regression = "FAIL", "a new check that fails", True
+        changes.append(c)
+    for k in sorted(old.keys() & new.keys()):
         a, b = _STATUS[old[k].get("passed")], _STATUS[new[k].get("passed")]
         if a != b:
             changes.append(Change(analysis, "check", k, a, b, "started failing" if b == "FAIL" else "",
                                   regression=b == "FAIL"))
-    changes += [Change(analysis, "check", k, "absent", "FAIL", "a new check that fails", True)
-                for k in new.keys() - old.keys() if new[k].get("passed") is False]
     return changes
 
 
 def _claims(analysis, old, new) -> list[Change]:
     changes = list(_keyed(analysis, "claim", old, new, True))
-    for k in old.keys() & new.keys():
+    for k in sorted(old.keys() & new.keys()):
         a, b = old[k]["verdict"], new[k]["verdict"]
         if a != b:
             changes.append(Change(analysis, "claim", k, a, b, "verdict changed", True))
@@ -282,8 +288,9 @@ def _quantities(analysis, old, new, rtol, atol) -> list[Change]:
         a, b = old[k], new[k]
         if "expr" in a and "expr" in b:
             if a["expr"] != b["expr"]:
-                note, regression = compare_expressions(a["expr"], b["expr"])
-                changes.append(Change(analysis, "quantity", k, a["expr"], b["expr"], note, regression))
+                note, regression, d = compare_expressions(a["expr"], b["expr"])
+                changes.append(Change(analysis, "quantity", k, a["expr"], b["expr"], note,
+                                      regression, d))
         elif "expr" in a or "expr" in b:
             changes.append(Change(analysis, "quantity", k, a.get("expr", a.get("value")),
                                   b.get("expr", b.get("value")), "symbolic on one side only", True))
