@@ -1,5 +1,14 @@
-"""GitHub Actions output: escaping, annotations at the right file and line, the job summary."""
+"""GitHub Actions output: escaping, annotations at the right file and line, the job summary;
+and the example workflow's main job, run locally."""
 
+import json
+import os
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import yaml
 from click.testing import CliRunner
 
 from robocheck.analyses.core.result import Check, Claim, Result, Verdict
@@ -146,3 +155,84 @@ def test_cli_bad_config_is_annotated_at_its_line(tmp_path, demo_registered, monk
         "::error file=c.yaml,line=2,title=robocheck%3A bad input::parameter x (c.yaml:2): must be > 0, got -3"]
     assert len(result.stderr.strip().splitlines()) == 1
     assert not (tmp_path / "o").exists()
+
+
+# -- the example workflow, run locally ----------------------------------------
+
+ROOT = Path(__file__).resolve().parents[1]
+WORKFLOW = ROOT / ".github" / "workflows" / "robocheck.yml"
+#: the report step's command, and the reduced run the test puts in its place (the
+#: same kind of output into $OUT: the pinned reduced rp-model run, JSON and Markdown)
+REPORT_STEP = 'make report OUT="$OUT"'
+REDUCED_REPORT = ('.venv/bin/robocheck run rp-model -p samples=20 -p alpha=pi/5 -f json,md '
+                  '--out "$OUT"')
+
+
+def run_step(command: str, env: dict) -> subprocess.CompletedProcess:
+    return subprocess.run(["bash", "-e", "-o", "pipefail", "-c", command], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=300)
+
+
+def workflow_env(tmp_path, job) -> dict:
+    env = {k: v for k, v in os.environ.items() if not k.startswith("GITHUB_")}
+    env.update({k: str(tmp_path / v) if k in ("OUT", "BASELINE", "ROBOCHECK_JUNIT") else v
+                for k, v in job["env"].items()})
+    env.update(GITHUB_ACTIONS="true", GITHUB_EVENT_NAME="push", RUNNER_TEMP=str(tmp_path / "tmp"),
+               GITHUB_STEP_SUMMARY=str(tmp_path / "summary.md"))
+    (tmp_path / "tmp").mkdir()
+    return env
+
+
+def test_workflow_main_job_runs_locally(tmp_path):
+    if not (ROOT / ".venv" / "bin" / "robocheck").exists():
+        pytest.skip("the workflow's steps use .venv (make .venv/.installed-stamp)")
+    job = yaml.safe_load(WORKFLOW.read_text())["jobs"]["report"]
+    env = workflow_env(tmp_path, job)
+    assert env["ROBOCHECK_JUNIT"] == str(tmp_path / "out" / "junit.xml")
+    baseline = tmp_path / "baseline"
+    baseline.mkdir()
+    shutil.copy(ROOT / "tests" / "pinned" / "rp-model.json", baseline)  # the same reduced run
+    uses, ran = [], []
+    for step in job["steps"]:
+        if "uses" in step:  # GitHub's own actions: checked for what they are given
+            uses.append((step["uses"].split("@")[0], step.get("with", {})))
+            continue
+        if "github.event_name == 'release'" in step.get("if", ""):
+            continue  # release only; this is a push
+        command = step["run"]
+        if command.strip() == "make .venv/.installed-stamp":
+            if subprocess.run(["make", "-q", ".venv/.installed-stamp"], cwd=ROOT).returncode != 0:
+                ran.append(step["name"] + " (skipped: the venv is out of date, installing takes minutes)")
+                continue
+        if step.get("id") == "report":
+            assert command.strip() == REPORT_STEP
+            command = REDUCED_REPORT
+        done = run_step(command, env)
+        assert done.returncode == 0, (step["name"], done.stdout, done.stderr)
+        ran.append(step["name"])
+    assert [u for u, _ in uses] == ["actions/checkout", "actions/setup-python",
+                                    "actions/upload-artifact", "mikepenz/action-junit-report"]
+    assert uses[2][1]["path"].rstrip("/") == job["env"]["OUT"]
+    assert uses[3][1]["report_paths"] == job["env"]["ROBOCHECK_JUNIT"]
+    assert [r.split(" (")[0] for r in ran] == ["Install", "Report", "Baseline",
+                                               "Diff against the baseline"]
+    out = tmp_path / "out"
+    assert (out / "rp-model.json").is_file() and (out / "rp-model.md").is_file()
+    from lxml import etree
+
+    junit = etree.parse(str(out / "junit.xml"))
+    assert etree.XMLSchema(etree.parse(str(ROOT / "tests" / "data" / "junit.xsd"))).validate(junit)
+    assert [s.get("name") for s in junit.getroot()] == ["rp-model.checks", "rp-model.claims"]
+    summary = (tmp_path / "summary.md").read_text()
+    assert "## robocheck: ✅ passed" in summary
+    assert "# robocheck diff: 0 regressions, 0 other changes" in summary
+
+    # the same diff step against a baseline whose claim had another verdict fails the job
+    doc = json.loads((baseline / "rp-model.json").read_text())
+    doc["claims"][0]["verdict"] = "does not hold"
+    (baseline / "rp-model.json").write_text(json.dumps(doc))
+    diff_step = next(s for s in job["steps"] if s.get("name") == "Diff against the baseline")
+    failed = run_step(diff_step["run"], env)
+    assert failed.returncode == 1
+    assert f"::error title=robocheck diff%3A rp-model regression::claim {doc['claims'][0]['id']}" \
+           in failed.stdout
