@@ -430,7 +430,7 @@ class _CiOutputs:
         if self.junit is not None:
             from robocheck.reports.junit import junit_document
 
-            written = written + write_files(self.junit.parent or Path("."),
+            written = written + write_files(self.junit.parent,
                                             {self.junit.name: junit_document(results, strict_claims)})
         if self.github:
             from robocheck.reports.github import annotations, job_summary

@@ -96,6 +96,8 @@ def _read_json(path: Path, label: str) -> Any:
         raise InputError(f"{label}: not UTF-8 text") from None
     except json.JSONDecodeError as exc:
         raise InputError(f"{label}:{exc.lineno}: malformed JSON: {exc.msg}") from None
+    except ValueError:  # e.g. an integer of more digits than Python converts
+        raise InputError(f"{label}: malformed JSON (a number out of range)") from None
     except RecursionError:
         raise InputError(f"{label}: JSON nested too deeply") from None
 

@@ -130,6 +130,8 @@ def write(tmp_path, name, text):
     (lambda t: write(t, "x.json", "[]"), "not a robocheck result"),
     (lambda t: write(t, "x.json", b"\xff\xfe{}"), "not UTF-8"),
     (lambda t: write(t, "x.json", "[" * 100000 + "]" * 100000), "x.json"),
+    (lambda t: write(t, "x.json", '{"schema_version": "1.0", "analysis": "a", "n": ' + "9" * 5000 + "}"),
+     "a number out of range"),
     (lambda t: write(t, "x.json", '{"schema_version": "1.0", "analysis": "a", "checks": {}}'),
      "checks: expected a list"),
     (lambda t: write(t, "x.json", '{"schema_version": "1.0", "analysis": "a", '
