@@ -28,6 +28,7 @@ from typing import Mapping, Sequence
 
 from robocheck.analyses.core.result import Result, Verdict
 
+from robocheck.reports.junit import undecided_reason
 from robocheck.reports.markdown import md_escape
 from robocheck.reports.present import check_counts, check_status, verdict_counts
 
@@ -149,7 +150,8 @@ def annotations(results: Sequence[Result], strict_claims: bool = False) -> list[
             file, line = check_location(r, c.id)
             kind = "error" if c.passed is False else "notice"
             what = "failed" if c.passed is False else "not exercised or undecided"
-            lines.append(workflow_command(kind, f"{c.statement} ({c.method})", file=file,
+            why = "" if c.passed is False else f": {undecided_reason(c)}"
+            lines.append(workflow_command(kind, f"{c.statement} ({c.method}){why}", file=file,
                                           line=line, title=f"{r.analysis}.check.{c.id} {what}"))
         for c in r.failed_claims:
             lines.append(workflow_command(
@@ -195,7 +197,7 @@ def job_summary(results: Sequence[Result], written: Sequence[Path] = (),
     checks = [c for r in results for c in r.checks]
     counts = check_counts(checks)
     claims = verdict_counts([c for r in results for c in r.claims])
-    out += [f"{len(results)} analyses; checks: {counts['pass']} pass, {counts['FAIL']} FAIL, "
+    out += [f"{len(results)} analys{'is' if len(results) == 1 else 'es'}; checks: {counts['pass']} pass, {counts['FAIL']} FAIL, "
             f"{counts['undecided']} not exercised or undecided; claims of the official solution: "
             + ", ".join(f"{n} {v}" for v, n in claims.items()), ""]
     out += _table(["analysis", "status", "checks pass", "FAIL", "undecided"]
@@ -214,7 +216,9 @@ def job_summary(results: Sequence[Result], written: Sequence[Path] = (),
         out += [f"<details><summary>{md_escape(r.analysis)}: {c['pass']} of {len(r.checks)} "
                 f"pass, {c['FAIL']} FAIL, {c['undecided']} undecided</summary>", ""]
         out += _table(["check", "status", "method", "statement"],
-                      [[k.id, check_status(k), k.method, k.statement] for k in r.checks])
+                      [[k.id, check_status(k), k.method,
+                        k.statement + (f" ({undecided_reason(k)})" if k.passed is None else "")]
+                       for k in r.checks])
         out += ["</details>", ""]
     out += _artifacts(written, env)
     return "\n".join(out).rstrip() + "\n"

@@ -71,7 +71,7 @@ def test_annotations_point_at_the_episode_file_and_line(tmp_path, monkeypatch):
         "::error file=eps/bump.yaml,line=4,title=collision-episodes.check.bump%3Aexpected-states"
         " failed::states are [A, B, A] (replay)",
         "::notice file=eps/bump.yaml,line=5,title=collision-episodes.check.bump%3Acontrol-C"
-        " not exercised or undecided::stops in C (replay)",
+        " not exercised or undecided::stops in C (replay): not exercised",
         "::error title=collision-episodes.check.kinematics-fd failed::J by finite differences (numeric)",
         "::warning title=collision-episodes.claim.eq12-projector%3A eq. (12) does not hold"
         "::dimension mismatch, 6x6 vs 3x3",
@@ -98,7 +98,7 @@ def test_job_summary_by_hand(tmp_path):
     text = job_summary([r], written=["out/collision-episodes.html"], env=env)
     lines = text.splitlines()
     assert lines[0] == "## robocheck: ❌ failed"
-    assert lines[2] == ("1 analyses; checks: 1 pass, 2 FAIL, 1 not exercised or undecided; claims of "
+    assert lines[2] == ("1 analysis; checks: 1 pass, 2 FAIL, 1 not exercised or undecided; claims of "
                         "the official solution: 1 holds, 1 does not hold, 0 holds approximately, "
                         "1 undecided")
     assert "| collision\\-episodes | failed | 1 | 2 | 1 | 1 | 1 | 0 | 1 |" in lines
@@ -110,6 +110,7 @@ def test_job_summary_by_hand(tmp_path):
             in lines)
     assert "Download them from the [run's artifacts](https://github.com/me/robocheck/actions/runs/42#artifacts)." in lines
     assert lines[-1] == "- out/collision\\-episodes.html"
+    assert "| bump:control\\-C | undecided | replay | stops in C \\(not exercised\\) |" in lines
 
 
 def test_summary_status_passes_and_strict():
