@@ -421,7 +421,7 @@ class _CiOutputs:
             check_writable(self.junit.parent)
         except InputError as exc:
             raise InputError(f"--junit {self.junit}: cannot be written "
-                                 f"({str(exc).split(': ', 1)[-1]})") from None
+                             f"({str(exc).split(': ', 1)[-1]})") from None
 
     def write(self, results, written: list[Path], strict_claims: bool) -> list[Path]:
         """Write the JUnit file, print the annotations, append the job summary."""
