@@ -10,6 +10,10 @@ if str(TESTS) not in sys.path:
     sys.path.insert(0, str(TESTS))
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# the suite may itself run on GitHub Actions: the CLI must not annotate that job or write
+# its summary (tests of --github set these variables themselves)
+for _name in ("GITHUB_ACTIONS", "GITHUB_STEP_SUMMARY", "ROBOCHECK_JUNIT"):
+    os.environ.pop(_name, None)
 
 #: strings that would break out of a naive template in some format
 HOSTILE = [

@@ -53,12 +53,17 @@ def test_dependent_defaults_follow_their_parameters():
 
 
 @pytest.mark.parametrize("options, name, words", [
-    ({"m2": 0}, "m2", "> 0"),
-    ({"m2": -1}, "m2", "> 0"),
-    ({"L2": 0}, "L2", "> 0"),
-    ({"L2": "-0.5"}, "L2", "> 0"),
-    ({"I1": 0}, "I1", "> 0"),
-    ({"I2": "-1e-3"}, "I2", "> 0"),
+    ({"m2": 0}, "m2", ">= 0.001 and <= 10000"),
+    ({"m2": -1}, "m2", ">= 0.001"),
+    ({"m2": "1e308"}, "m2", "<= 10000"),
+    ({"L2": 0}, "L2", ">= 0.001 and <= 100"),
+    ({"L2": "-0.5"}, "L2", ">= 0.001"),
+    ({"I1": 0}, "I1", ">= 1e-09 and <= 100000"),
+    ({"I1": "1e308"}, "I1", "<= 100000"),
+    ({"I2": "-1e-3"}, "I2", ">= 1e-09"),
+    ({"I2": "1e-320"}, "I2", ">= 1e-09"),
+    ({"g0": 1000}, "g0", "<= 100"),
+    ({"tau": "2e6"}, "tau", "<= 1e+06"),
     ({"g0": -1}, "g0", ">= 0"),
     ({"alpha": "pi/2 + 0.01"}, "alpha", "<= 1.5708"),
     ({"alpha": -0.1}, "alpha", ">= 0"),
@@ -76,7 +81,7 @@ def test_invalid_parameters_raise_param_error(options, name, words):
 
 
 @settings(max_examples=60, deadline=None)
-@given(L2=st.floats(1e-3, 1e3), fraction=st.floats(-2.0, 3.0))
+@given(L2=st.floats(1e-3, 100.0), fraction=st.floats(-2.0, 3.0))
 def test_d_c2_is_accepted_exactly_inside_the_link(L2, fraction):
     d = L2 * fraction
     if 0 <= d <= L2:
