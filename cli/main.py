@@ -315,6 +315,30 @@ def answer_keys_cmd() -> int:
     return EXIT_OK
 
 
+@cli.command("robot-profile")
+@click.argument("robot")
+@click.option("--ee-frame", default=None, metavar="NAME",
+              help="End-effector frame (default: the robot's, tool0 for a URDF file).")
+@_verbosity
+def robot_profile_cmd(robot, ee_frame) -> int:
+    """Print the profile derived from ROBOT's URDF as YAML, to start a profile from.
+
+    ROBOT is a URDF file or a built-in name (lwr6r, ur3, ur5, ur10, jaco). Every
+    key is derived, even where a profile exists: home pose (largest smallest
+    singular value of J inside the limits), trajectory amplitudes, friction,
+    threshold scale (noise floor and a reference contact) and contact sites.
+    Save it as NAME.profile.yaml next to NAME.urdf, edit, and run with --robot.
+
+    \b
+    Example:
+      robocheck robot-profile ur5 > ur5.profile.yaml
+    """
+    from robocheck.analyses.arm6r.profile import derived_profile
+
+    click.echo(derived_profile(robot, ee_frame).as_yaml(), nl=False)
+    return EXIT_OK
+
+
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index) -> int:
     from robocheck.analyses.core.registry import RunContext
     from robocheck.reports.writer import check_writable, render_files, write_files

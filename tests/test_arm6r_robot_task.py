@@ -114,7 +114,7 @@ def test_position_is_forward_kinematics_of_a_hand_chain(robot):
 
 
 @pytest.mark.parametrize("edit, words", [
-    (lambda t: t.replace('type="revolute"', 'type="continuous"', 1), "continuous"),
+    (lambda t: t.replace('<mass value="0.35"/>', '<mass value="0"/>'), "mass"),  # continuous joints load now (issue 11)
     (lambda t: t.replace('<joint name="joint_6" type="revolute">', '<joint name="joint_6" type="fixed">'), "6-DOF"),
     (lambda t: t.replace('<parent link="wrist1_link"/><child link="wrist2_link"/>',
                          '<parent link="upper_arm_link"/><child link="wrist2_link"/>'), "serial"),

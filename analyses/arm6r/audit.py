@@ -303,7 +303,7 @@ def _fractions(checks) -> dict:
     for kind, x, a, b in checks:
         span = np.where(np.abs(b) > 0, np.abs(b), np.inf)
         if kind == "position":
-            mid = (a + b) / 2
+            mid = (np.nan_to_num(a) + np.nan_to_num(b)) / 2  # 0 for a joint without limits
             half = np.where((b - a) > 0, (b - a) / 2, np.inf)
             out[kind] = float(np.max(np.abs(x - mid) / half))
         else:

@@ -69,6 +69,11 @@ class TrajectorySpec:
 class ContactSpec:
     """One contact: a force profile at ``point`` [m] of link ``link`` (see :mod:`.contact`).
 
+    The file names the site by role (``site: ee | wrist | forearm | upper_arm``,
+    the robot profile's links and points), by joint (``joint: 3``, the child link of
+    the third joint) or by ``link``; ``point`` in that link's frame or ``fraction``
+    along the link (to the next joint) override the role's point.
+
     ``force`` and ``normal`` are world-frame (3,) vectors [N], [-]; times [s];
     ``stiffness`` [N/m]; ``end`` ends a spring (inf: never).
     """
@@ -88,6 +93,8 @@ class ContactSpec:
     normal: tuple[float, ...] = (0.0, 0.0, 1.0)
     offset: float = 0.0
     end: float = math.inf
+    #: how the file named the contact site: a role (``forearm``), ``joint 3``, or "" (a link)
+    site: str = ""
 
     @property
     def t_end(self) -> float:
@@ -213,7 +220,8 @@ def _names(cls) -> tuple[str, ...]:
 
 _TOP = ("name", "description", "duration", "expected_states", "thresholds", "b_to_a", "initial",
         "trajectory", "contacts", "sensors", "mismatch", "friction", "control", "audit")
-_CONTACT_KEYS = ("link", "profile", *(n for n in _names(ContactSpec) if n not in ("link", "profile")))
+_CONTACT_KEYS = ("link", "site", "joint", "fraction", "profile",
+                 *(n for n in _names(ContactSpec) if n not in ("link", "profile", "site")))
 _NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]{0,63}$")
 _SIZES = {"kp": 6, "kd": 6, "kp_pos": 3, "kd_pos": 3, "observer_gain": 6}
 
@@ -228,20 +236,54 @@ def builtin_paths() -> list[Path]:
     return sorted(BUILTIN_DIR.glob("*.yaml"))
 
 
-def load_episode(path: str | Path) -> Episode:
-    """Read and validate one episode file; see the module docstring."""
+def load_episode(path: str | Path, profile=None) -> Episode:
+    """Read and validate one episode file for a robot's ``profile`` (default: the
+    built-in arm's); see the module docstring and :func:`parse_episode`."""
     p = Path(path)
     where = display_path(p)
     data, _ = read_yaml(p, "episode file", where)
-    return replace(parse_episode(data, where), source=where)
+    return replace(parse_episode(data, where, profile), source=where)
 
 
-def parse_episode(data: Any, where: str) -> Episode:
-    """Validate an episode mapping (already read from YAML); fill the defaults."""
+def parse_episode(data: Any, where: str, profile=None) -> Episode:
+    """Validate an episode mapping (already read from YAML); fill the defaults.
+
+    ``profile`` (a :class:`.profile.RobotProfile`; default the built-in arm's)
+    gives what the file leaves out -- ``initial.q`` (its home), the trajectory
+    amplitudes, the friction, the encoder resolution -- the links and points of
+    the contact-site roles, and the scale of the thresholds (which multiplies
+    the file's ``thresholds``; 1 on the built-in arm).
+    """
     try:
-        return _parse(data, where)
+        return _parse(data, where, profile)
     except _Bad as bad:
         raise InputError(f"{where}: {bad.field}: {bad.message}") from None
+
+
+class _BuiltinDefaults:
+    """The built-in arm's profile values, without loading it (sites load it lazily)."""
+
+    home = tuple(HOME)
+    trajectory_amplitude = TrajectorySpec.amplitude
+    friction = Friction(DEFAULT_VISCOUS, DEFAULT_COULOMB, DEFAULT_V_SMOOTH)
+    encoder_resolution = SensorSpec.encoder_resolution
+    threshold_scale = 1.0
+    robot = None
+
+    @property
+    def sites(self):
+        return _builtin_profile().sites
+
+
+def _builtin_profile():
+    from robocheck.analyses.arm6r.profile import load_profile_for
+
+    if not _BUILTIN:
+        _BUILTIN.append(load_profile_for("lwr6r"))
+    return _BUILTIN[0]
+
+
+_BUILTIN: list = []
 
 
 def check_links(episode: Episode, robot) -> None:
@@ -255,7 +297,8 @@ def check_links(episode: Episode, robot) -> None:
 # ---------------------------------------------------------------------------
 
 
-def _parse(data, where) -> Episode:
+def _parse(data, where, profile=None) -> Episode:
+    prof = profile if profile is not None else _BuiltinDefaults()
     if data is None:
         raise _Bad("(top)", "empty file; expected a mapping with thresholds and expected_states")
     if not isinstance(data, dict):
@@ -272,20 +315,21 @@ def _parse(data, where) -> Episode:
     duration = _real(data["duration"], "duration", gt=0, le=60) if "duration" in data else 2.0
     out["duration"] = duration
     out["expected_states"] = _expected_states(data)
-    thresholds = _thresholds(data)
+    thresholds = _thresholds(data, float(prof.threshold_scale))
     out["thresholds"] = thresholds
     if "b_to_a" in data:
         if data["b_to_a"] not in B_TO_A:
             raise _Bad("b_to_a", f"expected r_low (hysteresis) or r_mild, got {data['b_to_a']!r}")
         out["b_to_a"] = data["b_to_a"]
     ini = _mapping(data, "initial", ("q",))
-    if "q" in ini:
-        out["initial_q"] = tuple(_vector(ini["q"], "initial.q", 6))
-    out["trajectory"] = _trajectory(data)
-    out["sensors"] = SensorSpec(**{key: _real(val, f"sensors.{key}", ge=0)
-                                   for key, val in _mapping(data, "sensors", _names(SensorSpec)).items()})
+    out["initial_q"] = tuple(_vector(ini["q"], "initial.q", 6)) if "q" in ini else tuple(prof.home)
+    out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude))
+    sensors = {"encoder_resolution": float(prof.encoder_resolution)}
+    sensors.update({key: _real(val, f"sensors.{key}", ge=0)
+                    for key, val in _mapping(data, "sensors", _names(SensorSpec)).items()})
+    out["sensors"] = SensorSpec(**sensors)
     out["mismatch"] = _mismatch(data)
-    out["friction"] = _friction(data)
+    out["friction"] = _friction(data, prof.friction)
     out["control"] = _control(data)
     out["audit"] = _audit(data, thresholds)
     cs = data.get("contacts", [])
@@ -293,7 +337,7 @@ def _parse(data, where) -> Episode:
         cs = []
     if not isinstance(cs, list):
         raise _Bad("contacts", f"expected a list of contacts, got {type(cs).__name__}")
-    out["contacts"] = tuple(_contact(c, i, duration) for i, c in enumerate(cs))
+    out["contacts"] = tuple(_contact(c, i, duration, prof) for i, c in enumerate(cs))
     return Episode(**out)
 
 
@@ -318,7 +362,7 @@ def _expected_states(data) -> tuple[str, ...]:
     return tuple(exp)
 
 
-def _thresholds(data) -> Thresholds:
+def _thresholds(data, scale: float = 1.0) -> Thresholds:
     th = data.get("thresholds")
     if not isinstance(th, dict):
         raise _Bad("thresholds", "missing or not a mapping of r_low, r_mild, r_severe")
@@ -329,15 +373,16 @@ def _thresholds(data) -> Thresholds:
             raise _Bad(f"thresholds.{key}", "missing")
         vals[key] = _real(th[key], f"thresholds.{key}")
     try:
-        return Thresholds(**vals)
+        Thresholds(**vals)  # the file's numbers, so messages quote what it says
     except ValueError as exc:
         field_, _, message = str(exc).partition(": ")
         raise _Bad(f"thresholds.{field_}", message) from None
+    return Thresholds(**{k: v * scale for k, v in vals.items()}) if scale != 1.0 else Thresholds(**vals)
 
 
-def _trajectory(data) -> TrajectorySpec:
+def _trajectory(data, amplitude) -> TrajectorySpec:
     tr = _mapping(data, "trajectory", _names(TrajectorySpec))
-    out = {}
+    out = {"amplitude": amplitude}
     if "amplitude" in tr:
         out["amplitude"] = tuple(_vector(tr["amplitude"], "trajectory.amplitude", 6))
     if "frequency" in tr:
@@ -359,9 +404,11 @@ def _mismatch(data) -> MismatchSpec:
     return MismatchSpec(**out)
 
 
-def _friction(data) -> Friction:
+def _friction(data, default: Friction) -> Friction:
     fr = _mapping(data, "friction", ("viscous", "coulomb", "v_smooth"))
-    out = {"viscous": DEFAULT_VISCOUS, "coulomb": DEFAULT_COULOMB, "v_smooth": DEFAULT_V_SMOOTH}
+    if not fr:
+        return default
+    out = {"viscous": default.viscous, "coulomb": default.coulomb, "v_smooth": default.v_smooth}
     for key in ("viscous", "coulomb"):
         if key in fr:
             out[key] = tuple(_vector(fr[key], f"friction.{key}", 6, ge=0))
@@ -419,17 +466,15 @@ def _audit(data, thresholds: Thresholds) -> AuditSpec:
     return AuditSpec(**out)
 
 
-def _contact(c, i, duration) -> ContactSpec:
+def _contact(c, i, duration, prof) -> ContactSpec:
     f = f"contacts[{i}]"
     if not isinstance(c, dict):
-        raise _Bad(f, "expected a mapping with link and profile")
+        raise _Bad(f, "expected a mapping with site (or link) and profile")
     _no_unknown(c, _CONTACT_KEYS, f + ".")
-    if not isinstance(c.get("link"), str) or not c["link"]:
-        raise _Bad(f + ".link", "missing or not a link name")
     if c.get("profile") not in PROFILES:
         raise _Bad(f + ".profile", f"expected one of {', '.join(PROFILES)}, got {c.get('profile')!r}")
-    out: dict[str, Any] = {"link": c["link"], "profile": c["profile"]}
-    for key in ("point", "force", "normal"):
+    out: dict[str, Any] = {"profile": c["profile"], **_site(c, f, prof)}
+    for key in ("force", "normal"):
         if key in c:
             out[key] = tuple(_vector(c[key], f"{f}.{key}", 3))
     for key, kw in (("start", {"ge": 0}), ("rise", {"gt": 0}), ("hold", {"ge": 0}),
@@ -450,6 +495,55 @@ def _contact(c, i, duration) -> ContactSpec:
     if spec.start >= duration:
         raise _Bad(f + ".start", f"must be < duration ({duration:g}), got {spec.start:g}")
     return spec
+
+
+def _site(c: dict, f: str, prof) -> dict:
+    """``link``, ``point`` and ``site`` of a contact, from exactly one of ``site``,
+    ``joint``, ``link``, with an optional ``point`` or ``fraction``."""
+    from robocheck.analyses.arm6r.profile import ROLES
+
+    given = [k for k in ("site", "joint", "link") if k in c]
+    if len(given) != 1:
+        raise _Bad(f + ".site", "give exactly one of site (" + " | ".join(ROLES) + "), joint or "
+                   f"link, got {', '.join(given) or 'none'}")
+    key = given[0]
+    if "point" in c and "fraction" in c:
+        raise _Bad(f + ".fraction", "give point or fraction, not both")
+    point = tuple(_vector(c["point"], f"{f}.point", 3)) if "point" in c else None
+    fraction = _real(c["fraction"], f"{f}.fraction", ge=0, le=1) if "fraction" in c else None
+    if key == "link":
+        if not isinstance(c["link"], str) or not c["link"]:
+            raise _Bad(f + ".link", "missing or not a link name")
+        link, site, role_point = c["link"], "", (0.0, 0.0, 0.0)
+    elif key == "site":
+        if c["site"] not in ROLES:
+            raise _Bad(f + ".site", f"expected one of {', '.join(ROLES)}, got {str(c['site'])[:40]!r}")
+        (link, role_point), site = prof.sites[c["site"]], c["site"]
+    else:
+        j = c["joint"]
+        if not isinstance(j, int) or isinstance(j, bool) or not 1 <= j <= 6:
+            raise _Bad(f + ".joint", f"expected a joint number 1..6, got {str(j)[:20]!r}")
+        from robocheck.analyses.arm6r.robot import link_of_joint
+
+        link, site, role_point = link_of_joint(_robot_of(prof).model, j), f"joint {j}", (0.0, 0.0, 0.0)
+    if fraction is not None:
+        from robocheck.analyses.arm6r.profile import site_point
+
+        robot = _robot_of(prof)
+        if link not in robot.links:
+            raise _Bad(f + ".link", f"unknown link {link!r} (links of {robot.path}: {', '.join(robot.links)})")
+        point = site_point(robot, link, None, fraction, f)
+    return {"link": link, "point": point if point is not None else tuple(role_point), "site": site}
+
+
+def _robot_of(prof):
+    """The robot a profile belongs to (the built-in arm for the built-in defaults)."""
+    robot = getattr(prof, "robot", None)
+    if robot is None:
+        from robocheck.analyses.arm6r.robot import load_robot
+
+        robot = load_robot()
+    return robot
 
 
 def _no_unknown(d: dict, valid, prefix: str) -> None:

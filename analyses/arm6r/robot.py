@@ -52,6 +52,10 @@ class Robot:
     ee_id: int
     #: names of the links (BODY frames) a contact may be applied to
     links: tuple[str, ...] = field(default_factory=tuple)
+    #: which joints are continuous in the URDF (revolute without limits here)
+    continuous: tuple[bool, ...] = (False,) * 6
+    #: the URDF file, absolute (what a worker process loads again)
+    urdf: str = ""
 
     def new_data(self):
         """A fresh Pinocchio ``Data`` workspace for this model."""
@@ -77,25 +81,71 @@ def _native_stderr_silenced():
         os.close(devnull)
 
 
+#: the arms robocheck knows by name: the built-in one, and URDFs shipped by the
+#: ``example-robot-data`` package (PyPI), each with its default end-effector frame
+BUILTIN_ROBOTS = {
+    "lwr6r": ("robocheck", "lwr6r.urdf", "tool0"),
+    "ur3": ("example-robot-data", "ur_description/urdf/ur3_robot.urdf", "tool0"),
+    "ur5": ("example-robot-data", "ur_description/urdf/ur5_robot.urdf", "tool0"),
+    "ur10": ("example-robot-data", "ur_description/urdf/ur10_robot.urdf", "tool0"),
+    "jaco": ("example-robot-data", "kinova_description/robots/kinova.urdf", "j2s6s200_end_effector"),
+}
+_ERD_ROOT = "cmeel.prefix/share/example-robot-data/robots"
+
+
+def robot_file(name_or_path: str | Path | None) -> tuple[Path, str, str]:
+    """``(URDF path, default end-effector frame, name)`` of a robot named in
+    :data:`BUILTIN_ROBOTS` or given by path (frame ``tool0``, name the file's stem).
+
+    >>> path, frame, name = robot_file("lwr6r")
+    >>> path.name, frame, name
+    ('lwr6r.urdf', 'tool0', 'lwr6r')
+    """
+    text = str(name_or_path) if name_or_path else "lwr6r"
+    if text in BUILTIN_ROBOTS:
+        source, rel, frame = BUILTIN_ROBOTS[text]
+        if source == "robocheck":
+            return builtin_path("robots", rel), frame, text
+        import importlib.metadata as md
+
+        try:
+            path = Path(str(md.distribution(source).locate_file(f"{_ERD_ROOT}/{rel}")))
+        except md.PackageNotFoundError:
+            raise InputError(f"robot {text!r} needs the package {source} "
+                             f"(pip install {source})") from None
+        return path, frame, text
+    p = Path(text)
+    if not p.suffix and not p.exists():
+        raise InputError(f"robot {text[:60]!r}: neither a URDF file nor a known robot "
+                         f"(known: {', '.join(BUILTIN_ROBOTS)})")
+    return p, DEFAULT_EE_FRAME, p.stem
+
+
 def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> Robot:
-    """Load a 6-DOF serial arm from a URDF file and check it.
+    """Load a 6-DOF serial arm from a URDF file (or a robot's name) and check it.
 
     Parameters
     ----------
     path : str or Path, optional
-        URDF file; the built-in ``examples/robots/lwr6r.urdf`` when empty.
+        URDF file, or a name of :data:`BUILTIN_ROBOTS`; the built-in
+        ``examples/robots/lwr6r.urdf`` when empty.
     ee_frame : str, optional
-        Name of the end-effector frame (default ``tool0``).
+        Name of the end-effector frame (default: the named robot's, else ``tool0``).
+
+    Continuous joints (Pinocchio's unbounded revolute joints, ``(cos, sin)`` in
+    ``q``) are replaced by revolute joints about the same axis without position
+    limits (:func:`angle_model`): everything downstream works in angles.
 
     Raises
     ------
     InputError
         One line naming the file and what is wrong: unreadable or malformed
-        URDF, not 6 revolute/prismatic 1-DOF joints in a serial chain, or no
-        frame of that name.
+        URDF, not 6 one-DOF joints in a serial chain, a link without positive
+        mass and positive-definite inertia, no frame of that name, or a frame
+        that not every joint moves.
     """
-    p = Path(path) if path else DEFAULT_URDF
-    ee = ee_frame or DEFAULT_EE_FRAME
+    p, default_frame, _ = robot_file(path)
+    ee = ee_frame or default_frame
     where = display_path(p)
     if not p.is_file():
         raise InputError(f"{where}: robot file not found")
@@ -103,25 +153,105 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
         raise InputError(f"{where}: robot file larger than 10 MB")
     try:
         with _native_stderr_silenced():  # urdfdom prints parse errors on fd 2
-            model = pin.buildModelFromUrdf(str(p))
+            urdf_model = pin.buildModelFromUrdf(str(p))
     except Exception as exc:  # Pinocchio raises ValueError/RuntimeError with long text
         first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
         raise InputError(f"{where}: not a readable URDF robot ({first[:120]})") from None
-    if model.nq != 6 or model.nv != 6 or model.njoints != 7:
-        raise InputError(
-            f"{where}: not a 6-DOF arm: {model.njoints - 1} joints, nq={model.nq}, nv={model.nv} "
-            "(need 6 one-DOF joints; continuous joints are not supported)")
+    _check_chain(urdf_model, where)
+    model, continuous = angle_model(urdf_model)
+    _check_inertias(model, where)
+    if not model.existFrame(ee):
+        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+        raise InputError(f"{where}: no frame {ee[:60]!r} (links: {', '.join(bodies)})")
+    fid = model.getFrameId(ee)
+    last = model.frames[fid].parentJoint
+    if last != model.njoints - 1:
+        moved = {0: "no joint", 1: "joint 1"}.get(last, f"joints 1..{last}")
+        raise InputError(f"{where}: frame {ee!r} is moved by {moved} only, not by all 6: the "
+                         f"end-effector frame must sit after the last joint "
+                         f"({model.names[model.njoints - 1]})")
+    links = tuple(f.name for f in model.frames if f.type == pin.FrameType.BODY)
+    return Robot(model=model, path=where, ee_frame=ee, ee_id=fid, links=links,
+                 continuous=tuple(continuous), urdf=str(p.resolve()))
+
+
+def _check_chain(model, where: str) -> None:
+    """6 one-DOF joints in a serial chain, or one line saying what the model is instead."""
+    if model.nv != 6 or model.njoints != 7:
+        raise InputError(f"{where}: not a 6-DOF arm: {model.njoints - 1} actuated joints "
+                         f"({model.nv} degrees of freedom); robocheck needs 6 one-DOF joints")
     for i in range(1, model.njoints):
         if model.parents[i] != i - 1:
             raise InputError(f"{where}: not a serial chain: joint {model.names[i]} hangs from "
                              f"{model.names[model.parents[i]]}, not {model.names[i - 1]}")
-        if model.joints[i].nq != 1:
+        if model.joints[i].nv != 1:
             raise InputError(f"{where}: joint {model.names[i]} is not a 1-DOF joint")
-    if not model.existFrame(ee):
-        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
-        raise InputError(f"{where}: no frame {ee!r} (links: {', '.join(bodies)})")
-    links = tuple(f.name for f in model.frames if f.type == pin.FrameType.BODY)
-    return Robot(model=model, path=where, ee_frame=ee, ee_id=model.getFrameId(ee), links=links)
+
+
+def link_of_joint(model, i: int) -> str:
+    """The name of the link (first BODY frame) that joint ``i`` (1..6) moves."""
+    for f in model.frames:
+        if f.type == pin.FrameType.BODY and f.parentJoint == i:
+            return f.name
+    return model.names[i]
+
+
+def _check_inertias(model, where: str) -> None:
+    """Every moving body has a positive mass and a positive-definite rotational inertia."""
+    for i in range(1, model.njoints):
+        I = model.inertias[i]
+        link = link_of_joint(model, i)
+        if not I.mass > 0:
+            raise InputError(f"{where}: link {link} (moved by joint {model.names[i]}) has mass "
+                             f"{I.mass:g} kg (missing <inertial> data?); the dynamics need a "
+                             "positive mass and inertia on every moving link")
+        eig = np.linalg.eigvalsh(I.inertia)
+        if not eig[0] > 0:
+            raise InputError(f"{where}: link {link} (moved by joint {model.names[i]}) has an "
+                             f"inertia that is not positive definite (eigenvalues "
+                             f"{', '.join(f'{e:.3g}' for e in eig)} kg m^2)")
+
+
+_UNBOUNDED = {"JointModelRUBX": "JointModelRX", "JointModelRUBY": "JointModelRY",
+              "JointModelRUBZ": "JointModelRZ"}
+
+
+def angle_model(model):
+    """``(model, continuous)``: ``model`` with every continuous joint replaced by a
+    revolute joint about the same axis (angle in ``q``, no position limits, ``inf``).
+
+    Pinocchio gives a continuous joint two configuration entries ``(cos, sin)``
+    (``nq != nv``); the same joint as a revolute one has the same kinematics and
+    dynamics with the angle itself in ``q`` (a test compares the two through
+    ``pin.integrate`` from the neutral configuration).  ``continuous`` (6,) marks
+    the replaced joints.  A model without continuous joints is returned as is.
+    """
+    kinds = [model.joints[i].shortname() for i in range(1, model.njoints)]
+    continuous = [k in _UNBOUNDED or k == "JointModelRevoluteUnboundedUnaligned" for k in kinds]
+    if not any(continuous):
+        return model, continuous
+    out = pin.Model()
+    out.name, out.gravity = model.name, model.gravity
+    lower, upper = [], []
+    for i in range(1, model.njoints):
+        j, kind = model.joints[i], kinds[i - 1]
+        if kind in _UNBOUNDED:
+            jm = getattr(pin, _UNBOUNDED[kind])()
+        elif kind == "JointModelRevoluteUnboundedUnaligned":
+            jm = pin.JointModelRevoluteUnaligned(j.extract().axis)
+        else:
+            jm = j
+        out.addJoint(int(model.parents[i]), jm, model.jointPlacements[i], model.names[i])
+        out.inertias[i] = model.inertias[i]
+        iq = model.idx_qs[i]
+        lower.append(-np.inf if continuous[i - 1] else model.lowerPositionLimit[iq])
+        upper.append(np.inf if continuous[i - 1] else model.upperPositionLimit[iq])
+    for f in list(model.frames)[1:]:
+        out.addFrame(pin.Frame(f), False)  # the inertias are copied above
+    out.lowerPositionLimit, out.upperPositionLimit = np.array(lower), np.array(upper)
+    for name in ("effortLimit", "velocityLimit", "armature", "friction", "damping"):
+        setattr(out, name, getattr(model, name).copy())
+    return out, continuous
 
 
 def scaled_model(model, mass_scale: float):

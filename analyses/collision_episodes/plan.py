@@ -11,6 +11,7 @@ True
 
 from __future__ import annotations
 
+import functools
 import math
 import zlib
 from dataclasses import dataclass, field, replace
@@ -74,17 +75,20 @@ class Plan:
 
 
 def load_inputs(params):
-    """``(robot, episodes)``: the arm and the validated episode files; ``InputError`` otherwise."""
-    from robocheck.analyses.arm6r.episodes import builtin_paths, check_links, load_episode
-    from robocheck.analyses.arm6r.robot import load_robot
+    """``(robot, episodes)``: the arm and the validated episode files; ``InputError`` otherwise.
 
-    robot = load_robot(params["robot"] or None, params["ee_frame"] or None)
+    The episodes are read for the robot's profile (:func:`robot_setup`): its home
+    pose, amplitudes, friction, encoder resolution, threshold scale and sites.
+    """
+    from robocheck.analyses.arm6r.episodes import builtin_paths, check_links, load_episode
+
+    robot, profile = robot_setup(params)
     paths = list(params["episodes"]) or builtin_paths()
     if not paths:
         raise InputError("no episode files: the built-in suite examples/episodes/ is empty")
     episodes, seen = [], {}
     for p in paths:
-        ep = load_episode(p)
+        ep = load_episode(p, profile)
         check_links(ep, robot)
         if ep.name in seen:
             raise InputError(f"{ep.source}: name: {ep.name!r} is also the name of "
@@ -93,6 +97,32 @@ def load_inputs(params):
         check_desired_motion(ep, robot)
         episodes.append(ep)
     return robot, episodes
+
+
+def robot_setup(params):
+    """``(robot, profile)`` of a run: the ``robot`` parameter (a URDF, a robot's name, or a
+    profile file naming its URDF) and its profile (given, or derived); the ``ee_frame``
+    parameter overrides the profile's frame when it was set (not left at its default)."""
+    sources = getattr(params, "sources", {}) or {}
+    explicit = sources.get("ee_frame", "default") != "default"
+    return _robot_setup(str(params["robot"] or ""), str(params["ee_frame"]) if explicit else "")
+
+
+def robot_job_fields(params) -> dict:
+    """``robot`` and ``ee_frame`` of a :class:`Job`: the URDF to load in a worker (empty:
+    the built-in arm) and the frame the profile resolved."""
+    robot, profile = robot_setup(params)
+    if not params["robot"] and profile.ee_frame == "tool0":
+        return {"robot": "", "ee_frame": params["ee_frame"]}
+    return {"robot": robot.urdf, "ee_frame": robot.ee_frame}
+
+
+@functools.lru_cache(maxsize=8)
+def _robot_setup(robot_text: str, ee_frame: str):
+    from robocheck.analyses.arm6r.profile import load_profile_for
+
+    profile = load_profile_for(robot_text or None, ee_frame=ee_frame or None)
+    return profile.robot, profile
 
 
 def check_desired_motion(ep, robot) -> None:
@@ -109,8 +139,11 @@ def check_desired_motion(ep, robot) -> None:
     from robocheck.analyses.arm6r.control import Trajectory
     from robocheck.analyses.arm6r.task import smallest_singular_value, task_pose
 
+    from robocheck.analyses.arm6r.profile import check_inside_limits
+
     data = robot.new_data()
     q0 = np.asarray(ep.initial_q, float)
+    check_inside_limits(robot, q0, f"{ep.where}: initial.q")
     qtext = "[" + ", ".join(f"{x:.3g}" for x in q0) + "]"
     sigma = smallest_singular_value(robot, data, q0)
     if sigma <= SIGMA_MIN_MARGIN:
@@ -134,15 +167,18 @@ def episode_seed(seed: int, name: str) -> int:
     return (int(seed) * 1_000_003 + zlib.crc32(name.encode())) % 2**32
 
 
-def free_motion_episode(first):
-    """Free motion from the first episode's start, exact encoders: the observer-order runs."""
-    from robocheck.analyses.arm6r.episodes import parse_episode
+def free_motion_episode(first, profile=None):
+    """Free motion from the first episode's start, exact encoders: the observer-order runs
+    (the robot ``profile``'s amplitudes and friction; default the built-in arm's)."""
+    from robocheck.analyses.arm6r.episodes import guarded_band, parse_episode
 
     th = first.thresholds
     ep = parse_episode({"name": "observer-order", "duration": 1.0, "expected_states": ["A"],
                         "thresholds": {"r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe},
-                        "initial": {"q": list(first.initial_q)}}, "(built-in free motion)")
-    return replace(ep, sensors=replace(ep.sensors, encoder_resolution=0.0))
+                        "initial": {"q": list(first.initial_q)}}, "(built-in free motion)", profile)
+    # the first episode's thresholds as they are (already scaled by the profile)
+    return replace(ep, thresholds=th, sensors=replace(ep.sensors, encoder_resolution=0.0),
+                   audit=replace(ep.audit, residual_tolerance=0.5 * guarded_band(th)))
 
 
 def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
@@ -151,7 +187,7 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
     ``quantities_only`` plans what :func:`..reference` needs: the episodes
     unaudited and without figures, and the two observer-order runs.
     """
-    base = {"robot": params["robot"], "ee_frame": params["ee_frame"],
+    base = {**robot_job_fields(params),
             "control_rate": float(params["control_rate"]), "substeps": int(params["substeps"])}
     full = not quantities_only
     jobs = [Job(ep, seed=episode_seed(params["seed"], ep.name), probe_every=PROBE_EVERY,
@@ -165,7 +201,7 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
         labels.append(label or f"{key.replace('_', ' ')} run")
 
     # observer exactness and order: free motion, exact model, ideal sensors, dt and 2 dt
-    free = free_motion_episode(episodes[0])
+    free = free_motion_episode(episodes[0], robot_setup(params)[1])
     for key, rate in (("order_dt", base["control_rate"]), ("order_2dt", base["control_rate"] / 2)):
         extra(key, Job(free, **dict(base, control_rate=rate), seed=0, ideal_sensors=True,
                        euler_shadow=True, audit=False))

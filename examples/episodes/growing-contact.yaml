@@ -16,7 +16,7 @@ trajectory:
   frequency: 0.25
   mode: rest
 contacts:
-  - link: tool0
+  - site: ee
     profile: spring
     stiffness: 500.0          # N/m
     normal: [-0.645, 0.0, -0.764]  # the wall pushes back towards the wrist centre

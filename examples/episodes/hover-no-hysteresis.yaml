@@ -14,8 +14,7 @@ b_to_a: r_mild
 sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 300}
 trajectory: {amplitude: [0.02, 0.02, -0.02, 0.0, 0.05, 0.05], frequency: 0.25}
 contacts:
-  - link: forearm_link
-    point: [0.06, 0.0, 0.10]
+  - site: forearm            # the robot profile's forearm point (lwr6r: [0.06, 0, 0.10] m in forearm_link)
     profile: ramp
     force: [0.0, 0.0, -5.5]
     start: 0.5

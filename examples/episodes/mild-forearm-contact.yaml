@@ -7,8 +7,7 @@ duration: 2.0
 expected_states: [A, B, A]
 thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 contacts:
-  - link: forearm_link
-    point: [0.06, 0.0, 0.10]   # m, in the link frame
+  - site: forearm            # the robot profile's forearm point (lwr6r: [0.06, 0, 0.10] m in forearm_link)
     profile: ramp
     force: [0.0, 0.0, -6.0]    # N, world frame
     start: 0.5

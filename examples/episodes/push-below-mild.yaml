@@ -10,8 +10,7 @@ expected_states: [A]
 thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 300}
 contacts:
-  - link: wrist2_link
-    point: [0.0, 0.0, 0.0]       # the wrist centre: no torque on the wrist joints
+  - site: wrist              # the wrist centre on lwr6r: no torque on the wrist joints
     profile: ramp
     force: [0.0, 0.0, -1.9]
     start: 0.4

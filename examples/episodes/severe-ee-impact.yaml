@@ -14,7 +14,7 @@ thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 control:
   damping: 10.0
 contacts:
-  - link: tool0
+  - site: ee
     profile: ramp
     force: [-322.5, 0.0, -382.0]   # N: 500 N along -(0.645, 0, 0.764)
     start: 0.5

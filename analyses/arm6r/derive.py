@@ -1,0 +1,226 @@
+"""The derived parts of a robot profile (see :mod:`.profile`): home pose, amplitudes,
+friction and threshold scale, each from the URDF alone, seeded and of bounded cost.
+
+Examples
+--------
+>>> from robocheck.analyses.arm6r.robot import load_robot
+>>> lo, hi = interior_bounds(load_robot())
+>>> [round(float(x), 2) for x in lo[:2]], [round(float(x), 2) for x in hi[:2]]
+([-2.32, -1.6], [2.32, 1.6])
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robocheck.analyses.core.errors import InputError
+
+#: the part of each joint range kept off at either end when searching the home pose
+LIMIT_MARGIN_FRACTION = 0.1
+#: the home pose's ZYX pitch stays this far from +-pi/2 [rad]
+HOME_PITCH_MARGIN = 0.5
+#: and its end effector at least this high above the base frame [m]
+HOME_MIN_HEIGHT = 0.1
+#: the desired motion stays this far inside the limits [rad] and above this sigma_min of J
+MOTION_LIMIT_MARGIN, MOTION_SIGMA_MIN = 0.05, 0.05
+#: desired joint speeds at most this fraction of the velocity limits
+MOTION_SPEED_FRACTION = 0.5
+#: the free-motion run that measures the noise floor: duration [s], sensors of the suite
+NOISE_RUN = {"duration": 1.0, "noise_std": 5.0e-7, "velocity_filter_hz": 100.0}
+
+
+def interior_bounds(robot):
+    """``(lo, hi)`` (6,) [rad]: the joint limits less :data:`LIMIT_MARGIN_FRACTION` of the
+    range at each end; a continuous joint (no limits) gets ``[-pi, pi]``."""
+    m = robot.model
+    lo, hi = m.lowerPositionLimit.copy(), m.upperPositionLimit.copy()
+    free = ~(np.isfinite(lo) & np.isfinite(hi)) | (hi - lo > 1e6)
+    lo[free], hi[free] = -math.pi, math.pi
+    span = hi - lo
+    return lo + LIMIT_MARGIN_FRACTION * span, hi - LIMIT_MARGIN_FRACTION * span
+
+
+def _home_cost(robot, data, lo, hi):
+    from robocheck.analyses.arm6r.task import smallest_singular_value, task_pose
+
+    mid, half = (lo + hi) / 2, (hi - lo) / 2
+    base_z = 0.0
+
+    def cost(q):
+        q = np.clip(q, lo, hi)
+        sigma = smallest_singular_value(robot, data, q)
+        x = task_pose(robot, data, q)
+        pen = 10.0 * max(0.0, abs(x[4]) - (math.pi / 2 - HOME_PITCH_MARGIN))
+        pen += 10.0 * max(0.0, HOME_MIN_HEIGHT - (x[2] - base_z))
+        pen += 1e-3 * float(np.sum(((q - mid) / half) ** 2))  # a tie-break towards the middle
+        return -sigma + pen
+
+    return cost
+
+
+def home_pose(robot, seed: int = 0, samples: int = 300, refine: int = 3):
+    """``(home (6,) [rad], sigma_min)``: the configuration that maximises the smallest
+    singular value of the geometric Jacobian inside :func:`interior_bounds`, its pitch
+    within ``pi/2 - HOME_PITCH_MARGIN``, the tool ``HOME_MIN_HEIGHT`` above the base.
+
+    ``samples`` seeded uniform draws, the best ``refine`` polished by Powell's
+    method (bounded, at most 400 evaluations each).
+    """
+    from scipy.optimize import minimize
+
+    from robocheck.analyses.arm6r.task import smallest_singular_value
+
+    lo, hi = interior_bounds(robot)
+    data = robot.new_data()
+    cost = _home_cost(robot, data, lo, hi)
+    rng = np.random.default_rng(seed)
+    draws = rng.uniform(lo, hi, size=(samples, 6))
+    scores = np.array([cost(q) for q in draws])
+    best_q, best = None, math.inf
+    for k in np.argsort(scores)[:refine]:
+        res = minimize(cost, draws[k], method="Powell", bounds=list(zip(lo, hi)),
+                       options={"maxfev": 400, "xtol": 1e-4, "ftol": 1e-6})
+        q = np.clip(res.x, lo, hi)
+        if cost(q) < best:
+            best_q, best = q, cost(q)
+    if best > 0:
+        raise InputError(f"{robot.path}: no home pose found: every candidate has the ZYX pitch within "
+                         f"{HOME_PITCH_MARGIN} rad of +-pi/2 or the tool below the base; give "
+                         "home in the robot profile")
+    home = tuple(round(float(x), 4) + 0.0 for x in best_q)
+    return home, smallest_singular_value(robot, data, np.array(home))
+
+
+def friction_from_efforts(robot, home):
+    """Viscous ``VISCOUS_PER_EFFORT * effort`` and Coulomb ``COULOMB_PER_EFFORT * effort``
+    per joint, each joint scaled down where ``(F_v + F_c / v_s) (M^-1)_jj`` at ``home`` would
+    exceed :data:`.profile.MAX_FRICTION_RATE` (the plant's RK4 at 1 kHz)."""
+    from robocheck.analyses.arm6r.friction import DEFAULT_V_SMOOTH, Friction
+    from robocheck.analyses.arm6r.profile import (COULOMB_PER_EFFORT, MAX_FRICTION_RATE,
+                                                  VISCOUS_PER_EFFORT)
+    from robocheck.analyses.arm6r.robot import inertia_matrix
+
+    effort = np.asarray(robot.model.effortLimit, float)
+    effort = np.where(np.isfinite(effort) & (effort > 0), effort, 0.0)
+    fv, fc = VISCOUS_PER_EFFORT * effort, COULOMB_PER_EFFORT * effort
+    minv = np.diag(np.linalg.inv(inertia_matrix(robot, robot.new_data(), np.asarray(home, float))))
+    rate = (fv + fc / DEFAULT_V_SMOOTH) * minv
+    k = np.minimum(1.0, MAX_FRICTION_RATE / np.where(rate > 0, rate, np.inf))
+    return Friction(tuple(round(float(x), 4) for x in fv * k), tuple(round(float(x), 4) for x in fc * k),
+                    DEFAULT_V_SMOOTH)
+
+
+def track_desired(robot, home, amplitude, frequency=0.5, duration=2.0, n=200):
+    """The joint path of the desired motion ``x_d(t)`` from ``home`` by differential
+    inverse kinematics (three Newton steps per sample): ``(t (n,), q (n, 6))``."""
+    from robocheck.analyses.arm6r.control import Trajectory, solve, task_error
+    from robocheck.analyses.arm6r.task import analytic_jacobian, task_pose
+
+    data = robot.new_data()
+    q = np.asarray(home, float).copy()
+    traj = Trajectory(task_pose(robot, data, q), np.asarray(amplitude, float), frequency, "rest")
+    t = np.linspace(0.0, duration, n)
+    xd = traj.sampled(t)[0]
+    path = np.zeros((n, 6))
+    for k in range(n):
+        for _ in range(3):
+            q = q + solve(analytic_jacobian(robot, data, q), task_error(xd[k], task_pose(robot, data, q)))
+        path[k] = q
+    return t, path
+
+
+def motion_problem(robot, home, amplitude) -> str:
+    """What is wrong with the desired motion from ``home`` (empty: nothing): a joint
+    past its limit less the margin, sigma_min below :data:`MOTION_SIGMA_MIN`, or a joint
+    speed over :data:`MOTION_SPEED_FRACTION` of its limit."""
+    from robocheck.analyses.arm6r.task import smallest_singular_value
+
+    m = robot.model
+    try:
+        t, path = track_desired(robot, home, amplitude)
+    except (np.linalg.LinAlgError, ValueError, ZeroDivisionError):
+        return "the differential inverse kinematics failed"
+    lo, hi = m.lowerPositionLimit + MOTION_LIMIT_MARGIN, m.upperPositionLimit - MOTION_LIMIT_MARGIN
+    if np.any(path < lo) or np.any(path > hi):
+        return "leaves the joint limits"
+    data = robot.new_data()
+    sig = min(smallest_singular_value(robot, data, q) for q in path[::10])
+    if sig < MOTION_SIGMA_MIN:
+        return f"comes to sigma_min {sig:.3g} of a singularity"
+    speed = np.abs(np.diff(path, axis=0)) / (t[1] - t[0])
+    if np.any(speed.max(axis=0) > MOTION_SPEED_FRACTION * m.velocityLimit):
+        return "is too fast for the velocity limits"
+    return ""
+
+
+def amplitudes(robot, home):
+    """``(amplitude (6,), note)``: :data:`.profile.DEFAULT_AMPLITUDE` halved until
+    :func:`motion_problem` finds nothing (at most 6 halvings, else ``InputError``)."""
+    from robocheck.analyses.arm6r.profile import DEFAULT_AMPLITUDE
+
+    scale = 1.0
+    for _ in range(7):
+        amp = tuple(round(a * scale, 6) for a in DEFAULT_AMPLITUDE)
+        problem = motion_problem(robot, home, amp)
+        if not problem:
+            return amp, f"the default amplitudes times {scale:g} (kept inside limits and margins)"
+        scale /= 2
+    raise InputError(f"{robot.path}: the desired motion from home {problem} even at 1/64 of the "
+                     "default amplitudes; give home and trajectory_amplitude in the robot profile")
+
+
+def reference_torque(robot, profile) -> float:
+    """``||J_c^T F||`` [N m] of :data:`.profile.REFERENCE_FORCE` at the forearm site, at home."""
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.plant import Plant
+
+    link, point = profile.sites["forearm"]
+    plant = Plant(robot, sites=[(link, point)])
+    data = plant.workspace()
+    J = pin.computeFrameJacobian(plant.model, data, np.asarray(profile.home, float),
+                                 plant.frame_of(link, point), pin.LOCAL_WORLD_ALIGNED)
+    from robocheck.analyses.arm6r.profile import REFERENCE_FORCE
+
+    return float(np.linalg.norm(J[:3].T @ np.asarray(REFERENCE_FORCE, float)))
+
+
+def noise_floor(robot, profile) -> float:
+    """The largest ``||r||`` [N m] of free motion from home with the suite's encoder noise
+    (:data:`NOISE_RUN`), the profile's amplitudes and friction."""
+    from dataclasses import replace
+
+    from robocheck.analyses.arm6r.episodes import SensorSpec, TrajectorySpec, parse_episode
+    from robocheck.analyses.arm6r.plant import Plant
+    from robocheck.analyses.arm6r.simulator import simulate
+    from robocheck.analyses.core.errors import SimulationDiverged
+
+    ep = parse_episode({"name": "noise-floor", "duration": NOISE_RUN["duration"], "expected_states": ["A"],
+                        "thresholds": {"r_low": 1e6, "r_mild": 2e6, "r_severe": 6e6}}, "(noise floor)")
+    ep = replace(ep, initial_q=tuple(profile.home), friction=profile.friction,
+                 trajectory=TrajectorySpec(amplitude=tuple(profile.trajectory_amplitude)),
+                 sensors=SensorSpec(profile.encoder_resolution, NOISE_RUN["noise_std"],
+                                    NOISE_RUN["velocity_filter_hz"]))
+    try:
+        trace = simulate(Plant.for_episode(robot, ep), ep, seed=0, watch_every=0)
+    except SimulationDiverged as exc:
+        raise InputError(f"{robot.path}: free motion from the home pose diverged ({exc})") from None
+    return float(trace.norm_r.max())
+
+
+def threshold_scale(robot, profile):
+    """``(scale, note)``: the reference torque's ratio to the built-in arm's, raised to
+    keep ``r_low`` :data:`.profile.NOISE_MARGIN` noise floors up (3 significant digits)."""
+    from robocheck.analyses.arm6r.profile import NOISE_MARGIN, SUITE_R_LOW, load_profile_for
+
+    builtin = load_profile_for("lwr6r")
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    ratio = reference_torque(robot, profile) / reference_torque(load_robot(), builtin)
+    floor = noise_floor(robot, profile)
+    scale = max(ratio, NOISE_MARGIN * floor / SUITE_R_LOW)
+    scale = float(f"{scale:.3g}")
+    return scale, (f"reference contact torque {ratio:.3g} x the built-in arm's; free-motion noise "
+                   f"floor {floor:.3g} N m; scale {scale:g}")

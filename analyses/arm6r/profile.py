@@ -1,0 +1,311 @@
+"""Robot profiles: what an episode needs of a robot beyond its URDF.
+
+A :class:`RobotProfile` names the end-effector frame, the home pose (the
+episodes' default ``initial.q``), the default trajectory amplitudes, the
+friction, the encoder resolution, the scale of the episodes' thresholds and
+the contact-site roles (``ee``, ``wrist``, ``forearm``, ``upper_arm``) as
+links and points of this robot.  It is read from YAML (``NAME.profile.yaml``
+next to the URDF, or a file given explicitly) or derived from the URDF
+(:func:`derive_profile`); a file may give some keys only, the others are
+derived.
+
+Derivation (every number from the URDF, seeded, bounded cost):
+
+* **home**: maximise the smallest singular value of the geometric Jacobian over
+  the interior of the joint limits (continuous joints: ``[-pi, pi]``), with the
+  ZYX pitch kept away from +-pi/2 and the end effector above the base;
+* **amplitudes**: the default amplitudes, halved until the desired motion,
+  tracked by differential inverse kinematics, stays inside the limits and
+  outside the singularity margin;
+* **friction**: viscous and Coulomb coefficients proportional to the effort
+  limits (the built-in arm's ratios), capped so that RK4 at 1 kHz stays accurate;
+* **threshold scale**: the built-in suite's thresholds are written for the
+  built-in arm; they are scaled by the ratio of the joint torque a reference
+  contact (6 N down on the forearm at home) makes on this robot to the torque
+  on the built-in arm, and raised if needed so that ``r_low`` stays at least
+  :data:`NOISE_MARGIN` times the measured noise floor of free motion.
+
+Examples
+--------
+>>> p = load_profile_for("lwr6r")
+>>> p.ee_frame, p.threshold_scale, p.sites["forearm"]
+('tool0', 1.0, ('forearm_link', (0.06, 0.0, 0.1)))
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from robocheck.analyses.core.errors import InputError
+
+#: the contact-site roles an episode may name (``site:``)
+ROLES = ("ee", "wrist", "forearm", "upper_arm")
+#: the joint whose child link each non-ee role is (1-based)
+ROLE_JOINT = {"wrist": 5, "forearm": 3, "upper_arm": 2}
+#: the default trajectory amplitudes of an episode [m, m, m, rad, rad, rad]
+DEFAULT_AMPLITUDE = (0.05, 0.05, -0.04, 0.0, 0.1, 0.1)
+#: the reference contact of the threshold scale: force [N] (world) on the forearm site
+REFERENCE_FORCE = (0.0, 0.0, -6.0)
+#: ``r_low`` of the built-in suite [N m] and how many noise floors it must stay above
+SUITE_R_LOW = 1.0
+NOISE_MARGIN = 4.0
+#: friction per unit effort limit [s/rad], [-] (about the built-in arm's)
+VISCOUS_PER_EFFORT, COULOMB_PER_EFFORT = 0.008, 0.005
+#: the largest friction slope at rest per unit joint inertia [1/s] (RK4 at 1 kHz)
+MAX_FRICTION_RATE = 300.0
+_KEYS = ("robot", "urdf", "ee_frame", "home", "trajectory_amplitude", "friction", "encoder_resolution",
+         "threshold_scale", "sites")
+
+
+@dataclass(frozen=True)
+class RobotProfile:
+    """A robot's defaults for the episodes (see the module docstring).
+
+    ``sites`` maps a role to ``(link, point)``, ``point`` (3,) [m] in the link's
+    frame; ``derived`` lists the keys that were derived rather than read;
+    ``evidence`` holds the numbers of the derivation.
+    """
+
+    name: str
+    ee_frame: str
+    home: tuple
+    trajectory_amplitude: tuple = DEFAULT_AMPLITUDE
+    friction: object = None
+    encoder_resolution: float = 1e-7
+    threshold_scale: float = 1.0
+    sites: dict = field(default_factory=dict)
+    source: str = "derived"
+    derived: tuple = ()
+    evidence: dict = field(default_factory=dict)
+    #: the loaded :class:`.robot.Robot` (resolves ``joint:`` and ``fraction:`` sites)
+    robot: object = field(default=None, compare=False, repr=False)
+
+    def as_yaml(self) -> str:
+        """The profile as a YAML document (what ``robocheck robot-profile`` prints)."""
+        import yaml
+
+        f = self.friction
+        doc = {"robot": self.name, "ee_frame": self.ee_frame, "home": _floats(self.home),
+               "trajectory_amplitude": _floats(self.trajectory_amplitude),
+               "friction": {"viscous": _floats(f.viscous), "coulomb": _floats(f.coulomb),
+                            "v_smooth": float(f.v_smooth)},
+               "encoder_resolution": float(self.encoder_resolution),
+               "threshold_scale": round(float(self.threshold_scale), 4),
+               "sites": {role: {"link": link, "point": _floats(point)}
+                         for role, (link, point) in self.sites.items()}}
+        head = (f"# robot profile of {self.name} ({self.source}; derived: "
+                f"{', '.join(self.derived) or 'nothing'})\n")
+        notes = "".join(f"# {k}: {v}\n" for k, v in self.evidence.items())
+        return head + notes + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None)
+
+
+def _floats(v) -> list:
+    return [round(float(x), 6) + 0.0 for x in v]  # + 0.0: no "-0.0" in the file
+
+
+def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, robot=None):
+    """The profile of a robot: ``profile_file`` if given, else its own (next to the
+    URDF as ``NAME.profile.yaml``, or the built-in one of a robot named in
+    :data:`.robot.BUILTIN_ROBOTS`), with every key it lacks derived from the URDF.
+
+    ``robot_name_or_path`` may also be a profile file itself (``.yaml``): its
+    ``urdf`` key names the robot (a name, or a path relative to the profile).
+    ``ee_frame`` (an option) overrides the profile's frame; ``robot`` is the
+    loaded :class:`.robot.Robot` if the caller has it.  ``InputError`` on a bad file.
+    """
+    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, load_robot, robot_file
+    from robocheck.analyses.core.data import builtin_path
+
+    text = str(robot_name_or_path or "lwr6r")
+    if text.endswith((".yaml", ".yml")) and profile_file is None:
+        profile_file, data, where = Path(text), *_read_profile(Path(text))
+        urdf_key = data.get("urdf")
+        if not isinstance(urdf_key, str) or not urdf_key:
+            raise InputError(f"{where}: urdf: missing (the robot's name or URDF path)")
+        text = urdf_key if urdf_key in BUILTIN_ROBOTS else str(Path(text).parent / urdf_key)
+    urdf, default_frame, name = robot_file(text)
+    if profile_file:
+        path = Path(profile_file)
+    elif text in BUILTIN_ROBOTS:
+        path = builtin_path("robots", f"{name}.profile.yaml")
+    else:
+        path = urdf.with_name(urdf.stem + ".profile.yaml")
+    data, where = ({}, "derived") if not (profile_file or path.is_file()) else _read_profile(path)
+    frame = ee_frame or data.get("ee_frame") or default_frame
+    if not isinstance(frame, str):
+        raise InputError(f"{where}: ee_frame: expected a frame name")
+    if robot is None or robot.ee_frame != frame:
+        robot = load_robot(urdf, frame)
+    return parse_profile(data, where, robot, name)
+
+
+def derived_profile(robot_name_or_path, ee_frame=None) -> RobotProfile:
+    """The profile of a robot (URDF file or name) with every key derived from its URDF."""
+    from robocheck.analyses.arm6r.robot import load_robot, robot_file
+
+    _, _, name = robot_file(robot_name_or_path)
+    return derive_profile(load_robot(robot_name_or_path, ee_frame), name)
+
+
+def _read_profile(path: Path):
+    """``(mapping, where)`` of a profile file; ``InputError`` naming the file otherwise."""
+    from robocheck.analyses.core.data import display_path
+    from robocheck.analyses.core.params import read_yaml
+
+    where = display_path(path)
+    data, _ = read_yaml(path, "robot profile", where)
+    if not isinstance(data, dict):
+        raise InputError(f"{where}: expected a mapping of {', '.join(_KEYS)}")
+    for key in data:
+        if key not in _KEYS:
+            raise InputError(f"{where}: {str(key)[:40]}: unknown key (valid: {', '.join(_KEYS)})")
+    return data, where
+
+
+def parse_profile(data: dict, where: str, robot, name: str) -> RobotProfile:
+    """Validate a profile mapping against ``robot``; derive what it lacks."""
+    from robocheck.analyses.arm6r.friction import Friction
+
+    fields_ = {}
+    if "home" in data:
+        fields_["home"] = tuple(_vector(data["home"], f"{where}: home", 6))
+        check_inside_limits(robot, fields_["home"], f"{where}: home")
+    if "trajectory_amplitude" in data:
+        fields_["trajectory_amplitude"] = tuple(_vector(data["trajectory_amplitude"],
+                                                        f"{where}: trajectory_amplitude", 6))
+    if "friction" in data:
+        fr = data["friction"]
+        if not isinstance(fr, dict) or set(fr) - {"viscous", "coulomb", "v_smooth"}:
+            raise InputError(f"{where}: friction: expected a mapping of viscous, coulomb, v_smooth")
+        try:
+            fields_["friction"] = Friction(
+                tuple(_vector(fr.get("viscous"), f"{where}: friction.viscous", 6)),
+                tuple(_vector(fr.get("coulomb"), f"{where}: friction.coulomb", 6)),
+                _real(fr.get("v_smooth", 0.1), f"{where}: friction.v_smooth"))
+        except ValueError as exc:
+            raise InputError(f"{where}: friction: {exc}") from None
+    for key in ("encoder_resolution", "threshold_scale"):
+        if key in data:
+            fields_[key] = _real(data[key], f"{where}: {key}")
+            if not fields_[key] > 0 or fields_[key] > 1e3:
+                raise InputError(f"{where}: {key}: must be > 0 and <= 1000, got {fields_[key]:g}")
+    if "sites" in data:
+        fields_["sites"] = _sites(data["sites"], where, robot)
+    missing = [k for k in ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites")
+               if k not in fields_]
+    base = RobotProfile(name=name, ee_frame=robot.ee_frame, home=fields_.get("home", ()),
+                        source=where, robot=robot, **{k: v for k, v in fields_.items() if k != "home"})
+    if missing:
+        base = derive_profile(robot, name, base, missing)
+    return base
+
+
+def _sites(raw, where, robot) -> dict:
+    if not isinstance(raw, dict):
+        raise InputError(f"{where}: sites: expected a mapping of roles ({', '.join(ROLES)})")
+    out = default_sites(robot)
+    for role, spec in raw.items():
+        f = f"{where}: sites.{str(role)[:20]}"
+        if role not in ROLES:
+            raise InputError(f"{f}: unknown role (valid: {', '.join(ROLES)})")
+        if not isinstance(spec, dict) or set(spec) - {"link", "point", "fraction"} \
+                or not isinstance(spec.get("link"), str):
+            raise InputError(f"{f}: expected a mapping with link and point or fraction")
+        if spec["link"] not in robot.links:
+            raise InputError(f"{f}.link: unknown link {spec['link'][:60]!r} "
+                             f"(links: {', '.join(robot.links)})")
+        out[role] = (spec["link"], site_point(robot, spec["link"], spec.get("point"),
+                                              spec.get("fraction"), f))
+    return out
+
+
+def default_sites(robot) -> dict:
+    """The roles of a serial arm: ``ee`` the end-effector frame; ``wrist``, ``forearm``,
+    ``upper_arm`` the child links of joints 5, 3 and 2; the wrist at its link's origin,
+    forearm and upper arm half-way along the link (to the next joint)."""
+    from robocheck.analyses.arm6r.robot import link_of_joint
+
+    out = {"ee": (robot.ee_frame, (0.0, 0.0, 0.0))}
+    for role, j in ROLE_JOINT.items():
+        link = link_of_joint(robot.model, j)
+        out[role] = (link, site_point(robot, link, None, None if role == "wrist" else 0.5, role))
+    return {r: out[r] for r in ROLES}
+
+
+def site_point(robot, link: str, point, fraction, where: str) -> tuple:
+    """A contact point [m] in ``link``'s frame: ``point`` as given, or ``fraction`` of
+    the way from the link frame's origin to the origin of the next joint (0..1)."""
+    if point is not None and fraction is not None:
+        raise InputError(f"{where}: give point or fraction, not both")
+    if fraction is None:
+        return tuple(float(x) for x in _vector(point, f"{where}.point", 3)) if point is not None \
+            else (0.0, 0.0, 0.0)
+    fr = _real(fraction, f"{where}.fraction")
+    if not 0.0 <= fr <= 1.0:
+        raise InputError(f"{where}.fraction: must be in [0, 1], got {fr:g}")
+    model = robot.model
+    frame = model.frames[model.getFrameId(link)]
+    j = frame.parentJoint
+    # the next joint's origin (the tool's on the last link), in joint j's frame, then the link's
+    end = model.jointPlacements[j + 1].translation if j + 1 < model.njoints else \
+        model.frames[robot.ee_id].placement.translation
+    local = frame.placement.actInv(np.asarray(end, float))
+    return tuple(round(float(x) * fr, 12) for x in local)
+
+
+def check_inside_limits(robot, q, where: str) -> None:
+    """Refuse a configuration outside the joint limits (one line naming the joint)."""
+    m = robot.model
+    for j, x in enumerate(q):
+        lo, hi = m.lowerPositionLimit[j], m.upperPositionLimit[j]
+        if not lo <= x <= hi:
+            raise InputError(f"{where}: q{j + 1} = {x:.4g} is outside the joint limits "
+                             f"[{lo:.4g}, {hi:.4g}] of {m.names[j + 1]}")
+
+
+def _vector(raw, where, n) -> list:
+    if not isinstance(raw, list) or len(raw) != n:
+        raise InputError(f"{where}: expected a list of {n} numbers, got {str(raw)[:60]}")
+    return [_real(v, where) for v in raw]
+
+
+def _real(raw, where) -> float:
+    from robocheck.analyses.core.params import to_real
+
+    try:
+        x = to_real(raw)
+    except ValueError as exc:
+        raise InputError(f"{where}: {exc}") from None
+    if not math.isfinite(x):
+        raise InputError(f"{where}: expected a finite number")
+    return x
+
+
+def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None) -> RobotProfile:
+    """Fill ``keys`` of ``base`` (default: everything) from the URDF; see the module docstring."""
+    from robocheck.analyses.arm6r import derive
+
+    keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites"))
+    p = base or RobotProfile(name=name, ee_frame=robot.ee_frame, home=(), robot=robot)
+    ev = dict(p.evidence)
+    if "home" in keys:
+        home, sigma = derive.home_pose(robot)
+        p = replace(p, home=home)
+        ev["home"] = f"smallest singular value of J {sigma:.3g} (maximised over the limits' interior)"
+    if "sites" in keys:
+        p = replace(p, sites=default_sites(robot))
+    if "friction" in keys:
+        p = replace(p, friction=derive.friction_from_efforts(robot, p.home))
+    if "trajectory_amplitude" in keys:
+        amp, note = derive.amplitudes(robot, p.home)
+        p = replace(p, trajectory_amplitude=amp)
+        ev["trajectory_amplitude"] = note
+    if "threshold_scale" in keys:
+        scale, note = derive.threshold_scale(robot, p)
+        p = replace(p, threshold_scale=scale)
+        ev["threshold_scale"] = note
+    return replace(p, derived=tuple(k for k in _KEYS if k in keys), evidence=ev)
