@@ -139,7 +139,7 @@ def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, 
     if not isinstance(frame, str):
         raise InputError(f"{where}: ee_frame: expected a frame name")
     if robot is None or robot.ee_frame != frame:
-        robot = load_robot(urdf, frame)
+        robot = load_robot(text if text in BUILTIN_ROBOTS else urdf, frame)
     return parse_profile(data, where, robot, name)
 
 

@@ -144,9 +144,11 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
         mass and positive-definite inertia, no frame of that name, or a frame
         that not every joint moves.
     """
-    p, default_frame, _ = robot_file(path)
+    p, default_frame, name = robot_file(path)
     ee = ee_frame or default_frame
     where = display_path(p)
+    if str(path) in BUILTIN_ROBOTS and BUILTIN_ROBOTS[name][0] != "robocheck":
+        where = f"{BUILTIN_ROBOTS[name][0]}/{BUILTIN_ROBOTS[name][1]}"  # not the site-packages path
     if not p.is_file():
         raise InputError(f"{where}: robot file not found")
     if p.stat().st_size > 10_000_000:
