@@ -77,3 +77,26 @@ def test_a_mild_contact_reaches_B_and_returns_to_A(suite):
     to_b = trace.transitions[0]
     c = ep.contacts[0]
     assert c.start < to_b.t < c.t_end
+
+
+def expected_states_hold(expected, seq) -> bool:
+    """The visited sequence against an episode's ``expected_states`` (a final '...': a prefix)."""
+    if expected[-1] == "...":
+        return seq[:len(expected) - 1] == list(expected[:-1]) and len(seq) > len(expected) - 1
+    return seq == list(expected)
+
+
+@pytest.mark.parametrize("robot", ["ur5", "jaco"])
+def test_the_whole_built_in_suite_gives_its_expected_states(robot):
+    """Every episode at full length: A; A B A; A B C; A C; the hysteresis pair; the
+    mismatch and the start in motion (about 6 s of compute per robot)."""
+    params = resolve_params(load("collision-episodes"), options={"robot": robot, "studies": "0"})
+    _, episodes = load_inputs(params)
+    plan = plan_jobs(params, episodes, quantities_only=True)
+    wrong = {}
+    for job in plan.jobs[:plan.n_episodes]:
+        res = run_job(replace(job, audit=False))
+        seq = visited(res.trace) if res.ok else [res.error]
+        if not expected_states_hold(job.episode.expected_states, seq):
+            wrong[job.episode.name] = (job.episode.expected_states, seq)
+    assert len(plan.jobs[:plan.n_episodes]) == 9 and not wrong, wrong

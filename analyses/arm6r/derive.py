@@ -171,20 +171,21 @@ def amplitudes(robot, home):
                      "default amplitudes; give home and trajectory_amplitude in the robot profile")
 
 
-def reference_torque(robot, profile) -> float:
-    """``||J_c^T F||`` [N m] of :data:`.profile.REFERENCE_FORCE` at the forearm site, at home."""
+def reference_torque(robot, profile, role: str = "forearm", force=None) -> float:
+    """``||J_c^T F||`` [N m] of a reference contact force ``F`` (world, [N]; default
+    :data:`.profile.REFERENCE_FORCE`) at the ``role``'s site, at home."""
     import pinocchio as pin
 
     from robocheck.analyses.arm6r.plant import Plant
+    from robocheck.analyses.arm6r.profile import REFERENCE_FORCE
 
-    link, point = profile.sites["forearm"]
+    link, point = profile.sites[role]
     plant = Plant(robot, sites=[(link, point)])
     data = plant.workspace()
     J = pin.computeFrameJacobian(plant.model, data, np.asarray(profile.home, float),
                                  plant.frame_of(link, point), pin.LOCAL_WORLD_ALIGNED)
-    from robocheck.analyses.arm6r.profile import REFERENCE_FORCE
-
-    return float(np.linalg.norm(J[:3].T @ np.asarray(REFERENCE_FORCE, float)))
+    F = np.asarray(REFERENCE_FORCE if force is None else force, float)
+    return float(np.linalg.norm(J[:3].T @ F))
 
 
 def noise_floor(robot, profile) -> float:
@@ -211,16 +212,22 @@ def noise_floor(robot, profile) -> float:
 
 
 def threshold_scale(robot, profile):
-    """``(scale, note)``: the reference torque's ratio to the built-in arm's, raised to
-    keep ``r_low`` :data:`.profile.NOISE_MARGIN` noise floors up (3 significant digits)."""
-    from robocheck.analyses.arm6r.profile import NOISE_MARGIN, SUITE_R_LOW, load_profile_for
-
-    builtin = load_profile_for("lwr6r")
+    """``(scale, note)``: the smallest ratio, over the reference contacts
+    (:data:`.profile.REFERENCE_CONTACTS`), of the joint torque on this robot to the
+    torque on the built-in arm -- so that no reference contact is weaker against the
+    thresholds than on the arm the suite was written for -- raised to keep ``r_low``
+    :data:`.profile.NOISE_MARGIN` noise floors up (3 significant digits)."""
+    from robocheck.analyses.arm6r.profile import (NOISE_MARGIN, REFERENCE_CONTACTS, SUITE_R_LOW,
+                                                  load_profile_for)
     from robocheck.analyses.arm6r.robot import load_robot
 
-    ratio = reference_torque(robot, profile) / reference_torque(load_robot(), builtin)
+    builtin, builtin_robot = load_profile_for("lwr6r"), load_robot()
+    ratios = {role: reference_torque(robot, profile, role, force)
+              / reference_torque(builtin_robot, builtin, role, force)
+              for role, force in REFERENCE_CONTACTS}
     floor = noise_floor(robot, profile)
-    scale = max(ratio, NOISE_MARGIN * floor / SUITE_R_LOW)
+    scale = max(min(ratios.values()), NOISE_MARGIN * floor / SUITE_R_LOW)
     scale = float(f"{scale:.3g}")
-    return scale, (f"reference contact torque {ratio:.3g} x the built-in arm's; free-motion noise "
+    text = ", ".join(f"{role} {r:.3g}" for role, r in ratios.items())
+    return scale, (f"reference contact torques / the built-in arm's: {text}; free-motion noise "
                    f"floor {floor:.3g} N m; scale {scale:g}")

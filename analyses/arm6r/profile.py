@@ -20,10 +20,11 @@ Derivation (every number from the URDF, seeded, bounded cost):
 * **friction**: viscous and Coulomb coefficients proportional to the effort
   limits (the built-in arm's ratios), capped so that RK4 at 1 kHz stays accurate;
 * **threshold scale**: the built-in suite's thresholds are written for the
-  built-in arm; they are scaled by the ratio of the joint torque a reference
-  contact (6 N down on the forearm at home) makes on this robot to the torque
-  on the built-in arm, and raised if needed so that ``r_low`` stays at least
-  :data:`NOISE_MARGIN` times the measured noise floor of free motion.
+  built-in arm; they are scaled by the smallest ratio, over the reference
+  contacts (the suite's 6 N push on the forearm, its 500 N blow on the end
+  effector), of the joint torque the contact makes at home on this robot to
+  the torque on the built-in arm, and raised if needed so that ``r_low`` stays
+  at least :data:`NOISE_MARGIN` times the measured noise floor of free motion.
 
 Examples
 --------
@@ -48,11 +49,13 @@ ROLES = ("ee", "wrist", "forearm", "upper_arm")
 ROLE_JOINT = {"wrist": 5, "forearm": 3, "upper_arm": 2}
 #: the default trajectory amplitudes of an episode [m, m, m, rad, rad, rad]
 DEFAULT_AMPLITUDE = (0.05, 0.05, -0.04, 0.0, 0.1, 0.1)
-#: the reference contact of the threshold scale: force [N] (world) on the forearm site
+#: the reference contacts of the threshold scale, (role, world force [N]): the suite's
+#: mild push on the forearm and its impact on the end effector (at their peaks)
 REFERENCE_FORCE = (0.0, 0.0, -6.0)
+REFERENCE_CONTACTS = (("forearm", REFERENCE_FORCE), ("ee", (-322.5, 0.0, -382.0)))
 #: ``r_low`` of the built-in suite [N m] and how many noise floors it must stay above
 SUITE_R_LOW = 1.0
-NOISE_MARGIN = 4.0
+NOISE_MARGIN = 3.0
 #: friction per unit effort limit [s/rad], [-] (about the built-in arm's)
 VISCOUS_PER_EFFORT, COULOMB_PER_EFFORT = 0.008, 0.005
 #: the largest friction slope at rest per unit joint inertia [1/s] (RK4 at 1 kHz)

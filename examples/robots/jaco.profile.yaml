@@ -1,7 +1,7 @@
 # robot profile of jaco (derived; derived: home, trajectory_amplitude, friction, threshold_scale, sites)
 # home: smallest singular value of J 0.13 (maximised over the limits' interior)
 # trajectory_amplitude: the default amplitudes times 0.5 (kept inside limits and margins)
-# threshold_scale: reference contact torque 0.697 x the built-in arm's; free-motion noise floor 0.0908 N m; scale 0.697
+# threshold_scale: reference contact torques / the built-in arm's: forearm 0.697, ee 1.48; free-motion noise floor 0.0908 N m; scale 0.697
 robot: jaco
 ee_frame: j2s6s200_end_effector
 home: [0.0, 2.9241, 4.0991, -0.1376, 3.8282, 0.0]

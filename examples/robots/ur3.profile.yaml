@@ -1,7 +1,7 @@
 # robot profile of ur3 (derived; derived: home, trajectory_amplitude, friction, threshold_scale, sites)
 # home: smallest singular value of J 0.146 (maximised over the limits' interior)
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
-# threshold_scale: reference contact torque 0.452 x the built-in arm's; free-motion noise floor 0.0709 N m; scale 0.452
+# threshold_scale: reference contact torques / the built-in arm's: forearm 0.452, ee 0.599; free-motion noise floor 0.0709 N m; scale 0.452
 robot: ur3
 ee_frame: tool0
 home: [0.0, 1.5259, -2.0992, -1.1329, 1.4156, 0.0]

@@ -1,7 +1,7 @@
 # robot profile of ur5 (derived; derived: home, trajectory_amplitude, friction, threshold_scale, sites)
 # home: smallest singular value of J 0.264 (maximised over the limits' interior)
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
-# threshold_scale: reference contact torque 1.09 x the built-in arm's; free-motion noise floor 0.184 N m; scale 1.09
+# threshold_scale: reference contact torques / the built-in arm's: forearm 1.09, ee 0.786; free-motion noise floor 0.184 N m; scale 0.786
 robot: ur5
 ee_frame: tool0
 home: [0.0, 1.1171, -2.0552, -1.5824, 1.2279, 0.0]
@@ -11,7 +11,7 @@ friction:
   coulomb: [0.75, 0.75, 0.75, 0.14, 0.14, 0.14]
   v_smooth: 0.1
 encoder_resolution: 1.0e-07
-threshold_scale: 1.09
+threshold_scale: 0.786
 sites:
   ee:
     link: tool0
