@@ -191,9 +191,27 @@ def test_robot_profile_command_prints_a_profile_that_loads_back(tmp_path):
     doc = yaml.safe_load(out.stdout)
     assert doc["ee_frame"] == "tool0" and len(doc["home"]) == 6
     assert set(doc["sites"]) == {"ee", "wrist", "forearm", "upper_arm"}
-    f = write(tmp_path, "mine.profile.yaml", out.stdout + "urdf: ur5\n")
+    assert doc["urdf"] == "ur5"  # so the file can be passed to --robot as it is
+    f = write(tmp_path, "mine.profile.yaml", out.stdout)
     p = load_profile_for(str(f))
     assert p.derived == () and p.home == tuple(doc["home"])
     bad = invoke("robot-profile", "ur5", "--ee-frame", "shoulder_link")
     assert bad.exit_code == 2 and "Traceback" not in bad.output
     assert "frame 'shoulder_link' is moved by joint 1 only" in bad.stderr
+
+
+def test_a_profile_next_to_the_urdf_is_used_and_its_missing_keys_derived(tmp_path):
+    from robocheck.analyses.collision_episodes.plan import robot_setup
+
+    write(tmp_path, "arm.urdf", LWR)
+    write(tmp_path, "arm.profile.yaml", "home: [0.1, 0.4, 1.1, 0.0, -0.9, 0.0]\nthreshold_scale: 2\n"
+                                        "sites: {forearm: {link: forearm_link, fraction: 0.25}}\n")
+    robot, p = robot_setup({"robot": str(tmp_path / "arm.urdf"), "ee_frame": "tool0"})
+    assert p.home == (0.1, 0.4, 1.1, 0.0, -0.9, 0.0) and p.threshold_scale == 2.0
+    assert p.sites["forearm"] == ("forearm_link", pytest.approx((0.0, 0.0, 0.05)))  # 0.25 of 0.2 m
+    assert set(p.derived) == {"trajectory_amplitude", "friction"}  # sites: given, the other roles default
+    # the episode thresholds are the file's times the scale
+    assert parse_episode(GOOD, "x.yaml", p).thresholds.r_mild == 4.0
+    write(tmp_path, "arm.profile.yaml", "home: [0.1, 0.4, 1.1, 0.0, -0.9, 0.0]\nspeed: 3\n")
+    with pytest.raises(InputError, match=r"arm\.profile\.yaml: speed: unknown key"):
+        robot_setup({"robot": str(tmp_path / "arm.urdf"), "ee_frame": "tool0"})

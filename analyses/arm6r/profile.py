@@ -84,6 +84,8 @@ class RobotProfile:
     source: str = "derived"
     derived: tuple = ()
     evidence: dict = field(default_factory=dict)
+    #: the robot's name or URDF file name (the ``urdf`` key: relative to the profile)
+    urdf: str = ""
     #: the loaded :class:`.robot.Robot` (resolves ``joint:`` and ``fraction:`` sites)
     robot: object = field(default=None, compare=False, repr=False)
 
@@ -92,7 +94,8 @@ class RobotProfile:
         import yaml
 
         f = self.friction
-        doc = {"robot": self.name, "ee_frame": self.ee_frame, "home": _floats(self.home),
+        doc = {"robot": self.name, **({"urdf": self.urdf} if self.urdf else {}),
+               "ee_frame": self.ee_frame, "home": _floats(self.home),
                "trajectory_amplitude": _floats(self.trajectory_amplitude),
                "friction": {"viscous": _floats(f.viscous), "coulomb": _floats(f.coulomb),
                             "v_smooth": float(f.v_smooth)},
@@ -150,8 +153,11 @@ def derived_profile(robot_name_or_path, ee_frame=None) -> RobotProfile:
     """The profile of a robot (URDF file or name) with every key derived from its URDF."""
     from robocheck.analyses.arm6r.robot import load_robot, robot_file
 
-    _, _, name = robot_file(robot_name_or_path)
-    return derive_profile(load_robot(robot_name_or_path, ee_frame), name)
+    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS
+
+    path, _, name = robot_file(robot_name_or_path)
+    urdf = name if str(robot_name_or_path) in BUILTIN_ROBOTS else path.name
+    return replace(derive_profile(load_robot(robot_name_or_path, ee_frame), name), urdf=urdf)
 
 
 def _read_profile(path: Path):

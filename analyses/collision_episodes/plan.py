@@ -105,7 +105,25 @@ def robot_setup(params):
     parameter overrides the profile's frame when it was set (not left at its default)."""
     sources = getattr(params, "sources", {}) or {}
     explicit = sources.get("ee_frame", "default") != "default"
-    return _robot_setup(str(params["robot"] or ""), str(params["ee_frame"]) if explicit else "")
+    text = str(params["robot"] or "")
+    return _robot_setup(text, str(params["ee_frame"]) if explicit else "", _files_stamp(text))
+
+
+def _files_stamp(text: str) -> tuple:
+    """(mtime, size) of the robot file and of a profile beside it: a file edited between
+    two runs in one process is read again, not served from the cache."""
+    from pathlib import Path
+
+    out = []
+    if text:
+        p = Path(text)
+        for f in (p, p.with_name(p.stem + ".profile.yaml")):
+            try:
+                st = f.stat()
+                out.append((st.st_mtime_ns, st.st_size))
+            except OSError:
+                out.append(None)
+    return tuple(out)
 
 
 def robot_job_fields(params) -> dict:
@@ -118,7 +136,7 @@ def robot_job_fields(params) -> dict:
 
 
 @functools.lru_cache(maxsize=8)
-def _robot_setup(robot_text: str, ee_frame: str):
+def _robot_setup(robot_text: str, ee_frame: str, _stamp: tuple = ()):
     from robocheck.analyses.arm6r.profile import load_profile_for
 
     profile = load_profile_for(robot_text or None, ee_frame=ee_frame or None)

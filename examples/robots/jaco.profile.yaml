@@ -3,6 +3,7 @@
 # trajectory_amplitude: the default amplitudes times 0.5 (kept inside limits and margins)
 # threshold_scale: reference contact torques / the built-in arm's: forearm 0.697, ee 1.48; free-motion noise floor 0.0908 N m; scale 0.697
 robot: jaco
+urdf: jaco
 ee_frame: j2s6s200_end_effector
 home: [0.0, 2.9241, 4.0991, -0.1376, 3.8282, 0.0]
 trajectory_amplitude: [0.025, 0.025, -0.02, 0.0, 0.05, 0.05]

@@ -3,6 +3,7 @@
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
 # threshold_scale: reference contact torques / the built-in arm's: forearm 1.46, ee 1.18; free-motion noise floor 0.36 N m; scale 1.18
 robot: ur10
+urdf: ur10
 ee_frame: tool0
 home: [0.0, 1.2571, -2.0587, -1.8239, 1.2384, 0.0]
 trajectory_amplitude: [0.05, 0.05, -0.04, 0.0, 0.1, 0.1]

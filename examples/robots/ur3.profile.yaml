@@ -3,6 +3,7 @@
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
 # threshold_scale: reference contact torques / the built-in arm's: forearm 0.452, ee 0.599; free-motion noise floor 0.0709 N m; scale 0.452
 robot: ur3
+urdf: ur3
 ee_frame: tool0
 home: [0.0, 1.5259, -2.0992, -1.1329, 1.4156, 0.0]
 trajectory_amplitude: [0.05, 0.05, -0.04, 0.0, 0.1, 0.1]

@@ -3,6 +3,7 @@
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
 # threshold_scale: reference contact torques / the built-in arm's: forearm 1.09, ee 0.786; free-motion noise floor 0.184 N m; scale 0.786
 robot: ur5
+urdf: ur5
 ee_frame: tool0
 home: [0.0, 1.1171, -2.0552, -1.5824, 1.2279, 0.0]
 trajectory_amplitude: [0.05, 0.05, -0.04, 0.0, 0.1, 0.1]
