@@ -10,6 +10,11 @@ one line naming the file and the field::
 
     examples/episodes/x.yaml: thresholds.r_mild: must be > r_low (0.5), got 0.3
 
+Contacts name their site by role (``site: forearm``), by joint (``joint: 3``) or
+by link; a role's link and point, and the defaults of the fields the file
+leaves out, come from the robot's profile (:mod:`.profile`; without one, the
+built-in arm's), which also scales the thresholds.
+
 The file is parsed here and nowhere else: :func:`parse_episode` returns an
 :class:`Episode`, a frozen dataclass of frozen sections (picklable, so it
 can be sent to a worker process).  A variant of an episode is

@@ -151,9 +151,7 @@ def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, 
 
 def derived_profile(robot_name_or_path, ee_frame=None) -> RobotProfile:
     """The profile of a robot (URDF file or name) with every key derived from its URDF."""
-    from robocheck.analyses.arm6r.robot import load_robot, robot_file
-
-    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS
+    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, load_robot, robot_file
 
     path, _, name = robot_file(robot_name_or_path)
     urdf = name if str(robot_name_or_path) in BUILTIN_ROBOTS else path.name
