@@ -325,8 +325,9 @@ def _parse_range(text: str, max_count: int) -> list[float]:
     return [start + (stop - start) * i / (count - 1) for i in range(count)]
 
 
-def path_list(name, default, meaning, *, suffixes=(".yaml", ".yml")) -> ParamSpec:
-    """A non-empty list of existing, readable files, comma-separated."""
+def path_list(name, default, meaning, *, suffixes=(".yaml", ".yml"),
+              max_count: int = 100) -> ParamSpec:
+    """A non-empty list of at most ``max_count`` existing files, comma-separated."""
 
     def convert(raw):
         if isinstance(raw, str):
@@ -337,6 +338,8 @@ def path_list(name, default, meaning, *, suffixes=(".yaml", ".yml")) -> ParamSpe
             raise ValueError(f"expected comma-separated file paths, got {shown(raw)}")
         if not items or any(not t for t in items):
             raise ValueError(f"expected comma-separated file paths, got {shown(raw)}")
+        if len(items) > max_count:
+            raise ValueError(f"at most {max_count} files, got {len(items)}")
         paths = []
         for t in items:
             p = Path(t)
@@ -348,7 +351,7 @@ def path_list(name, default, meaning, *, suffixes=(".yaml", ".yml")) -> ParamSpe
         return tuple(paths)
 
     return ParamSpec(name, tuple(default), "", meaning, convert, "file list",
-                     "built-in" if not default else "", "comma-separated files")
+                     "built-in" if not default else "", f"comma-separated, at most {max_count} files")
 
 
 def text(name, default, meaning, *, max_len=200) -> ParamSpec:
