@@ -22,37 +22,24 @@ from typing import Any
 from robocheck.analyses.core.result import Quantity, Result, plain
 
 from robocheck.reports.base import Exporter, template_environment, tool_version
-from robocheck.reports.present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
+from robocheck.reports.present import (Item, check_counts, check_status, evidence_view, fmt_value, method_notes, prose,
+                                      verdict_counts)
 
 # reports.typst_printer subclasses sympy's Printer, so it (and sympy) is
 # imported inside the functions: importing this module stays cheap.
 
-__all__ = ["PdfExporter", "typst_source", "compile_typst", "typst_str", "typst_lit"]
+__all__ = ["PdfExporter", "typst_source", "compile_typst", "typst_str", "typst_lit", "evidence_markup"]
 
 #: significant digits of numbers in equations (as ``%.6g`` elsewhere)
 DIGITS = 6
+#: the text width of the A4 page with the preamble's margins (210 mm - 2 x 18 mm), in pt
+TEXT_WIDTH_PT = 493
 #: a display line longer than this many visible characters is split
 LINE_CHARS = 80
 #: numeric arrays longer than this are shown cut, with a count
 MAX_ITEMS = 10
-#: evidence values longer than this many characters are cut (the JSON has them whole)
-MAX_EVIDENCE_CHARS = 240
-
-
-def evidence_lines(evidence: dict[str, Any]) -> list[str]:
-    """Evidence as short ``"key: value"`` lines; long lists and texts are cut.
-
-    >>> evidence_lines({"residual": 1.23456789e-12, "points": list(range(20))})
-    ['residual: 1.23457e-12', 'points: [0, 1, 2, 3, 4, 5, 6, 7, … (20 items)]']
-    >>> evidence_lines({"expr": "x" * 300})[0][-22:]
-    'xxx … (300 characters)'
-    """
-    lines = []
-    for key, text in evidence_items(evidence, max_items=8):
-        if len(text) > MAX_EVIDENCE_CHARS:
-            text = f"{text[:MAX_EVIDENCE_CHARS]} … ({len(text)} characters)"
-        lines.append(f"{key}: {text}")
-    return lines
+#: a maths line of evidence longer than this many visible characters is broken
+EVIDENCE_CHARS = 60
 
 
 def typst_lit(text: Any) -> str:
@@ -80,6 +67,7 @@ def _environment():
     env = template_environment("typst", autoescape=False)
     env.filters["typst_str"] = typst_str
     env.filters["typst_lit"] = typst_lit
+    env.filters["prose"] = prose
     return env
 
 
@@ -89,9 +77,8 @@ def _lhs(q: Quantity, printer) -> str:
 
     if q.lhs is not None:
         return printer.doprint(q.lhs)
-    if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", q.key):
-        return printer.name(q.key)
-    return typst_string(q.key)
+    # a key is a word of the code, not a symbol: upright text, never d_(c 2)-style scripts
+    return typst_string(q.key.replace("_", " "))
 
 
 # -- quantity layout -------------------------------------------------------------
@@ -201,7 +188,124 @@ def _quantity_view(q: Quantity, printer) -> dict[str, Any]:
         equations = _sympy_equations(lhs, q.value, printer)
     else:
         equations = [f"{lhs} = {_numeric_value(q.value, printer)}"]
-    return {"key": q.key, "meaning": q.meaning, "unit": q.unit, "equations": equations}
+    return {"key": q.key, "meaning": q.meaning, "unit": q.unit, "equations": equations,
+            "symbolic": q.is_symbolic}
+
+
+def figure_width(svg: str) -> str:
+    """The printed width of a figure: its own size (so its 7 pt labels print at
+    7 pt), or the text width if it is wider.
+
+    >>> figure_width('<svg width="300pt" height="10pt">'), figure_width('<svg width="900pt">')
+    ('300pt', '100%')
+    """
+    m = re.search(r'<svg[^>]*\swidth="([\d.]+)pt"', svg[:2000])
+    if not m or float(m.group(1)) > TEXT_WIDTH_PT:
+        return "100%"
+    return f"{float(m.group(1)):.0f}pt"
+
+
+# -- evidence ---------------------------------------------------------------------
+def _breakable(text: str) -> str:
+    """A key as a Typst string that may break after ``_`` and ``.`` (zero-width spaces)."""
+    from robocheck.reports.typst_printer import typst_string
+
+    return typst_string(re.sub(r"([_.])(?=\w)", "\\1\u200b", text))
+
+
+def expr_lines(expr, printer, chars: int = EVIDENCE_CHARS) -> list[str]:
+    """Typst math of ``expr`` as display lines of at most ~``chars`` visible characters.
+
+    A matrix too wide for one line goes entry by entry (``(i, j):`` before
+    each), a long sum term by term over several lines; nothing is cut.
+
+    >>> from robocheck.reports.typst_printer import TypstPrinter
+    >>> import sympy as sp
+    >>> expr_lines(sp.Symbol("m2") * sp.Symbol("q2")**2, TypstPrinter())
+    ['m_2 q_2^2']
+    >>> len(expr_lines(sp.Matrix([sp.Symbol("x" * 40), sp.Symbol("y" * 40)]), TypstPrinter()))
+    2
+    """
+    from sympy import MatrixBase
+
+    whole = printer.doprint(expr)
+    if _visible(whole) <= chars:
+        return [whole]
+    if isinstance(expr, MatrixBase) and expr.rows * expr.cols > 1:
+        vector = expr.cols == 1 or expr.rows == 1
+        out = []
+        for i in range(expr.rows):
+            for j in range(expr.cols):
+                index = str(max(i, j) + 1) if vector else f"{i + 1}, {j + 1}"
+                label = f'"({index}):" quad '
+                out += [label + line for line in expr_lines(expr[i, j], printer, chars - 6)]
+        return out
+    if getattr(expr, "is_Add", False):
+        rows: list[list[str]] = [[]]
+        width = 0
+        for term in printer.add_terms(expr):
+            w = _visible(term)
+            if rows[-1] and width + w > chars:
+                rows.append([])
+                width = 0
+            rows[-1].append(term)
+            width += w
+        # the empty string keeps the leading sign of a continued line binary
+        return [" ".join(rows[0])] + ['quad "" ' + " ".join(r) for r in rows[1:]]
+    return [whole]
+
+
+def _math_markup(exprs: list, printer) -> str:
+    lines = [line for e in exprs for line in expr_lines(e, printer)]
+    inline = ", ".join(lines)
+    # short and flat maths stays in the line; fractions and matrices are displayed
+    if (len(lines) == len(exprs) and _visible(inline) <= 24 and "/" not in inline
+            and "mat(" not in inline):
+        return "$" + inline + "$"
+    return "#evidence-math[$ " + " \\\n  ".join(lines) + " $]"
+
+
+def _is_short(item: Item, printer) -> bool:
+    if item.kind == "text":
+        return len(item.value) <= 60
+    if item.kind == "math":
+        return _visible(printer.doprint(item.value)) <= 30
+    return False
+
+
+def _item_markup(item: Item, printer) -> str:
+    from robocheck.reports.typst_printer import typst_string
+
+    if item.kind in ("math", "maths"):
+        value = _math_markup([item.value] if item.kind == "math" else item.value, printer)
+    elif item.kind == "record" and all(_is_short(i, printer) for i in item.value):
+        # a mapping of short values reads as one wrapped line: k: v · k: v
+        value = " #sym.dot.c ".join(_item_markup(i, printer) for i in item.value)
+    elif item.kind == "record":
+        value = "#evidence-list((" + "".join(f"[{_item_markup(i, printer)}], "
+                                              for i in item.value) + "))"
+    elif item.kind == "rows":
+        head = ", ".join(f"mono({_breakable(c)})" for c in item.value.columns)
+        body = ", ".join(f"mono({typst_string(cell)})" for row in item.value.cells for cell in row)
+        value = f"#evidence-rows({len(item.value.columns)}, ({head},), ({body},))"
+    else:
+        value = f"#{typst_string(item.value)}"
+    text = f"#mono({_breakable(item.key)}): {value}"
+    # a label never ends a page without its maths
+    return f"#block(breakable: false)[{text}]" if item.kind in ("math", "maths") else text
+
+
+def evidence_markup(evidence: dict[str, Any], printer) -> str:
+    """Typst markup of an evidence mapping: every text a string literal, maths typeset.
+
+    >>> from robocheck.reports.typst_printer import TypstPrinter
+    >>> evidence_markup({"exam": "m2*q2**2", "seed": 7}, TypstPrinter())
+    '#evidence-list(([#block(breakable: false)[#mono("exam"): $m_2 q_2^2$]], [#mono("seed"): #"7"], ))'
+    """
+    items = evidence_view(evidence)
+    if not items:
+        return ""
+    return "#evidence-list((" + "".join(f"[{_item_markup(i, printer)}], " for i in items) + "))"
 
 
 # -- source and compilation --------------------------------------------------------
@@ -227,7 +331,8 @@ def typst_source(result: Result) -> TypstDocument:
             raise ValueError(f"figure {f.id!r} does not hold SVG text")
         name = f"fig-{n}.svg"
         files[name] = f.svg
-        figures.append({"file": name, "title": f.title, "caption": f.caption})
+        figures.append({"file": name, "title": f.title, "caption": f.caption,
+                        "width": figure_width(f.svg)})
     source = _environment().get_template("report.typ.j2").render(
         r=result,
         quantities=[_quantity_view(q, printer) for q in result.quantities],
@@ -236,7 +341,10 @@ def typst_source(result: Result) -> TypstDocument:
         claims_count=verdict_counts(result.claims),
         status_label="PASS" if result.status == "passed" else "FAIL",
         footer=f"robocheck {tool_version()} · {result.analysis}",
-        evidence=evidence_lines,
+        evidence=lambda ev: evidence_markup(ev, printer),
+        claim_methods=method_notes(result.claims, lambda c: c.source),
+        check_methods=method_notes(result.checks, lambda c: c.id),
+        maths_title="The mathematics, typeset",
         value=fmt_value,
         status=check_status,
     )

@@ -7,6 +7,8 @@ formats say the same thing.
 from __future__ import annotations
 
 import math
+import re
+from dataclasses import dataclass
 from typing import Any
 
 from robocheck.analyses.core.result import Check, Claim, Verdict, plain
@@ -81,3 +83,177 @@ def check_counts(checks: list[Check]) -> dict[str, int]:
     for c in checks:
         counts[check_status(c)] += 1
     return counts
+
+
+# -- prose -------------------------------------------------------------------------
+#: plain-text maths of the analyses' prose -> its printed signs; a sign only counts
+#: as maths where it stands as one (spaces around a relation, a name before ``**``)
+_PROSE_SIGNS = (
+    (re.compile(r"(?<=\s)(<=>|<=|>=|!=|->|=>)(?=\s)"),
+     lambda m: {"<=>": "⇔", "<=": "≤", ">=": "≥", "!=": "≠", "->": "→", "=>": "⇒"}[m.group(1)]),
+    (re.compile(r"(?<![\w)])\+-(?=[\w(])"), lambda m: "±"),
+    (re.compile(r"(?<=[\w)])\*\*(?=[\w(])"), lambda m: "^"),
+    (re.compile(r"(?<![\w.])sqrt\("), lambda m: "√("),
+    (re.compile(r"(?<=[\w)])\^(\d+)(?![\w.])"),
+     lambda m: m.group(1).translate(str.maketrans("0123456789", "⁰¹²³⁴⁵⁶⁷⁸⁹"))),
+)
+
+
+def prose(text: Any) -> str:
+    """Prose with its plain-text maths printed: ``sqrt(`` as ``√(``, ``^2`` as ``²``, ``<=`` as ``≤``.
+
+    Words stay as they are; only operator spellings change, so the text reads
+    like a book in every format and no code (``**``, ``sqrt(``) is left in it.
+
+    >>> prose("q2 = -d_c2 + sqrt(d_c2^2 + I1/m2), x**3 >= 0, +-1, a <=> b")
+    'q2 = -d_c2 + √(d_c2² + I1/m2), x³ ≥ 0, ±1, a ⇔ b'
+    >>> prose("<!-- --> {{ 7*7 }} *bold* a->b")
+    '<!-- --> {{ 7*7 }} *bold* a->b'
+    """
+    if text is None:
+        return ""
+    text = str(text)
+    for pattern, sign in _PROSE_SIGNS:
+        text = pattern.sub(sign, text)
+    return text
+
+
+# -- evidence as typeset items ---------------------------------------------------------
+#: sympy's str() form uses only these characters
+_SYMPY_TEXT = re.compile(r"[\w\s+\-*/().,\[\]<>=]+")
+#: ... and holds an operator, a call or a lone name (``-d_c2``)
+_SYMPY_HINT = re.compile(r"[*/+]|\w\(|^-?[A-Za-z_]\w*$|^-?\d+$")
+#: evidence numbers are shown with this many significant digits (the JSON has them all)
+EVIDENCE_DIGITS = 4
+#: longest list shown whole; a longer one shows its head and its last entry
+MAX_LIST = 48
+
+
+def as_math(value: Any):
+    """The sympy object a value stands for, or None.
+
+    A sympy object is itself; a string in sympy's text form (``"m2*q2**2"``,
+    ``"Matrix([[0], [0]])"``, ``"Piecewise((L2, True))"``) is read by the safe
+    answer parser of grading (never ``sympify``), so only the exam's names,
+    arithmetic and a few functions are accepted; anything else (words,
+    episode names, ``"A B A"``) is no maths and gives None.
+
+    >>> as_math("m2*q2**2"), as_math("A B A"), as_math("hover-hysteresis"), as_math(3)
+    (m2*q2**2, None, None, None)
+    """
+    from robocheck.analyses.core.result import _is_sympy
+
+    if _is_sympy(value):
+        return value
+    if not isinstance(value, str) or len(value) > 2000 or not _SYMPY_TEXT.fullmatch(value):
+        return None
+    if not _SYMPY_HINT.search(value.strip()):
+        return None
+    from robocheck.analyses.grading.parse import ParseError, parse_expression
+
+    try:
+        return parse_expression(value)
+    except (ParseError, ValueError, TypeError, RecursionError):
+        return None
+
+
+@dataclass
+class Item:
+    """One piece of evidence, decided before any format renders it.
+
+    ``kind`` is ``"math"`` (``value`` a sympy object), ``"maths"`` (a list
+    of sympy objects), ``"text"`` (a short string, numbers already
+    formatted), ``"record"`` (``value`` a list of Items: a nested mapping)
+    or ``"rows"`` (``value`` a :class:`Rows`: a list of mappings as a table).
+    """
+
+    key: str
+    kind: str
+    value: Any
+
+
+@dataclass
+class Rows:
+    """A list of mappings shown as a small table: column keys and text cells."""
+
+    columns: list[str]
+    cells: list[list[str]]
+
+
+def evidence_view(evidence: dict[str, Any], depth: int = 0) -> list[Item]:
+    """Evidence as :class:`Item`\\ s: maths typeset, numbers short, nothing cut.
+
+    >>> [(i.key, i.kind) for i in evidence_view({"exam": "m2*q2**2", "seed": 7,
+    ...     "runs": [{"seed": 1, "holds": True}, {"seed": 2, "holds": False}]})]
+    [('exam', 'math'), ('seed', 'text'), ('runs', 'rows')]
+    >>> evidence_view({"x": 0.123456789})[0].value
+    '0.1235'
+    """
+    return [_item(str(k), v, depth) for k, v in evidence.items()]
+
+
+def _item(key: str, value: Any, depth: int) -> Item:
+    from robocheck.analyses.core.result import _is_sympy
+
+    if _is_sympy(value) or isinstance(value, str):
+        expr = as_math(value)
+        if expr is not None:
+            return Item(key, "math", expr)
+        return Item(key, "text", prose(value))
+    if isinstance(value, (list, tuple)) and value and all(isinstance(v, str) or _is_sympy(v)
+                                                            for v in value):
+        exprs = [as_math(v) for v in value]
+        if all(e is not None for e in exprs):
+            return Item(key, "maths", exprs)
+    data = plain(value)
+    if isinstance(data, dict) and data and depth < 2:
+        return Item(key, "record", [_item(str(k), v, depth + 1) for k, v in value.items()])
+    if (isinstance(data, list) and data and depth < 2
+            and all(isinstance(r, dict) and r for r in data)):
+        columns = list(dict.fromkeys(k for r in data for k in r))
+        cells = [[short_text(r.get(c), EVIDENCE_DIGITS) for c in columns] for r in data]
+        return Item(key, "rows", Rows(columns, cells))
+    return Item(key, "text", short_text(data, EVIDENCE_DIGITS))
+
+
+def short_text(value: Any, digits: int = EVIDENCE_DIGITS) -> str:
+    """A plain value as text with ``digits`` significant digits, every entry kept
+    (lists longer than :data:`MAX_LIST` show their head and their last entry).
+
+    >>> short_text([0.123456, 2, True, None]), short_text({"a": 1.5})
+    ('[0.1235, 2, true, –]', '{a: 1.5}')
+    """
+    value = plain(value)
+    if isinstance(value, list):
+        items = [short_text(v, digits) for v in value]
+        if len(items) > MAX_LIST:
+            items = items[:MAX_LIST - 1] + ["…", items[-1]]
+        return "[" + ", ".join(items) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {short_text(v, digits)}" for k, v in value.items()) + "}"
+    if isinstance(value, float):
+        return fmt_number(value, digits)
+    if value is None:
+        return "–"
+    return prose(fmt_number(value, digits))
+
+
+def method_notes(entries, name) -> dict[str, str]:
+    """Each claim's or check's method by id, said once: a repeat points back.
+
+    ``name(entry)`` is how a repeat names the first entry with that method.
+
+    >>> from robocheck.analyses.core.result import Check
+    >>> checks = [Check("a", "", True, "grid"), Check("b", "", True, "grid"), Check("c", "", True, "")]
+    >>> method_notes(checks, lambda c: c.id)
+    {'a': 'grid', 'b': 'as for a above', 'c': ''}
+    """
+    first: dict[str, Any] = {}
+    out = {}
+    for e in entries:
+        if e.method and e.method in first:
+            out[e.id] = f"as for {name(first[e.method])} above"
+        else:
+            first.setdefault(e.method, e)
+            out[e.id] = e.method
+    return out

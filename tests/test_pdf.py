@@ -148,7 +148,7 @@ def test_every_element_text_is_present(pdf):
     wanted += [p.name for p in r.params] + [p.meaning for p in r.params] + ["2.5", "kg"]
     wanted += [q.meaning for q in r.quantities]
     wanted += [c.id for c in r.checks] + [c.statement for c in r.checks] + [c.method for c in r.checks]
-    wanted += ["PASS", "FAIL", "UNDECIDED", "residual:0", "…(30items)"]
+    wanted += ["PASS", "FAIL", "UNDECIDED", "residual:0", "points:[0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29]"]
     wanted += [c.source for c in r.claims] + [c.statement for c in r.claims] + [c.finding for c in r.claims]
     wanted += [v.value for v in __import__("robocheck.analyses.core.result", fromlist=["Verdict"]).Verdict]
     wanted += [f.title for f in r.figures] + [f.caption for f in r.figures]

@@ -74,3 +74,38 @@
 #let quantity-head(key, unit, meaning) = block(above: 1.1em, below: 0.3em, breakable: false)[
   #mono(text(size: 8.5pt, key))#if unit != "" [ #text(size: 8.5pt, fill: luma(80))[\[#unit\]]] --- #meaning
 ]
+
+// -- claims, checks and their evidence ------------------------------------------------
+// One claim or check as a card across the text width: its head (source,
+// verdict, statement) is never split and stays with what follows it; the
+// evidence may run over a page break.
+#let card(head, body) = block(width: 100%, breakable: true, above: 1em, below: 1em,
+  inset: (left: 7pt, y: 2pt), stroke: (left: 1.5pt + luma(185)))[
+  #block(breakable: false, sticky: true, width: 100%, head)
+  #body
+]
+
+// Evidence: one line per item, nested mappings indented.
+#let evidence-list(items) = pad(left: 0.6em, {
+  set text(size: 8pt, fill: luma(40))
+  set par(leading: 0.45em, spacing: 0.4em)
+  for it in items { block(above: 0.35em, below: 0.35em, breakable: true, it) }
+})
+
+// Evidence maths too long for one line: the exporter breaks it into lines
+// (matrices entry by entry, sums term by term); set left-aligned, scaled only
+// if a single line is still too wide.
+#let evidence-math(body) = block(breakable: true, width: 100%, above: 0.3em, below: 0.3em, {
+  set align(left)
+  set text(size: 9pt)
+  fitted(body)
+})
+
+// A list of mappings (runs of a study, episodes) as a small table.
+#let evidence-rows(n, head, cells) = block(above: 0.3em, below: 0.3em, width: 100%, {
+  set text(size: 7pt)
+  table(columns: n, inset: (x: 3pt, y: 2pt), table.header(..head), ..cells)
+})
+
+// A table row is never split over two pages.
+#let keep-rows(body) = { set table.cell(breakable: false); body }
