@@ -5,18 +5,21 @@ from __future__ import annotations
 import functools
 from typing import Any
 
-from markupsafe import Markup
+from markupsafe import Markup, escape
 
 from robocheck.analyses.core.result import SCHEMA_VERSION, Figure, Result
 
 from robocheck.reports.base import Exporter, template_environment, tool_version
 from robocheck.reports.notation import latex
-from robocheck.reports.present import check_counts, check_status, evidence_items, fmt_value, verdict_counts
+from robocheck.reports.present import (Item, check_counts, check_status, evidence_view, fmt_value,
+                                      method_notes, prose, verdict_counts)
 
 
 @functools.lru_cache(maxsize=1)
 def _environment():
-    return template_environment("html", autoescape=True)
+    env = template_environment("html", autoescape=True)
+    env.filters["prose"] = prose
+    return env
 
 
 def _css() -> str:
@@ -25,7 +28,7 @@ def _css() -> str:
     return (templates.ROOT / "html" / "style.css").read_text(encoding="utf-8")
 
 
-def mathml(expr, lhs=None, key: str = "") -> Markup:
+def mathml(expr, lhs=None, key: str = "", display: str = "block") -> Markup:
     """Display MathML of a sympy expression, with dots over q.
 
     ``lhs`` is the left-hand side, a sympy object (``named("M", q)``),
@@ -40,11 +43,43 @@ def mathml(expr, lhs=None, key: str = "") -> Markup:
         body = f"{latex(lhs)} = {body}"
     elif key:
         body = rf"\mathrm{{{_latex_text(key)}}} = {body}"
-    return Markup(latex2mathml.converter.convert(body, display="block"))
+    return Markup(latex2mathml.converter.convert(body, display=display))
 
 
 def _latex_text(key: str) -> str:
     return key.replace("_", r"\_")
+
+
+def _item_html(item: Item) -> str:
+    """One evidence item as HTML: maths as MathML in its own scroll box, texts escaped."""
+    if item.kind in ("math", "maths"):
+        exprs = [item.value] if item.kind == "math" else item.value
+        value = "<span class=\"sep\">, </span>".join(mathml(e, display="inline") for e in exprs)
+        value = f'<div class="math-inline">{value}</div>'
+    elif item.kind == "record":
+        value = evidence_html_items(item.value)
+    elif item.kind == "rows":
+        head = "".join(f"<th>{escape(c)}</th>" for c in item.value.columns)
+        body = "".join("<tr>" + "".join(f"<td>{escape(x)}</td>" for x in row) + "</tr>"
+                       for row in item.value.cells)
+        value = (f'<div class="rows-wrap"><table class="rows"><thead><tr>{head}</tr></thead>'
+                 f"<tbody>{body}</tbody></table></div>")
+    else:
+        value = str(escape(item.value))
+    return f"<dt>{escape(item.key)}</dt><dd>{value}</dd>"
+
+
+def evidence_html_items(items: list[Item]) -> str:
+    return '<dl class="evidence">' + "".join(_item_html(i) for i in items) + "</dl>"
+
+
+def evidence_html(evidence: dict) -> Markup:
+    """Evidence as a definition list (every text escaped, maths as MathML, nothing cut).
+
+    >>> str(evidence_html({"seed": 7, "note": "<b>"}))
+    '<dl class="evidence"><dt>seed</dt><dd>7</dd><dt>note</dt><dd>&lt;b&gt;</dd></dl>'
+    """
+    return Markup(evidence_html_items(evidence_view(evidence)))
 
 
 def _svg(figure: Figure) -> Markup:
@@ -57,7 +92,7 @@ def _svg(figure: Figure) -> Markup:
 def _quantity_views(result: Result) -> list[dict[str, Any]]:
     views = []
     for q in result.quantities:
-        view = {"key": q.key, "meaning": q.meaning, "unit": q.unit}
+        view = {"key": q.key, "meaning": q.meaning, "unit": q.unit, "symbolic": q.is_symbolic}
         if q.is_symbolic:
             view.update(mathml=mathml(q.value, q.lhs, q.key),
                         expr=str(q.value))
@@ -71,7 +106,7 @@ def render_page(template: str, **context: Any) -> bytes:
     """Render an HTML template of ``templates/html`` with the shared helpers."""
     page = _environment().get_template(template).render(
         css=Markup(_css()), version=tool_version(), schema_version=SCHEMA_VERSION,
-        evidence=evidence_items, value=fmt_value, status=check_status, svg=_svg,
+        evidence=evidence_html, value=fmt_value, status=check_status, svg=_svg, prose=prose,
         **context)
     return page.encode("utf-8")
 
@@ -83,6 +118,8 @@ class HtmlExporter(Exporter):
 
     def render(self, result: Result) -> bytes:
         return render_page("report.html.j2", r=result, quantities=_quantity_views(result),
+                           claim_methods=method_notes(result.claims, lambda c: c.source),
+                           check_methods=method_notes(result.checks, lambda c: c.id),
                            checks_count=check_counts(result.checks),
                            claims_count=verdict_counts(result.claims))
 
