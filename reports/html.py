@@ -38,11 +38,14 @@ def mathml(expr, lhs=None, key: str = "", display: str = "block") -> Markup:
     """
     import latex2mathml.converter
 
+    from robocheck.reports.pdf import relation
+
     body = latex(expr)
+    sign = r"\colon" if relation(expr) == ":" else "="
     if lhs is not None:
-        body = f"{latex(lhs)} = {body}"
+        body = f"{latex(lhs)} {sign} {body}"
     elif key:
-        body = rf"\mathrm{{{_latex_text(key)}}} = {body}"
+        body = rf"\mathrm{{{_latex_text(key)}}} {sign} {body}"
     return Markup(latex2mathml.converter.convert(body, display=display))
 
 

@@ -6,7 +6,7 @@ typesets, see :mod:`robocheck.analyses.core.symbols`) follow the same
 grammar, ``[d|dd]base[_sub,sub...][^sup]``:
 
 * ``dq1`` -> q̇_1, ``ddp_0`` or ``ddp0`` -> p̈_0 (one or two leading ``d``
-  before ``q``, ``p`` or ``r`` are time derivatives);
+  before ``q``, ``p``, ``r``, ``x`` or ``J`` are time derivatives: ``ddx_d``, ``dJ_p``);
 * ``d_c2`` -> d_{c2}, ``I1`` -> I_1, ``Tmax`` -> T_max;
 * ``q_2,max^*`` -> q*_{2,max}: subscript parts separated by commas, a
   superscript after ``^``;
@@ -33,7 +33,7 @@ GREEK = frozenset({
     "Omicron", "Pi", "Rho", "Sigma", "Tau", "Upsilon", "Phi", "Chi", "Psi", "Omega",
 })
 
-_DERIVED = re.compile(r"^(?P<dots>d{1,2})(?P<base>[qpr])(?P<index>\d*)(?:_(?P<sub>[^^]+))?$")
+_DERIVED = re.compile(r"^(?P<dots>d{1,2})(?P<base>[qprxJ])(?P<index>\d*)(?:_(?P<sub>[^^]+))?$")
 _EXAM = re.compile(r"^(?P<base>[qpr])(?P<index>\d+)$")
 _SHORT = re.compile(r"^([A-Za-z])(\d+|max|min)$")
 #: one token of a script: a number, a word, or any other character
@@ -166,6 +166,48 @@ def _latex_printer_class():
             args = ", ".join(self._print(a) for a in expr.args)
             text = rf"{latex_name(type(expr).__name__)}\left({args}\right)"
             return f"{text}^{{{exp}}}" if exp is not None else text
+
+        def _print_MatrixSymbol(self, expr, style="plain"):
+            return latex_name(expr.name)
+
+        def _print_MatAdd(self, expr):
+            # in the order built (evaluate=False), as a book writes a law
+            out = ""
+            for i, term in enumerate(expr.args):
+                text = self._print(term)
+                if i == 0:
+                    out = text
+                elif text.startswith("-"):
+                    out += f" - {text[1:].lstrip()}"
+                else:
+                    out += f" + {text}"
+            return out
+
+        def _print_MatMul(self, expr):
+            from sympy import MatAdd
+
+            args = list(expr.args)
+            sign = ""
+            if args and args[0] == -1:
+                sign, args = "-", args[1:]
+            return sign + " ".join(rf"\left({self._print(a)}\right)" if isinstance(a, MatAdd)
+                                   else self._print(a) for a in args)
+
+        def _print_Identity(self, expr):
+            return "I"
+
+        def _print_TimeIntegral(self, expr):
+            return rf"\int_0^t \left({self._print(expr.args[0])}\right) ds"
+
+        def _print_And(self, expr):
+            from robocheck.reports.typst_printer import chained
+
+            chain = chained(expr)
+            if not chain:
+                return super()._print_And(expr)
+            a, op1, x, op2, b = chain
+            ops = {"<": "<", "<=": r"\le"}
+            return f"{self._print(a)} {ops[op1]} {self._print(x)} {ops[op2]} {self._print(b)}"
 
         def _print_Norm(self, expr, exp=None):
             text = rf"\left\| {self._print(expr.args[0])} \right\|"

@@ -100,11 +100,29 @@ def _indexed(lhs: str, index: str) -> str:
     return f"{lhs}_({index})" if _is_simple(lhs) else f"[{lhs}]_({index})"
 
 
+def relation(expr) -> str:
+    """``=`` between a name and its value; ``:`` before a condition (a condition is
+    stated, not equated).
+
+    >>> import sympy as sp
+    >>> relation(sp.Symbol("x") < 1), relation(sp.Symbol("x"))
+    (':', '=')
+    """
+    from sympy.logic.boolalg import Boolean
+
+    return ":" if isinstance(expr, Boolean) and not getattr(expr, "is_Symbol", False) else "="
+
+
+def _is_sum(expr) -> bool:
+    return bool(getattr(expr, "is_Add", False) or getattr(expr, "is_MatAdd", False))
+
+
 def _lines(lhs: str, expr, printer) -> list[str]:
     """``lhs = expr``, broken over several aligned lines if it is a long sum."""
     text = printer.doprint(expr)
-    if _visible(lhs) + _visible(text) <= LINE_CHARS or not getattr(expr, "is_Add", False):
-        return [f"{lhs} = {text}"]
+    sign = relation(expr)
+    if _visible(lhs) + _visible(text) <= LINE_CHARS or not _is_sum(expr):
+        return [f"{lhs} {sign} {text}"]
     rows: list[list[str]] = [[]]
     width = 0
     for term in printer.add_terms(expr):
@@ -116,7 +134,7 @@ def _lines(lhs: str, expr, printer) -> list[str]:
         width += w
     # the empty string keeps the leading sign of a continued line binary
     body = ' \\\n  & quad "" '.join(" ".join(r) for r in rows)
-    return [f"{lhs} & = {body}"]
+    return [f"{lhs} & {sign} {body}"]
 
 
 def _sympy_equations(lhs: str, value, printer) -> list[str]:
@@ -124,7 +142,7 @@ def _sympy_equations(lhs: str, value, printer) -> list[str]:
 
     whole = printer.doprint(value)
     if _visible(lhs) + _visible(whole) <= LINE_CHARS:
-        return [f"{lhs} = {whole}"]
+        return [f"{lhs} {relation(value)} {whole}"]
     if isinstance(value, MatrixBase) and value.rows * value.cols > 1:
         eqs = []
         vector = value.cols == 1 or value.rows == 1
@@ -240,7 +258,7 @@ def expr_lines(expr, printer, chars: int = EVIDENCE_CHARS) -> list[str]:
                 label = f'"({index}):" quad '
                 out += [label + line for line in expr_lines(expr[i, j], printer, chars - 6)]
         return out
-    if getattr(expr, "is_Add", False):
+    if _is_sum(expr):
         rows: list[list[str]] = [[]]
         width = 0
         for term in printer.add_terms(expr):

@@ -309,7 +309,9 @@ class TypstPrinter(Printer):
         >>> TypstPrinter().add_terms(q1 - 2*q2 + 1)
         ['q_1', '- 2 q_2', '+ 1']
         """
-        terms = self._as_ordered_terms(expr, order=self._settings["order"])
+        # a matrix sum keeps the order it was built in
+        terms = list(expr.args) if getattr(expr, "is_MatAdd", False) else \
+            self._as_ordered_terms(expr, order=self._settings["order"])
         out: list[str] = []
         for i, term in enumerate(terms):
             text = self._print(term)
@@ -519,6 +521,10 @@ class TypstPrinter(Printer):
     _print_Unequality = _print_Relational
 
     def _print_And(self, expr) -> str:
+        chain = chained(expr)
+        if chain:
+            a, op1, x, op2, b = chain
+            return f"{self._print(a)} {op1} {self._print(x)} {op2} {self._print(b)}"
         return " ∧ ".join(self.parenthesize(a, PRECEDENCE["And"]) for a in expr.args)
 
     def _print_Or(self, expr) -> str:
@@ -533,6 +539,52 @@ class TypstPrinter(Printer):
             cond = '"otherwise"' if c == True else f'"if" {self._print(c)}'  # noqa: E712
             rows.append(f"{self._print(e)} & {cond}")
         return f"cases({', '.join(rows)})"
+
+    # -- matrix expressions (the laws of Exercise 2) ------------------------
+    # Printed in the order they were built (``evaluate=False``), as a book
+    # writes a law, never re-sorted.
+    def _print_MatAdd(self, expr) -> str:
+        out = ""
+        for i, term in enumerate(expr.args):
+            text = self._print(term)
+            if isinstance(term, type(expr)):
+                text = f"({text})"
+            if i == 0:
+                out = text
+            elif text.startswith("-"):
+                out += f" - {text[1:].lstrip()}"
+            else:
+                out += f" + {text}"
+        return out
+
+    def _print_MatMul(self, expr) -> str:
+        from sympy import MatAdd
+
+        args = list(expr.args)
+        sign = ""
+        if args and args[0] == -1:
+            sign, args = "-", args[1:]
+        parts = [f"({self._print(a)})" if isinstance(a, MatAdd) else self._print(a) for a in args]
+        return sign + " ".join(parts)
+
+    def _matrix_power(self, base, exp: str) -> str:
+        text = self._print(base)
+        if not getattr(base, "is_symbol", False) and not base.is_Symbol and \
+                type(base).__name__ != "MatrixSymbol":
+            text = f"({text})"
+        return f"{text}^{exp}"
+
+    def _print_Inverse(self, expr) -> str:
+        return self._matrix_power(expr.arg, "(-1)")
+
+    def _print_Transpose(self, expr) -> str:
+        return self._matrix_power(expr.arg, "T")
+
+    def _print_Identity(self, expr) -> str:
+        return "bold(I)"
+
+    def _print_TimeIntegral(self, expr) -> str:
+        return f"integral_0^t ({self._print(expr.args[0])}) dif s"
 
     # -- containers -------------------------------------------------------
     def _print_Tuple(self, expr) -> str:
@@ -571,6 +623,34 @@ class TypstPrinter(Printer):
         from sympy import Array
 
         return self._print(Array(expr.tolist()))
+
+
+_LESS = {"<": "<", "<=": "<="}
+
+
+def chained(expr):
+    """``a < x`` and ``x <= b`` as the chain ``(a, "<", x, "<=", b)``, else None.
+
+    >>> import sympy as sp
+    >>> a, x, b = sp.symbols("a x b")
+    >>> chained(sp.And(a <= x, x < b, evaluate=False))
+    (a, '<=', x, '<', b)
+    """
+    if len(expr.args) != 2:
+        return None
+    sides = []
+    for rel in expr.args:
+        op = getattr(rel, "rel_op", None)
+        if op in _LESS:
+            sides.append((rel.lhs, op, rel.rhs))
+        elif op in (">", ">="):
+            sides.append((rel.rhs, op.replace(">", "<"), rel.lhs))
+        else:
+            return None
+    for (a, op1, x), (y, op2, b) in (sides, sides[::-1]):
+        if x == y:
+            return a, op1, x, op2, b
+    return None
 
 
 def typst(expr, **settings) -> str:

@@ -63,7 +63,7 @@ def validate(params) -> None:
 
 def run(params, ctx=None):
     """Simulate and audit every episode; the :class:`~analyses.core.result.Result`."""
-    from robocheck.analyses.collision_episodes import checks, claims, figures, narrative
+    from robocheck.analyses.collision_episodes import checks, claims, figures, maths, narrative
     from robocheck.analyses.collision_episodes.compute import compute
     from robocheck.analyses.core.registry import RunContext
     from robocheck.analyses.core.result import Result
@@ -80,6 +80,7 @@ def run(params, ctx=None):
     res.figures = figures.episode_figures(ev)
     res.attachments = narrative.csv_attachments(ev)
     res.sections = narrative.sections(ev)
+    maths.typeset_method(res)  # the formulas (9)-(13) and the state diagram, typeset
     return res
 
 
