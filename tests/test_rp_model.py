@@ -203,7 +203,9 @@ def test_tables_and_sections(result):
     assert [r["quantity"] for r in table.rows] == ["M", "c", "g", "qdd0", "pdd0"]
     assert all(r["ok"] and r["worst"] <= 1e-9 for r in table.rows)
     text = " ".join(p for s in result.sections for p in s.paragraphs)
-    assert "eq-4-underbrace" in text and "checks pass" in text
+    # findings name a statement by where it is printed and what it is about, not by id
+    assert "underbrace before eq. (4), the label of the underbrace" in text and "checks pass" in text
+    assert "eq-4-underbrace" not in text
 
 
 def test_result_is_plain_json(result):

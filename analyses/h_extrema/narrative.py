@@ -43,7 +43,7 @@ def sections(ev) -> list[Section]:
     if len(items) > 12:
         paras.append(_many_ratios(nb, len(items)))
         items = items[:: max(1, len(items) // 6)][:6]
-    paras += [_regime(nb, *item) for item in items]
+    paras += _regimes(nb, items)
     paras += _against_the_exam(ev)
     return [Section("point-b", "Point b: how q2_min and q2_max move with I1/I2", paras)]
 
@@ -75,28 +75,35 @@ def _many_ratios(nb, count: int) -> str:
         + "; a sample of them follows.")
 
 
-def _regime(nb, r, i1, q, end) -> str:
+def _regimes(nb, items) -> list[str]:
+    """Each regime explained once, then one short line of numbers per ratio."""
     m, ell, d = nb.m, nb.ell, nb.d
-    A = i1 + nb.i2
-    if end:
-        lever = 1 / (ell + d)
-        inert = 2 * m * ell / (A + m * ell**2)
-        return (
-            f"I1/I2 = {r:g} (I1 = {i1:.4g} kg m^2): stroke-end regime. The constant "
-            f"inertia I1 + I2 = {A:.4g} kg m^2 is {A / (m * ell**2):.3g} times the "
-            f"m2 L2^2 = {m * ell**2:.4g} kg m^2 that extending link 2 adds, so it "
-            f"dominates the effort of motor 1: even at the stroke end the lever arm "
-            f"still grows faster (1/(L2 + d_c2) = {lever:.4g} 1/m) than the inertia "
-            f"(2 m2 L2/(I1 + I2 + m2 L2^2) = {inert:.4g} 1/m), h is still increasing, "
-            f"and the maximum is the fully stretched link, q2 = L2 = {ell:g} m.")
-    share = m * q**2 / (A + m * q**2)
-    return (
-        f"I1/I2 = {r:g} (I1 = {i1:.4g} kg m^2): interior regime, q2_max = "
-        f"{q:.4g} m = {q / ell:.3f} L2. Here the trade-off decides: extending link "
-        f"2 lengthens the lever arm q2 + d_c2 but adds m2 q2^2 to the inertia seen "
-        f"by motor 1, {100 * share:.1f}% of it at the peak; beyond q2_max the "
-        f"inertia grows faster than the lever arm and the tangential acceleration "
-        f"falls.")
+    ends = [it for it in items if it[3]]
+    inside = [it for it in items if not it[3]]
+    out = []
+    if ends:
+        out.append(
+            "Stroke-end regime: the constant inertia I1 + I2 dominates the effort of motor 1, "
+            "so even at the stroke end the lever arm still grows faster (1/(L2 + d_c2)) than "
+            "the inertia (2 m2 L2/(I1 + I2 + m2 L2^2)); h is still increasing there and the "
+            f"maximum is the fully stretched link, q2 = L2 = {ell:g} m. "
+            + "; ".join(
+                f"I1/I2 = {r:g} (I1 = {i1:.4g} kg m^2): I1 + I2 is "
+                f"{(i1 + nb.i2) / (m * ell**2):.3g} times m2 L2^2, lever-arm rate "
+                f"{1 / (ell + d):.4g} 1/m against inertia rate "
+                f"{2 * m * ell / (i1 + nb.i2 + m * ell**2):.4g} 1/m"
+                for r, i1, _, _ in ends) + ".")
+    if inside:
+        out.append(
+            "Interior regime: the trade-off decides. Extending link 2 lengthens the lever arm "
+            "q2 + d_c2 but adds m2 q2^2 to the inertia seen by motor 1; beyond q2_max the "
+            "inertia grows faster than the lever arm and the tangential acceleration falls. "
+            + "; ".join(
+                f"I1/I2 = {r:g} (I1 = {i1:.4g} kg m^2): q2_max = {q:.4g} m = "
+                f"{q / ell:.3f} L2, m2 q2^2 is {100 * m * q**2 / (i1 + nb.i2 + m * q**2):.1f}% "
+                "of the inertia at the peak"
+                for r, i1, q, _ in inside) + ".")
+    return out
 
 
 def _against_the_exam(ev) -> list[str]:

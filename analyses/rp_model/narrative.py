@@ -27,13 +27,35 @@ def pinocchio_table(pin) -> Table:
                 f"max(max|a|, max|b|).")
 
 
+#: what each claim is about, so findings name statements in words, not by id
+TOPICS = {"T": "the kinetic energy", "eq-3": "the inertia matrix",
+          "c": "the Coriolis and centrifugal terms", "U2": "the potential energy",
+          "eq-4-underbrace": "the label of the underbrace", "eq-4": "the gravity vector",
+          "eq-5": "the joint acceleration from rest", "eq-6": "the end-effector acceleration",
+          "eq-7": "its squared norm", "eq-8": "the squared norm at alpha = 0",
+          "eq-8-addends": "the two addends of eq. (8)",
+          "eq-8-q2-only": "the dependence on q2 alone",
+          "q2-min": "the minimum at q2 = -d_c2"}
+
+
+def claim_name(claim) -> str:
+    """A claim named in words: where it is printed and what it is about.
+
+    >>> from robocheck.analyses.core.result import Claim, Verdict
+    >>> claim_name(Claim("eq-8-addends", "text after eq. (8)", "", Verdict.HOLDS))
+    'text after eq. (8), the two addends of eq. (8)'
+    """
+    topic = TOPICS.get(claim.id)
+    return f"{claim.source}, {topic}" if topic else claim.source
+
+
 def sections(ev, checks, claims) -> list[Section]:
     """Derivation, verification and findings, from the evidence and the verdicts."""
     p = ev.params
     passed = sum(1 for c in checks if c.passed)
     pin, energy = ev.pinocchio, ev.energy
     worst = max(pin.report.worst.values())
-    by = {v: [c.id for c in claims if c.verdict is v] for v in Verdict}
+    by = {v: [claim_name(c) for c in claims if c.verdict is v] for v in Verdict}
     undecided = by[Verdict.UNDECIDED]
     return [
         Section("derivation", "Derivation", [
@@ -55,12 +77,12 @@ def sections(ev, checks, claims) -> list[Section]:
             f"balance holds to a relative {max(energy['integral'], energy['pointwise']):.2g} "
             f"(tolerance {energy['rtol']:g})."]),
         Section("findings", "Findings on the official solution", [
-            f"Hold: {', '.join(by[Verdict.HOLDS]) or 'none'}. "
-            f"Do not hold: {', '.join(by[Verdict.DOES_NOT_HOLD]) or 'none'}."
-            + (f" Undecided: {', '.join(undecided)}." if undecided else ""),
+            f"Hold: {'; '.join(by[Verdict.HOLDS]) or 'none'}. "
+            f"Do not hold: {'; '.join(by[Verdict.DOES_NOT_HOLD]) or 'none'}."
+            + (f" Undecided: {'; '.join(undecided)}." if undecided else ""),
             "Eq. (8) and the statement that the squared norm depends only on q2 are made "
             "for alpha = 0 and hold there; on a tilted plane gravity adds q1-dependent "
             "terms. The minimiser q2 = -d_c2 needs tau != 0.",
-            *[f"{c.id} ({c.source}): {c.finding}" for c in claims
+            *[f"{claim_name(c)}: {c.finding}" for c in claims
               if c.verdict in (Verdict.DOES_NOT_HOLD, Verdict.UNDECIDED)]]),
     ]
