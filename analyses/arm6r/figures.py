@@ -53,34 +53,103 @@ def _shade_states(ax, t, state, bins: int = 400):
             ax.axvspan(tt[a], tt[b], color=STATE_COLOURS[s], linewidth=0, zorder=0)
 
 
+#: printed size: the A4 text width (174 mm) by ~2/3 of it; text sizes are in print points
+WIDTH_IN, HEIGHT_IN = 6.8, 5.6
+TICK_PT, LABEL_PT, LEGEND_PT = 7.5, 8.0, 7.0
+#: an event shorter than this share of the time axis gets a zoomed inset
+SHORT_EVENT = 0.02
+
+
+def short_event(t, tau_c, share: float = SHORT_EVENT):
+    """The (start, end) time of the largest contact if it lasts under ``share`` of the
+    time axis, else None (where the eye could not see it on the whole axis).
+
+    >>> t = np.linspace(0, 1, 1001); f = np.zeros((1001, 6)); f[500:505, 0] = 9.0
+    >>> short_event(t, f)
+    (0.5, 0.504)
+    >>> f[100:400, 1] = 1.0; short_event(t, f) is None
+    False
+    """
+    mag = np.linalg.norm(tau_c, axis=1)
+    if len(t) < 2 or not mag.max() > 0:
+        return None
+    on = mag > 0.05 * mag.max()
+    k = int(np.argmax(mag))
+    a = k
+    while a > 0 and on[a - 1]:
+        a -= 1
+    b = k
+    while b < len(on) - 1 and on[b + 1]:
+        b += 1
+    if t[b] - t[a] >= share * (t[-1] - t[0]):
+        return None
+    return float(t[a]), float(t[b])
+
+
+def _norm_panel(ax, t, state, nr, record):
+    _shade_states(ax, t, state)
+    i = peak_decimate(t, nr, MAX_POINTS_NORM)
+    ax.plot(t[i], nr[i], color="#1f4e9c", linewidth=0.9)
+    th = [record[k] for k in ("r_low", "r_mild", "r_severe")]
+    if nr.max() > 4 * th[2]:
+        # a severe impact would squash the thresholds near 0 on a linear axis
+        ax.set_yscale("symlog", linthresh=th[0], linscale=1.0)
+        ax.set_ylim(0, nr.max() * 1.5)
+    else:
+        ax.set_ylim(0, max(float(nr.max()), th[2]) * 1.1)
+    for value, style in zip(th, (":", "--", "-.")):
+        ax.axhline(value, color="#444444", linestyle=style, linewidth=0.9)
+    # the thresholds named at the right edge, outside the data (texts: a secondary
+    # axis would cost a third of the drawing time)
+    edge = ax.get_yaxis_transform()
+    for value, name in zip(th, ("low", "mild", "severe")):
+        ax.text(1.02, value, rf"$r_{{\mathrm{{{name}}}}}$", transform=edge, ha="left",
+                va="center", fontsize=TICK_PT, clip_on=False)
+    ax.set_ylabel(r"residual norm $\|r\|$ [N m]", fontsize=LABEL_PT)
+
+
+def _joint_lines(ax, t, j, series, styles, colours):
+    for k in range(6):
+        for data, style in zip(series, styles):
+            ax.plot(t[j], data[j, k], color=colours[k], linewidth=0.8, linestyle=style,
+                    rasterized=True)
+
+
+def _inset(ax, t, trace, event, colours):
+    """A zoom on a short event: r and tau_c from just before it until r has decayed."""
+    a, b = event
+    span = t[-1] - t[0]
+    lo, hi = max(t[0], a - 0.01 * span), min(t[-1], b + 0.06 * span)
+    k = np.nonzero((t >= lo) & (t <= hi))[0]
+    ins = ax.inset_axes([0.52, 0.50, 0.46, 0.46])
+    _joint_lines(ins, t, k, (trace.tau_c, trace.r), ("--", "-"), colours)
+    ins.set_xlim(lo, hi)
+    ins.tick_params(labelsize=6.5)
+    ins.set_title(f"zoom: t = {a:.2f} s", fontsize=6.5, pad=2)
+    ins.grid(True, linewidth=0.3, alpha=0.5)
+    ax.indicate_inset_zoom(ins, edgecolor="#666666", linewidth=0.6)
+
+
 def episode_figure(record: dict, trace):
-    """The 2x2 figure of one episode (a matplotlib Figure).
+    """The 2x2 figure of one episode (a matplotlib Figure), at its printed size.
 
     ``record`` holds the episode's ``name``, visited ``states`` and
     thresholds ``r_low``, ``r_mild``, ``r_severe`` [N m]; ``trace`` is its
-    :class:`.trace.Trace`.
+    :class:`.trace.Trace`.  The layout is fixed (no tight layout: measuring
+    every text twice is most of the drawing time); legends sit outside the
+    axes, and a contact shorter than :data:`SHORT_EVENT` of the time axis
+    gets a zoomed inset.
     """
+    from matplotlib.lines import Line2D
+
     from robocheck.analyses.core.result import pyplot
 
     plt = pyplot()
-    t = trace.t
-    state = trace.state
-    nr = trace.norm_r
-    fig, axes = plt.subplots(2, 2, figsize=(9.0, 5.2), sharex=True)
-    # (1) ||r|| with bands
-    ax = axes[0, 0]
-    _shade_states(ax, t, state)
-    i = peak_decimate(t, nr, MAX_POINTS_NORM)
-    ax.plot(t[i], nr[i], color="#1f4e9c", linewidth=0.9, label=r"$\|r\|$")
-    for key, style in (("r_low", ":"), ("r_mild", "--"), ("r_severe", "-.")):
-        ax.axhline(record[key], color="#555555", linestyle=style, linewidth=0.8, label=key)
-    ax.set_ylabel(r"$\|r\|$ [N m]")
-    top = max(float(nr.max()), record["r_severe"]) * 1.1
-    ax.set_ylim(0, top)
-    ax.legend(loc="center right", fontsize=7, frameon=False, ncol=2)
-    ax.set_title("residual norm (B yellow, C red)", fontsize=9)
-    # (2) tau_c vs r per joint
-    ax = axes[0, 1]
+    t, state = trace.t, trace.state
+    fig, axes = plt.subplots(2, 2, figsize=(WIDTH_IN, HEIGHT_IN), sharex=True)
+    fig.subplots_adjust(left=0.085, right=0.975, bottom=0.12, top=0.935, wspace=0.62, hspace=0.1)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    _norm_panel(axes[0, 0], t, state, trace.norm_r, record)
     step = max(1, len(t) // MAX_POINTS)
     # every n-th sample, plus the peaks of ||tau_c||, ||r|| and ||tau|| (short impacts)
     j = np.unique(np.concatenate([
@@ -88,43 +157,39 @@ def episode_figure(record: dict, trace):
         peak_decimate(t, np.linalg.norm(trace.tau_c, axis=1), MAX_POINTS // 2),
         peak_decimate(t, np.linalg.norm(trace.r, axis=1), MAX_POINTS // 2),
         peak_decimate(t, np.linalg.norm(trace.tau, axis=1), MAX_POINTS // 2)]))
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for k in range(6):
-        ax.plot(t[j], trace.tau_c[j, k], color=colours[k], linewidth=0.8, linestyle="--",
-                rasterized=True)
-        ax.plot(t[j], trace.r[j, k], color=colours[k], linewidth=0.8, label=f"{k + 1}",
-                rasterized=True)
-    ax.set_ylabel("[N m]")
-    ax.set_title(r"$r$ (solid) and true $\tau_c$ (dashed) per joint", fontsize=9)
-    ax.legend(loc="upper right", fontsize=6, frameon=False, ncol=6, title="joint",
-              title_fontsize=6)
-    # (3) task errors
+    ax = axes[0, 1]
+    _joint_lines(ax, t, j, (trace.tau_c, trace.r), ("--", "-"), colours)
+    ax.set_ylabel(r"residual $r$, collision torque $\tau_c$ [N m]", fontsize=LABEL_PT)
+    event = short_event(t, trace.tau_c)
+    if event:
+        _inset(ax, t, trace, event, colours)
     ax = axes[1, 0]
     e = trace.e
-    ax.plot(t[j], 1000 * np.linalg.norm(e[j, :3], axis=1), color="#1f4e9c", linewidth=0.9,
-            label=r"$\|e_p\|$ [mm]")
+    ax.plot(t[j], 1000 * np.linalg.norm(e[j, :3], axis=1), color="#1f4e9c", linewidth=0.9)
+    ax.set_ylabel(r"position error $\|e_p\|$ [mm]", color="#1f4e9c", fontsize=LABEL_PT)
     ax2 = ax.twinx()
-    ax2.plot(t[j], np.max(np.abs(e[j, 3:]), axis=1), color="#b3541e", linewidth=0.9,
-             label=r"$\max|e_\phi|$ [rad]")
-    ax.set_ylabel(r"$\|e_p\|$ [mm]", color="#1f4e9c")
-    ax2.set_ylabel(r"$\max|e_\phi|$ [rad]", color="#b3541e")
-    ax.set_xlabel("t [s]")
-    ax.set_title("task errors (position, orientation)", fontsize=9)
-    # (4) torques
+    ax2.plot(t[j], np.max(np.abs(e[j, 3:]), axis=1), color="#b3541e", linewidth=0.9)
+    ax2.set_ylabel(r"orientation error $\max|e_\phi|$ [rad]", color="#b3541e",
+                   fontsize=LABEL_PT)
+    ax2.tick_params(labelsize=TICK_PT)
     ax = axes[1, 1]
-    for k in range(6):
-        ax.plot(t[j], trace.tau[j, k], color=colours[k], linewidth=0.8, label=f"{k + 1}",
-                rasterized=True)
-    ax.set_ylabel(r"$\tau$ [N m]")
-    ax.set_xlabel("t [s]")
-    ax.set_title("joint torques", fontsize=9)
-    ax.legend(loc="upper right", fontsize=6, frameon=False, ncol=6)
+    _joint_lines(ax, t, j, (trace.tau,), ("-",), colours)
+    ax.set_ylabel(r"joint torque $\tau$ [N m]", fontsize=LABEL_PT)
     for a in axes.flat:
-        a.tick_params(labelsize=7)
+        a.tick_params(labelsize=TICK_PT)
         a.grid(True, linewidth=0.3, alpha=0.5)
-    fig.suptitle(f"episode {record['name']}: states {' '.join(_short(record['states']))}",
-                 fontsize=10)
-    fig.tight_layout()
+    for a in axes[1]:
+        a.set_xlabel("time t [s]", fontsize=LABEL_PT)
+    # one legend for the whole figure, below the axes: joint colours and line styles
+    handles = [Line2D([], [], color=colours[k], linewidth=1.2) for k in range(6)]
+    handles += [Line2D([], [], color="#333333", linestyle="-", linewidth=0.9),
+                Line2D([], [], color="#333333", linestyle="--", linewidth=0.9)]
+    labels = [f"joint {k + 1}" for k in range(6)] + [r"$r$, $\tau$ (solid)",
+                                                      r"$\tau_c$ (dashed)"]
+    fig.legend(handles, labels, loc="lower center", ncol=8, fontsize=LEGEND_PT, frameon=False,
+               handlelength=1.6, columnspacing=1.0, bbox_to_anchor=(0.5, 0.005))
+    fig.suptitle(f"episode {record['name']}: states {' '.join(_short(record['states']))}"
+                 "  (time in B shaded yellow, in C red)", fontsize=9)
     return fig
 
 
