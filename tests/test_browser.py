@@ -35,15 +35,10 @@ MEASURE = """() => {
 
 
 @pytest.fixture(scope="module")
-def reports(tmp_path_factory):
-    from click.testing import CliRunner
+def reports():
+    from report_run import built_reports
 
-    from robocheck.cli.main import cli
-
-    out = tmp_path_factory.mktemp("reports")
-    result = CliRunner().invoke(cli, ["report", "-o", str(out), "-f", "html", "-q", "-j", "2"])
-    assert result.exit_code in (0, 1), result.output
-    return out
+    return built_reports()
 
 
 @pytest.fixture(scope="module")
@@ -76,6 +71,8 @@ def test_no_page_wider_than_the_screen_and_no_cell_taller(reports, browser, page
 
 def test_the_derivations_are_mathml(reports, browser):
     assert measure(browser, reports / "rp-model.html", 1280)["maths"] >= 10
+    # Exercise 2's residual, laws (11)-(13), projector and conditions: 13 formulas
+    assert measure(browser, reports / "collision-episodes.html", 1280)["maths"] >= 13
 
 
 def test_the_measure_sees_a_wide_page(browser, tmp_path):

@@ -3,8 +3,7 @@ against r per joint, task errors, torques -- one compact 2x2 figure each.
 
 Traces are decimated before plotting (SVG size): ``||r||`` keeps the
 largest sample of every bucket so peaks and threshold crossings survive;
-the other panels take every n-th sample, and their twelve or six lines are
-rasterised inside the SVG (axes and text stay vector).
+the other panels take every n-th sample (plus the peaks), drawn as vector lines.
 """
 
 from __future__ import annotations
@@ -111,8 +110,8 @@ def _norm_panel(ax, t, state, nr, record):
 def _joint_lines(ax, t, j, series, styles, colours):
     for k in range(6):
         for data, style in zip(series, styles):
-            ax.plot(t[j], data[j, k], color=colours[k], linewidth=0.8, linestyle=style,
-                    rasterized=True)
+            # vector lines: crisper in print and, decimated, no slower than rasterising
+            ax.plot(t[j], data[j, k], color=colours[k], linewidth=0.8, linestyle=style)
 
 
 def _inset(ax, t, trace, event, colours):
@@ -147,7 +146,10 @@ def episode_figure(record: dict, trace):
     plt = pyplot()
     t, state = trace.t, trace.state
     fig, axes = plt.subplots(2, 2, figsize=(WIDTH_IN, HEIGHT_IN), sharex=True)
-    fig.subplots_adjust(left=0.085, right=0.975, bottom=0.12, top=0.935, wspace=0.62, hspace=0.1)
+    fig.subplots_adjust(left=0.095, right=0.98, bottom=0.12, top=0.935, wspace=0.62, hspace=0.1)
+    # the layout above is final: Figure.from_matplotlib need not measure a tight box
+    # (a second draw of every text)
+    fig.robocheck_bbox = None
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     _norm_panel(axes[0, 0], t, state, trace.norm_r, record)
     step = max(1, len(t) // MAX_POINTS)

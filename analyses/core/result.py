@@ -162,7 +162,7 @@ class Figure:
         buf = io.StringIO()
         with matplotlib.rc_context({"svg.hashsalt": "robocheck", "svg.fonttype": "path"}):
             fig.savefig(buf, format="svg", metadata={"Date": None, "Creator": "robocheck"},
-                        bbox_inches="tight")
+                        bbox_inches=getattr(fig, "robocheck_bbox", "tight"))  # None: fixed layout
         plt.close(fig)
         svg = buf.getvalue()
         # drop the XML prolog and DOCTYPE so the SVG can be inlined in HTML
