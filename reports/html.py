@@ -12,7 +12,8 @@ from robocheck.analyses.core.result import SCHEMA_VERSION, Figure, Result
 from robocheck.reports.base import Exporter, template_environment, tool_version
 from robocheck.reports.notation import latex
 from robocheck.reports.present import (Item, check_counts, check_status, evidence_view, fmt_value,
-                                      method_notes, prose, verdict_counts)
+                                      method_notes, official_form, prose, verdict_counts,
+                                      without_official)
 
 
 @functools.lru_cache(maxsize=1)
@@ -105,11 +106,18 @@ def _quantity_views(result: Result) -> list[dict[str, Any]]:
     return views
 
 
+def _official(evidence: dict) -> Markup:
+    """The printed form of a claim as inline MathML ("" if it has none)."""
+    expr = official_form(evidence)
+    return Markup("") if expr is None else mathml(expr, display="inline")
+
+
 def render_page(template: str, **context: Any) -> bytes:
     """Render an HTML template of ``templates/html`` with the shared helpers."""
     page = _environment().get_template(template).render(
         css=Markup(_css()), version=tool_version(), schema_version=SCHEMA_VERSION,
         evidence=evidence_html, value=fmt_value, status=check_status, svg=_svg, prose=prose,
+        official=_official, without_official=without_official,
         **context)
     return page.encode("utf-8")
 

@@ -22,7 +22,8 @@ from typing import Any
 from robocheck.analyses.core.result import Quantity, Result, plain
 
 from robocheck.reports.base import Exporter, template_environment, tool_version
-from robocheck.reports.present import (Item, check_counts, check_status, evidence_view, fmt_value, method_notes, prose,
+from robocheck.reports.present import (Item, check_counts, check_status, evidence_view, fmt_value, method_notes,
+                                      official_form, prose, without_official,
                                       verdict_counts)
 
 # reports.typst_printer subclasses sympy's Printer, so it (and sympy) is
@@ -255,9 +256,20 @@ def expr_lines(expr, printer, chars: int = EVIDENCE_CHARS) -> list[str]:
         for i in range(expr.rows):
             for j in range(expr.cols):
                 index = str(max(i, j) + 1) if vector else f"{i + 1}, {j + 1}"
-                label = f'"({index}):" quad '
-                out += [label + line for line in expr_lines(expr[i, j], printer, chars - 6)]
+                lines = expr_lines(expr[i, j], printer, chars - 6)
+                # the entry's index on its first line only
+                out += [f'"({index}):" quad {lines[0]}'] + [f"quad quad {x}" for x in lines[1:]]
         return out
+    if getattr(expr, "is_Mul", False):
+        from sympy import fraction
+
+        num, den = fraction(expr)
+        if den != 1 and _is_sum(num):
+            # a long fraction: 1/den times its numerator, term by term over the lines
+            body = expr_lines(num, printer, chars)
+            return ([f"1/({printer.doprint(den)}) dot paren.l {body[0]}"] + body[1:-1]
+                    + [f"{body[-1]} paren.r"] if len(body) > 1 else
+                    [f"1/({printer.doprint(den)}) dot paren.l {body[0]} paren.r"])
     if _is_sum(expr):
         rows: list[list[str]] = [[]]
         width = 0
@@ -273,12 +285,12 @@ def expr_lines(expr, printer, chars: int = EVIDENCE_CHARS) -> list[str]:
     return [whole]
 
 
-def _math_markup(exprs: list, printer) -> str:
+def _math_markup(exprs: list, printer, inline_ok: bool = False) -> str:
     lines = [line for e in exprs for line in expr_lines(e, printer)]
     inline = ", ".join(lines)
     # short and flat maths stays in the line; fractions and matrices are displayed
-    if (len(lines) == len(exprs) and _visible(inline) <= 24 and "/" not in inline
-            and "mat(" not in inline):
+    if len(lines) == len(exprs) and (inline_ok or (_visible(inline) <= 24 and "/" not in inline
+                                                   and "mat(" not in inline)):
         return "$" + inline + "$"
     return "#evidence-math[$ " + " \\\n  ".join(lines) + " $]"
 
@@ -291,14 +303,15 @@ def _is_short(item: Item, printer) -> bool:
     return False
 
 
-def _item_markup(item: Item, printer) -> str:
+def _item_markup(item: Item, printer, inline: bool = False) -> str:
     from robocheck.reports.typst_printer import typst_string
 
     if item.kind in ("math", "maths"):
-        value = _math_markup([item.value] if item.kind == "math" else item.value, printer)
+        value = _math_markup([item.value] if item.kind == "math" else item.value, printer,
+                             inline_ok=inline)
     elif item.kind == "record" and all(_is_short(i, printer) for i in item.value):
         # a mapping of short values reads as one wrapped line: k: v · k: v
-        value = " #sym.dot.c ".join(_item_markup(i, printer) for i in item.value)
+        value = " #sym.dot.c ".join(_item_markup(i, printer, inline=True) for i in item.value)
     elif item.kind == "record":
         value = "#evidence-list((" + "".join(f"[{_item_markup(i, printer)}], "
                                               for i in item.value) + "))"
@@ -310,7 +323,17 @@ def _item_markup(item: Item, printer) -> str:
         value = f"#{typst_string(item.value)}"
     text = f"#mono({_breakable(item.key)}): {value}"
     # a label never ends a page without its maths
-    return f"#block(breakable: false)[{text}]" if item.kind in ("math", "maths") else text
+    if item.kind in ("math", "maths") and not inline:
+        return f"#block(breakable: false)[{text}]"
+    return text
+
+
+def _official_markup(evidence: dict[str, Any], printer) -> str:
+    """The printed form of a claim, typeset on its own lines ("" if it has none)."""
+    expr = official_form(evidence)
+    if expr is None:
+        return ""
+    return "#official-math[$ " + " \\\n  ".join(expr_lines(expr, printer, LINE_CHARS - 10)) + " $]"
 
 
 def evidence_markup(evidence: dict[str, Any], printer) -> str:
@@ -359,7 +382,8 @@ def typst_source(result: Result) -> TypstDocument:
         claims_count=verdict_counts(result.claims),
         status_label="PASS" if result.status == "passed" else "FAIL",
         footer=f"robocheck {tool_version()} · {result.analysis}",
-        evidence=lambda ev: evidence_markup(ev, printer),
+        evidence=lambda ev: evidence_markup(without_official(ev), printer),
+        official=lambda ev: _official_markup(ev, printer),
         claim_methods=method_notes(result.claims, lambda c: c.source),
         check_methods=method_notes(result.checks, lambda c: c.id),
         maths_title="The mathematics, typeset",

@@ -257,3 +257,23 @@ def method_notes(entries, name) -> dict[str, str]:
             first.setdefault(e.method, e)
             out[e.id] = e.method
     return out
+
+
+#: the evidence key under which a claim keeps the official solution's printed form
+OFFICIAL_KEY = "exam"
+
+
+def official_form(evidence: dict[str, Any]):
+    """The official solution's printed form of a claim as a sympy object, or None.
+
+    >>> official_form({"exam": "m2*q2**2"}), official_form({"seed": 1})
+    (m2*q2**2, None)
+    """
+    return as_math(evidence.get(OFFICIAL_KEY)) if OFFICIAL_KEY in evidence else None
+
+
+def without_official(evidence: dict[str, Any]) -> dict[str, Any]:
+    """The evidence minus the printed form shown beside the statement."""
+    if official_form(evidence) is None:
+        return evidence
+    return {k: v for k, v in evidence.items() if k != OFFICIAL_KEY}

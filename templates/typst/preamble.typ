@@ -71,7 +71,7 @@
 #let equation(body) = block(breakable: true, width: 100%, above: 0.6em, below: 0.9em, fitted(body))
 
 // The heading of one quantity: its key, unit and one-line meaning.
-#let quantity-head(key, unit, meaning) = block(above: 1.1em, below: 0.3em, breakable: false)[
+#let quantity-head(key, unit, meaning) = block(above: 1.1em, below: 0.3em, breakable: false, sticky: true)[
   #mono(text(size: 8.5pt, key))#if unit != "" [ #text(size: 8.5pt, fill: luma(80))[\[#unit\]]] --- #meaning
 ]
 
@@ -97,6 +97,7 @@
 // if a single line is still too wide.
 #let evidence-math(body) = block(breakable: true, width: 100%, above: 0.3em, below: 0.3em, {
   set align(left)
+  show math.equation.where(block: true): set align(left)
   set text(size: 9pt)
   fitted(body)
 })
@@ -109,3 +110,11 @@
 
 // A table row is never split over two pages.
 #let keep-rows(body) = { set table.cell(breakable: false); body }
+
+// The official solution's printed form of a claim, beside its statement.
+#let official-math(body) = block(breakable: false, width: 100%, above: 0.4em, below: 0.5em, {
+  set text(size: 9.5pt)
+  show math.equation.where(block: true): set align(left)
+  grid(columns: (auto, 1fr), column-gutter: 0.8em, align: (left + horizon, left),
+    text(size: 8pt, fill: luma(80))[as printed:], fitted(body))
+})
