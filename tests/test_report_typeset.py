@@ -1,0 +1,82 @@
+"""How reports typeset what the analyses hand them: evidence maths, prose,
+quantity names, the laws of Exercise 2 (expected forms written by hand from
+the exam's text, not copied from the code)."""
+
+from robocheck.analyses.core.result import Quantity
+
+
+def test_sympy_text_is_read_by_the_safe_parser_and_anything_else_stays_text():
+    from robocheck.reports.present import as_math
+
+    from robocheck.analyses.core.symbols import m2, q2
+
+    assert as_math("m2*q2**2") == m2 * q2**2
+    assert as_math("Matrix([[0], [0]])").shape == (2, 1)
+    for text in ("__import__('os').system('x')", "A B A", "hover-hysteresis", "exact",
+                 "holds in 20 of 20 noise seeds", "x" * 3000, "lambda: 1"):
+        assert as_math(text) is None, text
+
+
+def test_evidence_is_typeset_and_never_cut():
+    from robocheck.reports.pdf import evidence_markup
+    from robocheck.reports.typst_printer import TypstPrinter
+
+    long_sum = " + ".join(f"I1*I2*m2*q2**{k}*sin(q1)" for k in range(1, 26))
+    src = evidence_markup({"exam": long_sum, "points": list(range(30)),
+                           "runs": [{"seed": 1, "holds": True}, {"seed": 2, "holds": False}]},
+                          TypstPrinter())
+    assert "**" not in src and "characters)" not in src and "items)" not in src
+    assert src.count("\\\n") >= 3  # the long sum goes over several lines
+    assert "q_2^25" in src  # its last term is there
+    assert '"29"' in src or "29" in src
+    assert "#evidence-rows(2," in src  # the runs as a small table
+
+
+def test_prose_prints_plain_maths_and_leaves_other_text_alone():
+    from robocheck.reports.present import prose
+
+    assert prose("q2 = -d_c2 + sqrt(d_c2^2 + (I1 + I2)/m2)") == "q2 = -d_c2 + √(d_c2² + (I1 + I2)/m2)"
+    assert prose("tau != 0 and x <= 1") == "tau ≠ 0 and x ≤ 1"
+    for text in ("<!-- --> &amp;", "{{ 7*7 }}", "*bold* _it_", "a->b"):
+        assert prose(text) == text
+
+
+def test_a_quantity_key_is_words_never_a_symbol_with_a_subscript():
+    from robocheck.reports.pdf import _quantity_view
+    from robocheck.reports.typst_printer import TypstPrinter
+
+    view = _quantity_view(Quantity("free_motion_residual", 1.2e-4, "max ||r||", "N m"),
+                          TypstPrinter())
+    assert view["equations"][0].startswith('"free motion residual" = ')
+
+
+def test_the_laws_keep_the_exams_order_and_conditions_are_stated():
+    from robocheck.analyses.collision_episodes.maths import quantities
+    from robocheck.reports.notation import latex
+    from robocheck.reports.typst_printer import TypstPrinter
+
+    q = {x.key: x for x in quantities()}
+    p = TypstPrinter()
+    # eq. (13) as printed: tau = g(q) + K_r r, in that order
+    assert p.doprint(q["law_C_eq13"].value) == "bold(g) + bold(K_r) bold(r)"
+    assert latex(q["law_C_eq13"].value) == "g + K_{r} r"
+    # eq. (10): rdot = K (tau_c - r)
+    assert latex(q["residual_dynamics_eq10"].value) == r"K \left(\tau_{c} - r\right)"
+    # the projector of (12) as implemented: I - J_p^T Lambda J_p M^-1
+    assert latex(q["null_space_projector"].value) == r"I - J_{p}^{T} \Lambda J_{p} M^{-1}"
+    # A => B: r_mild <= ||r|| < r_severe, chained and stated with ':'
+    ab = q["condition_A_to_B"]
+    assert p.doprint(ab.value) == 'r_"mild" <= norm(r) < r_"severe"'
+    from robocheck.reports.pdf import _quantity_view
+
+    assert _quantity_view(ab, p)["equations"][0] == '"A ⇒ B" : r_"mild" <= norm(r) < r_"severe"'
+
+
+def test_a_method_is_said_once():
+    from robocheck.analyses.core.result import Claim, Verdict
+    from robocheck.reports.present import method_notes
+
+    claims = [Claim("a", "eq. (3)", "", Verdict.HOLDS, "comparator"),
+              Claim("b", "eq. (4)", "", Verdict.HOLDS, "comparator")]
+    assert method_notes(claims, lambda c: c.source) == {"a": "comparator",
+                                                        "b": "as for eq. (3) above"}
