@@ -1,6 +1,7 @@
 """The official solution's statements of Exercise 1 (point b), as Claims.
 
-Each claim is a function of the evidence (:class:`.compute.StudyEvidence`)
+Evidence keeps sympy objects as they are (the JSON has their ``str()``), so
+reports typeset them.  Each claim is a function of the evidence (:class:`.compute.StudyEvidence`)
 and of the outcome of the checks it rests on: a verdict resting on a failed
 check of ours is UNDECIDED, since the tool cannot then vouch for it.  The
 printed formulas are compared by :func:`analyses.core.compare.equivalent`.
@@ -49,7 +50,7 @@ def q2max_formula(ev) -> Claim:
         claim_verdict(comparison),
         "the exam's formula against the upper root of the quadratic factor for the "
         "uniform rod, by " + COMPARATOR,
-        {"comparison": comparison.as_dict(), "general_form": str(e["q2_plus"])},
+        {"comparison": comparison.as_dict(), "general_form": e["q2_plus"]},
         "The formula is right for the uniform rod. For a general link 2 the upper root "
         "is -d_c2 + sqrt(d_c2^2 + (I1 + I2)/m2); it is the maximiser when it lies in the "
         "stroke, and never falls below 0, so only the upper clip at L2 can act.")
@@ -63,7 +64,7 @@ def q2min_independent(ev, backed) -> Claim:
         backed(Verdict.HOLDS, "q2-min-symbolic", "q2-min-numeric"),
         "symbolic (h(-d_c2) = 0 <= h) and numeric minimisation "
         "(checks q2-min-symbolic, q2-min-numeric)",
-        {"q2_min": str(ev.exam["q2_min"])},
+        {"q2_min": ev.exam["q2_min"]},
         "Holds: h is a square that vanishes only at q2 = -d_c2, which lies in the stroke "
         "since 0 <= d_c2 <= L2; m2, I1 and I2 do not enter.")
 
@@ -81,8 +82,8 @@ def second_root(ev, backed) -> Claim:
         "The second root of the quadratic factor is always strictly lower than -L2",
         backed(Verdict.HOLDS, "second-root-symbolic", "second-root-sampled"),
         "symbolic for the uniform rod (checks second-root-symbolic, second-root-sampled)",
-        {"margin_rod": str(e["margin_rod"]),
-         "general_condition": str(e["second_root_condition"])},
+        {"margin_rod": e["margin_rod"],
+         "general_condition": e["second_root_condition"]},
         "Holds for the uniform rod assumed there: the margin d_c2^2 + (I1+I2)/m2 - "
         "(L2 - d_c2)^2 is I1/m2 + L2^2/12 > 0. It is not true for every link 2: in "
         "general it needs I1 + I2 > m2 L2 (L2 - 2 d_c2), which fails e.g. for d_c2 = 0 "
@@ -102,7 +103,7 @@ def large_ratio(ev, backed) -> Claim:
         "exact crossover ratio (sympy), then the exam's ratios classified with the closed "
         "form and a scipy maximisation",
         {"crossover_ratio_rod": cross_rod,
-         "crossover_ratio_general": str(e["crossover_ratio"]),
+         "crossover_ratio_general": e["crossover_ratio"],
          "high_ratios_at_stroke_end": holds_at,
          "high_ratios_interior_q2max_over_L2": interior_high},
         f"Holds, with the exact threshold I1/I2 > {cross_rod} for the uniform rod (any "
@@ -141,10 +142,10 @@ def small_ratio_taylor(ev, backed) -> Claim:
         verdict,
         "sympy.limit of the rod's q2_max as I1 -> 0, and sympy.series of "
         "sqrt(L2^2/4 + eps) to reproduce the exam's estimate",
-        {"exact_limit": str(e["limit_rod"]),
+        {"exact_limit": e["limit_rod"],
          "exact_limit_over_L2": lim_over, "estimate_over_L2": est_over,
-         "relative_error": rel, "exam_expansion": str(e["taylor_estimate"]),
-         "correct_first_order": str(e["series_rod"])},
+         "relative_error": rel, "exam_expansion": e["taylor_estimate"],
+         "correct_first_order": e["series_rod"]},
         f"{_VERDICT_LEAD[verdict]}: the exact limit is L2 (1/sqrt(3) - 1/2) = "
         f"{lim_over:.5f} L2, while L2/12 = {est_over:.5f} L2 is "
         f"{100 * rel:.2f}% too large ({APPROX_TOL:.0%} or less counts as approximate). L2/12 comes from a first-order Taylor expansion of "
@@ -184,7 +185,7 @@ def tip(ev, backed) -> Claim:
         "at +-|q*_2,max| in [-L2, L2]",
         backed(Verdict.HOLDS, "dc2-zero-symbolic", "dc2-zero-numeric"),
         "symbolic (check dc2-zero-symbolic) and numeric (check dc2-zero-numeric)",
-        {"q2_max_dc2_zero": str(ev.exam["q2_max_dc2_zero"]),
+        {"q2_max_dc2_zero": ev.exam["q2_max_dc2_zero"],
          "crossover_ratio_exam_I2": cross0},
         "Holds: h(-q2) = h(q2), the only zero of h is q2 = 0, and the maxima are at "
         "+-sqrt((I1 + I2)/m2), clipped to +-L2 when (I1 + I2)/m2 > L2^2; with the rod's "
@@ -220,7 +221,7 @@ def dh_printed(ev) -> Claim:
         Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
         "symbolic: both printed lines against the derivative of h for the rod (the first "
         "by " + COMPARATOR + ", the second as a ratio)",
-        {"comparison_line1": line1.as_dict(), "line2_over_dh": str(factor)},
+        {"comparison_line1": line1.as_dict(), "line2_over_dh": factor},
         f"Holds as a condition: the first line is dh/dq2 exactly; the second is "
         f"{factor} times dh/dq2 (not dh/dq2 itself), which has the same zeros, so the "
         "'<=> ... = 0' is right while the expression alone is not the derivative.")
@@ -233,6 +234,6 @@ def h_max_claim(ev, backed) -> Claim:
         "Tmax^2 is the largest ||pdd0||^2 under the input bounds",
         backed(Verdict.HOLDS, "H-vs-brute-force"),
         "numeric: brute-force grid over q2, q1 and the input bounds (check H-vs-brute-force)",
-        {"H": str(ev.exam["H"])},
+        {"H": ev.exam["H"]},
         "Holds: the two addends are driven by separate inputs, each squared term is largest "
         "at its bound, and the grid over q1, q2, tau and F never exceeds H.")
