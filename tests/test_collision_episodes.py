@@ -163,7 +163,8 @@ def test_csv_traces(suite):
 
 def test_figures_tables_sections_progress(suite):
     res, seen = suite
-    assert len(res.figures) == len(res.data["episodes"])
+    assert [f.id for f in res.figures][0] == "state-diagram"  # then one figure per episode
+    assert len(res.figures) == 1 + len(res.data["episodes"])
     assert all(len(f.svg) < 400_000 for f in res.figures)
     rows = res.tables[0].rows
     assert [r["name"] for r in rows] == [e["name"] for e in res.data["episodes"]]
