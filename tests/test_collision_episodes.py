@@ -331,7 +331,8 @@ def test_reference_gives_the_run_s_quantities(suite):
     res, _ = suite
     seen = []
     ref = ce.reference(resolve_params(ce), RunContext(progress=lambda m, d=None, t=None: seen.append(m)))
-    assert ref == {q.key: q.value for q in res.quantities}
+    # the run's numbers (the method's formulas, maths.py, are typeset, not reference values)
+    assert ref == {q.key: q.value for q in res.quantities if not q.is_symbolic}
     assert all(isinstance(v, float) for v in ref.values())
     assert not any(m.startswith("variant ") for m in seen)     # no claim re-runs
     assert len(seen) == len(res.data["episodes"]) + 2           # the episodes and two order runs
