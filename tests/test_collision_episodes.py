@@ -361,5 +361,5 @@ def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
     rec = res.data["episodes"][0]
     assert rec["audit"] == {"passed": False, "error": check.evidence["error"]} and rec["states"] == []
     assert res.check("short-1:replay").passed
-    assert [f.id for f in res.figures] == ["episode-short-1"]
+    assert [f.id for f in res.figures] == ["state-diagram", "episode-short-1"]
     assert any("blow-up: the simulation failed" in p for s in res.sections for p in s.paragraphs)
