@@ -163,7 +163,8 @@ def test_csv_traces(suite):
 
 def test_figures_tables_sections_progress(suite):
     res, seen = suite
-    assert len(res.figures) == len(res.data["episodes"])
+    assert [f.id for f in res.figures][0] == "state-diagram"  # then one figure per episode
+    assert len(res.figures) == 1 + len(res.data["episodes"])
     assert all(len(f.svg) < 400_000 for f in res.figures)
     rows = res.tables[0].rows
     assert [r["name"] for r in rows] == [e["name"] for e in res.data["episodes"]]
@@ -330,7 +331,8 @@ def test_reference_gives_the_run_s_quantities(suite):
     res, _ = suite
     seen = []
     ref = ce.reference(resolve_params(ce), RunContext(progress=lambda m, d=None, t=None: seen.append(m)))
-    assert ref == {q.key: q.value for q in res.quantities}
+    # the run's numbers (the method's formulas, maths.py, are typeset, not reference values)
+    assert ref == {q.key: q.value for q in res.quantities if not q.is_symbolic}
     assert all(isinstance(v, float) for v in ref.values())
     assert not any(m.startswith("variant ") for m in seen)     # no claim re-runs
     assert len(seen) == len(res.data["episodes"]) + 2           # the episodes and two order runs
@@ -359,5 +361,5 @@ def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
     rec = res.data["episodes"][0]
     assert rec["audit"] == {"passed": False, "error": check.evidence["error"]} and rec["states"] == []
     assert res.check("short-1:replay").passed
-    assert [f.id for f in res.figures] == ["episode-short-1"]
+    assert [f.id for f in res.figures] == ["state-diagram", "episode-short-1"]
     assert any("blow-up: the simulation failed" in p for s in res.sections for p in s.paragraphs)
