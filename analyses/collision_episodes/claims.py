@@ -16,9 +16,11 @@ from robocheck.analyses.core.result import Claim, Verdict
 
 def all_claims(ev) -> list[Claim]:
     """Every claim that applies to this run, in report order."""
+    from robocheck.analyses.collision_episodes.coverage_claims import coverage_claims
+
     claims = [projector(ev), *null_space_gravity(ev), initial_momentum(ev), first_order(ev),
               decay(ev), recovery(ev), detect_before_switch(ev), direct_severe(ev),
-              hysteresis(ev), stop(ev)]
+              hysteresis(ev), stop(ev), *coverage_claims(ev)]
     # a builder that finds no evidence returns an undecided claim, never nothing
     missing = [c for c in claims if not isinstance(c, Claim)]
     if missing:
@@ -137,8 +139,15 @@ def null_space_gravity(ev) -> list[Claim]:
         rows, name, duration, verdict, conditions = st
         metric = "states" if cid == "eq12-reflex-cycle" else "orientation_drift_B_rad"
         evidence = _study_evidence(ev, "eq12", rows, name, duration, conditions, metric)
-        finding = (_reflex_finding(rows, name, conditions) if cid == "eq12-reflex-cycle"
-                   else _task_space_finding(rows, name, conditions))
+        if cid == "eq12-reflex-cycle":
+            finding = _reflex_finding(rows, name, conditions)
+        else:
+            finding, sag = _task_space_finding(ev, rows, name, conditions)
+            if sag and verdict is Verdict.HOLDS:
+                # the position part holds; the orientation does not comply to tau_0
+                verdict = Verdict.HOLDS_APPROXIMATELY
+                evidence["conditions"] = conditions + ("; the orientation drift is gravity sag in "
+                                                       "the null space, not compliance to tau_0")
         claims.append(Claim(cid, "eq. (12)" if cid != "eq12-reflex-cycle" else
                             "eq. (12) and the B -> A condition", statement, verdict, _B_METHOD,
                             evidence, finding))
@@ -177,30 +186,18 @@ def _reflex_finding(rows, name, conditions) -> str:
                "The cycle breaks even with ideal sensing: law (12) itself, in this set-up."))
 
 
-def _task_space_finding(rows, name, conditions) -> str:
-    printed = _row(rows, "law", "printed")
-    comp = _row(rows, "law", "printed + null gravity compensation")
+def _task_space_finding(ev, rows, name, conditions):
+    """``(finding, sag_dominates)``: the position kept, and where the orientation drift
+    comes from (the drift study of :mod:`.coverage_claims`)."""
+    from robocheck.analyses.collision_episodes.coverage_claims import drift_finding
+
     ideal = _row(rows, "ideal")
-
-    def num(r, k, scale=1.0, fmt=".3g"):
-        v = None if r is None else r.get(k)
-        return "n/a" if v is None else format(scale * v, fmt)
-
-    sag = ""
-    if printed and comp and printed.get("orientation_drift_B_rad") and comp.get("orientation_drift_B_rad"):
-        ratio = printed["orientation_drift_B_rad"] / max(comp["orientation_drift_B_rad"], 1e-12)
-        sag = (f" With gravity compensated in the null space too the drift is "
-               f"{num(comp, 'orientation_drift_B_rad')} rad (elbow travel "
-               f"{num(comp, 'elbow_travel_B_rad')} rad), {ratio:.1f} times less than without "
-               f"({num(printed, 'orientation_drift_B_rad')} rad, elbow travel "
-               f"{num(printed, 'elbow_travel_B_rad')} rad): "
-               + ("most of the printed law's drift is gravity sag in the null space, not "
-                  "compliance to tau_0." if ratio > 2 else
-                  "the drift is mostly compliance to tau_0, not gravity sag."))
+    pos = None if ideal is None else ideal.get("position_error_B_m")
+    text, sag = drift_finding(ev)
     return ("Read with the brackets balanced (the seed text has one closing parenthesis too "
             f"many after J_p M^-1 (C qdot + g + tau_f), an extraction glitch). On {name} the "
-            f"printed law's position error in B is {num(ideal, 'position_error_B_m', 1000, '.2f')} mm "
-            f"with ideal sensing. Conditions: {conditions}.{sag}")
+            f"printed law's position error in B is {'n/a' if pos is None else format(1000 * pos, '.2f')} mm "
+            f"with ideal sensing. Conditions: {conditions}." + (text or "")), sag
 
 
 def initial_momentum(ev) -> Claim:
@@ -364,14 +361,15 @@ def direct_severe(ev) -> Claim:
     verdict = Verdict.HOLDS_APPROXIMATELY if verdict is Verdict.HOLDS and slow else verdict
     return Claim(
         "direct-severe", "condition A => C", statement, verdict,
-        "study of the severe impact: ideal sensing, seeds, impact force and K swept; each "
-        "run's first switch out of A against the one-period prediction "
-        "||tau_c|| >= (r_severe - r_mild) / (K dt)", ev_,
-        f"A severe collision goes A -> C directly only if ||r|| jumps the band [r_mild, r_severe) "
-        f"within one control period, which needs ||tau_c|| of about (r_severe - r_mild)/(K dt) = "
-        f"{needed:.0f} N m on {name}; otherwise it goes A -> B -> C and the B -> C condition "
-        f"catches it. The prediction matches {agree} of {len(decided)} runs that reached C. "
-        f"Conditions: {conditions}."
+        "study of the severe impact: ideal sensing, seeds, impact force (x0.3 to x3) and K swept; "
+        "each run's first switch out of A against the prediction from the true contact torque: "
+        "the state machine replayed on the first-order response (10) of each period's mean tau_c", ev_,
+        f"A severe collision goes A -> C directly only if ||r|| rises across the band [r_mild, "
+        f"r_severe) within one control period: a period-mean ||tau_c|| of at least "
+        f"(r_severe - r_mild)/(K dt) = {needed:.0f} N m on {name}, and nearly r_severe/(K dt) from "
+        f"rest; a weaker impact that still reaches r_severe goes A -> B -> C (the B -> C condition "
+        f"catches it) and one weaker still only A -> B. The prediction matches {agree} of "
+        f"{len(decided)} runs that reached C. Conditions: {conditions}."
         + (f" In the suite, {', '.join(r['name'] for r in slow)} go A -> B -> C." if slow else ""))
 
 
@@ -507,9 +505,12 @@ def robustness_tables(ev) -> list:
     """One robustness table (parameters x outcome) per studied claim that has a study."""
     from robocheck.analyses.collision_episodes.studies import robustness_table, rows_of
 
+    from robocheck.analyses.collision_episodes.coverage_claims import coverage_tables, drift_table
+
     out = []
     for cid, (study, metric, heading) in _TABLE_METRIC.items():
         results = ev.studies.get(study) or []
         if results:
             out.append(robustness_table(cid, rows_of(results, cid), metric, heading))
-    return out
+    drift = drift_table(ev)
+    return out + ([drift] if drift is not None else []) + coverage_tables(ev)

@@ -52,6 +52,8 @@ class Job:
     #: simulated time [s] (None: the episode's); singularity watch every n samples (0: off)
     duration: float | None = None
     watch_every: int = 10
+    #: a controller variant (:func:`.coverage.make_controller`; empty: the episode's own)
+    controller: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -184,8 +186,19 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
             return Job(ep, seed=seed, ideal_sensors=ideal, audit=False, duration=duration,
                        watch_every=0, **base)
 
+        from robocheck.analyses.collision_episodes.coverage import coverage_bases, plan_coverage
+
+        ret = bases["decay"][0]
+        cover = coverage_bases(episodes, b_ep, ret)
+
+        def cover_job(ep, seed, ideal, duration, controller):
+            return Job(ep, seed=seed, ideal_sensors=ideal, audit=False, duration=duration,
+                       watch_every=0, controller=tuple(controller), **base)
+
         if int(params["studies"]):
-            studies = tuple(plan_studies(params, bases, job_for))
+            studies = tuple(plan_studies(params, bases, job_for)) + tuple(
+                plan_coverage(params, cover, cover_job))
+        bases = {**bases, **cover}
     return Plan(tuple(jobs), tuple(labels), len(episodes), extras, b_ep, c_ep, studies, bases)
 
 

@@ -49,7 +49,7 @@ SWEEPS = {
               ("noise_std", (0.0, 5e-7, 2e-6))),
     "eq9": (("speed_scale", (0.0, 0.02, 0.1, 0.3, 1.0)),
             ("observer_gain", (10.0, 50.0, 100.0))),
-    "direct": (("force_scale", (0.02, 0.05, 0.1, 0.3, 1.0)),
+    "direct": (("force_scale", (0.3, 0.35, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0)),
                ("observer_gain", (20.0, 50.0, 100.0))),
     "recovery": (("velocity_filter_hz", (0.0, 100.0, 300.0)),
                  ("noise_std", (0.0, 5e-7, 2e-6)),
@@ -211,19 +211,34 @@ def eq9_outcome(trace, ep) -> dict:
 
 
 def direct_outcome(trace, ep) -> dict:
-    """The first switch out of A: straight to C, or through B; and the one-period prediction."""
+    """The first switch out of A: straight to C, or through B; and the one-period prediction.
+
+    The prediction replays the state machine on the first-order response (10) of the
+    true contact torque (each period's mean, so a pulse shorter than a period counts
+    whole): direct if that response leaves A for C, i.e. it rises across
+    [r_mild, r_severe) within one period.  ``holds`` is None when the run never
+    reaches C (not a severe collision).
+    """
     import numpy as np
+
+    from robocheck.analyses.arm6r.audit import period_mean_response
+    from robocheck.analyses.arm6r.statemachine import replay
 
     th = ep.thresholds
     first = next((x for x in trace.transitions if x.from_state == "A"), None)
     K = float(np.min(ep.control.observer_gain))
     peak = float(np.linalg.norm(trace.tau_c, axis=1).max())
     needed = (th.r_severe - th.r_mild) / (K * trace.dt)
+    mean = trace.tau_c_mean if trace.tau_c_mean is not None else trace.tau_c
+    ref = np.linalg.norm(period_mean_response(mean, trace.observer_gain, trace.dt), axis=1)
+    rise = float(np.max(np.diff(ref))) if len(ref) > 1 else 0.0
+    predicted = next((s for s in replay(ref, th, ep.b_to_a) if s != "A"), None) == "C"
     reached_c = any(x.to_state == "C" for x in trace.transitions)
     holds = None if not reached_c else (first.to_state == "C")
     return {"direct-severe": {"holds": holds, "states": " ".join(_visited(trace)),
                               "peak_tau_c_N_m": peak, "tau_c_needed_N_m": needed,
-                              "predicted_direct": peak >= needed}}
+                              "largest_one_period_rise_N_m": rise,
+                              "predicted_direct": predicted}}
 
 
 def closed_form_error(e0, edot0, kp, kd, t):

@@ -76,11 +76,17 @@ def run_job(job) -> SimulatedEpisode | FailedEpisode:
     from robocheck.analyses.arm6r.simulator import simulate
 
     ep = job.episode
+    controller = None
+    if job.controller:
+        from robocheck.analyses.collision_episodes.coverage import make_controller
+
+        controller = make_controller(job.controller, ep.control)
     try:
         trace = simulate(plant_for(job), ep, control_rate=job.control_rate, substeps=job.substeps,
                          seed=job.seed, ideal_sensors=job.ideal_sensors,
                          euler_shadow=job.euler_shadow, probe_every=job.probe_every,
-                         duration=job.duration, watch_every=job.watch_every)
+                         duration=job.duration, watch_every=job.watch_every,
+                         controller=controller)
     except SimulationDiverged as exc:
         return FailedEpisode(job, str(exc))
     if not job.audit:
@@ -98,6 +104,7 @@ def run_job(job) -> SimulatedEpisode | FailedEpisode:
 def run_study_job(sj) -> dict:
     """Simulate one :class:`.studies.StudyJob` and reduce its trace to the outcomes of
     its study's claims (numbers only travel back); a diverged run is ``ok`` False."""
+    from robocheck.analyses.collision_episodes import coverage
     from robocheck.analyses.collision_episodes.studies import OUTCOMES
 
     out = run_job(sj.job)
@@ -105,6 +112,8 @@ def run_study_job(sj) -> dict:
            "ideal_sensors": sj.job.ideal_sensors, "ok": out.ok}
     if not out.ok:
         res.update({"error": out.error, "outcomes": {}})
+    elif sj.study in coverage.OUTCOMES:
+        res["outcomes"] = coverage.OUTCOMES[sj.study](out.trace, sj.job)
     else:
         res["outcomes"] = OUTCOMES[sj.study](out.trace, sj.job.episode)
     return res

@@ -1,0 +1,737 @@
+"""The claims of the Exercise 2 statements the first claims left uncovered (issue 10, item 2).
+
+Each builder reads the rows of its study (:mod:`.coverage`) or computes with
+Pinocchio, and returns a :class:`~analyses.core.result.Claim` (undecided,
+with the reason, when its study did not run); :func:`coverage_tables` gives
+each claim's robustness table.  The verdict rules are small pure functions
+(``*_verdict``) so a planted defect can be shown to flip them.
+
+>>> from robocheck.analyses.arm6r.statemachine import Thresholds
+>>> th = Thresholds(1.0, 2.0, 6.0)
+>>> severity_class(1.5, th), severity_class(7.0, th)
+('detected only', 'severe (C)')
+>>> str(severity_verdict([(3.0, "mild"), (9.0, "severe")], th)[0])
+'holds'
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robocheck.analyses.core.result import Claim, Table, Verdict
+
+#: the severe level of the spread: this many times the episode's (mild) force
+SEVERE_FACTOR = 10.0
+#: world directions of the spread
+DIRECTIONS = {"+x": (1, 0, 0), "-x": (-1, 0, 0), "+y": (0, 1, 0), "-y": (0, -1, 0),
+              "+z": (0, 0, 1), "-z": (0, 0, -1)}
+#: points of each link (link frame) [m]
+POINTS = ((0.0, 0.0, 0.0), (0.06, 0.0, 0.05), (0.06, 0.0, 0.15), (0.0, 0.06, 0.1))
+#: without g in law (13) the reaction's joint travel must differ by this fraction to be "biased"
+BIAS_MIN = 0.5
+#: tau_c ~ r within this fraction of the peak ||tau_c|| (large K)
+TRACK_TOL = 0.1
+#: the recorded error of (11) within this fraction of the initial error of the closed form
+LINEAR_TOL = 0.1
+#: a singular value of N^T counts towards its rank above this fraction of the largest
+RANK_TOL = 1e-9
+
+
+def _rows(ev, study: str) -> list[dict]:
+    """The rows of a coverage study: factor, value, seed, holds (None) and its numbers."""
+    from robocheck.analyses.collision_episodes.studies import rows_of
+
+    return rows_of(ev.studies.get(study) or [], "metrics")
+
+
+def _undecided(cid, source, statement, why, ev) -> Claim:
+    if not int(ev.params["studies"]):
+        why = "The studies were not run (parameter studies = 0)."
+    return Claim(cid, source, statement, Verdict.UNDECIDED, "study", {}, why)
+
+
+def _base(ev, study):
+    return ev.study_bases.get(study, (None, None))
+
+
+def _find(rows, factor, value=None):
+    return next((r for r in rows if r["factor"] == factor and (value is None or r["value"] == value)), None)
+
+
+def _f(x, fmt=".3g"):
+    return "n/a" if x is None else format(x, fmt)
+
+
+# -- mild and severe: the spread of ||J_c^T F|| ---------------------------------------------
+
+
+def severity_class(norm_r: float, th) -> str:
+    """The class the thresholds give a steady ``||r||``."""
+    if norm_r < th.r_low:
+        return "undetected"
+    if norm_r < th.r_mild:
+        return "detected only"
+    if norm_r < th.r_severe:
+        return "mild (B)"
+    return "severe (C)"
+
+
+def severity_verdict(cases, th):
+    """``(verdict, misclassified, overlap)`` of ``[(||r||, "mild" | "severe"), ...]``.
+
+    A mild case is misclassified outside [r_mild, r_severe), a severe one below
+    r_severe.  Does not hold when the detected ranges of the two levels overlap (no
+    fixed threshold separates them); holds when none is misclassified.
+    """
+    bad = [(n, lv) for n, lv in cases if (lv == "mild") != (th.r_mild <= n < th.r_severe)
+           and not (lv == "severe" and n >= th.r_severe)]
+    mild = [n for n, lv in cases if lv == "mild" and n >= th.r_low]
+    severe = [n for n, lv in cases if lv == "severe" and n >= th.r_low]
+    overlap = bool(mild and severe and max(mild) >= min(severe))
+    verdict = (Verdict.DOES_NOT_HOLD if overlap else Verdict.HOLDS if not bad
+               else Verdict.HOLDS_APPROXIMATELY)
+    return verdict, bad, overlap
+
+
+def contact_torque_norm(robot, q, link: str, point, force) -> float:
+    """``||J_c(q)^T F||`` [N m] of a world force [N] at ``point`` [m] of ``link``'s frame,
+    by Pinocchio's joint Jacobian of the link's parent joint shifted to the point."""
+    import pinocchio as pin
+
+    model, data = robot.model, robot.new_data()
+    q = np.asarray(q, float)
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    f = model.getFrameId(link)
+    frame = model.frames[f]
+    j = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent
+    p = data.oMf[f].act(np.asarray(point, float))
+    J = pin.getJointJacobian(model, data, j, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    d = p - data.oMi[j].translation
+    skew = np.array([[0, -d[2], d[1]], [d[2], 0, -d[0]], [-d[1], d[0], 0]])
+    Jp = J[:3] - skew @ J[3:]
+    return float(np.linalg.norm(Jp.T @ np.asarray(force, float)))
+
+
+def spread_cases(robot, q, F: float):
+    """Every (link, point, direction, level, ||r||) of the spread at ``q``."""
+    links = [name for name in robot.links if name not in (robot.links[0],)]
+    out = []
+    for link in links:
+        for pt in POINTS:
+            for dname, d in DIRECTIONS.items():
+                for level, mag in (("mild", F), ("severe", SEVERE_FACTOR * F)):
+                    out.append((link, pt, dname, level,
+                                contact_torque_norm(robot, q, link, pt, mag * np.asarray(d, float))))
+    return out
+
+
+def severity_spread(ev) -> Claim:
+    """Text on the thresholds: ||r|| small for mild collisions, large for severe ones."""
+    statement = ("mild collisions generate small values of ||r|| and severe collisions large "
+                 "ones, so the fixed thresholds r_mild and r_severe on ||r|| tell them apart")
+    source = "text on the thresholds"
+    name, _ = _base(ev, "spread")
+    ep = next((e for e in ev.episodes if e.name == name), None)
+    if ep is None or not ep.contacts:
+        return Claim("severity-spread", source, statement, Verdict.UNDECIDED, "spread of ||J_c^T F||",
+                     {}, "No episode of this run has a mild contact to take the force from.")
+    th, q = ep.thresholds, ep.initial_q
+    F = float(np.linalg.norm(ep.contacts[0].force))
+    cases = spread_cases(ev.robot, q, F)
+    verdict, bad, overlap = severity_verdict([(c[4], c[3]) for c in cases], th)
+    mild = [c[4] for c in cases if c[3] == "mild"]
+    sev = [c[4] for c in cases if c[3] == "severe"]
+    counts = {}
+    for c in cases:
+        if c[3] == "mild":
+            k = severity_class(c[4], th)
+            counts[k] = counts.get(k, 0) + 1
+    own = contact_torque_norm(ev.robot, q, ep.contacts[0].link, ep.contacts[0].point, ep.contacts[0].force)
+    checks = []
+    for r in _rows(ev, "spread"):
+        case = next((c for c in _sim_cases(ep) if c[0] == r["value"]), None)
+        if case is None or r.get("norm_r_steady") is None:
+            continue
+        pred = contact_torque_norm(ev.robot, q, case[1], case[2], case[3])
+        checks.append({"case": r["value"], "pinocchio_N_m": pred, "simulated_steady_r_N_m": r["norm_r_steady"],
+                       "relative_gap": abs(r["norm_r_steady"] - pred) / max(pred, 1e-12)})
+    sim = ("; simulated steady ||r|| (ideal sensing, arm held in A) against Pinocchio: "
+           + ", ".join(f"{c['case']} {c['simulated_steady_r_N_m']:.3g} vs {c['pinocchio_N_m']:.3g} N m"
+                       for c in checks) if checks else
+           "; the simulated check was not run (studies = 0)" if not int(ev.params["studies"]) else "")
+    n_mild = len(mild)
+    evidence = {"configuration": list(q), "force_mild_N": F, "force_severe_N": SEVERE_FACTOR * F,
+                "cases": len(cases), "links": sorted({c[0] for c in cases}),
+                "directions": list(DIRECTIONS), "points": [list(p) for p in POINTS],
+                "mild_range_N_m": [min(mild), max(mild)], "severe_range_N_m": [min(sev), max(sev)],
+                "mild_classes": counts, "misclassified": len(bad), "overlap": overlap,
+                "episode_site_N_m": own, "simulated_check": checks,
+                "conditions": (f"holds at the episode's own site ({own:.2f} N m, "
+                               f"{severity_class(own, th)}); misclassifies {len(bad)} of {len(cases)} "
+                               "cases across the arm")}
+    return Claim(
+        "severity-spread", source, statement, verdict,
+        f"||J_c^T F|| with Pinocchio at {name}'s initial configuration, for {F:g} N (the episode's "
+        f"force, mild) and {SEVERE_FACTOR * F:g} N (severe) at {len(POINTS)} points of each link in "
+        f"{len(DIRECTIONS)} world directions, classified by the thresholds{sim}", evidence,
+        f"The same {F:g} N force gives ||r|| = ||J_c^T F|| from {min(mild):.2g} to {max(mild):.2g} N m "
+        f"depending on where and in which direction it acts; {SEVERE_FACTOR * F:g} N gives {min(sev):.2g} "
+        f"to {max(sev):.2g} N m. Of the {n_mild} mild cases, "
+        + ", ".join(f"{v} are {k}" for k, v in sorted(counts.items()))
+        + f"; {len(bad)} of {len(cases)} cases are misclassified by the fixed thresholds "
+        f"({th.r_low:g}, {th.r_mild:g}, {th.r_severe:g} N m)"
+        + (", and the detected ranges of the two levels overlap, so no fixed threshold set separates "
+           "them: ||r|| measures the joint torque of the contact, not its severity" if overlap else "")
+        + f". At the episode's own site it is {own:.2f} N m ({severity_class(own, th)}).")
+
+
+def _sim_cases(ep):
+    from robocheck.analyses.collision_episodes.coverage import spread_cases as sim_cases
+
+    return sim_cases(ep)
+
+
+# -- law (13): gravity, the reaction, the damping ------------------------------------------------
+
+
+def gravity_rows(ev) -> list[dict]:
+    """Paired rows (same factor, value, seed) of law (13) with and without g: the joint
+    travel ``BIAS_WINDOW`` after entering C, its relative change ``bias``."""
+    with_g = _rows(ev, "eq13")
+    without = {(r["factor"], r["value"]): r for r in _rows(ev, "eq13-nog")}
+    out = []
+    for r in with_g:
+        o = without.get((r["factor"], r["value"]))
+        if o is None or not r.get("entered_C") or not o.get("entered_C"):
+            continue
+        a, b = np.asarray(r["dq_bias"]), np.asarray(o["dq_bias"])
+        bias = float(np.linalg.norm(b - a) / max(np.linalg.norm(a), 1e-12))
+        out.append({"factor": r["factor"], "value": r["value"], "seed": r["seed"], "holds": bias > BIAS_MIN,
+                    "bias": bias, "travel_with_g": float(np.linalg.norm(a)),
+                    "travel_without_g": float(np.linalg.norm(b)),
+                    "stops_with_g": r.get("time_to_stop"), "stops_without_g": o.get("time_to_stop")})
+    return out
+
+
+def gravity_cancelled(ev) -> Claim:
+    from robocheck.analyses.collision_episodes.coverage import BIAS_WINDOW
+    from robocheck.analyses.collision_episodes.studies import decide
+
+    statement = ("in state C gravity must be cancelled (tau = g + K_r r, eq. (13)) to avoid a "
+                 "reaction biased by gravity")
+    rows = gravity_rows(ev)
+    if not rows:
+        return _undecided("eq13-gravity", "text before eq. (13)", statement,
+                          "No episode of this run enters C: nothing to study.", ev)
+    verdict, conditions, _ = decide(rows)
+    ideal = _find(rows, "ideal")
+    name, duration = _base(ev, "eq13")
+    stop_w = "does not stop" if ideal["stops_without_g"] is None else f"stops after {ideal['stops_without_g']:.2f} s"
+    return Claim(
+        "eq13-gravity", "text before eq. (13)", statement, verdict,
+        f"the C episode with law (13) as printed and with g left out (tau = K_r r - d M qdot), paired "
+        f"runs (ideal sensing, the episode's sensing, seeds): the joint travel {BIAS_WINDOW:g} s after "
+        f"entering C; biased if it changes by more than {100 * BIAS_MIN:g} %",
+        {"study": "eq13 / eq13-nog", "base_episode": name, "duration_s": duration,
+         "conditions": conditions, "ideal_sensing": ideal, "runs": rows},
+        f"On {name} with ideal sensing the arm travels {ideal['travel_with_g']:.3f} rad in the "
+        f"{BIAS_WINDOW:g} s after entering C with g cancelled and {ideal['travel_without_g']:.3f} rad "
+        f"without (a change of {100 * ideal['bias']:.0f} %: it falls as it reacts); with g it stops "
+        f"after {_f(ideal['stops_with_g'], '.2f')} s, without g it {stop_w}. Conditions: {conditions}.")
+
+
+def reaction_scales(ev) -> Claim:
+    """Law (13): the reaction stronger or weaker with the intensity (and direction) of r."""
+    statement = ("in state C the robot reacts more or less strongly depending on the intensity "
+                 "(and direction in the joint space) of r")
+    rows = sorted([r for r in _rows(ev, "eq13") if r["factor"] == "force_scale" and r.get("entered_C")],
+                  key=lambda r: r["value"])
+    passive = {r["value"]: r for r in _rows(ev, "eq13") if r["factor"] == "force_scale-passive"
+               and r.get("entered_C")}
+    if len(rows) < 2:
+        return _undecided("eq13-reaction", "text before eq. (13)", statement,
+                          "No episode of this run enters C: nothing to study.", ev)
+    table = reaction_rows(rows, passive)
+    travels = [t["reaction_travel"] for t in table]
+    ok = None not in travels and all(b > a for a, b in zip(travels, travels[1:]))
+    name, _ = _base(ev, "eq13")
+    return _reaction_claim(statement, table, ok, name)
+
+
+def reaction_rows(rows, passive) -> list[dict]:
+    """The reaction of each impact scale (travel less the passive run's), each row
+    holding if it exceeds the previous (smaller) impact's."""
+    table = []
+    for r in rows:
+        p = passive.get(r["value"])
+        own = None
+        if p is not None:
+            own = float(np.linalg.norm(np.asarray(r["dq_bias"]) - np.asarray(p["dq_bias"])))
+        table.append({"factor": "force_scale", "value": r["value"], "seed": r["seed"],
+                      "peak_norm_r": r["peak_norm_r"], "reaction_travel": own,
+                      "direction_cosine": r["direction_cosine"], "holds": None})
+    for a, b in zip(table, table[1:]):
+        b["holds"] = None if None in (a["reaction_travel"], b["reaction_travel"]) else \
+            b["reaction_travel"] > a["reaction_travel"]
+    return table
+
+
+def _reaction_claim(statement, table, ok, name) -> Claim:
+    return Claim(
+        "eq13-reaction", "text before eq. (13)", statement,
+        Verdict.HOLDS if ok else Verdict.DOES_NOT_HOLD,
+        "the C episode's impact scaled (the episode's sensing); the reaction is the joint travel "
+        "of law (13) less that of the same run with K_r = 0 (the push of the impact itself); its "
+        "direction against M^-1 K_r r at the entry into C",
+        {"study": "eq13", "base_episode": name, "runs": table,
+         "conditions": "reaction travel grows with ||r||" if ok else "reaction travel not monotone in ||r||"},
+        f"On {name}, peak ||r|| of " + ", ".join(f"{t['peak_norm_r']:.0f}" for t in table)
+        + " N m gives a reaction (joint travel beyond the impact's own push) of "
+        + ", ".join(_f(t["reaction_travel"]) for t in table)
+        + " rad; the joint travel over the first 0.1 s points along M^-1 K_r r with a cosine of "
+        + ", ".join(f"{t['direction_cosine']:.2f}" for t in table)
+        + " (the impact's own push and the damping account for the rest).")
+
+
+def _stop_time(r):
+    return math.inf if r is None or r.get("time_to_stop") is None else r["time_to_stop"]
+
+
+def damping_rows(ev) -> list[dict]:
+    """Each damped run against the undamped reference of the same sensing: stops sooner,
+    reacts less (joint travel over the reaction window)."""
+    rows = _rows(ev, "damping")
+    ref_ideal = _find(rows, "damping", 0.0)
+    refs = {("realistic", "as given"): _find(rows, "realistic-d0")}
+    for r in rows:
+        if r["factor"] == "seed-d0":
+            refs[("seed", r["value"])] = r
+    out = []
+    for r in rows:
+        if r["factor"] in ("realistic-d0", "seed-d0") or not r.get("entered_C"):
+            continue
+        if r["factor"] == "damping" and r["value"] == 0.0:
+            continue
+        ref = ref_ideal if r["factor"] in ("ideal", "damping") else refs.get((r["factor"], r["value"]))
+        if ref is None:
+            continue
+        sooner = _stop_time(r) < _stop_time(ref)
+        slower = r["reaction_travel_rad"] < ref["reaction_travel_rad"]
+        out.append({"factor": r["factor"], "value": r["value"], "seed": r["seed"], "holds": sooner and slower,
+                    "time_to_stop": r.get("time_to_stop"), "time_to_stop_d0": ref.get("time_to_stop"),
+                    "reaction_travel_rad": r["reaction_travel_rad"],
+                    "reaction_travel_d0_rad": ref["reaction_travel_rad"]})
+    return out
+
+
+def damping_tradeoff(ev) -> Claim:
+    from robocheck.analyses.collision_episodes.coverage import REACTION_WINDOW
+    from robocheck.analyses.collision_episodes.studies import decide
+
+    statement = ("joint velocity damping added in state C anticipates the instant the robot is at "
+                 "rest, but limits the quick reaction to the collision")
+    rows = damping_rows(ev)
+    if not rows:
+        return _undecided("eq13-damping", "text after eq. (13)", statement,
+                          "No episode of this run enters C: nothing to study.", ev)
+    verdict, conditions, _ = decide(rows)
+    sweep = [r for r in rows if r["factor"] == "damping"]
+    d0 = _find(_rows(ev, "damping"), "damping", 0.0)
+    name, duration = _base(ev, "damping")
+    stop0 = "does not stop" if d0 is None or d0.get("time_to_stop") is None else \
+        f"stops {d0['time_to_stop']:.2f} s after entering C"
+    return Claim(
+        "eq13-damping", "text after eq. (13)", statement, verdict,
+        f"the damping d of law (13) swept with ideal sensing on the C episode, against d = 0; the "
+        f"episode's sensing and seeds against d = 0 with the same sensing: time to stop and the joint "
+        f"travel over the first {REACTION_WINDOW:g} s in C (the reaction)",
+        {"study": "damping", "base_episode": name, "duration_s": duration, "conditions": conditions,
+         "undamped": d0, "runs": rows},
+        f"On {name} without damping the arm {stop0} and travels "
+        f"{_f(None if d0 is None else d0.get('reaction_travel_rad'))} rad in the first {REACTION_WINDOW:g} s; "
+        + "; ".join(f"d = {r['value']:g}: stops after {_f(r['time_to_stop'], '.2f')} s, travels "
+                    f"{r['reaction_travel_rad']:.3f} rad" for r in sweep)
+        + f". Conditions: {conditions}.")
+
+
+# -- the residual: large K, the floor under r_low ----------------------------------------------
+
+
+def large_k_verdict(ideal_errors, realistic_errors):
+    """``(verdict, K_ok)`` from ``[(K, relative error)]`` with ideal and realistic sensing:
+    holds if the ideal error falls monotonically with K to at most :data:`TRACK_TOL`
+    (``K_ok`` the smallest K that reaches it), approximately if the realistic one never
+    reaches it; does not hold otherwise."""
+    ideal = sorted(ideal_errors)
+    errs = [e for _, e in ideal]
+    falls = all(b < a for a, b in zip(errs, errs[1:]))
+    K_ok = next((K for K, e in ideal if e <= TRACK_TOL), None)
+    if not falls or K_ok is None:
+        return Verdict.DOES_NOT_HOLD, K_ok
+    real_ok = any(e is not None and e <= TRACK_TOL for _, e in realistic_errors)
+    return (Verdict.HOLDS if real_ok else Verdict.HOLDS_APPROXIMATELY), K_ok
+
+
+def large_k(ev) -> Claim:
+    statement = "for a sufficiently large K, (10) gives tau_c ~ r: r is a proxy of the collision torque"
+    rows = _rows(ev, "large-k")
+    ideal = [(r["value"], r["tracking_error"]) for r in rows if r["factor"] == "observer_gain"
+             and r.get("tracking_error") is not None]
+    real = [(r["value"], r["tracking_error"]) for r in rows if r["factor"] == "observer_gain-realistic"
+            and r.get("tracking_error") is not None]
+    if len(ideal) < 2:
+        return _undecided("eq10-large-k", "text after eq. (10)", statement,
+                          "No episode of this run has a contact that ends: nothing to study.", ev)
+    verdict, K_ok = large_k_verdict(ideal, real)
+    floors = [(r["value"], r.get("quiet_floor")) for r in rows if r["factor"] == "observer_gain-realistic"]
+    best = min(real, key=lambda x: x[1]) if real else (None, None)
+    name, duration = _base(ev, "large-k")
+    th = next(e for e in ev.episodes if e.name == name).thresholds
+    cond = (f"tau_c ~ r within {100 * TRACK_TOL:g} % for K >= {K_ok:g} with ideal sensing"
+            if K_ok is not None else f"never within {100 * TRACK_TOL:g} % in the sweep")
+    return Claim(
+        "eq10-large-k", "text after eq. (10)", statement, verdict,
+        f"the observer gain K swept on the contact episode: max ||r - tau_c|| during the contact "
+        f"relative to the peak ||tau_c||, with ideal and with the episode's sensing; and the quiet "
+        f"||r|| before the contact (the noise K passes)",
+        {"study": "large-k", "base_episode": name, "duration_s": duration, "conditions": cond,
+         "ideal_errors": ideal, "realistic_errors": real, "quiet_floor_realistic": floors,
+         "runs": [r for r in rows if r["factor"] in ("ideal", "realistic", "seed")]},
+        f"On {name} the gap ||r - tau_c|| during the contact is "
+        + ", ".join(f"{100 * e:.0f} %" for _, e in sorted(ideal)) + " of the peak for K = "
+        + ", ".join(f"{K:g}" for K, _ in sorted(ideal)) + " 1/s with ideal sensing"
+        + (f"; with the episode's sensing it is smallest at K = {best[0]:g} ({100 * best[1]:.0f} %) "
+           f"and grows beyond, as the quiet ||r|| grows from {_f(floors[0][1])} to {_f(floors[-1][1])} N m "
+           f"(r_low = {th.r_low:g} N m): a large K buys the proxy with noise." if real else ".")
+        + f" Conditions: {cond}.")
+
+
+def floor_rows(ev) -> list[dict]:
+    """The floor runs of both episodes, each with ``holds`` = floor < its r_low."""
+    out = []
+    for study, label in (("floor", "free motion"), ("floor-mismatch", "model mismatch")):
+        name, _ = _base(ev, study)
+        ep = next((e for e in ev.episodes if e.name == name), None)
+        for r in _rows(ev, study):
+            if r.get("floor") is None or ep is None:
+                continue
+            out.append(dict(r, episode=label, r_low=ep.thresholds.r_low,
+                            holds=r["floor"] < ep.thresholds.r_low))
+    return out
+
+
+def r_low_floor(ev) -> Claim:
+    statement = ("r_low is chosen above the floor of ||r|| left by position noise, numerical "
+                 "differentiation and model uncertainty, so contacts are detected with few or no "
+                 "false positives")
+    rows = floor_rows(ev)
+    if not rows:
+        return _undecided("r-low-floor", "text on r_low", statement,
+                          "No episode of this run is free of contact: nothing to study.", ev)
+    from robocheck.analyses.collision_episodes.studies import FACTOR_NAMES
+
+    parts, worst = [], {}
+    for label in ("free motion", "model mismatch"):
+        rs = [r for r in rows if r["episode"] == label]
+        if not rs:
+            continue
+        seeds = [r for r in rs if r["factor"] == "seed"]
+        ideal = _find(rs, "ideal")
+        top = max(r["floor"] for r in rs if r["factor"] in ("ideal", "realistic", "seed"))
+        worst[label] = top
+        parts.append(f"{label}: floor {_f(ideal and ideal['floor'])} N m with ideal sensing, up to "
+                     f"{top:.3g} N m over the episode's sensing and {len(seeds)} seeds "
+                     f"({sum(1 for r in seeds if r['holds'])} of {len(seeds)} below r_low = {rs[0]['r_low']:g})")
+        for f in ("noise_std", "velocity_filter_hz"):
+            sw = [r for r in rs if r["factor"] == f]
+            if sw:
+                bad = [f"{r['value']:g}" for r in sw if not r["holds"]]
+                parts.append(f"{label}, {FACTOR_NAMES[f]}: floor "
+                             + ", ".join(f"{r['floor']:.2g}" for r in sw) + " for "
+                             + ", ".join(f"{r['value']:g}" for r in sw)
+                             + (f" (above r_low for {', '.join(bad)})" if bad else ""))
+    base = [r for r in rows if r["factor"] in ("ideal", "realistic", "seed")]
+    verdict = (Verdict.HOLDS if all(r["holds"] for r in base) else
+               Verdict.DOES_NOT_HOLD if not all(r["holds"] for r in base if r["factor"] in ("ideal", "realistic"))
+               else Verdict.HOLDS_APPROXIMATELY)
+    conditions = "; ".join(parts)
+    margin = min(r["r_low"] for r in rows) / max(worst.values())
+    return Claim(
+        "r-low-floor", "text on r_low", statement, verdict,
+        "the largest ||r|| without contact, on free motion and on the mismatched model, with ideal "
+        "sensing (the model floor), the episode's sensing and seeds (noise + model), and the noise "
+        "and velocity filter swept, against each episode's r_low",
+        {"study": "floor / floor-mismatch", "conditions": conditions, "worst_floor_N_m": worst,
+         "margin_r_low_over_floor": margin, "runs": rows},
+        f"{conditions}. r_low sits {margin:.2g} times above the worst floor measured.")
+
+
+# -- law (11) exact; B => C; the redundancy of B ------------------------------------------------
+
+
+def linear_rows(ev) -> list[dict]:
+    rows = _rows(ev, "linear")
+    for r in rows:
+        if r.get("relative_deviation") is not None:
+            r["holds"] = bool(r["stayed_in_A"]) and r["relative_deviation"] <= LINEAR_TOL
+    return rows
+
+
+def exact_linearisation(ev) -> Claim:
+    from robocheck.analyses.collision_episodes.studies import decide
+
+    statement = ("law (11) makes the task error obey e'' + K_D e' + K_P e = 0 exactly (Cartesian "
+                 "feedback linearisation)")
+    rows = linear_rows(ev)
+    if not any(r["holds"] is not None for r in rows):
+        return _undecided("eq11-linear", "eq. (11)", statement,
+                          "No contact-free episode in this run: nothing to study.", ev)
+    verdict, conditions, _ = decide(rows)
+    ideal, real = _find(rows, "ideal"), _find(rows, "realistic")
+    rates = sorted((r["value"], r["relative_deviation"]) for r in rows if r["factor"] == "control_rate"
+                   and r.get("relative_deviation"))
+    order = (math.log(rates[0][1] / rates[-1][1]) / math.log(rates[-1][0] / rates[0][0])
+             if len(rates) >= 2 and rates[-1][1] > 0 else None)
+    name, duration = _base(ev, "linear")
+    return Claim(
+        "eq11-linear", "eq. (11)", statement, verdict,
+        f"free motion after a step of the desired pose at t = 0 (1 cm, 0.02 rad per component): "
+        f"the recorded e + delta in A against the closed form from e(0) + delta, e'(0) = 0, over "
+        f"{_f(ideal and ideal.get('window_s'))} s (largest gap relative to the step, within "
+        f"{100 * LINEAR_TOL:g} %); ideal sensing, the episode's sensing, seeds, step size, gains and "
+        "(ideal sensing) the control rate swept", 
+        {"study": "linear", "base_episode": name, "duration_s": duration, "conditions": conditions,
+         "ideal_sensing": ideal, "realistic": real, "control_rate": rates, "order_in_dt": order,
+         "runs": rows},
+        f"On {name} the recorded error departs from the closed form by at most "
+        f"{100 * ideal['relative_deviation']:.1f} % of the step with ideal sensing at the episode's "
+        f"rate" + (", " + ", ".join(f"{100 * d:.1f} % at {k:g} Hz" for k, d in rates)
+                   + (f": order {order:.2f} in dt, so the law linearises exactly and the gap is the "
+                      "zero-order hold of the sampled law" if order and order > 0.7 else "") if rates else "")
+        + f"; with the episode's sensing {100 * real['relative_deviation']:.1f} % (the velocity "
+        f"estimate enters the law). Conditions: {conditions}.")
+
+
+def b_to_c_rows(ev) -> list[dict]:
+    rows = _rows(ev, "b-to-c")
+    for r in rows:
+        if r.get("visited_B"):
+            r["holds"] = True if r["reached_C_from_B"] else (False if r["grew_past_r_severe_in_B"] else None)
+    return rows
+
+
+def b_to_c(ev) -> Claim:
+    from robocheck.analyses.collision_episodes.studies import decide
+
+    statement = ("while in B, if the interaction force increases further (||r|| >= r_severe) the "
+                 "robot abandons the orientation task too and switches to C")
+    rows = b_to_c_rows(ev)
+    if not any(r["holds"] is not None for r in rows):
+        return _undecided("b-to-c", "condition B => C", statement,
+                          "No episode of this run is expected to go B -> C.", ev)
+    verdict, conditions, _ = decide(rows)
+    ideal = _find(rows, "ideal")
+    sweep = [r for r in rows if r["factor"] == "stiffness"]
+    name, duration = _base(ev, "b-to-c")
+    return Claim(
+        "b-to-c", "condition B => C", statement, verdict,
+        "the growing contact (a wall pushed by the position task of B): ideal sensing, the episode's "
+        "sensing, seeds and the wall stiffness swept; a run decides when it visits B, and fails if "
+        "the first-order response of the true tau_c passes r_severe in B without a switch to C",
+        {"study": "b-to-c", "base_episode": name, "duration_s": duration, "conditions": conditions,
+         "ideal_sensing": ideal, "runs": rows},
+        f"On {name} with ideal sensing the states are {ideal.get('states')}, B -> C at t = "
+        f"{_f(ideal.get('t_B_to_C'), '.3f')} s; with the wall's stiffness "
+        + ", ".join(f"{r['value']:g} N/m: {r.get('states', 'failed')}"
+                    + (f" (t = {r['t_B_to_C']:.3f} s)" if r.get("t_B_to_C") else "") for r in sweep)
+        + f". Conditions: {conditions}.")
+
+
+def consistent_projector(J, M):
+    """``N^T = I - J_p^T Lambda J_p M^-1`` with ``Lambda = (J_p M^-1 J_p^T)^-1`` (6x6)."""
+    Jp = J[:3]
+    Minv = np.linalg.inv(M)
+    Lam = np.linalg.inv(Jp @ Minv @ Jp.T)
+    return np.eye(6) - Jp.T @ Lam @ Jp @ Minv
+
+
+def projector_rank(N) -> int:
+    s = np.linalg.svd(N, compute_uv=False)
+    return int(np.sum(s > RANK_TOL * max(s[0], 1e-300)))
+
+
+def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
+    """State B leaves n - m = 3 degrees of redundancy: the rank of N^T along B episodes."""
+    from robocheck.analyses.arm6r.robot import inertia_matrix
+    from robocheck.analyses.arm6r.task import task_terms
+
+    statement = ("in state B the task has dimension m = 3 and the robot n = 6 commands: the "
+                 "degree of redundancy is n - m = 3 (the null space that tau_0 acts in)")
+    data = ev.robot.new_data()
+    ranks, kernel, names, samples = [], [], [], 0
+    for _, ep, rec, out in ev.simulated():
+        inB = np.nonzero(out.trace.state == 1)[0][::every]
+        if not inB.size:
+            continue
+        names.append(ep.name)
+        for k in inB:
+            q = out.trace.q[k]
+            M = inertia_matrix(ev.robot, data, q)
+            _, J, _, _ = task_terms(ev.robot, data, q, np.zeros(6))
+            ranks.append(projector_rank(projector(J, M)))
+            kernel.append(6 - int(np.linalg.matrix_rank(J[:3])))
+            samples += 1
+    if not samples:
+        return Claim("b-redundancy", "text on state B", statement, Verdict.UNDECIDED,
+                     "rank of the projector", {}, "No episode of this run visits B.")
+    ok = all(r == 3 for r in ranks) and ranks == kernel
+    return Claim(
+        "b-redundancy", "text on state B", statement, Verdict.HOLDS if ok else Verdict.DOES_NOT_HOLD,
+        f"the rank of N^T = I - J_p^T Lambda J_p M^-1 (singular values above {RANK_TOL:g} of the "
+        f"largest) with Pinocchio's M and J at every {every}th sample in B, against the dimension "
+        "of the kernel of J_p (6 - rank J_p)",
+        {"episodes": names, "samples": samples, "ranks": sorted(set(ranks)),
+         "kernel_dims": sorted(set(kernel))},
+        f"At {samples} configurations in B ({', '.join(names)}) the projector has rank "
+        f"{'/'.join(str(r) for r in sorted(set(ranks)))} and the kernel of J_p dimension "
+        f"{'/'.join(str(r) for r in sorted(set(kernel)))}: "
+        + ("n - m = 3 directions are left to tau_0." if ok else "not the n - m = 3 the text states."))
+
+
+def coverage_claims(ev) -> list[Claim]:
+    """The claims of this module, in report order."""
+    return [severity_spread(ev), r_low_floor(ev), large_k(ev), exact_linearisation(ev),
+            redundancy(ev), b_to_c(ev), gravity_cancelled(ev), reaction_scales(ev),
+            damping_tradeoff(ev)]
+
+
+def coverage_tables(ev) -> list[Table]:
+    """A robustness table (parameters x outcome) per coverage claim with a study."""
+    from robocheck.analyses.collision_episodes.studies import robustness_table
+
+    out = []
+    for cid, rows, metric, heading in (
+            ("eq13-gravity", gravity_rows(ev), "bias", "change of the travel without g (rel.)"),
+            ("eq13-damping", damping_rows(ev), "time_to_stop", "time to stop [s]"),
+            ("eq11-linear", linear_rows(ev), "relative_deviation", "gap to the closed form (rel.)"),
+            ("b-to-c", b_to_c_rows(ev), "states", "visited states"),
+            ("eq13-reaction", _reaction_table_rows(ev), "reaction_travel", "reaction travel [rad]"),
+            ("r-low-floor", [dict(r, factor=f"{r['episode']}: {r['factor']}") for r in floor_rows(ev)],
+             "floor", "largest ||r|| without contact [N m]")):
+        if rows:
+            out.append(robustness_table(cid, rows, metric, heading))
+    rows = _rows(ev, "large-k")
+    if rows:
+        by_k = {}
+        for r in rows:
+            if r["factor"].startswith("observer_gain"):
+                by_k.setdefault(r["value"], {})[r["factor"]] = r
+        trs = [{"factor": "K [1/s]", "value": f"{K:g}",
+                "outcome": "holds" if (d.get("observer_gain") or {}).get("tracking_error", 1) <= TRACK_TOL
+                else "fails",
+                "metric": f"{_f((d.get('observer_gain') or {}).get('tracking_error'))} / "
+                          f"{_f((d.get('observer_gain-realistic') or {}).get('tracking_error'))} / "
+                          f"{_f((d.get('observer_gain-realistic') or {}).get('quiet_floor'))}"}
+               for K, d in sorted(by_k.items())]
+        out.append(Table("robustness-eq10-large-k", "Robustness of eq10-large-k",
+                         [("factor", "factor"), ("value", "value"), ("outcome", "outcome (ideal)"),
+                          ("metric", "gap ideal / gap realistic / quiet ||r|| [N m]")], trs,
+                         "K swept; the gap max ||r - tau_c|| / peak ||tau_c|| during the contact."))
+    sev = severity_table(ev)
+    if sev is not None:
+        out.append(sev)
+    return out
+
+
+def _reaction_table_rows(ev):
+    rows = _rows(ev, "eq13")
+    sweep = sorted([r for r in rows if r["factor"] == "force_scale" and r.get("entered_C")],
+                   key=lambda r: r["value"])
+    passive = {r["value"]: r for r in rows if r["factor"] == "force_scale-passive" and r.get("entered_C")}
+    return reaction_rows(sweep, passive)
+
+
+def severity_table(ev):
+    """Per link: the range of ||r|| of the mild force and the cases misclassified."""
+    name, _ = _base(ev, "spread")
+    ep = next((e for e in ev.episodes if e.name == name), None)
+    if ep is None or not ep.contacts:
+        return None
+    th = ep.thresholds
+    F = float(np.linalg.norm(ep.contacts[0].force))
+    cases = spread_cases(ev.robot, ep.initial_q, F)
+    rows = []
+    for link in dict.fromkeys(c[0] for c in cases):
+        for level in ("mild", "severe"):
+            cs = [c for c in cases if c[0] == link and c[3] == level]
+            _, bad, _ = severity_verdict([(c[4], c[3]) for c in cs], th)
+            rows.append({"factor": link, "value": f"{level}, {(1 if level == 'mild' else SEVERE_FACTOR) * F:g} N",
+                         "outcome": f"{len(bad)} of {len(cs)} misclassified",
+                         "metric": f"{min(c[4] for c in cs):.2g} .. {max(c[4] for c in cs):.2g}"})
+    return Table("robustness-severity-spread", "Robustness of severity-spread",
+                 [("factor", "link"), ("value", "force"), ("outcome", "outcome"),
+                  ("metric", "||J_c^T F|| range [N m]")], rows,
+                 f"{len(POINTS)} points x {len(DIRECTIONS)} directions per link, at {name}'s initial "
+                 "configuration.")
+
+
+# -- eq. (12): where the orientation drift in B comes from -----------------------------------------
+
+
+def drift_rows(ev) -> list[dict]:
+    """The drift study's runs (law B's parts one at a time, ideal sensing)."""
+    return [r for r in _rows(ev, "drift") if r.get("visited_B")]
+
+
+def drift_table(ev):
+    from robocheck.analyses.collision_episodes.studies import robustness_table
+
+    rows = drift_rows(ev)
+    if not rows:
+        return None
+    for r in rows:
+        r["holds"] = r["position_error_B_m"] < _position_tolerance()
+        r["drift"] = (f"{r['orientation_drift_B_rad']:.3g} rad, elbow {r['elbow_travel_B_rad']:.3g} rad, "
+                      f"peak {r['peak_speed_B']:.3g} rad/s ({r['states']})")
+    t = robustness_table("eq12-drift", rows, "drift", "orientation drift, elbow travel, peak speed in B")
+    t.caption = ("Law B's parts one at a time, ideal sensing, on the eq12 study's base episode; "
+                 "outcome: the position task kept in B.")
+    return t
+
+
+def _position_tolerance():
+    from robocheck.analyses.collision_episodes.plan import POSITION_TOLERANCE_B
+
+    return POSITION_TOLERANCE_B
+
+
+def drift_finding(ev):
+    """``(text, sag_dominates)``: what the drift study shows of the orientation drift in B
+    (None, None without the study)."""
+    rows = {r["value"]: r for r in drift_rows(ev)}
+    need = ("printed", "tau_0 = 0", "+ null gravity comp.", "+ null damping", "tool (both)",
+            "tau_0 = 0, both")
+    if not all(k in rows for k in need):
+        return None, None
+
+    def d(k):
+        return rows[k]["orientation_drift_B_rad"]
+
+    share = d("tau_0 = 0") / max(d("printed"), 1e-12)
+    comp = rows["+ null gravity comp."]
+    text = (f" The drift study (ideal sensing, law B's parts one at a time) shows where the "
+            f"orientation goes: the printed law drifts {d('printed'):.2f} rad (elbow travel "
+            f"{rows['printed']['elbow_travel_B_rad']:.2f} rad) and {d('tau_0 = 0'):.2f} rad with "
+            f"tau_0 = 0, so {100 * share:.0f} % of it is not compliance to tau_0 but gravity sag in the "
+            f"uncompensated null space (with the null damping alone still {d('+ null damping'):.2f} rad). "
+            f"Null-space gravity compensation alone makes it worse ({d('+ null gravity comp.'):.2f} rad, "
+            f"self-motion up to {comp['peak_speed_B']:.0f} rad/s, states {comp['states']}): nothing then "
+            f"damps the self-motion, which is why an earlier run saw the compensation increase the "
+            f"drift. With both departures the drift is {d('tool (both)'):.2f} rad, of which "
+            f"{d('tau_0 = 0, both'):.2f} rad remains with tau_0 = 0 (the position task's own motion "
+            f"through the redundant arm): compliance to tau_0 = K_r r accounts for "
+            f"{d('tool (both)') - d('tau_0 = 0, both'):.2f} rad.")
+    return text, share > 0.5
