@@ -35,8 +35,9 @@ BIAS_MIN = 0.5
 TRACK_TOL = 0.1
 #: the recorded error of (11) within this fraction of the initial error of the closed form
 LINEAR_TOL = 0.1
-#: a singular value of N^T counts towards its rank above this fraction of the largest
-RANK_TOL = 1e-9
+#: a singular value of N^T counts towards its rank above this (absolute: the nonzero singular
+#: values of an idempotent matrix are all >= 1)
+RANK_TOL = 1e-6
 
 
 def _rows(ev, study: str) -> list[dict]:
@@ -559,8 +560,7 @@ def consistent_projector(J, M):
 
 
 def projector_rank(N) -> int:
-    s = np.linalg.svd(N, compute_uv=False)
-    return int(np.sum(s > RANK_TOL * max(s[0], 1e-300)))
+    return int(np.sum(np.linalg.svd(N, compute_uv=False) > RANK_TOL))
 
 
 def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
@@ -590,8 +590,8 @@ def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
     ok = all(r == 3 for r in ranks) and ranks == kernel
     return Claim(
         "b-redundancy", "text on state B", statement, Verdict.HOLDS if ok else Verdict.DOES_NOT_HOLD,
-        f"the rank of N^T = I - J_p^T Lambda J_p M^-1 (singular values above {RANK_TOL:g} of the "
-        f"largest) with Pinocchio's M and J at every {every}th sample in B, against the dimension "
+        f"the rank of N^T = I - J_p^T Lambda J_p M^-1 (singular values above {RANK_TOL:g}; a "
+        f"projector's nonzero ones are >= 1) with Pinocchio's M and J at every {every}th sample in B, against the dimension "
         "of the kernel of J_p (6 - rank J_p)",
         {"episodes": names, "samples": samples, "ranks": sorted(set(ranks)),
          "kernel_dims": sorted(set(kernel))},

@@ -1,0 +1,177 @@
+"""The claims of the statements issue 10 item 2 covers: each verdict rule can come out
+false (a planted defect flips it), the spread's ||J_c^T F|| against an independent
+route, and short studies run end to end."""
+
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from robocheck.analyses import collision_episodes as ce
+from robocheck.analyses.arm6r.robot import HOME, joint_axes, load_robot
+from robocheck.analyses.arm6r.statemachine import Thresholds
+from robocheck.analyses.collision_episodes import coverage_claims as cc
+from robocheck.analyses.core.registry import RunContext, resolve_params
+from robocheck.analyses.core.result import Verdict
+
+TH = Thresholds(1.0, 2.0, 6.0)
+
+IMPACT = """name: short-impact
+duration: 0.4
+expected_states: [A, C]
+thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
+control: {damping: 10.0}
+contacts:
+  - {link: tool0, profile: ramp, force: [-322.5, 0.0, -382.0], start: 0.05, rise: 0.00025, hold: 0.001, fall: 0.00025}
+"""
+
+QUIET = """name: quiet
+duration: 0.3
+expected_states: [A]
+thresholds: {{r_low: {r_low}, r_mild: 2.0, r_severe: 6.0}}
+sensors: {{noise_std: 5.0e-7, velocity_filter_hz: 100}}
+"""
+
+
+def run_file(tmp_path, text, name, **options):
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(text)
+    return ce.run(resolve_params(ce, options={"episodes": str(f), "study_seeds": "1", **options}),
+                  RunContext())
+
+
+def studies_only(tmp_path, text, name, studies, **options):
+    """Only the named studies of a one-episode run, as the evidence the claim builders read."""
+    from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
+    from robocheck.analyses.collision_episodes.worker import run_any
+
+    f = tmp_path / f"{name}.yaml"
+    f.write_text(text)
+    params = resolve_params(ce, options={"episodes": str(f), "study_seeds": "1", **options})
+    _, eps = load_inputs(params)
+    plan = plan_jobs(params, eps)
+    results = [run_any(s) for s in plan.studies if s.study in studies]
+    return SimpleNamespace(
+        params=params, episodes=eps,
+        studies={st: [r for r in results if r["study"] == st] for st in studies},
+        study_bases={st: (None if ep is None else ep.name, d) for st, (ep, d) in plan.study_bases.items()})
+
+
+def test_severity_verdict_can_hold_and_fail():
+    # separable and inside the bands: holds; a mild case below r_mild: approximately; a
+    # severe case below a detected mild one (the ranges overlap): does not hold
+    assert cc.severity_verdict([(3.0, "mild"), (9.0, "severe")], TH)[0] is Verdict.HOLDS
+    v, bad, overlap = cc.severity_verdict([(3.0, "mild"), (1.5, "mild"), (9.0, "severe")], TH)
+    assert v is Verdict.HOLDS_APPROXIMATELY and bad == [(1.5, "mild")] and not overlap
+    assert cc.severity_verdict([(3.0, "mild"), (2.5, "severe")], TH)[0] is Verdict.DOES_NOT_HOLD
+
+
+def test_contact_torque_against_the_joint_axes():
+    """tau_i = (z_i x (p - o_i)) . F for the revolute joints up to the link, from the axes."""
+    robot = load_robot()
+    q = np.array(HOME) + 0.1
+    F = np.array([1.0, -2.0, 3.0])
+    import pinocchio as pin
+
+    data = robot.new_data()
+    pin.framesForwardKinematics(robot.model, data, q)
+    f = robot.model.getFrameId("forearm_link")
+    p = data.oMf[f].act(np.array([0.06, 0.0, 0.1]))
+    axes = joint_axes(robot, q)
+    tau = [np.cross(z, p - o).dot(F) if i < 3 else 0.0 for i, (o, z) in enumerate(axes)]
+    got = cc.contact_torque_norm(robot, q, "forearm_link", (0.06, 0.0, 0.1), F)
+    assert got == pytest.approx(np.linalg.norm(tau), rel=1e-12)
+
+
+def test_projector_rank_and_a_planted_wrong_projector():
+    robot = load_robot()
+    q = np.array(HOME)
+    trace = SimpleNamespace(state=np.ones(3, np.int8), q=np.array([q, q + 0.05, q - 0.05]))
+    out = SimpleNamespace(trace=trace)
+    ev = SimpleNamespace(robot=robot, simulated=lambda: [(0, SimpleNamespace(name="b"), {}, out)])
+    assert cc.redundancy(ev, every=1).verdict is Verdict.HOLDS
+
+    def full_j(J, M):  # the printed reading with the 6x6 J: I - J^T (J M^-1 J^T)^-1 J M^-1
+        Minv = np.linalg.inv(M)
+        return np.eye(6) - J.T @ np.linalg.inv(J @ Minv @ J.T) @ J @ Minv
+
+    bad = cc.redundancy(ev, projector=full_j, every=1)
+    assert bad.verdict is Verdict.DOES_NOT_HOLD and bad.evidence["ranks"] == [0]
+
+
+def test_large_k_verdict():
+    falling = [(10, 0.6), (50, 0.25), (200, 0.07)]
+    assert cc.large_k_verdict(falling, [(100, 0.08)]) == (Verdict.HOLDS, 200)
+    assert cc.large_k_verdict(falling, [(100, 0.3)])[0] is Verdict.HOLDS_APPROXIMATELY
+    # a residual that ignores K (a planted defect): the gap does not fall
+    assert cc.large_k_verdict([(10, 0.3), (50, 0.3), (200, 0.3)], [])[0] is Verdict.DOES_NOT_HOLD
+
+
+def test_b_to_c_rule():
+    ev = SimpleNamespace(studies={"b-to-c": [
+        {"ok": True, "factor": "ideal", "value": "exact", "seed": 0, "outcomes": {"metrics": {
+            "visited_B": True, "reached_C_from_B": False, "grew_past_r_severe_in_B": True}}},
+        {"ok": True, "factor": "stiffness", "value": 10.0, "seed": 0, "outcomes": {"metrics": {
+            "visited_B": True, "reached_C_from_B": False, "grew_past_r_severe_in_B": False}}}]})
+    rows = cc.b_to_c_rows(ev)
+    # grew past r_severe in B and stayed: fails; never grew that far: decides nothing
+    assert [r["holds"] for r in rows] == [False, None]
+
+
+def test_law_13_studies_and_a_planted_law_without_g_or_damping(tmp_path, monkeypatch):
+    from robocheck.analyses.arm6r import control
+
+    res = run_file(tmp_path, IMPACT, "short-impact")
+    g, d, react = res.claim("eq13-gravity"), res.claim("eq13-damping"), res.claim("eq13-reaction")
+    assert g.verdict is Verdict.HOLDS and g.evidence["ideal_sensing"]["bias"] > cc.BIAS_MIN
+    # 0.35 s in C is too short for d = 2 or 5 to stop: approximately, the ideal run holds
+    assert d.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY) and react.verdict is Verdict.HOLDS
+    assert next(r for r in d.evidence["runs"] if r["factor"] == "ideal")["holds"] is True
+    assert {t.id for t in res.tables} >= {"robustness-eq13-gravity", "robustness-eq13-damping"}
+    # direct-severe: the widened force sweep shows both sides of the one-period condition
+    sweep = {r["value"]: r["holds"] for r in res.claim("direct-severe").evidence["sweeps"]["force_scale"]}
+    assert sweep[3.0] is True and False in sweep.values()
+
+    class NoGravity(control.ToolController):
+        def law_c(self, g, r, qdot, M):  # law (13) without g, passed off as the printed law
+            return control.law_c(0 * g, r, self.reaction_gain, qdot, self.damping, M)
+
+    class NoDamping(control.ToolController):
+        def law_c(self, g, r, qdot, M):  # the damping knob ignored
+            return control.law_c(g, r, self.reaction_gain, qdot, 0.0, M)
+
+    monkeypatch.setitem(control.CONTROLLERS, "tool", NoGravity)
+    bad = cc.gravity_cancelled(studies_only(tmp_path, IMPACT, "short-impact", ("eq13", "eq13-nog")))
+    assert bad.verdict is Verdict.DOES_NOT_HOLD and bad.evidence["ideal_sensing"]["bias"] < 0.01
+    monkeypatch.setitem(control.CONTROLLERS, "tool", NoDamping)
+    bad = cc.damping_tradeoff(studies_only(tmp_path, IMPACT, "short-impact", ("damping",)))
+    assert bad.verdict is Verdict.DOES_NOT_HOLD
+
+
+def test_floor_and_linearisation_with_planted_defects(tmp_path, monkeypatch):
+    from robocheck.analyses.arm6r import control
+
+    ok = studies_only(tmp_path, QUIET.format(r_low=1.0), "quiet", ("floor", "linear"))
+    assert cc.r_low_floor(ok).verdict is Verdict.HOLDS
+    lin = cc.exact_linearisation(ok)
+    assert lin.evidence["ideal_sensing"]["relative_deviation"] < cc.LINEAR_TOL
+    assert lin.evidence["order_in_dt"] > 0.8  # the gap is the sampling's: it shrinks with dt
+    # r_low below the measured noise floor: the claim fails
+    low = cc.r_low_floor(studies_only(tmp_path, QUIET.format(r_low=0.02), "quiet", ("floor",)))
+    assert low.verdict is Verdict.DOES_NOT_HOLD
+
+    class HalfInertia(control.ToolController):
+        def law_a(self, M, n, tau_f, J, jdqd, e, edot, xd_ddot):
+            return control.law_a(0.5 * M, n, tau_f, J, jdqd, e, edot, xd_ddot, self.kp, self.kd)
+
+    monkeypatch.setitem(control.CONTROLLERS, "tool", HalfInertia)
+    bad = cc.exact_linearisation(studies_only(tmp_path, QUIET.format(r_low=1.0), "quiet", ("linear",)))
+    assert bad.verdict is Verdict.DOES_NOT_HOLD
+
+
+def test_studies_zero_leaves_the_studied_coverage_claims_undecided(tmp_path):
+    res = run_file(tmp_path, IMPACT, "short-impact", studies="0")
+    for cid in ("eq13-gravity", "eq13-damping", "eq13-reaction", "r-low-floor", "eq11-linear",
+                "b-to-c", "eq10-large-k"):
+        c = res.claim(cid)
+        assert c.verdict is Verdict.UNDECIDED, cid
