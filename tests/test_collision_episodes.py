@@ -296,6 +296,27 @@ def test_claims_on_the_text_around_the_switching_rules(suite):
         assert any(t.id == f"robustness-{cid}" for t in res.tables), cid
 
 
+def test_the_coverage_claims_on_the_suite(suite):
+    """Issue 10, item 2: every statement has a claim, each with its evidence; the numbers
+    checked here come from Pinocchio or the runs, not the verdict code."""
+    res, _ = suite
+    for cid in ("severity-spread", "r-low-floor", "eq10-large-k", "eq11-linear", "b-redundancy",
+                "b-to-c", "eq13-gravity", "eq13-reaction", "eq13-damping"):
+        assert res.claim(cid).verdict is not Verdict.UNDECIDED, cid
+    spread = res.claim("severity-spread")
+    # the simulated steady ||r|| of a held push matches ||J_c^T F|| at the configuration
+    assert len(spread.evidence["simulated_check"]) == 3
+    assert all(c["relative_gap"] < 0.02 for c in spread.evidence["simulated_check"])
+    assert spread.evidence["misclassified"] > 0 and "misclassified" in spread.finding
+    assert res.claim("b-redundancy").evidence["ranks"] == [3]
+    floor = res.claim("r-low-floor")
+    assert len([r for r in floor.evidence["runs"] if r["factor"] == "seed"]) == 2 * 3
+    # the drift in B: the same without tau_0 (gravity sag), named in the finding
+    task = res.claim("eq12-task-space-compensation")
+    assert "tau_0 = 0" in task.finding and "gravity sag" in task.finding
+    assert any(t.id == "robustness-eq12-drift" for t in res.tables)
+
+
 def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
     """With N^T = I - J_p^T Lambda J_p (no M^-1: not dynamically consistent) the
     null-space torque accelerates the end effector, and the audit -- which uses

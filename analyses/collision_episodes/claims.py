@@ -138,16 +138,18 @@ def null_space_gravity(ev) -> list[Claim]:
             continue
         rows, name, duration, verdict, conditions = st
         metric = "states" if cid == "eq12-reflex-cycle" else "orientation_drift_B_rad"
-        evidence = _study_evidence(ev, "eq12", rows, name, duration, conditions, metric)
         if cid == "eq12-reflex-cycle":
             finding = _reflex_finding(rows, name, conditions)
         else:
-            finding, sag = _task_space_finding(ev, rows, name, conditions)
-            if sag and verdict is Verdict.HOLDS:
+            from robocheck.analyses.collision_episodes.coverage_claims import drift_finding
+
+            if drift_finding(ev)[1] and verdict is Verdict.HOLDS:
                 # the position part holds; the orientation does not comply to tau_0
                 verdict = Verdict.HOLDS_APPROXIMATELY
-                evidence["conditions"] = conditions + ("; the orientation drift is gravity sag in "
-                                                       "the null space, not compliance to tau_0")
+                conditions += ("; the orientation drift in B is gravity sag in the null space, "
+                               "not compliance to tau_0")
+            finding, _ = _task_space_finding(ev, rows, name, conditions)
+        evidence = _study_evidence(ev, "eq12", rows, name, duration, conditions, metric)
         claims.append(Claim(cid, "eq. (12)" if cid != "eq12-reflex-cycle" else
                             "eq. (12) and the B -> A condition", statement, verdict, _B_METHOD,
                             evidence, finding))
@@ -165,7 +167,9 @@ _B_STATEMENTS = (
 _B_METHOD = ("study of the printed law (tau_0 = K_r r, no null-space compensation, no damping) "
              "on the B episode: ideal sensing, the episode's sensing, noise seeds, and one "
              "factor at a time: velocity filter, K, r_low, noise, and each of the tool's two "
-             "departures (null damping, null-space gravity compensation) alone and together")
+             "departures (null damping, null-space gravity compensation) alone and together; "
+             "and a drift study (ideal sensing) of law B's parts one at a time: tau_0 = K_r r or "
+             "0, with or without null-space gravity compensation and null damping")
 
 
 def _row(rows, factor, value=None):
