@@ -32,8 +32,8 @@ A law is changed by a controller variant (:func:`make_controller`, named in
 
 from __future__ import annotations
 
-import math
-from dataclasses import replace
+from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 
@@ -83,11 +83,12 @@ class WithoutGravityInC(ctl.ToolController):
         return ctl.law_c(np.zeros_like(g), r, self.reaction_gain, qdot, self.damping, M)
 
 
+@dataclass(frozen=True, eq=False)
 class LawBParts(ctl.ToolController):
     """Law B with each part chosen: ``tau_0 = K_r r`` or 0, null-space gravity
     compensation on or off, the self-motion damping ``d_0`` (see :data:`DRIFT_LAWS`)."""
 
-    name = "law-b-parts"
+    name: ClassVar[str] = "law-b-parts"
     reaction_in_b: bool = True
 
     def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p):
@@ -122,10 +123,9 @@ def make_controller(spec: tuple, control):
     if kind == "no-g-in-c":
         return WithoutGravityInC.from_spec(control)
     if kind == "law-b":
-        c = LawBParts.from_spec(replace(control, null_gravity_compensation=float(spec[2]),
-                                        null_damping=float(spec[3])))
-        object.__setattr__(c, "reaction_in_b", bool(spec[1]))
-        return c
+        return replace(LawBParts.from_spec(replace(control, null_gravity_compensation=float(spec[2]),
+                                                   null_damping=float(spec[3]))),
+                       reaction_in_b=bool(spec[1]))
     if kind == "step":
         return DesiredStep(ctl.controller_for(control), spec[1:])
     raise ValueError(f"unknown controller variant {kind!r}")
@@ -198,12 +198,13 @@ def _controller(study: str, factor: str, value) -> tuple:
 
 def spread_cases(ep) -> list[tuple]:
     """The sites of the simulated spread check: ``(label, link, point, force)``; the
-    episode's own contact, and the same force on two other links / directions."""
+    episode's own contact, and the same force magnitude at the link's origin along
+    world +x and -y (links the episode names exist on any robot it runs on)."""
     c = ep.contacts[0]
     F = float(np.linalg.norm(c.force))
     return [("episode's site", c.link, tuple(c.point), tuple(c.force)),
-            ("upper arm, +x", "upper_arm_link", (0.06, 0.0, 0.2), (F, 0.0, 0.0)),
-            ("wrist, -y", "wrist1_link", (0.06, 0.0, 0.1), (0.0, -F, 0.0))]
+            ("link origin, +x", c.link, (0.0, 0.0, 0.0), (F, 0.0, 0.0)),
+            ("link origin, -y", c.link, (0.0, 0.0, 0.0), (0.0, -F, 0.0))]
 
 
 def spread_episode(ep, link, point, force):
