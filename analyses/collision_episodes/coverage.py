@@ -332,17 +332,19 @@ def reaction_outcome(trace, job) -> dict:
 
 
 def large_k_outcome(trace, job) -> dict:
-    """``||r - tau_c||`` during the contact relative to the peak ``||tau_c||``, and the
-    quiet ``||r||`` floor before it (the chatter K buys), the states visited."""
+    """The gap ``r - tau_c`` during the contact: its RMS relative to the RMS ``||tau_c||``
+    (a jump of the force, where any finite K lags one sample, weighs only its 1/K
+    transient) and its largest value; the quiet ``||r||`` floor before the contact (the
+    chatter K buys); the states visited."""
     K = float(np.min(job.episode.control.observer_gain))
     tc = np.linalg.norm(trace.tau_c, axis=1)
     on = tc > 1e-9
     t0 = min(c.start for c in job.episode.contacts)
     quiet = trace.t < t0
     err = np.linalg.norm(trace.r - trace.tau_c, axis=1)
-    return {"metrics": {"K": K, "peak_tau_c": float(tc.max()),
-                        "tracking_error": float(err[on].max() / tc.max()) if on.any() else None,
-                        "tracking_error_N_m": float(err[on].max()) if on.any() else None,
+    rms = float(np.sqrt(np.mean(err[on] ** 2) / np.mean(tc[on] ** 2))) if on.any() else None
+    return {"metrics": {"K": K, "peak_tau_c": float(tc.max()), "tracking_error": rms,
+                        "max_gap_N_m": float(err[on].max()) if on.any() else None,
                         "quiet_floor": float(trace.norm_r[quiet].max()) if quiet.any() else None,
                         "switches": len(trace.transitions), "states": _visited(trace)}}
 

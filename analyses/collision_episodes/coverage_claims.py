@@ -362,10 +362,11 @@ def damping_tradeoff(ev) -> Claim:
 
 
 def large_k_verdict(ideal_errors, realistic_errors):
-    """``(verdict, K_ok)`` from ``[(K, relative error)]`` with ideal and realistic sensing:
-    holds if the ideal error falls monotonically with K to at most :data:`TRACK_TOL`
-    (``K_ok`` the smallest K that reaches it), approximately if the realistic one never
-    reaches it; does not hold otherwise."""
+    """``(verdict, K_ok)`` from ``[(K, relative error)]`` with ideal sensing and with the
+    episode's (only the K whose quiet ``||r||`` stays below r_low): holds if the ideal
+    error falls monotonically with K to at most :data:`TRACK_TOL` (``K_ok`` the smallest K
+    that reaches it) and some usable realistic K reaches it too; approximately if none
+    does; does not hold if the ideal error does not fall or never reaches it."""
     ideal = sorted(ideal_errors)
     errs = [e for _, e in ideal]
     falls = all(b < a for a, b in zip(errs, errs[1:]))
@@ -381,32 +382,42 @@ def large_k(ev) -> Claim:
     rows = _rows(ev, "large-k")
     ideal = [(r["value"], r["tracking_error"]) for r in rows if r["factor"] == "observer_gain"
              and r.get("tracking_error") is not None]
-    real = [(r["value"], r["tracking_error"]) for r in rows if r["factor"] == "observer_gain-realistic"
-            and r.get("tracking_error") is not None]
+    real_rows = [r for r in rows if r["factor"] == "observer_gain-realistic"
+                 and r.get("tracking_error") is not None]
     if len(ideal) < 2:
         return _undecided("eq10-large-k", "text after eq. (10)", statement,
                           "No episode of this run has a contact that ends: nothing to study.", ev)
-    verdict, K_ok = large_k_verdict(ideal, real)
-    floors = [(r["value"], r.get("quiet_floor")) for r in rows if r["factor"] == "observer_gain-realistic"]
-    best = min(real, key=lambda x: x[1]) if real else (None, None)
     name, duration = _base(ev, "large-k")
     th = next(e for e in ev.episodes if e.name == name).thresholds
+    real = [(r["value"], r["tracking_error"]) for r in real_rows]
+    # with the episode's sensing a K counts only if the noise it passes stays under r_low
+    usable = [(r["value"], r["tracking_error"]) for r in real_rows
+              if r.get("quiet_floor") is not None and r["quiet_floor"] < th.r_low]
+    verdict, K_ok = large_k_verdict(ideal, usable)
+    floors = [(r["value"], r.get("quiet_floor")) for r in real_rows]
+    good = [f"{K:g}" for K, e in usable if e <= TRACK_TOL]
+    noisy = [f"{K:g}" for K, f in floors if f is not None and f >= th.r_low]
     cond = (f"tau_c ~ r within {100 * TRACK_TOL:g} % for K >= {K_ok:g} with ideal sensing"
-            if K_ok is not None else f"never within {100 * TRACK_TOL:g} % in the sweep")
+            if K_ok is not None else f"never within {100 * TRACK_TOL:g} % in the sweep with ideal sensing")
+    cond += (f"; with the episode's sensing for K = {', '.join(good)}" if good else
+             "; never with the episode's sensing")
+    cond += (f"; the quiet ||r|| reaches r_low for K = {', '.join(noisy)}" if noisy else "")
+    best = min(real, key=lambda x: x[1]) if real else None
     return Claim(
         "eq10-large-k", "text after eq. (10)", statement, verdict,
-        f"the observer gain K swept on the contact episode: max ||r - tau_c|| during the contact "
-        f"relative to the peak ||tau_c||, with ideal and with the episode's sensing; and the quiet "
-        f"||r|| before the contact (the noise K passes)",
+        f"the observer gain K swept on the contact episode: the RMS of ||r - tau_c|| during the "
+        f"contact relative to the RMS ||tau_c|| (within {100 * TRACK_TOL:g} %), with ideal and with "
+        f"the episode's sensing; and the quiet ||r|| before the contact (the noise K passes), which "
+        f"must stay below r_low", 
         {"study": "large-k", "base_episode": name, "duration_s": duration, "conditions": cond,
          "ideal_errors": ideal, "realistic_errors": real, "quiet_floor_realistic": floors,
          "runs": [r for r in rows if r["factor"] in ("ideal", "realistic", "seed")]},
-        f"On {name} the gap ||r - tau_c|| during the contact is "
-        + ", ".join(f"{100 * e:.0f} %" for _, e in sorted(ideal)) + " of the peak for K = "
+        f"On {name} the RMS gap ||r - tau_c|| during the contact is "
+        + ", ".join(f"{100 * e:.0f} %" for _, e in sorted(ideal)) + " of the RMS ||tau_c|| for K = "
         + ", ".join(f"{K:g}" for K, _ in sorted(ideal)) + " 1/s with ideal sensing"
-        + (f"; with the episode's sensing it is smallest at K = {best[0]:g} ({100 * best[1]:.0f} %) "
-           f"and grows beyond, as the quiet ||r|| grows from {_f(floors[0][1])} to {_f(floors[-1][1])} N m "
-           f"(r_low = {th.r_low:g} N m): a large K buys the proxy with noise." if real else ".")
+        + (f"; with the episode's sensing it is smallest at K = {best[0]:g} ({100 * best[1]:.0f} %), "
+           f"while the quiet ||r|| grows with K from {_f(floors[0][1])} to {_f(floors[-1][1])} N m "
+           f"(r_low = {th.r_low:g} N m): a large K buys the proxy with noise." if best else ".")
         + f" Conditions: {cond}.")
 
 
@@ -639,7 +650,7 @@ def coverage_tables(ev) -> list[Table]:
         out.append(Table("robustness-eq10-large-k", "Robustness of eq10-large-k",
                          [("factor", "factor"), ("value", "value"), ("outcome", "outcome (ideal)"),
                           ("metric", "gap ideal / gap realistic / quiet ||r|| [N m]")], trs,
-                         "K swept; the gap max ||r - tau_c|| / peak ||tau_c|| during the contact."))
+                         "K swept; the gap: RMS ||r - tau_c|| / RMS ||tau_c|| during the contact."))
     sev = severity_table(ev)
     if sev is not None:
         out.append(sev)
