@@ -169,6 +169,10 @@ def severity_spread(ev) -> Claim:
                 "directions": list(DIRECTIONS), "points": [list(p) for p in POINTS],
                 "mild_range_N_m": [min(mild), max(mild)], "severe_range_N_m": [min(sev), max(sev)],
                 "mild_classes": counts, "misclassified": len(bad), "overlap": overlap,
+                "misclassified_cases": [
+                    {"link": c[0], "point": list(c[1]), "direction": c[2], "level": c[3],
+                     "norm_r_N_m": c[4], "class": severity_class(c[4], th)}
+                    for c in cases if (c[4], c[3]) in set(bad)],
                 "episode_site_N_m": own, "simulated_check": checks,
                 "conditions": (f"holds at the episode's own site ({own:.2f} N m, "
                                f"{severity_class(own, th)}); misclassifies {len(bad)} of {len(cases)} "
