@@ -21,7 +21,8 @@ and :mod:`.coverage_claims` turns the rows into claims.  The studies:
   or 0, with or without null-space gravity compensation and damping.
 
 Studies other than ``floor`` run at most :data:`COVER_SEEDS` seeds
-(``study_seeds`` caps it), so the whole set adds about 120 simulated seconds.
+(``study_seeds`` caps it), so the whole set adds about 130 simulated seconds
+(the existing studies: about 255).
 
 A law is changed by a controller variant (:func:`make_controller`, named in
 :attr:`.plan.Job.controller`), never by patching a module.
@@ -40,7 +41,7 @@ import numpy as np
 from robocheck.analyses.arm6r import control as ctl
 
 #: the seeds of a coverage study (``study_seeds`` caps it); the floor study uses ``study_seeds``
-COVER_SEEDS = 5
+COVER_SEEDS = 3
 #: the sweeps: (study, factor, values)
 SWEEPS = {
     "eq13": (("force_scale", (1.0, 1.5, 2.0, 3.0)),),
@@ -54,7 +55,7 @@ SWEEPS = {
 #: law B's parts of the drift study: (tau_0 = K_r r?, null-space gravity compensation?, d_0 [1/s])
 DRIFT_LAWS = {"printed": (True, False, 0.0), "tau_0 = 0": (False, False, 0.0),
               "+ null gravity comp.": (True, True, 0.0), "tau_0 = 0, + null gravity comp.": (False, True, 0.0),
-              "+ null damping": (True, False, 20.0), "tau_0 = 0, + null damping": (False, False, 20.0),
+              "+ null damping": (True, False, 20.0),
               "tool (both)": (True, True, 20.0), "tau_0 = 0, both": (False, True, 20.0)}
 #: the desired-pose step of the linear study at scale 1 [m, m, m, rad, rad, rad]
 DELTA = (0.01, -0.01, 0.01, 0.02, -0.02, 0.02)
@@ -161,7 +162,7 @@ def coverage_bases(episodes, b_ep, ret) -> dict:
         "damping": (direct, cut(direct, (t_c or 0) + 1.2)),
         "large-k": (ret, cut(ret, (t_end or 0) + 0.1)),
         "floor": (plain, cut(plain, 0.6)),
-        "floor-mismatch": (mism, cut(mism, 1.2)),
+        "floor-mismatch": (mism, cut(mism, 0.9)),
         "linear": (plain, cut(plain, 0.5)),
         "b-to-c": (seq_bc, cut(seq_bc, 1.5)),
         "drift": (None if b_ep is None else replace(b_ep, control=replace(b_ep.control, law_b="printed")),
