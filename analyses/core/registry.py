@@ -43,6 +43,7 @@ ANALYSES: dict[str, str] = {
     "rp-model": "robocheck.analyses.rp_model",
     "h-extrema": "robocheck.analyses.h_extrema",
     "collision-episodes": "robocheck.analyses.collision_episodes",
+    "threshold-roc": "robocheck.analyses.threshold_roc",
 }
 
 

@@ -1,0 +1,119 @@
+"""The exam's statements on the thresholds, each judged by the campaign's numbers.
+
+Source: the paragraph after ``0 < r_low < r_mild < r_severe`` in the official
+solution.  Every verdict states its conditions: the campaign's sensing and
+mismatch draws, its free-motion time, and the open-loop approximation of
+:mod:`.grid` where it applies.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from robocheck.analyses.core.result import Claim, Verdict
+from robocheck.analyses.threshold_roc.compute import SLIGHTLY, rule_of_three
+
+SOURCE = "text after 0 < r_low < r_mild < r_severe"
+#: the detection probability of mild contacts and impacts that counts as reliable
+RELIABLE = 0.9
+
+
+def all_claims(ev) -> list[Claim]:
+    """The claims in report order."""
+    return [r_low_above_noise(ev), r_mild_slightly_above(ev), hysteresis(ev)]
+
+
+def _set(m, g) -> str:
+    return "(" + ", ".join(f"{x:.3g}" for x in m.sets[g]) + ") N m"
+
+
+def r_low_above_noise(ev) -> Claim:
+    m = ev.metrics
+    statement = ("r_low, chosen above the noise of position sensing and velocity estimation and "
+                 "the model uncertainty, detects contacts reliably with few false positives")
+    zero = np.nonzero(m.false_detections == 0)[0]
+    peak = max(ev.noise.values()) if ev.noise else float("nan")
+    worst = max(ev.noise, key=ev.noise.get) if ev.noise else ("", "")
+    ev_ = {"noise_peak": peak, "noise_peak_draw": list(worst), "free_motion_s": m.free_time,
+           "false_rate_bound_per_h": rule_of_three(m.free_time),
+           "noise_by_draw": [{"sensing": s, "mismatch": mm, "max_norm_r": v}
+                             for (s, mm), v in ev.noise.items()]}
+    if not len(zero):
+        return Claim("r-low-above-noise", SOURCE, statement, Verdict.DOES_NOT_HOLD,
+                     "campaign: upcrossings of r_low in free motion", ev_,
+                     f"Every r_low of the grid (up to {m.sets[:, 0].max():.3g} N m) is crossed in "
+                     f"free motion: the noise and mismatch peak is {peak:.3g} N m.")
+    g = int(zero[np.argmin(m.sets[zero, 0])])
+    rl = float(m.sets[g, 0])
+    pd = {c: float(m.p_detect[c][g]) for c in ("mild", "severe")}
+    ev_.update(smallest_r_low_without_false_detection=rl, p_detect=pd)
+    reliable = all(v >= RELIABLE for v in pd.values())
+    verdict = Verdict.HOLDS if reliable else Verdict.HOLDS_APPROXIMATELY
+    finding = (f"The largest free-motion ||r|| is {peak:.3g} N m (sensing '{worst[0]}', model "
+               f"'{worst[1]}'); from r_low = {rl:.3g} N m no false detection occurred in "
+               f"{m.free_time:.0f} s of free motion (95 % bound {rule_of_three(m.free_time):.0f}/h), "
+               f"and it detects {pd['mild']:.0%} of mild contacts and {pd['severe']:.0%} of impacts"
+               + ("." if reliable else f", below the {RELIABLE:.0%} that counts as reliable: "
+                  "the margin over the noise costs detections."))
+    return Claim("r-low-above-noise", SOURCE, statement, verdict,
+                 "campaign: upcrossings of r_low in free motion; detection within each contact's "
+                 "window (exact: before any switch)", ev_, finding)
+
+
+def r_mild_slightly_above(ev) -> Claim:
+    m = ev.metrics
+    statement = ("r_mild is chosen only slightly above r_low, so that the control system may "
+                 "detect a contact but not yet consider it as a collision")
+    b, s = ev.best, ev.best_slight
+    one_run = 1.0 / (3 * max(1, min(v for v in m.n.values() if v) if any(m.n.values()) else 1))
+    ratio = float(m.sets[b, 1] / m.sets[b, 0])
+    evidence = {"best": m.sets[b].tolist(), "best_ratio": ratio, "best_error": float(m.error[b]),
+                "slightly": SLIGHTLY, "one_run_of_error": one_run}
+    if s is None:
+        return Claim("r-mild-slightly-above", SOURCE, statement, Verdict.UNDECIDED,
+                     "campaign", evidence, f"No set of the grid has r_mild <= {SLIGHTLY} r_low.")
+    gap = float(m.error[s] - m.error[b])
+    touch = {g: float(np.mean(m.p_detect["touch"][g])) for g in (b, s)} if "touch" in m.p_detect else {}
+    evidence.update(best_slight=m.sets[s].tolist(), best_slight_error=float(m.error[s]),
+                    error_gap=gap, touch_detected={"best": touch.get(b), "best_slight": touch.get(s)})
+    holds = gap <= one_run + 1e-12
+    verdict = Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD
+    finding = (f"Best set overall {_set(m, b)} (r_mild = {ratio:.2f} r_low, error {m.error[b]:.1%}); "
+               f"best with r_mild <= {SLIGHTLY} r_low {_set(m, s)} (error {m.error[s]:.1%}). "
+               + ("A slight margin costs nothing measurable here (within one run per class)."
+                  if holds else f"Keeping r_mild slightly above r_low costs {gap:.1%} of error: "
+                  "a wider band between r_low and r_mild classifies better for this noise."))
+    return Claim("r-mild-slightly-above", SOURCE, statement, verdict,
+                 "campaign: error rate (worst state against the desired one; open-loop estimate "
+                 "after the first switch) of the best set with and without the restriction",
+                 evidence, finding)
+
+
+def hysteresis(ev) -> Claim:
+    m = ev.metrics
+    statement = ("using r_low (rather than r_mild) for B -> A introduces hysteresis, so the robot "
+                 "avoids switching several times between A and B when ||r|| oscillates around r_mild")
+    g = ev.best
+    classes = [c for c in m.switches_per_contact if not np.isnan(m.switches_per_contact[c][g])]
+    w = {c: m.n[c] for c in classes}
+    tot = sum(w.values()) or 1
+    with_h = sum(m.switches_per_contact[c][g] * w[c] for c in classes) / tot
+    without = sum(m.switches_per_contact_no_hysteresis[c][g] * w[c] for c in classes) / tot
+    grid_h = np.nanmean([m.switches_per_contact[c] for c in classes], axis=0)
+    grid_nh = np.nanmean([m.switches_per_contact_no_hysteresis[c] for c in classes], axis=0)
+    fewer = float(np.mean(grid_h < grid_nh - 1e-12))
+    more = float(np.mean(grid_h > grid_nh + 1e-12))
+    evidence = {"set": m.sets[g].tolist(), "switches_per_contact_r_low": float(with_h),
+                "switches_per_contact_r_mild": float(without), "grid_fraction_fewer": fewer,
+                "grid_fraction_more": more}
+    method = ("campaign: A -> B switches per contact, state machine replayed on the open-loop "
+              "traces with B -> A at r_low and at r_mild (an estimate after the first switch)")
+    if with_h == without and fewer == 0:
+        return Claim("hysteresis-r-low", SOURCE, statement, Verdict.UNDECIDED, method, evidence,
+                     "No contact's ||r|| oscillated around r_mild in this campaign: the two "
+                     "rules switched equally often.")
+    verdict = Verdict.HOLDS if with_h <= without and more == 0 else Verdict.DOES_NOT_HOLD
+    return Claim("hysteresis-r-low", SOURCE, statement, verdict, method, evidence,
+                 f"At the recommended set a contact switches into B {with_h:.2f} times on average "
+                 f"with B -> A at r_low against {without:.2f} at r_mild; over the grid the "
+                 f"hysteresis switches less in {fewer:.0%} of the sets and more in {more:.0%}.")

@@ -1,0 +1,166 @@
+"""The run's evidence: draw the campaign, run it through ``ctx.map``, judge the grid.
+
+:func:`compute` returns one :class:`Evidence`; checks, claims, narrative and
+figures are functions of it.  No Check, Claim or prose here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from robocheck.analyses.threshold_roc import grid as gr
+from robocheck.analyses.threshold_roc import metrics as mt
+from robocheck.analyses.threshold_roc.runs import Chunk, episode_of, run_chunk, simulate_one
+from robocheck.analyses.threshold_roc.scenarios import MISMATCH, SENSING, draw_campaign, force_class
+
+#: the thresholds of the built-in episode suite (examples/episodes/*.yaml) [N m]
+SUITE_SET = (1.0, 2.0, 6.0)
+#: r_mild / r_low ratios of the grid; the exam's "only slightly above" is <= SLIGHTLY
+RATIOS = (1.05, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0)
+SLIGHTLY = 1.25
+R_LOW_RANGE = (0.2, 5.0)
+R_SEVERE_RANGE = (2.0, 60.0)
+
+
+@dataclass
+class Evidence:
+    """Everything the campaign found.
+
+    ``contact`` and ``free`` are the :class:`.runs.RunRecord` s of the runs that
+    finished, with ``classes`` and ``starts`` [s] of the contact runs; ``failed`` the
+    runs that did not; ``metrics`` the grid (:class:`.metrics.Metrics`); ``best`` the
+    recommended set's index, ``best_slight`` the best with ``r_mild <= SLIGHTLY r_low``,
+    ``suite`` the index of :data:`SUITE_SET`; ``first_transition`` the closed-loop
+    re-runs (:func:`first_transition_reruns`); ``noise`` the free-motion peak of
+    ``||r||`` per sensing x mismatch draw.
+    """
+
+    params: Any
+    scenarios: list
+    contact: list
+    free: list
+    classes: list
+    starts: list
+    failed: list
+    metrics: Any
+    pareto: np.ndarray
+    best: int
+    best_slight: int | None
+    suite: int
+    first_transition: list = field(default_factory=list)
+    noise: dict = field(default_factory=dict)
+    batch_check: dict = field(default_factory=dict)
+    stride_dt: float = 0.001
+
+
+def grid_sets(points: int) -> np.ndarray:
+    """The candidate sets (G, 3): ``points`` r_low and r_severe values (log-spaced over
+    :data:`R_LOW_RANGE`, :data:`R_SEVERE_RANGE`) x :data:`RATIOS`, plus :data:`SUITE_SET`."""
+    rl = np.geomspace(*R_LOW_RANGE, points)
+    rs = np.geomspace(*R_SEVERE_RANGE, points)
+    sets = gr.threshold_grid(np.round(rl, 4), RATIOS, np.round(rs, 4))
+    return np.vstack([sets, [SUITE_SET]])
+
+
+def chunks(scenarios, size: int, control_rate: float, stride: int, batch: bool):
+    """The scenarios as :class:`.runs.Chunk` s of at most ``size`` runs of one duration."""
+    out = []
+    for kind in ("contact", "free"):
+        group = [s for s in scenarios if s.kind == kind]
+        for i in range(0, len(group), size):
+            out.append(Chunk(tuple(group[i:i + size]), control_rate, stride, batch))
+    return out
+
+
+def compute(params, ctx) -> Evidence:
+    """Draw, run, judge (see the module docstring)."""
+    scenarios = draw_campaign(int(params["size"]), int(params["seed"]))
+    rate, stride = float(params["control_rate"]), int(params["stride"])
+    jobs = chunks(scenarios, int(params["chunk"]), rate, stride, bool(params["batch"]))
+    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in jobs]
+    records = [r for out in ctx.map(run_chunk, jobs, labels) for r in out]
+    by_name = {s.name: s for s in scenarios}
+    ok = [r for r in records if not r.error]
+    contact = [r for r in ok if by_name[r.name].kind == "contact"]
+    free = [r for r in ok if by_name[r.name].kind == "free"]
+    classes = [force_class(r.peak_force) for r in contact]
+    starts = [by_name[r.name].start for r in contact]
+    sets = grid_sets(int(params["grid_points"]))
+    m = mt.evaluate(sets, contact, classes, starts, free)
+    best = mt.recommend(m)
+    slight = m.sets[:, 1] <= SLIGHTLY * m.sets[:, 0] + 1e-12
+    ev = Evidence(params, scenarios, contact, free, classes, starts,
+                  [r for r in records if r.error], m, gr.pareto_mask(mt.objectives(m)), best,
+                  mt.best_within(m, slight), len(sets) - 1, stride_dt=stride / rate)
+    ev.noise = noise_table(free, by_name)
+    ev.first_transition = first_transition_reruns(ev, by_name, rate)
+    return ev
+
+
+def noise_table(free, by_name) -> dict:
+    """``{(sensing, mismatch): max ||r||}`` over the free-motion runs [N m]."""
+    out: dict = {}
+    for rec in free:
+        s = by_name[rec.name]
+        key = (s.sensing, s.mismatch)
+        out[key] = max(out.get(key, 0.0), float(np.max(rec.norm_r)) if len(rec.norm_r) else 0.0)
+    order = {lab[0]: i for i, lab in enumerate(SENSING)}, {lab[0]: i for i, lab in enumerate(MISMATCH)}
+    return dict(sorted(out.items(), key=lambda kv: (order[0][kv[0][0]], order[1][kv[0][1]])))
+
+
+def _predicted_first(ev, j: int, g: int):
+    """The offline first transition of contact run ``j`` under set ``g``: (time [s], state)."""
+    rec, start = ev.contact[j], ev.starts[j]
+    Y, Trel = gr.windows([rec], [start], 0.0)
+    rl, rm, rs = ev.metrics.sets[g]
+    rp = gr.replay_grid(Y, [rl], [rm], [rs])
+    k = int(rp.first_k[0, 0])
+    if k < 0:
+        return None, "A"
+    return float(start + Trel[0, k]), "ABC"[int(rp.first_state[0, 0])]
+
+
+def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> list:
+    """Closed-loop re-runs of a few contact runs under the recommended thresholds: each
+    ``{name, class, predicted (t, state), closed-loop (t, state)}`` -- the first transition
+    must agree (the approximation of :mod:`.grid` is exact up to it)."""
+    from dataclasses import replace
+
+    from robocheck.analyses.arm6r.plant import Plant
+    from robocheck.analyses.arm6r.simulator import simulate
+    from robocheck.analyses.arm6r.statemachine import Thresholds
+    from robocheck.analyses.threshold_roc.runs import robot
+
+    g = ev.best
+    th = Thresholds(*(float(x) for x in ev.metrics.sets[g]))
+    out = []
+    for cls in ("mild", "severe", "touch"):
+        picks = [j for j, c in enumerate(ev.classes) if c == cls][:per_class]
+        for j in picks:
+            s = by_name[ev.contact[j].name]
+            t_pred, s_pred = _predicted_first(ev, j, g)
+            ep = replace(episode_of(s), thresholds=th)
+            tr = simulate(Plant.for_episode(robot(), ep), ep, control_rate=rate, seed=s.seed,
+                          watch_every=0)
+            first = next((x for x in tr.transitions if x.from_state == "A"), None)
+            t_cl = None if first is None else float(first.t)
+            out.append({"name": s.name, "class": cls, "predicted": [t_pred, s_pred],
+                        "closed_loop": [t_cl, "A" if first is None else first.to_state]})
+    return out
+
+
+def hours(seconds: float) -> float:
+    """Seconds as hours."""
+    return seconds / 3600.0
+
+
+def rule_of_three(free_time: float) -> float:
+    """The 95 % upper bound of a rate with no event in ``free_time`` [s], per hour."""
+    return 3.0 / free_time * 3600.0 if free_time > 0 else math.inf
+
+
+__all__ = ["Evidence", "compute", "grid_sets", "chunks", "simulate_one"]
