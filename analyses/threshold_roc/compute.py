@@ -97,6 +97,8 @@ def compute(params, ctx) -> Evidence:
                   [r for r in records if r.error], m, gr.pareto_mask(mt.objectives(m)), best,
                   mt.best_within(m, slight), len(sets) - 1, stride_dt=stride / rate)
     ev.noise = noise_table(free, by_name)
+    if params["batch"]:
+        ev.batch_check = batch_against_reference(jobs[0], ok, rate, stride)
     ev.first_transition = first_transition_reruns(ev, by_name, rate)
     return ev
 
@@ -151,6 +153,22 @@ def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> lis
             out.append({"name": s.name, "class": cls, "predicted": [t_pred, s_pred],
                         "closed_loop": [t_cl, "A" if first is None else first.to_state]})
     return out
+
+
+def batch_against_reference(chunk, records, rate: float, stride: int, count: int = 2) -> dict:
+    """The first ``count`` runs of a batched chunk re-run one episode at a time: the largest
+    difference of the recorded ``||r||`` [N m]."""
+    got = {r.name: r for r in records}
+    worst, names = 0.0, []
+    for s in chunk.scenarios[:count]:
+        if s.name not in got:
+            continue
+        ref = simulate_one(s, rate, stride)
+        if ref.error or len(ref.norm_r) != len(got[s.name].norm_r):
+            return {"runs": len(names), "max_difference": math.inf, "names": names + [s.name]}
+        worst = max(worst, float(np.max(np.abs(ref.norm_r - got[s.name].norm_r))))
+        names.append(s.name)
+    return {"runs": len(names), "max_difference": worst, "names": names}
 
 
 def hours(seconds: float) -> float:

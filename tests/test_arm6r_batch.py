@@ -1,0 +1,76 @@
+"""The lockstep batch against the per-episode simulator (the reference), on the built-in arm:
+the same episodes both ways, traces equal to 1e-9."""
+
+import numpy as np
+import pytest
+
+from robocheck.analyses.arm6r.batch import simulate_batch
+from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode, parse_episode
+from robocheck.analyses.arm6r.plant import Plant
+from robocheck.analyses.arm6r.robot import load_robot
+from robocheck.analyses.arm6r.simulator import simulate
+
+TOL = 1e-9
+ROBOT = load_robot()
+
+
+def _episode(name, duration, **extra):
+    data = {"name": name, "duration": duration, "expected_states": ["A"],
+            "thresholds": {"r_low": 1e8, "r_mild": 2e8, "r_severe": 3e8}, **extra}
+    return parse_episode(data, name)
+
+
+def _free_and_contacts(duration=0.4):
+    ramp = {"link": "forearm_link", "point": [0.06, 0, 0.1], "profile": "ramp",
+            "force": [0, 3, -8], "start": 0.1, "rise": 0.05, "hold": 0.1, "fall": 0.05}
+    pulse = {"link": "tool0", "profile": "pulse", "force": [40, 0, -30], "start": 0.15, "width": 0.003}
+    spring = {"link": "wrist1_link", "point": [0, 0, 0.09], "profile": "spring", "stiffness": 3000,
+              "normal": [0, 0, 1], "offset": -0.002, "start": 0.12, "end": 0.3}
+    noisy = {"noise_std": 2e-6, "velocity_filter_hz": 100}
+    return [
+        _episode("free", duration, sensors=noisy, trajectory={"mode": "moving"}),
+        _episode("ramp", duration, contacts=[ramp], mismatch={"mass_scale": 1.02}),
+        _episode("pulse", duration, contacts=[pulse], sensors={"encoder_resolution": 1e-6}),
+        _episode("spring", duration, contacts=[spring], mismatch={"friction_scale": 0.8},
+                 sensors={"encoder_resolution": 0.0}),
+    ]
+
+
+def _compare(episodes, seeds, **kw):
+    out = simulate_batch(ROBOT, episodes, seeds, **kw)
+    worst = 0.0
+    for ep, seed, b in zip(episodes, seeds, out):
+        ref = simulate(Plant.for_episode(ROBOT, ep), ep, seed=seed, watch_every=0)
+        assert not b.error
+        assert b.state.tolist() == ref.state.tolist(), ep.name
+        assert [(x.k, x.to_state) for x in b.transitions] == [(x.k, x.to_state) for x in ref.transitions]
+        for key, a, r in (("norm_r", b.norm_r, ref.norm_r), ("q", b.q, ref.q), ("r", b.r, ref.r),
+                          ("force", b.force, ref.force), ("tau", b.tau, ref.tau)):
+            d = float(np.max(np.abs(a - r)))
+            assert d <= TOL * max(1.0, float(np.max(np.abs(r)))), (ep.name, key, d)
+            worst = max(worst, d)
+    return worst
+
+
+def test_state_a_free_motion_and_contacts_match_the_reference():
+    eps = _free_and_contacts()
+    _compare(eps, [3, 4, 5, 6])
+
+
+def test_states_b_and_c_as_masks_match_the_reference():
+    # the built-in episodes that go A -> B -> A and A -> C, cut short, with their own thresholds
+    from dataclasses import replace
+
+    eps = [replace(load_episode(BUILTIN_DIR / f), duration=1.6)
+           for f in ("mild-forearm-contact.yaml", "severe-ee-impact.yaml")]
+    _compare(eps, [1, 2])
+
+
+def test_the_parallel_aba_stays_close():
+    eps = _free_and_contacts(0.2)[:2]
+    _compare(eps, [0, 1], aba="pool")
+
+
+def test_a_batch_is_of_one_duration():
+    with pytest.raises(ValueError, match="one duration"):
+        simulate_batch(ROBOT, [_episode("a", 0.1), _episode("b", 0.2)], [0, 0])
