@@ -4,7 +4,9 @@ Every ``benchmarks/bench_*.py`` module defines ``BENCHMARKS``, a list of
 ``(label, target_seconds_or_None, fn)``; ``fn()`` does the work once and may
 return a dict of extra figures (e.g. ``{"steps/s": 31000}``) to print.  Each
 case is timed as the best of a few repeats (wall clock), because on shared
-machines the minimum is the most repeatable figure.
+machines the minimum is the most repeatable figure.  A missed target is
+printed as "not met" and does not change the exit status: a loaded machine
+must not fail the run.
 """
 
 from __future__ import annotations
@@ -38,17 +40,21 @@ def main(argv: list[str]) -> int:
                 t0 = time.perf_counter()
                 extra = fn() or {}
                 best = min(best, time.perf_counter() - t0)
-            ok = "" if target is None else ("yes" if best <= target else "NO")
+            # a missed target on a loaded machine is reported, never a failed run (issue 14)
+            ok = "" if target is None else ("met" if best <= target else "not met")
             rows.append((label, best, target, ok, extra))
             print(f"  measured {label}: {best:.3f} s", file=sys.stderr)
     width = max([len(r[0]) for r in rows] + [9])
-    print(f"{'benchmark':<{width}}  {'best [s]':>9}  {'target [s]':>10}  {'met':>3}  notes")
+    print(f"{'benchmark':<{width}}  {'best [s]':>9}  {'target [s]':>10}  {'target':>7}  notes")
     for label, best, target, ok, extra in rows:
         tgt = "-" if target is None else f"{target:.2f}"
         notes = ", ".join(f"{k} {v:.4g}" if isinstance(v, float) else f"{k} {v}"
                           for k, v in extra.items())
-        print(f"{label:<{width}}  {best:>9.3f}  {tgt:>10}  {ok:>3}  {notes}")
-    return 1 if any(r[3] == "NO" for r in rows) else 0
+        print(f"{label:<{width}}  {best:>9.3f}  {tgt:>10}  {ok:>7}  {notes}")
+    missed = sum(r[3] == "not met" for r in rows)
+    print(f"{missed} of {sum(r[2] is not None for r in rows)} timing targets not met" if missed
+          else "every timing target met")
+    return 0
 
 
 if __name__ == "__main__":

@@ -62,7 +62,9 @@ def roc_figure(ev) -> Figure:
     return Figure.from_matplotlib(
         fig, "roc", "ROC curves of the thresholds",
         f"Left: the detection probability within the contact's window per class against the "
-        f"false detections per hour of free motion, one point per r_low. Right: the probability "
+        f"false detections (upcrossings of r_low) per hour of free motion, one point per r_low; "
+        f"below the noise floor ||r|| stays above r_low and the upcrossings fall again, so the "
+        f"curves fold back at the lowest r_low. Right: the probability "
         f"that a mild contact or an impact switches the state against the false switches per "
         f"hour, one curve per r_low, one point per ratio r_mild / r_low ({', '.join(map(str, RATIOS))}). "
         f"Zero false alarms in {ev.metrics.free_time:.0f} s of free motion means fewer than "
@@ -97,7 +99,10 @@ def delay_figure(ev) -> Figure:
     best = m.sets[ev.best]
     a1.axvline(best[0], color="k", lw=0.8, ls=":")
     a2.axvline(best[1], color="k", lw=0.8, ls=":")
+    from matplotlib.ticker import NullFormatter
+
     for ax in (a1, a2):
+        ax.xaxis.set_minor_formatter(NullFormatter())  # the log axis's minor labels overlap
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
     fig.tight_layout()

@@ -66,10 +66,10 @@ MISMATCH = (("exact", 1.0, 1.0), ("mass +2 %", 1.02, 1.0), ("mass -2 %", 0.98, 1
             ("friction -20 %", 1.0, 0.8), ("friction +20 %", 1.0, 1.2))
 #: contact runs per class and free-motion runs, per unit of ``size``
 CONTACTS_PER_CLASS = 10
-FREE_PER_SIZE = 6
+FREE_PER_SIZE = 8
 #: durations [s]: a contact run, a free-motion run; the contact starts in CONTACT_START
 CONTACT_DURATION = 0.8
-FREE_DURATION = 1.5
+FREE_DURATION = 2.0
 CONTACT_START = (0.2, 0.3)
 
 
