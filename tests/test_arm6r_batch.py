@@ -74,3 +74,19 @@ def test_the_parallel_aba_stays_close():
 def test_a_batch_is_of_one_duration():
     with pytest.raises(ValueError, match="one duration"):
         simulate_batch(ROBOT, [_episode("a", 0.1), _episode("b", 0.2)], [0, 0])
+
+
+def test_batched_task_terms_are_task_terms():
+    from robocheck.analyses.arm6r.batch import _Episodes, task_terms_batch
+    from robocheck.analyses.arm6r.task import task_terms
+
+    eps = _free_and_contacts(0.01)
+    E = _Episodes(ROBOT, eps, [0] * len(eps), 1e-3, 11, np.arange(11) * 1e-3)
+    rng = np.random.default_rng(2)
+    q = np.array(eps[0].initial_q) + rng.uniform(-0.3, 0.3, (len(eps), 6))
+    v = rng.normal(0, 1, (len(eps), 6))
+    got = task_terms_batch(E, np.ones(len(eps), bool), q, v)
+    for i in range(len(eps)):
+        ref = task_terms(E.crobots[i], ROBOT.model.createData(), q[i], v[i])
+        for a, b in zip(got, ref):
+            np.testing.assert_allclose(a[i], b, rtol=0, atol=1e-12)

@@ -103,6 +103,7 @@ class _Episodes:
         K = np.array([ep.control.observer_gain for ep in episodes], float)
         self.K, self.Kd = K, K / (1.0 + K * (dt / 2))
         self.sensors = [Sensors(ep.sensors, dt, n, seed) for ep, seed in zip(episodes, seeds)]
+        self.r_mild = np.array([ep.thresholds.r_mild for ep in episodes])
         self._desired(times, dt)
 
     def _desired(self, times, dt):
@@ -159,6 +160,45 @@ def _model_terms(E, alive, qm, vm):
     return M, C, g
 
 
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_ZERO6 = np.zeros(6)
+
+
+def task_terms_batch(E, alive, qm, vm):
+    """:func:`.task.task_terms` of every episode: ``x`` (N, 6), ``J`` (N, 6, 6), ``Jdot qdot``,
+    ``xdot`` (N, 6).  Pinocchio's kinematics per episode, the ZYX-angle algebra batched
+    (the same formulas, on arrays; a test holds it to task_terms)."""
+    N = E.N
+    H, J, acc = np.tile(np.eye(4), (N, 1, 1)), np.tile(np.eye(6), (N, 1, 1)), np.zeros((N, 6))
+    for i in np.nonzero(alive)[0]:
+        rob, data = E.crobots[i], E.cdata[i]
+        model, fid = rob.model, rob.ee_id
+        pin.forwardKinematics(model, data, qm[i], vm[i], _ZERO6)
+        pin.computeJointJacobians(model, data)
+        H[i] = pin.updateFramePlacement(model, data, fid).homogeneous
+        J[i] = pin.getFrameJacobian(model, data, fid, _LWA)
+        acc[i] = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector
+    r00, r10, r20, r21, r22 = H[:, 0, 0], H[:, 1, 0], H[:, 2, 0], H[:, 2, 1], H[:, 2, 2]
+    yaw = np.arctan2(r10, r00)
+    pitch = np.arctan2(-r20, np.hypot(r00, r10))
+    roll = np.arctan2(r21, r22)
+    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+    k = 1.0 / cb
+    zero, one = np.zeros(N), np.ones(N)
+    Tinv = np.stack([ca * sb * k, sa * sb * k, one, -sa, ca, zero, ca * k, sa * k, zero],
+                    axis=1).reshape(N, 3, 3)
+    J[:, 3:] = np.einsum("nij,njk->nik", Tinv, J[:, 3:])
+    xdot = np.einsum("nij,nj->ni", J, vm)
+    da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
+    w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
+    w1 = acc[:, 4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
+    w2 = acc[:, 5] + cb * db * dc
+    u = (ca * w0 + sa * w1) * k
+    jdqd = np.column_stack([acc[:, 0], acc[:, 1], acc[:, 2], u * sb + w2, -sa * w0 + ca * w1, u])
+    x = np.column_stack([H[:, 0, 3], H[:, 1, 3], H[:, 2, 3], yaw, pitch, roll])
+    return x, J, jdqd, xdot
+
+
 def _solve_batch(J, a):
     """``J^-1 a`` for each episode, (N, 6); None where singular."""
     try:
@@ -200,6 +240,7 @@ class _Lockstep:
         self.alive = np.ones(N, bool)
         self.errors = [""] * N
         self.states = ["A"] * N
+        self.state_code = np.zeros(N, np.int8)
         self.transitions = [[] for _ in range(N)]
         self.rec = {key: np.zeros((N, n, 6)) for key in ("r", "q", "qdot", "tau")}
         self.norm = np.zeros((N, n))
@@ -245,15 +286,14 @@ class _Lockstep:
         M, C, g = _model_terms(E, self.alive, qm, vm)
         r, tf = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
-        X, J, jd, xdot = np.zeros((E.N, 6)), np.tile(np.eye(6), (E.N, 1, 1)), np.zeros((E.N, 6)), \
-            np.zeros((E.N, 6))
-        for i in np.nonzero(self.alive)[0]:
-            ep = E.episodes[i]
-            new, cond = next_state(self.states[i], float(nr[i]), ep.thresholds, ep.b_to_a)
-            if new != self.states[i]:
-                self.transitions[i].append(Transition(k, float(t), self.states[i], new, float(nr[i]), cond))
-                self.states[i] = new
-            X[i], J[i], jd[i], xdot[i] = task_terms(E.crobots[i], E.cdata[i], qm[i], vm[i])
+        # the state machine where it may move: out of A only from r_mild up (r_mild < r_severe)
+        for i in np.nonzero(self.alive & ((self.state_code != 0) | (nr >= E.r_mild)))[0]:
+            ep, old = E.episodes[i], self.states[i]
+            new, cond = next_state(old, float(nr[i]), ep.thresholds, ep.b_to_a)
+            if new != old:
+                self.transitions[i].append(Transition(k, float(t), old, new, float(nr[i]), cond))
+                self.states[i], self.state_code[i] = new, "ABC".index(new)
+        X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm)
         e = _wrap(E.xd[:, k] - X)
         edot = E.xd_dot[:, k] - xdot
         nvec = np.einsum("nij,nj->ni", C, vm) + g
@@ -267,15 +307,14 @@ class _Lockstep:
                 except np.linalg.LinAlgError as exc:
                     self._kill(i, f"episode {E.episodes[i].name}: {exc}")
         tau = np.einsum("nij,nj->ni", M, y) + nvec + tf
-        for i in np.nonzero(self.alive)[0]:
-            s = self.states[i]
-            if s == "B":
+        for i in np.nonzero(self.alive & (self.state_code != 0))[0]:
+            if self.states[i] == "B":
                 c = E.controllers[i]
                 tau[i] = c.law_b(M[i], nvec[i], tf[i], J[i, :3], jd[i, :3], e[i, :3], edot[i, :3],
                                  E.xd_ddot[i, k, :3], r[i], M[i].dot(vm[i])).tau
-            elif s == "C":
+            else:
                 tau[i] = E.controllers[i].law_c(g[i], r[i], vm[i], M[i])
-            self.codes[i, k] = "ABC".index(s)
+        self.codes[:, k] = self.state_code
         self.norm[:, k] = nr
         self.rec["r"][:, k], self.rec["tau"][:, k] = r, tau
         self.tau_prev = tau
