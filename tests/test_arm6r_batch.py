@@ -80,8 +80,8 @@ def test_batched_task_terms_are_task_terms():
     from robocheck.analyses.arm6r.batch import _Episodes, task_terms_batch
     from robocheck.analyses.arm6r.task import task_terms
 
-    eps = _free_and_contacts(0.01)
-    E = _Episodes(ROBOT, eps, [0] * len(eps), 1e-3, 11, np.arange(11) * 1e-3)
+    eps = _free_and_contacts(0.4)
+    E = _Episodes(ROBOT, eps, [0] * len(eps), 1e-3, 401, np.arange(401) * 1e-3)
     rng = np.random.default_rng(2)
     q = np.array(eps[0].initial_q) + rng.uniform(-0.3, 0.3, (len(eps), 6))
     v = rng.normal(0, 1, (len(eps), 6))
