@@ -133,3 +133,19 @@ def test_reduced_run_passes_its_checks_and_judges_the_claims(reduced):
     assert q["false_detections_per_hour"] == 0 and q["r_low"] > q["noise_peak"]
     assert {f.id for f in reduced.figures} == {"roc", "delays"}
     assert all(f.svg.startswith("<svg") for f in reduced.figures)
+
+
+def test_the_first_transition_check_can_fail_and_says_when_nothing_switched():
+    from types import SimpleNamespace
+
+    from robocheck.analyses.threshold_roc.checks import first_transition_exact
+
+    def ev(rows):
+        return SimpleNamespace(first_transition=rows, stride_dt=1e-3)
+
+    agree = {"name": "m", "class": "mild", "predicted": [0.3, "B"], "closed_loop": [0.3, "B"]}
+    late = {"name": "s", "class": "severe", "predicted": [0.3, "C"], "closed_loop": [0.31, "C"]}
+    still = {"name": "t", "class": "touch", "predicted": [None, "A"], "closed_loop": [None, "A"]}
+    assert first_transition_exact(ev([agree, still])).passed is True
+    assert first_transition_exact(ev([agree, late])).passed is False
+    assert first_transition_exact(ev([still])).passed is None   # not exercised

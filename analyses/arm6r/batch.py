@@ -93,6 +93,8 @@ class _Episodes:
         self.crobots = [Robot(m, robot.path, robot.ee_frame, robot.ee_id, robot.links)
                         for m in self.cmodels]
         self.cdata = [m.createData() for m in self.cmodels]
+        self.ctl = [(m, d, r.ee_id) for m, d, r in zip(self.cmodels, self.cdata, self.crobots)]
+        self.with_contacts = np.array([bool(c) for c in self.contacts])
         self.controllers = [ctl.controller_for(ep.control) for ep in episodes]
         self.kp = np.array([c.kp for c in self.controllers])
         self.kd = np.array([c.kd for c in self.controllers])
@@ -147,37 +149,45 @@ def _wrap(e):
 
 
 def _model_terms(E, alive, qm, vm):
-    """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state."""
+    """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
+    the raw task kinematics (placement (N, 4, 4), frame Jacobian (N, 6, 6), classical
+    acceleration (N, 6)) for :func:`task_terms_batch`: every Pinocchio call of the controller
+    side, in the reference's order, in one loop over the episodes."""
     N = E.N
     M, C, g = np.zeros((N, 6, 6)), np.zeros((N, 6, 6)), np.zeros((N, 6))
+    H, J, acc = np.tile(np.eye(4), (N, 1, 1)), np.tile(np.eye(6), (N, 1, 1)), np.zeros((N, 6))
     full = crba_fills_both_triangles(E.cmodels[0])
-    for i in np.nonzero(alive)[0]:
-        m, d = E.cmodels[i], E.cdata[i]
-        Mi = pin.crba(m, d, qm[i])
+    crba, cor, grav, fk, jac = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
+                                pin.forwardKinematics, pin.computeJointJacobians)
+    place, fjac, facc = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
+    for i in np.nonzero(alive)[0].tolist():
+        m, d, fid = E.ctl[i]
+        q, v = qm[i], vm[i]
+        Mi = crba(m, d, q)
         M[i] = Mi if full else symmetrised(Mi)
-        C[i] = pin.computeCoriolisMatrix(m, d, qm[i], vm[i])
-        g[i] = pin.computeGeneralizedGravity(m, d, qm[i])
-    return M, C, g
+        C[i] = cor(m, d, q, v)
+        g[i] = grav(m, d, q)
+        fk(m, d, q, v, _ZERO6)
+        jac(m, d)
+        H[i] = place(m, d, fid).homogeneous
+        J[i] = fjac(m, d, fid, _LWA)
+        acc[i] = facc(m, d, fid, _LWA).vector
+    return M, C, g, (H, J, acc)
 
 
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _ZERO6 = np.zeros(6)
 
 
-def task_terms_batch(E, alive, qm, vm):
+def task_terms_batch(E, alive, qm, vm, raw=None):
     """:func:`.task.task_terms` of every episode: ``x`` (N, 6), ``J`` (N, 6, 6), ``Jdot qdot``,
-    ``xdot`` (N, 6).  Pinocchio's kinematics per episode, the ZYX-angle algebra batched
-    (the same formulas, on arrays; a test holds it to task_terms)."""
+    ``xdot`` (N, 6).  Pinocchio's kinematics per episode (``raw`` from :func:`_model_terms`,
+    else computed here), the ZYX-angle algebra batched (the same formulas, on arrays; a test
+    holds it to task_terms)."""
+    if raw is None:
+        raw = _model_terms(E, alive, qm, vm)[3]
+    H, J, acc = raw
     N = E.N
-    H, J, acc = np.tile(np.eye(4), (N, 1, 1)), np.tile(np.eye(6), (N, 1, 1)), np.zeros((N, 6))
-    for i in np.nonzero(alive)[0]:
-        rob, data = E.crobots[i], E.cdata[i]
-        model, fid = rob.model, rob.ee_id
-        pin.forwardKinematics(model, data, qm[i], vm[i], _ZERO6)
-        pin.computeJointJacobians(model, data)
-        H[i] = pin.updateFramePlacement(model, data, fid).homogeneous
-        J[i] = pin.getFrameJacobian(model, data, fid, _LWA)
-        acc[i] = pin.getFrameClassicalAcceleration(model, data, fid, _LWA).vector
     r00, r10, r20, r21, r22 = H[:, 0, 0], H[:, 1, 0], H[:, 2, 0], H[:, 2, 1], H[:, 2, 2]
     yaw = np.arctan2(r10, r00)
     pitch = np.arctan2(-r20, np.hypot(r00, r10))
@@ -283,7 +293,7 @@ class _Lockstep:
     def control(self, k, t, qm, vm):
         """The torque of every episode at sample ``k``: law A batched, B and C per episode."""
         E = self.E
-        M, C, g = _model_terms(E, self.alive, qm, vm)
+        M, C, g, raw = _model_terms(E, self.alive, qm, vm)
         r, tf = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
         # the state machine where it may move: out of A only from r_mild up (r_mild < r_severe)
@@ -293,7 +303,7 @@ class _Lockstep:
             if new != old:
                 self.transitions[i].append(Transition(k, float(t), old, new, float(nr[i]), cond))
                 self.states[i], self.state_code[i] = new, "ABC".index(new)
-        X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm)
+        X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm, raw)
         e = _wrap(E.xd[:, k] - X)
         edot = E.xd_dot[:, k] - xdot
         nvec = np.einsum("nij,nj->ni", C, vm) + g
@@ -383,17 +393,21 @@ def _accel(L, t, q, v, tau, rows, tc=None):
     if tc is not None:
         tt += tc
     else:
-        for i in rows:
+        for i in rows[E.with_contacts[rows]].tolist():
             for c in E.contacts[i]:
                 if c.start < t < c.t_end:
                     tt[i] += c.torque(E.plants[i].model, E.pdata[i], t, q[i])[0]
-    out = np.zeros_like(q)
     if L.pool is not None:
+        if len(rows) == E.N:  # (N, 6) C-ordered: its transpose is the (6, N) Fortran array pin wants
+            f = np.asfortranarray  # a no-op on the transpose of a C-ordered array
+            return pin.abaInParallel(1, L.pool, f(q.T), f(v.T), f(tt.T)).T
+        out = np.zeros_like(q)
         out[rows] = pin.abaInParallel(1, L.pool, np.asfortranarray(q[rows].T),
                                       np.asfortranarray(v[rows].T), np.asfortranarray(tt[rows].T)).T
-    else:
-        for i in rows:
-            out[i] = pin.aba(E.plants[i].model, E.pdata[i], q[i], v[i], tt[i])
+        return out
+    out = np.zeros_like(q)
+    for i in rows.tolist():
+        out[i] = pin.aba(E.plants[i].model, E.pdata[i], q[i], v[i], tt[i])
     return out
 
 

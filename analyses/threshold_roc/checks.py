@@ -54,7 +54,7 @@ def replay_matches(ev) -> Check:
     """The grid replay and statemachine.replay agree, sample by sample, for two sets."""
     m = ev.metrics
     picks = sorted({ev.best, ev.suite})
-    Y, _ = gr.windows(ev.contact, ev.starts, 0.0)
+    Y, _ = gr.windows(ev.contact, ev.starts)
     diffs, compared = [], 0
     for g in picks:
         th = tuple(float(x) for x in m.sets[g])
@@ -87,7 +87,7 @@ def first_transition_exact(ev) -> Check:
     return Check("first-transition-exact",
                  "the first transition predicted from the open-loop trace (time and target state) "
                  "is the one of a closed-loop run with the recommended thresholds",
-                 (not bad and switched > 0) if rows else None,
+                 False if bad else (True if switched else None),
                  "closed-loop re-runs (per-episode simulator) of a mild, a severe and a touch run",
                  {"reruns": rows, "tolerance_s": tol, "disagreements": bad,
                   "note": "" if switched else "no re-run switched: not exercised"})

@@ -80,6 +80,8 @@ def r_mild_slightly_above(ev) -> Claim:
     verdict = Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD
     finding = (f"Best set overall {_set(m, b)} (r_mild = {ratio:.2f} r_low, error {m.error[b]:.1%}); "
                f"best with r_mild <= {SLIGHTLY} r_low {_set(m, s)} (error {m.error[s]:.1%}). "
+               + (f"{touch.get(b, 0):.0%} of the gentle touches were detected (the band between "
+                  "r_low and r_mild is where a detected touch lets the task go on). " if touch else "")
                + ("A slight margin costs nothing measurable here (within one run per class)."
                   if holds else f"Keeping r_mild slightly above r_low costs {gap:.1%} of error: "
                   "a wider band between r_low and r_mild classifies better for this noise."))

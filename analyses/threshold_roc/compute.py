@@ -117,7 +117,7 @@ def noise_table(free, by_name) -> dict:
 def _predicted_first(ev, j: int, g: int):
     """The offline first transition of contact run ``j`` under set ``g``: (time [s], state)."""
     rec, start = ev.contact[j], ev.starts[j]
-    Y, Trel = gr.windows([rec], [start], 0.0)
+    Y, Trel = gr.windows([rec], [start])
     rl, rm, rs = ev.metrics.sets[g]
     rp = gr.replay_grid(Y, [rl], [rm], [rs])
     k = int(rp.first_k[0, 0])
@@ -141,7 +141,10 @@ def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> lis
     th = Thresholds(*(float(x) for x in ev.metrics.sets[g]))
     out = []
     for cls in ("mild", "severe", "touch"):
-        picks = [j for j, c in enumerate(ev.classes) if c == cls][:per_class]
+        runs = [j for j, c in enumerate(ev.classes) if c == cls]
+        # prefer runs that switch under the set (the transition is what is checked)
+        switching = [j for j in runs if _predicted_first(ev, j, g)[1] != "A"]
+        picks = (switching if cls != "touch" and switching else runs)[:per_class]
         for j in picks:
             s = by_name[ev.contact[j].name]
             t_pred, s_pred = _predicted_first(ev, j, g)

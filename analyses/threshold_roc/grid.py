@@ -130,7 +130,7 @@ def threshold_grid(r_low_values, ratios, r_severe_values):
     return np.array(rows, float).reshape(-1, 3)
 
 
-def windows(records, starts, stride_dt: float):
+def windows(records, starts):
     """The contact windows as padded matrices: ``(Y, T_rel)`` each (R, W): ``||r||`` from the
     contact's start to ``RELEASE_WINDOW`` after its end (0-padded) and the time since the
     start [s] (inf-padded)."""

@@ -102,7 +102,7 @@ def evaluate(sets, contact_records, classes, starts, free_records) -> Metrics:
                       m.switches_per_contact_no_hysteresis):
                 d[c] = np.full(len(sets), np.nan)
             continue
-        Y, Trel = gr.windows(recs, [starts[j] for j in sel], 0.0)
+        Y, Trel = gr.windows(recs, [starts[j] for j in sel])
         dl = _delays(gr.first_crossing(Y, ul), Trel)  # (U, R)
         m.detect_delays[c] = dl
         m.p_detect[c] = np.mean(~np.isnan(dl), axis=1)[inv_l]
