@@ -90,3 +90,12 @@ def test_batched_task_terms_are_task_terms():
         ref = task_terms(E.crobots[i], ROBOT.model.createData(), q[i], v[i])
         for a, b in zip(got, ref):
             np.testing.assert_allclose(a[i], b, rtol=0, atol=1e-12)
+
+
+def test_an_episode_gives_the_same_bits_whatever_its_batch():
+    # so that a campaign's numbers do not depend on its chunking or on the executor
+    eps = _free_and_contacts(0.25)
+    alone = simulate_batch(ROBOT, eps[1:2], [4], aba="pool")[0]
+    together = simulate_batch(ROBOT, eps, [3, 4, 5, 6], aba="pool")[1]
+    assert alone.norm_r.tobytes() == together.norm_r.tobytes()
+    assert alone.q.tobytes() == together.q.tobytes()
