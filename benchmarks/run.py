@@ -38,8 +38,10 @@ def main(argv: list[str]) -> int:
             best, extra = float("inf"), {}
             for _ in range(REPEATS):
                 t0 = time.perf_counter()
-                extra = fn() or {}
-                best = min(best, time.perf_counter() - t0)
+                out = fn() or {}
+                elapsed = time.perf_counter() - t0
+                if elapsed < best:  # the notes of the best repeat, like its time
+                    best, extra = elapsed, out
             # a missed target on a loaded machine is reported, never a failed run (issue 14)
             ok = "" if target is None else ("met" if best <= target else "not met")
             rows.append((label, best, target, ok, extra))

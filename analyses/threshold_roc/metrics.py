@@ -146,8 +146,8 @@ def objectives(m: Metrics) -> np.ndarray:
 
 def recommend(m: Metrics) -> int:
     """The index of the recommended set: the fewest false detections (zero if any set has
-    none), then the lowest error rate, the shortest reaction delay, the largest r_low
-    (margin over the noise), in that order."""
+    none), then the fewest false switches, the lowest error rate, the shortest reaction
+    delay, the largest r_low (margin over the noise), in that order."""
     obj = objectives(m)
     delay = np.where(np.isnan(obj[:, 3]), np.inf, obj[:, 3])
     err = np.where(np.isnan(obj[:, 2]), np.inf, obj[:, 2])
