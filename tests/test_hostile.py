@@ -109,6 +109,10 @@ REFUSED = [
     ("unknown-parameter", ["run", "rp-model", "-p", "m3=1"], "unknown parameter 'm3'"),
     ("no-equals", ["run", "rp-model", "-p", "m2"], "expected key=value"),
     ("unknown-format", ["run", "rp-model", "-f", "docx"], "docx"),
+    ("work-bound", ["run", "collision-episodes", "-p", "control_rate=20000", "-p", "substeps=32"],
+     "plant steps"),
+    ("too-many-episodes", ["run", "collision-episodes", "-p",
+                           "episodes=" + ",".join(["{twice.yaml}"] * 101)], "at most 100 files"),
     ("out-under-a-file", ["run", "rp-model", "-o", "{a-file}/out"], "--out"),
 ]
 

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from robocheck.analyses.core.params import integer, path_list, real, text
+from robocheck.analyses.core.params import boolean, integer, path_list, real, text
 
 NAME = "collision-episodes"
 SUMMARY = ("6R arm of Ex. 2 through contact: laws (11)-(13), residual (9), states A/B/C; "
@@ -51,6 +51,8 @@ PARAMS = (
             "run and one-factor sweeps)", ge=0, le=200),
     integer("studies", 1, "", "run the claims' studies (0: skip them; the studied claims are "
             "then undecided, with the reason)", ge=0, le=1),
+    boolean("allow_long", False, "run even past the work limit (5 million plant steps; "
+            "the estimate is checked before any simulation)"),
 )
 
 

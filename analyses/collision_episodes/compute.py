@@ -10,6 +10,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from robocheck.analyses.collision_episodes.budget import check_work, describe
 from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
 from robocheck.analyses.collision_episodes.worker import run_any
 
@@ -70,6 +71,8 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
 
     robot, episodes = load_inputs(params)
     plan = plan_jobs(params, episodes, quantities_only=quantities_only)
+    steps = check_work(plan, bool(params["allow_long"]))
+    ctx.progress(f"planned {describe(steps)}", 0, len(plan.jobs) + len(plan.studies))
     labels = list(plan.labels) + [f"study {s.study}: {s.factor} = {s.value}" for s in plan.studies]
     allouts = ctx.map(run_any, list(plan.jobs) + list(plan.studies), labels)
     outs, study_results = allouts[: len(plan.jobs)], allouts[len(plan.jobs):]
