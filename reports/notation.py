@@ -134,6 +134,23 @@ def _latex_escape(text: str) -> str:
     return "".join(_LATEX_SPECIAL.get(ch, ch) for ch in text)
 
 
+def signed_sum(terms) -> str:
+    """Printed terms joined in the order given, a leading minus as a subtraction.
+
+    >>> signed_sum(["a", "-b", "c"])
+    'a - b + c'
+    """
+    out = ""
+    for i, text in enumerate(terms):
+        if i == 0:
+            out = text
+        elif text.startswith("-"):
+            out += f" - {text[1:].lstrip()}"
+        else:
+            out += f" + {text}"
+    return out
+
+
 def latex(expr) -> str:
     """LaTeX of ``expr`` (a sympy object) with the names of this table.
 
@@ -172,16 +189,7 @@ def _latex_printer_class():
 
         def _print_MatAdd(self, expr):
             # in the order built (evaluate=False), as a book writes a law
-            out = ""
-            for i, term in enumerate(expr.args):
-                text = self._print(term)
-                if i == 0:
-                    out = text
-                elif text.startswith("-"):
-                    out += f" - {text[1:].lstrip()}"
-                else:
-                    out += f" + {text}"
-            return out
+            return signed_sum([self._print(term) for term in expr.args])
 
         def _print_MatMul(self, expr):
             from sympy import MatAdd

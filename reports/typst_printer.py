@@ -49,7 +49,7 @@ from typing import Any
 from sympy.printing.precedence import PRECEDENCE, precedence_traditional
 from sympy.printing.printer import Printer
 
-from robocheck.reports.notation import GREEK, is_word, script_parts, split_name
+from robocheck.reports.notation import GREEK, is_word, script_parts, signed_sum, split_name
 
 __all__ = ["GREEK", "TypstPrinter", "typst", "typst_string"]
 
@@ -544,18 +544,8 @@ class TypstPrinter(Printer):
     # Printed in the order they were built (``evaluate=False``), as a book
     # writes a law, never re-sorted.
     def _print_MatAdd(self, expr) -> str:
-        out = ""
-        for i, term in enumerate(expr.args):
-            text = self._print(term)
-            if isinstance(term, type(expr)):
-                text = f"({text})"
-            if i == 0:
-                out = text
-            elif text.startswith("-"):
-                out += f" - {text[1:].lstrip()}"
-            else:
-                out += f" + {text}"
-        return out
+        return signed_sum([f"({self._print(t)})" if isinstance(t, type(expr)) else self._print(t)
+                           for t in expr.args])
 
     def _print_MatMul(self, expr) -> str:
         from sympy import MatAdd
