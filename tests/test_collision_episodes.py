@@ -356,6 +356,7 @@ def test_reference_gives_the_run_s_quantities(suite):
     assert ref == {q.key: q.value for q in res.quantities if not q.is_symbolic}
     assert all(isinstance(v, float) for v in ref.values())
     assert not any(m.startswith("variant ") for m in seen)     # no claim re-runs
+    seen = [m for m in seen if not m.startswith("planned ")]   # the work estimate comes first
     assert len(seen) == len(res.data["episodes"]) + 2           # the episodes and two order runs
 
 

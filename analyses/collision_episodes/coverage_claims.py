@@ -737,16 +737,14 @@ def drift_finding(ev):
 
     share = d("tau_0 = 0") / max(d("printed"), 1e-12)
     comp = rows["+ null gravity comp."]
-    text = (f" The drift study (ideal sensing, law B's parts one at a time) shows where the "
-            f"orientation goes: the printed law drifts {d('printed'):.2f} rad (elbow travel "
-            f"{rows['printed']['elbow_travel_B_rad']:.2f} rad) and {d('tau_0 = 0'):.2f} rad with "
-            f"tau_0 = 0, so {100 * share:.0f} % of it is not compliance to tau_0 but gravity sag in the "
-            f"uncompensated null space (with the null damping alone still {d('+ null damping'):.2f} rad). "
-            f"Null-space gravity compensation alone makes it worse ({d('+ null gravity comp.'):.2f} rad, "
-            f"self-motion up to {comp['peak_speed_B']:.0f} rad/s, states {comp['states']}): nothing then "
-            f"damps the self-motion, which is why an earlier run saw the compensation increase the "
-            f"drift. With both departures the drift is {d('tool (both)'):.2f} rad, of which "
-            f"{d('tau_0 = 0, both'):.2f} rad remains with tau_0 = 0 (the position task's own motion "
-            f"through the redundant arm): compliance to tau_0 = K_r r accounts for "
+    text = (f" Drift study (ideal sensing, law B's parts one at a time): the printed law drifts "
+            f"{d('printed'):.2f} rad, and {d('tau_0 = 0'):.2f} rad with tau_0 = 0, so "
+            f"{100 * share:.0f} % of it is gravity sag in the uncompensated null space, not "
+            f"compliance to tau_0 (null damping alone: {d('+ null damping'):.2f} rad). Null-space "
+            f"gravity compensation alone makes it worse ({d('+ null gravity comp.'):.2f} rad, "
+            f"self-motion up to {comp['peak_speed_B']:.0f} rad/s, states {comp['states']}), since "
+            f"nothing then damps the self-motion. With both departures it is "
+            f"{d('tool (both)'):.2f} rad, {d('tau_0 = 0, both'):.2f} rad of it with tau_0 = 0: "
+            f"compliance to tau_0 = K_r r accounts for "
             f"{d('tool (both)') - d('tau_0 = 0, both'):.2f} rad.")
     return text, share > 0.5
