@@ -85,7 +85,8 @@ def resolve_params(module: ModuleType, config=None, options=None, config_where=N
                    validate=getattr(module, "validate", None))
 
 
-def _no_progress(message: str, done: int | None = None, total: int | None = None) -> None:
+def _no_progress(message: str, done: int | None = None, total: int | None = None,
+                 **extra) -> None:
     return None
 
 
@@ -94,39 +95,61 @@ class RunContext:
     """What the caller hands an analysis besides its parameters.
 
     ``executor`` is a :class:`concurrent.futures.Executor` for parallel work
-    (episodes, submissions), or None to work serially; analyses never create
-    pools of their own.  ``progress(message, done, total)`` reports progress;
-    analyses call it instead of printing.
+    (episodes, submissions) -- a local process pool or a Dask cluster's
+    (``robocheck --scheduler``) -- or None to work serially; analyses never
+    create pools of their own.  ``workers`` is how many items it runs at once
+    (for sizing work to a time budget).  ``progress(message, done, total)``
+    reports progress; analyses call it instead of printing.  ``cache_dir``:
+    a folder where an analysis may keep results of finished work to resume
+    from (None: no cache).
     """
 
     executor: Any = None
     progress: Callable[..., None] = _no_progress
+    workers: int = 1
+    cache_dir: str | None = None
 
-    def map(self, fn, items, labels=None):
+    def map(self, fn, items, labels=None, *, weights=None, unit: str = "", known=None,
+            on_result=None):
         """``fn`` over ``items``, results in item order.
 
         With an executor the items run in parallel; either way ``progress``
-        hears of each one as it completes (``labels[i]`` names item ``i``).
-        ``fn`` and the items must be picklable for a process pool.
+        hears of each one as it completes (``labels[i]`` names item ``i``),
+        counted in ``weights[i]`` units (default 1 each; ``unit`` names them).
+        ``known`` maps an index to a result already at hand (a cache): that item
+        is not run.  ``on_result(i, result)`` is called in this process as each
+        item finishes, exactly once per item run.  ``fn`` and the items must be
+        picklable for a process pool.
         """
         items = list(items)
         total = len(items)
         labels = list(labels) if labels is not None else [f"item {i + 1}" for i in range(total)]
-        if self.executor is None or total <= 1:
-            out = []
-            for i, item in enumerate(items):
-                out.append(fn(item))
-                self.progress(labels[i], i + 1, total)
+        weights = list(weights) if weights is not None else [1] * total
+        out = [None] * total
+        known = dict(known or {})
+        for i, res in known.items():
+            out[i] = res
+        todo = [i for i in range(total) if i not in known]
+        count = [sum(weights[i] for i in known), sum(weights)]
+
+        def finished(i, res):
+            out[i] = res
+            if on_result is not None:
+                on_result(i, res)
+            count[0] += weights[i]
+            extra = {"unit": unit} if unit else {}
+            self.progress(labels[i], count[0], count[1], **extra)
+
+        if self.executor is None or len(todo) <= 1:
+            for i in todo:
+                finished(i, fn(items[i]))
             return out
         from concurrent.futures import as_completed
 
-        futures = {self.executor.submit(fn, item): i for i, item in enumerate(items)}
-        out = [None] * total
+        futures = {self.executor.submit(fn, items[i]): i for i in todo}
         try:
-            for done, future in enumerate(as_completed(futures), start=1):
-                i = futures[future]
-                out[i] = future.result()
-                self.progress(labels[i], done, total)
+            for future in as_completed(futures):
+                finished(futures[future], future.result())
         except BaseException:
             for future in futures:
                 future.cancel()

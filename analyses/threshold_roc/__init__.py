@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from robocheck.analyses.core.params import integer, real
+from robocheck.analyses.core.params import integer, real, text
 
 NAME = "threshold-roc"
 TITLE = "Threshold campaign: false alarms, detection and delay of (r_low, r_mild, r_severe)"
@@ -51,7 +51,19 @@ PARAMS = (
             "at a time (the reference)", ge=0, le=1),
     integer("grid_points", 10, "", "r_low and r_severe values of the threshold grid "
             "(times 7 r_mild / r_low ratios)", ge=3, le=40),
+    real("budget", 0.0, "s", "time budget: a pilot chunk is timed and size chosen to fit "
+         "(0: off; excludes size)", ge=0, le=7 * 24 * 3600),
+    text("cache", "", "folder of finished chunks to resume from (empty: no cache; "
+         "--cache/--resume set it too)", max_len=400),
 )
+
+
+def validate(params) -> None:
+    """``size`` and ``budget`` exclude each other (the budget chooses the size)."""
+    from robocheck.analyses.core.errors import ParamError
+
+    if params["budget"] > 0 and params.sources.get("size", "default") != "default":
+        raise ParamError("budget", "give size or budget, not both (the budget chooses the size)")
 
 
 def run(params, ctx=None):
@@ -63,7 +75,7 @@ def run(params, ctx=None):
 
     ev = compute(params, ctx or RunContext())
     res = Result(analysis=NAME, title=TITLE, summary=narrative.summary_line(ev))
-    res.params = params.records()
+    res.params = ev.params.records()  # with -p budget: the size it chose
     res.data = narrative.data(ev)
     res.quantities = quantities.quantities(ev)
     res.checks = checks.all_checks(ev)

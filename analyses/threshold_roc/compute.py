@@ -54,6 +54,7 @@ class Evidence:
     first_transition: list = field(default_factory=list)
     noise: dict = field(default_factory=dict)
     batch_check: dict = field(default_factory=dict)
+    budget: dict = field(default_factory=dict)
     stride_dt: float = 0.001
 
 
@@ -78,11 +79,15 @@ def chunks(scenarios, size: int, control_rate: float, stride: int, batch: bool):
 
 def compute(params, ctx) -> Evidence:
     """Draw, run, judge (see the module docstring)."""
+    budget = {}
+    if float(params["budget"]) > 0:
+        from robocheck.analyses.threshold_roc.budget import fit_budget
+
+        params, budget = fit_budget(params, ctx)
     scenarios = draw_campaign(int(params["size"]), int(params["seed"]))
     rate, stride = float(params["control_rate"]), int(params["stride"])
     jobs = chunks(scenarios, int(params["chunk"]), rate, stride, bool(params["batch"]))
-    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in jobs]
-    records = [r for out in ctx.map(run_chunk, jobs, labels) for r in out]
+    records = [r for out in run_jobs(jobs, ctx, params["cache"] or ctx.cache_dir) for r in out]
     by_name = {s.name: s for s in scenarios}
     ok = [r for r in records if not r.error]
     contact = [r for r in ok if by_name[r.name].kind == "contact"]
@@ -96,11 +101,33 @@ def compute(params, ctx) -> Evidence:
     ev = Evidence(params, scenarios, contact, free, classes, starts,
                   [r for r in records if r.error], m, gr.pareto_mask(mt.objectives(m)), best,
                   mt.best_within(m, slight), len(sets) - 1, stride_dt=stride / rate)
+    ev.budget = budget
     ev.noise = noise_table(free, by_name)
     if params["batch"]:
         ev.batch_check = batch_against_reference(jobs[0], ok, rate, stride)
     ev.first_transition = first_transition_reruns(ev, by_name, rate)
     return ev
+
+
+def run_jobs(jobs, ctx, cache_dir=None) -> list:
+    """The records of every chunk through ``ctx.map``; with ``cache_dir`` the chunks found
+    there are not run again and each finished chunk is stored as it arrives
+    (:mod:`.cache`), so a campaign stopped half-way resumes where it was."""
+    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in jobs]
+    known, on_result = {}, None
+    if cache_dir:
+        from robocheck.analyses.threshold_roc.cache import ChunkCache
+
+        store = ChunkCache(cache_dir)
+        for i, job in enumerate(jobs):
+            got = store.load(job)
+            if got is not None:
+                known[i] = got
+
+        def on_result(i, records):
+            store.save(jobs[i], records)
+    return ctx.map(run_chunk, jobs, labels, weights=[len(c.scenarios) for c in jobs],
+                   unit="episodes", known=known, on_result=on_result)
 
 
 def noise_table(free, by_name) -> dict:
@@ -184,4 +211,4 @@ def rule_of_three(free_time: float) -> float:
     return 3.0 / free_time * 3600.0 if free_time > 0 else math.inf
 
 
-__all__ = ["Evidence", "compute", "grid_sets", "chunks", "simulate_one"]
+__all__ = ["Evidence", "compute", "run_jobs", "grid_sets", "chunks", "simulate_one"]

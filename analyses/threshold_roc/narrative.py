@@ -151,4 +151,5 @@ def data(ev) -> dict:
             "free_motion_s": m.free_time, "runs": {"contact": len(ev.contact), "free": len(ev.free),
                                                    "failed": [r.name for r in ev.failed]},
             "classes": {c: m.n[c] for c in CLASSES}, "pareto": pareto_rows(ev),
-            "first_transition_reruns": ev.first_transition}
+            "first_transition_reruns": ev.first_transition,
+            **({"budget": ev.budget} if ev.budget else {})}
