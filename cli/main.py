@@ -179,6 +179,16 @@ _strict_option = click.option(
 _jobs_option = click.option(
     "-j", "--jobs", type=click.IntRange(min=1, max=256), default=None,
     help="Parallel worker processes for episodes (default: all cores).")
+_scheduler_option = click.option(
+    "--scheduler", default=None, metavar="local:N|tcp://HOST:PORT",
+    help="Where parallel work runs: local:N, a pool of N processes (as --jobs N), or "
+         "tcp://HOST:PORT, a Dask distributed scheduler (pip install 'robocheck[dask]').")
+_cache_option = click.option(
+    "--cache", "cache_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
+    metavar="DIR", help="Keep finished campaign chunks in DIR and reuse them (threshold-roc).")
+_resume_option = click.option(
+    "--resume", is_flag=True,
+    help="Resume an interrupted campaign from its cache (--cache, default OUT/.cache).")
 _junit_option = click.option(
     "--junit", "junit_file", type=click.Path(dir_okay=False, path_type=Path), default=None,
     envvar="ROBOCHECK_JUNIT", show_envvar=True, metavar="FILE",
@@ -225,11 +235,14 @@ class _annotated_errors:
 @_format_option
 @_strict_option
 @_jobs_option
+@_scheduler_option
+@_cache_option
+@_resume_option
 @_junit_option
 @_github_option
 @click.pass_context
 def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-            robot, ee_frame, junit_file, github) -> int:
+            robot, ee_frame, junit_file, github, scheduler, cache_dir, resume) -> int:
     """Run one analysis NAME and write its report.
 
     Parameters come from the defaults, then --config, then -p (each overriding
@@ -243,8 +256,10 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
       robocheck run h-extrema -p ratios=0.01:100:50:log
       robocheck run collision-episodes --robot arm.urdf --ee-frame tool0 --jobs 2
       robocheck run rp-model --junit out/junit.xml --github
+      robocheck run threshold-roc -p size=20 --resume --scheduler local:2
     """
     with _annotated_errors(_github_mode(github)):
+        ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         return _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
                         robot, ee_frame, _CiOutputs(junit_file, _github_mode(github)))
 
@@ -275,10 +290,14 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
 @_format_option
 @_strict_option
 @_jobs_option
+@_scheduler_option
+@_cache_option
+@_resume_option
 @_junit_option
 @_github_option
 @click.pass_context
-def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github) -> int:
+def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github, scheduler,
+               cache_dir, resume) -> int:
     """Run every analysis with its defaults and write all reports and an index.
 
     This is what 'make report' calls. out/index.html links every file.
@@ -292,6 +311,7 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github) -
     from robocheck.reports.base import parse_formats
 
     with _annotated_errors(_github_mode(github)):
+        ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         fmts = parse_formats(formats)
         work = [(registry.load(n), None) for n in registry.available()]
         work = [(m, registry.resolve_params(m)) for m, _ in work]
@@ -534,10 +554,13 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
         _quiet_numerics()
     progress = Progress(enabled=not quiet, verbose=verbose)
     results = []
-    with _executor(jobs, quiet_numerics=not verbose) as executor:
+    opts = ctx.obj.get("work") or {}
+    pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
+    with pool as executor:
         for module, params in work:
             progress.start(module.NAME)
-            run_ctx = RunContext(executor=executor, progress=progress.update)
+            run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
+                                 cache_dir=opts.get("cache_dir"))
             results.append(module.run(params, run_ctx))
             progress.done(module.NAME, results[-1].status)
     progress.start("rendering " + ",".join(formats))
@@ -572,16 +595,48 @@ def _summary_line(result) -> str:
     return f"{result.analysis}: {checks}{claims}" + (f" -- {c['FAIL']} CHECKS FAILED" if c["FAIL"] else "")
 
 
-class _executor:
-    """A process pool for parallel analyses (None when one job suffices)."""
+def _work_options(jobs, scheduler, cache_dir, resume, out_dir) -> dict:
+    """--scheduler and --cache/--resume, checked: ``{scheduler, cache_dir}``."""
+    if scheduler is not None and jobs is not None:
+        raise click.UsageError("--jobs and --scheduler exclude each other (local:N is --jobs N)")
+    spec = None if scheduler is None else _parse_scheduler(scheduler)
+    if resume and cache_dir is None:
+        cache_dir = Path(out_dir) / ".cache"
+    return {"scheduler": spec, "cache_dir": None if cache_dir is None else str(cache_dir)}
 
-    def __init__(self, jobs, quiet_numerics: bool = True):
+
+def _parse_scheduler(text: str):
+    """``("local", N)`` or ``("tcp", "tcp://HOST:PORT")``; anything else is bad usage."""
+    import re
+
+    m = re.fullmatch(r"local:(\d{1,3})", text)
+    if m and 1 <= int(m.group(1)) <= 256:
+        return ("local", int(m.group(1)))
+    if re.fullmatch(r"tcp://[A-Za-z0-9_.\-]+:\d{1,5}|tcp://\[[0-9A-Fa-f:]+\]:\d{1,5}", text):
+        return ("tcp", text)
+    from robocheck.analyses.core.params import shown
+
+    raise click.UsageError(f"--scheduler {shown(text)}: expected local:N (1-256) or tcp://HOST:PORT")
+
+
+class _executor:
+    """Where parallel work runs: a local process pool (None when one job suffices) or,
+    for ``--scheduler tcp://``, a Dask cluster behind a concurrent.futures executor."""
+
+    def __init__(self, jobs, quiet_numerics: bool = True, scheduler=None):
+        if scheduler is not None and scheduler[0] == "local":
+            jobs = scheduler[1]
         self.jobs = jobs if jobs is not None else (os.cpu_count() or 1)
+        self.address = scheduler[1] if scheduler is not None and scheduler[0] == "tcp" else None
         self.quiet_numerics = quiet_numerics
+        self.workers = 1 if self.address else self.jobs
         self.pool = None
+        self.client = None
 
     def __enter__(self):
-        if self.jobs > 1:
+        if self.address:
+            self.client, self.pool, self.workers = _dask_executor(self.address)
+        elif self.jobs > 1:
             from concurrent.futures import ProcessPoolExecutor
 
             self.pool = ProcessPoolExecutor(max_workers=self.jobs, initializer=_worker_init,
@@ -589,6 +644,9 @@ class _executor:
         return self.pool
 
     def __exit__(self, exc_type, exc, tb):
+        if self.client is not None:
+            self.client.close()
+            return False
         if self.pool is None:
             return False
         if exc_type is not None and not issubclass(exc_type, Exception):
@@ -602,6 +660,27 @@ class _executor:
         else:
             self.pool.shutdown(wait=True, cancel_futures=True)
         return False
+
+
+def _dask_executor(address: str):
+    """``(client, executor, workers)`` of the Dask scheduler at ``address``; Dask is
+    imported only here.  Missing Dask or no scheduler there: one line, exit 2."""
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError(f"--scheduler {address}: needs Dask distributed "
+                         "(pip install 'robocheck[dask]')") from None
+    import socket
+
+    host, _, port = address[len("tcp://"):].rpartition(":")
+    try:  # a refused connection fails at once here; Dask itself would retry until its timeout
+        socket.create_connection((host.strip("[]"), int(port)), timeout=5).close()
+        client = Client(address, timeout="10s", set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise InputError(f"--scheduler {address}: no Dask scheduler answers there "
+                         f"({type(exc).__name__})") from None
+    workers = max(1, sum(client.nthreads().values()))
+    return client, client.get_executor(pure=False), workers
 
 
 def main() -> None:
