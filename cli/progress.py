@@ -60,9 +60,9 @@ class Progress:
         return text
 
     def rate(self, done: int, total: int) -> float | None:
-        """Units per second since the first update towards ``total`` (so that work found
-        done at once, e.g. in a cache, does not inflate it); until a second update, since
-        :meth:`start`."""
+        """Units per second since the first update towards ``total`` (a caller that
+        reports the work found done before it starts, e.g. in a cache, keeps it out of
+        the rate); until a second update, since :meth:`start`."""
         now = self.clock()
         if self._base is None or self._base[0] != total:
             self._base = (total, now, done)

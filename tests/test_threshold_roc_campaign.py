@@ -70,7 +70,8 @@ def test_map_counts_weights_skips_known_items_and_reports_each_once():
                   unit="episodes", known={1: "cached"}, on_result=lambda i, r: results.append(i))
     assert out == [10, "cached", 30, 40]
     assert calls == [1, 3, 4] and results == [0, 2, 3]
-    assert seen == [(4, 10, "episodes"), (7, 10, "episodes"), (10, 10, "episodes")]
+    assert seen == [(2, 10, "episodes"), (4, 10, "episodes"), (7, 10, "episodes"),
+                    (10, 10, "episodes")]
 
 
 # -- budget ------------------------------------------------------------------

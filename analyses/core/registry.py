@@ -115,7 +115,9 @@ class RunContext:
 
         With an executor the items run in parallel; either way ``progress``
         hears of each one as it completes (``labels[i]`` names item ``i``),
-        counted in ``weights[i]`` units (default 1 each; ``unit`` names them).
+        counted in ``weights[i]`` units (default 1 each; ``unit`` names them, and with a
+        unit ``progress`` first hears of the work already done before anything runs,
+        so that a rate can be measured from that moment on).
         ``known`` maps an index to a result already at hand (a cache): that item
         is not run.  ``on_result(i, result)`` is called in this process as each
         item finishes, exactly once per item run.  ``fn`` and the items must be
@@ -132,12 +134,15 @@ class RunContext:
         todo = [i for i in range(total) if i not in known]
         count = [sum(weights[i] for i in known), sum(weights)]
 
+        extra = {"unit": unit} if unit else {}
+        if unit:
+            self.progress("from cache" if known else "starting", count[0], count[1], **extra)
+
         def finished(i, res):
             out[i] = res
             if on_result is not None:
                 on_result(i, res)
             count[0] += weights[i]
-            extra = {"unit": unit} if unit else {}
             self.progress(labels[i], count[0], count[1], **extra)
 
         if self.executor is None or len(todo) <= 1:
