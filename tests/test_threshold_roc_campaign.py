@@ -94,14 +94,14 @@ def _fit(monkeypatch, pilot_seconds, budget, workers):
 def test_budget_scales_the_size_with_time_and_workers(monkeypatch):
     # the pilot: the first 16 touch runs of 0.8 s = 12.8 simulated s; a unit of size is
     # 30 * 0.8 + 8 * 2 = 40 simulated s (the campaign's own definition, README)
-    p1, ev1 = _fit(monkeypatch, 1.28, 101.28, 1)   # 0.1 s a simulated s -> 4 s a unit, 100 s left
+    p1, ev1, _ = _fit(monkeypatch, 1.28, 101.28, 1)   # 0.1 s a simulated s -> 4 s a unit, 100 s left
     assert p1["size"] == 20 and p1.sources["size"] == "budget"   # 80 % of 100 s / 4 s
     assert ev1["pilot_runs"] == 16 and ev1["size"] == 20
-    p2, _ = _fit(monkeypatch, 1.28, 101.28, 2)
+    p2, _, _ = _fit(monkeypatch, 1.28, 101.28, 2)
     assert p2["size"] == 40
-    p3, _ = _fit(monkeypatch, 1.28, 1.5, 1)         # nothing fits: the smallest campaign
+    p3, _, _ = _fit(monkeypatch, 1.28, 1.5, 1)         # nothing fits: the smallest campaign
     assert p3["size"] == 1
-    p4, _ = _fit(monkeypatch, 1e-6, 6e5, 2)
+    p4, _, _ = _fit(monkeypatch, 1e-6, 6e5, 2)
     assert p4["size"] == 200                         # the parameter's upper bound
 
 
@@ -206,3 +206,30 @@ def test_killed_campaign_resumes_to_the_same_json(tmp_path):
     fresh = json.loads((tmp_path / "fresh" / "threshold-roc.json").read_text())
     assert resumed == fresh
     assert len(list(cache.glob("*.npz"))) == 10            # 8 contact and 2 free-motion chunks
+
+
+def test_a_budget_run_is_the_run_of_the_size_it_chose(monkeypatch):
+    """The pilot (reused as the first chunk) only picks the size: same evidence as -p size=N."""
+    from robocheck.analyses import threshold_roc
+    from robocheck.analyses.core import registry
+    from robocheck.analyses.threshold_roc import budget as bd
+
+    ticks = iter(range(100))
+    monkeypatch.setattr(bd.time, "perf_counter", lambda: float(next(ticks)))  # the pilot: 1 s
+    common = {"control_rate": "250", "chunk": "4", "grid_points": "3"}
+    ran = []
+
+    class Counting(RunContext):
+        def map(self, fn, items, labels=None, **kw):
+            return super().map(lambda c: ran.append(c) or fn(c), items, labels, **kw)
+
+    by_budget = threshold_roc.run(registry.resolve_params(
+        threshold_roc, options=dict(common, budget="10")), Counting())
+    by_size = threshold_roc.run(registry.resolve_params(threshold_roc, options=dict(common, size="1")))
+    size = next(p for p in by_budget.params if p.name == "size")
+    assert (size.value, size.source) == (1, "budget")
+    assert by_budget.data["budget"]["size"] == 1
+    assert len(ran) == 9                                  # 10 chunks, the pilot was the first
+    assert {k: v for k, v in by_budget.data.items() if k != "budget"} == by_size.data
+    assert [(q.key, q.value) for q in by_budget.quantities] == \
+           [(q.key, q.value) for q in by_size.quantities]

@@ -1,8 +1,9 @@
 """``-p budget=SECONDS``: the campaign size that fits a time budget.
 
-A pilot -- the campaign's first chunk, the same for every size (the draws
-start with the touch runs, whatever the size) -- is simulated and timed in
-this process; the cost of one simulated second on this machine, divided by
+A pilot -- the first ``chunk`` touch runs, which are the first chunk of
+every campaign of at least ``chunk / 10`` units (the draws start with the
+touch runs, whatever the size) -- is simulated and timed in this process,
+and its records are reused when it is the chosen campaign's first chunk; the cost of one simulated second on this machine, divided by
 the executor's ``workers`` and multiplied by the simulated seconds of a
 campaign of each size, says how large a campaign fits in what is left of
 the budget after the pilot, with a margin (:data:`MARGIN`) for the grid
@@ -45,18 +46,19 @@ def size_for(seconds: float, cost_per_unit: float, workers: int) -> int:
 
 
 def fit_budget(params, ctx):
-    """``(params with the chosen size, evidence of the choice)``."""
+    """``(params with the chosen size, evidence of the choice, (pilot chunk, its records))``."""
     from robocheck.analyses.core.params import Params
     from robocheck.analyses.threshold_roc.compute import chunks
     from robocheck.analyses.threshold_roc.runs import robot, run_chunk
 
     t_start = time.perf_counter()
     rate, stride = float(params["control_rate"]), int(params["stride"])
-    pilot = chunks(draw_campaign(1, int(params["seed"])), int(params["chunk"]), rate, stride,
+    units = -(-int(params["chunk"]) // CONTACTS_PER_CLASS)
+    pilot = chunks(draw_campaign(units, int(params["seed"])), int(params["chunk"]), rate, stride,
                    bool(params["batch"]))[0]
     robot()  # loading the arm is not part of a run's cost
     t0 = time.perf_counter()
-    run_chunk(pilot)
+    records = run_chunk(pilot)
     pilot_s = time.perf_counter() - t0
     per_sim_s = pilot_s / sum(s.duration for s in pilot.scenarios)
     left = float(params["budget"]) - (time.perf_counter() - t_start)
@@ -67,4 +69,4 @@ def fit_budget(params, ctx):
     evidence = {"budget_s": float(params["budget"]), "pilot_runs": len(pilot.scenarios),
                 "pilot_s": pilot_s, "wall_per_simulated_s": per_sim_s, "workers": workers,
                 "size": size, "estimated_s": per_sim_s * simulated_seconds(size) / workers}
-    return Params(params.specs, values, sources), evidence
+    return Params(params.specs, values, sources), evidence, (pilot, records)

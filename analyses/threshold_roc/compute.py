@@ -79,15 +79,17 @@ def chunks(scenarios, size: int, control_rate: float, stride: int, batch: bool):
 
 def compute(params, ctx) -> Evidence:
     """Draw, run, judge (see the module docstring)."""
-    budget = {}
+    budget, pilot = {}, None
     if float(params["budget"]) > 0:
         from robocheck.analyses.threshold_roc.budget import fit_budget
 
-        params, budget = fit_budget(params, ctx)
+        params, budget, pilot = fit_budget(params, ctx)
     scenarios = draw_campaign(int(params["size"]), int(params["seed"]))
     rate, stride = float(params["control_rate"]), int(params["stride"])
     jobs = chunks(scenarios, int(params["chunk"]), rate, stride, bool(params["batch"]))
-    records = [r for out in run_jobs(jobs, ctx, params["cache"] or ctx.cache_dir) for r in out]
+    known = {0: pilot[1]} if pilot is not None and pilot[0] == jobs[0] else {}
+    outs = run_jobs(jobs, ctx, params["cache"] or ctx.cache_dir, known)
+    records = [r for out in outs for r in out]
     by_name = {s.name: s for s in scenarios}
     ok = [r for r in records if not r.error]
     contact = [r for r in ok if by_name[r.name].kind == "contact"]
@@ -109,20 +111,23 @@ def compute(params, ctx) -> Evidence:
     return ev
 
 
-def run_jobs(jobs, ctx, cache_dir=None) -> list:
+def run_jobs(jobs, ctx, cache_dir=None, known=None) -> list:
     """The records of every chunk through ``ctx.map``; with ``cache_dir`` the chunks found
     there are not run again and each finished chunk is stored as it arrives
-    (:mod:`.cache`), so a campaign stopped half-way resumes where it was."""
+    (:mod:`.cache`), so a campaign stopped half-way resumes where it was.  ``known``:
+    ``{index: records}`` of chunks already run here (the budget's pilot)."""
     labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in jobs]
-    known, on_result = {}, None
+    known, on_result = dict(known or {}), None
     if cache_dir:
         from robocheck.analyses.threshold_roc.cache import ChunkCache
 
         store = ChunkCache(cache_dir)
         for i, job in enumerate(jobs):
-            got = store.load(job)
+            got = None if i in known else store.load(job)
             if got is not None:
                 known[i] = got
+            elif i in known:
+                store.save(job, known[i])
 
         def on_result(i, records):
             store.save(jobs[i], records)
