@@ -679,6 +679,11 @@ def _dask_executor(address: str):
     except (OSError, TimeoutError) as exc:
         raise InputError(f"--scheduler {address}: no Dask scheduler answers there "
                          f"({type(exc).__name__})") from None
+    try:
+        client.wait_for_workers(1, timeout=30)
+    except TimeoutError:
+        client.close()
+        raise InputError(f"--scheduler {address}: the scheduler has no workers (waited 30 s)") from None
     workers = max(1, sum(client.nthreads().values()))
     return client, client.get_executor(pure=False), workers
 

@@ -32,7 +32,7 @@ def invoke(*args):
 
 
 def small_jobs(n_contacts=8, per_chunk=2):
-    scen = [s for s in draw_campaign(1, 11) if s.kind == "contact"][::3][:n_contacts]
+    scen = [s for s in draw_campaign(1, 11) if s.kind == "contact"][::2][:n_contacts]
     return chunks(scen, per_chunk, 250.0, 2, True)
 
 
@@ -57,24 +57,25 @@ def test_campaign_on_dask_is_the_local_pools_to_the_bit(cluster, tmp_path):
 
 def test_a_worker_killed_mid_campaign_is_replaced_and_nothing_counted_twice(cluster):
     _, client = cluster
-    jobs = small_jobs()
+    jobs = small_jobs(12)
     expected = flat(RunContext().map(run_chunk, jobs))
     seen, finished, killed = [], [], []
 
     def progress(message, done, total, **extra):
         seen.append(done)
-        if not killed:  # after the first chunk: kill a worker that is busy with another one
+        if done and not killed:  # once a chunk is in: kill a worker busy with another one
             busy = [w for w, keys in client.processing().items() if keys]
-            pids = client.run(os.getpid, workers=busy[:1] or None)
-            os.kill(next(iter(pids.values())), signal.SIGKILL)
-            killed.append(busy)
+            if busy:
+                pids = client.run(os.getpid, workers=busy[:1])
+                os.kill(next(iter(pids.values())), signal.SIGKILL)
+                killed.append(busy)
 
     ctx = RunContext(executor=client.get_executor(pure=False), progress=progress, workers=2)
     got = ctx.map(run_chunk, jobs, weights=[len(j.scenarios) for j in jobs], unit="episodes",
                   on_result=lambda i, r: finished.append(i))
-    assert killed and killed[0], "no worker was busy when one was killed"
+    assert killed, "no worker was busy when one was to be killed"
     assert sorted(finished) == list(range(len(jobs)))          # each chunk once
-    assert seen == sorted(seen) and len(set(seen)) == len(seen) and seen[-1] == 8
+    assert seen == sorted(seen) and len(set(seen)) == len(seen) and seen[-1] == 12
     assert flat(got) == expected
 
 
