@@ -221,6 +221,9 @@ class _annotated_errors:
               help="URDF of another 6-DOF arm (collision-episodes); same as -p robot=FILE.")
 @click.option("--ee-frame", default=None, metavar="NAME",
               help="End-effector frame of --robot; same as -p ee_frame=NAME.")
+@click.option("--robot-profile", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Robot profile YAML; overrides the one next to the URDF "
+                   "(same as -p robot_profile=FILE).")
 @_out_option
 @_format_option
 @_strict_option
@@ -229,7 +232,7 @@ class _annotated_errors:
 @_github_option
 @click.pass_context
 def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-            robot, ee_frame, junit_file, github) -> int:
+            robot, ee_frame, robot_profile, junit_file, github) -> int:
     """Run one analysis NAME and write its report.
 
     Parameters come from the defaults, then --config, then -p (each overriding
@@ -242,15 +245,31 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
       robocheck run rp-model -p alpha=pi/4 --format json --out results/
       robocheck run h-extrema -p ratios=0.01:100:50:log
       robocheck run collision-episodes --robot arm.urdf --ee-frame tool0 --jobs 2
+      robocheck run collision-episodes --robot ur5 --robot-profile my_ur5.profile.yaml
       robocheck run rp-model --junit out/junit.xml --github
     """
     with _annotated_errors(_github_mode(github)):
         return _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-                        robot, ee_frame, _CiOutputs(junit_file, _github_mode(github)))
+                        (robot, ee_frame, robot_profile), _CiOutputs(junit_file, _github_mode(github)))
+
+
+_ROBOT_FLAGS = (("--robot", "robot"), ("--ee-frame", "ee_frame"), ("--robot-profile", "robot_profile"))
+
+
+def _robot_options(module, values, options: dict) -> dict:
+    """Put the robot flags (``values``: --robot, --ee-frame, --robot-profile) into
+    ``options``; a flag given to an analysis without a robot is a usage error."""
+    for (flag, key), value in zip(_ROBOT_FLAGS, values):
+        if value is not None:
+            if key not in {s.name for s in module.PARAMS}:
+                raise click.UsageError(f"{flag} applies to analyses with a robot file, "
+                                       f"not {module.NAME}")
+            options[key] = str(value)
+    return options
 
 
 def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-             robot, ee_frame, ci) -> int:
+             robot_values, ci) -> int:
     from robocheck.analyses.core import registry
     from robocheck.analyses.core.params import load_config, parse_assignments
     from robocheck.reports.base import parse_formats
@@ -258,12 +277,7 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
     module = registry.load(name)
     fmts = parse_formats(formats)
     config, where = load_config(config_file) if config_file else ({}, {})
-    options = parse_assignments(assignments)
-    for flag, key, value in (("--robot", "robot", robot), ("--ee-frame", "ee_frame", ee_frame)):
-        if value is not None:
-            if key not in {s.name for s in module.PARAMS}:
-                raise click.UsageError(f"{flag} applies to analyses with a robot file, not {name}")
-            options[key] = str(value)
+    options = _robot_options(module, robot_values, parse_assignments(assignments))
     params = registry.resolve_params(module, config, options, where)
     return _run_and_write(ctx, [(module, params)], fmts, out_dir, strict_claims, jobs, index=False,
                           ci=ci)
@@ -277,8 +291,15 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
 @_jobs_option
 @_junit_option
 @_github_option
+@click.option("--robot", default=None, metavar="NAME|FILE",
+              help="Render the collision-episodes suite for this robot (a built-in name, a URDF "
+                   "or a profile naming its URDF); the other analyses are unaffected.")
+@click.option("--ee-frame", default=None, metavar="NAME", help="End-effector frame of --robot.")
+@click.option("--robot-profile", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="Robot profile YAML for collision-episodes; overrides the one next to the URDF.")
 @click.pass_context
-def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github) -> int:
+def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
+               robot, ee_frame, robot_profile) -> int:
     """Run every analysis with its defaults and write all reports and an index.
 
     This is what 'make report' calls. out/index.html links every file.
@@ -286,6 +307,7 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github) -
     \b
     Example:
       robocheck report --out out/ --format html,pdf,json
+      robocheck report --robot ur5 --format html
       ROBOCHECK_JUNIT=out/junit.xml make report
     """
     from robocheck.analyses.core import registry
@@ -294,7 +316,10 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github) -
     with _annotated_errors(_github_mode(github)):
         fmts = parse_formats(formats)
         work = [(registry.load(n), None) for n in registry.available()]
-        work = [(m, registry.resolve_params(m)) for m, _ in work]
+        robot_values = (robot, ee_frame, robot_profile)
+        work = [(m, registry.resolve_params(m, options=_robot_options(m, robot_values, {}))
+                 if "robot" in {s.name for s in m.PARAMS} else registry.resolve_params(m))
+                for m, _ in work]
         return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True,
                               ci=_CiOutputs(junit_file, _github_mode(github)))
 

@@ -126,6 +126,9 @@ def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, 
     from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, load_robot, robot_file
     from robocheck.analyses.core.data import builtin_path
 
+    if not robot_name_or_path and profile_file is not None:
+        # a profile given alone names its robot by its urdf key (else the built-in arm)
+        robot_name_or_path = _urdf_of(Path(profile_file)) or None
     text = str(robot_name_or_path or "lwr6r")
     if text.endswith((".yaml", ".yml")) and profile_file is None:
         profile_file, data, where = Path(text), *_read_profile(Path(text))
@@ -147,6 +150,17 @@ def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, 
     if robot is None or robot.ee_frame != frame:
         robot = load_robot(text if text in BUILTIN_ROBOTS else urdf, frame)
     return parse_profile(data, where, robot, name)
+
+
+def _urdf_of(path: Path) -> str:
+    """The robot a profile file names by its ``urdf`` key (a name, or a path made relative
+    to the profile's folder), or ``""``."""
+    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS
+
+    key = _read_profile(path)[0].get("urdf")
+    if not isinstance(key, str) or not key:
+        return ""
+    return key if key in BUILTIN_ROBOTS else str(path.parent / key)
 
 
 def derived_profile(robot_name_or_path, ee_frame=None) -> RobotProfile:

@@ -40,6 +40,8 @@ SUMMARY = ("6R arm of Ex. 2 through contact: laws (11)-(13), residual (9), state
 PARAMS = (
     path_list("episodes", (), "episode YAML files (default: the built-in suite in examples/episodes/)"),
     text("robot", "", "URDF of a 6-DOF serial arm (default: the built-in examples/robots/lwr6r.urdf)"),
+    text("robot_profile", "", "robot profile YAML (default: NAME.profile.yaml next to the URDF, "
+         "the built-in one of a named robot, or derived); overrides the one next to the URDF"),
     text("ee_frame", "tool0", "end-effector frame of the robot"),
     real("control_rate", 1000.0, "Hz", "control and residual rate (zero-order hold)", ge=100, le=20000),
     integer("substeps", 1, "", "RK4 steps of the plant per control period", ge=1, le=32),
@@ -76,7 +78,8 @@ def run(params, ctx=None):
     res.quantities = narrative.quantities(ev)
     res.checks = checks.all_checks(ev)
     res.claims = claims.all_claims(ev)
-    res.tables = [narrative.suite_table(ev), *claims.robustness_tables(ev)]
+    res.tables = [narrative.suite_table(ev), narrative.profile_table(ev), narrative.home_table(ev),
+                  *claims.robustness_tables(ev)]
     res.figures = figures.episode_figures(ev)
     res.attachments = narrative.csv_attachments(ev)
     res.sections = narrative.sections(ev)

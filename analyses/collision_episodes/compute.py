@@ -57,6 +57,8 @@ class Evidence:
     #: base episode name and duration
     studies: dict = field(default_factory=dict)
     study_bases: dict = field(default_factory=dict)
+    #: the robot's :class:`~analyses.arm6r.profile.RobotProfile` (given or derived)
+    profile: Any = None
 
     def simulated(self):
         """``(i, episode, record, outcome)`` of every episode that ran to its end."""
@@ -67,8 +69,10 @@ class Evidence:
 def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
     """Load the inputs, run every job of :func:`.plan.plan_jobs` through ``ctx.map``."""
     from robocheck.analyses.arm6r.robot import wrist_centre_distance
+    from robocheck.analyses.collision_episodes.plan import robot_setup
 
     robot, episodes = load_inputs(params)
+    profile = robot_setup(params)[1]
     plan = plan_jobs(params, episodes, quantities_only=quantities_only)
     labels = list(plan.labels) + [f"study {s.study}: {s.factor} = {s.value}" for s in plan.studies]
     allouts = ctx.map(run_any, list(plan.jobs) + list(plan.studies), labels)
@@ -87,7 +91,8 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
         integration_probes={o.name: [o.trace.integration_error, o.trace.integration_probes]
                             for o in outcomes if o.ok},
         studies={st: [r for r in study_results if r["study"] == st] for st in plan.study_bases},
-        study_bases={st: (None if ep is None else ep.name, d) for st, (ep, d) in plan.study_bases.items()})
+        study_bases={st: (None if ep is None else ep.name, d) for st, (ep, d) in plan.study_bases.items()},
+        profile=profile)
 
 
 def episode_record(episode, outcome, stride: int) -> dict:

@@ -21,16 +21,92 @@ def summary_line(ev) -> str:
     """One line: how many episodes, how many passed every audit, how many matched their states."""
     recs = ev.records
     ok = sum(1 for r in recs if r["audit"].get("passed"))
-    return (f"{len(recs)} episodes on {ev.robot.path}: {ok} with every audit passed; "
+    return (f"{len(recs)} episodes on {robot_name(ev)} ({ev.robot.path}): {ok} with every audit passed; "
             f"states matched in {sum(1 for r in recs if r['audit'].get('expected_states_matched'))}.")
 
 
+def robot_name(ev) -> str:
+    """The robot's name: its profile's (a built-in name or the URDF's stem)."""
+    return ev.profile.name if ev.profile is not None else str(ev.robot.path)
+
+
 def data(ev) -> dict:
-    """The Result's machine-readable data: the episode records and the robot."""
-    return {"episodes": ev.records,
-            "robot": {"file": ev.robot.path, "ee_frame": ev.robot.ee_frame,
-                      "spherical_wrist": bool(ev.spherical_distance < 1e-9),
-                      "wrist_axes_distance_m": ev.spherical_distance}}
+    """The Result's machine-readable data: the episode records, the robot and its profile."""
+    robot = {"name": robot_name(ev), "file": ev.robot.path, "ee_frame": ev.robot.ee_frame,
+             "spherical_wrist": bool(ev.spherical_distance < 1e-9),
+             "wrist_axes_distance_m": ev.spherical_distance}
+    if ev.profile is not None:
+        import yaml
+
+        p = ev.profile
+        doc = yaml.safe_load(p.as_yaml())
+        robot["profile"] = {"source": p.source, "derived": list(p.derived),
+                            "values": doc, "evidence": dict(p.evidence)}
+    return {"episodes": ev.records, "robot": robot}
+
+
+def _fmt(v) -> str:
+    """A profile value as short text: numbers to 4 significant digits, lists in brackets."""
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    if isinstance(v, float):
+        return f"{v:.4g}"
+    return str(v)
+
+
+def profile_rows(profile) -> list[dict]:
+    """One row per profile key: its value as text and whether it was derived or given."""
+    f = profile.friction
+    values = [("ee_frame", profile.ee_frame), ("home", list(profile.home)),
+              ("trajectory_amplitude", list(profile.trajectory_amplitude)),
+              ("friction.viscous", list(f.viscous)), ("friction.coulomb", list(f.coulomb)),
+              ("friction.v_smooth", float(f.v_smooth)),
+              ("encoder_resolution", float(profile.encoder_resolution)),
+              ("threshold_scale", float(profile.threshold_scale))]
+    values += [(f"sites.{role}", f"{link} at {_fmt([float(x) for x in point])}")
+               for role, (link, point) in profile.sites.items()]
+    derived = set(profile.derived)
+    given = "derived" if profile.source == "derived" else f"given ({profile.source})"
+    rows = []
+    for key, value in values:
+        top = key.split(".")[0]
+        # the frame is given by an option or a file, or is the robot's default (never derived)
+        how = "derived from the URDF" if top in derived else given
+        rows.append({"key": key, "value": _fmt(value), "source": how,
+                     "evidence": str(profile.evidence.get(top, ""))})
+    return rows
+
+
+def profile_table(ev) -> Table:
+    """The robot's profile: every key, its value, and whether it was derived or given."""
+    rows = [] if ev.profile is None else profile_rows(ev.profile)
+    return Table("robot_profile", f"Robot profile of {robot_name(ev)}",
+                 [("key", "key"), ("value", "value"), ("source", "derived or given"),
+                  ("evidence", "derivation")], rows,
+                 "The profile the episodes were read with: end-effector frame, home pose "
+                 "[rad], trajectory amplitudes [m, m, m, rad, rad, rad], friction [N m s/rad, "
+                 "N m, rad/s], encoder resolution [rad], threshold scale and contact sites "
+                 "(link, point in the link's frame [m]); each key given in the profile file or "
+                 "derived from the URDF, with the numbers of its derivation.")
+
+
+def home_table(ev) -> Table:
+    """The home pose joint by joint, with the joint limits and the margin to them."""
+    rows = []
+    if ev.profile is not None and ev.profile.home:
+        m = ev.robot.model
+        for j, q in enumerate(ev.profile.home):
+            lo, hi = float(m.lowerPositionLimit[j]), float(m.upperPositionLimit[j])
+            finite = abs(lo) < 1e6 and abs(hi) < 1e6
+            rows.append({"joint": str(m.names[j + 1]), "q": round(float(q), 6),
+                         "lower": round(lo, 6) if finite else None,
+                         "upper": round(hi, 6) if finite else None,
+                         "margin": round(min(q - lo, hi - q), 6) if finite else None})
+    return Table("home_pose", f"Home pose of {robot_name(ev)}",
+                 [("joint", "joint"), ("q", "q [rad]"), ("lower", "lower limit [rad]"),
+                  ("upper", "upper limit [rad]"), ("margin", "margin to the limits [rad]")], rows,
+                 "The episodes' default initial.q, joint by joint, with the URDF's position "
+                 "limits (blank: a continuous joint) and the distance to the nearer limit.")
 
 
 def quantities(ev) -> list[Quantity]:
@@ -58,7 +134,7 @@ def quantities(ev) -> list[Quantity]:
 
 def suite_table(ev) -> Table:
     """One row per episode: expected and visited states, delays, forces, audit verdict."""
-    cols = [("name", "episode"), ("expected", "expected"), ("visited", "visited"),
+    cols = [("robot", "robot"), ("name", "episode"), ("expected", "expected"), ("visited", "visited"),
             ("detection_delay_ms", "detection delay [ms]"), ("switches", "switches"),
             ("peak_force", "peak force [N]"), ("noise_floor", "noise floor [N m]"),
             ("time_to_stop", "stop after C [s]"), ("audit", "audit")]
@@ -68,7 +144,7 @@ def suite_table(ev) -> Table:
         ctrl = rec.get("audit", {}).get("control", {})
         dd = m.get("detection_delay")
         rows.append({
-            "name": rec["name"], "expected": " ".join(rec["expected_states"]),
+            "robot": robot_name(ev), "name": rec["name"], "expected": " ".join(rec["expected_states"]),
             "visited": " ".join(truncated(rec["states"])),
             "detection_delay_ms": None if dd is None else round(1000 * dd, 1),
             "switches": m.get("switches"),
@@ -124,7 +200,7 @@ def sections(ev) -> list[Section]:
 def _robot_paragraphs(ev) -> list[str]:
     d = ev.spherical_distance
     return [
-        f"Robot: {ev.robot.path}, end-effector frame {ev.robot.ee_frame}, 6 revolute "
+        f"Robot: {robot_name(ev)} ({ev.robot.path}), end-effector frame {ev.robot.ee_frame}, 6 revolute "
         "joints in a serial chain, rigid-body dynamics from Pinocchio (crba, "
         "computeCoriolisMatrix, computeGeneralizedGravity, aba). "
         + (f"The wrist is spherical: the axes of joints 4, 5 and 6 meet in one point "
@@ -138,7 +214,22 @@ def _robot_paragraphs(ev) -> list[str]:
         "comes from Pinocchio's classical frame acceleration at qddot = 0, without differencing.",
         "Friction tau_f = F_v qdot + F_c tanh(qdot / v_s) per joint (viscous plus smooth "
         "Coulomb, dissipative).",
+        *_profile_paragraphs(ev),
     ]
+
+
+def _profile_paragraphs(ev) -> list[str]:
+    """Where the robot's profile came from, which keys were derived, and the home pose."""
+    p = ev.profile
+    if p is None:
+        return []
+    src = ("derived entirely from the URDF" if p.source == "derived" else f"read from {p.source}")
+    derived = (f"; derived from the URDF: {', '.join(p.derived)}" if p.derived and
+               p.source != "derived" else "")
+    home = ", ".join(f"{x:.3f}" for x in p.home)
+    return [f"Profile of {p.name}: {src}{derived} (table 'Robot profile'). Home pose (the "
+            f"episodes' default initial.q) q = [{home}] rad (table 'Home pose'); threshold scale "
+            f"{p.threshold_scale:.4g} (the suite's thresholds are written for the built-in arm)."]
 
 
 def _singularity_sentence(ev) -> str:

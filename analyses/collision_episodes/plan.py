@@ -108,7 +108,9 @@ def robot_setup(params):
     sources = getattr(params, "sources", {}) or {}
     explicit = sources.get("ee_frame", "default") != "default"
     text = str(params["robot"] or "")
-    return _robot_setup(text, str(params["ee_frame"]) if explicit else "", _files_stamp(text))
+    given = str(params["robot_profile"] or "") if "robot_profile" in params else ""
+    return _robot_setup(text, str(params["ee_frame"]) if explicit else "",
+                        _files_stamp(text) + _files_stamp(given), given)
 
 
 def _files_stamp(text: str) -> tuple:
@@ -138,10 +140,11 @@ def robot_job_fields(params) -> dict:
 
 
 @functools.lru_cache(maxsize=8)
-def _robot_setup(robot_text: str, ee_frame: str, _stamp: tuple = ()):
+def _robot_setup(robot_text: str, ee_frame: str, _stamp: tuple = (), profile_file: str = ""):
     from robocheck.analyses.arm6r.profile import load_profile_for
 
-    profile = load_profile_for(robot_text or None, ee_frame=ee_frame or None)
+    profile = load_profile_for(robot_text or None, profile_file=profile_file or None,
+                               ee_frame=ee_frame or None)
     return profile.robot, profile
 
 
