@@ -273,6 +273,7 @@ class _BuiltinDefaults:
     friction = Friction(DEFAULT_VISCOUS, DEFAULT_COULOMB, DEFAULT_V_SMOOTH)
     encoder_resolution = SensorSpec.encoder_resolution
     threshold_scale = 1.0
+    amplitude_scale = 1.0
     robot = None
 
     @property
@@ -328,7 +329,8 @@ def _parse(data, where, profile=None) -> Episode:
         out["b_to_a"] = data["b_to_a"]
     ini = _mapping(data, "initial", ("q",))
     out["initial_q"] = tuple(_vector(ini["q"], "initial.q", 6)) if "q" in ini else tuple(prof.home)
-    out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude))
+    out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude),
+                                    float(getattr(prof, "amplitude_scale", 1.0)))
     sensors = {"encoder_resolution": float(prof.encoder_resolution)}
     sensors.update({key: _real(val, f"sensors.{key}", ge=0)
                     for key, val in _mapping(data, "sensors", _names(SensorSpec)).items()})
@@ -385,11 +387,15 @@ def _thresholds(data, scale: float = 1.0) -> Thresholds:
     return Thresholds(**{k: v * scale for k, v in vals.items()}) if scale != 1.0 else Thresholds(**vals)
 
 
-def _trajectory(data, amplitude) -> TrajectorySpec:
+def _trajectory(data, amplitude, scale: float = 1.0) -> TrajectorySpec:
+    """The trajectory section; amplitudes given in the file are written for the built-in
+    arm and multiplied by the robot profile's ``amplitude_scale`` (1 on the built-in arm),
+    as its default amplitudes are (e.g. a start at speed within the velocity limits)."""
     tr = _mapping(data, "trajectory", _names(TrajectorySpec))
     out = {"amplitude": amplitude}
     if "amplitude" in tr:
-        out["amplitude"] = tuple(_vector(tr["amplitude"], "trajectory.amplitude", 6))
+        given = _vector(tr["amplitude"], "trajectory.amplitude", 6)
+        out["amplitude"] = tuple(given) if scale == 1.0 else tuple(a * scale for a in given)
     if "frequency" in tr:
         out["frequency"] = _real(tr["frequency"], "trajectory.frequency", ge=0, le=50)
     if "mode" in tr:

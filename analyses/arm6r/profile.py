@@ -89,6 +89,14 @@ class RobotProfile:
     #: the loaded :class:`.robot.Robot` (resolves ``joint:`` and ``fraction:`` sites)
     robot: object = field(default=None, compare=False, repr=False)
 
+    @property
+    def amplitude_scale(self) -> float:
+        """How much smaller this robot's default amplitudes are than the built-in arm's
+        (:data:`DEFAULT_AMPLITUDE`): the smallest ratio over the nonzero components, at most 1.
+        An episode's own amplitudes are written for the built-in arm and scaled by it."""
+        ratios = [abs(a) / abs(d) for a, d in zip(self.trajectory_amplitude, DEFAULT_AMPLITUDE) if d]
+        return min([1.0, *ratios])
+
     def as_yaml(self) -> str:
         """The profile as a YAML document (what ``robocheck robot-profile`` prints)."""
         import yaml
