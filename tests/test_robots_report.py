@@ -33,7 +33,10 @@ def test_profile_table_lists_every_key_with_its_source_and_the_home_pose():
     rows = {r["key"]: r for r in table.rows}
     assert {"ee_frame", "home", "friction.viscous", "threshold_scale", "sites.forearm"} <= set(rows)
     assert rows["threshold_scale"]["value"] == "0.786"
-    assert all(r["source"] == "given (examples/robots/ur5.profile.yaml)" for r in table.rows)
+    # the shipped ur5 profile gives every key but the impact, which is derived
+    assert all(r["source"] == "given (examples/robots/ur5.profile.yaml)"
+               for r in table.rows if r["key"] != "impact")
+    assert rows["impact"]["source"] == "derived from the URDF" and rows["impact"]["evidence"]
     home = narrative.home_table(ev)
     assert [r["q"] for r in home.rows] == pytest.approx(UR5_HOME, abs=1e-6)
     # the elbow's limits from Pinocchio's own model of the URDF: [-pi, pi]

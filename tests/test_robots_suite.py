@@ -100,3 +100,79 @@ def test_the_whole_built_in_suite_gives_its_expected_states(robot):
         if not expected_states_hold(job.episode.expected_states, seq):
             wrong[job.episode.name] = (job.episode.expected_states, seq)
     assert len(plan.jobs[:plan.n_episodes]) == 9 and not wrong, wrong
+
+
+# --- honest audits: the fixes of the reference blow and the amplitudes ----------------
+
+def audited(robot, name, duration):
+    """One built-in episode on ``robot``, audited, cut to ``duration`` [s]."""
+    params = resolve_params(load("collision-episodes"),
+                            options={"robot": robot, "studies": "0",
+                                     "episodes": [str(BUILTIN_DIR / f"{name}.yaml")]})
+    _, episodes = load_inputs(params)
+    job = plan_jobs(params, episodes, quantities_only=True).jobs[0]
+    res = run_job(replace(job, audit=True, duration=duration))
+    assert res.ok, res.error
+    return job.episode, res
+
+
+@pytest.mark.parametrize("robot", ["ur5", "ur10"])
+def test_the_blow_goes_straight_to_C_within_every_limit(robot):
+    """The blow, turned onto this arm's derived direction, jumps the band (A -> C) and
+    leaves every joint within its velocity limit (it spun the UR10's wrist_1 to 4.1 rad/s,
+    limit 3.2, along the built-in arm's direction)."""
+    ep, res = audited(robot, "severe-ee-impact", 0.7)
+    assert visited(res.trace) == ["A", "C"]
+    assert res.audit["limits"]["passed"], res.audit["limits"]["violations"]
+    assert res.audit["residual"]["passed"]
+    # the speeds against Pinocchio's own model's limits, not the audit's reading of them
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.robot import robot_file
+    vmax = pin.buildModelFromUrdf(str(robot_file(robot)[0])).velocityLimit
+    assert np.all(np.abs(res.trace.qdot) <= vmax + 1e-9)
+
+
+def test_the_blow_on_ur10_is_the_profile_direction_and_scale():
+    from robocheck.analyses.arm6r.episodes import load_episode
+    from robocheck.analyses.arm6r.profile import load_profile_for
+
+    p = load_profile_for("ur10")
+    (u, scale) = p.impact
+    f = np.array(load_episode(BUILTIN_DIR / "severe-ee-impact.yaml", p).contacts[0].force)
+    # the file's 500 N blow, turned onto u and scaled
+    assert np.linalg.norm(f) == pytest.approx(500.0 * scale, rel=1e-3)
+    assert f / np.linalg.norm(f) == pytest.approx(np.array(u) / np.linalg.norm(u), abs=1e-9)
+    lwr = load_episode(BUILTIN_DIR / "severe-ee-impact.yaml", load_profile_for("lwr6r"))
+    assert lwr.contacts[0].force == (-322.5, 0.0, -382.0)  # the built-in arm's, as written
+
+
+def test_start_in_motion_on_the_jaco_stays_within_its_velocity_limits():
+    """The episode's own amplitudes are scaled by the Jaco's amplitude scale (0.5): at the
+    file's amplitudes joint 6 started at 1.02 rad/s, past its 0.84 rad/s limit."""
+    ep, res = audited("jaco", "start-in-motion", 1.2)
+    assert ep.trajectory.amplitude == pytest.approx((0.03, 0.025, -0.02, 0.0, 0.075, 0.075))
+    assert visited(res.trace) == ["A"] and res.audit["limits"]["passed"], res.audit["limits"]
+
+
+def test_the_jaco_blow_is_not_applicable_and_says_why():
+    """No blow meets the premise within the Jaco's velocity limits: the profile says so,
+    and the simulation agrees (the blow itself exceeds a limit); its checks are undecided."""
+    from types import SimpleNamespace
+
+    from robocheck.analyses.arm6r.profile import load_profile_for
+    from robocheck.analyses.collision_episodes import narrative
+    from robocheck.analyses.collision_episodes.checks import episode_checks
+    from robocheck.analyses.collision_episodes.compute import episode_record
+
+    reason = load_profile_for("jaco").not_applicable["severe-ee-impact"]
+    assert "velocity limit" in reason
+    ep, res = audited("jaco", "severe-ee-impact", 0.6)
+    assert not res.audit["limits"]["passed"]
+    rec = episode_record(ep, res, 10, reason)
+    checks = episode_checks(rec, res)
+    assert any(c.passed is False for c in checks)
+    marked = narrative.not_applicable_checks(checks, SimpleNamespace(records=[rec]))
+    assert all(c.passed is None and c.evidence["reason"].startswith("not applicable on this robot")
+               for c in marked)
+    assert {c.evidence["measured_passed"] for c in marked} == {c.passed for c in checks}

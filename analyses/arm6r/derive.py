@@ -231,3 +231,62 @@ def threshold_scale(robot, profile):
     text = ", ".join(f"{role} {r:.3g}" for role, r in ratios.items())
     return scale, (f"reference contact torques / the built-in arm's: {text}; free-motion noise "
                    f"floor {floor:.3g} N m; scale {scale:g}")
+
+
+#: the derived impact: ``K T ||J^T F||`` (the residual right after it) this many r_severe
+IMPACT_MARGIN = 4.0
+
+
+def impact(robot, profile):
+    """``((direction (3,), scale), note)``: the end-effector blow of the suite on this robot.
+
+    The built-in suite's blow (:data:`.profile.SUITE_IMPACT`, a 500 N, 1.25 ms ramp) must
+    lift ``||r||`` from below ``r_mild`` past ``r_severe`` within a control period (A -> C)
+    and leave every joint within its velocity limit.  Right after a blow of impulse
+    ``F T`` the residual is about ``K T ||J^T F||`` and the joint speeds ``M^-1 J^T F T``;
+    the direction (at home, 5-degree grid, pointing into the arm like the built-in one)
+    minimises the largest speed over its limit for a residual of :data:`IMPACT_MARGIN`
+    times the scaled ``r_severe``; the magnitude gives that residual.
+    """
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.plant import Plant
+    from robocheck.analyses.arm6r.profile import SUITE_IMPACT
+    from robocheck.analyses.arm6r.robot import inertia_matrix
+
+    link, point = profile.sites["ee"]
+    plant = Plant(robot, sites=[(link, point)])
+    q = np.asarray(profile.home, float)
+    J = pin.computeFrameJacobian(plant.model, plant.workspace(), q, plant.frame_of(link, point),
+                                 pin.LOCAL_WORLD_ALIGNED)[:3]
+    Minv = np.linalg.inv(inertia_matrix(robot, robot.new_data(), q))
+    vmax = np.asarray(robot.model.velocityLimit, float)
+    vmax = np.where(np.isfinite(vmax) & (vmax > 0), vmax, np.inf)
+    K, T = min(ControlSpec.observer_gain), 1.25e-3
+    need = IMPACT_MARGIN * 6.0 * profile.threshold_scale  # the suite's r_severe, scaled
+    th, ph = np.meshgrid(np.radians(np.arange(0, 181, 5)), np.radians(np.arange(0, 360, 5)))
+    U = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], -1).reshape(-1, 3)
+    tau = U @ J                                   # (n, 6): J^T u per direction
+    F = need / (K * T * np.linalg.norm(tau, axis=1))
+    speed = np.max(np.abs(tau @ Minv.T) / vmax, axis=1) * F * T
+    k = int(np.argmin(speed))
+    u = U[k] * (1.0 if U[k] @ np.asarray(SUITE_IMPACT) >= 0 else -1.0)
+    # into the arm: the side of the built-in blow's direction (both signs give the same speeds)
+    scale = float(f"{F[k] / np.linalg.norm(SUITE_IMPACT):.3g}")
+    note = (f"{F[k]:.0f} N along {np.round(u, 3).tolist()} gives ||r|| about {need:.3g} N m "
+            f"({IMPACT_MARGIN:g} r_severe) and joint speeds up to {speed[k]:.2f} of their limits")
+    return (tuple(round(float(x), 4) for x in u), scale), note, float(speed[k])
+
+
+def not_applicable(impact_speed: float, impact_note: str) -> dict:
+    """``{episode: reason}``: the suite's episodes this robot cannot meet the premise of.
+
+    The direct blow (``severe-ee-impact``: A -> C within a control period) is not
+    applicable when its best direction (:func:`impact`) still drives a joint past its
+    velocity limit: the blow itself, before any reaction, would leave the limits.
+    """
+    if impact_speed <= 1.0:
+        return {}
+    return {"severe-ee-impact": "no end-effector blow lifts ||r|| past r_severe within one "
+            f"control period and keeps every joint within its velocity limit: the best ({impact_note})"}

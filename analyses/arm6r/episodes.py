@@ -488,6 +488,10 @@ def _contact(c, i, duration, prof) -> ContactSpec:
     for key in ("force", "normal"):
         if key in c:
             out[key] = tuple(_vector(c[key], f"{f}.{key}", 3))
+            if out.get("site") == "ee" and getattr(prof, "impact", None) is not None:
+                # end-effector forces are written for the built-in arm: the profile maps them
+                v = prof.ee_force(out[key])
+                out[key] = v if key == "force" else tuple(x / prof.impact[1] for x in v)
     for key, kw in (("start", {"ge": 0}), ("rise", {"gt": 0}), ("hold", {"ge": 0}),
                     ("fall", {"gt": 0}), ("width", {"gt": 0}), ("ripple", {"ge": 0, "lt": 1}),
                     ("ripple_frequency", {"ge": 0}), ("stiffness", {"ge": 0}), ("offset", {})):

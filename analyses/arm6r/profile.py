@@ -60,8 +60,10 @@ NOISE_MARGIN = 3.0
 VISCOUS_PER_EFFORT, COULOMB_PER_EFFORT = 0.008, 0.005
 #: the largest friction slope at rest per unit joint inertia [1/s] (RK4 at 1 kHz)
 MAX_FRICTION_RATE = 300.0
+#: the built-in suite's impact on the end effector (its direction and magnitude) [N]
+SUITE_IMPACT = REFERENCE_CONTACTS[1][1]
 _KEYS = ("robot", "urdf", "ee_frame", "home", "trajectory_amplitude", "friction", "encoder_resolution",
-         "threshold_scale", "sites")
+         "threshold_scale", "sites", "impact", "not_applicable")
 
 
 @dataclass(frozen=True)
@@ -84,10 +86,26 @@ class RobotProfile:
     source: str = "derived"
     derived: tuple = ()
     evidence: dict = field(default_factory=dict)
+    #: ``(direction (3,), scale)``: end-effector forces written for the built-in arm are
+    #: turned from :data:`SUITE_IMPACT`'s direction onto ``direction`` and multiplied by
+    #: ``scale`` (None: as written, the built-in arm's)
+    impact: tuple | None = None
+    #: ``{episode name: reason}``: episodes whose premise this robot cannot meet (reported
+    #: as not applicable, with the reason; never passed)
+    not_applicable: dict = field(default_factory=dict)
     #: the robot's name or URDF file name (the ``urdf`` key: relative to the profile)
     urdf: str = ""
     #: the loaded :class:`.robot.Robot` (resolves ``joint:`` and ``fraction:`` sites)
     robot: object = field(default=None, compare=False, repr=False)
+
+    def ee_force(self, force) -> tuple:
+        """An end-effector force or wall normal written for the built-in arm, on this robot:
+        turned from :data:`SUITE_IMPACT`'s direction onto the profile's impact direction (the
+        rotation about their common normal) and scaled; unchanged without ``impact``."""
+        if self.impact is None:
+            return tuple(force)
+        R = turn(np.asarray(SUITE_IMPACT, float), np.asarray(self.impact[0], float))
+        return tuple(float(x) for x in self.impact[1] * (R @ np.asarray(force, float)))
 
     @property
     def amplitude_scale(self) -> float:
@@ -111,10 +129,32 @@ class RobotProfile:
                "threshold_scale": round(float(self.threshold_scale), 4),
                "sites": {role: {"link": link, "point": _floats(point)}
                          for role, (link, point) in self.sites.items()}}
+        doc["impact"] = None if self.impact is None else {
+            "direction": _floats(self.impact[0]), "scale": round(self.impact[1], 4)}
+        doc["not_applicable"] = dict(self.not_applicable)
         head = (f"# robot profile of {self.name} ({self.source}; derived: "
                 f"{', '.join(self.derived) or 'nothing'})\n")
         notes = "".join(f"# {k}: {v}\n" for k, v in self.evidence.items())
         return head + notes + yaml.safe_dump(doc, sort_keys=False, default_flow_style=None)
+
+
+def turn(a, b) -> np.ndarray:
+    """The rotation (3, 3) taking the direction of ``a`` onto that of ``b`` about ``a x b``.
+
+    >>> np.round(turn(np.array([1.0, 0, 0]), np.array([0, 2.0, 0])) @ [1.0, 0, 0], 12) + 0.0
+    array([0., 1., 0.])
+    """
+    a, b = a / np.linalg.norm(a), b / np.linalg.norm(b)
+    v, c = np.cross(a, b), float(a @ b)
+    if np.linalg.norm(v) < 1e-12:
+        if c > 0:
+            return np.eye(3)
+        # opposite: a half turn about any axis normal to a
+        n = np.cross(a, [1.0, 0, 0] if abs(a[0]) < 0.9 else [0, 1.0, 0])
+        n /= np.linalg.norm(n)
+        return 2 * np.outer(n, n) - np.eye(3)
+    vx = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + vx + vx @ vx / (1 + c)
 
 
 def _floats(v) -> list:
@@ -224,13 +264,43 @@ def parse_profile(data: dict, where: str, robot, name: str) -> RobotProfile:
                 raise InputError(f"{where}: {key}: must be > 0 and <= 1000, got {fields_[key]:g}")
     if "sites" in data:
         fields_["sites"] = _sites(data["sites"], where, robot)
-    missing = [k for k in ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites")
-               if k not in fields_]
+    if "impact" in data:
+        fields_["impact"] = _impact(data["impact"], f"{where}: impact")
+    if "not_applicable" in data:
+        fields_["not_applicable"] = _not_applicable(data["not_applicable"], f"{where}: not_applicable")
+    missing = [k for k in ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites",
+                           "impact", "not_applicable") if k not in fields_]
     base = RobotProfile(name=name, ee_frame=robot.ee_frame, home=fields_.get("home", ()),
                         source=where, robot=robot, **{k: v for k, v in fields_.items() if k != "home"})
     if missing:
         base = derive_profile(robot, name, base, missing)
     return base
+
+
+def _not_applicable(raw, where) -> dict:
+    """``not_applicable: {episode name: reason}`` (text, bounded)."""
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict) or not all(isinstance(k, str) and isinstance(v, str) and
+                                            0 < len(k) <= 80 and 0 < len(v) <= 500
+                                            for k, v in raw.items()):
+        raise InputError(f"{where}: expected a mapping of episode names to reasons (text)")
+    return dict(raw)
+
+
+def _impact(raw, where):
+    """``impact: {direction: [x, y, z], scale: s}`` (``null``: the built-in arm's forces)."""
+    if raw is None:
+        return None
+    if not isinstance(raw, dict) or set(raw) != {"direction", "scale"}:
+        raise InputError(f"{where}: expected a mapping of direction and scale (or null)")
+    d = np.array(_vector(raw["direction"], f"{where}.direction", 3))
+    if not np.linalg.norm(d) > 0:
+        raise InputError(f"{where}.direction: must not be the zero vector")
+    scale = _real(raw["scale"], f"{where}.scale")
+    if not 0 < scale <= 10:
+        raise InputError(f"{where}.scale: must be > 0 and <= 10, got {scale:g}")
+    return tuple(float(x) for x in d / np.linalg.norm(d)), scale
 
 
 def _sites(raw, where, robot) -> dict:
@@ -318,7 +388,8 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
     """Fill ``keys`` of ``base`` (default: everything) from the URDF; see the module docstring."""
     from robocheck.analyses.arm6r import derive
 
-    keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites"))
+    keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites",
+                         "impact", "not_applicable"))
     p = base or RobotProfile(name=name, ee_frame=robot.ee_frame, home=(), robot=robot)
     ev = dict(p.evidence)
     if "home" in keys:
@@ -337,4 +408,10 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
         scale, note = derive.threshold_scale(robot, p)
         p = replace(p, threshold_scale=scale)
         ev["threshold_scale"] = note
+    if "impact" in keys:
+        impact, note, speed = derive.impact(robot, p)
+        p = replace(p, impact=impact)
+        ev["impact"] = note
+        if "not_applicable" in keys:
+            p = replace(p, not_applicable=derive.not_applicable(speed, note))
     return replace(p, derived=tuple(k for k in _KEYS if k in keys), evidence=ev)

@@ -76,7 +76,7 @@ def run(params, ctx=None):
     res.params = params.records()
     res.data = narrative.data(ev)
     res.quantities = narrative.quantities(ev)
-    res.checks = checks.all_checks(ev)
+    res.checks = narrative.not_applicable_checks(checks.all_checks(ev), ev)
     res.claims = claims.all_claims(ev)
     res.tables = [narrative.suite_table(ev), narrative.profile_table(ev), narrative.home_table(ev),
                   *claims.robustness_tables(ev)]

@@ -79,7 +79,8 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
     outs, study_results = allouts[: len(plan.jobs)], allouts[len(plan.jobs):]
     outcomes = outs[: plan.n_episodes]
     extra = {key: outs[i] for key, i in plan.extras.items()}
-    records = [] if quantities_only else [episode_record(ep, out, int(params["csv_stride"]))
+    records = [] if quantities_only else [episode_record(ep, out, int(params["csv_stride"]),
+                                                         profile.not_applicable.get(ep.name, ""))
                                           for ep, out in zip(episodes, outcomes)]
     err, where, _ = integration_error(outcomes)
     return Evidence(
@@ -95,8 +96,9 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
         profile=profile)
 
 
-def episode_record(episode, outcome, stride: int) -> dict:
-    """The JSON record of one episode (the fields the issue asks for)."""
+def episode_record(episode, outcome, stride: int, not_applicable: str = "") -> dict:
+    """The JSON record of one episode (the fields the issue asks for); ``not_applicable``:
+    why the robot cannot meet the episode's premise (its profile says so), else empty."""
     from robocheck.analyses.arm6r.statemachine import visited
 
     name, th = episode.name, episode.thresholds
@@ -105,6 +107,8 @@ def episode_record(episode, outcome, stride: int) -> dict:
            "r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe,
            "b_to_a": episode.b_to_a, "duration": episode.duration,
            "trace": f"collision-episodes/{name}.csv", "trace_stride": stride}
+    if not_applicable:
+        rec["not_applicable"] = not_applicable
     if not outcome.ok:
         rec.update({"states": [], "transitions": [], "audit": {"passed": False, "error": outcome.error},
                     "metrics": {}})

@@ -17,10 +17,32 @@ def truncated(states, n: int = 12) -> list:
     return states if len(states) <= n else states[:n] + [f"... ({len(states) - 1} switches)"]
 
 
+def not_applicable_checks(checks, ev) -> list:
+    """The checks with those of an episode the robot's profile declares not applicable
+    undecided (``passed`` None), the reason and the measured verdict in their evidence."""
+    from dataclasses import replace
+
+    reasons = {r["name"]: r["not_applicable"] for r in ev.records if r.get("not_applicable")}
+    out = []
+    for c in checks:
+        name = c.id.split(":", 1)[0]
+        if name in reasons and ":" in c.id:
+            c = replace(c, passed=None, evidence={**c.evidence, "measured_passed": c.passed,
+                                                  "reason": f"not applicable on this robot: "
+                                                            f"{reasons[name]}"})
+        out.append(c)
+    return out
+
+
 def summary_line(ev) -> str:
     """One line: how many episodes, how many passed every audit, how many matched their states."""
     recs = ev.records
     ok = sum(1 for r in recs if r["audit"].get("passed"))
+    na = sum(1 for r in recs if r.get("not_applicable"))
+    if na:
+        return (f"{len(recs)} episodes on {robot_name(ev)} ({ev.robot.path}), {na} not applicable "
+                f"on this robot: {ok} with every audit passed; states matched in "
+                f"{sum(1 for r in recs if r['audit'].get('expected_states_matched'))}.")
     return (f"{len(recs)} episodes on {robot_name(ev)} ({ev.robot.path}): {ok} with every audit passed; "
             f"states matched in {sum(1 for r in recs if r['audit'].get('expected_states_matched'))}.")
 
@@ -65,6 +87,11 @@ def profile_rows(profile) -> list[dict]:
               ("threshold_scale", float(profile.threshold_scale))]
     values += [(f"sites.{role}", f"{link} at {_fmt([float(x) for x in point])}")
                for role, (link, point) in profile.sites.items()]
+    imp = getattr(profile, "impact", None)
+    values.append(("impact", "as written (the built-in arm's)" if imp is None else
+                   f"direction {_fmt(list(imp[0]))}, scale {imp[1]:.4g}"))
+    values += [(f"not_applicable.{n}", why)
+               for n, why in getattr(profile, "not_applicable", {}).items()]
     derived = set(profile.derived)
     given = "derived" if profile.source == "derived" else f"given ({profile.source})"
     rows = []
@@ -151,7 +178,8 @@ def suite_table(ev) -> Table:
             "peak_force": None if not m else round(m["peak_force"], 1),
             "noise_floor": None if m.get("noise_floor") is None else round(m["noise_floor"], 3),
             "time_to_stop": None if ctrl.get("time_to_stop") is None else round(ctrl["time_to_stop"], 2),
-            "audit": "passed" if rec["audit"].get("passed") else "FAILED"})
+            "audit": "not applicable on this robot" if rec.get("not_applicable") else
+                     "passed" if rec["audit"].get("passed") else "FAILED"})
     return Table("suite", "Episode suite", cols, rows,
                  "One row per episode: the expected and the visited state sequences, the delay "
                  "from contact start to ||r|| >= r_low, number of switches, peak contact force, "
@@ -323,4 +351,7 @@ def _episode_paragraph(rec) -> str:
         parts.append(f"residual tolerance {rec['audit']['residual']['tolerance']:g} N m set in the "
                      f"file: {rec['audit']['residual']['tolerance_reason']}")
     parts.append("all audits passed" if rec["audit"]["passed"] else "an audit FAILED")
+    if rec.get("not_applicable"):
+        parts.append(f"not applicable on this robot (its checks are undecided): "
+                     f"{rec['not_applicable']}")
     return "; ".join(parts) + "."

@@ -15,3 +15,5 @@ sites:
   wrist: {link: wrist2_link, point: [0.0, 0.0, 0.0]}        # the wrist centre
   forearm: {link: forearm_link, point: [0.06, 0.0, 0.10]}
   upper_arm: {link: upper_arm_link, fraction: 0.5}
+impact: null   # the built-in suite's forces are written for this arm
+not_applicable: {}
