@@ -176,3 +176,28 @@ def test_the_jaco_blow_is_not_applicable_and_says_why():
     assert all(c.passed is None and c.evidence["reason"].startswith("not applicable on this robot")
                for c in marked)
     assert {c.evidence["measured_passed"] for c in marked} == {c.passed for c in checks}
+
+
+@pytest.mark.parametrize("name,duration", [("push-below-mild", 1.7), ("hover-hysteresis", 2.6)])
+def test_the_ur10_residual_stays_within_half_its_band(name, duration):
+    """The UR10's encoder noise, weighted by its inertia, through the 300 Hz filter of these
+    episodes, reached 0.65-0.71 N m against a tolerance of 0.59 (half the band at scale 1.18);
+    with the thresholds following that noise floor (scale 1.74, forces raised with them) the
+    residual audit passes and the states are the expected ones."""
+    ep, res = audited("ur10", name, duration)
+    rs = res.audit["residual"]
+    assert rs["passed"] and rs["tolerance"] == pytest.approx(0.5 * 1.74)
+    assert visited(res.trace) == list(ep.expected_states)
+    assert res.trace.norm_r.max() > ep.thresholds.r_low  # the contact is detected
+
+
+def test_the_derived_ur10_scale_follows_its_fast_noise_floor():
+    from robocheck.analyses.arm6r import derive
+    from robocheck.analyses.arm6r.profile import BAND_NOISE_MARGIN, load_profile_for
+
+    p = load_profile_for("ur10")
+    scale, note = derive.threshold_scale(p.robot, p)
+    floor_fast = derive.noise_floor(p.robot, p, derive.NOISE_RUN_FAST)
+    # half the scaled 1 N m band is BAND_NOISE_MARGIN noise floors; the shipped profile agrees
+    assert 0.5 * scale >= BAND_NOISE_MARGIN * floor_fast * (1 - 5e-3)
+    assert scale == p.threshold_scale == 1.74 and "300 Hz" in note

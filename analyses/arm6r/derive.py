@@ -29,6 +29,8 @@ MOTION_LIMIT_MARGIN, MOTION_SIGMA_MIN = 0.05, 0.05
 MOTION_SPEED_FRACTION = 0.5
 #: the free-motion run that measures the noise floor: duration [s], sensors of the suite
 NOISE_RUN = {"duration": 1.0, "noise_std": 5.0e-7, "velocity_filter_hz": 100.0}
+#: the same with the suite's least-filtered sensors (the hover and push episodes)
+NOISE_RUN_FAST = {**NOISE_RUN, "velocity_filter_hz": 300.0}
 
 
 def interior_bounds(robot):
@@ -188,9 +190,9 @@ def reference_torque(robot, profile, role: str = "forearm", force=None) -> float
     return float(np.linalg.norm(J[:3].T @ F))
 
 
-def noise_floor(robot, profile) -> float:
+def noise_floor(robot, profile, run=None) -> float:
     """The largest ``||r||`` [N m] of free motion from home with the suite's encoder noise
-    (:data:`NOISE_RUN`), the profile's amplitudes and friction."""
+    (``run``, default :data:`NOISE_RUN`), the profile's amplitudes and friction."""
     from dataclasses import replace
 
     from robocheck.analyses.arm6r.episodes import SensorSpec, TrajectorySpec, parse_episode
@@ -198,12 +200,13 @@ def noise_floor(robot, profile) -> float:
     from robocheck.analyses.arm6r.simulator import simulate
     from robocheck.analyses.core.errors import SimulationDiverged
 
-    ep = parse_episode({"name": "noise-floor", "duration": NOISE_RUN["duration"], "expected_states": ["A"],
+    run = run or NOISE_RUN
+    ep = parse_episode({"name": "noise-floor", "duration": run["duration"], "expected_states": ["A"],
                         "thresholds": {"r_low": 1e6, "r_mild": 2e6, "r_severe": 6e6}}, "(noise floor)")
     ep = replace(ep, initial_q=tuple(profile.home), friction=profile.friction,
                  trajectory=TrajectorySpec(amplitude=tuple(profile.trajectory_amplitude)),
-                 sensors=SensorSpec(profile.encoder_resolution, NOISE_RUN["noise_std"],
-                                    NOISE_RUN["velocity_filter_hz"]))
+                 sensors=SensorSpec(profile.encoder_resolution, run["noise_std"],
+                                    run["velocity_filter_hz"]))
     try:
         trace = simulate(Plant.for_episode(robot, ep), ep, seed=0, watch_every=0)
     except SimulationDiverged as exc:
@@ -217,20 +220,50 @@ def threshold_scale(robot, profile):
     torque on the built-in arm -- so that no reference contact is weaker against the
     thresholds than on the arm the suite was written for -- raised to keep ``r_low``
     :data:`.profile.NOISE_MARGIN` noise floors up (3 significant digits)."""
-    from robocheck.analyses.arm6r.profile import (NOISE_MARGIN, REFERENCE_CONTACTS, SUITE_R_LOW,
-                                                  load_profile_for)
-    from robocheck.analyses.arm6r.robot import load_robot
+    from robocheck.analyses.arm6r.profile import (BAND_NOISE_MARGIN, NOISE_MARGIN, REFERENCE_CONTACTS,
+                                                  SUITE_BAND, SUITE_R_LOW)
 
-    builtin, builtin_robot = load_profile_for("lwr6r"), load_robot()
-    ratios = {role: reference_torque(robot, profile, role, force)
-              / reference_torque(builtin_robot, builtin, role, force)
-              for role, force in REFERENCE_CONTACTS}
+    ratios = {role: torque_ratio(robot, profile, role, force) for role, force in REFERENCE_CONTACTS}
     floor = noise_floor(robot, profile)
-    scale = max(min(ratios.values()), NOISE_MARGIN * floor / SUITE_R_LOW)
+    # the suite's least-filtered sensors (300 Hz): the inertia-weighted noise the residual
+    # audit meets, against half the narrowest band (its tolerance)
+    floor_fast = noise_floor(robot, profile, NOISE_RUN_FAST)
+    scale = max(min(ratios.values()), NOISE_MARGIN * floor / SUITE_R_LOW,
+                2 * BAND_NOISE_MARGIN * floor_fast / SUITE_BAND)
     scale = float(f"{scale:.3g}")
     text = ", ".join(f"{role} {r:.3g}" for role, r in ratios.items())
     return scale, (f"reference contact torques / the built-in arm's: {text}; free-motion noise "
-                   f"floor {floor:.3g} N m; scale {scale:g}")
+                   f"floor {floor:.3g} N m ({floor_fast:.3g} N m with the 300 Hz filter); "
+                   f"scale {scale:g}")
+
+
+def torque_ratio(robot, profile, role, force=None) -> float:
+    """The joint torque of a reference contact at ``role`` on this robot over the torque on
+    the built-in arm (both at home)."""
+    from robocheck.analyses.arm6r.profile import load_profile_for
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    builtin = load_profile_for("lwr6r")
+    return (reference_torque(robot, profile, role, force)
+            / reference_torque(builtin.robot or load_robot(), builtin, role, force))
+
+
+def force_scales(robot, profile) -> dict:
+    """``{role: s}`` for forearm, wrist and upper arm: where the noise floor raised the
+    threshold scale above the reference contacts' torque ratio (``base``, the smaller of
+    :data:`.profile.REFERENCE_CONTACTS`'), forces are raised as much as the thresholds were
+    -- ``s = scale / max(ratio(role), base)`` -- so a contact keeps the place among the
+    thresholds it had before the raise (3 significant digits; roles with ``s <= 1`` left out)."""
+    from robocheck.analyses.arm6r.profile import REFERENCE_CONTACTS
+
+    base = min(torque_ratio(robot, profile, role, force) for role, force in REFERENCE_CONTACTS)
+    out = {}
+    for role in ("wrist", "forearm", "upper_arm"):
+        ratio = max(torque_ratio(robot, profile, role), base)
+        s = float(f"{profile.threshold_scale / ratio:.3g}")
+        if s > 1.0:
+            out[role] = s
+    return out
 
 
 #: the derived impact: ``K T ||J^T F||`` (the residual right after it) this many r_severe

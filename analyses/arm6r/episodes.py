@@ -492,6 +492,10 @@ def _contact(c, i, duration, prof) -> ContactSpec:
                 # end-effector forces are written for the built-in arm: the profile maps them
                 v = prof.ee_force(out[key])
                 out[key] = v if key == "force" else tuple(x / prof.impact[1] for x in v)
+            elif key == "force" and out.get("site") in getattr(prof, "force_scale", {}):
+                # forces at a role are written for the built-in arm: raised where the
+                # thresholds were raised above this site's torque ratio (see the profile)
+                out[key] = tuple(x * prof.force_scale[out["site"]] for x in out[key])
     for key, kw in (("start", {"ge": 0}), ("rise", {"gt": 0}), ("hold", {"ge": 0}),
                     ("fall", {"gt": 0}), ("width", {"gt": 0}), ("ripple", {"ge": 0, "lt": 1}),
                     ("ripple_frequency", {"ge": 0}), ("stiffness", {"ge": 0}), ("offset", {})):

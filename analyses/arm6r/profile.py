@@ -56,6 +56,11 @@ REFERENCE_CONTACTS = (("forearm", REFERENCE_FORCE), ("ee", (-322.5, 0.0, -382.0)
 #: ``r_low`` of the built-in suite [N m] and how many noise floors it must stay above
 SUITE_R_LOW = 1.0
 NOISE_MARGIN = 3.0
+#: the suite's narrowest threshold band [N m] (written for the built-in arm) and how many
+#: times the noise floor at its least-filtered sensors half of it (the residual audit's
+#: tolerance) must be
+SUITE_BAND = 1.0
+BAND_NOISE_MARGIN = 1.25
 #: friction per unit effort limit [s/rad], [-] (about the built-in arm's)
 VISCOUS_PER_EFFORT, COULOMB_PER_EFFORT = 0.008, 0.005
 #: the largest friction slope at rest per unit joint inertia [1/s] (RK4 at 1 kHz)
@@ -63,7 +68,7 @@ MAX_FRICTION_RATE = 300.0
 #: the built-in suite's impact on the end effector (its direction and magnitude) [N]
 SUITE_IMPACT = REFERENCE_CONTACTS[1][1]
 _KEYS = ("robot", "urdf", "ee_frame", "home", "trajectory_amplitude", "friction", "encoder_resolution",
-         "threshold_scale", "sites", "impact", "not_applicable")
+         "threshold_scale", "sites", "force_scale", "impact", "not_applicable")
 
 
 @dataclass(frozen=True)
@@ -90,6 +95,9 @@ class RobotProfile:
     #: turned from :data:`SUITE_IMPACT`'s direction onto ``direction`` and multiplied by
     #: ``scale`` (None: as written, the built-in arm's)
     impact: tuple | None = None
+    #: ``{role: s}`` (not ``ee``): forces at that site written for the built-in arm are
+    #: multiplied by ``s`` (absent: 1)
+    force_scale: dict = field(default_factory=dict)
     #: ``{episode name: reason}``: episodes whose premise this robot cannot meet (reported
     #: as not applicable, with the reason; never passed)
     not_applicable: dict = field(default_factory=dict)
@@ -129,6 +137,7 @@ class RobotProfile:
                "threshold_scale": round(float(self.threshold_scale), 4),
                "sites": {role: {"link": link, "point": _floats(point)}
                          for role, (link, point) in self.sites.items()}}
+        doc["force_scale"] = {r: round(float(v), 4) for r, v in self.force_scale.items()}
         doc["impact"] = None if self.impact is None else {
             "direction": _floats(self.impact[0]), "scale": round(self.impact[1], 4)}
         doc["not_applicable"] = dict(self.not_applicable)
@@ -266,15 +275,33 @@ def parse_profile(data: dict, where: str, robot, name: str) -> RobotProfile:
         fields_["sites"] = _sites(data["sites"], where, robot)
     if "impact" in data:
         fields_["impact"] = _impact(data["impact"], f"{where}: impact")
+    if "force_scale" in data:
+        fields_["force_scale"] = _force_scale(data["force_scale"], f"{where}: force_scale")
     if "not_applicable" in data:
         fields_["not_applicable"] = _not_applicable(data["not_applicable"], f"{where}: not_applicable")
-    missing = [k for k in ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites",
+    missing = [k for k in ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites", "force_scale",
                            "impact", "not_applicable") if k not in fields_]
     base = RobotProfile(name=name, ee_frame=robot.ee_frame, home=fields_.get("home", ()),
                         source=where, robot=robot, **{k: v for k, v in fields_.items() if k != "home"})
     if missing:
         base = derive_profile(robot, name, base, missing)
     return base
+
+
+def _force_scale(raw, where) -> dict:
+    """``force_scale: {role: s}`` for the roles other than ``ee``, 0 < s <= 10."""
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict):
+        raise InputError(f"{where}: expected a mapping of roles ({', '.join(ROLES[1:])}) to scales")
+    out = {}
+    for role, v in raw.items():
+        if role not in ROLES[1:]:
+            raise InputError(f"{where}: {str(role)[:20]}: unknown role (valid: {', '.join(ROLES[1:])})")
+        out[role] = _real(v, f"{where}.{role}")
+        if not 0 < out[role] <= 10:
+            raise InputError(f"{where}.{role}: must be > 0 and <= 10, got {out[role]:g}")
+    return out
 
 
 def _not_applicable(raw, where) -> dict:
@@ -388,7 +415,7 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
     """Fill ``keys`` of ``base`` (default: everything) from the URDF; see the module docstring."""
     from robocheck.analyses.arm6r import derive
 
-    keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites",
+    keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites", "force_scale",
                          "impact", "not_applicable"))
     p = base or RobotProfile(name=name, ee_frame=robot.ee_frame, home=(), robot=robot)
     ev = dict(p.evidence)
@@ -408,6 +435,8 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
         scale, note = derive.threshold_scale(robot, p)
         p = replace(p, threshold_scale=scale)
         ev["threshold_scale"] = note
+    if "force_scale" in keys:
+        p = replace(p, force_scale=derive.force_scales(robot, p))
     if "impact" in keys:
         impact, note, speed = derive.impact(robot, p)
         p = replace(p, impact=impact)

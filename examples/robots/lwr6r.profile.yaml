@@ -17,3 +17,4 @@ sites:
   upper_arm: {link: upper_arm_link, fraction: 0.5}
 impact: null   # the built-in suite's forces are written for this arm
 not_applicable: {}
+force_scale: {}
