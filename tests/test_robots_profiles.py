@@ -209,7 +209,8 @@ def test_a_profile_next_to_the_urdf_is_used_and_its_missing_keys_derived(tmp_pat
     robot, p = robot_setup({"robot": str(tmp_path / "arm.urdf"), "ee_frame": "tool0"})
     assert p.home == (0.1, 0.4, 1.1, 0.0, -0.9, 0.0) and p.threshold_scale == 2.0
     assert p.sites["forearm"] == ("forearm_link", pytest.approx((0.0, 0.0, 0.05)))  # 0.25 of 0.2 m
-    assert set(p.derived) == {"trajectory_amplitude", "friction", "impact", "not_applicable"}  # sites: given
+    assert set(p.derived) == {"trajectory_amplitude", "friction", "impact", "not_applicable",
+                              "force_scale", "null_damping"}  # sites: given
     # the episode thresholds are the file's times the scale
     assert parse_episode(GOOD, "x.yaml", p).thresholds.r_mild == 4.0
     write(tmp_path, "arm.profile.yaml", "home: [0.1, 0.4, 1.1, 0.0, -0.9, 0.0]\nspeed: 3\n")

@@ -86,20 +86,31 @@ def expected_states_hold(expected, seq) -> bool:
     return seq == list(expected)
 
 
-@pytest.mark.parametrize("robot", ["ur5", "jaco"])
-def test_the_whole_built_in_suite_gives_its_expected_states(robot):
+@pytest.mark.parametrize("robot", ["lwr6r", "ur5", "ur10", "jaco"])
+def test_the_whole_built_in_suite_gives_its_expected_states_with_honest_audits(robot):
     """Every episode at full length: A; A B A; A B C; A C; the hysteresis pair; the
-    mismatch and the start in motion (about 6 s of compute per robot)."""
+    mismatch and the start in motion, each with every audit passed (limits, singularity
+    watch, residual, control, replay) -- or, where the robot's profile says the episode's
+    premise cannot be met, failing an audit and named with a reason (a few s per robot)."""
+    from robocheck.analyses.collision_episodes.plan import robot_setup
+
     params = resolve_params(load("collision-episodes"), options={"robot": robot, "studies": "0"})
     _, episodes = load_inputs(params)
+    not_applicable = robot_setup(params)[1].not_applicable
     plan = plan_jobs(params, episodes, quantities_only=True)
-    wrong = {}
+    wrong, failed = {}, {}
     for job in plan.jobs[:plan.n_episodes]:
-        res = run_job(replace(job, audit=False))
+        res = run_job(replace(job, audit=True))
         seq = visited(res.trace) if res.ok else [res.error]
         if not expected_states_hold(job.episode.expected_states, seq):
             wrong[job.episode.name] = (job.episode.expected_states, seq)
+        if not (res.ok and res.audit["passed"]):
+            failed[job.episode.name] = res.error if not res.ok else \
+                [k for k, v in res.audit.items() if isinstance(v, dict) and v.get("passed") is False]
     assert len(plan.jobs[:plan.n_episodes]) == 9 and not wrong, wrong
+    # only the episodes the profile declares not applicable fail an audit, and they do
+    assert set(failed) == set(not_applicable), failed
+    assert robot != "jaco" or set(not_applicable) == {"severe-ee-impact"}
 
 
 # --- honest audits: the fixes of the reference blow and the amplitudes ----------------
@@ -201,3 +212,23 @@ def test_the_derived_ur10_scale_follows_its_fast_noise_floor():
     # half the scaled 1 N m band is BAND_NOISE_MARGIN noise floors; the shipped profile agrees
     assert 0.5 * scale >= BAND_NOISE_MARGIN * floor_fast * (1 - 5e-3)
     assert scale == p.threshold_scale == 1.74 and "300 Hz" in note
+
+
+def test_the_jaco_self_motion_damping_keeps_hover_hysteresis_within_its_limits():
+    """In B the forearm push drove the Jaco2's self-motion (0.5 rad of orientation error by
+    B -> A, then 1.6 rad/s, limit 0.63, to correct it); the self-motion damping scaled by the
+    velocity limits (the built-in arm's 1.9 rad/s over the Jaco2's slowest) keeps every
+    audit, the limits and the residual, passing."""
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.profile import load_profile_for
+    from robocheck.analyses.arm6r.robot import robot_file
+
+    vj = pin.buildModelFromUrdf(str(robot_file("jaco")[0])).velocityLimit
+    assert load_profile_for("jaco").null_damping == pytest.approx(20.0 * 1.9 / vj.min(), rel=2e-3)
+    assert load_profile_for("ur10").null_damping == 20.0  # faster joints than the built-in arm
+    ep, res = audited("jaco", "hover-hysteresis", 2.9)
+    assert ep.control.null_damping == load_profile_for("jaco").null_damping
+    assert visited(res.trace) == ["A", "B", "A"]
+    assert res.audit["limits"]["passed"], res.audit["limits"]["violations"]
+    assert res.audit["residual"]["passed"] and res.audit["control"]["passed_A"]

@@ -323,3 +323,26 @@ def not_applicable(impact_speed: float, impact_note: str) -> dict:
         return {}
     return {"severe-ee-impact": "no end-effector blow lifts ||r|| past r_severe within one "
             f"control period and keeps every joint within its velocity limit: the best ({impact_note})"}
+
+
+def null_damping(robot):
+    """``(d_0 [1/s], note)``: the damping of the self-motion in B, the episodes' default
+    (20 1/s, written for the built-in arm's 1.9 rad/s joints) times the ratio of the
+    built-in arm's slowest velocity limit to this robot's, when this robot's is lower.
+
+    In B the contact torque drives the self-motion at about ``M^-1 tau / d_0``; on an arm
+    with slower joints the same drift, and its correction once back in A, would pass the
+    limits (the Jaco2's 0.63 rad/s joints reached 1.6 rad/s after hover-hysteresis).
+    """
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    def slowest(r):
+        v = np.asarray(r.model.velocityLimit, float)
+        v = v[np.isfinite(v) & (v > 0)]
+        return float(v.min()) if v.size else math.inf
+
+    ratio = max(1.0, slowest(load_robot()) / slowest(robot))
+    d0 = float(f"{ControlSpec.null_damping * ratio:.3g}")
+    return d0, (f"{ControlSpec.null_damping:g} 1/s times {ratio:.3g} (the built-in arm's slowest "
+                f"velocity limit over this robot's)")

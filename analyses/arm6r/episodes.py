@@ -337,7 +337,7 @@ def _parse(data, where, profile=None) -> Episode:
     out["sensors"] = SensorSpec(**sensors)
     out["mismatch"] = _mismatch(data)
     out["friction"] = _friction(data, prof.friction)
-    out["control"] = _control(data)
+    out["control"] = _control(data, float(getattr(prof, "null_damping", ControlSpec.null_damping)))
     out["audit"] = _audit(data, thresholds)
     cs = data.get("contacts", [])
     if cs is None:
@@ -428,9 +428,11 @@ def _friction(data, default: Friction) -> Friction:
     return Friction(**out)
 
 
-def _control(data) -> ControlSpec:
+def _control(data, null_damping: float = ControlSpec.null_damping) -> ControlSpec:
+    """The control section; ``null_damping`` (the robot profile's) unless the file gives it."""
     co = _mapping(data, "control", _names(ControlSpec))
-    out: dict[str, Any] = {}
+    out: dict[str, Any] = {} if null_damping == ControlSpec.null_damping else \
+        {"null_damping": null_damping}
     for key, val in co.items():
         if key == "law_b":
             if val not in CONTROLLERS:

@@ -68,7 +68,7 @@ MAX_FRICTION_RATE = 300.0
 #: the built-in suite's impact on the end effector (its direction and magnitude) [N]
 SUITE_IMPACT = REFERENCE_CONTACTS[1][1]
 _KEYS = ("robot", "urdf", "ee_frame", "home", "trajectory_amplitude", "friction", "encoder_resolution",
-         "threshold_scale", "sites", "force_scale", "impact", "not_applicable")
+         "threshold_scale", "sites", "force_scale", "impact", "not_applicable", "null_damping")
 
 
 @dataclass(frozen=True)
@@ -95,6 +95,8 @@ class RobotProfile:
     #: turned from :data:`SUITE_IMPACT`'s direction onto ``direction`` and multiplied by
     #: ``scale`` (None: as written, the built-in arm's)
     impact: tuple | None = None
+    #: the episodes' default damping d_0 of the self-motion in B [1/s] (law (12)'s tau_0)
+    null_damping: float = 20.0
     #: ``{role: s}`` (not ``ee``): forces at that site written for the built-in arm are
     #: multiplied by ``s`` (absent: 1)
     force_scale: dict = field(default_factory=dict)
@@ -137,6 +139,7 @@ class RobotProfile:
                "threshold_scale": round(float(self.threshold_scale), 4),
                "sites": {role: {"link": link, "point": _floats(point)}
                          for role, (link, point) in self.sites.items()}}
+        doc["null_damping"] = round(float(self.null_damping), 4)
         doc["force_scale"] = {r: round(float(v), 4) for r, v in self.force_scale.items()}
         doc["impact"] = None if self.impact is None else {
             "direction": _floats(self.impact[0]), "scale": round(self.impact[1], 4)}
@@ -266,7 +269,7 @@ def parse_profile(data: dict, where: str, robot, name: str) -> RobotProfile:
                 _real(fr.get("v_smooth", 0.1), f"{where}: friction.v_smooth"))
         except ValueError as exc:
             raise InputError(f"{where}: friction: {exc}") from None
-    for key in ("encoder_resolution", "threshold_scale"):
+    for key in ("encoder_resolution", "threshold_scale", "null_damping"):
         if key in data:
             fields_[key] = _real(data[key], f"{where}: {key}")
             if not fields_[key] > 0 or fields_[key] > 1e3:
@@ -280,7 +283,8 @@ def parse_profile(data: dict, where: str, robot, name: str) -> RobotProfile:
     if "not_applicable" in data:
         fields_["not_applicable"] = _not_applicable(data["not_applicable"], f"{where}: not_applicable")
     missing = [k for k in ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites", "force_scale",
-                           "impact", "not_applicable") if k not in fields_]
+                           "impact", "not_applicable",
+                           "null_damping") if k not in fields_]
     base = RobotProfile(name=name, ee_frame=robot.ee_frame, home=fields_.get("home", ()),
                         source=where, robot=robot, **{k: v for k, v in fields_.items() if k != "home"})
     if missing:
@@ -416,7 +420,8 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
     from robocheck.analyses.arm6r import derive
 
     keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites", "force_scale",
-                         "impact", "not_applicable"))
+                         "impact", "not_applicable",
+                         "null_damping"))
     p = base or RobotProfile(name=name, ee_frame=robot.ee_frame, home=(), robot=robot)
     ev = dict(p.evidence)
     if "home" in keys:
@@ -437,6 +442,10 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
         ev["threshold_scale"] = note
     if "force_scale" in keys:
         p = replace(p, force_scale=derive.force_scales(robot, p))
+    if "null_damping" in keys:
+        d0, note = derive.null_damping(robot)
+        p = replace(p, null_damping=d0)
+        ev["null_damping"] = note
     if "impact" in keys:
         impact, note, speed = derive.impact(robot, p)
         p = replace(p, impact=impact)

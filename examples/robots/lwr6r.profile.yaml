@@ -18,3 +18,4 @@ sites:
 impact: null   # the built-in suite's forces are written for this arm
 not_applicable: {}
 force_scale: {}
+null_damping: 20.0
