@@ -232,3 +232,15 @@ def test_the_jaco_self_motion_damping_keeps_hover_hysteresis_within_its_limits()
     assert visited(res.trace) == ["A", "B", "A"]
     assert res.audit["limits"]["passed"], res.audit["limits"]["violations"]
     assert res.audit["residual"]["passed"] and res.audit["control"]["passed_A"]
+
+
+def test_the_ur3_thresholds_sit_above_its_mismatched_model_floor():
+    """On the UR3 the suite's 20 % friction and 1 % mass error raised ||r|| to 0.96 N m,
+    above r_mild at the torque-ratio scale 0.452 (A B A B ...); the derived scale keeps r_low
+    MISMATCH_MARGIN times that floor up, and model-mismatch stays in A with its audits."""
+    from robocheck.analyses.arm6r.profile import MISMATCH_MARGIN, load_profile_for
+
+    ep, res = audited("ur3", "model-mismatch", 2.0)
+    assert load_profile_for("ur3").threshold_scale == 1.16
+    assert visited(res.trace) == ["A"] and res.audit["passed"]
+    assert res.trace.norm_r.max() * MISMATCH_MARGIN <= ep.thresholds.r_low * 1.05

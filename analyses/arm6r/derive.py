@@ -31,6 +31,8 @@ MOTION_SPEED_FRACTION = 0.5
 NOISE_RUN = {"duration": 1.0, "noise_std": 5.0e-7, "velocity_filter_hz": 100.0}
 #: the same with the suite's least-filtered sensors (the hover and push episodes)
 NOISE_RUN_FAST = {**NOISE_RUN, "velocity_filter_hz": 300.0}
+#: and with the model's masses 1 % off (the suite's model-mismatch episode)
+NOISE_RUN_MISMATCH = {**NOISE_RUN, "duration": 2.0, "mass_scale": 1.01, "friction_scale": 0.8}
 
 
 def interior_bounds(robot):
@@ -203,6 +205,9 @@ def noise_floor(robot, profile, run=None) -> float:
     run = run or NOISE_RUN
     ep = parse_episode({"name": "noise-floor", "duration": run["duration"], "expected_states": ["A"],
                         "thresholds": {"r_low": 1e6, "r_mild": 2e6, "r_severe": 6e6}}, "(noise floor)")
+    if "mass_scale" in run:
+        ep = replace(ep, mismatch=replace(ep.mismatch, mass_scale=run["mass_scale"],
+                                          friction_scale=run.get("friction_scale", 1.0)))
     ep = replace(ep, initial_q=tuple(profile.home), friction=profile.friction,
                  trajectory=TrajectorySpec(amplitude=tuple(profile.trajectory_amplitude)),
                  sensors=SensorSpec(profile.encoder_resolution, run["noise_std"],
@@ -220,21 +225,24 @@ def threshold_scale(robot, profile):
     torque on the built-in arm -- so that no reference contact is weaker against the
     thresholds than on the arm the suite was written for -- raised to keep ``r_low``
     :data:`.profile.NOISE_MARGIN` noise floors up (3 significant digits)."""
-    from robocheck.analyses.arm6r.profile import (BAND_NOISE_MARGIN, NOISE_MARGIN, REFERENCE_CONTACTS,
-                                                  SUITE_BAND, SUITE_R_LOW)
+    from robocheck.analyses.arm6r.profile import (BAND_NOISE_MARGIN, MISMATCH_MARGIN, NOISE_MARGIN,
+                                                  REFERENCE_CONTACTS, SUITE_BAND, SUITE_R_LOW)
 
     ratios = {role: torque_ratio(robot, profile, role, force) for role, force in REFERENCE_CONTACTS}
     floor = noise_floor(robot, profile)
     # the suite's least-filtered sensors (300 Hz): the inertia-weighted noise the residual
     # audit meets, against half the narrowest band (its tolerance)
     floor_fast = noise_floor(robot, profile, NOISE_RUN_FAST)
+    # the floor of a model 1 % too heavy with 20 % too little friction (model-mismatch)
+    floor_model = noise_floor(robot, profile, NOISE_RUN_MISMATCH)
     scale = max(min(ratios.values()), NOISE_MARGIN * floor / SUITE_R_LOW,
-                2 * BAND_NOISE_MARGIN * floor_fast / SUITE_BAND)
+                2 * BAND_NOISE_MARGIN * floor_fast / SUITE_BAND,
+                MISMATCH_MARGIN * floor_model / SUITE_R_LOW)
     scale = float(f"{scale:.3g}")
     text = ", ".join(f"{role} {r:.3g}" for role, r in ratios.items())
     return scale, (f"reference contact torques / the built-in arm's: {text}; free-motion noise "
-                   f"floor {floor:.3g} N m ({floor_fast:.3g} N m with the 300 Hz filter); "
-                   f"scale {scale:g}")
+                   f"floor {floor:.3g} N m ({floor_fast:.3g} N m with the 300 Hz filter, "
+                   f"{floor_model:.3g} N m with the mismatched model); scale {scale:g}")
 
 
 def torque_ratio(robot, profile, role, force=None) -> float:

@@ -61,6 +61,8 @@ NOISE_MARGIN = 3.0
 #: tolerance) must be
 SUITE_BAND = 1.0
 BAND_NOISE_MARGIN = 1.25
+#: and ``r_low`` this many times the floor of the suite's mismatched model (1.26 on lwr6r)
+MISMATCH_MARGIN = 1.2
 #: friction per unit effort limit [s/rad], [-] (about the built-in arm's)
 VISCOUS_PER_EFFORT, COULOMB_PER_EFFORT = 0.008, 0.005
 #: the largest friction slope at rest per unit joint inertia [1/s] (RK4 at 1 kHz)

@@ -1,7 +1,7 @@
 # robot profile of ur10 (derived; derived: home, trajectory_amplitude, friction, threshold_scale, sites)
 # home: smallest singular value of J 0.373 (maximised over the limits' interior)
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
-# threshold_scale: reference contact torques / the built-in arm's: forearm 1.46, ee 1.18; free-motion noise floor 0.36 N m (0.695 N m with the 300 Hz filter); scale 1.74
+# threshold_scale: reference contact torques / the built-in arm's: forearm 1.46, ee 1.18; free-motion noise floor 0.36 N m (0.695 N m with the 300 Hz filter, 1.13 N m with the mismatched model); scale 1.74
 robot: ur10
 urdf: ur10
 ee_frame: tool0

@@ -1,7 +1,7 @@
 # robot profile of ur3 (derived; derived: home, trajectory_amplitude, friction, threshold_scale, sites)
 # home: smallest singular value of J 0.146 (maximised over the limits' interior)
 # trajectory_amplitude: the default amplitudes times 1 (kept inside limits and margins)
-# threshold_scale: reference contact torques / the built-in arm's: forearm 0.452, ee 0.599; free-motion noise floor 0.0709 N m; scale 0.452
+# threshold_scale: reference contact torques / the built-in arm's: forearm 0.452, ee 0.599; free-motion noise floor 0.0709 N m (0.0598 N m with the 300 Hz filter, 0.963 N m with the mismatched model); scale 1.16
 robot: ur3
 urdf: ur3
 ee_frame: tool0
@@ -12,7 +12,7 @@ friction:
   coulomb: [1.65, 1.65, 0.75, 0.156, 0.0836, 0.0234]
   v_smooth: 0.1
 encoder_resolution: 1.0e-07
-threshold_scale: 0.452
+threshold_scale: 1.16
 sites:
   ee:
     link: tool0
