@@ -29,6 +29,10 @@ MOTION_LIMIT_MARGIN, MOTION_SIGMA_MIN = 0.05, 0.05
 MOTION_SPEED_FRACTION = 0.5
 #: the free-motion run that measures the noise floor: duration [s], sensors of the suite
 NOISE_RUN = {"duration": 1.0, "noise_std": 5.0e-7, "velocity_filter_hz": 100.0}
+#: the same with the suite's least-filtered sensors (the hover and push episodes)
+NOISE_RUN_FAST = {**NOISE_RUN, "velocity_filter_hz": 300.0}
+#: and with the model's masses 1 % off (the suite's model-mismatch episode)
+NOISE_RUN_MISMATCH = {**NOISE_RUN, "duration": 2.0, "mass_scale": 1.01, "friction_scale": 0.8}
 
 
 def interior_bounds(robot):
@@ -188,9 +192,9 @@ def reference_torque(robot, profile, role: str = "forearm", force=None) -> float
     return float(np.linalg.norm(J[:3].T @ F))
 
 
-def noise_floor(robot, profile) -> float:
+def noise_floor(robot, profile, run=None) -> float:
     """The largest ``||r||`` [N m] of free motion from home with the suite's encoder noise
-    (:data:`NOISE_RUN`), the profile's amplitudes and friction."""
+    (``run``, default :data:`NOISE_RUN`), the profile's amplitudes and friction."""
     from dataclasses import replace
 
     from robocheck.analyses.arm6r.episodes import SensorSpec, TrajectorySpec, parse_episode
@@ -198,12 +202,16 @@ def noise_floor(robot, profile) -> float:
     from robocheck.analyses.arm6r.simulator import simulate
     from robocheck.analyses.core.errors import SimulationDiverged
 
-    ep = parse_episode({"name": "noise-floor", "duration": NOISE_RUN["duration"], "expected_states": ["A"],
+    run = run or NOISE_RUN
+    ep = parse_episode({"name": "noise-floor", "duration": run["duration"], "expected_states": ["A"],
                         "thresholds": {"r_low": 1e6, "r_mild": 2e6, "r_severe": 6e6}}, "(noise floor)")
+    if "mass_scale" in run:
+        ep = replace(ep, mismatch=replace(ep.mismatch, mass_scale=run["mass_scale"],
+                                          friction_scale=run.get("friction_scale", 1.0)))
     ep = replace(ep, initial_q=tuple(profile.home), friction=profile.friction,
                  trajectory=TrajectorySpec(amplitude=tuple(profile.trajectory_amplitude)),
-                 sensors=SensorSpec(profile.encoder_resolution, NOISE_RUN["noise_std"],
-                                    NOISE_RUN["velocity_filter_hz"]))
+                 sensors=SensorSpec(profile.encoder_resolution, run["noise_std"],
+                                    run["velocity_filter_hz"]))
     try:
         trace = simulate(Plant.for_episode(robot, ep), ep, seed=0, watch_every=0)
     except SimulationDiverged as exc:
@@ -217,17 +225,132 @@ def threshold_scale(robot, profile):
     torque on the built-in arm -- so that no reference contact is weaker against the
     thresholds than on the arm the suite was written for -- raised to keep ``r_low``
     :data:`.profile.NOISE_MARGIN` noise floors up (3 significant digits)."""
-    from robocheck.analyses.arm6r.profile import (NOISE_MARGIN, REFERENCE_CONTACTS, SUITE_R_LOW,
-                                                  load_profile_for)
-    from robocheck.analyses.arm6r.robot import load_robot
+    from robocheck.analyses.arm6r.profile import (BAND_NOISE_MARGIN, MISMATCH_MARGIN, NOISE_MARGIN,
+                                                  REFERENCE_CONTACTS, SUITE_BAND, SUITE_R_LOW)
 
-    builtin, builtin_robot = load_profile_for("lwr6r"), load_robot()
-    ratios = {role: reference_torque(robot, profile, role, force)
-              / reference_torque(builtin_robot, builtin, role, force)
-              for role, force in REFERENCE_CONTACTS}
+    ratios = {role: torque_ratio(robot, profile, role, force) for role, force in REFERENCE_CONTACTS}
     floor = noise_floor(robot, profile)
-    scale = max(min(ratios.values()), NOISE_MARGIN * floor / SUITE_R_LOW)
+    # the suite's least-filtered sensors (300 Hz): the inertia-weighted noise the residual
+    # audit meets, against half the narrowest band (its tolerance)
+    floor_fast = noise_floor(robot, profile, NOISE_RUN_FAST)
+    # the floor of a model 1 % too heavy with 20 % too little friction (model-mismatch)
+    floor_model = noise_floor(robot, profile, NOISE_RUN_MISMATCH)
+    scale = max(min(ratios.values()), NOISE_MARGIN * floor / SUITE_R_LOW,
+                2 * BAND_NOISE_MARGIN * floor_fast / SUITE_BAND,
+                MISMATCH_MARGIN * floor_model / SUITE_R_LOW)
     scale = float(f"{scale:.3g}")
     text = ", ".join(f"{role} {r:.3g}" for role, r in ratios.items())
     return scale, (f"reference contact torques / the built-in arm's: {text}; free-motion noise "
-                   f"floor {floor:.3g} N m; scale {scale:g}")
+                   f"floor {floor:.3g} N m ({floor_fast:.3g} N m with the 300 Hz filter, "
+                   f"{floor_model:.3g} N m with the mismatched model); scale {scale:g}")
+
+
+def torque_ratio(robot, profile, role, force=None) -> float:
+    """The joint torque of a reference contact at ``role`` on this robot over the torque on
+    the built-in arm (both at home)."""
+    from robocheck.analyses.arm6r.profile import load_profile_for
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    builtin = load_profile_for("lwr6r")
+    return (reference_torque(robot, profile, role, force)
+            / reference_torque(builtin.robot or load_robot(), builtin, role, force))
+
+
+def force_scales(robot, profile) -> dict:
+    """``{role: s}`` for forearm, wrist and upper arm: where the noise floor raised the
+    threshold scale above the reference contacts' torque ratio (``base``, the smaller of
+    :data:`.profile.REFERENCE_CONTACTS`'), forces are raised as much as the thresholds were
+    -- ``s = scale / max(ratio(role), base)`` -- so a contact keeps the place among the
+    thresholds it had before the raise (3 significant digits; roles with ``s <= 1`` left out)."""
+    from robocheck.analyses.arm6r.profile import REFERENCE_CONTACTS
+
+    base = min(torque_ratio(robot, profile, role, force) for role, force in REFERENCE_CONTACTS)
+    out = {}
+    for role in ("wrist", "forearm", "upper_arm"):
+        ratio = max(torque_ratio(robot, profile, role), base)
+        s = float(f"{profile.threshold_scale / ratio:.3g}")
+        if s > 1.0:
+            out[role] = s
+    return out
+
+
+#: the derived impact: ``K T ||J^T F||`` (the residual right after it) this many r_severe
+IMPACT_MARGIN = 4.0
+
+
+def impact(robot, profile):
+    """``((direction (3,), scale), note)``: the end-effector blow of the suite on this robot.
+
+    The built-in suite's blow (:data:`.profile.SUITE_IMPACT`, a 500 N, 1.25 ms ramp) must
+    lift ``||r||`` from below ``r_mild`` past ``r_severe`` within a control period (A -> C)
+    and leave every joint within its velocity limit.  Right after a blow of impulse
+    ``F T`` the residual is about ``K T ||J^T F||`` and the joint speeds ``M^-1 J^T F T``;
+    the direction (at home, 5-degree grid, pointing into the arm like the built-in one)
+    minimises the largest speed over its limit for a residual of :data:`IMPACT_MARGIN`
+    times the scaled ``r_severe``; the magnitude gives that residual.
+    """
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.plant import Plant
+    from robocheck.analyses.arm6r.profile import SUITE_IMPACT
+    from robocheck.analyses.arm6r.robot import inertia_matrix
+
+    link, point = profile.sites["ee"]
+    plant = Plant(robot, sites=[(link, point)])
+    q = np.asarray(profile.home, float)
+    J = pin.computeFrameJacobian(plant.model, plant.workspace(), q, plant.frame_of(link, point),
+                                 pin.LOCAL_WORLD_ALIGNED)[:3]
+    Minv = np.linalg.inv(inertia_matrix(robot, robot.new_data(), q))
+    vmax = np.asarray(robot.model.velocityLimit, float)
+    vmax = np.where(np.isfinite(vmax) & (vmax > 0), vmax, np.inf)
+    K, T = min(ControlSpec.observer_gain), 1.25e-3
+    need = IMPACT_MARGIN * 6.0 * profile.threshold_scale  # the suite's r_severe, scaled
+    th, ph = np.meshgrid(np.radians(np.arange(0, 181, 5)), np.radians(np.arange(0, 360, 5)))
+    U = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], -1).reshape(-1, 3)
+    tau = U @ J                                   # (n, 6): J^T u per direction
+    F = need / (K * T * np.linalg.norm(tau, axis=1))
+    speed = np.max(np.abs(tau @ Minv.T) / vmax, axis=1) * F * T
+    k = int(np.argmin(speed))
+    u = U[k] * (1.0 if U[k] @ np.asarray(SUITE_IMPACT) >= 0 else -1.0)
+    # into the arm: the side of the built-in blow's direction (both signs give the same speeds)
+    scale = float(f"{F[k] / np.linalg.norm(SUITE_IMPACT):.3g}")
+    note = (f"{F[k]:.0f} N along {np.round(u, 3).tolist()} gives ||r|| about {need:.3g} N m "
+            f"({IMPACT_MARGIN:g} r_severe) and joint speeds up to {speed[k]:.2f} of their limits")
+    return (tuple(round(float(x), 4) for x in u), scale), note, float(speed[k])
+
+
+def not_applicable(impact_speed: float, impact_note: str) -> dict:
+    """``{episode: reason}``: the suite's episodes this robot cannot meet the premise of.
+
+    The direct blow (``severe-ee-impact``: A -> C within a control period) is not
+    applicable when its best direction (:func:`impact`) still drives a joint past its
+    velocity limit: the blow itself, before any reaction, would leave the limits.
+    """
+    if impact_speed <= 1.0:
+        return {}
+    return {"severe-ee-impact": "no end-effector blow lifts ||r|| past r_severe within one "
+            f"control period and keeps every joint within its velocity limit: the best ({impact_note})"}
+
+
+def null_damping(robot):
+    """``(d_0 [1/s], note)``: the damping of the self-motion in B, the episodes' default
+    (20 1/s, written for the built-in arm's 1.9 rad/s joints) times the ratio of the
+    built-in arm's slowest velocity limit to this robot's, when this robot's is lower.
+
+    In B the contact torque drives the self-motion at about ``M^-1 tau / d_0``; on an arm
+    with slower joints the same drift, and its correction once back in A, would pass the
+    limits (the Jaco2's 0.63 rad/s joints reached 1.6 rad/s after hover-hysteresis).
+    """
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.robot import load_robot
+
+    def slowest(r):
+        v = np.asarray(r.model.velocityLimit, float)
+        v = v[np.isfinite(v) & (v > 0)]
+        return float(v.min()) if v.size else math.inf
+
+    ratio = max(1.0, slowest(load_robot()) / slowest(robot))
+    d0 = float(f"{ControlSpec.null_damping * ratio:.3g}")
+    return d0, (f"{ControlSpec.null_damping:g} 1/s times {ratio:.3g} (the built-in arm's slowest "
+                f"velocity limit over this robot's)")

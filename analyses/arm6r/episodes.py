@@ -273,6 +273,7 @@ class _BuiltinDefaults:
     friction = Friction(DEFAULT_VISCOUS, DEFAULT_COULOMB, DEFAULT_V_SMOOTH)
     encoder_resolution = SensorSpec.encoder_resolution
     threshold_scale = 1.0
+    amplitude_scale = 1.0
     robot = None
 
     @property
@@ -328,14 +329,15 @@ def _parse(data, where, profile=None) -> Episode:
         out["b_to_a"] = data["b_to_a"]
     ini = _mapping(data, "initial", ("q",))
     out["initial_q"] = tuple(_vector(ini["q"], "initial.q", 6)) if "q" in ini else tuple(prof.home)
-    out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude))
+    out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude),
+                                    float(getattr(prof, "amplitude_scale", 1.0)))
     sensors = {"encoder_resolution": float(prof.encoder_resolution)}
     sensors.update({key: _real(val, f"sensors.{key}", ge=0)
                     for key, val in _mapping(data, "sensors", _names(SensorSpec)).items()})
     out["sensors"] = SensorSpec(**sensors)
     out["mismatch"] = _mismatch(data)
     out["friction"] = _friction(data, prof.friction)
-    out["control"] = _control(data)
+    out["control"] = _control(data, float(getattr(prof, "null_damping", ControlSpec.null_damping)))
     out["audit"] = _audit(data, thresholds)
     cs = data.get("contacts", [])
     if cs is None:
@@ -385,11 +387,15 @@ def _thresholds(data, scale: float = 1.0) -> Thresholds:
     return Thresholds(**{k: v * scale for k, v in vals.items()}) if scale != 1.0 else Thresholds(**vals)
 
 
-def _trajectory(data, amplitude) -> TrajectorySpec:
+def _trajectory(data, amplitude, scale: float = 1.0) -> TrajectorySpec:
+    """The trajectory section; amplitudes given in the file are written for the built-in
+    arm and multiplied by the robot profile's ``amplitude_scale`` (1 on the built-in arm),
+    as its default amplitudes are (e.g. a start at speed within the velocity limits)."""
     tr = _mapping(data, "trajectory", _names(TrajectorySpec))
     out = {"amplitude": amplitude}
     if "amplitude" in tr:
-        out["amplitude"] = tuple(_vector(tr["amplitude"], "trajectory.amplitude", 6))
+        given = _vector(tr["amplitude"], "trajectory.amplitude", 6)
+        out["amplitude"] = tuple(given) if scale == 1.0 else tuple(a * scale for a in given)
     if "frequency" in tr:
         out["frequency"] = _real(tr["frequency"], "trajectory.frequency", ge=0, le=50)
     if "mode" in tr:
@@ -422,9 +428,11 @@ def _friction(data, default: Friction) -> Friction:
     return Friction(**out)
 
 
-def _control(data) -> ControlSpec:
+def _control(data, null_damping: float = ControlSpec.null_damping) -> ControlSpec:
+    """The control section; ``null_damping`` (the robot profile's) unless the file gives it."""
     co = _mapping(data, "control", _names(ControlSpec))
-    out: dict[str, Any] = {}
+    out: dict[str, Any] = {} if null_damping == ControlSpec.null_damping else \
+        {"null_damping": null_damping}
     for key, val in co.items():
         if key == "law_b":
             if val not in CONTROLLERS:
@@ -482,6 +490,14 @@ def _contact(c, i, duration, prof) -> ContactSpec:
     for key in ("force", "normal"):
         if key in c:
             out[key] = tuple(_vector(c[key], f"{f}.{key}", 3))
+            if out.get("site") == "ee" and getattr(prof, "impact", None) is not None:
+                # end-effector forces are written for the built-in arm: the profile maps them
+                v = prof.ee_force(out[key])
+                out[key] = v if key == "force" else tuple(x / prof.impact[1] for x in v)
+            elif key == "force" and out.get("site") in getattr(prof, "force_scale", {}):
+                # forces at a role are written for the built-in arm: raised where the
+                # thresholds were raised above this site's torque ratio (see the profile)
+                out[key] = tuple(x * prof.force_scale[out["site"]] for x in out[key])
     for key, kw in (("start", {"ge": 0}), ("rise", {"gt": 0}), ("hold", {"ge": 0}),
                     ("fall", {"gt": 0}), ("width", {"gt": 0}), ("ripple", {"ge": 0, "lt": 1}),
                     ("ripple_frequency", {"ge": 0}), ("stiffness", {"ge": 0}), ("offset", {})):

@@ -58,6 +58,8 @@ class Evidence:
     #: base episode name and duration
     studies: dict = field(default_factory=dict)
     study_bases: dict = field(default_factory=dict)
+    #: the robot's :class:`~analyses.arm6r.profile.RobotProfile` (given or derived)
+    profile: Any = None
 
     def simulated(self):
         """``(i, episode, record, outcome)`` of every episode that ran to its end."""
@@ -68,8 +70,10 @@ class Evidence:
 def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
     """Load the inputs, run every job of :func:`.plan.plan_jobs` through ``ctx.map``."""
     from robocheck.analyses.arm6r.robot import wrist_centre_distance
+    from robocheck.analyses.collision_episodes.plan import robot_setup
 
     robot, episodes = load_inputs(params)
+    profile = robot_setup(params)[1]
     plan = plan_jobs(params, episodes, quantities_only=quantities_only)
     steps = check_work(plan, bool(params["allow_long"]))
     ctx.progress(f"planned {describe(steps)}", 0, len(plan.jobs) + len(plan.studies))
@@ -78,7 +82,8 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
     outs, study_results = allouts[: len(plan.jobs)], allouts[len(plan.jobs):]
     outcomes = outs[: plan.n_episodes]
     extra = {key: outs[i] for key, i in plan.extras.items()}
-    records = [] if quantities_only else [episode_record(ep, out, int(params["csv_stride"]))
+    records = [] if quantities_only else [episode_record(ep, out, int(params["csv_stride"]),
+                                                         profile.not_applicable.get(ep.name, ""))
                                           for ep, out in zip(episodes, outcomes)]
     err, where, _ = integration_error(outcomes)
     return Evidence(
@@ -90,11 +95,13 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
         integration_probes={o.name: [o.trace.integration_error, o.trace.integration_probes]
                             for o in outcomes if o.ok},
         studies={st: [r for r in study_results if r["study"] == st] for st in plan.study_bases},
-        study_bases={st: (None if ep is None else ep.name, d) for st, (ep, d) in plan.study_bases.items()})
+        study_bases={st: (None if ep is None else ep.name, d) for st, (ep, d) in plan.study_bases.items()},
+        profile=profile)
 
 
-def episode_record(episode, outcome, stride: int) -> dict:
-    """The JSON record of one episode (the fields the issue asks for)."""
+def episode_record(episode, outcome, stride: int, not_applicable: str = "") -> dict:
+    """The JSON record of one episode (the fields the issue asks for); ``not_applicable``:
+    why the robot cannot meet the episode's premise (its profile says so), else empty."""
     from robocheck.analyses.arm6r.statemachine import visited
 
     name, th = episode.name, episode.thresholds
@@ -103,6 +110,8 @@ def episode_record(episode, outcome, stride: int) -> dict:
            "r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe,
            "b_to_a": episode.b_to_a, "duration": episode.duration,
            "trace": f"collision-episodes/{name}.csv", "trace_stride": stride}
+    if not_applicable:
+        rec["not_applicable"] = not_applicable
     if not outcome.ok:
         rec.update({"states": [], "transitions": [], "audit": {"passed": False, "error": outcome.error},
                     "metrics": {}})
