@@ -176,6 +176,11 @@ _format_option = click.option(
 _strict_option = click.option(
     "--strict-claims", is_flag=True,
     help="Exit 1 also when a claim of the official solution does not hold.")
+_allow_long_option = click.option(
+    "--allow-long", is_flag=True,
+    help="Run even past the work limit of collision-episodes (estimated before any "
+         "simulation); same as -p allow_long=true.")
+
 _jobs_option = click.option(
     "-j", "--jobs", type=click.IntRange(min=1, max=256), default=None,
     help="Parallel worker processes for episodes (default: all cores).")
@@ -241,12 +246,13 @@ class _annotated_errors:
 @_scheduler_option
 @_cache_option
 @_resume_option
+@_allow_long_option
 @_junit_option
 @_github_option
 @click.pass_context
 def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
             robot, ee_frame, robot_profile, junit_file, github, scheduler, cache_dir,
-            resume) -> int:
+            resume, allow_long) -> int:
     """Run one analysis NAME and write its report.
 
     Parameters come from the defaults, then --config, then -p (each overriding
@@ -266,19 +272,22 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
     with _annotated_errors(_github_mode(github)):
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         return _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-                        (robot, ee_frame, robot_profile), _CiOutputs(junit_file, _github_mode(github)))
+                        (robot, ee_frame, robot_profile, allow_long or None),
+                        _CiOutputs(junit_file, _github_mode(github)))
 
 
-_ROBOT_FLAGS = (("--robot", "robot"), ("--ee-frame", "ee_frame"), ("--robot-profile", "robot_profile"))
+_ROBOT_FLAGS = (("--robot", "robot"), ("--ee-frame", "ee_frame"), ("--robot-profile", "robot_profile"),
+                ("--allow-long", "allow_long"))
 
 
 def _robot_options(module, values, options: dict) -> dict:
-    """Put the robot flags (``values``: --robot, --ee-frame, --robot-profile) into
-    ``options``; a flag given to an analysis without a robot is a usage error."""
+    """Put the robot flags (``values``: --robot, --ee-frame, --robot-profile, and
+    --allow-long) into ``options``; a flag given to an analysis without a robot is a
+    usage error."""
     for (flag, key), value in zip(_ROBOT_FLAGS, values):
         if value is not None:
             if key not in {s.name for s in module.PARAMS}:
-                raise click.UsageError(f"{flag} applies to analyses with a robot file, "
+                raise click.UsageError(f"{flag} applies to analyses with a robot, "
                                        f"not {module.NAME}")
             options[key] = str(value)
     return options
@@ -308,6 +317,7 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
 @_scheduler_option
 @_cache_option
 @_resume_option
+@_allow_long_option
 @_junit_option
 @_github_option
 @click.option("--robot", default=None, metavar="NAME|FILE",
@@ -318,7 +328,7 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
               help="Robot profile YAML for collision-episodes; overrides the one next to the URDF.")
 @click.pass_context
 def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
-               robot, ee_frame, robot_profile, scheduler, cache_dir, resume) -> int:
+               robot, ee_frame, robot_profile, scheduler, cache_dir, resume, allow_long) -> int:
     """Run every analysis with its defaults and write all reports and an index.
 
     This is what 'make report' calls. out/index.html links every file.
@@ -336,7 +346,7 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         fmts = parse_formats(formats)
         work = [(registry.load(n), None) for n in registry.available()]
-        robot_values = (robot, ee_frame, robot_profile)
+        robot_values = (robot, ee_frame, robot_profile, allow_long or None)
         work = [(m, registry.resolve_params(m, options=_robot_options(m, robot_values, {}))
                  if "robot" in {s.name for s in m.PARAMS} else registry.resolve_params(m))
                 for m, _ in work]

@@ -69,6 +69,12 @@ def files(tmp_path_factory):
     put("huge.yaml", "# " + "x" * 1_100_000 + "\nseed: 1\n")
     put("list.yaml", "- 1\n- 2\n")
     put("episode-deep.yaml", "name: x\nduration: " + "[" * 5000 + "]" * 5000 + "\n")
+    put("broken.urdf", '<robot name="x"><link name="a"')
+    put("binary.urdf", bytes(range(256)) * 20)
+    ents = ['<!ENTITY l0 "lol">'] + [f'<!ENTITY l{i} "' + f"&l{i - 1};" * 10 + '">'
+                                     for i in range(1, 10)]
+    put("entity-bomb.urdf", '<?xml version="1.0"?>\n<!DOCTYPE r [' + "".join(ents) + ']>\n'
+        '<robot name="&l9;"><link name="base"/></robot>\n')
     fifo = d / "fifo.yaml"
     os.mkfifo(fifo)
     f["fifo.yaml"] = str(fifo)
@@ -111,8 +117,14 @@ REFUSED = [
     ("unknown-format", ["run", "rp-model", "-f", "docx"], "docx"),
     ("work-bound", ["run", "collision-episodes", "-p", "control_rate=20000", "-p", "substeps=32"],
      "plant steps"),
+    ("allow-long-elsewhere", ["run", "rp-model", "--allow-long"], "--allow-long applies"),
     ("too-many-episodes", ["run", "collision-episodes", "-p",
                            "episodes=" + ",".join(["{twice.yaml}"] * 101)], "at most 100 files"),
+    ("urdf-broken", ["run", "collision-episodes", "--robot", "{broken.urdf}"], "not a readable URDF"),
+    ("urdf-binary", ["run", "collision-episodes", "--robot", "{binary.urdf}"], "not a readable URDF"),
+    ("urdf-entity-bomb", ["run", "collision-episodes", "--robot", "{entity-bomb.urdf}"],
+     "not a 6-DOF arm"),
+    ("urdf-device", ["run", "collision-episodes", "--robot", "/dev/zero"], "/dev/zero"),
     ("out-under-a-file", ["run", "rp-model", "-o", "{a-file}/out"], "--out"),
 ]
 
