@@ -122,13 +122,20 @@ def _substituted(key: str, x):
 
 
 def _describe_point(counter: dict) -> str:
+    """The counterexample in words; numbers as ``%.6g`` (a whole 24.0 reads 24).
+
+    >>> _describe_point({"point": {}, "a": 24.0, "b": 23.0})
+    'your answer is 24, the reference 23'
+    """
+    def value(v):
+        if isinstance(v, sp.Float):
+            v = float(v)
+        return f"{v:.6g}" if isinstance(v, float) else str(v)
+
     if not counter["point"]:
-        return f"your answer is {counter['a']}, the reference {counter['b']}"
+        return f"your answer is {value(counter['a'])}, the reference {value(counter['b'])}"
     point = ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
                       for k, v in counter["point"].items())
-
-    def value(v):
-        return f"{v:.6g}" if isinstance(v, float) else str(v)
     return f"at {point} your answer gives {value(counter['a'])}, the reference {value(counter['b'])}"
 
 
