@@ -225,6 +225,15 @@ class _annotated_errors:
         return False
 
 
+def _run_options(fn):
+    """The options ``run`` and ``report`` share, in the order --help lists them."""
+    for option in reversed((_out_option, _format_option, _strict_option, _jobs_option,
+                            _scheduler_option, _cache_option, _resume_option, _allow_long_option,
+                            _junit_option, _github_option)):
+        fn = option(fn)
+    return fn
+
+
 @cli.command("run")
 @click.argument("name")
 @_verbosity
@@ -239,16 +248,7 @@ class _annotated_errors:
 @click.option("--robot-profile", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Robot profile YAML; overrides the one next to the URDF "
                    "(same as -p robot_profile=FILE).")
-@_out_option
-@_format_option
-@_strict_option
-@_jobs_option
-@_scheduler_option
-@_cache_option
-@_resume_option
-@_allow_long_option
-@_junit_option
-@_github_option
+@_run_options
 @click.pass_context
 def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
             robot, ee_frame, robot_profile, junit_file, github, scheduler, cache_dir,
@@ -310,16 +310,7 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
 
 @cli.command("report")
 @_verbosity
-@_out_option
-@_format_option
-@_strict_option
-@_jobs_option
-@_scheduler_option
-@_cache_option
-@_resume_option
-@_allow_long_option
-@_junit_option
-@_github_option
+@_run_options
 @click.option("--robot", default=None, metavar="NAME|FILE",
               help="Render the collision-episodes suite for this robot (a built-in name, a URDF "
                    "or a profile naming its URDF); the other analyses are unaffected.")
