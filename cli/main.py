@@ -183,7 +183,7 @@ _allow_long_option = click.option(
 
 _jobs_option = click.option(
     "-j", "--jobs", type=click.IntRange(min=1, max=256), default=None,
-    help="Parallel worker processes for episodes (default: all cores).")
+    help="Parallel worker processes: episodes, campaign chunks, submissions (default: all cores).")
 _scheduler_option = click.option(
     "--scheduler", default=None, metavar="local:N|tcp://HOST:PORT",
     help="Where parallel work runs: local:N, a pool of N processes (as --jobs N), or "
@@ -381,12 +381,13 @@ def examples_cmd(ctx, dest) -> int:
 @click.option("-f", "--format", "formats", default="csv,json,html", show_default=True,
               help="Comma-separated: csv, json, html, pdf, gradescope.")
 @_jobs_option
+@_scheduler_option
 @click.option("--min-score", type=click.FloatRange(min=0), default=None, metavar="X",
               help="Exit 1 when a submission scores below X points.")
 @click.option("--timeout", type=click.FloatRange(min=0.5, max=600), default=None, metavar="S",
               help="Hard time limit per judged answer, seconds (default 10).")
 @click.pass_context
-def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeout) -> int:
+def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_score, timeout) -> int:
     """Grade exam submissions (YAML files, or folders of them) against the reference results.
 
     Every answer is read by a safe parser (never evaluated), judged in a worker
@@ -400,6 +401,7 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeou
       robocheck grade submissions/ --out grades/
       robocheck grade a.yaml b.yaml --format csv,gradescope --min-score 10
       robocheck grade submissions/ --format pdf     # a feedback PDF per student
+      robocheck grade submissions/ --scheduler tcp://10.0.0.5:8786   # on a Dask cluster
       robocheck answer-keys > key.yaml
     """
     from robocheck.analyses.core.registry import RunContext
@@ -410,6 +412,7 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeou
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     fmts = parse_grade_formats(formats)
+    spec = _work_options(jobs, scheduler, None, False, out_dir)["scheduler"]
     rubric = load_rubric(rubric_file) if rubric_file else default_rubric()
     files = submission_files(paths)  # a missing path is bad usage: before any work
     if not files:
@@ -417,8 +420,10 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, min_score, timeou
     check_writable(out_dir)
     progress = Progress(enabled=not quiet, verbose=verbose)
     progress.start(f"grading {len(files)} submission{'' if len(files) == 1 else 's'}")
-    with _executor(jobs) as executor:
-        batch = grade_batch(files, rubric, RunContext(executor=executor, progress=progress.update),
+    pool = _executor(jobs, scheduler=spec)
+    with pool as executor:
+        batch = grade_batch(files, rubric, RunContext(executor=executor, progress=progress.update,
+                                                      workers=pool.workers),
                             timeout=timeout or DEFAULT_TIMEOUT)
     progress.done("grading", "done")
     doc = batch.as_json()

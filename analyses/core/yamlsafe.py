@@ -48,7 +48,7 @@ MAX_DEPTH = 64
 #: most values a document may expand to, aliases counted as often as they are used
 MAX_NODES = 100_000
 
-__all__ = ["load", "read_text", "MAX_BYTES", "MAX_DEPTH", "MAX_NODES"]
+__all__ = ["load", "load_text", "read_text", "MAX_BYTES", "MAX_DEPTH", "MAX_NODES"]
 
 
 def read_text(path: str | Path, kind: str, where: str | None = None,
@@ -150,10 +150,15 @@ def check_unique_keys(node, where: str) -> None:
 
 def load(path: str | Path, kind: str, where: str | None = None):
     """``(data, root node)`` of a bounded, safe YAML file; InputError on any problem."""
+    where = where or str(path)
+    return load_text(read_text(path, kind, where), where)
+
+
+def load_text(text_: str, where: str):
+    """``(data, root node)`` of YAML text already read (bounded by the caller); InputError
+    on any problem, naming ``where`` and the line."""
     import yaml
 
-    where = where or str(path)
-    text_ = read_text(path, kind, where)
     try:
         check_shape(text_, where)
     except yaml.YAMLError as exc:

@@ -38,7 +38,8 @@ from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.grading.keys import KEYS, Kind, answer_key
 from robocheck.analyses.grading.rubric import SCORED_KEYS, Rubric, default_rubric
 from robocheck.analyses.grading.sandbox import DEFAULT_TIMEOUT, Sandbox, judge_in_sandbox, shared_sandbox
-from robocheck.analyses.grading.submission import EXAM, Latex, Submission, Unreadable, read_submission
+from robocheck.analyses.grading.submission import (EXAM, Latex, Submission, Unreadable, parse_submission,
+                                                   submission_bytes)
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: points are rounded to this many decimals in the results (no float noise in the JSON)
@@ -274,9 +275,19 @@ def submission_files(paths: Iterable[str | Path]) -> list[str]:
 
 
 def _grade_file(job: tuple) -> GradedSubmission:
-    """Read and grade one file (a ``ctx.map`` item; runs in a pool worker or here)."""
-    path, rubric, timeout = job
-    return grade_submission(read_submission(path), rubric, timeout=timeout)
+    """Grade one file from its bytes, read by the caller (a ``ctx.map`` item; runs in a
+    pool worker, a Dask worker on another machine, or here)."""
+    where, data, rubric, timeout = job
+    sub = data if isinstance(data, Unreadable) else parse_submission(data, where)
+    return grade_submission(sub, rubric, timeout=timeout)
+
+
+def _read_for_job(path: str):
+    """A file's bytes for a grading job, or the :class:`Unreadable` saying why not."""
+    try:
+        return submission_bytes(path, path)
+    except InputError as exc:
+        return Unreadable(path, str(exc))
 
 
 def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=None, *,
@@ -304,7 +315,9 @@ def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=N
     rubric = rubric or default_rubric()
     ctx = ctx or RunContext()
     files = submission_files(paths)
-    graded = ctx.map(_grade_file, [(f, rubric, timeout) for f in files], labels=files)
+    # the files are read here, once, and travel as bytes: a worker needs no shared disk
+    graded = ctx.map(_grade_file, [(f, _read_for_job(f), rubric, timeout) for f in files],
+                     labels=files)
     return ClassResult(graded, rubric.name, rubric.max_score)
 
 

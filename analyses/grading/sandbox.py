@@ -21,7 +21,7 @@ memory (``RLIMIT_AS``).
 a daemonic process -- a ``multiprocessing.Pool`` worker, a
 ``ProcessPoolExecutor`` worker handed in by the CLI, a Dask worker -- where
 ``multiprocessing`` refuses to create children.  Each process that judges
-uses its own sandbox: :func:`shared_sandbox` gives one per process (made on
+uses its own sandbox: :func:`shared_sandbox` gives one per process and thread (made on
 first use, closed at exit), so a pool of N judging processes runs N sandbox
 workers, one per pool worker, with no sharing across processes.
 
@@ -237,17 +237,24 @@ class Sandbox:
         self._proc = self._send = self._recv = self._stderr = None
 
 
-_SHARED: dict[int, Sandbox] = {}
+_SHARED: dict[tuple[int, int], Sandbox] = {}
+_SHARED_LOCK = threading.Lock()
 
 
 def shared_sandbox() -> Sandbox:
-    """This process's sandbox, made on first use and closed at exit (a forked child gets its own)."""
-    pid = os.getpid()
-    if pid not in _SHARED:
-        _SHARED.clear()  # a fork inherits the parent's entry; its worker is not ours
-        _SHARED[pid] = Sandbox()
-        atexit.register(_SHARED[pid].close)
-    return _SHARED[pid]
+    """This thread's sandbox, made on first use and closed at exit.
+
+    One per (process, thread): a Dask worker runs tasks on several threads, and two
+    calls must never share one pipe.  A forked child gets its own (the parent's entries
+    are not its workers)."""
+    pid, key = os.getpid(), (os.getpid(), threading.get_ident())
+    with _SHARED_LOCK:
+        if key not in _SHARED:
+            for k in [k for k in _SHARED if k[0] != pid]:
+                del _SHARED[k]
+            _SHARED[key] = Sandbox()
+            atexit.register(_SHARED[key].close)
+        return _SHARED[key]
 
 
 def judge_in_sandbox(judge: Callable[..., AnswerJudgement], key: str, answer: Any, *,

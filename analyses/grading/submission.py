@@ -13,7 +13,7 @@ A submission is YAML (issue 9)::
 cannot be read as one (missing, not UTF-8, over :data:`MAX_BYTES`, malformed
 YAML, aliases, nesting, wrong types, another exam), an :class:`Unreadable`
 with a one-line reason naming the file and line.  The file is read with the
-project's safe YAML reader (:func:`robocheck.analyses.core.params.read_yaml`:
+project's safe YAML reader (:func:`robocheck.analyses.core.yamlsafe.load_text`:
 no language tags); YAML aliases are refused (a submission has no use for
 them, and an alias bomb is then harmless), and so is nesting deeper than a
 submission needs.
@@ -32,7 +32,7 @@ from pathlib import Path
 from typing import Union
 
 from robocheck.analyses.core.errors import InputError
-from robocheck.analyses.core.params import read_yaml
+from robocheck.analyses.core.yamlsafe import load_text
 from robocheck.analyses.grading.keys import KEYS
 from robocheck.analyses.grading.parse import MAX_TEXT, echo
 
@@ -100,26 +100,54 @@ def read_submission(path: str | Path) -> Submission | Unreadable:
     """
     where = str(path)
     try:
-        return _read(Path(path), where)
+        raw = submission_bytes(path, where)
+    except InputError as exc:
+        return Unreadable(where, str(exc))
+    return parse_submission(raw, where)
+
+
+def submission_bytes(path: str | Path, where: str | None = None) -> bytes:
+    """The bytes of a submission file (a regular file of at most :data:`MAX_BYTES`), read
+    once; InputError naming the file otherwise.  What a grading job carries to a worker,
+    which may be on another machine (``--scheduler tcp://``)."""
+    path, where = Path(path), where or str(path)
+    try:
+        if not path.is_file():
+            raise InputError(f"{where}: not a file" if path.exists() else f"{where}: no such file")
+        size = path.stat().st_size
+        if size <= MAX_BYTES:
+            with open(path, "rb") as fh:
+                raw = fh.read(MAX_BYTES + 1)
+            size = max(size, len(raw))
+    except OSError as exc:
+        raise InputError(f"{where}: cannot read ({exc.strerror or exc})") from None
+    if size > MAX_BYTES:
+        raise InputError(f"{where}: larger than {MAX_BYTES // 1000} kB ({size} bytes)")
+    return raw
+
+
+def parse_submission(raw: bytes, where: str) -> Submission | Unreadable:
+    """A submission from its file's bytes (see :func:`read_submission`); never raises for
+    anything the bytes contain."""
+    try:
+        return _parse(raw, where)
     except InputError as exc:
         return Unreadable(where, str(exc))
     except RecursionError:
         return Unreadable(where, f"{where}: nested too deeply to be a submission")
 
 
-def _read(path: Path, where: str) -> Submission:
+def _parse(raw: bytes, where: str) -> Submission:
     import yaml
 
+    if len(raw) > MAX_BYTES:
+        raise InputError(f"{where}: larger than {MAX_BYTES // 1000} kB ({len(raw)} bytes)")
+    _check_flow_depth(raw, where)
     try:
-        if not path.is_file():
-            raise InputError(f"{where}: not a file" if path.exists() else f"{where}: no such file")
-        size = path.stat().st_size
-    except OSError as exc:
-        raise InputError(f"{where}: cannot read ({exc.strerror or exc})") from None
-    if size > MAX_BYTES:
-        raise InputError(f"{where}: larger than {MAX_BYTES // 1000} kB ({size} bytes)")
-    _check_flow_depth(path, where)
-    data, node = read_yaml(path, "submission", where)
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"{where}: cannot read submission (UnicodeDecodeError: not UTF-8 text)") from None
+    data, node = load_text(text, where)
     _check_nodes(node, where)
     if not isinstance(data, dict):
         raise InputError(f"{where}:1: expected a mapping with student, exam and answers")
@@ -154,12 +182,8 @@ def _read(path: Path, where: str) -> Submission:
 MAX_FLOW_DEPTH = 100
 
 
-def _check_flow_depth(path: Path, where: str) -> None:
+def _check_flow_depth(raw: bytes, where: str) -> None:
     """Refuse ``[[[[...`` before the YAML composer recurses into it (slow, then RecursionError)."""
-    try:
-        raw = path.read_bytes()
-    except OSError as exc:
-        raise InputError(f"{where}: cannot read ({exc.strerror or exc})") from None
     depth = line = 0
     for k, byte in enumerate(raw):
         depth += (byte in b"[{") - (byte in b"]}")
