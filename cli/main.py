@@ -643,7 +643,8 @@ def _parse_scheduler(text: str):
     m = re.fullmatch(r"local:(\d{1,3})", text)
     if m and 1 <= int(m.group(1)) <= 256:
         return ("local", int(m.group(1)))
-    if re.fullmatch(r"tcp://[A-Za-z0-9_.\-]+:\d{1,5}|tcp://\[[0-9A-Fa-f:]+\]:\d{1,5}", text):
+    if re.fullmatch(r"tcp://[A-Za-z0-9_.\-]+:\d{1,5}|tcp://\[[0-9A-Fa-f:]+\]:\d{1,5}", text) \
+            and 1 <= int(text.rpartition(":")[2]) <= 65535:
         return ("tcp", text)
     from robocheck.analyses.core.params import shown
 

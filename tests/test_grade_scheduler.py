@@ -112,6 +112,7 @@ def test_grading_jobs_carry_the_files_bytes_not_their_paths(class_folder, by_loc
 @pytest.mark.parametrize("args, message", [
     (["--scheduler", "mpi://x"], "--scheduler 'mpi://x': expected local:N"),
     (["--scheduler", "local:0"], "--scheduler 'local:0': expected local:N"),
+    (["--scheduler", "tcp://127.0.0.1:99999"], "--scheduler 'tcp://127.0.0.1:99999': expected local:N"),
     (["--scheduler", "local:2", "-j", "2"], "--jobs and --scheduler exclude each other"),
     (["--scheduler", "tcp://127.0.0.1:1"], "--scheduler tcp://127.0.0.1:1: no Dask scheduler answers"),
 ])
