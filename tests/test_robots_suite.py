@@ -86,19 +86,22 @@ def expected_states_hold(expected, seq) -> bool:
     return seq == list(expected)
 
 
-@pytest.mark.parametrize("robot", ["lwr6r", "ur5", "ur10", "jaco"])
+#: the arms of the issue's "done when": every episode, every audit passed, nothing excused
+DONE_WHEN = ["lwr6r", "ur5", "ur10", "jaco"]
+
+
+@pytest.mark.parametrize("robot", DONE_WHEN)
 def test_the_whole_built_in_suite_gives_its_expected_states_with_honest_audits(robot):
     """Every episode at full length: A; A B A; A B C; A C; the hysteresis pair; the
     mismatch and the start in motion, each with every audit passed (limits, singularity
-    watch, residual, control, replay) -- or, where the robot's profile says the episode's
-    premise cannot be met, failing an audit and named with a reason (a few s per robot)."""
+    watch, residual, control, replay), none declared not applicable (a few s per robot)."""
     from robocheck.analyses.collision_episodes.plan import robot_setup
 
     params = resolve_params(load("collision-episodes"), options={"robot": robot, "studies": "0"})
     _, episodes = load_inputs(params)
-    not_applicable = robot_setup(params)[1].not_applicable
+    assert robot_setup(params)[1].not_applicable == {}
     plan = plan_jobs(params, episodes, quantities_only=True)
-    wrong, failed = {}, {}
+    wrong, failed, undecided = {}, {}, {}
     for job in plan.jobs[:plan.n_episodes]:
         res = run_job(replace(job, audit=True))
         seq = visited(res.trace) if res.ok else [res.error]
@@ -107,18 +110,18 @@ def test_the_whole_built_in_suite_gives_its_expected_states_with_honest_audits(r
         if not (res.ok and res.audit["passed"]):
             failed[job.episode.name] = res.error if not res.ok else \
                 [k for k, v in res.audit.items() if isinstance(v, dict) and v.get("passed") is False]
+        elif res.audit["limits"]["passed"] is not True:  # the limits are always exercised
+            undecided[job.episode.name] = res.audit["limits"]
     assert len(plan.jobs[:plan.n_episodes]) == 9 and not wrong, wrong
-    # only the episodes the profile declares not applicable fail an audit, and they do
-    assert set(failed) == set(not_applicable), failed
-    assert robot != "jaco" or set(not_applicable) == {"severe-ee-impact"}
+    assert not failed and not undecided, (failed, undecided)
 
 
 # --- honest audits: the fixes of the reference blow and the amplitudes ----------------
 
-def audited(robot, name, duration):
-    """One built-in episode on ``robot``, audited, cut to ``duration`` [s]."""
+def audited(robot, name, duration, **options):
+    """One built-in episode on ``robot``, audited, cut to ``duration`` [s] (None: whole)."""
     params = resolve_params(load("collision-episodes"),
-                            options={"robot": robot, "studies": "0",
+                            options={**({"robot": robot} if robot else {}), "studies": "0", **options,
                                      "episodes": [str(BUILTIN_DIR / f"{name}.yaml")]})
     _, episodes = load_inputs(params)
     job = plan_jobs(params, episodes, quantities_only=True).jobs[0]
@@ -127,58 +130,109 @@ def audited(robot, name, duration):
     return job.episode, res
 
 
-@pytest.mark.parametrize("robot", ["ur5", "ur10"])
+@pytest.mark.parametrize("robot", ["ur3", "ur5", "ur10", "jaco"])
 def test_the_blow_goes_straight_to_C_within_every_limit(robot):
-    """The blow, turned onto this arm's derived direction, jumps the band (A -> C) and
-    leaves every joint within its velocity limit (it spun the UR10's wrist_1 to 4.1 rad/s,
-    limit 3.2, along the built-in arm's direction)."""
-    ep, res = audited(robot, "severe-ee-impact", 0.7)
-    assert visited(res.trace) == ["A", "C"]
-    assert res.audit["limits"]["passed"], res.audit["limits"]["violations"]
-    assert res.audit["residual"]["passed"]
-    # the speeds against Pinocchio's own model's limits, not the audit's reading of them
+    """The blow, turned onto this arm's derived direction with its derived impulse, delivered
+    within half a control period, jumps the band in one period (A -> C) and leaves every
+    joint within its velocity limit (along the built-in arm's direction it spun the UR10's
+    wrist_1 to 4.1 rad/s, limit 3.2; the 1.25 ms blow the Jaco2 needed for C drove its joint
+    5 to 2.3 times its limit)."""
+    ep, res = audited(robot, "severe-ee-impact", None)  # the whole 3 s: it comes to rest
+    tr = res.trace
+    assert visited(tr) == ["A", "C"]
+    # the jump: below r_mild at one sample, at r_severe or above at the next, in the period
+    # after the blow began
+    th, c = ep.thresholds, ep.contacts[0]
+    k = int(np.argmax(tr.norm_r >= th.r_mild))
+    assert tr.norm_r[k - 1] < th.r_mild and tr.norm_r[k] >= th.r_severe
+    assert c.start < tr.t[k] <= c.start + tr.dt + 1e-12 and c.t_end - c.start <= tr.dt / 2
+    assert res.audit["passed"], res.audit
+    assert res.audit["limits"]["passed"] and res.audit["residual"]["passed"]
+    assert res.audit["control"]["passed_C"]  # it comes to rest
+    # the speeds and torques against Pinocchio's own model's limits, not the audit's reading
     import pinocchio as pin
 
     from robocheck.analyses.arm6r.robot import robot_file
-    vmax = pin.buildModelFromUrdf(str(robot_file(robot)[0])).velocityLimit
-    assert np.all(np.abs(res.trace.qdot) <= vmax + 1e-9)
+    m = pin.buildModelFromUrdf(str(robot_file(robot)[0]))
+    assert np.all(np.abs(tr.qdot) <= m.velocityLimit + 1e-9)
+    assert np.all(np.abs(tr.tau) <= m.effortLimit + 1e-9)
 
 
-def test_the_blow_on_ur10_is_the_profile_direction_and_scale():
+@pytest.mark.parametrize("robot", ["ur3", "ur5", "ur10", "jaco"])
+def test_the_blow_keeps_the_profiles_impulse_in_half_a_control_period(robot):
+    """The file's blow (500 N, a 0.25 ms rise, 1 ms hold, 0.25 ms fall: 0.625 N s), on this
+    robot: turned onto the profile's direction, ``scale`` times the impulse, over within
+    0.5 ms; its force integrated here from the contact's own time course."""
+    from robocheck.analyses.arm6r.contact import ramp_level
     from robocheck.analyses.arm6r.episodes import load_episode
     from robocheck.analyses.arm6r.profile import load_profile_for
 
-    p = load_profile_for("ur10")
-    (u, scale) = p.impact
-    f = np.array(load_episode(BUILTIN_DIR / "severe-ee-impact.yaml", p).contacts[0].force)
-    # the file's 500 N blow, turned onto u and scaled
-    assert np.linalg.norm(f) == pytest.approx(500.0 * scale, rel=1e-3)
+    p = load_profile_for(robot)
+    u, scale, duration = p.impact
+    c = load_episode(BUILTIN_DIR / "severe-ee-impact.yaml", p).contacts[0]
+    assert c.site == "ee" and c.profile == "ramp" and duration == 0.5e-3
+    assert c.t_end - c.start == pytest.approx(0.5e-3, rel=1e-9)
+    t = np.linspace(c.start, c.t_end, 20001)
+    level = np.array([ramp_level(x, c.start, c.rise, c.hold, c.fall) for x in t])
+    impulse = np.linalg.norm(c.force) * np.sum((level[1:] + level[:-1]) / 2 * np.diff(t))
+    written = np.linalg.norm([-322.5, 0.0, -382.0]) * 1.25e-3  # the file's force (499.9 N)
+    assert impulse == pytest.approx(scale * written, rel=1e-6)
+    f = np.array(c.force)
     assert f / np.linalg.norm(f) == pytest.approx(np.array(u) / np.linalg.norm(u), abs=1e-9)
+
+
+def test_the_suite_constants_are_the_blow_the_file_writes():
+    """The derivation's reference blow (profile.SUITE_*) is the one in severe-ee-impact.yaml."""
+    import yaml
+
+    from robocheck.analyses.arm6r.profile import (SUITE_IMPACT, SUITE_IMPACT_START, SUITE_IMPACT_TIMES,
+                                                  SUITE_IMPULSE)
+    c = yaml.safe_load((BUILTIN_DIR / "severe-ee-impact.yaml").read_text())["contacts"][0]
+    assert tuple(c["force"]) == SUITE_IMPACT and c["start"] == SUITE_IMPACT_START
+    assert (c["rise"], c["hold"], c["fall"]) == pytest.approx(SUITE_IMPACT_TIMES)
+    assert SUITE_IMPULSE == pytest.approx(500.0 * 1.25e-3, rel=1e-3)
+
+
+def test_the_blow_on_the_built_in_arm_is_as_written():
+    from robocheck.analyses.arm6r.episodes import load_episode
+    from robocheck.analyses.arm6r.profile import load_profile_for
+
     lwr = load_episode(BUILTIN_DIR / "severe-ee-impact.yaml", load_profile_for("lwr6r"))
-    assert lwr.contacts[0].force == (-322.5, 0.0, -382.0)  # the built-in arm's, as written
+    c = lwr.contacts[0]
+    assert c.force == (-322.5, 0.0, -382.0)  # the built-in arm's, as written
+    assert (c.rise, c.hold, c.fall) == (0.00025, 0.001, 0.00025)
 
 
-def test_start_in_motion_on_the_jaco_stays_within_its_velocity_limits():
-    """The episode's own amplitudes are scaled by the Jaco's amplitude scale (0.5): at the
-    file's amplitudes joint 6 started at 1.02 rad/s, past its 0.84 rad/s limit."""
-    ep, res = audited("jaco", "start-in-motion", 1.2)
-    assert ep.trajectory.amplitude == pytest.approx((0.03, 0.025, -0.02, 0.0, 0.075, 0.075))
-    assert visited(res.trace) == ["A"] and res.audit["limits"]["passed"], res.audit["limits"]
+@pytest.mark.parametrize("robot", DONE_WHEN[1:] + ["ur3"])
+def test_the_derivation_finds_every_episode_applicable(robot):
+    """Derived afresh from the URDF (not read from the shipped file), the blow has room on
+    each arm: a residual past r_severe two samples on, and joint speeds -- with the C
+    reaction's share and the task's own speed -- inside the limits."""
+    from robocheck.analyses.arm6r.profile import derive_profile, load_profile_for
+
+    p = load_profile_for(robot)
+    d = derive_profile(p.robot, p.name, p, ["impact", "not_applicable"])
+    assert d.not_applicable == {} == p.not_applicable
+    assert d.impact == p.impact and "window" in d.evidence["impact"]
 
 
-def test_the_jaco_blow_is_not_applicable_and_says_why():
-    """No blow meets the premise within the Jaco's velocity limits: the profile says so,
-    and the simulation agrees (the blow itself exceeds a limit); its checks are undecided."""
+def test_a_blow_with_no_room_is_still_declared_not_applicable(tmp_path):
+    """The mechanism stays for other arms: the Jaco2 with thresholds 3 times higher needs
+    3 times the momentum for C, more than its 0.63 rad/s joints take: the derived profile
+    says so, the simulation agrees (a limit is passed), and its checks are undecided."""
     from types import SimpleNamespace
 
-    from robocheck.analyses.arm6r.profile import load_profile_for
     from robocheck.analyses.collision_episodes import narrative
     from robocheck.analyses.collision_episodes.checks import episode_checks
     from robocheck.analyses.collision_episodes.compute import episode_record
+    from robocheck.analyses.collision_episodes.plan import robot_setup
 
-    reason = load_profile_for("jaco").not_applicable["severe-ee-impact"]
+    f = tmp_path / "heavy.profile.yaml"
+    f.write_text("urdf: jaco\nthreshold_scale: 2.1\n")
+    params = resolve_params(load("collision-episodes"), options={"robot_profile": str(f)})
+    reason = robot_setup(params)[1].not_applicable["severe-ee-impact"]
     assert "velocity limit" in reason
-    ep, res = audited("jaco", "severe-ee-impact", 0.6)
+    ep, res = audited(None, "severe-ee-impact", 0.6, robot_profile=str(f))
     assert not res.audit["limits"]["passed"]
     rec = episode_record(ep, res, 10, reason)
     checks = episode_checks(rec, res)
@@ -187,6 +241,14 @@ def test_the_jaco_blow_is_not_applicable_and_says_why():
     assert all(c.passed is None and c.evidence["reason"].startswith("not applicable on this robot")
                for c in marked)
     assert {c.evidence["measured_passed"] for c in marked} == {c.passed for c in checks}
+
+
+def test_start_in_motion_on_the_jaco_stays_within_its_velocity_limits():
+    """The episode's own amplitudes are scaled by the Jaco's amplitude scale (0.5): at the
+    file's amplitudes joint 6 started at 1.02 rad/s, past its 0.84 rad/s limit."""
+    ep, res = audited("jaco", "start-in-motion", 1.2)
+    assert ep.trajectory.amplitude == pytest.approx((0.03, 0.025, -0.02, 0.0, 0.075, 0.075))
+    assert visited(res.trace) == ["A"] and res.audit["limits"]["passed"], res.audit["limits"]
 
 
 @pytest.mark.parametrize("name,duration", [("push-below-mild", 1.7), ("hover-hysteresis", 2.6)])

@@ -274,50 +274,109 @@ def force_scales(robot, profile) -> dict:
     return out
 
 
-#: the derived impact: ``K T ||J^T F||`` (the residual right after it) this many r_severe
+#: where the limits leave room, the derived blow's residual is at most this many r_severe
+#: (the built-in arm's blow: about 4)
 IMPACT_MARGIN = 4.0
+#: the suite's control period [s] (1 kHz); the derived blow lasts half of it, so it is over
+#: before the period's middle and the velocity estimate at the next sample (a backward
+#: difference of the encoders) already holds its whole momentum
+SUITE_CONTROL_PERIOD = 1.0e-3
+IMPACT_DURATION = SUITE_CONTROL_PERIOD / 2
+#: the configurations the blow is judged at: the desired motion's within this time [s] of
+#: the suite's blow (:data:`.profile.SUITE_IMPACT_START`), every other sample (10 ms)
+IMPACT_TIME_SPAN = 0.1
 
 
-def impact(robot, profile):
-    """``((direction (3,), scale), note)``: the end-effector blow of the suite on this robot.
+def impact_window(robot, profile, directions):
+    """The impulses [N s] an end-effector blow along each of ``directions`` (n, 3) may have.
 
-    The built-in suite's blow (:data:`.profile.SUITE_IMPACT`, a 500 N, 1.25 ms ramp) must
-    lift ``||r||`` from below ``r_mild`` past ``r_severe`` within a control period (A -> C)
-    and leave every joint within its velocity limit.  Right after a blow of impulse
-    ``F T`` the residual is about ``K T ||J^T F||`` and the joint speeds ``M^-1 J^T F T``;
-    the direction (at home, 5-degree grid, pointing into the arm like the built-in one)
-    minimises the largest speed over its limit for a residual of :data:`IMPACT_MARGIN`
-    times the scaled ``r_severe``; the magnitude gives that residual.
+    A blow of impulse ``I`` along ``u`` at the end effector changes the generalised momentum
+    by ``I J^T u`` within the control period, so the exact residual at the next sample is
+    ``K I ||J^T u|| / (1 + K dt/2)`` (eq. (10), trapezoidal), ``(1 - K dt/2) / (1 + K dt/2)``
+    of that one sample later, and the joint speeds jump by
+    ``I M^-1 J^T u``; the reaction of state C, ``K_r r``, adds about ``K_r`` times that
+    momentum again while ``r`` decays.  Over the configurations of the desired motion where
+    the suite's blow lands (within :data:`IMPACT_TIME_SPAN` of its start) the weakest blow whose residual reaches the scaled ``r_severe`` everywhere is ``lo`` (n,),
+    the strongest that keeps every joint within its velocity limit, less the speed the
+    task already has there, is ``hi`` (n,).  Returns ``(lo, hi, reflected mass (n,) [kg]
+    where the blow lands)``.
     """
     import pinocchio as pin
 
     from robocheck.analyses.arm6r.episodes import ControlSpec
     from robocheck.analyses.arm6r.plant import Plant
-    from robocheck.analyses.arm6r.profile import SUITE_IMPACT
+    from robocheck.analyses.arm6r.profile import SUITE_IMPACT_START
     from robocheck.analyses.arm6r.robot import inertia_matrix
 
     link, point = profile.sites["ee"]
     plant = Plant(robot, sites=[(link, point)])
-    q = np.asarray(profile.home, float)
-    J = pin.computeFrameJacobian(plant.model, plant.workspace(), q, plant.frame_of(link, point),
-                                 pin.LOCAL_WORLD_ALIGNED)[:3]
-    Minv = np.linalg.inv(inertia_matrix(robot, robot.new_data(), q))
+    frame, pdata, data = plant.frame_of(link, point), plant.workspace(), robot.new_data()
+    t, path = track_desired(robot, profile.home, profile.trajectory_amplitude)
+    speed = np.abs(np.gradient(path, t, axis=0))
     vmax = np.asarray(robot.model.velocityLimit, float)
     vmax = np.where(np.isfinite(vmax) & (vmax > 0), vmax, np.inf)
-    K, T = min(ControlSpec.observer_gain), 1.25e-3
-    need = IMPACT_MARGIN * 6.0 * profile.threshold_scale  # the suite's r_severe, scaled
+    K, dt = min(ControlSpec.observer_gain), SUITE_CONTROL_PERIOD
+    Kr = ControlSpec.reaction_gain
+    r_severe = 6.0 * profile.threshold_scale  # the suite's, scaled
+    U = np.asarray(directions, float)
+    lo, hi = np.zeros(len(U)), np.full(len(U), np.inf)
+    mass = None
+    near = np.nonzero(np.abs(t - SUITE_IMPACT_START) <= IMPACT_TIME_SPAN + 1e-9)[0][::2]
+    at = near[np.argmin(np.abs(t[near] - SUITE_IMPACT_START))]
+    for i in near:
+        q = path[i]
+        J = pin.computeFrameJacobian(plant.model, pdata, q, frame, pin.LOCAL_WORLD_ALIGNED)[:3]
+        Minv = np.linalg.inv(inertia_matrix(robot, data, q))
+        tau = U @ J                                        # (n, 6): J^T u per direction
+        # the exact residual at the second sample, (1 - K dt/2) / (1 + K dt/2) of the first,
+        # at least r_severe: the velocity estimate (a backward difference over two periods)
+        # misreads the jump for two samples, errors the residual audit judges below r_severe
+        lo = np.maximum(lo, r_severe * (1 + K * dt / 2) ** 2
+                        / ((1 - K * dt / 2) * K * np.linalg.norm(tau, axis=1)))
+        room = np.maximum(vmax - speed[i], 0.0)            # what the task leaves of each limit
+        per_impulse = (1 + Kr) * np.abs(tau @ Minv.T)      # joint speeds per N s
+        with np.errstate(divide="ignore"):
+            hi = np.minimum(hi, np.min(np.where(per_impulse > 0, room / per_impulse, np.inf), axis=1))
+        if i == at:  # where the blow lands: the mass it meets, 1 / (u^T J M^-1 J^T u)
+            mass = 1.0 / np.einsum("nj,jk,nk->n", U @ J, Minv, U @ J)
+    return lo, hi, mass
+
+
+def impact(robot, profile):
+    """``((direction (3,), scale, duration), note, speed)``: the end-effector blow of the
+    suite on this robot, and its largest joint speed as a fraction of the room the limits
+    leave (above 1: no blow meets the premise, see :func:`not_applicable`).
+
+    The suite's severe impact must lift ``||r||`` from below ``r_mild`` past ``r_severe``
+    within one control period (A -> C) and leave every joint within its velocity limit.
+    The blow lasts :data:`IMPACT_DURATION` (within a control period, so the residual sees
+    its whole momentum at the next sample); its direction (5-degree grid, on the side of
+    the built-in blow's: into the arm) is the one with the widest window
+    ``hi / lo`` of :func:`impact_window` -- the best ratio of residual to joint speed, the
+    arm's stiffest direction for its velocity limits; its impulse is the geometric mean of
+    the window (the same factor from either edge), at most :data:`IMPACT_MARGIN` times
+    ``lo`` (the built-in arm's margin); with no window, ``lo``.  ``scale`` is that impulse
+    over the built-in blow's (:data:`.profile.SUITE_IMPULSE`).
+    """
+    from robocheck.analyses.arm6r.profile import SUITE_IMPACT, SUITE_IMPULSE
+
     th, ph = np.meshgrid(np.radians(np.arange(0, 181, 5)), np.radians(np.arange(0, 360, 5)))
     U = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], -1).reshape(-1, 3)
-    tau = U @ J                                   # (n, 6): J^T u per direction
-    F = need / (K * T * np.linalg.norm(tau, axis=1))
-    speed = np.max(np.abs(tau @ Minv.T) / vmax, axis=1) * F * T
-    k = int(np.argmin(speed))
-    u = U[k] * (1.0 if U[k] @ np.asarray(SUITE_IMPACT) >= 0 else -1.0)
-    # into the arm: the side of the built-in blow's direction (both signs give the same speeds)
-    scale = float(f"{F[k] / np.linalg.norm(SUITE_IMPACT):.3g}")
-    note = (f"{F[k]:.0f} N along {np.round(u, 3).tolist()} gives ||r|| about {need:.3g} N m "
-            f"({IMPACT_MARGIN:g} r_severe) and joint speeds up to {speed[k]:.2f} of their limits")
-    return (tuple(round(float(x), 4) for x in u), scale), note, float(speed[k])
+    U = U[U @ np.asarray(SUITE_IMPACT) > 1e-9]   # into the arm (both signs: the same window)
+    lo, hi, mass = impact_window(robot, profile, U)
+    k = int(np.argmax(hi / lo))
+    room = hi[k] / lo[k]
+    impulse = lo[k] * (min(math.sqrt(room), IMPACT_MARGIN) if room >= 1 else 1.0)
+    u = U[k]
+    scale = float(f"{impulse / SUITE_IMPULSE:.3g}")
+    impulse = scale * SUITE_IMPULSE
+    speed = impulse / hi[k]
+    note = (f"{impulse:.3g} N s in {IMPACT_DURATION * 1e3:g} ms ({impulse / IMPACT_DURATION:.0f} N peak mean) "
+            f"along {np.round(u, 3).tolist()}, where the arm's reflected mass is {mass[k]:.3g} kg "
+            f"(a {impulse / mass[k]:.2g} m/s jump of the tool): ||r|| {impulse / lo[k]:.3g} r_severe "
+            f"two samples on, joint speeds with the reaction up to {speed:.2f} of the room "
+            f"the limits leave the task (window {room:.3g})")
+    return (tuple(round(float(x), 4) for x in u), scale, IMPACT_DURATION), note, float(speed)
 
 
 def not_applicable(impact_speed: float, impact_note: str) -> dict:

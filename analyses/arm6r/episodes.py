@@ -506,6 +506,9 @@ def _contact(c, i, duration, prof) -> ContactSpec:
     spec = ContactSpec(**out)
     if "end" in c and c["end"] is not None:
         spec = ContactSpec(**out, end=_real(c["end"], f"{f}.end", gt=spec.start))
+    if hasattr(prof, "ee_blow"):
+        # a blow on the end effector, on this robot: the profile's duration, the same impulse
+        spec = prof.ee_blow(spec)
     if spec.profile == "spring":
         if not spec.stiffness > 0:
             raise _Bad(f + ".stiffness", "a spring contact needs stiffness > 0 [N/m]")

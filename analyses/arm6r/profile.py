@@ -69,6 +69,15 @@ VISCOUS_PER_EFFORT, COULOMB_PER_EFFORT = 0.008, 0.005
 MAX_FRICTION_RATE = 300.0
 #: the built-in suite's impact on the end effector (its direction and magnitude) [N]
 SUITE_IMPACT = REFERENCE_CONTACTS[1][1]
+#: its time course, (rise, hold, fall) [s] of a smoothstep ramp, and its impulse [N s]
+#: (a smoothstep rise or fall carries half of its length at full force): 500 N x 1.25 ms
+SUITE_IMPACT_TIMES = (0.25e-3, 1.0e-3, 0.25e-3)
+#: when it lands [s] (on the episodes' default desired motion)
+SUITE_IMPACT_START = 0.5
+SUITE_IMPULSE = float(np.linalg.norm(SUITE_IMPACT)) * (SUITE_IMPACT_TIMES[0] / 2 + SUITE_IMPACT_TIMES[1]
+                                                       + SUITE_IMPACT_TIMES[2] / 2)
+#: a ramp or pulse at the end effector that is over within this time is a blow [s]
+BLOW_MAX_DURATION = 5.0e-3
 _KEYS = ("robot", "urdf", "ee_frame", "home", "trajectory_amplitude", "friction", "encoder_resolution",
          "threshold_scale", "sites", "force_scale", "impact", "not_applicable", "null_damping")
 
@@ -93,9 +102,10 @@ class RobotProfile:
     source: str = "derived"
     derived: tuple = ()
     evidence: dict = field(default_factory=dict)
-    #: ``(direction (3,), scale)``: end-effector forces written for the built-in arm are
-    #: turned from :data:`SUITE_IMPACT`'s direction onto ``direction`` and multiplied by
-    #: ``scale`` (None: as written, the built-in arm's)
+    #: ``(direction (3,), scale, duration)``: end-effector forces written for the built-in
+    #: arm are turned from :data:`SUITE_IMPACT`'s direction onto ``direction`` and multiplied
+    #: by ``scale``; a blow (:meth:`ee_blow`) keeps that impulse (``scale`` times the written
+    #: one) but lasts ``duration`` [s] (None: as written).  None: the built-in arm's forces
     impact: tuple | None = None
     #: the episodes' default damping d_0 of the self-motion in B [1/s] (law (12)'s tau_0)
     null_damping: float = 20.0
@@ -118,6 +128,30 @@ class RobotProfile:
             return tuple(force)
         R = turn(np.asarray(SUITE_IMPACT, float), np.asarray(self.impact[0], float))
         return tuple(float(x) for x in self.impact[1] * (R @ np.asarray(force, float)))
+
+    def ee_blow(self, spec):
+        """A blow on the end effector (a ramp or pulse contact at site ``ee`` over within
+        :data:`BLOW_MAX_DURATION`) on this robot: its time course compressed to the profile's
+        impact ``duration``, its force raised as much, so its impulse (already scaled by
+        :meth:`ee_force`) is kept.  Any other contact, or no duration: ``spec`` unchanged.
+
+        A light arm cannot take the written blow's impulse spread over 1.5 ms: the residual
+        at the next control sample sees only part of it (A -> B -> C), and the impulse that
+        would carry it past ``r_severe`` drives the joints past their velocity limits.  The
+        same momentum delivered within half a control period is seen whole at the next sample.
+        """
+        from dataclasses import replace as _replace
+
+        if (self.impact is None or len(self.impact) < 3 or self.impact[2] is None
+                or spec.site != "ee" or spec.profile not in ("ramp", "pulse")):
+            return spec
+        length = spec.t_end - spec.start
+        if not 0 < length <= BLOW_MAX_DURATION:
+            return spec
+        k = float(self.impact[2]) / length
+        return _replace(spec, rise=spec.rise * k, hold=spec.hold * k, fall=spec.fall * k,
+                        width=spec.width * k, ripple_frequency=spec.ripple_frequency / k,
+                        force=tuple(float(x) / k for x in spec.force))
 
     @property
     def amplitude_scale(self) -> float:
@@ -144,7 +178,9 @@ class RobotProfile:
         doc["null_damping"] = round(float(self.null_damping), 4)
         doc["force_scale"] = {r: round(float(v), 4) for r, v in self.force_scale.items()}
         doc["impact"] = None if self.impact is None else {
-            "direction": _floats(self.impact[0]), "scale": round(self.impact[1], 4)}
+            "direction": _floats(self.impact[0]), "scale": round(self.impact[1], 4),
+            **({"duration": float(self.impact[2])} if len(self.impact) > 2 and self.impact[2] is not None
+               else {})}
         doc["not_applicable"] = dict(self.not_applicable)
         head = (f"# robot profile of {self.name} ({self.source}; derived: "
                 f"{', '.join(self.derived) or 'nothing'})\n")
@@ -322,18 +358,27 @@ def _not_applicable(raw, where) -> dict:
 
 
 def _impact(raw, where):
-    """``impact: {direction: [x, y, z], scale: s}`` (``null``: the built-in arm's forces)."""
+    """``impact: {direction: [x, y, z], scale: s, duration: T}`` (``duration`` optional;
+    ``null``: the built-in arm's forces)."""
     if raw is None:
         return None
-    if not isinstance(raw, dict) or set(raw) != {"direction", "scale"}:
-        raise InputError(f"{where}: expected a mapping of direction and scale (or null)")
+    if not isinstance(raw, dict) or not {"direction", "scale"} <= set(raw) <= {"direction", "scale",
+                                                                                 "duration"}:
+        raise InputError(f"{where}: expected a mapping of direction, scale and optionally "
+                         "duration (or null)")
     d = np.array(_vector(raw["direction"], f"{where}.direction", 3))
     if not np.linalg.norm(d) > 0:
         raise InputError(f"{where}.direction: must not be the zero vector")
     scale = _real(raw["scale"], f"{where}.scale")
     if not 0 < scale <= 10:
         raise InputError(f"{where}.scale: must be > 0 and <= 10, got {scale:g}")
-    return tuple(float(x) for x in d / np.linalg.norm(d)), scale
+    duration = None
+    if raw.get("duration") is not None:
+        duration = _real(raw["duration"], f"{where}.duration")
+        if not 0 < duration <= BLOW_MAX_DURATION:
+            raise InputError(f"{where}.duration: must be > 0 and <= {BLOW_MAX_DURATION:g} s, "
+                             f"got {duration:g}")
+    return tuple(float(x) for x in d / np.linalg.norm(d)), scale, duration
 
 
 def _sites(raw, where, robot) -> dict:

@@ -26,3 +26,7 @@ sites:
   upper_arm:
     link: j2s6s200_link_2
     point: [0.0, -0.205, 0.0]
+# not_applicable: none -- every episode of the built-in suite meets its premise on this arm
+# (the derived severe-ee-impact blow, see impact in `robocheck robot-profile jaco`; the
+# derivation agrees, tests/test_robots_suite.py)
+not_applicable: {}

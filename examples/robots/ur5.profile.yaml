@@ -26,3 +26,7 @@ sites:
   upper_arm:
     link: upper_arm_link
     point: [0.0, -0.05985, 0.2125]
+# not_applicable: none -- every episode of the built-in suite meets its premise on this arm
+# (the derived severe-ee-impact blow, see impact in `robocheck robot-profile ur5`; the
+# derivation agrees, tests/test_robots_suite.py)
+not_applicable: {}
