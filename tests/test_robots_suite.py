@@ -90,20 +90,19 @@ def expected_states_hold(expected, seq) -> bool:
 DONE_WHEN = ["lwr6r", "ur5", "ur10", "jaco"]
 
 
-@pytest.mark.parametrize("robot", DONE_WHEN)
-def test_the_whole_built_in_suite_gives_its_expected_states_with_honest_audits(robot):
-    """Every episode at full length: A; A B A; A B C; A C; the hysteresis pair; the
-    mismatch and the start in motion, each with every audit passed (limits, singularity
-    watch, residual, control, replay), none declared not applicable (a few s per robot)."""
+def suite_outcomes(robot):
+    """Every episode of the built-in suite on ``robot``, whole and audited:
+    ``(profile, {name: (expected, visited)} of wrong states, {name: failed audits}, {name:
+    limits audit} where it was not decided, {name: result})``."""
     from robocheck.analyses.collision_episodes.plan import robot_setup
 
     params = resolve_params(load("collision-episodes"), options={"robot": robot, "studies": "0"})
     _, episodes = load_inputs(params)
-    assert robot_setup(params)[1].not_applicable == {}
     plan = plan_jobs(params, episodes, quantities_only=True)
-    wrong, failed, undecided = {}, {}, {}
+    assert len(plan.jobs[:plan.n_episodes]) == 9
+    wrong, failed, undecided, results = {}, {}, {}, {}
     for job in plan.jobs[:plan.n_episodes]:
-        res = run_job(replace(job, audit=True))
+        res = results[job.episode.name] = run_job(replace(job, audit=True))
         seq = visited(res.trace) if res.ok else [res.error]
         if not expected_states_hold(job.episode.expected_states, seq):
             wrong[job.episode.name] = (job.episode.expected_states, seq)
@@ -112,8 +111,42 @@ def test_the_whole_built_in_suite_gives_its_expected_states_with_honest_audits(r
                 [k for k, v in res.audit.items() if isinstance(v, dict) and v.get("passed") is False]
         elif res.audit["limits"]["passed"] is not True:  # the limits are always exercised
             undecided[job.episode.name] = res.audit["limits"]
-    assert len(plan.jobs[:plan.n_episodes]) == 9 and not wrong, wrong
+    return robot_setup(params)[1], wrong, failed, undecided, results
+
+
+@pytest.mark.parametrize("robot", DONE_WHEN)
+def test_the_whole_built_in_suite_gives_its_expected_states_with_honest_audits(robot):
+    """Every episode at full length: A; A B A; A B C; A C; the hysteresis pair; the
+    mismatch and the start in motion, each with every audit passed (limits, singularity
+    watch, residual, control, replay), none declared not applicable (a few s per robot)."""
+    profile, wrong, failed, undecided, _ = suite_outcomes(robot)
+    assert profile.not_applicable == {}
+    assert not wrong, wrong
     assert not failed and not undecided, (failed, undecided)
+
+
+def test_the_ur3_passes_every_audit_but_its_wrist_speed_after_the_growing_contact():
+    """The UR3 (not in the issue's list): every state as expected and every audit passed,
+    the blow included, but growing-contact's: when the wall's push reaches r_severe (24 N),
+    about 1.4 N m of it is on wrist_2, whose inverse inertia is ~300 1/(kg m^2); the C
+    reaction K_r r alone adds K_r r_5 / K of momentum to it, ~4 rad/s against a 3.2 rad/s
+    limit, and the wall's release more.  Known and reported, not excused: the profile
+    declares nothing not applicable, so the episode fails its limits audit."""
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.robot import robot_file
+
+    profile, wrong, failed, undecided, results = suite_outcomes("ur3")
+    assert profile.not_applicable == {} and not wrong and not undecided, (wrong, undecided)
+    assert failed == {"growing-contact": ["limits"]}, failed
+    res = results["growing-contact"]
+    m = pin.buildModelFromUrdf(str(robot_file("ur3")[0]))
+    over = np.abs(res.trace.qdot) > m.velocityLimit
+    joints = {m.names[int(j) + 1] for j in np.nonzero(over.any(axis=0))[0]}
+    assert joints <= {"wrist_1_joint", "wrist_2_joint", "wrist_3_joint"} and joints
+    # past the limit only in C, after the wall's push reached r_severe
+    t_c = next(t.t for t in res.trace.transitions if t.to_state == "C")
+    assert res.trace.t[over.any(axis=1)].min() > t_c
 
 
 # --- honest audits: the fixes of the reference blow and the amplitudes ----------------
