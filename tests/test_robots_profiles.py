@@ -216,3 +216,24 @@ def test_a_profile_next_to_the_urdf_is_used_and_its_missing_keys_derived(tmp_pat
     write(tmp_path, "arm.profile.yaml", "home: [0.1, 0.4, 1.1, 0.0, -0.9, 0.0]\nspeed: 3\n")
     with pytest.raises(InputError, match=r"arm\.profile\.yaml: speed: unknown key"):
         robot_setup({"robot": str(tmp_path / "arm.urdf"), "ee_frame": "tool0"})
+
+
+def test_a_given_impact_duration_shapes_the_blow_and_is_bounded(tmp_path):
+    """``impact.duration`` in a profile: the suite's blow lasts that long with the impulse
+    ``scale`` times the written one (500 N x 1.25 ms); longer than a blow (5 ms) is refused."""
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+    from robocheck.analyses.arm6r.profile import load_profile_for
+
+    f = write(tmp_path, "j.profile.yaml",
+              "urdf: jaco\nimpact: {direction: [0, 0, -1], scale: 0.4, duration: 0.0004}\n")
+    p = load_profile_for(str(f))
+    assert p.impact == ((0.0, 0.0, -1.0), 0.4, 0.0004) and "impact" not in p.derived
+    c = load_episode(BUILTIN_DIR / "severe-ee-impact.yaml", p).contacts[0]
+    assert c.t_end - c.start == pytest.approx(0.0004) and c.force[:2] == pytest.approx((0, 0), abs=1e-9)
+    # a smoothstep ramp carries half its rise and fall: (rise/2 + hold + fall/2) |F|
+    impulse = (c.rise / 2 + c.hold + c.fall / 2) * abs(c.force[2])
+    assert impulse == pytest.approx(0.4 * 1.25e-3 * float(np.hypot(322.5, 382.0)))
+    write(tmp_path, "j.profile.yaml", "urdf: jaco\nimpact: {direction: [0, 0, -1], scale: 0.4, "
+                                      "duration: 0.01}\n")
+    with pytest.raises(InputError, match=r"impact\.duration: must be > 0 and <= 0\.005 s, got 0\.01"):
+        load_profile_for(str(f))

@@ -296,10 +296,12 @@ def impact_window(robot, profile, directions):
     of that one sample later, and the joint speeds jump by
     ``I M^-1 J^T u``; the reaction of state C, ``K_r r``, adds about ``K_r`` times that
     momentum again while ``r`` decays.  Over the configurations of the desired motion where
-    the suite's blow lands (within :data:`IMPACT_TIME_SPAN` of its start) the weakest blow whose residual reaches the scaled ``r_severe`` everywhere is ``lo`` (n,),
-    the strongest that keeps every joint within its velocity limit, less the speed the
-    task already has there, is ``hi`` (n,).  Returns ``(lo, hi, reflected mass (n,) [kg]
-    where the blow lands)``.
+    the suite's blow lands (within :data:`IMPACT_TIME_SPAN` of its start; home alone if the
+    motion cannot be tracked) the weakest blow whose exact residual is still at the scaled
+    ``r_severe`` at the second sample (the velocity estimate misreads a jump for two
+    samples) is ``lo`` (n,), the strongest that keeps every joint within its velocity
+    limit, less the speed the task already has there, is ``hi`` (n,).  Returns
+    ``(lo, hi, reflected mass (n,) [kg] where the blow lands)``.
     """
     import pinocchio as pin
 
@@ -311,8 +313,12 @@ def impact_window(robot, profile, directions):
     link, point = profile.sites["ee"]
     plant = Plant(robot, sites=[(link, point)])
     frame, pdata, data = plant.frame_of(link, point), plant.workspace(), robot.new_data()
-    t, path = track_desired(robot, profile.home, profile.trajectory_amplitude)
-    speed = np.abs(np.gradient(path, t, axis=0))
+    try:
+        t, path = track_desired(robot, profile.home, profile.trajectory_amplitude)
+        speed = np.abs(np.gradient(path, t, axis=0))
+    except (np.linalg.LinAlgError, ValueError, ZeroDivisionError):
+        t, path = np.array([SUITE_IMPACT_START]), np.array([profile.home], float)
+        speed = np.zeros_like(path)
     vmax = np.asarray(robot.model.velocityLimit, float)
     vmax = np.where(np.isfinite(vmax) & (vmax > 0), vmax, np.inf)
     K, dt = min(ControlSpec.observer_gain), SUITE_CONTROL_PERIOD
@@ -331,8 +337,9 @@ def impact_window(robot, profile, directions):
         # the exact residual at the second sample, (1 - K dt/2) / (1 + K dt/2) of the first,
         # at least r_severe: the velocity estimate (a backward difference over two periods)
         # misreads the jump for two samples, errors the residual audit judges below r_severe
-        lo = np.maximum(lo, r_severe * (1 + K * dt / 2) ** 2
-                        / ((1 - K * dt / 2) * K * np.linalg.norm(tau, axis=1)))
+        with np.errstate(divide="ignore"):  # a direction that moves no joint: lo = inf
+            lo = np.maximum(lo, r_severe * (1 + K * dt / 2) ** 2
+                            / ((1 - K * dt / 2) * K * np.linalg.norm(tau, axis=1)))
         room = np.maximum(vmax - speed[i], 0.0)            # what the task leaves of each limit
         per_impulse = (1 + Kr) * np.abs(tau @ Minv.T)      # joint speeds per N s
         with np.errstate(divide="ignore"):
@@ -364,14 +371,15 @@ def impact(robot, profile):
     U = np.stack([np.sin(th) * np.cos(ph), np.sin(th) * np.sin(ph), np.cos(th)], -1).reshape(-1, 3)
     U = U[U @ np.asarray(SUITE_IMPACT) > 1e-9]   # into the arm (both signs: the same window)
     lo, hi, mass = impact_window(robot, profile, U)
-    k = int(np.argmax(hi / lo))
+    with np.errstate(invalid="ignore"):
+        k = int(np.argmax(np.where(np.isfinite(lo), hi / lo, 0.0)))
     room = hi[k] / lo[k]
     impulse = lo[k] * (min(math.sqrt(room), IMPACT_MARGIN) if room >= 1 else 1.0)
     u = U[k]
     scale = float(f"{impulse / SUITE_IMPULSE:.3g}")
     impulse = scale * SUITE_IMPULSE
     speed = impulse / hi[k]
-    note = (f"{impulse:.3g} N s in {IMPACT_DURATION * 1e3:g} ms ({impulse / IMPACT_DURATION:.0f} N peak mean) "
+    note = (f"{impulse:.3g} N s in {IMPACT_DURATION * 1e3:g} ms ({impulse / IMPACT_DURATION:.0f} N on average) "
             f"along {np.round(u, 3).tolist()}, where the arm's reflected mass is {mass[k]:.3g} kg "
             f"(a {impulse / mass[k]:.2g} m/s jump of the tool): ||r|| {impulse / lo[k]:.3g} r_severe "
             f"two samples on, joint speeds with the reaction up to {speed:.2f} of the room "

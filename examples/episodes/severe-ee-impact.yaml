@@ -6,6 +6,10 @@
 # jump the band [r_mild, r_severe) in one period (||tau_c|| ~ 80 N m or more)
 # and keeps every joint within the URDF's limits (a 1000 N, 5 ms blow across
 # the tool spun joint 5 to 93 rad/s).
+# On another arm the robot profile's impact turns the blow onto that arm's
+# direction and gives it the impulse derived from its reflected inertia, its
+# thresholds and its velocity limits, delivered within half a control period
+# (0.5 ms): e.g. 0.17 N s on the Kinova Jaco2 (README, "Other robots").
 name: severe-ee-impact
 description: 500 N, 1.25 ms impact on the end effector towards the wrist centre, then free
 duration: 3.0
