@@ -1,11 +1,12 @@
-"""The built-in suite, unchanged, on third-party arms (UR5, UR10, Kinova Jaco2 from
-example-robot-data): the states that physics predicts, on shortened runs.
+"""The built-in suite, unchanged, on third-party arms (UR3, UR5, UR10, Kinova Jaco2 from
+example-robot-data): the states that physics predicts, first on shortened runs, then the
+whole suite with every audit.
 
-Free motion with encoder noise stays in A (no contact: nothing to detect); a 500 N
-blow on the end effector reaches C (its joint torque is tens of N m, far above
-r_severe); a 6 N push on the forearm reaches B and, once released, returns to A
-(the residual follows the contact torque, which the thresholds' scale puts
-between r_mild and r_severe on each arm).
+Free motion with encoder noise stays in A (no contact: nothing to detect); a blow on the
+end effector reaches C (its momentum, delivered within half a control period, lifts the
+residual past r_severe at the next sample); a 6 N push on the forearm reaches B and, once
+released, returns to A (the residual follows the contact torque, which the thresholds'
+scale puts between r_mild and r_severe on each arm).
 """
 
 from dataclasses import replace
