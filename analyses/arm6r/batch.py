@@ -13,15 +13,26 @@ differently from ``pin.aba`` in the last bits).
 
 What is batched and what falls back, per period and per episode:
 
-* state A (law 11) is batched; an episode in B or C (a mask) gets its law
-  from the episode's :class:`.control.Controller` one at a time, so the
-  state machine (:func:`.statemachine.next_state`) and every threshold of the
-  episode act exactly as in the reference;
+* the state machine is batched (the rules of :func:`.statemachine.next_state`
+  on arrays of thresholds; ``next_state`` itself is asked only where a state
+  changes, for the condition it records);
+* laws A, B and C (eqs. 11-13) are batched over masks of the episodes in each
+  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.solve`` on stacks,
+  the products by ``matmul`` / ``einsum``, with the gains of each episode's
+  :class:`.control.ToolController` or :class:`.control.PrintedController`
+  as arrays; an episode with another controller gets its law from it, one at a
+  time;
 * RK4 with one step per period is batched; an episode whose fast contact
   (a pulse or ramp shorter than ``4 dt``) asks for sub-steps is integrated by
   the plant's own integrator (:meth:`.plant.Plant.integrator`) for that period;
-* contact torques are Pinocchio Jacobians per episode, only where a contact
-  may act.
+* contact torques are Pinocchio Jacobians per contact, only where a contact
+  may act (the force profile and ``J_c^T F`` as the reference computes them).
+
+Pinocchio per episode and period: ``crba``, ``computeCoriolisMatrix`` (which
+also leaves the joint Jacobians in the workspace, so ``computeJointJacobians``
+is not called again: the same bits), ``computeGeneralizedGravity``,
+``forwardKinematics`` and the end-effector frame terms; the plant's four ABA
+of RK4 go through ``pin.abaInParallel`` over a ``ModelPool`` with ``aba="pool"``.
 
 Not recorded (the reference's audit extras): the shadow residuals, the
 null-space acceleration in B, the stop time, the integration probe, the
@@ -48,7 +59,7 @@ import numpy as np
 import pinocchio as pin
 
 from robocheck.analyses.arm6r import control as ctl
-from robocheck.analyses.arm6r.contact import contact_torque
+from robocheck.analyses.arm6r.contact import pulse_level, ramp_level
 from robocheck.analyses.arm6r.plant import Plant
 from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
@@ -57,30 +68,39 @@ from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
 
 _PI = math.pi
+_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_ZERO6 = np.zeros(6)
+_EYE6 = np.eye(6)
+_EYE3 = np.eye(3)
+#: the records :func:`simulate_batch` can keep per sample, each (n, 6)
+RECORDS = ("r", "q", "qdot", "tau")
+#: the controllers whose laws B and C are batched (their gains as arrays)
+_BATCHED_LAWS = (ctl.ToolController, ctl.PrintedController)
 
 
 @dataclass
 class BatchTrace:
     """One episode of a batch: ``t`` (n,) [s], ``state`` (n,) codes 0/1/2, ``norm_r`` (n,)
-    [N m], ``force`` (n,) [N], ``r``, ``q``, ``qdot``, ``tau`` (n, 6); ``error`` non-empty
-    if the episode diverged (its arrays then stop being meaningful at that time)."""
+    [N m], ``force`` (n,) [N], ``r``, ``q``, ``qdot``, ``tau`` (n, 6) (None when not
+    recorded); ``error`` non-empty if the episode diverged (its arrays then stop being
+    meaningful at that time)."""
 
     name: str
     t: np.ndarray = field(repr=False)
     state: np.ndarray = field(repr=False)
     norm_r: np.ndarray = field(repr=False)
     force: np.ndarray = field(repr=False)
-    r: np.ndarray = field(repr=False)
-    q: np.ndarray = field(repr=False)
-    qdot: np.ndarray = field(repr=False)
-    tau: np.ndarray = field(repr=False)
+    r: np.ndarray | None = field(repr=False)
+    q: np.ndarray | None = field(repr=False)
+    qdot: np.ndarray | None = field(repr=False)
+    tau: np.ndarray | None = field(repr=False)
     transitions: tuple = ()
     error: str = ""
 
 
 class _Episodes:
     """The per-episode constants of a batch, stacked: plants, controller models, gains,
-    friction, sensors, desired motion."""
+    friction, sensors, thresholds, desired motion."""
 
     def __init__(self, robot, episodes, seeds, dt: float, n: int, times):
         N = len(episodes)
@@ -89,15 +109,18 @@ class _Episodes:
         self.pdata = [p.workspace() for p in self.plants]
         self.contacts = [p.contacts(ep.contacts) for p, ep in zip(self.plants, episodes)]
         self.rk4 = [p.integrator(d, c, dt) for p, d, c in zip(self.plants, self.pdata, self.contacts)]
-        self.cmodels = [scaled_model(robot.model, ep.mismatch.mass_scale) for ep in episodes]
+        # one controller model per mass mismatch (a model is only read; each episode has its data)
+        models: dict = {}
+        self.cmodels = [models.setdefault(float(ep.mismatch.mass_scale),
+                                          scaled_model(robot.model, ep.mismatch.mass_scale))
+                        for ep in episodes]
         self.crobots = [Robot(m, robot.path, robot.ee_frame, robot.ee_id, robot.links)
                         for m in self.cmodels]
         self.cdata = [m.createData() for m in self.cmodels]
         self.ctl = [(m, d, r.ee_id) for m, d, r in zip(self.cmodels, self.cdata, self.crobots)]
         self.with_contacts = np.array([bool(c) for c in self.contacts])
         self.controllers = [ctl.controller_for(ep.control) for ep in episodes]
-        self.kp = np.array([c.kp for c in self.controllers])
-        self.kd = np.array([c.kd for c in self.controllers])
+        self._gains(self.controllers)
         cf = [ep.friction.scaled(ep.mismatch.friction_scale).vectors() for ep in episodes]
         self.cfv, self.cfc, self.cinv = (np.array([f[i] for f in cf]) for i in range(3))
         pf = [p.friction.vectors() for p in self.plants]
@@ -105,11 +128,33 @@ class _Episodes:
         K = np.array([ep.control.observer_gain for ep in episodes], float)
         self.K, self.Kd = K, K / (1.0 + K * (dt / 2))
         self.sensors = [Sensors(ep.sensors, dt, n, seed) for ep, seed in zip(episodes, seeds)]
-        self.r_mild = np.array([ep.thresholds.r_mild for ep in episodes])
+        th = [ep.thresholds for ep in episodes]
+        self.r_low = np.array([x.r_low for x in th], float)
+        self.r_mild = np.array([x.r_mild for x in th], float)
+        self.r_severe = np.array([x.r_severe for x in th], float)
+        self.release = np.array([x.release(ep.b_to_a) for x, ep in zip(th, episodes)], float)
         self._desired(times, dt)
 
+    def _gains(self, controllers):
+        """Law A's gains (N, 6); laws B and C's (positions (N, 3), the rest (N,)) where
+        batched (``self.batched``), and neutral values elsewhere."""
+        self.kp = np.array([c.kp for c in controllers])
+        self.kd = np.array([c.kd for c in controllers])
+        ok = [type(c) in _BATCHED_LAWS for c in controllers]
+        self.batched = np.array(ok, bool)
+        printed = [isinstance(c, ctl.PrintedController) for c in controllers]
+        self.kp_pos = np.array([c.kp_pos if o else np.zeros(3) for c, o in zip(controllers, ok)])
+        self.kd_pos = np.array([c.kd_pos if o else np.zeros(3) for c, o in zip(controllers, ok)])
+        self.kr = np.array([[c.reaction_gain if o else 0.0] for c, o in zip(controllers, ok)])
+        # printed: tau_0 = K_r r (no null damping, no null compensation)
+        self.d0 = np.array([[0.0 if p or not o else c.null_damping]
+                            for c, o, p in zip(controllers, ok, printed)])
+        self.compensate = np.array([[bool(o and not p and c.compensate_null)]
+                                    for c, o, p in zip(controllers, ok, printed)])
+        self.damping = np.array([[c.damping if o else 0.0] for c, o in zip(controllers, ok)])
+
     def _desired(self, times, dt):
-        """``x_d, xdot_d, xddot_d`` (N, n, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
+        """``x_d, xdot_d, xddot_d`` (n, N, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
         xd, xdd, xddd, q0, v0 = [], [], [], [], []
         for ep, rob, data in zip(self.episodes, self.crobots, self.cdata):
             q = np.asarray(ep.initial_q, float).copy()
@@ -119,14 +164,22 @@ class _Episodes:
             a, b, c = traj.sampled(times)
             xd.append(a), xdd.append(b), xddd.append(c), q0.append(q)
             v0.append(ctl.solve(J0, traj.at(0.0)[1]) if traj.mode == "moving" else np.zeros(6))
-        self.xd, self.xd_dot, self.xd_ddot = np.array(xd), np.array(xdd), np.array(xddd)
+        # sample-major: the rows of sample k are one contiguous (N, 6) block
+        self.xd, self.xd_dot, self.xd_ddot = (np.ascontiguousarray(np.swapaxes(np.array(a), 0, 1))
+                                              for a in (xd, xdd, xddd))
         self.q0, self.v0 = np.array(q0), np.array(v0)
 
     def sensor_arrays(self, dt):
-        """Noise (N, n, 6), resolution, 1 / resolution, quantised mask, c_new, c_old (N, 6)."""
+        """Noise (n, N, 6) (None: no episode has noise), resolution, 1 / resolution,
+        quantised mask, c_new, c_old (N, 6)."""
         s = self.sensors
-        rows = max((x.noise.shape[0] for x in s if x.noise is not None), default=1)
-        noise = np.array([x.noise if x.noise is not None else np.zeros((rows, 6)) for x in s])
+        rows = max((x.noise.shape[0] for x in s if x.noise is not None), default=0)
+        noise = None
+        if rows:
+            noise = np.zeros((rows, self.N, 6))
+            for i, x in enumerate(s):
+                if x.noise is not None:
+                    noise[:, i] = x.noise
         res = np.array([[x.resolution] * 6 for x in s])
         inv = np.where(res > 0, 1.0 / np.where(res > 0, res, 1.0), 0.0)
         alpha = np.array([[x.alpha] * 6 for x in s])
@@ -136,7 +189,9 @@ class _Episodes:
 def _encoder(q, k, noise, res, inv, quant):
     """The encoders of every episode (:meth:`.sensors.Sensors.encoder`, batched)."""
     qm = np.where(quant, np.rint(q * inv) * res, q)
-    return qm + noise[:, min(k, noise.shape[1] - 1)]
+    if noise is not None:
+        qm += noise[min(k, noise.shape[0] - 1)]
+    return qm
 
 
 def _wrap(e):
@@ -148,56 +203,73 @@ def _wrap(e):
     return e
 
 
-def _model_terms(E, alive, qm, vm):
+class _Terms:
+    """The buffers :func:`_model_terms` fills every period (no allocation in the loop)."""
+
+    def __init__(self, N):
+        self.M, self.C, self.g = np.zeros((N, 6, 6)), np.zeros((N, 6, 6)), np.zeros((N, 6))
+        self.H, self.J, self.acc = np.zeros((N, 4, 4)), np.zeros((N, 6, 6)), np.zeros((N, 6))
+        self.reset(np.ones(N, bool))
+
+    def reset(self, rows):
+        """Neutral values (identities) in ``rows``: the episodes no longer simulated."""
+        self.M[rows], self.H[rows], self.J[rows] = _EYE6, np.eye(4), _EYE6
+        self.C[rows], self.g[rows], self.acc[rows] = 0.0, 0.0, 0.0
+
+
+def _model_terms(E, alive, qm, vm, out=None):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
     the raw task kinematics (placement (N, 4, 4), frame Jacobian (N, 6, 6), classical
     acceleration (N, 6)) for :func:`task_terms_batch`: every Pinocchio call of the controller
-    side, in the reference's order, in one loop over the episodes."""
-    N = E.N
-    M, C, g = np.zeros((N, 6, 6)), np.zeros((N, 6, 6)), np.zeros((N, 6))
-    H, J, acc = np.tile(np.eye(4), (N, 1, 1)), np.tile(np.eye(6), (N, 1, 1)), np.zeros((N, 6))
+    side, in the reference's order, in one loop over the episodes.  ``out`` a :class:`_Terms`
+    to fill (its arrays are returned), else new arrays.
+
+    ``computeCoriolisMatrix`` fills the joint Jacobians of the workspace as
+    ``computeJointJacobians`` does (the same bits: a test holds the frame Jacobian to
+    task_terms'), so only ``forwardKinematics`` (velocities and accelerations) follows it.
+    """
+    out = out if out is not None else _Terms(E.N)
+    M, C, g, H, J, acc = out.M, out.C, out.g, out.H, out.J, out.acc
     full = crba_fills_both_triangles(E.cmodels[0])
-    crba, cor, grav, fk, jac = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
-                                pin.forwardKinematics, pin.computeJointJacobians)
+    crba, cor, grav, fk = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
+                           pin.forwardKinematics)
     place, fjac, facc = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-    for i in np.nonzero(alive)[0].tolist():
-        m, d, fid = E.ctl[i]
+    terms, z, lwa = E.ctl, _ZERO6, _LWA
+    rows = range(E.N) if alive is None else np.flatnonzero(alive).tolist()
+    for i in rows:
+        m, d, fid = terms[i]
         q, v = qm[i], vm[i]
-        Mi = crba(m, d, q)
-        M[i] = Mi if full else symmetrised(Mi)
+        M[i] = crba(m, d, q) if full else symmetrised(crba(m, d, q))
         C[i] = cor(m, d, q, v)
         g[i] = grav(m, d, q)
-        fk(m, d, q, v, _ZERO6)
-        jac(m, d)
+        fk(m, d, q, v, z)
         H[i] = place(m, d, fid).homogeneous
-        J[i] = fjac(m, d, fid, _LWA)
-        acc[i] = facc(m, d, fid, _LWA).vector
+        J[i] = fjac(m, d, fid, lwa)
+        acc[i] = facc(m, d, fid, lwa).vector
     return M, C, g, (H, J, acc)
-
-
-_LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-_ZERO6 = np.zeros(6)
 
 
 def task_terms_batch(E, alive, qm, vm, raw=None):
     """:func:`.task.task_terms` of every episode: ``x`` (N, 6), ``J`` (N, 6, 6), ``Jdot qdot``,
     ``xdot`` (N, 6).  Pinocchio's kinematics per episode (``raw`` from :func:`_model_terms`,
     else computed here), the ZYX-angle algebra batched (the same formulas, on arrays; a test
-    holds it to task_terms)."""
+    holds it to task_terms).  ``raw``'s Jacobian is transformed in place."""
     if raw is None:
         raw = _model_terms(E, alive, qm, vm)[3]
     H, J, acc = raw
-    N = E.N
     r00, r10, r20, r21, r22 = H[:, 0, 0], H[:, 1, 0], H[:, 2, 0], H[:, 2, 1], H[:, 2, 2]
     yaw = np.arctan2(r10, r00)
     pitch = np.arctan2(-r20, np.hypot(r00, r10))
     roll = np.arctan2(r21, r22)
     ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
     k = 1.0 / cb
-    zero, one = np.zeros(N), np.ones(N)
-    Tinv = np.stack([ca * sb * k, sa * sb * k, one, -sa, ca, zero, ca * k, sa * k, zero],
-                    axis=1).reshape(N, 3, 3)
-    J[:, 3:] = np.einsum("nij,njk->nik", Tinv, J[:, 3:])
+    # the rows of T^-1 applied to the angular rows of J (the zeros of T^-1 written out)
+    J3, J4, J5 = J[:, 3].copy(), J[:, 4].copy(), J[:, 5]
+    cak, sak = (ca * k)[:, None], (sa * k)[:, None]
+    sb_ = sb[:, None]
+    J[:, 3] = cak * sb_ * J3 + sak * sb_ * J4 + J5
+    J[:, 4] = -sa[:, None] * J3 + ca[:, None] * J4
+    J[:, 5] = cak * J3 + sak * J4
     xdot = np.einsum("nij,nj->ni", J, vm)
     da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
     w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
@@ -217,53 +289,166 @@ def _solve_batch(J, a):
         return None
 
 
+def _mv(A, x):
+    """``A_n x_n`` for each row, (n, i)."""
+    return np.einsum("nij,nj->ni", A, x)
+
+
+def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0, compensate):
+    """Eq. (12) (:func:`.control.law_b`) for a stack of episodes, (n, 6): ``M`` (n, 6, 6),
+    ``Jp`` (n, 3, 6), ``nvec``, ``tf``, ``r``, ``p`` (n, 6), the position rows (n, 3); gains
+    ``kp``, ``kd`` (n, 3), ``kr``, ``d0`` (n, 1) (``tau_0 = K_r r - d_0 p``) and
+    ``compensate`` (n, 1) bool (the null-space compensation).  ``None`` if a matrix is singular.
+    """
+    try:
+        Minv = np.linalg.solve(M, np.broadcast_to(_EYE6, M.shape))
+        JMinv = Jp @ Minv
+        JpT = np.swapaxes(Jp, 1, 2)
+        Lam = np.linalg.solve(JMinv @ JpT, np.broadcast_to(_EYE3, (len(M), 3, 3)))
+    except np.linalg.LinAlgError:
+        return None
+    nf = nvec + tf
+    a = pd_ddot + kd * epdot + kp * ep - jpdqd + _mv(JMinv, nf)
+    JtL = JpT @ Lam
+    tau0 = kr * r - d0 * p
+    t0 = np.where(compensate, tau0 + nf, tau0)
+    tau_null = t0 - _mv(JtL, _mv(JMinv, t0))
+    return _mv(JtL, a) + tau_null
+
+
 def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, substeps: int = 1,
-                   aba: str = "loop") -> list[BatchTrace]:
+                   aba: str = "loop", record=RECORDS) -> list[BatchTrace]:
     """Run ``episodes`` (all of one duration) in lockstep; one :class:`BatchTrace` each.
 
     ``robot`` the arm (:func:`.robot.load_robot`); ``seeds`` the sensor-noise seed of each
     episode; ``aba`` ``"loop"`` (``pin.aba`` per episode, as the reference) or ``"pool"``
-    (``pin.abaInParallel`` on one thread).  A diverged episode gets ``error`` and is left
-    out of the remaining periods; the others go on.
+    (``pin.abaInParallel`` on one thread); ``record`` the per-sample arrays of
+    :data:`RECORDS` to keep (``t``, ``state``, ``norm_r``, ``force`` always are).  A
+    diverged episode gets ``error`` and is left out of the remaining periods; the others
+    go on.
     """
     episodes = list(episodes)
     durations = {ep.duration for ep in episodes}
     if len(durations) != 1:
         raise ValueError(f"a batch runs episodes of one duration, got {sorted(durations)}")
+    unknown = set(record) - set(RECORDS)
+    if unknown:
+        raise ValueError(f"record: unknown {sorted(unknown)} (known: {', '.join(RECORDS)})")
     dt = 1.0 / control_rate
     n = int(round(durations.pop() * control_rate)) + 1
     times = np.arange(n) * dt
     E = _Episodes(robot, episodes, seeds, dt, n, times)
-    loop = _Lockstep(E, dt, n, substeps, aba)
+    loop = _Lockstep(E, dt, n, substeps, aba, tuple(record))
     loop.run(times)
     return loop.traces(times)
+
+
+class _ContactSet:
+    """Every contact of the batch, flat: which episode, its window, the plant it acts on.
+
+    :meth:`torques` is :meth:`.contact.Contact.torque` for many contacts at once: the
+    Jacobian per contact (Pinocchio), the force profile by the contact module's own
+    functions, ``J_c^T F`` of all of them in one product.
+    """
+
+    def __init__(self, E):
+        self.items = [(i, c, E.plants[i].model, E.pdata[i]) for i, cs in enumerate(E.contacts)
+                      for c in cs]
+        K = len(self.items)
+        self.episode = np.array([i for i, _, _, _ in self.items], np.int64)
+        self.start = np.array([c.start for _, c, _, _ in self.items], float)
+        self.end = np.array([c.t_end for _, c, _, _ in self.items], float)
+        self.F = np.array([c._F for _, c, _, _ in self.items], float).reshape(K, 3)
+        self.first = float(self.start.min()) if K else math.inf
+        self.last = float(self.end.max()) if K else -math.inf
+        self.unique = len(set(self.episode.tolist())) == K  # at most one contact per episode
+        self.J = np.zeros((K, 3, 6))
+        self.cfj = pin.computeFrameJacobian
+
+    def period(self, t: float, dt: float, rows=None) -> None:
+        """Narrow :meth:`acting` to the contacts whose window meets ``[t, t + dt]`` (every
+        time it is asked in that period: the sample and the RK4 stages), of the
+        episodes ``rows`` (a bool mask) if given."""
+        if not (self.first < t + dt and t < self.last):
+            self.candidates = []
+            return
+        cand = np.flatnonzero((self.start < t + dt) & (t < self.end))
+        if rows is not None and len(cand):
+            cand = cand[rows[self.episode[cand]]]
+        self.candidates = [(j, self.items[j][1]) for j in cand.tolist()]
+
+    def acting(self, t: float) -> list:
+        """The contacts of the period's candidates (:meth:`period`) that may act at ``t``
+        (``start < t < t_end``, :meth:`.contact.Contact.may_act`)."""
+        return [j for j, c in self.candidates if c.start < t < c.t_end]
+
+    def torques(self, t: float, q, act, tt=None, fmag=None):
+        """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
+        ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), acting (N,) bool)``; their
+        ``|F|`` summed into ``fmag`` (N,) if given."""
+        items, J, cfj, lwa = self.items, self.J, self.cfj, _LWA
+        level, springs = [], []
+        for j in act:
+            i, c, model, data = items[j]
+            J[j] = cfj(model, data, q[i], c.frame_id, lwa)[:3]
+            p = c.profile
+            if p == "ramp":
+                level.append(ramp_level(t, c.start, c.rise, c.hold, c.fall, c.ripple,
+                                        c.ripple_frequency))
+            elif p == "pulse":
+                level.append(pulse_level(t, c.start, c.width))
+            else:  # a spring reads the point's position, which computeFrameJacobian updated
+                level.append(1.0)
+                springs.append((len(level) - 1, c.force_at(t, data.oMf[c.frame_id].translation)))
+        F = self.F[act] * np.array(level)[:, None]
+        for row, f in springs:
+            F[row] = f
+        tc = np.einsum("kj,kji->ki", F, J[act])
+        eps = self.episode[act]
+        if tt is None:
+            tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
+            has[eps] = True
+            out = (tt, has)
+        else:
+            out = None
+        if self.unique:
+            tt[eps] += tc
+        else:
+            np.add.at(tt, eps, tc)
+        if fmag is not None:
+            np.add.at(fmag, eps, np.sqrt(np.einsum("kj,kj->k", F, F)))
+        return out
 
 
 class _Lockstep:
     """The state of a batch between periods, and one period of every episode."""
 
-    def __init__(self, E, dt, n, substeps, aba):
+    def __init__(self, E, dt, n, substeps, aba, record=RECORDS):
         N = E.N
         self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
         self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
         self.q, self.v = E.q0.copy(), E.v0.copy()
         self.alive = np.ones(N, bool)
+        self.all_alive = True
         self.errors = [""] * N
         self.states = ["A"] * N
         self.state_code = np.zeros(N, np.int8)
         self.transitions = [[] for _ in range(N)]
-        self.rec = {key: np.zeros((N, n, 6)) for key in ("r", "q", "qdot", "tau")}
-        self.norm = np.zeros((N, n))
-        self.codes = np.zeros((N, n), np.int8)
-        self.force = np.zeros((N, n))
+        self.rec = {key: np.zeros((n, N, 6)) for key in record}
+        self.norm = np.zeros((n, N))
+        self.codes = np.zeros((n, N), np.int8)
+        self.force = np.zeros((n, N))
+        self.terms = _Terms(N)
+        self.contacts = _ContactSet(E)
         self.sens = E.sensor_arrays(dt)
         noise, res, inv, quant, _, _ = self.sens
         qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
         self.qm1 = _encoder(self.q - dt * self.v, 0, noise, res, inv, quant)
         self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
-        self.fast = [[(c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
-                      for c in cs if c.time_scale() < 4 * dt] for cs in E.contacts]
-        self.springs = [[c for c in cs if c.profile == "spring"] for cs in E.contacts]
+        self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
+                     for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
+        self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
+        self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
 
     def read(self, k):
         """The measured ``(q_m, qdot_m)`` of every episode (:class:`.sensors.Sensors`, batched)."""
@@ -275,10 +460,11 @@ class _Lockstep:
         return qm, self.vf
 
     def observe(self, k, M, C, g, vm):
-        """The residual ``r_k`` (N, 6) of eq. (9), trapezoidal (:class:`.observer.ResidualObserver`)."""
+        """The residual ``r_k`` (N, 6) of eq. (9), trapezoidal (:class:`.observer.ResidualObserver`),
+        the friction model's torque and the momentum ``M qdot_m``."""
         E, dt = self.E, self.dt
         tf = E.cfv * vm + E.cfc * np.tanh(vm * E.cinv)
-        mom = np.einsum("nij,nj->ni", M, vm)
+        mom = _mv(M, vm)
         beta = np.einsum("ni,nij->nj", vm, C) - g - tf
         if k == 0:
             self.p0, self.S, self.beta = mom.copy(), np.zeros_like(mom), beta
@@ -288,144 +474,221 @@ class _Lockstep:
             self.r = E.Kd * (mom - self.p0 - S)
             self.S = S + (dt / 2) * self.r
             self.beta = beta
-        return self.r, tf
+        return self.r, tf, mom
+
+    def transition(self, k, t, nr):
+        """The state machine of every episode (the rules of
+        :func:`.statemachine.next_state` on arrays); ``next_state`` names the condition of
+        each change."""
+        E, old = self.E, self.state_code
+        if not old.any() and not (nr >= E.r_mild).any():
+            return  # all in A, below every r_mild: nothing moves
+        up = nr >= E.r_severe
+        new = np.where(old == 0, np.where(up, 2, np.where(nr >= E.r_mild, 1, 0)),
+                       np.where(old == 1, np.where(up, 2, np.where(nr < E.release, 0, 1)), 2))
+        changed = np.flatnonzero((new != old) & self.alive).tolist()
+        for i in changed:
+            ep, prev = E.episodes[i], self.states[i]
+            state, cond = next_state(prev, float(nr[i]), ep.thresholds, ep.b_to_a)
+            self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
+            self.states[i], old[i] = state, "ABC".index(state)
 
     def control(self, k, t, qm, vm):
-        """The torque of every episode at sample ``k``: law A batched, B and C per episode."""
+        """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
         E = self.E
-        M, C, g, raw = _model_terms(E, self.alive, qm, vm)
-        r, tf = self.observe(k, M, C, g, vm)
+        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm, self.terms)
+        r, tf, mom = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
-        # the state machine where it may move: out of A only from r_mild up (r_mild < r_severe)
-        for i in np.nonzero(self.alive & ((self.state_code != 0) | (nr >= E.r_mild)))[0]:
-            ep, old = E.episodes[i], self.states[i]
-            new, cond = next_state(old, float(nr[i]), ep.thresholds, ep.b_to_a)
-            if new != old:
-                self.transitions[i].append(Transition(k, float(t), old, new, float(nr[i]), cond))
-                self.states[i], self.state_code[i] = new, "ABC".index(new)
+        self.transition(k, t, nr)
         X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm, raw)
-        e = _wrap(E.xd[:, k] - X)
-        edot = E.xd_dot[:, k] - xdot
+        e = _wrap(E.xd[k] - X)
+        edot = E.xd_dot[k] - xdot
         nvec = np.einsum("nij,nj->ni", C, vm) + g
-        a = E.xd_ddot[:, k] + E.kd * edot + E.kp * e - jd
-        y = _solve_batch(J, a)
-        if y is None:
-            y = np.zeros_like(a)
-            for i in np.nonzero(self.alive)[0]:
-                try:
-                    y[i] = ctl.solve(J[i], a[i])
-                except np.linalg.LinAlgError as exc:
-                    self._kill(i, f"episode {E.episodes[i].name}: {exc}")
-        tau = np.einsum("nij,nj->ni", M, y) + nvec + tf
-        for i in np.nonzero(self.alive & (self.state_code != 0))[0]:
-            if self.states[i] == "B":
-                c = E.controllers[i]
-                tau[i] = c.law_b(M[i], nvec[i], tf[i], J[i, :3], jd[i, :3], e[i, :3], edot[i, :3],
-                                 E.xd_ddot[i, k, :3], r[i], M[i].dot(vm[i])).tau
-            else:
-                tau[i] = E.controllers[i].law_c(g[i], r[i], vm[i], M[i])
-        self.codes[:, k] = self.state_code
-        self.norm[:, k] = nr
-        self.rec["r"][:, k], self.rec["tau"][:, k] = r, tau
+        code = self.state_code
+        in_a = code == 0
+        tau = np.empty_like(nvec)
+        if in_a.all():
+            tau[:] = self._law_a(k, M, J, jd, e, edot, nvec, tf)
+        else:
+            rows = np.flatnonzero(in_a & self.alive)
+            if len(rows):
+                tau[rows] = self._law_a(k, M[rows], J[rows], jd[rows], e[rows], edot[rows],
+                                        nvec[rows], tf[rows], rows)
+            tau[~in_a | ~self.alive] = 0.0
+            self._law_bc(k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom)
+        self.codes[k] = code
+        self.norm[k] = nr
+        if "r" in self.rec:
+            self.rec["r"][k] = r
+        if "tau" in self.rec:
+            self.rec["tau"][k] = tau
         self.tau_prev = tau
         return tau
 
+    def _law_a(self, k, M, J, jd, e, edot, nvec, tf, rows=None):
+        """Eq. (11) for the episodes ``rows`` (None: all); the arrays are those rows'."""
+        E = self.E
+        sel = slice(None) if rows is None else rows
+        a = E.xd_ddot[k][sel] + E.kd[sel] * edot + E.kp[sel] * e - jd
+        y = _solve_batch(J, a)
+        if y is None:
+            y = np.zeros_like(a)
+            idx = range(len(a)) if rows is None else rows
+            for j, i in enumerate(idx):
+                if not self.alive[i]:
+                    continue
+                try:
+                    y[j] = ctl.solve(J[j], a[j])
+                except np.linalg.LinAlgError as exc:
+                    self._kill(i, f"episode {E.episodes[i].name}: {exc}")
+        return _mv(M, y) + nvec + tf
+
+    def _law_bc(self, k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom):
+        """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
+        E, code, alive = self.E, self.state_code, self.alive
+        xdd = E.xd_ddot[k]
+        b = np.flatnonzero((code == 1) & alive & E.batched)
+        if len(b):
+            tb = law_b_batch(M[b], nvec[b], tf[b], J[b, :3], jd[b, :3], e[b, :3], edot[b, :3],
+                             xdd[b, :3], r[b], mom[b], E.kp_pos[b], E.kd_pos[b], E.kr[b], E.d0[b],
+                             E.compensate[b])
+            if tb is None:
+                for i in b.tolist():
+                    self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
+            else:
+                tau[b] = tb
+        c = np.flatnonzero((code == 2) & alive & E.batched)
+        if len(c):
+            tc = g[c] + E.kr[c] * r[c]
+            damp = E.damping[c, 0] != 0
+            if damp.any():
+                cd = c[damp]
+                tc[damp] -= E.damping[cd] * _mv(M[cd], vm[cd])
+            tau[c] = tc
+        for i in self.custom:
+            if alive[i] and code[i] == 1:
+                self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
+            elif alive[i] and code[i] == 2:
+                tau[i] = E.controllers[i].law_c(g[i], r[i], vm[i], M[i])
+
+    def _custom_b(self, k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom):
+        """Law B of episode ``i`` from its own controller (a singular matrix ends it)."""
+        E = self.E
+        try:
+            tau[i] = E.controllers[i].law_b(M[i], nvec[i], tf[i], J[i, :3], jd[i, :3], e[i, :3],
+                                            edot[i, :3], E.xd_ddot[k, i, :3], r[i], mom[i]).tau
+        except np.linalg.LinAlgError as exc:
+            self._kill(i, f"episode {E.episodes[i].name}: {exc}")
+            tau[i] = 0.0
+
     def _kill(self, i, message):
         self.alive[i] = False
+        self.all_alive = False
         self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
+        self.terms.reset([i])
 
     def run(self, times):
         """Every period of every episode (see the module docstring)."""
         E, dt = self.E, self.dt
+        springs, contacts = list(self.springs), self.contacts
+        rec_q, rec_v = self.rec.get("q"), self.rec.get("qdot")
         for k, t in enumerate(times.tolist()):
-            for i, springs in enumerate(self.springs):
-                for c in springs:
-                    if c.wall is None and t >= c.start:
-                        c.arm_spring(E.plants[i].model, E.pdata[i], self.q[i])
+            if springs:
+                for i, c in [x for x in springs if t >= x[1].start]:
+                    c.arm_spring(E.plants[i].model, E.pdata[i], self.q[i])
+                    springs.remove((i, c))
             qm, vm = self.read(k)
             tau = self.control(k, t, qm, vm)
-            tc = np.zeros((E.N, 6))
-            has = np.zeros(E.N, bool)
-            for i in np.nonzero(self.alive)[0]:
-                if E.contacts[i]:
-                    tci, fmag = contact_torque(E.contacts[i], E.plants[i].model, E.pdata[i], t, self.q[i])
-                    self.force[i, k] = fmag
-                    if tci is not None:
-                        tc[i], has[i] = tci, True
-            self.rec["q"][:, k], self.rec["qdot"][:, k] = self.q, self.v
+            contacts.period(t, dt, None if self.all_alive else self.alive)
+            act = contacts.acting(t)
+            tc, has = contacts.torques(t, self.q, act, fmag=self.force[k]) if act else (None, None)
+            if rec_q is not None:
+                rec_q[k] = self.q
+            if rec_v is not None:
+                rec_v[k] = self.v
             if k == self.n - 1:
                 break
             self.step_plant(t, tau, tc, has)
-            bad = self.alive & ~np.isfinite(np.einsum("ni,ni->n", self.v, self.v))
-            for i in np.nonzero(bad)[0]:
-                self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
+            vv = np.einsum("ni,ni->n", self.v, self.v)
+            if not np.isfinite(vv).all():
+                for i in np.flatnonzero(self.alive & ~np.isfinite(vv)).tolist():
+                    self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
     def step_plant(self, t, tau, tc, has):
         """One period of the true plants: batched RK4 (one step), sub-stepped ones per episode."""
         E, dt = self.E, self.dt
-        nsub = np.full(E.N, self.substeps)
-        for i, fast in enumerate(self.fast):
-            for c, nf in fast:
-                if c.start - dt < t < c.t_end:
-                    nsub[i] = max(nsub[i], nf)
-        single = self.alive & (nsub == 1)
-        for i in np.nonzero(self.alive & ~single)[0]:
-            self.q[i], self.v[i] = E.rk4[i](t, self.q[i], self.v[i], tau[i], int(nsub[i]),
-                                            tc[i] if has[i] else False)
+        nsub = {}
+        for i, c, nf in self.fast:
+            if c.start - dt < t < c.t_end:
+                nsub[i] = max(nsub.get(i, self.substeps), nf)
+        if self.substeps > 1:
+            nsub = {i: nsub.get(i, self.substeps) for i in range(E.N)}
+        nsub = {i: ns for i, ns in nsub.items() if self.alive[i] and ns > 1}
+        for i, ns in nsub.items():
+            tc0 = tc[i] if has is not None and has[i] else False
+            self.q[i], self.v[i] = E.rk4[i](t, self.q[i], self.v[i], tau[i], int(ns), tc0)
+        single = self.alive.copy()
+        if nsub:
+            single[list(nsub)] = False
         if single.any():
-            self.q, self.v = _rk4_batch(self, t, tau, tc, has, single)
+            _rk4_batch(self, t, tau, tc, has, single, single.all())
 
     def traces(self, times):
-        E = self.E
-        return [BatchTrace(ep.name, times, self.codes[i], self.norm[i], self.force[i],
-                           self.rec["r"][i], self.rec["q"][i], self.rec["qdot"][i], self.rec["tau"][i],
+        E, rec = self.E, self.rec
+        return [BatchTrace(ep.name, times, self.codes[:, i].copy(), self.norm[:, i].copy(),
+                           self.force[:, i].copy(),
+                           *(rec[key][:, i].copy() if key in rec else None for key in RECORDS),
                            tuple(self.transitions[i]), self.errors[i])
                 for i, ep in enumerate(E.episodes)]
 
 
-def _accel(L, t, q, v, tau, rows, tc=None):
-    """``qdd`` of the plants ``rows`` (index array) at ``(t, q, v)`` (N, 6): friction batched,
-    contacts per episode (``tc``: known contact torques, (N, 6), or None: evaluate them)."""
+def _accel(L, t, q, v, tau, rows, full, tc=None):
+    """``qdd`` of the plants ``rows`` (index array; ``full``: every episode) at ``(t, q, v)``
+    (N, 6): friction batched, contacts per contact (``tc``: known contact torques, (N, 6),
+    or None: evaluate them)."""
     E = L.E
     tt = tau - E.fv * v
     tt -= E.fc * np.tanh(v * E.inv_vs)
-    if tc is not None:
+    if tc is False:
+        pass
+    elif tc is not None:
         tt += tc
     else:
-        for i in rows[E.with_contacts[rows]].tolist():
-            for c in E.contacts[i]:
-                if c.start < t < c.t_end:
-                    tt[i] += c.torque(E.plants[i].model, E.pdata[i], t, q[i])[0]
+        act = L.contacts.acting(t)
+        if act:
+            L.contacts.torques(t, q, act, tt=tt)
     if L.pool is not None:
-        if len(rows) == E.N:  # (N, 6) C-ordered: its transpose is the (6, N) Fortran array pin wants
-            f = np.asfortranarray  # a no-op on the transpose of a C-ordered array
-            return pin.abaInParallel(1, L.pool, f(q.T), f(v.T), f(tt.T)).T
+        if full:  # (N, 6) C-ordered: its transpose is the (6, N) Fortran array pin wants
+            return pin.abaInParallel(1, L.pool, q.T, v.T, tt.T).T
         out = np.zeros_like(q)
         out[rows] = pin.abaInParallel(1, L.pool, np.asfortranarray(q[rows].T),
                                       np.asfortranarray(v[rows].T), np.asfortranarray(tt[rows].T)).T
         return out
     out = np.zeros_like(q)
+    aba = pin.aba
     for i in rows.tolist():
-        out[i] = pin.aba(E.plants[i].model, E.pdata[i], q[i], v[i], tt[i])
+        out[i] = aba(E.plants[i].model, E.pdata[i], q[i], v[i], tt[i])
     return out
 
 
-def _rk4_batch(L, t, tau, tc, has, mask):
+def _rk4_batch(L, t, tau, tc, has, mask, full):
     """One classical RK4 step over the period for the episodes of ``mask`` (as
     :func:`.plant.plant_rk4` with one step); the others keep their state."""
     h = L.dt
     h2, h6, hh6 = h / 2, h / 6, h * h / 6
-    rows = np.nonzero(mask)[0]
+    rows = np.flatnonzero(mask)
     q, v = L.q, L.v
-    a1 = _accel(L, t, q, v, tau, rows, np.where(has[:, None], tc, 0.0))
+    a1 = _accel(L, t, q, v, tau, rows, full, False if has is None else np.where(has[:, None], tc, 0.0))
     v2 = v + h2 * a1
-    a2 = _accel(L, t + h2, q + h2 * v, v2, tau, rows)
+    a2 = _accel(L, t + h2, q + h2 * v, v2, tau, rows, full)
     v3 = v + h2 * a2
-    a3 = _accel(L, t + h2, q + h2 * v2, v3, tau, rows)
+    a3 = _accel(L, t + h2, q + h2 * v2, v3, tau, rows, full)
     v4 = v + h * a3
-    a4 = _accel(L, t + h, q + h * v3, v4, tau, rows)
+    a4 = _accel(L, t + h, q + h * v3, v4, tau, rows, full)
     qn = (q + h * v) + hh6 * (a1 + a2 + a3)
     vn = v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
-    m = mask[:, None]
-    return np.where(m, qn, q), np.where(m, vn, v)
+    if full:
+        L.q, L.v = qn, vn
+    else:
+        L.q[rows], L.v[rows] = qn[rows], vn[rows]

@@ -17,7 +17,7 @@ def run_batched(chunk) -> list:
 
     episodes = [episode_of(s) for s in chunk.scenarios]
     out = simulate_batch(robot(), episodes, [s.seed for s in chunk.scenarios],
-                         control_rate=chunk.control_rate, aba="pool")
+                         control_rate=chunk.control_rate, aba="pool", record=())
     records = []
     for s, ep, tr in zip(chunk.scenarios, episodes, out):
         if tr.error:

@@ -2,7 +2,8 @@
 
 * the open-loop premise: no run ever left state A (its thresholds were never reached);
 * the vectorised grid replay against the one implementation of the rules,
-  :func:`analyses.arm6r.statemachine.replay`, on every contact window;
+  :func:`analyses.arm6r.statemachine.replay`, on every contact window (at most
+  :data:`REPLAY_CHECKED` of them, spread evenly);
 * the approximation: the first transition predicted offline equals the one of a
   closed-loop re-run with the recommended thresholds;
 * the runs finished (a diverged run is left out of the numbers: at most 5 %);
@@ -20,6 +21,9 @@ from robocheck.analyses.threshold_roc import grid as gr
 MAX_FAILED = 0.05
 #: batched against per-episode traces of ||r|| [N m]
 BATCH_TOL = 1e-9
+#: the contact windows the grid replay is checked on against statemachine.replay (at most;
+#: spread evenly over the campaign: the reference replays one sample at a time in Python)
+REPLAY_CHECKED = 1000
 
 
 def all_checks(ev) -> list[Check]:
@@ -55,11 +59,13 @@ def replay_matches(ev) -> Check:
     m = ev.metrics
     picks = sorted({ev.best, ev.suite})
     Y, _ = gr.windows(ev.contact, ev.starts)
+    runs = np.unique(np.linspace(0, len(ev.contact) - 1, min(len(ev.contact), REPLAY_CHECKED))
+                     .round().astype(int)) if ev.contact else np.zeros(0, int)
     diffs, compared = [], 0
     for g in picks:
         th = tuple(float(x) for x in m.sets[g])
         rp = gr.replay_grid(Y, [th[0]], [th[1]], [th[2]])
-        for j in range(Y.shape[0]):
+        for j in runs.tolist():
             ref = _reference_replay(Y[j], th)
             got = (int(rp.worst[0, j]), int(rp.entries_b[0, j]), int(rp.first_k[0, j]),
                    int(rp.first_state[0, j]))
@@ -69,7 +75,9 @@ def replay_matches(ev) -> Check:
     return Check("grid-replay-matches-state-machine",
                  "the vectorised replay of the threshold grid gives the same worst state, A -> B "
                  "switches and first transition as analyses.arm6r.statemachine.replay",
-                 not diffs and compared > 0, "replay of every contact window, two threshold sets",
+                 not diffs and compared > 0,
+                 f"replay of every contact window (at most {REPLAY_CHECKED}, spread evenly over "
+                 "the campaign), two threshold sets",
                  {"sets": [[float(x) for x in m.sets[g]] for g in picks], "windows": compared,
                   "differences": diffs[:10]})
 

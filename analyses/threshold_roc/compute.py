@@ -146,16 +146,18 @@ def noise_table(free, by_name) -> dict:
     return dict(sorted(out.items(), key=lambda kv: (order[0][kv[0][0]], order[1][kv[0][1]])))
 
 
-def _predicted_first(ev, j: int, g: int):
-    """The offline first transition of contact run ``j`` under set ``g``: (time [s], state)."""
-    rec, start = ev.contact[j], ev.starts[j]
-    Y, Trel = gr.windows([rec], [start])
+def predicted_first(ev, g: int) -> list:
+    """The offline first transition of every contact run under set ``g``, one replay for all
+    of them: ``[(time [s] or None, state)]`` in the order of ``ev.contact``."""
+    if not ev.contact:
+        return []
+    Y, Trel = gr.windows(ev.contact, ev.starts)
     rl, rm, rs = ev.metrics.sets[g]
     rp = gr.replay_grid(Y, [rl], [rm], [rs])
-    k = int(rp.first_k[0, 0])
-    if k < 0:
-        return None, "A"
-    return float(start + Trel[0, k]), "ABC"[int(rp.first_state[0, 0])]
+    out = []
+    for j, (k, code) in enumerate(zip(rp.first_k[0].tolist(), rp.first_state[0].tolist())):
+        out.append((None, "A") if k < 0 else (float(ev.starts[j] + Trel[j, k]), "ABC"[code]))
+    return out
 
 
 def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> list:
@@ -171,15 +173,16 @@ def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> lis
 
     g = ev.best
     th = Thresholds(*(float(x) for x in ev.metrics.sets[g]))
+    predicted = predicted_first(ev, g)
     out = []
     for cls in ("mild", "severe", "touch"):
         runs = [j for j, c in enumerate(ev.classes) if c == cls]
         # prefer runs that switch under the set (the transition is what is checked)
-        switching = [j for j in runs if _predicted_first(ev, j, g)[1] != "A"]
+        switching = [j for j in runs if predicted[j][1] != "A"]
         picks = (switching if cls != "touch" and switching else runs)[:per_class]
         for j in picks:
             s = by_name[ev.contact[j].name]
-            t_pred, s_pred = _predicted_first(ev, j, g)
+            t_pred, s_pred = predicted[j]
             ep = replace(episode_of(s), thresholds=th)
             tr = simulate(Plant.for_episode(robot(), ep), ep, control_rate=rate, seed=s.seed,
                           watch_every=0)

@@ -56,7 +56,70 @@ def replay_grid(Y, r_low, r_mild, r_severe, b_to_a: str = "r_low") -> Replay:
     set ``(r_low[g], r_mild[g], r_severe[g])`` (G,) at once; see :class:`Replay`.
 
     Padding a row with 0 (below every ``r_low``) adds no transition into B or C.
+
+    Not sample by sample: the rules of :func:`~analyses.arm6r.statemachine.next_state`
+    give every output in closed form, vectorised over the samples too (a test holds it to
+    ``statemachine.replay``):
+
+    * C is final and entered from A or B alike at ``y >= r_severe``: the entry into C is the
+      first sample with ``y >= r_severe`` (:func:`first_crossing`);
+    * the first move out of A is the first ``y >= r_mild`` (to C if ``y >= r_severe`` there);
+    * before C, ``y < r_severe``, so A and B follow ``(release, r_mild)`` alone: B after
+      sample ``k`` exactly when the last ``y >= r_mild`` up to ``k`` comes after the last
+      ``y < release`` (with ``release = r_mild``: when ``y_k >= r_mild``).  The A -> B
+      entries before C are counted per distinct ``(release, r_mild)`` pair, not per set.
     """
+    Y = np.asarray(Y, float)
+    R, T = Y.shape
+    rl, rm, rs = (np.asarray(a, float).reshape(-1) for a in (r_low, r_mild, r_severe))
+    release = rl if b_to_a == "r_low" else rm
+    G = rl.shape[0]
+    worst = np.zeros((G, R), np.int8)
+    eb = np.zeros((G, R), np.int32)
+    ec = np.zeros((G, R), np.int32)
+    first_k = np.full((G, R), -1, np.int32)
+    first_state = np.zeros((G, R), np.int8)
+    if G == 0 or R == 0 or T == 0:
+        return Replay(worst, eb, ec, first_k, first_state)
+    rows = np.arange(R)[None, :]
+    us, inv_s = np.unique(rs, return_inverse=True)
+    to_c = first_crossing(Y, us)[inv_s]  # (G, R), -1: never
+    um, inv_m = np.unique(rm, return_inverse=True)
+    fm = first_crossing(Y, um)[inv_m]
+    moved = fm >= 0
+    first_k[:] = fm
+    first_state[:] = np.where(moved, np.where(Y[rows, np.maximum(fm, 0)] >= rs[:, None], 2, 1), 0)
+    worst[:] = np.where(to_c >= 0, 2, np.where(moved, 1, 0))
+    ec[:] = to_c >= 0
+    # A -> B entries strictly before the entry into C (all of them if none)
+    upto = np.where(to_c < 0, T, to_c)  # samples 0 .. upto - 1 count
+    pairs, inv_p = np.unique(np.column_stack([release, rm]), axis=0, return_inverse=True)
+    inv_p = inv_p.reshape(-1)
+    ks = np.arange(T, dtype=np.int16 if T < 2**15 else np.int32)
+    peak = Y.max(axis=1)
+    for p, (lo, hi) in enumerate(pairs.tolist()):
+        gs = np.flatnonzero(inv_p == p)
+        act = np.flatnonzero(peak >= hi)  # the other rows never reach r_mild: no entry
+        if not len(act):
+            continue
+        Ya = Y[act]
+        high = Ya >= hi
+        if lo < hi:
+            last_low = np.maximum.accumulate(np.where(Ya < lo, ks, -1), axis=1)
+            in_b = np.maximum.accumulate(np.where(high, ks, -1), axis=1) > last_low
+        else:
+            in_b = high
+        entry = in_b.copy()
+        entry[:, 1:] &= ~in_b[:, :-1]
+        count = np.zeros((len(act), T + 1), np.int32)
+        np.cumsum(entry, axis=1, out=count[:, 1:])
+        eb[gs[:, None], act[None, :]] = count[np.arange(len(act))[None, :], upto[gs][:, act]]
+    return Replay(worst, eb, ec, first_k, first_state)
+
+
+def replay_grid_by_samples(Y, r_low, r_mild, r_severe, b_to_a: str = "r_low") -> Replay:
+    """:func:`replay_grid` the plain way, one sample at a time over the (G, R) states
+    (kept for the tests: two routes to the same numbers)."""
     Y = np.asarray(Y, float)
     R, T = Y.shape
     rl, rm, rs = (np.asarray(a, float)[:, None] for a in (r_low, r_mild, r_severe))
