@@ -92,17 +92,17 @@ def _fit(monkeypatch, pilot_seconds, budget, workers):
 
 
 def test_budget_scales_the_size_with_time_and_workers(monkeypatch):
-    # the pilot: the first 16 touch runs of 0.8 s = 12.8 simulated s; a unit of size is
-    # 30 * 0.8 + 8 * 2 = 40 simulated s (the campaign's own definition, README)
-    p1, ev1, _ = _fit(monkeypatch, 1.28, 101.28, 1)   # 0.1 s a simulated s -> 4 s a unit, 100 s left
+    # the pilot: the first chunk, 128 touch runs of 0.8 s = 102.4 simulated s; a unit of size
+    # is 30 * 0.8 + 8 * 2 = 40 simulated s (the campaign's own definition, README)
+    p1, ev1, _ = _fit(monkeypatch, 10.24, 110.25, 1)  # 0.1 s a simulated s -> 4 s a unit, 100 s left
     assert p1["size"] == 20 and p1.sources["size"] == "budget"   # 80 % of 100 s / 4 s
-    assert ev1["pilot_runs"] == 16 and ev1["size"] == 20
-    p2, _, _ = _fit(monkeypatch, 1.28, 101.28, 2)
+    assert ev1["pilot_runs"] == 128 and ev1["size"] == 20
+    p2, _, _ = _fit(monkeypatch, 10.24, 110.25, 2)
     assert p2["size"] == 40
-    p3, _, _ = _fit(monkeypatch, 1.28, 1.5, 1)         # nothing fits: the smallest campaign
+    p3, _, _ = _fit(monkeypatch, 10.24, 10.5, 1)       # nothing fits: the smallest campaign
     assert p3["size"] == 1
     p4, _, _ = _fit(monkeypatch, 1e-6, 6e5, 2)
-    assert p4["size"] == 200                         # the parameter's upper bound
+    assert p4["size"] == 500                         # the parameter's upper bound
 
 
 def test_budget_and_size_exclude_each_other(tmp_path):

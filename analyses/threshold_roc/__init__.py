@@ -40,13 +40,13 @@ SUMMARY = ("Monte-Carlo campaign of the 6R arm: false alarms, detection, delays,
 
 PARAMS = (
     integer("size", 1, "", "campaign size: 30 contact runs (10 per class) and 8 free-motion "
-            "runs per unit", ge=1, le=200),
+            "runs per unit", ge=1, le=500),
     integer("seed", 2017, "", "seed of the campaign's draws (scenarios and noise)", ge=0,
             le=2**32 - 1),
     real("control_rate", 1000.0, "Hz", "control and residual rate", ge=250, le=4000),
     integer("stride", 1, "", "||r|| is kept max-pooled over this many samples", ge=1, le=20),
-    integer("chunk", 16, "", "runs per job sent to the executor (simulated together when "
-            "batch is on)", ge=1, le=256),
+    integer("chunk", 128, "", "runs per job sent to the executor (simulated together when "
+            "batch is on: the larger, the less NumPy overhead per run)", ge=1, le=256),
     integer("batch", 1, "", "1: lockstep batched simulation of each chunk; 0: one episode "
             "at a time (the reference)", ge=0, le=1),
     integer("grid_points", 10, "", "r_low and r_severe values of the threshold grid "

@@ -17,7 +17,7 @@ True
 >>> size_for(100.0, 2.0, 1), size_for(100.0, 2.0, 2)   # 2 s a unit, 80 % of 100 s
 (40, 80)
 >>> size_for(1.0, 1.0, 2), size_for(1e9, 1.0, 2)
-(1, 200)
+(1, 500)
 """
 
 from __future__ import annotations
@@ -30,7 +30,7 @@ from robocheck.analyses.threshold_roc.scenarios import (CLASSES, CONTACT_DURATIO
 
 #: the share of the budget planned for the runs (the rest: grid replay, re-runs, jitter)
 MARGIN = 0.8
-MAX_SIZE = 200
+MAX_SIZE = 500
 
 
 def simulated_seconds(size: int) -> float:
