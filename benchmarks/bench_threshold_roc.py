@@ -1,39 +1,41 @@
-"""Speed of lockstep batching and of the threshold campaign (``make bench``, issue 14).
+"""Speed of the lockstep batch against the per-episode step and the Pinocchio floor
+(``make bench``, issue 14).
 
 Side by side, in one run:
 
-* the batched episode-step (``analyses.arm6r.batch``) at N = 32, free motion
-  (state A) and a mixed A/B/C batch (the suite's contact episodes), per
-  episode-step, against
-* today's per-episode step (``analyses.arm6r.simulator.simulate``), and
-* the floor: the Pinocchio calls of one step alone (controller model terms,
-  task kinematics, four ABA of the RK4), per episode.
+* the floor: the Pinocchio calls of one step alone, per episode -- the
+  controller side as the batch makes them (``crba``, ``computeCoriolisMatrix``,
+  gravity, ``forwardKinematics``, the end-effector frame terms) and the four
+  ABA of RK4 through ``pin.abaInParallel`` over the N episodes; the notes also
+  give the per-episode simulator's own calls (``pin.aba`` one at a time, and
+  ``computeJointJacobians``);
+* today's per-episode step (``analyses.arm6r.simulator.simulate``);
+* the batched episode-step (``analyses.arm6r.batch``), free motion (state A) and
+  a mixed A/B/C batch (the suite's contact episodes: A -> B -> A, A -> C, free),
+  at N = 32 and N = 128, each with its ratio to the floor.
 
 Target (issue 14): >= 40x real time per core at 1 kHz for the batched mixed
-path at N >= 32, i.e. <= 25 us per episode-step.  Then the default
-``threshold-roc`` campaign (batched) with one and two jobs, and its rate
-projected to the issue's 10,000 two-second episodes.
+path at N >= 32, i.e. <= 25 us per episode-step.  The campaign's rows are in
+``bench_campaign.py``.
 """
 
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
 
-from robocheck.analyses import threshold_roc
 from robocheck.analyses.arm6r.batch import simulate_batch
 from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode, parse_episode
 from robocheck.analyses.arm6r.plant import Plant
 from robocheck.analyses.arm6r.robot import load_robot
 from robocheck.analyses.arm6r.simulator import simulate
-from robocheck.analyses.core.registry import RunContext, resolve_params
 
 _ROBOT = load_robot()
 N = 32
+N_LARGE = 128
 DURATION = 0.5
 STEPS = int(DURATION * 1000) + 1
 TARGET_RT = 40.0
@@ -62,76 +64,78 @@ def floor():
     rng = np.random.default_rng(0)
     Q, V, T = rng.uniform(-1, 1, (N, 6)), rng.normal(size=(N, 6)), rng.normal(size=(N, 6))
     lwa, z, fid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, np.zeros(6), _ROBOT.ee_id
+    pool = pin.ModelPool(model, 1)
+    Qf, Vf, Tf = (np.asfortranarray(a.T) for a in (Q, V, T))
+
+    def controller(i, joint_jacobians):
+        d, q, v = datas[i], Q[i], V[i]
+        pin.crba(model, d, q), pin.computeCoriolisMatrix(model, d, q, v)
+        pin.computeGeneralizedGravity(model, d, q)
+        pin.forwardKinematics(model, d, q, v, z)
+        if joint_jacobians:
+            pin.computeJointJacobians(model, d)
+        pin.updateFramePlacement(model, d, fid), pin.getFrameJacobian(model, d, fid, lwa)
+        pin.getFrameClassicalAcceleration(model, d, fid, lwa)
+
     t0 = time.perf_counter()
     for _ in range(STEPS):
         for i in range(N):
-            d, q, v = datas[i], Q[i], V[i]
-            pin.crba(model, d, q), pin.computeCoriolisMatrix(model, d, q, v)
-            pin.computeGeneralizedGravity(model, d, q)
-            pin.forwardKinematics(model, d, q, v, z), pin.computeJointJacobians(model, d)
-            pin.updateFramePlacement(model, d, fid), pin.getFrameJacobian(model, d, fid, lwa)
-            pin.getFrameClassicalAcceleration(model, d, fid, lwa)
+            controller(i, False)
+        for _ in range(4):
+            pin.abaInParallel(1, pool, Qf, Vf, Tf)
+    batch_us = 1e6 * (time.perf_counter() - t0) / (N * STEPS)
+    t0 = time.perf_counter()
+    for _ in range(STEPS):
+        for i in range(N):
+            controller(i, True)
             for _ in range(4):
-                pin.aba(model, d, q, v, T[i])
-    wall = time.perf_counter() - t0
-    us = 1e6 * wall / (N * STEPS)
-    _FLOOR["us"] = min(us, _FLOOR.get("us", us))
-    return {"us/episode-step": us, "real-time factor per core": 1e3 / us}
+                pin.aba(model, datas[i], Q[i], V[i], T[i])
+    single_us = 1e6 * (time.perf_counter() - t0) / (N * STEPS)
+    _FLOOR["us"] = min(batch_us, _FLOOR.get("us", batch_us))
+    _FLOOR["single"] = min(single_us, _FLOOR.get("single", single_us))
+    return {"us/episode-step": batch_us, "real-time factor per core": 1e3 / batch_us,
+            "the per-episode simulator's calls [us/episode-step]": single_us}
 
 
 def per_episode():
     plant = Plant.for_episode(_ROBOT, _FREE)
     t0 = time.perf_counter()
     simulate(plant, _FREE, seed=0, watch_every=0)
-    return _per_step(time.perf_counter() - t0, 1)
+    out = _per_step(time.perf_counter() - t0, 1)
+    if "single" in _FLOOR:
+        out["x its own floor (pin.aba calls)"] = out["us/episode-step"] / _FLOOR["single"]
+    return out
 
 
 def batched_free():
     t0 = time.perf_counter()
-    simulate_batch(_ROBOT, [_FREE] * N, list(range(N)), aba="pool")
+    simulate_batch(_ROBOT, [_FREE] * N, list(range(N)), aba="pool", record=())
     return _per_step(time.perf_counter() - t0)
 
 
-def batched_mixed():
-    eps = [_MIXED[i % len(_MIXED)] for i in range(N)]
+def _mixed(n):
+    eps = [_MIXED[i % len(_MIXED)] for i in range(n)]
     t0 = time.perf_counter()
-    out = simulate_batch(_ROBOT, eps, list(range(N)), aba="pool")
-    res = _per_step(time.perf_counter() - t0)
+    out = simulate_batch(_ROBOT, eps, list(range(n)), aba="pool", record=())
+    res = _per_step(time.perf_counter() - t0, n)
     res["episodes visiting B, C"] = (f"{sum(1 in o.state for o in out)}, "
                                      f"{sum(2 in o.state for o in out)}")
     return res
 
 
-def _campaign(jobs):
-    params = resolve_params(threshold_roc, options={"batch": "1"})
-    t0 = time.perf_counter()
-    if jobs == 1:
-        res = threshold_roc.run(params, RunContext())
-    else:
-        with ProcessPoolExecutor(jobs) as pool:
-            res = threshold_roc.run(params, RunContext(executor=pool))
-    wall = time.perf_counter() - t0
-    runs = res.data["runs"]["contact"] + res.data["runs"]["free"]
-    simulated = sum(s.duration for s in __import__(
-        "robocheck.analyses.threshold_roc.scenarios", fromlist=["x"]).draw_campaign(1, 2017))
-    return {"runs": runs, "simulated s": simulated, "episodes/s": runs / wall,
-            "projected 10,000 x 2 s episodes [min]": 10_000 * 2.0 / (simulated / wall) / 60}
+def batched_mixed():
+    return _mixed(N)
 
 
-def campaign_one_job():
-    return _campaign(1)
+def batched_mixed_large():
+    return _mixed(N_LARGE)
 
 
-def campaign_two_jobs():
-    return _campaign(2)
-
-
-_TARGET_STEP = N * DURATION / TARGET_RT
 BENCHMARKS = [
     (f"Pinocchio calls of one step alone (floor), {N} episodes x {DURATION:g} s", None, floor),
     (f"per-episode step (simulate), 1 episode x {DURATION:g} s", None, per_episode),
-    (f"lockstep batch, state A, N = {N} x {DURATION:g} s", _TARGET_STEP, batched_free),
-    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", _TARGET_STEP, batched_mixed),
-    ("threshold-roc default campaign (batched), 1 job", None, campaign_one_job),
-    ("threshold-roc default campaign (batched), 2 jobs", None, campaign_two_jobs),
+    (f"lockstep batch, state A, N = {N} x {DURATION:g} s", N * DURATION / TARGET_RT, batched_free),
+    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", N * DURATION / TARGET_RT, batched_mixed),
+    (f"lockstep batch, mixed A/B/C, N = {N_LARGE} x {DURATION:g} s", N_LARGE * DURATION / TARGET_RT,
+     batched_mixed_large),
 ]

@@ -141,7 +141,8 @@ def test_resume_after_half_the_chunks_is_bit_for_bit_the_uninterrupted_run(tmp_p
             return super().map(lambda c: ran.append(c) or fn(c), items, labels, **kw)
 
     resumed = run_jobs(jobs, Counting(), tmp_path)
-    assert ran == jobs[1:]                                # the cached chunk was not run again
+    # the cached chunk was not run again (the others run longest first: any order)
+    assert len(ran) == 2 and all(job in ran for job in jobs[1:])
     for a, b in zip(fresh, resumed):
         same_records(a, b)
     ran.clear()

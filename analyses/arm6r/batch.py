@@ -105,10 +105,16 @@ class _Episodes:
     def __init__(self, robot, episodes, seeds, dt: float, n: int, times):
         N = len(episodes)
         self.episodes, self.N = list(episodes), N
-        self.plants = [Plant.for_episode(robot, ep) for ep in episodes]
+        # one plant per true friction and set of contact sites (a plant is only read; each
+        # episode has its own workspace and contact state)
+        plants: dict = {}
+        self.plants = [plants.get(key) or plants.setdefault(key, Plant.for_episode(robot, ep))
+                       for ep, key in ((ep, (ep.friction, tuple((c.link, tuple(c.point))
+                                                                for c in ep.contacts)))
+                                       for ep in episodes)]
         self.pdata = [p.workspace() for p in self.plants]
         self.contacts = [p.contacts(ep.contacts) for p, ep in zip(self.plants, episodes)]
-        self.rk4 = [p.integrator(d, c, dt) for p, d, c in zip(self.plants, self.pdata, self.contacts)]
+        self.dt, self._rk4 = dt, {}
         # one controller model per mass mismatch (a model is only read; each episode has its data)
         models: dict = {}
         self.cmodels = [models.setdefault(float(ep.mismatch.mass_scale),
@@ -135,6 +141,13 @@ class _Episodes:
         self.release = np.array([x.release(ep.b_to_a) for x, ep in zip(th, episodes)], float)
         self._desired(times, dt)
 
+    def integrator(self, i):
+        """The plant's own integrator of episode ``i`` (:meth:`.plant.Plant.integrator`), made
+        the first time a fast contact of the episode asks for sub-steps."""
+        if i not in self._rk4:
+            self._rk4[i] = self.plants[i].integrator(self.pdata[i], self.contacts[i], self.dt)
+        return self._rk4[i]
+
     def _gains(self, controllers):
         """Law A's gains (N, 6); laws B and C's (positions (N, 3), the rest (N,)) where
         batched (``self.batched``), and neutral values elsewhere."""
@@ -154,7 +167,7 @@ class _Episodes:
         self.damping = np.array([[c.damping if o else 0.0] for c, o in zip(controllers, ok)])
 
     def _desired(self, times, dt):
-        """``x_d, xdot_d, xddot_d`` (n, N, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
+        """``x_d, xdot_d, xddot_d`` (N, n, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
         xd, xdd, xddd, q0, v0 = [], [], [], [], []
         for ep, rob, data in zip(self.episodes, self.crobots, self.cdata):
             q = np.asarray(ep.initial_q, float).copy()
@@ -164,9 +177,7 @@ class _Episodes:
             a, b, c = traj.sampled(times)
             xd.append(a), xdd.append(b), xddd.append(c), q0.append(q)
             v0.append(ctl.solve(J0, traj.at(0.0)[1]) if traj.mode == "moving" else np.zeros(6))
-        # sample-major: the rows of sample k are one contiguous (N, 6) block
-        self.xd, self.xd_dot, self.xd_ddot = (np.ascontiguousarray(np.swapaxes(np.array(a), 0, 1))
-                                              for a in (xd, xdd, xddd))
+        self.xd, self.xd_dot, self.xd_ddot = np.array(xd), np.array(xdd), np.array(xddd)
         self.q0, self.v0 = np.array(q0), np.array(v0)
 
     def sensor_arrays(self, dt):
@@ -362,8 +373,13 @@ class _ContactSet:
         self.first = float(self.start.min()) if K else math.inf
         self.last = float(self.end.max()) if K else -math.inf
         self.unique = len(set(self.episode.tolist())) == K  # at most one contact per episode
-        self.J = np.zeros((K, 3, 6))
+        self.J, self.level = np.zeros((K, 6, 6)), np.zeros(K)
         self.cfj = pin.computeFrameJacobian
+        kinds = {"ramp": 0, "pulse": 1}
+        self.rows = [(i, model, data, c.frame_id, kinds.get(c.profile, 2), c,
+                      (c.start, c.rise, c.hold, c.fall, c.ripple, c.ripple_frequency)
+                      if c.profile == "ramp" else (c.start, c.width))
+                     for i, c, model, data in self.items]
 
     def period(self, t: float, dt: float, rows=None) -> None:
         """Narrow :meth:`acting` to the contacts whose window meets ``[t, t + dt]`` (every
@@ -386,24 +402,24 @@ class _ContactSet:
         """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
         ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), acting (N,) bool)``; their
         ``|F|`` summed into ``fmag`` (N,) if given."""
-        items, J, cfj, lwa = self.items, self.J, self.cfj, _LWA
-        level, springs = [], []
+        rows, J, level, cfj, lwa = self.rows, self.J, self.level, self.cfj, _LWA
+        springs = None
         for j in act:
-            i, c, model, data = items[j]
-            J[j] = cfj(model, data, q[i], c.frame_id, lwa)[:3]
-            p = c.profile
-            if p == "ramp":
-                level.append(ramp_level(t, c.start, c.rise, c.hold, c.fall, c.ripple,
-                                        c.ripple_frequency))
-            elif p == "pulse":
-                level.append(pulse_level(t, c.start, c.width))
+            i, model, data, fid, kind, c, args = rows[j]
+            J[j] = cfj(model, data, q[i], fid, lwa)
+            if kind == 0:
+                level[j] = ramp_level(t, *args)
+            elif kind == 1:
+                level[j] = pulse_level(t, *args)
             else:  # a spring reads the point's position, which computeFrameJacobian updated
-                level.append(1.0)
-                springs.append((len(level) - 1, c.force_at(t, data.oMf[c.frame_id].translation)))
-        F = self.F[act] * np.array(level)[:, None]
-        for row, f in springs:
-            F[row] = f
-        tc = np.einsum("kj,kji->ki", F, J[act])
+                springs = springs or []
+                springs.append((j, c.force_at(t, data.oMf[fid].translation)))
+        F = self.F[act] * level[act, None]
+        if springs:
+            where = {j: n for n, j in enumerate(act)}
+            for j, f in springs:
+                F[where[j]] = f
+        tc = np.einsum("kj,kji->ki", F, J[act, :3])
         eps = self.episode[act]
         if tt is None:
             tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
@@ -501,8 +517,8 @@ class _Lockstep:
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
         X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm, raw)
-        e = _wrap(E.xd[k] - X)
-        edot = E.xd_dot[k] - xdot
+        e = _wrap(E.xd[:, k] - X)
+        edot = E.xd_dot[:, k] - xdot
         nvec = np.einsum("nij,nj->ni", C, vm) + g
         code = self.state_code
         in_a = code == 0
@@ -529,7 +545,7 @@ class _Lockstep:
         """Eq. (11) for the episodes ``rows`` (None: all); the arrays are those rows'."""
         E = self.E
         sel = slice(None) if rows is None else rows
-        a = E.xd_ddot[k][sel] + E.kd[sel] * edot + E.kp[sel] * e - jd
+        a = E.xd_ddot[sel, k] + E.kd[sel] * edot + E.kp[sel] * e - jd
         y = _solve_batch(J, a)
         if y is None:
             y = np.zeros_like(a)
@@ -546,7 +562,7 @@ class _Lockstep:
     def _law_bc(self, k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom):
         """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
         E, code, alive = self.E, self.state_code, self.alive
-        xdd = E.xd_ddot[k]
+        xdd = E.xd_ddot[:, k]
         b = np.flatnonzero((code == 1) & alive & E.batched)
         if len(b):
             tb = law_b_batch(M[b], nvec[b], tf[b], J[b, :3], jd[b, :3], e[b, :3], edot[b, :3],
@@ -576,7 +592,7 @@ class _Lockstep:
         E = self.E
         try:
             tau[i] = E.controllers[i].law_b(M[i], nvec[i], tf[i], J[i, :3], jd[i, :3], e[i, :3],
-                                            edot[i, :3], E.xd_ddot[k, i, :3], r[i], mom[i]).tau
+                                            edot[i, :3], E.xd_ddot[i, k, :3], r[i], mom[i]).tau
         except np.linalg.LinAlgError as exc:
             self._kill(i, f"episode {E.episodes[i].name}: {exc}")
             tau[i] = 0.0
@@ -627,7 +643,7 @@ class _Lockstep:
         nsub = {i: ns for i, ns in nsub.items() if self.alive[i] and ns > 1}
         for i, ns in nsub.items():
             tc0 = tc[i] if has is not None and has[i] else False
-            self.q[i], self.v[i] = E.rk4[i](t, self.q[i], self.v[i], tau[i], int(ns), tc0)
+            self.q[i], self.v[i] = E.integrator(i)(t, self.q[i], self.v[i], tau[i], int(ns), tc0)
         single = self.alive.copy()
         if nsub:
             single[list(nsub)] = False

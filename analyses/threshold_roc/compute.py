@@ -115,24 +115,35 @@ def run_jobs(jobs, ctx, cache_dir=None, known=None) -> list:
     """The records of every chunk through ``ctx.map``; with ``cache_dir`` the chunks found
     there are not run again and each finished chunk is stored as it arrives
     (:mod:`.cache`), so a campaign stopped half-way resumes where it was.  ``known``:
-    ``{index: records}`` of chunks already run here (the budget's pilot)."""
-    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in jobs]
-    known, on_result = dict(known or {}), None
+    ``{index: records}`` of chunks already run here (the budget's pilot).
+
+    The chunks are handed out longest first (simulated seconds; the free-motion chunks
+    are the long ones), so that no long chunk is left to run alone at the end; the
+    records come back in the order of ``jobs`` whatever ran first.
+    """
+    cost = [sum(s.duration for s in c.scenarios) for c in jobs]
+    order = sorted(range(len(jobs)), key=lambda i: (-cost[i], i))
+    place = {i: p for p, i in enumerate(order)}
+    todo = [jobs[i] for i in order]
+    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in todo]
+    known = {place[i]: r for i, r in (known or {}).items()}
+    on_result = None
     if cache_dir:
         from robocheck.analyses.threshold_roc.cache import ChunkCache
 
         store = ChunkCache(cache_dir)
-        for i, job in enumerate(jobs):
-            got = None if i in known else store.load(job)
+        for p, job in enumerate(todo):
+            got = None if p in known else store.load(job)
             if got is not None:
-                known[i] = got
-            elif i in known:
-                store.save(job, known[i])
+                known[p] = got
+            elif p in known:
+                store.save(job, known[p])
 
-        def on_result(i, records):
-            store.save(jobs[i], records)
-    return ctx.map(run_chunk, jobs, labels, weights=[len(c.scenarios) for c in jobs],
+        def on_result(p, records):
+            store.save(todo[p], records)
+    outs = ctx.map(run_chunk, todo, labels, weights=[len(c.scenarios) for c in todo],
                    unit="episodes", known=known, on_result=on_result)
+    return [outs[place[i]] for i in range(len(jobs))]
 
 
 def noise_table(free, by_name) -> dict:
