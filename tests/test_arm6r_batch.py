@@ -99,3 +99,46 @@ def test_an_episode_gives_the_same_bits_whatever_its_batch():
     together = simulate_batch(ROBOT, eps, [3, 4, 5, 6], aba="pool")[1]
     assert alone.norm_r.tobytes() == together.norm_r.tobytes()
     assert alone.q.tobytes() == together.q.tobytes()
+
+
+def test_batched_law_b_is_law_b_for_both_controllers():
+    # random but well-posed stacks: M symmetric positive definite, J_p of full rank
+    from robocheck.analyses.arm6r.batch import law_b_batch
+    from robocheck.analyses.arm6r.control import PrintedController, ToolController
+    from robocheck.analyses.arm6r.episodes import ControlSpec
+
+    rng = np.random.default_rng(7)
+    n = 5
+    A = rng.normal(size=(n, 6, 6))
+    M = A @ np.swapaxes(A, 1, 2) + 6 * np.eye(6)
+    Jp = rng.normal(size=(n, 3, 6))
+    nvec, tf, r, p = (rng.normal(size=(n, 6)) for _ in range(4))
+    jd, e, ed, xdd = (rng.normal(size=(n, 3)) for _ in range(4))
+    for cls in (ToolController, PrintedController):
+        c = cls.from_spec(ControlSpec())
+        printed = cls is PrintedController
+        col = lambda x: np.full((n, 1), x)  # noqa: E731
+        got = law_b_batch(M, nvec, tf, Jp, jd, e, ed, xdd, r, p, np.tile(c.kp_pos, (n, 1)),
+                          np.tile(c.kd_pos, (n, 1)), col(c.reaction_gain),
+                          col(0.0 if printed else c.null_damping),
+                          col(not printed and c.compensate_null))
+        for i in range(n):
+            ref = c.law_b(M[i], nvec[i], tf[i], Jp[i], jd[i], e[i], ed[i], xdd[i], r[i], p[i]).tau
+            np.testing.assert_allclose(got[i], ref, rtol=1e-11, atol=1e-11)
+
+
+def test_batched_law_b_says_singular():
+    from robocheck.analyses.arm6r.batch import law_b_batch
+
+    z3, z6 = np.zeros((1, 3)), np.zeros((1, 6))
+    col = np.zeros((1, 1))
+    assert law_b_batch(np.zeros((1, 6, 6)), z6, z6, np.zeros((1, 3, 6)), z3, z3, z3, z3, z6, z6,
+                       z3, z3, col, col, col.astype(bool)) is None
+
+
+def test_only_the_asked_records_are_kept():
+    eps = [_episode("free", 0.02)]
+    out = simulate_batch(ROBOT, eps, [0], record=("q",))[0]
+    assert out.q.shape == (21, 6) and out.r is None and out.tau is None and out.qdot is None
+    with pytest.raises(ValueError, match="record"):
+        simulate_batch(ROBOT, eps, [0], record=("x",))

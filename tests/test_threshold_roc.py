@@ -149,3 +149,39 @@ def test_the_first_transition_check_can_fail_and_says_when_nothing_switched():
     assert first_transition_exact(ev([agree, still])).passed is True
     assert first_transition_exact(ev([agree, late])).passed is False
     assert first_transition_exact(ev([still])).passed is None   # not exercised
+
+
+@pytest.mark.parametrize("rule", ["r_low", "r_mild"])
+def test_closed_form_replay_is_the_sample_by_sample_one(rule):
+    # two routes to the same numbers over a real grid: bursts above every threshold, quiet
+    # stretches, zero padding, single samples, rows that never move
+    from robocheck.analyses.threshold_roc.compute import grid_sets
+
+    rng = np.random.default_rng(3)
+    sets = grid_sets(6)
+    for trial in range(12):
+        R, T = int(rng.integers(1, 12)), int(rng.integers(1, 250))
+        Y = np.abs(rng.normal(0, rng.uniform(0.1, 30), size=(R, T)))
+        Y *= rng.random((R, T)) < rng.uniform(0.1, 1.0)
+        Y[:, int(rng.integers(0, T)):] = 0.0
+        a = gr.replay_grid(Y, *sets.T, b_to_a=rule)
+        b = gr.replay_grid_by_samples(Y, *sets.T, b_to_a=rule)
+        for f in ("worst", "entries_b", "entries_c", "first_k", "first_state"):
+            assert np.array_equal(getattr(a, f), getattr(b, f)), (trial, f)
+
+
+def test_grid_replay_of_many_sets_is_the_state_machine_in_every_field():
+    rng = np.random.default_rng(5)
+    Y = np.abs(rng.normal(0, 3, size=(4, 120))) * (rng.random((4, 120)) < 0.7)
+    sets = gr.threshold_grid([0.5, 1.0, 2.0], [1.1, 2.0], [3.0, 6.0])
+    for rule in ("r_low", "r_mild"):
+        many = gr.replay_grid(Y, *sets.T, b_to_a=rule)
+        for g, th in enumerate(sets):
+            for j in range(len(Y)):
+                codes = _codes(replay(Y[j], Thresholds(*th), b_to_a=rule))
+                prev = np.concatenate([[0], codes[:-1]])
+                moved = np.nonzero(codes != 0)[0]
+                assert many.worst[g, j] == codes.max()
+                assert many.entries_b[g, j] == np.sum((prev != 1) & (codes == 1))
+                assert many.entries_c[g, j] == np.sum((prev != 2) & (codes == 2))
+                assert many.first_k[g, j] == (moved[0] if len(moved) else -1)

@@ -234,3 +234,21 @@ def test_a_budget_run_is_the_run_of_the_size_it_chose(monkeypatch):
     assert {k: v for k, v in by_budget.data.items() if k != "budget"} == by_size.data
     assert [(q.key, q.value) for q in by_budget.quantities] == \
            [(q.key, q.value) for q in by_size.quantities]
+
+
+def test_chunks_run_longest_first_and_come_back_in_order():
+    scen = draw_campaign(1, 5)
+    contact = [s for s in scen if s.kind == "contact"][:4]
+    free = [s for s in scen if s.kind == "free"][:2]
+    jobs = chunks(contact + free, 2, 250.0, 4, True)   # 2 contact chunks (1.6 s), 1 free (4 s)
+    ran = []
+
+    class Counting(RunContext):
+        def map(self, fn, items, labels=None, **kw):
+            return super().map(lambda c: ran.append(c) or fn(c), items, labels, **kw)
+
+    got = run_jobs(jobs, Counting())
+    assert ran[0] == jobs[-1] and sorted(map(jobs.index, ran)) == [0, 1, 2]
+    for a, job in zip(got, jobs):
+        assert [r.name for r in a] == [s.name for s in job.scenarios]
+        same_records(a, run_chunk(job))
