@@ -521,16 +521,11 @@ class _Lockstep:
         edot = E.xd_dot[:, k] - xdot
         nvec = np.einsum("nij,nj->ni", C, vm) + g
         code = self.state_code
-        in_a = code == 0
-        tau = np.empty_like(nvec)
-        if in_a.all():
-            tau[:] = self._law_a(k, M, J, jd, e, edot, nvec, tf)
-        else:
-            rows = np.flatnonzero(in_a & self.alive)
-            if len(rows):
-                tau[rows] = self._law_a(k, M[rows], J[rows], jd[rows], e[rows], edot[rows],
-                                        nvec[rows], tf[rows], rows)
-            tau[~in_a | ~self.alive] = 0.0
+        # law A for every episode (fewer operations than picking the rows in A), then B and C
+        # over it where an episode is in those states
+        tau = self._law_a(k, M, J, jd, e, edot, nvec, tf)
+        if code.any() or not self.all_alive:
+            tau[(code != 0) | ~self.alive] = 0.0
             self._law_bc(k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom)
         self.codes[k] = code
         self.norm[k] = nr
@@ -541,20 +536,17 @@ class _Lockstep:
         self.tau_prev = tau
         return tau
 
-    def _law_a(self, k, M, J, jd, e, edot, nvec, tf, rows=None):
-        """Eq. (11) for the episodes ``rows`` (None: all); the arrays are those rows'."""
+    def _law_a(self, k, M, J, jd, e, edot, nvec, tf):
+        """Eq. (11) for every episode (a singular ``J`` ends an episode in A; an episode in
+        B or C does not use law A)."""
         E = self.E
-        sel = slice(None) if rows is None else rows
-        a = E.xd_ddot[sel, k] + E.kd[sel] * edot + E.kp[sel] * e - jd
+        a = E.xd_ddot[:, k] + E.kd * edot + E.kp * e - jd
         y = _solve_batch(J, a)
         if y is None:
             y = np.zeros_like(a)
-            idx = range(len(a)) if rows is None else rows
-            for j, i in enumerate(idx):
-                if not self.alive[i]:
-                    continue
+            for i in np.flatnonzero(self.alive & (self.state_code == 0)).tolist():
                 try:
-                    y[j] = ctl.solve(J[j], a[j])
+                    y[i] = ctl.solve(J[i], a[i])
                 except np.linalg.LinAlgError as exc:
                     self._kill(i, f"episode {E.episodes[i].name}: {exc}")
         return _mv(M, y) + nvec + tf
