@@ -11,7 +11,8 @@ Side by side, in one run:
   start) counts once, the rest in proportion.  Target: under 10 minutes.
 * with ``ROBOCHECK_BENCH_FULL=1``, the real ``-p size=500`` campaign once (about
   ten minutes on 2 cores; the repeats of the runner then reuse its figures).
-* the same measured campaign on a Dask ``distributed.LocalCluster`` of 2
+* one campaign (``-p size=12 -p chunk=64``: eight chunks, so that two workers
+  can share them evenly) on a Dask ``distributed.LocalCluster`` of 2
   single-threaded worker processes (``--scheduler tcp://...``) against the
   local pool of 2 processes, and their ratio (target: within 15 %).
 
@@ -38,6 +39,9 @@ SMALL, LARGE = 2, 8
 TARGET_SIZE = 500  # 500 units x 40 simulated s = 20,000 s = 10,000 x 2 s
 TARGET_S = 600.0
 DASK_RATIO = 1.15
+#: the scheduler comparison: 456 runs in chunks of 64 (8 chunks: enough for 2 workers to
+#: share them evenly, so the ratio measures the schedulers rather than the chunking)
+DASK_SIZE, DASK_CHUNK = 12, 64
 _STATE: dict = {}
 
 
@@ -50,8 +54,9 @@ def _warm(executor):
         list(executor.map(run_chunk, [tiny] * (4 * WORKERS)))
 
 
-def _campaign(size: int, executor, workers: int) -> float:
-    params = resolve_params(threshold_roc, options={"size": str(size)})
+def _campaign(size: int, executor, workers: int, chunk: int | None = None) -> float:
+    options = {"size": str(size), **({"chunk": str(chunk)} if chunk else {})}
+    params = resolve_params(threshold_roc, options=options)
     t0 = time.perf_counter()
     threshold_roc.run(params, RunContext(executor=executor, workers=workers))
     return time.perf_counter() - t0
@@ -137,11 +142,11 @@ def full():
 
 
 def dask_against_local():
-    """The size-LARGE campaign on the LocalCluster and on the local pool, in turn."""
+    """The same campaign on the LocalCluster and on the local pool, in turn."""
     lbox, lpool = _local()
     dbox, dpool = _dask()
-    local = _campaign(LARGE, lpool, lbox.workers)
-    dask = _campaign(LARGE, dpool, dbox.workers)
+    local = _campaign(DASK_SIZE, lpool, lbox.workers, DASK_CHUNK)
+    dask = _campaign(DASK_SIZE, dpool, dbox.workers, DASK_CHUNK)
     ratio = dask / local
     return {"local pool [s]": local, "LocalCluster [s]": dask, "ratio": ratio,
             "target within 15 %": "met" if ratio <= DASK_RATIO else "not met"}
@@ -152,6 +157,6 @@ BENCHMARKS = [
      f"PROJECTED from sizes {SMALL} and {LARGE}", None, projected),
     (f"threshold-roc campaign -p size={TARGET_SIZE} (20M episode-steps), local:{WORKERS}, "
      "measured once (ROBOCHECK_BENCH_FULL=1)", None, full),
-    (f"threshold-roc campaign size {LARGE}: {WORKERS}-worker Dask LocalCluster vs local:{WORKERS}",
-     None, dask_against_local),
+    (f"threshold-roc campaign size {DASK_SIZE} ({_runs(DASK_SIZE)} runs, chunk {DASK_CHUNK}): "
+     f"{WORKERS}-worker Dask LocalCluster vs local:{WORKERS}", None, dask_against_local),
 ]
