@@ -15,8 +15,10 @@ Side by side, in one run:
   at N = 32 and N = 128, each with its ratio to the floor.
 
 Target (issue 14): >= 40x real time per core at 1 kHz for the batched mixed
-path at N >= 32, i.e. <= 25 us per episode-step.  The campaign's rows are in
-``bench_campaign.py``.
+path at N >= 32, i.e. <= 25 us per episode-step, printed met / not met in the
+notes with the ratio to the floor of the same N measured right after the run
+(on a shared machine the load changes between rows; a ratio taken at one moment
+is the steadier figure).  The campaign's rows are in ``bench_campaign.py``.
 """
 
 from __future__ import annotations
@@ -39,6 +41,7 @@ N_LARGE = 128
 DURATION = 0.5
 STEPS = int(DURATION * 1000) + 1
 TARGET_RT = 40.0
+TARGET_US = 1e3 / TARGET_RT  # per episode-step at 1 kHz
 _FREE = parse_episode({"name": "free", "duration": DURATION, "expected_states": ["A"],
                        "thresholds": {"r_low": 1e8, "r_mild": 2e8, "r_severe": 3e8},
                        "sensors": {"noise_std": 5e-7, "velocity_filter_hz": 100}}, "free")
@@ -50,47 +53,49 @@ _FLOOR: dict = {}
 
 
 def _per_step(wall, n=N):
+    """The figures of a batched run of ``n`` episodes, with its ratio to the floor of ``n``
+    episodes measured right after it (the same moment of a shared machine's load)."""
     us = 1e6 * wall / (n * STEPS)
-    out = {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us}
-    if _FLOOR:
-        out["x floor"] = us / _FLOOR["us"]
-    return out
+    floor_us = _floor_calls(n, 100)
+    return {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us,
+            f"target <= {TARGET_US:g} us": "met" if us <= TARGET_US else "not met",
+            "floor (same moment) [us]": floor_us, "x floor": us / floor_us}
+
+
+def _floor_calls(n, steps, single=False):
+    """The Pinocchio calls of ``steps`` steps of ``n`` episodes [us per episode-step]: the
+    batch's (``single``: the per-episode simulator's, ``pin.aba`` one at a time and
+    ``computeJointJacobians``)."""
+    model = _ROBOT.model
+    datas = [model.createData() for _ in range(n)]
+    rng = np.random.default_rng(0)
+    Q, V, T = rng.uniform(-1, 1, (n, 6)), rng.normal(size=(n, 6)), rng.normal(size=(n, 6))
+    lwa, z, fid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, np.zeros(6), _ROBOT.ee_id
+    pool = pin.ModelPool(model, 1)
+    Qf, Vf, Tf = (np.asfortranarray(a.T) for a in (Q, V, T))
+    crba, cor, grav, fk, jj = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
+                               pin.forwardKinematics, pin.computeJointJacobians)
+    place, fjac, facc, aba = (pin.updateFramePlacement, pin.getFrameJacobian,
+                              pin.getFrameClassicalAcceleration, pin.aba)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for d, q, v, tau in zip(datas, Q, V, T):
+            crba(model, d, q), cor(model, d, q, v), grav(model, d, q), fk(model, d, q, v, z)
+            if single:
+                jj(model, d)
+            place(model, d, fid), fjac(model, d, fid, lwa), facc(model, d, fid, lwa)
+            if single:
+                for _ in range(4):
+                    aba(model, d, q, v, tau)
+        if not single:
+            for _ in range(4):
+                pin.abaInParallel(1, pool, Qf, Vf, Tf)
+    return 1e6 * (time.perf_counter() - t0) / (n * steps)
 
 
 def floor():
     """The Pinocchio calls of one step of N episodes, nothing else."""
-    model = _ROBOT.model
-    datas = [model.createData() for _ in range(N)]
-    rng = np.random.default_rng(0)
-    Q, V, T = rng.uniform(-1, 1, (N, 6)), rng.normal(size=(N, 6)), rng.normal(size=(N, 6))
-    lwa, z, fid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, np.zeros(6), _ROBOT.ee_id
-    pool = pin.ModelPool(model, 1)
-    Qf, Vf, Tf = (np.asfortranarray(a.T) for a in (Q, V, T))
-
-    def controller(i, joint_jacobians):
-        d, q, v = datas[i], Q[i], V[i]
-        pin.crba(model, d, q), pin.computeCoriolisMatrix(model, d, q, v)
-        pin.computeGeneralizedGravity(model, d, q)
-        pin.forwardKinematics(model, d, q, v, z)
-        if joint_jacobians:
-            pin.computeJointJacobians(model, d)
-        pin.updateFramePlacement(model, d, fid), pin.getFrameJacobian(model, d, fid, lwa)
-        pin.getFrameClassicalAcceleration(model, d, fid, lwa)
-
-    t0 = time.perf_counter()
-    for _ in range(STEPS):
-        for i in range(N):
-            controller(i, False)
-        for _ in range(4):
-            pin.abaInParallel(1, pool, Qf, Vf, Tf)
-    batch_us = 1e6 * (time.perf_counter() - t0) / (N * STEPS)
-    t0 = time.perf_counter()
-    for _ in range(STEPS):
-        for i in range(N):
-            controller(i, True)
-            for _ in range(4):
-                pin.aba(model, datas[i], Q[i], V[i], T[i])
-    single_us = 1e6 * (time.perf_counter() - t0) / (N * STEPS)
+    batch_us, single_us = _floor_calls(N, STEPS), _floor_calls(N, STEPS, single=True)
     _FLOOR["us"] = min(batch_us, _FLOOR.get("us", batch_us))
     _FLOOR["single"] = min(single_us, _FLOOR.get("single", single_us))
     return {"us/episode-step": batch_us, "real-time factor per core": 1e3 / batch_us,
@@ -101,10 +106,10 @@ def per_episode():
     plant = Plant.for_episode(_ROBOT, _FREE)
     t0 = time.perf_counter()
     simulate(plant, _FREE, seed=0, watch_every=0)
-    out = _per_step(time.perf_counter() - t0, 1)
-    if "single" in _FLOOR:
-        out["x its own floor (pin.aba calls)"] = out["us/episode-step"] / _FLOOR["single"]
-    return out
+    us = 1e6 * (time.perf_counter() - t0) / STEPS
+    own = _floor_calls(1, 200, single=True)
+    return {"us/episode-step": us, "real-time factor per core": 1e3 / us,
+            "its own floor (same moment) [us]": own, "x its own floor": us / own}
 
 
 def batched_free():
@@ -131,11 +136,12 @@ def batched_mixed_large():
     return _mixed(N_LARGE)
 
 
+# the targets are per episode-step, judged in the notes: a row's wall time also holds the
+# floor measured right after it (for a ratio taken at the same load)
 BENCHMARKS = [
     (f"Pinocchio calls of one step alone (floor), {N} episodes x {DURATION:g} s", None, floor),
     (f"per-episode step (simulate), 1 episode x {DURATION:g} s", None, per_episode),
-    (f"lockstep batch, state A, N = {N} x {DURATION:g} s", N * DURATION / TARGET_RT, batched_free),
-    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", N * DURATION / TARGET_RT, batched_mixed),
-    (f"lockstep batch, mixed A/B/C, N = {N_LARGE} x {DURATION:g} s", N_LARGE * DURATION / TARGET_RT,
-     batched_mixed_large),
+    (f"lockstep batch, state A, N = {N} x {DURATION:g} s", None, batched_free),
+    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", None, batched_mixed),
+    (f"lockstep batch, mixed A/B/C, N = {N_LARGE} x {DURATION:g} s", None, batched_mixed_large),
 ]
