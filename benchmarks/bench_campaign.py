@@ -71,6 +71,7 @@ def _local():
         pool = box.__enter__()
         _warm(pool)
         _STATE["local"] = (box, pool)
+        atexit.register(_close)
     return _STATE["local"]
 
 
@@ -87,12 +88,13 @@ def _dask():
         pool = box.__enter__()
         _warm(pool)
         _STATE["dask"] = (cluster, box, pool)
+        atexit.register(_close)
     return _STATE["dask"][1:]
 
 
-@atexit.register
 def _close():
-    """Stop the pools this module started (quietly: the cluster's client may notice first)."""
+    """Stop the pools this module started (registered after Dask's own exit handlers, so that
+    it runs before them: the client goes first, then the cluster)."""
     import logging
 
     logging.getLogger("distributed").setLevel(logging.CRITICAL)
