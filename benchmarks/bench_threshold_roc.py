@@ -1,42 +1,47 @@
-"""Speed of lockstep batching and of the threshold campaign (``make bench``, issue 14).
+"""Speed of the lockstep batch against the per-episode step and the Pinocchio floor
+(``make bench``, issue 14).
 
 Side by side, in one run:
 
-* the batched episode-step (``analyses.arm6r.batch``) at N = 32, free motion
-  (state A) and a mixed A/B/C batch (the suite's contact episodes), per
-  episode-step, against
-* today's per-episode step (``analyses.arm6r.simulator.simulate``), and
-* the floor: the Pinocchio calls of one step alone (controller model terms,
-  task kinematics, four ABA of the RK4), per episode.
+* the floor: the Pinocchio calls of one step alone, per episode -- the
+  controller side as the batch makes them (``crba``, ``computeCoriolisMatrix``,
+  gravity, ``forwardKinematics``, the end-effector frame terms) and the four
+  ABA of RK4 through ``pin.abaInParallel`` over the N episodes; the notes also
+  give the per-episode simulator's own calls (``pin.aba`` one at a time, and
+  ``computeJointJacobians``);
+* today's per-episode step (``analyses.arm6r.simulator.simulate``);
+* the batched episode-step (``analyses.arm6r.batch``), free motion (state A) and
+  a mixed A/B/C batch (the suite's contact episodes: A -> B -> A, A -> C, free),
+  at N = 32 and N = 128, each with its ratio to the floor.
 
 Target (issue 14): >= 40x real time per core at 1 kHz for the batched mixed
-path at N >= 32, i.e. <= 25 us per episode-step.  Then the default
-``threshold-roc`` campaign (batched) with one and two jobs, and its rate
-projected to the issue's 10,000 two-second episodes.
+path at N >= 32, i.e. <= 25 us per episode-step, printed met / not met in the
+notes with the ratio to the floor of the same N measured right after the run
+(on a shared machine the load changes between rows; a ratio taken at one moment
+is the steadier figure).  The campaign's rows are in ``bench_campaign.py``.
 """
 
 from __future__ import annotations
 
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import replace
 
 import numpy as np
 import pinocchio as pin
 
-from robocheck.analyses import threshold_roc
 from robocheck.analyses.arm6r.batch import simulate_batch
 from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode, parse_episode
 from robocheck.analyses.arm6r.plant import Plant
 from robocheck.analyses.arm6r.robot import load_robot
 from robocheck.analyses.arm6r.simulator import simulate
-from robocheck.analyses.core.registry import RunContext, resolve_params
 
 _ROBOT = load_robot()
 N = 32
+N_LARGE = 128
 DURATION = 0.5
 STEPS = int(DURATION * 1000) + 1
 TARGET_RT = 40.0
+TARGET_US = 1e3 / TARGET_RT  # per episode-step at 1 kHz
 _FREE = parse_episode({"name": "free", "duration": DURATION, "expected_states": ["A"],
                        "thresholds": {"r_low": 1e8, "r_mild": 2e8, "r_severe": 3e8},
                        "sensors": {"noise_std": 5e-7, "velocity_filter_hz": 100}}, "free")
@@ -48,90 +53,95 @@ _FLOOR: dict = {}
 
 
 def _per_step(wall, n=N):
+    """The figures of a batched run of ``n`` episodes, with its ratio to the floor of ``n``
+    episodes measured right after it (the same moment of a shared machine's load)."""
     us = 1e6 * wall / (n * STEPS)
-    out = {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us}
-    if _FLOOR:
-        out["x floor"] = us / _FLOOR["us"]
-    return out
+    floor_us = _floor_calls(n, 100)
+    return {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us,
+            f"target <= {TARGET_US:g} us": "met" if us <= TARGET_US else "not met",
+            "floor (same moment) [us]": floor_us, "x floor": us / floor_us}
+
+
+def _floor_calls(n, steps, single=False):
+    """The Pinocchio calls of ``steps`` steps of ``n`` episodes [us per episode-step]: the
+    batch's (``single``: the per-episode simulator's, ``pin.aba`` one at a time and
+    ``computeJointJacobians``)."""
+    model = _ROBOT.model
+    datas = [model.createData() for _ in range(n)]
+    rng = np.random.default_rng(0)
+    Q, V, T = rng.uniform(-1, 1, (n, 6)), rng.normal(size=(n, 6)), rng.normal(size=(n, 6))
+    lwa, z, fid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, np.zeros(6), _ROBOT.ee_id
+    pool = pin.ModelPool(model, 1)
+    Qf, Vf, Tf = (np.asfortranarray(a.T) for a in (Q, V, T))
+    crba, cor, grav, fk, jj = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
+                               pin.forwardKinematics, pin.computeJointJacobians)
+    place, fjac, facc, aba = (pin.updateFramePlacement, pin.getFrameJacobian,
+                              pin.getFrameClassicalAcceleration, pin.aba)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        for d, q, v, tau in zip(datas, Q, V, T):
+            crba(model, d, q), cor(model, d, q, v), grav(model, d, q), fk(model, d, q, v, z)
+            if single:
+                jj(model, d)
+            place(model, d, fid), fjac(model, d, fid, lwa), facc(model, d, fid, lwa)
+            if single:
+                for _ in range(4):
+                    aba(model, d, q, v, tau)
+        if not single:
+            for _ in range(4):
+                pin.abaInParallel(1, pool, Qf, Vf, Tf)
+    return 1e6 * (time.perf_counter() - t0) / (n * steps)
 
 
 def floor():
     """The Pinocchio calls of one step of N episodes, nothing else."""
-    model = _ROBOT.model
-    datas = [model.createData() for _ in range(N)]
-    rng = np.random.default_rng(0)
-    Q, V, T = rng.uniform(-1, 1, (N, 6)), rng.normal(size=(N, 6)), rng.normal(size=(N, 6))
-    lwa, z, fid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, np.zeros(6), _ROBOT.ee_id
-    t0 = time.perf_counter()
-    for _ in range(STEPS):
-        for i in range(N):
-            d, q, v = datas[i], Q[i], V[i]
-            pin.crba(model, d, q), pin.computeCoriolisMatrix(model, d, q, v)
-            pin.computeGeneralizedGravity(model, d, q)
-            pin.forwardKinematics(model, d, q, v, z), pin.computeJointJacobians(model, d)
-            pin.updateFramePlacement(model, d, fid), pin.getFrameJacobian(model, d, fid, lwa)
-            pin.getFrameClassicalAcceleration(model, d, fid, lwa)
-            for _ in range(4):
-                pin.aba(model, d, q, v, T[i])
-    wall = time.perf_counter() - t0
-    us = 1e6 * wall / (N * STEPS)
-    _FLOOR["us"] = min(us, _FLOOR.get("us", us))
-    return {"us/episode-step": us, "real-time factor per core": 1e3 / us}
+    batch_us, single_us = _floor_calls(N, STEPS), _floor_calls(N, STEPS, single=True)
+    _FLOOR["us"] = min(batch_us, _FLOOR.get("us", batch_us))
+    _FLOOR["single"] = min(single_us, _FLOOR.get("single", single_us))
+    return {"us/episode-step": batch_us, "real-time factor per core": 1e3 / batch_us,
+            "the per-episode simulator's calls [us/episode-step]": single_us}
 
 
 def per_episode():
     plant = Plant.for_episode(_ROBOT, _FREE)
     t0 = time.perf_counter()
     simulate(plant, _FREE, seed=0, watch_every=0)
-    return _per_step(time.perf_counter() - t0, 1)
+    us = 1e6 * (time.perf_counter() - t0) / STEPS
+    own = _floor_calls(1, 200, single=True)
+    return {"us/episode-step": us, "real-time factor per core": 1e3 / us,
+            "its own floor (same moment) [us]": own, "x its own floor": us / own}
 
 
 def batched_free():
     t0 = time.perf_counter()
-    simulate_batch(_ROBOT, [_FREE] * N, list(range(N)), aba="pool")
+    simulate_batch(_ROBOT, [_FREE] * N, list(range(N)), aba="pool", record=())
     return _per_step(time.perf_counter() - t0)
 
 
-def batched_mixed():
-    eps = [_MIXED[i % len(_MIXED)] for i in range(N)]
+def _mixed(n):
+    eps = [_MIXED[i % len(_MIXED)] for i in range(n)]
     t0 = time.perf_counter()
-    out = simulate_batch(_ROBOT, eps, list(range(N)), aba="pool")
-    res = _per_step(time.perf_counter() - t0)
+    out = simulate_batch(_ROBOT, eps, list(range(n)), aba="pool", record=())
+    res = _per_step(time.perf_counter() - t0, n)
     res["episodes visiting B, C"] = (f"{sum(1 in o.state for o in out)}, "
                                      f"{sum(2 in o.state for o in out)}")
     return res
 
 
-def _campaign(jobs):
-    params = resolve_params(threshold_roc, options={"batch": "1"})
-    t0 = time.perf_counter()
-    if jobs == 1:
-        res = threshold_roc.run(params, RunContext())
-    else:
-        with ProcessPoolExecutor(jobs) as pool:
-            res = threshold_roc.run(params, RunContext(executor=pool))
-    wall = time.perf_counter() - t0
-    runs = res.data["runs"]["contact"] + res.data["runs"]["free"]
-    simulated = sum(s.duration for s in __import__(
-        "robocheck.analyses.threshold_roc.scenarios", fromlist=["x"]).draw_campaign(1, 2017))
-    return {"runs": runs, "simulated s": simulated, "episodes/s": runs / wall,
-            "projected 10,000 x 2 s episodes [min]": 10_000 * 2.0 / (simulated / wall) / 60}
+def batched_mixed():
+    return _mixed(N)
 
 
-def campaign_one_job():
-    return _campaign(1)
+def batched_mixed_large():
+    return _mixed(N_LARGE)
 
 
-def campaign_two_jobs():
-    return _campaign(2)
-
-
-_TARGET_STEP = N * DURATION / TARGET_RT
+# the targets are per episode-step, judged in the notes: a row's wall time also holds the
+# floor measured right after it (for a ratio taken at the same load)
 BENCHMARKS = [
     (f"Pinocchio calls of one step alone (floor), {N} episodes x {DURATION:g} s", None, floor),
     (f"per-episode step (simulate), 1 episode x {DURATION:g} s", None, per_episode),
-    (f"lockstep batch, state A, N = {N} x {DURATION:g} s", _TARGET_STEP, batched_free),
-    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", _TARGET_STEP, batched_mixed),
-    ("threshold-roc default campaign (batched), 1 job", None, campaign_one_job),
-    ("threshold-roc default campaign (batched), 2 jobs", None, campaign_two_jobs),
+    (f"lockstep batch, state A, N = {N} x {DURATION:g} s", None, batched_free),
+    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", None, batched_mixed),
+    (f"lockstep batch, mixed A/B/C, N = {N_LARGE} x {DURATION:g} s", None, batched_mixed_large),
 ]

@@ -92,17 +92,17 @@ def _fit(monkeypatch, pilot_seconds, budget, workers):
 
 
 def test_budget_scales_the_size_with_time_and_workers(monkeypatch):
-    # the pilot: the first 16 touch runs of 0.8 s = 12.8 simulated s; a unit of size is
-    # 30 * 0.8 + 8 * 2 = 40 simulated s (the campaign's own definition, README)
-    p1, ev1, _ = _fit(monkeypatch, 1.28, 101.28, 1)   # 0.1 s a simulated s -> 4 s a unit, 100 s left
+    # the pilot: the first chunk, 128 touch runs of 0.8 s = 102.4 simulated s; a unit of size
+    # is 30 * 0.8 + 8 * 2 = 40 simulated s (the campaign's own definition, README)
+    p1, ev1, _ = _fit(monkeypatch, 10.24, 110.25, 1)  # 0.1 s a simulated s -> 4 s a unit, 100 s left
     assert p1["size"] == 20 and p1.sources["size"] == "budget"   # 80 % of 100 s / 4 s
-    assert ev1["pilot_runs"] == 16 and ev1["size"] == 20
-    p2, _, _ = _fit(monkeypatch, 1.28, 101.28, 2)
+    assert ev1["pilot_runs"] == 128 and ev1["size"] == 20
+    p2, _, _ = _fit(monkeypatch, 10.24, 110.25, 2)
     assert p2["size"] == 40
-    p3, _, _ = _fit(monkeypatch, 1.28, 1.5, 1)         # nothing fits: the smallest campaign
+    p3, _, _ = _fit(monkeypatch, 10.24, 10.5, 1)       # nothing fits: the smallest campaign
     assert p3["size"] == 1
     p4, _, _ = _fit(monkeypatch, 1e-6, 6e5, 2)
-    assert p4["size"] == 200                         # the parameter's upper bound
+    assert p4["size"] == 500                         # the parameter's upper bound
 
 
 def test_budget_and_size_exclude_each_other(tmp_path):
@@ -141,7 +141,8 @@ def test_resume_after_half_the_chunks_is_bit_for_bit_the_uninterrupted_run(tmp_p
             return super().map(lambda c: ran.append(c) or fn(c), items, labels, **kw)
 
     resumed = run_jobs(jobs, Counting(), tmp_path)
-    assert ran == jobs[1:]                                # the cached chunk was not run again
+    # the cached chunk was not run again (the others run longest first: any order)
+    assert len(ran) == 2 and all(job in ran for job in jobs[1:])
     for a, b in zip(fresh, resumed):
         same_records(a, b)
     ran.clear()
@@ -233,3 +234,21 @@ def test_a_budget_run_is_the_run_of_the_size_it_chose(monkeypatch):
     assert {k: v for k, v in by_budget.data.items() if k != "budget"} == by_size.data
     assert [(q.key, q.value) for q in by_budget.quantities] == \
            [(q.key, q.value) for q in by_size.quantities]
+
+
+def test_chunks_run_longest_first_and_come_back_in_order():
+    scen = draw_campaign(1, 5)
+    contact = [s for s in scen if s.kind == "contact"][:4]
+    free = [s for s in scen if s.kind == "free"][:2]
+    jobs = chunks(contact + free, 2, 250.0, 4, True)   # 2 contact chunks (1.6 s), 1 free (4 s)
+    ran = []
+
+    class Counting(RunContext):
+        def map(self, fn, items, labels=None, **kw):
+            return super().map(lambda c: ran.append(c) or fn(c), items, labels, **kw)
+
+    got = run_jobs(jobs, Counting())
+    assert ran[0] == jobs[-1] and sorted(map(jobs.index, ran)) == [0, 1, 2]
+    for a, job in zip(got, jobs):
+        assert [r.name for r in a] == [s.name for s in job.scenarios]
+        same_records(a, run_chunk(job))

@@ -115,24 +115,35 @@ def run_jobs(jobs, ctx, cache_dir=None, known=None) -> list:
     """The records of every chunk through ``ctx.map``; with ``cache_dir`` the chunks found
     there are not run again and each finished chunk is stored as it arrives
     (:mod:`.cache`), so a campaign stopped half-way resumes where it was.  ``known``:
-    ``{index: records}`` of chunks already run here (the budget's pilot)."""
-    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in jobs]
-    known, on_result = dict(known or {}), None
+    ``{index: records}`` of chunks already run here (the budget's pilot).
+
+    The chunks are handed out longest first (simulated seconds; the free-motion chunks
+    are the long ones), so that no long chunk is left to run alone at the end; the
+    records come back in the order of ``jobs`` whatever ran first.
+    """
+    cost = [sum(s.duration for s in c.scenarios) for c in jobs]
+    order = sorted(range(len(jobs)), key=lambda i: (-cost[i], i))
+    place = {i: p for p, i in enumerate(order)}
+    todo = [jobs[i] for i in order]
+    labels = [f"{c.scenarios[0].name} .. {c.scenarios[-1].name}" for c in todo]
+    known = {place[i]: r for i, r in (known or {}).items()}
+    on_result = None
     if cache_dir:
         from robocheck.analyses.threshold_roc.cache import ChunkCache
 
         store = ChunkCache(cache_dir)
-        for i, job in enumerate(jobs):
-            got = None if i in known else store.load(job)
+        for p, job in enumerate(todo):
+            got = None if p in known else store.load(job)
             if got is not None:
-                known[i] = got
-            elif i in known:
-                store.save(job, known[i])
+                known[p] = got
+            elif p in known:
+                store.save(job, known[p])
 
-        def on_result(i, records):
-            store.save(jobs[i], records)
-    return ctx.map(run_chunk, jobs, labels, weights=[len(c.scenarios) for c in jobs],
+        def on_result(p, records):
+            store.save(todo[p], records)
+    outs = ctx.map(run_chunk, todo, labels, weights=[len(c.scenarios) for c in todo],
                    unit="episodes", known=known, on_result=on_result)
+    return [outs[place[i]] for i in range(len(jobs))]
 
 
 def noise_table(free, by_name) -> dict:
@@ -146,16 +157,18 @@ def noise_table(free, by_name) -> dict:
     return dict(sorted(out.items(), key=lambda kv: (order[0][kv[0][0]], order[1][kv[0][1]])))
 
 
-def _predicted_first(ev, j: int, g: int):
-    """The offline first transition of contact run ``j`` under set ``g``: (time [s], state)."""
-    rec, start = ev.contact[j], ev.starts[j]
-    Y, Trel = gr.windows([rec], [start])
+def predicted_first(ev, g: int) -> list:
+    """The offline first transition of every contact run under set ``g``, one replay for all
+    of them: ``[(time [s] or None, state)]`` in the order of ``ev.contact``."""
+    if not ev.contact:
+        return []
+    Y, Trel = gr.windows(ev.contact, ev.starts)
     rl, rm, rs = ev.metrics.sets[g]
     rp = gr.replay_grid(Y, [rl], [rm], [rs])
-    k = int(rp.first_k[0, 0])
-    if k < 0:
-        return None, "A"
-    return float(start + Trel[0, k]), "ABC"[int(rp.first_state[0, 0])]
+    out = []
+    for j, (k, code) in enumerate(zip(rp.first_k[0].tolist(), rp.first_state[0].tolist())):
+        out.append((None, "A") if k < 0 else (float(ev.starts[j] + Trel[j, k]), "ABC"[code]))
+    return out
 
 
 def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> list:
@@ -171,15 +184,16 @@ def first_transition_reruns(ev, by_name, rate: float, per_class: int = 1) -> lis
 
     g = ev.best
     th = Thresholds(*(float(x) for x in ev.metrics.sets[g]))
+    predicted = predicted_first(ev, g)
     out = []
     for cls in ("mild", "severe", "touch"):
         runs = [j for j, c in enumerate(ev.classes) if c == cls]
         # prefer runs that switch under the set (the transition is what is checked)
-        switching = [j for j in runs if _predicted_first(ev, j, g)[1] != "A"]
+        switching = [j for j in runs if predicted[j][1] != "A"]
         picks = (switching if cls != "touch" and switching else runs)[:per_class]
         for j in picks:
             s = by_name[ev.contact[j].name]
-            t_pred, s_pred = _predicted_first(ev, j, g)
+            t_pred, s_pred = predicted[j]
             ep = replace(episode_of(s), thresholds=th)
             tr = simulate(Plant.for_episode(robot(), ep), ep, control_rate=rate, seed=s.seed,
                           watch_every=0)
