@@ -336,11 +336,12 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
     with _annotated_errors(_github_mode(github)):
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         fmts = parse_formats(formats)
-        work = [(registry.load(n), None) for n in registry.available()]
         robot_values = (robot, ee_frame, robot_profile, allow_long or None)
-        work = [(m, registry.resolve_params(m, options=_robot_options(m, robot_values, {}))
-                 if "robot" in {s.name for s in m.PARAMS} else registry.resolve_params(m))
-                for m, _ in work]
+        work = []
+        for m in (registry.load(n) for n in registry.available()):
+            options = (_robot_options(m, robot_values, {}) if "robot" in {s.name for s in m.PARAMS}
+                       else {})
+            work.append((m, registry.resolve_params(m, options=options), options))
         return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True,
                               ci=_CiOutputs(junit_file, _github_mode(github)))
 
@@ -569,8 +570,20 @@ def robot_profile_cmd(robot, ee_frame) -> int:
 
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
                    ci: _CiOutputs | None = None) -> int:
-    from robocheck.analyses.core.registry import RunContext
-    from robocheck.reports.writer import check_writable, render_files, write_files
+    """Run ``work`` (``(module, params)`` or ``(module, params, options)`` items), render
+    and write every file; the exit status.
+
+    With a local process pool and more than one analysis, the report is one pool:
+    an analysis that does not spread its own work over the executor (see
+    :func:`~analyses.core.registry.fans_out`) and whose parameters can be resolved
+    again from ``options`` runs whole in a worker and renders its files there
+    (:func:`_analysis_task`), beside the jobs of the ones that fan out, which run
+    here; their files are rendered here while the workers finish.  The files are
+    the same bytes as one after another.
+    """
+    from robocheck.analyses.core.registry import RunContext, fans_out
+    from robocheck.reports.writer import (assemble_files, check_writable, finish_files,
+                                          render_result_files, write_files)
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     ci = ci or _CiOutputs(None, False)
@@ -579,20 +592,37 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     if not verbose:
         _quiet_numerics()
     progress = Progress(enabled=not quiet, verbose=verbose)
-    results = []
+    work = [tuple(w) + (None,) * (3 - len(w)) for w in work]
+    results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
     with pool as executor:
-        for module, params in work:
+        whole = {}
+        if pool.local and executor is not None and len(work) > 1:
+            for i, (module, params, options) in enumerate(work):
+                if options is not None and not fans_out(module):
+                    watch = Progress(enabled=not quiet, verbose=verbose)
+                    watch.start(f"{module.NAME} (in a worker)")
+                    whole[i] = (executor.submit(_analysis_task, module.NAME, options, formats), watch)
+        for i, (module, params, _) in enumerate(work):
+            if i in whole:
+                continue
             progress.start(module.NAME)
             run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
                                  cache_dir=opts.get("cache_dir"))
-            results.append(module.run(params, run_ctx))
-            progress.done(module.NAME, results[-1].status)
-    progress.start("rendering " + ",".join(formats))
-    files = render_files(results, formats, index=index)
+            results[i] = module.run(params, run_ctx)
+            progress.done(module.NAME, results[i].status)
+            progress.start(f"rendering {module.NAME}: " + ",".join(formats))
+            rendered[i] = render_result_files(results[i], formats)
+            progress.done(f"rendering {module.NAME}", "rendered")
+        for i, (future, watch) in whole.items():
+            results[i], (files, links) = future.result()
+            rendered[i] = (finish_files(files), links)
+            watch.done(f"{results[i].analysis} (in a worker)", results[i].status)
+    progress.start("writing " + ",".join(formats))
+    files = assemble_files(results, rendered, index=index)
     written = ci.write(results, write_files(out_dir, files), strict_claims)
-    progress.done("rendering", "written")
+    progress.done("writing", "written")
     code = EXIT_OK
     for r in results:
         if r.failed_checks or (strict_claims and r.failed_claims):
@@ -605,6 +635,25 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
         for p in shown:
             click.echo(f"  wrote {p}")
     return code
+
+
+def _analysis_task(name: str, options: dict, formats):
+    """One whole analysis in a worker of the pool: ``(result, (files, links))``.
+
+    Its parameters are resolved again from ``options`` (parameters are not picklable;
+    the caller resolved the same ones, so bad input was refused before any work), it
+    runs on one core (no executor) and its files are rendered here, in the worker:
+    a result's sympy objects need not survive pickling for the reports to be right
+    (the result itself only feeds the index, the summary and the CI outputs).  A PDF
+    is prepared here (its Typst source) and compiled by the caller
+    (:meth:`~reports.base.Exporter.prepare`)."""
+    from robocheck.analyses.core import registry
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.reports.writer import render_result_files
+
+    module = registry.load(name)
+    result = module.run(registry.resolve_params(module, options=options), RunContext())
+    return result, render_result_files(result, formats, prepare_only=True)
 
 
 def _summary_line(result) -> str:
@@ -656,6 +705,7 @@ class _executor:
         self.address = scheduler[1] if scheduler is not None and scheduler[0] == "tcp" else None
         self.quiet_numerics = quiet_numerics
         self.workers = 1 if self.address else self.jobs
+        self.local = self.address is None  # a process pool on this machine (or none)
         self.pool = None
         self.client = None
 

@@ -25,6 +25,16 @@ class Exporter:
         """The file contents for one Result."""
         raise NotImplementedError
 
+    def prepare(self, result: Result):
+        """The first stage of :meth:`render`, a picklable value that :meth:`finish` turns
+        into the bytes (``finish(prepare(r)) == render(r)``): a worker process can
+        prepare while the process that owns the pool finishes.  Default: all of it."""
+        return self.render(result)
+
+    def finish(self, prepared) -> bytes:
+        """The bytes of a :meth:`prepare` value."""
+        return prepared
+
 
 #: format name -> "module:Class", in the order formats are written
 FORMATS: dict[str, str] = {

@@ -422,3 +422,12 @@ class PdfExporter(Exporter):
 
     def render(self, result: Result) -> bytes:
         return compile_typst(typst_source(result))
+
+    def prepare(self, result: Result) -> TypstDocument:
+        """The Typst document; :meth:`finish` compiles it.  Typst's compiler is not safe
+        in a process forked after it ran (its thread pool does not survive the fork), so
+        a pool's worker prepares and the pool's owner compiles."""
+        return typst_source(result)
+
+    def finish(self, prepared: TypstDocument) -> bytes:
+        return compile_typst(prepared)

@@ -31,19 +31,45 @@ def _safe_relative(name: str) -> PurePosixPath:
 def render_files(results: Sequence[Result], formats: Sequence[str],
                  index: bool = False) -> dict[str, bytes]:
     """Every output file as ``relative path -> bytes``, nothing written yet."""
+    return assemble_files(results, [render_result_files(r, formats) for r in results], index)
+
+
+def render_result_files(result: Result, formats: Sequence[str], *, prepare_only: bool = False):
+    """``(files, links)`` of one result: its files (one per format, in ``formats``
+    order, then its figures and attachments) as ``relative path -> bytes``, and the
+    index's links to its reports as ``(label, path)``; what :func:`render_files`
+    writes for it, so that each result can be rendered on its own (in a worker).
+
+    ``prepare_only``: a report file is its exporter's :meth:`~.base.Exporter.prepare`
+    value, as ``(format, value)``, for :func:`finish_files` to turn into bytes in
+    another process."""
+    files: dict = {}
+    links: list[tuple[str, str]] = []
+    for exp in (exporter(f) for f in formats):
+        name = f"{result.analysis}{exp.extension}"
+        files[name] = (exp.name, exp.prepare(result)) if prepare_only else exp.render(result)
+        links.append((_LABELS.get(exp.name, exp.name), name))
+    for fig in result.figures:
+        files[figure_path(result, fig.id)] = fig.svg.encode("utf-8")
+    for att in result.attachments:
+        files[str(_safe_relative(att.name))] = att.text.encode("utf-8")
+    return files, links
+
+
+def finish_files(files: dict) -> dict[str, bytes]:
+    """:func:`render_result_files`' files with every prepared report finished to bytes."""
+    return {name: exporter(data[0]).finish(data[1]) if isinstance(data, tuple) else data
+            for name, data in files.items()}
+
+
+def assemble_files(results: Sequence[Result], rendered: Sequence, index: bool = False) -> dict[str, bytes]:
+    """The files of every result in order (``rendered[i]`` is
+    :func:`render_result_files` of ``results[i]``), and the index page linking them."""
     files: dict[str, bytes] = {}
     links: dict[str, list[tuple[str, str]]] = {}
-    exporters = [exporter(f) for f in formats]
-    for result in results:
-        links[result.analysis] = []
-        for exp in exporters:
-            name = f"{result.analysis}{exp.extension}"
-            files[name] = exp.render(result)
-            links[result.analysis].append((_LABELS.get(exp.name, exp.name), name))
-        for fig in result.figures:
-            files[figure_path(result, fig.id)] = fig.svg.encode("utf-8")
-        for att in result.attachments:
-            files[str(_safe_relative(att.name))] = att.text.encode("utf-8")
+    for result, (own, own_links) in zip(results, rendered):
+        files.update(own)
+        links[result.analysis] = list(own_links)
     if index:
         from robocheck.reports.html import render_index
 

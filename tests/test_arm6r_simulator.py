@@ -269,3 +269,45 @@ def test_a_plant_without_the_episode_s_sites_says_so(robot):
     s = spec(contacts=[{"link": "tool0", "profile": "pulse", "force": [1, 0, 0], "start": 0.1}])
     with pytest.raises(ValueError, match="no contact site"):
         simulate_on_plant(Plant(robot), s)
+
+
+def _same_trace(a, b):
+    """Every field of two traces equal (arrays bit for bit, watch and transitions too)."""
+    import dataclasses
+
+    for f in dataclasses.fields(Trace):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+            assert x is not None and y is not None and x.shape == y.shape, f.name
+            assert np.array_equal(x, y, equal_nan=True), f.name
+        elif isinstance(x, dict):
+            assert x.keys() == y.keys(), f.name
+            for k in x:
+                u, w = np.asarray(x[k]), np.asarray(y[k])
+                assert np.array_equal(u, w, equal_nan=u.dtype.kind == "f"), (f.name, k)
+        else:
+            assert x == y, f.name
+
+
+@pytest.mark.parametrize("cut", [0.45, 0.52, 0.75, 1.0])
+def test_a_shorter_run_is_the_longer_one_cut(robot, cut):
+    """The run sharing of collision-episodes rests on this: the first n samples of a long
+    run, with the end-of-run quantities recomputed (stop time, last period mean of
+    tau_c, transitions, watch), are exactly the short run -- here through a 1.25 ms
+    impact (sub-stepped periods), a switch to C, the stop, noisy sensors."""
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+    from robocheck.analyses.arm6r.simulator import run_samples, shorter_run
+
+    ep = load_episode(BUILTIN_DIR / "severe-ee-impact.yaml")
+    ep = replace(ep, sensors=replace(ep.sensors, noise_std=5e-7), duration=1.0)
+    plant = Plant.for_episode(robot, ep)
+    long = simulate_on_plant(plant, ep, seed=4, watch_every=10, euler_shadow=True)
+    assert any(x.to_state == "C" for x in long.transitions) and long.t_stop is not None
+    for watch, euler in ((0, False), (10, True)):
+        short = simulate_on_plant(plant, ep, seed=4, duration=cut, watch_every=watch,
+                                  euler_shadow=euler)
+        _same_trace(shorter_run(long, ep, run_samples(cut, 1000.0), watch_every=watch,
+                                euler_shadow=euler), short)
+    if cut < 1.0:  # a probe's maximum is over the whole run: not cut
+        with pytest.raises(ValueError, match="whole run"):
+            shorter_run(long, ep, run_samples(cut, 1000.0), probe_every=10)

@@ -93,6 +93,27 @@ def test_report_writes_index(demo_registered, tmp_path, monkeypatch):
     assert 'href="demo.html"' in index and 'href="demo.json"' in index
 
 
+def test_report_in_one_pool_writes_the_same_bytes(demo_registered, tmp_path, monkeypatch):
+    """With a pool, an analysis that does not fan out runs whole in a worker (and renders
+    its files there) beside the others: every file is the same bytes as with one job."""
+    from pathlib import Path
+
+    from robocheck.analyses.core import registry
+
+    monkeypatch.setattr(registry, "available", lambda: ["demo", "rp-model"])
+    trees = []
+    for jobs in ("1", "2"):
+        out = tmp_path / jobs
+        result = invoke("report", "--out", str(out), "-f", "html,pdf,json,md", "-j", jobs, "-v")
+        assert result.exit_code == 0, result.output
+        trees.append({str(p.relative_to(out)): p.read_bytes() for p in Path(out).rglob("*")
+                      if p.is_file()})
+        if jobs == "2":
+            assert "demo (in a worker)" in result.stderr and "rp-model (in a worker)" in result.stderr
+    assert trees[0].keys() == trees[1].keys() and "index.html" in trees[0]
+    assert [k for k in trees[0] if trees[0][k] != trees[1][k]] == []
+
+
 @pytest.mark.parametrize("args, fragments", [
     (["run", "nosuch"], ["unknown analysis 'nosuch'"]),
     (["run", "demo", "-p", "z=1"], ["unknown parameter 'z'", "valid:"]),

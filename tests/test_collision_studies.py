@@ -51,6 +51,22 @@ def test_closed_form_error_against_hand_solutions():
     assert got[:, 1] == pytest.approx((1 + 2 * t) * np.exp(-2 * t), abs=1e-12)
 
 
+@pytest.mark.parametrize("kp, kd", [((400.0, 100.0), (40.0, 20.0)),   # the episodes' (critical)
+                                     ((400.0, 100.0), (10.0, 60.0)),   # under- and overdamped
+                                     ((1600.0, 2.0), (79.999, 2.0 * math.sqrt(2.0) + 1e-9))])
+def test_closed_form_error_is_the_matrix_exponential(kp, kd):
+    """The closed form against scipy's expm of the companion matrix, per time."""
+    from scipy.linalg import expm
+
+    rng = np.random.default_rng(1)
+    e0, edot0 = rng.normal(size=2) * 0.01, rng.normal(size=2) * 0.1
+    t = np.arange(0, 50) * 0.01
+    want = np.array([[(expm(np.array([[0.0, 1.0], [-kp[i], -kd[i]]]) * s)
+                       @ np.array([e0[i], edot0[i]]))[0] for i in range(2)] for s in t])
+    got = studies.closed_form_error(e0, edot0, np.array(kp), np.array(kd), t)
+    assert np.max(np.abs(got - want)) <= 1e-12 * (np.max(np.abs(e0)) + np.max(np.abs(edot0)))
+
+
 def test_study_plan_has_ideal_realistic_seeds_and_one_factor_sweeps(tmp_path):
     f = tmp_path / "short-study.yaml"
     f.write_text(SHORT)
@@ -71,6 +87,36 @@ def test_study_plan_has_ideal_realistic_seeds_and_one_factor_sweeps(tmp_path):
     assert base.control.law_b == "printed"
     # no study where the suite lacks its event: no start in motion, no A -> C here
     assert not [s for s in plan.studies if s.study in ("eq9", "direct")]
+
+
+def test_shared_runs_give_what_each_job_gives_alone(tmp_path):
+    """The plan's jobs that simulate the same run share one simulation (cut to each one's
+    length): every study result and episode outcome is the one its own run gives."""
+    from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs, share_runs
+    from robocheck.analyses.collision_episodes.worker import run_any, run_shared
+
+    f = tmp_path / "short-study.yaml"
+    f.write_text(SHORT)
+    params = resolve_params(ce, options={"episodes": str(f), "study_seeds": "2"})
+    _, eps = load_inputs(params)
+    plan = plan_jobs(params, eps)
+    items = list(plan.jobs) + list(plan.studies)
+    runs = share_runs(items)
+    assert sorted(i for r in runs for i in r.index) == list(range(len(items)))
+    assert len(runs) < len(items)  # e.g. the study's realistic run is the episode's own
+    # longest first; within a run, one episode, seed, sensing, controller
+    assert [r.steps for r in runs] == sorted((r.steps for r in runs), reverse=True)
+    shared = [s for s in runs if len(s.items) > 1]
+    assert shared
+    for run in shared:
+        for item, got in zip(run.items, run_shared(run)):
+            alone = run_any(item)
+            if isinstance(alone, dict):  # a study job: its outcomes
+                assert got == alone
+            else:  # an episode: its audit, metrics and figure
+                assert (got.audit, got.metrics, got.figure_svg) == (alone.audit, alone.metrics,
+                                                                   alone.figure_svg)
+                assert np.array_equal(got.trace.q, alone.trace.q)
 
 
 def _short_run(tmp_path, **options):

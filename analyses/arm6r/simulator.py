@@ -96,7 +96,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         raise ValueError(f"episode {episode.name}: the plant's friction is not the episode's "
                          "(build it with Plant.for_episode)")
     dt = 1.0 / control_rate
-    n = int(round((episode.duration if duration is None else duration) * control_rate)) + 1
+    n = run_samples(episode.duration if duration is None else duration, control_rate)
     times = np.arange(n) * dt
     rec = {key: np.zeros((n, 6)) for key in _RECORDS}
     q = np.asarray(episode.initial_q, float).copy()
@@ -124,6 +124,81 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         observer_gain=K, limits=joint_limits(plant.robot), tau_c_mean=tc_mean,
         watch=_watch(plant.robot, rec["q"], loop.desired[0][:, 4] - rec["e"][:, 4], watch_every),
         **rec)
+
+
+def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_every: int = 0,
+                euler_shadow: bool = False) -> Trace:
+    """The trace :func:`simulate` returns for the same run cut to its first ``n`` samples.
+
+    A run is causal: the same episode, seed, sensing, controller, rate and sub-steps
+    give the same samples whatever the duration (the sensor noise is drawn in order,
+    the desired motion is sampled per time), so a shorter run is the longer one's
+    first ``n`` samples -- except for what a run derives at its end, recomputed here
+    as the shorter run would: the transitions after ``n``, the stop time (replayed
+    on the recorded states and measured speeds, as :class:`_StopDetector` saw them),
+    the last period mean of ``tau_c`` (never computed for a run's last sample), the
+    singularity watch (its samples before ``n``; ``watch_every`` 0: not watched), the
+    forward-Euler shadow (kept only with ``euler_shadow``), and the integration probe
+    (``probe_every`` 0: none; otherwise ``n`` must be the whole run, as a probe's
+    maximum is over every period).  ``trace`` itself must have been run with at least
+    the shadows and watch asked for here.
+
+    >>> from robocheck.analyses.arm6r.episodes import parse_episode
+    >>> from robocheck.analyses.arm6r.plant import Plant
+    >>> from robocheck.analyses.arm6r.robot import load_robot
+    >>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 6},
+    ...                     "expected_states": ["A"], "duration": 0.02}, "demo")
+    >>> plant = Plant.for_episode(load_robot(), ep)
+    >>> long, short = (simulate(plant, ep, duration=d, seed=3, watch_every=0) for d in (0.02, 0.01))
+    >>> cut = shorter_run(long, ep, len(short.t))
+    >>> bool((cut.q == short.q).all() and (cut.norm_r == short.norm_r).all())
+    True
+    """
+    full = len(trace.t)
+    if not 0 < n <= full:
+        raise ValueError(f"a shorter run has 1 to {full} samples, not {n}")
+    if probe_every and n != full:
+        raise ValueError("an integration probe is over the whole run: it cannot be cut")
+    if euler_shadow and trace.norm_r_euler is None:
+        raise ValueError("the run had no forward-Euler shadow to keep")
+    cut = slice(0, n)
+    state = trace.state[cut]
+    stop = _StopDetector(float(episode.control.stop_speed), float(episode.control.stop_hold))
+    t_stop = None
+    for k in np.nonzero(state == 2)[0].tolist():
+        t_stop = stop.update(float(trace.t[k]), trace.qdot_m[k])
+        if t_stop is not None:
+            break
+    tc_mean = None
+    if trace.tau_c_mean is not None:
+        tc_mean = trace.tau_c_mean[cut].copy()
+        tc_mean[-1] = 0.0
+    watch = trace.watch
+    if watch is not None:
+        if watch_every:
+            ks = watch["k"]
+            if len(ks) > 1 and ks[1] - ks[0] != watch_every:
+                raise ValueError("the run's singularity watch has another period")
+            keep = [i for i, k in enumerate(ks) if k < n]
+            watch = {"k": [ks[i] for i in keep], "sigma_min": [watch["sigma_min"][i] for i in keep],
+                     "pitch": watch["pitch"][cut]}
+        else:
+            watch = {"k": [], "sigma_min": [], "pitch": watch["pitch"][cut]}
+    probe = (trace.integration_error, trace.integration_probes) if probe_every else (0.0, 0)
+    return Trace(
+        name=trace.name, dt=trace.dt, t=trace.t[cut], state=state, norm_r=trace.norm_r[cut],
+        norm_r_no_initial_momentum=trace.norm_r_no_initial_momentum[cut],
+        norm_r_euler=trace.norm_r_euler[cut] if euler_shadow else None, p0=trace.p0,
+        force=trace.force[cut], null_space_accel=trace.null_space_accel[cut],
+        transitions=tuple(x for x in trace.transitions if x.k < n), t_stop=t_stop,
+        integration_error=probe[0], integration_probes=probe[1], observer_gain=trace.observer_gain,
+        limits=trace.limits, tau_c_mean=tc_mean, watch=watch,
+        **{key: getattr(trace, key)[cut] for key in _RECORDS})
+
+
+def run_samples(duration: float, control_rate: float) -> int:
+    """The number of samples :func:`simulate` records over ``duration`` [s] at ``control_rate``."""
+    return int(round(duration * control_rate)) + 1
 
 
 def joint_limits(robot) -> dict:

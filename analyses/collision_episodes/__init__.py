@@ -34,6 +34,8 @@ from typing import Any
 from robocheck.analyses.core.params import boolean, integer, path_list, real, text
 
 NAME = "collision-episodes"
+#: its episodes and studies go through ``ctx.map``: it runs where the executor is
+FANS_OUT = True
 SUMMARY = ("6R arm of Ex. 2 through contact: laws (11)-(13), residual (9), states A/B/C; "
            "every switch audited")
 

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from robocheck.analyses.collision_episodes.budget import check_work, describe
-from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
-from robocheck.analyses.collision_episodes.worker import run_any
+from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs, share_runs
+from robocheck.analyses.collision_episodes.worker import run_shared
 
 
 @dataclass(frozen=True)
@@ -75,10 +75,18 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
     robot, episodes = load_inputs(params)
     profile = robot_setup(params)[1]
     plan = plan_jobs(params, episodes, quantities_only=quantities_only)
-    steps = check_work(plan, bool(params["allow_long"]))
-    ctx.progress(f"planned {describe(steps)}", 0, len(plan.jobs) + len(plan.studies))
+    check_work(plan, bool(params["allow_long"]))  # the plan's every run counted: an upper bound
+    items = list(plan.jobs) + list(plan.studies)
+    # one simulation for the items that simulate the same run (cut to each one's length)
+    runs = share_runs(items)
+    ctx.progress(f"planned {describe(sum(r.steps for r in runs))} in {len(runs)} runs", 0,
+                 len(items))
     labels = list(plan.labels) + [f"study {s.study}: {s.factor} = {s.value}" for s in plan.studies]
-    allouts = ctx.map(run_any, list(plan.jobs) + list(plan.studies), labels)
+    allouts = [None] * len(items)
+    for run, outs in zip(runs, ctx.map(run_shared, runs, [labels[r.index[0]] for r in runs],
+                                       weights=[len(r.items) for r in runs])):
+        for i, out in zip(run.index, outs):
+            allouts[i] = out
     outs, study_results = allouts[: len(plan.jobs)], allouts[len(plan.jobs):]
     outcomes = outs[: plan.n_episodes]
     extra = {key: outs[i] for key, i in plan.extras.items()}

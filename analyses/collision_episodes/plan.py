@@ -311,3 +311,83 @@ def _variants(b_ep, c_ep):
                     {"friction": Friction((0.0,) * 6, (0.0,) * 6, c_ep.friction.v_smooth),
                      "control": replace(c_ep.control, damping=0.0)}))
     return out
+
+
+@dataclass(frozen=True)
+class SharedRun:
+    """One simulation read by several plan items (:class:`Job` s and study jobs).
+
+    Items that simulate the same run -- the same episode, seed, sensing,
+    controller, rate and sub-steps -- differ at most in how long they run and in
+    what they record besides the samples (the integration probe, the singularity
+    watch, the Euler shadow); a shorter run is the longer one's first samples
+    (:func:`~analyses.arm6r.simulator.shorter_run`).  ``job`` is the run that
+    serves them all: the longest, recording whatever any item asks; ``items``
+    read it (:func:`.worker.run_shared`).  ``steps``: its plant steps, for ordering.
+    """
+
+    job: Job
+    items: tuple
+    index: tuple  # each item's position in the plan's list
+    steps: int
+
+
+def _run_key(job: Job) -> tuple:
+    return (job.episode, job.seed, job.ideal_sensors, job.control_rate, job.substeps,
+            job.controller, job.robot, job.ee_frame)
+
+
+def share_runs(items) -> list[SharedRun]:
+    """The plan's ``items`` (jobs and study jobs, in plan order) grouped by the run they
+    simulate (:class:`SharedRun`), the longest runs first (so that a pool's last
+    minutes are not one long run).
+
+    An item shares a run unless it would change what is recorded for another: an
+    integration probe needs the whole run (a probed item shorter than the longest,
+    or probes of two periods, run on their own), as do watches of two periods.
+
+    >>> from robocheck.analyses.arm6r.episodes import parse_episode
+    >>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 6},
+    ...                     "expected_states": ["A"], "duration": 1.0}, "demo")
+    >>> jobs = [Job(ep, "", "tool0", 1000.0, 1, seed=1, probe_every=10),
+    ...         Job(ep, "", "tool0", 1000.0, 1, seed=1, duration=0.5, watch_every=0),
+    ...         Job(ep, "", "tool0", 1000.0, 1, seed=2)]
+    >>> [(s.index, s.job.probe_every, s.job.duration) for s in share_runs(jobs)]
+    [((0, 1), 10, None), ((2,), 0, None)]
+    """
+    from robocheck.analyses.arm6r.simulator import run_samples
+
+    def job_of(item):
+        return item if isinstance(item, Job) else item.job
+
+    def samples(job):
+        return run_samples(job.episode.duration if job.duration is None else job.duration,
+                           job.control_rate)
+
+    groups: dict = {}
+    for i, item in enumerate(items):
+        groups.setdefault(_run_key(job_of(item)), []).append(i)
+    runs = []
+    for idx in groups.values():
+        jobs = [job_of(items[i]) for i in idx]
+        n_max = max(samples(j) for j in jobs)
+        probes = {j.probe_every for j in jobs if j.probe_every}
+        watches = {j.watch_every for j in jobs if j.watch_every}
+        shared, alone = [], []
+        for i, j in zip(idx, jobs):
+            own = ((j.probe_every and (samples(j) != n_max or len(probes) > 1))
+                   or (j.watch_every and len(watches) > 1))
+            (alone if own else shared).append(i)
+        for part in [shared] + [[i] for i in alone]:
+            if not part:
+                continue
+            pj = [job_of(items[i]) for i in part]
+            longest = max(pj, key=samples)
+            run = replace(longest, audit=False, figure=False,
+                          probe_every=max(j.probe_every for j in pj),
+                          watch_every=max(j.watch_every for j in pj),
+                          euler_shadow=any(j.euler_shadow for j in pj))
+            runs.append(SharedRun(run, tuple(items[i] for i in part), tuple(part),
+                                  samples(run) * run.substeps))
+    runs.sort(key=lambda s: -s.steps)  # stable: equal lengths keep the plan's order
+    return runs

@@ -245,23 +245,41 @@ def direct_outcome(trace, ep) -> dict:
 
 def closed_form_error(e0, edot0, kp, kd, t):
     """``e(t)`` of ``e'' + K_D e' + K_P e = 0`` per component from ``e(0), e'(0)``
-    (shapes (m,), (m,), (m,), (m,), (n,) -> (n, m)); the matrix exponential of each
-    2x2 companion matrix.
+    (shapes (m,), (m,), (m,), (m,), (n,) -> (n, m)).
+
+    The first row of the matrix exponential of each 2x2 companion matrix
+    ``A = [[0, 1], [-k_P, -k_D]]``, in closed form: with ``l = -k_D / 2`` and
+    ``d = k_D^2 / 4 - k_P``, ``e(t) = e^(l t) (c(t) e0 + s(t) (e'0 - l e0))`` where
+    ``c, s = cosh(m t), sinh(m t) / m`` (``m = sqrt(d)``, overdamped), ``cos(w t),
+    sin(w t) / w`` (``w = sqrt(-d)``, underdamped) or ``1, t`` (critically damped,
+    ``d = 0``: the gains of every episode); the same numbers as ``scipy.linalg.expm``
+    to rounding (a test holds them to 1e-12), in a few array operations instead of a
+    matrix exponential per time.
 
     >>> import numpy as np
     >>> closed_form_error(np.array([1.0]), np.array([0.0]), np.array([4.0]), np.array([4.0]),
     ...                   np.array([0.5])).round(6).tolist()   # critically damped: (1 + 2t) e^-2t
     [[0.735759]]
+    >>> closed_form_error(np.array([1.0, 1.0]), np.array([0.0, 0.0]), np.array([1.0, 2.0]),
+    ...                   np.array([0.0, 3.0]), np.array([np.pi])).round(6).tolist()
+    [[-1.0, 0.08456]]
+
+    (undamped: ``cos t``; overdamped with roots -1, -2: ``2 e^-t - e^-2t``).
     """
     import numpy as np
-    from scipy.linalg import expm
 
-    out = np.empty((len(t), len(e0)))
-    for i in range(len(e0)):
-        A = np.array([[0.0, 1.0], [-kp[i], -kd[i]]])
-        x0 = np.array([e0[i], edot0[i]])
-        out[:, i] = [(expm(A * s) @ x0)[0] for s in t]
-    return out
+    e0, edot0 = np.asarray(e0, float), np.asarray(edot0, float)
+    kp, kd = np.asarray(kp, float), np.asarray(kd, float)
+    t = np.asarray(t, float)[:, None]
+    lam = -0.5 * kd
+    d = 0.25 * kd * kd - kp
+    root = np.sqrt(np.abs(d))
+    safe = np.where(root > 0, root, 1.0)
+    with np.errstate(over="ignore", invalid="ignore"):
+        x = root * t
+        c = np.where(d > 0, np.cosh(x), np.where(d < 0, np.cos(x), 1.0))
+        s = np.where(d > 0, np.sinh(x) / safe, np.where(d < 0, np.sin(x) / safe, t))
+    return np.exp(lam * t) * (c * e0 + s * (edot0 - lam * e0))
 
 
 def recovery_outcome(trace, ep) -> dict:

@@ -70,9 +70,8 @@ def plant_for(job):
     return _PLANTS[key]
 
 
-def run_job(job) -> SimulatedEpisode | FailedEpisode:
-    """Simulate one :class:`.plan.Job`; audit it and draw it if the job asks."""
-    from robocheck.analyses.arm6r.audit import audit_episode, episode_metrics, residual_audit
+def _simulate(job):
+    """The trace of one :class:`.plan.Job` (raises ``SimulationDiverged``)."""
     from robocheck.analyses.arm6r.simulator import simulate
 
     ep = job.episode
@@ -81,14 +80,27 @@ def run_job(job) -> SimulatedEpisode | FailedEpisode:
         from robocheck.analyses.collision_episodes.coverage import make_controller
 
         controller = make_controller(job.controller, ep.control)
+    return simulate(plant_for(job), ep, control_rate=job.control_rate, substeps=job.substeps,
+                    seed=job.seed, ideal_sensors=job.ideal_sensors,
+                    euler_shadow=job.euler_shadow, probe_every=job.probe_every,
+                    duration=job.duration, watch_every=job.watch_every,
+                    controller=controller)
+
+
+def run_job(job) -> SimulatedEpisode | FailedEpisode:
+    """Simulate one :class:`.plan.Job`; audit it and draw it if the job asks."""
     try:
-        trace = simulate(plant_for(job), ep, control_rate=job.control_rate, substeps=job.substeps,
-                         seed=job.seed, ideal_sensors=job.ideal_sensors,
-                         euler_shadow=job.euler_shadow, probe_every=job.probe_every,
-                         duration=job.duration, watch_every=job.watch_every,
-                         controller=controller)
+        trace = _simulate(job)
     except SimulationDiverged as exc:
         return FailedEpisode(job, str(exc))
+    return finish_job(job, trace)
+
+
+def finish_job(job, trace) -> SimulatedEpisode:
+    """A job's outcome from its trace: audited and drawn if the job asks."""
+    from robocheck.analyses.arm6r.audit import audit_episode, episode_metrics, residual_audit
+
+    ep = job.episode
     if not job.audit:
         return SimulatedEpisode(job, trace)
     resid = residual_audit(trace, ep)  # a loop over every sample: once
@@ -104,10 +116,14 @@ def run_job(job) -> SimulatedEpisode | FailedEpisode:
 def run_study_job(sj) -> dict:
     """Simulate one :class:`.studies.StudyJob` and reduce its trace to the outcomes of
     its study's claims (numbers only travel back); a diverged run is ``ok`` False."""
+    return finish_study(sj, run_job(sj.job))
+
+
+def finish_study(sj, out) -> dict:
+    """A study job's result from its run's outcome (:func:`run_job`)."""
     from robocheck.analyses.collision_episodes import coverage
     from robocheck.analyses.collision_episodes.studies import OUTCOMES
 
-    out = run_job(sj.job)
     res = {"study": sj.study, "factor": sj.factor, "value": sj.value, "seed": sj.job.seed,
            "ideal_sensors": sj.job.ideal_sensors, "ok": out.ok}
     if not out.ok:
@@ -124,3 +140,28 @@ def run_any(item):
     from robocheck.analyses.collision_episodes.studies import StudyJob
 
     return run_study_job(item) if isinstance(item, StudyJob) else run_job(item)
+
+
+def run_shared(shared) -> list:
+    """The results of every item of a :class:`.plan.SharedRun`, in its order, from one
+    simulation: each item reads the run cut to its own length
+    (:func:`~analyses.arm6r.simulator.shorter_run`: exactly the trace its own run would
+    give).  If the shared run diverges, each item runs on its own, as without sharing
+    (a shorter one may end before the divergence)."""
+    from robocheck.analyses.arm6r.simulator import run_samples, shorter_run
+    from robocheck.analyses.collision_episodes.studies import StudyJob
+
+    try:
+        trace = _simulate(shared.job)
+    except SimulationDiverged:
+        return [run_any(item) for item in shared.items]
+    out = []
+    for item in shared.items:
+        job = item.job if isinstance(item, StudyJob) else item
+        ep = job.episode
+        n = run_samples(ep.duration if job.duration is None else job.duration, job.control_rate)
+        cut = shorter_run(trace, ep, n, probe_every=job.probe_every, watch_every=job.watch_every,
+                          euler_shadow=job.euler_shadow)
+        done = finish_job(job, cut)
+        out.append(finish_study(item, done) if isinstance(item, StudyJob) else done)
+    return out

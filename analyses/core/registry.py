@@ -17,6 +17,8 @@ shape, so a reader finds any behaviour by following one path::
   the files they name, raising :class:`~robocheck.analyses.core.errors.InputError`
   (for a single parameter, its subclass ``ParamError``);
 * ``run(params, ctx) -> Result``;
+* ``FANS_OUT`` (optional, default False): True if ``run`` spreads its work over
+  ``ctx.executor`` (:func:`fans_out`);
 * ``reference(params) -> dict``: the quantities only (sympy objects and
   numbers, under the keys the JSON uses), without checks, claims or
   figures: what grading compares a submission with.
@@ -77,6 +79,18 @@ def reference(name: str, params=None, *, config=None, options=None) -> dict[str,
     if params is None:
         params = resolve_params(module, config, options)
     return module.reference(params)
+
+
+def fans_out(module: ModuleType) -> bool:
+    """Whether analysis ``module`` spreads its own work over ``ctx.executor``: its module
+    sets ``FANS_OUT = True`` (default False).  A caller with a pool may run an analysis
+    that does not fan out whole in one worker, beside the jobs of those that do; one that
+    fans out runs where the executor can be handed to it.
+
+    >>> fans_out(load("collision-episodes")), fans_out(load("rp-model"))
+    (True, False)
+    """
+    return bool(getattr(module, "FANS_OUT", False))
 
 
 def resolve_params(module: ModuleType, config=None, options=None, config_where=None) -> Params:
