@@ -577,9 +577,10 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     an analysis that does not spread its own work over the executor (see
     :func:`~analyses.core.registry.fans_out`) and whose parameters can be resolved
     again from ``options`` runs whole in a worker and renders its files there
-    (:func:`_analysis_task`), beside the jobs of the ones that fan out, which run
-    here; their files are rendered here while the workers finish.  The files are
-    the same bytes as one after another.
+    (:func:`_analysis_task`), queued behind the jobs of the first one that fans out
+    (``RunContext.queued``), which runs here: its claims and files are made here
+    while the workers run the others.  The files are the same bytes as one after
+    another.
     """
     from robocheck.analyses.core.registry import RunContext, fans_out
     from robocheck.reports.writer import (assemble_files, check_writable, finish_files,
@@ -597,20 +598,31 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
     with pool as executor:
-        whole = {}
+        # analyses that do not fan out run whole in a worker, queued behind the runs of the
+        # first one that does (its tail here -- claims, rendering -- then overlaps them)
+        whole, pending = {}, []
         if pool.local and executor is not None and len(work) > 1:
-            for i, (module, params, options) in enumerate(work):
-                if options is not None and not fans_out(module):
-                    watch = Progress(enabled=not quiet, verbose=verbose)
-                    watch.start(f"{module.NAME} (in a worker)")
-                    whole[i] = (executor.submit(_analysis_task, module.NAME, options, formats), watch)
+            pending = [i for i, (m, _, options) in enumerate(work)
+                       if options is not None and not fans_out(m)]
+
+        def queue_whole():
+            while pending:
+                i = pending.pop(0)
+                name = work[i][0].NAME
+                watch = Progress(enabled=not quiet, verbose=verbose)
+                watch.start(f"{name} (in a worker)")
+                whole[i] = (executor.submit(_analysis_task, name, work[i][2], formats), watch)
+
+        if not any(fans_out(m) for m, _, _ in work):
+            queue_whole()
         for i, (module, params, _) in enumerate(work):
-            if i in whole:
+            if i in whole or i in pending:
                 continue
             progress.start(module.NAME)
             run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
-                                 cache_dir=opts.get("cache_dir"))
+                                 cache_dir=opts.get("cache_dir"), queued=queue_whole)
             results[i] = module.run(params, run_ctx)
+            queue_whole()  # if it queued nothing: now
             progress.done(module.NAME, results[i].status)
             progress.start(f"rendering {module.NAME}: " + ",".join(formats))
             rendered[i] = render_result_files(results[i], formats)

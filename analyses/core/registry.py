@@ -115,13 +115,18 @@ class RunContext:
     (for sizing work to a time budget).  ``progress(message, done, total)``
     reports progress; analyses call it instead of printing.  ``cache_dir``:
     a folder where an analysis may keep results of finished work to resume
-    from (None: no cache).
+    from (None: no cache).  ``queued`` (the caller's; analyses never call it) hears
+    when :meth:`map` has queued its items.
     """
 
     executor: Any = None
     progress: Callable[..., None] = _no_progress
     workers: int = 1
     cache_dir: str | None = None
+    #: called (no arguments) each time :meth:`map` has handed all its items to the
+    #: executor, before it waits for them: a caller sharing the pool with other work
+    #: may queue that work behind them
+    queued: Callable[[], None] | None = None
 
     def map(self, fn, items, labels=None, *, weights=None, unit: str = "", known=None,
             on_result=None):
@@ -160,12 +165,16 @@ class RunContext:
             self.progress(labels[i], count[0], count[1], **extra)
 
         if self.executor is None or len(todo) <= 1:
+            if self.queued is not None:
+                self.queued()
             for i in todo:
                 finished(i, fn(items[i]))
             return out
         from concurrent.futures import as_completed
 
         futures = {self.executor.submit(fn, items[i]): i for i in todo}
+        if self.queued is not None:
+            self.queued()
         try:
             for future in as_completed(futures):
                 finished(futures[future], future.result())

@@ -131,6 +131,26 @@ def quantity_values(params, n: Numbers | None = None) -> dict:
 # symbolic identities (parameter-free, cached)
 
 
+def _zero_or_simplified(expr):
+    """``sp.simplify(expr)``, unless an exact normal form much cheaper to reach shows
+    ``expr`` is 0 first: the expansion with ``sin(x)^2 = 1 - cos(x)^2``, cancelled.  The
+    identities below are zero residuals, and ``simplify`` spends most of its time on
+    rewrites (trigonometric, power, combinatorial) these never need: eq. (8)'s residual
+    takes 0.9 s there, 0.02 s here.  Exact either way: a residual that is not 0 is
+    the one ``simplify`` returns.
+
+    >>> _zero_or_simplified((q2 + 1) ** 2 - q2 ** 2 - 2 * q2 - 1), _zero_or_simplified(q2 / q2 + 1)
+    (0, 2)
+    >>> _zero_or_simplified(sp.sin(q1) ** 4 - sp.cos(q1) ** 4 + sp.cos(2 * q1))  # not rational
+    0
+    """
+    e = sp.expand(expr)
+    pythagoras = {sp.sin(s.args[0]) ** 2: 1 - sp.cos(s.args[0]) ** 2 for s in e.atoms(sp.sin)}
+    if pythagoras:
+        e = sp.expand(e.subs(pythagoras))
+    return sp.S.Zero if sp.cancel(e) == 0 else sp.simplify(expr)
+
+
 @lru_cache(maxsize=1)
 def _symbolic_identities() -> tuple:
     g = K.TangentialGain()
@@ -141,15 +161,15 @@ def _symbolic_identities() -> tuple:
     J = p.jacobian(sp.Matrix([q1, q2]))
     acc = J * M.inv() * sp.Matrix([tau, F])
     out["eq8-symbolic"] = {
-        "residual": sp.simplify((acc.T * acc)[0] - (F**2 / m2**2 + tau**2 * g.h))}
-    out["derivative-factorisation"] = {"residual": sp.simplify(sp.diff(g.h, q2) - g.dh_dq2)}
+        "residual": _zero_or_simplified((acc.T * acc)[0] - (F**2 / m2**2 + tau**2 * g.h))}
+    out["derivative-factorisation"] = {"residual": _zero_or_simplified(sp.diff(g.h, q2) - g.dh_dq2)}
     solved = sp.solve(sp.numer(sp.together(sp.diff(g.h, q2))), q2)
     expected = list(g.stationary_points)
     out["stationary-points"] = {
         "solved": solved, "expected": expected,
-        "matched": all(any(sp.simplify(e - s) == 0 for s in solved) for e in expected)}
+        "matched": all(any(_zero_or_simplified(e - s) == 0 for s in solved) for e in expected)}
     out["h-at-interior-max"] = {
-        "residual": sp.simplify(g.h.subs(q2, g.q2_plus) - g.h_at_interior_max)}
+        "residual": _zero_or_simplified(g.h.subs(q2, g.q2_plus) - g.h_at_interior_max)}
     out["crossover-exact"] = _crossover_identity(g)
     out["second-root-symbolic"] = _second_root_identity(g)
     h_at_min = sp.simplify(g.h.subs(q2, g.q2_min))
@@ -174,8 +194,8 @@ def _crossover_identity(g) -> dict:
     rhs = sp.expand(m2 * L2 * (L2 + 2 * d_c2) - (I1 + I2))
     at_ratio = g.root_offset.subs(I1, g.crossover_ratio * I2).subs(d_c2, dn)
     rad = sp.factor(sp.expand(at_ratio**2))
-    return {"difference": sp.simplify(lhs - rhs),
-            "at_crossover": sp.simplify(-dn + sp.sqrt(rad) - L2),
+    return {"difference": _zero_or_simplified(lhs - rhs),
+            "at_crossover": _zero_or_simplified(-dn + sp.sqrt(rad) - L2),
             "crossover_ratio_rod": g.crossover_ratio_rod}
 
 
@@ -184,7 +204,7 @@ def _second_root_identity(g) -> dict:
     margin_rod = sp.expand((g.root_offset**2 - (L2 - d_c2) ** 2).subs(ROD))
     margin_gen = sp.expand((g.root_offset**2 - (L2 - d_c2) ** 2) * m2)
     return {"margin_rod": margin_rod, "margin_general_times_m2": margin_gen,
-            "general_matches": sp.simplify(margin_gen - g.second_root_margin) == 0}
+            "general_matches": _zero_or_simplified(margin_gen - g.second_root_margin) == 0}
 
 
 def _limit_identity(g) -> dict:
@@ -192,18 +212,18 @@ def _limit_identity(g) -> dict:
     target = L2 * (1 / sp.sqrt(3) - sp.Rational(1, 2))
     lim_gen = sp.limit(g.q2_plus, I1, 0)
     # the reported quantity against the hand-derived target, not against itself
-    ok = (sp.simplify(lim - target) == 0
-          and sp.simplify(g.q2_max_limit_I1_to_0_rod - target) == 0
-          and sp.simplify(lim_gen - g.q2_plus.subs(I1, 0)) == 0)
+    ok = (_zero_or_simplified(lim - target) == 0
+          and _zero_or_simplified(g.q2_max_limit_I1_to_0_rod - target) == 0
+          and _zero_or_simplified(lim_gen - g.q2_plus.subs(I1, 0)) == 0)
     return {"limit_rod": lim, "limit_general": lim_gen, "matches": ok}
 
 
 def _tip_identity(g) -> dict:
     h0 = g.h_dc2_zero
-    sym = sp.simplify(h0.subs(q2, -q2) - h0)
+    sym = _zero_or_simplified(h0.subs(q2, -q2) - h0)
     stat0 = sp.solve(sp.numer(sp.together(sp.diff(h0, q2))), q2)
     want0 = [sp.Integer(0), sp.sqrt((I1 + I2) / m2), -sp.sqrt((I1 + I2) / m2)]
-    matched = len(stat0) == 3 and all(any(sp.simplify(w - s) == 0 for s in stat0)
+    matched = len(stat0) == 3 and all(any(_zero_or_simplified(w - s) == 0 for s in stat0)
                                       for w in want0)
     return {"symmetry_residual": sym, "stationary_points": stat0, "matched": matched}
 
