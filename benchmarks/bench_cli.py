@@ -22,7 +22,29 @@ def rp_model_json():
 
 
 def report_all():
-    _run("report", "--format", "html,pdf,json")
+    """``make report`` (every analysis, HTML, PDF and JSON), with its breakdown as notes:
+    the CPU time of the whole command (its pool included), the load of the machine
+    before it, and each analysis's own time from ``--verbose`` (an analysis run whole in
+    a worker: its time there; collision-episodes: until its last run; the rendering
+    of its files after that)."""
+    import os
+    import re
+    import resource
+
+    load = os.getloadavg()[0]
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    with tempfile.TemporaryDirectory() as out:
+        proc = subprocess.run([ROBOCHECK, "report", "--format", "html,pdf,json", "--out", out, "-v"],
+                              cwd=ROOT, capture_output=True, text=True)
+    if proc.returncode not in (0, 1):
+        raise RuntimeError(proc.stderr.strip()[-400:])
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    notes = {"CPU s": (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime),
+             "load before": load}
+    for name, seconds in re.findall(r"^([\w-]+(?: [\w-]+)?): (?:passed|failed|rendered) in ([\d.]+) s",
+                                    proc.stderr, re.M):
+        notes[f"{name} s"] = float(seconds)
+    return notes
 
 
 _RESULT = []
@@ -55,5 +77,6 @@ BENCHMARKS = [
     ("render md (rp-model result)", None, _renderer("md")),
     ("render html (rp-model result)", None, _renderer("html")),
     ("render pdf (rp-model result)", 0.5, _renderer("pdf")),
-    ("robocheck report --format html,pdf,json (make report, venv built)", None, report_all),
+    # issue 12: make report under 10 s on this machine (2 cores, idle)
+    ("make report: robocheck report --format html,pdf,json (venv built)", 10.0, report_all),
 ]

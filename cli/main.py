@@ -609,9 +609,8 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
             while pending:
                 i = pending.pop(0)
                 name = work[i][0].NAME
-                watch = Progress(enabled=not quiet, verbose=verbose)
-                watch.start(f"{name} (in a worker)")
-                whole[i] = (executor.submit(_analysis_task, name, work[i][2], formats), watch)
+                progress.update(f"{name} queued for a worker")
+                whole[i] = executor.submit(_analysis_task, name, work[i][2], formats)
 
         if not any(fans_out(m) for m, _, _ in work):
             queue_whole()
@@ -627,10 +626,12 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
             progress.start(f"rendering {module.NAME}: " + ",".join(formats))
             rendered[i] = render_result_files(results[i], formats)
             progress.done(f"rendering {module.NAME}", "rendered")
-        for i, (future, watch) in whole.items():
-            results[i], (files, links) = future.result()
+        for i, future in whole.items():
+            results[i], (files, links), seconds = future.result()
             rendered[i] = (finish_files(files), links)
-            watch.done(f"{results[i].analysis} (in a worker)", results[i].status)
+            if verbose:  # as Progress.done says it, with the time the worker took
+                click.echo(f"{results[i].analysis}: {results[i].status} in {seconds:.1f} s "
+                           "(in a worker)", err=True)
     progress.start("writing " + ",".join(formats))
     files = assemble_files(results, rendered, index=index)
     written = ci.write(results, write_files(out_dir, files), strict_claims)
@@ -650,7 +651,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
 
 
 def _analysis_task(name: str, options: dict, formats):
-    """One whole analysis in a worker of the pool: ``(result, (files, links))``.
+    """One whole analysis in a worker of the pool: ``(result, (files, links), seconds)``.
 
     Its parameters are resolved again from ``options`` (parameters are not picklable;
     the caller resolved the same ones, so bad input was refused before any work), it
@@ -663,9 +664,13 @@ def _analysis_task(name: str, options: dict, formats):
     from robocheck.analyses.core.registry import RunContext
     from robocheck.reports.writer import render_result_files
 
+    import time
+
+    start = time.monotonic()
     module = registry.load(name)
     result = module.run(registry.resolve_params(module, options=options), RunContext())
-    return result, render_result_files(result, formats, prepare_only=True)
+    files = render_result_files(result, formats, prepare_only=True)
+    return result, files, time.monotonic() - start
 
 
 def _summary_line(result) -> str:

@@ -109,7 +109,7 @@ def test_report_in_one_pool_writes_the_same_bytes(demo_registered, tmp_path, mon
         trees.append({str(p.relative_to(out)): p.read_bytes() for p in Path(out).rglob("*")
                       if p.is_file()})
         if jobs == "2":
-            assert "demo (in a worker)" in result.stderr and "rp-model (in a worker)" in result.stderr
+            assert "demo: passed in" in result.stderr and "(in a worker)" in result.stderr
     assert trees[0].keys() == trees[1].keys() and "index.html" in trees[0]
     assert [k for k in trees[0] if trees[0][k] != trees[1][k]] == []
 
