@@ -9,7 +9,8 @@ from robocheck.analyses.core.result import Result
 from robocheck.reports.base import Exporter
 from robocheck.reports.json_report import figure_path
 from robocheck.reports.notation import latex
-from robocheck.reports.present import check_status, evidence_items, fmt_value
+from robocheck.reports.present import (check_status, evidence_view, fmt_value, method_notes,
+                                      official_form, prose, without_official)
 
 _MD_SPECIAL = re.compile(r"([\\`*_{}\[\]()#+!|~>-])")
 
@@ -30,6 +31,49 @@ def _table(headings: list[str], rows: list[list[str]]) -> list[str]:
              "|" + "---|" * len(headings)]
     lines += ["| " + " | ".join(md_escape(c) for c in row) + " |" for row in rows]
     return lines + [""]
+
+
+def _inline_math(expr) -> str:
+    """A sympy object as inline LaTeX maths (``$...$``), on one line."""
+    return "$" + " ".join(latex(expr).replace("$", r"\$").split()) + "$"
+
+
+def evidence_lines(evidence: dict, depth: int = 0) -> list[str]:
+    """Evidence as nested Markdown bullets, from the one evidence model of every format
+    (:func:`~reports.present.evidence_view`): maths as inline LaTeX, numbers with a
+    few significant digits, nested records as sub-bullets, lists of records as one
+    bullet per row (the JSON keeps every digit).
+
+    >>> print("\\n".join(evidence_lines({"residual": "m2*q2**2", "tol": 1e-9,
+    ...                                  "runs": [{"seed": 1, "holds": True}]})))
+    - residual: $m_{2} q_{2}^{2}$
+    - tol: 1e\\-09
+    - runs:
+      - seed: 1, holds: true
+    """
+    return _item_lines(evidence_view(evidence), depth)
+
+
+def _item_lines(items, depth: int) -> list[str]:
+    pad = "  " * depth
+    out = []
+    for it in items:
+        key = md_escape(it.key)
+        if it.kind == "math":
+            out.append(f"{pad}- {key}: {_inline_math(it.value)}")
+        elif it.kind == "maths":
+            out.append(f"{pad}- {key}: " + ", ".join(_inline_math(v) for v in it.value))
+        elif it.kind == "record":
+            out.append(f"{pad}- {key}:")
+            out += _item_lines(it.value, depth + 1)
+        elif it.kind == "rows":
+            out.append(f"{pad}- {key}:")
+            out += [f"{pad}  - " + ", ".join(f"{md_escape(c)}: {md_escape(v)}"
+                                             for c, v in zip(it.value.columns, row))
+                    for row in it.value.cells]
+        else:
+            out.append(f"{pad}- {key}: {md_escape(it.value)}")
+    return out
 
 
 class MarkdownExporter(Exporter):
@@ -60,16 +104,30 @@ class MarkdownExporter(Exporter):
                 else:
                     out += ["```", fmt_value(q.value, max_items=50), "```", ""]
         if result.checks:
+            methods = method_notes(result.checks, lambda c: c.id)
             out += ["## Checks", ""]
-            out += _table(["id", "status", "statement", "method", "evidence"],
-                          [[c.id, check_status(c), c.statement, c.method,
-                            "; ".join(f"{k}: {v}" for k, v in evidence_items(c.evidence))]
+            out += _table(["id", "status", "statement", "method"],
+                          [[c.id, check_status(c), prose(c.statement), prose(methods[c.id])]
                            for c in result.checks])
+            out += ["### Evidence of the checks", ""]
+            for c in result.checks:
+                out += [f"- **{md_escape(c.id)}** ({check_status(c)})"]
+                out += evidence_lines(c.evidence, 1) + [""]
         if result.claims:
+            methods = method_notes(result.claims, lambda c: c.source)
             out += ["## Claims of the official solution", ""]
             out += _table(["source", "statement", "verdict", "finding"],
-                          [[c.source, c.statement, c.verdict.value, c.finding]
+                          [[c.source, prose(c.statement), c.verdict.value, prose(c.finding)]
                            for c in result.claims])
+            out += ["### Evidence of the claims", ""]
+            for c in result.claims:
+                out += [f"- **{md_escape(c.source)}** ({md_escape(c.id)}): {c.verdict.value}"]
+                printed = official_form(c.evidence)
+                if printed is not None:
+                    out += [f"  - as printed: {_inline_math(printed)}"]
+                if methods[c.id]:
+                    out += [f"  - method: {md_escape(prose(methods[c.id]))}"]
+                out += evidence_lines(without_official(c.evidence), 1) + [""]
         for t in result.tables:
             out += [f"## {md_escape(t.title)}", ""]
             if t.caption:
