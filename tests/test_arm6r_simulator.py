@@ -307,7 +307,20 @@ def test_a_shorter_run_is_the_longer_one_cut(robot, cut):
         short = simulate_on_plant(plant, ep, seed=4, duration=cut, watch_every=watch,
                                   euler_shadow=euler)
         _same_trace(shorter_run(long, ep, run_samples(cut, 1000.0), watch_every=watch,
-                                euler_shadow=euler), short)
+                                euler_shadow=euler, null_space_audit=True), short)
     if cut < 1.0:  # a probe's maximum is over the whole run: not cut
         with pytest.raises(ValueError, match="whole run"):
             shorter_run(long, ep, run_samples(cut, 1000.0), probe_every=10)
+
+
+def test_the_null_space_audit_only_records(robot):
+    """Off (a run no audit reads), the null-space record is NaN and nothing else moves."""
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+
+    ep = replace(load_episode(BUILTIN_DIR / "hover-hysteresis.yaml"), duration=1.0)
+    plant = Plant.for_episode(robot, ep)
+    on = simulate_on_plant(plant, ep, seed=2, watch_every=0)
+    off = simulate_on_plant(plant, ep, seed=2, watch_every=0, null_space_audit=False)
+    assert (on.state == 1).any() and np.isfinite(on.null_space_accel[on.state == 1]).all()
+    assert np.isnan(off.null_space_accel).all()
+    _same_trace(replace(off, null_space_accel=on.null_space_accel), on)

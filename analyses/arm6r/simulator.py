@@ -47,7 +47,7 @@ _RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1, seed: int = 0,
              ideal_sensors: bool = False, duration: float | None = None,
              euler_shadow: bool = False, probe_every: int = 0, controller=None,
-             watch_every: int = 10) -> Trace:
+             watch_every: int = 10, null_space_audit: bool = True) -> Trace:
     """Run one episode.
 
     Parameters
@@ -82,6 +82,9 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         Sample the smallest singular value of the geometric Jacobian along the
         actual motion every ``watch_every`` samples (0: not watched; the ZYX
         pitch is recorded at every sample either way).
+    null_space_audit : bool
+        Record ``null_space_accel`` in B (two extra forward dynamics per period);
+        False leaves it NaN, for a run no audit reads.
 
     While a contact whose profile changes faster than ``4 dt`` may act, the
     period is split into at least ``4 dt / time_scale`` RK4 steps (up to 64),
@@ -101,7 +104,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     rec = {key: np.zeros((n, 6)) for key in _RECORDS}
     q = np.asarray(episode.initial_q, float).copy()
     loop = ControlLoop(plant.robot, episode, controller or ctl.controller_for(episode.control),
-                       dt, times, rec, q, euler_shadow)
+                       dt, times, rec, q, euler_shadow, null_space_audit)
     v = loop.v0
     sensors = Sensors(episode.sensors, dt, n, seed, ideal_sensors)
     sensors.start(q, v)
@@ -127,7 +130,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
 
 
 def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_every: int = 0,
-                euler_shadow: bool = False) -> Trace:
+                euler_shadow: bool = False, null_space_audit: bool = False) -> Trace:
     """The trace :func:`simulate` returns for the same run cut to its first ``n`` samples.
 
     A run is causal: the same episode, seed, sensing, controller, rate and sub-steps
@@ -140,8 +143,9 @@ def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_ev
     singularity watch (its samples before ``n``; ``watch_every`` 0: not watched), the
     forward-Euler shadow (kept only with ``euler_shadow``), and the integration probe
     (``probe_every`` 0: none; otherwise ``n`` must be the whole run, as a probe's
-    maximum is over every period).  ``trace`` itself must have been run with at least
-    the shadows and watch asked for here.
+    maximum is over every period), the null-space audit's record (NaN unless
+    ``null_space_audit``).  ``trace`` itself must have been run with at least the
+    shadows, watch and audit asked for here.
 
     >>> from robocheck.analyses.arm6r.episodes import parse_episode
     >>> from robocheck.analyses.arm6r.plant import Plant
@@ -189,7 +193,9 @@ def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_ev
         name=trace.name, dt=trace.dt, t=trace.t[cut], state=state, norm_r=trace.norm_r[cut],
         norm_r_no_initial_momentum=trace.norm_r_no_initial_momentum[cut],
         norm_r_euler=trace.norm_r_euler[cut] if euler_shadow else None, p0=trace.p0,
-        force=trace.force[cut], null_space_accel=trace.null_space_accel[cut],
+        force=trace.force[cut],
+        null_space_accel=(trace.null_space_accel[cut] if null_space_audit
+                          else np.full(n, np.nan)),
         transitions=tuple(x for x in trace.transitions if x.k < n), t_stop=t_stop,
         integration_error=probe[0], integration_probes=probe[1], observer_gain=trace.observer_gain,
         limits=trace.limits, tau_c_mean=tc_mean, watch=watch,
@@ -300,7 +306,7 @@ class ControlLoop:
     """
 
     def __init__(self, robot: Robot, episode, controller, dt: float, times, rec, q0,
-                 euler_shadow: bool = False):
+                 euler_shadow: bool = False, null_space_audit: bool = True):
         self.dt = dt
         n = len(times)
         cmodel = scaled_model(robot.model, episode.mismatch.mass_scale)
@@ -318,7 +324,7 @@ class ControlLoop:
         self.t_stop = None
         self.p0 = None
         self.desired, self.v0 = self._desired_motion(q0)
-        self.step = self._step_function(euler_shadow, dt)
+        self.step = self._step_function(euler_shadow, dt, null_space_audit)
 
     def _desired_motion(self, q0):
         """``((x_d, xdot_d, xddot_d) at every sample, each (n, 6); qdot(0) (6,) [rad/s])``:
@@ -330,7 +336,7 @@ class ControlLoop:
         v0 = ctl.solve(J0, xd_dot0) if traj.mode == "moving" else np.zeros(6)
         return traj.sampled(self.times), v0
 
-    def _step_function(self, euler_shadow: bool, dt: float):
+    def _step_function(self, euler_shadow: bool, dt: float, null_space_audit: bool = True):
         """``step(k, t, qm, vm) -> tau`` as a closure (locals, not attributes, in the hot path)."""
         ep, log = self.episode, self
         law_a, law_b, law_c = self.controller.law_a, self.controller.law_b, self.controller.law_c
@@ -386,9 +392,10 @@ class ControlLoop:
                 # the task acceleration of the null-space torque, J_p M^-1 N^T tau_0 (~0), by
                 # another route than the law's own M^-1: the difference of two forward
                 # dynamics (ABA) of the controller's model with and without N^T tau_0
-                qdd_with = aba(cmodel, adata, qm, vm, tau).copy()
-                qdd_without = aba(cmodel, adata, qm, vm, tau - lb.tau_null)
-                null[k] = np.abs(J[:3].dot(qdd_with - qdd_without)).max()
+                if null_space_audit:
+                    qdd_with = aba(cmodel, adata, qm, vm, tau).copy()
+                    qdd_without = aba(cmodel, adata, qm, vm, tau - lb.tau_null)
+                    null[k] = np.abs(J[:3].dot(qdd_with - qdd_without)).max()
                 codes[k] = 1
             else:
                 tau = law_c(g, r, vm, M)

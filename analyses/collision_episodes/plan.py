@@ -383,7 +383,9 @@ def share_runs(items) -> list[SharedRun]:
                 continue
             pj = [job_of(items[i]) for i in part]
             longest = max(pj, key=samples)
-            run = replace(longest, audit=False, figure=False,
+            # ``audit``: the run records what an audited item's audits read (the
+            # null-space record); the audits and figures themselves are the items'
+            run = replace(longest, audit=any(j.audit for j in pj), figure=False,
                           probe_every=max(j.probe_every for j in pj),
                           watch_every=max(j.watch_every for j in pj),
                           euler_shadow=any(j.euler_shadow for j in pj))

@@ -84,7 +84,7 @@ def _simulate(job):
                     seed=job.seed, ideal_sensors=job.ideal_sensors,
                     euler_shadow=job.euler_shadow, probe_every=job.probe_every,
                     duration=job.duration, watch_every=job.watch_every,
-                    controller=controller)
+                    controller=controller, null_space_audit=job.audit)
 
 
 def run_job(job) -> SimulatedEpisode | FailedEpisode:
@@ -161,7 +161,7 @@ def run_shared(shared) -> list:
         ep = job.episode
         n = run_samples(ep.duration if job.duration is None else job.duration, job.control_rate)
         cut = shorter_run(trace, ep, n, probe_every=job.probe_every, watch_every=job.watch_every,
-                          euler_shadow=job.euler_shadow)
+                          euler_shadow=job.euler_shadow, null_space_audit=job.audit)
         done = finish_job(job, cut)
         out.append(finish_study(item, done) if isinstance(item, StudyJob) else done)
     return out
