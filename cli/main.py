@@ -584,7 +584,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     """
     from robocheck.analyses.core.registry import RunContext, fans_out
     from robocheck.reports.writer import (assemble_files, check_writable, finish_files,
-                                          render_result_files, write_files)
+                                          render_result_files, warm_up, write_files)
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     ci = ci or _CiOutputs(None, False)
@@ -605,12 +605,17 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
             pending = [i for i, (m, _, options) in enumerate(work)
                        if options is not None and not fans_out(m)]
 
+        warm = [executor is not None]
+
         def queue_whole():
             while pending:
                 i = pending.pop(0)
                 name = work[i][0].NAME
                 progress.update(f"{name} queued for a worker")
                 whole[i] = executor.submit(_analysis_task, name, work[i][2], formats)
+            if warm[0]:  # waiting for the pool from here on: load the renderers meanwhile
+                warm[0] = False
+                warm_up(formats)
 
         if not any(fans_out(m) for m, _, _ in work):
             queue_whole()

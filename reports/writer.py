@@ -56,6 +56,25 @@ def render_result_files(result: Result, formats: Sequence[str], *, prepare_only:
     return files, links
 
 
+def warm_up(formats: Sequence[str]) -> None:
+    """Render a one-line result in every format and throw the bytes away: the first
+    render of a process pays for loading the templates, the MathML converter and
+    Typst's fonts (about 1 s in all).  A caller that waits for a pool anyway calls
+    this meanwhile, so that the rendering after the wait is only the rendering."""
+    import sympy as sp
+
+    from robocheck.analyses.core.result import Check, Claim, Quantity, Verdict
+    from robocheck.analyses.core.symbols import q2
+
+    result = Result(analysis="warm-up", title="warm-up", summary="warm-up",
+                    quantities=[Quantity("x", sp.sqrt(q2) + 1, "warm-up", "m")],
+                    checks=[Check("c", "warm-up", True, "warm-up", {"r": "q2**2"})],
+                    claims=[Claim("k", "eq. (0)", "warm-up", Verdict.HOLDS, "warm-up",
+                                  {"exam": "q2"})])
+    for fmt in formats:
+        exporter(fmt).render(result)
+
+
 def finish_files(files: dict) -> dict[str, bytes]:
     """:func:`render_result_files`' files with every prepared report finished to bytes."""
     return {name: exporter(data[0]).finish(data[1]) if isinstance(data, tuple) else data
