@@ -25,7 +25,8 @@ import math
 from robocheck.analyses.core.errors import InputError
 
 #: most plant steps a run may take without ``--allow-long`` (the default suite with its
-#: studies is about 280,000)
+#: studies plans about 430,000; its jobs that simulate the same run share one simulation,
+#: :func:`.plan.share_runs`, so about 336,000 are integrated; the limit counts the plan's)
 MAX_PLANT_STEPS = 5_000_000
 #: a plant step with its control, sensing and observer, on one core of this class of
 #: machine [s] (``make bench`` measures it; used only to word the estimate)
