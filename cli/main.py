@@ -337,13 +337,13 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         fmts = parse_formats(formats)
         robot_values = (robot, ee_frame, robot_profile, allow_long or None)
-        work = []
+        work, options = [], []
         for m in (registry.load(n) for n in registry.available()):
-            options = (_robot_options(m, robot_values, {}) if "robot" in {s.name for s in m.PARAMS}
-                       else {})
-            work.append((m, registry.resolve_params(m, options=options), options))
+            options.append(_robot_options(m, robot_values, {})
+                           if "robot" in {s.name for s in m.PARAMS} else {})
+            work.append((m, registry.resolve_params(m, options=options[-1])))
         return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True,
-                              ci=_CiOutputs(junit_file, _github_mode(github)))
+                              ci=_CiOutputs(junit_file, _github_mode(github)), options=options)
 
 
 @cli.command("examples")
@@ -569,9 +569,10 @@ def robot_profile_cmd(robot, ee_frame) -> int:
 
 
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
-                   ci: _CiOutputs | None = None) -> int:
-    """Run ``work`` (``(module, params)`` or ``(module, params, options)`` items), render
-    and write every file; the exit status.
+                   ci: _CiOutputs | None = None, options=None) -> int:
+    """Run ``work`` (``(module, params)`` items), render and write every file; the exit
+    status.  ``options[i]``, if given, are the options ``work[i]``'s parameters were
+    resolved from (over the defaults, no config file).
 
     With a local process pool and more than one analysis, the report is one pool:
     an analysis that does not spread its own work over the executor (see
@@ -593,7 +594,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     if not verbose:
         _quiet_numerics()
     progress = Progress(enabled=not quiet, verbose=verbose)
-    work = [tuple(w) + (None,) * (3 - len(w)) for w in work]
+    work = [(m, p, None if options is None else options[i]) for i, (m, p) in enumerate(work)]
     results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))

@@ -104,13 +104,14 @@ def test_report_in_one_pool_writes_the_same_bytes(demo_registered, tmp_path, mon
     trees = []
     for jobs in ("1", "2"):
         out = tmp_path / jobs
-        result = invoke("report", "--out", str(out), "-f", "html,pdf,json,md", "-j", jobs, "-v")
+        result = invoke("report", "--out", str(out), "-f", "html,pdf,json,md", "-j", jobs, "-v",
+                        "--junit", str(out / "junit.xml"))
         assert result.exit_code == 0, result.output
         trees.append({str(p.relative_to(out)): p.read_bytes() for p in Path(out).rglob("*")
                       if p.is_file()})
         if jobs == "2":
             assert "demo: passed in" in result.stderr and "(in a worker)" in result.stderr
-    assert trees[0].keys() == trees[1].keys() and "index.html" in trees[0]
+    assert trees[0].keys() == trees[1].keys() and {"index.html", "junit.xml"} <= trees[0].keys()
     assert [k for k in trees[0] if trees[0][k] != trees[1][k]] == []
 
 

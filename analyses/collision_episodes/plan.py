@@ -333,8 +333,13 @@ class SharedRun:
 
 
 def _run_key(job: Job) -> tuple:
-    return (job.episode, job.seed, job.ideal_sensors, job.control_rate, job.substeps,
-            job.controller, job.robot, job.ee_frame)
+    key = (job.episode, job.seed, job.ideal_sensors, job.control_rate, job.substeps,
+           job.controller, job.robot, job.ee_frame)
+    try:
+        hash(key)
+    except TypeError:  # an episode with an unhashable part: a run of its own
+        return ("unshared", id(job))
+    return key
 
 
 def share_runs(items) -> list[SharedRun]:
