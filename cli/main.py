@@ -583,9 +583,8 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     while the workers run the others.  The files are the same bytes as one after
     another.
     """
-    from robocheck.analyses.core.registry import RunContext, fans_out
-    from robocheck.reports.writer import (assemble_files, check_writable, finish_files,
-                                          render_result_files, warm_up, write_files)
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.reports.writer import check_writable, render_result_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     ci = ci or _CiOutputs(None, False)
@@ -599,45 +598,76 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
     with pool as executor:
-        # analyses that do not fan out run whole in a worker, queued behind the runs of the
-        # first one that does (its tail here -- claims, rendering -- then overlaps them)
-        whole, pending = {}, []
-        if pool.local and executor is not None and len(work) > 1:
-            pending = [i for i, (m, _, options) in enumerate(work)
-                       if options is not None and not fans_out(m)]
-
-        warm = [executor is not None]
-
-        def queue_whole():
-            while pending:
-                i = pending.pop(0)
-                name = work[i][0].NAME
-                progress.update(f"{name} queued for a worker")
-                whole[i] = executor.submit(_analysis_task, name, work[i][2], formats)
-            if warm[0]:  # waiting for the pool from here on: load the renderers meanwhile
-                warm[0] = False
-                warm_up(formats)
-
-        if not any(fans_out(m) for m, _, _ in work):
-            queue_whole()
+        workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
         for i, (module, params, _) in enumerate(work):
-            if i in whole or i in pending:
+            if workers.takes(i):
                 continue
             progress.start(module.NAME)
             run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
-                                 cache_dir=opts.get("cache_dir"), queued=queue_whole)
+                                 cache_dir=opts.get("cache_dir"), queued=workers.queue)
             results[i] = module.run(params, run_ctx)
-            queue_whole()  # if it queued nothing: now
+            workers.queue()  # if it queued nothing: now
             progress.done(module.NAME, results[i].status)
             progress.start(f"rendering {module.NAME}: " + ",".join(formats))
             rendered[i] = render_result_files(results[i], formats)
             progress.done(f"rendering {module.NAME}", "rendered")
-        for i, future in whole.items():
+        workers.collect(results, rendered, verbose)
+    return _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
+                                progress, quiet, verbose)
+
+
+class _WholeAnalyses:
+    """The analyses of a report that run whole in a worker of the pool: those that do
+    not fan out and can be resolved again from their options, with a local pool and
+    more than one analysis; queued (:meth:`queue`) behind the first runs that fan out,
+    or at once if none does.  The first :meth:`queue` also warms the renderers up here
+    (the wait for the pool starts then)."""
+
+    def __init__(self, work, formats, executor, local: bool, progress):
+        from robocheck.analyses.core.registry import fans_out
+
+        self.work, self.formats, self.executor, self.progress = work, formats, executor, progress
+        self.futures, self.pending = {}, []
+        if local and executor is not None and len(work) > 1:
+            self.pending = [i for i, (m, _, options) in enumerate(work)
+                            if options is not None and not fans_out(m)]
+        self.cold = executor is not None
+        if not any(fans_out(m) for m, _, _ in work):
+            self.queue()
+
+    def takes(self, i: int) -> bool:
+        return i in self.futures or i in self.pending
+
+    def queue(self) -> None:
+        from robocheck.reports.writer import warm_up
+
+        while self.pending:
+            i = self.pending.pop(0)
+            name = self.work[i][0].NAME
+            self.progress.update(f"{name} queued for a worker")
+            self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2],
+                                                   self.formats)
+        if self.cold:  # waiting for the pool from here on: load the renderers meanwhile
+            self.cold = False
+            warm_up(self.formats)
+
+    def collect(self, results, rendered, verbose: bool) -> None:
+        """Each whole analysis's result and files (its PDFs compiled here) into place."""
+        from robocheck.reports.writer import finish_files
+
+        for i, future in self.futures.items():
             results[i], (files, links), seconds = future.result()
             rendered[i] = (finish_files(files), links)
             if verbose:  # as Progress.done says it, with the time the worker took
                 click.echo(f"{results[i].analysis}: {results[i].status} in {seconds:.1f} s "
                            "(in a worker)", err=True)
+
+
+def _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
+                         progress, quiet: bool, verbose: bool) -> int:
+    """Write every file and the CI outputs, print the summary lines; the exit status."""
+    from robocheck.reports.writer import assemble_files, write_files
+
     progress.start("writing " + ",".join(formats))
     files = assemble_files(results, rendered, index=index)
     written = ci.write(results, write_files(out_dir, files), strict_claims)

@@ -69,8 +69,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     duration : float, optional
         Simulated time [s] (default: the episode's).
     euler_shadow : bool
-        Also run a forward-Euler residual alongside (``norm_r_euler``), for
-        the order comparison.
+        Also run a forward-Euler residual (``norm_r_euler``), for the order comparison.
     probe_every : int
         Measure the integration error: every ``probe_every``-th period (and
         every period with a fast contact) is integrated again with twice the
@@ -83,8 +82,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
         actual motion every ``watch_every`` samples (0: not watched; the ZYX
         pitch is recorded at every sample either way).
     null_space_audit : bool
-        Record ``null_space_accel`` in B (two extra forward dynamics per period);
-        False leaves it NaN, for a run no audit reads.
+        Record ``null_space_accel`` in B (two more ABA per period; False: NaN).
 
     While a contact whose profile changes faster than ``4 dt`` may act, the
     period is split into at least ``4 dt / time_scale`` RK4 steps (up to 64),
@@ -98,10 +96,9 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     if plant.friction != episode.friction:
         raise ValueError(f"episode {episode.name}: the plant's friction is not the episode's "
                          "(build it with Plant.for_episode)")
-    dt = 1.0 / control_rate
-    n = run_samples(episode.duration if duration is None else duration, control_rate)
-    times = np.arange(n) * dt
-    rec = {key: np.zeros((n, 6)) for key in _RECORDS}
+    dt, n = 1.0 / control_rate, run_samples(episode.duration if duration is None else duration,
+                                            control_rate)
+    times, rec = np.arange(n) * dt, {key: np.zeros((n, 6)) for key in _RECORDS}
     q = np.asarray(episode.initial_q, float).copy()
     loop = ControlLoop(plant.robot, episode, controller or ctl.controller_for(episode.control),
                        dt, times, rec, q, euler_shadow, null_space_audit)
