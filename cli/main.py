@@ -336,13 +336,14 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
     with _annotated_errors(_github_mode(github)):
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         fmts = parse_formats(formats)
-        work = [(registry.load(n), None) for n in registry.available()]
         robot_values = (robot, ee_frame, robot_profile, allow_long or None)
-        work = [(m, registry.resolve_params(m, options=_robot_options(m, robot_values, {}))
-                 if "robot" in {s.name for s in m.PARAMS} else registry.resolve_params(m))
-                for m, _ in work]
+        work, options = [], []
+        for m in (registry.load(n) for n in registry.available()):
+            options.append(_robot_options(m, robot_values, {})
+                           if "robot" in {s.name for s in m.PARAMS} else {})
+            work.append((m, registry.resolve_params(m, options=options[-1])))
         return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True,
-                              ci=_CiOutputs(junit_file, _github_mode(github)))
+                              ci=_CiOutputs(junit_file, _github_mode(github)), options=options)
 
 
 @cli.command("examples")
@@ -573,9 +574,22 @@ def robot_profile_cmd(robot, ee_frame) -> int:
 
 
 def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
-                   ci: _CiOutputs | None = None) -> int:
+                   ci: _CiOutputs | None = None, options=None) -> int:
+    """Run ``work`` (``(module, params)`` items), render and write every file; the exit
+    status.  ``options[i]``, if given, are the options ``work[i]``'s parameters were
+    resolved from (over the defaults, no config file).
+
+    With a local process pool and more than one analysis, the report is one pool:
+    an analysis that does not spread its own work over the executor (see
+    :func:`~analyses.core.registry.fans_out`) and whose parameters can be resolved
+    again from ``options`` runs whole in a worker and renders its files there
+    (:func:`_analysis_task`), queued behind the jobs of the first one that fans out
+    (``RunContext.queued``), which runs here: its claims and files are made here
+    while the workers run the others.  The files are the same bytes as one after
+    another.
+    """
     from robocheck.analyses.core.registry import RunContext
-    from robocheck.reports.writer import check_writable, render_files, write_files
+    from robocheck.reports.writer import check_writable, render_result_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     ci = ci or _CiOutputs(None, False)
@@ -584,20 +598,85 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     if not verbose:
         _quiet_numerics()
     progress = Progress(enabled=not quiet, verbose=verbose)
-    results = []
+    work = [(m, p, None if options is None else options[i]) for i, (m, p) in enumerate(work)]
+    results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
     with pool as executor:
-        for module, params in work:
+        workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
+        for i, (module, params, _) in enumerate(work):
+            if workers.takes(i):
+                continue
             progress.start(module.NAME)
             run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
-                                 cache_dir=opts.get("cache_dir"))
-            results.append(module.run(params, run_ctx))
-            progress.done(module.NAME, results[-1].status)
-    progress.start("rendering " + ",".join(formats))
-    files = render_files(results, formats, index=index)
+                                 cache_dir=opts.get("cache_dir"), queued=workers.queue)
+            results[i] = module.run(params, run_ctx)
+            workers.queue()  # if it queued nothing: now
+            progress.done(module.NAME, results[i].status)
+            progress.start(f"rendering {module.NAME}: " + ",".join(formats))
+            rendered[i] = render_result_files(results[i], formats)
+            progress.done(f"rendering {module.NAME}", "rendered")
+        workers.collect(results, rendered, verbose)
+    return _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
+                                progress, quiet, verbose)
+
+
+class _WholeAnalyses:
+    """The analyses of a report that run whole in a worker of the pool: those that do
+    not fan out and can be resolved again from their options, with a local pool and
+    more than one analysis; queued (:meth:`queue`) behind the first runs that fan out,
+    or at once if none does.  The first :meth:`queue` also warms the renderers up here
+    (the wait for the pool starts then)."""
+
+    def __init__(self, work, formats, executor, local: bool, progress):
+        from robocheck.analyses.core.registry import fans_out
+
+        self.work, self.formats, self.executor, self.progress = work, formats, executor, progress
+        self.futures, self.pending = {}, []
+        if local and executor is not None and len(work) > 1:
+            self.pending = [i for i, (m, _, options) in enumerate(work)
+                            if options is not None and not fans_out(m)]
+        self.cold = executor is not None
+        if not any(fans_out(m) for m, _, _ in work):
+            self.queue()
+
+    def takes(self, i: int) -> bool:
+        return i in self.futures or i in self.pending
+
+    def queue(self) -> None:
+        from robocheck.reports.writer import warm_up
+
+        while self.pending:
+            i = self.pending.pop(0)
+            name = self.work[i][0].NAME
+            self.progress.update(f"{name} queued for a worker")
+            self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2],
+                                                   self.formats)
+        if self.cold:  # waiting for the pool from here on: load the renderers meanwhile
+            self.cold = False
+            warm_up(self.formats)
+
+    def collect(self, results, rendered, verbose: bool) -> None:
+        """Each whole analysis's result and files (its PDFs compiled here) into place."""
+        from robocheck.reports.writer import finish_files
+
+        for i, future in self.futures.items():
+            results[i], (files, links), seconds = future.result()
+            rendered[i] = (finish_files(files), links)
+            if verbose:  # as Progress.done says it, with the time the worker took
+                click.echo(f"{results[i].analysis}: {results[i].status} in {seconds:.1f} s "
+                           "(in a worker)", err=True)
+
+
+def _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
+                         progress, quiet: bool, verbose: bool) -> int:
+    """Write every file and the CI outputs, print the summary lines; the exit status."""
+    from robocheck.reports.writer import assemble_files, write_files
+
+    progress.start("writing " + ",".join(formats))
+    files = assemble_files(results, rendered, index=index)
     written = ci.write(results, write_files(out_dir, files), strict_claims)
-    progress.done("rendering", "written")
+    progress.done("writing", "written")
     code = EXIT_OK
     for r in results:
         if r.failed_checks or (strict_claims and r.failed_claims):
@@ -610,6 +689,29 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
         for p in shown:
             click.echo(f"  wrote {p}")
     return code
+
+
+def _analysis_task(name: str, options: dict, formats):
+    """One whole analysis in a worker of the pool: ``(result, (files, links), seconds)``.
+
+    Its parameters are resolved again from ``options`` (parameters are not picklable;
+    the caller resolved the same ones, so bad input was refused before any work), it
+    runs on one core (no executor) and its files are rendered here, in the worker:
+    a result's sympy objects need not survive pickling for the reports to be right
+    (the result itself only feeds the index, the summary and the CI outputs).  A PDF
+    is prepared here (its Typst source) and compiled by the caller
+    (:meth:`~reports.base.Exporter.prepare`)."""
+    from robocheck.analyses.core import registry
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.reports.writer import render_result_files
+
+    import time
+
+    start = time.monotonic()
+    module = registry.load(name)
+    result = module.run(registry.resolve_params(module, options=options), RunContext())
+    files = render_result_files(result, formats, prepare_only=True)
+    return result, files, time.monotonic() - start
 
 
 def _summary_line(result) -> str:
@@ -662,6 +764,7 @@ class _executor:
         self.address = scheduler[1] if scheduler is not None and scheduler[0] == "tcp" else None
         self.quiet_numerics = quiet_numerics
         self.workers = 1 if self.address else self.jobs
+        self.local = self.address is None  # a process pool on this machine (or none)
         self.pool = None
         self.client = None
 

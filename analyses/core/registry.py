@@ -17,6 +17,8 @@ shape, so a reader finds any behaviour by following one path::
   the files they name, raising :class:`~robocheck.analyses.core.errors.InputError`
   (for a single parameter, its subclass ``ParamError``);
 * ``run(params, ctx) -> Result``;
+* ``FANS_OUT`` (optional, default False): True if ``run`` spreads its work over
+  ``ctx.executor`` (:func:`fans_out`);
 * ``reference(params) -> dict``: the quantities only (sympy objects and
   numbers, under the keys the JSON uses), without checks, claims or
   figures: what grading compares a submission with.
@@ -79,6 +81,18 @@ def reference(name: str, params=None, *, config=None, options=None) -> dict[str,
     return module.reference(params)
 
 
+def fans_out(module: ModuleType) -> bool:
+    """Whether analysis ``module`` spreads its own work over ``ctx.executor``: its module
+    sets ``FANS_OUT = True`` (default False).  A caller with a pool may run an analysis
+    that does not fan out whole in one worker, beside the jobs of those that do; one that
+    fans out runs where the executor can be handed to it.
+
+    >>> fans_out(load("collision-episodes")), fans_out(load("rp-model"))
+    (True, False)
+    """
+    return bool(getattr(module, "FANS_OUT", False))
+
+
 def resolve_params(module: ModuleType, config=None, options=None, config_where=None) -> Params:
     """Validated parameters for ``module`` from config and options."""
     return resolve(module.PARAMS, config, options, config_where=config_where,
@@ -101,13 +115,18 @@ class RunContext:
     (for sizing work to a time budget).  ``progress(message, done, total)``
     reports progress; analyses call it instead of printing.  ``cache_dir``:
     a folder where an analysis may keep results of finished work to resume
-    from (None: no cache).
+    from (None: no cache).  ``queued`` (the caller's; analyses never call it) hears
+    when :meth:`map` has queued its items.
     """
 
     executor: Any = None
     progress: Callable[..., None] = _no_progress
     workers: int = 1
     cache_dir: str | None = None
+    #: called (no arguments) each time :meth:`map` has handed all its items to the
+    #: executor, before it waits for them: a caller sharing the pool with other work
+    #: may queue that work behind them
+    queued: Callable[[], None] | None = None
 
     def map(self, fn, items, labels=None, *, weights=None, unit: str = "", known=None,
             on_result=None):
@@ -146,12 +165,16 @@ class RunContext:
             self.progress(labels[i], count[0], count[1], **extra)
 
         if self.executor is None or len(todo) <= 1:
+            if self.queued is not None:
+                self.queued()
             for i in todo:
                 finished(i, fn(items[i]))
             return out
         from concurrent.futures import as_completed
 
         futures = {self.executor.submit(fn, items[i]): i for i in todo}
+        if self.queued is not None:
+            self.queued()
         try:
             for future in as_completed(futures):
                 finished(futures[future], future.result())
