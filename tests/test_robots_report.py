@@ -58,6 +58,14 @@ def test_a_partial_profile_says_which_keys_were_derived(tmp_path):
     assert "derived from the URDF: home, trajectory_amplitude, friction, sites" in text
 
 
+def test_an_impact_duration_given_in_a_profile_is_shown_in_the_table(tmp_path):
+    f = tmp_path / "mine.profile.yaml"
+    f.write_text("impact: {direction: [0, 0, -1], scale: 0.5, duration: 0.0004}\n")
+    rows = {r["key"]: r for r in narrative.profile_rows(load_profile_for("ur5", profile_file=f))}
+    assert rows["impact"]["source"].startswith("given (")
+    assert "scale 0.5" in rows["impact"]["value"] and "over 0.4 ms" in rows["impact"]["value"]
+
+
 def test_the_suite_table_has_a_robot_column():
     rec = {"name": "x", "expected_states": ["A"], "states": ["A"], "audit": {"passed": True},
            "metrics": {}}

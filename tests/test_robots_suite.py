@@ -192,6 +192,19 @@ def test_the_blow_goes_straight_to_C_within_every_limit(robot):
     assert np.all(np.abs(tr.tau) <= m.effortLimit + 1e-9)
 
 
+def test_the_direct_severe_study_sees_a_blow_that_falls_between_two_samples():
+    """The Jaco2's blow lasts half a period and may start and end between two samples, so
+    the sampled contact torque can be 0 throughout; the study's peak reads the period means.
+    Going A -> C in one period needs (1 - exp(-K dt)) ||mean tau_c|| >= r_severe - r_mild,
+    so the peak is at least the study's own (r_severe - r_mild) / (K dt)."""
+    from robocheck.analyses.collision_episodes.studies import direct_outcome
+
+    ep, res = audited("jaco", "severe-ee-impact", 1.0)
+    out = direct_outcome(res.trace, ep)["direct-severe"]
+    assert out["holds"] is True and out["states"] == "A C"
+    assert out["peak_tau_c_N_m"] >= out["tau_c_needed_N_m"] > 0
+
+
 @pytest.mark.parametrize("robot", ["ur3", "ur5", "ur10", "jaco"])
 def test_the_blow_keeps_the_profiles_impulse_in_half_a_control_period(robot):
     """The file's blow (500 N, a 0.25 ms rise, 1 ms hold, 0.25 ms fall: 0.625 N s), on this

@@ -89,7 +89,8 @@ def profile_rows(profile) -> list[dict]:
                for role, (link, point) in profile.sites.items()]
     imp = getattr(profile, "impact", None)
     values.append(("impact", "as written (the built-in arm's)" if imp is None else
-                   f"direction {_fmt(list(imp[0]))}, scale {imp[1]:.4g}"))
+                   f"direction {_fmt(list(imp[0]))}, scale {imp[1]:.4g}"
+                   + (f", over {1e3 * imp[2]:.3g} ms" if len(imp) > 2 and imp[2] is not None else "")))
     values += [(f"not_applicable.{n}", why)
                for n, why in getattr(profile, "not_applicable", {}).items()]
     derived = set(profile.derived)

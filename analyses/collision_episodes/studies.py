@@ -229,9 +229,11 @@ def direct_outcome(trace, ep) -> dict:
     th = ep.thresholds
     first = next((x for x in trace.transitions if x.from_state == "A"), None)
     K = float(np.min(ep.control.observer_gain))
-    peak = float(np.linalg.norm(trace.tau_c, axis=1).max())
     needed = (th.r_severe - th.r_mild) / (K * trace.dt)
     mean = trace.tau_c_mean if trace.tau_c_mean is not None else trace.tau_c
+    # the peak of the sampled torque or of its period means: a blow shorter than a period
+    # may fall between two samples and still deliver its whole momentum
+    peak = float(max(np.linalg.norm(trace.tau_c, axis=1).max(), np.linalg.norm(mean, axis=1).max()))
     ref = np.linalg.norm(period_mean_response(mean, trace.observer_gain, trace.dt), axis=1)
     rise = float(np.max(np.diff(ref))) if len(ref) > 1 else 0.0
     predicted = next((s for s in replay(ref, th, ep.b_to_a) if s != "A"), None) == "C"
