@@ -300,6 +300,9 @@ def _solve_batch(J, a):
         return None
 
 
+_inv = np.linalg.inv
+
+
 def _mv(A, x):
     """``A_n x_n`` for each row, (n, i)."""
     return np.einsum("nij,nj->ni", A, x)
@@ -311,11 +314,11 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
     ``kp``, ``kd`` (n, 3), ``kr``, ``d0`` (n, 1) (``tau_0 = K_r r - d_0 p``) and
     ``compensate`` (n, 1) bool (the null-space compensation).  ``None`` if a matrix is singular.
     """
-    try:
-        Minv = np.linalg.solve(M, np.broadcast_to(_EYE6, M.shape))
+    try:  # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
+        Minv = _inv(M)
         JMinv = Jp @ Minv
         JpT = np.swapaxes(Jp, 1, 2)
-        Lam = np.linalg.solve(JMinv @ JpT, np.broadcast_to(_EYE3, (len(M), 3, 3)))
+        Lam = _inv(JMinv @ JpT)
     except np.linalg.LinAlgError:
         return None
     nf = nvec + tf
@@ -354,15 +357,41 @@ def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, subs
     return loop.traces(times)
 
 
+def _smoothstep(s):
+    """:func:`.contact.smoothstep` on an array (the same operations)."""
+    return np.where(s <= 0.0, 0.0, np.where(s >= 1.0, 1.0, s * s * (3.0 - 2.0 * s)))
+
+
+def _ramp_levels(t, start, rise, hold, fall, ripple, ripple_frequency):
+    """:func:`.contact.ramp_level` at the times ``t`` (an array), the same operations."""
+    u = t - start
+    u1 = u - rise
+    u2 = u1 - hold
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = _smoothstep(u / rise) if rise > 0 else np.zeros_like(u)
+        down = 1.0 - _smoothstep(u2 / fall) if fall > 0 else np.zeros_like(u)
+    held = 1.0 + ripple * np.sin(2 * math.pi * ripple_frequency * u1)
+    return np.where(u <= 0.0, 0.0, np.where(u < rise, up, np.where(
+        u1 <= hold, held, np.where(u2 < fall, down, 0.0))))
+
+
+def _pulse_levels(t, start, width):
+    """:func:`.contact.pulse_level` at the times ``t`` (an array), the same operations."""
+    u = t - start
+    return np.where((u <= 0.0) | (u >= width), 0.0, np.sin(math.pi * u / width))
+
+
 class _ContactSet:
     """Every contact of the batch, flat: which episode, its window, the plant it acts on.
 
     :meth:`torques` is :meth:`.contact.Contact.torque` for many contacts at once: the
     Jacobian per contact (Pinocchio), the force profile by the contact module's own
-    functions, ``J_c^T F`` of all of them in one product.
+    functions, ``J_c^T F`` of all of them in one product.  The force of a ramp or a pulse
+    depends on the time only: it is tabulated once for every time the batch asks (the
+    samples ``t`` and the RK4 stages' ``t + dt/2``, ``t + dt``), a column per time.
     """
 
-    def __init__(self, E):
+    def __init__(self, E, times=None, dt=None):
         self.items = [(i, c, E.plants[i].model, E.pdata[i]) for i, cs in enumerate(E.contacts)
                       for c in cs]
         K = len(self.items)
@@ -380,6 +409,18 @@ class _ContactSet:
                       (c.start, c.rise, c.hold, c.fall, c.ripple, c.ripple_frequency)
                       if c.profile == "ramp" else (c.start, c.width))
                      for i, c, model, data in self.items]
+        self.col, self.Ftab = {}, None
+        if K and times is not None:
+            asked = np.concatenate([times, times + dt / 2, times + dt])
+            for x in asked.tolist():
+                self.col.setdefault(x, len(self.col))
+            tq = np.array(list(self.col), float)
+            self.Ftab = np.zeros((len(tq), K, 3))
+            for j, (_, _, _, _, kind, _, args) in enumerate(self.rows):
+                if kind == 0:
+                    self.Ftab[:, j] = _ramp_levels(tq, *args)[:, None] * self.F[j]
+                elif kind == 1:
+                    self.Ftab[:, j] = _pulse_levels(tq, *args)[:, None] * self.F[j]
 
     def period(self, t: float, dt: float, rows=None) -> None:
         """Narrow :meth:`acting` to the contacts whose window meets ``[t, t + dt]`` (every
@@ -402,24 +443,26 @@ class _ContactSet:
         """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
         ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), acting (N,) bool)``; their
         ``|F|`` summed into ``fmag`` (N,) if given."""
-        rows, J, level, cfj, lwa = self.rows, self.J, self.level, self.cfj, _LWA
+        rows, cfj, lwa = self.rows, self.cfj, _LWA
+        col = self.col.get(t)
         springs = None
+        Js = []
+        add = Js.append
         for j in act:
             i, model, data, fid, kind, c, args = rows[j]
-            J[j] = cfj(model, data, q[i], fid, lwa)
-            if kind == 0:
-                level[j] = ramp_level(t, *args)
-            elif kind == 1:
-                level[j] = pulse_level(t, *args)
-            else:  # a spring reads the point's position, which computeFrameJacobian updated
+            add(cfj(model, data, q[i], fid, lwa))
+            if kind == 2:  # a spring reads the point's position, which computeFrameJacobian updated
                 springs = springs or []
                 springs.append((j, c.force_at(t, data.oMf[fid].translation)))
-        F = self.F[act] * level[act, None]
+            elif col is None:  # a time not tabulated: the profile now
+                springs = springs or []
+                springs.append((j, c.force_at(t, None)))
+        F = self.Ftab[col, act] if col is not None else np.zeros((len(act), 3))
         if springs:
             where = {j: n for n, j in enumerate(act)}
             for j, f in springs:
                 F[where[j]] = f
-        tc = np.einsum("kj,kji->ki", F, J[act, :3])
+        tc = (F[:, None, :] @ np.array(Js)[:, :3])[:, 0]
         eps = self.episode[act]
         if tt is None:
             tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
@@ -455,7 +498,7 @@ class _Lockstep:
         self.codes = np.zeros((n, N), np.int8)
         self.force = np.zeros((n, N))
         self.terms = _Terms(N)
-        self.contacts = _ContactSet(E)
+        self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
         self.sens = E.sensor_arrays(dt)
         noise, res, inv, quant, _, _ = self.sens
         qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
@@ -465,6 +508,7 @@ class _Lockstep:
                      for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
+        self._b_key, self._b_gains = None, None
 
     def read(self, k):
         """The measured ``(q_m, qdot_m)`` of every episode (:class:`.sensors.Sensors`, batched)."""
@@ -557,9 +601,11 @@ class _Lockstep:
         xdd = E.xd_ddot[:, k]
         b = np.flatnonzero((code == 1) & alive & E.batched)
         if len(b):
-            tb = law_b_batch(M[b], nvec[b], tf[b], J[b, :3], jd[b, :3], e[b, :3], edot[b, :3],
-                             xdd[b, :3], r[b], mom[b], E.kp_pos[b], E.kd_pos[b], E.kr[b], E.d0[b],
-                             E.compensate[b])
+            take = np.take  # ``take`` on axis 0: the rows of ``b``, with less indexing glue
+            tb = law_b_batch(take(M, b, 0), take(nvec, b, 0), take(tf, b, 0), take(J[:, :3], b, 0),
+                             take(jd[:, :3], b, 0), take(e[:, :3], b, 0), take(edot[:, :3], b, 0),
+                             take(xdd[:, :3], b, 0), take(r, b, 0), take(mom, b, 0),
+                             *self._gains_of(b))
             if tb is None:
                 for i in b.tolist():
                     self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
@@ -578,6 +624,16 @@ class _Lockstep:
                 self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
             elif alive[i] and code[i] == 2:
                 tau[i] = E.controllers[i].law_c(g[i], r[i], vm[i], M[i])
+
+    def _gains_of(self, b):
+        """Law B's gains of the rows ``b`` (kept while the same episodes are in B)."""
+        key = b.tobytes()
+        if key != self._b_key:
+            E = self.E
+            self._b_key = key
+            self._b_gains = tuple(np.take(x, b, 0) for x in (E.kp_pos, E.kd_pos, E.kr, E.d0,
+                                                              E.compensate))
+        return self._b_gains
 
     def _custom_b(self, k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom):
         """Law B of episode ``i`` from its own controller (a singular matrix ends it)."""
