@@ -269,9 +269,12 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
         raw = _model_terms(E, alive, qm, vm)[3]
     H, J, acc = raw
     r00, r10, r20, r21, r22 = H[:, 0, 0], H[:, 1, 0], H[:, 2, 0], H[:, 2, 1], H[:, 2, 2]
-    yaw = np.arctan2(r10, r00)
-    pitch = np.arctan2(-r20, np.hypot(r00, r10))
-    roll = np.arctan2(r21, r22)
+    # x and Jdot qdot written in place (no stacking of columns afterwards)
+    x, jdqd = np.empty((len(H), 6)), np.empty((len(H), 6))
+    x[:, :3], jdqd[:, :3] = H[:, :3, 3], acc[:, :3]
+    yaw = np.arctan2(r10, r00, out=x[:, 3])
+    pitch = np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])
+    np.arctan2(r21, r22, out=x[:, 5])
     ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
     k = 1.0 / cb
     # the rows of T^-1 applied to the angular rows of J (the zeros of T^-1 written out)
@@ -286,9 +289,9 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
     w1 = acc[:, 4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
     w2 = acc[:, 5] + cb * db * dc
-    u = (ca * w0 + sa * w1) * k
-    jdqd = np.column_stack([acc[:, 0], acc[:, 1], acc[:, 2], u * sb + w2, -sa * w0 + ca * w1, u])
-    x = np.column_stack([H[:, 0, 3], H[:, 1, 3], H[:, 2, 3], yaw, pitch, roll])
+    u = np.multiply(ca * w0 + sa * w1, k, out=jdqd[:, 5])
+    np.add(u * sb, w2, out=jdqd[:, 3])
+    np.add(-sa * w0, ca * w1, out=jdqd[:, 4])
     return x, J, jdqd, xdot
 
 
@@ -506,9 +509,12 @@ class _Lockstep:
         self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
         self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
                      for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
+        self.fast_window = (min((c.start - dt for _, c, _ in self.fast), default=math.inf),
+                            max((c.t_end for _, c, _ in self.fast), default=-math.inf))
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
         self._b_key, self._b_gains = None, None
+        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
 
     def read(self, k):
         """The measured ``(q_m, qdot_m)`` of every episode (:class:`.sensors.Sensors`, batched)."""
@@ -538,20 +544,31 @@ class _Lockstep:
 
     def transition(self, k, t, nr):
         """The state machine of every episode (the rules of
-        :func:`.statemachine.next_state` on arrays); ``next_state`` names the condition of
-        each change."""
+        :func:`.statemachine.next_state` as bounds on ``||r||``: an episode changes state
+        where ``||r||`` leaves ``[lo, hi)`` of its state); ``next_state`` gives the new
+        state and names the condition of each change."""
+        moved = (nr >= self.hi) | (nr < self.lo)
+        if not moved.any():
+            return
         E, old = self.E, self.state_code
-        if not old.any() and not (nr >= E.r_mild).any():
-            return  # all in A, below every r_mild: nothing moves
-        up = nr >= E.r_severe
-        new = np.where(old == 0, np.where(up, 2, np.where(nr >= E.r_mild, 1, 0)),
-                       np.where(old == 1, np.where(up, 2, np.where(nr < E.release, 0, 1)), 2))
-        changed = np.flatnonzero((new != old) & self.alive).tolist()
-        for i in changed:
+        for i in np.flatnonzero(moved).tolist():
             ep, prev = E.episodes[i], self.states[i]
             state, cond = next_state(prev, float(nr[i]), ep.thresholds, ep.b_to_a)
             self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
             self.states[i], old[i] = state, "ABC".index(state)
+            self._bounds(i)
+
+    def _bounds(self, i):
+        """The band ``[lo, hi)`` of ``||r||`` in which episode ``i`` keeps its state
+        (:func:`.statemachine.next_state`): A below ``min(r_mild, r_severe)``, B from its
+        release level to ``r_severe``, C (and an episode no longer simulated) always."""
+        E, code = self.E, self.state_code[i] if self.alive[i] else 2
+        if code == 0:
+            self.hi[i], self.lo[i] = min(E.r_mild[i], E.r_severe[i]), -np.inf
+        elif code == 1:
+            self.hi[i], self.lo[i] = E.r_severe[i], E.release[i]
+        else:
+            self.hi[i], self.lo[i] = np.inf, -np.inf
 
     def control(self, k, t, qm, vm):
         """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
@@ -650,6 +667,7 @@ class _Lockstep:
         self.all_alive = False
         self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
+        self._bounds(i)
         self.terms.reset([i])
 
     def run(self, times):
@@ -674,8 +692,8 @@ class _Lockstep:
             if k == self.n - 1:
                 break
             self.step_plant(t, tau, tc, has)
-            vv = np.einsum("ni,ni->n", self.v, self.v)
-            if not np.isfinite(vv).all():
+            if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
+                vv = np.einsum("ni,ni->n", self.v, self.v)
                 for i in np.flatnonzero(self.alive & ~np.isfinite(vv)).tolist():
                     self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
@@ -683,15 +701,19 @@ class _Lockstep:
         """One period of the true plants: batched RK4 (one step), sub-stepped ones per episode."""
         E, dt = self.E, self.dt
         nsub = {}
-        for i, c, nf in self.fast:
-            if c.start - dt < t < c.t_end:
-                nsub[i] = max(nsub.get(i, self.substeps), nf)
+        if self.fast_window[0] < t < self.fast_window[1]:
+            for i, c, nf in self.fast:
+                if c.start - dt < t < c.t_end:
+                    nsub[i] = max(nsub.get(i, self.substeps), nf)
         if self.substeps > 1:
             nsub = {i: nsub.get(i, self.substeps) for i in range(E.N)}
         nsub = {i: ns for i, ns in nsub.items() if self.alive[i] and ns > 1}
         for i, ns in nsub.items():
             tc0 = tc[i] if has is not None and has[i] else False
             self.q[i], self.v[i] = E.integrator(i)(t, self.q[i], self.v[i], tau[i], int(ns), tc0)
+        if not nsub and self.all_alive:
+            _rk4_batch(self, t, tau, tc, has, None, True)
+            return
         single = self.alive.copy()
         if nsub:
             single[list(nsub)] = False
@@ -741,9 +763,10 @@ def _rk4_batch(L, t, tau, tc, has, mask, full):
     :func:`.plant.plant_rk4` with one step); the others keep their state."""
     h = L.dt
     h2, h6, hh6 = h / 2, h / 6, h * h / 6
-    rows = np.flatnonzero(mask)
+    rows = np.arange(len(L.q)) if mask is None else np.flatnonzero(mask)
     q, v = L.q, L.v
-    a1 = _accel(L, t, q, v, tau, rows, full, False if has is None else np.where(has[:, None], tc, 0.0))
+    # tc is 0.0 in the rows without a contact (adding it changes no bits)
+    a1 = _accel(L, t, q, v, tau, rows, full, False if has is None else tc)
     v2 = v + h2 * a1
     a2 = _accel(L, t + h2, q + h2 * v, v2, tau, rows, full)
     v3 = v + h2 * a2
