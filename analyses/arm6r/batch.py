@@ -124,6 +124,12 @@ class _Episodes:
                         for m in self.cmodels]
         self.cdata = [m.createData() for m in self.cmodels]
         self.ctl = [(m, d, r.ee_id) for m, d, r in zip(self.cmodels, self.cdata, self.crobots)]
+        # views of what Pinocchio leaves in each controller workspace: M, C, g, the end
+        # effector's rotation and position (live: the workspace's own memory)
+        placements = [d.oMf[fid] for _, d, fid in self.ctl]
+        self.views = ([d.M for d in self.cdata], [d.C for d in self.cdata],
+                      [d.g for d in self.cdata], [x.rotation for x in placements],
+                      [x.translation for x in placements])
         self.with_contacts = np.array([bool(c) for c in self.contacts])
         self.controllers = [ctl.controller_for(ep.control) for ep in episodes]
         self._gains(self.controllers)
@@ -214,50 +220,53 @@ def _wrap(e):
     return e
 
 
-class _Terms:
-    """The buffers :func:`_model_terms` fills every period (no allocation in the loop)."""
-
-    def __init__(self, N):
-        self.M, self.C, self.g = np.zeros((N, 6, 6)), np.zeros((N, 6, 6)), np.zeros((N, 6))
-        self.H, self.J, self.acc = np.zeros((N, 4, 4)), np.zeros((N, 6, 6)), np.zeros((N, 6))
-        self.reset(np.ones(N, bool))
-
-    def reset(self, rows):
-        """Neutral values (identities) in ``rows``: the episodes no longer simulated."""
-        self.M[rows], self.H[rows], self.J[rows] = _EYE6, np.eye(4), _EYE6
-        self.C[rows], self.g[rows], self.acc[rows] = 0.0, 0.0, 0.0
-
-
-def _model_terms(E, alive, qm, vm, out=None):
+def _model_terms(E, alive, qm, vm):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
-    the raw task kinematics (placement (N, 4, 4), frame Jacobian (N, 6, 6), classical
-    acceleration (N, 6)) for :func:`task_terms_batch`: every Pinocchio call of the controller
-    side, in the reference's order, in one loop over the episodes.  ``out`` a :class:`_Terms`
-    to fill (its arrays are returned), else new arrays.
+    the raw task kinematics (rotation (N, 3, 3) and position (N, 3) of the end effector, frame
+    Jacobian (N, 6, 6), classical acceleration (N, 6)) for :func:`task_terms_batch`: every
+    Pinocchio call of the controller side, in the reference's order, in one loop over the
+    episodes (``alive`` a bool mask or None: all; the others get neutral terms, identities
+    and zeros).
 
-    ``computeCoriolisMatrix`` fills the joint Jacobians of the workspace as
-    ``computeJointJacobians`` does (the same bits: a test holds the frame Jacobian to
-    task_terms'), so only ``forwardKinematics`` (velocities and accelerations) follows it.
+    What Pinocchio leaves in each episode's workspace (``M``, ``C``, ``g``, the frame
+    placement) is read through views of it taken once (:attr:`_Episodes.views`) and stacked
+    by one ``np.array`` per term after the loop; the frame Jacobian and acceleration, which
+    Pinocchio returns as new objects, are collected in lists (a row assignment per episode
+    and term costs more than the stacking).  ``computeCoriolisMatrix`` fills the joint
+    Jacobians of the workspace as ``computeJointJacobians`` does (the same bits: a test
+    holds the frame Jacobian to task_terms'), so only ``forwardKinematics`` (velocities and
+    accelerations) follows it.
     """
-    out = out if out is not None else _Terms(E.N)
-    M, C, g, H, J, acc = out.M, out.C, out.g, out.H, out.J, out.acc
     full = crba_fills_both_triangles(E.cmodels[0])
     crba, cor, grav, fk = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
                            pin.forwardKinematics)
     place, fjac, facc = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-    terms, z, lwa = E.ctl, _ZERO6, _LWA
-    rows = range(E.N) if alive is None else np.flatnonzero(alive).tolist()
-    for i in rows:
-        m, d, fid = terms[i]
-        q, v = qm[i], vm[i]
-        M[i] = crba(m, d, q) if full else symmetrised(crba(m, d, q))
-        C[i] = cor(m, d, q, v)
-        g[i] = grav(m, d, q)
+    z, lwa = _ZERO6, _LWA
+    Js, As, Ms = [], [], []
+    addJ, addA, addM = Js.append, As.append, Ms.append
+    ok = None if alive is None else alive.tolist()
+    for i, ((m, d, fid), q, v) in enumerate(zip(E.ctl, qm, vm)):
+        if ok is not None and not ok[i]:
+            addJ(_EYE6), addA(_ZERO6)
+            if not full:
+                addM(_EYE6)
+            continue
+        if full:
+            crba(m, d, q)
+        else:
+            addM(symmetrised(crba(m, d, q)))
+        cor(m, d, q, v)
+        grav(m, d, q)
         fk(m, d, q, v, z)
-        H[i] = place(m, d, fid).homogeneous
-        J[i] = fjac(m, d, fid, lwa)
-        acc[i] = facc(m, d, fid, lwa).vector
-    return M, C, g, (H, J, acc)
+        place(m, d, fid)
+        addJ(fjac(m, d, fid, lwa))
+        addA(facc(m, d, fid, lwa).vector)
+    array, (Mv, Cv, gv, Rv, pv) = np.array, E.views
+    M, C, g, R, p = array(Ms if not full else Mv), array(Cv), array(gv), array(Rv), array(pv)
+    if ok is not None and not all(ok):
+        dead = ~alive
+        M[dead], C[dead], g[dead], R[dead], p[dead] = _EYE6, 0.0, 0.0, _EYE3, 0.0
+    return M, C, g, (R, p, array(Js), array(As))
 
 
 def task_terms_batch(E, alive, qm, vm, raw=None):
@@ -267,11 +276,11 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     holds it to task_terms).  ``raw``'s Jacobian is transformed in place."""
     if raw is None:
         raw = _model_terms(E, alive, qm, vm)[3]
-    H, J, acc = raw
-    r00, r10, r20, r21, r22 = H[:, 0, 0], H[:, 1, 0], H[:, 2, 0], H[:, 2, 1], H[:, 2, 2]
+    R, p, J, acc = raw
+    r00, r10, r20, r21, r22 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0], R[:, 2, 1], R[:, 2, 2]
     # x and Jdot qdot written in place (no stacking of columns afterwards)
-    x, jdqd = np.empty((len(H), 6)), np.empty((len(H), 6))
-    x[:, :3], jdqd[:, :3] = H[:, :3, 3], acc[:, :3]
+    x, jdqd = np.empty((len(R), 6)), np.empty((len(R), 6))
+    x[:, :3], jdqd[:, :3] = p, acc[:, :3]
     yaw = np.arctan2(r10, r00, out=x[:, 3])
     pitch = np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])
     np.arctan2(r21, r22, out=x[:, 5])
@@ -500,7 +509,6 @@ class _Lockstep:
         self.norm = np.zeros((n, N))
         self.codes = np.zeros((n, N), np.int8)
         self.force = np.zeros((n, N))
-        self.terms = _Terms(N)
         self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
         self.sens = E.sensor_arrays(dt)
         noise, res, inv, quant, _, _ = self.sens
@@ -573,7 +581,7 @@ class _Lockstep:
     def control(self, k, t, qm, vm):
         """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
         E = self.E
-        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm, self.terms)
+        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm)
         r, tf, mom = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
@@ -668,7 +676,6 @@ class _Lockstep:
         self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
         self._bounds(i)
-        self.terms.reset([i])
 
     def run(self, times):
         """Every period of every episode (see the module docstring)."""
