@@ -175,14 +175,18 @@ class _Episodes:
     def _desired(self, times, dt):
         """``x_d, xdot_d, xddot_d`` (N, n, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
         xd, xdd, xddd, q0, v0 = [], [], [], [], []
+        made: dict = {}  # episodes of one model, start and trajectory share their samples
         for ep, rob, data in zip(self.episodes, self.crobots, self.cdata):
             q = np.asarray(ep.initial_q, float).copy()
-            x0, J0, _, _ = task_terms(rob, data, q, np.zeros(6))
             tr = ep.trajectory
-            traj = ctl.Trajectory(x0, np.asarray(tr.amplitude, float), float(tr.frequency), tr.mode)
-            a, b, c = traj.sampled(times)
-            xd.append(a), xdd.append(b), xddd.append(c), q0.append(q)
-            v0.append(ctl.solve(J0, traj.at(0.0)[1]) if traj.mode == "moving" else np.zeros(6))
+            key = (id(rob.model), q.tobytes(), tuple(tr.amplitude), float(tr.frequency), tr.mode)
+            if key not in made:
+                x0, J0, _, _ = task_terms(rob, data, q, np.zeros(6))
+                traj = ctl.Trajectory(x0, np.asarray(tr.amplitude, float), float(tr.frequency), tr.mode)
+                made[key] = (traj.sampled(times),
+                             ctl.solve(J0, traj.at(0.0)[1]) if traj.mode == "moving" else np.zeros(6))
+            (a, b, c), v = made[key]
+            xd.append(a), xdd.append(b), xddd.append(c), q0.append(q), v0.append(v)
         self.xd, self.xd_dot, self.xd_ddot = np.array(xd), np.array(xdd), np.array(xddd)
         self.q0, self.v0 = np.array(q0), np.array(v0)
 
