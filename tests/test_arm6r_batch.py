@@ -71,6 +71,19 @@ def test_the_parallel_aba_stays_close():
     _compare(eps, [0, 1], aba="pool")
 
 
+def test_sub_steps_are_the_reference_s():
+    # every episode sub-stepped (substeps=3), and the pulse's own finer sub-steps on top
+    # (its 3 ms width asks for more than one RK4 step per period): batched per count
+    eps = _free_and_contacts(0.25)
+    out = simulate_batch(ROBOT, eps, [3, 4, 5, 6], substeps=3)
+    for ep, seed, b in zip(eps, [3, 4, 5, 6], out):
+        ref = simulate(Plant.for_episode(ROBOT, ep), ep, seed=seed, substeps=3, watch_every=0)
+        assert b.state.tolist() == ref.state.tolist(), ep.name
+        for key in ("q", "qdot", "r", "tau", "force"):
+            a, r = getattr(b, key), getattr(ref, key)
+            assert np.max(np.abs(a - r)) <= TOL * max(1.0, float(np.max(np.abs(r)))), (ep.name, key)
+
+
 def test_a_batch_is_of_one_duration():
     with pytest.raises(ValueError, match="one duration"):
         simulate_batch(ROBOT, [_episode("a", 0.1), _episode("b", 0.2)], [0, 0])

@@ -412,6 +412,7 @@ class _ContactSet:
                       for c in cs]
         K = len(self.items)
         self.episode = np.array([i for i, _, _, _ in self.items], np.int64)
+        self.episodes = self.episode.tolist()
         self.start = np.array([c.start for _, c, _, _ in self.items], float)
         self.end = np.array([c.t_end for _, c, _, _ in self.items], float)
         self.F = np.array([c._F for _, c, _, _ in self.items], float).reshape(K, 3)
@@ -709,7 +710,8 @@ class _Lockstep:
                     self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
     def step_plant(self, t, tau, tc, has):
-        """One period of the true plants: batched RK4 (one step), sub-stepped ones per episode."""
+        """One period of the true plants: batched RK4, one step, or ``nsub`` steps for the
+        episodes whose fast contact (or ``substeps``) asks for them (batched per ``nsub``)."""
         E, dt = self.E, self.dt
         nsub = {}
         if self.fast_window[0] < t < self.fast_window[1]:
@@ -719,9 +721,11 @@ class _Lockstep:
         if self.substeps > 1:
             nsub = {i: nsub.get(i, self.substeps) for i in range(E.N)}
         nsub = {i: ns for i, ns in nsub.items() if self.alive[i] and ns > 1}
+        groups: dict = {}
         for i, ns in nsub.items():
-            tc0 = tc[i] if has is not None and has[i] else False
-            self.q[i], self.v[i] = E.integrator(i)(t, self.q[i], self.v[i], tau[i], int(ns), tc0)
+            groups.setdefault(int(ns), []).append(i)
+        for ns, rows in groups.items():  # the episodes of one sub-step count, batched
+            _rk4_sub(self, t, tau, tc, has, np.array(rows), ns)
         if not nsub and self.all_alive:
             _rk4_batch(self, t, tau, tc, has, None, True)
             return
@@ -740,10 +744,10 @@ class _Lockstep:
                 for i, ep in enumerate(E.episodes)]
 
 
-def _accel(L, t, q, v, tau, rows, full, tc=None):
+def _accel(L, t, q, v, tau, rows, full, tc=None, only=None):
     """``qdd`` of the plants ``rows`` (index array; ``full``: every episode) at ``(t, q, v)``
     (N, 6): friction batched, contacts per contact (``tc``: known contact torques, (N, 6),
-    or None: evaluate them)."""
+    or None: evaluate them, of the episodes ``only`` (a bool mask) if given)."""
     E = L.E
     tt = tau - E.fv * v
     tt -= E.fc * np.tanh(v * E.inv_vs)
@@ -753,6 +757,9 @@ def _accel(L, t, q, v, tau, rows, full, tc=None):
         tt += tc
     else:
         act = L.contacts.acting(t)
+        if only is not None:
+            ep = L.contacts.episodes
+            act = [j for j in act if only[ep[j]]]
         if act:
             L.contacts.torques(t, q, act, tt=tt)
     if L.pool is not None:
@@ -790,3 +797,27 @@ def _rk4_batch(L, t, tau, tc, has, mask, full):
         L.q, L.v = qn, vn
     else:
         L.q[rows], L.v[rows] = qn[rows], vn[rows]
+
+
+def _rk4_sub(L, t, tau, tc, has, rows, nsub):
+    """``nsub`` classical RK4 steps over the period for the episodes ``rows`` (an index
+    array), batched (as :func:`.plant.plant_rk4` with ``nsub`` steps: the contacts at every
+    stage, the one at ``(t, q)`` known); the others keep their state."""
+    h = L.dt / nsub
+    h2, h6, hh6 = h / 2, h / 6, h * h / 6
+    only = np.zeros(len(L.q), bool)
+    only[rows] = True
+    only = only.tolist()
+    q, v = L.q.copy(), L.v.copy()
+    for s_ in range(nsub):
+        ts = t + s_ * h
+        a1 = _accel(L, ts, q, v, tau, rows, False,
+                    (False if has is None else tc) if s_ == 0 else None, only)
+        v2 = v + h2 * a1
+        a2 = _accel(L, ts + h2, q + h2 * v, v2, tau, rows, False, None, only)
+        v3 = v + h2 * a2
+        a3 = _accel(L, ts + h2, q + h2 * v2, v3, tau, rows, False, None, only)
+        v4 = v + h * a3
+        a4 = _accel(L, ts + h, q + h * v3, v4, tau, rows, False, None, only)
+        q, v = (q + h * v) + hh6 * (a1 + a2 + a3), v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
+    L.q[rows], L.v[rows] = q[rows], v[rows]
