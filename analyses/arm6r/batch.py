@@ -171,6 +171,7 @@ class _Episodes:
         self.compensate = np.array([[bool(o and not p and c.compensate_null)]
                                     for c, o, p in zip(controllers, ok, printed)])
         self.damping = np.array([[c.damping if o else 0.0] for c, o in zip(controllers, ok)])
+        self.damped = bool(self.damping.any())
 
     def _desired(self, times, dt):
         """``x_d, xdot_d, xddot_d`` (N, n, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
@@ -192,7 +193,7 @@ class _Episodes:
 
     def sensor_arrays(self, dt):
         """Noise (n, N, 6) (None: no episode has noise), resolution, 1 / resolution,
-        quantised mask, c_new, c_old (N, 6)."""
+        quantised mask (True / False when every / no episode quantises), c_new, c_old (N, 6)."""
         s = self.sensors
         rows = max((x.noise.shape[0] for x in s if x.noise is not None), default=0)
         noise = None
@@ -204,12 +205,19 @@ class _Episodes:
         res = np.array([[x.resolution] * 6 for x in s])
         inv = np.where(res > 0, 1.0 / np.where(res > 0, res, 1.0), 0.0)
         alpha = np.array([[x.alpha] * 6 for x in s])
-        return noise, res, inv, res > 0, alpha * 0.5 / dt, 1.0 - alpha
+        quant = res > 0
+        quant = True if quant.all() else False if not quant.any() else quant  # (see _encoder)
+        return noise, res, inv, quant, alpha * 0.5 / dt, 1.0 - alpha
 
 
 def _encoder(q, k, noise, res, inv, quant):
     """The encoders of every episode (:meth:`.sensors.Sensors.encoder`, batched)."""
-    qm = np.where(quant, np.rint(q * inv) * res, q)
+    if quant is True:  # every episode quantises
+        qm = np.rint(q * inv) * res
+    elif quant is False:
+        qm = q.copy()
+    else:
+        qm = np.where(quant, np.rint(q * inv) * res, q)
     if noise is not None:
         qm += noise[min(k, noise.shape[0] - 1)]
     return qm
@@ -427,6 +435,7 @@ class _ContactSet:
                       if c.profile == "ramp" else (c.start, c.width))
                      for i, c, model, data in self.items]
         self.col, self.Ftab = {}, None
+        self.candidates, self._acting = [], (None, [])
         if K and times is not None:
             asked = np.concatenate([times, times + dt / 2, times + dt])
             for x in asked.tolist():
@@ -444,17 +453,19 @@ class _ContactSet:
         time it is asked in that period: the sample and the RK4 stages), of the
         episodes ``rows`` (a bool mask) if given."""
         if not (self.first < t + dt and t < self.last):
-            self.candidates = []
+            self.candidates, self._acting = [], (None, [])
             return
         cand = np.flatnonzero((self.start < t + dt) & (t < self.end))
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
-        self.candidates = [(j, self.items[j][1]) for j in cand.tolist()]
+        self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
 
     def acting(self, t: float) -> list:
         """The contacts of the period's candidates (:meth:`period`) that may act at ``t``
         (``start < t < t_end``, :meth:`.contact.Contact.may_act`)."""
-        return [j for j, c in self.candidates if c.start < t < c.t_end]
+        if t != self._acting[0]:  # the RK4 stages 2 and 3 ask at the same time
+            self._acting = (t, [j for j, c in self.candidates if c.start < t < c.t_end])
+        return self._acting[1]
 
     def torques(self, t: float, q, act, tt=None, fmag=None):
         """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
@@ -527,6 +538,7 @@ class _Lockstep:
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
         self._b_key, self._b_gains = None, None
+        self.ok = E.batched.copy()  # alive, with laws B and C batched
         self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
 
     def read(self, k):
@@ -599,7 +611,8 @@ class _Lockstep:
         # over it where an episode is in those states
         tau = self._law_a(k, M, J, jd, e, edot, nvec, tf)
         if code.any() or not self.all_alive:
-            tau[(code != 0) | ~self.alive] = 0.0
+            if not self.all_alive:  # (the rows in B and C are all written by their laws)
+                tau[~self.alive] = 0.0
             self._law_bc(k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom)
         self.codes[k] = code
         self.norm[k] = nr
@@ -629,7 +642,7 @@ class _Lockstep:
         """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
         E, code, alive = self.E, self.state_code, self.alive
         xdd = E.xd_ddot[:, k]
-        b = np.flatnonzero((code == 1) & alive & E.batched)
+        b = np.flatnonzero((code == 1) & self.ok)
         if len(b):
             take = np.take  # ``take`` on axis 0: the rows of ``b``, with less indexing glue
             tb = law_b_batch(take(M, b, 0), take(nvec, b, 0), take(tf, b, 0), take(J[:, :3], b, 0),
@@ -641,14 +654,12 @@ class _Lockstep:
                     self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
             else:
                 tau[b] = tb
-        c = np.flatnonzero((code == 2) & alive & E.batched)
-        if len(c):
-            tc = g[c] + E.kr[c] * r[c]
-            damp = E.damping[c, 0] != 0
-            if damp.any():
-                cd = c[damp]
-                tc[damp] -= E.damping[cd] * _mv(M[cd], vm[cd])
-            tau[c] = tc
+        c = (code == 2) & self.ok
+        if c.any():  # law C on every row (fewer operations than gathering), kept where in C
+            tc = g + E.kr * r
+            if E.damped:  # - d M qdot; 0 where d = 0 (exactly: M qdot is finite)
+                tc -= E.damping * _mv(M, vm)
+            np.copyto(tau, tc, where=c[:, None])
         for i in self.custom:
             if alive[i] and code[i] == 1:
                 self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
@@ -676,7 +687,7 @@ class _Lockstep:
             tau[i] = 0.0
 
     def _kill(self, i, message):
-        self.alive[i] = False
+        self.alive[i] = self.ok[i] = False
         self.all_alive = False
         self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
