@@ -226,6 +226,8 @@ def _encoder(q, k, noise, res, inv, quant):
 def _wrap(e):
     """:func:`.control.task_error`'s wrapping of the orientation rows, batched (in place)."""
     o = e[:, 3:]
+    if np.abs(o).max(initial=0.0) < _PI:  # all strictly inside: nothing to wrap (2 calls, not 5)
+        return e
     bad = ~((-_PI < o) & (o <= _PI))
     if bad.any():
         o[bad] = (o[bad] + _PI) % (2 * _PI) - _PI
@@ -299,12 +301,13 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
     k = 1.0 / cb
     # the rows of T^-1 applied to the angular rows of J (the zeros of T^-1 written out)
-    J3, J4, J5 = J[:, 3].copy(), J[:, 4].copy(), J[:, 5]
+    J3, J4, J5 = J[:, 3], J[:, 4], J[:, 5]
     cak, sak = (ca * k)[:, None], (sa * k)[:, None]
     sb_ = sb[:, None]
-    J[:, 3] = cak * sb_ * J3 + sak * sb_ * J4 + J5
-    J[:, 4] = -sa[:, None] * J3 + ca[:, None] * J4
-    J[:, 5] = cak * J3 + sak * J4
+    row3 = cak * sb_ * J3 + sak * sb_ * J4 + J5
+    row4 = -sa[:, None] * J3 + ca[:, None] * J4
+    J[:, 5] = cak * J3 + sak * J4  # the rows written once all three are computed
+    J[:, 3], J[:, 4] = row3, row4
     xdot = np.einsum("nij,nj->ni", J, vm)
     da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
     w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
