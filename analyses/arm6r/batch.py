@@ -438,7 +438,7 @@ class _ContactSet:
                       if c.profile == "ramp" else (c.start, c.width))
                      for i, c, model, data in self.items]
         self.col, self.Ftab = {}, None
-        self.candidates, self._acting = [], (None, [])
+        self.candidates, self._acting, self._act = [], (None, []), {}
         if K and times is not None:
             asked = np.concatenate([times, times + dt / 2, times + dt])
             for x in asked.tolist():
@@ -476,6 +476,11 @@ class _ContactSet:
         ``|F|`` summed into ``fmag`` (N,) if given."""
         rows, cfj, lwa = self.rows, self.cfj, _LWA
         col = self.col.get(t)
+        key = tuple(act)
+        if key not in self._act:  # the index arrays of this set of contacts, made once
+            a = np.array(act, np.int64)
+            self._act[key] = (a, self.episode[a])
+        a, eps = self._act[key]
         springs = None
         Js = []
         add = Js.append
@@ -488,13 +493,12 @@ class _ContactSet:
             elif col is None:  # a time not tabulated: the profile now
                 springs = springs or []
                 springs.append((j, c.force_at(t, None)))
-        F = self.Ftab[col, act] if col is not None else np.zeros((len(act), 3))
+        F = self.Ftab[col, a] if col is not None else np.zeros((len(act), 3))
         if springs:
             where = {j: n for n, j in enumerate(act)}
             for j, f in springs:
                 F[where[j]] = f
         tc = (F[:, None, :] @ np.array(Js)[:, :3])[:, 0]
-        eps = self.episode[act]
         if tt is None:
             tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
             has[eps] = True
