@@ -438,7 +438,7 @@ class _ContactSet:
                       if c.profile == "ramp" else (c.start, c.width))
                      for i, c, model, data in self.items]
         self.col, self.Ftab = {}, None
-        self.candidates, self._acting, self._act = [], (None, []), {}
+        self.candidates, self._acting, self._act, self._same = [], (None, []), {}, None
         if K and times is not None:
             asked = np.concatenate([times, times + dt / 2, times + dt])
             for x in asked.tolist():
@@ -458,7 +458,14 @@ class _ContactSet:
         if not (self.first < t + dt and t < self.last):
             self.candidates, self._acting = [], (None, [])
             return
-        cand = np.flatnonzero((self.start < t + dt) & (t < self.end))
+        if rows is None and self._same is not None and t + dt <= self._same[0] and t < self._same[1]:
+            return  # no window has opened or closed since the set was made
+        started = self.start < t + dt
+        cand = np.flatnonzero(started & (t < self.end))
+        # the set holds while no other window opens and none of its own closes
+        self._same = None if rows is not None else (
+            float(self.start[~started].min(initial=math.inf)),
+            float(self.end[cand].min(initial=math.inf)))
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
         self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
