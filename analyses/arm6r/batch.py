@@ -234,13 +234,15 @@ def _wrap(e):
     return e
 
 
-def _model_terms(E, alive, qm, vm):
+def _model_terms(E, alive, qm, vm, in_c=None):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
     the raw task kinematics (rotation (N, 3, 3) and position (N, 3) of the end effector, frame
     Jacobian (N, 6, 6), classical acceleration (N, 6)) for :func:`task_terms_batch`: every
     Pinocchio call of the controller side, in the reference's order, in one loop over the
     episodes (``alive`` a bool mask or None: all; the others get neutral terms, identities
-    and zeros).
+    and zeros).  ``in_c`` (a list of bools, or None): the episodes in state C, whose law
+    (eq. 13) and observer need ``M``, ``C``, ``g`` only -- the task kinematics are not
+    computed for them (an identity Jacobian and a zero acceleration stand in).
 
     What Pinocchio leaves in each episode's workspace (``M``, ``C``, ``g``, the frame
     placement) is read through views of it taken once (:attr:`_Episodes.views`) and stacked
@@ -271,6 +273,9 @@ def _model_terms(E, alive, qm, vm):
             addM(symmetrised(crba(m, d, q)))
         cor(m, d, q, v)
         grav(m, d, q)
+        if in_c is not None and in_c[i]:  # C is final: no task terms from here on
+            addJ(_EYE6), addA(_ZERO6)
+            continue
         fk(m, d, q, v, z)
         place(m, d, fid)
         addJ(fjac(m, d, fid, lwa))
@@ -553,6 +558,7 @@ class _Lockstep:
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
         self._b_key, self._b_gains = None, None
         self.ok = E.batched.copy()  # alive, with laws B and C batched
+        self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
         self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
 
     def read(self, k):
@@ -596,6 +602,8 @@ class _Lockstep:
             self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
             self.states[i], old[i] = state, "ABC".index(state)
             self._bounds(i)
+            if state == "C":
+                self.in_c[i] = self.any_c = True
 
     def _bounds(self, i):
         """The band ``[lo, hi)`` of ``||r||`` in which episode ``i`` keeps its state
@@ -612,7 +620,8 @@ class _Lockstep:
     def control(self, k, t, qm, vm):
         """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
         E = self.E
-        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm)
+        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm,
+                                    self.in_c if self.any_c else None)
         r, tf, mom = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
