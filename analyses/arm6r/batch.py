@@ -680,8 +680,8 @@ class _Lockstep:
         c = (code == 2) & self.ok
         if c.any():  # law C on every row (fewer operations than gathering), kept where in C
             tc = g + E.kr * r
-            if E.damped:  # - d M qdot; 0 where d = 0 (exactly: M qdot is finite)
-                tc -= E.damping * _mv(M, vm)
+            if E.damped:  # - d M qdot (the observer's momentum); 0 where d = 0 (M qdot is finite)
+                tc -= E.damping * mom
             np.copyto(tau, tc, where=c[:, None])
         for i in self.custom:
             if alive[i] and code[i] == 1:
@@ -815,7 +815,7 @@ def _rk4_batch(L, t, tau, tc, has, mask, full):
     :func:`.plant.plant_rk4` with one step); the others keep their state."""
     h = L.dt
     h2, h6, hh6 = h / 2, h / 6, h * h / 6
-    rows = np.arange(len(L.q)) if mask is None else np.flatnonzero(mask)
+    rows = (np.arange(len(L.q)) if L.pool is None else None) if mask is None else np.flatnonzero(mask)
     q, v = L.q, L.v
     # tc is 0.0 in the rows without a contact (adding it changes no bits)
     a1 = _accel(L, t, q, v, tau, rows, full, False if has is None else tc)
