@@ -17,22 +17,29 @@ What is batched and what falls back, per period and per episode:
   on arrays of thresholds; ``next_state`` itself is asked only where a state
   changes, for the condition it records);
 * laws A, B and C (eqs. 11-13) are batched over masks of the episodes in each
-  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.solve`` on stacks,
+  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.inv`` on stacks (LAPACK's
+  ``gesv`` on the identity, as the reference's ``solve(M, I)``),
   the products by ``matmul`` / ``einsum``, with the gains of each episode's
   :class:`.control.ToolController` or :class:`.control.PrintedController`
   as arrays; an episode with another controller gets its law from it, one at a
   time;
-* RK4 with one step per period is batched; an episode whose fast contact
-  (a pulse or ramp shorter than ``4 dt``) asks for sub-steps is integrated by
-  the plant's own integrator (:meth:`.plant.Plant.integrator`) for that period;
+* RK4 with one step per period is batched; the episodes whose fast contact
+  (a pulse or ramp shorter than ``4 dt``) asks for sub-steps (or all, with
+  ``substeps > 1``) are integrated by ``nsub`` RK4 steps for that period,
+  batched per ``nsub`` (the scheme of :func:`.plant.plant_rk4`, NumPy's
+  arithmetic instead of its ``daxpy``: the same values to rounding);
 * contact torques are Pinocchio Jacobians per contact, only where a contact
-  may act (the force profile and ``J_c^T F`` as the reference computes them).
+  may act (``J_c^T F`` as the reference computes it); the force of a ramp or a
+  pulse depends on the time only and is tabulated once per run for the
+  samples and RK4 stage times.
 
 Pinocchio per episode and period: ``crba``, ``computeCoriolisMatrix`` (which
 also leaves the joint Jacobians in the workspace, so ``computeJointJacobians``
 is not called again: the same bits), ``computeGeneralizedGravity``,
-``forwardKinematics`` and the end-effector frame terms; the plant's four ABA
-of RK4 go through ``pin.abaInParallel`` over a ``ModelPool`` with ``aba="pool"``.
+``forwardKinematics`` and the end-effector frame terms (the last two not for an
+episode in C: C is final and its law needs ``M``, ``C``, ``g`` only); the
+plant's four ABA of RK4 go through ``pin.abaInParallel`` over a ``ModelPool``
+with ``aba="pool"``.
 
 Not recorded (the reference's audit extras): the shadow residuals, the
 null-space acceleration in B, the stop time, the integration probe, the
@@ -114,7 +121,7 @@ class _Episodes:
                                        for ep in episodes)]
         self.pdata = [p.workspace() for p in self.plants]
         self.contacts = [p.contacts(ep.contacts) for p, ep in zip(self.plants, episodes)]
-        self.dt, self._rk4 = dt, {}
+        self.dt = dt
         # one controller model per mass mismatch (a model is only read; each episode has its data)
         models: dict = {}
         self.cmodels = [models.setdefault(float(ep.mismatch.mass_scale),
@@ -146,13 +153,6 @@ class _Episodes:
         self.r_severe = np.array([x.r_severe for x in th], float)
         self.release = np.array([x.release(ep.b_to_a) for x, ep in zip(th, episodes)], float)
         self._desired(times, dt)
-
-    def integrator(self, i):
-        """The plant's own integrator of episode ``i`` (:meth:`.plant.Plant.integrator`), made
-        the first time a fast contact of the episode asks for sub-steps."""
-        if i not in self._rk4:
-            self._rk4[i] = self.plants[i].integrator(self.pdata[i], self.contacts[i], self.dt)
-        return self._rk4[i]
 
     def _gains(self, controllers):
         """Law A's gains (N, 6); laws B and C's (positions (N, 3), the rest (N,)) where
