@@ -155,3 +155,19 @@ def test_only_the_asked_records_are_kept():
     assert out.q.shape == (21, 6) and out.r is None and out.tau is None and out.qdot is None
     with pytest.raises(ValueError, match="record"):
         simulate_batch(ROBOT, eps, [0], record=("x",))
+
+
+def test_tabulated_forces_are_the_contact_profiles():
+    # the batch tabulates ramp and pulse levels once per run; they are the contact module's
+    # own profiles at every time (rise, hold with a ripple, fall, zero widths, outside)
+    from robocheck.analyses.arm6r.batch import _pulse_levels, _ramp_levels
+    from robocheck.analyses.arm6r.contact import pulse_level, ramp_level
+
+    t = np.linspace(0.0, 1.0, 2001)
+    for args in [(0.1, 0.1, 0.3, 0.2, 0.0, 0.0), (0.1, 0.0, 0.3, 0.0, 0.0, 0.0),
+                 (0.2, 0.05, 0.1, 0.05, 0.2, 7.0)]:
+        ref = [ramp_level(x, *args) for x in t.tolist()]
+        assert np.max(np.abs(_ramp_levels(t, *args) - ref)) <= 1e-15, args
+    for args in [(0.2, 0.003), (0.5, 0.1), (0.3, 0.0)]:
+        ref = [pulse_level(x, *args) for x in t.tolist()]
+        assert np.max(np.abs(_pulse_levels(t, *args) - ref)) <= 1e-15, args

@@ -410,7 +410,9 @@ def _ramp_levels(t, start, rise, hold, fall, ripple, ripple_frequency):
 def _pulse_levels(t, start, width):
     """:func:`.contact.pulse_level` at the times ``t`` (an array), the same operations."""
     u = t - start
-    return np.where((u <= 0.0) | (u >= width), 0.0, np.sin(math.pi * u / width))
+    with np.errstate(divide="ignore", invalid="ignore"):  # (a zero width is never inside)
+        inside = np.sin(math.pi * u / width)
+    return np.where((u <= 0.0) | (u >= width), 0.0, inside)
 
 
 class _ContactSet:
