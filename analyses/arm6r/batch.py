@@ -491,22 +491,21 @@ class _ContactSet:
         rows, cfj, lwa = self.rows, self.cfj, _LWA
         col = self.col.get(t)
         key = tuple(act)
-        if key not in self._act:  # the index arrays of this set of contacts, made once
+        if key not in self._act:  # the index arrays and call arguments of this set, made once
             a = np.array(act, np.int64)
-            self._act[key] = (a, self.episode[a])
-        a, eps = self._act[key]
+            calls = [(rows[j][1], rows[j][2], rows[j][3], rows[j][0]) for j in act]
+            self._act[key] = (a, self.episode[a], calls, any(rows[j][4] == 2 for j in act))
+        a, eps, calls, any_spring = self._act[key]
+        Js = [cfj(model, data, q[i], fid, lwa) for model, data, fid, i in calls]
         springs = None
-        Js = []
-        add = Js.append
-        for j in act:
-            i, model, data, fid, kind, c, args = rows[j]
-            add(cfj(model, data, q[i], fid, lwa))
-            if kind == 2:  # a spring reads the point's position, which computeFrameJacobian updated
-                springs = springs or []
-                springs.append((j, c.force_at(t, data.oMf[fid].translation)))
-            elif col is None:  # a time not tabulated: the profile now
-                springs = springs or []
-                springs.append((j, c.force_at(t, None)))
+        if any_spring or col is None:
+            springs = []
+            for j in act:
+                i, model, data, fid, kind, c, args = rows[j]
+                if kind == 2:  # a spring reads the point's position, which computeFrameJacobian updated
+                    springs.append((j, c.force_at(t, data.oMf[fid].translation)))
+                elif col is None:  # a time not tabulated: the profile now
+                    springs.append((j, c.force_at(t, None)))
         F = self.Ftab[col, a] if col is not None else np.zeros((len(act), 3))
         if springs:
             where = {j: n for n, j in enumerate(act)}
