@@ -17,22 +17,29 @@ What is batched and what falls back, per period and per episode:
   on arrays of thresholds; ``next_state`` itself is asked only where a state
   changes, for the condition it records);
 * laws A, B and C (eqs. 11-13) are batched over masks of the episodes in each
-  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.solve`` on stacks,
+  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.inv`` on stacks (LAPACK's
+  ``gesv`` on the identity, as the reference's ``solve(M, I)``),
   the products by ``matmul`` / ``einsum``, with the gains of each episode's
   :class:`.control.ToolController` or :class:`.control.PrintedController`
   as arrays; an episode with another controller gets its law from it, one at a
   time;
-* RK4 with one step per period is batched; an episode whose fast contact
-  (a pulse or ramp shorter than ``4 dt``) asks for sub-steps is integrated by
-  the plant's own integrator (:meth:`.plant.Plant.integrator`) for that period;
+* RK4 with one step per period is batched; the episodes whose fast contact
+  (a pulse or ramp shorter than ``4 dt``) asks for sub-steps (or all, with
+  ``substeps > 1``) are integrated by ``nsub`` RK4 steps for that period,
+  batched per ``nsub`` (the scheme of :func:`.plant.plant_rk4`, NumPy's
+  arithmetic instead of its ``daxpy``: the same values to rounding);
 * contact torques are Pinocchio Jacobians per contact, only where a contact
-  may act (the force profile and ``J_c^T F`` as the reference computes them).
+  may act (``J_c^T F`` as the reference computes it); the force of a ramp or a
+  pulse depends on the time only and is tabulated once per run for the
+  samples and RK4 stage times.
 
 Pinocchio per episode and period: ``crba``, ``computeCoriolisMatrix`` (which
 also leaves the joint Jacobians in the workspace, so ``computeJointJacobians``
 is not called again: the same bits), ``computeGeneralizedGravity``,
-``forwardKinematics`` and the end-effector frame terms; the plant's four ABA
-of RK4 go through ``pin.abaInParallel`` over a ``ModelPool`` with ``aba="pool"``.
+``forwardKinematics`` and the end-effector frame terms (the last two not for an
+episode in C: C is final and its law needs ``M``, ``C``, ``g`` only); the
+plant's four ABA of RK4 go through ``pin.abaInParallel`` over a ``ModelPool``
+with ``aba="pool"``.
 
 Not recorded (the reference's audit extras): the shadow residuals, the
 null-space acceleration in B, the stop time, the integration probe, the
@@ -114,7 +121,7 @@ class _Episodes:
                                        for ep in episodes)]
         self.pdata = [p.workspace() for p in self.plants]
         self.contacts = [p.contacts(ep.contacts) for p, ep in zip(self.plants, episodes)]
-        self.dt, self._rk4 = dt, {}
+        self.dt = dt
         # one controller model per mass mismatch (a model is only read; each episode has its data)
         models: dict = {}
         self.cmodels = [models.setdefault(float(ep.mismatch.mass_scale),
@@ -124,6 +131,12 @@ class _Episodes:
                         for m in self.cmodels]
         self.cdata = [m.createData() for m in self.cmodels]
         self.ctl = [(m, d, r.ee_id) for m, d, r in zip(self.cmodels, self.cdata, self.crobots)]
+        # views of what Pinocchio leaves in each controller workspace: M, C, g, the end
+        # effector's rotation and position (live: the workspace's own memory)
+        placements = [d.oMf[fid] for _, d, fid in self.ctl]
+        self.views = ([d.M for d in self.cdata], [d.C for d in self.cdata],
+                      [d.g for d in self.cdata], [x.rotation for x in placements],
+                      [x.translation for x in placements])
         self.with_contacts = np.array([bool(c) for c in self.contacts])
         self.controllers = [ctl.controller_for(ep.control) for ep in episodes]
         self._gains(self.controllers)
@@ -140,13 +153,6 @@ class _Episodes:
         self.r_severe = np.array([x.r_severe for x in th], float)
         self.release = np.array([x.release(ep.b_to_a) for x, ep in zip(th, episodes)], float)
         self._desired(times, dt)
-
-    def integrator(self, i):
-        """The plant's own integrator of episode ``i`` (:meth:`.plant.Plant.integrator`), made
-        the first time a fast contact of the episode asks for sub-steps."""
-        if i not in self._rk4:
-            self._rk4[i] = self.plants[i].integrator(self.pdata[i], self.contacts[i], self.dt)
-        return self._rk4[i]
 
     def _gains(self, controllers):
         """Law A's gains (N, 6); laws B and C's (positions (N, 3), the rest (N,)) where
@@ -165,24 +171,29 @@ class _Episodes:
         self.compensate = np.array([[bool(o and not p and c.compensate_null)]
                                     for c, o, p in zip(controllers, ok, printed)])
         self.damping = np.array([[c.damping if o else 0.0] for c, o in zip(controllers, ok)])
+        self.damped = bool(self.damping.any())
 
     def _desired(self, times, dt):
         """``x_d, xdot_d, xddot_d`` (N, n, 6) and the start ``q0``, ``qdot0`` (N, 6)."""
         xd, xdd, xddd, q0, v0 = [], [], [], [], []
+        made: dict = {}  # episodes of one model, start and trajectory share their samples
         for ep, rob, data in zip(self.episodes, self.crobots, self.cdata):
             q = np.asarray(ep.initial_q, float).copy()
-            x0, J0, _, _ = task_terms(rob, data, q, np.zeros(6))
             tr = ep.trajectory
-            traj = ctl.Trajectory(x0, np.asarray(tr.amplitude, float), float(tr.frequency), tr.mode)
-            a, b, c = traj.sampled(times)
-            xd.append(a), xdd.append(b), xddd.append(c), q0.append(q)
-            v0.append(ctl.solve(J0, traj.at(0.0)[1]) if traj.mode == "moving" else np.zeros(6))
+            key = (id(rob.model), q.tobytes(), tuple(tr.amplitude), float(tr.frequency), tr.mode)
+            if key not in made:
+                x0, J0, _, _ = task_terms(rob, data, q, np.zeros(6))
+                traj = ctl.Trajectory(x0, np.asarray(tr.amplitude, float), float(tr.frequency), tr.mode)
+                made[key] = (traj.sampled(times),
+                             ctl.solve(J0, traj.at(0.0)[1]) if traj.mode == "moving" else np.zeros(6))
+            (a, b, c), v = made[key]
+            xd.append(a), xdd.append(b), xddd.append(c), q0.append(q), v0.append(v)
         self.xd, self.xd_dot, self.xd_ddot = np.array(xd), np.array(xdd), np.array(xddd)
         self.q0, self.v0 = np.array(q0), np.array(v0)
 
     def sensor_arrays(self, dt):
         """Noise (n, N, 6) (None: no episode has noise), resolution, 1 / resolution,
-        quantised mask, c_new, c_old (N, 6)."""
+        quantised mask (True / False when every / no episode quantises), c_new, c_old (N, 6)."""
         s = self.sensors
         rows = max((x.noise.shape[0] for x in s if x.noise is not None), default=0)
         noise = None
@@ -194,12 +205,19 @@ class _Episodes:
         res = np.array([[x.resolution] * 6 for x in s])
         inv = np.where(res > 0, 1.0 / np.where(res > 0, res, 1.0), 0.0)
         alpha = np.array([[x.alpha] * 6 for x in s])
-        return noise, res, inv, res > 0, alpha * 0.5 / dt, 1.0 - alpha
+        quant = res > 0
+        quant = True if quant.all() else False if not quant.any() else quant  # (see _encoder)
+        return noise, res, inv, quant, alpha * 0.5 / dt, 1.0 - alpha
 
 
 def _encoder(q, k, noise, res, inv, quant):
     """The encoders of every episode (:meth:`.sensors.Sensors.encoder`, batched)."""
-    qm = np.where(quant, np.rint(q * inv) * res, q)
+    if quant is True:  # every episode quantises
+        qm = np.rint(q * inv) * res
+    elif quant is False:
+        qm = q.copy()
+    else:
+        qm = np.where(quant, np.rint(q * inv) * res, q)
     if noise is not None:
         qm += noise[min(k, noise.shape[0] - 1)]
     return qm
@@ -208,56 +226,66 @@ def _encoder(q, k, noise, res, inv, quant):
 def _wrap(e):
     """:func:`.control.task_error`'s wrapping of the orientation rows, batched (in place)."""
     o = e[:, 3:]
+    if np.abs(o).max(initial=0.0) < _PI:  # all strictly inside: nothing to wrap (2 calls, not 5)
+        return e
     bad = ~((-_PI < o) & (o <= _PI))
     if bad.any():
         o[bad] = (o[bad] + _PI) % (2 * _PI) - _PI
     return e
 
 
-class _Terms:
-    """The buffers :func:`_model_terms` fills every period (no allocation in the loop)."""
-
-    def __init__(self, N):
-        self.M, self.C, self.g = np.zeros((N, 6, 6)), np.zeros((N, 6, 6)), np.zeros((N, 6))
-        self.H, self.J, self.acc = np.zeros((N, 4, 4)), np.zeros((N, 6, 6)), np.zeros((N, 6))
-        self.reset(np.ones(N, bool))
-
-    def reset(self, rows):
-        """Neutral values (identities) in ``rows``: the episodes no longer simulated."""
-        self.M[rows], self.H[rows], self.J[rows] = _EYE6, np.eye(4), _EYE6
-        self.C[rows], self.g[rows], self.acc[rows] = 0.0, 0.0, 0.0
-
-
-def _model_terms(E, alive, qm, vm, out=None):
+def _model_terms(E, alive, qm, vm, in_c=None):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
-    the raw task kinematics (placement (N, 4, 4), frame Jacobian (N, 6, 6), classical
-    acceleration (N, 6)) for :func:`task_terms_batch`: every Pinocchio call of the controller
-    side, in the reference's order, in one loop over the episodes.  ``out`` a :class:`_Terms`
-    to fill (its arrays are returned), else new arrays.
+    the raw task kinematics (rotation (N, 3, 3) and position (N, 3) of the end effector, frame
+    Jacobian (N, 6, 6), classical acceleration (N, 6)) for :func:`task_terms_batch`: every
+    Pinocchio call of the controller side, in the reference's order, in one loop over the
+    episodes (``alive`` a bool mask or None: all; the others get neutral terms, identities
+    and zeros).  ``in_c`` (a list of bools, or None): the episodes in state C, whose law
+    (eq. 13) and observer need ``M``, ``C``, ``g`` only -- the task kinematics are not
+    computed for them (an identity Jacobian and a zero acceleration stand in).
 
-    ``computeCoriolisMatrix`` fills the joint Jacobians of the workspace as
-    ``computeJointJacobians`` does (the same bits: a test holds the frame Jacobian to
-    task_terms'), so only ``forwardKinematics`` (velocities and accelerations) follows it.
+    What Pinocchio leaves in each episode's workspace (``M``, ``C``, ``g``, the frame
+    placement) is read through views of it taken once (:attr:`_Episodes.views`) and stacked
+    by one ``np.array`` per term after the loop; the frame Jacobian and acceleration, which
+    Pinocchio returns as new objects, are collected in lists (a row assignment per episode
+    and term costs more than the stacking).  ``computeCoriolisMatrix`` fills the joint
+    Jacobians of the workspace as ``computeJointJacobians`` does (the same bits: a test
+    holds the frame Jacobian to task_terms'), so only ``forwardKinematics`` (velocities and
+    accelerations) follows it.
     """
-    out = out if out is not None else _Terms(E.N)
-    M, C, g, H, J, acc = out.M, out.C, out.g, out.H, out.J, out.acc
     full = crba_fills_both_triangles(E.cmodels[0])
     crba, cor, grav, fk = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
                            pin.forwardKinematics)
     place, fjac, facc = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-    terms, z, lwa = E.ctl, _ZERO6, _LWA
-    rows = range(E.N) if alive is None else np.flatnonzero(alive).tolist()
-    for i in rows:
-        m, d, fid = terms[i]
-        q, v = qm[i], vm[i]
-        M[i] = crba(m, d, q) if full else symmetrised(crba(m, d, q))
-        C[i] = cor(m, d, q, v)
-        g[i] = grav(m, d, q)
+    z, lwa = _ZERO6, _LWA
+    Js, As, Ms = [], [], []
+    addJ, addA, addM = Js.append, As.append, Ms.append
+    ok = None if alive is None else alive.tolist()
+    for i, ((m, d, fid), q, v) in enumerate(zip(E.ctl, qm, vm)):
+        if ok is not None and not ok[i]:
+            addJ(_EYE6), addA(_ZERO6)
+            if not full:
+                addM(_EYE6)
+            continue
+        if full:
+            crba(m, d, q)
+        else:
+            addM(symmetrised(crba(m, d, q)))
+        cor(m, d, q, v)
+        grav(m, d, q)
+        if in_c is not None and in_c[i]:  # C is final: no task terms from here on
+            addJ(_EYE6), addA(_ZERO6)
+            continue
         fk(m, d, q, v, z)
-        H[i] = place(m, d, fid).homogeneous
-        J[i] = fjac(m, d, fid, lwa)
-        acc[i] = facc(m, d, fid, lwa).vector
-    return M, C, g, (H, J, acc)
+        place(m, d, fid)
+        addJ(fjac(m, d, fid, lwa))
+        addA(facc(m, d, fid, lwa).vector)
+    array, (Mv, Cv, gv, Rv, pv) = np.array, E.views
+    M, C, g, R, p = array(Ms if not full else Mv), array(Cv), array(gv), array(Rv), array(pv)
+    if ok is not None and not all(ok):
+        dead = ~alive
+        M[dead], C[dead], g[dead], R[dead], p[dead] = _EYE6, 0.0, 0.0, _EYE3, 0.0
+    return M, C, g, (R, p, array(Js), array(As))
 
 
 def task_terms_batch(E, alive, qm, vm, raw=None):
@@ -267,28 +295,32 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     holds it to task_terms).  ``raw``'s Jacobian is transformed in place."""
     if raw is None:
         raw = _model_terms(E, alive, qm, vm)[3]
-    H, J, acc = raw
-    r00, r10, r20, r21, r22 = H[:, 0, 0], H[:, 1, 0], H[:, 2, 0], H[:, 2, 1], H[:, 2, 2]
-    yaw = np.arctan2(r10, r00)
-    pitch = np.arctan2(-r20, np.hypot(r00, r10))
-    roll = np.arctan2(r21, r22)
+    R, p, J, acc = raw
+    r00, r10, r20, r21, r22 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0], R[:, 2, 1], R[:, 2, 2]
+    # x and Jdot qdot written in place (no stacking of columns afterwards)
+    x, jdqd = np.empty((len(R), 6)), np.empty((len(R), 6))
+    x[:, :3], jdqd[:, :3] = p, acc[:, :3]
+    yaw = np.arctan2(r10, r00, out=x[:, 3])
+    pitch = np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])
+    np.arctan2(r21, r22, out=x[:, 5])
     ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
     k = 1.0 / cb
     # the rows of T^-1 applied to the angular rows of J (the zeros of T^-1 written out)
-    J3, J4, J5 = J[:, 3].copy(), J[:, 4].copy(), J[:, 5]
+    J3, J4, J5 = J[:, 3], J[:, 4], J[:, 5]
     cak, sak = (ca * k)[:, None], (sa * k)[:, None]
     sb_ = sb[:, None]
-    J[:, 3] = cak * sb_ * J3 + sak * sb_ * J4 + J5
-    J[:, 4] = -sa[:, None] * J3 + ca[:, None] * J4
-    J[:, 5] = cak * J3 + sak * J4
+    row3 = cak * sb_ * J3 + sak * sb_ * J4 + J5
+    row4 = -sa[:, None] * J3 + ca[:, None] * J4
+    J[:, 5] = cak * J3 + sak * J4  # the rows written once all three are computed
+    J[:, 3], J[:, 4] = row3, row4
     xdot = np.einsum("nij,nj->ni", J, vm)
     da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
     w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
     w1 = acc[:, 4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
     w2 = acc[:, 5] + cb * db * dc
-    u = (ca * w0 + sa * w1) * k
-    jdqd = np.column_stack([acc[:, 0], acc[:, 1], acc[:, 2], u * sb + w2, -sa * w0 + ca * w1, u])
-    x = np.column_stack([H[:, 0, 3], H[:, 1, 3], H[:, 2, 3], yaw, pitch, roll])
+    u = np.multiply(ca * w0 + sa * w1, k, out=jdqd[:, 5])
+    np.add(u * sb, w2, out=jdqd[:, 3])
+    np.add(-sa * w0, ca * w1, out=jdqd[:, 4])
     return x, J, jdqd, xdot
 
 
@@ -298,6 +330,9 @@ def _solve_batch(J, a):
         return np.linalg.solve(J, a[..., None])[..., 0]
     except np.linalg.LinAlgError:
         return None
+
+
+_inv = np.linalg.inv
 
 
 def _mv(A, x):
@@ -311,11 +346,11 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
     ``kp``, ``kd`` (n, 3), ``kr``, ``d0`` (n, 1) (``tau_0 = K_r r - d_0 p``) and
     ``compensate`` (n, 1) bool (the null-space compensation).  ``None`` if a matrix is singular.
     """
-    try:
-        Minv = np.linalg.solve(M, np.broadcast_to(_EYE6, M.shape))
+    try:  # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
+        Minv = _inv(M)
         JMinv = Jp @ Minv
         JpT = np.swapaxes(Jp, 1, 2)
-        Lam = np.linalg.solve(JMinv @ JpT, np.broadcast_to(_EYE3, (len(M), 3, 3)))
+        Lam = _inv(JMinv @ JpT)
     except np.linalg.LinAlgError:
         return None
     nf = nvec + tf
@@ -354,19 +389,48 @@ def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, subs
     return loop.traces(times)
 
 
+def _smoothstep(s):
+    """:func:`.contact.smoothstep` on an array (the same operations)."""
+    return np.where(s <= 0.0, 0.0, np.where(s >= 1.0, 1.0, s * s * (3.0 - 2.0 * s)))
+
+
+def _ramp_levels(t, start, rise, hold, fall, ripple, ripple_frequency):
+    """:func:`.contact.ramp_level` at the times ``t`` (an array), the same operations."""
+    u = t - start
+    u1 = u - rise
+    u2 = u1 - hold
+    with np.errstate(divide="ignore", invalid="ignore"):
+        up = _smoothstep(u / rise) if rise > 0 else np.zeros_like(u)
+        down = 1.0 - _smoothstep(u2 / fall) if fall > 0 else np.zeros_like(u)
+    held = 1.0 + ripple * np.sin(2 * math.pi * ripple_frequency * u1)
+    return np.where(u <= 0.0, 0.0, np.where(u < rise, up, np.where(
+        u1 <= hold, held, np.where(u2 < fall, down, 0.0))))
+
+
+def _pulse_levels(t, start, width):
+    """:func:`.contact.pulse_level` at the times ``t`` (an array), the same operations."""
+    u = t - start
+    with np.errstate(divide="ignore", invalid="ignore"):  # (a zero width is never inside)
+        inside = np.sin(math.pi * u / width)
+    return np.where((u <= 0.0) | (u >= width), 0.0, inside)
+
+
 class _ContactSet:
     """Every contact of the batch, flat: which episode, its window, the plant it acts on.
 
     :meth:`torques` is :meth:`.contact.Contact.torque` for many contacts at once: the
     Jacobian per contact (Pinocchio), the force profile by the contact module's own
-    functions, ``J_c^T F`` of all of them in one product.
+    functions, ``J_c^T F`` of all of them in one product.  The force of a ramp or a pulse
+    depends on the time only: it is tabulated once for every time the batch asks (the
+    samples ``t`` and the RK4 stages' ``t + dt/2``, ``t + dt``), a column per time.
     """
 
-    def __init__(self, E):
+    def __init__(self, E, times=None, dt=None):
         self.items = [(i, c, E.plants[i].model, E.pdata[i]) for i, cs in enumerate(E.contacts)
                       for c in cs]
         K = len(self.items)
         self.episode = np.array([i for i, _, _, _ in self.items], np.int64)
+        self.episodes = self.episode.tolist()
         self.start = np.array([c.start for _, c, _, _ in self.items], float)
         self.end = np.array([c.t_end for _, c, _, _ in self.items], float)
         self.F = np.array([c._F for _, c, _, _ in self.items], float).reshape(K, 3)
@@ -380,47 +444,74 @@ class _ContactSet:
                       (c.start, c.rise, c.hold, c.fall, c.ripple, c.ripple_frequency)
                       if c.profile == "ramp" else (c.start, c.width))
                      for i, c, model, data in self.items]
+        self.col, self.Ftab = {}, None
+        self.candidates, self._acting, self._act, self._same = [], (None, []), {}, None
+        if K and times is not None:
+            asked = np.concatenate([times, times + dt / 2, times + dt])
+            for x in asked.tolist():
+                self.col.setdefault(x, len(self.col))
+            tq = np.array(list(self.col), float)
+            self.Ftab = np.zeros((len(tq), K, 3))
+            for j, (_, _, _, _, kind, _, args) in enumerate(self.rows):
+                if kind == 0:
+                    self.Ftab[:, j] = _ramp_levels(tq, *args)[:, None] * self.F[j]
+                elif kind == 1:
+                    self.Ftab[:, j] = _pulse_levels(tq, *args)[:, None] * self.F[j]
 
     def period(self, t: float, dt: float, rows=None) -> None:
         """Narrow :meth:`acting` to the contacts whose window meets ``[t, t + dt]`` (every
         time it is asked in that period: the sample and the RK4 stages), of the
         episodes ``rows`` (a bool mask) if given."""
         if not (self.first < t + dt and t < self.last):
-            self.candidates = []
+            self.candidates, self._acting = [], (None, [])
             return
-        cand = np.flatnonzero((self.start < t + dt) & (t < self.end))
+        if rows is None and self._same is not None and t + dt <= self._same[0] and t < self._same[1]:
+            return  # no window has opened or closed since the set was made
+        started = self.start < t + dt
+        cand = np.flatnonzero(started & (t < self.end))
+        # the set holds while no other window opens and none of its own closes
+        self._same = None if rows is not None else (
+            float(self.start[~started].min(initial=math.inf)),
+            float(self.end[cand].min(initial=math.inf)))
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
-        self.candidates = [(j, self.items[j][1]) for j in cand.tolist()]
+        self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
 
     def acting(self, t: float) -> list:
         """The contacts of the period's candidates (:meth:`period`) that may act at ``t``
         (``start < t < t_end``, :meth:`.contact.Contact.may_act`)."""
-        return [j for j, c in self.candidates if c.start < t < c.t_end]
+        if t != self._acting[0]:  # the RK4 stages 2 and 3 ask at the same time
+            self._acting = (t, [j for j, c in self.candidates if c.start < t < c.t_end])
+        return self._acting[1]
 
     def torques(self, t: float, q, act, tt=None, fmag=None):
         """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
         ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), acting (N,) bool)``; their
         ``|F|`` summed into ``fmag`` (N,) if given."""
-        rows, J, level, cfj, lwa = self.rows, self.J, self.level, self.cfj, _LWA
+        rows, cfj, lwa = self.rows, self.cfj, _LWA
+        col = self.col.get(t)
+        key = tuple(act)
+        if key not in self._act:  # the index arrays and call arguments of this set, made once
+            a = np.array(act, np.int64)
+            calls = [(rows[j][1], rows[j][2], rows[j][3], rows[j][0]) for j in act]
+            self._act[key] = (a, self.episode[a], calls, any(rows[j][4] == 2 for j in act))
+        a, eps, calls, any_spring = self._act[key]
+        Js = [cfj(model, data, q[i], fid, lwa) for model, data, fid, i in calls]
         springs = None
-        for j in act:
-            i, model, data, fid, kind, c, args = rows[j]
-            J[j] = cfj(model, data, q[i], fid, lwa)
-            if kind == 0:
-                level[j] = ramp_level(t, *args)
-            elif kind == 1:
-                level[j] = pulse_level(t, *args)
-            else:  # a spring reads the point's position, which computeFrameJacobian updated
-                springs = springs or []
-                springs.append((j, c.force_at(t, data.oMf[fid].translation)))
-        F = self.F[act] * level[act, None]
+        if any_spring or col is None:
+            springs = []
+            for j in act:
+                i, model, data, fid, kind, c, args = rows[j]
+                if kind == 2:  # a spring reads the point's position, which computeFrameJacobian updated
+                    springs.append((j, c.force_at(t, data.oMf[fid].translation)))
+                elif col is None:  # a time not tabulated: the profile now
+                    springs.append((j, c.force_at(t, None)))
+        F = self.Ftab[col, a] if col is not None else np.zeros((len(act), 3))
         if springs:
             where = {j: n for n, j in enumerate(act)}
             for j, f in springs:
                 F[where[j]] = f
-        tc = np.einsum("kj,kji->ki", F, J[act, :3])
-        eps = self.episode[act]
+        tc = (F[:, None, :] @ np.array(Js)[:, :3])[:, 0]
         if tt is None:
             tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
             has[eps] = True
@@ -454,8 +545,7 @@ class _Lockstep:
         self.norm = np.zeros((n, N))
         self.codes = np.zeros((n, N), np.int8)
         self.force = np.zeros((n, N))
-        self.terms = _Terms(N)
-        self.contacts = _ContactSet(E)
+        self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
         self.sens = E.sensor_arrays(dt)
         noise, res, inv, quant, _, _ = self.sens
         qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
@@ -463,8 +553,14 @@ class _Lockstep:
         self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
         self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
                      for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
+        self.fast_window = (min((c.start - dt for _, c, _ in self.fast), default=math.inf),
+                            max((c.t_end for _, c, _ in self.fast), default=-math.inf))
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
+        self._b_key, self._b_gains = None, None
+        self.ok = E.batched.copy()  # alive, with laws B and C batched
+        self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
+        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
 
     def read(self, k):
         """The measured ``(q_m, qdot_m)`` of every episode (:class:`.sensors.Sensors`, batched)."""
@@ -494,25 +590,39 @@ class _Lockstep:
 
     def transition(self, k, t, nr):
         """The state machine of every episode (the rules of
-        :func:`.statemachine.next_state` on arrays); ``next_state`` names the condition of
-        each change."""
+        :func:`.statemachine.next_state` as bounds on ``||r||``: an episode changes state
+        where ``||r||`` leaves ``[lo, hi)`` of its state); ``next_state`` gives the new
+        state and names the condition of each change."""
+        moved = (nr >= self.hi) | (nr < self.lo)
+        if not moved.any():
+            return
         E, old = self.E, self.state_code
-        if not old.any() and not (nr >= E.r_mild).any():
-            return  # all in A, below every r_mild: nothing moves
-        up = nr >= E.r_severe
-        new = np.where(old == 0, np.where(up, 2, np.where(nr >= E.r_mild, 1, 0)),
-                       np.where(old == 1, np.where(up, 2, np.where(nr < E.release, 0, 1)), 2))
-        changed = np.flatnonzero((new != old) & self.alive).tolist()
-        for i in changed:
+        for i in np.flatnonzero(moved).tolist():
             ep, prev = E.episodes[i], self.states[i]
             state, cond = next_state(prev, float(nr[i]), ep.thresholds, ep.b_to_a)
             self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
             self.states[i], old[i] = state, "ABC".index(state)
+            self._bounds(i)
+            if state == "C":
+                self.in_c[i] = self.any_c = True
+
+    def _bounds(self, i):
+        """The band ``[lo, hi)`` of ``||r||`` in which episode ``i`` keeps its state
+        (:func:`.statemachine.next_state`): A below ``min(r_mild, r_severe)``, B from its
+        release level to ``r_severe``, C (and an episode no longer simulated) always."""
+        E, code = self.E, self.state_code[i] if self.alive[i] else 2
+        if code == 0:
+            self.hi[i], self.lo[i] = min(E.r_mild[i], E.r_severe[i]), -np.inf
+        elif code == 1:
+            self.hi[i], self.lo[i] = E.r_severe[i], E.release[i]
+        else:
+            self.hi[i], self.lo[i] = np.inf, -np.inf
 
     def control(self, k, t, qm, vm):
         """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
         E = self.E
-        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm, self.terms)
+        M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm,
+                                    self.in_c if self.any_c else None)
         r, tf, mom = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
@@ -525,7 +635,8 @@ class _Lockstep:
         # over it where an episode is in those states
         tau = self._law_a(k, M, J, jd, e, edot, nvec, tf)
         if code.any() or not self.all_alive:
-            tau[(code != 0) | ~self.alive] = 0.0
+            if not self.all_alive:  # (the rows in B and C are all written by their laws)
+                tau[~self.alive] = 0.0
             self._law_bc(k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom)
         self.codes[k] = code
         self.norm[k] = nr
@@ -555,29 +666,39 @@ class _Lockstep:
         """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
         E, code, alive = self.E, self.state_code, self.alive
         xdd = E.xd_ddot[:, k]
-        b = np.flatnonzero((code == 1) & alive & E.batched)
+        b = np.flatnonzero((code == 1) & self.ok)
         if len(b):
-            tb = law_b_batch(M[b], nvec[b], tf[b], J[b, :3], jd[b, :3], e[b, :3], edot[b, :3],
-                             xdd[b, :3], r[b], mom[b], E.kp_pos[b], E.kd_pos[b], E.kr[b], E.d0[b],
-                             E.compensate[b])
+            take = np.take  # ``take`` on axis 0: the rows of ``b``, with less indexing glue
+            tb = law_b_batch(take(M, b, 0), take(nvec, b, 0), take(tf, b, 0), take(J[:, :3], b, 0),
+                             take(jd[:, :3], b, 0), take(e[:, :3], b, 0), take(edot[:, :3], b, 0),
+                             take(xdd[:, :3], b, 0), take(r, b, 0), take(mom, b, 0),
+                             *self._gains_of(b))
             if tb is None:
                 for i in b.tolist():
                     self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
             else:
                 tau[b] = tb
-        c = np.flatnonzero((code == 2) & alive & E.batched)
-        if len(c):
-            tc = g[c] + E.kr[c] * r[c]
-            damp = E.damping[c, 0] != 0
-            if damp.any():
-                cd = c[damp]
-                tc[damp] -= E.damping[cd] * _mv(M[cd], vm[cd])
-            tau[c] = tc
+        c = (code == 2) & self.ok
+        if c.any():  # law C on every row (fewer operations than gathering), kept where in C
+            tc = g + E.kr * r
+            if E.damped:  # - d M qdot (the observer's momentum); 0 where d = 0 (M qdot is finite)
+                tc -= E.damping * mom
+            np.copyto(tau, tc, where=c[:, None])
         for i in self.custom:
             if alive[i] and code[i] == 1:
                 self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
             elif alive[i] and code[i] == 2:
                 tau[i] = E.controllers[i].law_c(g[i], r[i], vm[i], M[i])
+
+    def _gains_of(self, b):
+        """Law B's gains of the rows ``b`` (kept while the same episodes are in B)."""
+        key = b.tobytes()
+        if key != self._b_key:
+            E = self.E
+            self._b_key = key
+            self._b_gains = tuple(np.take(x, b, 0) for x in (E.kp_pos, E.kd_pos, E.kr, E.d0,
+                                                              E.compensate))
+        return self._b_gains
 
     def _custom_b(self, k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom):
         """Law B of episode ``i`` from its own controller (a singular matrix ends it)."""
@@ -590,11 +711,11 @@ class _Lockstep:
             tau[i] = 0.0
 
     def _kill(self, i, message):
-        self.alive[i] = False
+        self.alive[i] = self.ok[i] = False
         self.all_alive = False
         self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
-        self.terms.reset([i])
+        self._bounds(i)
 
     def run(self, times):
         """Every period of every episode (see the module docstring)."""
@@ -618,24 +739,31 @@ class _Lockstep:
             if k == self.n - 1:
                 break
             self.step_plant(t, tau, tc, has)
-            vv = np.einsum("ni,ni->n", self.v, self.v)
-            if not np.isfinite(vv).all():
+            if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
+                vv = np.einsum("ni,ni->n", self.v, self.v)
                 for i in np.flatnonzero(self.alive & ~np.isfinite(vv)).tolist():
                     self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
     def step_plant(self, t, tau, tc, has):
-        """One period of the true plants: batched RK4 (one step), sub-stepped ones per episode."""
+        """One period of the true plants: batched RK4, one step, or ``nsub`` steps for the
+        episodes whose fast contact (or ``substeps``) asks for them (batched per ``nsub``)."""
         E, dt = self.E, self.dt
         nsub = {}
-        for i, c, nf in self.fast:
-            if c.start - dt < t < c.t_end:
-                nsub[i] = max(nsub.get(i, self.substeps), nf)
+        if self.fast_window[0] < t < self.fast_window[1]:
+            for i, c, nf in self.fast:
+                if c.start - dt < t < c.t_end:
+                    nsub[i] = max(nsub.get(i, self.substeps), nf)
         if self.substeps > 1:
             nsub = {i: nsub.get(i, self.substeps) for i in range(E.N)}
         nsub = {i: ns for i, ns in nsub.items() if self.alive[i] and ns > 1}
+        groups: dict = {}
         for i, ns in nsub.items():
-            tc0 = tc[i] if has is not None and has[i] else False
-            self.q[i], self.v[i] = E.integrator(i)(t, self.q[i], self.v[i], tau[i], int(ns), tc0)
+            groups.setdefault(int(ns), []).append(i)
+        for ns, rows in groups.items():  # the episodes of one sub-step count, batched
+            _rk4_sub(self, t, tau, tc, has, np.array(rows), ns)
+        if not nsub and self.all_alive:
+            _rk4_batch(self, t, tau, tc, has, None, True)
+            return
         single = self.alive.copy()
         if nsub:
             single[list(nsub)] = False
@@ -651,10 +779,10 @@ class _Lockstep:
                 for i, ep in enumerate(E.episodes)]
 
 
-def _accel(L, t, q, v, tau, rows, full, tc=None):
+def _accel(L, t, q, v, tau, rows, full, tc=None, only=None):
     """``qdd`` of the plants ``rows`` (index array; ``full``: every episode) at ``(t, q, v)``
     (N, 6): friction batched, contacts per contact (``tc``: known contact torques, (N, 6),
-    or None: evaluate them)."""
+    or None: evaluate them, of the episodes ``only`` (a bool mask) if given)."""
     E = L.E
     tt = tau - E.fv * v
     tt -= E.fc * np.tanh(v * E.inv_vs)
@@ -664,6 +792,9 @@ def _accel(L, t, q, v, tau, rows, full, tc=None):
         tt += tc
     else:
         act = L.contacts.acting(t)
+        if only is not None:
+            ep = L.contacts.episodes
+            act = [j for j in act if only[ep[j]]]
         if act:
             L.contacts.torques(t, q, act, tt=tt)
     if L.pool is not None:
@@ -685,9 +816,10 @@ def _rk4_batch(L, t, tau, tc, has, mask, full):
     :func:`.plant.plant_rk4` with one step); the others keep their state."""
     h = L.dt
     h2, h6, hh6 = h / 2, h / 6, h * h / 6
-    rows = np.flatnonzero(mask)
+    rows = (np.arange(len(L.q)) if L.pool is None else None) if mask is None else np.flatnonzero(mask)
     q, v = L.q, L.v
-    a1 = _accel(L, t, q, v, tau, rows, full, False if has is None else np.where(has[:, None], tc, 0.0))
+    # tc is 0.0 in the rows without a contact (adding it changes no bits)
+    a1 = _accel(L, t, q, v, tau, rows, full, False if has is None else tc)
     v2 = v + h2 * a1
     a2 = _accel(L, t + h2, q + h2 * v, v2, tau, rows, full)
     v3 = v + h2 * a2
@@ -700,3 +832,27 @@ def _rk4_batch(L, t, tau, tc, has, mask, full):
         L.q, L.v = qn, vn
     else:
         L.q[rows], L.v[rows] = qn[rows], vn[rows]
+
+
+def _rk4_sub(L, t, tau, tc, has, rows, nsub):
+    """``nsub`` classical RK4 steps over the period for the episodes ``rows`` (an index
+    array), batched (as :func:`.plant.plant_rk4` with ``nsub`` steps: the contacts at every
+    stage, the one at ``(t, q)`` known); the others keep their state."""
+    h = L.dt / nsub
+    h2, h6, hh6 = h / 2, h / 6, h * h / 6
+    only = np.zeros(len(L.q), bool)
+    only[rows] = True
+    only = only.tolist()
+    q, v = L.q.copy(), L.v.copy()
+    for s_ in range(nsub):
+        ts = t + s_ * h
+        a1 = _accel(L, ts, q, v, tau, rows, False,
+                    (False if has is None else tc) if s_ == 0 else None, only)
+        v2 = v + h2 * a1
+        a2 = _accel(L, ts + h2, q + h2 * v, v2, tau, rows, False, None, only)
+        v3 = v + h2 * a2
+        a3 = _accel(L, ts + h2, q + h2 * v2, v3, tau, rows, False, None, only)
+        v4 = v + h * a3
+        a4 = _accel(L, ts + h, q + h * v3, v4, tau, rows, False, None, only)
+        q, v = (q + h * v) + hh6 * (a1 + a2 + a3), v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
+    L.q[rows], L.v[rows] = q[rows], v[rows]
