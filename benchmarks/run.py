@@ -44,6 +44,11 @@ def main(argv: list[str]) -> int:
                     best, extra = elapsed, out
             # a missed target on a loaded machine is reported, never a failed run (issue 14)
             ok = "" if target is None else ("met" if best <= target else "not met")
+            # a target on another figure (us per episode-step, a ratio) is a note "target ...":
+            # "met" / "not met", counted like a time target
+            noted = [v for k, v in extra.items() if k.startswith("target") and v in ("met", "not met")]
+            if noted and not ok:
+                ok = "not met" if "not met" in noted else "met"
             rows.append((label, best, target, ok, extra))
             print(f"  measured {label}: {best:.3f} s", file=sys.stderr)
     width = max([len(r[0]) for r in rows] + [9])
@@ -54,8 +59,8 @@ def main(argv: list[str]) -> int:
                           for k, v in extra.items())
         print(f"{label:<{width}}  {best:>9.3f}  {tgt:>10}  {ok:>7}  {notes}")
     missed = sum(r[3] == "not met" for r in rows)
-    print(f"{missed} of {sum(r[2] is not None for r in rows)} timing targets not met" if missed
-          else "every timing target met")
+    print(f"{missed} of {sum(bool(r[3]) for r in rows)} targets not met" if missed
+          else "every target met")
     return 0
 
 
