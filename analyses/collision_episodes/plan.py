@@ -56,6 +56,18 @@ class Job:
     #: a controller variant (:func:`.coverage.make_controller`; empty: the episode's own)
     controller: tuple = ()
 
+    def samples(self) -> int:
+        """The number of samples this job's run records."""
+        from robocheck.analyses.arm6r.simulator import run_samples
+
+        return run_samples(self.episode.duration if self.duration is None else self.duration,
+                           self.control_rate)
+
+
+def job_of(item) -> Job:
+    """The :class:`Job` of a plan item: the item itself, or a study job's ``job``."""
+    return item if isinstance(item, Job) else item.job
+
 
 @dataclass(frozen=True)
 class Plan:
@@ -360,34 +372,25 @@ def share_runs(items) -> list[SharedRun]:
     >>> [(s.index, s.job.probe_every, s.job.duration) for s in share_runs(jobs)]
     [((0, 1), 10, None), ((2,), 0, None)]
     """
-    from robocheck.analyses.arm6r.simulator import run_samples
-
-    def job_of(item):
-        return item if isinstance(item, Job) else item.job
-
-    def samples(job):
-        return run_samples(job.episode.duration if job.duration is None else job.duration,
-                           job.control_rate)
-
     groups: dict = {}
     for i, item in enumerate(items):
         groups.setdefault(_run_key(job_of(item)), []).append(i)
     runs = []
     for idx in groups.values():
         jobs = [job_of(items[i]) for i in idx]
-        n_max = max(samples(j) for j in jobs)
+        n_max = max(j.samples() for j in jobs)
         probes = {j.probe_every for j in jobs if j.probe_every}
         watches = {j.watch_every for j in jobs if j.watch_every}
         shared, alone = [], []
         for i, j in zip(idx, jobs):
-            own = ((j.probe_every and (samples(j) != n_max or len(probes) > 1))
+            own = ((j.probe_every and (j.samples() != n_max or len(probes) > 1))
                    or (j.watch_every and len(watches) > 1))
             (alone if own else shared).append(i)
         for part in [shared] + [[i] for i in alone]:
             if not part:
                 continue
             pj = [job_of(items[i]) for i in part]
-            longest = max(pj, key=samples)
+            longest = max(pj, key=Job.samples)
             # ``audit``: the run records what an audited item's audits read (the
             # null-space record); the audits and figures themselves are the items'
             run = replace(longest, audit=any(j.audit for j in pj), figure=False,
@@ -395,6 +398,6 @@ def share_runs(items) -> list[SharedRun]:
                           watch_every=max(j.watch_every for j in pj),
                           euler_shadow=any(j.euler_shadow for j in pj))
             runs.append(SharedRun(run, tuple(items[i] for i in part), tuple(part),
-                                  samples(run) * run.substeps))
+                                  run.samples() * run.substeps))
     runs.sort(key=lambda s: -s.steps)  # stable: equal lengths keep the plan's order
     return runs

@@ -148,7 +148,8 @@ def run_shared(shared) -> list:
     (:func:`~analyses.arm6r.simulator.shorter_run`: exactly the trace its own run would
     give).  If the shared run diverges, each item runs on its own, as without sharing
     (a shorter one may end before the divergence)."""
-    from robocheck.analyses.arm6r.simulator import run_samples, shorter_run
+    from robocheck.analyses.arm6r.simulator import shorter_run
+    from robocheck.analyses.collision_episodes.plan import job_of
     from robocheck.analyses.collision_episodes.studies import StudyJob
 
     try:
@@ -157,10 +158,9 @@ def run_shared(shared) -> list:
         return [run_any(item) for item in shared.items]
     out = []
     for item in shared.items:
-        job = item.job if isinstance(item, StudyJob) else item
-        ep = job.episode
-        n = run_samples(ep.duration if job.duration is None else job.duration, job.control_rate)
-        cut = shorter_run(trace, ep, n, probe_every=job.probe_every, watch_every=job.watch_every,
+        job = job_of(item)
+        cut = shorter_run(trace, job.episode, job.samples(), probe_every=job.probe_every,
+                          watch_every=job.watch_every,
                           euler_shadow=job.euler_shadow, null_space_audit=job.audit)
         done = finish_job(job, cut)
         out.append(finish_study(item, done) if isinstance(item, StudyJob) else done)
