@@ -41,10 +41,20 @@ episode in C: C is final and its law needs ``M``, ``C``, ``g`` only); the
 plant's four ABA of RK4 go through ``pin.abaInParallel`` over a ``ModelPool``
 with ``aba="pool"``.
 
-Not recorded (the reference's audit extras): the shadow residuals, the
-null-space acceleration in B, the stop time, the integration probe, the
-singularity watch.  A test runs the same episodes both ways and holds the
+Recorded on request (``record``): every per-sample array of the reference's trace
+(:data:`RECORDS`), the period means of the contact torque with ``tau_c``; the task error
+``e`` in C too (then the end effector's pose is computed in C, nothing else of the task).
+:func:`to_trace` makes a :class:`BatchTrace` the reference's :class:`.trace.Trace` of an
+unaudited run (``watch_every=0, null_space_audit=False, probe_every=0,
+euler_shadow=False``): the shadow residual without ``p(0)`` in closed form, the stop time
+replayed (:func:`.simulator.stop_time`).  Not computed (the reference's audit extras): the
+forward-Euler shadow, the null-space acceleration in B, the integration probe, the
+singularity watch's singular values.  Tests run the same episodes both ways and hold the
 traces equal to 1e-9.
+
+Episodes may sense ideally (``ideal_sensors``) and bring their own controller
+(``controllers``): a law that is not :class:`.control.ToolController`'s or
+:class:`.control.PrintedController`'s is that controller's, called per episode.
 
 Examples
 --------
@@ -70,6 +80,7 @@ from robocheck.analyses.arm6r.contact import pulse_level, ramp_level
 from robocheck.analyses.arm6r.plant import Plant
 from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
+from robocheck.analyses.arm6r.simulator import MEAN_POINTS, _period_mean_torque
 from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
@@ -80,17 +91,21 @@ _ZERO6 = np.zeros(6)
 _EYE6 = np.eye(6)
 _EYE3 = np.eye(3)
 #: the records :func:`simulate_batch` can keep per sample, each (n, 6)
-RECORDS = ("r", "q", "qdot", "tau")
-#: the controllers whose laws B and C are batched (their gains as arrays)
-_BATCHED_LAWS = (ctl.ToolController, ctl.PrintedController)
+RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 
 
 @dataclass
 class BatchTrace:
     """One episode of a batch: ``t`` (n,) [s], ``state`` (n,) codes 0/1/2, ``norm_r`` (n,)
-    [N m], ``force`` (n,) [N], ``r``, ``q``, ``qdot``, ``tau`` (n, 6) (None when not
-    recorded); ``error`` non-empty if the episode diverged (its arrays then stop being
-    meaningful at that time)."""
+    [N m], ``force`` (n,) [N], ``p0`` (6,) the observer's measured initial momentum
+    [N m s]; the records of :data:`RECORDS` (n, 6), each None when not recorded:
+    ``r``, ``tau_c`` (the true contact torque at ``(t_k, q_k)``, 0 where none acts),
+    ``q``, ``qdot``, ``qdot_m`` (the measured velocity), ``e`` (the task error, in every
+    state), ``tau``; with ``tau_c``, ``tau_c_mean`` (n, 6) (the reference's period means);
+    with ``e``, ``pitch`` (n,) (the ZYX pitch of the measured pose, the reference's
+    ``watch["pitch"]``); ``error`` non-empty if the episode diverged (its arrays then
+    stop being meaningful at that time).  :func:`to_trace` makes it the reference's
+    :class:`.trace.Trace`."""
 
     name: str
     t: np.ndarray = field(repr=False)
@@ -103,13 +118,20 @@ class BatchTrace:
     tau: np.ndarray | None = field(repr=False)
     transitions: tuple = ()
     error: str = ""
+    tau_c: np.ndarray | None = field(default=None, repr=False)
+    qdot_m: np.ndarray | None = field(default=None, repr=False)
+    e: np.ndarray | None = field(default=None, repr=False)
+    p0: np.ndarray | None = field(default=None, repr=False)
+    tau_c_mean: np.ndarray | None = field(default=None, repr=False)
+    pitch: np.ndarray | None = field(default=None, repr=False)
 
 
 class _Episodes:
     """The per-episode constants of a batch, stacked: plants, controller models, gains,
     friction, sensors, thresholds, desired motion."""
 
-    def __init__(self, robot, episodes, seeds, dt: float, n: int, times):
+    def __init__(self, robot, episodes, seeds, dt: float, n: int, times, ideal=None,
+                 controllers=None):
         N = len(episodes)
         self.episodes, self.N = list(episodes), N
         # one plant per true friction and set of contact sites (a plant is only read; each
@@ -138,7 +160,11 @@ class _Episodes:
                       [d.g for d in self.cdata], [x.rotation for x in placements],
                       [x.translation for x in placements])
         self.with_contacts = np.array([bool(c) for c in self.contacts])
-        self.controllers = [ctl.controller_for(ep.control) for ep in episodes]
+        controllers = [None] * N if controllers is None else list(controllers)
+        if len(controllers) != N:
+            raise ValueError(f"controllers: {len(controllers)} for {N} episodes")
+        self.controllers = [ctl.controller_for(ep.control) if c is None else c
+                            for ep, c in zip(episodes, controllers)]
         self._gains(self.controllers)
         cf = [ep.friction.scaled(ep.mismatch.friction_scale).vectors() for ep in episodes]
         self.cfv, self.cfc, self.cinv = (np.array([f[i] for f in cf]) for i in range(3))
@@ -146,7 +172,11 @@ class _Episodes:
         self.fv, self.fc, self.inv_vs = (np.array([f[i] for f in pf]) for i in range(3))
         K = np.array([ep.control.observer_gain for ep in episodes], float)
         self.K, self.Kd = K, K / (1.0 + K * (dt / 2))
-        self.sensors = [Sensors(ep.sensors, dt, n, seed) for ep, seed in zip(episodes, seeds)]
+        ideal = [False] * N if ideal is None else [bool(x) for x in ideal]
+        # ideal sensing reads the true q, qdot (the reference's ``ideal_sensors``)
+        self.ideal = np.array(ideal, bool)
+        self.sensors = [Sensors(ep.sensors, dt, n, seed, x)
+                        for ep, seed, x in zip(episodes, seeds, ideal)]
         th = [ep.thresholds for ep in episodes]
         self.r_low = np.array([x.r_low for x in th], float)
         self.r_mild = np.array([x.r_mild for x in th], float)
@@ -155,13 +185,20 @@ class _Episodes:
         self._desired(times, dt)
 
     def _gains(self, controllers):
-        """Law A's gains (N, 6); laws B and C's (positions (N, 3), the rest (N,)) where
-        batched (``self.batched``), and neutral values elsewhere."""
-        self.kp = np.array([c.kp for c in controllers])
-        self.kd = np.array([c.kd for c in controllers])
-        ok = [type(c) in _BATCHED_LAWS for c in controllers]
+        """Law A's gains (N, 6) where batched (``self.batched_a``: a controller whose
+        ``law_a`` is :class:`.control.ToolController`'s), laws B and C's (positions (N, 3),
+        the rest (N,)) where batched (``self.batched``: :class:`.control.ToolController`'s
+        or :class:`.control.PrintedController`'s ``law_b`` and the tool's ``law_c``), and
+        neutral values elsewhere (those episodes get their laws from their controller)."""
+        tool, printed_b = ctl.ToolController, ctl.PrintedController.law_b
+        a_ok = [isinstance(c, tool) and type(c).law_a is tool.law_a for c in controllers]
+        self.batched_a = np.array(a_ok, bool)
+        self.kp = np.array([c.kp if o else np.zeros(6) for c, o in zip(controllers, a_ok)], float)
+        self.kd = np.array([c.kd if o else np.zeros(6) for c, o in zip(controllers, a_ok)], float)
+        ok = [isinstance(c, tool) and type(c).law_b in (tool.law_b, printed_b)
+              and type(c).law_c is tool.law_c for c in controllers]
         self.batched = np.array(ok, bool)
-        printed = [isinstance(c, ctl.PrintedController) for c in controllers]
+        printed = [o and type(c).law_b is printed_b for c, o in zip(controllers, ok)]
         self.kp_pos = np.array([c.kp_pos if o else np.zeros(3) for c, o in zip(controllers, ok)])
         self.kd_pos = np.array([c.kd_pos if o else np.zeros(3) for c, o in zip(controllers, ok)])
         self.kr = np.array([[c.reaction_gain if o else 0.0] for c, o in zip(controllers, ok)])
@@ -234,7 +271,7 @@ def _wrap(e):
     return e
 
 
-def _model_terms(E, alive, qm, vm, in_c=None):
+def _model_terms(E, alive, qm, vm, in_c=None, pose_in_c=False):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
     the raw task kinematics (rotation (N, 3, 3) and position (N, 3) of the end effector, frame
     Jacobian (N, 6, 6), classical acceleration (N, 6)) for :func:`task_terms_batch`: every
@@ -242,7 +279,9 @@ def _model_terms(E, alive, qm, vm, in_c=None):
     episodes (``alive`` a bool mask or None: all; the others get neutral terms, identities
     and zeros).  ``in_c`` (a list of bools, or None): the episodes in state C, whose law
     (eq. 13) and observer need ``M``, ``C``, ``g`` only -- the task kinematics are not
-    computed for them (an identity Jacobian and a zero acceleration stand in).
+    computed for them (an identity Jacobian and a zero acceleration stand in), except the
+    end effector's pose with ``pose_in_c`` (for the task error ``e``, which the reference
+    records in C too: ``forwardKinematics`` of ``q`` alone and the frame placement).
 
     What Pinocchio leaves in each episode's workspace (``M``, ``C``, ``g``, the frame
     placement) is read through views of it taken once (:attr:`_Episodes.views`) and stacked
@@ -274,6 +313,9 @@ def _model_terms(E, alive, qm, vm, in_c=None):
         cor(m, d, q, v)
         grav(m, d, q)
         if in_c is not None and in_c[i]:  # C is final: no task terms from here on
+            if pose_in_c:  # (the placement depends on q only: the same bits as after fk(q, v, 0))
+                fk(m, d, q)
+                place(m, d, fid)
             addJ(_EYE6), addA(_ZERO6)
             continue
         fk(m, d, q, v, z)
@@ -363,30 +405,80 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
 
 
 def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, substeps: int = 1,
-                   aba: str = "loop", record=RECORDS) -> list[BatchTrace]:
-    """Run ``episodes`` (all of one duration) in lockstep; one :class:`BatchTrace` each.
+                   aba: str = "loop", record=RECORDS, ideal_sensors=False, controllers=None,
+                   duration: float | None = None) -> list[BatchTrace]:
+    """Run ``episodes`` in lockstep; one :class:`BatchTrace` each.
 
     ``robot`` the arm (:func:`.robot.load_robot`); ``seeds`` the sensor-noise seed of each
     episode; ``aba`` ``"loop"`` (``pin.aba`` per episode, as the reference) or ``"pool"``
     (``pin.abaInParallel`` on one thread); ``record`` the per-sample arrays of
-    :data:`RECORDS` to keep (``t``, ``state``, ``norm_r``, ``force`` always are).  A
+    :data:`RECORDS` to keep (``t``, ``state``, ``norm_r``, ``force``, ``p0`` always are);
+    ``ideal_sensors`` one bool or one per episode (read the true ``q, qdot``, as
+    :func:`.simulator.simulate`'s); ``controllers`` None or a list with, per episode, None
+    (the one its ``control.law_b`` names) or a :class:`.control.Controller` (as
+    ``simulate``'s ``controller=``); ``duration`` [s] the run length of every episode (as
+    ``simulate``'s ``duration=``; default: the episodes' own, which must then be one).  A
     diverged episode gets ``error`` and is left out of the remaining periods; the others
     go on.
     """
+    from robocheck.analyses.arm6r.simulator import run_samples
+
     episodes = list(episodes)
-    durations = {ep.duration for ep in episodes}
-    if len(durations) != 1:
-        raise ValueError(f"a batch runs episodes of one duration, got {sorted(durations)}")
+    if duration is None:
+        durations = {ep.duration for ep in episodes}
+        if len(durations) != 1:
+            raise ValueError(f"a batch runs episodes of one duration, got {sorted(durations)}")
+        duration = durations.pop()
     unknown = set(record) - set(RECORDS)
     if unknown:
         raise ValueError(f"record: unknown {sorted(unknown)} (known: {', '.join(RECORDS)})")
+    N = len(episodes)
+    if isinstance(ideal_sensors, (bool, np.bool_)):
+        ideal_sensors = [bool(ideal_sensors)] * N
+    if len(ideal_sensors) != N or len(seeds) != N:
+        raise ValueError(f"seeds and ideal_sensors: one per episode ({N})")
     dt = 1.0 / control_rate
-    n = int(round(durations.pop() * control_rate)) + 1
+    n = run_samples(duration, control_rate)
     times = np.arange(n) * dt
-    E = _Episodes(robot, episodes, seeds, dt, n, times)
+    E = _Episodes(robot, episodes, seeds, dt, n, times, ideal_sensors, controllers)
     loop = _Lockstep(E, dt, n, substeps, aba, tuple(record))
     loop.run(times)
     return loop.traces(times)
+
+
+def to_trace(bt: BatchTrace, episode, robot, control_rate: float = 1000.0):
+    """The :class:`.trace.Trace` :func:`.simulator.simulate` returns for the same run with
+    ``watch_every=0, null_space_audit=False, probe_every=0, euler_shadow=False`` (``bt``
+    recorded with every record of :data:`RECORDS`): the shadow residual without ``p(0)``
+    from ``r``, ``K`` and ``p0``, the stop time replayed on the states and measured speeds,
+    the watch's pitch only, no null-space audit (NaN), no probe, the joint limits of
+    ``robot``.  A diverged episode raises
+    :class:`~analyses.core.errors.SimulationDiverged` (with the batch's message), as the
+    reference does."""
+    from robocheck.analyses.arm6r import simulator as sim
+    from robocheck.analyses.arm6r.trace import Trace
+    from robocheck.analyses.core.errors import SimulationDiverged
+
+    if bt.error:
+        raise SimulationDiverged(bt.error)
+    missing = [key for key in RECORDS if getattr(bt, key) is None]
+    if missing:
+        raise ValueError(f"to_trace needs every record; the batch did not keep {', '.join(missing)}")
+    dt = 1.0 / control_rate
+    n = len(bt.t)
+    if n > 1 and bt.t[1] != dt:
+        raise ValueError(f"the batch ran at a period of {bt.t[1]!r} s, not 1 / {control_rate!r}")
+    K = np.asarray(episode.control.observer_gain, float)
+    return Trace(
+        name=bt.name, dt=dt, t=bt.t, state=bt.state, norm_r=bt.norm_r,
+        norm_r_no_initial_momentum=sim.norm_without_initial_momentum(bt.r, K, dt, bt.p0),
+        norm_r_euler=None, p0=bt.p0, force=bt.force, null_space_accel=np.full(n, np.nan),
+        transitions=tuple(bt.transitions),
+        t_stop=sim.stop_time(episode, bt.t, bt.state, bt.qdot_m),
+        integration_error=0.0, integration_probes=0, observer_gain=K,
+        limits=sim.joint_limits(robot), tau_c_mean=bt.tau_c_mean,
+        watch={"k": [], "sigma_min": [], "pitch": bt.pitch},
+        **{key: getattr(bt, key) for key in RECORDS})
 
 
 def _smoothstep(s):
@@ -542,6 +634,14 @@ class _Lockstep:
         self.state_code = np.zeros(N, np.int8)
         self.transitions = [[] for _ in range(N)]
         self.rec = {key: np.zeros((n, N, 6)) for key in record}
+        self.pose_in_c = "e" in self.rec  # the task error is recorded in C too
+        # with tau_c: the period means of the contact torque (simulator._run's), and the
+        # periods that have a fast contact (their mean by quadrature)
+        self.tc_mean = np.zeros((n, N, 6)) if "tau_c" in self.rec else None
+        self.fast_k = np.zeros((n, N), bool) if "tau_c" in self.rec else None
+        self.p0 = np.zeros((N, 6))
+        self.ideal = E.ideal if E.ideal.any() else None
+        self.ideal_col = None if self.ideal is None else E.ideal[:, None]
         self.norm = np.zeros((n, N))
         self.codes = np.zeros((n, N), np.int8)
         self.force = np.zeros((n, N))
@@ -557,6 +657,7 @@ class _Lockstep:
                             max((c.t_end for _, c, _ in self.fast), default=-math.inf))
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
+        self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
         self._b_key, self._b_gains = None, None
         self.ok = E.batched.copy()  # alive, with laws B and C batched
         self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
@@ -569,6 +670,8 @@ class _Lockstep:
         d = qm - self.qm1
         self.vf = c_old * self.vf + c_new * (3.0 * d - self.d_prev)
         self.d_prev, self.qm1 = d, qm
+        if self.ideal is not None:  # ideal sensing: the true state (the others' filters go on)
+            return np.where(self.ideal_col, self.q, qm), np.where(self.ideal_col, self.v, self.vf)
         return qm, self.vf
 
     def observe(self, k, M, C, g, vm):
@@ -622,7 +725,7 @@ class _Lockstep:
         """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
         E = self.E
         M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm,
-                                    self.in_c if self.any_c else None)
+                                    self.in_c if self.any_c else None, self.pose_in_c)
         r, tf, mom = self.observe(k, M, C, g, vm)
         nr = np.sqrt(np.einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
@@ -644,6 +747,10 @@ class _Lockstep:
             self.rec["r"][k] = r
         if "tau" in self.rec:
             self.rec["tau"][k] = tau
+        if self.pose_in_c:
+            self.rec["e"][k] = e
+        if "qdot_m" in self.rec:
+            self.rec["qdot_m"][k] = vm
         self.tau_prev = tau
         return tau
 
@@ -660,7 +767,16 @@ class _Lockstep:
                     y[i] = ctl.solve(J[i], a[i])
                 except np.linalg.LinAlgError as exc:
                     self._kill(i, f"episode {E.episodes[i].name}: {exc}")
-        return _mv(M, y) + nvec + tf
+        tau = _mv(M, y) + nvec + tf
+        for i in self.custom_a:  # an episode's own law A (a singular matrix ends it)
+            if self.alive[i] and self.state_code[i] == 0:
+                try:
+                    tau[i] = E.controllers[i].law_a(M[i], nvec[i], tf[i], J[i], jd[i], e[i],
+                                                    edot[i], E.xd_ddot[i, k])
+                except np.linalg.LinAlgError as exc:
+                    self._kill(i, f"episode {E.episodes[i].name}: {exc}")
+                    tau[i] = 0.0
+        return tau
 
     def _law_bc(self, k, tau, M, J, jd, e, edot, nvec, tf, g, r, vm, mom):
         """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
@@ -715,13 +831,18 @@ class _Lockstep:
         self.all_alive = False
         self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
+        # its sensor and observer history at rest too (finite: no warnings from a dead row)
+        self.qm1[i], self.d_prev[i], self.vf[i] = self.E.q0[i], 0.0, 0.0
+        for name in ("S", "r", "beta", "tau_prev"):
+            if hasattr(self, name):
+                getattr(self, name)[i] = 0.0
         self._bounds(i)
 
     def run(self, times):
         """Every period of every episode (see the module docstring)."""
         E, dt = self.E, self.dt
         springs, contacts = list(self.springs), self.contacts
-        rec_q, rec_v = self.rec.get("q"), self.rec.get("qdot")
+        rec_q, rec_v, rec_tc = self.rec.get("q"), self.rec.get("qdot"), self.rec.get("tau_c")
         for k, t in enumerate(times.tolist()):
             if springs:
                 for i, c in [x for x in springs if t >= x[1].start]:
@@ -732,27 +853,38 @@ class _Lockstep:
             contacts.period(t, dt, None if self.all_alive else self.alive)
             act = contacts.acting(t)
             tc, has = contacts.torques(t, self.q, act, fmag=self.force[k]) if act else (None, None)
+            if rec_tc is not None and tc is not None:
+                rec_tc[k] = tc
             if rec_q is not None:
                 rec_q[k] = self.q
             if rec_v is not None:
                 rec_v[k] = self.v
             if k == self.n - 1:
                 break
-            self.step_plant(t, tau, tc, has)
+            self.step_plant(k, t, tau, tc, has)
             if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
                 vv = np.einsum("ni,ni->n", self.v, self.v)
                 for i in np.flatnonzero(self.alive & ~np.isfinite(vv)).tolist():
                     self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
-    def step_plant(self, t, tau, tc, has):
+    def step_plant(self, k, t, tau, tc, has):
         """One period of the true plants: batched RK4, one step, or ``nsub`` steps for the
-        episodes whose fast contact (or ``substeps``) asks for them (batched per ``nsub``)."""
+        episodes whose fast contact (or ``substeps``) asks for them (batched per ``nsub``).
+        With ``tau_c`` recorded, the period mean of a fast contact's torque first (at the
+        sample's ``q``, as :func:`.simulator._run`)."""
         E, dt = self.E, self.dt
         nsub = {}
         if self.fast_window[0] < t < self.fast_window[1]:
             for i, c, nf in self.fast:
                 if c.start - dt < t < c.t_end:
                     nsub[i] = max(nsub.get(i, self.substeps), nf)
+            if self.tc_mean is not None:
+                for i, ns in nsub.items():
+                    if ns > self.substeps and self.alive[i]:
+                        self.fast_k[k, i] = True
+                        self.tc_mean[k, i] = _period_mean_torque(
+                            E.contacts[i], E.plants[i].model, E.pdata[i], t, dt, self.q[i],
+                            MEAN_POINTS)
         if self.substeps > 1:
             nsub = {i: nsub.get(i, self.substeps) for i in range(E.N)}
         nsub = {i: ns for i, ns in nsub.items() if self.alive[i] and ns > 1}
@@ -772,11 +904,26 @@ class _Lockstep:
 
     def traces(self, times):
         E, rec = self.E, self.rec
-        return [BatchTrace(ep.name, times, self.codes[:, i].copy(), self.norm[:, i].copy(),
-                           self.force[:, i].copy(),
-                           *(rec[key][:, i].copy() if key in rec else None for key in RECORDS),
-                           tuple(self.transitions[i]), self.errors[i])
-                for i, ep in enumerate(E.episodes)]
+        tc_mean = self.tc_mean
+        if tc_mean is not None:  # periods without a fast contact: the mean of the two samples
+            tc = rec["tau_c"]
+            slow = ~self.fast_k[:-1]
+            tc_mean[:-1][slow] = 0.5 * (tc[:-1][slow] + tc[1:][slow])
+            tc_mean[-1] = 0.0
+        out = []
+        for i, ep in enumerate(E.episodes):
+            got = {key: rec[key][:, i].copy() for key in rec}
+            pitch = None
+            if "e" in got:  # the measured ZYX pitch, as simulate's watch gets it
+                pitch = E.xd[i, :, 4] - got["e"][:, 4]
+            out.append(BatchTrace(
+                ep.name, times, self.codes[:, i].copy(), self.norm[:, i].copy(),
+                self.force[:, i].copy(), got.get("r"), got.get("q"), got.get("qdot"),
+                got.get("tau"), tuple(self.transitions[i]), self.errors[i],
+                tau_c=got.get("tau_c"), qdot_m=got.get("qdot_m"), e=got.get("e"),
+                p0=self.p0[i].copy(),
+                tau_c_mean=None if tc_mean is None else tc_mean[:, i].copy(), pitch=pitch))
+        return out
 
 
 def _accel(L, t, q, v, tau, rows, full, tc=None, only=None):

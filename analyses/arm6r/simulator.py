@@ -111,13 +111,9 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     except np.linalg.LinAlgError as exc:
         raise SimulationDiverged(f"episode {episode.name}: {exc}") from None
     K = loop.observer_gain
-    # eq. (9) as printed (no p(0)): the difference d = r' - r obeys the
-    # trapezoidal recursion d_k (1 + K dt/2) = d_{k-1} (1 - K dt/2), d_0 = K p(0)
-    rho = (1.0 - K * dt / 2) / (1.0 + K * dt / 2)
-    r_nop0 = rec["r"] + (rho[None, :] ** np.arange(n)[:, None]) * (K * loop.p0)[None, :]
     return Trace(
         name=episode.name, dt=dt, t=times, state=loop.state_codes, norm_r=loop.norm_r,
-        norm_r_no_initial_momentum=np.sqrt(np.sum(r_nop0 ** 2, axis=1)),
+        norm_r_no_initial_momentum=norm_without_initial_momentum(rec["r"], K, dt, loop.p0),
         norm_r_euler=loop.norm_r_euler, p0=loop.p0, force=force,
         null_space_accel=loop.null_space_accel, transitions=tuple(loop.transitions),
         t_stop=loop.t_stop, integration_error=probe[0], integration_probes=probe[1],
@@ -164,12 +160,7 @@ def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_ev
         raise ValueError("the run had no forward-Euler shadow to keep")
     cut = slice(0, n)
     state = trace.state[cut]
-    stop = _StopDetector(float(episode.control.stop_speed), float(episode.control.stop_hold))
-    t_stop = None
-    for k in np.nonzero(state == 2)[0].tolist():
-        t_stop = stop.update(float(trace.t[k]), trace.qdot_m[k])
-        if t_stop is not None:
-            break
+    t_stop = stop_time(episode, trace.t, state, trace.qdot_m)
     tc_mean = None
     if trace.tau_c_mean is not None:
         tc_mean = trace.tau_c_mean[cut].copy()
@@ -197,6 +188,28 @@ def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_ev
         integration_error=probe[0], integration_probes=probe[1], observer_gain=trace.observer_gain,
         limits=trace.limits, tau_c_mean=tc_mean, watch=watch,
         **{key: getattr(trace, key)[cut] for key in _RECORDS})
+
+
+def norm_without_initial_momentum(r, K, dt: float, p0) -> np.ndarray:
+    """``||r'_k||`` (n,) of the shadow residual of eq. (9) as printed (no ``p(0)``), in closed
+    form from the residual ``r`` (n, 6), the gains ``K`` (6,), the period and ``p(0)``: the
+    difference ``d = r' - r`` obeys the trapezoidal recursion ``d_k (1 + K dt/2) = d_{k-1}
+    (1 - K dt/2)``, ``d_0 = K p(0)``."""
+    rho = (1.0 - K * dt / 2) / (1.0 + K * dt / 2)
+    r_nop0 = r + (rho[None, :] ** np.arange(len(r))[:, None]) * (K * p0)[None, :]
+    return np.sqrt(np.sum(r_nop0 ** 2, axis=1))
+
+
+def stop_time(episode, t, state, qdot_m):
+    """The stop time [s] (or None) of a run from its samples ``t``, state codes and measured
+    speeds: :class:`_StopDetector` replayed over the samples in C, as the run's loop feeds it
+    (the first sample after which the speed stayed below ``stop_speed`` for ``stop_hold``)."""
+    stop = _StopDetector(float(episode.control.stop_speed), float(episode.control.stop_hold))
+    for k in np.nonzero(np.asarray(state) == 2)[0].tolist():
+        t_stop = stop.update(float(t[k]), qdot_m[k])
+        if t_stop is not None:
+            return t_stop
+    return None
 
 
 def run_samples(duration: float, control_rate: float) -> int:

@@ -1,0 +1,189 @@
+"""A lockstep batch gives, through ``to_trace``, the per-episode simulator's whole Trace.
+
+The claim studies read a run's Trace (states, transitions, stop time, residuals, contact
+torques and their period means, measured speeds, task errors, ...).  The same runs made one
+episode at a time by :func:`.simulator.simulate` (the reference, an independent code path)
+and in one lockstep batch must give the same Trace field by field: arrays to 1e-9 of each
+field's scale, states, transitions and the stop time identical.
+"""
+
+import dataclasses
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from robocheck.analyses.arm6r import control as ctl
+from robocheck.analyses.arm6r.batch import RECORDS, simulate_batch, to_trace
+from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+from robocheck.analyses.arm6r.plant import Plant
+from robocheck.analyses.arm6r.robot import load_robot
+from robocheck.analyses.arm6r.simulator import simulate
+from robocheck.analyses.collision_episodes.coverage import delta_pose, make_controller
+from robocheck.analyses.core.errors import SimulationDiverged
+
+TOL = 1e-9
+ROBOT = load_robot()
+#: the settings of the claim studies' unaudited runs
+UNAUDITED = dict(watch_every=0, null_space_audit=False, probe_every=0, euler_shadow=False)
+
+
+def _ep(name, **changes):
+    ep = load_episode(BUILTIN_DIR / f"{name}.yaml")
+    return replace(ep, **changes) if changes else ep
+
+
+def _printed(ep):
+    return replace(ep, control=replace(ep.control, law_b="printed"))
+
+
+def _cases():
+    """``(episode, seed, ideal_sensors, controller spec or None)``: every path of the batch."""
+    mild, severe, growing = _ep("mild-forearm-contact"), _ep("severe-ee-impact"), _ep("growing-contact")
+    return [
+        (mild, 1, False, None),                          # A -> B -> A, a ramp on the forearm
+        (severe, 2, False, None),                        # A -> C, a 1.5 ms pulse: sub-steps, tau_c_mean
+        (growing, 3, False, None),                       # a spring wall: A -> B -> C, a stop
+        (_ep("model-mismatch"), 4, False, None),         # mass and friction mismatch, noise
+        (_ep("free-motion-noise"), 5, True, None),       # ideal sensing
+        (_printed(mild), 6, False, None),                # law B as printed
+        (_printed(growing), 7, False, None),
+        (_ep("hover-no-hysteresis"), 8, False, None),    # many A <-> B switches, noise
+        (severe, 9, False, ("no-g-in-c",)),              # its own law C
+        (mild, 10, False, ("law-b", False, True, 20.0)), # its own law B
+        (_ep("start-in-motion"), 11, False, ("step", *delta_pose(1.0).tolist())),  # own law A
+        (growing, 12, True, ("law-b", True, False, 0.0)),
+    ]
+
+
+def _controller(spec, ep):
+    return None if spec is None else make_controller(spec, ep.control)
+
+
+def _close(key, got, ref, where):
+    got, ref = np.asarray(got, float), np.asarray(ref, float)
+    assert got.shape == ref.shape, (where, key, got.shape, ref.shape)
+    if np.isnan(ref).all():
+        assert np.isnan(got).all(), (where, key)
+        return
+    d = float(np.max(np.abs(got - ref), initial=0.0))
+    assert d <= TOL * max(1.0, float(np.max(np.abs(ref), initial=0.0))), (where, key, d)
+
+
+def _same_trace(got, ref, where):
+    for f in dataclasses.fields(ref):
+        a, b = getattr(got, f.name), getattr(ref, f.name)
+        if f.name == "transitions":
+            assert [(x.k, x.t, x.from_state, x.to_state, x.condition) for x in a] == \
+                   [(x.k, x.t, x.from_state, x.to_state, x.condition) for x in b], where
+            _close("transition norm_r", [x.norm_r for x in a], [x.norm_r for x in b], where)
+        elif f.name == "state":
+            assert a.dtype == b.dtype and a.tolist() == b.tolist(), where
+        elif f.name == "watch":
+            assert a["k"] == b["k"] and a["sigma_min"] == b["sigma_min"], where
+            _close("watch pitch", a["pitch"], b["pitch"], where)
+        elif f.name in ("name", "dt", "t_stop", "integration_error", "integration_probes", "limits"):
+            assert a == b, (where, f.name, a, b)
+        elif b is None:
+            assert a is None, (where, f.name)
+        else:
+            _close(f.name, a, b, where)
+    assert got.states() == ref.states(), where
+
+
+def _reference(ep, seed, ideal, spec, duration):
+    return simulate(Plant.for_episode(ROBOT, ep), ep, seed=seed, ideal_sensors=ideal,
+                    duration=duration, controller=_controller(spec, ep), **UNAUDITED)
+
+
+def _check(cases, duration, **kw):
+    eps = [c[0] for c in cases]
+    out = simulate_batch(ROBOT, eps, [c[1] for c in cases], ideal_sensors=[c[2] for c in cases],
+                         controllers=[_controller(c[3], c[0]) for c in cases], duration=duration,
+                         **kw)
+    traces = []
+    for (ep, seed, ideal, spec), bt in zip(cases, out):
+        where = (ep.name, seed, ideal, spec)
+        assert not bt.error, where
+        ref = _reference(ep, seed, ideal, spec, duration)
+        got = to_trace(bt, ep, ROBOT, 1000.0)
+        _same_trace(got, ref, where)
+        traces.append(ref)
+    return traces
+
+
+def test_a_varied_batch_gives_the_reference_traces():
+    # episodes of 2 s and 3 s in one batch, all run for 1.2 s (the duration override)
+    refs = _check(_cases(), 1.2)
+    # the batch took every path it should have: the states, a stop, the pulse's sub-steps
+    visited = [set(r.states()) for r in refs]
+    assert {"A", "B"} <= visited[0] and "C" in visited[1] and visited[2] == {"A", "B", "C"}
+    assert refs[1].t_stop is not None and refs[2].t_stop is not None
+    # the 1.5 ms pulse's period means are quadratures, not the mean of the samples
+    tcm, tc = refs[1].tau_c_mean, refs[1].tau_c
+    assert np.abs(tcm[:-1] - 0.5 * (tc[:-1] + tc[1:])).max() > 1.0
+    assert len(refs[7].transitions) > 10
+
+
+def test_the_episodes_own_durations_and_one_shared_setting():
+    # no override: one episode duration (2 s) for the batch; one ideal_sensors for all
+    cases = [(_ep("mild-forearm-contact"), 3, True, None), (_ep("model-mismatch"), 4, True, None)]
+    eps = [c[0] for c in cases]
+    out = simulate_batch(ROBOT, eps, [3, 4], ideal_sensors=True)
+    for (ep, seed, _, _), bt in zip(cases, out):
+        _same_trace(to_trace(bt, ep, ROBOT), _reference(ep, seed, True, None, None), ep.name)
+
+
+def test_sub_steps_everywhere():
+    cases = [(_ep("severe-ee-impact"), 1, False, None), (_ep("mild-forearm-contact"), 2, False, None)]
+    eps = [c[0] for c in cases]
+    out = simulate_batch(ROBOT, eps, [1, 2], substeps=2, duration=0.7)
+    for (ep, seed, _, _), bt in zip(cases, out):
+        ref = simulate(Plant.for_episode(ROBOT, ep), ep, seed=seed, substeps=2, duration=0.7,
+                       **UNAUDITED)
+        _same_trace(to_trace(bt, ep, ROBOT), ref, ep.name)
+
+
+class _Blowup(ctl.ToolController):
+    """Law A commands an infinite torque from t = 0.05 s: the plant's state stops being finite."""
+
+    def law_a(self, M, n, tau_f, J, jdqd, e, edot, xd_ddot):
+        tau = super().law_a(M, n, tau_f, J, jdqd, e, edot, xd_ddot)
+        self.calls[0] += 1
+        return tau if self.calls[0] <= 50 else np.full(6, np.inf)
+
+
+def _blowup(ep):
+    c = _Blowup.from_spec(ep.control)
+    object.__setattr__(c, "calls", [0])
+    return c
+
+
+def test_a_diverged_episode_raises_as_the_reference_does():
+    ep, ok = _ep("free-motion-noise"), _ep("model-mismatch")
+    out = simulate_batch(ROBOT, [ep, ok], [0, 1], controllers=[_blowup(ep), None], duration=0.2)
+    with pytest.raises(SimulationDiverged) as ref:
+        simulate(Plant.for_episode(ROBOT, ep), ep, seed=0, duration=0.2, controller=_blowup(ep),
+                 **UNAUDITED)
+    with pytest.raises(SimulationDiverged) as got:
+        to_trace(out[0], ep, ROBOT)
+    assert str(got.value) == str(ref.value) and "diverged" in str(ref.value)
+    # the other episode of the batch goes on, and is the reference's
+    _same_trace(to_trace(out[1], ok, ROBOT), _reference(ok, 1, False, None, 0.2), ok.name)
+
+
+def test_to_trace_needs_every_record():
+    ep = _ep("model-mismatch")
+    bt = simulate_batch(ROBOT, [ep], [0], record=("r", "q"), duration=0.02)[0]
+    assert bt.tau_c is None and bt.tau_c_mean is None and bt.pitch is None and bt.p0.shape == (6,)
+    with pytest.raises(ValueError, match="tau_c"):
+        to_trace(bt, ep, ROBOT)
+    assert set(RECORDS) == {"r", "tau_c", "q", "qdot", "qdot_m", "e", "tau"}
+
+
+def test_one_setting_per_episode():
+    ep = _ep("model-mismatch")
+    with pytest.raises(ValueError, match="one per episode"):
+        simulate_batch(ROBOT, [ep, ep], [0, 1], ideal_sensors=[True], duration=0.01)
+    with pytest.raises(ValueError, match="controllers"):
+        simulate_batch(ROBOT, [ep, ep], [0, 1], controllers=[None], duration=0.01)
