@@ -177,3 +177,53 @@ def test_claims_without_evidence_are_undecided_and_listed(tmp_path):
     undecided = {c.id: c.finding for c in res.claims if c.verdict is Verdict.UNDECIDED}
     assert "studies = 0" in undecided["eq10-decay"] and undecided["hysteresis"]
     assert not math.isnan(len(undecided))
+
+
+def _close(got, want, path="") -> list:
+    """Where two study results differ: numbers beyond 1e-6 relative (1e-9 absolute), any
+    other value at all."""
+    if isinstance(want, dict):
+        if set(got) != set(want):
+            return [f"{path}: keys {sorted(set(got) ^ set(want))}"]
+        return [d for k in want for d in _close(got[k], want[k], f"{path}.{k}")]
+    if isinstance(want, (list, tuple)):
+        if len(got) != len(want):
+            return [f"{path}: length {len(got)} != {len(want)}"]
+        return [d for i, (g, w) in enumerate(zip(got, want)) for d in _close(g, w, f"{path}[{i}]")]
+    if isinstance(want, float) and not isinstance(want, bool):
+        ok = (math.isnan(want) and math.isnan(got)) or abs(got - want) <= 1e-9 + 1e-6 * abs(want)
+        return [] if ok else [f"{path}: {got!r} != {want!r}"]
+    return [] if got == want else [f"{path}: {got!r} != {want!r}"]
+
+
+def test_batched_runs_give_what_each_run_gives_alone():
+    """The study runs the report simulates in lockstep batches: every study's outcomes
+    from a batch are the ones each run gives through the per-episode simulator (the
+    reference), one batch per study of the built-in suite (A B A cycles, a blow to C,
+    springs, controller variants, ideal sensing, cut durations)."""
+    from robocheck.analyses.collision_episodes.plan import (batch_runs, load_inputs,
+                                                            plan_jobs, share_runs)
+    from robocheck.analyses.collision_episodes.worker import run_batch, run_shared
+
+    params = resolve_params(ce, options={"study_seeds": "2"})
+    _, eps = load_inputs(params)
+    plan = plan_jobs(params, eps)
+    items = list(plan.jobs) + list(plan.studies)
+    batches = batch_runs(share_runs(items), size=3)
+    assert sorted(i for b in batches for r in b.runs for i in r.index) == list(range(len(items)))
+    assert not [b for b in batches if len(b.runs) > 1 and any(
+        it is j for r in b.runs for it in r.items for j in plan.jobs if j.audit)]
+    # one batch per study (the shortest runs), so the test stays short
+    chosen: dict = {}
+    for b in batches:
+        if len(b.runs) > 1:
+            study = b.runs[0].items[0].study
+            if study not in chosen or b.runs[0].job.samples() < chosen[study].runs[0].job.samples():
+                chosen[study] = b
+    assert {"eq12", "decay", "direct", "floor", "b-to-c", "damping"} <= set(chosen)
+    for study, b in chosen.items():
+        for run, got in zip(b.runs, run_batch(b)):
+            want = run_shared(run)
+            assert len(got) == len(want)
+            for g, w in zip(got, want):
+                assert not _close(g, w), (study, _close(g, w))

@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from robocheck.analyses.collision_episodes.budget import check_work, describe
-from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs, share_runs
-from robocheck.analyses.collision_episodes.worker import run_shared
+from robocheck.analyses.collision_episodes.plan import batch_runs, load_inputs, plan_jobs, share_runs
+from robocheck.analyses.collision_episodes.worker import run_batch
 
 
 @dataclass(frozen=True)
@@ -77,16 +77,21 @@ def compute(params, ctx, *, quantities_only: bool = False) -> Evidence:
     plan = plan_jobs(params, episodes, quantities_only=quantities_only)
     check_work(plan, bool(params["allow_long"]))  # the plan's every run counted: an upper bound
     items = list(plan.jobs) + list(plan.studies)
-    # one simulation for the items that simulate the same run (cut to each one's length)
+    # one simulation for the items that simulate the same run (cut to each one's length);
+    # the runs that record only samples in lockstep batches
     runs = share_runs(items)
-    ctx.progress(f"planned {describe(sum(r.steps for r in runs))} in {len(runs)} runs", 0,
-                 len(items))
+    batches = batch_runs(runs)
+    ctx.progress(f"planned {describe(sum(r.steps for r in runs))} in {len(runs)} runs "
+                 f"({len(batches)} batches)", 0, len(items))
     labels = list(plan.labels) + [f"study {s.study}: {s.factor} = {s.value}" for s in plan.studies]
     allouts = [None] * len(items)
-    for run, outs in zip(runs, ctx.map(run_shared, runs, [labels[r.index[0]] for r in runs],
-                                       weights=[len(r.items) for r in runs])):
-        for i, out in zip(run.index, outs):
-            allouts[i] = out
+    names = [labels[b.runs[0].index[0]] + (f" and {len(b.runs) - 1} more runs" if len(b.runs) > 1
+                                           else "") for b in batches]
+    for batch, outs in zip(batches, ctx.map(run_batch, batches, names,
+                                            weights=[b.items for b in batches])):
+        for run, run_outs in zip(batch.runs, outs):
+            for i, out in zip(run.index, run_outs):
+                allouts[i] = out
     outs, study_results = allouts[: len(plan.jobs)], allouts[len(plan.jobs):]
     outcomes = outs[: plan.n_episodes]
     extra = {key: outs[i] for key, i in plan.extras.items()}

@@ -401,3 +401,65 @@ def share_runs(items) -> list[SharedRun]:
                                   run.samples() * run.substeps))
     runs.sort(key=lambda s: -s.steps)  # stable: equal lengths keep the plan's order
     return runs
+
+
+#: the most runs one lockstep batch simulates (:func:`batch_runs`)
+BATCH_SIZE = 32
+#: a batched run's cost per plant step against the per-episode simulator's, roughly
+#: (``benchmarks/run.py "lockstep batch"``): only for ordering the work, longest first
+BATCH_COST = 0.4
+
+
+@dataclass(frozen=True)
+class Batch:
+    """Shared runs (:class:`SharedRun`) simulated together: one run alone goes through the
+    per-episode simulator; several, in lockstep (:mod:`~analyses.arm6r.batch`), each
+    giving the trace its own run gives to 1e-9.  ``cost``: the estimated work, for
+    ordering."""
+
+    runs: tuple
+    cost: float
+
+    @property
+    def items(self) -> int:
+        """How many plan items the batch serves (the progress it counts)."""
+        return sum(len(r.items) for r in self.runs)
+
+
+def batchable(job: Job) -> bool:
+    """Whether a run records nothing the lockstep batch does not: no audit (the
+    null-space record), figure, integration probe, singularity watch or Euler shadow."""
+    return not (job.audit or job.figure or job.probe_every or job.watch_every or job.euler_shadow)
+
+
+def batch_runs(runs, size: int = BATCH_SIZE) -> list[Batch]:
+    """:func:`share_runs`' runs in batches: the batchable runs of one arm, control rate,
+    sub-steps and number of samples in lockstep batches of at most ``size`` (split
+    evenly), every other run alone; the costliest first.
+
+    >>> from robocheck.analyses.arm6r.episodes import parse_episode
+    >>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 6},
+    ...                     "expected_states": ["A"], "duration": 1.0}, "demo")
+    >>> jobs = [Job(ep, "", "tool0", 1000.0, 1, seed=s, audit=False, watch_every=0)
+    ...         for s in range(5)] + [Job(ep, "", "tool0", 1000.0, 1, seed=9)]
+    >>> [len(b.runs) for b in batch_runs(share_runs(jobs), size=3)]  # 5 runs split 2 + 3
+    [3, 1, 2]
+    """
+    groups: dict = {}
+    out = []
+    for run in runs:
+        j = run.job
+        if batchable(j):
+            groups.setdefault((j.robot, j.ee_frame, j.control_rate, j.substeps, j.samples()),
+                              []).append(run)
+        else:
+            out.append(Batch((run,), float(run.steps)))
+    for group in groups.values():
+        parts = -(-len(group) // size)
+        cut = [len(group) * p // parts for p in range(parts + 1)]
+        for a, b in zip(cut, cut[1:]):
+            chunk = tuple(group[a:b])
+            steps = sum(r.steps for r in chunk)
+            out.append(Batch(chunk, float(steps) if len(chunk) == 1 else BATCH_COST * steps))
+    out.sort(key=lambda b: -b.cost)  # stable
+    return out

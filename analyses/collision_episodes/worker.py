@@ -75,16 +75,20 @@ def _simulate(job):
     from robocheck.analyses.arm6r.simulator import simulate
 
     ep = job.episode
-    controller = None
-    if job.controller:
-        from robocheck.analyses.collision_episodes.coverage import make_controller
-
-        controller = make_controller(job.controller, ep.control)
     return simulate(plant_for(job), ep, control_rate=job.control_rate, substeps=job.substeps,
                     seed=job.seed, ideal_sensors=job.ideal_sensors,
                     euler_shadow=job.euler_shadow, probe_every=job.probe_every,
                     duration=job.duration, watch_every=job.watch_every,
-                    controller=controller, null_space_audit=job.audit)
+                    controller=_controller(job), null_space_audit=job.audit)
+
+
+def _controller(job):
+    """A job's controller variant (:func:`.coverage.make_controller`), or None: the episode's."""
+    if not job.controller:
+        return None
+    from robocheck.analyses.collision_episodes.coverage import make_controller
+
+    return make_controller(job.controller, job.episode.control)
 
 
 def run_job(job) -> SimulatedEpisode | FailedEpisode:
@@ -148,14 +152,19 @@ def run_shared(shared) -> list:
     (:func:`~analyses.arm6r.simulator.shorter_run`: exactly the trace its own run would
     give).  If the shared run diverges, each item runs on its own, as without sharing
     (a shorter one may end before the divergence)."""
-    from robocheck.analyses.arm6r.simulator import shorter_run
-    from robocheck.analyses.collision_episodes.plan import job_of
-    from robocheck.analyses.collision_episodes.studies import StudyJob
-
     try:
         trace = _simulate(shared.job)
     except SimulationDiverged:
         return [run_any(item) for item in shared.items]
+    return _serve(shared, trace)
+
+
+def _serve(shared, trace) -> list:
+    """Each item of ``shared``'s result from the run's ``trace``, cut to its length."""
+    from robocheck.analyses.arm6r.simulator import shorter_run
+    from robocheck.analyses.collision_episodes.plan import job_of
+    from robocheck.analyses.collision_episodes.studies import StudyJob
+
     out = []
     for item in shared.items:
         job = job_of(item)
@@ -165,3 +174,38 @@ def run_shared(shared) -> list:
         done = finish_job(job, cut)
         out.append(finish_study(item, done) if isinstance(item, StudyJob) else done)
     return out
+
+
+def run_batch(batch) -> list:
+    """The results of a :class:`.plan.Batch`: per shared run, what :func:`run_shared` gives.
+
+    One run goes through the per-episode simulator; several are simulated in lockstep
+    (:func:`~analyses.arm6r.batch.simulate_batch`, traces equal to the per-episode ones
+    to 1e-9).  A run that diverges in the batch runs again on its own, as
+    :func:`run_shared` would (each of its items alone)."""
+    from robocheck.analyses.arm6r.batch import simulate_batch, to_trace
+
+    runs = batch.runs
+    if len(runs) == 1:
+        return [run_shared(runs[0])]
+    jobs = [r.job for r in runs]
+    first = jobs[0]
+    robot = robot_for(first.robot, first.ee_frame)
+    traces = simulate_batch(
+        robot, [j.episode for j in jobs], [j.seed for j in jobs],
+        control_rate=first.control_rate, substeps=first.substeps,
+        ideal_sensors=[j.ideal_sensors for j in jobs], controllers=[_controller(j) for j in jobs],
+        duration=(first.samples() - 1) / first.control_rate, record=_BATCH_RECORDS)
+    out = []
+    for run, bt in zip(runs, traces):
+        try:
+            trace = to_trace(bt, run.job.episode, robot, first.control_rate)
+        except SimulationDiverged:
+            out.append([run_any(item) for item in run.items])
+            continue
+        out.append(_serve(run, trace))
+    return out
+
+
+#: what a batched run records: every per-sample array of the reference's trace
+_BATCH_RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
