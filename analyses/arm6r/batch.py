@@ -90,6 +90,7 @@ _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _ZERO6 = np.zeros(6)
 _EYE6 = np.eye(6)
 _EYE3 = np.eye(3)
+_ZEROS66 = np.zeros((6, 6))
 #: the records :func:`simulate_batch` can keep per sample, each (n, 6)
 RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 
@@ -141,17 +142,29 @@ class _Episodes:
                        for ep, key in ((ep, (ep.friction, tuple((c.link, tuple(c.point))
                                                                 for c in ep.contacts)))
                                        for ep in episodes)]
-        self.pdata = [p.workspace() for p in self.plants]
         self.contacts = [p.contacts(ep.contacts) for p, ep in zip(self.plants, episodes)]
         self.dt = dt
-        # one controller model per mass mismatch (a model is only read; each episode has its data)
+        # the controller's model: the episode's plant's where the masses are the true ones
+        # (its contact-site frames change no dynamics: the same bits), then the plant and the
+        # controller share one workspace -- the controller's calls, the contact Jacobians and
+        # RK4 run one after the other in a period, and each call fills what it reads --
+        # else one scaled model per mass mismatch with its own workspace (a model is only read)
         models: dict = {}
-        self.cmodels = [models.setdefault(float(ep.mismatch.mass_scale),
-                                          scaled_model(robot.model, ep.mismatch.mass_scale))
-                        for ep in episodes]
+        self.cmodels, self.cdata, self.pdata = [], [], []
+        for ep, plant in zip(episodes, self.plants):
+            scale = float(ep.mismatch.mass_scale)
+            pdata = plant.workspace()
+            if scale == 1.0:
+                self.cmodels.append(plant.model)
+                self.cdata.append(pdata)
+            else:
+                if scale not in models:
+                    models[scale] = scaled_model(robot.model, scale)
+                self.cmodels.append(models[scale])
+                self.cdata.append(models[scale].createData())
+            self.pdata.append(pdata)
         self.crobots = [Robot(m, robot.path, robot.ee_frame, robot.ee_id, robot.links)
                         for m in self.cmodels]
-        self.cdata = [m.createData() for m in self.cmodels]
         self.ctl = [(m, d, r.ee_id) for m, d, r in zip(self.cmodels, self.cdata, self.crobots)]
         # views of what Pinocchio leaves in each controller workspace: M, C, g, the end
         # effector's rotation and position (live: the workspace's own memory)
@@ -275,59 +288,68 @@ def _model_terms(E, alive, qm, vm, in_c=None, pose_in_c=False):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
     the raw task kinematics (rotation (N, 3, 3) and position (N, 3) of the end effector, frame
     Jacobian (N, 6, 6), classical acceleration (N, 6)) for :func:`task_terms_batch`: every
-    Pinocchio call of the controller side, in the reference's order, in one loop over the
-    episodes (``alive`` a bool mask or None: all; the others get neutral terms, identities
-    and zeros).  ``in_c`` (a list of bools, or None): the episodes in state C, whose law
-    (eq. 13) and observer need ``M``, ``C``, ``g`` only -- the task kinematics are not
-    computed for them (an identity Jacobian and a zero acceleration stand in), except the
-    end effector's pose with ``pose_in_c`` (for the task error ``e``, which the reference
-    records in C too: ``forwardKinematics`` of ``q`` alone and the frame placement).
+    Pinocchio call of the controller side in one loop over the episodes (``alive`` a bool
+    mask or None: all; the others get neutral terms, identities and zeros).  ``in_c`` (a
+    list of bools, or None): the episodes in state C, whose law (eq. 13) and observer need
+    ``M``, ``C``, ``g`` only -- the task kinematics are not computed for them (an identity
+    Jacobian and a zero acceleration stand in), except the end effector's pose with
+    ``pose_in_c`` (for the task error ``e``, which the reference records in C too).
 
-    What Pinocchio leaves in each episode's workspace (``M``, ``C``, ``g``, the frame
-    placement) is read through views of it taken once (:attr:`_Episodes.views`) and stacked
-    by one ``np.array`` per term after the loop; the frame Jacobian and acceleration, which
-    Pinocchio returns as new objects, are collected in lists (a row assignment per episode
-    and term costs more than the stacking).  ``computeCoriolisMatrix`` fills the joint
-    Jacobians of the workspace as ``computeJointJacobians`` does (the same bits: a test
-    holds the frame Jacobian to task_terms'), so only ``forwardKinematics`` (velocities and
-    accelerations) follows it.
+    ``computeCoriolisMatrix`` leaves in the workspace the joint placements, the joint
+    Jacobians and their time variation (as ``computeJointJacobiansTimeVariation``, the same
+    bits), so no kinematics pass follows it: the frame placement, the frame Jacobian and
+    its time variation ``dJ`` are read from it, and the classical acceleration at
+    ``qddot = 0`` -- the velocity-product term ``Jdot qdot`` of the reference's
+    ``forwardKinematics(q, qdot, 0)`` -- is ``dJ qdot`` (one batched product; a test holds
+    the task terms to ``task_terms``' to 1e-12).  What Pinocchio leaves in each episode's
+    workspace (``M``, ``C``, ``g``, the frame placement) is read through views of it taken
+    once (:attr:`_Episodes.views`) and stacked by one ``np.array`` per term after the loop;
+    the frame Jacobian and ``dJ``, which Pinocchio returns as new objects, are collected in
+    lists.
     """
     full = crba_fills_both_triangles(E.cmodels[0])
-    crba, cor, grav, fk = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
-                           pin.forwardKinematics)
-    place, fjac, facc = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-    z, lwa = _ZERO6, _LWA
-    Js, As, Ms = [], [], []
-    addJ, addA, addM = Js.append, As.append, Ms.append
-    ok = None if alive is None else alive.tolist()
-    for i, ((m, d, fid), q, v) in enumerate(zip(E.ctl, qm, vm)):
-        if ok is not None and not ok[i]:
-            addJ(_EYE6), addA(_ZERO6)
-            if not full:
-                addM(_EYE6)
-            continue
-        if full:
+    crba, cor, grav = pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity
+    place, fjac, fjtv = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameJacobianTimeVariation
+    lwa = _LWA
+    Js, dJs, Ms = [], [], []
+    addJ, addD, addM = Js.append, dJs.append, Ms.append
+    if alive is None and in_c is None and full:  # the common period: every episode, none in C
+        for (m, d, fid), q, v in zip(E.ctl, qm, vm):
             crba(m, d, q)
-        else:
-            addM(symmetrised(crba(m, d, q)))
-        cor(m, d, q, v)
-        grav(m, d, q)
-        if in_c is not None and in_c[i]:  # C is final: no task terms from here on
-            if pose_in_c:  # (the placement depends on q only: the same bits as after fk(q, v, 0))
-                fk(m, d, q)
-                place(m, d, fid)
-            addJ(_EYE6), addA(_ZERO6)
-            continue
-        fk(m, d, q, v, z)
-        place(m, d, fid)
-        addJ(fjac(m, d, fid, lwa))
-        addA(facc(m, d, fid, lwa).vector)
+            cor(m, d, q, v)
+            grav(m, d, q)
+            place(m, d, fid)
+            addJ(fjac(m, d, fid, lwa))
+            addD(fjtv(m, d, fid, lwa))
+        ok = None
+    else:
+        ok = None if alive is None else alive.tolist()
+        for i, ((m, d, fid), q, v) in enumerate(zip(E.ctl, qm, vm)):
+            if ok is not None and not ok[i]:
+                addJ(_EYE6), addD(_ZEROS66)
+                if not full:
+                    addM(_EYE6)
+                continue
+            if full:
+                crba(m, d, q)
+            else:
+                addM(symmetrised(crba(m, d, q)))
+            cor(m, d, q, v)
+            grav(m, d, q)
+            if in_c is not None and in_c[i]:  # C is final: no task terms from here on
+                if pose_in_c:
+                    place(m, d, fid)
+                addJ(_EYE6), addD(_ZEROS66)
+                continue
+            place(m, d, fid)
+            addJ(fjac(m, d, fid, lwa))
+            addD(fjtv(m, d, fid, lwa))
     array, (Mv, Cv, gv, Rv, pv) = np.array, E.views
     M, C, g, R, p = array(Ms if not full else Mv), array(Cv), array(gv), array(Rv), array(pv)
     if ok is not None and not all(ok):
         dead = ~alive
         M[dead], C[dead], g[dead], R[dead], p[dead] = _EYE6, 0.0, 0.0, _EYE3, 0.0
-    return M, C, g, (R, p, array(Js), array(As))
+    return M, C, g, (R, p, array(Js), _mv(array(dJs), vm))
 
 
 def task_terms_batch(E, alive, qm, vm, raw=None):
@@ -578,45 +600,44 @@ class _ContactSet:
 
     def torques(self, t: float, q, act, tt=None, fmag=None):
         """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
-        ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), acting (N,) bool)``; their
-        ``|F|`` summed into ``fmag`` (N,) if given."""
-        rows, cfj, lwa = self.rows, self.cfj, _LWA
+        ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), True)``; their ``|F|`` summed
+        into ``fmag`` (N,) if given."""
+        cfj, lwa = self.cfj, _LWA
         col = self.col.get(t)
         key = tuple(act)
-        if key not in self._act:  # the index arrays and call arguments of this set, made once
-            a = np.array(act, np.int64)
-            calls = [(rows[j][1], rows[j][2], rows[j][3], rows[j][0]) for j in act]
-            self._act[key] = (a, self.episode[a], calls, any(rows[j][4] == 2 for j in act))
-        a, eps, calls, any_spring = self._act[key]
+        made = self._act.get(key)
+        if made is None:  # the index arrays, call arguments and forces of this set, made once
+            made = self._act[key] = self._set_of(act)
+        a, eps, calls, any_spring = made
         Js = [cfj(model, data, q[i], fid, lwa) for model, data, fid, i in calls]
-        springs = None
+        F = self.Ftab[col].take(a, 0) if col is not None else np.zeros((len(act), 3))
         if any_spring or col is None:
-            springs = []
-            for j in act:
-                i, model, data, fid, kind, c, args = rows[j]
+            rows = self.rows
+            for n_, j in enumerate(act):
+                _, _, data, fid, kind, c, _ = rows[j]
                 if kind == 2:  # a spring reads the point's position, which computeFrameJacobian updated
-                    springs.append((j, c.force_at(t, data.oMf[fid].translation)))
+                    F[n_] = c.force_at(t, data.oMf[fid].translation)
                 elif col is None:  # a time not tabulated: the profile now
-                    springs.append((j, c.force_at(t, None)))
-        F = self.Ftab[col, a] if col is not None else np.zeros((len(act), 3))
-        if springs:
-            where = {j: n for n, j in enumerate(act)}
-            for j, f in springs:
-                F[where[j]] = f
-        tc = (F[:, None, :] @ np.array(Js)[:, :3])[:, 0]
+                    F[n_] = c.force_at(t, None)
+        tc = np.einsum("kj,kji->ki", F, np.array(Js)[:, :3])  # F J_p per contact: J_p^T F
+        out = None
         if tt is None:
-            tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
-            has[eps] = True
-            out = (tt, has)
-        else:
-            out = None
-        if self.unique:
-            tt[eps] += tc
-        else:
-            np.add.at(tt, eps, tc)
+            tt = np.zeros((len(q), 6))
+            out = (tt, True)
+        add_at = np.add.at  # (on a few rows, cheaper than ``tt[eps] += tc``)
+        add_at(tt, eps, tc)
         if fmag is not None:
-            np.add.at(fmag, eps, np.sqrt(np.einsum("kj,kj->k", F, F)))
+            add_at(fmag, eps, np.sqrt(np.einsum("kj,kj->k", F, F)))
         return out
+
+    def _set_of(self, act):
+        """What :meth:`torques` keeps of a set of acting contacts: their episodes, the
+        Pinocchio call arguments, whether a spring is among them."""
+        rows = self.rows
+        a = np.array(act, np.int64)
+        eps = self.episode[a]
+        calls = [(rows[j][1], rows[j][2], rows[j][3], rows[j][0]) for j in act]
+        return a, eps, calls, any(rows[j][4] == 2 for j in act)
 
 
 class _Lockstep:
