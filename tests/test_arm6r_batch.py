@@ -84,9 +84,16 @@ def test_sub_steps_are_the_reference_s():
             assert np.max(np.abs(a - r)) <= TOL * max(1.0, float(np.max(np.abs(r)))), (ep.name, key)
 
 
-def test_a_batch_is_of_one_duration():
-    with pytest.raises(ValueError, match="one duration"):
-        simulate_batch(ROBOT, [_episode("a", 0.1), _episode("b", 0.2)], [0, 0])
+def test_episodes_of_different_durations_share_a_batch():
+    # each episode gets its own run's samples (the batch runs as long as the longest)
+    eps = [_episode("a", 0.1), _episode("b", 0.25), _episode("c", 0.17)]
+    out = simulate_batch(ROBOT, eps, [0, 1, 2])
+    assert [len(o.t) for o in out] == [101, 251, 171]
+    for ep, seed, b in zip(eps, [0, 1, 2], out):
+        ref = simulate(Plant.for_episode(ROBOT, ep), ep, seed=seed, watch_every=0)
+        assert np.max(np.abs(b.q - ref.q)) <= TOL and np.max(np.abs(b.r - ref.r)) <= TOL
+    with pytest.raises(ValueError, match="one per episode"):
+        simulate_batch(ROBOT, eps, [0, 1, 2], duration=[0.1, 0.2])
 
 
 def test_batched_task_terms_are_task_terms():

@@ -134,6 +134,20 @@ def test_the_episodes_own_durations_and_one_shared_setting():
         _same_trace(to_trace(bt, ep, ROBOT), _reference(ep, seed, True, None, None), ep.name)
 
 
+def test_one_batch_of_several_durations():
+    # the studies' runs of different lengths in one batch: each its own run's whole Trace
+    # (a shorter episode leaves the batch after its last sample)
+    cases = [(_ep("severe-ee-impact"), 1, False, None), (_ep("growing-contact"), 2, False, None),
+             (_ep("mild-forearm-contact"), 3, True, None), (_ep("model-mismatch"), 4, False, None)]
+    durations = [0.9, 1.2, 0.4, 0.75]
+    out = simulate_batch(ROBOT, [c[0] for c in cases], [c[1] for c in cases],
+                         ideal_sensors=[c[2] for c in cases], duration=durations)
+    for (ep, seed, ideal, spec), d, bt in zip(cases, durations, out):
+        ref = _reference(ep, seed, ideal, spec, d)
+        _same_trace(to_trace(bt, ep, ROBOT), ref, (ep.name, d))
+    assert out[0].tau_c_mean is not None and out[1].state[-1] == 2  # (C reached, stop replayed)
+
+
 def test_sub_steps_everywhere():
     cases = [(_ep("severe-ee-impact"), 1, False, None), (_ep("mild-forearm-contact"), 2, False, None)]
     eps = [c[0] for c in cases]

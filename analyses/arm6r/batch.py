@@ -132,8 +132,10 @@ class _Episodes:
     friction, sensors, thresholds, desired motion."""
 
     def __init__(self, robot, episodes, seeds, dt: float, n: int, times, ideal=None,
-                 controllers=None):
+                 controllers=None, lengths=None):
         N = len(episodes)
+        # the samples of each episode (``n``, the longest, for all by default)
+        self.n_of = [n] * N if lengths is None else [int(x) for x in lengths]
         self.episodes, self.N = list(episodes), N
         # one plant per true friction and set of contact sites (a plant is only read; each
         # episode has its own workspace and contact state)
@@ -188,8 +190,8 @@ class _Episodes:
         ideal = [False] * N if ideal is None else [bool(x) for x in ideal]
         # ideal sensing reads the true q, qdot (the reference's ``ideal_sensors``)
         self.ideal = np.array(ideal, bool)
-        self.sensors = [Sensors(ep.sensors, dt, n, seed, x)
-                        for ep, seed, x in zip(episodes, seeds, ideal)]
+        self.sensors = [Sensors(ep.sensors, dt, m, seed, x)
+                        for ep, seed, x, m in zip(episodes, seeds, ideal, self.n_of)]
         th = [ep.thresholds for ep in episodes]
         self.r_low = np.array([x.r_low for x in th], float)
         self.r_mild = np.array([x.r_mild for x in th], float)
@@ -250,8 +252,8 @@ class _Episodes:
         if rows:
             noise = np.zeros((rows, self.N, 6))
             for i, x in enumerate(s):
-                if x.noise is not None:
-                    noise[:, i] = x.noise
+                if x.noise is not None:  # (an episode shorter than the batch: its own samples)
+                    noise[:len(x.noise), i] = x.noise
         res = np.array([[x.resolution] * 6 for x in s])
         inv = np.where(res > 0, 1.0 / np.where(res > 0, res, 1.0), 0.0)
         alpha = np.array([[x.alpha] * 6 for x in s])
@@ -428,7 +430,7 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
 
 def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, substeps: int = 1,
                    aba: str = "loop", record=RECORDS, ideal_sensors=False, controllers=None,
-                   duration: float | None = None) -> list[BatchTrace]:
+                   duration=None) -> list[BatchTrace]:
     """Run ``episodes`` in lockstep; one :class:`BatchTrace` each.
 
     ``robot`` the arm (:func:`.robot.load_robot`); ``seeds`` the sensor-noise seed of each
@@ -439,30 +441,34 @@ def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, subs
     :func:`.simulator.simulate`'s); ``controllers`` None or a list with, per episode, None
     (the one its ``control.law_b`` names) or a :class:`.control.Controller` (as
     ``simulate``'s ``controller=``); ``duration`` [s] the run length of every episode (as
-    ``simulate``'s ``duration=``; default: the episodes' own, which must then be one).  A
-    diverged episode gets ``error`` and is left out of the remaining periods; the others
-    go on.
+    ``simulate``'s ``duration=``), or one per episode; default: each episode's own.  The
+    batch runs as long as its longest episode; a shorter one leaves it after its last
+    sample, and its trace is the one its own run gives (a run is causal: see
+    :func:`.simulator.shorter_run`).  A diverged episode gets ``error`` and is left out of
+    the remaining periods; the others go on.
     """
     from robocheck.analyses.arm6r.simulator import run_samples
 
     episodes = list(episodes)
+    N = len(episodes)
     if duration is None:
-        durations = {ep.duration for ep in episodes}
-        if len(durations) != 1:
-            raise ValueError(f"a batch runs episodes of one duration, got {sorted(durations)}")
-        duration = durations.pop()
+        durations = [ep.duration for ep in episodes]
+    elif isinstance(duration, (int, float)):
+        durations = [float(duration)] * N
+    else:
+        durations = [float(x) for x in duration]
     unknown = set(record) - set(RECORDS)
     if unknown:
         raise ValueError(f"record: unknown {sorted(unknown)} (known: {', '.join(RECORDS)})")
-    N = len(episodes)
     if isinstance(ideal_sensors, (bool, np.bool_)):
         ideal_sensors = [bool(ideal_sensors)] * N
-    if len(ideal_sensors) != N or len(seeds) != N:
-        raise ValueError(f"seeds and ideal_sensors: one per episode ({N})")
+    if len(ideal_sensors) != N or len(seeds) != N or len(durations) != N:
+        raise ValueError(f"seeds, ideal_sensors and durations: one per episode ({N})")
     dt = 1.0 / control_rate
-    n = run_samples(duration, control_rate)
+    lengths = [run_samples(d, control_rate) for d in durations]
+    n = max(lengths, default=1)
     times = np.arange(n) * dt
-    E = _Episodes(robot, episodes, seeds, dt, n, times, ideal_sensors, controllers)
+    E = _Episodes(robot, episodes, seeds, dt, n, times, ideal_sensors, controllers, lengths)
     loop = _Lockstep(E, dt, n, substeps, aba, tuple(record))
     loop.run(times)
     return loop.traces(times)
@@ -848,9 +854,15 @@ class _Lockstep:
             tau[i] = 0.0
 
     def _kill(self, i, message):
+        """Episode ``i`` diverged (``message``): no longer simulated."""
+        self.errors[i] = self.errors[i] or message
+        self._stop(i)
+
+    def _stop(self, i):
+        """Episode ``i`` is no longer simulated (it diverged, or its run is over): left at
+        rest at its start, out of every law and of RK4."""
         self.alive[i] = self.ok[i] = False
         self.all_alive = False
-        self.errors[i] = self.errors[i] or message
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
         # its sensor and observer history at rest too (finite: no warnings from a dead row)
         self.qm1[i], self.d_prev[i], self.vf[i] = self.E.q0[i], 0.0, 0.0
@@ -864,6 +876,10 @@ class _Lockstep:
         E, dt = self.E, self.dt
         springs, contacts = list(self.springs), self.contacts
         rec_q, rec_v, rec_tc = self.rec.get("q"), self.rec.get("qdot"), self.rec.get("tau_c")
+        ends: dict = {}
+        for i, m in enumerate(E.n_of):
+            if m < self.n:
+                ends.setdefault(m - 1, []).append(i)
         for k, t in enumerate(times.tolist()):
             if springs:
                 for i, c in [x for x in springs if t >= x[1].start]:
@@ -882,6 +898,10 @@ class _Lockstep:
                 rec_v[k] = self.v
             if k == self.n - 1:
                 break
+            if k in ends:  # the last sample of a shorter episode
+                for i in ends[k]:
+                    if self.alive[i]:
+                        self._stop(i)
             self.step_plant(k, t, tau, tc, has)
             if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
                 vv = np.einsum("ni,ni->n", self.v, self.v)
@@ -924,26 +944,30 @@ class _Lockstep:
             _rk4_batch(self, t, tau, tc, has, single, single.all())
 
     def traces(self, times):
+        """One :class:`BatchTrace` per episode, each cut to its own samples."""
         E, rec = self.E, self.rec
         tc_mean = self.tc_mean
         if tc_mean is not None:  # periods without a fast contact: the mean of the two samples
             tc = rec["tau_c"]
             slow = ~self.fast_k[:-1]
             tc_mean[:-1][slow] = 0.5 * (tc[:-1][slow] + tc[1:][slow])
-            tc_mean[-1] = 0.0
         out = []
         for i, ep in enumerate(E.episodes):
-            got = {key: rec[key][:, i].copy() for key in rec}
+            m = E.n_of[i]
+            got = {key: rec[key][:m, i].copy() for key in rec}
             pitch = None
             if "e" in got:  # the measured ZYX pitch, as simulate's watch gets it
-                pitch = E.xd[i, :, 4] - got["e"][:, 4]
+                pitch = E.xd[i, :m, 4] - got["e"][:, 4]
+            mean = None
+            if tc_mean is not None:
+                mean = tc_mean[:m, i].copy()
+                mean[-1] = 0.0  # (a run's last period is never integrated)
             out.append(BatchTrace(
-                ep.name, times, self.codes[:, i].copy(), self.norm[:, i].copy(),
-                self.force[:, i].copy(), got.get("r"), got.get("q"), got.get("qdot"),
-                got.get("tau"), tuple(self.transitions[i]), self.errors[i],
+                ep.name, times[:m], self.codes[:m, i].copy(), self.norm[:m, i].copy(),
+                self.force[:m, i].copy(), got.get("r"), got.get("q"), got.get("qdot"),
+                got.get("tau"), tuple(x for x in self.transitions[i] if x.k < m), self.errors[i],
                 tau_c=got.get("tau_c"), qdot_m=got.get("qdot_m"), e=got.get("e"),
-                p0=self.p0[i].copy(),
-                tau_c_mean=None if tc_mean is None else tc_mean[:, i].copy(), pitch=pitch))
+                p0=self.p0[i].copy(), tau_c_mean=mean, pitch=pitch))
         return out
 
 
