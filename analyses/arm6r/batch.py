@@ -362,40 +362,59 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     if raw is None:
         raw = _model_terms(E, alive, qm, vm)[3]
     R, p, J, acc = raw
-    r00, r10, r20, r21, r22 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0], R[:, 2, 1], R[:, 2, 2]
+    r00, r10, r20 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0]
     # x and Jdot qdot written in place (no stacking of columns afterwards)
     x, jdqd = np.empty((len(R), 6)), np.empty((len(R), 6))
     x[:, :3], jdqd[:, :3] = p, acc[:, :3]
-    yaw = np.arctan2(r10, r00, out=x[:, 3])
-    pitch = np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])
-    np.arctan2(r21, r22, out=x[:, 5])
-    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+    np.arctan2(r10, r00, out=x[:, 3])  # yaw
+    np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])  # pitch
+    np.arctan2(R[:, 2, 1], R[:, 2, 2], out=x[:, 5])  # roll
+    cos, sin = np.cos(x[:, 3:5]), np.sin(x[:, 3:5])  # yaw and pitch at once
+    ca, cb, sa, sb = cos[:, 0], cos[:, 1], sin[:, 0], sin[:, 1]
     k = 1.0 / cb
-    # the rows of T^-1 applied to the angular rows of J (the zeros of T^-1 written out)
+    # T^-1 on the angular rows of J: row 5 = k (ca J3 + sa J4), row 3 = sb row 5 + J5,
+    # row 4 = ca J4 - sa J3 (zyx_rate_matrix_inverse, its zeros written out)
     J3, J4, J5 = J[:, 3], J[:, 4], J[:, 5]
-    cak, sak = (ca * k)[:, None], (sa * k)[:, None]
-    sb_ = sb[:, None]
-    row3 = cak * sb_ * J3 + sak * sb_ * J4 + J5
-    row4 = -sa[:, None] * J3 + ca[:, None] * J4
-    J[:, 5] = cak * J3 + sak * J4  # the rows written once all three are computed
-    J[:, 3], J[:, 4] = row3, row4
+    ca_, sa_ = ca[:, None], sa[:, None]
+    row5 = (ca * k)[:, None] * J3 + (sa * k)[:, None] * J4
+    row4 = ca_ * J4 - sa_ * J3
+    np.multiply(sb[:, None], row5, out=J3)
+    J3 += J5
+    J[:, 4], J[:, 5] = row4, row5
     xdot = np.einsum("nij,nj->ni", J, vm)
     da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
-    w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
-    w1 = acc[:, 4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
-    w2 = acc[:, 5] + cb * db * dc
+    # w = alpha - Tdot phidot (zyx_rate_matrix_dot), then T^-1 w as above
+    P, Q, S = da * db, cb * da, sb * db
+    w0 = acc[:, 3] + ca * P + (sa * Q + ca * S) * dc
+    w1 = acc[:, 4] + sa * P - (ca * Q - sa * S) * dc
     u = np.multiply(ca * w0 + sa * w1, k, out=jdqd[:, 5])
-    np.add(u * sb, w2, out=jdqd[:, 3])
-    np.add(-sa * w0, ca * w1, out=jdqd[:, 4])
+    np.add(u * sb, acc[:, 5] + cb * db * dc, out=jdqd[:, 3])
+    np.subtract(ca * w1, sa * w0, out=jdqd[:, 4])
     return x, J, jdqd, xdot
 
 
 def _solve_batch(J, a):
-    """``J^-1 a`` for each episode, (N, 6); None where singular."""
-    try:
-        return np.linalg.solve(J, a[..., None])[..., 0]
-    except np.linalg.LinAlgError:
-        return None
+    """``J^-1 a`` for each episode, (N, 6); None where singular (or not finite).
+
+    NumPy's own ``solve`` gufunc (LAPACK ``gesv`` per matrix, what ``np.linalg.solve``
+    calls) without the wrapper's type checks and error-state set-up: a singular matrix
+    gives NaN rows, told by the one sum's finiteness."""
+    if _solve1 is None:
+        try:
+            return np.linalg.solve(J, a[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            return None
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        y = _solve1(J, a)
+    return y if math.isfinite(y.sum()) else None
+
+
+try:
+    from numpy.linalg import _umath_linalg
+
+    _solve1 = _umath_linalg.solve1
+except (ImportError, AttributeError):  # (another NumPy: the public solve)
+    _solve1 = None
 
 
 _inv = np.linalg.inv
