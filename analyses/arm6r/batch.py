@@ -954,7 +954,10 @@ class _Lockstep:
         for ns, rows in groups.items():  # the episodes of one sub-step count, batched
             _rk4_sub(self, t, tau, tc, has, np.array(rows), ns)
         if not nsub and self.all_alive:
-            _rk4_batch(self, t, tau, tc, has, None, True)
+            if self.pool is not None:
+                _rk4_pool_all(self, t, tau, tc, has)
+            else:
+                _rk4_batch(self, t, tau, tc, has, None, True)
             return
         single = self.alive.copy()
         if nsub:
@@ -1020,6 +1023,60 @@ def _accel(L, t, q, v, tau, rows, full, tc=None, only=None):
     for i in rows.tolist():
         out[i] = aba(E.plants[i].model, E.pdata[i], q[i], v[i], tt[i])
     return out
+
+
+def _rk4_pool_all(L, t, tau, tc, has):
+    """:func:`_rk4_batch` of every episode through ``pin.abaInParallel`` (the common
+    period), the friction and the ABA calls inlined, each ABA writing into a C-ordered
+    (N, 6) array (its transpose is the (6, N) Fortran array pin fills): the same
+    operations as :func:`_rk4_batch`, the same bits, less glue."""
+    E, h, contacts = L.E, L.dt, L.contacts
+    h2, h6, hh6 = h / 2, h / 6, h * h / 6
+    fv, fc, inv, tanh = E.fv, E.fc, E.inv_vs, np.tanh
+    aba, pool, empty = pin.abaInParallel, L.pool, np.empty
+    q, v = L.q, L.v
+    shape = q.shape
+    tt = tau - fv * v
+    tt -= fc * tanh(v * inv)
+    if has is not None:
+        tt += tc
+    a1 = empty(shape)
+    aba(1, pool, q.T, v.T, tt.T, a1.T)
+    with_contacts = bool(contacts.candidates)
+    t2 = t + h2
+    v2 = v + h2 * a1
+    q2 = q + h2 * v
+    tt = tau - fv * v2
+    tt -= fc * tanh(v2 * inv)
+    if with_contacts:
+        act = contacts.acting(t2)
+        if act:
+            contacts.torques(t2, q2, act, tt=tt)
+    a2 = empty(shape)
+    aba(1, pool, q2.T, v2.T, tt.T, a2.T)
+    v3 = v + h2 * a2
+    q3 = q + h2 * v2
+    tt = tau - fv * v3
+    tt -= fc * tanh(v3 * inv)
+    if with_contacts:
+        act = contacts.acting(t2)
+        if act:
+            contacts.torques(t2, q3, act, tt=tt)
+    a3 = empty(shape)
+    aba(1, pool, q3.T, v3.T, tt.T, a3.T)
+    t4 = t + h
+    v4 = v + h * a3
+    q4 = q + h * v3
+    tt = tau - fv * v4
+    tt -= fc * tanh(v4 * inv)
+    if with_contacts:
+        act = contacts.acting(t4)
+        if act:
+            contacts.torques(t4, q4, act, tt=tt)
+    a4 = empty(shape)
+    aba(1, pool, q4.T, v4.T, tt.T, a4.T)
+    L.q = (q + h * v) + hh6 * (a1 + a2 + a3)
+    L.v = v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
 
 
 def _rk4_batch(L, t, tau, tc, has, mask, full):
