@@ -85,6 +85,12 @@ from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
 
+try:  # NumPy's einsum kernel itself: the wrapper's dispatch costs more than a product of
+    # these sizes (1.5 us a call), and the batch makes about a dozen a period
+    from numpy._core._multiarray_umath import c_einsum as _einsum
+except ImportError:  # (another NumPy)
+    _einsum = np.einsum
+
 _PI = math.pi
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _ZERO6 = np.zeros(6)
@@ -381,7 +387,7 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     np.multiply(sb[:, None], row5, out=J3)
     J3 += J5
     J[:, 4], J[:, 5] = row4, row5
-    xdot = np.einsum("nij,nj->ni", J, vm)
+    xdot = _einsum("nij,nj->ni", J, vm)
     da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
     # w = alpha - Tdot phidot (zyx_rate_matrix_dot), then T^-1 w as above
     P, Q, S = da * db, cb * da, sb * db
@@ -422,7 +428,7 @@ _inv = np.linalg.inv
 
 def _mv(A, x):
     """``A_n x_n`` for each row, (n, i)."""
-    return np.einsum("nij,nj->ni", A, x)
+    return _einsum("nij,nj->ni", A, x)
 
 
 def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0, compensate):
@@ -644,7 +650,7 @@ class _ContactSet:
                     F[n_] = c.force_at(t, data.oMf[fid].translation)
                 elif col is None:  # a time not tabulated: the profile now
                     F[n_] = c.force_at(t, None)
-        tc = np.einsum("kj,kji->ki", F, np.array(Js)[:, :3])  # F J_p per contact: J_p^T F
+        tc = _einsum("kj,kji->ki", F, np.array(Js)[:, :3])  # F J_p per contact: J_p^T F
         out = None
         if tt is None:
             tt = np.zeros((len(q), 6))
@@ -652,7 +658,7 @@ class _ContactSet:
         add_at = np.add.at  # (on a few rows, cheaper than ``tt[eps] += tc``)
         add_at(tt, eps, tc)
         if fmag is not None:
-            add_at(fmag, eps, np.sqrt(np.einsum("kj,kj->k", F, F)))
+            add_at(fmag, eps, np.sqrt(_einsum("kj,kj->k", F, F)))
         return out
 
     def _set_of(self, act):
@@ -726,7 +732,7 @@ class _Lockstep:
         E, dt = self.E, self.dt
         tf = E.cfv * vm + E.cfc * np.tanh(vm * E.cinv)
         mom = _mv(M, vm)
-        beta = np.einsum("ni,nij->nj", vm, C) - g - tf
+        beta = _einsum("ni,nij->nj", vm, C) - g - tf
         if k == 0:
             self.p0, self.S, self.beta = mom.copy(), np.zeros_like(mom), beta
             self.r = E.K * (mom - self.p0)
@@ -773,12 +779,12 @@ class _Lockstep:
         M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm,
                                     self.in_c if self.any_c else None, self.pose_in_c)
         r, tf, mom = self.observe(k, M, C, g, vm)
-        nr = np.sqrt(np.einsum("ni,ni->n", r, r))
+        nr = np.sqrt(_einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
         X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm, raw)
         e = _wrap(E.xd[:, k] - X)
         edot = E.xd_dot[:, k] - xdot
-        nvec = np.einsum("nij,nj->ni", C, vm) + g
+        nvec = _einsum("nij,nj->ni", C, vm) + g
         code = self.state_code
         # law A for every episode (fewer operations than picking the rows in A), then B and C
         # over it where an episode is in those states
@@ -923,7 +929,7 @@ class _Lockstep:
                         self._stop(i)
             self.step_plant(k, t, tau, tc, has)
             if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
-                vv = np.einsum("ni,ni->n", self.v, self.v)
+                vv = _einsum("ni,ni->n", self.v, self.v)
                 for i in np.flatnonzero(self.alive & ~np.isfinite(vv)).tolist():
                     self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
