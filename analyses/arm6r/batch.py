@@ -418,12 +418,22 @@ def _solve_batch(J, a):
 try:
     from numpy.linalg import _umath_linalg
 
-    _solve1 = _umath_linalg.solve1
-except (ImportError, AttributeError):  # (another NumPy: the public solve)
-    _solve1 = None
+    _solve1, _inv1 = _umath_linalg.solve1, _umath_linalg.inv
+except (ImportError, AttributeError):  # (another NumPy: the public solve and inv)
+    _solve1 = _inv1 = None
 
 
-_inv = np.linalg.inv
+def _inv_or_none(A):
+    """``A^-1`` of each matrix of the stack; None if one is singular (or not finite)
+    (NumPy's ``inv`` gufunc without the wrapper, as :func:`_solve_batch`)."""
+    if _inv1 is None:
+        try:
+            return np.linalg.inv(A)
+        except np.linalg.LinAlgError:
+            return None
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        X = _inv1(A)
+    return X if math.isfinite(X.sum()) else None
 
 
 def _mv(A, x):
@@ -437,12 +447,14 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
     ``kp``, ``kd`` (n, 3), ``kr``, ``d0`` (n, 1) (``tau_0 = K_r r - d_0 p``) and
     ``compensate`` (n, 1) bool (the null-space compensation).  ``None`` if a matrix is singular.
     """
-    try:  # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
-        Minv = _inv(M)
-        JMinv = Jp @ Minv
-        JpT = np.swapaxes(Jp, 1, 2)
-        Lam = _inv(JMinv @ JpT)
-    except np.linalg.LinAlgError:
+    # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
+    Minv = _inv_or_none(M)
+    if Minv is None:
+        return None
+    JMinv = Jp @ Minv
+    JpT = np.swapaxes(Jp, 1, 2)
+    Lam = _inv_or_none(JMinv @ JpT)
+    if Lam is None:
         return None
     nf = nvec + tf
     a = pd_ddot + kd * epdot + kp * ep - jpdqd + _mv(JMinv, nf)
@@ -710,7 +722,7 @@ class _Lockstep:
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
         self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
-        self._b_key, self._b_gains = None, None
+        self._b_key, self._b_gains, self._masks = None, None, None
         self.ok = E.batched.copy()  # alive, with laws B and C batched
         self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
         self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
@@ -757,6 +769,7 @@ class _Lockstep:
             state, cond = next_state(prev, float(nr[i]), ep.thresholds, ep.b_to_a)
             self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
             self.states[i], old[i] = state, "ABC".index(state)
+            self._masks = None
             self._bounds(i)
             if state == "C":
                 self.in_c[i] = self.any_c = True
@@ -834,7 +847,10 @@ class _Lockstep:
         """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
         E, code, alive = self.E, self.state_code, self.alive
         xdd = E.xd_ddot[:, k]
-        b = np.flatnonzero((code == 1) & self.ok)
+        if self._masks is None:  # the rows in B, in C (batched laws): new after a change only
+            c = (code == 2) & self.ok
+            self._masks = (np.flatnonzero((code == 1) & self.ok), c, bool(c.any()), c[:, None])
+        b, c, any_c, c_col = self._masks
         if len(b):
             take = np.take  # ``take`` on axis 0: the rows of ``b``, with less indexing glue
             tb = law_b_batch(take(M, b, 0), take(nvec, b, 0), take(tf, b, 0), take(J[:, :3], b, 0),
@@ -846,12 +862,11 @@ class _Lockstep:
                     self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
             else:
                 tau[b] = tb
-        c = (code == 2) & self.ok
-        if c.any():  # law C on every row (fewer operations than gathering), kept where in C
+        if any_c:  # law C on every row (fewer operations than gathering), kept where in C
             tc = g + E.kr * r
             if E.damped:  # - d M qdot (the observer's momentum); 0 where d = 0 (M qdot is finite)
                 tc -= E.damping * mom
-            np.copyto(tau, tc, where=c[:, None])
+            np.copyto(tau, tc, where=c_col)
         for i in self.custom:
             if alive[i] and code[i] == 1:
                 self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
@@ -888,6 +903,7 @@ class _Lockstep:
         rest at its start, out of every law and of RK4."""
         self.alive[i] = self.ok[i] = False
         self.all_alive = False
+        self._masks = None
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
         # its sensor and observer history at rest too (finite: no warnings from a dead row)
         self.qm1[i], self.d_prev[i], self.vf[i] = self.E.q0[i], 0.0, 0.0
