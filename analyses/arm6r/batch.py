@@ -603,6 +603,7 @@ class _ContactSet:
                      for i, c, model, data in self.items]
         self.col, self.Ftab = {}, None
         self.candidates, self._acting, self._act, self._same = [], (None, []), {}, None
+        self._every = (0.0, 0.0, [])
         if K and times is not None:
             asked = np.concatenate([times, times + dt / 2, times + dt])
             for x in asked.tolist():
@@ -620,7 +621,7 @@ class _ContactSet:
         time it is asked in that period: the sample and the RK4 stages), of the
         episodes ``rows`` (a bool mask) if given."""
         if not (self.first < t + dt and t < self.last):
-            self.candidates, self._acting = [], (None, [])
+            self.candidates, self._acting, self._every = [], (None, []), (0.0, 0.0, [])
             return
         if rows is None and self._same is not None and t + dt <= self._same[0] and t < self._same[1]:
             return  # no window has opened or closed since the set was made
@@ -633,10 +634,17 @@ class _ContactSet:
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
         self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
+        # between the latest start and the earliest end of the candidates, all of them act
+        cs = [c for _, c in self.candidates]
+        self._every = (max((c.start for c in cs), default=0.0), min((c.t_end for c in cs), default=0.0),
+                       [j for j, _ in self.candidates])
 
     def acting(self, t: float) -> list:
         """The contacts of the period's candidates (:meth:`period`) that may act at ``t``
         (``start < t < t_end``, :meth:`.contact.Contact.may_act`)."""
+        lo, hi, every = self._every
+        if lo < t < hi:
+            return every
         if t != self._acting[0]:  # the RK4 stages 2 and 3 ask at the same time
             self._acting = (t, [j for j, c in self.candidates if c.start < t < c.t_end])
         return self._acting[1]
