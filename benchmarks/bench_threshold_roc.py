@@ -19,6 +19,11 @@ path at N >= 32, i.e. <= 25 us per episode-step, printed met / not met in the
 notes with the ratio to the floor of the same N measured right after the run
 (on a shared machine the load changes between rows; a ratio taken at one moment
 is the steadier figure).  The campaign's rows are in ``bench_campaign.py``.
+
+Also, without a target: the N = 32 mixed batch with every record (the claim studies'
+runs, through ``batch.to_trace``), and small mixed batches (N = 2, 5, 20: the studies'
+groups of sweep values and of seeds) against the per-episode simulator measured right
+after each (``x simulate`` < 1: the batch is the cheaper way).
 """
 
 from __future__ import annotations
@@ -132,6 +137,50 @@ def batched_mixed():
     return _mixed(N)
 
 
+def _simulate_us(eps):
+    """The per-episode simulator's step on ``eps`` [us], one run each (what a small batch
+    competes with)."""
+    plants = [Plant.for_episode(_ROBOT, ep) for ep in eps]
+    t0 = time.perf_counter()
+    for plant, ep in zip(plants, eps):
+        simulate(plant, ep, seed=0, watch_every=0, null_space_audit=False)
+    return 1e6 * (time.perf_counter() - t0) / (len(eps) * STEPS)
+
+
+def _small(n):
+    """A small mixed batch (the claim studies' groups: 2 to 7 sweep values, 20 seeds), every
+    record kept (what ``to_trace`` needs), against the per-episode simulator at the same
+    moment; no target (the 25 us target is for N >= 32)."""
+    eps = [_MIXED[i % len(_MIXED)] for i in range(n)]
+    t0 = time.perf_counter()
+    simulate_batch(_ROBOT, eps, list(range(n)), aba="pool")
+    us = 1e6 * (time.perf_counter() - t0) / (n * STEPS)
+    ref = _simulate_us(_MIXED)
+    return {"us/episode-step": us, "per-episode simulate (same moment) [us]": ref,
+            "x simulate": us / ref}
+
+
+def batched_small_2():
+    return _small(2)
+
+
+def batched_small_5():
+    return _small(5)
+
+
+def batched_small_20():
+    return _small(20)
+
+
+def batched_mixed_recorded():
+    """The N = 32 mixed batch with every record (the studies' runs through ``to_trace``)."""
+    eps = [_MIXED[i % len(_MIXED)] for i in range(N)]
+    t0 = time.perf_counter()
+    simulate_batch(_ROBOT, eps, list(range(N)), aba="pool")
+    res = _per_step(time.perf_counter() - t0)
+    return {k: v for k, v in res.items() if not k.startswith("target")}  # (issue 14's is unrecorded)
+
+
 def batched_mixed_large():
     return _mixed(N_LARGE)
 
@@ -144,4 +193,10 @@ BENCHMARKS = [
     (f"lockstep batch, state A, N = {N} x {DURATION:g} s", None, batched_free),
     (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s", None, batched_mixed),
     (f"lockstep batch, mixed A/B/C, N = {N_LARGE} x {DURATION:g} s", None, batched_mixed_large),
+    (f"lockstep batch, mixed A/B/C, N = {N} x {DURATION:g} s, every record", None,
+     batched_mixed_recorded),
+    (f"lockstep batch, small, mixed, N = 2 x {DURATION:g} s, every record", None, batched_small_2),
+    (f"lockstep batch, small, mixed, N = 5 x {DURATION:g} s, every record", None, batched_small_5),
+    (f"lockstep batch, small, mixed, N = 20 x {DURATION:g} s, every record", None,
+     batched_small_20),
 ]
