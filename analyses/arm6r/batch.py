@@ -698,6 +698,7 @@ class _Lockstep:
         N = E.N
         self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
         self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
+        self.stage_buffers = None
         self.q, self.v = E.q0.copy(), E.v0.copy()
         self.alive = np.ones(N, bool)
         self.all_alive = True
@@ -1063,14 +1064,15 @@ def _rk4_pool_all(L, t, tau, tc, has):
     E, h, contacts = L.E, L.dt, L.contacts
     h2, h6, hh6 = h / 2, h / 6, h * h / 6
     fv, fc, inv, tanh = E.fv, E.fc, E.inv_vs, np.tanh
-    aba, pool, empty = pin.abaInParallel, L.pool, np.empty
+    aba, pool = pin.abaInParallel, L.pool
     q, v = L.q, L.v
-    shape = q.shape
+    if L.stage_buffers is None:  # the four accelerations' arrays, reused every period
+        L.stage_buffers = [np.empty(q.shape) for _ in range(4)]
+    a1, a2, a3, a4 = L.stage_buffers
     tt = tau - fv * v
     tt -= fc * tanh(v * inv)
     if has is not None:
         tt += tc
-    a1 = empty(shape)
     aba(1, pool, q.T, v.T, tt.T, a1.T)
     with_contacts = bool(contacts.candidates)
     t2 = t + h2
@@ -1082,7 +1084,6 @@ def _rk4_pool_all(L, t, tau, tc, has):
         act = contacts.acting(t2)
         if act:
             contacts.torques(t2, q2, act, tt=tt)
-    a2 = empty(shape)
     aba(1, pool, q2.T, v2.T, tt.T, a2.T)
     v3 = v + h2 * a2
     q3 = q + h2 * v2
@@ -1092,7 +1093,6 @@ def _rk4_pool_all(L, t, tau, tc, has):
         act = contacts.acting(t2)
         if act:
             contacts.torques(t2, q3, act, tt=tt)
-    a3 = empty(shape)
     aba(1, pool, q3.T, v3.T, tt.T, a3.T)
     t4 = t + h
     v4 = v + h * a3
@@ -1103,7 +1103,6 @@ def _rk4_pool_all(L, t, tau, tc, has):
         act = contacts.acting(t4)
         if act:
             contacts.torques(t4, q4, act, tt=tt)
-    a4 = empty(shape)
     aba(1, pool, q4.T, v4.T, tt.T, a4.T)
     L.q = (q + h * v) + hh6 * (a1 + a2 + a3)
     L.v = v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
