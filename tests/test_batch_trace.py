@@ -112,9 +112,11 @@ def _check(cases, duration, **kw):
     return traces
 
 
-def test_a_varied_batch_gives_the_reference_traces():
-    # episodes of 2 s and 3 s in one batch, all run for 1.2 s (the duration override)
-    refs = _check(_cases(), 1.2)
+@pytest.mark.parametrize("aba", ["loop", "pool"])
+def test_a_varied_batch_gives_the_reference_traces(aba):
+    # episodes of 2 s and 3 s in one batch, all run for 1.2 s (the duration override); the
+    # plant's ABA per episode (the reference's) or pooled (what a study would use)
+    refs = _check(_cases(), 1.2, aba=aba)
     # the batch took every path it should have: the states, a stop, the pulse's sub-steps
     visited = [set(r.states()) for r in refs]
     assert {"A", "B"} <= visited[0] and "C" in visited[1] and visited[2] == {"A", "B", "C"}
