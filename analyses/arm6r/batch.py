@@ -17,7 +17,7 @@ What is batched and what falls back, per period and per episode:
   on arrays of thresholds; ``next_state`` itself is asked only where a state
   changes, for the condition it records);
 * laws A, B and C (eqs. 11-13) are batched over masks of the episodes in each
-  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.inv`` on stacks (LAPACK's
+  state: law B's ``M^-1`` and ``Lambda`` by NumPy's ``inv`` on stacks (LAPACK's
   ``gesv`` on the identity, as the reference's ``solve(M, I)``),
   the products by ``matmul`` / ``einsum``, with the gains of each episode's
   :class:`.control.ToolController` or :class:`.control.PrintedController`
@@ -34,12 +34,20 @@ What is batched and what falls back, per period and per episode:
   samples and RK4 stage times.
 
 Pinocchio per episode and period: ``crba``, ``computeCoriolisMatrix`` (which
-also leaves the joint Jacobians in the workspace, so ``computeJointJacobians``
-is not called again: the same bits), ``computeGeneralizedGravity``,
-``forwardKinematics`` and the end-effector frame terms (the last two not for an
+also leaves the joint placements, Jacobians and their time variation in the
+workspace: no kinematics pass follows it), ``computeGeneralizedGravity``, the
+end effector's placement, frame Jacobian and its time variation (not for an
 episode in C: C is final and its law needs ``M``, ``C``, ``g`` only); the
 plant's four ABA of RK4 go through ``pin.abaInParallel`` over a ``ModelPool``
-with ``aba="pool"``.
+with ``aba="pool"``.  An episode without mass mismatch runs its controller on
+its plant's model (the contact-site frames change no dynamics) and the two
+share one workspace.
+
+Episodes of different durations share a batch: it runs as long as the longest,
+and each episode leaves it after its own last sample (a run is causal).  A
+small batch pays the NumPy glue of a period for few episodes (at N = 2 it is
+slower than :func:`.simulator.simulate`; ``benchmarks/bench_threshold_roc.py``
+has the rows): put many runs in one batch.
 
 Recorded on request (``record``): every per-sample array of the reference's trace
 (:data:`RECORDS`), the period means of the contact torque with ``tau_c``; the task error
