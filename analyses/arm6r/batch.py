@@ -17,7 +17,7 @@ What is batched and what falls back, per period and per episode:
   on arrays of thresholds; ``next_state`` itself is asked only where a state
   changes, for the condition it records);
 * laws A, B and C (eqs. 11-13) are batched over masks of the episodes in each
-  state: law B's ``M^-1`` and ``Lambda`` by ``np.linalg.inv`` on stacks (LAPACK's
+  state: law B's ``M^-1`` and ``Lambda`` by NumPy's ``inv`` on stacks (LAPACK's
   ``gesv`` on the identity, as the reference's ``solve(M, I)``),
   the products by ``matmul`` / ``einsum``, with the gains of each episode's
   :class:`.control.ToolController` or :class:`.control.PrintedController`
@@ -34,12 +34,20 @@ What is batched and what falls back, per period and per episode:
   samples and RK4 stage times.
 
 Pinocchio per episode and period: ``crba``, ``computeCoriolisMatrix`` (which
-also leaves the joint Jacobians in the workspace, so ``computeJointJacobians``
-is not called again: the same bits), ``computeGeneralizedGravity``,
-``forwardKinematics`` and the end-effector frame terms (the last two not for an
+also leaves the joint placements, Jacobians and their time variation in the
+workspace: no kinematics pass follows it), ``computeGeneralizedGravity``, the
+end effector's placement, frame Jacobian and its time variation (not for an
 episode in C: C is final and its law needs ``M``, ``C``, ``g`` only); the
 plant's four ABA of RK4 go through ``pin.abaInParallel`` over a ``ModelPool``
-with ``aba="pool"``.
+with ``aba="pool"``.  An episode without mass mismatch runs its controller on
+its plant's model (the contact-site frames change no dynamics) and the two
+share one workspace.
+
+Episodes of different durations share a batch: it runs as long as the longest,
+and each episode leaves it after its own last sample (a run is causal).  A
+small batch pays the NumPy glue of a period for few episodes (at N = 2 it is
+slower than :func:`.simulator.simulate`; ``benchmarks/bench_threshold_roc.py``
+has the rows): put many runs in one batch.
 
 Recorded on request (``record``): every per-sample array of the reference's trace
 (:data:`RECORDS`), the period means of the contact torque with ``tau_c``; the task error
@@ -85,11 +93,18 @@ from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
 
+try:  # NumPy's einsum kernel itself: the wrapper's dispatch costs more than a product of
+    # these sizes (1.5 us a call), and the batch makes about a dozen a period
+    from numpy._core._multiarray_umath import c_einsum as _einsum
+except ImportError:  # (another NumPy)
+    _einsum = np.einsum
+
 _PI = math.pi
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _ZERO6 = np.zeros(6)
 _EYE6 = np.eye(6)
 _EYE3 = np.eye(3)
+_ZEROS66 = np.zeros((6, 6))
 #: the records :func:`simulate_batch` can keep per sample, each (n, 6)
 RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 
@@ -131,8 +146,10 @@ class _Episodes:
     friction, sensors, thresholds, desired motion."""
 
     def __init__(self, robot, episodes, seeds, dt: float, n: int, times, ideal=None,
-                 controllers=None):
+                 controllers=None, lengths=None):
         N = len(episodes)
+        # the samples of each episode (``n``, the longest, for all by default)
+        self.n_of = [n] * N if lengths is None else [int(x) for x in lengths]
         self.episodes, self.N = list(episodes), N
         # one plant per true friction and set of contact sites (a plant is only read; each
         # episode has its own workspace and contact state)
@@ -141,17 +158,29 @@ class _Episodes:
                        for ep, key in ((ep, (ep.friction, tuple((c.link, tuple(c.point))
                                                                 for c in ep.contacts)))
                                        for ep in episodes)]
-        self.pdata = [p.workspace() for p in self.plants]
         self.contacts = [p.contacts(ep.contacts) for p, ep in zip(self.plants, episodes)]
         self.dt = dt
-        # one controller model per mass mismatch (a model is only read; each episode has its data)
+        # the controller's model: the episode's plant's where the masses are the true ones
+        # (its contact-site frames change no dynamics: the same bits), then the plant and the
+        # controller share one workspace -- the controller's calls, the contact Jacobians and
+        # RK4 run one after the other in a period, and each call fills what it reads --
+        # else one scaled model per mass mismatch with its own workspace (a model is only read)
         models: dict = {}
-        self.cmodels = [models.setdefault(float(ep.mismatch.mass_scale),
-                                          scaled_model(robot.model, ep.mismatch.mass_scale))
-                        for ep in episodes]
+        self.cmodels, self.cdata, self.pdata = [], [], []
+        for ep, plant in zip(episodes, self.plants):
+            scale = float(ep.mismatch.mass_scale)
+            pdata = plant.workspace()
+            if scale == 1.0:
+                self.cmodels.append(plant.model)
+                self.cdata.append(pdata)
+            else:
+                if scale not in models:
+                    models[scale] = scaled_model(robot.model, scale)
+                self.cmodels.append(models[scale])
+                self.cdata.append(models[scale].createData())
+            self.pdata.append(pdata)
         self.crobots = [Robot(m, robot.path, robot.ee_frame, robot.ee_id, robot.links)
                         for m in self.cmodels]
-        self.cdata = [m.createData() for m in self.cmodels]
         self.ctl = [(m, d, r.ee_id) for m, d, r in zip(self.cmodels, self.cdata, self.crobots)]
         # views of what Pinocchio leaves in each controller workspace: M, C, g, the end
         # effector's rotation and position (live: the workspace's own memory)
@@ -175,8 +204,8 @@ class _Episodes:
         ideal = [False] * N if ideal is None else [bool(x) for x in ideal]
         # ideal sensing reads the true q, qdot (the reference's ``ideal_sensors``)
         self.ideal = np.array(ideal, bool)
-        self.sensors = [Sensors(ep.sensors, dt, n, seed, x)
-                        for ep, seed, x in zip(episodes, seeds, ideal)]
+        self.sensors = [Sensors(ep.sensors, dt, m, seed, x)
+                        for ep, seed, x, m in zip(episodes, seeds, ideal, self.n_of)]
         th = [ep.thresholds for ep in episodes]
         self.r_low = np.array([x.r_low for x in th], float)
         self.r_mild = np.array([x.r_mild for x in th], float)
@@ -237,8 +266,8 @@ class _Episodes:
         if rows:
             noise = np.zeros((rows, self.N, 6))
             for i, x in enumerate(s):
-                if x.noise is not None:
-                    noise[:, i] = x.noise
+                if x.noise is not None:  # (an episode shorter than the batch: its own samples)
+                    noise[:len(x.noise), i] = x.noise
         res = np.array([[x.resolution] * 6 for x in s])
         inv = np.where(res > 0, 1.0 / np.where(res > 0, res, 1.0), 0.0)
         alpha = np.array([[x.alpha] * 6 for x in s])
@@ -275,59 +304,68 @@ def _model_terms(E, alive, qm, vm, in_c=None, pose_in_c=False):
     """``M`` (N, 6, 6), ``C``, ``g`` (N, 6) of each controller model at the measured state, and
     the raw task kinematics (rotation (N, 3, 3) and position (N, 3) of the end effector, frame
     Jacobian (N, 6, 6), classical acceleration (N, 6)) for :func:`task_terms_batch`: every
-    Pinocchio call of the controller side, in the reference's order, in one loop over the
-    episodes (``alive`` a bool mask or None: all; the others get neutral terms, identities
-    and zeros).  ``in_c`` (a list of bools, or None): the episodes in state C, whose law
-    (eq. 13) and observer need ``M``, ``C``, ``g`` only -- the task kinematics are not
-    computed for them (an identity Jacobian and a zero acceleration stand in), except the
-    end effector's pose with ``pose_in_c`` (for the task error ``e``, which the reference
-    records in C too: ``forwardKinematics`` of ``q`` alone and the frame placement).
+    Pinocchio call of the controller side in one loop over the episodes (``alive`` a bool
+    mask or None: all; the others get neutral terms, identities and zeros).  ``in_c`` (a
+    list of bools, or None): the episodes in state C, whose law (eq. 13) and observer need
+    ``M``, ``C``, ``g`` only -- the task kinematics are not computed for them (an identity
+    Jacobian and a zero acceleration stand in), except the end effector's pose with
+    ``pose_in_c`` (for the task error ``e``, which the reference records in C too).
 
-    What Pinocchio leaves in each episode's workspace (``M``, ``C``, ``g``, the frame
-    placement) is read through views of it taken once (:attr:`_Episodes.views`) and stacked
-    by one ``np.array`` per term after the loop; the frame Jacobian and acceleration, which
-    Pinocchio returns as new objects, are collected in lists (a row assignment per episode
-    and term costs more than the stacking).  ``computeCoriolisMatrix`` fills the joint
-    Jacobians of the workspace as ``computeJointJacobians`` does (the same bits: a test
-    holds the frame Jacobian to task_terms'), so only ``forwardKinematics`` (velocities and
-    accelerations) follows it.
+    ``computeCoriolisMatrix`` leaves in the workspace the joint placements, the joint
+    Jacobians and their time variation (as ``computeJointJacobiansTimeVariation``, the same
+    bits), so no kinematics pass follows it: the frame placement, the frame Jacobian and
+    its time variation ``dJ`` are read from it, and the classical acceleration at
+    ``qddot = 0`` -- the velocity-product term ``Jdot qdot`` of the reference's
+    ``forwardKinematics(q, qdot, 0)`` -- is ``dJ qdot`` (one batched product; a test holds
+    the task terms to ``task_terms``' to 1e-12).  What Pinocchio leaves in each episode's
+    workspace (``M``, ``C``, ``g``, the frame placement) is read through views of it taken
+    once (:attr:`_Episodes.views`) and stacked by one ``np.array`` per term after the loop;
+    the frame Jacobian and ``dJ``, which Pinocchio returns as new objects, are collected in
+    lists.
     """
     full = crba_fills_both_triangles(E.cmodels[0])
-    crba, cor, grav, fk = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
-                           pin.forwardKinematics)
-    place, fjac, facc = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameClassicalAcceleration
-    z, lwa = _ZERO6, _LWA
-    Js, As, Ms = [], [], []
-    addJ, addA, addM = Js.append, As.append, Ms.append
-    ok = None if alive is None else alive.tolist()
-    for i, ((m, d, fid), q, v) in enumerate(zip(E.ctl, qm, vm)):
-        if ok is not None and not ok[i]:
-            addJ(_EYE6), addA(_ZERO6)
-            if not full:
-                addM(_EYE6)
-            continue
-        if full:
+    crba, cor, grav = pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity
+    place, fjac, fjtv = pin.updateFramePlacement, pin.getFrameJacobian, pin.getFrameJacobianTimeVariation
+    lwa = _LWA
+    Js, dJs, Ms = [], [], []
+    addJ, addD, addM = Js.append, dJs.append, Ms.append
+    if alive is None and in_c is None and full:  # the common period: every episode, none in C
+        for (m, d, fid), q, v in zip(E.ctl, qm, vm):
             crba(m, d, q)
-        else:
-            addM(symmetrised(crba(m, d, q)))
-        cor(m, d, q, v)
-        grav(m, d, q)
-        if in_c is not None and in_c[i]:  # C is final: no task terms from here on
-            if pose_in_c:  # (the placement depends on q only: the same bits as after fk(q, v, 0))
-                fk(m, d, q)
-                place(m, d, fid)
-            addJ(_EYE6), addA(_ZERO6)
-            continue
-        fk(m, d, q, v, z)
-        place(m, d, fid)
-        addJ(fjac(m, d, fid, lwa))
-        addA(facc(m, d, fid, lwa).vector)
+            cor(m, d, q, v)
+            grav(m, d, q)
+            place(m, d, fid)
+            addJ(fjac(m, d, fid, lwa))
+            addD(fjtv(m, d, fid, lwa))
+        ok = None
+    else:
+        ok = None if alive is None else alive.tolist()
+        for i, ((m, d, fid), q, v) in enumerate(zip(E.ctl, qm, vm)):
+            if ok is not None and not ok[i]:
+                addJ(_EYE6), addD(_ZEROS66)
+                if not full:
+                    addM(_EYE6)
+                continue
+            if full:
+                crba(m, d, q)
+            else:
+                addM(symmetrised(crba(m, d, q)))
+            cor(m, d, q, v)
+            grav(m, d, q)
+            if in_c is not None and in_c[i]:  # C is final: no task terms from here on
+                if pose_in_c:
+                    place(m, d, fid)
+                addJ(_EYE6), addD(_ZEROS66)
+                continue
+            place(m, d, fid)
+            addJ(fjac(m, d, fid, lwa))
+            addD(fjtv(m, d, fid, lwa))
     array, (Mv, Cv, gv, Rv, pv) = np.array, E.views
     M, C, g, R, p = array(Ms if not full else Mv), array(Cv), array(gv), array(Rv), array(pv)
     if ok is not None and not all(ok):
         dead = ~alive
         M[dead], C[dead], g[dead], R[dead], p[dead] = _EYE6, 0.0, 0.0, _EYE3, 0.0
-    return M, C, g, (R, p, array(Js), array(As))
+    return M, C, g, (R, p, array(Js), _mv(array(dJs), vm))
 
 
 def task_terms_batch(E, alive, qm, vm, raw=None):
@@ -338,48 +376,77 @@ def task_terms_batch(E, alive, qm, vm, raw=None):
     if raw is None:
         raw = _model_terms(E, alive, qm, vm)[3]
     R, p, J, acc = raw
-    r00, r10, r20, r21, r22 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0], R[:, 2, 1], R[:, 2, 2]
+    r00, r10, r20 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0]
     # x and Jdot qdot written in place (no stacking of columns afterwards)
     x, jdqd = np.empty((len(R), 6)), np.empty((len(R), 6))
     x[:, :3], jdqd[:, :3] = p, acc[:, :3]
-    yaw = np.arctan2(r10, r00, out=x[:, 3])
-    pitch = np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])
-    np.arctan2(r21, r22, out=x[:, 5])
-    ca, sa, cb, sb = np.cos(yaw), np.sin(yaw), np.cos(pitch), np.sin(pitch)
+    np.arctan2(r10, r00, out=x[:, 3])  # yaw
+    np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])  # pitch
+    np.arctan2(R[:, 2, 1], R[:, 2, 2], out=x[:, 5])  # roll
+    cos, sin = np.cos(x[:, 3:5]), np.sin(x[:, 3:5])  # yaw and pitch at once
+    ca, cb, sa, sb = cos[:, 0], cos[:, 1], sin[:, 0], sin[:, 1]
     k = 1.0 / cb
-    # the rows of T^-1 applied to the angular rows of J (the zeros of T^-1 written out)
+    # T^-1 on the angular rows of J: row 5 = k (ca J3 + sa J4), row 3 = sb row 5 + J5,
+    # row 4 = ca J4 - sa J3 (zyx_rate_matrix_inverse, its zeros written out)
     J3, J4, J5 = J[:, 3], J[:, 4], J[:, 5]
-    cak, sak = (ca * k)[:, None], (sa * k)[:, None]
-    sb_ = sb[:, None]
-    row3 = cak * sb_ * J3 + sak * sb_ * J4 + J5
-    row4 = -sa[:, None] * J3 + ca[:, None] * J4
-    J[:, 5] = cak * J3 + sak * J4  # the rows written once all three are computed
-    J[:, 3], J[:, 4] = row3, row4
-    xdot = np.einsum("nij,nj->ni", J, vm)
+    ca_, sa_ = ca[:, None], sa[:, None]
+    row5 = (ca * k)[:, None] * J3 + (sa * k)[:, None] * J4
+    row4 = ca_ * J4 - sa_ * J3
+    np.multiply(sb[:, None], row5, out=J3)
+    J3 += J5
+    J[:, 4], J[:, 5] = row4, row5
+    xdot = _einsum("nij,nj->ni", J, vm)
     da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
-    w0 = acc[:, 3] - (-ca * da * db + (-sa * cb * da - ca * sb * db) * dc)
-    w1 = acc[:, 4] - (-sa * da * db + (ca * cb * da - sa * sb * db) * dc)
-    w2 = acc[:, 5] + cb * db * dc
+    # w = alpha - Tdot phidot (zyx_rate_matrix_dot), then T^-1 w as above
+    P, Q, S = da * db, cb * da, sb * db
+    w0 = acc[:, 3] + ca * P + (sa * Q + ca * S) * dc
+    w1 = acc[:, 4] + sa * P - (ca * Q - sa * S) * dc
     u = np.multiply(ca * w0 + sa * w1, k, out=jdqd[:, 5])
-    np.add(u * sb, w2, out=jdqd[:, 3])
-    np.add(-sa * w0, ca * w1, out=jdqd[:, 4])
+    np.add(u * sb, acc[:, 5] + cb * db * dc, out=jdqd[:, 3])
+    np.subtract(ca * w1, sa * w0, out=jdqd[:, 4])
     return x, J, jdqd, xdot
 
 
 def _solve_batch(J, a):
-    """``J^-1 a`` for each episode, (N, 6); None where singular."""
-    try:
-        return np.linalg.solve(J, a[..., None])[..., 0]
-    except np.linalg.LinAlgError:
-        return None
+    """``J^-1 a`` for each episode, (N, 6); None where singular (or not finite).
+
+    NumPy's own ``solve`` gufunc (LAPACK ``gesv`` per matrix, what ``np.linalg.solve``
+    calls) without the wrapper's type checks and error-state set-up: a singular matrix
+    gives NaN rows, told by the one sum's finiteness."""
+    if _solve1 is None:
+        try:
+            return np.linalg.solve(J, a[..., None])[..., 0]
+        except np.linalg.LinAlgError:
+            return None
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        y = _solve1(J, a)
+    return y if math.isfinite(y.sum()) else None
 
 
-_inv = np.linalg.inv
+try:
+    from numpy.linalg import _umath_linalg
+
+    _solve1, _inv1 = _umath_linalg.solve1, _umath_linalg.inv
+except (ImportError, AttributeError):  # (another NumPy: the public solve and inv)
+    _solve1 = _inv1 = None
+
+
+def _inv_or_none(A):
+    """``A^-1`` of each matrix of the stack; None if one is singular (or not finite)
+    (NumPy's ``inv`` gufunc without the wrapper, as :func:`_solve_batch`)."""
+    if _inv1 is None:
+        try:
+            return np.linalg.inv(A)
+        except np.linalg.LinAlgError:
+            return None
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        X = _inv1(A)
+    return X if math.isfinite(X.sum()) else None
 
 
 def _mv(A, x):
     """``A_n x_n`` for each row, (n, i)."""
-    return np.einsum("nij,nj->ni", A, x)
+    return _einsum("nij,nj->ni", A, x)
 
 
 def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0, compensate):
@@ -388,12 +455,14 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
     ``kp``, ``kd`` (n, 3), ``kr``, ``d0`` (n, 1) (``tau_0 = K_r r - d_0 p``) and
     ``compensate`` (n, 1) bool (the null-space compensation).  ``None`` if a matrix is singular.
     """
-    try:  # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
-        Minv = _inv(M)
-        JMinv = Jp @ Minv
-        JpT = np.swapaxes(Jp, 1, 2)
-        Lam = _inv(JMinv @ JpT)
-    except np.linalg.LinAlgError:
+    # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
+    Minv = _inv_or_none(M)
+    if Minv is None:
+        return None
+    JMinv = Jp @ Minv
+    JpT = np.swapaxes(Jp, 1, 2)
+    Lam = _inv_or_none(JMinv @ JpT)
+    if Lam is None:
         return None
     nf = nvec + tf
     a = pd_ddot + kd * epdot + kp * ep - jpdqd + _mv(JMinv, nf)
@@ -406,7 +475,7 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
 
 def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, substeps: int = 1,
                    aba: str = "loop", record=RECORDS, ideal_sensors=False, controllers=None,
-                   duration: float | None = None) -> list[BatchTrace]:
+                   duration=None) -> list[BatchTrace]:
     """Run ``episodes`` in lockstep; one :class:`BatchTrace` each.
 
     ``robot`` the arm (:func:`.robot.load_robot`); ``seeds`` the sensor-noise seed of each
@@ -417,30 +486,34 @@ def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, subs
     :func:`.simulator.simulate`'s); ``controllers`` None or a list with, per episode, None
     (the one its ``control.law_b`` names) or a :class:`.control.Controller` (as
     ``simulate``'s ``controller=``); ``duration`` [s] the run length of every episode (as
-    ``simulate``'s ``duration=``; default: the episodes' own, which must then be one).  A
-    diverged episode gets ``error`` and is left out of the remaining periods; the others
-    go on.
+    ``simulate``'s ``duration=``), or one per episode; default: each episode's own.  The
+    batch runs as long as its longest episode; a shorter one leaves it after its last
+    sample, and its trace is the one its own run gives (a run is causal: see
+    :func:`.simulator.shorter_run`).  A diverged episode gets ``error`` and is left out of
+    the remaining periods; the others go on.
     """
     from robocheck.analyses.arm6r.simulator import run_samples
 
     episodes = list(episodes)
+    N = len(episodes)
     if duration is None:
-        durations = {ep.duration for ep in episodes}
-        if len(durations) != 1:
-            raise ValueError(f"a batch runs episodes of one duration, got {sorted(durations)}")
-        duration = durations.pop()
+        durations = [ep.duration for ep in episodes]
+    elif isinstance(duration, (int, float)):
+        durations = [float(duration)] * N
+    else:
+        durations = [float(x) for x in duration]
     unknown = set(record) - set(RECORDS)
     if unknown:
         raise ValueError(f"record: unknown {sorted(unknown)} (known: {', '.join(RECORDS)})")
-    N = len(episodes)
     if isinstance(ideal_sensors, (bool, np.bool_)):
         ideal_sensors = [bool(ideal_sensors)] * N
-    if len(ideal_sensors) != N or len(seeds) != N:
-        raise ValueError(f"seeds and ideal_sensors: one per episode ({N})")
+    if len(ideal_sensors) != N or len(seeds) != N or len(durations) != N:
+        raise ValueError(f"seeds, ideal_sensors and durations: one per episode ({N})")
     dt = 1.0 / control_rate
-    n = run_samples(duration, control_rate)
+    lengths = [run_samples(d, control_rate) for d in durations]
+    n = max(lengths, default=1)
     times = np.arange(n) * dt
-    E = _Episodes(robot, episodes, seeds, dt, n, times, ideal_sensors, controllers)
+    E = _Episodes(robot, episodes, seeds, dt, n, times, ideal_sensors, controllers, lengths)
     loop = _Lockstep(E, dt, n, substeps, aba, tuple(record))
     loop.run(times)
     return loop.traces(times)
@@ -538,6 +611,7 @@ class _ContactSet:
                      for i, c, model, data in self.items]
         self.col, self.Ftab = {}, None
         self.candidates, self._acting, self._act, self._same = [], (None, []), {}, None
+        self._every = (0.0, 0.0, [])
         if K and times is not None:
             asked = np.concatenate([times, times + dt / 2, times + dt])
             for x in asked.tolist():
@@ -555,7 +629,7 @@ class _ContactSet:
         time it is asked in that period: the sample and the RK4 stages), of the
         episodes ``rows`` (a bool mask) if given."""
         if not (self.first < t + dt and t < self.last):
-            self.candidates, self._acting = [], (None, [])
+            self.candidates, self._acting, self._every = [], (None, []), (0.0, 0.0, [])
             return
         if rows is None and self._same is not None and t + dt <= self._same[0] and t < self._same[1]:
             return  # no window has opened or closed since the set was made
@@ -568,55 +642,61 @@ class _ContactSet:
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
         self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
+        # between the latest start and the earliest end of the candidates, all of them act
+        cs = [c for _, c in self.candidates]
+        self._every = (max((c.start for c in cs), default=0.0), min((c.t_end for c in cs), default=0.0),
+                       [j for j, _ in self.candidates])
 
     def acting(self, t: float) -> list:
         """The contacts of the period's candidates (:meth:`period`) that may act at ``t``
         (``start < t < t_end``, :meth:`.contact.Contact.may_act`)."""
+        lo, hi, every = self._every
+        if lo < t < hi:
+            return every
         if t != self._acting[0]:  # the RK4 stages 2 and 3 ask at the same time
             self._acting = (t, [j for j, c in self.candidates if c.start < t < c.t_end])
         return self._acting[1]
 
     def torques(self, t: float, q, act, tt=None, fmag=None):
         """``J_c(q)^T F`` of the contacts ``act`` at ``t``, summed per episode: added into
-        ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), acting (N,) bool)``; their
-        ``|F|`` summed into ``fmag`` (N,) if given."""
-        rows, cfj, lwa = self.rows, self.cfj, _LWA
+        ``tt`` (N, 6) if given, else returned as ``(tc (N, 6), True)``; their ``|F|`` summed
+        into ``fmag`` (N,) if given."""
+        cfj, lwa = self.cfj, _LWA
         col = self.col.get(t)
         key = tuple(act)
-        if key not in self._act:  # the index arrays and call arguments of this set, made once
-            a = np.array(act, np.int64)
-            calls = [(rows[j][1], rows[j][2], rows[j][3], rows[j][0]) for j in act]
-            self._act[key] = (a, self.episode[a], calls, any(rows[j][4] == 2 for j in act))
-        a, eps, calls, any_spring = self._act[key]
+        made = self._act.get(key)
+        if made is None:  # the index arrays, call arguments and forces of this set, made once
+            made = self._act[key] = self._set_of(act)
+        a, eps, calls, any_spring = made
         Js = [cfj(model, data, q[i], fid, lwa) for model, data, fid, i in calls]
-        springs = None
+        F = self.Ftab[col].take(a, 0) if col is not None else np.zeros((len(act), 3))
         if any_spring or col is None:
-            springs = []
-            for j in act:
-                i, model, data, fid, kind, c, args = rows[j]
+            rows = self.rows
+            for n_, j in enumerate(act):
+                _, _, data, fid, kind, c, _ = rows[j]
                 if kind == 2:  # a spring reads the point's position, which computeFrameJacobian updated
-                    springs.append((j, c.force_at(t, data.oMf[fid].translation)))
+                    F[n_] = c.force_at(t, data.oMf[fid].translation)
                 elif col is None:  # a time not tabulated: the profile now
-                    springs.append((j, c.force_at(t, None)))
-        F = self.Ftab[col, a] if col is not None else np.zeros((len(act), 3))
-        if springs:
-            where = {j: n for n, j in enumerate(act)}
-            for j, f in springs:
-                F[where[j]] = f
-        tc = (F[:, None, :] @ np.array(Js)[:, :3])[:, 0]
+                    F[n_] = c.force_at(t, None)
+        tc = _einsum("kj,kji->ki", F, np.array(Js)[:, :3])  # F J_p per contact: J_p^T F
+        out = None
         if tt is None:
-            tt, has = np.zeros((len(q), 6)), np.zeros(len(q), bool)
-            has[eps] = True
-            out = (tt, has)
-        else:
-            out = None
-        if self.unique:
-            tt[eps] += tc
-        else:
-            np.add.at(tt, eps, tc)
+            tt = np.zeros((len(q), 6))
+            out = (tt, True)
+        add_at = np.add.at  # (on a few rows, cheaper than ``tt[eps] += tc``)
+        add_at(tt, eps, tc)
         if fmag is not None:
-            np.add.at(fmag, eps, np.sqrt(np.einsum("kj,kj->k", F, F)))
+            add_at(fmag, eps, np.sqrt(_einsum("kj,kj->k", F, F)))
         return out
+
+    def _set_of(self, act):
+        """What :meth:`torques` keeps of a set of acting contacts: their episodes, the
+        Pinocchio call arguments, whether a spring is among them."""
+        rows = self.rows
+        a = np.array(act, np.int64)
+        eps = self.episode[a]
+        calls = [(rows[j][1], rows[j][2], rows[j][3], rows[j][0]) for j in act]
+        return a, eps, calls, any(rows[j][4] == 2 for j in act)
 
 
 class _Lockstep:
@@ -626,6 +706,7 @@ class _Lockstep:
         N = E.N
         self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
         self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
+        self.stage_buffers = None
         self.q, self.v = E.q0.copy(), E.v0.copy()
         self.alive = np.ones(N, bool)
         self.all_alive = True
@@ -658,7 +739,7 @@ class _Lockstep:
         self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
         self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
         self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
-        self._b_key, self._b_gains = None, None
+        self._b_key, self._b_gains, self._masks = None, None, None
         self.ok = E.batched.copy()  # alive, with laws B and C batched
         self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
         self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
@@ -680,7 +761,7 @@ class _Lockstep:
         E, dt = self.E, self.dt
         tf = E.cfv * vm + E.cfc * np.tanh(vm * E.cinv)
         mom = _mv(M, vm)
-        beta = np.einsum("ni,nij->nj", vm, C) - g - tf
+        beta = _einsum("ni,nij->nj", vm, C) - g - tf
         if k == 0:
             self.p0, self.S, self.beta = mom.copy(), np.zeros_like(mom), beta
             self.r = E.K * (mom - self.p0)
@@ -705,6 +786,7 @@ class _Lockstep:
             state, cond = next_state(prev, float(nr[i]), ep.thresholds, ep.b_to_a)
             self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
             self.states[i], old[i] = state, "ABC".index(state)
+            self._masks = None
             self._bounds(i)
             if state == "C":
                 self.in_c[i] = self.any_c = True
@@ -727,12 +809,12 @@ class _Lockstep:
         M, C, g, raw = _model_terms(E, None if self.all_alive else self.alive, qm, vm,
                                     self.in_c if self.any_c else None, self.pose_in_c)
         r, tf, mom = self.observe(k, M, C, g, vm)
-        nr = np.sqrt(np.einsum("ni,ni->n", r, r))
+        nr = np.sqrt(_einsum("ni,ni->n", r, r))
         self.transition(k, t, nr)
         X, J, jd, xdot = task_terms_batch(E, self.alive, qm, vm, raw)
         e = _wrap(E.xd[:, k] - X)
         edot = E.xd_dot[:, k] - xdot
-        nvec = np.einsum("nij,nj->ni", C, vm) + g
+        nvec = _einsum("nij,nj->ni", C, vm) + g
         code = self.state_code
         # law A for every episode (fewer operations than picking the rows in A), then B and C
         # over it where an episode is in those states
@@ -782,7 +864,10 @@ class _Lockstep:
         """Laws B (eq. 12) and C (eq. 13) into ``tau`` for the episodes in B and C."""
         E, code, alive = self.E, self.state_code, self.alive
         xdd = E.xd_ddot[:, k]
-        b = np.flatnonzero((code == 1) & self.ok)
+        if self._masks is None:  # the rows in B, in C (batched laws): new after a change only
+            c = (code == 2) & self.ok
+            self._masks = (np.flatnonzero((code == 1) & self.ok), c, bool(c.any()), c[:, None])
+        b, c, any_c, c_col = self._masks
         if len(b):
             take = np.take  # ``take`` on axis 0: the rows of ``b``, with less indexing glue
             tb = law_b_batch(take(M, b, 0), take(nvec, b, 0), take(tf, b, 0), take(J[:, :3], b, 0),
@@ -794,12 +879,11 @@ class _Lockstep:
                     self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
             else:
                 tau[b] = tb
-        c = (code == 2) & self.ok
-        if c.any():  # law C on every row (fewer operations than gathering), kept where in C
+        if any_c:  # law C on every row (fewer operations than gathering), kept where in C
             tc = g + E.kr * r
             if E.damped:  # - d M qdot (the observer's momentum); 0 where d = 0 (M qdot is finite)
                 tc -= E.damping * mom
-            np.copyto(tau, tc, where=c[:, None])
+            np.copyto(tau, tc, where=c_col)
         for i in self.custom:
             if alive[i] and code[i] == 1:
                 self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
@@ -827,9 +911,16 @@ class _Lockstep:
             tau[i] = 0.0
 
     def _kill(self, i, message):
+        """Episode ``i`` diverged (``message``): no longer simulated."""
+        self.errors[i] = self.errors[i] or message
+        self._stop(i)
+
+    def _stop(self, i):
+        """Episode ``i`` is no longer simulated (it diverged, or its run is over): left at
+        rest at its start, out of every law and of RK4."""
         self.alive[i] = self.ok[i] = False
         self.all_alive = False
-        self.errors[i] = self.errors[i] or message
+        self._masks = None
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
         # its sensor and observer history at rest too (finite: no warnings from a dead row)
         self.qm1[i], self.d_prev[i], self.vf[i] = self.E.q0[i], 0.0, 0.0
@@ -843,6 +934,10 @@ class _Lockstep:
         E, dt = self.E, self.dt
         springs, contacts = list(self.springs), self.contacts
         rec_q, rec_v, rec_tc = self.rec.get("q"), self.rec.get("qdot"), self.rec.get("tau_c")
+        ends: dict = {}
+        for i, m in enumerate(E.n_of):
+            if m < self.n:
+                ends.setdefault(m - 1, []).append(i)
         for k, t in enumerate(times.tolist()):
             if springs:
                 for i, c in [x for x in springs if t >= x[1].start]:
@@ -861,9 +956,13 @@ class _Lockstep:
                 rec_v[k] = self.v
             if k == self.n - 1:
                 break
+            if k in ends:  # the last sample of a shorter episode
+                for i in ends[k]:
+                    if self.alive[i]:
+                        self._stop(i)
             self.step_plant(k, t, tau, tc, has)
             if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
-                vv = np.einsum("ni,ni->n", self.v, self.v)
+                vv = _einsum("ni,ni->n", self.v, self.v)
                 for i in np.flatnonzero(self.alive & ~np.isfinite(vv)).tolist():
                     self._kill(i, f"episode {E.episodes[i].name}: the simulation diverged at t = {t:.4f} s")
 
@@ -894,7 +993,10 @@ class _Lockstep:
         for ns, rows in groups.items():  # the episodes of one sub-step count, batched
             _rk4_sub(self, t, tau, tc, has, np.array(rows), ns)
         if not nsub and self.all_alive:
-            _rk4_batch(self, t, tau, tc, has, None, True)
+            if self.pool is not None:
+                _rk4_pool_all(self, t, tau, tc, has)
+            else:
+                _rk4_batch(self, t, tau, tc, has, None, True)
             return
         single = self.alive.copy()
         if nsub:
@@ -903,26 +1005,30 @@ class _Lockstep:
             _rk4_batch(self, t, tau, tc, has, single, single.all())
 
     def traces(self, times):
+        """One :class:`BatchTrace` per episode, each cut to its own samples."""
         E, rec = self.E, self.rec
         tc_mean = self.tc_mean
         if tc_mean is not None:  # periods without a fast contact: the mean of the two samples
             tc = rec["tau_c"]
             slow = ~self.fast_k[:-1]
             tc_mean[:-1][slow] = 0.5 * (tc[:-1][slow] + tc[1:][slow])
-            tc_mean[-1] = 0.0
         out = []
         for i, ep in enumerate(E.episodes):
-            got = {key: rec[key][:, i].copy() for key in rec}
+            m = E.n_of[i]
+            got = {key: rec[key][:m, i].copy() for key in rec}
             pitch = None
             if "e" in got:  # the measured ZYX pitch, as simulate's watch gets it
-                pitch = E.xd[i, :, 4] - got["e"][:, 4]
+                pitch = E.xd[i, :m, 4] - got["e"][:, 4]
+            mean = None
+            if tc_mean is not None:
+                mean = tc_mean[:m, i].copy()
+                mean[-1] = 0.0  # (a run's last period is never integrated)
             out.append(BatchTrace(
-                ep.name, times, self.codes[:, i].copy(), self.norm[:, i].copy(),
-                self.force[:, i].copy(), got.get("r"), got.get("q"), got.get("qdot"),
-                got.get("tau"), tuple(self.transitions[i]), self.errors[i],
+                ep.name, times[:m], self.codes[:m, i].copy(), self.norm[:m, i].copy(),
+                self.force[:m, i].copy(), got.get("r"), got.get("q"), got.get("qdot"),
+                got.get("tau"), tuple(x for x in self.transitions[i] if x.k < m), self.errors[i],
                 tau_c=got.get("tau_c"), qdot_m=got.get("qdot_m"), e=got.get("e"),
-                p0=self.p0[i].copy(),
-                tau_c_mean=None if tc_mean is None else tc_mean[:, i].copy(), pitch=pitch))
+                p0=self.p0[i].copy(), tau_c_mean=mean, pitch=pitch))
         return out
 
 
@@ -956,6 +1062,58 @@ def _accel(L, t, q, v, tau, rows, full, tc=None, only=None):
     for i in rows.tolist():
         out[i] = aba(E.plants[i].model, E.pdata[i], q[i], v[i], tt[i])
     return out
+
+
+def _rk4_pool_all(L, t, tau, tc, has):
+    """:func:`_rk4_batch` of every episode through ``pin.abaInParallel`` (the common
+    period), the friction and the ABA calls inlined, each ABA writing into a C-ordered
+    (N, 6) array (its transpose is the (6, N) Fortran array pin fills): the same
+    operations as :func:`_rk4_batch`, the same bits, less glue."""
+    E, h, contacts = L.E, L.dt, L.contacts
+    h2, h6, hh6 = h / 2, h / 6, h * h / 6
+    fv, fc, inv, tanh = E.fv, E.fc, E.inv_vs, np.tanh
+    aba, pool = pin.abaInParallel, L.pool
+    q, v = L.q, L.v
+    if L.stage_buffers is None:  # the four accelerations' arrays, reused every period
+        L.stage_buffers = [np.empty(q.shape) for _ in range(4)]
+    a1, a2, a3, a4 = L.stage_buffers
+    tt = tau - fv * v
+    tt -= fc * tanh(v * inv)
+    if has is not None:
+        tt += tc
+    aba(1, pool, q.T, v.T, tt.T, a1.T)
+    with_contacts = bool(contacts.candidates)
+    t2 = t + h2
+    v2 = v + h2 * a1
+    q2 = q + h2 * v
+    tt = tau - fv * v2
+    tt -= fc * tanh(v2 * inv)
+    if with_contacts:
+        act = contacts.acting(t2)
+        if act:
+            contacts.torques(t2, q2, act, tt=tt)
+    aba(1, pool, q2.T, v2.T, tt.T, a2.T)
+    v3 = v + h2 * a2
+    q3 = q + h2 * v2
+    tt = tau - fv * v3
+    tt -= fc * tanh(v3 * inv)
+    if with_contacts:
+        act = contacts.acting(t2)
+        if act:
+            contacts.torques(t2, q3, act, tt=tt)
+    aba(1, pool, q3.T, v3.T, tt.T, a3.T)
+    t4 = t + h
+    v4 = v + h * a3
+    q4 = q + h * v3
+    tt = tau - fv * v4
+    tt -= fc * tanh(v4 * inv)
+    if with_contacts:
+        act = contacts.acting(t4)
+        if act:
+            contacts.torques(t4, q4, act, tt=tt)
+    aba(1, pool, q4.T, v4.T, tt.T, a4.T)
+    L.q = (q + h * v) + hh6 * (a1 + a2 + a3)
+    L.v = v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
 
 
 def _rk4_batch(L, t, tau, tc, has, mask, full):
