@@ -213,17 +213,19 @@ def test_batched_runs_give_what_each_run_gives_alone():
     assert sorted(i for b in batches for r in b.runs for i in r.index) == list(range(len(items)))
     assert not [b for b in batches if len(b.runs) > 1 and any(
         it is j for r in b.runs for it in r.items for j in plan.jobs if j.audit)]
-    # one batch per study (the shortest runs), so the test stays short
-    chosen: dict = {}
-    for b in batches:
-        if len(b.runs) > 1:
-            study = b.runs[0].items[0].study
-            if study not in chosen or b.runs[0].job.samples() < chosen[study].runs[0].job.samples():
-                chosen[study] = b
-    assert {"eq12", "decay", "direct", "floor", "b-to-c", "damping"} <= set(chosen)
-    for study, b in chosen.items():
+    # the cheapest batches that between them run every study, so the test stays short
+    chosen, seen = [], set()
+    for b in sorted((b for b in batches if len(b.runs) > 1), key=lambda b: b.cost):
+        studies_in = {it.study for r in b.runs for it in r.items if hasattr(it, "study")}
+        if studies_in - seen:
+            chosen.append(b)
+            seen |= studies_in
+    assert {"eq12", "decay", "direct", "floor", "b-to-c", "damping"} <= seen
+    # runs of several lengths share a batch
+    assert any(len({r.job.samples() for r in b.runs}) > 1 for b in chosen)
+    for b in chosen:
         for run, got in zip(b.runs, run_batch(b)):
             want = run_shared(run)
             assert len(got) == len(want)
             for g, w in zip(got, want):
-                assert not _close(g, w), (study, _close(g, w))
+                assert not _close(g, w), (run.job.episode.name, _close(g, w))

@@ -433,28 +433,29 @@ def batchable(job: Job) -> bool:
 
 
 def batch_runs(runs, size: int = BATCH_SIZE) -> list[Batch]:
-    """:func:`share_runs`' runs in batches: the batchable runs of one arm, control rate,
-    sub-steps and number of samples in lockstep batches of at most ``size`` (split
-    evenly), every other run alone; the costliest first.
+    """:func:`share_runs`' runs in batches: the batchable runs of one arm, control rate and
+    sub-steps in lockstep batches of at most ``size`` (split evenly, runs of similar
+    length together: a batch lasts as long as its longest run), every other run alone;
+    the costliest first.
 
     >>> from robocheck.analyses.arm6r.episodes import parse_episode
     >>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 6},
     ...                     "expected_states": ["A"], "duration": 1.0}, "demo")
-    >>> jobs = [Job(ep, "", "tool0", 1000.0, 1, seed=s, audit=False, watch_every=0)
-    ...         for s in range(5)] + [Job(ep, "", "tool0", 1000.0, 1, seed=9)]
-    >>> [len(b.runs) for b in batch_runs(share_runs(jobs), size=3)]  # 5 runs split 2 + 3
-    [3, 1, 2]
+    >>> jobs = [Job(ep, "", "tool0", 1000.0, 1, seed=s, audit=False, watch_every=0,
+    ...             duration=0.1 * (s + 1)) for s in range(5)] + [Job(ep, "", "tool0", 1000.0, 1, seed=9)]
+    >>> [[r.job.seed for r in b.runs] for b in batch_runs(share_runs(jobs), size=3)]
+    [[9], [4, 3], [2, 1, 0]]
     """
     groups: dict = {}
     out = []
     for run in runs:
         j = run.job
         if batchable(j):
-            groups.setdefault((j.robot, j.ee_frame, j.control_rate, j.substeps, j.samples()),
-                              []).append(run)
+            groups.setdefault((j.robot, j.ee_frame, j.control_rate, j.substeps), []).append(run)
         else:
             out.append(Batch((run,), float(run.steps)))
     for group in groups.values():
+        group.sort(key=lambda r: -r.steps)  # stable
         parts = -(-len(group) // size)
         cut = [len(group) * p // parts for p in range(parts + 1)]
         for a, b in zip(cut, cut[1:]):

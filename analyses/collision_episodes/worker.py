@@ -195,7 +195,8 @@ def run_batch(batch) -> list:
         robot, [j.episode for j in jobs], [j.seed for j in jobs],
         control_rate=first.control_rate, substeps=first.substeps,
         ideal_sensors=[j.ideal_sensors for j in jobs], controllers=[_controller(j) for j in jobs],
-        duration=(first.samples() - 1) / first.control_rate, record=_BATCH_RECORDS, aba="pool")
+        duration=[(j.samples() - 1) / j.control_rate for j in jobs], record=_BATCH_RECORDS,
+        aba="pool")
     out = []
     for run, bt in zip(runs, traces):
         try:
