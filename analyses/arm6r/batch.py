@@ -699,50 +699,10 @@ class _ContactSet:
         return a, eps, calls, any(rows[j][4] == 2 for j in act)
 
 
-class _Lockstep:
-    """The state of a batch between periods, and one period of every episode."""
-
-    def __init__(self, E, dt, n, substeps, aba, record=RECORDS):
-        N = E.N
-        self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
-        self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
-        self.stage_buffers = None
-        self.q, self.v = E.q0.copy(), E.v0.copy()
-        self.alive = np.ones(N, bool)
-        self.all_alive = True
-        self.errors = [""] * N
-        self.states = ["A"] * N
-        self.state_code = np.zeros(N, np.int8)
-        self.transitions = [[] for _ in range(N)]
-        self.rec = {key: np.zeros((n, N, 6)) for key in record}
-        self.pose_in_c = "e" in self.rec  # the task error is recorded in C too
-        # with tau_c: the period means of the contact torque (simulator._run's), and the
-        # periods that have a fast contact (their mean by quadrature)
-        self.tc_mean = np.zeros((n, N, 6)) if "tau_c" in self.rec else None
-        self.fast_k = np.zeros((n, N), bool) if "tau_c" in self.rec else None
-        self.p0 = np.zeros((N, 6))
-        self.ideal = E.ideal if E.ideal.any() else None
-        self.ideal_col = None if self.ideal is None else E.ideal[:, None]
-        self.norm = np.zeros((n, N))
-        self.codes = np.zeros((n, N), np.int8)
-        self.force = np.zeros((n, N))
-        self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
-        self.sens = E.sensor_arrays(dt)
-        noise, res, inv, quant, _, _ = self.sens
-        qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
-        self.qm1 = _encoder(self.q - dt * self.v, 0, noise, res, inv, quant)
-        self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
-        self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
-                     for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
-        self.fast_window = (min((c.start - dt for _, c, _ in self.fast), default=math.inf),
-                            max((c.t_end for _, c, _ in self.fast), default=-math.inf))
-        self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
-        self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
-        self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
-        self._b_key, self._b_gains, self._masks = None, None, None
-        self.ok = E.batched.copy()  # alive, with laws B and C batched
-        self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
-        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
+class _ControllerSide:
+    """The controller's side of a period of every episode, batched: the sensors, the
+    observer, the state machine and laws A, B, C (a part of :class:`_Lockstep`, whose
+    state it reads and writes)."""
 
     def read(self, k):
         """The measured ``(q_m, qdot_m)`` of every episode (:class:`.sensors.Sensors`, batched)."""
@@ -909,6 +869,52 @@ class _Lockstep:
         except np.linalg.LinAlgError as exc:
             self._kill(i, f"episode {E.episodes[i].name}: {exc}")
             tau[i] = 0.0
+
+
+class _Lockstep(_ControllerSide):
+    """The state of a batch between periods, and one period of every episode."""
+
+    def __init__(self, E, dt, n, substeps, aba, record=RECORDS):
+        N = E.N
+        self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
+        self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
+        self.stage_buffers = None
+        self.q, self.v = E.q0.copy(), E.v0.copy()
+        self.alive = np.ones(N, bool)
+        self.all_alive = True
+        self.errors = [""] * N
+        self.states = ["A"] * N
+        self.state_code = np.zeros(N, np.int8)
+        self.transitions = [[] for _ in range(N)]
+        self.rec = {key: np.zeros((n, N, 6)) for key in record}
+        self.pose_in_c = "e" in self.rec  # the task error is recorded in C too
+        # with tau_c: the period means of the contact torque (simulator._run's), and the
+        # periods that have a fast contact (their mean by quadrature)
+        self.tc_mean = np.zeros((n, N, 6)) if "tau_c" in self.rec else None
+        self.fast_k = np.zeros((n, N), bool) if "tau_c" in self.rec else None
+        self.p0 = np.zeros((N, 6))
+        self.ideal = E.ideal if E.ideal.any() else None
+        self.ideal_col = None if self.ideal is None else E.ideal[:, None]
+        self.norm = np.zeros((n, N))
+        self.codes = np.zeros((n, N), np.int8)
+        self.force = np.zeros((n, N))
+        self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
+        self.sens = E.sensor_arrays(dt)
+        noise, res, inv, quant, _, _ = self.sens
+        qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
+        self.qm1 = _encoder(self.q - dt * self.v, 0, noise, res, inv, quant)
+        self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
+        self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
+                     for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
+        self.fast_window = (min((c.start - dt for _, c, _ in self.fast), default=math.inf),
+                            max((c.t_end for _, c, _ in self.fast), default=-math.inf))
+        self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
+        self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
+        self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
+        self._b_key, self._b_gains, self._masks = None, None, None
+        self.ok = E.batched.copy()  # alive, with laws B and C batched
+        self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
+        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
 
     def _kill(self, i, message):
         """Episode ``i`` diverged (``message``): no longer simulated."""
