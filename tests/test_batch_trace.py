@@ -188,6 +188,19 @@ def test_a_diverged_episode_raises_as_the_reference_does():
     _same_trace(to_trace(out[1], ok, ROBOT), _reference(ok, 1, False, None, 0.2), ok.name)
 
 
+def test_what_happens_after_an_episode_s_end_is_not_its_own():
+    # a shorter episode may go on in the batch past its last sample; diverging there is not
+    # its error: its trace is its own 0.03 s run's
+    ep, ok = _ep("free-motion-noise"), _ep("model-mismatch")
+    out = simulate_batch(ROBOT, [ep, ok], [0, 1], controllers=[_blowup(ep), None],
+                         duration=[0.03, 0.2])
+    assert not out[0].error and len(out[0].t) == 31
+    ref = simulate(Plant.for_episode(ROBOT, ep), ep, seed=0, duration=0.03, controller=_blowup(ep),
+                   **UNAUDITED)
+    _same_trace(to_trace(out[0], ep, ROBOT), ref, ep.name)
+    _same_trace(to_trace(out[1], ok, ROBOT), _reference(ok, 1, False, None, 0.2), ok.name)
+
+
 def test_to_trace_needs_every_record():
     ep = _ep("model-mismatch")
     bt = simulate_batch(ROBOT, [ep], [0], record=("r", "q"), duration=0.02)[0]

@@ -881,6 +881,7 @@ class _Lockstep(_ControllerSide):
         self.stage_buffers = None
         self.q, self.v = E.q0.copy(), E.v0.copy()
         self.alive = np.ones(N, bool)
+        self.over = np.zeros(N, bool)  # past its own last sample (a shorter episode)
         self.all_alive = True
         self.errors = [""] * N
         self.states = ["A"] * N
@@ -917,8 +918,10 @@ class _Lockstep(_ControllerSide):
         self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
 
     def _kill(self, i, message):
-        """Episode ``i`` diverged (``message``): no longer simulated."""
-        self.errors[i] = self.errors[i] or message
+        """Episode ``i`` diverged (``message``): no longer simulated (an episode past its
+        own end gets no error: its run was over)."""
+        if not self.over[i]:
+            self.errors[i] = self.errors[i] or message
         self._stop(i)
 
     def _stop(self, i):
@@ -941,6 +944,7 @@ class _Lockstep(_ControllerSide):
         springs, contacts = list(self.springs), self.contacts
         rec_q, rec_v, rec_tc = self.rec.get("q"), self.rec.get("qdot"), self.rec.get("tau_c")
         ends: dict = {}
+        over: list = []
         for i, m in enumerate(E.n_of):
             if m < self.n:
                 ends.setdefault(m - 1, []).append(i)
@@ -962,10 +966,16 @@ class _Lockstep(_ControllerSide):
                 rec_v[k] = self.v
             if k == self.n - 1:
                 break
-            if k in ends:  # the last sample of a shorter episode
-                for i in ends[k]:
-                    if self.alive[i]:
-                        self._stop(i)
+            if k in ends:  # the last sample of a shorter episode: its run is over
+                over.extend(i for i in ends[k] if self.alive[i])
+                self.over[over] = True
+                # an episode past its end goes on (its samples are not kept) until enough
+                # have ended to pay for the masked paths a stopped one costs the others
+                if len(over) >= max(2, len(self.alive) // 8):
+                    for i in over:
+                        if self.alive[i]:
+                            self._stop(i)
+                    over = []
             self.step_plant(k, t, tau, tc, has)
             if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
                 vv = _einsum("ni,ni->n", self.v, self.v)
