@@ -624,21 +624,23 @@ class _ContactSet:
                 elif kind == 1:
                     self.Ftab[:, j] = _pulse_levels(tq, *args)[:, None] * self.F[j]
 
-    def period(self, t: float, dt: float, rows=None) -> None:
+    def period(self, t: float, dt: float, rows=None, version=0) -> None:
         """Narrow :meth:`acting` to the contacts whose window meets ``[t, t + dt]`` (every
         time it is asked in that period: the sample and the RK4 stages), of the
-        episodes ``rows`` (a bool mask) if given."""
+        episodes ``rows`` (a bool mask) if given, ``version`` telling a changed mask."""
         if not (self.first < t + dt and t < self.last):
             self.candidates, self._acting, self._every = [], (None, []), (0.0, 0.0, [])
+            self._same = None
             return
-        if rows is None and self._same is not None and t + dt <= self._same[0] and t < self._same[1]:
-            return  # no window has opened or closed since the set was made
+        key = None if rows is None else version
+        if (self._same is not None and key == self._same[2] and t + dt <= self._same[0]
+                and t < self._same[1]):
+            return  # no window has opened or closed since the set was made, the mask is the same
         started = self.start < t + dt
         cand = np.flatnonzero(started & (t < self.end))
         # the set holds while no other window opens and none of its own closes
-        self._same = None if rows is not None else (
-            float(self.start[~started].min(initial=math.inf)),
-            float(self.end[cand].min(initial=math.inf)))
+        self._same = (float(self.start[~started].min(initial=math.inf)),
+                      float(self.end[cand].min(initial=math.inf)), key)
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
         self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
@@ -882,6 +884,7 @@ class _Lockstep(_ControllerSide):
         self.q, self.v = E.q0.copy(), E.v0.copy()
         self.alive = np.ones(N, bool)
         self.over = np.zeros(N, bool)  # past its own last sample (a shorter episode)
+        self.stops = 0
         self.all_alive = True
         self.errors = [""] * N
         self.states = ["A"] * N
@@ -930,6 +933,7 @@ class _Lockstep(_ControllerSide):
         self.alive[i] = self.ok[i] = False
         self.all_alive = False
         self._masks = None
+        self.stops += 1  # (the contact set's mask changed)
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
         # its sensor and observer history at rest too (finite: no warnings from a dead row)
         self.qm1[i], self.d_prev[i], self.vf[i] = self.E.q0[i], 0.0, 0.0
@@ -955,7 +959,7 @@ class _Lockstep(_ControllerSide):
                     springs.remove((i, c))
             qm, vm = self.read(k)
             tau = self.control(k, t, qm, vm)
-            contacts.period(t, dt, None if self.all_alive else self.alive)
+            contacts.period(t, dt, None if self.all_alive else self.alive, self.stops)
             act = contacts.acting(t)
             tc, has = contacts.torques(t, self.q, act, fmag=self.force[k]) if act else (None, None)
             if rec_tc is not None and tc is not None:
