@@ -624,21 +624,23 @@ class _ContactSet:
                 elif kind == 1:
                     self.Ftab[:, j] = _pulse_levels(tq, *args)[:, None] * self.F[j]
 
-    def period(self, t: float, dt: float, rows=None) -> None:
+    def period(self, t: float, dt: float, rows=None, version=0) -> None:
         """Narrow :meth:`acting` to the contacts whose window meets ``[t, t + dt]`` (every
         time it is asked in that period: the sample and the RK4 stages), of the
-        episodes ``rows`` (a bool mask) if given."""
+        episodes ``rows`` (a bool mask) if given, ``version`` telling a changed mask."""
         if not (self.first < t + dt and t < self.last):
             self.candidates, self._acting, self._every = [], (None, []), (0.0, 0.0, [])
+            self._same = None
             return
-        if rows is None and self._same is not None and t + dt <= self._same[0] and t < self._same[1]:
-            return  # no window has opened or closed since the set was made
+        key = None if rows is None else version
+        if (self._same is not None and key == self._same[2] and t + dt <= self._same[0]
+                and t < self._same[1]):
+            return  # no window has opened or closed since the set was made, the mask is the same
         started = self.start < t + dt
         cand = np.flatnonzero(started & (t < self.end))
         # the set holds while no other window opens and none of its own closes
-        self._same = None if rows is not None else (
-            float(self.start[~started].min(initial=math.inf)),
-            float(self.end[cand].min(initial=math.inf)))
+        self._same = (float(self.start[~started].min(initial=math.inf)),
+                      float(self.end[cand].min(initial=math.inf)), key)
         if rows is not None and len(cand):
             cand = cand[rows[self.episode[cand]]]
         self.candidates, self._acting = [(j, self.items[j][1]) for j in cand.tolist()], (None, [])
@@ -699,50 +701,10 @@ class _ContactSet:
         return a, eps, calls, any(rows[j][4] == 2 for j in act)
 
 
-class _Lockstep:
-    """The state of a batch between periods, and one period of every episode."""
-
-    def __init__(self, E, dt, n, substeps, aba, record=RECORDS):
-        N = E.N
-        self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
-        self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
-        self.stage_buffers = None
-        self.q, self.v = E.q0.copy(), E.v0.copy()
-        self.alive = np.ones(N, bool)
-        self.all_alive = True
-        self.errors = [""] * N
-        self.states = ["A"] * N
-        self.state_code = np.zeros(N, np.int8)
-        self.transitions = [[] for _ in range(N)]
-        self.rec = {key: np.zeros((n, N, 6)) for key in record}
-        self.pose_in_c = "e" in self.rec  # the task error is recorded in C too
-        # with tau_c: the period means of the contact torque (simulator._run's), and the
-        # periods that have a fast contact (their mean by quadrature)
-        self.tc_mean = np.zeros((n, N, 6)) if "tau_c" in self.rec else None
-        self.fast_k = np.zeros((n, N), bool) if "tau_c" in self.rec else None
-        self.p0 = np.zeros((N, 6))
-        self.ideal = E.ideal if E.ideal.any() else None
-        self.ideal_col = None if self.ideal is None else E.ideal[:, None]
-        self.norm = np.zeros((n, N))
-        self.codes = np.zeros((n, N), np.int8)
-        self.force = np.zeros((n, N))
-        self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
-        self.sens = E.sensor_arrays(dt)
-        noise, res, inv, quant, _, _ = self.sens
-        qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
-        self.qm1 = _encoder(self.q - dt * self.v, 0, noise, res, inv, quant)
-        self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
-        self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
-                     for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
-        self.fast_window = (min((c.start - dt for _, c, _ in self.fast), default=math.inf),
-                            max((c.t_end for _, c, _ in self.fast), default=-math.inf))
-        self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
-        self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
-        self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
-        self._b_key, self._b_gains, self._masks = None, None, None
-        self.ok = E.batched.copy()  # alive, with laws B and C batched
-        self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
-        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
+class _ControllerSide:
+    """The controller's side of a period of every episode, batched: the sensors, the
+    observer, the state machine and laws A, B, C (a part of :class:`_Lockstep`, whose
+    state it reads and writes)."""
 
     def read(self, k):
         """The measured ``(q_m, qdot_m)`` of every episode (:class:`.sensors.Sensors`, batched)."""
@@ -910,9 +872,59 @@ class _Lockstep:
             self._kill(i, f"episode {E.episodes[i].name}: {exc}")
             tau[i] = 0.0
 
+
+class _Lockstep(_ControllerSide):
+    """The state of a batch between periods, and one period of every episode."""
+
+    def __init__(self, E, dt, n, substeps, aba, record=RECORDS):
+        N = E.N
+        self.E, self.dt, self.n, self.substeps = E, dt, n, substeps
+        self.pool = pin.ModelPool(E.plants[0].model, 1) if aba == "pool" else None
+        self.stage_buffers = None
+        self.q, self.v = E.q0.copy(), E.v0.copy()
+        self.alive = np.ones(N, bool)
+        self.over = np.zeros(N, bool)  # past its own last sample (a shorter episode)
+        self.stops = 0
+        self.all_alive = True
+        self.errors = [""] * N
+        self.states = ["A"] * N
+        self.state_code = np.zeros(N, np.int8)
+        self.transitions = [[] for _ in range(N)]
+        self.rec = {key: np.zeros((n, N, 6)) for key in record}
+        self.pose_in_c = "e" in self.rec  # the task error is recorded in C too
+        # with tau_c: the period means of the contact torque (simulator._run's), and the
+        # periods that have a fast contact (their mean by quadrature)
+        self.tc_mean = np.zeros((n, N, 6)) if "tau_c" in self.rec else None
+        self.fast_k = np.zeros((n, N), bool) if "tau_c" in self.rec else None
+        self.p0 = np.zeros((N, 6))
+        self.ideal = E.ideal if E.ideal.any() else None
+        self.ideal_col = None if self.ideal is None else E.ideal[:, None]
+        self.norm = np.zeros((n, N))
+        self.codes = np.zeros((n, N), np.int8)
+        self.force = np.zeros((n, N))
+        self.contacts = _ContactSet(E, np.arange(n) * dt, dt)
+        self.sens = E.sensor_arrays(dt)
+        noise, res, inv, quant, _, _ = self.sens
+        qm2 = _encoder(self.q - 2 * dt * self.v, 0, noise, res, inv, quant)
+        self.qm1 = _encoder(self.q - dt * self.v, 0, noise, res, inv, quant)
+        self.d_prev, self.vf = self.qm1 - qm2, self.v.copy()
+        self.fast = [(i, c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
+                     for i, cs in enumerate(E.contacts) for c in cs if c.time_scale() < 4 * dt]
+        self.fast_window = (min((c.start - dt for _, c, _ in self.fast), default=math.inf),
+                            max((c.t_end for _, c, _ in self.fast), default=-math.inf))
+        self.springs = [(i, c) for i, cs in enumerate(E.contacts) for c in cs if c.profile == "spring"]
+        self.custom = np.flatnonzero(~E.batched).tolist()  # episodes whose laws B, C are their own
+        self.custom_a = np.flatnonzero(~E.batched_a).tolist()  # ... whose law A is their own
+        self._b_key, self._b_gains, self._masks = None, None, None
+        self.ok = E.batched.copy()  # alive, with laws B and C batched
+        self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
+        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
+
     def _kill(self, i, message):
-        """Episode ``i`` diverged (``message``): no longer simulated."""
-        self.errors[i] = self.errors[i] or message
+        """Episode ``i`` diverged (``message``): no longer simulated (an episode past its
+        own end gets no error: its run was over)."""
+        if not self.over[i]:
+            self.errors[i] = self.errors[i] or message
         self._stop(i)
 
     def _stop(self, i):
@@ -921,6 +933,7 @@ class _Lockstep:
         self.alive[i] = self.ok[i] = False
         self.all_alive = False
         self._masks = None
+        self.stops += 1  # (the contact set's mask changed)
         self.q[i], self.v[i] = self.E.q0[i], np.zeros(6)
         # its sensor and observer history at rest too (finite: no warnings from a dead row)
         self.qm1[i], self.d_prev[i], self.vf[i] = self.E.q0[i], 0.0, 0.0
@@ -935,6 +948,7 @@ class _Lockstep:
         springs, contacts = list(self.springs), self.contacts
         rec_q, rec_v, rec_tc = self.rec.get("q"), self.rec.get("qdot"), self.rec.get("tau_c")
         ends: dict = {}
+        over: list = []
         for i, m in enumerate(E.n_of):
             if m < self.n:
                 ends.setdefault(m - 1, []).append(i)
@@ -945,7 +959,7 @@ class _Lockstep:
                     springs.remove((i, c))
             qm, vm = self.read(k)
             tau = self.control(k, t, qm, vm)
-            contacts.period(t, dt, None if self.all_alive else self.alive)
+            contacts.period(t, dt, None if self.all_alive else self.alive, self.stops)
             act = contacts.acting(t)
             tc, has = contacts.torques(t, self.q, act, fmag=self.force[k]) if act else (None, None)
             if rec_tc is not None and tc is not None:
@@ -956,10 +970,16 @@ class _Lockstep:
                 rec_v[k] = self.v
             if k == self.n - 1:
                 break
-            if k in ends:  # the last sample of a shorter episode
-                for i in ends[k]:
-                    if self.alive[i]:
-                        self._stop(i)
+            if k in ends:  # the last sample of a shorter episode: its run is over
+                over.extend(i for i in ends[k] if self.alive[i])
+                self.over[over] = True
+                # an episode past its end goes on (its samples are not kept) until enough
+                # have ended to pay for the masked paths a stopped one costs the others
+                if len(over) >= max(2, len(self.alive) // 8):
+                    for i in over:
+                        if self.alive[i]:
+                            self._stop(i)
+                    over = []
             self.step_plant(k, t, tau, tc, has)
             if not math.isfinite(self.v.sum()):  # one reduction; the rows only if it is not finite
                 vv = _einsum("ni,ni->n", self.v, self.v)
