@@ -137,7 +137,38 @@ def pyplot():
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    _share_mathtext_cache()
     return plt
+
+
+def _share_mathtext_cache() -> None:
+    """One mathtext parse cache for the whole process, not one per SVG.
+
+    matplotlib caches a parsed ``$...$`` label per parser object, and every SVG
+    render makes a new parser (its renderer's TextToPath): each figure parsed all
+    its labels again, a quarter of an episode figure's drawing time.  The parse
+    depends only on the parser's output type and the arguments, so the cache is
+    keyed on those; the figures' bytes are unchanged.  A matplotlib without the
+    private method this wraps keeps its own cache."""
+    import functools
+
+    from matplotlib.mathtext import MathTextParser
+
+    raw = getattr(MathTextParser._parse_cached, "__wrapped__", None)
+    if raw is None or getattr(MathTextParser, "_robocheck_shared_cache", False):
+        return
+    parsers: dict = {}
+
+    @functools.lru_cache(512)
+    def parse(output_type, s, dpi, prop, antialiased, load_glyph_flags):
+        return raw(parsers[output_type], s, dpi, prop, antialiased, load_glyph_flags)
+
+    def cached(self, s, dpi, prop, antialiased, load_glyph_flags):
+        parsers.setdefault(self._output_type, self)
+        return parse(self._output_type, s, dpi, prop, antialiased, load_glyph_flags)
+
+    MathTextParser._parse_cached = cached
+    MathTextParser._robocheck_shared_cache = True
 
 
 @dataclass

@@ -10,6 +10,9 @@ from robocheck.analyses.threshold_roc.compute import RATIOS, rule_of_three
 COLOURS = {"touch": "#7f7f7f", "mild": "#1f77b4", "severe": "#d62728"}
 #: r_low curves drawn in the switch ROC
 ROC_CURVES = 5
+# Fixed layouts (subplots_adjust: what tight_layout gave at the defaults): tight_layout
+# would measure every text once more before the SVG is drawn; Figure.from_matplotlib's
+# tight box still takes in a label that sticks out for other parameters.
 
 
 def all_figures(ev) -> list[Figure]:
@@ -58,7 +61,7 @@ def roc_figure(ev) -> Figure:
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
         ax.set_ylim(-0.03, 1.03)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.067, right=0.985, bottom=0.152, top=0.909, wspace=0.156)
     return Figure.from_matplotlib(
         fig, "roc", "ROC curves of the thresholds",
         f"Left: the detection probability within the contact's window per class against the "
@@ -105,7 +108,7 @@ def delay_figure(ev) -> Figure:
         ax.xaxis.set_minor_formatter(NullFormatter())  # the log axis's minor labels overlap
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.072, right=0.985, bottom=0.152, top=0.909, wspace=0.17)
     return Figure.from_matplotlib(
         fig, "delays", "Detection and reaction delays against the thresholds",
         "Left: the delay from a contact's start to t_detect (first ||r|| >= r_low) per r_low, "
