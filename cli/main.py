@@ -602,6 +602,8 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
+    if pool.forks:
+        _preload([m for m, _, _ in work], formats)
     with pool as executor:
         workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
         for i, (module, params, _) in enumerate(work):
@@ -691,6 +693,35 @@ def _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_
     return code
 
 
+#: the submodules of an analysis package (the shape every analysis shares)
+_ANALYSIS_PARTS = ("compute", "checks", "claims", "figures", "narrative", "quantities")
+
+
+def _preload(modules, formats) -> None:
+    """Import, before a local pool forks its workers, what each worker would otherwise
+    import for itself: every analysis's parts and the modules it names in ``PRELOAD``
+    (those its run imports inside functions), matplotlib, and the renderers of
+    ``formats``, warmed up short of compiling a PDF (Typst must not have run in the
+    process a worker is forked from).  A worker is forked with them, so the imports
+    (about 1 s of a process that runs Exercise 1 and draws figures) are made once in
+    this process instead of once in every worker and again here."""
+    import importlib
+    import importlib.util
+
+    from robocheck.analyses.core.result import pyplot
+    from robocheck.reports.writer import warm_up
+
+    pyplot()
+    for module in modules:
+        for part in _ANALYSIS_PARTS:
+            name = f"{module.__name__}.{part}"
+            if importlib.util.find_spec(name) is not None:
+                importlib.import_module(name)
+        for name in getattr(module, "PRELOAD", ()):
+            importlib.import_module(name)
+    warm_up(formats, finish=False)
+
+
 def _analysis_task(name: str, options: dict, formats):
     """One whole analysis in a worker of the pool: ``(result, (files, links), seconds)``.
 
@@ -765,6 +796,8 @@ class _executor:
         self.quiet_numerics = quiet_numerics
         self.workers = 1 if self.address else self.jobs
         self.local = self.address is None  # a process pool on this machine (or none)
+        #: a local process pool: its workers are forked from this process
+        self.forks = self.local and self.jobs > 1
         self.pool = None
         self.client = None
 

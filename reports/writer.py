@@ -56,11 +56,15 @@ def render_result_files(result: Result, formats: Sequence[str], *, prepare_only:
     return files, links
 
 
-def warm_up(formats: Sequence[str]) -> None:
+def warm_up(formats: Sequence[str], *, finish: bool = True) -> None:
     """Render a one-line result in every format and throw the bytes away: the first
     render of a process pays for loading the templates, the MathML converter and
     Typst's fonts (about 1 s in all).  A caller that waits for a pool anyway calls
-    this meanwhile, so that the rendering after the wait is only the rendering."""
+    this meanwhile, so that the rendering after the wait is only the rendering.
+
+    ``finish=False``: only each exporter's :meth:`~.base.Exporter.prepare` (no PDF is
+    compiled), for a process that forks workers afterwards: they inherit the loaded
+    templates, and Typst has not run in their parent."""
     import sympy as sp
 
     from robocheck.analyses.core.result import Check, Claim, Quantity, Verdict
@@ -72,7 +76,11 @@ def warm_up(formats: Sequence[str]) -> None:
                     claims=[Claim("k", "eq. (0)", "warm-up", Verdict.HOLDS, "warm-up",
                                   {"exam": "q2"})])
     for fmt in formats:
-        exporter(fmt).render(result)
+        exp = exporter(fmt)
+        if finish:
+            exp.render(result)
+        else:
+            exp.prepare(result)
 
 
 def finish_files(files: dict) -> dict[str, bytes]:
