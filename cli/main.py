@@ -588,7 +588,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     while the workers run the others.  The files are the same bytes as one after
     another.
     """
-    from robocheck.analyses.core.registry import RunContext
+    from robocheck.analyses.core.registry import RunContext, fans_out
     from robocheck.reports.writer import check_writable, render_result_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
@@ -602,8 +602,8 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
-    if pool.forks:
-        _preload([m for m, _, _ in work], formats)
+    if pool.forks and (len(work) > 1 or fans_out(work[0][0])):  # workers will be forked
+        _preload(formats)
     with pool as executor:
         workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
         for i, (module, params, _) in enumerate(work):
@@ -693,32 +693,19 @@ def _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_
     return code
 
 
-#: the submodules of an analysis package (the shape every analysis shares)
-_ANALYSIS_PARTS = ("compute", "checks", "claims", "figures", "narrative", "quantities")
-
-
-def _preload(modules, formats) -> None:
-    """Import, before a local pool forks its workers, what each worker would otherwise
-    import for itself: every analysis's parts and the modules it names in ``PRELOAD``
-    (those its run imports inside functions), matplotlib, and the renderers of
-    ``formats``, warmed up short of compiling a PDF (Typst must not have run in the
-    process a worker is forked from).  A worker is forked with them, so the imports
-    (about 1 s of a process that runs Exercise 1 and draws figures) are made once in
-    this process instead of once in every worker and again here."""
-    import importlib
-    import importlib.util
-
+def _preload(formats) -> None:
+    """Import, before a local pool forks its workers, what every worker and this
+    process would each import for themselves: matplotlib (every analysis draws
+    figures) and the renderers of ``formats``, warmed up short of compiling a PDF
+    (Typst must not have run in the process a worker is forked from).  A worker is
+    forked with them, so they are loaded once instead of three times on two cores
+    (about 0.5 s each time).  What only one worker needs (one analysis's own
+    modules) is left to that worker: importing it here would only make the pool
+    start later."""
     from robocheck.analyses.core.result import pyplot
     from robocheck.reports.writer import warm_up
 
     pyplot()
-    for module in modules:
-        for part in _ANALYSIS_PARTS:
-            name = f"{module.__name__}.{part}"
-            if importlib.util.find_spec(name) is not None:
-                importlib.import_module(name)
-        for name in getattr(module, "PRELOAD", ()):
-            importlib.import_module(name)
     warm_up(formats, finish=False)
 
 

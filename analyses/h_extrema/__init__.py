@@ -52,9 +52,6 @@ APPROX_TOL = 0.10
 TOL = 1e-6
 #: at most this many ratios get the brute-force H grid
 H_GRID_RATIOS = 50
-#: modules :func:`run` imports inside functions (a pool forked after importing them
-#: has them in every worker; see ``cli.main._preload``)
-PRELOAD = ("scipy.optimize",)
 
 PARAMS = (
     M2, L2, D_C2, I2,

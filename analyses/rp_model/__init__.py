@@ -56,10 +56,6 @@ QUANTITY_KEYS = ("T", "U", "M", "christoffel", "C", "c", "g", "qdd0", "p", "pdot
 PINOCCHIO_RTOL = 1e-9
 #: relative tolerance of the energy balance
 ENERGY_RTOL = 1e-8
-#: modules :func:`run` imports inside functions (a pool forked after importing them
-#: has them in every worker; see ``cli.main._preload``)
-PRELOAD = ("robocheck.analyses.rp.kane", "sympy.physics.mechanics", "scipy.integrate",
-           "scipy.optimize", "robocheck.analyses.rp.pinocchio_check")
 
 
 #: relations between parameters: 0 <= d_c2 <= L2 (the end effector lies on the link)

@@ -56,9 +56,6 @@ PARAMS = (
     text("cache", "", "folder of finished chunks to resume from (empty: no cache; "
          "--cache/--resume set it too)", max_len=400),
 )
-#: modules :func:`run` imports inside functions (a pool forked after importing them
-#: has them in every worker; see ``cli.main._preload``)
-PRELOAD = ("robocheck.analyses.threshold_roc.runs", "robocheck.analyses.threshold_roc.batched")
 
 
 def validate(params) -> None:
