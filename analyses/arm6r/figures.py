@@ -55,6 +55,9 @@ def _shade_states(ax, t, state, bins: int = 400):
 #: printed size: the A4 text width (174 mm) by ~2/3 of it; text sizes are in print points
 WIDTH_IN, HEIGHT_IN = 6.8, 5.6
 TICK_PT, LABEL_PT, LEGEND_PT = 7.5, 8.0, 7.0
+#: at most this many intervals between labelled ticks an axis, each a round step
+#: (matplotlib's MaxNLocator)
+TICKS, STEPS = 5, (1, 2, 5, 10)
 #: an event shorter than this share of the time axis gets a zoomed inset
 SHORT_EVENT = 0.02
 
@@ -140,6 +143,7 @@ def episode_figure(record: dict, trace):
     gets a zoomed inset.
     """
     from matplotlib.lines import Line2D
+    from matplotlib.ticker import MaxNLocator
 
     from robocheck.analyses.core.result import pyplot
 
@@ -177,6 +181,12 @@ def episode_figure(record: dict, trace):
     ax = axes[1, 1]
     _joint_lines(ax, t, j, (trace.tau,), ("-",), colours)
     ax.set_ylabel(r"joint torque $\tau$ [N m]", fontsize=LABEL_PT)
+    for a in (*axes.flat, ax2):
+        # at most ~5 labelled ticks an axis: readable at the printed size, and each tick
+        # is five artists to make and draw (matplotlib's default gives up to 9)
+        a.xaxis.set_major_locator(MaxNLocator(TICKS, steps=STEPS))
+        if a.get_yscale() == "linear":
+            a.yaxis.set_major_locator(MaxNLocator(TICKS, steps=STEPS))
     for a in axes.flat:
         a.tick_params(labelsize=TICK_PT)
         a.grid(True, linewidth=0.3, alpha=0.5)
