@@ -16,9 +16,9 @@ from robocheck.analyses.core.result import Figure, pyplot
 MAX_CURVES = 8
 SIZE = (6.4, 3.5)
 # Each figure has a fixed layout (subplots_adjust: what tight_layout gave at the exam's
-# parameters): tight_layout would measure every text once more before the SVG is drawn,
-# a third of the drawing time; Figure.from_matplotlib's tight box still takes in a label
-# that sticks out of the figure for other parameters.
+# parameters, with room for tick labels a few characters longer) and is saved as laid
+# out (robocheck_bbox = None): tight_layout, then a tight box, would each measure every
+# text once more before the SVG is drawn, two thirds of the drawing time.
 
 
 def _thin(values, limit: int = MAX_CURVES):
@@ -72,7 +72,8 @@ def h_profiles_figure(ratios, *, m2, L2, d_c2, I2) -> Figure:
         ax.tick_params(labelsize=7)
         ax.yaxis.get_offset_text().set_fontsize(7)
     axes[0].set_ylabel(r"$h(q_2)$ [1/(kg$^2$ m$^2$)]")
-    fig.subplots_adjust(left=0.096, right=0.977, bottom=0.155, top=0.902, wspace=0.164)
+    fig.subplots_adjust(left=0.115, right=0.977, bottom=0.155, top=0.902, wspace=0.2)
+    fig.robocheck_bbox = None
     caption = (f"h(q2) for m2 = {m2:g} kg, L2 = {L2:g} m, d_c2 = {d_c2:g} m, "
                f"I2 = {I2:.4g} kg m^2. Dots: the maximum over the stroke; dashed: the stroke "
                f"ends +-L2; dotted: the minimum at -d_c2."
@@ -117,7 +118,8 @@ def regime_map_figure(ratios, crossover, *, m2, L2, d_c2, I2) -> Figure:
     ax.set_ylabel(r"$q_{2,\max}^*/L_2$ [-]")
     ax.legend(fontsize=7, loc="upper left")
     ax.tick_params(labelsize=7)
-    fig.subplots_adjust(left=0.102, right=0.977, bottom=0.163, top=0.957)
+    fig.subplots_adjust(left=0.12, right=0.977, bottom=0.163, top=0.957)
+    fig.robocheck_bbox = None
     caption = (f"Where the maximum of h lies, as a fraction of the stroke, for m2 = {m2:g} kg, "
                f"L2 = {L2:g} m, d_c2 = {d_c2:g} m, I2 = {I2:.4g} kg m^2. Left of the crossover "
                f"I1/I2 = {crossover:.6g} the maximum is interior, right of it at the stroke "
@@ -149,7 +151,8 @@ def dc2_family_figure(ratio, *, m2, L2, d_c2, I2) -> Figure:
     ax.set_ylabel(r"$h(q_2)$ [1/(kg$^2$ m$^2$)]")
     ax.legend(fontsize=7, loc="upper left")
     ax.tick_params(labelsize=7)
-    fig.subplots_adjust(left=0.092, right=0.977, bottom=0.155, top=0.957)
+    fig.subplots_adjust(left=0.115, right=0.977, bottom=0.155, top=0.957)
+    fig.robocheck_bbox = None
     caption = (f"h(q2) as the centre of mass moves towards the tip, at I1/I2 = {ratio:g}, "
                f"m2 = {m2:g} kg, L2 = {L2:g} m, I2 = {I2:.4g} kg m^2 held fixed. With "
                f"d_c2 = 0 the curve is symmetric with two maxima at +-q*.")

@@ -10,9 +10,10 @@ from robocheck.analyses.threshold_roc.compute import RATIOS, rule_of_three
 COLOURS = {"touch": "#7f7f7f", "mild": "#1f77b4", "severe": "#d62728"}
 #: r_low curves drawn in the switch ROC
 ROC_CURVES = 5
-# Fixed layouts (subplots_adjust: what tight_layout gave at the defaults): tight_layout
-# would measure every text once more before the SVG is drawn; Figure.from_matplotlib's
-# tight box still takes in a label that sticks out for other parameters.
+# Fixed layouts (subplots_adjust: what tight_layout gave at the defaults, with room for
+# tick labels a few characters longer), saved as laid out (robocheck_bbox = None):
+# tight_layout, then a tight box, would each measure every text once more before the
+# SVG is drawn.
 
 
 def all_figures(ev) -> list[Figure]:
@@ -61,7 +62,8 @@ def roc_figure(ev) -> Figure:
     for ax in (a1, a2):
         ax.grid(alpha=0.3)
         ax.set_ylim(-0.03, 1.03)
-    fig.subplots_adjust(left=0.067, right=0.985, bottom=0.152, top=0.909, wspace=0.156)
+    fig.subplots_adjust(left=0.08, right=0.985, bottom=0.152, top=0.909, wspace=0.18)
+    fig.robocheck_bbox = None
     return Figure.from_matplotlib(
         fig, "roc", "ROC curves of the thresholds",
         f"Left: the detection probability within the contact's window per class against the "
@@ -108,7 +110,8 @@ def delay_figure(ev) -> Figure:
         ax.xaxis.set_minor_formatter(NullFormatter())  # the log axis's minor labels overlap
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7)
-    fig.subplots_adjust(left=0.072, right=0.985, bottom=0.152, top=0.909, wspace=0.17)
+    fig.subplots_adjust(left=0.085, right=0.985, bottom=0.152, top=0.909, wspace=0.19)
+    fig.robocheck_bbox = None
     return Figure.from_matplotlib(
         fig, "delays", "Detection and reaction delays against the thresholds",
         "Left: the delay from a contact's start to t_detect (first ||r|| >= r_low) per r_low, "
