@@ -17,6 +17,9 @@ from robocheck.analyses.core.result import Figure, pyplot
 from robocheck.analyses.rp.params import numeric_args
 
 FIGSIZE = (6.4, 3.5)
+# Both figures have a fixed layout, with margins that hold their labels, and are saved
+# as laid out (robocheck_bbox = None): a tight box would measure every text, and
+# rasterise the maps, once more before the SVG is drawn (half the drawing time).
 
 
 def _evaluate(norm2: Callable, params: Mapping[str, float], q1, q2, alpha: float):
@@ -39,7 +42,8 @@ def norm_over_configurations(norm2: Callable, params: Mapping[str, float], *,
     Q1, Q2 = np.meshgrid(q1, q2)
     tilt = params["alpha"]
     fig, axes = plt.subplots(1, 2, figsize=FIGSIZE, sharey=True)
-    fig.subplots_adjust(left=0.1, right=0.9, bottom=0.15, top=0.82, wspace=0.3)
+    fig.subplots_adjust(left=0.116, right=0.947, bottom=0.15, top=0.82, wspace=0.3)
+    fig.robocheck_bbox = None  # see FIGSIZE
     for ax, alpha in zip(axes, (0.0, tilt)):
         Z = _evaluate(norm2, params, Q1, Q2, alpha)
         mesh = ax.pcolormesh(Q1, Q2, Z, shading="auto", cmap="viridis", rasterized=True)
@@ -70,7 +74,8 @@ def norm_along_q2(norm2: Callable, params: Mapping[str, float], q2_min: float, *
     q2 = np.linspace(-L2, L2, n2)
     tilt = params["alpha"]
     fig, ax = plt.subplots(figsize=FIGSIZE)
-    fig.subplots_adjust(left=0.12, right=0.98, bottom=0.14, top=0.9)
+    fig.subplots_adjust(left=0.1, right=0.98, bottom=0.155, top=0.9)
+    fig.robocheck_bbox = None  # see FIGSIZE
     flat = _evaluate(norm2, params, 0.0, q2, 0.0)
     ax.plot(q2, flat, color="C0", lw=1.6, label="\u03b1 = 0 (any q\u2081)")
     if tilt > 0:
