@@ -610,6 +610,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
             if workers.takes(i):
                 continue
             progress.start(module.NAME)
+            workers.start_one()  # a worker busy while this one plans its jobs
             run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
                                  cache_dir=opts.get("cache_dir"), queued=workers.queue)
             results[i] = module.run(params, run_ctx)
@@ -626,9 +627,10 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
 class _WholeAnalyses:
     """The analyses of a report that run whole in a worker of the pool: those that do
     not fan out and can be resolved again from their options, with a local pool and
-    more than one analysis; queued (:meth:`queue`) behind the first runs that fan out,
-    or at once if none does.  The first :meth:`queue` also warms the renderers up here
-    (the wait for the pool starts then)."""
+    more than one analysis; the first of them at once (:meth:`start_one`), the others
+    queued (:meth:`queue`) behind the first runs that fan out, or all at once if none
+    does.  The first :meth:`queue` also warms the renderers up here (the wait for the
+    pool starts then)."""
 
     def __init__(self, work, formats, executor, local: bool, progress):
         from robocheck.analyses.core.registry import fans_out
@@ -645,18 +647,27 @@ class _WholeAnalyses:
     def takes(self, i: int) -> bool:
         return i in self.futures or i in self.pending
 
+    def start_one(self) -> None:
+        """Queue the first whole analysis now, before the analysis that fans out has
+        queued its jobs: it plans them (reads its inputs, sizes its runs) in this process
+        for a while, and meanwhile a worker has this to do; the rest wait for
+        :meth:`queue`, so that they and the rendering here end the report together."""
+        if self.pending and not self.futures:
+            self._submit(self.pending.pop(0))
+
     def queue(self) -> None:
         from robocheck.reports.writer import warm_up
 
         while self.pending:
-            i = self.pending.pop(0)
-            name = self.work[i][0].NAME
-            self.progress.update(f"{name} queued for a worker")
-            self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2],
-                                                   self.formats)
+            self._submit(self.pending.pop(0))
         if self.cold:  # waiting for the pool from here on: load the renderers meanwhile
             self.cold = False
             warm_up(self.formats)
+
+    def _submit(self, i: int) -> None:
+        name = self.work[i][0].NAME
+        self.progress.update(f"{name} queued for a worker")
+        self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2], self.formats)
 
     def collect(self, results, rendered, verbose: bool) -> None:
         """Each whole analysis's result and files (its PDFs compiled here) into place."""
