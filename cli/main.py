@@ -588,7 +588,7 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     while the workers run the others.  The files are the same bytes as one after
     another.
     """
-    from robocheck.analyses.core.registry import RunContext
+    from robocheck.analyses.core.registry import RunContext, fans_out
     from robocheck.reports.writer import check_writable, render_result_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
@@ -602,12 +602,15 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
+    if pool.forks and (len(work) > 1 or fans_out(work[0][0])):  # workers will be forked
+        _preload(formats)
     with pool as executor:
         workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
         for i, (module, params, _) in enumerate(work):
             if workers.takes(i):
                 continue
             progress.start(module.NAME)
+            workers.start_one()  # a worker busy while this one plans its jobs
             run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
                                  cache_dir=opts.get("cache_dir"), queued=workers.queue)
             results[i] = module.run(params, run_ctx)
@@ -624,9 +627,10 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
 class _WholeAnalyses:
     """The analyses of a report that run whole in a worker of the pool: those that do
     not fan out and can be resolved again from their options, with a local pool and
-    more than one analysis; queued (:meth:`queue`) behind the first runs that fan out,
-    or at once if none does.  The first :meth:`queue` also warms the renderers up here
-    (the wait for the pool starts then)."""
+    more than one analysis; the first of them at once (:meth:`start_one`), the others
+    queued (:meth:`queue`) behind the first runs that fan out, or all at once if none
+    does.  The first :meth:`queue` also warms the renderers up here (the wait for the
+    pool starts then)."""
 
     def __init__(self, work, formats, executor, local: bool, progress):
         from robocheck.analyses.core.registry import fans_out
@@ -643,18 +647,27 @@ class _WholeAnalyses:
     def takes(self, i: int) -> bool:
         return i in self.futures or i in self.pending
 
+    def start_one(self) -> None:
+        """Queue the first whole analysis now, before the analysis that fans out has
+        queued its jobs: it plans them (reads its inputs, sizes its runs) in this process
+        for a while, and meanwhile a worker has this to do; the rest wait for
+        :meth:`queue`, so that they and the rendering here end the report together."""
+        if self.pending and not self.futures:
+            self._submit(self.pending.pop(0))
+
     def queue(self) -> None:
         from robocheck.reports.writer import warm_up
 
         while self.pending:
-            i = self.pending.pop(0)
-            name = self.work[i][0].NAME
-            self.progress.update(f"{name} queued for a worker")
-            self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2],
-                                                   self.formats)
+            self._submit(self.pending.pop(0))
         if self.cold:  # waiting for the pool from here on: load the renderers meanwhile
             self.cold = False
             warm_up(self.formats)
+
+    def _submit(self, i: int) -> None:
+        name = self.work[i][0].NAME
+        self.progress.update(f"{name} queued for a worker")
+        self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2], self.formats)
 
     def collect(self, results, rendered, verbose: bool) -> None:
         """Each whole analysis's result and files (its PDFs compiled here) into place."""
@@ -689,6 +702,22 @@ def _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_
         for p in shown:
             click.echo(f"  wrote {p}")
     return code
+
+
+def _preload(formats) -> None:
+    """Import, before a local pool forks its workers, what every worker and this
+    process would each import for themselves: matplotlib (every analysis draws
+    figures) and the renderers of ``formats``, warmed up short of compiling a PDF
+    (Typst must not have run in the process a worker is forked from).  A worker is
+    forked with them, so they are loaded once instead of three times on two cores
+    (about 0.5 s each time).  What only one worker needs (one analysis's own
+    modules) is left to that worker: importing it here would only make the pool
+    start later."""
+    from robocheck.analyses.core.result import pyplot
+    from robocheck.reports.writer import warm_up
+
+    pyplot()
+    warm_up(formats, finish=False)
 
 
 def _analysis_task(name: str, options: dict, formats):
@@ -765,6 +794,8 @@ class _executor:
         self.quiet_numerics = quiet_numerics
         self.workers = 1 if self.address else self.jobs
         self.local = self.address is None  # a process pool on this machine (or none)
+        #: a local process pool: its workers are forked from this process
+        self.forks = self.local and self.jobs > 1
         self.pool = None
         self.client = None
 
