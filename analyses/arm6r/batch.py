@@ -1103,35 +1103,23 @@ def _rk4_pool_all(L, t, tau, tc, has):
         tt += tc
     aba(1, pool, q.T, v.T, tt.T, a1.T)
     with_contacts = bool(contacts.candidates)
+
+    def stage(ts, qs, vs, out):
+        """The accelerations at a later stage (its contacts evaluated there) into ``out``."""
+        tt = tau - fv * vs
+        tt -= fc * tanh(vs * inv)
+        if with_contacts:
+            act = contacts.acting(ts)
+            if act:
+                contacts.torques(ts, qs, act, tt=tt)
+        aba(1, pool, qs.T, vs.T, tt.T, out.T)
+
     t2 = t + h2
     v2 = v + h2 * a1
-    q2 = q + h2 * v
-    tt = tau - fv * v2
-    tt -= fc * tanh(v2 * inv)
-    if with_contacts:
-        act = contacts.acting(t2)
-        if act:
-            contacts.torques(t2, q2, act, tt=tt)
-    aba(1, pool, q2.T, v2.T, tt.T, a2.T)
+    stage(t2, q + h2 * v, v2, a2)
     v3 = v + h2 * a2
-    q3 = q + h2 * v2
-    tt = tau - fv * v3
-    tt -= fc * tanh(v3 * inv)
-    if with_contacts:
-        act = contacts.acting(t2)
-        if act:
-            contacts.torques(t2, q3, act, tt=tt)
-    aba(1, pool, q3.T, v3.T, tt.T, a3.T)
-    t4 = t + h
-    v4 = v + h * a3
-    q4 = q + h * v3
-    tt = tau - fv * v4
-    tt -= fc * tanh(v4 * inv)
-    if with_contacts:
-        act = contacts.acting(t4)
-        if act:
-            contacts.torques(t4, q4, act, tt=tt)
-    aba(1, pool, q4.T, v4.T, tt.T, a4.T)
+    stage(t2, q + h2 * v2, v3, a3)
+    stage(t + h, q + h * v3, v + h * a3, a4)
     L.q = (q + h * v) + hh6 * (a1 + a2 + a3)
     L.v = v + h6 * ((a1 + a4) + 2.0 * (a2 + a3))
 
