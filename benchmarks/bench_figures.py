@@ -9,8 +9,13 @@
 Where the time goes (cProfile of one episode figure): before issue 12 about a
 third was matplotlib's tight_layout measuring every text, and another quarter
 the second draw that ``bbox_inches="tight"`` makes; the figure now has a
-fixed layout, and the rest is text layout of ticks and labels (mathtext
-parses are cached per process) and the rasterised joint lines.
+fixed layout, and the rest is text layout of ticks and labels and the joint
+lines.  Issue 12's last pass: matplotlib's mathtext cache was keyed on the parser,
+which every SVG render makes anew, so every figure parsed its labels again (a
+quarter of an episode figure; now one cache per process,
+``analyses.core.result._share_mathtext_cache``); at most 5 round-step ticks an axis
+(a fifth); and the Exercise 1 and threshold-roc figures have fixed layouts saved as
+laid out (tight_layout and a tight box each measured every text once more).
 """
 
 from __future__ import annotations

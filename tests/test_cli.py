@@ -258,3 +258,57 @@ def test_summary_line_counts_each_check_once():
     line = _summary_line(r)
     assert line.startswith("demo: 1 of 3 checks pass, 1 not exercised or undecided")
     assert "claims: 1 holds, 1 undecided" in line and line.endswith("-- 1 CHECKS FAILED")
+
+
+class _Recorder:
+    """An executor that records what is submitted (nothing runs)."""
+
+    def __init__(self):
+        self.submitted = []
+
+    def submit(self, fn, *args):
+        self.submitted.append(args[0])
+        return None
+
+
+class _Quiet:
+    def update(self, *args, **kwargs):
+        pass
+
+
+def test_first_whole_analysis_starts_before_the_fan_out_jobs():
+    """In a report with a pool, one whole analysis goes to a worker as soon as the
+    analysis that fans out starts (it plans its jobs here meanwhile); the others wait
+    until its jobs are queued, in their order."""
+    from types import SimpleNamespace
+
+    from robocheck.cli.main import _WholeAnalyses
+
+    modules = [SimpleNamespace(NAME=n, FANS_OUT=n == "fans") for n in ("a", "b", "fans", "c")]
+    pool = _Recorder()
+    workers = _WholeAnalyses([(m, None, {}) for m in modules], [], pool, True, _Quiet())
+    assert pool.submitted == []
+    workers.start_one()
+    workers.start_one()  # once only
+    assert pool.submitted == ["a"]
+    assert workers.takes(1) and workers.takes(3) and not workers.takes(2)
+    workers.queue()
+    assert pool.submitted == ["a", "b", "c"]
+
+
+def test_preload_compiles_no_pdf(monkeypatch):
+    """What is loaded before a pool forks its workers never runs Typst (a worker forked
+    after it ran would hang in its first compile), yet the renderers are loaded."""
+    import sys
+
+    import typst
+
+    from robocheck.cli.main import _preload
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("typst.compile called before the fork")
+
+    monkeypatch.setattr(typst, "compile", refuse)
+    _preload(["html", "pdf", "json"])
+    assert {"matplotlib.pyplot", "robocheck.reports.html", "robocheck.reports.pdf",
+            "robocheck.reports.typst_printer"} <= set(sys.modules)
