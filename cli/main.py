@@ -583,10 +583,11 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     an analysis that does not spread its own work over the executor (see
     :func:`~analyses.core.registry.fans_out`) and whose parameters can be resolved
     again from ``options`` runs whole in a worker and renders its files there
-    (:func:`_analysis_task`), queued behind the jobs of the first one that fans out
-    (``RunContext.queued``), which runs here: its claims and files are made here
-    while the workers run the others.  The files are the same bytes as one after
-    another.
+    (:func:`_analysis_task`): the first of them as soon as the first one that fans out
+    starts planning here, the others queued behind its jobs (``RunContext.queued``);
+    its claims and files are made here while the workers run the others.  Before the
+    pool forks its workers, what they all need is imported here once
+    (:func:`_preload`).  The files are the same bytes as one after another.
     """
     from robocheck.analyses.core.registry import RunContext, fans_out
     from robocheck.reports.writer import check_writable, render_result_files
