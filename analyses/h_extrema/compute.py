@@ -133,11 +133,13 @@ def quantity_values(params, n: Numbers | None = None) -> dict:
 
 def _zero_or_simplified(expr):
     """``sp.simplify(expr)``, unless an exact normal form much cheaper to reach shows
-    ``expr`` is 0 first: the expansion with ``sin(x)^2 = 1 - cos(x)^2``, cancelled.  The
-    identities below are zero residuals, and ``simplify`` spends most of its time on
-    rewrites (trigonometric, power, combinatorial) these never need: eq. (8)'s residual
-    takes 0.9 s there, 0.02 s here.  Exact either way: a residual that is not 0 is
-    the one ``simplify`` returns.
+    ``expr`` is 0 first: the expansion with ``sin(x)^2 = 1 - cos(x)^2``, over one common
+    denominator (its numerator expanded), else cancelled.  The identities below are zero
+    residuals, and ``simplify`` spends most of its time on rewrites (trigonometric,
+    power, combinatorial) these never need: eq. (8)'s residual takes 0.9 s there, 0.02 s
+    here; the one at h's interior maximum (square roots) 0.2 s cancelled, 0.07 s over
+    the common denominator.  Exact either way: a residual that is not 0 is the one
+    ``simplify`` returns.
 
     >>> _zero_or_simplified((q2 + 1) ** 2 - q2 ** 2 - 2 * q2 - 1), _zero_or_simplified(q2 / q2 + 1)
     (0, 2)
@@ -148,7 +150,9 @@ def _zero_or_simplified(expr):
     pythagoras = {sp.sin(s.args[0]) ** 2: 1 - sp.cos(s.args[0]) ** 2 for s in e.atoms(sp.sin)}
     if pythagoras:
         e = sp.expand(e.subs(pythagoras))
-    return sp.S.Zero if sp.cancel(e) == 0 else sp.simplify(expr)
+    if sp.expand(sp.numer(sp.together(e))) == 0 or sp.cancel(e) == 0:
+        return sp.S.Zero
+    return sp.simplify(expr)
 
 
 @lru_cache(maxsize=1)
