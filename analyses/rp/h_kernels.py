@@ -134,7 +134,11 @@ class TangentialGain:
     def q2_max_rod(self) -> sp.Piecewise:
         """``q2_max`` for the uniform rod."""
         cond = self.interior_condition.subs(ROD)  # increasing in I1 on the left
-        boundary = sp.solve(sp.Eq(cond.lhs, cond.rhs), I1)[0]
+        # linear in I1: solve_linear gives sp.solve's root without its general machinery
+        # (0.1 s), else (0 or another symbol first) the general solve
+        solved, boundary = sp.solve_linear(cond.lhs - cond.rhs, symbols=[I1])
+        if solved != I1:
+            boundary = sp.solve(sp.Eq(cond.lhs, cond.rhs), I1)[0]
         return sp.Piecewise((self.q2_plus.subs(ROD), sp.Le(I1, boundary)), (L2, True))
 
     @property
