@@ -385,3 +385,33 @@ def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
     assert res.check("short-1:replay").passed
     assert [f.id for f in res.figures] == ["state-diagram", "episode-short-1"]
     assert any("blow-up: the simulation failed" in p for s in res.sections for p in s.paragraphs)
+
+
+def test_inputs_are_read_once_and_again_when_a_file_changes(tmp_path, monkeypatch):
+    """validate and run share one reading of the episode files; a file rewritten with
+    other content of the same size (the same second) is read again, a FIFO never read
+    for the cache."""
+    import os
+
+    from robocheck.analyses.arm6r import episodes as episodes_mod
+    from robocheck.analyses.collision_episodes.plan import load_inputs
+
+    f = tmp_path / "one.yaml"
+    f.write_text(SHORT.format(n=1))
+    reads = []
+    real = episodes_mod.load_episode
+    monkeypatch.setattr(episodes_mod, "load_episode", lambda p, prof: reads.append(p) or real(p, prof))
+    params = resolve_params(ce, options={"episodes": str(f), "studies": "0"})  # validates
+    _, first = load_inputs(params)
+    _, again = load_inputs(params)
+    assert len(reads) == 1 and again == first and first[0].name == "short-1"
+    stat = os.stat(f)
+    f.write_text(SHORT.format(n=2))  # same length, other name
+    os.utime(f, ns=(stat.st_atime_ns, stat.st_mtime_ns))
+    _, changed = load_inputs(params)
+    assert len(reads) == 2 and changed[0].name == "short-2"
+    fifo = tmp_path / "pipe.yaml"
+    os.mkfifo(fifo)
+    from robocheck.analyses.collision_episodes.plan import _content_stamp
+
+    assert _content_stamp(fifo) is None and _content_stamp(tmp_path / "missing.yaml") is None

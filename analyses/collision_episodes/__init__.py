@@ -74,7 +74,10 @@ def run(params, ctx=None):
     from robocheck.analyses.core.registry import RunContext
     from robocheck.analyses.core.result import Result
 
-    ev = compute(params, ctx or RunContext())
+    ctx = ctx or RunContext()
+    # the state diagram depends on nothing the runs find: drawn while they run
+    drawn: list = []
+    ev = compute(params, _meanwhile(ctx, lambda: drawn.append(maths.state_diagram())))
     res = Result(analysis=NAME, title="Collision-aware control of a 6R arm: episodes",
                  summary=narrative.summary_line(ev))
     res.params = params.records()
@@ -87,8 +90,23 @@ def run(params, ctx=None):
     res.figures = figures.episode_figures(ev)
     res.attachments = narrative.csv_attachments(ev)
     res.sections = narrative.sections(ev)
-    maths.typeset_method(res)  # the formulas (9)-(13) and the state diagram, typeset
+    maths.typeset_method(res, drawn[0] if drawn else None)  # (9)-(13), the state diagram
     return res
+
+
+def _meanwhile(ctx, work):
+    """``ctx`` whose ``queued`` hook (called once the runs are handed to the executor,
+    before the wait) also does ``work`` here, after the caller's own hook."""
+    from dataclasses import replace
+
+    inner = ctx.queued
+
+    def queued():
+        if inner is not None:
+            inner()
+        work()
+
+    return replace(ctx, queued=queued)
 
 
 def reference(params, ctx=None) -> dict[str, Any]:

@@ -188,8 +188,9 @@ def state_diagram(thresholds=None):
     return Figure.from_matplotlib(fig, "state-diagram", "State diagram A/B/C", caption)
 
 
-def typeset_method(result) -> None:
+def typeset_method(result, diagram=None) -> None:
     """Put the method's formulas first among ``result``'s quantities and the state
-    diagram first among its figures (the one hook of :func:`..run`)."""
+    diagram (``diagram``, or drawn now) first among its figures (the one hook of
+    :func:`..run`)."""
     result.quantities = quantities() + list(result.quantities)
-    result.figures = [state_diagram()] + list(result.figures)
+    result.figures = [diagram or state_diagram()] + list(result.figures)

@@ -92,14 +92,50 @@ def load_inputs(params):
     """``(robot, episodes)``: the arm and the validated episode files; ``InputError`` otherwise.
 
     The episodes are read for the robot's profile (:func:`robot_setup`): its home
-    pose, amplitudes, friction, encoder resolution, threshold scale and sites.
+    pose, amplitudes, friction, encoder resolution, threshold scale and sites.  The
+    last inputs loaded are kept for the same files (by path, modification time, size
+    and checksum) and profile: ``validate`` and ``run`` read them once.
     """
-    from robocheck.analyses.arm6r.episodes import builtin_paths, check_links, load_episode
+    from robocheck.analyses.arm6r.episodes import builtin_paths
 
     robot, profile = robot_setup(params)
     paths = list(params["episodes"]) or builtin_paths()
     if not paths:
         raise InputError("no episode files: the built-in suite examples/episodes/ is empty")
+    key = tuple((str(p), _content_stamp(p)) for p in paths)
+    hit = _LOADED.get(key)
+    if hit is not None and hit[0] is robot and hit[1] is profile:
+        return robot, list(hit[2])
+    episodes = _load_episodes(paths, robot, profile)
+    _LOADED.clear()
+    if None not in (stamp for _, stamp in key):
+        _LOADED[key] = (robot, profile, tuple(episodes))
+    return robot, episodes
+
+
+def _content_stamp(path):
+    """``(mtime_ns, size, crc32)`` of a regular file of at most 1 MB (the episode files'
+    limit), else None (not cached: a pipe or device is never read here)."""
+    import os
+    import stat
+
+    try:
+        st = os.stat(path)
+        if not stat.S_ISREG(st.st_mode) or st.st_size > 1_000_000:
+            return None
+        with open(path, "rb") as f:
+            return (st.st_mtime_ns, st.st_size, zlib.crc32(f.read()))
+    except OSError:
+        return None
+
+
+#: the inputs :func:`load_inputs` read last: files (path, stamp) -> (robot, profile, episodes)
+_LOADED: dict = {}
+
+
+def _load_episodes(paths, robot, profile) -> list:
+    from robocheck.analyses.arm6r.episodes import check_links, load_episode
+
     episodes, seen = [], {}
     for p in paths:
         ep = load_episode(p, profile)
@@ -110,7 +146,7 @@ def load_inputs(params):
         seen[ep.name] = ep.source
         check_desired_motion(ep, robot)
         episodes.append(ep)
-    return robot, episodes
+    return episodes
 
 
 def robot_setup(params):
@@ -130,16 +166,21 @@ def _files_stamp(text: str) -> tuple:
     two runs in one process is read again, not served from the cache."""
     from pathlib import Path
 
-    out = []
-    if text:
-        p = Path(text)
-        for f in (p, p.with_name(p.stem + ".profile.yaml")):
-            try:
-                st = f.stat()
-                out.append((st.st_mtime_ns, st.st_size))
-            except OSError:
-                out.append(None)
-    return tuple(out)
+    if not text:
+        return ()
+    p = Path(text)
+    return (_stamp(p), _stamp(p.with_name(p.stem + ".profile.yaml")))
+
+
+def _stamp(path):
+    """``(mtime_ns, size)`` of a file, or None if it cannot be read."""
+    import os
+
+    try:
+        st = os.stat(path)
+    except OSError:
+        return None
+    return (st.st_mtime_ns, st.st_size)
 
 
 def robot_job_fields(params) -> dict:
