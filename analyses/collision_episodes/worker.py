@@ -9,6 +9,8 @@ check and goes on with the others).
 
 from __future__ import annotations
 
+import gc
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -153,7 +155,8 @@ def run_shared(shared) -> list:
     give).  If the shared run diverges, each item runs on its own, as without sharing
     (a shorter one may end before the divergence)."""
     try:
-        trace = _simulate(shared.job)
+        with _no_cycle_collection():
+            trace = _simulate(shared.job)
     except SimulationDiverged:
         return [run_any(item) for item in shared.items]
     return _serve(shared, trace)
@@ -176,6 +179,21 @@ def _serve(shared, trace) -> list:
     return out
 
 
+@contextmanager
+def _no_cycle_collection():
+    """The cyclic garbage collector paused (and restored) around a simulation: a run
+    makes many small containers and no cycles worth collecting meanwhile (reference
+    counting frees what it drops), and each collection pass would walk the worker's
+    whole heap -- a tenth of the run's time in a report's worker."""
+    was = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was:
+            gc.enable()
+
+
 def run_batch(batch) -> list:
     """The results of a :class:`.plan.Batch`: per shared run, what :func:`run_shared` gives.
 
@@ -191,12 +209,14 @@ def run_batch(batch) -> list:
     jobs = [r.job for r in runs]
     first = jobs[0]
     robot = robot_for(first.robot, first.ee_frame)
-    traces = simulate_batch(
-        robot, [j.episode for j in jobs], [j.seed for j in jobs],
-        control_rate=first.control_rate, substeps=first.substeps,
-        ideal_sensors=[j.ideal_sensors for j in jobs], controllers=[_controller(j) for j in jobs],
-        duration=[(j.samples() - 1) / j.control_rate for j in jobs], record=_BATCH_RECORDS,
-        aba="pool")
+    with _no_cycle_collection():
+        traces = simulate_batch(
+            robot, [j.episode for j in jobs], [j.seed for j in jobs],
+            control_rate=first.control_rate, substeps=first.substeps,
+            ideal_sensors=[j.ideal_sensors for j in jobs],
+            controllers=[_controller(j) for j in jobs],
+            duration=[(j.samples() - 1) / j.control_rate for j in jobs], record=_BATCH_RECORDS,
+            aba="pool")
     out = []
     for run, bt in zip(runs, traces):
         try:
