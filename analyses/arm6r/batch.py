@@ -88,7 +88,8 @@ from robocheck.analyses.arm6r.contact import pulse_level, ramp_level
 from robocheck.analyses.arm6r.plant import Plant
 from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
-from robocheck.analyses.arm6r.simulator import MEAN_POINTS, _period_mean_torque
+# RECORDS: the records simulate_batch can keep per sample, each (n, 6): the reference's
+from robocheck.analyses.arm6r.simulator import MEAN_POINTS, RECORDS, _period_mean_torque
 from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
@@ -105,8 +106,6 @@ _ZERO6 = np.zeros(6)
 _EYE6 = np.eye(6)
 _EYE3 = np.eye(3)
 _ZEROS66 = np.zeros((6, 6))
-#: the records :func:`simulate_batch` can keep per sample, each (n, 6)
-RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 
 
 @dataclass

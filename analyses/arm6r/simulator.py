@@ -41,7 +41,8 @@ from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Trace, Transition
 from robocheck.analyses.core.errors import SimulationDiverged
 
-_RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
+#: the per-sample (n, 6) records of a :class:`.trace.Trace`
+RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
 
 
 def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1, seed: int = 0,
@@ -98,7 +99,7 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
                          "(build it with Plant.for_episode)")
     dt, n = 1.0 / control_rate, run_samples(episode.duration if duration is None else duration,
                                             control_rate)
-    times, rec = np.arange(n) * dt, {key: np.zeros((n, 6)) for key in _RECORDS}
+    times, rec = np.arange(n) * dt, {key: np.zeros((n, 6)) for key in RECORDS}
     q = np.asarray(episode.initial_q, float).copy()
     loop = ControlLoop(plant.robot, episode, controller or ctl.controller_for(episode.control),
                        dt, times, rec, q, euler_shadow, null_space_audit)
@@ -187,7 +188,7 @@ def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_ev
         transitions=tuple(x for x in trace.transitions if x.k < n), t_stop=t_stop,
         integration_error=probe[0], integration_probes=probe[1], observer_gain=trace.observer_gain,
         limits=trace.limits, tau_c_mean=tc_mean, watch=watch,
-        **{key: getattr(trace, key)[cut] for key in _RECORDS})
+        **{key: getattr(trace, key)[cut] for key in RECORDS})
 
 
 def norm_without_initial_momentum(r, K, dt: float, p0) -> np.ndarray:

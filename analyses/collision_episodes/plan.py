@@ -56,12 +56,15 @@ class Job:
     #: a controller variant (:func:`.coverage.make_controller`; empty: the episode's own)
     controller: tuple = ()
 
+    def seconds(self) -> float:
+        """How long this job's run simulates [s]: its ``duration``, else its episode's."""
+        return self.episode.duration if self.duration is None else self.duration
+
     def samples(self) -> int:
         """The number of samples this job's run records."""
         from robocheck.analyses.arm6r.simulator import run_samples
 
-        return run_samples(self.episode.duration if self.duration is None else self.duration,
-                           self.control_rate)
+        return run_samples(self.seconds(), self.control_rate)
 
 
 def job_of(item) -> Job:
@@ -166,21 +169,16 @@ def _files_stamp(text: str) -> tuple:
     two runs in one process is read again, not served from the cache."""
     from pathlib import Path
 
-    if not text:
-        return ()
-    p = Path(text)
-    return (_stamp(p), _stamp(p.with_name(p.stem + ".profile.yaml")))
-
-
-def _stamp(path):
-    """``(mtime_ns, size)`` of a file, or None if it cannot be read."""
-    import os
-
-    try:
-        st = os.stat(path)
-    except OSError:
-        return None
-    return (st.st_mtime_ns, st.st_size)
+    out = []
+    if text:
+        p = Path(text)
+        for f in (p, p.with_name(p.stem + ".profile.yaml")):
+            try:
+                st = f.stat()
+                out.append((st.st_mtime_ns, st.st_size))
+            except OSError:
+                out.append(None)
+    return tuple(out)
 
 
 def robot_job_fields(params) -> dict:

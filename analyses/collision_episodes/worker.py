@@ -201,7 +201,7 @@ def run_batch(batch) -> list:
     (:func:`~analyses.arm6r.batch.simulate_batch`, traces equal to the per-episode ones
     to 1e-9).  A run that diverges in the batch runs again on its own, as
     :func:`run_shared` would (each of its items alone)."""
-    from robocheck.analyses.arm6r.batch import simulate_batch, to_trace
+    from robocheck.analyses.arm6r.batch import RECORDS, simulate_batch, to_trace
 
     runs = batch.runs
     if len(runs) == 1:
@@ -215,8 +215,7 @@ def run_batch(batch) -> list:
             control_rate=first.control_rate, substeps=first.substeps,
             ideal_sensors=[j.ideal_sensors for j in jobs],
             controllers=[_controller(j) for j in jobs],
-            duration=[(j.samples() - 1) / j.control_rate for j in jobs], record=_BATCH_RECORDS,
-            aba="pool")
+            duration=[j.seconds() for j in jobs], record=RECORDS, aba="pool")
     out = []
     for run, bt in zip(runs, traces):
         try:
@@ -227,6 +226,3 @@ def run_batch(batch) -> list:
         out.append(_serve(run, trace))
     return out
 
-
-#: what a batched run records: every per-sample array of the reference's trace
-_BATCH_RECORDS = ("r", "tau_c", "q", "qdot", "qdot_m", "e", "tau")
