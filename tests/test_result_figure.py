@@ -31,3 +31,32 @@ def test_mathtext_is_parsed_once_per_process_and_the_svg_is_unchanged(monkeypatc
     assert parses == []
     assert second == first
     assert first.count("<path") > 10  # the labels' glyphs are drawn as paths
+
+
+def test_a_forked_worker_lays_out_mathtext_with_its_own_fonts():
+    """A parse holds the FT2Font objects it used.  A worker forked after the parent
+    parsed a label must not reuse them: parent and child would read the font file
+    through one shared file offset, and a glyph loaded while the other process seeks
+    fails with "FT_Load_Glyph ... invalid outline" (seen on CI with the report's
+    process pool).  So the child's parse of the same label uses other font objects."""
+    import multiprocessing
+
+    from matplotlib.mathtext import MathTextParser
+
+    from robocheck.analyses.core.result import pyplot
+
+    pyplot()
+    label = r"$\|r\|_{\mathrm{mild}} \geq \tau_c$"
+    parent = MathTextParser("path").parse(label)
+    parent_fonts = {id(glyph[0]) for glyph in parent.glyphs}
+    assert parent_fonts  # kept alive here, so an id in the child cannot be a reused address
+    with multiprocessing.get_context("fork").Pool(1) as pool:
+        child_fonts = pool.apply(_font_ids, (label,))
+    assert child_fonts and not child_fonts & parent_fonts
+    assert MathTextParser("path").parse(label) is parent  # the parent keeps its cache
+
+
+def _font_ids(label):
+    from matplotlib.mathtext import MathTextParser
+
+    return {id(glyph[0]) for glyph in MathTextParser("path").parse(label).glyphs}

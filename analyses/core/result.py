@@ -149,8 +149,15 @@ def _share_mathtext_cache() -> None:
     its labels again, a quarter of an episode figure's drawing time.  The parse
     depends only on the parser's output type and the arguments, so the cache is
     keyed on those; the figures' bytes are unchanged.  A matplotlib without the
-    private method this wraps keeps its own cache."""
+    private method this wraps keeps its own cache.
+
+    A parse holds the FT2Font objects it laid out, and a forked worker must not
+    use its parent's: both would read the font file through one shared file
+    offset, and a glyph read while the other process seeks fails ("FT_Load_Glyph
+    ... invalid outline").  matplotlib empties its font cache in a forked child;
+    this cache is emptied with it."""
     import functools
+    import os
 
     from matplotlib.mathtext import MathTextParser
 
@@ -169,6 +176,8 @@ def _share_mathtext_cache() -> None:
 
     MathTextParser._parse_cached = cached
     MathTextParser._robocheck_shared_cache = True
+    if hasattr(os, "register_at_fork"):
+        os.register_at_fork(after_in_child=parse.cache_clear)
 
 
 @dataclass
