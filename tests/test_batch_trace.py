@@ -216,3 +216,25 @@ def test_one_setting_per_episode():
         simulate_batch(ROBOT, [ep, ep], [0, 1], ideal_sensors=[True], duration=0.01)
     with pytest.raises(ValueError, match="controllers"):
         simulate_batch(ROBOT, [ep, ep], [0, 1], controllers=[None], duration=0.01)
+
+
+def test_a_law_b_described_by_its_terms_runs_batched_and_an_override_does_not():
+    # LawBParts declares tau_0 = k_r r - d_0 p: the batch runs it on arrays (the varied
+    # batch above holds the traces to the reference's); a subclass that overrides law_b
+    # alone is not described by the inherited terms, so it keeps its own law B
+    from robocheck.analyses.arm6r.batch import _Episodes
+
+    class Halved(ctl.ToolController):
+        def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p):
+            return super().law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, 0.5 * r, p)
+
+    mild = _ep("mild-forearm-contact")
+    specs = [None, ("law-b", False, True, 20.0), ("law-b", True, False, 0.0), ("no-g-in-c",),
+             ("step", *delta_pose(1.0).tolist())]
+    controllers = [_controller(s, mild) for s in specs] + [Halved.from_spec(mild.control)]
+    E = _Episodes(ROBOT, [mild] * len(controllers), list(range(len(controllers))), 1e-3, 3,
+                  np.arange(3) * 1e-3, controllers=controllers)
+    assert E.batched.tolist() == [True, True, True, False, False, False]
+    # law B's reaction term off, law C's kept: k_r 0 in B, K_r in C
+    assert E.kr[1, 0] == 0.0 and E.lc_gain[1, 0] == mild.control.reaction_gain
+    assert E.d0[1, 0] == 20.0 and E.compensate[1, 0] and not E.compensate[2, 0]

@@ -215,26 +215,26 @@ class _Episodes:
     def _gains(self, controllers):
         """Law A's gains (N, 6) where batched (``self.batched_a``: a controller whose
         ``law_a`` is :class:`.control.ToolController`'s), laws B and C's (positions (N, 3),
-        the rest (N,)) where batched (``self.batched``: :class:`.control.ToolController`'s
-        or :class:`.control.PrintedController`'s ``law_b`` and the tool's ``law_c``), and
-        neutral values elsewhere (those episodes get their laws from their controller)."""
-        tool, printed_b = ctl.ToolController, ctl.PrintedController.law_b
+        the rest (N,)) where batched (``self.batched``: a :class:`.control.ToolController`
+        whose ``law_b`` is described by its ``law_b_terms`` -- both defined by one class --
+        and whose ``law_c`` is the tool's), and neutral values elsewhere (those episodes get
+        their laws from their controller)."""
+        tool = ctl.ToolController
         a_ok = [isinstance(c, tool) and type(c).law_a is tool.law_a for c in controllers]
         self.batched_a = np.array(a_ok, bool)
         self.kp = np.array([c.kp if o else np.zeros(6) for c, o in zip(controllers, a_ok)], float)
         self.kd = np.array([c.kd if o else np.zeros(6) for c, o in zip(controllers, a_ok)], float)
-        ok = [isinstance(c, tool) and type(c).law_b in (tool.law_b, printed_b)
+        ok = [isinstance(c, tool) and _defined_together(type(c), "law_b", "law_b_terms")
               and type(c).law_c is tool.law_c for c in controllers]
         self.batched = np.array(ok, bool)
-        printed = [o and type(c).law_b is printed_b for c, o in zip(controllers, ok)]
+        terms = [c.law_b_terms() if o else (0.0, 0.0, False) for c, o in zip(controllers, ok)]
         self.kp_pos = np.array([c.kp_pos if o else np.zeros(3) for c, o in zip(controllers, ok)])
         self.kd_pos = np.array([c.kd_pos if o else np.zeros(3) for c, o in zip(controllers, ok)])
-        self.kr = np.array([[c.reaction_gain if o else 0.0] for c, o in zip(controllers, ok)])
-        # printed: tau_0 = K_r r (no null damping, no null compensation)
-        self.d0 = np.array([[0.0 if p or not o else c.null_damping]
-                            for c, o, p in zip(controllers, ok, printed)])
-        self.compensate = np.array([[bool(o and not p and c.compensate_null)]
-                                    for c, o, p in zip(controllers, ok, printed)])
+        # tau_0 = k_r r - d_0 p, the null-space compensation on or off
+        self.kr = np.array([[float(kr)] for kr, _, _ in terms])
+        self.d0 = np.array([[float(d0)] for _, d0, _ in terms])
+        self.compensate = np.array([[bool(comp)] for _, _, comp in terms])
+        self.lc_gain = np.array([[c.reaction_gain if o else 0.0] for c, o in zip(controllers, ok)])
         self.damping = np.array([[c.damping if o else 0.0] for c, o in zip(controllers, ok)])
         self.damped = bool(self.damping.any())
 
@@ -273,6 +273,13 @@ class _Episodes:
         quant = res > 0
         quant = True if quant.all() else False if not quant.any() else quant  # (see _encoder)
         return noise, res, inv, quant, alpha * 0.5 / dt, 1.0 - alpha
+
+
+def _defined_together(cls, *names) -> bool:
+    """Whether one class of ``cls``'s MRO defines every attribute of ``names`` (a subclass
+    that overrides one of them without the others does not count)."""
+    owners = {next((k for k in cls.__mro__ if name in vars(k)), None) for name in names}
+    return len(owners) == 1 and None not in owners
 
 
 def _encoder(q, k, noise, res, inv, quant):
@@ -841,7 +848,7 @@ class _ControllerSide:
             else:
                 tau[b] = tb
         if any_c:  # law C on every row (fewer operations than gathering), kept where in C
-            tc = g + E.kr * r
+            tc = g + E.lc_gain * r
             if E.damped:  # - d M qdot (the observer's momentum); 0 where d = 0 (M qdot is finite)
                 tc -= E.damping * mom
             np.copyto(tau, tc, where=c_col)

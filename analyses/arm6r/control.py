@@ -190,6 +190,13 @@ class ToolController:
         return law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, self.kp_pos, self.kd_pos,
                      self.reaction_gain * r - self.null_damping * p, self.compensate_null)
 
+    def law_b_terms(self) -> tuple[float, float, bool]:
+        """``(k_r, d_0, compensate_null)`` such that :meth:`law_b` is :func:`law_b` with
+        ``tau_0 = k_r r - d_0 p`` and these gains: what a batch of episodes needs to run this
+        law B on arrays.  A class that overrides ``law_b`` declares its own, or has none
+        (then each episode runs its own ``law_b``)."""
+        return self.reaction_gain, self.null_damping, self.compensate_null
+
     def law_c(self, g, r, qdot, M) -> np.ndarray:
         return law_c(g, r, self.reaction_gain, qdot, self.damping, M)
 
@@ -204,6 +211,9 @@ class PrintedController(ToolController):
     def law_b(self, M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, r, p) -> LawB:
         return law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, self.kp_pos, self.kd_pos,
                      self.reaction_gain * r, False)
+
+    def law_b_terms(self) -> tuple[float, float, bool]:
+        return self.reaction_gain, 0.0, False
 
 
 #: the controllers an episode file may name in ``control.law_b``

@@ -97,6 +97,10 @@ class LawBParts(ctl.ToolController):
         return ctl.law_b(M, n, tau_f, Jp, jpdqd, ep, epdot, pd_ddot, self.kp_pos, self.kd_pos,
                          tau0, self.compensate_null)
 
+    def law_b_terms(self) -> tuple[float, float, bool]:
+        return (self.reaction_gain if self.reaction_in_b else 0.0, self.null_damping,
+                self.compensate_null)
+
 
 class DesiredStep:
     """The episode's controller with the desired pose shifted by ``delta`` from t = 0:
