@@ -90,6 +90,9 @@ from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, sca
 from robocheck.analyses.arm6r.sensors import Sensors
 # RECORDS: the records simulate_batch can keep per sample, each (n, 6): the reference's
 from robocheck.analyses.arm6r.simulator import MEAN_POINTS, RECORDS, _period_mean_torque
+
+#: the records besides a Trace's that simulate_batch can keep for the audits, each (n, 6)
+AUDIT_RECORDS = ("q_m", "tau_null")
 from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
@@ -138,6 +141,11 @@ class BatchTrace:
     p0: np.ndarray | None = field(default=None, repr=False)
     tau_c_mean: np.ndarray | None = field(default=None, repr=False)
     pitch: np.ndarray | None = field(default=None, repr=False)
+    #: with the records of :data:`AUDIT_RECORDS`: the measured configuration (every
+    #: sample) and law B's null-space torque ``N^T tau_0`` (the samples in B, else 0),
+    #: what the null-space audit reads (:func:`.simulator.audited`)
+    q_m: np.ndarray | None = field(default=None, repr=False)
+    tau_null: np.ndarray | None = field(default=None, repr=False)
 
 
 class _Episodes:
@@ -455,11 +463,13 @@ def _mv(A, x):
     return _einsum("nij,nj->ni", A, x)
 
 
-def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0, compensate):
+def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0, compensate,
+                with_null: bool = False):
     """Eq. (12) (:func:`.control.law_b`) for a stack of episodes, (n, 6): ``M`` (n, 6, 6),
     ``Jp`` (n, 3, 6), ``nvec``, ``tf``, ``r``, ``p`` (n, 6), the position rows (n, 3); gains
     ``kp``, ``kd`` (n, 3), ``kr``, ``d0`` (n, 1) (``tau_0 = K_r r - d_0 p``) and
     ``compensate`` (n, 1) bool (the null-space compensation).  ``None`` if a matrix is singular.
+    ``with_null``: ``(tau, N^T tau_0)``, as :class:`.control.LawB`'s ``tau`` and ``tau_null``.
     """
     # ``inv`` is LAPACK's gesv on the identity, as ``solve(M, I)``: the same bits, less glue
     Minv = _inv_or_none(M)
@@ -476,7 +486,8 @@ def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0
     tau0 = kr * r - d0 * p
     t0 = np.where(compensate, tau0 + nf, tau0)
     tau_null = t0 - _mv(JtL, _mv(JMinv, t0))
-    return _mv(JtL, a) + tau_null
+    tau = _mv(JtL, a) + tau_null
+    return (tau, tau_null) if with_null else tau
 
 
 def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, substeps: int = 1,
@@ -508,9 +519,10 @@ def simulate_batch(robot, episodes, seeds, *, control_rate: float = 1000.0, subs
         durations = [float(duration)] * N
     else:
         durations = [float(x) for x in duration]
-    unknown = set(record) - set(RECORDS)
+    unknown = set(record) - set(RECORDS) - set(AUDIT_RECORDS)
     if unknown:
-        raise ValueError(f"record: unknown {sorted(unknown)} (known: {', '.join(RECORDS)})")
+        raise ValueError(f"record: unknown {sorted(unknown)} "
+                         f"(known: {', '.join(RECORDS + AUDIT_RECORDS)})")
     if isinstance(ideal_sensors, (bool, np.bool_)):
         ideal_sensors = [bool(ideal_sensors)] * N
     if len(ideal_sensors) != N or len(seeds) != N or len(durations) != N:
@@ -801,6 +813,8 @@ class _ControllerSide:
             self.rec["e"][k] = e
         if "qdot_m" in self.rec:
             self.rec["qdot_m"][k] = vm
+        if "q_m" in self.rec:
+            self.rec["q_m"][k] = qm
         self.tau_prev = tau
         return tau
 
@@ -838,13 +852,16 @@ class _ControllerSide:
         b, c, any_c, c_col = self._masks
         if len(b):
             take = np.take  # ``take`` on axis 0: the rows of ``b``, with less indexing glue
+            null = self.rec.get("tau_null")
             tb = law_b_batch(take(M, b, 0), take(nvec, b, 0), take(tf, b, 0), take(J[:, :3], b, 0),
                              take(jd[:, :3], b, 0), take(e[:, :3], b, 0), take(edot[:, :3], b, 0),
                              take(xdd[:, :3], b, 0), take(r, b, 0), take(mom, b, 0),
-                             *self._gains_of(b))
+                             *self._gains_of(b), with_null=null is not None)
             if tb is None:
                 for i in b.tolist():
                     self._custom_b(k, i, tau, M, J, jd, e, edot, nvec, tf, r, mom)
+            elif null is not None:
+                tau[b], null[k, b] = tb
             else:
                 tau[b] = tb
         if any_c:  # law C on every row (fewer operations than gathering), kept where in C
@@ -872,8 +889,11 @@ class _ControllerSide:
         """Law B of episode ``i`` from its own controller (a singular matrix ends it)."""
         E = self.E
         try:
-            tau[i] = E.controllers[i].law_b(M[i], nvec[i], tf[i], J[i, :3], jd[i, :3], e[i, :3],
-                                            edot[i, :3], E.xd_ddot[i, k, :3], r[i], mom[i]).tau
+            lb = E.controllers[i].law_b(M[i], nvec[i], tf[i], J[i, :3], jd[i, :3], e[i, :3],
+                                        edot[i, :3], E.xd_ddot[i, k, :3], r[i], mom[i])
+            tau[i] = lb.tau
+            if "tau_null" in self.rec:
+                self.rec["tau_null"][k, i] = lb.tau_null
         except np.linalg.LinAlgError as exc:
             self._kill(i, f"episode {E.episodes[i].name}: {exc}")
             tau[i] = 0.0
@@ -1054,7 +1074,8 @@ class _Lockstep(_ControllerSide):
                 self.force[:m, i].copy(), got.get("r"), got.get("q"), got.get("qdot"),
                 got.get("tau"), tuple(x for x in self.transitions[i] if x.k < m), self.errors[i],
                 tau_c=got.get("tau_c"), qdot_m=got.get("qdot_m"), e=got.get("e"),
-                p0=self.p0[i].copy(), tau_c_mean=mean, pitch=pitch))
+                p0=self.p0[i].copy(), tau_c_mean=mean, pitch=pitch,
+                q_m=got.get("q_m"), tau_null=got.get("tau_null")))
         return out
 
 

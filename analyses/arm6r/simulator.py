@@ -107,20 +107,123 @@ def simulate(plant, episode, *, control_rate: float = 1000.0, substeps: int = 1,
     sensors = Sensors(episode.sensors, dt, n, seed, ideal_sensors)
     sensors.start(q, v)
     try:
-        force, probe, tc_mean = _run(plant, episode, loop, sensors, q, v, times, rec, substeps,
-                                     probe_every)
+        force, tc_mean = _run(plant, episode, loop, sensors, q, v, times, rec, substeps)
     except np.linalg.LinAlgError as exc:
         raise SimulationDiverged(f"episode {episode.name}: {exc}") from None
     K = loop.observer_gain
-    return Trace(
+    trace = Trace(
         name=episode.name, dt=dt, t=times, state=loop.state_codes, norm_r=loop.norm_r,
         norm_r_no_initial_momentum=norm_without_initial_momentum(rec["r"], K, dt, loop.p0),
         norm_r_euler=loop.norm_r_euler, p0=loop.p0, force=force,
-        null_space_accel=loop.null_space_accel, transitions=tuple(loop.transitions),
-        t_stop=loop.t_stop, integration_error=probe[0], integration_probes=probe[1],
+        null_space_accel=np.full(n, np.nan), transitions=tuple(loop.transitions),
+        t_stop=loop.t_stop, integration_error=0.0, integration_probes=0,
         observer_gain=K, limits=joint_limits(plant.robot), tau_c_mean=tc_mean,
-        watch=_watch(plant.robot, rec["q"], loop.desired[0][:, 4] - rec["e"][:, 4], watch_every),
+        watch={"k": [], "sigma_min": [], "pitch": loop.desired[0][:, 4] - rec["e"][:, 4]},
         **rec)
+    return audited(trace, plant, episode, substeps=substeps, probe_every=probe_every,
+                   watch_every=watch_every,
+                   in_b=(loop.q_m, loop.tau_null) if null_space_audit else None)
+
+
+def audited(trace: Trace, plant, episode, *, substeps: int = 1, probe_every: int = 0,
+            watch_every: int = 0, in_b=None) -> Trace:
+    """``trace`` (a run of ``episode`` on ``plant``, without them) with what the audits read,
+    each computed after the run from its records, as :func:`simulate` computes them:
+
+    * ``probe_every``: the integration probe -- every ``probe_every``-th period (and every
+      period with a fast contact) integrated again from the recorded state with twice
+      the sub-steps, the largest difference in ``q`` from the recorded next state
+      (:func:`integration_probe`);
+    * ``watch_every``: the singularity watch (the smallest singular value of the
+      geometric Jacobian every ``watch_every`` samples of the true motion);
+    * ``in_b``: ``(q_m, tau_null)`` (n, 6), the measured configuration and law B's
+      null-space torque ``N^T tau_0`` at the samples in B: the null-space audit
+      (:func:`null_space_accel`).
+    """
+    from dataclasses import replace
+
+    changes = {}
+    if probe_every:
+        err, probed = integration_probe(plant, episode, trace.t, trace.q, trace.qdot, trace.tau,
+                                        trace.tau_c, substeps, probe_every)
+        changes.update(integration_error=err, integration_probes=probed)
+    if watch_every:
+        changes["watch"] = _watch(plant.robot, trace.q, trace.watch["pitch"], watch_every)
+    if in_b is not None:
+        changes["null_space_accel"] = null_space_accel(controller_robot(plant.robot, episode),
+                                                       trace.state, in_b[0], trace.qdot_m,
+                                                       trace.tau, in_b[1])
+    return replace(trace, **changes) if changes else trace
+
+
+def controller_robot(robot: Robot, episode) -> Robot:
+    """The controller's arm: ``robot`` with the episode's mass mismatch."""
+    cmodel = scaled_model(robot.model, episode.mismatch.mass_scale)
+    return Robot(cmodel, robot.path, robot.ee_frame, robot.ee_id, robot.links)
+
+
+def null_space_accel(crobot: Robot, state, q_m, qdot_m, tau, tau_null) -> np.ndarray:
+    """The null-space audit of law B, (n,): at each sample in B (``state`` 1), the task
+    acceleration of the null-space torque, ``|J_p M^-1 N^T tau_0|`` (~0), by another route
+    than the law's own ``M^-1``: the difference of two forward dynamics (ABA) of the
+    controller's model (``crobot``) at the measured state with and without ``N^T tau_0``;
+    NaN elsewhere."""
+    model = crobot.model
+    data, adata = model.createData(), model.createData()
+    out = np.full(len(state), np.nan)
+    aba = pin.aba
+    for k in np.flatnonzero(np.asarray(state) == 1).tolist():
+        qm, vm = q_m[k], qdot_m[k]
+        J = task_terms(crobot, data, qm, vm)[1]
+        qdd_with = aba(model, adata, qm, vm, tau[k]).copy()
+        qdd_without = aba(model, adata, qm, vm, tau[k] - tau_null[k])
+        out[k] = np.abs(J[:3].dot(qdd_with - qdd_without)).max()
+    return out
+
+
+def integration_probe(plant, episode, t, q, v, tau, tau_c, substeps: int, probe_every: int):
+    """``(largest one-period difference in q, periods probed)``: every ``probe_every``-th
+    period of a run and every period with a fast contact integrated again by the plant's
+    RK4 from the recorded ``(q, qdot)`` and torque with twice the sub-steps, against the
+    recorded next ``q`` (what the run's own sub-steps gave).  The contacts are the
+    episode's (a spring's wall placed at the sample the run placed it, from the recorded
+    ``q``); ``tau_c`` the recorded contact torques (the run's own at each sample)."""
+    dt = float(t[1] - t[0]) if len(t) > 1 else 0.0
+    model, data = plant.model, plant.workspace()
+    contacts = plant.contacts(episode.contacts)
+    rk4 = plant.integrator(data, contacts, dt)
+    springs = [c for c in contacts if c.profile == "spring"]
+    fast = fast_contacts(contacts, dt, substeps)
+    err, probed = 0.0, 0
+    for k, tk in enumerate(t.tolist()[:-1]):
+        for c in springs:
+            if c.wall is None and tk >= c.start:
+                c.arm_spring(model, data, q[k])
+        nsub = period_substeps(fast, tk, dt, substeps)
+        if k % probe_every == 0 or nsub > substeps:
+            acting = any(c.start < tk < c.t_end for c in contacts)  # as contact_torque tells
+            q2, _ = rk4(tk, q[k], v[k], tau[k], 2 * nsub, tau_c[k] if acting else False)
+            err = max(err, float(np.max(np.abs(q2 - q[k + 1]))))
+            probed += 1
+    return err, probed
+
+
+def fast_contacts(contacts, dt: float, substeps: int) -> list:
+    """``[(contact, sub-steps)]``: the contacts whose profile changes faster than ``4 dt``,
+    each with the RK4 steps per period it asks for while it may act (at least
+    ``4 dt / time_scale``, at most 64)."""
+    return [(c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
+            for c in contacts if c.time_scale() < 4 * dt]
+
+
+def period_substeps(fast, t: float, dt: float, substeps: int) -> int:
+    """The RK4 steps of the period from ``t``: ``substeps``, or more while a fast contact
+    (:func:`fast_contacts`) may act."""
+    nsub = substeps
+    for c, nf in fast:
+        if c.start - dt < t < c.t_end:
+            nsub = max(nsub, nf)
+    return nsub
 
 
 def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_every: int = 0,
@@ -237,23 +340,21 @@ def _watch(robot, q, pitch, every: int) -> dict:
             "pitch": pitch}
 
 
-def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every):
-    """The control loop over every sample; returns ``(force, (probe error, probes))``."""
+def _run(plant, episode, loop, sensors, q, v, times, rec, substeps):
+    """The control loop over every sample; returns ``(force, tau_c period means)``."""
     dt = loop.dt
     n = len(times)
     model, data = plant.model, plant.workspace()
     contacts = plant.contacts(episode.contacts)
     rk4 = plant.integrator(data, contacts, dt)
     springs = [c for c in contacts if c.profile == "spring"]
-    fast = [(c, min(64, max(substeps, math.ceil(4 * dt / c.time_scale()))))
-            for c in contacts if c.time_scale() < 4 * dt]
+    fast = fast_contacts(contacts, dt, substeps)
     rec_tc, rec_q, rec_v, rec_vm = rec["tau_c"], rec["q"], rec["qdot"], rec["qdot_m"]
     force = np.zeros(n)
     # the mean contact torque over each period, where a fast contact acts (else from the
     # samples, below): what the momentum sees of a pulse shorter than a few periods
     tc_mean, fast_k = np.zeros((n, 6)), np.zeros(n, bool)
     step, read, isfinite = loop.step, sensors.read, math.isfinite
-    probe_err, probed = 0.0, 0
     # sample times as Python floats: NumPy scalars make every comparison and
     # every sum with them (contact windows, RK4 stage times) several times slower
     for k, t in enumerate(times.tolist()):
@@ -270,25 +371,16 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps, probe_every)
         rec_q[k], rec_v[k], rec_vm[k] = q, v, vm
         if k == n - 1:
             break
-        nsub = substeps
-        for c, nf in fast:
-            if c.start - dt < t < c.t_end:
-                nsub = max(nsub, nf)
+        nsub = period_substeps(fast, t, dt, substeps) if fast else substeps
         if nsub > substeps:
             fast_k[k] = True
             tc_mean[k] = _period_mean_torque(contacts, model, data, t, dt, q, MEAN_POINTS)
-        tc0 = False if tc is None else tc
-        qn, vn = rk4(t, q, v, tau, nsub, tc0)
-        if probe_every and (k % probe_every == 0 or nsub > substeps):
-            q2, _ = rk4(t, q, v, tau, 2 * nsub, tc0)
-            probe_err = max(probe_err, float(np.max(np.abs(q2 - qn))))
-            probed += 1
-        q, v = qn, vn
+        q, v = rk4(t, q, v, tau, nsub, False if tc is None else tc)
         if not isfinite(v.dot(v)):
             raise SimulationDiverged(f"episode {episode.name}: the simulation diverged at t = {t:.4f} s")
     slow = ~fast_k[:-1]
     tc_mean[:-1][slow] = 0.5 * (rec_tc[:-1][slow] + rec_tc[1:][slow])
-    return force, (probe_err, probed), tc_mean
+    return force, tc_mean
 
 
 #: sub-samples of the period mean of a fast contact's torque (midpoint rule)
@@ -320,9 +412,8 @@ class ControlLoop:
                  euler_shadow: bool = False, null_space_audit: bool = True):
         self.dt = dt
         n = len(times)
-        cmodel = scaled_model(robot.model, episode.mismatch.mass_scale)
-        self.robot = Robot(cmodel, robot.path, robot.ee_frame, robot.ee_id, robot.links)
-        self.data = cmodel.createData()
+        self.robot = controller_robot(robot, episode)
+        self.data = self.robot.model.createData()
         self.friction = episode.friction.scaled(episode.mismatch.friction_scale)
         self.episode, self.controller, self.times = episode, controller, times
         self.observer_gain = np.asarray(episode.control.observer_gain, float)
@@ -330,7 +421,9 @@ class ControlLoop:
         self.state_codes = np.zeros(n, dtype=np.int8)
         self.norm_r = np.zeros(n)
         self.norm_r_euler = np.zeros(n) if euler_shadow else None
-        self.null_space_accel = np.full(n, np.nan)
+        # law B's measured configuration and null-space torque, for the null-space audit
+        self.q_m, self.tau_null = ((np.zeros((n, 6)), np.zeros((n, 6))) if null_space_audit
+                                   else (None, None))
         self.transitions: list[Transition] = []
         self.t_stop = None
         self.p0 = None
@@ -354,18 +447,17 @@ class ControlLoop:
         # rows as lists: indexing a list costs a fifth of making a NumPy row view
         XD, XD_DOT, XD_DDOT = (list(a) for a in self.desired)
         cmodel, cdata, crobot = self.robot.model, self.data, self.robot
-        adata = cmodel.createData()  # for the null-space audit's forward dynamics
         friction_torque = self.friction.torque
         th, b_to_a = ep.thresholds, ep.b_to_a
         K = self.observer_gain
         obs = ResidualObserver(K, dt, "trapezoidal", True)
         obs_euler = ResidualObserver(K, dt, "euler", True) if euler_shadow else None
         rec_r, rec_e, rec_tau = self.rec["r"], self.rec["e"], self.rec["tau"]
-        codes, norms, euler, null = self.state_codes, self.norm_r, self.norm_r_euler, self.null_space_accel
+        codes, norms, euler = self.state_codes, self.norm_r, self.norm_r_euler
+        audit_qm, audit_null = self.q_m, self.tau_null
         stop = _StopDetector(float(ep.control.stop_speed), float(ep.control.stop_hold))
         state, tau_prev = "A", np.zeros(6)
-        crba, coriolis, gravity, aba = (pin.crba, pin.computeCoriolisMatrix,
-                                        pin.computeGeneralizedGravity, pin.aba)
+        crba, coriolis, gravity = pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity
         if not crba_fills_both_triangles(cmodel):
             crba = lambda model, data, q: symmetrised(pin.crba(model, data, q))  # noqa: E731
         task_error, sqrt = ctl.task_error, math.sqrt
@@ -400,13 +492,8 @@ class ControlLoop:
                 lb = law_b(M, C.dot(vm) + g, tf, J[:3], jdqd[:3], e[:3], XD_DOT[k][:3] - xdot[:3],
                                XD_DDOT[k][:3], r, mom)
                 tau = lb.tau
-                # the task acceleration of the null-space torque, J_p M^-1 N^T tau_0 (~0), by
-                # another route than the law's own M^-1: the difference of two forward
-                # dynamics (ABA) of the controller's model with and without N^T tau_0
-                if null_space_audit:
-                    qdd_with = aba(cmodel, adata, qm, vm, tau).copy()
-                    qdd_without = aba(cmodel, adata, qm, vm, tau - lb.tau_null)
-                    null[k] = np.abs(J[:3].dot(qdd_with - qdd_without)).max()
+                if audit_qm is not None:  # for the null-space audit, after the run
+                    audit_qm[k], audit_null[k] = qm, lb.tau_null
                 codes[k] = 1
             else:
                 tau = law_c(g, r, vm, M)

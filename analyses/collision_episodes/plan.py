@@ -466,9 +466,10 @@ class Batch:
 
 
 def batchable(job: Job) -> bool:
-    """Whether a run records nothing the lockstep batch does not: no audit (the
-    null-space record), figure, integration probe, singularity watch or Euler shadow."""
-    return not (job.audit or job.figure or job.probe_every or job.watch_every or job.euler_shadow)
+    """Whether a run records nothing the lockstep batch does not: no forward-Euler shadow
+    (the audits' integration probe, singularity watch and null-space record are made
+    from the batch's records, :func:`~analyses.arm6r.simulator.audited`)."""
+    return not job.euler_shadow
 
 
 def batch_runs(runs, size: int = BATCH_SIZE) -> list[Batch]:
@@ -481,7 +482,8 @@ def batch_runs(runs, size: int = BATCH_SIZE) -> list[Batch]:
     >>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 6},
     ...                     "expected_states": ["A"], "duration": 1.0}, "demo")
     >>> jobs = [Job(ep, "", "tool0", 1000.0, 1, seed=s, audit=False, watch_every=0,
-    ...             duration=0.1 * (s + 1)) for s in range(5)] + [Job(ep, "", "tool0", 1000.0, 1, seed=9)]
+    ...             duration=0.1 * (s + 1)) for s in range(5)] + [
+    ...     Job(ep, "", "tool0", 1000.0, 1, seed=9, euler_shadow=True)]
     >>> [[r.job.seed for r in b.runs] for b in batch_runs(share_runs(jobs), size=3)]
     [[9], [4, 3], [2, 1, 0]]
     """

@@ -199,9 +199,12 @@ def run_batch(batch) -> list:
 
     One run goes through the per-episode simulator; several are simulated in lockstep
     (:func:`~analyses.arm6r.batch.simulate_batch`, traces equal to the per-episode ones
-    to 1e-9).  A run that diverges in the batch runs again on its own, as
+    to 1e-9), and what their audits read besides the samples (the integration probe,
+    the singularity watch, the null-space audit) is computed from the batch's records
+    by :func:`~analyses.arm6r.simulator.audited`, as the per-episode simulator does.  A run that diverges in the batch runs again on its own, as
     :func:`run_shared` would (each of its items alone)."""
-    from robocheck.analyses.arm6r.batch import RECORDS, simulate_batch, to_trace
+    from robocheck.analyses.arm6r.batch import AUDIT_RECORDS, RECORDS, simulate_batch, to_trace
+    from robocheck.analyses.arm6r.simulator import audited
 
     runs = batch.runs
     if len(runs) == 1:
@@ -209,20 +212,26 @@ def run_batch(batch) -> list:
     jobs = [r.job for r in runs]
     first = jobs[0]
     robot = robot_for(first.robot, first.ee_frame)
+    record = RECORDS + (AUDIT_RECORDS if any(j.audit for j in jobs) else ())
     with _no_cycle_collection():
         traces = simulate_batch(
             robot, [j.episode for j in jobs], [j.seed for j in jobs],
             control_rate=first.control_rate, substeps=first.substeps,
             ideal_sensors=[j.ideal_sensors for j in jobs],
             controllers=[_controller(j) for j in jobs],
-            duration=[j.seconds() for j in jobs], record=RECORDS, aba="pool")
+            duration=[j.seconds() for j in jobs], record=record, aba="pool")
     out = []
     for run, bt in zip(runs, traces):
+        job = run.job
         try:
-            trace = to_trace(bt, run.job.episode, robot, first.control_rate)
+            trace = to_trace(bt, job.episode, robot, first.control_rate)
         except SimulationDiverged:
             out.append([run_any(item) for item in run.items])
             continue
+        # what the run's audits read, from its records, as the per-episode run makes it
+        trace = audited(trace, plant_for(job), job.episode, substeps=job.substeps,
+                        probe_every=job.probe_every, watch_every=job.watch_every,
+                        in_b=(bt.q_m, bt.tau_null) if job.audit else None)
         out.append(_serve(run, trace))
     return out
 
