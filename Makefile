@@ -5,7 +5,7 @@ PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 OUT    ?= out
 
-.PHONY: report test bench clean browser
+.PHONY: report test bench clean browser bytecode
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -13,10 +13,17 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[test]'
 	touch $(STAMP)
 
-report: $(STAMP)
+# The project's own bytecode (__pycache__, git-ignored).  An editable install compiles
+# none, and where PYTHONDONTWRITEBYTECODE is set (this machine, CI) Python never writes
+# it: every robocheck process, and every worker of its pool, compiled each module it
+# imported again -- about 1 s of CPU in a report.  Up to date, this takes 0.1 s.
+bytecode: $(STAMP)
+	$(PY) -m compileall -q analyses cli reports benchmarks
+
+report: bytecode
 	$(VENV)/bin/robocheck report --out $(OUT)
 
-test: $(STAMP) browser
+test: bytecode browser
 	$(PY) -m pytest -q
 
 # Debian's chromium, which the browser tests drive through Playwright (Playwright's
@@ -28,7 +35,7 @@ browser:
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
 	  else echo "chromium is not installed: the browser tests will skip (apt-get install chromium)"; fi; }
 
-bench: $(STAMP)
+bench: bytecode
 	$(PY) benchmarks/run.py
 
 clean:
