@@ -238,3 +238,52 @@ def test_a_law_b_described_by_its_terms_runs_batched_and_an_override_does_not():
     # law B's reaction term off, law C's kept: k_r 0 in B, K_r in C
     assert E.kr[1, 0] == 0.0 and E.lc_gain[1, 0] == mild.control.reaction_gain
     assert E.d0[1, 0] == 20.0 and E.compensate[1, 0] and not E.compensate[2, 0]
+
+
+def test_an_audited_run_from_the_batch_gives_the_reference_audits():
+    # the per-episode run makes its probe, watch and null-space record after the run from
+    # its records (simulator.audited); from a batch's records the same function gives the
+    # same: the probe over the same periods (the pulse's sub-stepped ones too), the watch
+    # at the same samples, the null-space acceleration in B (~1e-14, i.e. rounding)
+    from robocheck.analyses.arm6r.batch import AUDIT_RECORDS
+    from robocheck.analyses.arm6r.simulator import audited
+
+    eps = [_ep("mild-forearm-contact", duration=1.6), _ep("severe-ee-impact", duration=0.6),
+           _ep("growing-contact", duration=1.2), _ep("model-mismatch", duration=0.5)]
+    seeds = [3, 4, 5, 6]
+    out = simulate_batch(ROBOT, eps, seeds, record=RECORDS + AUDIT_RECORDS, aba="pool")
+    seen_b, probes = 0, []
+    for ep, seed, bt in zip(eps, seeds, out):
+        plant = Plant.for_episode(ROBOT, ep)
+        ref = simulate(plant, ep, seed=seed, probe_every=10, watch_every=10)
+        got = audited(to_trace(bt, ep, ROBOT, 1000.0), plant, ep, probe_every=10, watch_every=10,
+                      in_b=(bt.q_m, bt.tau_null))
+        assert got.integration_probes == ref.integration_probes > len(ref.t) // 10 - 1, ep.name
+        assert got.integration_error == pytest.approx(ref.integration_error, rel=1e-6, abs=1e-13)
+        assert got.watch["k"] == ref.watch["k"] and len(ref.watch["k"]) > 10
+        np.testing.assert_allclose(got.watch["sigma_min"], ref.watch["sigma_min"], rtol=1e-9)
+        in_b = ref.state == 1
+        assert np.isnan(got.null_space_accel[~in_b]).all() and np.isnan(ref.null_space_accel[~in_b]).all()
+        assert (got.null_space_accel[in_b] < 1e-10).all() and (ref.null_space_accel[in_b] < 1e-10).all()
+        seen_b += int(in_b.sum())
+        probes.append(got.integration_probes - -(-(len(got.t) - 1) // 10))
+        _close("q", got.q, ref.q, ep.name)
+    assert seen_b > 100  # law B ran, so the null-space audit was exercised
+    # the pulse's sub-stepped periods are probed besides every tenth period; the others not
+    assert probes[1] > 0 and probes[0] == probes[2] == probes[3] == 0
+
+
+def test_the_probe_finds_a_coarse_integration():
+    # the probe is a measurement: the integration error of a run with a stiff spring wall
+    # at 250 Hz is larger than at 1 kHz (RK4: about (4)^4 times), from the same code path
+    from robocheck.analyses.arm6r.simulator import integration_probe
+
+    ep = _ep("growing-contact", duration=1.0)
+    plant = Plant.for_episode(ROBOT, ep)
+    errs = []
+    for rate in (1000.0, 250.0):
+        tr = simulate(plant, ep, control_rate=rate, seed=1, watch_every=0)
+        err, probed = integration_probe(plant, ep, tr.t, tr.q, tr.qdot, tr.tau, tr.tau_c, 1, 10)
+        assert probed >= (len(tr.t) - 1) // 10
+        errs.append(err)
+    assert errs[1] > 20 * errs[0] > 0
