@@ -5,6 +5,7 @@ process pool, and a cheap import."""
 import csv
 import io
 import json
+import re
 import subprocess
 import sys
 from concurrent.futures import ProcessPoolExecutor
@@ -357,7 +358,11 @@ def test_reference_gives_the_run_s_quantities(suite):
     assert all(isinstance(v, float) for v in ref.values())
     assert not any(m.startswith("variant ") for m in seen)     # no claim re-runs
     seen = [m for m in seen if not m.startswith("planned ")]   # the work estimate comes first
-    assert len(seen) == len(res.data["episodes"]) + 2           # the episodes and two order runs
+    # one message per batch of runs ("episode x and 8 more runs") or per run alone
+    runs = sum(1 + int(m.group(1)) if (m := re.search(r" and (\d+) more runs$", s)) else 1
+               for s in seen)
+    assert runs == len(res.data["episodes"]) + 2                # the episodes and two order runs
+    assert all(s.startswith(("episode ", "order ")) for s in seen)
 
 
 DIVERGING = """name: blow-up

@@ -211,16 +211,21 @@ def test_batched_runs_give_what_each_run_gives_alone():
     items = list(plan.jobs) + list(plan.studies)
     batches = batch_runs(share_runs(items), size=3)
     assert sorted(i for b in batches for r in b.runs for i in r.index) == list(range(len(items)))
-    assert not [b for b in batches if len(b.runs) > 1 and any(
-        it is j for r in b.runs for it in r.items for j in plan.jobs if j.audit)]
-    # the cheapest batches that between them run every study, so the test stays short
+    audited = {id(j) for j in plan.jobs if j.audit}
+
+    def n_audited(b):
+        return sum(id(it) in audited for r in b.runs for it in r.items)
+
+    # the cheapest batches that between them run every study and an audited episode,
+    # so the test stays short
     chosen, seen = [], set()
     for b in sorted((b for b in batches if len(b.runs) > 1), key=lambda b: b.cost):
         studies_in = {it.study for r in b.runs for it in r.items if hasattr(it, "study")}
-        if studies_in - seen:
+        if studies_in - seen or (n_audited(b) and not any(n_audited(c) for c in chosen)):
             chosen.append(b)
             seen |= studies_in
     assert {"eq12", "decay", "direct", "floor", "b-to-c", "damping"} <= seen
+    assert any(n_audited(b) for b in chosen)
     # runs of several lengths share a batch
     assert any(len({r.job.samples() for r in b.runs}) > 1 for b in chosen)
     for b in chosen:
@@ -228,4 +233,16 @@ def test_batched_runs_give_what_each_run_gives_alone():
             want = run_shared(run)
             assert len(got) == len(want)
             for g, w in zip(got, want):
+                g, w = _outcome(g), _outcome(w)
                 assert not _close(g, w), (run.job.episode.name, _close(g, w))
+
+
+def _outcome(out):
+    """A study's result as it is; an episode's outcome as its audits, metrics and whether
+    it was drawn (the trace itself: tests/test_batch_trace.py)."""
+    if isinstance(out, dict):
+        return out
+    if not out.ok:
+        return {"ok": False, "error": out.error}
+    return {"ok": True, "audit": out.audit, "metrics": out.metrics,
+            "drawn": out.figure_svg is not None}
