@@ -55,10 +55,11 @@ Recorded on request (``record``): every per-sample array of the reference's trac
 :func:`to_trace` makes a :class:`BatchTrace` the reference's :class:`.trace.Trace` of an
 unaudited run (``watch_every=0, null_space_audit=False, probe_every=0,
 euler_shadow=False``): the shadow residual without ``p(0)`` in closed form, the stop time
-replayed (:func:`.simulator.stop_time`).  Not computed (the reference's audit extras): the
-forward-Euler shadow, the null-space acceleration in B, the integration probe, the
-singularity watch's singular values.  Tests run the same episodes both ways and hold the
-traces equal to 1e-9.
+replayed (:func:`.simulator.stop_time`).  What the audits read besides the samples -- the
+integration probe, the singularity watch's singular values, the null-space acceleration
+in B (from the records of :data:`AUDIT_RECORDS`) -- :func:`.simulator.audited` adds after
+the run, the reference's own function.  Not available: the forward-Euler shadow.  Tests
+run the same episodes both ways and hold the traces (and the audits' inputs) equal to 1e-9.
 
 Episodes may sense ideally (``ideal_sensors``) and bring their own controller
 (``controllers``): a law that is not :class:`.control.ToolController`'s or
