@@ -240,7 +240,8 @@ def test_a_law_b_described_by_its_terms_runs_batched_and_an_override_does_not():
     assert E.d0[1, 0] == 20.0 and E.compensate[1, 0] and not E.compensate[2, 0]
 
 
-def test_an_audited_run_from_the_batch_gives_the_reference_audits():
+@pytest.mark.parametrize("rate,substeps,scale", [(1000.0, 1, 1.0), (1000.0, 2, 0.5), (2000.0, 1, 0.5)])
+def test_an_audited_run_from_the_batch_gives_the_reference_audits(rate, substeps, scale):
     # the per-episode run makes its probe, watch and null-space record after the run from
     # its records (simulator.audited); from a batch's records the same function gives the
     # same: the probe over the same periods (the pulse's sub-stepped ones too), the watch
@@ -248,16 +249,18 @@ def test_an_audited_run_from_the_batch_gives_the_reference_audits():
     from robocheck.analyses.arm6r.batch import AUDIT_RECORDS
     from robocheck.analyses.arm6r.simulator import audited
 
-    eps = [_ep("mild-forearm-contact", duration=1.6), _ep("severe-ee-impact", duration=0.6),
-           _ep("growing-contact", duration=1.2), _ep("model-mismatch", duration=0.5)]
+    eps = [_ep("mild-forearm-contact", duration=1.6 * scale), _ep("severe-ee-impact", duration=0.6),
+           _ep("growing-contact", duration=1.2 * scale), _ep("model-mismatch", duration=0.5)]
     seeds = [3, 4, 5, 6]
-    out = simulate_batch(ROBOT, eps, seeds, record=RECORDS + AUDIT_RECORDS, aba="pool")
+    out = simulate_batch(ROBOT, eps, seeds, control_rate=rate, substeps=substeps,
+                         record=RECORDS + AUDIT_RECORDS, aba="pool")
     seen_b, probes = 0, []
     for ep, seed, bt in zip(eps, seeds, out):
         plant = Plant.for_episode(ROBOT, ep)
-        ref = simulate(plant, ep, seed=seed, probe_every=10, watch_every=10)
-        got = audited(to_trace(bt, ep, ROBOT, 1000.0), plant, ep, probe_every=10, watch_every=10,
-                      in_b=(bt.q_m, bt.tau_null))
+        ref = simulate(plant, ep, control_rate=rate, substeps=substeps, seed=seed, probe_every=10,
+                       watch_every=10)
+        got = audited(to_trace(bt, ep, ROBOT, rate), plant, ep, substeps=substeps, probe_every=10,
+                      watch_every=10, in_b=(bt.q_m, bt.tau_null))
         assert got.integration_probes == ref.integration_probes > len(ref.t) // 10 - 1, ep.name
         assert got.integration_error == pytest.approx(ref.integration_error, rel=1e-6, abs=1e-13)
         assert got.watch["k"] == ref.watch["k"] and len(ref.watch["k"]) > 10
