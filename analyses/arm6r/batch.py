@@ -91,12 +91,12 @@ from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, sca
 from robocheck.analyses.arm6r.sensors import Sensors
 # RECORDS: the records simulate_batch can keep per sample, each (n, 6): the reference's
 from robocheck.analyses.arm6r.simulator import MEAN_POINTS, RECORDS, _period_mean_torque
-
-#: the records besides a Trace's that simulate_batch can keep for the audits, each (n, 6)
-AUDIT_RECORDS = ("q_m", "tau_null")
 from robocheck.analyses.arm6r.statemachine import next_state
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
+
+#: the records besides a Trace's that simulate_batch can keep for the audits, each (n, 6)
+AUDIT_RECORDS = ("q_m", "tau_null")
 
 try:  # NumPy's einsum kernel itself: the wrapper's dispatch costs more than a product of
     # these sizes (1.5 us a call), and the batch makes about a dozen a period

@@ -196,9 +196,7 @@ def integration_probe(plant, episode, t, q, v, tau, tau_c, substeps: int, probe_
     fast = fast_contacts(contacts, dt, substeps)
     err, probed = 0.0, 0
     for k, tk in enumerate(t.tolist()[:-1]):
-        for c in springs:
-            if c.wall is None and tk >= c.start:
-                c.arm_spring(model, data, q[k])
+        arm_springs(springs, tk, model, data, q[k])
         nsub = period_substeps(fast, tk, dt, substeps)
         if k % probe_every == 0 or nsub > substeps:
             acting = any(c.start < tk < c.t_end for c in contacts)  # as contact_torque tells
@@ -206,6 +204,15 @@ def integration_probe(plant, episode, t, q, v, tau, tau_c, substeps: int, probe_
             err = max(err, float(np.max(np.abs(q2 - q[k + 1]))))
             probed += 1
     return err, probed
+
+
+def arm_springs(springs, t: float, model, data, q) -> None:
+    """Place the wall of each spring contact of ``springs`` whose start has come by ``t``
+    and has none yet, at the configuration ``q`` of that sample (the run's rule, which
+    the integration probe replays on the recorded ``q``)."""
+    for c in springs:
+        if c.wall is None and t >= c.start:
+            c.arm_spring(model, data, q)
 
 
 def fast_contacts(contacts, dt: float, substeps: int) -> list:
@@ -358,9 +365,8 @@ def _run(plant, episode, loop, sensors, q, v, times, rec, substeps):
     # sample times as Python floats: NumPy scalars make every comparison and
     # every sum with them (contact windows, RK4 stage times) several times slower
     for k, t in enumerate(times.tolist()):
-        for c in springs:
-            if c.wall is None and t >= c.start:
-                c.arm_spring(model, data, q)
+        if springs:
+            arm_springs(springs, t, model, data, q)
         qm, vm = read(k, q, v)
         tau = step(k, t, qm, vm)
         # the true contact torque at the sample, recorded (and reused by RK4 below)

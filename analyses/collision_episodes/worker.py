@@ -201,8 +201,9 @@ def run_batch(batch) -> list:
     (:func:`~analyses.arm6r.batch.simulate_batch`, traces equal to the per-episode ones
     to 1e-9), and what their audits read besides the samples (the integration probe,
     the singularity watch, the null-space audit) is computed from the batch's records
-    by :func:`~analyses.arm6r.simulator.audited`, as the per-episode simulator does.  A run that diverges in the batch runs again on its own, as
-    :func:`run_shared` would (each of its items alone)."""
+    by :func:`~analyses.arm6r.simulator.audited`, as the per-episode simulator does.  A
+    run that diverges in the batch runs again on its own, as :func:`run_shared` would
+    (each of its items alone)."""
     from robocheck.analyses.arm6r.batch import AUDIT_RECORDS, RECORDS, simulate_batch, to_trace
     from robocheck.analyses.arm6r.simulator import audited
 
