@@ -319,11 +319,14 @@ def test_the_coverage_claims_on_the_suite(suite):
     assert any(t.id == "robustness-eq12-drift" for t in res.tables)
 
 
-def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
+@pytest.mark.parametrize("files", [1, 2])
+def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch, files):
     """With N^T = I - J_p^T Lambda J_p (no M^-1: not dynamically consistent) the
     null-space torque accelerates the end effector, and the audit -- which uses
     Pinocchio's forward dynamics, not the law's M^-1 -- must say so.  The wrong law
-    is an injected controller, named in the episode file like any other."""
+    is an injected controller, named in the episode file like any other.  One episode
+    runs on the per-episode simulator; two share a lockstep batch, whose records the
+    audit then reads."""
     import numpy as np
 
     from robocheck.analyses.arm6r import control
@@ -340,12 +343,19 @@ def test_null_space_audit_catches_a_wrong_projector(tmp_path, monkeypatch):
                                 good.Lambda, good.JMinv)
 
     monkeypatch.setitem(control.CONTROLLERS, "inconsistent", Inconsistent)
-    f = tmp_path / "short-0.yaml"
-    f.write_text(SHORT.format(n=0) + "control: {law_b: inconsistent}\n")
-    res = ce.run(resolve_params(ce, options={"episodes": str(f), **NO_STUDIES}), RunContext())
-    check = res.check("short-0:null-space")
-    assert check.passed is False
-    assert check.evidence["max"] > 1e-6 and np.isfinite(check.evidence["max"])
+    paths = []
+    for n in range(files):
+        f = tmp_path / f"short-{n}.yaml"
+        f.write_text(SHORT.format(n=n) + "control: {law_b: inconsistent}\n")
+        paths.append(str(f))
+    seen = []
+    res = ce.run(resolve_params(ce, options={"episodes": ",".join(paths), **NO_STUDIES}),
+                 RunContext(progress=lambda m, d=None, t=None: seen.append(m)))
+    assert any(m.endswith(" and 1 more runs") for m in seen) == (files == 2)
+    for n in range(files):
+        check = res.check(f"short-{n}:null-space")
+        assert check.passed is False
+        assert check.evidence["max"] > 1e-6 and np.isfinite(check.evidence["max"])
 
 
 def test_reference_gives_the_run_s_quantities(suite):
