@@ -178,6 +178,32 @@ def test_a_spoiled_cache_file_is_recomputed_never_trusted(tmp_path, spoil):
     same_records(store.load(job), good)
 
 
+@pytest.mark.parametrize("stop", [KeyboardInterrupt, OSError])
+def test_a_write_stopped_half_way_leaves_no_part_file(tmp_path, monkeypatch, stop):
+    """SIGTERM or Ctrl-C inside np.savez (what CI once caught): the half-written file
+    goes, the interruption goes on up; a disk error is only a lost cache entry."""
+    from robocheck.analyses.threshold_roc import cache as cache_mod
+
+    job = small_jobs()[0]
+    store = ChunkCache(tmp_path)
+    records = run_chunk(job)
+
+    def half_written(f, **arrays):
+        f.write(b"PK\x03\x04 half")
+        raise stop()
+
+    monkeypatch.setattr(cache_mod.np, "savez", half_written)
+    if stop is OSError:
+        store.save(job, records)
+    else:
+        with pytest.raises(stop):
+            store.save(job, records)
+    assert list(store.root.iterdir()) == []
+    monkeypatch.undo()
+    store.save(job, records)
+    same_records(store.load(job), records)
+
+
 def test_cache_folder_that_cannot_be_made_is_one_line(tmp_path):
     (tmp_path / "f").write_text("a file")
     r = CliRunner().invoke(cli, ["run", "threshold-roc", "--cache", str(tmp_path / "f" / "c"),

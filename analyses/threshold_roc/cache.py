@@ -28,7 +28,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import tempfile
 from dataclasses import astuple
 from pathlib import Path
 
@@ -102,16 +101,19 @@ class ChunkCache:
     def save(self, chunk, records) -> None:
         """Store the chunk's records (atomically; a failed write is only a lost cache entry)."""
         arrays = _arrays(chunk_key(chunk), records)
+        # named before it exists, so that an interruption at any point can remove it
+        tmp = self.root / f"{chunk_key(chunk)}.{os.getpid()}.part"
         try:
-            fd, tmp = tempfile.mkstemp(dir=self.root, suffix=".part")
-            with os.fdopen(fd, "wb") as f:
+            with open(tmp, "wb") as f:
                 np.savez(f, **arrays)
             os.replace(tmp, self.path(chunk))
-        except OSError:
+        except BaseException as exc:  # an interruption (Ctrl-C, SIGTERM) too: no .part left
             try:
                 os.unlink(tmp)
-            except (OSError, UnboundLocalError):
+            except OSError:
                 pass
+            if not isinstance(exc, OSError):
+                raise
 
 
 def _arrays(key: str, records) -> dict:
