@@ -7,6 +7,7 @@ Exit status: 0 every check holds; 1 a check failed (or, with
 
 from __future__ import annotations
 
+import gc
 import os
 import sys
 from pathlib import Path
@@ -713,12 +714,18 @@ def _preload(formats) -> None:
     forked with them, so they are loaded once instead of three times on two cores
     (about 0.5 s each time).  What only one worker needs (one analysis's own
     modules) is left to that worker: importing it here would only make the pool
-    start later."""
+    start later.
+
+    What is loaded by then is frozen out of the cyclic garbage collector
+    (:func:`gc.freeze`): the modules' objects live as long as the process, and
+    each full collection in a worker would otherwise walk all of them (and write
+    to their inherited pages) -- about 0.4 s of CPU per worker in a report."""
     from robocheck.analyses.core.result import pyplot
     from robocheck.reports.writer import warm_up
 
     pyplot()
     warm_up(formats, finish=False)
+    gc.freeze()
 
 
 def _analysis_task(name: str, options: dict, formats):
