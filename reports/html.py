@@ -99,7 +99,7 @@ def _quantity_views(result: Result) -> list[dict[str, Any]]:
         view = {"key": q.key, "meaning": q.meaning, "unit": q.unit, "symbolic": q.is_symbolic}
         if q.is_symbolic:
             view.update(mathml=mathml(q.value, q.lhs, q.key),
-                        expr=str(q.value))
+                        expr=q.text)
         else:
             view.update(mathml=None, text=fmt_value(q.value, max_items=24))
         views.append(view)

@@ -24,7 +24,7 @@ def result_document(result: Result) -> dict[str, Any]:
     for q in result.quantities:
         entry: dict[str, Any] = {"key": q.key, "meaning": q.meaning, "unit": q.unit}
         if q.is_symbolic:
-            entry["expr"] = str(q.value)
+            entry["expr"] = q.text
             entry["latex"] = latex(q.value)
         else:
             entry["value"] = plain(q.value)

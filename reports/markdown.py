@@ -100,7 +100,7 @@ class MarkdownExporter(Exporter):
                            + (f" \\[{md_escape(q.unit)}\\]" if q.unit else ""))
                 out.append("")
                 if q.is_symbolic:
-                    out += ["$$", latex(q.value), "$$", "", "```", str(q.value), "```", ""]
+                    out += ["$$", latex(q.value), "$$", "", "```", q.text, "```", ""]
                 else:
                     out += ["```", fmt_value(q.value, max_items=50), "```", ""]
         if result.checks:

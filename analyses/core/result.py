@@ -85,6 +85,23 @@ class Quantity:
     def is_symbolic(self) -> bool:
         return _is_sympy(self.value)
 
+    @property
+    def text(self) -> str:
+        """The machine form: ``str(value)``, made once per value (the reports each show
+        it, and sympy's printer can take tens of milliseconds on a matrix expression).
+
+        >>> import sympy as sp
+        >>> q = Quantity("x", sp.Symbol("q2") ** 2 + 1, "demo")
+        >>> q.text
+        'q2**2 + 1'
+        >>> q.value = sp.Symbol("q1"); q.text
+        'q1'
+        """
+        made = self.__dict__.get("_text")
+        if made is None or made[0] is not self.value:
+            made = self.__dict__["_text"] = (self.value, str(self.value))
+        return made[1]
+
     @classmethod
     def from_table(cls, table, values: dict) -> list["Quantity"]:
         """The quantities of a run, from rows ``(key, meaning, unit, lhs)`` and values keyed alike.
