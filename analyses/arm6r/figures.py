@@ -107,7 +107,6 @@ def _norm_panel(ax, t, state, nr, record):
     for value, name in zip(th, ("low", "mild", "severe")):
         ax.text(1.02, value, rf"$r_{{\mathrm{{{name}}}}}$", transform=edge, ha="left",
                 va="center", fontsize=TICK_PT, clip_on=False)
-    ax.set_ylabel(r"residual norm $\|r\|$ [N m]", fontsize=LABEL_PT)
 
 
 def _joint_lines(ax, t, j, series, styles, colours):
@@ -132,6 +131,89 @@ def _inset(ax, t, trace, event, colours):
     ax.indicate_inset_zoom(ins, edgecolor="#666666", linewidth=0.6)
 
 
+class _Frame:
+    """What every episode figure has in common: the figure at its printed size, the 2x2
+    axes and the error panel's twin, their labels, ticks, grids and the legend.
+
+    :func:`episode_svg` keeps one per process and :meth:`release` s its data after each
+    figure: matplotlib keeps an axis's tick objects from one drawing to the next, and
+    making them was a third of a figure's time.  A figure drawn on a used frame is the
+    same SVG, byte for byte, as on a new one (a test holds every built-in episode to it)."""
+
+    def __init__(self):
+        from matplotlib.figure import Figure
+        from matplotlib.lines import Line2D
+
+        from robocheck.analyses.core.result import pyplot
+
+        plt = pyplot()
+        self.fig = fig = Figure(figsize=(WIDTH_IN, HEIGHT_IN))
+        self.axes = axes = fig.subplots(2, 2, sharex=True)
+        fig.subplots_adjust(left=0.095, right=0.98, bottom=0.12, top=0.935, wspace=0.62,
+                            hspace=0.1)
+        # the layout above is final: Figure.from_matplotlib need not measure a tight box
+        # (a second draw of every text)
+        fig.robocheck_bbox = None
+        self.colours = colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+        axes[0, 0].set_ylabel(r"residual norm $\|r\|$ [N m]", fontsize=LABEL_PT)
+        axes[0, 1].set_ylabel(r"residual $r$, collision torque $\tau_c$ [N m]", fontsize=LABEL_PT)
+        axes[1, 0].set_ylabel(r"position error $\|e_p\|$ [mm]", color="#1f4e9c", fontsize=LABEL_PT)
+        self.ax2 = ax2 = axes[1, 0].twinx()
+        ax2.set_ylabel(r"orientation error $\max|e_\phi|$ [rad]", color="#b3541e",
+                       fontsize=LABEL_PT)
+        ax2.tick_params(labelsize=TICK_PT)
+        axes[1, 1].set_ylabel(r"joint torque $\tau$ [N m]", fontsize=LABEL_PT)
+        for a in axes.flat:
+            a.tick_params(labelsize=TICK_PT)
+            a.grid(True, linewidth=0.3, alpha=0.5)
+        for a in axes[1]:
+            a.set_xlabel("time t [s]", fontsize=LABEL_PT)
+        # one legend for the whole figure, below the axes: joint colours and line styles
+        handles = [Line2D([], [], color=colours[k], linewidth=1.2) for k in range(6)]
+        handles += [Line2D([], [], color="#333333", linestyle="-", linewidth=0.9),
+                    Line2D([], [], color="#333333", linestyle="--", linewidth=0.9)]
+        labels = [f"joint {k + 1}" for k in range(6)] + [r"$r$, $\tau$ (solid)",
+                                                          r"$\tau_c$ (dashed)"]
+        fig.legend(handles, labels, loc="lower center", ncol=8, fontsize=LEGEND_PT,
+                   frameon=False, handlelength=1.6, columnspacing=1.0,
+                   bbox_to_anchor=(0.5, 0.005))
+
+    def release(self) -> None:
+        """Remove one episode's data (lines, shading, threshold names, the inset) and
+        give the axes back their linear scale and their autoscaled limits."""
+        for a in (*self.axes.flat, self.ax2):
+            for kind in (a.lines, a.patches, a.texts, a.collections, a.artists, a.child_axes):
+                for artist in list(kind):
+                    artist.remove()
+            if a.get_yscale() != "linear":
+                a.set_yscale("linear")
+            a.relim()
+            a.set_autoscale_on(True)
+
+
+_FRAME: _Frame | None = None
+
+
+def episode_svg(record: dict, trace) -> str:
+    """:func:`episode_figure` as SVG text, drawn on this process's one reused frame."""
+    import os
+
+    from robocheck.analyses.core.result import Figure
+
+    global _FRAME
+    if _FRAME is None or _FRAME.pid != os.getpid():  # (a forked child draws on its own)
+        _FRAME = _Frame()
+        _FRAME.pid = os.getpid()
+    try:
+        return Figure.from_matplotlib(_draw(_FRAME, record, trace), "episode", "", "").svg
+    finally:
+        try:
+            _FRAME.release()
+        except Exception:  # never reuse a frame that could not be emptied
+            _FRAME = None
+            raise
+
+
 def episode_figure(record: dict, trace):
     """The 2x2 figure of one episode (a matplotlib Figure), at its printed size.
 
@@ -142,19 +224,15 @@ def episode_figure(record: dict, trace):
     axes, and a contact shorter than :data:`SHORT_EVENT` of the time axis
     gets a zoomed inset.
     """
-    from matplotlib.lines import Line2D
+    return _draw(_Frame(), record, trace)
+
+
+def _draw(frame: _Frame, record: dict, trace):
+    """One episode's data on ``frame``; its figure."""
     from matplotlib.ticker import MaxNLocator
 
-    from robocheck.analyses.core.result import pyplot
-
-    plt = pyplot()
+    fig, axes, ax2, colours = frame.fig, frame.axes, frame.ax2, frame.colours
     t, state = trace.t, trace.state
-    fig, axes = plt.subplots(2, 2, figsize=(WIDTH_IN, HEIGHT_IN), sharex=True)
-    fig.subplots_adjust(left=0.095, right=0.98, bottom=0.12, top=0.935, wspace=0.62, hspace=0.1)
-    # the layout above is final: Figure.from_matplotlib need not measure a tight box
-    # (a second draw of every text)
-    fig.robocheck_bbox = None
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     _norm_panel(axes[0, 0], t, state, trace.norm_r, record)
     step = max(1, len(t) // MAX_POINTS)
     # every n-th sample, plus the peaks of ||tau_c||, ||r|| and ||tau|| (short impacts)
@@ -165,41 +243,19 @@ def episode_figure(record: dict, trace):
         peak_decimate(t, np.linalg.norm(trace.tau, axis=1), MAX_POINTS // 2)]))
     ax = axes[0, 1]
     _joint_lines(ax, t, j, (trace.tau_c, trace.r), ("--", "-"), colours)
-    ax.set_ylabel(r"residual $r$, collision torque $\tau_c$ [N m]", fontsize=LABEL_PT)
     event = short_event(t, trace.tau_c)
     if event:
         _inset(ax, t, trace, event, colours)
-    ax = axes[1, 0]
     e = trace.e
-    ax.plot(t[j], 1000 * np.linalg.norm(e[j, :3], axis=1), color="#1f4e9c", linewidth=0.9)
-    ax.set_ylabel(r"position error $\|e_p\|$ [mm]", color="#1f4e9c", fontsize=LABEL_PT)
-    ax2 = ax.twinx()
+    axes[1, 0].plot(t[j], 1000 * np.linalg.norm(e[j, :3], axis=1), color="#1f4e9c", linewidth=0.9)
     ax2.plot(t[j], np.max(np.abs(e[j, 3:]), axis=1), color="#b3541e", linewidth=0.9)
-    ax2.set_ylabel(r"orientation error $\max|e_\phi|$ [rad]", color="#b3541e",
-                   fontsize=LABEL_PT)
-    ax2.tick_params(labelsize=TICK_PT)
-    ax = axes[1, 1]
-    _joint_lines(ax, t, j, (trace.tau,), ("-",), colours)
-    ax.set_ylabel(r"joint torque $\tau$ [N m]", fontsize=LABEL_PT)
+    _joint_lines(axes[1, 1], t, j, (trace.tau,), ("-",), colours)
     for a in (*axes.flat, ax2):
         # at most ~5 labelled ticks an axis: readable at the printed size, and each tick
         # is five artists to make and draw (matplotlib's default gives up to 9)
         a.xaxis.set_major_locator(MaxNLocator(TICKS, steps=STEPS))
         if a.get_yscale() == "linear":
             a.yaxis.set_major_locator(MaxNLocator(TICKS, steps=STEPS))
-    for a in axes.flat:
-        a.tick_params(labelsize=TICK_PT)
-        a.grid(True, linewidth=0.3, alpha=0.5)
-    for a in axes[1]:
-        a.set_xlabel("time t [s]", fontsize=LABEL_PT)
-    # one legend for the whole figure, below the axes: joint colours and line styles
-    handles = [Line2D([], [], color=colours[k], linewidth=1.2) for k in range(6)]
-    handles += [Line2D([], [], color="#333333", linestyle="-", linewidth=0.9),
-                Line2D([], [], color="#333333", linestyle="--", linewidth=0.9)]
-    labels = [f"joint {k + 1}" for k in range(6)] + [r"$r$, $\tau$ (solid)",
-                                                      r"$\tau_c$ (dashed)"]
-    fig.legend(handles, labels, loc="lower center", ncol=8, fontsize=LEGEND_PT, frameon=False,
-               handlelength=1.6, columnspacing=1.0, bbox_to_anchor=(0.5, 0.005))
     fig.suptitle(f"episode {record['name']}: states {' '.join(_short(record['states']))}"
                  "  (time in B shaded yellow, in C red)", fontsize=9)
     return fig

@@ -8,13 +8,13 @@ from robocheck.analyses.core.result import Figure
 
 def episode_svg(episode, trace) -> str:
     """One episode's 2x2 figure (:func:`analyses.arm6r.figures.episode_figure`) as SVG text."""
-    from robocheck.analyses.arm6r.figures import episode_figure
+    from robocheck.analyses.arm6r import figures
     from robocheck.analyses.arm6r.statemachine import visited
 
     th = episode.thresholds
     record = {"name": episode.name, "states": visited(trace.states()),
               "r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe}
-    return Figure.from_matplotlib(episode_figure(record, trace), "episode", "", "").svg
+    return figures.episode_svg(record, trace)
 
 
 def episode_figures(ev) -> list[Figure]:

@@ -1,0 +1,72 @@
+"""The episode figures drawn on one reused frame (analyses.arm6r.figures.episode_svg)
+are the figures drawn anew, byte for byte, whatever was drawn on the frame before."""
+
+import pytest
+
+EPISODES = ("severe-ee-impact", "free-motion-noise", "mild-forearm-contact")
+
+
+@pytest.fixture(scope="module")
+def traces():
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+    from robocheck.analyses.arm6r.plant import Plant
+    from robocheck.analyses.arm6r.robot import load_robot
+    from robocheck.analyses.arm6r.simulator import simulate
+
+    robot = load_robot()
+    out = {}
+    for name in EPISODES:
+        ep = load_episode(BUILTIN_DIR / f"{name}.yaml")
+        out[name] = (ep, simulate(Plant.for_episode(robot, ep), ep, control_rate=1000.0, seed=2017))
+    return out
+
+
+def _record(ep, trace):
+    from robocheck.analyses.arm6r.statemachine import visited
+
+    th = ep.thresholds
+    return {"name": ep.name, "states": visited(trace.states()),
+            "r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe}
+
+
+def test_a_reused_frame_draws_what_a_new_figure_draws(traces):
+    from robocheck.analyses.arm6r import figures
+    from robocheck.analyses.core.result import Figure
+
+    cases = {name: (_record(*traces[name]), traces[name][1]) for name in EPISODES}
+    # the impact against thresholds a tenth of its peak: the norm panel goes symlog
+    record, trace = cases["severe-ee-impact"]
+    peak = float(trace.norm_r.max())
+    cases["squashed"] = (dict(record, r_low=peak / 80, r_mild=peak / 40, r_severe=peak / 20), trace)
+    fresh = {name: Figure.from_matplotlib(figures.episode_figure(*case), "e", "", "").svg
+             for name, case in cases.items()}
+    # the impact's figure has the zoomed inset, the squashed one the symlog axis too, the
+    # free motion's neither (and no shading): each is drawn after the others on one frame
+    looks = {name: (bool(fig.axes[1].child_axes), fig.axes[0].get_yscale())
+             for name, fig in ((n, figures.episode_figure(*c)) for n, c in cases.items())}
+    assert looks == {"severe-ee-impact": (True, "linear"), "free-motion-noise": (False, "linear"),
+                     "mild-forearm-contact": (False, "linear"), "squashed": (True, "symlog")}
+    figures._FRAME = None
+    order = ["squashed", "free-motion-noise", "severe-ee-impact", "mild-forearm-contact",
+             "squashed", "severe-ee-impact", "free-motion-noise"]
+    for name in order:
+        assert figures.episode_svg(*cases[name]) == fresh[name], name
+    assert figures._FRAME is not None                      # one frame served them all
+
+
+def test_a_figure_that_fails_half_drawn_leaves_no_data_on_the_frame(traces, monkeypatch):
+    from robocheck.analyses.arm6r import figures
+    from robocheck.analyses.core.result import Figure
+
+    ep, trace = traces["mild-forearm-contact"]
+    fresh = Figure.from_matplotlib(figures.episode_figure(_record(ep, trace), trace), "e", "", "").svg
+    figures._FRAME = None
+
+    def broken(*args):
+        raise RuntimeError("half drawn")
+
+    monkeypatch.setattr(figures, "_joint_lines", broken)      # after the norm panel is drawn
+    with pytest.raises(RuntimeError):
+        figures.episode_svg(_record(ep, trace), trace)
+    monkeypatch.undo()
+    assert figures.episode_svg(_record(ep, trace), trace) == fresh
