@@ -672,10 +672,15 @@ class _WholeAnalyses:
         self.futures[i] = self.executor.submit(_analysis_task, name, self.work[i][2], self.formats)
 
     def collect(self, results, rendered, verbose: bool) -> None:
-        """Each whole analysis's result and files (its PDFs compiled here) into place."""
+        """Each whole analysis's result and files (its PDFs compiled here) into place, in
+        the order they finish (a PDF is compiled while the other workers still run)."""
+        from concurrent.futures import as_completed
+
         from robocheck.reports.writer import finish_files
 
-        for i, future in self.futures.items():
+        index = {future: i for i, future in self.futures.items()}
+        for future in as_completed(index):
+            i = index[future]
             results[i], (files, links), seconds = future.result()
             rendered[i] = (finish_files(files), links)
             if verbose:  # as Progress.done says it, with the time the worker took
