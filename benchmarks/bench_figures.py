@@ -15,7 +15,9 @@ which every SVG render makes anew, so every figure parsed its labels again (a
 quarter of an episode figure; now one cache per process,
 ``analyses.core.result._share_mathtext_cache``); at most 5 round-step ticks an axis
 (a fifth); and the Exercise 1 and threshold-roc figures have fixed layouts saved as
-laid out (tight_layout and a tight box each measured every text once more).
+laid out (tight_layout and a tight box each measured every text once more).  Since:
+the episode figures are drawn on one frame per process (axes, labels, ticks and legend
+made once, ``analyses.arm6r.figures._Frame``), a quarter less per figure.
 """
 
 from __future__ import annotations
