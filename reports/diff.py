@@ -33,7 +33,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import stat
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -42,7 +41,7 @@ from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.result import Verdict
 
 #: largest result file read, bytes (a full collision-episodes result is ~1 MB)
-MAX_FILE = 64 << 20
+MAX_FILE = 64_000_000
 #: result files read from one folder
 MAX_FILES = 100
 #: characters of an old or new value shown
@@ -75,25 +74,14 @@ class Change:
 # -- reading ------------------------------------------------------------------
 
 def _read_json(path: Path, label: str) -> Any:
+    """The JSON document of a result file (its bounds and encoding checked by
+    :func:`~analyses.core.yamlsafe.read_text`, as every input file's)."""
+    from robocheck.analyses.core.yamlsafe import read_text
+
+    text = read_text(path, "result JSON", where=label, max_bytes=MAX_FILE)
     try:
-        info = path.stat()
-    except OSError:
-        raise InputError(f"{label}: not found") from None
-    if not stat.S_ISREG(info.st_mode):
-        raise InputError(f"{label}: not a regular file")
-    if info.st_size > MAX_FILE:
-        raise InputError(f"{label}: larger than {MAX_FILE >> 20} MB")
-    try:
-        with open(path, "rb") as fh:
-            data = fh.read(MAX_FILE + 1)
-        if len(data) > MAX_FILE:
-            raise InputError(f"{label}: larger than {MAX_FILE >> 20} MB")
         # NaN and Infinity (not JSON, but Python writes them) read as the schema's strings
-        return json.loads(data.decode("utf-8"), parse_constant=_CONSTANTS.__getitem__)
-    except OSError as exc:
-        raise InputError(f"{label}: cannot read ({exc.strerror or exc.__class__.__name__})") from None
-    except UnicodeDecodeError:
-        raise InputError(f"{label}: not UTF-8 text") from None
+        return json.loads(text, parse_constant=_CONSTANTS.__getitem__)
     except json.JSONDecodeError as exc:
         raise InputError(f"{label}:{exc.lineno}: malformed JSON: {exc.msg}") from None
     except ValueError:  # e.g. an integer of more digits than Python converts

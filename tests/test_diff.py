@@ -125,7 +125,7 @@ def write(tmp_path, name, text):
 
 
 @pytest.mark.parametrize("make, fragment", [
-    (lambda t: t / "missing.json", "missing.json: not found"),
+    (lambda t: t / "missing.json", "missing.json: result JSON not found"),
     (lambda t: write(t, "x.json", "{\n  'a': 1}"), "x.json:2: malformed JSON"),
     (lambda t: write(t, "x.json", "[]"), "not a robocheck result"),
     (lambda t: write(t, "x.json", b"\xff\xfe{}"), "not UTF-8"),
