@@ -46,12 +46,23 @@ def test_a_reused_frame_draws_what_a_new_figure_draws(traces):
              for name, fig in ((n, figures.episode_figure(*c)) for n, c in cases.items())}
     assert looks == {"severe-ee-impact": (True, "linear"), "free-motion-noise": (False, "linear"),
                      "mild-forearm-contact": (False, "linear"), "squashed": (True, "symlog")}
-    figures._FRAME = None
+    figures._LOCAL.frame = None
     order = ["squashed", "free-motion-noise", "severe-ee-impact", "mild-forearm-contact",
              "squashed", "severe-ee-impact", "free-motion-noise"]
     for name in order:
         assert figures.episode_svg(*cases[name]) == fresh[name], name
-    assert figures._FRAME is not None                      # one frame served them all
+    frame = figures._LOCAL.frame
+    assert frame is not None                               # one frame served them all
+    # another thread draws on a frame of its own (a Dask worker runs tasks in threads)
+    import threading
+
+    seen = []
+    worker = threading.Thread(target=lambda: seen.append(
+        (figures.episode_svg(*cases["squashed"]), figures._LOCAL.frame)))
+    worker.start()
+    worker.join()
+    assert seen[0][0] == fresh["squashed"] and seen[0][1] is not frame
+    assert figures._LOCAL.frame is frame
 
 
 def test_a_figure_that_fails_half_drawn_leaves_no_data_on_the_frame(traces, monkeypatch):
@@ -60,7 +71,7 @@ def test_a_figure_that_fails_half_drawn_leaves_no_data_on_the_frame(traces, monk
 
     ep, trace = traces["mild-forearm-contact"]
     fresh = Figure.from_matplotlib(figures.episode_figure(_record(ep, trace), trace), "e", "", "").svg
-    figures._FRAME = None
+    figures._LOCAL.frame = None
 
     def broken(*args):
         raise RuntimeError("half drawn")

@@ -8,6 +8,9 @@ the other panels take every n-th sample (plus the peaks), drawn as vector lines.
 
 from __future__ import annotations
 
+import os
+import threading
+
 import numpy as np
 
 STATE_COLOURS = {0: "#ffffff", 1: "#fff1c1", 2: "#f7c9c9"}
@@ -135,7 +138,7 @@ class _Frame:
     """What every episode figure has in common: the figure at its printed size, the 2x2
     axes and the error panel's twin, their labels, ticks, grids and the legend.
 
-    :func:`episode_svg` keeps one per process and :meth:`release` s its data after each
+    :func:`episode_svg` keeps one per thread and :meth:`release` s its data after each
     figure: matplotlib keeps an axis's tick objects from one drawing to the next, and
     making them was a third of a figure's time.  A figure drawn on a used frame is the
     same SVG, byte for byte, as on a new one (a test holds every built-in episode to it)."""
@@ -147,6 +150,7 @@ class _Frame:
         from robocheck.analyses.core.result import pyplot
 
         plt = pyplot()
+        self.pid = os.getpid()
         self.fig = fig = Figure(figsize=(WIDTH_IN, HEIGHT_IN))
         self.axes = axes = fig.subplots(2, 2, sharex=True)
         fig.subplots_adjust(left=0.095, right=0.98, bottom=0.12, top=0.935, wspace=0.62,
@@ -191,26 +195,24 @@ class _Frame:
             a.set_autoscale_on(True)
 
 
-_FRAME: _Frame | None = None
+#: each thread's frame (a Dask worker may run several tasks at once, in threads)
+_LOCAL = threading.local()
 
 
 def episode_svg(record: dict, trace) -> str:
-    """:func:`episode_figure` as SVG text, drawn on this process's one reused frame."""
-    import os
-
+    """:func:`episode_figure` as SVG text, drawn on this thread's one reused frame."""
     from robocheck.analyses.core.result import Figure
 
-    global _FRAME
-    if _FRAME is None or _FRAME.pid != os.getpid():  # (a forked child draws on its own)
-        _FRAME = _Frame()
-        _FRAME.pid = os.getpid()
+    frame = getattr(_LOCAL, "frame", None)
+    if frame is None or frame.pid != os.getpid():  # (a forked child draws on its own)
+        frame = _LOCAL.frame = _Frame()
     try:
-        return Figure.from_matplotlib(_draw(_FRAME, record, trace), "episode", "", "").svg
+        return Figure.from_matplotlib(_draw(frame, record, trace), "episode", "", "").svg
     finally:
         try:
-            _FRAME.release()
+            frame.release()
         except Exception:  # never reuse a frame that could not be emptied
-            _FRAME = None
+            _LOCAL.frame = None
             raise
 
 
