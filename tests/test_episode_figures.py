@@ -81,3 +81,34 @@ def test_a_figure_that_fails_half_drawn_leaves_no_data_on_the_frame(traces, monk
         figures.episode_svg(_record(ep, trace), trace)
     monkeypatch.undo()
     assert figures.episode_svg(_record(ep, trace), trace) == fresh
+
+
+def test_an_impact_between_two_samples_is_drawn_and_zoomed():
+    """On the Jaco the robot profile's blow lasts half a control period: every sample of
+    tau_c is 0, and the figure drew no collision torque and no zoom.  It now draws the
+    period's mean torque (what the momentum saw) and zooms on it; the caption says so."""
+    import numpy as np
+
+    import robocheck.analyses.collision_episodes as ce
+    from robocheck.analyses.arm6r import figures
+    from robocheck.analyses.collision_episodes.figures import _between_samples
+    from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
+    from robocheck.analyses.collision_episodes.worker import _simulate
+    from robocheck.analyses.core.registry import resolve_params
+
+    params = resolve_params(ce, options={"robot": "jaco"})
+    plan = plan_jobs(params, load_inputs(params)[1])
+    job = next(j for j in plan.jobs if j.episode.name == "severe-ee-impact")
+    trace = _simulate(job)
+    assert not np.any(trace.tau_c)                          # the samples miss the blow
+    drawn = figures.drawn_collision_torque(trace)
+    hit = np.flatnonzero(np.any(drawn != 0, axis=1))
+    assert len(hit) >= 1 and np.array_equal(drawn[hit], trace.tau_c_mean[hit])
+    # the blow's impulse over its period: far above the thresholds, as r shows it
+    assert np.linalg.norm(drawn[hit], axis=1).max() > 10 * job.episode.thresholds.r_severe
+    fig = figures.episode_figure(_record(job.episode, trace), trace)
+    assert fig.axes[1].child_axes                           # zoomed
+    assert "between two samples" in _between_samples(trace)
+    ep, calm = next((e, _simulate(j)) for j in plan.jobs for e in [j.episode]
+                    if e.name == "mild-forearm-contact")
+    assert figures.drawn_collision_torque(calm) is calm.tau_c and _between_samples(calm) == ""

@@ -119,14 +119,40 @@ def _joint_lines(ax, t, j, series, styles, colours):
             ax.plot(t[j], data[j, k], color=colours[k], linewidth=0.8, linestyle=style)
 
 
-def _inset(ax, t, trace, event, colours):
+def drawn_collision_torque(trace):
+    """The collision torque the figures draw: the samples, and where a contact acted
+    only between two samples (shorter than a period, both samples zero) the period's
+    mean, at the period's start -- what the momentum, and so ``r``, saw of it.  Without
+    it an impact that falls between samples would not show at all.
+
+    >>> from types import SimpleNamespace as NS
+    >>> tc = np.zeros((4, 1)); mean = np.array([[0.0], [7.0], [0.0], [0.0]])
+    >>> drawn_collision_torque(NS(tau_c=tc, tau_c_mean=mean))[:, 0].tolist()
+    [0.0, 7.0, 0.0, 0.0]
+    >>> tc[2] = 1.0; drawn_collision_torque(NS(tau_c=tc, tau_c_mean=mean))[:, 0].tolist()
+    [0.0, 0.0, 1.0, 0.0]
+    """
+    tc, mean = trace.tau_c, getattr(trace, "tau_c_mean", None)
+    if mean is None or len(tc) < 2:
+        return tc
+    on = np.any(tc != 0.0, axis=1)
+    missed = np.zeros(len(tc), bool)
+    missed[:-1] = ~on[:-1] & ~on[1:] & np.any(mean[:-1] != 0.0, axis=1)
+    if not missed.any():
+        return tc
+    out = tc.copy()
+    out[missed] = mean[missed]
+    return out
+
+
+def _inset(ax, t, tc, trace, event, colours):
     """A zoom on a short event: r and tau_c from just before it until r has decayed."""
     a, b = event
     span = t[-1] - t[0]
     lo, hi = max(t[0], a - 0.01 * span), min(t[-1], b + 0.06 * span)
     k = np.nonzero((t >= lo) & (t <= hi))[0]
     ins = ax.inset_axes([0.52, 0.50, 0.46, 0.46])
-    _joint_lines(ins, t, k, (trace.tau_c, trace.r), ("--", "-"), colours)
+    _joint_lines(ins, t, k, (tc, trace.r), ("--", "-"), colours)
     ins.set_xlim(lo, hi)
     ins.tick_params(labelsize=6.5)
     ins.set_title(f"zoom: t = {a:.2f} s", fontsize=6.5, pad=2)
@@ -234,20 +260,20 @@ def _draw(frame: _Frame, record: dict, trace):
     from matplotlib.ticker import MaxNLocator
 
     fig, axes, ax2, colours = frame.fig, frame.axes, frame.ax2, frame.colours
-    t, state = trace.t, trace.state
+    t, state, tc = trace.t, trace.state, drawn_collision_torque(trace)
     _norm_panel(axes[0, 0], t, state, trace.norm_r, record)
     step = max(1, len(t) // MAX_POINTS)
     # every n-th sample, plus the peaks of ||tau_c||, ||r|| and ||tau|| (short impacts)
     j = np.unique(np.concatenate([
         np.arange(0, len(t), step),
-        peak_decimate(t, np.linalg.norm(trace.tau_c, axis=1), MAX_POINTS // 2),
+        peak_decimate(t, np.linalg.norm(tc, axis=1), MAX_POINTS // 2),
         peak_decimate(t, np.linalg.norm(trace.r, axis=1), MAX_POINTS // 2),
         peak_decimate(t, np.linalg.norm(trace.tau, axis=1), MAX_POINTS // 2)]))
     ax = axes[0, 1]
-    _joint_lines(ax, t, j, (trace.tau_c, trace.r), ("--", "-"), colours)
-    event = short_event(t, trace.tau_c)
+    _joint_lines(ax, t, j, (tc, trace.r), ("--", "-"), colours)
+    event = short_event(t, tc)
     if event:
-        _inset(ax, t, trace, event, colours)
+        _inset(ax, t, tc, trace, event, colours)
     e = trace.e
     axes[1, 0].plot(t[j], 1000 * np.linalg.norm(e[j, :3], axis=1), color="#1f4e9c", linewidth=0.9)
     ax2.plot(t[j], np.max(np.abs(e[j, 3:]), axis=1), color="#b3541e", linewidth=0.9)

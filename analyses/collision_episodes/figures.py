@@ -24,6 +24,17 @@ def episode_figures(ev) -> list[Figure]:
         f"{rec['description'] or rec['name']}. Top left: ||r|| with the thresholds "
         f"r_low = {rec['r_low']:g}, r_mild = {rec['r_mild']:g}, r_severe = "
         f"{rec['r_severe']:g} N m, time in B shaded yellow, in C red. Top right: r (solid) "
-        "and the true collision torque tau_c (dashed) per joint. Bottom: task errors "
-        "(position, orientation) and joint torques.", out.figure_svg)
+        "and the true collision torque tau_c (dashed) per joint" + _between_samples(out.trace)
+        + ". Bottom: task errors (position, orientation) and joint torques.", out.figure_svg)
         for _, _, rec, out in ev.simulated()]
+
+
+def _between_samples(trace) -> str:
+    """The caption's word on a contact that acted only between two samples, if any
+    (:func:`analyses.arm6r.figures.drawn_collision_torque`)."""
+    from robocheck.analyses.arm6r.figures import drawn_collision_torque
+
+    if drawn_collision_torque(trace) is trace.tau_c:
+        return ""
+    return ("; a contact shorter than a control period that acted between two samples "
+            "is drawn as its mean over that period, what the momentum saw of it")
