@@ -429,7 +429,13 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
                             timeout=timeout or DEFAULT_TIMEOUT)
     progress.done("grading", "done")
     doc = batch.as_json()
-    written = write_files(out_dir, render_grade_files(doc, fmts, batch.parsed()))
+    if "pdf" in fmts:
+        progress.start("typesetting")
+    rendered = render_grade_files(doc, fmts, batch.parsed(), threads=jobs or os.cpu_count() or 1,
+                                  progress=progress.update)
+    if "pdf" in fmts:
+        progress.done("typesetting", "done")
+    written = write_files(out_dir, rendered)
     low = [s for s in batch.graded if min_score is not None and s.score < min_score]
     unreadable = [s for s in batch.submissions if s.status != "graded"]
     if not quiet:

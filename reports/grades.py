@@ -397,12 +397,14 @@ def entry_views(sub: Mapping[str, Any], parsed: Mapping[str, tuple] | None,
 
 
 def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str],
-                       parsed: Sequence[Mapping[str, tuple]] | None = None) -> dict[str, bytes]:
+                       parsed: Sequence[Mapping[str, tuple]] | None = None, *,
+                       threads: int = 1, progress=None) -> dict[str, bytes]:
     """Every output file of a graded batch as ``relative path -> bytes``.
 
     ``parsed`` (one mapping per submission, see :func:`entry_views`; from
     :meth:`~robocheck.analyses.grading.grade.ClassResult.parsed`) lets the
     feedback pages typeset the answers; without it they show the texts.
+    ``threads`` and ``progress``: as :func:`grade_pdfs`.
     """
     files: dict[str, bytes] = {}
     names = page_names(doc)
@@ -425,7 +427,7 @@ def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str],
             files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub, name=name, pdf=pdf,
                                                          entries=entry_views(sub, objs, "html"))
     if "pdf" in formats:
-        files.update(grade_pdfs(doc, names, parsed))
+        files.update(grade_pdfs(doc, names, parsed, threads=threads, progress=progress))
     return files
 
 
@@ -471,11 +473,25 @@ def summary_typst(doc: Mapping[str, Any]):
 
 
 def grade_pdfs(doc: Mapping[str, Any], names: Sequence[str],
-               parsed: Sequence[Mapping[str, tuple] | None]) -> dict[str, bytes]:
-    """``grades.pdf`` (the class summary) and ``students/NAME.pdf`` per submission."""
+               parsed: Sequence[Mapping[str, tuple] | None], *, threads: int = 1,
+               progress=None) -> dict[str, bytes]:
+    """``grades.pdf`` (the class summary) and ``students/NAME.pdf`` per submission.
+
+    The Typst sources are made here, one after the other; ``threads`` compile them at
+    once (Typst's compiler leaves Python's lock while it lays a document out: two
+    threads compile two sheets in about 0.6 of the time one takes for both; the bytes
+    do not depend on it).  ``progress(message, done, total)`` hears of each PDF."""
+    from concurrent.futures import ThreadPoolExecutor
+
     from robocheck.reports.pdf import compile_typst
 
-    files = {"grades.pdf": compile_typst(summary_typst(doc))}
-    for name, sub, objs in zip(names, doc["submissions"], parsed):
-        files[f"students/{name}.pdf"] = compile_typst(student_typst(sub, objs))
-    return files
+    paths = ["grades.pdf"] + [f"students/{name}.pdf" for name in names]
+    docs = [summary_typst(doc)] + [student_typst(sub, objs)
+                                   for sub, objs in zip(doc["submissions"], parsed)]
+    out = {}
+    with ThreadPoolExecutor(max(1, min(int(threads), len(docs)))) as pool:
+        for n, (path, pdf) in enumerate(zip(paths, pool.map(compile_typst, docs)), 1):
+            out[path] = pdf
+            if progress is not None:
+                progress("feedback PDFs", n, len(docs))
+    return out

@@ -125,3 +125,15 @@ def test_hostile_names_and_answers_are_escaped_in_html(hostile_files):
     for name in page_names(doc):
         text = hostile_files[f"students/{name}.html"].decode()
         assert "<script>" not in text and not re.search(r"<b>", text)
+
+
+def test_pdfs_typeset_in_threads_are_the_same_bytes_and_counted(hostile_files):
+    """Several threads compile the feedback PDFs at once: every file is the bytes one
+    thread gives, and the progress hears of each PDF once, in order."""
+    seen = []
+    files = render_grade_files(_batch(), ["html", "pdf"], threads=3,
+                               progress=lambda message, done, total: seen.append((done, total)))
+    assert files == hostile_files
+    pdfs = [k for k in files if k.endswith(".pdf")]
+    assert len(pdfs) == len(_batch()["submissions"]) + 1               # and grades.pdf
+    assert seen == [(n, len(pdfs)) for n in range(1, len(pdfs) + 1)]
