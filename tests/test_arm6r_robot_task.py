@@ -134,3 +134,29 @@ def test_missing_frame_and_file(tmp_path):
         rb.load_robot(None, "gripper")
     with pytest.raises(InputError, match="not found"):
         rb.load_robot(tmp_path / "none.urdf")
+
+
+def test_a_link_and_a_joint_of_one_name_are_told_apart(tmp_path, robot):
+    """A URDF names links and joints apart, and Pinocchio makes a frame of each: a joint
+    called like a link made model.getFrameId raise "Several frames match" (a traceback,
+    found on example-robot-data's SO-100).  The link's frame is the one meant."""
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.plant import Plant
+
+    text = rb.DEFAULT_URDF.read_text()
+    text = text.replace('<joint name="flange" type="fixed">', '<joint name="tool0" type="fixed">')
+    text = text.replace('<joint name="joint_3" type="revolute">',
+                        '<joint name="forearm_link" type="revolute">')
+    p = tmp_path / "clash.urdf"
+    p.write_text(text)
+    clash = rb.load_robot(p)
+    assert [f.name for f in clash.model.frames].count("tool0") == 2
+    assert clash.model.frames[clash.ee_id].type == pin.FrameType.BODY
+    q = np.array([0.3, -0.5, 0.9, 0.2, -0.4, 0.7])
+    np.testing.assert_allclose(tk.task_pose(clash, clash.new_data(), q),
+                               tk.task_pose(robot, robot.new_data(), q), atol=1e-12)
+    site = [("forearm_link", (0.06, 0.0, 0.10))]
+    a, b = Plant(clash, sites=site), Plant(robot, sites=site)
+    fa, fb = a.frame_of(*site[0]), b.frame_of(*site[0])
+    assert a.model.frames[fa].parentJoint == b.model.frames[fb].parentJoint == 3

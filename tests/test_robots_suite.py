@@ -353,3 +353,23 @@ def test_the_ur3_thresholds_sit_above_its_mismatched_model_floor():
     assert load_profile_for("ur3").threshold_scale == 1.16
     assert visited(res.trace) == ["A"] and res.audit["passed"]
     assert res.trace.norm_r.max() * MISMATCH_MARGIN <= ep.thresholds.r_low * 1.05
+
+
+def test_an_arm_whose_link_and_joint_share_a_name_gets_one_line(tmp_path):
+    """example-robot-data's SO-100 names a link and a joint "gripper": asking for that
+    frame as the end effector is one line and exit 2 (it was a traceback), saying why."""
+    import importlib.metadata as md
+
+    from click.testing import CliRunner
+
+    from robocheck.analyses.arm6r.robot import _ERD_ROOT
+    from robocheck.cli.main import cli
+
+    urdf = md.distribution("example-robot-data").locate_file(
+        f"{_ERD_ROOT}/so_arm_description/urdf/so100.urdf")
+    result = CliRunner().invoke(cli, ["run", "collision-episodes", "--robot", str(urdf),
+                                      "--ee-frame", "gripper", "-f", "json", "-o", str(tmp_path / "o")])
+    lines = result.stderr.strip().splitlines()
+    assert result.exit_code == 2 and len(lines) == 1, result.output
+    assert "frame 'gripper' is moved by joints 1..5 only" in lines[0]
+    assert not (tmp_path / "o").exists()                    # nothing written

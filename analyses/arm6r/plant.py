@@ -29,6 +29,7 @@ from scipy.linalg.blas import daxpy
 
 from robocheck.analyses.arm6r.contact import Contact
 from robocheck.analyses.arm6r.friction import Friction
+from robocheck.analyses.arm6r.robot import frame_id
 
 
 class Plant:
@@ -53,7 +54,7 @@ class Plant:
             key = (link, tuple(float(x) for x in point))
             if key in self._frames:
                 continue
-            body = model.getFrameId(link)
+            body = frame_id(model, link)
             parent = model.frames[body]
             placement = parent.placement * pin.SE3(np.eye(3), np.asarray(key[1], float))
             self._frames[key] = model.addFrame(pin.Frame(

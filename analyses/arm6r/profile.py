@@ -424,8 +424,10 @@ def site_point(robot, link: str, point, fraction, where: str) -> tuple:
     fr = _real(fraction, f"{where}.fraction")
     if not 0.0 <= fr <= 1.0:
         raise InputError(f"{where}.fraction: must be in [0, 1], got {fr:g}")
+    from robocheck.analyses.arm6r.robot import frame_id
+
     model = robot.model
-    frame = model.frames[model.getFrameId(link)]
+    frame = model.frames[frame_id(model, link)]
     j = frame.parentJoint
     # the next joint's origin (the tool's on the last link), in joint j's frame, then the link's
     end = model.jointPlacements[j + 1].translation if j + 1 < model.njoints else \

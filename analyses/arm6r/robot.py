@@ -165,7 +165,7 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
     if not model.existFrame(ee):
         bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
         raise InputError(f"{where}: no frame {ee[:60]!r} (links: {', '.join(bodies)})")
-    fid = model.getFrameId(ee)
+    fid = frame_id(model, ee)
     last = model.frames[fid].parentJoint
     if last != model.njoints - 1:
         moved = {0: "no joint", 1: "joint 1"}.get(last, f"joints 1..{last}")
@@ -175,6 +175,30 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
     links = tuple(f.name for f in model.frames if f.type == pin.FrameType.BODY)
     return Robot(model=model, path=where, ee_frame=ee, ee_id=fid, links=links,
                  continuous=tuple(continuous), urdf=str(p.resolve()))
+
+
+#: which of several frames of one name :func:`frame_id` takes: a link first
+_FRAME_PREFERENCE = ("BODY", "FIXED_JOINT", "OP_FRAME", "JOINT", "SENSOR")
+
+
+def frame_id(model, name: str) -> int:
+    """The id of the frame called ``name``.  A URDF names its links and its joints apart,
+    and Pinocchio makes a frame of each, so a link and a joint may share a name
+    (``model.getFrameId`` then raises "Several frames match"): the link's frame is the
+    one meant, then a fixed joint's, an operational frame's, a joint's.  ValueError if
+    no frame has the name.
+
+    >>> m = pin.Model(); j = m.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "tip")
+    >>> _ = m.addFrame(pin.Frame("tip", j, 0, pin.SE3.Identity(), pin.FrameType.JOINT))
+    >>> _ = m.addFrame(pin.Frame("tip", j, 0, pin.SE3.Identity(), pin.FrameType.BODY))
+    >>> m.frames[frame_id(m, "tip")].type == pin.FrameType.BODY
+    True
+    """
+    ids = [i for i, f in enumerate(model.frames) if f.name == name]
+    if not ids:
+        raise ValueError(f"no frame {name!r}")
+    rank = {getattr(pin.FrameType, t): k for k, t in enumerate(_FRAME_PREFERENCE)}
+    return min(ids, key=lambda i: (rank.get(model.frames[i].type, len(rank)), i))
 
 
 def _check_chain(model, where: str) -> None:

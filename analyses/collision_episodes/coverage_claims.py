@@ -101,11 +101,13 @@ def contact_torque_norm(robot, q, link: str, point, force) -> float:
     by Pinocchio's joint Jacobian of the link's parent joint shifted to the point."""
     import pinocchio as pin
 
+    from robocheck.analyses.arm6r.robot import frame_id
+
     model, data = robot.model, robot.new_data()
     q = np.asarray(q, float)
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
-    f = model.getFrameId(link)
+    f = frame_id(model, link)
     frame = model.frames[f]
     j = frame.parentJoint if hasattr(frame, "parentJoint") else frame.parent
     p = data.oMf[f].act(np.asarray(point, float))
