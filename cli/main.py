@@ -596,8 +596,8 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     pool forks its workers, what they all need is imported here once
     (:func:`_preload`).  The files are the same bytes as one after another.
     """
-    from robocheck.analyses.core.registry import RunContext, fans_out
-    from robocheck.reports.writer import check_writable, render_result_files
+    from robocheck.analyses.core.registry import fans_out
+    from robocheck.reports.writer import check_writable
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     ci = ci or _CiOutputs(None, False)
@@ -610,8 +610,23 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     results, rendered = [None] * len(work), [None] * len(work)
     opts = ctx.obj.get("work") or {}
     pool = _executor(jobs, quiet_numerics=not verbose, scheduler=opts.get("scheduler"))
-    if pool.forks and (len(work) > 1 or fans_out(work[0][0])):  # workers will be forked
+    preloaded = pool.forks and (len(work) > 1 or fans_out(work[0][0]))  # workers will be forked
+    if preloaded:
         _preload(formats)
+    try:
+        _run_in_pool(pool, work, formats, results, rendered, progress, opts, verbose)
+    finally:
+        if preloaded:  # the frozen objects are this process's to collect again (an embedder's)
+            gc.unfreeze()
+    return _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
+                                progress, quiet, verbose)
+
+
+def _run_in_pool(pool, work, formats, results, rendered, progress, opts, verbose) -> None:
+    """Every analysis of ``work`` run and rendered into ``results`` and ``rendered``."""
+    from robocheck.analyses.core.registry import RunContext
+    from robocheck.reports.writer import render_result_files
+
     with pool as executor:
         workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
         for i, (module, params, _) in enumerate(work):
@@ -628,8 +643,6 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
             rendered[i] = render_result_files(results[i], formats)
             progress.done(f"rendering {module.NAME}", "rendered")
         workers.collect(results, rendered, verbose)
-    return _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
-                                progress, quiet, verbose)
 
 
 class _WholeAnalyses:

@@ -312,3 +312,22 @@ def test_preload_compiles_no_pdf(monkeypatch):
     _preload(["html", "pdf", "json"])
     assert {"matplotlib.pyplot", "robocheck.reports.html", "robocheck.reports.pdf",
             "robocheck.reports.typst_printer"} <= set(sys.modules)
+
+
+def test_a_report_with_a_pool_freezes_the_collector_only_while_it_runs(demo_registered, tmp_path,
+                                                                      monkeypatch):
+    """The loaded modules are frozen out of the cyclic collector before the pool forks (each
+    worker's full collections would walk them all), and given back after: a caller that
+    runs reports in its own process (these tests) keeps collecting its garbage."""
+    import gc
+
+    from robocheck.analyses.core import registry
+
+    monkeypatch.setattr(registry, "available", lambda: ["demo", "rp-model"])
+    frozen = []
+    real_freeze = gc.freeze
+    monkeypatch.setattr(gc, "freeze", lambda: (real_freeze(), frozen.append(gc.get_freeze_count())))
+    result = invoke("report", "--out", str(tmp_path), "-f", "json", "-j", "2")
+    assert result.exit_code == 0, result.output
+    assert len(frozen) == 1 and frozen[0] > 10_000          # the modules were frozen once
+    assert gc.get_freeze_count() == 0                       # and given back
