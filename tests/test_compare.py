@@ -248,3 +248,32 @@ def test_float_rounding_is_not_a_counterexample():
     assert ev.verdict is Outcome.UNDECIDED and ev.points_skipped == 32  # none is trustworthy
     ev = equivalent(a, b, Domain({x: (-1.3, -0.7)}), budget=0, atol=0)
     assert ev.verdict is Outcome.NUMERIC_ONLY and 0 < ev.points_skipped < 32
+
+
+def test_a_proof_attempt_that_ran_to_its_end_is_made_once_per_process(monkeypatch):
+    """The proof does not depend on the test points: a second comparison of the same
+    expressions with another seed (a class of answers that parse alike) reuses the first
+    attempt's outcome, proved or not; one cut short by the budget is tried again, and a
+    budget of 0 still skips the proof."""
+    from robocheck.analyses.core import compare
+
+    calls = []
+    real = compare._symbolic_layer
+    monkeypatch.setattr(compare, "_symbolic_layer",
+                        lambda *args: calls.append(args[:2]) or real(*args))
+    monkeypatch.setattr(compare, "_PROVED", type(compare._PROVED)())
+    a = sp.sin(x) ** 2 * sp.cos(y) + sp.cos(x) ** 2 * sp.cos(y)
+    first, second = equivalent(a, sp.cos(y), BOX, seed=1), equivalent(a, sp.cos(y), BOX, seed=2)
+    assert first.proved and second.proved and first.proof == second.proof and len(calls) == 1
+    # not provable by the stages (Min against a different Piecewise): the attempt is kept too
+    m, p = sp.Min(x, y) + 0 * x, sp.Piecewise((x, x < y), (y, True))
+    for seed in (1, 2, 3):
+        ev = equivalent(sp.Abs(x) ** 2 + m, x ** 2 + p, BOX, seed=seed)
+    assert len(calls) == 2 and ev.equivalent is not False
+    # cut by the budget: not kept, tried again with time to finish
+    b = sp.sin(2 * x) - 2 * sp.sin(x) * sp.cos(x) + sp.cosh(y) ** 2 - sp.sinh(y) ** 2
+    cut = equivalent(b, sp.Integer(1), BOX, seed=1, budget=1e-9)
+    assert not cut.proved and len(calls) == 3
+    assert equivalent(b, sp.Integer(1), BOX, seed=1).proved and len(calls) == 4
+    assert equivalent(b, sp.Integer(1), BOX, seed=5).proved and len(calls) == 4
+    assert not equivalent(b, sp.Integer(1), BOX, seed=5, budget=0).proved

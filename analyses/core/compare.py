@@ -52,6 +52,7 @@ False
 
 from __future__ import annotations
 
+import collections
 import enum
 import math
 import time
@@ -315,6 +316,17 @@ def _entries(x):
     return (), [sp.sympify(x)]
 
 
+#: the proof attempts of this process that ran every stage to its end: (entries of a, of
+#: b, the sign assumptions) -> (the stage that reduced a - b to 0 or "", the residual).
+#: The stages are pure functions of a - b: the outcome does not depend on the test points
+#: (the seed), so a class of answers that parse to one expression from many texts (many
+#: seeds) is tried once.  An attempt cut short by the budget is not kept (the clock
+#: decided it) and is tried again.
+_PROVED: collections.OrderedDict = collections.OrderedDict()
+#: the most attempts kept (the oldest go first)
+PROVED_KEPT = 1024
+
+
 def equivalent(a, b, domain: Domain = ANYWHERE, *, seed: int = 0, points: int = POINTS,
                budget: float = BUDGET, rtol: float = RTOL, atol: float = ATOL,
                hard_limit: bool = False) -> Evidence:
@@ -372,8 +384,18 @@ def equivalent(a, b, domain: Domain = ANYWHERE, *, seed: int = 0, points: int = 
                         reason="the two sides differ at a test point",
                         elapsed=time.perf_counter() - t0, **common)
     # the budget is the proof's alone: it starts now, after the numbers
-    proof, residual = _symbolic_layer(ea, eb, domain.assumed(symbols), time.perf_counter(),
-                                      budget, hard_limit)
+    assumed = domain.assumed(symbols)
+    key = (tuple(ea), tuple(eb), tuple(sorted(assumed.items(), key=str)))
+    if budget > 0 and key in _PROVED:  # (a budget of 0 skips the proof, known or not)
+        _PROVED.move_to_end(key)
+        proof, residual = _PROVED[key]
+    else:
+        proof, residual, whole = _symbolic_layer(ea, eb, assumed, time.perf_counter(), budget,
+                                                 hard_limit)
+        if whole:  # every stage ran to its end: the outcome is the stages', not the clock's
+            _PROVED[key] = (proof, residual)
+            if len(_PROVED) > PROVED_KEPT:
+                _PROVED.popitem(last=False)
     if proof:
         return Evidence(Outcome.PROVED, "symbolic", proof=proof, residual=sp.S.Zero,
                         elapsed=time.perf_counter() - t0, **common)
@@ -501,29 +523,32 @@ STAGES = (("expand", sp.expand), ("normal form", trig_normal_form),
 
 
 def _symbolic_layer(ea, eb, assumed, t0, budget, hard_limit):
-    """(name of the last stage needed, or "" when unproved; residual or None)."""
+    """(name of the last stage needed, or "" when unproved; residual or None; whether every
+    stage tried ran to its end, no budget or deadline cutting it short)."""
     if hard_limit:
         # the child runs every stage with no soft budget of its own: only the kill at the
         # deadline stops it (a soft check racing the kill made the outcome depend on timing)
         outcome = _in_child(_symbolic_layer, (ea, eb, assumed, t0, math.inf, False),
                             t0 + budget - time.perf_counter())
-        return outcome if outcome is not None else ("", None)
+        return outcome if outcome is not None else ("", None, False)
     used, residual = [], sp.S.Zero
     for x, y in zip(ea, eb):
         d = (x - y).xreplace(assumed) if assumed else x - y
-        stage, residual = _prove_zero(d, t0, budget)
+        stage, residual, whole = _prove_zero(d, t0, budget)
         if not stage:
-            return "", residual.xreplace({v: k for k, v in assumed.items()})
+            return "", residual.xreplace({v: k for k, v in assumed.items()}), whole
         used.append(stage)
     names = [name for name, _ in STAGES]
-    return max(used, key=names.index), sp.S.Zero
+    return max(used, key=names.index), sp.S.Zero, True
 
 
 def _prove_zero(d, t0, budget):
+    """(the stage that reduced ``d`` to 0 or "", the residual, whether no stage was left
+    out for want of time)."""
     residual = d
     for name, stage in STAGES:
         if time.perf_counter() - t0 >= budget:
-            break
+            return "", residual, False
         if name == "simplify":
             # the cheap stages may have grown the difference: simplify the smaller form
             residual = min((d, residual), key=sp.count_ops)
@@ -534,10 +559,10 @@ def _prove_zero(d, t0, budget):
         except (sp.PolynomialError, NotImplementedError, TypeError):
             continue
         if reduced == 0:
-            return name, sp.S.Zero
+            return name, sp.S.Zero, True
         if name != "simplify" or sp.count_ops(reduced) <= sp.count_ops(residual):
             residual = reduced
-    return "", residual
+    return "", residual, True
 
 
 def _in_child(fn, args, seconds: float):
