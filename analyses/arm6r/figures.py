@@ -167,7 +167,8 @@ class _Frame:
     :func:`episode_svg` keeps one per thread and :meth:`release` s its data after each
     figure: matplotlib keeps an axis's tick objects from one drawing to the next, and
     making them was a third of a figure's time.  A figure drawn on a used frame is the
-    same SVG, byte for byte, as on a new one (a test holds every built-in episode to it)."""
+    same SVG, byte for byte, as on a new one, whatever was drawn on it before (a test
+    holds figures with and without the zoom, the symlog axis and the shading to it)."""
 
     def __init__(self):
         from matplotlib.figure import Figure
