@@ -85,28 +85,33 @@ class ChunkCache:
             raise InputError(f"cache folder {root}: not writable")
 
     def path(self, chunk) -> Path:
-        return self.root / f"{chunk_key(chunk)}.npz"
+        return self._path(chunk_key(chunk))
+
+    def _path(self, key: str) -> Path:
+        return self.root / f"{key}.npz"
 
     def load(self, chunk) -> list | None:
         """The chunk's records, or None when absent or not exactly a valid file of it."""
-        path = self.path(chunk)
+        key = chunk_key(chunk)
+        path = self._path(key)
         if not path.is_file():
             return None
         try:
             with np.load(path, allow_pickle=False) as z:
-                return _records(z, chunk_key(chunk), [s.name for s in chunk.scenarios])
+                return _records(z, key, [s.name for s in chunk.scenarios])
         except Exception:  # corrupt, truncated, hostile: recompute
             return None
 
     def save(self, chunk, records) -> None:
         """Store the chunk's records (atomically; a failed write is only a lost cache entry)."""
-        arrays = _arrays(chunk_key(chunk), records)
+        key = chunk_key(chunk)
+        arrays = _arrays(key, records)
         # named before it exists, so that an interruption at any point can remove it
-        tmp = self.root / f"{chunk_key(chunk)}.{os.getpid()}.part"
+        tmp = self.root / f"{key}.{os.getpid()}.part"
         try:
             with open(tmp, "wb") as f:
                 np.savez(f, **arrays)
-            os.replace(tmp, self.path(chunk))
+            os.replace(tmp, self._path(key))
         except BaseException as exc:  # an interruption (Ctrl-C, SIGTERM) too: no .part left
             try:
                 os.unlink(tmp)
