@@ -199,7 +199,7 @@ def integration_probe(plant, episode, t, q, v, tau, tau_c, substeps: int, probe_
         arm_springs(springs, tk, model, data, q[k])
         nsub = period_substeps(fast, tk, dt, substeps)
         if k % probe_every == 0 or nsub > substeps:
-            acting = any(c.start < tk < c.t_end for c in contacts)  # as contact_torque tells
+            acting = any(c.may_act(tk) for c in contacts)  # as contact_torque tells
             q2, _ = rk4(tk, q[k], v[k], tau[k], 2 * nsub, tau_c[k] if acting else False)
             err = max(err, float(np.max(np.abs(q2 - q[k + 1]))))
             probed += 1
