@@ -596,8 +596,8 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     pool forks its workers, what they all need is imported here once
     (:func:`_preload`).  The files are the same bytes as one after another.
     """
-    from robocheck.analyses.core.registry import fans_out
-    from robocheck.reports.writer import check_writable
+    from robocheck.analyses.core.registry import RunContext, fans_out
+    from robocheck.reports.writer import check_writable, render_result_files
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     ci = ci or _CiOutputs(None, False)
@@ -614,35 +614,28 @@ def _run_and_write(ctx, work, formats, out_dir, strict_claims, jobs, index,
     if preloaded:
         _preload(formats)
     try:
-        _run_in_pool(pool, work, formats, results, rendered, progress, opts, verbose)
+        with pool as executor:
+            workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
+            for i, (module, params, _) in enumerate(work):
+                if workers.takes(i):
+                    continue
+                progress.start(module.NAME)
+                workers.start_one()  # a worker busy while this one plans its jobs
+                run_ctx = RunContext(executor=executor, progress=progress.update,
+                                     workers=pool.workers, cache_dir=opts.get("cache_dir"),
+                                     queued=workers.queue)
+                results[i] = module.run(params, run_ctx)
+                workers.queue()  # if it queued nothing: now
+                progress.done(module.NAME, results[i].status)
+                progress.start(f"rendering {module.NAME}: " + ",".join(formats))
+                rendered[i] = render_result_files(results[i], formats)
+                progress.done(f"rendering {module.NAME}", "rendered")
+            workers.collect(results, rendered, verbose)
     finally:
         if preloaded:  # the frozen objects are this process's to collect again (an embedder's)
             gc.unfreeze()
     return _write_and_summarise(results, rendered, formats, out_dir, index, ci, strict_claims,
                                 progress, quiet, verbose)
-
-
-def _run_in_pool(pool, work, formats, results, rendered, progress, opts, verbose) -> None:
-    """Every analysis of ``work`` run and rendered into ``results`` and ``rendered``."""
-    from robocheck.analyses.core.registry import RunContext
-    from robocheck.reports.writer import render_result_files
-
-    with pool as executor:
-        workers = _WholeAnalyses(work, formats, executor, pool.local, progress)
-        for i, (module, params, _) in enumerate(work):
-            if workers.takes(i):
-                continue
-            progress.start(module.NAME)
-            workers.start_one()  # a worker busy while this one plans its jobs
-            run_ctx = RunContext(executor=executor, progress=progress.update, workers=pool.workers,
-                                 cache_dir=opts.get("cache_dir"), queued=workers.queue)
-            results[i] = module.run(params, run_ctx)
-            workers.queue()  # if it queued nothing: now
-            progress.done(module.NAME, results[i].status)
-            progress.start(f"rendering {module.NAME}: " + ",".join(formats))
-            rendered[i] = render_result_files(results[i], formats)
-            progress.done(f"rendering {module.NAME}", "rendered")
-        workers.collect(results, rendered, verbose)
 
 
 class _WholeAnalyses:
