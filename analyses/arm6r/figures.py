@@ -119,29 +119,42 @@ def _joint_lines(ax, t, j, series, styles, colours):
             ax.plot(t[j], data[j, k], color=colours[k], linewidth=0.8, linestyle=style)
 
 
+def between_samples(trace) -> np.ndarray:
+    """The periods (n,) bool, by their first sample, in which a contact acted only between
+    the two samples: both samples of ``tau_c`` zero, the period's mean (``tau_c_mean``)
+    not -- a contact shorter than a period that the samples miss.
+
+    >>> from types import SimpleNamespace as NS
+    >>> tc = np.zeros((4, 1)); mean = np.array([[0.0], [7.0], [0.0], [0.0]])
+    >>> between_samples(NS(tau_c=tc, tau_c_mean=mean)).tolist()
+    [False, True, False, False]
+    >>> tc[2] = 1.0; between_samples(NS(tau_c=tc, tau_c_mean=mean)).tolist()
+    [False, False, False, False]
+    """
+    tc, mean = trace.tau_c, getattr(trace, "tau_c_mean", None)
+    missed = np.zeros(len(tc), bool)
+    if mean is not None and len(tc) >= 2:
+        on = np.any(tc != 0.0, axis=1)
+        missed[:-1] = ~on[:-1] & ~on[1:] & np.any(mean[:-1] != 0.0, axis=1)
+    return missed
+
+
 def drawn_collision_torque(trace):
-    """The collision torque the figures draw: the samples, and where a contact acted
-    only between two samples (shorter than a period, both samples zero) the period's
-    mean, at the period's start -- what the momentum, and so ``r``, saw of it.  Without
-    it an impact that falls between samples would not show at all.
+    """The collision torque the figures draw: the samples, and in the periods of
+    :func:`between_samples` the period's mean, at the period's start -- what the
+    momentum, and so ``r``, saw of it.  Without it an impact that falls between samples
+    would not show at all.  ``trace.tau_c`` itself when no period is missed.
 
     >>> from types import SimpleNamespace as NS
     >>> tc = np.zeros((4, 1)); mean = np.array([[0.0], [7.0], [0.0], [0.0]])
     >>> drawn_collision_torque(NS(tau_c=tc, tau_c_mean=mean))[:, 0].tolist()
     [0.0, 7.0, 0.0, 0.0]
-    >>> tc[2] = 1.0; drawn_collision_torque(NS(tau_c=tc, tau_c_mean=mean))[:, 0].tolist()
-    [0.0, 0.0, 1.0, 0.0]
     """
-    tc, mean = trace.tau_c, getattr(trace, "tau_c_mean", None)
-    if mean is None or len(tc) < 2:
-        return tc
-    on = np.any(tc != 0.0, axis=1)
-    missed = np.zeros(len(tc), bool)
-    missed[:-1] = ~on[:-1] & ~on[1:] & np.any(mean[:-1] != 0.0, axis=1)
+    missed = between_samples(trace)
     if not missed.any():
-        return tc
-    out = tc.copy()
-    out[missed] = mean[missed]
+        return trace.tau_c
+    out = trace.tau_c.copy()
+    out[missed] = trace.tau_c_mean[missed]
     return out
 
 

@@ -31,10 +31,10 @@ def episode_figures(ev) -> list[Figure]:
 
 def _between_samples(trace) -> str:
     """The caption's word on a contact that acted only between two samples, if any
-    (:func:`analyses.arm6r.figures.drawn_collision_torque`)."""
-    from robocheck.analyses.arm6r.figures import drawn_collision_torque
+    (:func:`analyses.arm6r.figures.between_samples`)."""
+    from robocheck.analyses.arm6r.figures import between_samples
 
-    if drawn_collision_torque(trace) is trace.tau_c:
+    if not between_samples(trace).any():
         return ""
     return ("; a contact shorter than a control period that acted between two samples "
             "is drawn as its mean over that period, what the momentum saw of it")
