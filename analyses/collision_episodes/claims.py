@@ -11,7 +11,7 @@ import math
 from robocheck.analyses.collision_episodes.narrative import truncated
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
 from robocheck.analyses.collision_episodes.studies import DECAY_TOL, RECOVERY_TOL
-from robocheck.analyses.core.result import Claim, Verdict
+from robocheck.analyses.core.result import Claim, Verdict, round_off
 
 
 def all_claims(ev) -> list[Claim]:
@@ -54,7 +54,7 @@ def projector(ev) -> Claim:
     n_samples = sum(r["audit"]["control"]["null_space_samples"] for r in ev.records
                     if r.get("audit", {}).get("control", {}).get("null_space_samples"))
     consistent = (f" With J_p in place of J (the dynamically consistent form, used here), "
-                  f"J_p M^-1 N^T tau_0 stayed below {max(nulls):.1e} at all {n_samples} "
+                  f"J_p M^-1 N^T tau_0 stayed {round_off(max(nulls), 1e-11)} at all {n_samples} "
                   "samples in B." if nulls else "")
     return Claim(
         "eq12-projector", "eq. (12)",
@@ -68,7 +68,7 @@ def projector(ev) -> Claim:
          "null_space_samples": n_samples},
         "As printed the projector is undefined: J^T is 6x6 and Lambda 3x3, a dimension "
         f"mismatch. With the 6x6 task inertia (J M^-1 J^T)^-1 instead, the projector is the "
-        f"zero matrix (norm {residual6:.1e}): a square nonsingular J leaves no null space, so "
+        f"zero matrix (norm {round_off(residual6, 1e-10)}): a square nonsingular J leaves no null space, so "
         f"tau_0 would be discarded.{consistent}")
 
 

@@ -4,7 +4,7 @@ sections and the CSV traces -- prose built here from the evidence's numbers."""
 from __future__ import annotations
 
 from robocheck.analyses.collision_episodes.plan import PROBE_EVERY
-from robocheck.analyses.core.result import Attachment, Quantity, Section, Table
+from robocheck.analyses.core.result import Attachment, Quantity, Section, Table, round_off
 
 
 def truncated(states, n: int = 12) -> list:
@@ -233,7 +233,7 @@ def _robot_paragraphs(ev) -> list[str]:
         "joints in a serial chain, rigid-body dynamics from Pinocchio (crba, "
         "computeCoriolisMatrix, computeGeneralizedGravity, aba). "
         + (f"The wrist is spherical: the axes of joints 4, 5 and 6 meet in one point "
-           f"(distance {d:.1e} m)." if d < 1e-9 else
+           f"(distance {round_off(d, 1e-12)} m)." if d < 1e-9 else
            f"The wrist is not spherical: the axes of joints 4, 5 and 6 miss a common point by "
            f"{d:.3g} m."),
         "Task: p = f_p(q), and phi = f_phi(q) as ZYX Euler angles (yaw, pitch, roll), "

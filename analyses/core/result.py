@@ -368,3 +368,15 @@ def plain(value: Any) -> Any:
     if hasattr(value, "__fspath__"):
         return str(value)
     raise TypeError(f"cannot make {type(value).__name__} plain data")
+
+
+def round_off(value: float, bound: float) -> str:
+    """A quantity that is zero up to round-off, as prose states it: the bound it is below.
+
+    Its digits say nothing (another CPU prints 1.9e-12 where this one gives 1.2e-13);
+    the evidence keeps the value.  At or above the bound it is a number worth reading.
+
+    >>> round_off(1.2e-13, 1e-10), round_off(3.4e-9, 1e-10)
+    ('below 1e-10', 'up to 3.4e-09')
+    """
+    return f"below {bound:g}" if abs(value) < bound else f"up to {value:.2g}"

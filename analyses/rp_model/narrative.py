@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from robocheck.analyses.core.result import Section, Table, Verdict
+from robocheck.analyses.core.result import Section, Table, Verdict, round_off
 
 #: the Pinocchio algorithm each cross-checked quantity is compared with
 PINOCCHIO_FUNCTIONS = {"M": "crba", "c": "nonLinearEffects - computeGeneralizedGravity",
@@ -72,9 +72,10 @@ def sections(ev, checks, claims) -> list[Section]:
             f"{passed} of {len(checks)} checks pass. A second derivation with Kane's "
             "method (sympy.physics.mechanics) agrees symbolically. Pinocchio agrees at "
             f"{pin.report.count} states and parameter sets (seed {pin.seed}) with a "
-            f"worst relative residual of {worst:.2g} (tolerance {pin.rtol:g}).",
+            f"worst relative residual {round_off(worst, 1e-12)} (tolerance {pin.rtol:g}).",
             "Along a motion integrated with scipy under time-varying inputs, the energy "
-            f"balance holds to a relative {max(energy['integral'], energy['pointwise']):.2g} "
+            "balance holds to a relative error "
+            f"{round_off(max(energy['integral'], energy['pointwise']), 1e-10)} "
             f"(tolerance {energy['rtol']:g})."]),
         Section("findings", "Findings on the official solution", [
             f"Hold: {'; '.join(by[Verdict.HOLDS]) or 'none'}. "
