@@ -26,14 +26,18 @@ report: bytecode
 test: bytecode browser
 	$(PY) -m pytest -q
 
-# Debian's chromium, which the browser tests drive through Playwright (Playwright's
-# own browser download cannot work here).  Installed as root (CI); elsewhere the
-# browser tests skip with a note, except under CI=true where they fail.
+# The real programs the suite drives: Debian's chromium (the browser tests, through
+# Playwright, whose own browser download cannot work here) and poppler-utils' pdftoppm
+# (the PDF page-image tests).  Installed as root (CI); elsewhere those tests skip with a
+# note, except under CI=true where they fail.
+DEBIAN_TOOLS := chromium:chromium pdftoppm:poppler-utils
 browser:
-	@command -v chromium >/dev/null 2>&1 || { \
+	@missing=""; for t in $(DEBIAN_TOOLS); do \
+	  command -v $${t%%:*} >/dev/null 2>&1 || missing="$$missing $${t#*:}"; done; \
+	if [ -n "$$missing" ]; then \
 	  if [ "$$(id -u)" = 0 ]; then \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null; \
-	  else echo "chromium is not installed: the browser tests will skip (apt-get install chromium)"; fi; }
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
+	  else echo "not installed:$$missing: some tests will skip (apt-get install$$missing)"; fi; fi
 
 bench: bytecode
 	$(PY) benchmarks/run.py

@@ -34,3 +34,27 @@ def demo_registered(monkeypatch):
 
     monkeypatch.setitem(registry.ANALYSES, "demo", "demo_analysis")
     return "demo"
+
+
+@pytest.fixture(scope="session")
+def installed(tmp_path_factory):
+    """robocheck's wheel installed into a fresh venv (report_run.installed), once per run."""
+    from report_run import installed
+
+    return installed(tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def built_reports(tmp_path_factory):
+    """(out folder, how it ended) of one default report by the installed wheel, once per run."""
+    from report_run import built_reports
+
+    return built_reports(tmp_path_factory)
+
+
+@pytest.fixture(scope="session")
+def reports(built_reports):
+    """The folder of that report's files; a report that could not be made fails its readers."""
+    out, ended = built_reports
+    assert ended["returncode"] in (0, 1), ended["stderr"]
+    return out

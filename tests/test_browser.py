@@ -34,12 +34,6 @@ MEASURE = """() => {
 }"""
 
 
-@pytest.fixture(scope="module")
-def reports():
-    from report_run import built_reports
-
-    return built_reports()
-
 
 @pytest.fixture(scope="module")
 def browser():

@@ -3,6 +3,7 @@ no raw sympy and no cut evidence, and rendered pages (pdftoppm) keep their
 ink inside the text column and are not left nearly empty."""
 
 import io
+import os
 import re
 import shutil
 import subprocess
@@ -16,12 +17,6 @@ RAW_SYMPY = re.compile(r"[\w)]\*\*[\w(]|Matrix\(|Piecewise\(|sqrt\(|ImmutableMat
 #: how a cut text used to end
 TRUNCATED = re.compile(r"… \(\d+ (characters|items)\)|\.\.\. \(\d+ characters\)")
 
-
-@pytest.fixture(scope="module")
-def reports():
-    from report_run import built_reports
-
-    return built_reports()
 
 
 def pdf_text(path) -> list[str]:
@@ -64,6 +59,9 @@ def page_images(pdf, tmp_path):
     from PIL import Image
 
     if shutil.which("pdftoppm") is None:
+        if os.environ.get("CI") == "true":
+            pytest.fail("pdftoppm is not installed: 'make test' installs poppler-utils "
+                        "(apt-get, as root)", pytrace=False)
         pytest.skip("pdftoppm (poppler-utils) is not installed")
     subprocess.run(["pdftoppm", "-r", str(DPI), "-gray", "-png", str(pdf), str(tmp_path / "p")],
                    check=True)
