@@ -23,8 +23,12 @@ bytecode: $(STAMP)
 report: bytecode
 	$(VENV)/bin/robocheck report --out $(OUT)
 
+# Two workers, each test file whole on one of them (its module fixtures made once): the
+# suite is mostly one-threaded Python, so on 2 cores this takes 0.7 of a serial run.
+# The heavy shared runs (tests/report_run.py) are made once for both workers.
+PYTEST_WORKERS ?= 2
 test: bytecode browser
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --dist loadfile
 
 # The real programs the suite drives: Debian's chromium (the browser tests, through
 # Playwright, whose own browser download cannot work here) and poppler-utils' pdftoppm

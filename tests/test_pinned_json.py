@@ -215,3 +215,10 @@ def test_an_unclassified_tiny_float_is_refused():
     assert d and "declare it round-off" in d[0]
     assert pins.differences({"x": {"tolerance": 1e-9}}, {"x": {"tolerance": 1e-9}}) == []
     assert pins.differences({"x": {"tolerance": 1e-9}}, {"x": {"tolerance": 1e-8}})
+
+
+def test_the_comparison_s_own_examples():
+    import doctest
+
+    failed, tried = doctest.testmod(pins)
+    assert tried >= 5 and failed == 0
