@@ -114,7 +114,8 @@ def _version() -> str:
 @click.option("-v", "--verbose", is_flag=True, help="Print every step and the paths written.")
 @click.pass_context
 def cli(ctx: click.Context, quiet: bool, verbose: bool) -> None:
-    """Derive, verify, report and grade the Robotics II exam of 21 September 2017.
+    """Derive, verify, report and grade a robotics exam, read from its exam pack
+    (the built-in pack by default: see robocheck answer-keys).
 
     \b
     Examples:

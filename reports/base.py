@@ -81,13 +81,16 @@ def template_environment(folder: str, *, autoescape: bool):
     """A jinja2 environment over ``templates/<folder>``: strict, whitespace-trimmed.
 
     HTML autoescapes; Typst does not, and escapes text itself through its
-    string-literal filters.
+    string-literal filters.  ``exam`` (the exam pack, :func:`robocheck.analyses.exams.exam`)
+    is a global of every template.
     """
     import jinja2
 
     from robocheck import templates
 
-    return jinja2.Environment(
+    from robocheck.analyses.exams import exam
+
+    env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates.ROOT / folder)),
         autoescape=autoescape,
         undefined=jinja2.StrictUndefined,
@@ -95,6 +98,9 @@ def template_environment(folder: str, *, autoescape: bool):
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
+    # the exam's identity (its title in every page's heading) comes from its pack
+    env.globals["exam"] = exam()
+    return env
 
 
 def tool_version() -> str:

@@ -21,6 +21,10 @@ from report_run import ROOT, run as _run
 def test_the_wheel_holds_exactly_the_sources(installed):
     with zipfile.ZipFile(installed["wheel"]) as z:
         shipped = {n for n in z.namelist() if n.endswith(".py")}
+        # the exam packs are package data: every fact of the exam comes from them
+        packs = ROOT / "analyses" / "exams"
+        assert {f"robocheck/analyses/exams/{p.relative_to(packs).as_posix()}"
+                for p in packs.glob("*/exam.yaml")} <= set(z.namelist())
     # the installed name of each folder, from pyproject's package-dir (robocheck.cli -> cli)
     import tomllib
 

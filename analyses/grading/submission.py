@@ -33,11 +33,12 @@ from typing import Union
 
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.yamlsafe import load_text
+from robocheck.analyses.exams import exam
 from robocheck.analyses.grading.keys import KEYS
 from robocheck.analyses.grading.parse import MAX_TEXT, echo
 
 #: the exam a submission must name
-EXAM = "robotics2-2017-09-21"
+EXAM = exam().id
 #: largest submission file accepted, in bytes
 MAX_BYTES = 256_000
 #: deepest YAML node nesting accepted (answers -> key -> {latex: text} is 3)

@@ -1,0 +1,265 @@
+"""Exam packs: every fact of one exam, declared once, as data.
+
+A pack is a folder holding ``exam.yaml``: the exam's identity (id, title, date), its
+exercises and their questions, each question's text quoted from the exam, the answer
+keys it asks for and the analyses whose reports answer it, and the answer keys
+themselves (what a submission answers and how each is written). The built-in pack of
+21 September 2017 is package data (``robotics2_2017_09_21/``); everything else that
+needs a fact of the exam (the grader's keys, the submissions' exam id, the reports'
+titles) reads it from :func:`exam`.
+
+>>> e = exam()
+>>> e.id, e.title
+('robotics2-2017-09-21', 'Robotics II, 21 September 2017')
+>>> [q.id for q in e.questions], e.question_of("q2_max").id
+(['1.1', '1.2', '1.3', '1.3.a', '1.3.b', '2'], '1.3.b')
+>>> e.keys["c"].kind, e.keys["c"].shape
+(<Kind.VECTOR: 'vector'>, (2, 1))
+>>> [q.id for q in e.answered_by("h-extrema")]
+['1.3.b']
+"""
+
+from __future__ import annotations
+
+import enum
+import functools
+from dataclasses import dataclass
+from pathlib import Path
+
+from robocheck.analyses.core.errors import InputError
+
+#: the pack used when none is named
+BUILTIN = "robotics2-2017-09-21"
+#: built-in pack id -> its folder beside this file
+BUILTIN_PACKS = {BUILTIN: Path(__file__).resolve().parent / "robotics2_2017_09_21"}
+
+
+class Kind(enum.Enum):
+    """How an answer is written: Exercise 1 sympy objects, Exercise 2 laws, conditions."""
+
+    EXPRESSION = "expression"
+    VECTOR = "vector"
+    MATRIX = "matrix"
+    LAW = "law"
+    CONDITION = "condition"
+
+    @property
+    def grammar(self) -> str:
+        """``"ex1"`` (sympy expressions and matrices), ``"law"`` or ``"condition"``."""
+        return {Kind.LAW: "law", Kind.CONDITION: "condition"}.get(self, "ex1")
+
+
+@dataclass(frozen=True)
+class AnswerKey:
+    """One answer key: ``name``, ``exercise`` (1 or 2), ``kind``, ``shape`` (Ex. 1), ``meaning``."""
+
+    name: str
+    exercise: int
+    kind: Kind
+    meaning: str
+    shape: tuple[int, int] | None = None
+
+
+@dataclass(frozen=True)
+class Question:
+    """One question or sub-question, its text quoted from the exam.
+
+    ``context`` holds the texts of the questions it is part of (a sub-question's
+    conditions), outermost first, so a report can quote it whole.
+    """
+
+    id: str
+    exercise: int
+    text: str
+    keys: tuple[str, ...] = ()
+    answered_by: tuple[str, ...] = ()
+    context: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Exercise:
+    number: int
+    title: str
+    statement: str
+
+
+@dataclass(frozen=True)
+class Exam:
+    """One exam pack, read and checked (:func:`load_exam`)."""
+
+    id: str
+    title: str
+    date: str
+    source: str
+    exercises: tuple[Exercise, ...]
+    #: every question and sub-question, in the exam's order
+    questions: tuple[Question, ...]
+    #: answer key name -> AnswerKey, in the exam's order
+    keys: dict[str, AnswerKey]
+    folder: Path
+
+    def question_of(self, key: str) -> Question:
+        """The question that asks for answer key ``key``."""
+        return next(q for q in self.questions if key in q.keys)
+
+    def answered_by(self, analysis: str) -> list[Question]:
+        """The questions whose answer the report of ``analysis`` gives."""
+        return [q for q in self.questions if analysis in q.answered_by]
+
+
+@functools.lru_cache(maxsize=1)
+def exam() -> Exam:
+    """The built-in exam pack (read once per process)."""
+    return load_exam(BUILTIN_PACKS[BUILTIN])
+
+
+def load_exam(folder: str | Path) -> Exam:
+    """The pack in ``folder`` (its ``exam.yaml``), checked; InputError naming the file,
+    the key and the line of the first problem."""
+    from robocheck.analyses.core import yamlsafe
+
+    path = Path(folder) / "exam.yaml"
+    data, node = yamlsafe.load(path, "exam pack")
+    return _Reader(str(path), node).exam(data, Path(folder))
+
+
+_TOP = {"id", "title", "course", "date", "source", "duration", "exercises", "answer_keys"}
+_EXERCISE = {"number", "title", "statement", "figure", "questions"}
+_QUESTION = {"id", "text", "keys", "answered_by", "questions"}
+_KEY = {"name", "kind", "shape", "meaning"}
+
+
+class _Reader:
+    """Reads a pack's data, naming the file, the key path and the line of a problem."""
+
+    def __init__(self, where: str, root):
+        self.where, self.root = where, root
+
+    def fail(self, path: tuple, message: str):
+        raise InputError(f"{self.where}:{self._line(path)}: {'.'.join(map(str, path)) or 'top'}: "
+                         f"{message}")
+
+    def _line(self, path: tuple) -> int:
+        import yaml
+
+        node, line = self.root, 1
+        for step in path:
+            if isinstance(node, yaml.MappingNode):
+                found = next(((k, v) for k, v in node.value if k.value == step), None)
+                if found is None:
+                    break
+                line, node = found[0].start_mark.line + 1, found[1]
+            elif isinstance(node, yaml.SequenceNode) and isinstance(step, int) and step < len(node.value):
+                node = node.value[step]
+                line = node.start_mark.line + 1
+            else:
+                break
+        return line
+
+    def mapping(self, value, path: tuple, allowed: set, required: set) -> dict:
+        if not isinstance(value, dict):
+            self.fail(path, f"must be a mapping, got {type(value).__name__}")
+        for k in value:
+            if k not in allowed:
+                self.fail(path + (k,), f"unknown key (allowed: {', '.join(sorted(allowed))})")
+        for k in sorted(required - set(value)):
+            self.fail(path, f"missing key {k!r}")
+        return value
+
+    def text(self, value, path: tuple) -> str:
+        if not isinstance(value, str) or not value.strip():
+            self.fail(path, "must be a non-empty text")
+        return value.strip()
+
+    def names(self, value, path: tuple) -> tuple[str, ...]:
+        if not isinstance(value, list) or not all(isinstance(v, str) for v in value):
+            self.fail(path, "must be a list of names")
+        return tuple(value)
+
+    def exam(self, data, folder: Path) -> Exam:
+        top = self.mapping(data, (), _TOP, {"id", "title", "exercises", "answer_keys"})
+        exercises, questions = [], []
+        if not isinstance(top["exercises"], list) or not top["exercises"]:
+            self.fail(("exercises",), "must be a non-empty list of exercises")
+        for i, ex in enumerate(top["exercises"]):
+            path = ("exercises", i)
+            self.mapping(ex, path, _EXERCISE, {"number", "title", "questions"})
+            if isinstance(ex["number"], bool) or not isinstance(ex["number"], int):
+                self.fail(path + ("number",), "must be an integer")
+            statement = self.text(ex["statement"], path + ("statement",)) if "statement" in ex else ""
+            exercises.append(Exercise(ex["number"], self.text(ex["title"], path + ("title",)), statement))
+            questions += self.questions(ex["questions"], path + ("questions",), ex["number"], ())
+        keys = self.answer_keys(top["answer_keys"], questions)
+        self.consistent(questions, keys)
+        return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
+                    str(top.get("date", "")), str(top.get("source", "")), tuple(exercises),
+                    tuple(questions), keys, folder)
+
+    def questions(self, items, path: tuple, exercise: int, context: tuple) -> list[Question]:
+        if not isinstance(items, list) or not items:
+            self.fail(path, "must be a non-empty list of questions")
+        out = []
+        for i, q in enumerate(items):
+            where = path + (i,)
+            self.mapping(q, where, _QUESTION, {"id", "text"})
+            text = self.text(q["text"], where + ("text",))
+            out.append(Question(str(q["id"]), exercise, text,
+                                self.names(q.get("keys", []), where + ("keys",)),
+                                self.names(q.get("answered_by", []), where + ("answered_by",)),
+                                context))
+            if "questions" in q:
+                out += self.questions(q["questions"], where + ("questions",), exercise,
+                                      context + (text,))
+        return out
+
+    def answer_keys(self, items, questions) -> dict[str, AnswerKey]:
+        exercise_of = {k: q.exercise for q in questions for k in q.keys}
+        if not isinstance(items, list) or not items:
+            self.fail(("answer_keys",), "must be a non-empty list of answer keys")
+        keys = {}
+        for i, spec in enumerate(items):
+            path = ("answer_keys", i)
+            self.mapping(spec, path, _KEY, {"name", "kind", "meaning"})
+            name = self.text(spec["name"], path + ("name",))
+            if name in keys:
+                self.fail(path + ("name",), f"answer key {name!r} declared twice")
+            try:
+                kind = Kind(spec["kind"])
+            except ValueError:
+                self.fail(path + ("kind",), f"must be one of {', '.join(k.value for k in Kind)}, "
+                                            f"got {str(spec['kind'])[:30]!r}")
+            shape = spec.get("shape")
+            if (shape is None) != (kind not in (Kind.VECTOR, Kind.MATRIX)):
+                self.fail(path + ("shape",), "a vector or matrix key needs its shape [rows, "
+                                             "columns], and only those")
+            if shape is not None and not (isinstance(shape, list) and len(shape) == 2 and all(
+                    isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= 12 for n in shape)):
+                self.fail(path + ("shape",), "must be [rows, columns], integers 1 to 12")
+            keys[name] = AnswerKey(name, exercise_of.get(name, 0), kind,
+                                   self.text(spec["meaning"], path + ("meaning",)),
+                                   tuple(shape) if shape else None)
+        return keys
+
+    def consistent(self, questions, keys) -> None:
+        from robocheck.analyses.core.registry import ANALYSES
+
+        seen = {}
+        for q in questions:
+            for k in q.keys:
+                if k not in keys:
+                    self.fail(("answer_keys",), f"question {q.id} asks for {k!r}, which is not "
+                                                "declared")
+                if k in seen:
+                    self.fail(("exercises",), f"answer key {k!r} is asked for by questions "
+                                              f"{seen[k]} and {q.id}")
+                seen[k] = q.id
+            for a in q.answered_by:
+                if a not in ANALYSES:
+                    self.fail(("exercises",), f"question {q.id} is answered by {a!r}, which is "
+                                              f"not an analysis ({', '.join(sorted(ANALYSES))})")
+        for i, name in enumerate(keys):
+            if name not in seen:
+                self.fail(("answer_keys", i, "name"), f"answer key {name!r} is asked for by no question")
+        ids = [q.id for q in questions]
+        if len(set(ids)) != len(ids):
+            self.fail(("exercises",), "two questions have the same id")

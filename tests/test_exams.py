@@ -1,0 +1,128 @@
+"""The exam pack: its questions quoted from the exam's own text, its answer keys the
+grader's, its identity the reports', and a malformed pack refused at its line.
+
+The quoted texts are held to the exam itself (``../shared/seed/``, beside the
+checkout here and on CI), not to a copy.
+"""
+
+import dataclasses
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+from robocheck.analyses.core.errors import InputError
+from robocheck.analyses.exams import BUILTIN_PACKS, Kind, exam, load_exam
+
+ROOT = Path(__file__).resolve().parents[1]
+SEED = ROOT.parent / "shared" / "seed"
+PACK = BUILTIN_PACKS["robotics2-2017-09-21"] / "exam.yaml"
+
+
+def _words(text: str) -> str:
+    return re.sub(r"\s+", " ", text).strip()
+
+
+@pytest.fixture(scope="module")
+def seed_text():
+    path = SEED / exam().source
+    if not path.exists():
+        if os.environ.get("CI") == "true":
+            pytest.fail(f"{path} is missing: CI lays shared/ beside the checkout", pytrace=False)
+        pytest.skip(f"the exam's text is not beside the checkout ({path})")
+    text = path.read_text(encoding="utf-8")
+    return _words(text[:text.index("\nSolution\n")])  # the exam, not its solution
+
+
+def test_every_question_is_quoted_word_for_word_from_the_exam(seed_text):
+    e = exam()
+    texts = [q.text for q in e.questions] + [x.statement for x in e.exercises]
+    assert len(texts) == 8
+    for text in texts:
+        assert _words(text) in seed_text, text[:80]
+    # and together they cover the exam's questions: every bullet the exam asks
+    for asked in ("Provide the symbolic expression of the inertia matrix", "Determine the symbolic",
+                  "Provide the expression of the squared norm", "Analyze at least qualitatively",
+                  "Specify the control laws and the transition conditions"):
+        assert sum(asked in q.text for q in e.questions) == 1, asked
+
+
+def test_the_sub_questions_carry_their_conditions():
+    e = exam()
+    b = next(q for q in e.questions if q.id == "1.3.b")
+    assert len(b.context) == 1 and "uniform thin rod" in b.context[0]
+    assert [q.id for q in e.answered_by("rp-model")] == ["1.1", "1.2", "1.3.a"]
+
+
+def test_the_grader_s_keys_are_the_pack_s():
+    from robocheck.analyses.grading import keys, submission
+
+    e = exam()
+    assert keys.KEYS is e.keys and submission.EXAM == e.id
+    # each key asked for by exactly one question, in the exam's order
+    asked = [k for q in e.questions for k in q.keys]
+    assert asked == list(e.keys) and len(set(asked)) == len(asked)
+    assert {k.exercise for k in e.keys.values() if k.kind in (Kind.LAW, Kind.CONDITION)} == {2}
+
+
+def test_the_report_pages_name_the_exam_from_its_pack(monkeypatch):
+    from robocheck.analyses import exams
+    from robocheck.reports import base, html
+
+    renamed = dataclasses.replace(exam(), title="Robotics II, <b>3 June 2031</b>")
+    monkeypatch.setattr(exams, "exam", lambda: renamed)
+    html._environment.cache_clear()  # made once per process, with the pack of that moment
+    try:
+        page = html.render_index([], {}).decode()
+    finally:
+        html._environment.cache_clear()
+    assert "Robotics II, &lt;b&gt;3 June 2031&lt;/b&gt;: every analysis" in page
+    assert "21 September 2017" not in page
+    assert base.template_environment("typst", autoescape=False).globals["exam"] is renamed
+
+
+def _edited(tmp_path, old: str, new: str) -> Path:
+    text = PACK.read_text()
+    assert old in text, old
+    (tmp_path / "exam.yaml").write_text(text.replace(old, new, 1))
+    return tmp_path
+
+
+def _line_of(folder: Path, fragment: str) -> int:
+    lines = (folder / "exam.yaml").read_text().splitlines()
+    return next(i for i, line in enumerate(lines, 1) if fragment in line)
+
+
+@pytest.mark.parametrize("old, new, at, message", [
+    ("course: Robotics II", "corse: Robotics II", "corse:", "corse: unknown key"),
+    ("        answered_by: [rp-model]\n", "        answered_by: [rp-modl]\n", None,
+     "answered by 'rp-modl', which is not an analysis"),
+    ("{name: q2_min, kind: expression,", "{name: q2_min, kind: scalar,", "name: q2_min",
+     "answer_keys.6.kind: must be one of expression, vector, matrix, law, condition, got 'scalar'"),
+    ("{name: qdd0, kind: vector, shape: [2, 1],", "{name: qdd0, kind: vector,", "name: qdd0",
+     "a vector or matrix key needs its shape"),
+    ("keys: [qdd0]", "keys: [qdd0, M]", None, "'M' is asked for by questions 1.1 and 1.2"),
+    ("keys: [qdd0]", "keys: [qdd1]", None, "question 1.2 asks for 'qdd1', which is not declared"),
+    ("keys: [qdd0]", "keys: []", "name: qdd0", "answer key 'qdd0' is asked for by no question"),
+    ('      - id: "1.2"', '      - id: "1.1"', None, "two questions have the same id"),
+    ("title: A planar RP robot", "title: [A, list]", "title: [A, list]",
+     "exercises.0.title: must be a non-empty text"),
+])
+def test_a_malformed_pack_is_refused_at_its_line(tmp_path, old, new, at, message):
+    folder = _edited(tmp_path, old, new)
+    with pytest.raises(InputError) as err:
+        load_exam(folder)
+    text = str(err.value)
+    assert text.startswith(f"{folder / 'exam.yaml'}:") and message in text, text
+    assert "\n" not in text
+    if at:
+        assert text.split(":")[1] == str(_line_of(folder, at)), text
+
+
+def test_a_pack_that_is_not_yaml_or_not_there_is_one_line(tmp_path):
+    with pytest.raises(InputError, match="exam pack not found"):
+        load_exam(tmp_path)
+    (tmp_path / "exam.yaml").write_text("id: [unclosed\n")
+    with pytest.raises(InputError, match="exam.yaml:"):
+        load_exam(tmp_path)
