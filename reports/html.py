@@ -8,6 +8,7 @@ from typing import Any
 from markupsafe import Markup, escape
 
 from robocheck.analyses.core.result import SCHEMA_VERSION, Figure, Result
+from robocheck.reports.quote import html_quote
 
 from robocheck.reports.base import Exporter, template_environment, tool_version
 from robocheck.reports.notation import latex
@@ -20,6 +21,7 @@ from robocheck.reports.present import (Item, check_counts, check_status, evidenc
 def _environment():
     env = template_environment("html", autoescape=True)
     env.filters["prose"] = prose
+    env.filters["quoted"] = html_quote
     return env
 
 

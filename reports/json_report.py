@@ -34,6 +34,8 @@ def result_document(result: Result) -> dict[str, Any]:
         "analysis": result.analysis,
         "title": result.title,
         "summary": result.summary,
+        "questions": [{"id": q.id, "exercise": q.exercise, "context": list(q.context),
+                       "text": q.text} for q in result.questions],
         "status": result.status,
         "counts": {"checks": check_counts(result.checks),
                    "claims": verdict_counts(result.claims)},

@@ -9,6 +9,7 @@ from robocheck.analyses.core.result import Result
 from robocheck.reports.base import Exporter
 from robocheck.reports.json_report import figure_path
 from robocheck.reports.notation import latex
+from robocheck.reports.quote import markdown_quote
 from robocheck.reports.present import (check_status, evidence_view, fmt_value, method_notes,
                                       official_form, prose, without_official)
 
@@ -85,6 +86,11 @@ class MarkdownExporter(Exporter):
         out = [f"# {md_escape(result.title)}", ""]
         if result.summary:
             out += [md_escape(result.summary), ""]
+        for q in result.questions:  # quoted from the exam pack, escaped (reports.quote)
+            out += [f"> **Exercise {q.exercise}, question {md_escape(q.id)}**", ">"]
+            for text in (*q.context, q.text):
+                out += markdown_quote(text) + [">"]
+            out[-1] = ""
         failed = len(result.failed_checks)
         out += [f"Status: **{result.status}** ({len(result.checks)} checks, {failed} failed; "
                 f"{len(result.claims)} claims of the official solution, "

@@ -65,8 +65,11 @@ def typst_str(text: Any) -> str:
 
 @functools.lru_cache(maxsize=1)
 def _environment():
+    from robocheck.reports.quote import typst_quote
+
     env = template_environment("typst", autoescape=False)
     env.filters["typst_str"] = typst_str
+    env.filters["quoted"] = typst_quote
     env.filters["typst_lit"] = typst_lit
     env.filters["prose"] = prose
     return env

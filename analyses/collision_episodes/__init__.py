@@ -73,13 +73,14 @@ def run(params, ctx=None):
     from robocheck.analyses.collision_episodes.compute import compute
     from robocheck.analyses.core.registry import RunContext
     from robocheck.analyses.core.result import Result
+    from robocheck.analyses import exams
 
     ctx = ctx or RunContext()
     # the state diagram depends on nothing the runs find: drawn while they run
     drawn: list = []
     ev = compute(params, _meanwhile(ctx, lambda: drawn.append(maths.state_diagram())))
     res = Result(analysis=NAME, title="Collision-aware control of a 6R arm: episodes",
-                 summary=narrative.summary_line(ev))
+                 summary=narrative.summary_line(ev), questions=exams.exam().answered_by(NAME))
     res.params = params.records()
     res.data = narrative.data(ev)
     res.quantities = narrative.quantities(ev)

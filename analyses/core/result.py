@@ -281,6 +281,9 @@ class Result:
     #: records); must be plain after :func:`plain`
     data: dict[str, Any] = field(default_factory=dict)
     attachments: list[Attachment] = field(default_factory=list)
+    #: the exam's questions this analysis answers, quoted from the exam pack
+    #: (:class:`robocheck.analyses.exams.Question`), in the exam's order
+    questions: list[Any] = field(default_factory=list)
 
     # -- look-ups -------------------------------------------------------
     def quantity(self, key: str) -> Quantity:

@@ -35,6 +35,7 @@ import math
 from robocheck.analyses.core.params import integer, real, real_list
 from robocheck.analyses.rp.params import D_C2, EFFORT, I2, L2, M2, validate_link2
 from robocheck.analyses.core.result import Quantity, Result
+from robocheck.analyses import exams
 
 NAME = "h-extrema"
 TITLE = "Extrema of the end-effector acceleration (Exercise 1, point b)"
@@ -84,7 +85,8 @@ def run(params, ctx=None) -> Result:
     found = checks.all_checks(evidence)
     ctx.progress("table and narrative", STEPS - 2, STEPS)
     table = narrative.table(evidence)
-    result = Result(analysis=NAME, title=TITLE, summary=DESCRIPTION, params=params.records(),
+    result = Result(analysis=NAME, title=TITLE, questions=exams.exam().answered_by(NAME),
+                    summary=DESCRIPTION, params=params.records(),
                     quantities=Quantity.from_table(quantities.QUANTITIES, evidence.values), checks=found,
                     claims=claims.all_claims(evidence, {c.id: c.passed for c in found}),
                     tables=[table], sections=narrative.sections(evidence),

@@ -25,6 +25,7 @@ from __future__ import annotations
 import math
 from typing import Any, Mapping
 
+from robocheck.analyses import exams
 from robocheck.analyses.core.params import integer, real
 from robocheck.analyses.core.result import Quantity, Result
 from robocheck.analyses.rp.params import D_C2, EFFORT, I2, INERTIA, L2, M2, validate_link2
@@ -71,7 +72,8 @@ def run(params: Mapping[str, Any], ctx=None) -> Result:
     ctx = ctx or RunContext()
     evidence = compute(params, ctx)
     ctx.progress("figures", STEPS - 1, STEPS)
-    result = Result(analysis=NAME, title=TITLE, summary=SUMMARY, params=params.records(),
+    result = Result(analysis=NAME, title=TITLE, questions=exams.exam().answered_by(NAME),
+                    summary=SUMMARY, params=params.records(),
                     quantities=Quantity.from_table(quantities.QUANTITIES, evidence.values),
                     checks=checks.all_checks(evidence), claims=claims.all_claims(evidence),
                     figures=figures.figures(evidence),

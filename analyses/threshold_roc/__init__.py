@@ -70,11 +70,13 @@ def run(params, ctx=None):
     """Run the campaign and judge the grid; the :class:`~analyses.core.result.Result`."""
     from robocheck.analyses.core.registry import RunContext
     from robocheck.analyses.core.result import Result
+    from robocheck.analyses import exams
     from robocheck.analyses.threshold_roc import checks, claims, figures, narrative, quantities
     from robocheck.analyses.threshold_roc.compute import compute
 
     ev = compute(params, ctx or RunContext())
-    res = Result(analysis=NAME, title=TITLE, summary=narrative.summary_line(ev))
+    res = Result(analysis=NAME, title=TITLE, summary=narrative.summary_line(ev),
+                 questions=exams.exam().answered_by(NAME))
     res.params = ev.params.records()  # with -p budget: the size it chose
     res.data = narrative.data(ev)
     res.quantities = quantities.quantities(ev)

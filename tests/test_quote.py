@@ -1,0 +1,80 @@
+"""The exam's questions quoted in the reports: every formula of the pack typeset in
+Typst and MathML, hostile LaTeX shown as text and never run, and every analysis's
+HTML, PDF and Markdown opening with the question it answers."""
+
+import io
+import json
+import re
+
+import pytest
+
+from robocheck.analyses.exams import exam
+from robocheck.reports.quote import (html_quote, latex_to_typst, markdown_quote, segments,
+                                     translatable, typst_quote)
+
+HOSTILE_LATEX = [r"\text{<script>alert(1)</script>}", r'#import "evil.typ": *', r"\frac{a",
+                 r"\begin{pmatrix} a & b", r"}}{{", r"\href{javascript:x}{y}", r'"; #panic()',
+                 r"\left( x \right", r"a^", "\\"]
+
+
+def _formulas():
+    e = exam()
+    texts = [q.text for q in e.questions] + [x.statement for x in e.exercises]
+    return [(k, p) for t in texts for k, p in segments(t) if k != "text"]
+
+
+def _typst_pdf_text(markup: str) -> str:
+    import typst
+    from pypdf import PdfReader
+
+    pdf = typst.compile(("#set page(width: 18cm, height: auto)\n" + markup).encode())
+    return " ".join(p.extract_text() for p in PdfReader(io.BytesIO(pdf)).pages)
+
+
+def test_every_formula_of_the_pack_is_typeset_both_ways():
+    formulas = _formulas()
+    assert len(formulas) >= 18 and {k for k, _ in formulas} == {"math", "display"}
+    for _, latex in formulas:
+        assert translatable(latex), latex  # all of it reaches MathML, none shown raw
+        assert '"\\' not in latex_to_typst(latex), latex  # no command left untranslated
+    # one Typst document holding them all compiles
+    text = _typst_pdf_text("\n\n".join(f"${latex_to_typst(p)}$" for _, p in formulas))
+    assert "∈" in text and "ℝ" in text and "‖" in text and "≤" in text
+
+
+def test_hostile_latex_is_text_in_typst_and_escaped_in_html_and_markdown():
+    markup = "\n\n".join(typst_quote(f"before ${h}$ after") for h in HOSTILE_LATEX)
+    text = _typst_pdf_text(markup)  # compiles: nothing unbalanced reaches Typst's parser
+    assert "#import" in text and "#panic()" in text.replace(" ", "")
+    for h in HOSTILE_LATEX:
+        html = str(html_quote(f"x ${h}$ y"))
+        assert not re.search(r"<(?!/?(math|mrow|mi|mo|mn|mtext|mfrac|msub|msup|msubsup|mtable|"
+                             r"mtr|mtd|mspace|mstyle|mover|munder|msqrt|mpadded|br)\b)", html), html
+    md = "\n".join(markdown_quote(f"x ${HOSTILE_LATEX[0]}$ y\nnext <b> line"))
+    assert "<script" not in md and "&lt;b&gt;" in md and md.count("\n") == 1
+
+
+def test_a_question_keeps_its_lines_and_its_words():
+    q = next(q for q in exam().questions if q.id == "1.3.a")
+    cond = q.context[0]
+    html = str(html_quote(cond))
+    assert html.count("<br>") == cond.count("\n") and "uniform thin rod" in html
+    assert "T_{max}" not in html and "<math" in html  # the formulas are MathML, not LaTeX
+    lines = markdown_quote(cond)
+    assert len(lines) == cond.count("\n") + 1 and all(l.startswith(">") for l in lines)
+
+
+@pytest.mark.parametrize("name", ["rp-model", "h-extrema", "collision-episodes", "threshold-roc"])
+def test_every_report_opens_with_the_question_it_answers(reports, name):
+    from pypdf import PdfReader
+
+    asked = exam().answered_by(name)
+    assert asked, name
+    doc = json.loads((reports / f"{name}.json").read_text())
+    assert [q["id"] for q in doc["questions"]] == [q.id for q in asked]
+    first_words = " ".join(asked[0].text.split()[:6])
+    html = (reports / f"{name}.html").read_text()
+    assert html.index('id="question"') < html.index("<h2>", html.index("</header>") + 20) + 200
+    assert first_words in " ".join(re.sub(r"<[^>]+>", " ", html).split())
+    page1 = " ".join(PdfReader(str(reports / f"{name}.pdf")).pages[0].extract_text().split())
+    assert "The question" in page1 and first_words in page1
