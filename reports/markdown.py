@@ -86,10 +86,12 @@ class MarkdownExporter(Exporter):
         out = [f"# {md_escape(result.title)}", ""]
         if result.summary:
             out += [md_escape(result.summary), ""]
+        shown: set[str] = set()  # a statement shared by several questions: quoted once
         for q in result.questions:  # quoted from the exam pack, escaped (reports.quote)
             out += [f"> **Exercise {q.exercise}, question {md_escape(q.id)}**", ">"]
-            for text in (*q.context, q.text):
+            for text in (*(c for c in q.context if c not in shown), q.text):
                 out += markdown_quote(text) + [">"]
+            shown.update(q.context)
             out[-1] = ""
         failed = len(result.failed_checks)
         out += [f"Status: **{result.status}** ({len(result.checks)} checks, {failed} failed; "

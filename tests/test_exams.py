@@ -51,7 +51,8 @@ def test_every_question_is_quoted_word_for_word_from_the_exam(seed_text):
 def test_the_sub_questions_carry_their_conditions():
     e = exam()
     b = next(q for q in e.questions if q.id == "1.3.b")
-    assert len(b.context) == 1 and "uniform thin rod" in b.context[0]
+    assert len(b.context) == 2 and "uniform thin rod" in b.context[1]
+    assert b.context[0] == e.exercises[0].statement and b.context[0].startswith("Consider the RP")
     assert [q.id for q in e.answered_by("rp-model")] == ["1.1", "1.2", "1.3.a"]
 
 

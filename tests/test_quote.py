@@ -56,7 +56,7 @@ def test_hostile_latex_is_text_in_typst_and_escaped_in_html_and_markdown():
 
 def test_a_question_keeps_its_lines_and_its_words():
     q = next(q for q in exam().questions if q.id == "1.3.a")
-    cond = q.context[0]
+    cond = q.context[1]
     html = str(html_quote(cond))
     assert html.count("<br>") == cond.count("\n") and "uniform thin rod" in html
     assert "T_{max}" not in html and "<math" in html  # the formulas are MathML, not LaTeX

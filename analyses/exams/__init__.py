@@ -64,8 +64,9 @@ class AnswerKey:
 class Question:
     """One question or sub-question, its text quoted from the exam.
 
-    ``context`` holds the texts of the questions it is part of (a sub-question's
-    conditions), outermost first, so a report can quote it whole.
+    ``context`` holds the texts it is asked under, outermost first: its exercise's
+    statement, then the questions it is part of (a sub-question's conditions), so a
+    report can quote it whole.
     """
 
     id: str
@@ -188,7 +189,9 @@ class _Reader:
                 self.fail(path + ("number",), "must be an integer")
             statement = self.text(ex["statement"], path + ("statement",)) if "statement" in ex else ""
             exercises.append(Exercise(ex["number"], self.text(ex["title"], path + ("title",)), statement))
-            questions += self.questions(ex["questions"], path + ("questions",), ex["number"], ())
+            # a question is asked of its exercise's statement: the first of its context
+            questions += self.questions(ex["questions"], path + ("questions",), ex["number"],
+                                        (statement,) if statement else ())
         keys = self.answer_keys(top["answer_keys"], questions)
         self.consistent(questions, keys)
         return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
