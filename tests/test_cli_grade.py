@@ -183,7 +183,7 @@ def test_bad_usage_is_one_line_exit_2_and_writes_nothing(tmp_path, args, fragmen
 
 def test_a_bad_rubric_names_its_field(tmp_path):
     rubric = tmp_path / "r.yaml"
-    default = (ROOT / "examples" / "rubrics" / "default.yaml").read_text()
+    default = (ROOT / "analyses" / "exams" / "robotics2_2017_09_21" / "rubric.yaml").read_text()
     assert "  M:\n    points: 2\n" in default
     rubric.write_text(default.replace("  M:\n    points: 2\n", "  M:\n    points: -3\n"))
     line = one_line_error(invoke("grade", SUBMISSIONS / "official.yaml", "--rubric", rubric, "-o",

@@ -8,6 +8,7 @@ checkout here and on CI), not to a copy.
 import dataclasses
 import os
 import re
+import shutil
 from pathlib import Path
 
 import pytest
@@ -84,6 +85,7 @@ def test_the_report_pages_name_the_exam_from_its_pack(monkeypatch):
 
 
 def _edited(tmp_path, old: str, new: str) -> Path:
+    shutil.copytree(PACK.parent, tmp_path, dirs_exist_ok=True)
     text = PACK.read_text()
     assert old in text, old
     (tmp_path / "exam.yaml").write_text(text.replace(old, new, 1))
@@ -109,6 +111,9 @@ def _line_of(folder: Path, fragment: str) -> int:
     ('      - id: "1.2"', '      - id: "1.1"', None, "two questions have the same id"),
     ("title: A planar RP robot", "title: [A, list]", "title: [A, list]",
      "exercises.0.title: must be a non-empty text"),
+    ("rubric: rubric.yaml", "rubric: ../../etc/passwd", "rubric:",
+     "rubric: must be the name of a file beside exam.yaml"),
+    ("rubric: rubric.yaml", "rubric: marks.yaml", "rubric:", "marks.yaml is not in the pack's folder"),
 ])
 def test_a_malformed_pack_is_refused_at_its_line(tmp_path, old, new, at, message):
     folder = _edited(tmp_path, old, new)
@@ -119,6 +124,16 @@ def test_a_malformed_pack_is_refused_at_its_line(tmp_path, old, new, at, message
     assert "\n" not in text
     if at:
         assert text.split(":")[1] == str(_line_of(folder, at)), text
+
+
+def test_the_pack_holds_its_rubric_and_the_grader_reads_it(tmp_path):
+    from robocheck.analyses.grading.rubric import default_rubric
+
+    assert exam().rubric == PACK.parent / "rubric.yaml"
+    r = default_rubric()
+    # every key a question asks for is scored (C as c), and the points are the pack file's
+    assert set(r.keys) | {"C"} == set(exam().keys)
+    assert "  tau_B:\n    points: 3\n" in exam().rubric.read_text() and r.points("tau_B") == 3
 
 
 def test_a_pack_that_is_not_yaml_or_not_there_is_one_line(tmp_path):

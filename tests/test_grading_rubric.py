@@ -2,7 +2,6 @@
 
 import pytest
 
-from robocheck.analyses.core.data import BUILTIN_FOLDERS, builtin_path
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.grading.rubric import SCORED_KEYS, default_rubric, load_rubric, parse_rubric
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
@@ -13,7 +12,9 @@ def _valid():
 
 
 def test_the_default_rubric_is_built_in_and_complete():
-    assert "rubrics" in BUILTIN_FOLDERS and builtin_path("rubrics", "default.yaml").is_file()
+    from robocheck.analyses.exams import exam
+
+    assert exam().rubric.name == "rubric.yaml" and exam().rubric.parent == exam().folder
     r = default_rubric()
     assert set(r.keys) == set(SCORED_KEYS) and "C" not in r.keys
     assert r.max_score == sum(k.points for k in r.keys.values()) > 0

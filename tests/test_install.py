@@ -71,7 +71,10 @@ def test_examples_copies_the_shipped_data(installed, tmp_path):
     copied = sorted(p.relative_to(work / "mine").as_posix() for p in (work / "mine").rglob("*") if p.is_file())
     shipped = sorted(p.relative_to(ROOT / "examples").as_posix() for p in (ROOT / "examples").rglob("*")
                      if p.suffix in (".yaml", ".urdf"))
-    assert copied == shipped and len(shipped) >= 9
+    # and the exam pack's rubric, to edit and give to grade --rubric
+    assert copied == sorted(shipped + ["rubrics/default.yaml"]) and len(shipped) >= 9
+    pack_rubric = ROOT / "analyses" / "exams" / "robotics2_2017_09_21" / "rubric.yaml"
+    assert (work / "mine" / "rubrics" / "default.yaml").read_bytes() == pack_rubric.read_bytes()
     again = _run([installed["bin"], "examples", "mine"], work)
     assert again.returncode == 2 and len(again.stderr.strip().splitlines()) == 1
     assert "not empty" in again.stderr

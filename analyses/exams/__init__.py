@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import enum
 import functools
+import re
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -98,6 +99,8 @@ class Exam:
     #: answer key name -> AnswerKey, in the exam's order
     keys: dict[str, AnswerKey]
     folder: Path
+    #: the pack's rubric file (points and partial credit), or None if it has none
+    rubric: Path | None = None
 
     def question_of(self, key: str) -> Question:
         """The question that asks for answer key ``key``."""
@@ -124,7 +127,8 @@ def load_exam(folder: str | Path) -> Exam:
     return _Reader(str(path), node).exam(data, Path(folder))
 
 
-_TOP = {"id", "title", "course", "date", "source", "duration", "exercises", "answer_keys"}
+_TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "exercises",
+        "answer_keys"}
 _EXERCISE = {"number", "title", "statement", "figure", "questions"}
 _QUESTION = {"id", "text", "keys", "answered_by", "questions"}
 _KEY = {"name", "kind", "shape", "meaning"}
@@ -196,7 +200,18 @@ class _Reader:
         self.consistent(questions, keys)
         return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
                     str(top.get("date", "")), str(top.get("source", "")), tuple(exercises),
-                    tuple(questions), keys, folder)
+                    tuple(questions), keys, folder, self.pack_file(top, "rubric", folder))
+
+    def pack_file(self, top: dict, key: str, folder: Path) -> Path | None:
+        """A file the pack names (a plain name beside exam.yaml: a pack reads nothing else)."""
+        if key not in top:
+            return None
+        name = self.text(top[key], (key,))
+        if not re.fullmatch(r"[\w.-]+", name) or name.startswith("."):
+            self.fail((key,), f"must be the name of a file beside exam.yaml, got {name[:40]!r}")
+        if not (folder / name).is_file():
+            self.fail((key,), f"{name} is not in the pack's folder")
+        return folder / name
 
     def questions(self, items, path: tuple, exercise: int, context: tuple) -> list[Question]:
         if not isinstance(items, list) or not items:

@@ -1,6 +1,6 @@
 """Rubrics: points per answer key and partial-credit rules, read from YAML and validated.
 
-A rubric file (the default is ``examples/rubrics/default.yaml``)::
+A rubric file (the default is the exam pack's, ``analyses/exams/<pack>/rubric.yaml``)::
 
     name: default
     keys:
@@ -110,10 +110,13 @@ class Rubric:
 
 
 def default_rubric() -> Rubric:
-    """The built-in rubric, ``examples/rubrics/default.yaml``."""
-    from robocheck.analyses.core.data import builtin_path
+    """The exam pack's rubric (``rubric.yaml`` beside its ``exam.yaml``)."""
+    from robocheck.analyses.exams import exam
 
-    return load_rubric(builtin_path("rubrics", "default.yaml"))
+    pack = exam()
+    if pack.rubric is None:
+        raise InputError(f"exam pack {pack.id} has no rubric: give one with --rubric FILE")
+    return load_rubric(pack.rubric)
 
 
 def load_rubric(path: str | Path) -> Rubric:

@@ -9,6 +9,8 @@ title: Robotics II, 21 September 2017
 course: Robotics II
 date: 2017-09-21
 source: robotics2-exam-2017-09-21.txt
+# the points of each answer key and the partial-credit rules (robocheck grade's default)
+rubric: rubric.yaml
 duration: '[150 minutes; open books]'
 
 exercises:

@@ -1,4 +1,5 @@
-# The default rubric of robocheck grade: points per answer key, and partial credit.
+# The rubric of this exam pack, robocheck grade's default: points per answer key, and
+# partial credit.  A question's points are those of the keys it asks for (exam.yaml).
 #
 # Per key:
 #   points:  what a correct answer earns (>= 0)
