@@ -1,12 +1,10 @@
 """The exam's questions quoted in the reports: every formula of the pack typeset in
-Typst and MathML, hostile LaTeX shown as text and never run, and every analysis's
-HTML, PDF and Markdown opening with the question it answers."""
+Typst and MathML, hostile LaTeX shown as text and never run, Markdown escaped.
+That every report opens with the question it answers is tested in
+tests/test_report_pdf.py, which reads the suite's one report."""
 
 import io
-import json
 import re
-
-import pytest
 
 from robocheck.analyses.exams import exam
 from robocheck.reports.quote import (html_quote, latex_to_typst, markdown_quote, segments,
@@ -62,19 +60,3 @@ def test_a_question_keeps_its_lines_and_its_words():
     assert "T_{max}" not in html and "<math" in html  # the formulas are MathML, not LaTeX
     lines = markdown_quote(cond)
     assert len(lines) == cond.count("\n") + 1 and all(l.startswith(">") for l in lines)
-
-
-@pytest.mark.parametrize("name", ["rp-model", "h-extrema", "collision-episodes", "threshold-roc"])
-def test_every_report_opens_with_the_question_it_answers(reports, name):
-    from pypdf import PdfReader
-
-    asked = exam().answered_by(name)
-    assert asked, name
-    doc = json.loads((reports / f"{name}.json").read_text())
-    assert [q["id"] for q in doc["questions"]] == [q.id for q in asked]
-    first_words = " ".join(asked[0].text.split()[:6])
-    html = (reports / f"{name}.html").read_text()
-    assert html.index('id="question"') < html.index("<h2>", html.index("</header>") + 20) + 200
-    assert first_words in " ".join(re.sub(r"<[^>]+>", " ", html).split())
-    page1 = " ".join(PdfReader(str(reports / f"{name}.pdf")).pages[0].extract_text().split())
-    assert "The question" in page1 and first_words in page1

@@ -1,8 +1,10 @@
 """The PDFs of ``robocheck report`` read like a book: their extracted text holds
 no raw sympy and no cut evidence, and rendered pages (pdftoppm) keep their
-ink inside the text column and are not left nearly empty."""
+ink inside the text column and are not left nearly empty; and every report (HTML, PDF,
+JSON) opens with the exam's question it answers, quoted from the exam pack."""
 
 import io
+import json
 import os
 import re
 import shutil
@@ -100,3 +102,21 @@ def test_the_page_check_sees_an_empty_page(tmp_path):
     ImageDraw.Draw(im).text((30, 30), "one line", fill=0)
     rows, ink = ink_rows(im)
     assert rows.max() < 0.5 * im.height
+
+
+@pytest.mark.parametrize("name", ["rp-model", "h-extrema", "collision-episodes", "threshold-roc"])
+def test_every_report_opens_with_the_question_it_answers(reports, name):
+    from pypdf import PdfReader
+
+    from robocheck.analyses.exams import exam
+
+    asked = exam().answered_by(name)
+    assert asked, name
+    doc = json.loads((reports / f"{name}.json").read_text())
+    assert [q["id"] for q in doc["questions"]] == [q.id for q in asked]
+    first_words = " ".join(asked[0].text.split()[:6])
+    html = (reports / f"{name}.html").read_text()
+    assert html.index('id="question"') < html.index("<h2>", html.index("</header>") + 20) + 200
+    assert first_words in " ".join(re.sub(r"<[^>]+>", " ", html).split())
+    page1 = " ".join(PdfReader(str(reports / f"{name}.pdf")).pages[0].extract_text().split())
+    assert "The question" in page1 and first_words in page1
