@@ -1,12 +1,11 @@
 """The exam pack: its questions quoted from the exam's own text, its answer keys the
 grader's, its identity the reports', and a malformed pack refused at its line.
 
-The quoted texts are held to the exam itself (``../shared/seed/``, beside the
-checkout here and on CI), not to a copy.
+The quoted texts are held to the exam's text the pack keeps (``exam.txt``), and that to
+the exam as given (``../shared/seed/``) wherever it lies beside the checkout.
 """
 
 import dataclasses
-import os
 import re
 import shutil
 from pathlib import Path
@@ -27,13 +26,16 @@ def _words(text: str) -> str:
 
 @pytest.fixture(scope="module")
 def seed_text():
-    path = SEED / exam().source
-    if not path.exists():
-        if os.environ.get("CI") == "true":
-            pytest.fail(f"{path} is missing: CI lays shared/ beside the checkout", pytrace=False)
-        pytest.skip(f"the exam's text is not beside the checkout ({path})")
-    text = path.read_text(encoding="utf-8")
-    return _words(text[:text.index("\nSolution\n")])  # the exam, not its solution
+    """The exam as the pack holds it (exam.txt), without its solution."""
+    text = exam().source.read_text(encoding="utf-8")
+    return _words(text[:text.index("\nSolution\n")])
+
+
+def test_the_pack_s_text_is_the_exam_as_given():
+    seed = SEED / "robotics2-exam-2017-09-21.txt"
+    if not seed.exists():
+        pytest.skip(f"the exam's text as given is not beside the checkout ({seed})")
+    assert exam().source.read_bytes() == seed.read_bytes()
 
 
 def test_every_question_is_quoted_word_for_word_from_the_exam(seed_text):

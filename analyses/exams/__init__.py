@@ -92,7 +92,8 @@ class Exam:
     id: str
     title: str
     date: str
-    source: str
+    #: the exam's own text (a file of the pack), which the questions quote; or None
+    source: Path | None
     exercises: tuple[Exercise, ...]
     #: every question and sub-question, in the exam's order
     questions: tuple[Question, ...]
@@ -199,7 +200,7 @@ class _Reader:
         keys = self.answer_keys(top["answer_keys"], questions)
         self.consistent(questions, keys)
         return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
-                    str(top.get("date", "")), str(top.get("source", "")), tuple(exercises),
+                    str(top.get("date", "")), self.pack_file(top, "source", folder), tuple(exercises),
                     tuple(questions), keys, folder, self.pack_file(top, "rubric", folder))
 
     def pack_file(self, top: dict, key: str, folder: Path) -> Path | None:

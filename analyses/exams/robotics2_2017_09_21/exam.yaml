@@ -1,14 +1,15 @@
 # The exam pack of Robotics II, 21 September 2017: every fact of this exam, once.
 #
-# The questions are quoted from the exam's text (../shared/seed/robotics2-exam-2017-09-21.txt);
-# a test holds every quoted text to that file.  A question names the answer keys it asks
+# The questions are quoted from the exam's text, kept beside this file as exam.txt (the
+# exam and its official solution as given, ../shared/seed/robotics2-exam-2017-09-21.txt);
+# a test holds every quoted text to it, and it to the seed where that is at hand.  A question names the answer keys it asks
 # for (what a submission answers, what robocheck grade judges) and the analyses whose
 # reports answer it; every answer key is asked for by exactly one question.
 id: robotics2-2017-09-21
 title: Robotics II, 21 September 2017
 course: Robotics II
 date: 2017-09-21
-source: robotics2-exam-2017-09-21.txt
+source: exam.txt
 # the points of each answer key and the partial-credit rules (robocheck grade's default)
 rubric: rubric.yaml
 duration: '[150 minutes; open books]'
