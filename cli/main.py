@@ -15,6 +15,7 @@ from pathlib import Path
 import click
 
 from robocheck.analyses.core.errors import InputError, RobocheckError
+from robocheck.analyses.exams import BUILTIN as BUILTIN_EXAM
 
 from robocheck.cli.progress import Progress
 
@@ -371,6 +372,72 @@ def examples_cmd(ctx, dest) -> int:
         if ctx.obj["verbose"]:
             for p in written:
                 click.echo(f"  wrote {p}")
+    return EXIT_OK
+
+
+@cli.group("exam")
+def exam_group() -> None:
+    """Exam packs: every fact of an exam (its questions, answer keys, rubric) as files.
+
+    \b
+    Examples:
+      robocheck exam new my-exam/
+      robocheck exam check my-exam/
+    """
+
+
+@exam_group.command("new")
+@click.argument("dest", type=click.Path(path_type=Path))
+@click.option("--from", "source", default=BUILTIN_EXAM, show_default=True,
+              help="The built-in exam pack to copy.")
+@_verbosity
+@click.pass_context
+def exam_new_cmd(ctx, dest, source) -> int:
+    """Copy a built-in exam pack into DEST (new or empty), to edit.
+
+    The copy holds exam.yaml (the questions quoted from the exam, the answer
+    keys each asks for), exam.txt (the exam's text) and rubric.yaml (the
+    points and partial credit). Check an edited pack with 'robocheck exam
+    check DEST'.
+
+    \b
+    Example:
+      robocheck exam new my-exam/ && robocheck exam check my-exam/
+    """
+    from robocheck.analyses.exams import copy_pack
+
+    written = copy_pack(source, dest)
+    if not ctx.obj["quiet"]:
+        click.echo(f"copied exam pack {source} ({len(written)} files) into {dest}")
+        if ctx.obj["verbose"]:
+            for p in written:
+                click.echo(f"  wrote {p}")
+    return EXIT_OK
+
+
+@exam_group.command("check")
+@click.argument("folder", type=click.Path(file_okay=False, path_type=Path))
+@_verbosity
+@click.pass_context
+def exam_check_cmd(ctx, folder) -> int:
+    """Read and check the exam pack in FOLDER: its exam.yaml and its rubric.
+
+    A problem is one line naming the file, the key and the line (exit 2);
+    a sound pack prints what it holds.
+
+    \b
+    Example:
+      robocheck exam check my-exam/
+    """
+    from robocheck.analyses.exams import load_exam
+    from robocheck.analyses.grading.rubric import load_rubric
+
+    pack = load_exam(folder)
+    rubric = load_rubric(pack.rubric) if pack.rubric is not None else None
+    if not ctx.obj["quiet"]:
+        points = f", {rubric.max_score:g} points" if rubric else ", no rubric"
+        click.echo(f"{pack.id}: {pack.title}: {len(pack.exercises)} exercises, "
+                   f"{len(pack.questions)} questions, {len(pack.keys)} answer keys{points}")
     return EXIT_OK
 
 

@@ -24,7 +24,8 @@ def one_line_error(result, *fragments):
         assert f in lines[0], (f, lines[0])
 
 
-@pytest.mark.parametrize("args", [[], ["list"], ["run"], ["report"], ["examples"], ["grade"], ["answer-keys"]])
+@pytest.mark.parametrize("args", [[], ["list"], ["run"], ["report"], ["examples"], ["grade"], ["answer-keys"],
+                                  ["exam"], ["exam", "new"], ["exam", "check"]])
 def test_every_help_shows_an_example(args):
     result = invoke(*args, "--help")
     assert result.exit_code == 0

@@ -282,3 +282,31 @@ class _Reader:
         ids = [q.id for q in questions]
         if len(set(ids)) != len(ids):
             self.fail(("exercises",), "two questions have the same id")
+
+
+def copy_pack(source: str, dest: str | Path) -> list[Path]:
+    """Copy the built-in pack ``source`` into ``dest`` (created; new or empty), to edit.
+
+    Returns the files written; :class:`InputError` for an unknown pack or a ``dest``
+    that is a file or a folder that is not empty (nothing of the user's is overwritten).
+    """
+    import shutil
+
+    from robocheck.analyses.core.errors import UnknownNameError
+
+    if source not in BUILTIN_PACKS:
+        raise UnknownNameError("exam pack", source, BUILTIN_PACKS)
+    dest = Path(dest)
+    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
+        what = "a file" if not dest.is_dir() else "a folder that is not empty"
+        raise InputError(f"{dest}: is {what}; give a new or empty folder")
+    written = []
+    try:
+        dest.mkdir(parents=True, exist_ok=True)
+        for f in sorted(BUILTIN_PACKS[source].iterdir()):
+            if f.is_file() and f.suffix in (".yaml", ".txt"):
+                shutil.copyfile(f, dest / f.name)
+                written.append(dest / f.name)
+    except OSError as exc:
+        raise InputError(f"{dest}: cannot copy the exam pack there ({exc.strerror or exc})") from None
+    return written
