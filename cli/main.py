@@ -170,6 +170,30 @@ def _verbosity(fn):
                         callback=_set_verbosity, help="Print every step and the paths written.")(fn)
 
 
+def _use_exam(ctx: click.Context, param: click.Parameter, value: Path | None):
+    """--exam DIR: the pack in use for this command (read and checked first), named to
+    its worker processes by $ROBOCHECK_EXAM; the variable is put back when it ends."""
+    if value is None:
+        return None
+    from robocheck.analyses.exams import EXAM_ENV, load_exam
+
+    pack = load_exam(value)
+    if ctx.info_name in ("grade", "answer-keys"):
+        from robocheck.analyses.grading.keys import check_judged
+
+        check_judged(pack)
+    before = os.environ.get(EXAM_ENV)
+    os.environ[EXAM_ENV] = str(Path(value).resolve())
+    ctx.call_on_close(lambda: os.environ.pop(EXAM_ENV, None) if before is None
+                      else os.environ.__setitem__(EXAM_ENV, before))
+    return pack
+
+
+_exam_option = click.option(
+    "--exam", "exam_pack", type=click.Path(file_okay=False, path_type=Path), callback=_use_exam,
+    is_eager=True,
+    expose_value=False, help="The exam pack to use (a folder, see 'robocheck exam new'); "
+                             "default: the built-in one.")
 _out_option = click.option(
     "-o", "--out", "out_dir", default="out", show_default=True,
     type=click.Path(file_okay=False, path_type=Path), help="Folder to write the reports into.")
@@ -239,6 +263,7 @@ def _run_options(fn):
 
 @cli.command("run")
 @click.argument("name")
+@_exam_option
 @_verbosity
 @click.option("-p", "--param", "assignments", multiple=True, metavar="KEY=VALUE",
               help="Set a parameter; overrides the config file. Repeatable.")
@@ -312,6 +337,7 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
 
 
 @cli.command("report")
+@_exam_option
 @_verbosity
 @_run_options
 @click.option("--robot", default=None, metavar="NAME|FILE",
@@ -351,6 +377,7 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
 
 @cli.command("examples")
 @click.argument("dest", type=click.Path(path_type=Path))
+@_exam_option
 @_verbosity
 @click.pass_context
 def examples_cmd(ctx, dest) -> int:
@@ -443,6 +470,7 @@ def exam_check_cmd(ctx, folder) -> int:
 
 @cli.command("grade")
 @click.argument("paths", nargs=-1, required=True, type=click.Path(path_type=Path))
+@_exam_option
 @_verbosity
 @click.option("--rubric", "rubric_file", type=click.Path(dir_okay=False, path_type=Path),
               help="YAML rubric (points per question, partial-credit rules); default: the built-in one.")
@@ -517,6 +545,7 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
 
 
 @cli.command("answer-keys")
+@_exam_option
 @_verbosity
 def answer_keys_cmd() -> int:
     """Print the reference answers as a submission file (YAML) that scores full marks.
@@ -869,6 +898,11 @@ def _parse_scheduler(text: str):
         return ("local", int(m.group(1)))
     if re.fullmatch(r"tcp://[A-Za-z0-9_.\-]+:\d{1,5}|tcp://\[[0-9A-Fa-f:]+\]:\d{1,5}", text) \
             and 1 <= int(text.rpartition(":")[2]) <= 65535:
+        from robocheck.analyses.exams import EXAM_ENV
+
+        if os.environ.get(EXAM_ENV):  # a cluster's workers would read the built-in pack
+            raise click.UsageError("--exam with --scheduler tcp://: a Dask cluster's workers do "
+                                   "not see the pack; use --scheduler local:N")
         return ("tcp", text)
     from robocheck.analyses.core.params import shown
 

@@ -81,14 +81,14 @@ def template_environment(folder: str, *, autoescape: bool):
     """A jinja2 environment over ``templates/<folder>``: strict, whitespace-trimmed.
 
     HTML autoescapes; Typst does not, and escapes text itself through its
-    string-literal filters.  ``exam`` (the exam pack, :func:`robocheck.analyses.exams.exam`)
-    is a global of every template.
+    string-literal filters.  ``exam()`` (the exam pack in use,
+    :func:`robocheck.analyses.exams.exam`) is a global of every template.
     """
     import jinja2
 
     from robocheck import templates
 
-    from robocheck.analyses.exams import exam
+    from robocheck.analyses import exams
 
     env = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(templates.ROOT / folder)),
@@ -98,8 +98,9 @@ def template_environment(folder: str, *, autoescape: bool):
         lstrip_blocks=True,
         keep_trailing_newline=True,
     )
-    # the exam's identity (its title in every page's heading) comes from its pack
-    env.globals["exam"] = exam()
+    # the exam's identity (its title in every page's heading) comes from the pack in use,
+    # asked at each page (an environment is made once per process)
+    env.globals["exam"] = lambda: exams.exam()
     return env
 
 

@@ -82,3 +82,74 @@ def test_a_broken_copy_is_refused_at_its_line(tmp_path):
     (dest / "rubric.yaml").write_text(rubric.replace("  M:\n    points: 2\n", "  M:\n    points: x\n"))
     line = one_line(invoke("exam", "check", dest))
     assert "rubric.yaml" in line and "keys.M.points: must be a number" in line
+
+
+# -- --exam DIR: run, report, grade, answer-keys and examples use a teacher's pack --------
+
+
+def _pack(tmp_path, edits=(), rubric_edits=()):
+    dest = tmp_path / "pack"
+    assert invoke("exam", "new", dest).exit_code == 0
+    for name, changes in (("exam.yaml", edits), ("rubric.yaml", rubric_edits)):
+        text = (dest / name).read_text()
+        for old, new in changes:
+            assert old in text, old
+            text = text.replace(old, new, 1)
+        (dest / name).write_text(text)
+    return dest
+
+
+RETITLED = [("title: Robotics II, 21 September 2017", "title: Robotics II, 3 June 2031"),
+            ("Determine the symbolic expression of", "Derive the symbolic expression of")]
+
+
+def test_run_quotes_the_pack_in_use_and_puts_the_environment_back(tmp_path):
+    import json
+    import os
+
+    from robocheck.analyses.exams import EXAM_ENV
+
+    pack = _pack(tmp_path, RETITLED)
+    done = invoke("run", "rp-model", "--exam", pack, "-p", "samples=20", "-f", "json,html",
+                  "-o", tmp_path / "out", "-q")
+    assert done.exit_code == 0, done.output
+    doc = json.loads((tmp_path / "out" / "rp-model.json").read_text())
+    q12 = next(q for q in doc["questions"] if q["id"] == "1.2")
+    assert q12["text"].startswith("Derive the symbolic expression of")
+    html = (tmp_path / "out" / "rp-model.html").read_text()
+    assert "Robotics II, 3 June 2031 · Exercise 1" in html and "21 September 2017" not in html
+    assert EXAM_ENV not in os.environ and exam().title == "Robotics II, 21 September 2017"
+
+
+def test_grade_and_answer_keys_follow_the_pack_s_points_and_id(tmp_path):
+    import json
+
+    official = Path(__file__).resolve().parents[1] / "examples" / "submissions" / "official.yaml"
+    pack = _pack(tmp_path, rubric_edits=[("  tau_B:\n    points: 3\n", "  tau_B:\n    points: 5\n")])
+    done = invoke("grade", official, "--exam", pack, "-f", "json", "-o", tmp_path / "g", "-q", "-j", "1")
+    assert done.exit_code == 0, done.output
+    graded = json.loads(next((tmp_path / "g").glob("*.json")).read_text())
+    assert '"max_score": 27.0' in json.dumps(graded) and '"max_score": 25.0' not in json.dumps(graded)
+    renamed = _pack(tmp_path / "b", [("id: robotics2-2017-09-21", "id: robotics2-2031-06-03")])
+    keys = invoke("answer-keys", "--exam", renamed)
+    assert keys.exit_code == 0 and "exam: robotics2-2031-06-03" in keys.stdout
+    # a submission naming another exam is unreadable, and the rest of a stack is graded
+    other = invoke("grade", official, "--exam", renamed, "-f", "json", "-o", tmp_path / "h", "-q")
+    assert other.exit_code == 1
+    assert "exam must be robotics2-2031-06-03, got" in \
+        (tmp_path / "h" / "grades.json").read_text()
+
+
+def test_a_pack_the_judges_cannot_grade_is_refused(tmp_path):
+    official = Path(__file__).resolve().parents[1] / "examples" / "submissions" / "official.yaml"
+    pack = _pack(tmp_path, [("{name: q2_min, kind: expression,", "{name: q2_min, kind: law,")])
+    line = one_line(invoke("grade", official, "--exam", pack, "-o", tmp_path / "g"))
+    assert "answer keys q2_min: robocheck judges only the keys" in line
+    assert not (tmp_path / "g").exists()
+    line = one_line(invoke("grade", official, "--exam", pack, "--scheduler", "tcp://h:1",
+                           "-o", tmp_path / "g"))
+    assert "answer keys q2_min" in line  # the pack is checked first
+    good = _pack(tmp_path / "b")
+    line = one_line(invoke("grade", official, "--exam", good, "--scheduler", "tcp://h:1",
+                           "-o", tmp_path / "g"))
+    assert "a Dask cluster's workers do not see the pack" in line

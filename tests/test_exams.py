@@ -63,7 +63,9 @@ def test_the_grader_s_keys_are_the_pack_s():
     from robocheck.analyses.grading import keys, submission
 
     e = exam()
-    assert keys.KEYS is e.keys and submission.EXAM == e.id
+    assert keys.KEYS is e.keys
+    other = submission.parse_submission(b"student: x\nexam: other\nanswers: {}\n", "s.yaml")
+    assert "exam must be robotics2-2017-09-21" in other.reason
     # each key asked for by exactly one question, in the exam's order
     asked = [k for q in e.questions for k in q.keys]
     assert asked == list(e.keys) and len(set(asked)) == len(asked)
@@ -83,7 +85,7 @@ def test_the_report_pages_name_the_exam_from_its_pack(monkeypatch):
         html._environment.cache_clear()
     assert "Robotics II, &lt;b&gt;3 June 2031&lt;/b&gt;: every analysis" in page
     assert "21 September 2017" not in page
-    assert base.template_environment("typst", autoescape=False).globals["exam"] is renamed
+    assert base.template_environment("typst", autoescape=False).globals["exam"]() is renamed
 
 
 def _edited(tmp_path, old: str, new: str) -> Path:

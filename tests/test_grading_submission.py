@@ -4,8 +4,11 @@ import time
 
 import pytest
 
-from robocheck.analyses.grading.submission import (EXAM, MAX_BYTES, Latex, Submission, Unreadable,
+from robocheck.analyses.grading.submission import (MAX_BYTES, Latex, Submission, Unreadable,
                                                    read_submission)
+
+#: the built-in pack's id, which a submission names
+EXAM = "robotics2-2017-09-21"
 
 GOOD = f"""\
 student: "Ada Example"

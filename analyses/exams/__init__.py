@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import enum
 import functools
+import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -112,10 +113,25 @@ class Exam:
         return [q for q in self.questions if analysis in q.answered_by]
 
 
-@functools.lru_cache(maxsize=1)
+#: the environment variable naming the folder of the pack in use: the CLI's ``--exam DIR``
+#: sets it for one command, and the command's worker processes inherit it
+EXAM_ENV = "ROBOCHECK_EXAM"
+
+
 def exam() -> Exam:
-    """The built-in exam pack (read once per process)."""
-    return load_exam(BUILTIN_PACKS[BUILTIN])
+    """The exam pack in use: the folder ``$ROBOCHECK_EXAM`` names (``--exam DIR``), else
+    the built-in pack; each read once per process."""
+    return _pack(os.environ.get(EXAM_ENV) or "")
+
+
+def builtin() -> Exam:
+    """The built-in exam pack, whatever pack is in use (the grader's judges are its)."""
+    return _pack("")
+
+
+@functools.lru_cache(maxsize=8)
+def _pack(folder: str) -> Exam:
+    return load_exam(Path(folder) if folder else BUILTIN_PACKS[BUILTIN])
 
 
 def load_exam(folder: str | Path) -> Exam:

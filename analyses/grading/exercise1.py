@@ -52,7 +52,8 @@ from robocheck.analyses.core.compare import equivalent
 from robocheck.analyses.core.symbols import I1, I2, L2, alpha, d_c2, dq1, dq2, m2
 from robocheck.analyses.grading.keys import answer_key
 from robocheck.analyses.grading.parse import ParseError, parse_answer
-from robocheck.analyses.grading.submission import EXAM, Latex
+from robocheck.analyses.exams import exam
+from robocheck.analyses.grading.submission import Latex
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 from robocheck.analyses.rp.domain import EXAM_DOMAIN
 
@@ -86,7 +87,7 @@ def answer_seed(key: str, answer: Any) -> int:
     True
     """
     text = answer.latex if isinstance(answer, Latex) else str(answer)
-    return zlib.crc32(f"{EXAM}|{key}|{text}".encode())
+    return zlib.crc32(f"{exam().id}|{key}|{text}".encode())
 
 
 @functools.lru_cache(maxsize=1)

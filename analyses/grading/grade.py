@@ -38,7 +38,8 @@ from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.grading.keys import KEYS, Kind, answer_key
 from robocheck.analyses.grading.rubric import SCORED_KEYS, Rubric, default_rubric
 from robocheck.analyses.grading.sandbox import DEFAULT_TIMEOUT, Sandbox, judge_in_sandbox, shared_sandbox
-from robocheck.analyses.grading.submission import (EXAM, Latex, Submission, Unreadable, parse_submission,
+from robocheck.analyses.exams import exam
+from robocheck.analyses.grading.submission import (Latex, Submission, Unreadable, parse_submission,
                                                    submission_bytes)
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
@@ -435,5 +436,5 @@ def answer_keys_yaml(student: str = "Answer keys (robocheck reference)") -> str:
     """:func:`answer_keys` as a whole submission file (YAML) that scores full marks."""
     import yaml
 
-    doc = {"student": student, "exam": EXAM, "answers": answer_keys()}
+    doc = {"student": student, "exam": exam().id, "answers": answer_keys()}
     return yaml.safe_dump(doc, sort_keys=False, width=1000, allow_unicode=True)

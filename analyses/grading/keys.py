@@ -17,13 +17,28 @@ robocheck.analyses.core.errors.UnknownNameError: unknown answer key 'tau_D'; did
 
 from __future__ import annotations
 
-from robocheck.analyses.core.errors import UnknownNameError
-from robocheck.analyses.exams import AnswerKey, Kind, exam
+from robocheck.analyses.core.errors import InputError, UnknownNameError
+from robocheck.analyses.exams import AnswerKey, Exam, Kind, builtin
 
-__all__ = ["AnswerKey", "Kind", "KEYS", "answer_key"]
+__all__ = ["AnswerKey", "Kind", "KEYS", "answer_key", "check_judged"]
 
-#: key name -> AnswerKey, in the exam's order: the exam pack's answer keys
-KEYS: dict[str, AnswerKey] = exam().keys
+#: key name -> AnswerKey, in the exam's order: the answer keys the judges are written
+#: for, the built-in pack's (a pack in use must ask for the same: :func:`check_judged`)
+KEYS: dict[str, AnswerKey] = builtin().keys
+
+
+def check_judged(pack: Exam) -> None:
+    """Refuse a pack whose answer keys are not the ones robocheck's judges know (same
+    names, kinds and shapes): its answers could not be graded.
+
+    >>> check_judged(builtin())
+    """
+    mine = {k: (v.kind, v.shape) for k, v in pack.keys.items()}
+    judged = {k: (v.kind, v.shape) for k, v in KEYS.items()}
+    if mine != judged:
+        odd = sorted(set(mine) ^ set(judged)) or sorted(k for k in mine if mine[k] != judged[k])
+        raise InputError(f"{pack.folder / 'exam.yaml'}: answer keys {', '.join(odd)}: robocheck "
+                         f"judges only the keys {', '.join(KEYS)} with their kinds and shapes")
 
 
 def answer_key(name: str) -> AnswerKey:

@@ -33,12 +33,10 @@ from typing import Union
 
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.yamlsafe import load_text
-from robocheck.analyses.exams import exam
+from robocheck.analyses.exams import exam as current_exam
 from robocheck.analyses.grading.keys import KEYS
 from robocheck.analyses.grading.parse import MAX_TEXT, echo
 
-#: the exam a submission must name
-EXAM = exam().id
 #: largest submission file accepted, in bytes
 MAX_BYTES = 256_000
 #: deepest YAML node nesting accepted (answers -> key -> {latex: text} is 3)
@@ -155,8 +153,9 @@ def _parse(raw: bytes, where: str) -> Submission:
     lines = _lines(node)
     student = _text_field(data, "student", where, lines, MAX_NAME)
     exam = _text_field(data, "exam", where, lines, 100)
-    if exam != EXAM:
-        raise InputError(f"{where}:{lines.get('exam', 1)}: exam must be {EXAM}, got {echo(exam)}")
+    expected = current_exam().id  # the pack in use
+    if exam != expected:
+        raise InputError(f"{where}:{lines.get('exam', 1)}: exam must be {expected}, got {echo(exam)}")
     answers_node = next((v for k, v in node.value if k.value == "answers"), None)
     raw = data.get("answers")
     if raw is None:
