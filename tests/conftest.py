@@ -12,7 +12,8 @@ if str(TESTS) not in sys.path:
 os.environ.setdefault("MPLBACKEND", "Agg")
 # the suite may itself run on GitHub Actions: the CLI must not annotate that job or write
 # its summary (tests of --github set these variables themselves)
-for _name in ("GITHUB_ACTIONS", "GITHUB_STEP_SUMMARY", "ROBOCHECK_JUNIT"):
+# nor may a pack named in the developer's shell (--exam's variable) replace the built-in one
+for _name in ("GITHUB_ACTIONS", "GITHUB_STEP_SUMMARY", "ROBOCHECK_JUNIT", "ROBOCHECK_EXAM"):
     os.environ.pop(_name, None)
 
 #: strings that would break out of a naive template in some format
