@@ -393,9 +393,13 @@ def examples_cmd(ctx, dest) -> int:
     """
     from robocheck.analyses.core.data import copy_examples
 
-    written = copy_examples(dest)
+    return _said_written(ctx, lambda n: f"copied {n} files into {dest}", copy_examples(dest))
+
+
+def _said_written(ctx, summary, written: list[Path]) -> int:
+    """Echo ``summary(number of files)`` unless quiet, and each file if verbose."""
     if not ctx.obj["quiet"]:
-        click.echo(f"copied {len(written)} files into {dest}")
+        click.echo(summary(len(written)))
         if ctx.obj["verbose"]:
             for p in written:
                 click.echo(f"  wrote {p}")
@@ -433,13 +437,8 @@ def exam_new_cmd(ctx, dest, source) -> int:
     """
     from robocheck.analyses.exams import copy_pack
 
-    written = copy_pack(source, dest)
-    if not ctx.obj["quiet"]:
-        click.echo(f"copied exam pack {source} ({len(written)} files) into {dest}")
-        if ctx.obj["verbose"]:
-            for p in written:
-                click.echo(f"  wrote {p}")
-    return EXIT_OK
+    return _said_written(ctx, lambda n: f"copied exam pack {source} ({n} files) into {dest}",
+                         copy_pack(source, dest))
 
 
 @exam_group.command("check")

@@ -55,16 +55,23 @@ def display_path(path: str | Path) -> str:
         return str(p)
 
 
+def empty_destination(dest: str | Path) -> Path:
+    """``dest`` as a Path, if it is new or an empty folder; else :class:`InputError`, so a
+    copy into it overwrites nothing of the user's."""
+    dest = Path(dest)
+    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
+        what = "a file" if not dest.is_dir() else "a folder that is not empty"
+        raise InputError(f"{dest}: is {what}; give a new or empty folder")
+    return dest
+
+
 def copy_examples(dest: str | Path) -> list[Path]:
     """Copy the built-in data folders into ``dest`` (created; must be absent or empty).
 
     Returns the files written.  Raises :class:`InputError` if ``dest`` is a
     file or a folder that is not empty, so nothing of the user's is overwritten.
     """
-    dest = Path(dest)
-    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
-        what = "a file" if not dest.is_dir() else "a folder that is not empty"
-        raise InputError(f"{dest}: is {what}; give a new or empty folder")
+    dest = empty_destination(dest)
     written = []
     try:
         for folder in BUILTIN_FOLDERS:

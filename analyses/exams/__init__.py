@@ -308,14 +308,12 @@ def copy_pack(source: str, dest: str | Path) -> list[Path]:
     """
     import shutil
 
+    from robocheck.analyses.core.data import empty_destination
     from robocheck.analyses.core.errors import UnknownNameError
 
     if source not in BUILTIN_PACKS:
         raise UnknownNameError("exam pack", source, BUILTIN_PACKS)
-    dest = Path(dest)
-    if dest.exists() and (not dest.is_dir() or any(dest.iterdir())):
-        what = "a file" if not dest.is_dir() else "a folder that is not empty"
-        raise InputError(f"{dest}: is {what}; give a new or empty folder")
+    dest = empty_destination(dest)
     written = []
     try:
         dest.mkdir(parents=True, exist_ok=True)
