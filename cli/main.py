@@ -175,9 +175,10 @@ def _use_exam(ctx: click.Context, param: click.Parameter, value: Path | None):
     its worker processes by $ROBOCHECK_EXAM; the variable is put back when it ends."""
     if value is None:
         return None
-    from robocheck.analyses.exams import EXAM_ENV, load_exam
+    from robocheck.analyses.exams import EXAM_ENV, load_exam, statement_forms
 
     pack = load_exam(value)
+    statement_forms(pack)  # a statement that does not parse: one line now, not in a worker
     if ctx.info_name in ("grade", "answer-keys"):
         from robocheck.analyses.grading.keys import check_judged
 
@@ -455,15 +456,17 @@ def exam_check_cmd(ctx, folder) -> int:
     Example:
       robocheck exam check my-exam/
     """
-    from robocheck.analyses.exams import load_exam
+    from robocheck.analyses.exams import load_exam, statement_forms
     from robocheck.analyses.grading.rubric import load_rubric
 
     pack = load_exam(folder)
+    statement_forms(pack)
     rubric = load_rubric(pack.rubric) if pack.rubric is not None else None
     if not ctx.obj["quiet"]:
         points = f", {rubric.max_score:g} points" if rubric else ", no rubric"
         click.echo(f"{pack.id}: {pack.title}: {len(pack.exercises)} exercises, "
-                   f"{len(pack.questions)} questions, {len(pack.keys)} answer keys{points}")
+                   f"{len(pack.questions)} questions, {len(pack.keys)} answer keys, "
+                   f"{len(pack.statements)} statements{points}")
     return EXIT_OK
 
 

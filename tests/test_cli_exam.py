@@ -35,7 +35,7 @@ def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     e = exam()
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.strip() == (f"{e.id}: {e.title}: 2 exercises, {len(e.questions)} questions, "
-                                      f"{len(e.keys)} answer keys, 25 points")
+                                      f"{len(e.keys)} answer keys, 12 statements, 25 points")
 
 
 def test_an_edited_pack_is_read_with_its_edits(tmp_path):
@@ -153,3 +153,29 @@ def test_a_pack_the_judges_cannot_grade_is_refused(tmp_path):
     line = one_line(invoke("grade", official, "--exam", good, "--scheduler", "tcp://h:1",
                            "-o", tmp_path / "g"))
     assert "a Dask cluster's workers do not see the pack" in line
+
+
+def test_a_printed_statement_made_wrong_is_found_wrong(tmp_path):
+    import json
+
+    # eq. (3) with I2 dropped on purpose: rp-model's claim on it must follow the pack
+    pack = _pack(tmp_path, [('expr: "[[I1 + I2 + m2*q2**2, 0], [0, m2]]"',
+                             'expr: "[[I1 + m2*q2**2, 0], [0, m2]]"')])
+    done = invoke("run", "rp-model", "--exam", pack, "-p", "samples=20", "-f", "json",
+                  "-o", tmp_path / "out", "-q")
+    assert done.exit_code == 0, done.output  # a false claim is a finding, not a failure
+    claims = {c["id"]: c for c in json.loads((tmp_path / "out" / "rp-model.json").read_text())["claims"]}
+    assert claims["eq-3"]["verdict"] == "does not hold"
+    assert claims["c"]["verdict"] == "holds"  # the other statements as printed still hold
+    builtin = json.loads((Path(__file__).resolve().parent / "pinned" / "rp-model.json").read_text())
+    assert {c["id"]: c["verdict"] for c in builtin["claims"]}["eq-3"] == "holds"
+
+
+def test_a_statement_that_does_not_parse_is_refused_at_its_line(tmp_path):
+    pack = _pack(tmp_path, [('expr: "-d_c2"', 'expr: "__import__(\'os\')"')])
+    line = one_line(invoke("exam", "check", pack))
+    lines = (pack / "exam.yaml").read_text().splitlines()
+    at = next(i for i, l in enumerate(lines, 1) if "__import__" in l)
+    assert f"exam.yaml:{at}: statements.q2-min:" in line
+    line = one_line(invoke("run", "rp-model", "--exam", pack, "-o", tmp_path / "out"))
+    assert "statements.q2-min" in line and not (tmp_path / "out").exists()

@@ -80,6 +80,19 @@ class Question:
 
 
 @dataclass(frozen=True)
+class Statement:
+    """One statement of the official solution as printed: ``text`` in the answers' safe
+    expression syntax (:func:`statement_forms` reads it), ``source`` where it is printed,
+    the ``question`` it answers, and the ``line`` of exam.yaml that holds it."""
+
+    id: str
+    source: str
+    question: str
+    text: str
+    line: int
+
+
+@dataclass(frozen=True)
 class Exercise:
     number: int
     title: str
@@ -103,6 +116,8 @@ class Exam:
     folder: Path
     #: the pack's rubric file (points and partial credit), or None if it has none
     rubric: Path | None = None
+    #: the official solution's statements, as printed
+    statements: tuple[Statement, ...] = ()
 
     def question_of(self, key: str) -> Question:
         """The question that asks for answer key ``key``."""
@@ -145,7 +160,8 @@ def load_exam(folder: str | Path) -> Exam:
 
 
 _TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "exercises",
-        "answer_keys"}
+        "statements", "answer_keys"}
+_STATEMENT = {"id", "source", "question", "expr"}
 _EXERCISE = {"number", "title", "statement", "figure", "questions"}
 _QUESTION = {"id", "text", "keys", "answered_by", "questions"}
 _KEY = {"name", "kind", "shape", "meaning"}
@@ -217,7 +233,25 @@ class _Reader:
         self.consistent(questions, keys)
         return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
                     str(top.get("date", "")), self.pack_file(top, "source", folder), tuple(exercises),
-                    tuple(questions), keys, folder, self.pack_file(top, "rubric", folder))
+                    tuple(questions), keys, folder, self.pack_file(top, "rubric", folder),
+                    self.statements(top.get("statements", []), questions))
+
+    def statements(self, items, questions) -> tuple[Statement, ...]:
+        if not isinstance(items, list):
+            self.fail(("statements",), "must be a list of statements")
+        asked, out = {q.id for q in questions}, []
+        for i, spec in enumerate(items):
+            path = ("statements", i)
+            self.mapping(spec, path, _STATEMENT, _STATEMENT)
+            sid = self.text(spec["id"], path + ("id",))
+            if any(s.id == sid for s in out):
+                self.fail(path + ("id",), f"statement {sid!r} declared twice")
+            if str(spec["question"]) not in asked:
+                self.fail(path + ("question",), f"no question {str(spec['question'])[:20]!r}")
+            out.append(Statement(sid, self.text(spec["source"], path + ("source",)),
+                                 str(spec["question"]), self.text(spec["expr"], path + ("expr",)),
+                                 self._line(path + ("expr",))))
+        return tuple(out)
 
     def pack_file(self, top: dict, key: str, folder: Path) -> Path | None:
         """A file the pack names (a plain name beside exam.yaml: a pack reads nothing else)."""
@@ -298,6 +332,25 @@ class _Reader:
         ids = [q.id for q in questions]
         if len(set(ids)) != len(ids):
             self.fail(("exercises",), "two questions have the same id")
+
+
+def statement_forms(pack: Exam) -> dict:
+    """Statement id -> its sympy object, read by the answers' safe parser (never
+    ``sympify``); InputError naming exam.yaml and the line of one that does not parse."""
+    return dict(_forms(pack.folder, pack.statements))
+
+
+@functools.lru_cache(maxsize=8)
+def _forms(folder: Path, statements: tuple[Statement, ...]) -> tuple:
+    from robocheck.analyses.grading.parse import ParseError, parse_expression
+
+    out = []
+    for s in statements:
+        try:
+            out.append((s.id, parse_expression(s.text)))
+        except ParseError as exc:
+            raise InputError(f"{folder / 'exam.yaml'}:{s.line}: statements.{s.id}: {exc}") from None
+    return tuple(out)
 
 
 def copy_pack(source: str, dest: str | Path) -> list[Path]:
