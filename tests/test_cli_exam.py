@@ -35,7 +35,7 @@ def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     e = exam()
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.strip() == (f"{e.id}: {e.title}: 2 exercises, {len(e.questions)} questions, "
-                                      f"{len(e.keys)} answer keys, 12 statements, 25 points")
+                                      f"{len(e.keys)} answer keys, 17 statements, 25 points")
 
 
 def test_an_edited_pack_is_read_with_its_edits(tmp_path):
@@ -179,3 +179,19 @@ def test_a_statement_that_does_not_parse_is_refused_at_its_line(tmp_path):
     assert f"exam.yaml:{at}: statements.q2-min:" in line
     line = one_line(invoke("run", "rp-model", "--exam", pack, "-o", tmp_path / "out"))
     assert "statements.q2-min" in line and not (tmp_path / "out").exists()
+
+
+def test_h_extrema_checks_the_pack_s_formula_for_the_maximiser(tmp_path):
+    import json
+
+    # the printed q2,max* with the L2^2/12 term dropped on purpose
+    pack = _pack(tmp_path, [('expr: "-L2/2 + sqrt((L2/2)**2 + I1/m2 + L2**2/12)"',
+                             'expr: "-L2/2 + sqrt((L2/2)**2 + I1/m2)"')])
+    done = invoke("run", "h-extrema", "--exam", pack, "-p", "ratios=50,1,0.01", "-p", "samples=200",
+                  "-f", "json", "-o", tmp_path / "out", "-q")
+    assert done.exit_code == 0, done.output
+    claims = {c["id"]: c["verdict"] for c in
+              json.loads((tmp_path / "out" / "h-extrema.json").read_text())["claims"]}
+    assert claims["q2max-formula"] == "does not hold" and claims["h-rod"] == "holds"
+    pinned = json.loads((Path(__file__).resolve().parent / "pinned" / "h-extrema.json").read_text())
+    assert {c["id"]: c["verdict"] for c in pinned["claims"]}["q2max-formula"] == "holds"

@@ -362,13 +362,23 @@ def exam_numbers():
     return r, q, qp >= e["L2"]
 
 
+def printed(*ids: str):
+    """The exam pack's statements ``ids``, as printed (the pack in use)."""
+    from robocheck.analyses import exams
+    from robocheck.analyses.core.errors import InputError
+
+    pack = exams.exam()
+    forms = exams.statement_forms(pack)
+    missing = [i for i in ids if i not in forms]
+    if missing:
+        raise InputError(f"{pack.folder / 'exam.yaml'}: statements: h-extrema checks "
+                         f"{', '.join(missing)}, which the pack does not state")
+    return tuple(forms[i] for i in ids)
+
+
 def printed_dh_lines():
-    """The two printed lines of dh/dq2 for the rod, typed from the exam's text."""
-    D = I1 + m2 * (L2**2 / 12 + q2**2)
-    u = (q2 + L2 / 2) / D
-    line1 = 2 * u * (D - 2 * m2 * q2 * (q2 + L2 / 2)) / D**2
-    line2 = (q2 + L2 / 2) * (m2 * q2**2 + m2 * L2 * q2 - (I1 + m2 * L2**2 / 12)) / D**3
-    return line1, line2
+    """The two printed lines of dh/dq2 for the rod (the pack's dh-line1, dh-line2)."""
+    return printed("dh-line1", "dh-line2")
 
 
 def uniform_rod() -> dict:
@@ -387,10 +397,9 @@ def uniform_rod() -> dict:
 
 
 def printed_h():
-    """The exam's two forms of h(q2): the general one and the one for the rod."""
-    general = ((q2 + d_c2) / (I1 + I2 + m2 * q2**2)) ** 2
-    rod = ((q2 + L2 / 2) / (I1 + m2 * (L2**2 / 12 + q2**2))) ** 2
-    return general, rod
+    """The exam's two forms of h(q2): the general one and the one for the rod (the pack's
+    h-general, h-rod)."""
+    return printed("h-general", "h-rod")
 
 
 def h_rod_evidence(seed: int) -> dict:
@@ -413,7 +422,7 @@ def exam_evidence(n: Numbers, seed: int) -> dict:
     """The exam's numbers, and the printed formulas against the derived ones."""
     g = K.TangentialGain()
     rx, qx, endx = exam_numbers()
-    printed_q2max = -L2 / 2 + sp.sqrt((L2 / 2) ** 2 + I1 / m2 + L2**2 / 12)
+    (printed_q2max,) = printed("q2max-formula")
     line1, line2 = printed_dh_lines()
     true_dh = sp.diff(g.h_rod, q2)
     return {

@@ -86,8 +86,8 @@ exercises:
         answered_by: [collision-episodes, threshold-roc]
 
 # The official solution's statements, as printed, in the safe expression syntax of the
-# answers (never evaluated as Python): id (the claim that checks it), source (where it
-# is printed), question (which it answers) and expr.  Eq. (6) is garbled in the text and
+# answers (never evaluated as Python): id (rp-model: the claim that checks it; h-extrema
+# names its own), source (where it is printed), question (which it answers) and expr.  Eq. (6) is garbled in the text and
 # (7) is printed over the joint accelerations, so rp-model composes both from (5).
 statements:
   - {id: T, source: "the kinetic energy before eq. (3)", question: "1.1",
@@ -110,6 +110,16 @@ statements:
   - {id: eq-8-addends, source: "the two addends of eq. (8)", question: "1.3.a",
      expr: "[F/m2, (q2 + d_c2)*tau/(I1 + I2 + m2*q2**2)]"}
   - {id: q2-min, source: "the minimiser after eq. (8)", question: "1.3.a", expr: "-d_c2"}
+  - {id: h-general, source: "h(q2) after eq. (8), first form", question: "1.3.b",
+     expr: "((q2 + d_c2)/(I1 + I2 + m2*q2**2))**2"}
+  - {id: h-rod, source: "h(q2) after eq. (8), for the uniform rod", question: "1.3.b",
+     expr: "((q2 + L2/2)/(I1 + m2*(L2**2/12 + q2**2)))**2"}
+  - {id: dh-line1, source: "dh/dq2 = 0, first line", question: "1.3.b",
+     expr: "2*((q2 + L2/2)/(I1 + m2*(L2**2/12 + q2**2)))*(I1 + m2*(L2**2/12 + q2**2) - 2*m2*q2*(q2 + L2/2))/(I1 + m2*(L2**2/12 + q2**2))**2"}
+  - {id: dh-line2, source: "dh/dq2 = 0, second line", question: "1.3.b",
+     expr: "(q2 + L2/2)*(m2*q2**2 + m2*L2*q2 - (I1 + m2*L2**2/12))/(I1 + m2*(L2**2/12 + q2**2))**3"}
+  - {id: q2max-formula, source: "q2,max* after dh/dq2 = 0", question: "1.3.b",
+     expr: "-L2/2 + sqrt((L2/2)**2 + I1/m2 + L2**2/12)"}
 
 # What a submission answers: name, kind (how the answer is written and judged:
 # expression, vector, matrix, law, condition), shape (rows, columns) of an
