@@ -340,6 +340,18 @@ def statement_forms(pack: Exam) -> dict:
     return dict(_forms(pack.folder, pack.statements))
 
 
+def stated(analysis: str, ids) -> dict:
+    """The statements ``ids`` of the pack in use, as sympy objects, for ``analysis`` to
+    check; InputError naming exam.yaml when the pack does not state one of them."""
+    pack = exam()
+    forms = statement_forms(pack)
+    missing = [i for i in ids if i not in forms]
+    if missing:
+        raise InputError(f"{pack.folder / 'exam.yaml'}: statements: {analysis} checks "
+                         f"{', '.join(missing)}, which the pack does not state")
+    return {i: forms[i] for i in ids}
+
+
 @functools.lru_cache(maxsize=8)
 def _forms(folder: Path, statements: tuple[Statement, ...]) -> tuple:
     from robocheck.analyses.grading.parse import ParseError, parse_expression

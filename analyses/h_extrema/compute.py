@@ -364,16 +364,9 @@ def exam_numbers():
 
 def printed(*ids: str):
     """The exam pack's statements ``ids``, as printed (the pack in use)."""
-    from robocheck.analyses import exams
-    from robocheck.analyses.core.errors import InputError
+    from robocheck.analyses.exams import stated
 
-    pack = exams.exam()
-    forms = exams.statement_forms(pack)
-    missing = [i for i in ids if i not in forms]
-    if missing:
-        raise InputError(f"{pack.folder / 'exam.yaml'}: statements: h-extrema checks "
-                         f"{', '.join(missing)}, which the pack does not state")
-    return tuple(forms[i] for i in ids)
+    return tuple(stated("h-extrema", ids).values())
 
 
 def printed_dh_lines():

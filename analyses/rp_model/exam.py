@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import sympy as sp
 
-from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.symbols import d_c2, q1, q2
 
 
@@ -29,15 +28,9 @@ PRINTED = ("T", "eq-3", "c", "U2", "eq-4", "p", "pdot", "eq-5", "eq-8", "eq-8-ad
 def printed_forms() -> dict[str, sp.Basic]:
     """Claim id -> the printed expression (a fresh dict of immutable sympy objects): the
     exam pack's statements, and (6), (7) composed from (5) as the text derives them."""
-    from robocheck.analyses import exams
+    from robocheck.analyses.exams import stated
 
-    pack = exams.exam()
-    forms = exams.statement_forms(pack)
-    missing = [k for k in PRINTED if k not in forms]
-    if missing:
-        raise InputError(f"{pack.folder / 'exam.yaml'}: statements: rp-model checks "
-                         f"{', '.join(missing)}, which the pack does not state")
-    out = {k: forms[k] for k in PRINTED}
+    out = stated("rp-model", PRINTED)
     qdd0 = out["eq-5"]
     radial, tangential = link_axes()
     out["eq-6"] = sp.ImmutableMatrix(qdd0[1] * radial + (q2 + d_c2) * qdd0[0] * tangential)
