@@ -185,8 +185,14 @@ def _use_exam(ctx: click.Context, param: click.Parameter, value: Path | None):
         check_judged(pack)
     before = os.environ.get(EXAM_ENV)
     os.environ[EXAM_ENV] = str(Path(value).resolve())
-    ctx.call_on_close(lambda: os.environ.pop(EXAM_ENV, None) if before is None
-                      else os.environ.__setitem__(EXAM_ENV, before))
+
+    def put_back() -> None:
+        if before is None:
+            os.environ.pop(EXAM_ENV, None)
+        else:
+            os.environ[EXAM_ENV] = before
+
+    ctx.call_on_close(put_back)
     return pack
 
 

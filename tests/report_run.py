@@ -70,7 +70,7 @@ def build_wheel(tmp: Path) -> Path:
     return next((tmp / "dist").glob("robocheck-*.whl"))
 
 
-def install(tmp: Path, wheel: Path) -> dict:
+def install(tmp: Path, wheel: Path) -> None:
     """A fresh venv holding the wheel (``--no-deps``), the dependencies seen through a .pth.
 
     A path added by a ``.pth`` line is searched but its own ``.pth`` files are not run
@@ -91,7 +91,6 @@ def install(tmp: Path, wheel: Path) -> dict:
             (site / pth.name).write_text(pth.read_text())
     done = run([sys.executable, "-m", "pip", "--python", py, "install", "--no-deps", "-q", wheel], tmp)
     assert done.returncode == 0, done.stderr[-2000:]
-    return {"py": py, "bin": env_dir / "bin" / "robocheck", "site": site}
 
 
 def installed(tmp_path_factory) -> dict:

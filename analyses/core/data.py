@@ -23,9 +23,9 @@ from robocheck.analyses.core.errors import InputError
 #: the folders of built-in data (episodes, the robot, example exam submissions), as
 #: copied out by ``robocheck examples``
 BUILTIN_FOLDERS = ("episodes", "robots", "submissions")
-#: what ``robocheck examples`` copies besides those folders: the exam pack's rubric, to
-#: edit and give to ``robocheck grade --rubric``
-EXTRA_EXAMPLES = {"rubrics/default.yaml": ("rubric",)}
+#: where ``robocheck examples`` puts a copy of the exam pack's rubric, to edit and give to
+#: ``robocheck grade --rubric``
+RUBRIC_COPY = "rubrics/default.yaml"
 
 
 def builtin_root() -> Path:
@@ -81,14 +81,13 @@ def copy_examples(dest: str | Path) -> list[Path]:
                     target.parent.mkdir(parents=True, exist_ok=True)
                     shutil.copyfile(f, target)
                     written.append(target)
-        for name, (attribute,) in EXTRA_EXAMPLES.items():
-            from robocheck.analyses.exams import exam
+        from robocheck.analyses.exams import exam
 
-            source = getattr(exam(), attribute)
-            if source is not None:
-                (dest / name).parent.mkdir(parents=True, exist_ok=True)
-                shutil.copyfile(source, dest / name)
-                written.append(dest / name)
+        rubric = exam().rubric
+        if rubric is not None:
+            (dest / RUBRIC_COPY).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(rubric, dest / RUBRIC_COPY)
+            written.append(dest / RUBRIC_COPY)
     except OSError as exc:
         raise InputError(f"{dest}: cannot copy the examples there ({exc.strerror or exc})") from None
     return written

@@ -5,14 +5,15 @@ exercises and their questions, each question's text quoted from the exam, the an
 keys it asks for and the analyses whose reports answer it, and the answer keys
 themselves (what a submission answers and how each is written). The built-in pack of
 21 September 2017 is package data (``robotics2_2017_09_21/``); everything else that
-needs a fact of the exam (the grader's keys, the submissions' exam id, the reports'
-titles) reads it from :func:`exam`.
+needs a fact of the exam (the submissions' exam id, the rubric, the reports' titles and
+questions, the printed statements the claims check) reads it from :func:`exam`, the
+pack in use.
 
 >>> e = exam()
 >>> e.id, e.title
 ('robotics2-2017-09-21', 'Robotics II, 21 September 2017')
->>> [q.id for q in e.questions], e.question_of("q2_max").id
-(['1.1', '1.2', '1.3', '1.3.a', '1.3.b', '2'], '1.3.b')
+>>> [q.id for q in e.questions]
+['1.1', '1.2', '1.3', '1.3.a', '1.3.b', '2']
 >>> e.keys["c"].kind, e.keys["c"].shape
 (<Kind.VECTOR: 'vector'>, (2, 1))
 >>> [q.id for q in e.answered_by("h-extrema")]
@@ -118,10 +119,6 @@ class Exam:
     rubric: Path | None = None
     #: the official solution's statements, as printed
     statements: tuple[Statement, ...] = ()
-
-    def question_of(self, key: str) -> Question:
-        """The question that asks for answer key ``key``."""
-        return next(q for q in self.questions if key in q.keys)
 
     def answered_by(self, analysis: str) -> list[Question]:
         """The questions whose answer the report of ``analysis`` gives."""

@@ -2,8 +2,10 @@
 
 One table, :data:`KEYS`, says for every key its exercise, its kind (how the
 text is parsed and judged) and, for Exercise 1, the shape of the sympy
-object expected.  It is the exam pack's (``analyses/exams``), where each key
-is declared once with the question that asks for it.
+object expected.  It is the built-in exam pack's (``analyses/exams``), where
+each key is declared once with the question that asks for it: the judges are
+written for these keys, and a pack in use must ask for the same
+(:func:`check_judged`).
 
 >>> KEYS["c"].kind, KEYS["c"].shape
 (<Kind.VECTOR: 'vector'>, (2, 1))
