@@ -3,11 +3,11 @@
 consistent projector and the switching conditions, as sympy objects over
 matrix symbols, plus the state diagram A/B/C (the exam's Fig. 2).
 
-Nothing here is computed from a run: these are the formulas the episodes
-implement (:mod:`analyses.arm6r.control`, :mod:`analyses.arm6r.observer`,
-:mod:`analyses.arm6r.statemachine`), written once so every report typesets
-them the same way.  Sums and products are built unevaluated, in the order the
-exam prints them, and matrix symbols keep the order of the factors.
+Nothing here is computed from a run, and nothing is written here: the formulas are
+the exam pack's declaration (``method.yaml``, read by :mod:`robocheck.analyses.exams.method`),
+which the episodes' kernels are held to, typeset the same way in every report.  Sums
+and products are built unevaluated, in the order the exam prints them, and matrix
+symbols keep the order of the factors.
 
 Examples
 --------
@@ -20,19 +20,6 @@ Examples
 from __future__ import annotations
 
 import sympy as sp
-
-from robocheck.analyses.core.symbols import Norm
-
-N, TASK = 6, 3
-
-
-def _m(name: str, rows: int = N, cols: int = N) -> sp.MatrixSymbol:
-    return sp.MatrixSymbol(name, rows, cols)
-
-
-def _v(name: str, rows: int = N) -> sp.MatrixSymbol:
-    return sp.MatrixSymbol(name, rows, 1)
-
 
 def add(*terms):
     """A sum in the order written (sympy would sort it)."""
@@ -59,79 +46,76 @@ class TimeIntegral(sp.MatrixExpr):
         return self.args[0].shape
 
 
-# the exam's symbols (dots and subscripts follow reports.notation)
-M, C, J, dJ, K, K_r = _m("M"), _m("C"), _m("J"), _m("dJ"), _m("K"), _m("K_r")
-K_P, K_D = _m("K_P"), _m("K_D")
-J_p, dJ_p = _m("J_p", TASK, N), _m("dJ_p", TASK, N)
-K_Pp, K_Dp = _m("K_P,p", TASK, TASK), _m("K_D,p", TASK, TASK)
-Lambda = _m("Lambda", TASK, TASK)
-# the printed projector multiplies Lambda by the 6 x 6 J: as printed it can only be read
-# with a 6 x 6 Lambda, which contradicts its definition (sympy refuses the 3 x 3 one)
-Lambda_6 = _m("Lambda", N, N)
-q, dq, g, tau, tau_f, tau_c, tau_0, r = (_v(n) for n in ("q", "dq", "g", "tau", "tau_f",
-                                                          "tau_c", "tau_0", "r"))
-dr, f, x_d, dx_d, ddx_d = _v("dr"), _v("f"), _v("x_d"), _v("dx_d"), _v("ddx_d")
-f_p, p_d, dp_d, ddp_d = (_v(n, TASK) for n in ("f_p", "p_d", "dp_d", "ddp_d"))
-M0dq0 = _v("p_0")  # the initial generalized momentum M(q(0)) qdot(0)
-I6 = sp.Identity(N)
-r_low, r_mild, r_severe = sp.symbols("r_low r_mild r_severe", positive=True)
-norm_r = Norm(sp.Symbol("r"))
-
-
-def _residual(initial: bool):
-    integrand = add(tau, mul(C.T, dq), neg(g), neg(tau_f), r)
-    inside = add(mul(M, dq), neg(M0dq0), neg(TimeIntegral(integrand))) if initial else \
-        add(mul(M, dq), neg(TimeIntegral(integrand)))
-    return mul(K, inside)
-
-
-def _law_b(projector_jacobian, projector_lambda):
-    task = add(ddp_d, mul(K_Dp, add(dp_d, neg(mul(J_p, dq)))), mul(K_Pp, add(p_d, neg(f_p))),
-               neg(mul(dJ_p, dq)), mul(J_p, M.I, add(mul(C, dq), g, tau_f)))
-    jac, lam = projector_jacobian, projector_lambda
-    return add(mul(J_p.T, Lambda, task), mul(add(I6, neg(mul(jac.T, lam, jac, M.I))), tau_0))
-
-
 def quantities():
     """The method's formulas as :class:`~analyses.core.result.Quantity` objects, in the
-    exam's order (left-hand sides as sympy objects, so every report typesets them)."""
+    exam's order, built from the pack's declaration (:func:`~robocheck.analyses.exams.method.method`;
+    left-hand sides as sympy objects, so every report typesets them)."""
     from robocheck.analyses.core.result import Quantity
+    from robocheck.analyses.exams.method import condition_sympy, method
 
-    law_a = add(mul(M, J.I, add(ddx_d, mul(K_D, add(dx_d, neg(mul(J, dq)))),
-                               mul(K_P, add(x_d, neg(f))), neg(mul(dJ, dq)))),
-                mul(C, dq), g, tau_f)
-    arrow = {"AB": "A ⇒ B", "AC": "A ⇒ C", "BC": "B ⇒ C", "BA": "B ⇒ A"}
+    m = method()
+    res, n = m.residual, m.symbols["r"][0][0]
+    r, dr, tau = (sp.MatrixSymbol(name, n, 1) for name in ("r", "dr", "tau"))
+    K = sp.MatrixSymbol(res.gain, n, n)
+    integral = TimeIntegral(m.sympy(res.integrand))
+    momentum = m.sympy(res.momentum)
+    p_0 = sp.MatrixSymbol("p_0", n, 1)  # the initial generalized momentum M(q(0)) qdot(0)
     rows = [
-        ("residual_eq9", _residual(False), "eq. (9) as printed: the momentum residual from "
-         "encoder signals, with K > 0 diagonal (no initial momentum)", r),
-        ("residual_eq9_with_p0", _residual(True), "eq. (9) as implemented: with the initial "
-         "momentum p_0 = M(q(0)) q̇(0) subtracted, so r(0) = 0 when the arm starts in motion", r),
-        ("residual_dynamics_eq10", mul(K, add(tau_c, neg(r))), "eq. (10): the residual is a "
-         "first-order filter of the collision torque tau_c", dr),
-        ("law_A_eq11", law_a, "eq. (11), state A: Cartesian feedback linearization of the "
-         "6-D task x = (p, phi), gains K_P, K_D > 0", tau),
-        ("task_inertia", mul(J_p, M.I, J_p.T).I, "the 3 x 3 task inertia of the position "
-         "task, Lambda = (J_p M^-1 J_p^T)^-1", Lambda),
-        ("law_B_eq12_printed", _law_b(J, Lambda_6), "eq. (12) as printed (brackets balanced): the "
-         "projector uses the 6 x 6 Jacobian J with the 3 x 3 Lambda, whose sizes do not "
-         "match", tau),
-        ("law_B_eq12", _law_b(J_p, Lambda), "eq. (12) as implemented: position task through J_p, "
-         "tau_0 = K_r r projected by the dynamically consistent null-space projector", tau),
-        ("null_space_projector", add(I6, neg(mul(J_p.T, Lambda, J_p, M.I))), "the dynamically "
-         "consistent projector N^T of law (12): J_p M^-1 N^T = 0, so tau_0 leaves the position "
-         "task's acceleration alone", sp.Symbol("N^T")),
-        ("law_C_eq13", add(g, mul(K_r, r)), "eq. (13), state C: gravity compensation plus the "
-         "reaction K_r r; the task is abandoned", tau),
-        ("condition_A_to_B", sp.And(r_mild <= norm_r, norm_r < r_severe, evaluate=False),
-         "switch from A to B: a mild collision", sp.Symbol(arrow["AB"])),
-        ("condition_A_to_C", norm_r >= r_severe, "switch from A to C: a severe collision",
-         sp.Symbol(arrow["AC"])),
-        ("condition_B_to_C", norm_r >= r_severe, "switch from B to C: the collision becomes "
-         "severe", sp.Symbol(arrow["BC"])),
-        ("condition_B_to_A", norm_r < r_low, "switch back from B to A (r_low < r_mild gives "
-         "hysteresis)", sp.Symbol(arrow["BA"])),
+        ("residual_eq9", mul(K, add(momentum, neg(integral))),
+         f"{res.source} as printed: {res.meaning} (no initial momentum)", r),
+        ("residual_eq9_with_p0", mul(K, add(momentum, neg(p_0), neg(integral))),
+         f"{res.source} as implemented: with the initial momentum p_0 = M(q(0)) q̇(0) "
+         "subtracted, so r(0) = 0 when the arm starts in motion", r),
+        ("residual_dynamics_eq10", m.sympy(m.dynamics.tree), f"{m.dynamics.source}: the "
+         "residual is a first-order filter of the collision torque tau_c", dr),
     ]
+    for state, law in m.laws.items():
+        key = f"law_{state}_{_eq(law)}"
+        if law.printed_tree is None:
+            rows.append((key, m.sympy(law.tree), f"{law.source}, state {state}: {law.meaning}", tau))
+            continue
+        if "Lambda" in m.definitions:
+            rows.append(("task_inertia", m.sympy(m.definitions["Lambda"].tree), "the 3 x 3 task "
+                         "inertia of the position task, Lambda = (J_p M^-1 J_p^T)^-1",
+                         sp.MatrixSymbol("Lambda", *m.symbols["Lambda"][0])))
+        rows.append((key + "_printed", m.sympy(law.printed_tree, conform=True),
+                     f"{law.source} as printed (brackets balanced): the projector uses the 6 x 6 "
+                     "Jacobian J with the 3 x 3 Lambda, whose sizes do not match", tau))
+        rows.append((key, m.sympy(law.tree), f"{law.source} as implemented: {law.meaning}", tau))
+        projector = _factor_of(law.tree, "tau_0")
+        if projector is not None:
+            rows.append(("null_space_projector", m.sympy(projector), "the dynamically "
+                         "consistent projector N^T of law (12): J_p M^-1 N^T = 0, so tau_0 leaves "
+                         "the position task's acceleration alone", sp.Symbol("N^T")))
+    meaning = {("A", "B"): "switch from A to B: a mild collision",
+               ("A", "C"): "switch from A to C: a severe collision",
+               ("B", "C"): "switch from B to C: the collision becomes severe",
+               ("B", "A"): "switch back from B to A (r_low < r_mild gives hysteresis)"}
+    rules = [t for t in m.transitions if not (t.rule and t.rule != m.rules[0])]
+    rules.sort(key=lambda t: list(meaning).index((t.source, t.target))
+               if (t.source, t.target) in meaning else len(meaning))
+    for t in rules:
+        rows.append((f"condition_{t.source}_to_{t.target}", condition_sympy(t.tree),
+                     meaning.get((t.source, t.target), f"switch from {t.source} to {t.target}"),
+                     sp.Symbol(f"{t.source} ⇒ {t.target}")))
     return [Quantity(key, value, meaning, "", lhs) for key, value, meaning, lhs in rows]
+
+
+def _eq(law) -> str:
+    """``eq11`` of a law printed as ``eq. (11)``."""
+    digits = "".join(ch for ch in law.source if ch.isdigit())
+    return f"eq{digits}" if digits else "law"
+
+
+def _factor_of(tree, name: str):
+    """What multiplies the symbol ``name`` in the sum ``tree`` (``P @ name``: P), or None."""
+    from robocheck.analyses.grading import laws as L
+
+    for term in tree.terms if isinstance(tree, L.Add) else (tree,):
+        if isinstance(term, L.MatMul) and term.factors[-1] == L.Name(name) and len(term.factors) > 1:
+            rest = term.factors[:-1]
+            return rest[0] if len(rest) == 1 else L.MatMul(rest)
+    return None
 
 
 def state_diagram(thresholds=None):

@@ -119,6 +119,8 @@ class Exam:
     rubric: Path | None = None
     #: the official solution's statements, as printed
     statements: tuple[Statement, ...] = ()
+    #: the method of Exercise 2 declared once (``method.yaml``: :mod:`.method`), or None
+    method: object = None
 
     def answered_by(self, analysis: str) -> list[Question]:
         """The questions whose answer the report of ``analysis`` gives."""
@@ -156,7 +158,7 @@ def load_exam(folder: str | Path) -> Exam:
     return _Reader(str(path), node).exam(data, Path(folder))
 
 
-_TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "exercises",
+_TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "method", "exercises",
         "statements", "answer_keys"}
 _STATEMENT = {"id", "source", "question", "expr"}
 _EXERCISE = {"number", "title", "statement", "figure", "questions"}
@@ -231,7 +233,13 @@ class _Reader:
         return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
                     str(top.get("date", "")), self.pack_file(top, "source", folder), tuple(exercises),
                     tuple(questions), keys, folder, self.pack_file(top, "rubric", folder),
-                    self.statements(top.get("statements", []), questions))
+                    self.statements(top.get("statements", []), questions), self.method(top, folder))
+
+    def method(self, top: dict, folder: Path):
+        from robocheck.analyses.exams.method import load_method
+
+        path = self.pack_file(top, "method", folder)
+        return None if path is None else load_method(path, _Reader)
 
     def statements(self, items, questions) -> tuple[Statement, ...]:
         if not isinstance(items, list):

@@ -101,8 +101,11 @@ class Transpose:
 Law = Union[Name, Add, Neg, Scale, MatMul, Inv, Transpose]
 
 
-def parse_law(text) -> Law:
+def parse_law(text, names=LAW_NAMES) -> Law:
     """An Exercise 2 answer as a :data:`Law` tree; :class:`~robocheck.analyses.grading.parse.ParseError` if refused.
+
+    ``names`` are the names it may use (default the answers' :data:`LAW_NAMES`; an
+    exam pack's method declares its own).
 
     >>> parse_law("M @ inv(J) @ (ddx_d - Jdot @ dq) + C @ dq + g + tau_f")  # doctest: +ELLIPSIS
     Add(terms=(MatMul(factors=(Name(name='M'), Inv(arg=Name(name='J')), Add(...))), ...))
@@ -112,7 +115,7 @@ def parse_law(text) -> Law:
     robocheck.analyses.grading.parse.ParseError: * multiplies by a number; use @ for the matrix product: "K_r * r"
     """
     node, source = read_tree(text)
-    law = _LawBuilder(source).build(node)
+    law = _LawBuilder(source, tuple(names)).build(node)
     if isinstance(law, Fraction):
         raise ParseError(f"a law is a vector, not a number: {echo(source)}")
     return law
@@ -121,8 +124,8 @@ def parse_law(text) -> Law:
 class _LawBuilder:
     """ast -> Law; plain numbers are carried as Fraction until they scale a matrix."""
 
-    def __init__(self, source: str):
-        self.source = source
+    def __init__(self, source: str, names: tuple = LAW_NAMES):
+        self.source, self.names = source, names
 
     def build(self, node):
         method = getattr(self, "_" + type(node).__name__, None)
@@ -134,11 +137,11 @@ class _LawBuilder:
         return literal_number(node, self.source)
 
     def _Name(self, node):
-        if node.id in LAW_NAMES:
+        if node.id in self.names:
             return Name(node.id)
         if node.id == "inv":
             raise refuse(node, self.source, "inv is a function: write inv(X)")
-        close = difflib.get_close_matches(node.id, LAW_NAMES, n=1)
+        close = difflib.get_close_matches(node.id, self.names, n=1)
         hint = f"; did you mean {close[0]}?" if close else ""
         raise refuse(node, self.source, f"unknown name (not one of the exam's matrices){hint}")
 

@@ -1,0 +1,547 @@
+"""The method of an exercise, declared once in its exam pack (``method.yaml``).
+
+The residual and its dynamics, the control laws of the states and the transition rules
+are read from the pack as law and condition trees (the answers' safe syntax:
+:mod:`~robocheck.analyses.grading.laws`, :mod:`~robocheck.analyses.grading.conditions`;
+never evaluated as Python).  From that one declaration come
+
+- the typeset maths of the reports (:func:`to_sympy`, :func:`condition_sympy`);
+- the grader's references (:meth:`Method.reference`);
+- the transition function the simulator runs (:func:`transition_table`: the rules as
+  bands of ``||r||``), and the check that holds the simulator's numeric kernels to the
+  laws and the observer (:func:`declared_step`, :mod:`robocheck.analyses.arm6r.declared`).
+
+>>> m = method()
+>>> m.laws["C"].text, m.laws["C"].key
+('g + K_r @ r', 'tau_C')
+>>> [(t.source, t.target, t.label) for t in m.transitions][:2]
+[('A', 'C', '||r|| >= r_severe'), ('A', 'B', 'r_mild <= ||r|| < r_severe')]
+>>> m.rules
+('r_low', 'r_mild')
+>>> next_of = transition_table(m, {"r_low": 1.0, "r_mild": 2.0, "r_severe": 6.0}, "r_low")
+>>> [row[0] for row in next_of["B"]], next_of["C"]
+(['C', 'A'], ())
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from robocheck.analyses.core.errors import InputError
+
+#: the names a condition compares (the grader's condition syntax)
+THRESHOLD_NAMES = ("r_low", "r_mild", "r_severe")
+
+
+@dataclass(frozen=True)
+class Law:
+    """One declared expression: ``name`` (a state, ``rdot``, a definition), the answer
+    ``key`` that asks for it (or ""), ``source`` (where the exam prints it), ``text`` (the
+    safe syntax), ``tree`` (its parsed law), ``meaning``; ``printed``/``printed_tree``
+    the form as printed, when it differs."""
+
+    name: str
+    key: str
+    source: str
+    text: str
+    tree: object
+    meaning: str = ""
+    printed: str = ""
+    printed_tree: object = None
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One transition: from ``source`` to ``target`` when ``tree`` (a condition) holds;
+    ``rule`` names one of alternatives (or ""), ``accepted`` marks a variant the solution
+    allows; ``label`` is the condition as the reports and traces print it."""
+
+    key: str
+    source: str
+    target: str
+    text: str
+    tree: object
+    label: str
+    rule: str = ""
+    accepted: bool = False
+
+
+@dataclass(frozen=True)
+class Residual:
+    """The residual ``r = K (momentum - int integrand ds)``: ``gain`` (a symbol),
+    ``momentum`` and ``integrand`` (trees), ``held`` (the input held over a period)."""
+
+    source: str
+    gain: str
+    momentum: object
+    integrand: object
+    held: str
+    meaning: str
+    momentum_text: str
+    integrand_text: str
+
+
+@dataclass(frozen=True, eq=False)
+class Method:
+    """An exercise's method, read from its pack's ``method.yaml`` (:func:`load_method`)."""
+
+    path: Path
+    symbols: dict  # name -> ((rows, cols), meaning)
+    printed_names: dict  # name -> the name the reports typeset, where it differs
+    residual: Residual
+    dynamics: Law
+    laws: dict  # state -> Law
+    definitions: dict  # name -> Law
+    states: tuple
+    transitions: tuple  # of Rule, in the order they are tried
+    thresholds: dict  # name -> float [N m]
+    gains: dict  # symbol -> float or tuple of floats
+    rules: tuple = field(default=())
+
+    @property
+    def initial(self) -> str:
+        return self.states[0]
+
+    def final(self, state: str) -> bool:
+        """Whether no rule leaves ``state``."""
+        return not any(t.source == state for t in self.transitions)
+
+    def reference(self, key: str) -> str:
+        """The declared text an answer key asks for (a law, or a rule's default condition)."""
+        for law in (self.dynamics, *self.laws.values()):
+            if law.key == key:
+                return law.text
+        for t in self.transitions:
+            if t.key == key and not t.accepted:
+                return t.text
+        raise KeyError(key)
+
+    def variants(self, key: str) -> list:
+        """The accepted alternatives of an answer key's rule."""
+        return [t for t in self.transitions if t.key == key and t.accepted]
+
+    def shapes(self) -> dict:
+        return {n: s for n, (s, _) in self.symbols.items()}
+
+    def sympy(self, tree, conform: bool = False):
+        """A declared tree as sympy (:func:`to_sympy`) over the names the reports print."""
+        return to_sympy(tree, self.shapes(), conform, self.printed_names)
+
+
+def method() -> Method:
+    """The method of the exam pack in use (:func:`robocheck.analyses.exams.exam`)."""
+    from robocheck.analyses.exams import exam
+
+    pack = exam()
+    if pack.method is None:
+        raise InputError(f"{pack.folder / 'exam.yaml'}: method: the pack declares no method "
+                         "(method.yaml), which Exercise 2 needs")
+    return pack.method
+
+
+# ---------------------------------------------------------------------------
+# reading
+
+_TOP = {"exercise", "symbols", "residual", "dynamics", "laws", "definitions", "states",
+        "transitions", "setting"}
+_LAW = {"key", "source", "tau", "printed", "meaning"}
+_RULE = {"key", "from", "to", "when", "rule", "accepted"}
+
+
+def load_method(path: Path, reader_cls) -> Method:
+    """Read and check ``method.yaml`` at ``path``; InputError naming the file, the key and
+    the line of the first problem (``reader_cls`` is the pack's reader)."""
+    from robocheck.analyses.core import yamlsafe
+
+    data, node = yamlsafe.load(path, "exam method")
+    return _MethodReader(str(path), node, reader_cls).method(data, path)
+
+
+class _MethodReader:
+    def __init__(self, where, node, reader_cls):
+        self.r = reader_cls(where, node)
+
+    def method(self, data, path) -> Method:
+        r = self.r
+        top = r.mapping(data, (), _TOP, _TOP - {"definitions", "exercise"})
+        symbols = self.symbols(top["symbols"])
+        names = tuple(symbols)
+        res = r.mapping(top["residual"], ("residual",), {"source", "gain", "momentum", "integrand",
+                                                         "held", "meaning"},
+                        {"source", "gain", "momentum", "integrand", "held"})
+        for k in ("gain", "held"):
+            if res[k] not in symbols:
+                r.fail(("residual", k), f"{str(res[k])[:30]!r} is not a declared symbol")
+        residual = Residual(r.text(res["source"], ("residual", "source")), res["gain"],
+                            self.law(res["momentum"], ("residual", "momentum"), names, symbols),
+                            self.law(res["integrand"], ("residual", "integrand"), names, symbols),
+                            res["held"], str(res.get("meaning", "")).strip(),
+                            str(res["momentum"]).strip(), str(res["integrand"]).strip())
+        dyn = r.mapping(top["dynamics"], ("dynamics",), {"key", "source", "rdot"}, {"source", "rdot"})
+        dynamics = Law("rdot", str(dyn.get("key", "")), r.text(dyn["source"], ("dynamics", "source")),
+                       str(dyn["rdot"]).strip(),
+                       self.law(dyn["rdot"], ("dynamics", "rdot"), names, symbols))
+        states = r.names(top["states"], ("states",))
+        if len(states) < 2 or len(set(states)) != len(states):
+            r.fail(("states",), "must name two or more different states")
+        laws_in = r.mapping(top["laws"], ("laws",), set(states), set(states))
+        laws = {s: self.state_law(s, laws_in[s], names, symbols) for s in states}
+        defs = {}
+        for name, spec in (top.get("definitions") or {}).items():
+            path_ = ("definitions", name)
+            r.mapping(spec, path_, {"source", "expr"}, {"source", "expr"})
+            if name not in symbols:
+                r.fail(path_, f"{str(name)[:30]!r} is not a declared symbol")
+            defs[name] = Law(name, "", r.text(spec["source"], path_ + ("source",)),
+                             str(spec["expr"]).strip(),
+                             self.law(spec["expr"], path_ + ("expr",), names, symbols))
+        transitions, rules = self.transitions(top["transitions"], states)
+        thresholds, gains = self.setting(top["setting"], symbols)
+        printed_names = {n: str(v["print"]) for n, v in top["symbols"].items()
+                         if isinstance(v, dict) and "print" in v}
+        return Method(path, symbols, printed_names, residual, dynamics, laws, defs, states, transitions,
+                      thresholds, gains, rules)
+
+    def symbols(self, items) -> dict:
+        r = self.r
+        if not isinstance(items, dict) or not items:
+            r.fail(("symbols",), "must be a mapping of symbol names")
+        out = {}
+        for name, spec in items.items():
+            path = ("symbols", name)
+            if not isinstance(name, str) or not name.isidentifier():
+                r.fail(path, "a symbol is a name (letters, digits, _)")
+            r.mapping(spec, path, {"shape", "meaning", "print"}, {"shape", "meaning"})
+            if "print" in spec and not re.fullmatch(r"[A-Za-z][\w,]{0,15}", str(spec["print"])):
+                r.fail(path + ("print",), "must be a short name (letters, digits, _ and ,)")
+            shape = spec["shape"]
+            if not (isinstance(shape, list) and len(shape) == 2 and all(
+                    isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= 12 for n in shape)):
+                r.fail(path + ("shape",), "must be [rows, columns], integers 1 to 12")
+            out[name] = (tuple(shape), r.text(spec["meaning"], path + ("meaning",)))
+        return out
+
+    def law(self, text, path, names, symbols):
+        from robocheck.analyses.grading.parse import ParseError
+        from robocheck.analyses.grading.laws import parse_law
+
+        if not isinstance(text, str):
+            self.r.fail(path, "must be a law in the safe syntax, e.g. g + K_r @ r")
+        try:
+            tree = parse_law(text, names)
+        except ParseError as exc:
+            self.r.fail(path, str(exc))
+        shape = _shape_of(tree, {n: s for n, (s, _) in symbols.items()})
+        if isinstance(shape, str):
+            self.r.fail(path, shape)
+        return tree
+
+    def state_law(self, state, spec, names, symbols) -> Law:
+        r, path = self.r, ("laws", state)
+        r.mapping(spec, path, _LAW, {"source", "tau"})
+        tree = self.law(spec["tau"], path + ("tau",), names, symbols)
+        printed_tree = None
+        if "printed" in spec:
+            from robocheck.analyses.grading.laws import parse_law
+            from robocheck.analyses.grading.parse import ParseError
+
+            try:  # as printed: read, not shape-checked (a printed slip may not conform)
+                printed_tree = parse_law(spec["printed"], names)
+            except ParseError as exc:
+                r.fail(path + ("printed",), str(exc))
+        return Law(state, str(spec.get("key", "")), r.text(spec["source"], path + ("source",)),
+                   " ".join(str(spec["tau"]).split()), tree, " ".join(str(spec.get("meaning", "")).split()),
+                   " ".join(str(spec.get("printed", "")).split()), printed_tree)
+
+    def transitions(self, items, states):
+        from robocheck.analyses.grading.conditions import parse_condition
+        from robocheck.analyses.grading.parse import ParseError
+
+        r = self.r
+        if not isinstance(items, list) or not items:
+            r.fail(("transitions",), "must be a non-empty list of rules")
+        out, pairs = [], {}
+        for i, spec in enumerate(items):
+            path = ("transitions", i)
+            r.mapping(spec, path, _RULE, {"from", "to", "when"})
+            for k in ("from", "to"):
+                if spec[k] not in states:
+                    r.fail(path + (k,), f"{str(spec[k])[:20]!r} is not a state ({', '.join(states)})")
+            if spec["from"] == spec["to"]:
+                r.fail(path, "a rule leaves its state")
+            try:
+                tree = parse_condition(str(spec["when"]))
+            except ParseError as exc:
+                r.fail(path + ("when",), str(exc))
+            try:
+                label = condition_label(tree)
+                _band(tree, {n: float(k + 1) for k, n in enumerate(THRESHOLD_NAMES)})
+            except ValueError as exc:
+                r.fail(path + ("when",), str(exc))
+            rule = str(spec.get("rule", ""))
+            pair = (spec["from"], spec["to"])
+            pairs.setdefault(pair, []).append(rule)
+            out.append(Rule(str(spec.get("key", "")), spec["from"], spec["to"],
+                            str(spec["when"]).strip(), tree, label, rule,
+                            bool(spec.get("accepted", False))))
+        rules: tuple = ()
+        for pair, names in pairs.items():
+            if len(names) > 1:
+                if rules or not all(names) or len(set(names)) != len(names):
+                    r.fail(("transitions",), f"the alternatives {pair[0]} -> {pair[1]} need each "
+                                             "a different rule name (one pair of states may have them)")
+                rules = tuple(names)
+        return tuple(out), rules
+
+    def setting(self, spec, symbols):
+        from robocheck.analyses.arm6r.statemachine import Thresholds
+
+        r = self.r
+        r.mapping(spec, ("setting",), {"thresholds", "gains"}, {"thresholds", "gains"})
+        th = r.mapping(spec["thresholds"], ("setting", "thresholds"), set(THRESHOLD_NAMES),
+                       set(THRESHOLD_NAMES))
+        for k, v in th.items():
+            if isinstance(v, bool) or not isinstance(v, (int, float)):
+                r.fail(("setting", "thresholds", k), f"must be a number [N m], got {str(v)[:20]!r}")
+        try:
+            Thresholds(**{k: float(v) for k, v in th.items()})
+        except ValueError as exc:
+            name, _, message = str(exc).partition(": ")
+            r.fail(("setting", "thresholds", name), message)
+        gains = {}
+        for k, v in (spec["gains"] or {}).items():
+            path = ("setting", "gains", k)
+            if k not in symbols:
+                r.fail(path, f"{str(k)[:30]!r} is not a declared symbol")
+            rows = symbols[k][0][0]
+            values = v if isinstance(v, list) else [v]
+            if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                       and x > 0 for x in values) or len(values) not in (1, rows):
+                r.fail(path, f"must be a positive number or {rows} of them (a diagonal)")
+            gains[k] = float(values[0]) if not isinstance(v, list) else tuple(float(x) for x in values)
+        return {k: float(v) for k, v in th.items()}, gains
+
+
+def _shape_of(tree, shapes: dict, conform: bool = False):
+    """The shape of ``tree`` from the symbols' shapes, or a message naming the mismatch."""
+    from robocheck.analyses.grading import laws as L
+
+    try:
+        return to_sympy(tree, shapes).shape
+    except (ValueError, TypeError) as exc:  # sympy's ShapeError is a ValueError
+        return f"{L.law_text(tree)}: the sizes do not match ({exc})"
+
+
+# ---------------------------------------------------------------------------
+# sympy forms (for the reports)
+
+def to_sympy(tree, shapes: dict, conform: bool = False, names: dict | None = None):
+    """The law ``tree`` as unevaluated sympy matrix expressions over ``MatrixSymbol``\\ s of
+    ``shapes`` (name -> (rows, cols)), in the order written.  ``conform`` reads a square
+    factor whose declared size does not fit its neighbour at the neighbour's size (how
+    the printed eq. (12) can only be read); ``names`` renames symbols (name -> printed).
+
+    >>> m = method()
+    >>> str(to_sympy(m.laws["C"].tree, m.shapes()))
+    'K_r*r + g'
+    """
+    import sympy as sp
+
+    from robocheck.analyses.grading import laws as L
+
+    def build(t, want_rows=None):
+        if isinstance(t, L.Name):
+            rows, cols = shapes[t.name]
+            if conform and want_rows is not None and rows == cols and rows != want_rows:
+                rows = cols = want_rows
+            if t.name == "I" and rows == cols:  # the identity of the law syntax
+                return sp.Identity(rows)
+            return sp.MatrixSymbol((names or {}).get(t.name, t.name), rows, cols)
+        if isinstance(t, L.Neg):
+            return sp.MatMul(sp.S.NegativeOne, build(t.arg), evaluate=False)
+        if isinstance(t, L.Scale):
+            return sp.MatMul(sp.Rational(t.factor.numerator, t.factor.denominator), build(t.arg),
+                             evaluate=False)
+        if isinstance(t, L.Transpose):
+            return build(t.arg).T
+        if isinstance(t, L.Inv):
+            return build(t.arg).I
+        if isinstance(t, L.Add):
+            return sp.MatAdd(*[build(x) for x in t.terms], evaluate=False)
+        factors = [build(t.factors[0])]
+        for f in t.factors[1:]:
+            factors.append(build(f, factors[-1].shape[1]))
+        out = sp.MatMul(*factors, evaluate=False)
+        out.shape  # noqa: B018 -- validate
+        for a, b in zip(factors, factors[1:]):
+            if a.shape[1] != b.shape[0]:
+                raise ValueError(f"{a.shape} times {b.shape}")
+        return out
+
+    return build(tree)
+
+
+def condition_sympy(tree):
+    """A condition tree as a sympy relation over ``||r||`` and the thresholds, in the order
+    written (a chained comparison as ``And``)."""
+    import sympy as sp
+
+    from robocheck.analyses.core.symbols import Norm
+    from robocheck.analyses.grading import conditions as K
+
+    ops = {"<": sp.StrictLessThan, "<=": sp.LessThan, ">": sp.StrictGreaterThan,
+           ">=": sp.GreaterThan}
+
+    def operand(o):
+        if isinstance(o, K.Var):
+            return Norm(sp.Symbol("r")) if o.name == "norm_r" else sp.Symbol(o.name, positive=True)
+        if isinstance(o, K.Const):
+            return sp.Rational(o.value.numerator, o.value.denominator)
+        a, b = operand(o.left), operand(o.right)
+        return {"+": sp.Add, "-": lambda x, y: sp.Add(x, -y), "*": sp.Mul,
+                "/": lambda x, y: sp.Mul(x, 1 / y)}[o.op](a, b)
+
+    def build(t):
+        if isinstance(t, K.AllOf):
+            return sp.And(*[build(p) for p in t.parts], evaluate=False)
+        return ops[t.op](operand(t.left), operand(t.right), evaluate=False)
+
+    return build(tree)
+
+
+def condition_label(tree) -> str:
+    """The condition as traces and reports print it: ``||r||`` for ``norm_r``, two
+    comparisons that share their middle operand chained.
+
+    >>> from robocheck.analyses.grading.conditions import parse_condition
+    >>> condition_label(parse_condition("norm_r >= r_mild and norm_r < r_severe"))
+    'r_mild <= ||r|| < r_severe'
+    """
+    from robocheck.analyses.grading import conditions as K
+
+    flip = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
+
+    def side(c):  # norm_r on the left
+        if isinstance(c.left, K.Var) and c.left.name == "norm_r":
+            return c
+        if isinstance(c.right, K.Var) and c.right.name == "norm_r":
+            return K.Comparison(c.right, flip[c.op], c.left)
+        raise ValueError("each comparison compares norm_r with the thresholds")
+
+    def text(o):
+        return "||r||" if isinstance(o, K.Var) and o.name == "norm_r" else \
+            K._operand_text(o).replace("norm_r", "||r||")
+
+    parts = [side(c) for c in (tree.parts if isinstance(tree, K.AllOf) else (tree,))]
+    if len(parts) == 2 and {parts[0].op[0], parts[1].op[0]} == {"<", ">"}:
+        lower, upper = (parts[0], parts[1]) if parts[0].op[0] == ">" else (parts[1], parts[0])
+        return f"{text(lower.right)} {flip[lower.op]} ||r|| {upper.op} {text(upper.right)}"
+    return " and ".join(f"||r|| {p.op} {text(p.right)}" for p in parts)
+
+
+# ---------------------------------------------------------------------------
+# the transition function
+
+def _band(tree, thresholds: dict):
+    """The condition as a band of ``||r||``: ``(lo, lo_closed, hi, hi_closed)``."""
+    from robocheck.analyses.grading import conditions as K
+    import numpy as np
+
+    lo, lo_closed, hi, hi_closed = -math.inf, False, math.inf, False
+    values = dict(thresholds)
+    for c in tree.parts if isinstance(tree, K.AllOf) else (tree,):
+        if isinstance(c.left, K.Var) and c.left.name == "norm_r":
+            op, other = c.op, c.right
+        elif isinstance(c.right, K.Var) and c.right.name == "norm_r":
+            op, other = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}[c.op], c.left
+        else:
+            raise ValueError("each comparison compares norm_r with the thresholds")
+        values["norm_r"] = 0.0
+        try:
+            bound = float(K._value(other, values))
+        except KeyError:
+            raise ValueError("norm_r is compared with the thresholds, not with itself") from None
+        if "norm_r" in K._operand_text(other) or not np.isfinite(bound):
+            raise ValueError("norm_r is compared with the thresholds, not with itself")
+        if op in (">", ">="):
+            if bound > lo or (bound == lo and op == ">"):
+                lo, lo_closed = bound, op == ">="
+        elif bound < hi or (bound == hi and op == "<"):
+            hi, hi_closed = bound, op == "<="
+    return lo, lo_closed, hi, hi_closed
+
+
+def transition_table(m: Method, thresholds: dict, rule: str = "") -> dict:
+    """state -> the rules leaving it, in order, as ``(target, lo, lo_closed, hi,
+    hi_closed, label)``: the band of ``||r||`` where each fires, for these thresholds
+    (name -> N m) and the alternative ``rule`` (default: each pair's first)."""
+    return _table(m, tuple(sorted(thresholds.items())), rule)
+
+
+@functools.lru_cache(maxsize=256)
+def _table(m: Method, thresholds: tuple, rule: str) -> dict:
+    th = dict(thresholds)
+    out: dict = {s: [] for s in m.states}
+    chosen = rule or (m.rules[0] if m.rules else "")
+    for t in m.transitions:
+        if t.rule and t.rule != chosen:
+            continue
+        out[t.source].append((t.target, *_band(t.tree, th), t.label))
+    return {s: tuple(v) for s, v in out.items()}
+
+
+def fires(row, norm_r: float) -> bool:
+    """Whether a row of :func:`transition_table` fires at ``norm_r``."""
+    _, lo, lo_closed, hi, hi_closed, _ = row
+    return (norm_r >= lo if lo_closed else norm_r > lo) and (norm_r <= hi if hi_closed else norm_r < hi)
+
+
+def keep_band(rows) -> tuple[float, float]:
+    """``[lo, hi)`` of ``||r||`` inside which none of ``rows`` can fire (conservative: a
+    value outside may still keep the state; the caller asks the table then)."""
+    lo, hi = -math.inf, math.inf
+    for _, a, a_closed, b, b_closed, _ in rows:
+        if a == -math.inf:  # fires below b: keep from b on
+            lo = max(lo, math.nextafter(b, math.inf) if b_closed else b)
+    for _, a, a_closed, b, b_closed, _ in rows:
+        if a != -math.inf and a >= lo:  # fires from a on
+            hi = min(hi, a if a_closed else math.nextafter(a, math.inf))
+    return lo, hi
+
+
+# ---------------------------------------------------------------------------
+# the declared observer, one control period
+
+def declared_step(m: Method, values: dict, prev: dict, dt: float) -> dict:
+    """One period of the residual as declared, discretised as the simulator's observer
+    is: the held input exact over the period (zero-order hold), the rest of the integrand
+    by the trapezoidal rule, solved for ``r_k`` (the integrand is affine in ``r``).
+
+    ``values``: the symbols at ``t_k`` (``r`` is not read); ``prev``: ``{"S", "rest",
+    "r", "held", "p0"}`` of ``t_{k-1}`` (``S`` the integral so far, ``rest`` the
+    integrand without the held input at ``t_{k-1}``).  Returns the same keys at ``t_k``.
+    """
+    import numpy as np
+
+    from robocheck.analyses.grading.laws import evaluate
+
+    res = m.residual
+    n = m.symbols["r"][0][0]
+    zero = np.zeros((n, 1))
+    gain = np.asarray(values[res.gain], float)
+
+    def integrand(r, held):
+        return evaluate(res.integrand, {**values, "r": r, res.held: held})
+
+    rest = integrand(zero, zero)
+    unit = [integrand(np.eye(n)[:, [j]], zero) - rest for j in range(n)]
+    dR = np.hstack(unit)  # d integrand / d r (the identity in (9))
+    base = prev["S"] + dt * prev["held"] + dt / 2 * (prev["rest"] + rest + dR @ prev["r"])
+    momentum = evaluate(res.momentum, values)
+    # r = K (p - p0 - base - dt/2 dR r)  =>  (I + K dR dt/2) r = K (p - p0 - base)
+    r = np.linalg.solve(np.eye(n) + gain @ dR * (dt / 2), gain @ (momentum - prev["p0"] - base))
+    return {"S": base + dt / 2 * dR @ r, "rest": rest, "r": r, "p0": prev["p0"]}

@@ -1,0 +1,121 @@
+# The method of Exercise 2, declared once: the residual (9) and its dynamics (10), the
+# control laws (11)-(13), the transition rules of Fig. 2, and the setting of the episodes
+# (thresholds and gains).  Everything that implements or shows the method reads it from
+# here: the typeset maths of the reports, the grader's references, and the check that
+# holds the simulator's fast numeric kernels (observer step, laws, transition function)
+# to this declaration at seeded random states of the real arm.
+#
+# Expressions are in the safe law syntax of the answers (``@`` the matrix product,
+# ``inv(X)``, ``X.T``, ``+ -``, a plain number times a matrix), never evaluated as Python,
+# over the symbols below; conditions compare norm_r = ||r|| with the thresholds.
+exercise: 2
+
+# name: [rows, columns], meaning, and ``print``: the name the reports typeset when it is not
+# the symbol's own (dots and subscripts: reports.notation); n = 6 joints, m = 3 position task
+symbols:
+  M: {shape: [6, 6], meaning: "inertia matrix M(q)"}
+  C: {shape: [6, 6], meaning: "Coriolis and centrifugal matrix C(q, dq)"}
+  g: {shape: [6, 1], meaning: "gravity torques g(q)"}
+  tau_f: {shape: [6, 1], meaning: "friction torques tau_f(dq)"}
+  tau: {shape: [6, 1], meaning: "the commanded joint torques"}
+  tau_c: {shape: [6, 1], meaning: "the joint torque of a collision"}
+  tau_0: {shape: [6, 1], meaning: "the null-space torque of law (12)"}
+  q: {shape: [6, 1], meaning: "joint positions"}
+  dq: {shape: [6, 1], meaning: "joint velocities"}
+  r: {shape: [6, 1], meaning: "the momentum residual"}
+  J: {shape: [6, 6], meaning: "the analytic Jacobian of the task x = (p, phi)"}
+  J_p: {shape: [3, 6], meaning: "the position rows of J"}
+  J_phi: {shape: [3, 6], meaning: "the orientation rows of J"}
+  Jdot: {shape: [6, 6], meaning: "the time derivative of J", print: dJ}
+  Jdot_p: {shape: [3, 6], meaning: "the time derivative of J_p", print: dJ_p}
+  Lambda: {shape: [3, 3], meaning: "the task inertia of the position task"}
+  I: {shape: [6, 6], meaning: "the identity"}
+  f: {shape: [6, 1], meaning: "the task x = f(q)"}
+  f_p: {shape: [3, 1], meaning: "the end-effector position p = f_p(q)"}
+  x_d: {shape: [6, 1], meaning: "the desired task"}
+  dx_d: {shape: [6, 1], meaning: "the desired task velocity"}
+  ddx_d: {shape: [6, 1], meaning: "the desired task acceleration"}
+  p_d: {shape: [3, 1], meaning: "the desired position"}
+  dp_d: {shape: [3, 1], meaning: "the desired velocity"}
+  ddp_d: {shape: [3, 1], meaning: "the desired acceleration"}
+  K: {shape: [6, 6], meaning: "the observer gain, diagonal, > 0"}
+  K_P: {shape: [6, 6], meaning: "the proportional gain of law (11), > 0"}
+  K_D: {shape: [6, 6], meaning: "the derivative gain of law (11), > 0"}
+  K_Pp: {shape: [3, 3], meaning: "the proportional gain of law (12), > 0", print: "K_P,p"}
+  K_Dp: {shape: [3, 3], meaning: "the derivative gain of law (12), > 0", print: "K_D,p"}
+  K_r: {shape: [6, 6], meaning: "the reaction gain of laws (12) and (13), > 0"}
+
+# eq. (9): r = K (M dq - int_0^t integrand ds); ``held`` is the input held over each
+# control period (the commanded torque), the rest of the integrand is the state's
+residual:
+  source: eq. (9)
+  gain: K
+  momentum: M @ dq
+  integrand: tau + C.T @ dq - g - tau_f + r
+  held: tau
+  meaning: >-
+    the momentum residual from encoder signals, with K > 0 diagonal
+
+# eq. (10), what (9) implies: the residual is a first-order filter of tau_c
+dynamics:
+  key: rdot
+  source: eq. (10)
+  rdot: K @ (tau_c - r)
+
+# the laws of the states; ``key`` is the answer key that asks for the law
+laws:
+  A:
+    key: tau_A
+    source: eq. (11)
+    tau: M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) + C @ dq + g + tau_f
+    meaning: Cartesian feedback linearization of the 6-D task x = (p, phi), gains K_P, K_D > 0
+  B:
+    key: tau_B
+    source: eq. (12)
+    # as implemented (and graded): the projector with the 3 x 6 J_p, which the task
+    # inertia Lambda = (J_p M^-1 J_p^T)^-1 needs
+    tau: >-
+      J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq
+      + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0
+    # as printed: the projector multiplies the 6 x 6 J by the 3 x 3 Lambda
+    printed: >-
+      J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq
+      + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J.T @ Lambda @ J @ inv(M)) @ tau_0
+    meaning: >-
+      position task through J_p, tau_0 = K_r r projected by the dynamically consistent
+      null-space projector
+  C:
+    key: tau_C
+    source: eq. (13)
+    tau: g + K_r @ r
+    meaning: gravity compensation plus the reaction K_r r; the task is abandoned
+
+# what the laws use, defined by the solution
+definitions:
+  Lambda: {source: "after eq. (12)", expr: inv(J_p @ inv(M) @ J_p.T)}
+  tau_0: {source: "after eq. (12)", expr: K_r @ r}
+
+# the state diagram of Fig. 2: the first state is the initial one; a state no rule leaves
+# is final.  Rules are tried in order; ``key`` is the answer key that asks for the rule.
+# Two rules from the same state to the same state are alternatives: the first is the
+# default, each is named by its ``rule``, and one marked ``accepted`` is a variant the
+# solution allows.
+states: [A, B, C]
+transitions:
+  - {key: trans_AC, from: A, to: C, when: "norm_r >= r_severe"}
+  - {key: trans_AB, from: A, to: B, when: "r_mild <= norm_r < r_severe"}
+  - {key: trans_BC, from: B, to: C, when: "norm_r >= r_severe"}
+  - {key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}
+  - {key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_mild, accepted: true}
+
+# the setting of the episodes: the thresholds [N m] and the diagonals of the gains (a
+# number: the same on every joint), which an episode file may override
+setting:
+  thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
+  gains:
+    K_P: [400.0, 400.0, 400.0, 100.0, 100.0, 100.0]
+    K_D: [40.0, 40.0, 40.0, 20.0, 20.0, 20.0]
+    K_Pp: 400.0
+    K_Dp: 40.0
+    K: 50.0
+    K_r: 0.5
