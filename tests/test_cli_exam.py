@@ -27,8 +27,9 @@ def one_line(result) -> str:
 def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     dest = tmp_path / "mine"
     done = invoke("exam", "new", dest)
-    assert done.exit_code == 0 and "3 files" in done.stdout
-    assert sorted(p.name for p in dest.iterdir()) == ["exam.txt", "exam.yaml", "rubric.yaml"]
+    assert done.exit_code == 0 and "4 files" in done.stdout
+    assert sorted(p.name for p in dest.iterdir()) == ["exam.txt", "exam.yaml", "method.yaml",
+                                                      "rubric.yaml"]
     assert all((dest / p.name).read_bytes() == p.read_bytes() for p in dest.iterdir()
                for p in [PACK / p.name])
     checked = invoke("exam", "check", dest)
