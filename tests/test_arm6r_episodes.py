@@ -80,7 +80,7 @@ def test_defaults_and_text_numbers(tmp_path):
     ({"audit": {"residual_tolerance": 0.4}}, "audit.residual_tolerance_reason: missing"),
     ({"audit": {"residual_relative_tolerance": 0.05}}, "audit.residual_relative_tolerance: unknown key"),
     ({"duration": -1}, "duration: must be > 0"),
-    ({"b_to_a": "r_severe"}, "b_to_a: expected r_low (hysteresis) or r_mild"),
+    ({"b_to_a": "r_severe"}, "b_to_a: expected r_low or r_mild"),
     ({"durations": 2}, "durations: unknown key"),
     ({"name": "../etc"}, "name: expected letters"),
     ({"initial": {"q": [0, 1]}}, "initial.q: expected a list of 6 numbers"),

@@ -19,7 +19,7 @@ def thresholds(draw):
 norms = st.lists(st.floats(0, 2e3, allow_nan=False), min_size=1, max_size=200)
 
 
-@given(thresholds(), norms, st.sampled_from(sm.B_TO_A))
+@given(thresholds(), norms, st.sampled_from(sm.rules()))
 def test_rules_of_the_official_solution(th, ns, rule):
     state = "A"
     for n in ns:
@@ -39,7 +39,7 @@ def test_rules_of_the_official_solution(th, ns, rule):
         state = new
 
 
-@given(thresholds(), norms, st.sampled_from(sm.B_TO_A))
+@given(thresholds(), norms, st.sampled_from(sm.rules()))
 def test_replay_agrees_with_stepping_and_c_is_final(th, ns, rule):
     states = sm.replay(ns, th, rule)
     if "C" in states:

@@ -91,7 +91,8 @@ from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, sca
 from robocheck.analyses.arm6r.sensors import Sensors
 # RECORDS: the records simulate_batch can keep per sample, each (n, 6): the reference's
 from robocheck.analyses.arm6r.simulator import MEAN_POINTS, RECORDS, _period_mean_torque
-from robocheck.analyses.arm6r.statemachine import next_state
+from robocheck.analyses.arm6r.statemachine import next_state, table
+from robocheck.analyses.exams.method import keep_band
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Transition
 
@@ -215,10 +216,9 @@ class _Episodes:
         self.sensors = [Sensors(ep.sensors, dt, m, seed, x)
                         for ep, seed, x, m in zip(episodes, seeds, ideal, self.n_of)]
         th = [ep.thresholds for ep in episodes]
-        self.r_low = np.array([x.r_low for x in th], float)
-        self.r_mild = np.array([x.r_mild for x in th], float)
-        self.r_severe = np.array([x.r_severe for x in th], float)
-        self.release = np.array([x.release(ep.b_to_a) for x, ep in zip(th, episodes)], float)
+        # the band of ||r|| that keeps each state, per episode (the declared rules: statemachine)
+        self.keep = [{code: keep_band(rows.get(s, ())) for code, s in enumerate("ABC")}
+                     for rows in (table(x, ep.b_to_a) for x, ep in zip(th, episodes))]
         self._desired(times, dt)
 
     def _gains(self, controllers):
@@ -765,6 +765,8 @@ class _ControllerSide:
         for i in np.flatnonzero(moved).tolist():
             ep, prev = E.episodes[i], self.states[i]
             state, cond = next_state(prev, float(nr[i]), ep.thresholds, ep.b_to_a)
+            if state == prev:  # outside the band, yet no rule fired (the band is conservative)
+                continue
             self.transitions[i].append(Transition(k, float(t), prev, state, float(nr[i]), cond))
             self.states[i], old[i] = state, "ABC".index(state)
             self._masks = None
@@ -773,16 +775,13 @@ class _ControllerSide:
                 self.in_c[i] = self.any_c = True
 
     def _bounds(self, i):
-        """The band ``[lo, hi)`` of ``||r||`` in which episode ``i`` keeps its state
-        (:func:`.statemachine.next_state`): A below ``min(r_mild, r_severe)``, B from its
-        release level to ``r_severe``, C (and an episode no longer simulated) always."""
-        E, code = self.E, self.state_code[i] if self.alive[i] else 2
-        if code == 0:
-            self.hi[i], self.lo[i] = min(E.r_mild[i], E.r_severe[i]), -np.inf
-        elif code == 1:
-            self.hi[i], self.lo[i] = E.r_severe[i], E.release[i]
+        """The band ``[lo, hi)`` of ``||r||`` inside which episode ``i`` keeps its state
+        (no declared rule can fire there: :func:`~robocheck.analyses.exams.method.keep_band`);
+        always, for an episode no longer simulated."""
+        if self.alive[i]:
+            self.lo[i], self.hi[i] = self.E.keep[i][self.state_code[i]]
         else:
-            self.hi[i], self.lo[i] = np.inf, -np.inf
+            self.lo[i], self.hi[i] = -np.inf, np.inf
 
     def control(self, k, t, qm, vm):
         """The torque of every episode at sample ``k``: laws A, B, C batched over masks."""
@@ -945,7 +944,8 @@ class _Lockstep(_ControllerSide):
         self._b_key, self._b_gains, self._masks = None, None, None
         self.ok = E.batched.copy()  # alive, with laws B and C batched
         self.in_c, self.any_c = [False] * N, False  # in state C (final): no task terms needed
-        self.hi, self.lo = np.minimum(E.r_mild, E.r_severe), np.full(N, -np.inf)
+        self.lo = np.array([k[0][0] for k in E.keep], float)  # every episode starts in A
+        self.hi = np.array([k[0][1] for k in E.keep], float)
 
     def _kill(self, i, message):
         """Episode ``i`` diverged (``message``): no longer simulated (an episode past its

@@ -46,7 +46,8 @@ from typing import Any
 from robocheck.analyses.arm6r.control import CONTROLLERS
 from robocheck.analyses.arm6r.friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS, Friction
 from robocheck.analyses.arm6r.robot import HOME
-from robocheck.analyses.arm6r.statemachine import B_TO_A, STATES, Thresholds
+from robocheck.analyses.arm6r import statemachine
+from robocheck.analyses.arm6r.statemachine import Thresholds
 from robocheck.analyses.core.data import builtin_path, display_path
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.params import check_bounds, read_yaml, to_real
@@ -200,7 +201,7 @@ class Episode:
     thresholds: Thresholds
     description: str = ""
     duration: float = 2.0
-    b_to_a: str = "r_low"
+    b_to_a: str = ""  # the B -> A rule (statemachine.rules()); the parser fills the default
     initial_q: tuple[float, ...] = tuple(HOME)
     trajectory: TrajectorySpec = field(default_factory=TrajectorySpec)
     contacts: tuple[ContactSpec, ...] = ()
@@ -323,10 +324,11 @@ def _parse(data, where, profile=None) -> Episode:
     out["expected_states"] = _expected_states(data)
     thresholds = _thresholds(data, float(prof.threshold_scale))
     out["thresholds"] = thresholds
-    if "b_to_a" in data:
-        if data["b_to_a"] not in B_TO_A:
-            raise _Bad("b_to_a", f"expected r_low (hysteresis) or r_mild, got {data['b_to_a']!r}")
-        out["b_to_a"] = data["b_to_a"]
+    rules = statemachine.rules()
+    if "b_to_a" in data and data["b_to_a"] not in rules:
+        raise _Bad("b_to_a", f"expected {' or '.join(rules) or 'nothing (the exam has one rule)'}, "
+                             f"got {str(data['b_to_a'])[:40]!r}")
+    out["b_to_a"] = data.get("b_to_a", rules[0] if rules else "")
     ini = _mapping(data, "initial", ("q",))
     out["initial_q"] = tuple(_vector(ini["q"], "initial.q", 6)) if "q" in ini else tuple(prof.home)
     out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude),
@@ -349,20 +351,22 @@ def _parse(data, where, profile=None) -> Episode:
 
 
 def _expected_states(data) -> tuple[str, ...]:
+    m = statemachine._method()
+    names = f"{', '.join(m.states[:-1])} or {m.states[-1]}"
     if "expected_states" not in data:
         raise _Bad("expected_states", "missing (e.g. [A, B, A])")
     exp = data["expected_states"]
     if not isinstance(exp, list) or not exp:
-        raise _Bad("expected_states", f"expected a non-empty list of A, B, C, got {exp!r}")
+        raise _Bad("expected_states", f"expected a non-empty list of {names}, got {exp!r}")
     for i, s in enumerate(exp):
-        if s not in STATES and not (s == "..." and i == len(exp) - 1 and i >= 2):
-            raise _Bad(f"expected_states[{i}]", f"expected A, B or C (or a final '...'), got {s!r}")
-    if exp[0] != "A":
-        raise _Bad("expected_states[0]", f"episodes start in state A, got {exp[0]!r}")
+        if s not in m.states and not (s == "..." and i == len(exp) - 1 and i >= 2):
+            raise _Bad(f"expected_states[{i}]", f"expected {names} (or a final '...'), got {s!r}")
+    if exp[0] != m.initial:
+        raise _Bad("expected_states[0]", f"episodes start in state {m.initial}, got {exp[0]!r}")
     for i in range(1, len(exp)):
-        if exp[i - 1] == "C":
-            raise _Bad(f"expected_states[{i}]", f"cannot happen: C is final (nothing follows it), "
-                       f"got {exp[i]!r} after C")
+        if exp[i - 1] != "..." and m.final(exp[i - 1]):
+            raise _Bad(f"expected_states[{i}]", f"cannot happen: {exp[i - 1]} is final (nothing "
+                       f"follows it), got {exp[i]!r} after {exp[i - 1]}")
         if exp[i] == exp[i - 1]:
             raise _Bad(f"expected_states[{i}]", f"cannot happen: a visited-state sequence never "
                        f"repeats a state ({exp[i]!r} twice in a row)")

@@ -1,13 +1,19 @@
-"""The state diagram of Fig. 2: thresholds and transition rules, as pure functions.
+"""The state diagram of Fig. 2: thresholds and the transition function, as pure functions.
 
-States: ``A`` (normal operation, eq. 11), ``B`` (position task kept,
-orientation relaxed, eq. 12), ``C`` (task abandoned, eq. 13; final).
-Thresholds ``0 < r_low < r_mild < r_severe`` on ``||r||``:
+The states and the rules are the exam pack's (``method.yaml``, read by
+:mod:`robocheck.analyses.exams.method`), declared there once; for the built-in exam:
+``A`` (normal operation, eq. 11), ``B`` (position task kept, orientation relaxed,
+eq. 12), ``C`` (task abandoned, eq. 13; final), thresholds ``0 < r_low < r_mild <
+r_severe`` on ``||r||``, and
 
 * A -> B when ``r_mild <= ||r|| < r_severe``;
 * A -> C and B -> C when ``||r|| >= r_severe``;
 * B -> A when ``||r|| < r_low`` (hysteresis), or ``||r|| < r_mild`` (the
   exam's alternative, ``b_to_a="r_mild"``).
+
+:func:`next_state` runs the declared rules compiled to bands of ``||r||`` (the
+simulator calls it every control period); :func:`condition_holds`, which the replay
+audit asks, evaluates the declared condition itself.
 
 Examples
 --------
@@ -24,15 +30,10 @@ Examples
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import functools
+from dataclasses import asdict, dataclass
 
 import numpy as np
-
-STATES = ("A", "B", "C")
-B_TO_A = ("r_low", "r_mild")
-COND_AB = "r_mild <= ||r|| < r_severe"
-COND_C = "||r|| >= r_severe"
-COND_BA = {"r_low": "||r|| < r_low", "r_mild": "||r|| < r_mild"}
 
 
 @dataclass(frozen=True)
@@ -55,57 +56,73 @@ class Thresholds:
         if not self.r_severe > self.r_mild:
             raise ValueError(f"r_severe: must be > r_mild ({self.r_mild:g}), got {self.r_severe:g}")
 
-    def release(self, b_to_a: str) -> float:
-        """The B -> A threshold for the chosen rule."""
-        return self.r_low if b_to_a == "r_low" else self.r_mild
+
+def _method():
+    from robocheck.analyses.exams.method import method
+
+    return method()
 
 
-def next_state(state: str, norm_r: float, th: Thresholds, b_to_a: str = "r_low"):
+def states() -> tuple[str, ...]:
+    """The states of the pack's diagram, the initial one first (``('A', 'B', 'C')``)."""
+    return _method().states
+
+
+def rules() -> tuple[str, ...]:
+    """The names of the alternative rules (``b_to_a``), the default first (``('r_low', 'r_mild')``)."""
+    return _method().rules
+
+
+def table(th: Thresholds, b_to_a: str = "") -> dict:
+    """state -> the rules leaving it, as bands of ``||r||``
+    (:func:`~robocheck.analyses.exams.method.transition_table`)."""
+    return _table(_method(), th, b_to_a)
+
+
+@functools.lru_cache(maxsize=512)
+def _table(m, th: Thresholds, b_to_a: str) -> dict:
+    from robocheck.analyses.exams.method import transition_table
+
+    return transition_table(m, asdict(th), b_to_a)
+
+
+def next_state(state: str, norm_r: float, th: Thresholds, b_to_a: str = ""):
     """The state after observing ``norm_r`` [N m] in ``state``, and the condition that fired (or None).
 
-    The one implementation of the rules: the simulator calls it at every
-    control period, the replay audit over a recorded trace.
+    The one transition function: the simulator calls it at every control period, the
+    replay over a recorded trace; ``b_to_a`` names the alternative rule ("" the default).
     """
-    if state == "A":
-        if norm_r >= th.r_severe:
-            return "C", COND_C
-        if norm_r >= th.r_mild:
-            return "B", COND_AB
-        return "A", None
-    if state == "B":
-        if norm_r >= th.r_severe:
-            return "C", COND_C
-        # th.release(b_to_a), written out: the simulator calls this every period
-        if norm_r < (th.r_low if b_to_a == "r_low" else th.r_mild):
-            return "A", COND_BA[b_to_a]
-        return "B", None
-    if state == "C":
-        return "C", None
-    raise ValueError(f"unknown state {state!r}")
+    try:
+        rows = _table(_method(), th, b_to_a)[state]
+    except KeyError:
+        raise ValueError(f"unknown state {state!r}") from None
+    for target, lo, lo_closed, hi, hi_closed, label in rows:
+        if (norm_r >= lo if lo_closed else norm_r > lo) and (norm_r <= hi if hi_closed else norm_r < hi):
+            return target, label
+    return state, None
 
 
 def condition_holds(condition: str, norm_r: float, th: Thresholds) -> bool:
-    """Whether a recorded transition condition is true of ``norm_r``."""
-    if condition == COND_AB:
-        return th.r_mild <= norm_r < th.r_severe
-    if condition == COND_C:
-        return norm_r >= th.r_severe
-    if condition == COND_BA["r_low"]:
-        return norm_r < th.r_low
-    if condition == COND_BA["r_mild"]:
-        return norm_r < th.r_mild
+    """Whether a recorded transition condition (its label) is true of ``norm_r``: the
+    declared condition evaluated as written, not through :func:`next_state`'s bands."""
+    from robocheck.analyses.grading.conditions import holds
+
+    for t in _method().transitions:
+        if t.label == condition:
+            return bool(holds(t.tree, {"norm_r": float(norm_r), **asdict(th)}))
     raise ValueError(f"unknown condition {condition!r}")
 
 
-def replay(norms, th: Thresholds, b_to_a: str = "r_low", initial: str = "A") -> list[str]:
+def replay(norms, th: Thresholds, b_to_a: str = "", initial: str = "") -> list[str]:
     """States sample by sample from a ``||r||`` trace, starting in ``initial``.
 
-    Sample ``k`` gives the state after observing ``norms[k]``.
+    Sample ``k`` gives the state after observing ``norms[k]``; ``initial`` "" is the
+    diagram's initial state.
 
     >>> replay([0.0, 2.0, 1.2, 0.5, 9.0], Thresholds(1.0, 1.5, 8.0))
     ['A', 'B', 'B', 'A', 'C']
     """
-    state = initial
+    state = initial or states()[0]
     out = []
     for n in norms:
         state, _ = next_state(state, float(n), th, b_to_a)
