@@ -200,20 +200,31 @@ def _operand_text(operand: Operand) -> str:
 # ---------------------------------------------------------------------------
 # judging
 
-#: the reference conditions of the official solution
-REFERENCE = {
-    "trans_AB": "r_mild <= norm_r < r_severe",
-    "trans_AC": "norm_r >= r_severe",
-    "trans_BC": "norm_r >= r_severe",
-    "trans_BA": "norm_r < r_low",
-}
-#: key -> (condition text, feedback) the exam accepts besides the reference
-ACCEPTED_VARIANTS = {
-    "trans_BA": ("norm_r < r_mild",
-                 "accepted, as the exam allows; but returning to A below r_mild instead of r_low "
-                 "removes the hysteresis: with ||r|| hovering around r_mild the robot switches "
-                 "A <-> B again and again (compare the hover-hysteresis episode)"),
-}
+def reference(key: str) -> str:
+    """The reference condition of an answer key: the exam pack's declared rule (``method.yaml``).
+
+    >>> reference("trans_AB")
+    'r_mild <= norm_r < r_severe'
+    """
+    from robocheck.analyses.exams.method import method
+
+    return method().reference(key)
+
+
+#: the feedback on a variant the solution accepts besides the reference (the pack marks it)
+VARIANT_FEEDBACK = ("accepted, as the exam allows; but returning to A below r_mild instead of "
+                    "r_low removes the hysteresis: with ||r|| hovering around r_mild the robot "
+                    "switches A <-> B again and again (compare the hover-hysteresis episode)")
+
+
+def accepted_variants(key: str) -> list[str]:
+    """The conditions the exam accepts for ``key`` besides its reference (the pack's
+    ``accepted`` rules)."""
+    from robocheck.analyses.exams.method import method
+
+    return [t.text for t in method().variants(key)]
+
+
 #: threshold triples (r_low, r_mild, r_severe) of the grid: close and far apart
 THRESHOLDS = ((1.0, 2.0, 4.0), (0.1, 0.12, 0.5), (2.0, 5.0, 6.0), (0.5, 3.0, 100.0))
 _STRADDLE = 1e-6
@@ -309,7 +320,7 @@ def _drop(condition: Condition, upper: bool) -> Condition | None:
 
 
 def judge_condition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement:
-    """Judge a condition answer (text or :data:`Condition`) for ``key`` against :data:`REFERENCE`.
+    """Judge a condition answer (text or :data:`Condition`) for ``key`` against its :func:`reference`.
 
     The verdict is ``correct`` (``evidence["outcome"]`` ``"correct"`` or
     ``"accepted_variant"``), ``incorrect`` (with the first disagreeing point
@@ -321,23 +332,24 @@ def judge_condition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement
         condition = parse_condition(answer) if isinstance(answer, str) else answer
     except ParseError as exc:
         return AnswerJudgement.invalid(key, exc.reason, max_score)
-    reference = parse_condition(REFERENCE[key])
-    result = compare_conditions(condition, reference)
-    evidence = {"reference": REFERENCE[key], "points": result.points}
+    text = reference(key)
+    expected = parse_condition(text)
+    result = compare_conditions(condition, expected)
+    evidence = {"reference": text, "points": result.points}
     if result.agree:
         return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid", "correct",
                                {**evidence, "outcome": "correct"})
-    if key in ACCEPTED_VARIANTS:
-        variant, feedback = ACCEPTED_VARIANTS[key]
+    for variant in accepted_variants(key):
         if compare_conditions(condition, parse_condition(variant)).agree:
-            return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid", feedback,
-                                   {**evidence, "outcome": "accepted_variant", "variant": variant})
+            return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid",
+                                   VARIANT_FEEDBACK, {**evidence, "outcome": "accepted_variant",
+                                                      "variant": variant})
     first = result.first
     evidence.update(outcome="incorrect", first_disagreement=first.__dict__.copy())
-    recognised, hint = _recognise(condition, reference, result)
+    recognised, hint = _recognise(condition, expected, result)
     if recognised:
         evidence["recognised"] = recognised
-    feedback = f"{first.describe()}; the reference is {REFERENCE[key]}" + (f". {hint}" if hint else "")
+    feedback = f"{first.describe()}; the reference is {text}" + (f". {hint}" if hint else "")
     return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "grid", feedback, evidence)
 
 

@@ -2,8 +2,8 @@
 
 An answer to ``rdot``, ``tau_A``, ``tau_B`` or ``tau_C`` is parsed into a
 law tree (:mod:`~robocheck.analyses.grading.laws`) and evaluated, like the
-reference law of the official solution (:data:`REFERENCE`, with the
-projector of (12) corrected to the 3x6 ``J_p``), at :data:`STATES` random
+reference law of the official solution (:func:`reference`, the exam pack's declaration,
+with the projector of (12) corrected to the 3x6 ``J_p``), at :data:`STATES` random
 states of the collision-episodes arm (``lwr6r``): ``q`` within 0.4 rad of
 the home pose and away from singularities, ``dq`` within 1 rad/s;
 ``M, C, g`` from Pinocchio, ``x = f(q)``, ``J = (J_p; J_phi)`` from the task
@@ -46,22 +46,30 @@ from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 STATES = 4
 #: relative tolerance of a match, on the norm of the difference
 RTOL = 1e-7
-#: the reference laws (10)-(13); (12) with the 3x6 J_p in the projector
-REFERENCE = {
-    "rdot": "K @ (tau_c - r)",
-    "tau_A": "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) "
-             "+ C @ dq + g + tau_f",
-    "tau_B": "J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq "
-             "+ J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0",
-    "tau_C": "g + K_r @ r",
-}
-#: key -> recognised error id -> the law with that error
-MUTATIONS = {
-    "rdot": {"sign_error_10": "K @ (r - tau_c)"},
-    "tau_A": {"missing_jdot_dq": REFERENCE["tau_A"].replace(" - Jdot @ dq", "")},
-    "tau_B": {"missing_jdot_dq": REFERENCE["tau_B"].replace(" - Jdot_p @ dq", "")},
-    "tau_C": {"gravity_missing_13": "K_r @ r"},
-}
+
+
+def reference(key: str) -> str:
+    """The reference law of an answer key: the exam pack's declaration (``method.yaml``:
+    (10)-(13), (12) with the 3x6 ``J_p`` in the projector), as text in the law syntax.
+
+    >>> reference("tau_C")
+    'g + K_r @ r'
+    """
+    from robocheck.analyses.exams.method import method
+
+    return method().reference(key)
+
+
+def mutations(key: str) -> dict[str, str]:
+    """Recognised error id -> the reference law of ``key`` with that error."""
+    ref = reference(key)
+    out = {"rdot": {"sign_error_10": "K @ (r - tau_c)"},
+           "tau_A": {"missing_jdot_dq": ref.replace(" - Jdot @ dq", "")},
+           "tau_B": {"missing_jdot_dq": ref.replace(" - Jdot_p @ dq", "")},
+           "tau_C": {"gravity_missing_13": "K_r @ r"}}.get(key, {})
+    return {e: text for e, text in out.items() if text != ref}
+
+
 RECOGNISED = {
     "sign_error_10": "sign error in (10): the residual obeys rdot = K (tau_c - r), so that r "
                      "follows the collision torque tau_c with the stable first-order dynamics",
@@ -174,19 +182,19 @@ def judge_exercise2(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
         return AnswerJudgement.invalid(key, exc.reason, max_score)
     seed = answer_seed(key, answer)
     states = random_states(seed)
-    evidence: dict[str, Any] = {"seed": seed, "states": len(states), "reference": REFERENCE[key],
+    evidence: dict[str, Any] = {"seed": seed, "states": len(states), "reference": reference(key),
                                 "recognised": []}
-    reference = _values(_law(REFERENCE[key]), states)
+    expected = _values(_law(reference(key)), states)
     try:
         values = _values(law, states)
     except LawEvaluationError as exc:
         return _unevaluable(key, law, str(exc), max_score, evidence)
     if key == "tau_B":
-        return _judge_b(law, values, reference, states, max_score, evidence)
-    if all(_close(a, b) for a, b in zip(values, reference)):
+        return _judge_b(law, values, expected, states, max_score, evidence)
+    if all(_close(a, b) for a, b in zip(values, expected)):
         return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "numeric", "correct",
                                evidence)
-    return _incorrect(key, values, reference, states, max_score, evidence)
+    return _incorrect(key, values, expected, states, max_score, evidence)
 
 
 def _unevaluable(key, law, message, max_score, evidence):
@@ -201,7 +209,7 @@ def _unevaluable(key, law, message, max_score, evidence):
 
 
 def _incorrect(key, values, reference, states, max_score, evidence, detail=""):
-    for error, text in MUTATIONS.get(key, {}).items():
+    for error, text in mutations(key).items():
         if all(_close(a, b) for a, b in zip(values, _values(_law(text), states))):
             evidence["recognised"] = [error]
             break
@@ -222,13 +230,13 @@ def _parts(values, states):
     return [s["J_p"] @ np.linalg.solve(s["M"], v) for v, s in zip(values, states)]
 
 
-def _judge_b(law, values, reference, states, max_score, evidence):
-    if values[0].shape != reference[0].shape:
-        return _incorrect("tau_B", values, reference, states, max_score, evidence)
+def _judge_b(law, values, expected, states, max_score, evidence):
+    if values[0].shape != expected[0].shape:
+        return _incorrect("tau_B", values, expected, states, max_score, evidence)
     without = [{**s, "tau_0": np.zeros(6), "r": np.zeros(6)} for s in states]
     null = [v - w for v, w in zip(values, _values(law, without))]
-    null_ref = [v - w for v, w in zip(reference, _values(_law(REFERENCE["tau_B"]), without))]
-    task, task_ref = _parts(values, states), _parts(reference, states)
+    null_ref = [v - w for v, w in zip(expected, _values(_law(reference("tau_B")), without))]
+    task, task_ref = _parts(values, states), _parts(expected, states)
     task_ok = all(_close(a, b) for a, b in zip(task, task_ref))
     null_ok = all(_close(a, b) for a, b in zip(null, null_ref))
     evidence.update(task_space_part=task_ok, null_space_part=null_ok)
@@ -246,4 +254,4 @@ def _judge_b(law, values, reference, states, max_score, evidence):
         feedback = f"{RECOGNISED['projector_not_dynamically_consistent']}; {detail}"
         return AnswerJudgement("tau_B", Verdict.INCORRECT, 0.0, max_score, "numeric", feedback,
                                evidence)
-    return _incorrect("tau_B", values, reference, states, max_score, evidence, detail)
+    return _incorrect("tau_B", values, expected, states, max_score, evidence, detail)

@@ -424,11 +424,13 @@ def answer_keys() -> dict[str, str]:
     >>> answer_keys()["tau_C"], answer_keys()["trans_BA"]
     ('g + K_r @ r', 'norm_r < r_low')
     """
-    from robocheck.analyses.grading.conditions import REFERENCE as CONDITIONS
+    from robocheck.analyses.exams.method import method
     from robocheck.analyses.grading.exercise1 import reference_texts
-    from robocheck.analyses.grading.exercise2 import REFERENCE as LAWS
 
-    texts = {**reference_texts(), **LAWS, **CONDITIONS}
+    texts, declared = reference_texts(), method()
+    for k, key in KEYS.items():
+        if key.kind in (Kind.LAW, Kind.CONDITION):
+            texts[k] = declared.reference(k)
     return {k: texts[k] for k in KEYS if k in texts}
 
 
