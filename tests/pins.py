@@ -64,6 +64,9 @@ TINY = 1e-8
 #: it.  Each bound sits between the value's round-off scale (measured on two CPUs) and
 #: the tolerance of the check that guards it, so a bound exceeded is a real change.
 ROUND_OFF = [
+    ("$.checks[kernels-follow-the-method].evidence.kernels[*].deviation", 1e-9,
+     "a numeric kernel against the declared law evaluated alike, relative; 1e-15, check "
+     "tolerance 1e-9"),
     ("$.checks[pinocchio-*].evidence.worst_relative_residual.*", 1e-11,
      "symbolic model against Pinocchio, relative; round-off 1e-14, check tolerance 1e-9"),
     ("$.tables[pinocchio-residuals].rows[*].worst", 1e-11, "the same residuals, tabulated"),

@@ -91,6 +91,7 @@ from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, sca
 from robocheck.analyses.arm6r.sensors import Sensors
 # RECORDS: the records simulate_batch can keep per sample, each (n, 6): the reference's
 from robocheck.analyses.arm6r.simulator import MEAN_POINTS, RECORDS, _period_mean_torque
+from robocheck.analyses.arm6r.observer import observer_inputs_batch, observer_step_batch
 from robocheck.analyses.arm6r.statemachine import next_state, table
 from robocheck.analyses.exams.method import keep_band
 from robocheck.analyses.arm6r.task import task_terms
@@ -209,7 +210,7 @@ class _Episodes:
         pf = [p.friction.vectors() for p in self.plants]
         self.fv, self.fc, self.inv_vs = (np.array([f[i] for f in pf]) for i in range(3))
         K = np.array([ep.control.observer_gain for ep in episodes], float)
-        self.K, self.Kd = K, K / (1.0 + K * (dt / 2))
+        self.K = K
         ideal = [False] * N if ideal is None else [bool(x) for x in ideal]
         # ideal sensing reads the true q, qdot (the reference's ``ideal_sensors``)
         self.ideal = np.array(ideal, bool)
@@ -462,6 +463,23 @@ def _inv_or_none(A):
 def _mv(A, x):
     """``A_n x_n`` for each row, (n, i)."""
     return _einsum("nij,nj->ni", A, x)
+
+
+def law_a_batch(M, nvec, tf, J, jdqd, e, edot, xd_ddot, kp, kd):
+    """Eq. (11) (:func:`.control.law_a`) for a stack of episodes, (n, 6): ``M``, ``J``
+    (n, 6, 6), the rest (n, 6), diagonal gains ``kp``, ``kd`` (n, 6); ``None`` if a ``J`` is
+    singular."""
+    y = _solve_batch(J, xd_ddot + kd * edot + kp * e - jdqd)
+    return None if y is None else _mv(M, y) + nvec + tf
+
+
+def law_c_batch(g, r, kr, damping_torque=None):
+    """Eq. (13) (:func:`.control.law_c`) for a stack of episodes, (n, 6): ``g + K_r r``,
+    ``kr`` (n, 1), minus the joint damping ``d M qdot`` (n, 6) when given."""
+    tc = g + kr * r
+    if damping_torque is not None:
+        tc -= damping_torque
+    return tc
 
 
 def law_b_batch(M, nvec, tf, Jp, jpdqd, ep, epdot, pd_ddot, r, p, kp, kd, kr, d0, compensate,
@@ -741,15 +759,13 @@ class _ControllerSide:
         the friction model's torque and the momentum ``M qdot_m``."""
         E, dt = self.E, self.dt
         tf = E.cfv * vm + E.cfc * np.tanh(vm * E.cinv)
-        mom = _mv(M, vm)
-        beta = _einsum("ni,nij->nj", vm, C) - g - tf
+        mom, beta = observer_inputs_batch(M, C, g, tf, vm)
         if k == 0:
             self.p0, self.S, self.beta = mom.copy(), np.zeros_like(mom), beta
             self.r = E.K * (mom - self.p0)
         else:
-            S = (self.S + dt * self.tau_prev) + (dt / 2) * (self.beta + beta + self.r)
-            self.r = E.Kd * (mom - self.p0 - S)
-            self.S = S + (dt / 2) * self.r
+            self.S, self.r = observer_step_batch(self.S, self.r, self.beta, beta, self.tau_prev,
+                                                 mom, self.p0, E.K, dt)
             self.beta = beta
         return self.r, tf, mom
 
@@ -822,16 +838,16 @@ class _ControllerSide:
         """Eq. (11) for every episode (a singular ``J`` ends an episode in A; an episode in
         B or C does not use law A)."""
         E = self.E
-        a = E.xd_ddot[:, k] + E.kd * edot + E.kp * e - jd
-        y = _solve_batch(J, a)
-        if y is None:
+        tau = law_a_batch(M, nvec, tf, J, jd, e, edot, E.xd_ddot[:, k], E.kp, E.kd)
+        if tau is None:
+            a = E.xd_ddot[:, k] + E.kd * edot + E.kp * e - jd
             y = np.zeros_like(a)
             for i in np.flatnonzero(self.alive & (self.state_code == 0)).tolist():
                 try:
                     y[i] = ctl.solve(J[i], a[i])
                 except np.linalg.LinAlgError as exc:
                     self._kill(i, f"episode {E.episodes[i].name}: {exc}")
-        tau = _mv(M, y) + nvec + tf
+            tau = _mv(M, y) + nvec + tf
         for i in self.custom_a:  # an episode's own law A (a singular matrix ends it)
             if self.alive[i] and self.state_code[i] == 0:
                 try:
@@ -865,9 +881,8 @@ class _ControllerSide:
             else:
                 tau[b] = tb
         if any_c:  # law C on every row (fewer operations than gathering), kept where in C
-            tc = g + E.lc_gain * r
-            if E.damped:  # - d M qdot (the observer's momentum); 0 where d = 0 (M qdot is finite)
-                tc -= E.damping * mom
+            # - d M qdot (the observer's momentum) where damped; 0 where d = 0 (M qdot is finite)
+            tc = law_c_batch(g, r, E.lc_gain, E.damping * mom if E.damped else None)
             np.copyto(tau, tc, where=c_col)
         for i in self.custom:
             if alive[i] and code[i] == 1:

@@ -35,6 +35,30 @@ import numpy as np
 from scipy.linalg.blas import daxpy
 
 
+def observer_inputs(M, C, g, tau_f, qdot):
+    """``(p, beta)`` of eq. (9) at one state: the momentum ``M qdot`` and the integrand's
+    state part ``C^T qdot - g - tau_f`` (6,) [N m s], [N m]; ``M``, ``C`` (6, 6).
+
+    ``qdot.dot(C)`` is ``C^T qdot`` (``ndarray.dot``: a third of ``@``'s dispatch cost).
+    """
+    return M.dot(qdot), qdot.dot(C) - g - tau_f
+
+
+def observer_inputs_batch(M, C, g, tau_f, qdot):
+    """:func:`observer_inputs` for a stack of states: ``M``, ``C`` (n, 6, 6), the rest (n, 6)."""
+    return np.einsum("nij,nj->ni", M, qdot), np.einsum("ni,nij->nj", qdot, C) - g - tau_f
+
+
+def observer_step_batch(S, r, beta_prev, beta, tau_prev, p, p0, K, dt):
+    """One trapezoidal period of :class:`ResidualObserver` for a stack of episodes: the
+    integral ``S`` and residual ``r`` of ``t_{k-1}``, ``beta`` of ``t_{k-1}`` and ``t_k``,
+    the held torque, the momentum and the initial momentum (n, 6), the gains ``K`` (n, 6).
+    Returns ``(S, r)`` at ``t_k``."""
+    S = (S + dt * tau_prev) + (dt / 2) * (beta_prev + beta + r)
+    r = (K / (1.0 + K * (dt / 2))) * (p - p0 - S)
+    return S + (dt / 2) * r, r
+
+
 class ResidualObserver:
     """Discrete residual ``r_k`` of eq. (9); feed it one sample per period.
 

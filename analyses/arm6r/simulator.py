@@ -33,7 +33,7 @@ import pinocchio as pin
 
 from robocheck.analyses.arm6r import control as ctl
 from robocheck.analyses.arm6r.contact import contact_torque
-from robocheck.analyses.arm6r.observer import ResidualObserver
+from robocheck.analyses.arm6r.observer import ResidualObserver, observer_inputs
 from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
 from robocheck.analyses.arm6r.statemachine import next_state
@@ -476,8 +476,7 @@ class ControlLoop:
             C = coriolis(cmodel, cdata, qm, vm)
             g = gravity(cmodel, cdata, qm)
             tf = friction_torque(vm)
-            mom = M.dot(vm)
-            beta = vm.dot(C) - g - tf  # C^T qdot - g - tau_f
+            mom, beta = observer_inputs(M, C, g, tf, vm)
             if k == 0:
                 log.p0 = mom.copy()
                 r = obs.start(mom, beta)

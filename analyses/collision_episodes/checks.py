@@ -12,7 +12,8 @@ def all_checks(ev) -> list[Check]:
     checks = []
     for ep, rec, out in zip(ev.episodes, ev.records, ev.outcomes):
         checks += episode_checks(rec, out)
-    return checks + model_checks(ev) + [free_motion_check(ev), integration_check(ev)]
+    return checks + model_checks(ev) + method_checks() + [free_motion_check(ev),
+                                                           integration_check(ev)]
 
 
 def episode_checks(rec, out) -> list[Check]:
@@ -75,6 +76,33 @@ def episode_checks(rec, out) -> list[Check]:
         lim["passed"], "true q, qdot and commanded tau at every sample against the URDF limits",
         lim))
     return checks
+
+
+def method_checks(seed: int = 0) -> list[Check]:
+    """The simulator's kernels (laws, observer, transition function) against the exam pack's
+    declared method, at seeded random states of the built-in arm (:mod:`..arm6r.declared`)."""
+    from robocheck.analyses.arm6r import declared
+    from robocheck.analyses.core.result import round_off
+
+    rows = declared.kernel_deviations(seed)
+    worst = max(r["deviation"] for r in rows)
+    tr = declared.transition_disagreements(seed)
+    return [
+        Check("kernels-follow-the-method",
+              f"the simulator's {len(rows)} numeric kernels of the laws and the observer "
+              f"({', '.join(sorted({r['declared'] for r in rows}))}) equal the exam pack's "
+              f"declaration evaluated at {declared.STATES} seeded random states of the arm: "
+              f"relative deviation {round_off(worst, declared.TOLERANCE)}",
+              bool(worst < declared.TOLERANCE), "numeric cross-check against the pack's "
+              "declared method (method.yaml), Pinocchio's M, C, g",
+              {"seed": seed, "tolerance": declared.TOLERANCE, "kernels": rows}),
+        Check("transitions-follow-the-method",
+              f"the simulator's transition function gives the state the pack's declared rules "
+              f"give, evaluated as written, in {tr['cases']} random cases on and next to the "
+              f"thresholds ({tr['disagreements']} disagree)",
+              tr["disagreements"] == 0, "the declared conditions evaluated against "
+              "statemachine.next_state", dict(tr, seed=seed)),
+    ]
 
 
 def model_checks(ev) -> list[Check]:

@@ -1,0 +1,100 @@
+"""The simulator's kernels held to the exam pack's declared method (laws, observer, rules).
+
+Expected values are the declaration itself, evaluated by the law-tree evaluator at
+seeded random states of the real arm (Pinocchio); a kernel that drifts, or a
+declaration edited without its kernel, must show as a deviation, never as a pass.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from robocheck.analyses.arm6r import control, declared, statemachine
+from robocheck.analyses.exams import EXAM_ENV, copy_pack, exam
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_every_kernel_equals_the_declaration_at_random_states(seed):
+    rows = declared.kernel_deviations(seed)
+    assert {r["declared"] for r in rows} == {"eq. (9)", "eq. (11)", "eq. (12)", "eq. (13)"}
+    assert len(rows) == 9 and all(r["states"] >= declared.STATES for r in rows)
+    for r in rows:
+        assert r["deviation"] < declared.TOLERANCE, r
+
+
+def test_a_kernel_that_drifts_is_caught(monkeypatch):
+    # law (13) without its gravity term: the check must see it
+    monkeypatch.setattr(control, "law_c", lambda g, r, Kr, qdot, damping, M: Kr * r)
+    rows = {r["kernel"]: r["deviation"] for r in declared.kernel_deviations(0, 2)}
+    assert rows["control.law_c (13)"] > 1e-3
+    assert rows["batch.law_c_batch (13)"] < declared.TOLERANCE
+
+
+def _edited_pack(tmp_path, old, new):
+    dest = tmp_path / "pack"
+    copy_pack(exam().id, dest)
+    path = dest / "method.yaml"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    return dest
+
+
+def test_a_declaration_edited_without_its_kernel_is_caught(tmp_path, monkeypatch):
+    pack = _edited_pack(tmp_path, "tau: g + K_r @ r", "tau: g + 2 * K_r @ r")
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    rows = {r["kernel"]: r["deviation"] for r in declared.kernel_deviations(0, 2)}
+    assert rows["control.law_c (13)"] > 1e-3 and rows["control.law_a (11)"] < declared.TOLERANCE
+
+
+def test_the_observer_kernels_follow_an_edited_residual(tmp_path, monkeypatch):
+    # a residual whose integrand drops the Coriolis term: the kernels (which keep it) differ
+    pack = _edited_pack(tmp_path, "integrand: tau + C.T @ dq - g - tau_f + r",
+                        "integrand: tau - g - tau_f + r")
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    rows = {r["kernel"]: r["deviation"] for r in declared.kernel_deviations(0, 1)}
+    assert rows["observer.ResidualObserver (9)"] > 1e-6
+
+
+@pytest.mark.parametrize("seed", [0, 5])
+def test_the_transition_function_is_the_declared_rules(seed):
+    out = declared.transition_disagreements(seed, 3000)
+    assert out["disagreements"] == 0, out["first"]
+
+
+def test_the_transition_function_follows_an_edited_rule(tmp_path, monkeypatch):
+    # B -> A at ||r|| <= r_low (closed): the compiled bands follow the edit, case by case
+    pack = _edited_pack(tmp_path, 'when: "norm_r < r_low"', 'when: "norm_r <= r_low"')
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    th = statemachine.Thresholds(1.0, 2.0, 6.0)
+    assert statemachine.next_state("B", 1.0, th) == ("A", "||r|| <= r_low")
+    assert declared.transition_disagreements(1, 1000)["disagreements"] == 0
+    monkeypatch.delenv(EXAM_ENV)
+    assert statemachine.next_state("B", 1.0, th) == ("B", None)
+
+
+def test_a_transition_function_that_drifts_is_caught(monkeypatch):
+    real = statemachine._table
+
+    def shifted(m, th, rule):  # every band a little off: B -> A fires up to r_mild
+        return real(m, dataclasses.replace(th, r_low=th.r_mild - 1e-9) if th.r_mild - 1e-9 > th.r_low
+                    else th, rule)
+
+    monkeypatch.setattr(statemachine, "_table", shifted)
+    assert declared.transition_disagreements(0, 2000)["disagreements"] > 0
+
+
+def test_the_compiled_bands_keep_a_state_exactly_where_no_rule_fires():
+    from robocheck.analyses.exams.method import fires, keep_band
+
+    th = statemachine.Thresholds(1.0, 2.0, 6.0)
+    for rule in statemachine.rules():
+        table = statemachine.table(th, rule)
+        for state, rows in table.items():
+            lo, hi = keep_band(rows)
+            for n in np.linspace(0, 8, 801).tolist() + [1.0, 2.0, 6.0]:
+                if lo <= n < hi:  # the batch skips the table inside the band
+                    assert not any(fires(row, n) for row in rows), (state, n)
