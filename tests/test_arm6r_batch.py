@@ -125,7 +125,7 @@ def test_batched_law_b_is_law_b_for_both_controllers():
     # random but well-posed stacks: M symmetric positive definite, J_p of full rank
     from robocheck.analyses.arm6r.batch import law_b_batch
     from robocheck.analyses.arm6r.control import PrintedController, ToolController
-    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.episodes import default_control
 
     rng = np.random.default_rng(7)
     n = 5
@@ -135,7 +135,7 @@ def test_batched_law_b_is_law_b_for_both_controllers():
     nvec, tf, r, p = (rng.normal(size=(n, 6)) for _ in range(4))
     jd, e, ed, xdd = (rng.normal(size=(n, 3)) for _ in range(4))
     for cls in (ToolController, PrintedController):
-        c = cls.from_spec(ControlSpec())
+        c = cls.from_spec(default_control())
         printed = cls is PrintedController
         col = lambda x: np.full((n, 1), x)  # noqa: E731
         got = law_b_batch(M, nvec, tf, Jp, jd, e, ed, xdd, r, p, np.tile(c.kp_pos, (n, 1)),

@@ -138,9 +138,9 @@ def _terms(robot):
 
 
 def test_printed_controller_gives_the_printed_law(robot):
-    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.episodes import default_control
 
-    spec = ControlSpec(law_b="printed", reaction_gain=0.7)
+    spec = default_control(law_b="printed", reaction_gain=0.7)
     law = ctl.controller_for(spec)
     assert isinstance(law, ctl.PrintedController) and law.name == "printed"
     for _ in range(3):
@@ -154,9 +154,9 @@ def test_printed_controller_gives_the_printed_law(robot):
 
 def test_tool_controller_adds_null_compensation_and_damping(robot):
     """The tool's law: the printed law plus N^T (n + tau_f) and - N^T d_0 M qdot."""
-    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.episodes import default_control
 
-    law = ctl.controller_for(ControlSpec())
+    law = ctl.controller_for(default_control())
     assert isinstance(law, ctl.ToolController) and law.name == "tool"
     M, nle, tf, J, jdqd, v = _terms(robot)
     ep, epdot, pdd, r = RNG.normal(0, 0.01, 3), RNG.normal(0, 0.1, 3), RNG.normal(0, 1, 3), RNG.normal(0, 3, 6)

@@ -242,16 +242,18 @@ def test_import_is_cheap():
 
 
 def test_claims_on_the_text_around_the_switching_rules(suite):
-    """Expected values from the episode files and the exam's eq. (10), not the code."""
+    """Expected values from the exam pack's setting (method.yaml, read here as plain YAML)
+    and the exam's eq. (10), not the code."""
     import math
 
     import yaml
 
-    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR
+    from robocheck.analyses.exams import BUILTIN, BUILTIN_PACKS
 
     res, _ = suite
-    severe = yaml.safe_load((BUILTIN_DIR / "severe-ee-impact.yaml").read_text())
-    th = severe["thresholds"]
+    setting = yaml.safe_load((BUILTIN_PACKS[BUILTIN] / "method.yaml").read_text())["setting"]
+    th = setting["thresholds"]
+    assert setting["gains"]["K"] == 50.0
     direct = res.claim("direct-severe")
     # growing-contact is a severe collision that goes A -> B -> C: a condition, not a flat holds
     assert direct.verdict is Verdict.HOLDS_APPROXIMATELY

@@ -158,8 +158,8 @@ class ToolController:
     Gains as in :class:`.episodes.ControlSpec`, as arrays: ``kp``, ``kd``
     (6,), ``kp_pos``, ``kd_pos`` (3,).
 
-    >>> from robocheck.analyses.arm6r.episodes import ControlSpec
-    >>> c = ToolController.from_spec(ControlSpec())
+    >>> from robocheck.analyses.arm6r.episodes import default_control
+    >>> c = ToolController.from_spec(default_control())
     >>> c.name, c.reaction_gain, c.null_damping, c.compensate_null
     ('tool', 0.5, 20.0, True)
     """

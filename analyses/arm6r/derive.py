@@ -305,7 +305,7 @@ def impact_window(robot, profile, directions):
     """
     import pinocchio as pin
 
-    from robocheck.analyses.arm6r.episodes import ControlSpec
+    from robocheck.analyses.arm6r.episodes import default_control, default_thresholds
     from robocheck.analyses.arm6r.plant import Plant
     from robocheck.analyses.arm6r.profile import SUITE_IMPACT_START
     from robocheck.analyses.arm6r.robot import inertia_matrix
@@ -321,9 +321,10 @@ def impact_window(robot, profile, directions):
         speed = np.zeros_like(path)
     vmax = np.asarray(robot.model.velocityLimit, float)
     vmax = np.where(np.isfinite(vmax) & (vmax > 0), vmax, np.inf)
-    K, dt = min(ControlSpec.observer_gain), SUITE_CONTROL_PERIOD
-    Kr = ControlSpec.reaction_gain
-    r_severe = 6.0 * profile.threshold_scale  # the suite's, scaled
+    control = default_control()  # the exam pack's gains and thresholds
+    K, dt = min(control.observer_gain), SUITE_CONTROL_PERIOD
+    Kr = control.reaction_gain
+    r_severe = default_thresholds()["r_severe"] * profile.threshold_scale  # the suite's, scaled
     U = np.asarray(directions, float)
     lo, hi = np.zeros(len(U)), np.full(len(U), np.inf)
     mass = None

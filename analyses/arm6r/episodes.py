@@ -2,8 +2,9 @@
 
 An episode names its duration, thresholds, desired motion, contacts,
 sensors, model mismatch, controller and the ``expected_states`` sequence.
-Every field but ``thresholds`` and ``expected_states`` has a default (the
-defaults of the dataclasses below); numbers may be written as text such as
+Every field but ``expected_states`` has a default: the thresholds and the gains are the
+exam pack's setting (``method.yaml``: :func:`default_thresholds`, :func:`default_control`),
+the rest the defaults of the dataclasses below; numbers may be written as text such as
 ``pi/6`` (read by the safe :func:`analyses.params.to_real`, never
 evaluated).  Any problem raises :class:`~analyses.errors.InputError` with
 one line naming the file and the field::
@@ -159,12 +160,13 @@ class ControlSpec:
     ignores ``null_damping`` and ``null_gravity_compensation``).
     """
 
-    kp: tuple[float, ...] = (400.0,) * 3 + (100.0,) * 3
-    kd: tuple[float, ...] = (40.0,) * 3 + (20.0,) * 3
-    kp_pos: tuple[float, ...] = (400.0,) * 3
-    kd_pos: tuple[float, ...] = (40.0,) * 3
-    observer_gain: tuple[float, ...] = (50.0,) * 6
-    reaction_gain: float = 0.5
+    # the gains have no default here: the exam pack's setting gives them (default_control)
+    kp: tuple[float, ...]
+    kd: tuple[float, ...]
+    kp_pos: tuple[float, ...]
+    kd_pos: tuple[float, ...]
+    observer_gain: tuple[float, ...]
+    reaction_gain: float
     damping: float = 0.0
     null_damping: float = 20.0
     null_gravity_compensation: float = 1.0
@@ -307,7 +309,7 @@ def check_links(episode: Episode, robot) -> None:
 def _parse(data, where, profile=None) -> Episode:
     prof = profile if profile is not None else _BuiltinDefaults()
     if data is None:
-        raise _Bad("(top)", "empty file; expected a mapping with thresholds and expected_states")
+        raise _Bad("(top)", "empty file; expected a mapping with expected_states")
     if not isinstance(data, dict):
         raise _Bad("(top)", f"expected a mapping, got {type(data).__name__}")
     _no_unknown(data, _TOP, "")
@@ -374,9 +376,10 @@ def _expected_states(data) -> tuple[str, ...]:
 
 
 def _thresholds(data, scale: float = 1.0) -> Thresholds:
-    th = data.get("thresholds")
+    """The file's thresholds, else the exam pack's; times the robot profile's ``scale``."""
+    th = data.get("thresholds", default_thresholds())
     if not isinstance(th, dict):
-        raise _Bad("thresholds", "missing or not a mapping of r_low, r_mild, r_severe")
+        raise _Bad("thresholds", "not a mapping of r_low, r_mild, r_severe")
     _no_unknown(th, ("r_low", "r_mild", "r_severe"), "thresholds.")
     vals = {}
     for key in ("r_low", "r_mild", "r_severe"):
@@ -432,8 +435,46 @@ def _friction(data, default: Friction) -> Friction:
     return Friction(**out)
 
 
+#: ControlSpec's gain fields -> the symbols of the exam pack's ``setting.gains``
+GAIN_SYMBOLS = {"kp": "K_P", "kd": "K_D", "kp_pos": "K_Pp", "kd_pos": "K_Dp", "observer_gain": "K",
+                "reaction_gain": "K_r"}
+
+
+def default_control(**changes) -> ControlSpec:
+    """The control section of an episode that sets nothing: the exam pack's gains
+    (``method.yaml``, ``setting.gains``; a number is the same on every joint), then ``changes``.
+
+    >>> c = default_control()
+    >>> c.kp_pos, c.reaction_gain
+    ((400.0, 400.0, 400.0), 0.5)
+    """
+    m = statemachine._method()
+    out: dict[str, Any] = {}
+    for name, symbol in GAIN_SYMBOLS.items():
+        if symbol not in m.gains:
+            raise InputError(f"{m.path}: setting.gains: missing {symbol} (the episodes' {name})")
+        value = m.gains[symbol]
+        if name == "reaction_gain":
+            if isinstance(value, tuple):
+                raise InputError(f"{m.path}: setting.gains.K_r: one number (K_r = k I, as the "
+                                 "laws (12) and (13) take it)")
+            out[name] = float(value)
+        else:
+            out[name] = tuple(value) if isinstance(value, tuple) else (float(value),) * _SIZES[name]
+            if len(out[name]) != _SIZES[name]:
+                raise InputError(f"{m.path}: setting.gains.{symbol}: expected {_SIZES[name]} "
+                                 f"numbers, got {len(out[name])}")
+    return ControlSpec(**{**out, **changes})
+
+
+def default_thresholds() -> dict[str, float]:
+    """The thresholds of an episode that sets none: the exam pack's (``setting.thresholds``) [N m]."""
+    return dict(statemachine._method().thresholds)
+
+
 def _control(data, null_damping: float = ControlSpec.null_damping) -> ControlSpec:
-    """The control section; ``null_damping`` (the robot profile's) unless the file gives it."""
+    """The control section: the pack's gains (:func:`default_control`), ``null_damping``
+    (the robot profile's), then what the file gives."""
     co = _mapping(data, "control", _names(ControlSpec))
     out: dict[str, Any] = {} if null_damping == ControlSpec.null_damping else \
         {"null_damping": null_damping}
@@ -448,7 +489,7 @@ def _control(data, null_damping: float = ControlSpec.null_damping) -> ControlSpe
             out[key] = _real(val, f"control.{key}", gt=0)
         else:
             out[key] = _real(val, f"control.{key}", ge=0)
-    return ControlSpec(**out)
+    return default_control(**out)
 
 
 def guarded_band(th: Thresholds) -> float:

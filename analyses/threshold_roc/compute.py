@@ -17,8 +17,16 @@ from robocheck.analyses.threshold_roc import metrics as mt
 from robocheck.analyses.threshold_roc.runs import Chunk, episode_of, run_chunk, simulate_one
 from robocheck.analyses.threshold_roc.scenarios import MISMATCH, SENSING, draw_campaign, force_class
 
-#: the thresholds of the built-in episode suite (examples/episodes/*.yaml) [N m]
-SUITE_SET = (1.0, 2.0, 6.0)
+
+
+def suite_set() -> tuple[float, float, float]:
+    """The thresholds of the episode suite: the exam pack's setting (``method.yaml``) [N m]."""
+    from robocheck.analyses.arm6r.episodes import default_thresholds
+
+    th = default_thresholds()
+    return th["r_low"], th["r_mild"], th["r_severe"]
+
+
 #: r_mild / r_low ratios of the grid; the exam's "only slightly above" is <= SLIGHTLY
 RATIOS = (1.05, 1.1, 1.25, 1.5, 2.0, 3.0, 4.0)
 SLIGHTLY = 1.25
@@ -34,7 +42,7 @@ class Evidence:
     finished, with ``classes`` and ``starts`` [s] of the contact runs; ``failed`` the
     runs that did not; ``metrics`` the grid (:class:`.metrics.Metrics`); ``best`` the
     recommended set's index, ``best_slight`` the best with ``r_mild <= SLIGHTLY r_low``,
-    ``suite`` the index of :data:`SUITE_SET`; ``first_transition`` the closed-loop
+    ``suite`` the index of :func:`suite_set`; ``first_transition`` the closed-loop
     re-runs (:func:`first_transition_reruns`); ``noise`` the free-motion peak of
     ``||r||`` per sensing x mismatch draw.
     """
@@ -60,11 +68,11 @@ class Evidence:
 
 def grid_sets(points: int) -> np.ndarray:
     """The candidate sets (G, 3): ``points`` r_low and r_severe values (log-spaced over
-    :data:`R_LOW_RANGE`, :data:`R_SEVERE_RANGE`) x :data:`RATIOS`, plus :data:`SUITE_SET`."""
+    :data:`R_LOW_RANGE`, :data:`R_SEVERE_RANGE`) x :data:`RATIOS`, plus :func:`suite_set`."""
     rl = np.geomspace(*R_LOW_RANGE, points)
     rs = np.geomspace(*R_SEVERE_RANGE, points)
     sets = gr.threshold_grid(np.round(rl, 4), RATIOS, np.round(rs, 4))
-    return np.vstack([sets, [SUITE_SET]])
+    return np.vstack([sets, [suite_set()]])
 
 
 def chunks(scenarios, size: int, control_rate: float, stride: int, batch: bool):

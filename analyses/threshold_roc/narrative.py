@@ -8,7 +8,7 @@ import numpy as np
 
 from robocheck.analyses.core.result import Section, Table
 from robocheck.analyses.threshold_roc import metrics as mt
-from robocheck.analyses.threshold_roc.compute import SLIGHTLY, SUITE_SET, rule_of_three
+from robocheck.analyses.threshold_roc.compute import SLIGHTLY, rule_of_three, suite_set
 from robocheck.analyses.threshold_roc.scenarios import CLASSES, MILD_FORCE, SEVERE_FORCE
 
 APPROXIMATION = (
@@ -147,7 +147,7 @@ def sections(ev) -> list[Section]:
 
 def data(ev) -> dict:
     m = ev.metrics
-    return {"recommended": set_row(m, ev.best), "suite_set": list(SUITE_SET),
+    return {"recommended": set_row(m, ev.best), "suite_set": list(suite_set()),
             "free_motion_s": m.free_time, "runs": {"contact": len(ev.contact), "free": len(ev.free),
                                                    "failed": [r.name for r in ev.failed]},
             "classes": {c: m.n[c] for c in CLASSES}, "pareto": pareto_rows(ev),

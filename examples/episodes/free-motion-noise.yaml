@@ -5,7 +5,6 @@ name: free-motion-noise
 description: free motion along the nominal trajectory with encoder noise; no contact
 duration: 2.0
 expected_states: [A]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 sensors:
   encoder_resolution: 1.0e-7   # rad, link side (motor encoder through the gearbox)
   noise_std: 5.0e-7            # rad, Gaussian, every sample

@@ -10,7 +10,6 @@ name: growing-contact
 description: end effector pushed into a 500 N/m wall by its own position task, towards the wrist centre
 duration: 3.0
 expected_states: [A, B, C]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 trajectory:
   amplitude: [0.0645, 0.0, 0.0764, 0.0, 0.0, 0.0]   # 0.1 m along (0.645, 0, 0.764)
   frequency: 0.25

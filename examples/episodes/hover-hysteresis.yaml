@@ -9,7 +9,6 @@ name: hover-hysteresis
 description: rippling 2 Hz push on the forearm, ||r|| around r_mild; B -> A at r_low
 duration: 3.0
 expected_states: [A, B, A]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 b_to_a: r_low
 sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 300}
 trajectory: {amplitude: [0.02, 0.02, -0.02, 0.0, 0.05, 0.05], frequency: 0.25}

@@ -5,7 +5,6 @@ name: mild-forearm-contact
 description: 6 N pressed on the forearm for 0.6 s
 duration: 2.0
 expected_states: [A, B, A]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 contacts:
   - site: forearm            # the robot profile's forearm point (lwr6r: [0.06, 0, 0.10] m in forearm_link)
     profile: ramp

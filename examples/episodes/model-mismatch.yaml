@@ -5,7 +5,6 @@ name: model-mismatch
 description: masses +1 %, friction -20 % in the model; encoder noise; no contact
 duration: 2.0
 expected_states: [A]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 mismatch: {mass_scale: 1.01, friction_scale: 0.8}
 sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 100}
 audit:

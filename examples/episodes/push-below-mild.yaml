@@ -7,7 +7,6 @@ name: push-below-mild
 description: slow 1.9 N push at the wrist centre, ||r|| between r_low and r_mild
 duration: 2.0
 expected_states: [A]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 sensors: {encoder_resolution: 1.0e-7, noise_std: 5.0e-7, velocity_filter_hz: 300}
 contacts:
   - site: wrist              # the wrist centre on lwr6r: no torque on the wrist joints

@@ -14,7 +14,6 @@ name: severe-ee-impact
 description: 500 N, 1.25 ms impact on the end effector towards the wrist centre, then free
 duration: 3.0
 expected_states: [A, C]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 control:
   damping: 10.0
 contacts:

@@ -5,7 +5,6 @@ name: start-in-motion
 description: starts at speed on a sinusoidal task; no contact
 duration: 2.0
 expected_states: [A]
-thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
 trajectory:
   amplitude: [0.06, 0.05, -0.04, 0.0, 0.15, 0.15]
   frequency: 0.5
