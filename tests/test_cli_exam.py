@@ -88,10 +88,11 @@ def test_a_broken_copy_is_refused_at_its_line(tmp_path):
 # -- --exam DIR: run, report, grade, answer-keys and examples use a teacher's pack --------
 
 
-def _pack(tmp_path, edits=(), rubric_edits=()):
+def _pack(tmp_path, edits=(), rubric_edits=(), method_edits=()):
     dest = tmp_path / "pack"
     assert invoke("exam", "new", dest).exit_code == 0
-    for name, changes in (("exam.yaml", edits), ("rubric.yaml", rubric_edits)):
+    for name, changes in (("exam.yaml", edits), ("rubric.yaml", rubric_edits),
+                          ("method.yaml", method_edits)):
         text = (dest / name).read_text()
         for old, new in changes:
             assert old in text, old
@@ -204,3 +205,90 @@ def test_a_pack_without_a_statement_an_analysis_checks_is_one_line(tmp_path):
     line = one_line(invoke("run", "rp-model", "--exam", pack, "-o", tmp_path / "out"))
     assert "statements: rp-model checks q2-min, which the pack does not state" in line
     assert not (tmp_path / "out").exists()
+
+
+def _episodes_run(out, *exam_args):
+    import json
+
+    ep = Path(__file__).resolve().parents[1] / "examples" / "episodes"
+    done = invoke("run", "collision-episodes", *exam_args, "-p",
+                  f"episodes={ep / 'mild-forearm-contact.yaml'},{ep / 'severe-ee-impact.yaml'}",
+                  "-p", "studies=0", "-f", "json", "-o", out, "-q")
+    doc = json.loads((out / "collision-episodes.json").read_text())
+    return done, doc, {e["name"]: e for e in doc["data"]["episodes"]}
+
+
+def _c_entry_row(out, name):
+    """The first CSV row of episode ``name`` in state C (the transition sample is kept)."""
+    import csv
+
+    with open(out / "collision-episodes" / f"{name}.csv") as f:
+        return next(row for row in csv.DictReader(f) if row["state"] == "C")
+
+
+def test_episodes_and_grades_follow_an_edited_threshold_gain_and_rule(tmp_path):
+    """A teacher's pack: r_mild 2 -> 4.5 N m, K_r 0.5 -> 1.5, A -> B at r_mild < ||r|| (strict).
+    The expected values are the edits themselves: the runs before the edit are the built-in
+    pack's, the law (13) tau = g + K_r r gives the change of the torque at the first sample
+    in C, where both runs share their whole history."""
+    import json
+
+    pack = _pack(tmp_path, method_edits=[
+        ("thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}",
+         "thresholds: {r_low: 1.0, r_mild: 4.5, r_severe: 6.0}"),
+        ("    K_r: 0.5\n", "    K_r: 1.5\n"),
+        ('when: "r_mild <= norm_r < r_severe"', 'when: "r_mild < norm_r < r_severe"')])
+    before, doc0, eps0 = _episodes_run(tmp_path / "o0")
+    after, doc1, eps1 = _episodes_run(tmp_path / "o1", "--exam", pack)
+    assert before.exit_code == 0, before.output
+    # the threshold: every episode runs with it, and the 6 N forearm contact is no longer mild
+    assert {e["r_mild"] for e in eps0.values()} == {2.0}
+    assert {e["r_mild"] for e in eps1.values()} == {4.5}
+    assert eps0["mild-forearm-contact"]["states"] == ["A", "B", "A"]
+    assert eps1["mild-forearm-contact"]["states"] == ["A"]
+    # ... so its expected sequence (the episode file's A, B, A) fails: a failed check, exit 1
+    checks = {c["id"]: c for c in doc1["checks"]}
+    assert after.exit_code == 1 and checks["mild-forearm-contact:expected-states"]["passed"] is False
+    # the edited rule is what the simulator ran, and its kernels are still the declaration's
+    assert checks["transitions-follow-the-method"]["passed"] is True
+    assert checks["kernels-follow-the-method"]["passed"] is True
+    shown = {q["key"]: q.get("expr") for q in doc1["quantities"]}
+    assert shown["condition_A_to_B"] == "(r_mild < Norm(r)) & (Norm(r) < r_severe)"
+    assert {q["key"]: q.get("expr") for q in doc0["quantities"]}["condition_A_to_B"] == \
+        "(r_mild <= Norm(r)) & (Norm(r) < r_severe)"
+    # the gain: the severe impact enters C at the same sample, then law (13) reacts 3x harder
+    t0 = [t["t"] for t in eps0["severe-ee-impact"]["transitions"]]
+    assert t0 == [t["t"] for t in eps1["severe-ee-impact"]["transitions"]]
+    row0, row1 = _c_entry_row(tmp_path / "o0", "severe-ee-impact"), _c_entry_row(tmp_path / "o1", "severe-ee-impact")
+    assert row0["t"] == row1["t"] and float(row0["t"]) == pytest.approx(t0[0])
+    for j in range(1, 7):
+        r, dtau = float(row1[f"r_{j}"]), float(row1[f"tau_{j}"]) - float(row0[f"tau_{j}"])
+        assert float(row0[f"r_{j}"]) == pytest.approx(r, rel=1e-5)
+        assert dtau == pytest.approx((1.5 - 0.5) * r, rel=1e-4, abs=1e-4)
+    # the grades: the official answer A -> B with r_mild <= ||r|| now differs at r_mild itself
+    official = Path(__file__).resolve().parents[1] / "examples" / "submissions" / "official.yaml"
+    done = invoke("grade", official, "--exam", pack, "-f", "json", "-o", tmp_path / "g", "-q", "-j", "1")
+    graded = json.loads(next((tmp_path / "g").glob("*.json")).read_text())
+    text = json.dumps(graded)
+    assert done.exit_code == 0, done.output
+    answers = {a["key"]: a for s in graded.get("submissions", [graded]) for a in _answers(s)}
+    assert answers["trans_AB"]["verdict"] == "incorrect"
+    assert answers["trans_AC"]["verdict"] == "correct" and answers["tau_C"]["verdict"] == "correct"
+    assert "r_mild < norm_r < r_severe" in text
+
+
+def _answers(doc):
+    """Every judged answer of a grades document (a list of dicts with key and verdict)."""
+    out = []
+
+    def walk(x):
+        if isinstance(x, dict):
+            if "key" in x and "verdict" in x:
+                out.append(x)
+            for v in x.values():
+                walk(v)
+        elif isinstance(x, list):
+            for v in x:
+                walk(v)
+    walk(doc)
+    return out

@@ -97,7 +97,7 @@ def load_inputs(params):
     The episodes are read for the robot's profile (:func:`robot_setup`): its home
     pose, amplitudes, friction, encoder resolution, threshold scale and sites.  The
     last inputs loaded are kept for the same files (by path, modification time, size
-    and checksum) and profile: ``validate`` and ``run`` read them once.
+    and checksum), profile and exam pack: ``validate`` and ``run`` read them once.
     """
     from robocheck.analyses.arm6r.episodes import builtin_paths
 
@@ -105,13 +105,16 @@ def load_inputs(params):
     paths = list(params["episodes"]) or builtin_paths()
     if not paths:
         raise InputError("no episode files: the built-in suite examples/episodes/ is empty")
-    key = tuple((str(p), _content_stamp(p)) for p in paths)
+    from robocheck.analyses.exams import exam
+
+    # the exam pack's setting fills what an episode leaves out: a part of the key
+    key = (str(exam().folder),) + tuple((str(p), _content_stamp(p)) for p in paths)
     hit = _LOADED.get(key)
     if hit is not None and hit[0] is robot and hit[1] is profile:
         return robot, list(hit[2])
     episodes = _load_episodes(paths, robot, profile)
     _LOADED.clear()
-    if None not in (stamp for _, stamp in key):
+    if None not in (stamp for _, stamp in key[1:]):
         _LOADED[key] = (robot, profile, tuple(episodes))
     return robot, episodes
 
