@@ -2,9 +2,9 @@
 
 :func:`load_results` reads a result JSON file, or a folder of them (``NAME.json``
 as ``robocheck run`` writes them, or ``NAME/NAME.json``), bounded and checked:
-a baseline is untrusted input, so its expressions are read by the grading's
-safe parser (:func:`~robocheck.analyses.grading.parse.parse_expression`,
-never ``sympify``) and every problem is one :class:`InputError` line.
+a baseline is untrusted input, so its expressions are read by the analyses' safe
+reader (:mod:`robocheck.analyses.exams.expressions`, never ``sympify``) and every
+problem is one :class:`InputError` line.
 
 :func:`diff_results` lists the changes, analysis by analysis:
 
@@ -180,64 +180,20 @@ def moved(old: Any, new: Any, rtol: float = RTOL, atol: float = ATOL) -> bool:
     return type(old) is not type(new) or old != new  # true is not 1
 
 
-def _parse(text: str):
-    from robocheck.analyses.grading.parse import parse_expression
-
-    return parse_expression(text)
-
-
-def difference(a, b) -> str:
-    """``b - a`` as short text, cancelled where that is cheap.
-
-    >>> from robocheck.analyses.core.symbols import m2, q2
-    >>> difference(m2*q2**2, m2*q2**2 + m2)
-    'm2'
-    """
-    import sympy as sp
-
-    try:
-        d = b - a
-        if isinstance(d, sp.MatrixBase):
-            d = d.applyfunc(lambda e: sp.cancel(e) if sp.count_ops(e) <= 200 else e)
-        elif sp.count_ops(d) <= 200:
-            d = sp.cancel(d)
-    except (TypeError, ValueError, sp.ShapeError, sp.PolynomialError) as exc:
-        return f"(not computed: {exc.__class__.__name__})"
-    return _shown(str(d))
-
-
 def compare_expressions(old: str, new: str) -> tuple[str, bool, str]:
-    """(note, regression, new - old or "") for two expression texts that differ.
-
-    Both are read by the safe parser; text it refuses is compared as text (a
-    regression, since nothing shows they agree).  Then the comparator decides
-    over the exam's domain: equal or proved is no regression; a counterexample
-    is one, shown with ``new - old``; numeric agreement without a proof is
-    reported but no regression.
+    """(note, regression, new - old or "") for two expression texts that differ: the
+    analyses' comparison (:func:`robocheck.analyses.exams.expressions.compare_expressions`),
+    with ``new - old`` cut for showing.
 
     >>> compare_expressions("2*q2", "q2 + q2")
     ('rewritten, the same expression', False, '')
     >>> compare_expressions("m2*q2", "m2*q2**2")[1]
     True
     """
-    from robocheck.analyses.core.compare import equivalent
-    from robocheck.analyses.grading.parse import ParseError
-    from robocheck.analyses.rp.domain import EXAM_DOMAIN
+    from robocheck.analyses.exams.expressions import compare_expressions as compare
 
-    try:
-        a, b = _parse(old), _parse(new)
-    except ParseError as exc:
-        return f"changed (compared as text: {exc.reason})", True, ""
-    if a == b:
-        return "rewritten, the same expression", False, ""
-    ev = equivalent(a, b, EXAM_DOMAIN, seed=0, budget=PROOF_BUDGET, hard_limit=True)
-    if ev.equivalent:
-        how = f"proved equal ({ev.proof})" if ev.proof else "equal after expansion"
-        return f"rewritten, {how}", False, ""
-    if ev.equivalent is None:
-        return f"rewritten; agrees at {ev.points_tested} points, not proved ({ev.reason})", False, ""
-    d = difference(a, b)
-    return f"changed: new - old = {d}", True, d
+    note, regression, d = compare(old, new, PROOF_BUDGET)
+    return (note.replace(d, _shown(d)) if d else note), regression, _shown(d) if d else ""
 
 
 def _keyed(analysis, kind, old: dict, new: dict, regress_removed: bool):

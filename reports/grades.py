@@ -162,20 +162,19 @@ WIDE_LAW = 40
 class TreeMath:
     """Exercise 2 law and condition trees as LaTeX or Typst math, terms in the order written.
 
-    The trees (:mod:`robocheck.analyses.grading.laws`,
-    :mod:`robocheck.analyses.grading.conditions`) hold only whitelisted names
-    and numbers, so the output holds no submitted text.
+    The trees (the answers' law and condition syntax, which the exam pack's method is
+    declared in too) hold only whitelisted names and numbers, so the output holds no
+    submitted text.  (The tests print submitted answers: tests/test_grades_math.py.)
 
-    >>> from robocheck.analyses.grading.laws import parse_law
-    >>> law = parse_law("J_p.T @ Lambda @ (ddp_d - Jdot_p @ dq) + 0.5*inv(M) @ tau_0")
-    >>> print(TreeMath("latex")(law))
-    J_{p}^{T} \\Lambda \\left(\\ddot{p}_{d} - \\dot{J}_{p} \\dot{q}\\right) + \\frac{1}{2} M^{-1} \\tau_{0}
-    >>> print(TreeMath("typst")(law))
-    J_p^T Lambda (dot.double(p)_d - dot(J)_p dot(q)) + frac(1, 2) M^(-1) tau_0
-    >>> from robocheck.analyses.grading.conditions import parse_condition
-    >>> print(TreeMath("typst")(parse_condition("norm_r >= r_mild and norm_r < r_severe")))
-    norm(r) >= r_"mild" and norm(r) < r_"severe"
-    >>> print(TreeMath("latex")(parse_condition("r_mild <= norm_r < r_severe")))
+    >>> from robocheck.analyses.exams.method import method
+    >>> m = method()
+    >>> print(TreeMath("latex")(m.laws["C"].tree))
+    g + K_{r} r
+    >>> print(TreeMath("typst")(m.definitions["Lambda"].tree))
+    (J_p M^(-1) J_p^T)^(-1)
+    >>> print(TreeMath("typst")(m.transitions[1].tree))
+    r_"mild" <= norm(r) < r_"severe"
+    >>> print(TreeMath("latex")(m.transitions[1].tree))
     r_{\\mathrm{mild}} \\le \\left\\| r \\right\\| < r_{\\mathrm{severe}}
     """
 
@@ -267,16 +266,17 @@ class TreeMath:
         return self._fraction(t.value)
 
     def _Arith(self, t):
-        from robocheck.analyses.grading.conditions import Const
+        def const(x):  # a plain number of the tree (its class, without importing the grader)
+            return type(x).__name__ == "Const"
 
         if t.op == "/":
             a, b = self(t.left), self(t.right)
             return (rf"\frac{{{a}}}{{{b}}}" if self.latex else f"frac({a}, {b})"), _ATOM
         if t.op == "*":
-            joint = " " if isinstance(t.left, Const) and not isinstance(t.right, Const) \
+            joint = " " if const(t.left) and not const(t.right) \
                 else (r" \cdot " if self.latex else " dot.c ")
             return self._wrap(t.left, _PRODUCT) + joint + self._wrap(t.right, _SCRIPT), _PRODUCT
-        if t.op == "-" and t.left == Const(0):
+        if t.op == "-" and const(t.left) and t.left.value == 0:
             return self._negated(t.right)
         right = self._wrap(t.right, _PRODUCT if t.op == "-" else _UNARY)
         return f"{self._wrap(t.left, _SUM)} {t.op} {right}", _SUM
@@ -303,11 +303,16 @@ def _typst_printer():
     return TypstPrinter({"float_digits": 6, "mat_delim": "("})
 
 
-def _is_tree(obj: Any) -> bool:
-    from robocheck.analyses.grading import conditions, laws
+#: the node classes of the answers' law and condition trees (their roots) that TreeMath prints
+_TREE_ROOTS = ("Name", "Add", "Neg", "Scale", "MatMul", "Inv", "Transpose", "Comparison", "AllOf")
 
-    return isinstance(obj, (laws.Name, laws.Add, laws.Neg, laws.Scale, laws.MatMul, laws.Inv,
-                            laws.Transpose, conditions.Comparison, conditions.AllOf))
+
+def _is_tree(obj: Any) -> bool:
+    """Whether ``obj`` is a law or condition tree: a frozen dataclass whose class is one of
+    :data:`_TREE_ROOTS` (told by name: a report does not import the grader)."""
+    import dataclasses
+
+    return dataclasses.is_dataclass(obj) and type(obj).__name__ in _TREE_ROOTS
 
 
 def math_latex(obj: Any) -> str:
@@ -379,8 +384,9 @@ def entry_views(sub: Mapping[str, Any], parsed: Mapping[str, tuple] | None,
     texts are shown as they are).  ``target`` is ``"html"`` (MathML) or
     ``"typst"`` (Typst math source).
     """
-    from robocheck.analyses.grading.keys import KEYS, Kind
+    from robocheck.analyses.exams import Kind, exam
 
+    KEYS = exam().keys
     render = _mathml if target == "html" else _typst_math
     views = []
     for e in sub.get("entries", []):

@@ -134,7 +134,7 @@ def as_math(value: Any):
 
     A sympy object is itself; a string in sympy's text form (``"m2*q2**2"``,
     ``"Matrix([[0], [0]])"``, ``"Piecewise((L2, True))"``) is read by the safe
-    answer parser of grading (never ``sympify``), so only the exam's names,
+    reader of the analyses (:mod:`robocheck.analyses.exams.expressions`, never ``sympify``), so only the exam's names,
     arithmetic and a few functions are accepted; anything else (words,
     episode names, ``"A B A"``) is no maths and gives None.
 
@@ -149,12 +149,9 @@ def as_math(value: Any):
         return None
     if not _SYMPY_HINT.search(value.strip()):
         return None
-    from robocheck.analyses.grading.parse import ParseError, parse_expression
+    from robocheck.analyses.exams.expressions import read_expression_or_none
 
-    try:
-        return parse_expression(value)
-    except (ParseError, ValueError, TypeError, RecursionError):
-        return None
+    return read_expression_or_none(value)
 
 
 @dataclass
