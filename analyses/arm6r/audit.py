@@ -35,16 +35,28 @@ def states_of(trace) -> list[str]:
     return trace.states()
 
 
+def _declared(K):
+    """``(A, B)`` of the pack's residual dynamics (10) read as ``rdot = A r + B tau_c``, for
+    the gains ``K`` (m,); a single joint's gains (m = 1, in examples) are taken as every joint's."""
+    from robocheck.analyses.exams.method import method, residual_dynamics
+
+    K = np.asarray(K, float)
+    n = method().symbols["r"][0][0]
+    A, B = residual_dynamics(method(), np.resize(K, n))
+    return A[: len(K)], B[: len(K)]
+
+
 def first_order_response(tau_c, K, dt) -> np.ndarray:
-    """Eq. (10) discretised by the trapezoidal rule, from ``r(0) = 0``.
+    """Eq. (10) discretised by the trapezoidal rule, from ``r(0) = 0``: the pack's declared
+    ``rdot = A r + B tau_c`` (:func:`_declared`; ``A = -K``, ``B = K`` as printed), so
 
     ``r_k (1 + K dt/2) = r_{k-1} (1 - K dt/2) + K dt/2 (tau_c,k-1 + tau_c,k)``;
     ``tau_c`` (n, m) [N m], ``K`` (m,) [1/s], ``dt`` [s]; returns (n, m).
     """
     tau_c = np.asarray(tau_c, float)
-    K = np.asarray(K, float)
-    a = (1 - K * dt / 2) / (1 + K * dt / 2)
-    b = (K * dt / 2) / (1 + K * dt / 2)
+    A, B = _declared(K)
+    a = (1 + A * dt / 2) / (1 - A * dt / 2)
+    b = (B * dt / 2) / (1 - A * dt / 2)
     r = np.zeros_like(tau_c)
     for k in range(1, len(tau_c)):
         r[k] = a * r[k - 1] + b * (tau_c[k - 1] + tau_c[k])
@@ -63,9 +75,9 @@ def period_mean_response(tau_mean, K, dt) -> np.ndarray:
     [[0.0], [0.6667], [0.8889]]
     """
     tau_mean = np.asarray(tau_mean, float)
-    K = np.asarray(K, float)
-    a = (1 - K * dt / 2) / (1 + K * dt / 2)
-    b = (K * dt) / (1 + K * dt / 2)
+    A, B = _declared(K)
+    a = (1 + A * dt / 2) / (1 - A * dt / 2)
+    b = (B * dt) / (1 - A * dt / 2)
     r = np.zeros_like(tau_mean)
     for k in range(1, len(tau_mean)):
         r[k] = a * r[k - 1] + b * tau_mean[k - 1]

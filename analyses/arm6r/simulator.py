@@ -304,9 +304,12 @@ def shorter_run(trace: Trace, episode, n: int, *, probe_every: int = 0, watch_ev
 def norm_without_initial_momentum(r, K, dt: float, p0) -> np.ndarray:
     """``||r'_k||`` (n,) of the shadow residual of eq. (9) as printed (no ``p(0)``), in closed
     form from the residual ``r`` (n, 6), the gains ``K`` (6,), the period and ``p(0)``: the
-    difference ``d = r' - r`` obeys the trapezoidal recursion ``d_k (1 + K dt/2) = d_{k-1}
-    (1 - K dt/2)``, ``d_0 = K p(0)``."""
-    rho = (1.0 - K * dt / 2) / (1.0 + K * dt / 2)
+    difference ``d = r' - r`` obeys the trapezoidal recursion ``d_k (1 + c dt/2) = d_{k-1}
+    (1 - c dt/2)``, ``d_0 = K p(0)``, ``c`` the declared residual's feedback (``K``)."""
+    from robocheck.analyses.exams.method import method, residual_feedback
+
+    c = residual_feedback(method(), K)  # K d(integrand)/dr of the declared (9): K
+    rho = (1.0 - c * dt / 2) / (1.0 + c * dt / 2)
     r_nop0 = r + (rho[None, :] ** np.arange(len(r))[:, None]) * (K * p0)[None, :]
     return np.sqrt(np.sum(r_nop0 ** 2, axis=1))
 

@@ -23,7 +23,9 @@ def episode_checks(rec, out) -> list[Check]:
     None and the reason "not exercised", never a pass.
     """
     from robocheck.analyses.arm6r.audit import NULL_SPACE_TOL
+    from robocheck.analyses.exams.method import method, plain
 
+    rdot = plain(method().dynamics.tree)
     n = rec["name"]
     if not out.ok:
         return [Check(f"{n}:simulation", f"episode {n} simulates to its end", False,
@@ -48,7 +50,7 @@ def episode_checks(rec, out) -> list[Check]:
               f"a state ({rs['samples_above_r_severe_excluded']} samples with both above "
               "r_severe left out)",
               rs["passed"], "residual audit: r against the trapezoidal solution of "
-              "rdot = K (tau_c - r) driven by tau_c = J_c^T F from the simulation", rs),
+              f"rdot = {rdot} driven by tau_c = J_c^T F from the simulation", rs),
     ]
     parts = (("A", "task tracking in A away from contacts", "max_position_error_A"),
              ("B", "position error in B bounded", "max_position_error_B"),

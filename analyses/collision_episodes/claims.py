@@ -245,9 +245,12 @@ def first_order(ev) -> Claim:
     ok = all(r["audit"]["residual"]["passed"] for r in audited)
     ok = ok and o.trapezoidal[0] <= FREE_MOTION_FRACTION * min(
         ep.thresholds.r_low for ep in ev.episodes)
+    from robocheck.analyses.exams.method import method, plain
+
+    dyn = method().dynamics
     return Claim(
-        "eq10-first-order", "eq. (10)",
-        "the residual obeys rdot = K (tau_c - r): a first-order (low-pass) estimate of the "
+        "eq10-first-order", dyn.source,
+        f"the residual obeys rdot = {plain(dyn.tree)}: a first-order (low-pass) estimate of the "
         "collision torque, tau_c ~ r for large K",
         Verdict.HOLDS_APPROXIMATELY if ok else Verdict.DOES_NOT_HOLD,
         "residual audit against the true tau_c of every episode; free-motion run",

@@ -545,3 +545,63 @@ def declared_step(m: Method, values: dict, prev: dict, dt: float) -> dict:
     # r = K (p - p0 - base - dt/2 dR r)  =>  (I + K dR dt/2) r = K (p - p0 - base)
     r = np.linalg.solve(np.eye(n) + gain @ dR * (dt / 2), gain @ (momentum - prev["p0"] - base))
     return {"S": base + dt / 2 * dR @ r, "rest": rest, "r": r, "p0": prev["p0"]}
+
+
+# ---------------------------------------------------------------------------
+# the declared residual as coefficients, for the audits' closed forms
+
+def _diagonal(m: Method, tree, wrt: str, values: dict, what: str):
+    """The derivative of the affine ``tree`` along ``wrt``, as its diagonal (a ValueError
+    names ``what`` when it is not diagonal)."""
+    import numpy as np
+
+    from robocheck.analyses.grading.laws import evaluate
+
+    n = m.symbols[wrt][0][0]
+    zero = evaluate(tree, {**values, wrt: np.zeros((n, 1))})
+    cols = [evaluate(tree, {**values, wrt: np.eye(n)[:, [j]]}) - zero for j in range(n)]
+    D = np.hstack(cols)
+    if np.count_nonzero(D - np.diag(np.diag(D))):
+        raise ValueError(f"{what}: not diagonal in {wrt}, which the audits' closed forms need")
+    return np.diag(D).copy()
+
+
+def _zeros(m: Method) -> dict:
+    import numpy as np
+
+    return {name: np.zeros(shape) for name, (shape, _) in m.symbols.items()}
+
+
+def residual_dynamics(m: Method, gain) -> tuple:
+    """``(a, b)`` (6,) of the declared residual dynamics (10) read as ``rdot = a r + b tau_c``
+    for the observer gain's diagonal ``gain`` (for (10) as printed: ``a = -K``, ``b = K``).
+
+    >>> residual_dynamics(method(), [2.0] * 6)[0].tolist()
+    [-2.0, -2.0, -2.0, -2.0, -2.0, -2.0]
+    """
+    import numpy as np
+
+    values = {**_zeros(m), m.residual.gain: np.diag(np.asarray(gain, float))}
+    tree = m.dynamics.tree
+    return (_diagonal(m, tree, "r", values, f"{m.dynamics.source}"),
+            _diagonal(m, tree, "tau_c", values, f"{m.dynamics.source}"))
+
+
+def residual_feedback(m: Method, gain):
+    """The diagonal of ``K d(integrand)/dr`` of the declared residual (9) (``K`` itself for
+    (9) as printed): the rate at which a difference of two residual runs decays."""
+    import numpy as np
+
+    dR = _diagonal(m, m.residual.integrand, "r", _zeros(m), m.residual.source)
+    return np.asarray(gain, float) * dR
+
+
+def plain(tree) -> str:
+    """A law as prose writes it: the law syntax with the matrix product as juxtaposition.
+
+    >>> plain(method().dynamics.tree)
+    'K (tau_c - r)'
+    """
+    from robocheck.analyses.grading.laws import law_text
+
+    return law_text(tree).replace(" @ ", " ")
