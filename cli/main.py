@@ -456,7 +456,8 @@ def exam_check_cmd(ctx, folder) -> int:
     """Read and check the exam pack in FOLDER: its exam.yaml and its rubric.
 
     A problem is one line naming the file, the key and the line (exit 2);
-    a sound pack prints what it holds.
+    a sound pack prints what it holds, and names any declared law or residual
+    the simulator's kernels do not implement (their episodes then check false).
 
     \b
     Example:
@@ -470,10 +471,39 @@ def exam_check_cmd(ctx, folder) -> int:
     rubric = load_rubric(pack.rubric) if pack.rubric is not None else None
     if not ctx.obj["quiet"]:
         points = f", {rubric.max_score:g} points" if rubric else ", no rubric"
+        m = pack.method
+        method = (f", a method of {len(m.laws)} laws and {len(m.transitions)} rules"
+                  if m is not None else "")
         click.echo(f"{pack.id}: {pack.title}: {len(pack.exercises)} exercises, "
                    f"{len(pack.questions)} questions, {len(pack.keys)} answer keys, "
-                   f"{len(pack.statements)} statements{points}")
+                   f"{len(pack.statements)} statements{method}{points}")
+        for line in _kernel_notes(pack):
+            click.echo(line)
     return EXIT_OK
+
+
+def _kernel_notes(pack) -> list[str]:
+    """A note per declared law or residual of ``pack`` the simulator's kernels differ from."""
+    import os
+
+    from robocheck.analyses.exams import EXAM_ENV
+
+    if pack.method is None:
+        return []
+    from robocheck.analyses.arm6r.declared import TOLERANCE, kernel_deviations
+
+    before = os.environ.get(EXAM_ENV)
+    os.environ[EXAM_ENV] = str(pack.folder)
+    try:
+        rows = kernel_deviations(0, 1)
+    finally:
+        if before is None:
+            os.environ.pop(EXAM_ENV, None)
+        else:
+            os.environ[EXAM_ENV] = before
+    off = sorted({r["declared"] for r in rows if not r["deviation"] < TOLERANCE})
+    return [f"note: the simulator's kernels do not implement {src} as this pack declares it: "
+            "collision-episodes' check kernels-follow-the-method will fail" for src in off]
 
 
 @cli.command("grade")

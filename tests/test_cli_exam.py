@@ -36,7 +36,8 @@ def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     e = exam()
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.strip() == (f"{e.id}: {e.title}: 2 exercises, {len(e.questions)} questions, "
-                                      f"{len(e.keys)} answer keys, 17 statements, 25 points")
+                                      f"{len(e.keys)} answer keys, 17 statements, a method of 3 laws "
+                                      "and 5 rules, 25 points")
 
 
 def test_an_edited_pack_is_read_with_its_edits(tmp_path):
@@ -207,6 +208,17 @@ def test_a_pack_without_a_statement_an_analysis_checks_is_one_line(tmp_path):
     assert not (tmp_path / "out").exists()
 
 
+def test_check_names_a_declared_law_the_kernels_do_not_implement(tmp_path):
+    pack = _pack(tmp_path, method_edits=[("tau: g + K_r @ r", "tau: g + 2 * K_r @ r")])
+    done = invoke("exam", "check", pack)
+    assert done.exit_code == 0, done.output
+    notes = [l for l in done.stdout.splitlines() if l.startswith("note:")]
+    assert notes == ["note: the simulator's kernels do not implement eq. (13) as this pack "
+                     "declares it: collision-episodes' check kernels-follow-the-method will fail"]
+    assert not [l for l in invoke("exam", "check", _pack(tmp_path / "b")).stdout.splitlines()
+                if l.startswith("note:")]
+
+
 def _episodes_run(out, *exam_args):
     import json
 
@@ -292,3 +304,30 @@ def _answers(doc):
                 walk(v)
     walk(doc)
     return out
+
+
+@pytest.mark.parametrize("old, new, fragment", [
+    ("tau: g + K_r @ r", "tau: g + K_q @ r", "laws.C.tau: unknown name"),
+    ("tau: g + K_r @ r", "tau: g + J_p @ r", "laws.C.tau: g + J_p @ r: the sizes do not match"),
+    ("tau: g + K_r @ r", "tau: __import__('os')", "laws.C.tau: "),
+    ('when: "norm_r >= r_severe"}', 'when: "r_low >= r_severe"}',
+     "transitions.0.when: each comparison compares norm_r with the thresholds"),
+    ('when: "norm_r >= r_severe"}', 'when: "norm_r >= r_huge"}', "transitions.0.when: unknown name"),
+    ("{key: trans_AC, from: A, to: C,", "{key: trans_AC, from: A, to: D,", "transitions.0.to: 'D' is not a state"),
+    ("r_mild: 2.0, r_severe: 6.0}", "r_mild: 0.5, r_severe: 6.0}",
+     "setting.thresholds.r_mild: must be > r_low (1), got 0.5"),
+    ("    K_r: 0.5\n", "    K_r: -0.5\n", "setting.gains.K_r: must be a positive number or 6 of them"),
+    ("    K_Pp: 400.0\n", "    K_Pp: [1, 2]\n", "setting.gains.K_Pp: must be a positive number or 3 of them"),
+    ("  gain: K\n", "  gain: Kappa\n", "residual.gain: 'Kappa' is not a declared symbol"),
+    ("  M: {shape: [6, 6],", "  M: {shape: [6, 0],", "symbols.M.shape: must be [rows, columns]"),
+])
+def test_a_broken_method_is_refused_at_its_line(tmp_path, old, new, fragment):
+    """method.yaml's problems: one line naming the file, the key path and the line."""
+    pack = _pack(tmp_path, method_edits=[(old, new)])
+    line = one_line(invoke("exam", "check", pack))
+    assert "method.yaml:" in line and fragment in line, line
+    number = int(line.split("method.yaml:")[1].split(":")[0])
+    lines = (pack / "method.yaml").read_text().splitlines()
+    key = fragment.split(":")[0].split(".")[-1]
+    assert key in lines[number - 1] or new.split(":")[0].strip(" -{") in lines[number - 1], \
+        (number, lines[number - 1])

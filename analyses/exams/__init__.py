@@ -31,10 +31,13 @@ from pathlib import Path
 
 from robocheck.analyses.core.errors import InputError
 
-#: the pack used when none is named
-BUILTIN = "robotics2-2017-09-21"
-#: built-in pack id -> its folder beside this file
-BUILTIN_PACKS = {BUILTIN: Path(__file__).resolve().parent / "robotics2_2017_09_21"}
+#: built-in pack id -> its folder beside this file: a folder holding exam.yaml, named after
+#: the pack's id with ``_`` for ``-`` (the id is written once, in exam.yaml; reading a
+#: built-in pack checks the two agree)
+BUILTIN_PACKS = {f.name.replace("_", "-"): f for f in sorted(Path(__file__).resolve().parent.iterdir())
+                 if (f / "exam.yaml").is_file()}
+#: the pack used when none is named: the last built-in one in name order
+BUILTIN = list(BUILTIN_PACKS)[-1]
 
 
 class Kind(enum.Enum):
@@ -145,7 +148,13 @@ def builtin() -> Exam:
 
 @functools.lru_cache(maxsize=8)
 def _pack(folder: str) -> Exam:
-    return load_exam(Path(folder) if folder else BUILTIN_PACKS[BUILTIN])
+    if folder:
+        return load_exam(Path(folder))
+    pack = load_exam(BUILTIN_PACKS[BUILTIN])
+    if pack.id != BUILTIN:
+        raise InputError(f"{pack.folder / 'exam.yaml'}: id: {pack.id!r}, but a built-in pack's "
+                         f"folder is named after its id ({BUILTIN!r})")
+    return pack
 
 
 def load_exam(folder: str | Path) -> Exam:

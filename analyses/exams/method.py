@@ -33,8 +33,10 @@ from pathlib import Path
 
 from robocheck.analyses.core.errors import InputError
 
-#: the names a condition compares (the grader's condition syntax)
-THRESHOLD_NAMES = ("r_low", "r_mild", "r_severe")
+from robocheck.analyses.grading.conditions import CONDITION_NAMES
+
+#: the thresholds a condition compares ``norm_r`` with (the condition syntax's names)
+THRESHOLD_NAMES = tuple(n for n in CONDITION_NAMES if n != "norm_r")
 
 
 @dataclass(frozen=True)

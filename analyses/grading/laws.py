@@ -4,7 +4,7 @@ An answer such as ``J.T @ Lambda @ (ddx_d - Jdot @ dq) + g`` is parsed
 (through :func:`~robocheck.analyses.grading.parse.read_tree`, never
 evaluated as Python) into frozen dataclasses -- :class:`Name`,
 :class:`Add`, :class:`Neg`, :class:`Scale`, :class:`MatMul`, :class:`Inv`,
-:class:`Transpose` -- over the documented names (:data:`LAW_NAMES`), with
+:class:`Transpose` -- over the documented names (:func:`law_names`: the pack's), with
 ``@`` for the matrix product, ``inv(X)``, ``X.T``, ``+ -``, and ``*`` or
 ``/`` by a plain number.  A tree can be
 
@@ -39,9 +39,20 @@ from robocheck.analyses.core.errors import RobocheckError
 from robocheck.analyses.grading.parse import (ParseError, echo, literal_number, read_tree, refuse,
                                               refuse_node, refuse_operator)
 
-#: the names an Exercise 2 law may use (the exam's notation)
-LAW_NAMES = ("M C g tau_f J J_p J_phi Jdot Jdot_p Lambda I f f_p q dq r tau_c tau_0 "
-             "x_d dx_d ddx_d p_d dp_d ddp_d K K_P K_D K_Pp K_Dp K_r").split()
+
+
+def law_names() -> tuple[str, ...]:
+    """The names an Exercise 2 answer may use: the symbols the exam pack's method declares
+    (its notation), but the input the residual holds over a period (the commanded ``tau``,
+    which a law defines); none when the pack declares no method.
+
+    >>> law_names()[:4]
+    ('M', 'C', 'g', 'tau_f')
+    """
+    from robocheck.analyses.exams import exam
+
+    m = exam().method
+    return () if m is None else tuple(n for n in m.symbols if n != m.residual.held)
 
 
 class LawEvaluationError(RobocheckError):
@@ -101,11 +112,11 @@ class Transpose:
 Law = Union[Name, Add, Neg, Scale, MatMul, Inv, Transpose]
 
 
-def parse_law(text, names=LAW_NAMES) -> Law:
+def parse_law(text, names=None) -> Law:
     """An Exercise 2 answer as a :data:`Law` tree; :class:`~robocheck.analyses.grading.parse.ParseError` if refused.
 
-    ``names`` are the names it may use (default the answers' :data:`LAW_NAMES`; an
-    exam pack's method declares its own).
+    ``names`` are the names it may use (default the answers' :func:`law_names`; the
+    reader of a pack's method gives the symbols it declares).
 
     >>> parse_law("M @ inv(J) @ (ddx_d - Jdot @ dq) + C @ dq + g + tau_f")  # doctest: +ELLIPSIS
     Add(terms=(MatMul(factors=(Name(name='M'), Inv(arg=Name(name='J')), Add(...))), ...))
@@ -115,7 +126,7 @@ def parse_law(text, names=LAW_NAMES) -> Law:
     robocheck.analyses.grading.parse.ParseError: * multiplies by a number; use @ for the matrix product: "K_r * r"
     """
     node, source = read_tree(text)
-    law = _LawBuilder(source, tuple(names)).build(node)
+    law = _LawBuilder(source, tuple(law_names() if names is None else names)).build(node)
     if isinstance(law, Fraction):
         raise ParseError(f"a law is a vector, not a number: {echo(source)}")
     return law
@@ -124,7 +135,7 @@ def parse_law(text, names=LAW_NAMES) -> Law:
 class _LawBuilder:
     """ast -> Law; plain numbers are carried as Fraction until they scale a matrix."""
 
-    def __init__(self, source: str, names: tuple = LAW_NAMES):
+    def __init__(self, source: str, names: tuple):
         self.source, self.names = source, names
 
     def build(self, node):
