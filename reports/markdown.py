@@ -45,7 +45,8 @@ def evidence_lines(evidence: dict, depth: int = 0) -> list[str]:
     few significant digits, nested records as sub-bullets, lists of records as one
     bullet per row (the JSON keeps every digit).
 
-    >>> print("\\n".join(evidence_lines({"residual": "m2*q2**2", "tol": 1e-9,
+    >>> from robocheck.analyses.core.symbols import m2, q2
+    >>> print("\\n".join(evidence_lines({"residual": m2*q2**2, "tol": 1e-9,
     ...                                  "runs": [{"seed": 1, "holds": True}]})))
     - residual: $m_{2} q_{2}^{2}$
     - tol: 1e\\-09

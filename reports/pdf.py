@@ -343,7 +343,8 @@ def evidence_markup(evidence: dict[str, Any], printer) -> str:
     """Typst markup of an evidence mapping: every text a string literal, maths typeset.
 
     >>> from robocheck.reports.typst_printer import TypstPrinter
-    >>> evidence_markup({"exam": "m2*q2**2", "seed": 7}, TypstPrinter())
+    >>> from robocheck.analyses.core.symbols import m2, q2
+    >>> evidence_markup({"exam": m2*q2**2, "seed": 7}, TypstPrinter())
     '#evidence-list(([#block(breakable: false)[#mono("exam"): $m_2 q_2^2$]], [#mono("seed"): #"7"], ))'
     """
     items = evidence_view(evidence)

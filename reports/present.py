@@ -119,10 +119,6 @@ def prose(text: Any) -> str:
 
 
 # -- evidence as typeset items ---------------------------------------------------------
-#: sympy's str() form uses only these characters
-_SYMPY_TEXT = re.compile(r"[\w\s+\-*/().,\[\]<>=]+")
-#: ... and holds an operator, a call or a lone name (``-d_c2``)
-_SYMPY_HINT = re.compile(r"[*/+]|\w\(|^-?[A-Za-z_]\w*$|^-?\d+$")
 #: evidence numbers are shown with this many significant digits (the JSON has them all)
 EVIDENCE_DIGITS = 4
 #: longest list shown whole; a longer one shows its head and its last entry
@@ -130,28 +126,19 @@ MAX_LIST = 48
 
 
 def as_math(value: Any):
-    """The sympy object a value stands for, or None.
+    """The sympy object of a value that is maths, or None.
 
-    A sympy object is itself; a string in sympy's text form (``"m2*q2**2"``,
-    ``"Matrix([[0], [0]])"``, ``"Piecewise((L2, True))"``) is read by the safe
-    reader of the analyses (:mod:`robocheck.analyses.exams.expressions`, never ``sympify``), so only the exam's names,
-    arithmetic and a few functions are accepted; anything else (words,
-    episode names, ``"A B A"``) is no maths and gives None.
+    Maths is typed: an analysis puts sympy objects into its evidence, so a value is
+    maths exactly when it is one.  A string is text, never read as maths (words,
+    episode names, ``"A B A"``, ``"m2*q2**2"`` written as text all stay text).
 
-    >>> as_math("m2*q2**2"), as_math("A B A"), as_math("hover-hysteresis"), as_math(3)
-    (m2*q2**2, None, None, None)
+    >>> from robocheck.analyses.core.symbols import m2, q2
+    >>> as_math(m2*q2**2), as_math("m2*q2**2"), as_math(3)
+    (m2*q2**2, None, None)
     """
     from robocheck.analyses.core.result import _is_sympy
 
-    if _is_sympy(value):
-        return value
-    if not isinstance(value, str) or len(value) > 2000 or not _SYMPY_TEXT.fullmatch(value):
-        return None
-    if not _SYMPY_HINT.search(value.strip()):
-        return None
-    from robocheck.analyses.exams.expressions import read_expression_or_none
-
-    return read_expression_or_none(value)
+    return value if _is_sympy(value) else None
 
 
 @dataclass
@@ -180,7 +167,8 @@ class Rows:
 def evidence_view(evidence: dict[str, Any], depth: int = 0) -> list[Item]:
     """Evidence as :class:`Item`\\ s: maths typeset, numbers short, nothing cut.
 
-    >>> [(i.key, i.kind) for i in evidence_view({"exam": "m2*q2**2", "seed": 7,
+    >>> from robocheck.analyses.core.symbols import m2, q2
+    >>> [(i.key, i.kind) for i in evidence_view({"exam": m2*q2**2, "seed": 7,
     ...     "runs": [{"seed": 1, "holds": True}, {"seed": 2, "holds": False}]})]
     [('exam', 'math'), ('seed', 'text'), ('runs', 'rows')]
     >>> evidence_view({"x": 0.123456789})[0].value
@@ -263,7 +251,8 @@ OFFICIAL_KEY = "exam"
 def official_form(evidence: dict[str, Any]):
     """The official solution's printed form of a claim as a sympy object, or None.
 
-    >>> official_form({"exam": "m2*q2**2"}), official_form({"seed": 1})
+    >>> from robocheck.analyses.core.symbols import m2, q2
+    >>> official_form({"exam": m2*q2**2}), official_form({"exam": "m2*q2**2"})
     (m2*q2**2, None)
     """
     return as_math(evidence.get(OFFICIAL_KEY)) if OFFICIAL_KEY in evidence else None

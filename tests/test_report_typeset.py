@@ -5,23 +5,58 @@ the exam's text, not copied from the code)."""
 from robocheck.analyses.core.result import Quantity
 
 
-def test_sympy_text_is_read_by_the_safe_parser_and_anything_else_stays_text():
-    from robocheck.reports.present import as_math
+def test_maths_is_typed_and_text_is_never_read_as_maths():
+    """Evidence maths are sympy objects; a string (even one that looks like maths) is text."""
+    import sympy as sp
+
+    from robocheck.reports.present import as_math, evidence_view
 
     from robocheck.analyses.core.symbols import m2, q2
 
-    assert as_math("m2*q2**2") == m2 * q2**2
-    assert as_math("Matrix([[0], [0]])").shape == (2, 1)
-    for text in ("__import__('os').system('x')", "A B A", "hover-hysteresis", "exact",
-                 "holds in 20 of 20 noise seeds", "x" * 3000, "lambda: 1"):
+    assert as_math(m2 * q2**2) == m2 * q2**2
+    assert as_math(sp.Matrix([[0], [0]])).shape == (2, 1)
+    for text in ("m2*q2**2", "Matrix([[0], [0]])", "__import__('os').system('x')", "A B A",
+                 "hover-hysteresis", "holds in 20 of 20 noise seeds", "x" * 3000, "lambda: 1"):
         assert as_math(text) is None, text
+    kinds = {i.key: i.kind for i in evidence_view({"typed": m2 * q2, "text": "m2*q2"})}
+    assert kinds == {"typed": "math", "text": "text"}
+
+
+def test_no_analysis_puts_maths_into_its_evidence_as_text():
+    """Every evidence string of the default runs that the safe parser could read as an
+    expression is one of a few plain words or numbers, never a formula (formulas are typed)."""
+    from robocheck.analyses.core.registry import load, resolve_params
+    from robocheck.analyses.exams.expressions import read_expression_or_none
+
+    def strings(x):
+        if isinstance(x, dict):
+            for v in x.values():
+                yield from strings(v)
+        elif isinstance(x, (list, tuple)):
+            for v in x:
+                yield from strings(v)
+        elif isinstance(x, str):
+            yield x
+
+    for name, opts in {"rp-model": {"samples": "20"},
+                       "h-extrema": {"ratios": "50,1,0.01", "samples": "200"}}.items():
+        res = load(name).run(resolve_params(load(name), options=opts))
+        for entry in [*res.claims, *res.checks]:
+            for text in strings(entry.evidence):
+                expr = read_expression_or_none(text)
+                formula = expr is not None and not (expr.is_Symbol or expr.is_Number)
+                assert not formula, (name, entry.id, text)
 
 
 def test_evidence_is_typeset_and_never_cut():
     from robocheck.reports.pdf import evidence_markup
     from robocheck.reports.typst_printer import TypstPrinter
 
-    long_sum = " + ".join(f"I1*I2*m2*q2**{k}*sin(q1)" for k in range(1, 26))
+    import sympy as sp
+
+    from robocheck.analyses.core.symbols import I1, I2, m2, q1, q2
+
+    long_sum = sp.Add(*[I1 * I2 * m2 * q2**k * sp.sin(q1) for k in range(1, 26)])
     src = evidence_markup({"exam": long_sum, "points": list(range(30)),
                            "runs": [{"seed": 1, "holds": True}, {"seed": 2, "holds": False}]},
                           TypstPrinter())

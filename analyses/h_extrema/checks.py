@@ -47,7 +47,7 @@ def residual_zero(s, id: str) -> Check:
     """The identity ``id`` of :data:`RESIDUAL_IDENTITIES`: holds when its residual is 0."""
     statement, method = RESIDUAL_IDENTITIES[id]
     resid = s[id]["residual"]
-    return Check(id, statement, resid == 0, method, {"residual": str(resid)})
+    return Check(id, statement, resid == 0, method, {"residual": resid})
 
 
 def stationary_points(s) -> Check:
@@ -58,7 +58,7 @@ def stationary_points(s) -> Check:
         "the zeros of dh/dq2 are exactly -d_c2 and -d_c2 +- sqrt(d_c2^2 + (I1 + I2)/m2)",
         e["matched"] and len(solved) == len(expected),
         "sympy solve of the numerator of dh/dq2, compared term by term",
-        {"solved": [str(x) for x in solved], "expected": [str(x) for x in expected]})
+        {"solved": list(solved), "expected": list(expected)})
 
 
 def crossover_exact(s) -> Check:
@@ -70,9 +70,9 @@ def crossover_exact(s) -> Check:
         e["difference"] == 0 and e["at_crossover"] == 0,
         "symbolic: m2 ((L2 + d_c2)^2 - (d_c2^2 + (I1+I2)/m2)) expanded against "
         "m2 L2 (L2 + 2 d_c2) - I1 - I2; q2_plus at the crossover simplified with d_c2 >= 0",
-        {"difference": str(e["difference"]),
-         "q2_plus_minus_L2_at_crossover": str(e["at_crossover"]),
-         "crossover_ratio_rod": str(e["crossover_ratio_rod"])})
+        {"difference": e["difference"],
+         "q2_plus_minus_L2_at_crossover": e["at_crossover"],
+         "crossover_ratio_rod": e["crossover_ratio_rod"]})
 
 
 def second_root_symbolic(s) -> Check:
@@ -87,8 +87,8 @@ def second_root_symbolic(s) -> Check:
         "symbolic: (d_c2^2 + (I1+I2)/m2) - (L2 - d_c2)^2 for the rod is "
         f"{margin_rod}, positive by sympy's assumptions (positive symbols); both sides "
         "of the squared inequality are >= 0 since d_c2 <= L2",
-        {"margin_rod": str(margin_rod),
-         "margin_general_times_m2": str(e["margin_general_times_m2"])})
+        {"margin_rod": margin_rod,
+         "margin_general_times_m2": e["margin_general_times_m2"]})
 
 
 def q2_min_symbolic(s) -> Check:
@@ -98,7 +98,7 @@ def q2_min_symbolic(s) -> Check:
         "h(-d_c2) = 0 <= h(q2) for all q2, and -d_c2 involves neither m2, I1 nor I2",
         e["h_at_q2_min"] == 0 and e["free_symbols"] == ["d_c2"] and e["h_nonnegative"],
         "symbolic: substitution, free symbols, sympy's sign of a square",
-        {"h_at_q2_min": str(e["h_at_q2_min"]), "free_symbols": e["free_symbols"]})
+        {"h_at_q2_min": e["h_at_q2_min"], "free_symbols": e["free_symbols"]})
 
 
 def limit_symbolic(s) -> Check:
@@ -108,7 +108,7 @@ def limit_symbolic(s) -> Check:
         "lim_{I1->0} q2_max (rod) = L2 (1/sqrt(3) - 1/2); in general the limit is "
         "q2_plus at I1 = 0",
         e["matches"], "sympy.limit compared with L2 (1/sqrt(3) - 1/2) and with substitution",
-        {"limit_rod": str(e["limit_rod"]), "limit_general": str(e["limit_general"])})
+        {"limit_rod": e["limit_rod"], "limit_general": e["limit_general"]})
 
 
 def tip_symbolic(s) -> Check:
@@ -119,8 +119,8 @@ def tip_symbolic(s) -> Check:
         "+-sqrt((I1 + I2)/m2)",
         e["symmetry_residual"] == 0 and e["matched"],
         "symbolic: sympy simplify of h(-q2) - h(q2), sympy solve of dh/dq2",
-        {"symmetry_residual": str(e["symmetry_residual"]),
-         "stationary_points": [str(x) for x in e["stationary_points"]]})
+        {"symmetry_residual": e["symmetry_residual"],
+         "stationary_points": list(e["stationary_points"])})
 
 
 # ---------------------------------------------------------------------------
