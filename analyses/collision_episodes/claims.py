@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 
+from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.narrative import truncated
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
 from robocheck.analyses.collision_episodes.studies import DECAY_TOL, RECOVERY_TOL
@@ -62,7 +63,8 @@ def projector(ev) -> Claim:
         "6x6 analytic Jacobian J and the 3x3 task inertia Lambda = (J_p M^-1 J_p^T)^-1",
         Verdict.DOES_NOT_HOLD if not defined else Verdict.UNDECIDED,
         "dimension check of the printed product at the initial configuration",
-        {"defined": defined, "numpy_error": message, "J_shape": [6, 6], "Lambda_shape": [3, 3],
+        {"exam": printed("projector"),
+         "defined": defined, "numpy_error": message, "J_shape": [6, 6], "Lambda_shape": [3, 3],
          "norm_projector_with_6x6_Lambda": residual6,
          "max_null_space_accel_consistent": max(nulls) if nulls else None,
          "null_space_samples": n_samples},
@@ -221,7 +223,7 @@ def initial_momentum(ev) -> Claim:
     return Claim(
         "eq9-initial-momentum", "eq. (9)", statement, verdict,
         "study of the shadow residual without p(0) (exact in closed form alongside the "
-        "residual): ideal sensing, seeds, start speed and K swept", ev_,
+        "residual): ideal sensing, seeds, start speed and K swept", {"exam": printed("residual"), **ev_},
         f"Exact for a start at rest (speed x 0: ||r(0)|| = "
         f"{rest.get('norm_r0_without_p0', float('nan')):.2g} N m) and eq. (10) holds from any "
         f"start; from a start in motion the omission adds the transient K M(q0) qdot0 e^(-K t): "
@@ -254,7 +256,7 @@ def first_order(ev) -> Claim:
         "collision torque, tau_c ~ r for large K",
         Verdict.HOLDS_APPROXIMATELY if ok else Verdict.DOES_NOT_HOLD,
         "residual audit against the true tau_c of every episode; free-motion run",
-        {"free_motion_max_norm_r": o.trapezoidal[0], "order": o.order_trapezoidal,
+        {"exam": printed("rdot"), "free_motion_max_norm_r": o.trapezoidal[0], "order": o.order_trapezoidal,
          "episodes": [{"name": n, "max_error": e, "peak_tau_c": p, "at_t": t}
                       for n, e, p, t in errs]},
         f"In discrete time with exact signals the only departure is the discretisation error "
@@ -370,7 +372,8 @@ def direct_severe(ev) -> Claim:
         "direct-severe", "condition A => C", statement, verdict,
         "study of the severe impact: ideal sensing, seeds, impact force (x0.3 to x3) and K swept; "
         "each run's first switch out of A against the prediction from the true contact torque: "
-        "the state machine replayed on the first-order response (10) of each period's mean tau_c", ev_,
+        "the state machine replayed on the first-order response (10) of each period's mean tau_c",
+        {"exam": printed("A->C"), **ev_},
         f"A severe collision goes A -> C directly only if ||r|| rises across the band [r_mild, "
         f"r_severe) within one control period: a period-mean ||tau_c|| of at least "
         f"(r_severe - r_mild)/(K dt) = {needed:.0f} N m on {name}, and nearly r_severe/(K dt) from "

@@ -20,6 +20,7 @@ import math
 
 import numpy as np
 
+from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.core.result import Claim, Table, Verdict
 
 #: the severe level of the spread: this many times the episode's (mild) force
@@ -242,7 +243,7 @@ def gravity_cancelled(ev) -> Claim:
         f"the C episode with law (13) as printed and with g left out (tau = K_r r - d M qdot), paired "
         f"runs (ideal sensing, the episode's sensing, seeds): the joint travel {BIAS_WINDOW:g} s after "
         f"entering C; biased if it changes by more than {100 * BIAS_MIN:g} %",
-        {"study": "eq13 / eq13-nog", "base_episode": name, "duration_s": duration,
+        {"exam": printed("C"), "study": "eq13 / eq13-nog", "base_episode": name, "duration_s": duration,
          "conditions": conditions, "ideal_sensing": ideal, "runs": rows},
         f"On {name} with ideal sensing the arm travels {ideal['travel_with_g']:.3f} rad in the "
         f"{BIAS_WINDOW:g} s after entering C with g cancelled and {ideal['travel_without_g']:.3f} rad "

@@ -101,6 +101,37 @@ def quantities():
     return [Quantity(key, value, meaning, "", lhs) for key, value, meaning, lhs in rows]
 
 
+def printed(what: str, m=None):
+    """The official solution's printed form of one part of the method, as sympy, for a
+    claim's ``exam`` evidence (the reports typeset it beside the statement): ``"residual"``
+    (9) without p(0), ``"rdot"`` (10), ``"projector"`` (the factor of tau_0 in (12) as
+    printed), a state's law (``"A"``, ``"B"`` as printed, ``"C"``), or a rule ``"A->C"``.
+
+    >>> str(printed("C")), str(printed("A->C"))
+    ('K_r*r + g', 'Norm(r) >= r_severe')
+    """
+    from robocheck.analyses.exams.method import condition_sympy, method
+
+    m = m or method()
+    if what == "residual":
+        res, n = m.residual, m.symbols["r"][0][0]
+        return mul(sp.MatrixSymbol(res.gain, n, n),
+                   add(m.sympy(res.momentum), neg(TimeIntegral(m.sympy(res.integrand)))))
+    if what == "rdot":
+        return m.sympy(m.dynamics.tree)
+    if what == "projector":
+        law = m.laws["B"]
+        return m.sympy(_factor_of(law.printed_tree or law.tree, "tau_0"), conform=True)
+    if what in m.laws:
+        law = m.laws[what]
+        return m.sympy(law.printed_tree, conform=True) if law.printed_tree is not None \
+            else m.sympy(law.tree)
+    source, _, target = what.partition("->")
+    rule = next(t for t in m.transitions if (t.source, t.target) == (source, target)
+                and not t.accepted)
+    return condition_sympy(rule.tree)
+
+
 def _eq(law) -> str:
     """``eq11`` of a law printed as ``eq. (11)``."""
     digits = "".join(ch for ch in law.source if ch.isdigit())
