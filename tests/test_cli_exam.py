@@ -27,9 +27,9 @@ def one_line(result) -> str:
 def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     dest = tmp_path / "mine"
     done = invoke("exam", "new", dest)
-    assert done.exit_code == 0 and "4 files" in done.stdout
-    assert sorted(p.name for p in dest.iterdir()) == ["exam.txt", "exam.yaml", "method.yaml",
-                                                      "rubric.yaml"]
+    assert done.exit_code == 0 and "5 files" in done.stdout
+    assert sorted(p.name for p in dest.iterdir()) == ["exam.txt", "exam.yaml", "exercise1.yaml",
+                                                      "method.yaml", "rubric.yaml"]
     assert all((dest / p.name).read_bytes() == p.read_bytes() for p in dest.iterdir()
                for p in [PACK / p.name])
     checked = invoke("exam", "check", dest)
@@ -331,3 +331,52 @@ def test_a_broken_method_is_refused_at_its_line(tmp_path, old, new, fragment):
     key = fragment.split(":")[0].split(".")[-1]
     assert key in lines[number - 1] or new.split(":")[0].strip(" -{") in lines[number - 1], \
         (number, lines[number - 1])
+
+
+def _exercise1_pack(tmp_path, old, new):
+    pack = _pack(tmp_path)
+    path = pack / "exercise1.yaml"
+    text = path.read_text()
+    assert old in text, old
+    path.write_text(text.replace(old, new, 1))
+    return pack
+
+
+def test_exercise1_parameters_and_domain_follow_the_pack(tmp_path, monkeypatch):
+    import json
+
+    import sympy as sp
+
+    pack = _exercise1_pack(tmp_path, "  m2: 1.0 ", "  m2: 2.0 ")
+    done = invoke("run", "rp-model", "--exam", pack, "-p", "samples=20", "-f", "json",
+                  "-o", tmp_path / "out", "-q")
+    assert done.exit_code == 0, done.output
+    params = {p["name"]: p for p in json.loads((tmp_path / "out" / "rp-model.json").read_text())["params"]}
+    assert params["m2"]["value"] == 2.0 and params["m2"]["source"] == "default"
+    assert params["I2"]["value"] == pytest.approx(2.0 * 0.5**2 / 12)  # m2*L2**2/12 follows m2
+    # the domain: the stroke made one-sided, so |q2 + d_c2| and q2 + d_c2 agree on it
+    from robocheck.analyses.core.compare import equivalent
+    from robocheck.analyses.core.symbols import d_c2, q2
+    from robocheck.analyses.exams import EXAM_ENV
+    from robocheck.analyses.rp.domain import exam_domain
+
+    one_sided = _exercise1_pack(tmp_path / "b", "  q2: [-L2, L2]", "  q2: [0, L2]")
+    assert equivalent(sp.Abs(q2 + d_c2), q2 + d_c2, exam_domain()).equivalent is False
+    monkeypatch.setenv(EXAM_ENV, str(one_sided))
+    assert equivalent(sp.Abs(q2 + d_c2), q2 + d_c2, exam_domain()).equivalent is not False
+
+
+@pytest.mark.parametrize("old, new, fragment", [
+    ("  m2: 1.0 ", "  m2: -1.0 ", "parameter m2 ("),
+    ("  d_c2: L2/2 ", "  d_c2: L3/2 ", "parameters.d_c2: "),
+    ("  d_c2: L2/2 ", "  d_c2: I1/2 ", "parameters.d_c2: uses I1, not a parameter declared above it"),
+    ("  q2: [-L2, L2]", "  q2: [L2]", "domain.q2: must be [low, high]"),
+    ("  I1: {log: [0.001, 1]}", "  I1: {log: [-1, 1]}", "domain.I1.log: a log range needs numbers"),
+    ("  q1: [-pi, pi]", "  qq: [-pi, pi]", "domain.qq: 'qq' is not a symbol"),
+])
+def test_a_broken_exercise1_setting_is_one_line(tmp_path, old, new, fragment):
+    pack = _exercise1_pack(tmp_path, old, new)
+    line = one_line(invoke("run", "rp-model", "--exam", pack, "-p", "samples=20", "-f", "json",
+                           "-o", tmp_path / "out", "-q"))
+    assert "exercise1.yaml:" in line and fragment in line, line
+    assert not (tmp_path / "out").exists()

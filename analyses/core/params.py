@@ -130,6 +130,8 @@ class ParamSpec:
     def describe_default(self) -> str:
         if self.default_text:
             return self.default_text
+        if hasattr(self.default, "text"):  # a default declared elsewhere (an exam pack)
+            return self.default.text
         d = self.default
         if isinstance(d, tuple):
             return ",".join(_fmt(v) for v in d)
@@ -425,6 +427,11 @@ def resolve(specs, config: Mapping[str, Any] | None = None,
         else:
             values[spec.name] = spec.default_for(values)
             sources[spec.name] = "default"
+            if getattr(spec.default, "checked", False):  # declared outside the code: bounded too
+                try:
+                    values[spec.name] = spec.convert(values[spec.name])
+                except ValueError as exc:
+                    raise ParamError(f"{spec.name} ({spec.default.where})", str(exc)) from None
             continue
         try:
             values[spec.name] = spec.convert(raw)

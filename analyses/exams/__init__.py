@@ -124,6 +124,9 @@ class Exam:
     statements: tuple[Statement, ...] = ()
     #: the method of Exercise 2 declared once (``method.yaml``: :mod:`.method`), or None
     method: object = None
+    #: Exercise 1's parameter defaults and comparison domain (``exercise1.yaml``:
+    #: :mod:`.exercise1`), or None
+    exercise1: object = None
 
     def answered_by(self, analysis: str) -> list[Question]:
         """The questions whose answer the report of ``analysis`` gives."""
@@ -167,7 +170,8 @@ def load_exam(folder: str | Path) -> Exam:
     return _Reader(str(path), node).exam(data, Path(folder))
 
 
-_TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "method", "exercises",
+_TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "method", "exercise1",
+        "exercises",
         "statements", "answer_keys"}
 _STATEMENT = {"id", "source", "question", "expr"}
 _EXERCISE = {"number", "title", "statement", "figure", "questions"}
@@ -242,7 +246,14 @@ class _Reader:
         return Exam(self.text(top["id"], ("id",)), self.text(top["title"], ("title",)),
                     str(top.get("date", "")), self.pack_file(top, "source", folder), tuple(exercises),
                     tuple(questions), keys, folder, self.pack_file(top, "rubric", folder),
-                    self.statements(top.get("statements", []), questions), self.method(top, folder))
+                    self.statements(top.get("statements", []), questions), self.method(top, folder),
+                    self.exercise1(top, folder))
+
+    def exercise1(self, top: dict, folder: Path):
+        from robocheck.analyses.exams.exercise1 import load_exercise1
+
+        path = self.pack_file(top, "exercise1", folder)
+        return None if path is None else load_exercise1(path, _Reader)
 
     def method(self, top: dict, folder: Path):
         from robocheck.analyses.exams.method import load_method

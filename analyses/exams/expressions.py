@@ -63,7 +63,7 @@ def compare_expressions(old: str, new: str, budget: float) -> tuple[str, bool, s
     """
     from robocheck.analyses.core.compare import equivalent
     from robocheck.analyses.grading.parse import ParseError
-    from robocheck.analyses.rp.domain import EXAM_DOMAIN
+    from robocheck.analyses.rp.domain import exam_domain
 
     try:
         a, b = read_expression(old), read_expression(new)
@@ -71,7 +71,7 @@ def compare_expressions(old: str, new: str, budget: float) -> tuple[str, bool, s
         return f"changed (compared as text: {exc.reason})", True, ""
     if a == b:
         return "rewritten, the same expression", False, ""
-    ev = equivalent(a, b, EXAM_DOMAIN, seed=0, budget=budget, hard_limit=True)
+    ev = equivalent(a, b, exam_domain(), seed=0, budget=budget, hard_limit=True)
     if ev.equivalent:
         how = f"proved equal ({ev.proof})" if ev.proof else "equal after expansion"
         return f"rewritten, {how}", False, ""

@@ -5,7 +5,7 @@ what the question fixes is substituted (``alpha = 0`` for ``pdd0_norm2``;
 the uniform thin rod ``d_c2 = L2/2``, ``I2 = m2 L2^2/12`` for ``q2_max`` and
 ``crossover_ratio``), and each entry is compared with the reference through
 :func:`~robocheck.analyses.core.compare.equivalent` over
-:data:`~robocheck.analyses.rp.domain.EXAM_DOMAIN`.  The references come from
+:func:`~robocheck.analyses.rp.domain.exam_domain`.  The references come from
 the analyses (``rp-model``, ``h-extrema``) through
 :func:`~robocheck.analyses.core.registry.reference`, never from a table here.
 
@@ -55,7 +55,7 @@ from robocheck.analyses.grading.parse import ParseError, parse_answer
 from robocheck.analyses.exams import exam
 from robocheck.analyses.grading.submission import Latex
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
-from robocheck.analyses.rp.domain import EXAM_DOMAIN
+from robocheck.analyses.rp.domain import exam_domain
 
 #: seconds of symbolic proof per entry (the sandbox's hard limit sits above)
 BUDGET = 2.0
@@ -143,7 +143,7 @@ def _describe_point(counter: dict) -> str:
 @functools.lru_cache(maxsize=256)
 def _compare(a, b, seed: int):
     # cached: q2_max and crossover_ratio try the same comparison more than once
-    return equivalent(a, b, EXAM_DOMAIN, seed=seed, points=POINTS, budget=BUDGET)
+    return equivalent(a, b, exam_domain(), seed=seed, points=POINTS, budget=BUDGET)
 
 
 #: largest residual (sympy operation count) that :func:`_disproved` puts in canonical form

@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 
 from robocheck.analyses.core.params import integer, real, real_list
+from robocheck.analyses.exams.exercise1 import default
 from robocheck.analyses.rp.params import D_C2, EFFORT, I2, L2, M2, validate_link2
 from robocheck.analyses.core.result import Quantity, Result
 from robocheck.analyses import exams
@@ -58,9 +59,9 @@ PARAMS = (
     M2, L2, D_C2, I2,
     real_list("ratios", EXAM_RATIOS, "", "inertia ratios I1/I2 to study", ge=1e-6, le=1e6,
               max_count=1000),
-    real("Tmax", 1.0, "N m", "torque bound of motor 1, |tau| <= Tmax", gt=0,
+    real("Tmax", default("Tmax"), "N m", "torque bound of motor 1, |tau| <= Tmax", gt=0,
          le=EFFORT["le"]),
-    real("Fmax", 1.0, "N", "force bound of motor 2, |F| <= Fmax", gt=0,
+    real("Fmax", default("Fmax"), "N", "force bound of motor 2, |F| <= Fmax", gt=0,
          le=EFFORT["le"]),
     real("family_ratio", 1.0, "", "I1/I2 of the d_c2-family figure", ge=1e-6,
          le=1e6),

@@ -21,7 +21,7 @@ from robocheck.analyses.core.symbols import F, I1, I2, L2, d_c2, m2, q1, q2, tau
 from robocheck.analyses.h_extrema import EXAM, EXAM_RATIOS, H_GRID_RATIOS, TOL
 from robocheck.analyses.h_extrema.quantities import KEYS
 from robocheck.analyses.rp import h_kernels as K
-from robocheck.analyses.rp.domain import EXAM_DOMAIN
+from robocheck.analyses.rp.domain import exam_domain
 from robocheck.analyses.rp.h_kernels import ROD
 
 #: progress steps of a run
@@ -407,8 +407,8 @@ def h_rod_evidence(seed: int) -> dict:
     general, printed_rod = printed_h()
     return {"derived_h": sp.factor(derived), "rod_from_integrals": rod,
             "rod_matches_substitution": rod == ROD,
-            "general": equivalent(derived, general, EXAM_DOMAIN, seed=seed),
-            "rod": equivalent(derived.subs(rod), printed_rod, EXAM_DOMAIN, seed=seed)}
+            "general": equivalent(derived, general, exam_domain(), seed=seed),
+            "rod": equivalent(derived.subs(rod), printed_rod, exam_domain(), seed=seed)}
 
 
 def exam_evidence(n: Numbers, seed: int) -> dict:
@@ -421,7 +421,7 @@ def exam_evidence(n: Numbers, seed: int) -> dict:
     return {
         "ratios": rx, "q2_max": qx, "stroke_end": endx,
         "crossover_ratio_rod": int(g.crossover_ratio_rod),
-        "q2max_formula": equivalent(printed_q2max, g.q2_plus.subs(ROD), EXAM_DOMAIN, seed=seed),
+        "q2max_formula": equivalent(printed_q2max, g.q2_plus.subs(ROD), exam_domain(), seed=seed),
         "q2_plus": g.q2_plus, "q2_min": g.q2_min,
         "margin_rod": sp.expand((g.root_offset**2 - (L2 - d_c2) ** 2).subs(ROD)),
         "second_root_condition": g.second_root_condition,
@@ -433,7 +433,7 @@ def exam_evidence(n: Numbers, seed: int) -> dict:
         "limit_rod": g.q2_max_limit_I1_to_0_rod, "taylor_estimate": g.exam_taylor_estimate,
         "series_rod": g.q2_max_series_in_I1_rod, "q2_max_dc2_zero": g.q2_max_dc2_zero,
         "q2_plus_positive": bool(sp.expand(g.root_offset**2 - d_c2**2).is_positive),
-        "dh_line1": equivalent(line1, true_dh, EXAM_DOMAIN, seed=seed),
+        "dh_line1": equivalent(line1, true_dh, exam_domain(), seed=seed),
         "dh_line2_over_dh": sp.simplify(line2 / true_dh), "H": g.H,
         "h_rod": h_rod_evidence(seed),
     }

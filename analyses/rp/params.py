@@ -1,6 +1,7 @@
 """Parameters of the RP robot's link 2, shared by rp-model and h-extrema.
 
-Defaults describe the exam's uniform thin rod: m2 = 1 kg, L2 = 0.5 m,
+Defaults are the exam pack's (``exercise1.yaml``: :mod:`robocheck.analyses.exams.exercise1`);
+the built-in one describes the exam's uniform thin rod: m2 = 1 kg, L2 = 0.5 m,
 d_c2 = L2/2, I2 = m2 L2^2 / 12.
 
 >>> from robocheck.analyses.core.params import resolve
@@ -15,6 +16,7 @@ from typing import Any, Mapping
 
 from robocheck.analyses.core.errors import ParamError
 from robocheck.analyses.core.params import real
+from robocheck.analyses.exams.exercise1 import default
 
 #: physically meaningful ranges (SI): from a gram to ten tonnes, a millimetre to 100 m,
 #: ... so that every computation stays far from float over- and underflow
@@ -23,14 +25,12 @@ LENGTH = dict(ge=1e-3, le=100.0)
 INERTIA = dict(ge=1e-9, le=1e5)
 EFFORT = dict(ge=-1e6, le=1e6)
 
-M2 = real("m2", 1.0, "kg", "mass of link 2", **MASS)
-L2 = real("L2", 0.5, "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]",
+M2 = real("m2", default("m2"), "kg", "mass of link 2", **MASS)
+L2 = real("L2", default("L2"), "m", "length of link 2; the prismatic stroke is q2 in [-L2, L2]",
           **LENGTH)
-D_C2 = real("d_c2", lambda p: p["L2"] / 2, "m",
-            "distance from link 2's centre of mass to the end effector (in [0, L2])",
-            ge=0, default_text="L2/2")
-I2 = real("I2", lambda p: p["m2"] * p["L2"] ** 2 / 12, "kg m^2",
-          "inertia of link 2 about its centre of mass", **INERTIA, default_text="m2*L2^2/12")
+D_C2 = real("d_c2", default("d_c2"), "m",
+            "distance from link 2's centre of mass to the end effector (in [0, L2])", ge=0)
+I2 = real("I2", default("I2"), "kg m^2", "inertia of link 2 about its centre of mass", **INERTIA)
 
 
 #: the parameters of one RP robot's dynamics (SI units), in the numeric functions' order

@@ -28,6 +28,7 @@ from typing import Any, Mapping
 from robocheck.analyses import exams
 from robocheck.analyses.core.params import integer, real
 from robocheck.analyses.core.result import Quantity, Result
+from robocheck.analyses.exams.exercise1 import default
 from robocheck.analyses.rp.params import D_C2, EFFORT, I2, INERTIA, L2, M2, validate_link2
 
 NAME = "rp-model"
@@ -37,14 +38,14 @@ SUMMARY = ("Dynamic model of the planar RP robot (Exercise 1): Lagrange derivati
 
 PARAMS = (
     M2, L2, D_C2,
-    real("I1", 0.1, "kg m^2", "inertia of link 1 about the joint-1 axis", **INERTIA),
+    real("I1", default("I1"), "kg m^2", "inertia of link 1 about the joint-1 axis", **INERTIA),
     I2,
-    real("g0", 9.81, "m/s^2", "gravity acceleration", ge=0, le=100),
-    real("alpha", math.pi / 6, "rad",
+    real("g0", default("g0"), "m/s^2", "gravity acceleration", ge=0, le=100),
+    real("alpha", default("alpha"), "rad",
          "tilt of the plane (x0, y0) about x0, for the tilted-plane figure and checks",
-         ge=0, le=math.pi / 2, default_text="pi/6"),
-    real("tau", 1.0, "N m", "sample torque of motor 1 (figures, energy balance)", **EFFORT),
-    real("F", 1.0, "N", "sample force of motor 2 (figures, energy balance)", **EFFORT),
+         ge=0, le=math.pi / 2),
+    real("tau", default("tau"), "N m", "sample torque of motor 1 (figures, energy balance)", **EFFORT),
+    real("F", default("F"), "N", "sample force of motor 2 (figures, energy balance)", **EFFORT),
     integer("seed", 2017, "", "seed of the random draws of the numeric cross-checks", ge=0),
     integer("samples", 24, "", "random states and parameter sets for the Pinocchio "
             "cross-check and the minimisation check", ge=20, le=2000),

@@ -21,7 +21,7 @@ from robocheck.analyses.core.compare import Evidence as Comparison
 from robocheck.analyses.core.compare import equivalent
 from robocheck.analyses.core.symbols import F, I1, I2, alpha, d_c2, g0, m2, q1, q2, tau
 from robocheck.analyses.rp import dynamics as rd
-from robocheck.analyses.rp.domain import EXAM_DOMAIN
+from robocheck.analyses.rp.domain import exam_domain
 from robocheck.analyses.rp.params import ROBOT_PARAMS, numeric_args
 from robocheck.analyses.rp_model import ENERGY_RTOL, PINOCCHIO_RTOL, QUANTITY_KEYS
 from robocheck.analyses.rp_model.exam import link_axes, printed_forms
@@ -239,7 +239,7 @@ def claim_evidence(dyn, seed: int) -> ClaimEvidence:
     derived = derived_forms(dyn)
 
     def compare(a, b):
-        return equivalent(a, b, EXAM_DOMAIN, seed=seed)
+        return equivalent(a, b, exam_domain(), seed=seed)
 
     comparisons = {k: compare(v, printed[k]) for k, v in derived.items()}
     comparisons["eq-4-underbrace"] = compare(*printed["eq-4-underbrace"])

@@ -12,6 +12,8 @@ date: 2017-09-21
 source: exam.txt
 # the points of each answer key and the partial-credit rules (robocheck grade's default)
 rubric: rubric.yaml
+# Exercise 1's parameter defaults and comparison domain
+exercise1: exercise1.yaml
 # the method of Exercise 2 (residual, laws, transition rules, the episodes' setting)
 method: method.yaml
 duration: '[150 minutes; open books]'

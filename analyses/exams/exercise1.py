@@ -1,0 +1,161 @@
+"""Exercise 1's setting in the exam pack (``exercise1.yaml``): the parameters' default
+values and the comparison domain, declared once.
+
+rp-model's and h-extrema's parameters take their defaults from :func:`default` (a
+command's ``-p`` still overrides them), and every comparison of Exercise 1 expressions
+(the claims, the grader, ``robocheck diff``) draws its test points from :func:`domain`.
+
+>>> default("d_c2")({"L2": 0.5}), default("d_c2").text
+(0.25, 'L2/2')
+>>> from robocheck.analyses.core.symbols import q2
+>>> domain().range_of(q2).hi
+L2
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+from robocheck.analyses.core.errors import InputError
+
+
+@dataclass(frozen=True, eq=False)
+class Exercise1:
+    """The setting read from ``exercise1.yaml``: parameter name -> (text, sympy, line),
+    and symbol -> (low, high, log) of the domain."""
+
+    path: Path
+    parameters: dict
+    ranges: dict
+
+
+def _names():
+    """The exam's symbols by name (the notation of the machine output, time ``t`` too)."""
+    from robocheck.analyses.core.symbols import BY_NAME
+
+    return BY_NAME
+
+
+def load_exercise1(path: Path, reader_cls) -> Exercise1:
+    """Read and check ``exercise1.yaml``; InputError naming the file, the key and the line."""
+    from robocheck.analyses.core import yamlsafe
+
+    data, node = yamlsafe.load(path, "exam setting")
+    r = reader_cls(str(path), node)
+    top = r.mapping(data, (), {"parameters", "domain"}, {"parameters", "domain"})
+    params, known = {}, {}
+    if not isinstance(top["parameters"], dict):
+        r.fail(("parameters",), "must be a mapping of parameter names")
+    for name, value in top["parameters"].items():
+        path_ = ("parameters", name)
+        if name not in _names():
+            r.fail(path_, f"{str(name)[:30]!r} is not a symbol of the exam's notation")
+        expr = _expression(r, value, path_)
+        unknown = sorted(s.name for s in expr.free_symbols if s not in known)
+        if unknown:
+            r.fail(path_, f"uses {', '.join(unknown)}, not a parameter declared above it")
+        number = expr.subs(known)
+        try:
+            number = float(number)
+        except TypeError:
+            r.fail(path_, "must give a number")
+        if not math.isfinite(number):
+            r.fail(path_, "must give a finite number")
+        known[_names()[name]] = number
+        params[name] = (" ".join(str(value).split()), expr, r._line(path_))
+    if not isinstance(top["domain"], dict):
+        r.fail(("domain",), "must be a mapping of symbol names")
+    ranges = {}
+    for name, spec in top["domain"].items():
+        path_ = ("domain", name)
+        if name not in _names():
+            r.fail(path_, f"{str(name)[:30]!r} is not a symbol of the exam's notation")
+        log = isinstance(spec, dict)
+        if log:
+            r.mapping(spec, path_, {"log"}, {"log"})
+            spec, path_ = spec["log"], path_ + ("log",)
+        if not isinstance(spec, list) or len(spec) != 2:
+            r.fail(path_, "must be [low, high] or {log: [low, high]}")
+        lo, hi = (_expression(r, v, path_) for v in spec)
+        if log and not (lo.is_number and hi.is_number and 0 < float(lo) < float(hi)):
+            r.fail(path_, "a log range needs numbers 0 < low < high")
+        if lo.is_number and hi.is_number and not float(lo) < float(hi):
+            r.fail(path_, "must have low < high")
+        ranges[name] = (lo, hi, log)
+    return Exercise1(path, params, ranges)
+
+
+def _expression(r, value, path):
+    from robocheck.analyses.grading.parse import ParseError, parse_expression
+
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        r.fail(path, "must be a number or a formula")
+    try:
+        return parse_expression(str(value))
+    except ParseError as exc:
+        r.fail(path, str(exc))
+
+
+def setting() -> Exercise1:
+    """The Exercise 1 setting of the exam pack in use."""
+    from robocheck.analyses.exams import exam
+
+    pack = exam()
+    if pack.exercise1 is None:
+        raise InputError(f"{pack.folder / 'exam.yaml'}: exercise1: the pack declares no "
+                         "Exercise 1 setting (exercise1.yaml), which rp-model and h-extrema need")
+    return pack.exercise1
+
+
+class PackDefault:
+    """The default of one parameter, read from the pack in use when a run resolves it:
+    a callable of the parameters resolved before it (``d_c2 = L2/2``), with ``text``
+    for ``robocheck list`` and ``where`` for a message about it; the parameter's own
+    bounds check it (``checked``)."""
+
+    checked = True
+
+    def __init__(self, name: str):
+        self.name = name
+
+    def _entry(self):
+        entry = setting().parameters.get(self.name)
+        if entry is None:
+            raise InputError(f"{setting().path}: parameters: missing {self.name}")
+        return entry
+
+    @property
+    def text(self) -> str:
+        return self._entry()[0]
+
+    @property
+    def where(self) -> str:
+        return f"{setting().path}:{self._entry()[2]}"
+
+    def __call__(self, resolved) -> float:
+        expr = self._entry()[1]
+        names = _names()
+        return float(expr.subs({names[n]: v for n, v in resolved.items() if n in names
+                                and isinstance(v, (int, float))}))
+
+
+def default(name: str) -> PackDefault:
+    """The default of parameter ``name``: the pack's value or formula."""
+    return PackDefault(name)
+
+
+def domain():
+    """The comparison domain of the pack in use (a :class:`~robocheck.analyses.core.compare.Domain`)."""
+    return _domain(setting())
+
+
+@functools.lru_cache(maxsize=8)
+def _domain(s: Exercise1):
+    from robocheck.analyses.core.compare import Domain, Range
+
+    names = _names()
+    return Domain({names[n]: (Range(lo, hi, log=True) if log else (lo, hi))
+                   for n, (lo, hi, log) in s.ranges.items()})
