@@ -6,10 +6,8 @@ sentences built from the same numbers.
 
 from __future__ import annotations
 
-import math
 
 from robocheck.analyses.collision_episodes.maths import printed
-from robocheck.analyses.collision_episodes.narrative import truncated
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
 from robocheck.analyses.collision_episodes.studies import DECAY_TOL, RECOVERY_TOL
 from robocheck.analyses.core.result import Claim, Verdict, round_off

@@ -30,7 +30,6 @@ robocheck.analyses.core.errors.ParamError: parameter d_c2: must be in [0, L2] = 
 
 from __future__ import annotations
 
-import math
 
 from robocheck.analyses.core.params import integer, real, real_list
 from robocheck.analyses.exams.exercise1 import default
