@@ -129,7 +129,9 @@ class PackDefault:
 
     @property
     def text(self) -> str:
-        return self._entry()[0]
+        """The pack's text of the default, read without building it (``robocheck list``
+        shows it, and loads no sympy)."""
+        return _texts().get(self.name, "?")
 
     @property
     def where(self) -> str:
@@ -140,6 +142,30 @@ class PackDefault:
         names = _names()
         return float(expr.subs({names[n]: v for n, v in resolved.items() if n in names
                                 and isinstance(v, (int, float))}))
+
+
+def _texts() -> dict:
+    """Parameter name -> the text of its default in the pack in use's exercise1.yaml (the
+    YAML only: nothing parsed as maths); empty when the pack has none."""
+    import os
+
+    from robocheck.analyses.exams import BUILTIN, BUILTIN_PACKS, EXAM_ENV
+
+    return _texts_of(os.environ.get(EXAM_ENV) or str(BUILTIN_PACKS[BUILTIN]))
+
+
+@functools.lru_cache(maxsize=8)
+def _texts_of(folder: str) -> dict:
+    from robocheck.analyses.core import yamlsafe
+
+    try:
+        top, _ = yamlsafe.load(Path(folder) / "exam.yaml", "exam pack")
+        name = top.get("exercise1") if isinstance(top, dict) else None
+        data, _ = yamlsafe.load(Path(folder) / str(name), "exam setting") if name else ({}, None)
+        params = data.get("parameters") if isinstance(data, dict) else None
+        return {str(k): " ".join(str(v).split()) for k, v in (params or {}).items()}
+    except (InputError, OSError, AttributeError):
+        return {}
 
 
 def default(name: str) -> PackDefault:

@@ -237,7 +237,7 @@ class Sandbox:
         self._proc = self._send = self._recv = self._stderr = None
 
 
-_SHARED: dict[tuple[int, int], Sandbox] = {}
+_SHARED: dict[tuple[int, int, str], Sandbox] = {}
 _SHARED_LOCK = threading.Lock()
 
 
@@ -246,12 +246,19 @@ def shared_sandbox() -> Sandbox:
 
     One per (process, thread): a Dask worker runs tasks on several threads, and two
     calls must never share one pipe.  A forked child gets its own (the parent's entries
-    are not its workers)."""
-    pid, key = os.getpid(), (os.getpid(), threading.get_ident())
+    are not its workers).  And one per exam pack in use: the sandbox's worker reads the
+    pack when it starts, so a command with another ``--exam`` in the same process (a
+    test, a notebook) gets a new one, and the old one is closed."""
+    from robocheck.analyses.exams import EXAM_ENV
+
+    pid, thread = os.getpid(), threading.get_ident()
+    key = (pid, thread, os.environ.get(EXAM_ENV) or "")
     with _SHARED_LOCK:
         if key not in _SHARED:
             for k in [k for k in _SHARED if k[0] != pid]:
                 del _SHARED[k]
+            for k in [k for k in _SHARED if k[:2] == (pid, thread)]:
+                _SHARED.pop(k).close()
             _SHARED[key] = Sandbox()
             atexit.register(_SHARED[key].close)
         return _SHARED[key]
