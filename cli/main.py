@@ -469,11 +469,12 @@ def exam_check_cmd(ctx, folder) -> int:
     pack = load_exam(folder)
     statement_forms(pack)
     rubric = load_rubric(pack.rubric) if pack.rubric is not None else None
+    suite = _check_pack_episodes(pack)
     if not ctx.obj["quiet"]:
         points = f", {rubric.max_score:g} points" if rubric else ", no rubric"
         m = pack.method
         method = (f", a method of {len(m.laws)} laws and {len(m.transitions)} rules"
-                  if m is not None else "")
+                  if m is not None else "") + (f", {suite} episodes" if suite else "")
         click.echo(f"{pack.id}: {pack.title}: {len(pack.exercises)} exercises, "
                    f"{len(pack.questions)} questions, {len(pack.keys)} answer keys, "
                    f"{len(pack.statements)} statements{method}{points}")
@@ -482,25 +483,30 @@ def exam_check_cmd(ctx, folder) -> int:
     return EXIT_OK
 
 
+def _check_pack_episodes(pack) -> int:
+    """Read every episode of the pack's own suite with the pack's setting (InputError at
+    the first bad one); the number read (0: the pack uses the built-in suite)."""
+    if pack.method is None or pack.method.episodes is None:
+        return 0
+    from robocheck.analyses.arm6r.episodes import load_episode
+    from robocheck.analyses.exams import using
+
+    paths = sorted(pack.method.episodes.glob("*.yaml"))
+    with using(pack.folder):
+        for p in paths:
+            load_episode(p)
+    return len(paths)
+
+
 def _kernel_notes(pack) -> list[str]:
     """A note per declared law or residual of ``pack`` the simulator's kernels differ from."""
-    import os
-
-    from robocheck.analyses.exams import EXAM_ENV
-
     if pack.method is None:
         return []
     from robocheck.analyses.arm6r.declared import TOLERANCE, kernel_deviations
+    from robocheck.analyses.exams import using
 
-    before = os.environ.get(EXAM_ENV)
-    os.environ[EXAM_ENV] = str(pack.folder)
-    try:
+    with using(pack.folder):
         rows = kernel_deviations(0, 1)
-    finally:
-        if before is None:
-            os.environ.pop(EXAM_ENV, None)
-        else:
-            os.environ[EXAM_ENV] = before
     off = sorted({r["declared"] for r in rows if not r["deviation"] < TOLERANCE})
     return [f"note: the simulator's kernels do not implement {src} as this pack declares it: "
             "collision-episodes' check kernels-follow-the-method will fail" for src in off]

@@ -380,3 +380,46 @@ def test_a_broken_exercise1_setting_is_one_line(tmp_path, old, new, fragment):
                            "-o", tmp_path / "out", "-q"))
     assert "exercise1.yaml:" in line and fragment in line, line
     assert not (tmp_path / "out").exists()
+
+
+def _pack_with_episodes(tmp_path, episode_text):
+    pack = _pack(tmp_path, method_edits=[
+        ("  thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}\n",
+         "  thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}\n  episodes: episodes\n")])
+    (pack / "episodes").mkdir()
+    (pack / "episodes" / "lean-on-forearm.yaml").write_text(episode_text)
+    return pack
+
+
+LEAN = """name: lean-on-forearm
+description: 4 N on the forearm, below r_mild
+duration: 1.2
+expected_states: [A]
+contacts:
+  - {site: forearm, profile: ramp, force: [0.0, 0.0, -4.0], start: 0.3, rise: 0.1, hold: 0.3, fall: 0.1}
+"""
+
+
+def test_a_pack_with_its_own_episodes_runs_them_and_copies_them(tmp_path):
+    import json
+
+    pack = _pack_with_episodes(tmp_path, LEAN)
+    checked = invoke("exam", "check", pack)
+    assert checked.exit_code == 0 and ", 1 episodes," in checked.stdout, checked.output
+    done = invoke("run", "collision-episodes", "--exam", pack, "-p", "studies=0", "-f", "json",
+                  "-o", tmp_path / "out", "-q")
+    doc = json.loads((tmp_path / "out" / "collision-episodes.json").read_text())
+    assert [e["name"] for e in doc["data"]["episodes"]] == ["lean-on-forearm"], done.output
+    assert done.exit_code == 0, done.output
+    copied = invoke("examples", "--exam", pack, tmp_path / "ex")
+    assert copied.exit_code == 0, copied.output
+    assert sorted(p.name for p in (tmp_path / "ex" / "episodes").iterdir()) == ["lean-on-forearm.yaml"]
+    # without --exam the built-in suite is the default again
+    builtin = invoke("examples", tmp_path / "ex2")
+    assert len(list((tmp_path / "ex2" / "episodes").glob("*.yaml"))) > 1, builtin.output
+
+
+def test_a_pack_episode_that_is_wrong_is_refused_at_check(tmp_path):
+    pack = _pack_with_episodes(tmp_path, LEAN.replace("expected_states: [A]", "expected_states: [B]"))
+    line = one_line(invoke("exam", "check", pack))
+    assert "lean-on-forearm.yaml: expected_states[0]: episodes start in state A" in line

@@ -240,8 +240,10 @@ class _Bad(Exception):
 
 
 def builtin_paths() -> list[Path]:
-    """The built-in suite's episode files, in name order."""
-    return sorted(BUILTIN_DIR.glob("*.yaml"))
+    """The episode suite's files, in name order: the exam pack's own suite when it
+    declares one (``method.yaml``, ``setting.episodes``), else the built-in suite."""
+    own = statemachine._method().episodes
+    return sorted((own or BUILTIN_DIR).glob("*.yaml"))
 
 
 def load_episode(path: str | Path, profile=None) -> Episode:

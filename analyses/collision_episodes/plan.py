@@ -104,7 +104,7 @@ def load_inputs(params):
     robot, profile = robot_setup(params)
     paths = list(params["episodes"]) or builtin_paths()
     if not paths:
-        raise InputError("no episode files: the built-in suite examples/episodes/ is empty")
+        raise InputError("no episode files: the episode suite is empty")
     from robocheck.analyses.exams import exam
 
     # the exam pack's setting fills what an episode leaves out: a part of the key

@@ -71,18 +71,21 @@ def copy_examples(dest: str | Path) -> list[Path]:
     Returns the files written.  Raises :class:`InputError` if ``dest`` is a
     file or a folder that is not empty, so nothing of the user's is overwritten.
     """
+    from robocheck.analyses.exams import exam
+
     dest = empty_destination(dest)
     written = []
+    own = exam().method.episodes if exam().method is not None else None
     try:
         for folder in BUILTIN_FOLDERS:
-            for f in sorted(builtin_path(folder).iterdir()):
+            # the exam pack's own episode suite, when it has one, is the one to edit
+            source = own if folder == "episodes" and own is not None else builtin_path(folder)
+            for f in sorted(source.iterdir()):
                 if f.is_file() and f.suffix in (".yaml", ".urdf"):
                     target = dest / folder / f.name
                     target.parent.mkdir(parents=True, exist_ok=True)
                     shutil.copyfile(f, target)
                     written.append(target)
-        from robocheck.analyses.exams import exam
-
         rubric = exam().rubric
         if rubric is not None:
             (dest / RUBRIC_COPY).parent.mkdir(parents=True, exist_ok=True)

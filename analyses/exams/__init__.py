@@ -138,6 +138,26 @@ class Exam:
 EXAM_ENV = "ROBOCHECK_EXAM"
 
 
+class using:
+    """``with using(folder):`` makes the pack in ``folder`` the pack in use for the block
+    (``$ROBOCHECK_EXAM``), then puts the previous one back."""
+
+    def __init__(self, folder):
+        self.folder = str(folder)
+
+    def __enter__(self):
+        self.before = os.environ.get(EXAM_ENV)
+        os.environ[EXAM_ENV] = self.folder
+        return self
+
+    def __exit__(self, *exc):
+        if self.before is None:
+            os.environ.pop(EXAM_ENV, None)
+        else:
+            os.environ[EXAM_ENV] = self.before
+        return False
+
+
 def exam() -> Exam:
     """The exam pack in use: the folder ``$ROBOCHECK_EXAM`` names (``--exam DIR``), else
     the built-in pack; each read once per process."""

@@ -103,6 +103,8 @@ class Method:
     thresholds: dict  # name -> float [N m]
     gains: dict  # symbol -> float or tuple of floats
     rules: tuple = field(default=())
+    #: the pack's own episode suite (a folder of episode files), or None: the built-in one
+    episodes: Path | None = None
 
     @property
     def initial(self) -> str:
@@ -203,10 +205,22 @@ class _MethodReader:
                              self.law(spec["expr"], path_ + ("expr",), names, symbols))
         transitions, rules = self.transitions(top["transitions"], states)
         thresholds, gains = self.setting(top["setting"], symbols)
+        episodes = self.episodes(top["setting"], path.parent)
         printed_names = {n: str(v["print"]) for n, v in top["symbols"].items()
                          if isinstance(v, dict) and "print" in v}
         return Method(path, symbols, printed_names, residual, dynamics, laws, defs, states, transitions,
-                      thresholds, gains, rules)
+                      thresholds, gains, rules, episodes)
+
+    def episodes(self, spec, folder: Path) -> Path | None:
+        """The pack's episode folder: a plain name beside method.yaml holding episode files."""
+        if "episodes" not in spec:
+            return None
+        name, path = spec["episodes"], ("setting", "episodes")
+        if not isinstance(name, str) or not re.fullmatch(r"[\w.-]+", name) or name.startswith("."):
+            self.r.fail(path, f"must be the name of a folder beside method.yaml, got {str(name)[:40]!r}")
+        if not (folder / name).is_dir() or not any((folder / name).glob("*.yaml")):
+            self.r.fail(path, f"{name} is not a folder of episode files (*.yaml) in the pack")
+        return folder / name
 
     def symbols(self, items) -> dict:
         r = self.r
@@ -303,7 +317,7 @@ class _MethodReader:
         from robocheck.analyses.arm6r.statemachine import Thresholds
 
         r = self.r
-        r.mapping(spec, ("setting",), {"thresholds", "gains"}, {"thresholds", "gains"})
+        r.mapping(spec, ("setting",), {"thresholds", "gains", "episodes"}, {"thresholds", "gains"})
         th = r.mapping(spec["thresholds"], ("setting", "thresholds"), set(THRESHOLD_NAMES),
                        set(THRESHOLD_NAMES))
         for k, v in th.items():

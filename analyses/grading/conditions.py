@@ -383,12 +383,12 @@ def hover_switches() -> tuple[int, float]:
     plans it (same robot, rate and seed), unaudited; about a second, once per
     process.
     """
-    from robocheck.analyses.arm6r.episodes import builtin_paths
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR
     from robocheck.analyses.collision_episodes.plan import load_inputs, plan_jobs
     from robocheck.analyses.collision_episodes.worker import run_job
     from robocheck.analyses.core.registry import load, resolve_params
 
-    path = next(p for p in builtin_paths() if p.stem == HOVER_EPISODE)
+    path = BUILTIN_DIR / f"{HOVER_EPISODE}.yaml"
     params = resolve_params(load("collision-episodes"), options={"episodes": [str(path)]})
     _, episodes = load_inputs(params)
     job = plan_jobs(params, episodes, quantities_only=True).jobs[0]
