@@ -70,14 +70,15 @@ def _f(x, fmt=".3g"):
 
 
 def severity_class(norm_r: float, th) -> str:
-    """The class the thresholds give a steady ``||r||``."""
-    if norm_r < th.r_low:
-        return "undetected"
-    if norm_r < th.r_mild:
-        return "detected only"
-    if norm_r < th.r_severe:
-        return "mild (B)"
-    return "severe (C)"
+    """The class the thresholds give a steady ``||r||``: the state the declared rules send
+    the arm to from A (:func:`~robocheck.analyses.arm6r.statemachine.next_state`), and
+    below them detected or not (the exam's detection: ``||r|| >= r_low``)."""
+    from robocheck.analyses.arm6r.statemachine import next_state
+
+    state = next_state("A", norm_r, th)[0]
+    if state == "A":
+        return "undetected" if norm_r < th.r_low else "detected only"
+    return {"B": "mild (B)", "C": "severe (C)"}.get(state, state)
 
 
 def severity_verdict(cases, th):
@@ -87,8 +88,11 @@ def severity_verdict(cases, th):
     r_severe.  Does not hold when the detected ranges of the two levels overlap (no
     fixed threshold separates them); holds when none is misclassified.
     """
-    bad = [(n, lv) for n, lv in cases if (lv == "mild") != (th.r_mild <= n < th.r_severe)
-           and not (lv == "severe" and n >= th.r_severe)]
+    from robocheck.analyses.arm6r.statemachine import next_state
+
+    goes = {n: next_state("A", n, th)[0] for n, _ in cases}  # the declared rules, from A
+    bad = [(n, lv) for n, lv in cases if (lv == "mild") != (goes[n] == "B")
+           and not (lv == "severe" and goes[n] == "C")]
     mild = [n for n, lv in cases if lv == "mild" and n >= th.r_low]
     severe = [n for n, lv in cases if lv == "severe" and n >= th.r_low]
     overlap = bool(mild and severe and max(mild) >= min(severe))

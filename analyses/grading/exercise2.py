@@ -63,10 +63,10 @@ def reference(key: str) -> str:
 def mutations(key: str) -> dict[str, str]:
     """Recognised error id -> the reference law of ``key`` with that error."""
     ref = reference(key)
-    out = {"rdot": {"sign_error_10": "K @ (r - tau_c)"},
+    out = {"rdot": {"sign_error_10": ref.replace("(tau_c - r)", "(r - tau_c)")},
            "tau_A": {"missing_jdot_dq": ref.replace(" - Jdot @ dq", "")},
            "tau_B": {"missing_jdot_dq": ref.replace(" - Jdot_p @ dq", "")},
-           "tau_C": {"gravity_missing_13": "K_r @ r"}}.get(key, {})
+           "tau_C": {"gravity_missing_13": ref.replace("g + ", "", 1)}}.get(key, {})
     return {e: text for e, text in out.items() if text != ref}
 
 
