@@ -102,7 +102,7 @@ def references() -> dict[str, Any]:
         "C_factorisation": rp["C"],
         "pdd0_norm2": rp["pdd0_norm2"].subs(alpha, 0), "q2_min": rp["q2_min"],
         # the interior root for the rod, and the clipped maximiser
-        "q2_max": h["q2_max_rod"].args[0][0], "q2_max_clipped": h["q2_max_rod"],
+        "q2_max": h["q2_plus_rod"], "q2_max_clipped": h["q2_max_rod"],
         "crossover_ratio": sp.Integer(h["crossover_ratio_rod"]),
         "crossover_ratio_general": h["crossover_ratio"],
     }

@@ -108,6 +108,7 @@ def _symbolic_values() -> tuple:
             "exam_taylor_estimate", "q2_max_series_in_I1_rod", "h_dc2_zero",
             "q2_max_dc2_zero")
     out = {k: getattr(g, k) for k in keys}
+    out["q2_plus_rod"] = g.q2_plus.subs(ROD)  # before q2_max_rod clips it to the stroke
     out["stationary_points"] = sp.ImmutableMatrix(g.stationary_points)
     out["exam_taylor_relative_error"] = rel
     return tuple(out.items())

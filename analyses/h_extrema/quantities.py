@@ -20,6 +20,9 @@ QUANTITIES = (
     ("q2_min", "minimiser of h: the end effector on the axis of joint 1", "m", named("q_2,min^*")),
     ("q2_max", "maximiser of h over [-L2, L2]: the upper root clipped to the stroke end", "m", named("q_2,max^*")),
     ("q2_max_rod", "q2_max for the uniform rod", "m", named("q_2,max,rod^*")),
+    ("q2_plus_rod", "the uniform rod's interior stationary point q2+ of h: its maximiser "
+     "before clipping to the stroke (what question 1.3.b's q2_max asks for)", "m",
+     named("q_2,+,rod^*")),
     ("h_max", "maximum of h over the stroke", "1/(kg^2 m^2)", named("h", named("q_2,max^*"))),
     ("H", "maximum of ||pdd0||^2 under |tau| <= Tmax, |F| <= Fmax", "m^2/s^4", named("H")),
     ("second_root_margin", "the lower root of the quadratic factor lies below -L2 exactly when this margin is > 0 (always for the uniform rod)", "kg m^2", named("Delta_-")),
