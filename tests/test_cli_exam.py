@@ -423,3 +423,13 @@ def test_a_pack_episode_that_is_wrong_is_refused_at_check(tmp_path):
     pack = _pack_with_episodes(tmp_path, LEAN.replace("expected_states: [A]", "expected_states: [B]"))
     line = one_line(invoke("exam", "check", pack))
     assert "lean-on-forearm.yaml: expected_states[0]: episodes start in state A" in line
+
+
+def test_a_pack_without_a_method_or_setting_is_one_line(tmp_path):
+    pack = _pack(tmp_path, [("exercise1: exercise1.yaml\n", ""), ("method: method.yaml\n", "")])
+    line = one_line(invoke("run", "collision-episodes", "--exam", pack, "-p", "studies=0",
+                           "-o", tmp_path / "o"))
+    assert "exam.yaml: method: the pack declares no method (method.yaml), which Exercise 2" in line
+    line = one_line(invoke("run", "rp-model", "--exam", pack, "-o", tmp_path / "o"))
+    assert "exam.yaml: exercise1: the pack declares no exercise1" in line
+    assert not (tmp_path / "o").exists()

@@ -164,6 +164,17 @@ def exam() -> Exam:
     return _pack(os.environ.get(EXAM_ENV) or "")
 
 
+def part(name: str, needed_by: str):
+    """The part ``name`` (``"method"``, ``"exercise1"``) of the pack in use; InputError
+    naming exam.yaml when the pack does not declare it (``needed_by`` says who needs it)."""
+    pack = exam()
+    value = getattr(pack, name)
+    if value is None:
+        raise InputError(f"{pack.folder / 'exam.yaml'}: {name}: the pack declares no {name} "
+                         f"({name}.yaml), which {needed_by} needs")
+    return value
+
+
 def builtin() -> Exam:
     """The built-in exam pack, whatever pack is in use (the grader's judges are its)."""
     return _pack("")

@@ -101,13 +101,9 @@ def _expression(r, value, path):
 
 def setting() -> Exercise1:
     """The Exercise 1 setting of the exam pack in use."""
-    from robocheck.analyses.exams import exam
+    from robocheck.analyses.exams import part
 
-    pack = exam()
-    if pack.exercise1 is None:
-        raise InputError(f"{pack.folder / 'exam.yaml'}: exercise1: the pack declares no "
-                         "Exercise 1 setting (exercise1.yaml), which rp-model and h-extrema need")
-    return pack.exercise1
+    return part("exercise1", "Exercise 1 (rp-model, h-extrema)")
 
 
 class PackDefault:

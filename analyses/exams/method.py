@@ -31,7 +31,6 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from robocheck.analyses.core.errors import InputError
 
 from robocheck.analyses.grading.conditions import CONDITION_NAMES
 
@@ -138,13 +137,9 @@ class Method:
 
 def method() -> Method:
     """The method of the exam pack in use (:func:`robocheck.analyses.exams.exam`)."""
-    from robocheck.analyses.exams import exam
+    from robocheck.analyses.exams import part
 
-    pack = exam()
-    if pack.method is None:
-        raise InputError(f"{pack.folder / 'exam.yaml'}: method: the pack declares no method "
-                         "(method.yaml), which Exercise 2 needs")
-    return pack.method
+    return part("method", "Exercise 2")
 
 
 # ---------------------------------------------------------------------------
