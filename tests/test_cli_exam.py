@@ -201,7 +201,7 @@ def test_h_extrema_checks_the_pack_s_formula_for_the_maximiser(tmp_path):
 
 
 def test_a_pack_without_a_statement_an_analysis_checks_is_one_line(tmp_path):
-    pack = _pack(tmp_path, [('  - {id: q2-min, source: "the minimiser after eq. (8)", question: "1.3.a", '
+    pack = _pack(tmp_path, [('  - {id: q2-min, source: "text after eq. (8)", question: "1.3.a", '
                              'expr: "-d_c2"}\n', "")])
     line = one_line(invoke("run", "rp-model", "--exam", pack, "-o", tmp_path / "out"))
     assert "statements: rp-model checks q2-min, which the pack does not state" in line

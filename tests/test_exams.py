@@ -120,7 +120,7 @@ def _line_of(folder: Path, fragment: str) -> int:
     ("rubric: rubric.yaml", "rubric: marks.yaml", "rubric:", "marks.yaml is not in the pack's folder"),
     ('{id: eq-5, source: "eq. (5)", question: "1.2",', '{id: eq-5, source: "eq. (5)", question: "9.9",',
      "id: eq-5", "statements.6.question: no question '9.9'"),
-    ("{id: U2, source:", "{id: c, source:", '"U_2 before', "statement 'c' declared twice"),
+    ("{id: U2, source:", "{id: c, source:", '"text before eq. (4)"', "statement 'c' declared twice"),
 ])
 def test_a_malformed_pack_is_refused_at_its_line(tmp_path, old, new, at, message):
     folder = _edited(tmp_path, old, new)

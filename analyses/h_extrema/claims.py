@@ -64,16 +64,26 @@ def h_rod(ev) -> Claim:
     }
     return Claim(
         "h-rod", "text after eq. (8), h(q2)",
-        "h(q2) = ((q2 + d_c2)/(I1 + I2 + m2 q2^2))^2 = ((q2 + L2/2)/(I1 + m2 (L2^2/12 + "
-        "q2^2)))^2 for the uniform thin rod (d_c2 = L2/2, I2 = m2 L2^2/12)",
+        "h(q2), the tau^2 coefficient of ||pdd0||^2, in its general form and for the uniform "
+        "thin rod (d_c2 = L2/2, I2 = m2 L2^2/12)",
         verdict,
         "symbolic: h against the tau^2 coefficient of the Lagrange model's ||pdd0||^2 at "
         "alpha = 0, by " + COMPARATOR + "; the rod's d_c2 and I2 by integration along the "
         "rod",
-        {"derived_h": e["derived_h"], "rod_from_integrals":
+        {"exam": _printed_row("h-general", "h-rod"), "derived_h": e["derived_h"],
+         "rod_from_integrals":
          {str(k): v for k, v in e["rod_from_integrals"].items()},
          "comparison_general": e["general"].as_dict(), "comparison_rod": e["rod"].as_dict()},
         findings[verdict])
+
+
+def _printed_row(*ids):
+    """The pack's statements ``ids`` as printed: a row of them (one: itself, as a 1x1 row)."""
+    import sympy as sp
+
+    from robocheck.analyses.h_extrema.compute import printed
+
+    return sp.ImmutableMatrix([list(printed(*ids))])
 
 
 def q2max_formula(ev) -> Claim:
@@ -81,12 +91,12 @@ def q2max_formula(ev) -> Claim:
     comparison = e["q2max_formula"]
     return Claim(
         "q2max-formula", "text after eq. (8), q*_2,max",
-        "q*_2,max = -L2/2 + sqrt((L2/2)^2 + I1/m2 + L2^2/12), a maximum only if in "
-        "[-L2, L2]",
+        "the maximiser q*_2,max of h for the uniform rod, a maximum only if in [-L2, L2]",
         claim_verdict(comparison),
         "the exam's formula against the upper root of the quadratic factor for the "
         "uniform rod, by " + COMPARATOR,
-        {"comparison": comparison.as_dict(), "general_form": e["q2_plus"]},
+        {"exam": _printed_row("q2max-formula")[0], "comparison": comparison.as_dict(),
+         "general_form": e["q2_plus"]},
         "The formula is right for the uniform rod. For a general link 2 the upper root "
         "is -d_c2 + sqrt(d_c2^2 + (I1 + I2)/m2); it is the maximiser when it lies in the "
         "stroke, and never falls below 0, so only the upper clip at L2 can act.")
@@ -252,12 +262,13 @@ def dh_printed(ev) -> Claim:
     holds = line1.proved and factor.is_number and factor != 0
     return Claim(
         "dh-printed", "derivative of h after eq. (8)",
-        "dh/dq2 = 2 (q2 + L2/2)/D * (D - 2 m2 q2 (q2 + L2/2))/D^2 = 0  <=>  (q2 + L2/2) "
-        "(m2 q2^2 + m2 L2 q2 - (I1 + m2 L2^2/12)) / D^3 = 0, D = I1 + m2 (L2^2/12 + q2^2)",
+        "dh/dq2 = 0 for the uniform rod, as printed on two lines (the first the derivative, "
+        "the second its numerator over D^3, D = I1 + m2 (L2^2/12 + q2^2))",
         Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
         "symbolic: both printed lines against the derivative of h for the rod (the first "
         "by " + COMPARATOR + ", the second as a ratio)",
-        {"comparison_line1": line1.as_dict(), "line2_over_dh": factor},
+        {"exam": _printed_row("dh-line1", "dh-line2"),
+         "comparison_line1": line1.as_dict(), "line2_over_dh": factor},
         f"Holds as a condition: the first line is dh/dq2 exactly; the second is "
         f"{factor} times dh/dq2 (not dh/dq2 itself), which has the same zeros, so the "
         "'<=> ... = 0' is right while the expression alone is not the derivative.")

@@ -33,57 +33,57 @@ class Statement:
     fails: str
 
 
+# What each claim says, in words: the formula itself is the pack's statement as printed
+# (the claim's ``exam`` evidence, typeset beside it), never restated here; so is where it is
+# printed (the pack's ``source``), except for (6) and (7), which rp-model composes from (5).
 STATEMENTS = (
-    Statement("T", "text before eq. (3)", "T = T1 + T2 with T1 = I1 dq1^2/2, "
-              "T2 = (I2 + m2 q2^2) dq1^2/2 + m2 dq2^2/2",
+    Statement("T", "", "the kinetic energy T = T1 + T2: link 1 spins, link 2 translates with "
+              "its centre of mass and spins with it",
               "Holds: link 2 translates with its centre of mass and spins at dq1.",
               "Does not hold: the derived kinetic energy differs."),
-    Statement("eq-3", "eq. (3)", "M(q) = [[I1 + I2 + m2 q2^2, 0], [0, m2]] (diagonal)",
+    Statement("eq-3", "", "the inertia matrix M(q), diagonal",
               "Holds: the derived inertia matrix is the printed one.",
               "Does not hold: the derived inertia matrix differs."),
-    Statement("c", "text after eq. (3)", "c(q, dq) = (2 m2 q2 dq1 dq2, -m2 q2 dq1^2)",
+    Statement("c", "", "the Coriolis and centrifugal vector c(q, dq)",
               "Holds: Coriolis (joint 1) and centrifugal (joint 2) terms as printed.",
               "Does not hold: the derived Coriolis/centrifugal vector differs."),
-    Statement("U2", "text before eq. (4)", "U1 = 0, U2 = m2 (g0 sin alpha) q2 sin q1 "
-              "(up to a constant)",
+    Statement("U2", "", "the potential energy of link 2, U2 (with U1 = 0, up to a constant)",
               "Holds: only the in-plane gravity component g0 sin(alpha) acts, on "
               "the height q2 sin q1 of link 2's centre of mass.",
               "Does not hold: the derived potential energy differs."),
-    Statement("eq-4", "eq. (4)", "g(q) = m2 g0 sin(alpha) (q2 cos q1, sin q1)",
+    Statement("eq-4", "", "the gravity vector g(q) on the plane tilted by alpha",
               "Holds for every alpha in [0, pi/2]; g vanishes at alpha = 0.",
               "Does not hold: the derived gravity vector differs."),
-    Statement("eq-5", "eq. (5)", "qdd0 = ((tau - m2 g0 sin(alpha) q2 cos q1) / "
-              "(I1 + I2 + m2 q2^2), (F - m2 g0 sin(alpha) sin q1) / m2)",
+    Statement("eq-5", "", "the joint acceleration from rest qdd0 under the torque tau and the "
+              "force F",
               "Holds: M is diagonal, so each joint acceleration from rest is its "
               "net generalized force over its own inertia.",
               "Does not hold: the derived joint acceleration from rest differs."),
-    Statement("p", "text before eq. (6)", "p = (q2 + d_c2) (cos q1, sin q1)",
+    Statement("p", "", "the end-effector position p",
               "Holds: the end effector lies on link 2's axis, d_c2 beyond its centre of "
               "mass, at distance q2 + d_c2 from joint 1.",
               "Does not hold: the derived end-effector position differs."),
-    Statement("pdot", "text before eq. (6)",
-              "pdot = dq2 (cos q1, sin q1) + (q2 + d_c2) dq1 (-sin q1, cos q1)",
+    Statement("pdot", "", "the end-effector velocity pdot",
               "Holds: a radial part dq2 along the link and a tangential part "
               "(q2 + d_c2) dq1 normal to it.",
               "Does not hold: the derived end-effector velocity differs."),
     Statement("eq-6", "eq. (6) (first line; the rest is garbled in the text)",
-              "pdd0 = qdd2 (cos q1, sin q1) + (q2 + d_c2) qdd1 (-sin q1, cos q1) "
-              "= R(q1) (qdd2, (q2 + d_c2) qdd1)",
+              "the end-effector acceleration from rest pdd0: a radial and a tangential part "
+              "in link axes, rotated by R(q1) (with qdd0 of eq. (5))",
               "Holds with qdd from eq. (5): a radial part driven by qdd2 and a "
               "tangential part driven by qdd1, rotated by R(q1).",
               "Does not hold: the derived end-effector acceleration differs."),
-    Statement("eq-7", "eq. (7)", "||pdd0||^2 = (q2 + d_c2)^2 qdd1^2 + qdd2^2",
+    Statement("eq-7", "eq. (7)", "the squared norm ||pdd0||^2 (with qdd0 of eq. (5))",
               "Holds for every alpha (R(q1) preserves norms), with qdd from eq. (5).",
               "Does not hold: the derived squared norm differs."),
-    Statement("eq-8", "eq. (8)", "at alpha = 0: ||pdd0||^2 = F^2/m2^2 + (q2 + d_c2)^2 "
-              "tau^2 / (I1 + I2 + m2 q2^2)^2",
+    Statement("eq-8", "", "the squared norm ||pdd0||^2 at alpha = 0",
               "Holds at alpha = 0, the condition under which it is stated. It does "
               "not hold on a tilted plane: for alpha > 0 gravity adds q1-dependent "
               "terms (see the quantity pdd0_norm2).",
               "Does not hold at alpha = 0: the derived squared norm differs."),
-    Statement("eq-8-addends", "text after eq. (8)",
-              "at alpha = 0 the two addends of eq. (8) are a radial acceleration F/m2 and a "
-              "tangential one (q2 + d_c2) tau / (I1 + I2 + m2 q2^2), each driven by one motor",
+    Statement("eq-8-addends", "",
+              "at alpha = 0 the two addends of eq. (8) are a radial acceleration and a "
+              "tangential one, each driven by one motor",
               "Holds at alpha = 0: in link axes pdd0 = (F/m2, (q2 + d_c2) tau/M11), "
               "the radial part set by F alone and independent of q, the tangential "
               "part by tau alone.",
@@ -118,8 +118,15 @@ def compared(st: Statement, printed, comparison, *, holds: str | None = None,
                Verdict.DOES_NOT_HOLD: st.fails}.get(verdict) or _undecided(comparison)
     # the derived side is in the quantities; the evidence keeps the printed side
     evidence = {"exam": printed, "comparison": comparison.as_dict(), **(extra or {})}
-    return Claim(st.id, st.source, st.statement, verdict, method=METHOD,
+    return Claim(st.id, st.source or pack_source(st.id), st.statement, verdict, method=METHOD,
                  evidence=evidence, finding=finding)
+
+
+def pack_source(statement_id: str) -> str:
+    """Where the exam pack says a statement is printed."""
+    from robocheck.analyses.exams import exam
+
+    return next(s.source for s in exam().statements if s.id == statement_id)
 
 
 def underbrace(ev) -> Claim:
@@ -130,7 +137,7 @@ def underbrace(ev) -> Claim:
     comparison = ev.claims.comparisons["eq-4-underbrace"]
     same = comparison.proved
     return Claim(
-        "eq-4-underbrace", "underbrace before eq. (4)",
+        "eq-4-underbrace", pack_source("eq-4-underbrace"),
         "the factor (g0 sin alpha) is labelled, by an underbrace, as q2 sin q1",
         Verdict.HOLDS if same else Verdict.UNDECIDED,
         method="labelled factor against label, with the " + METHOD,
@@ -170,9 +177,10 @@ def q2_min(ev) -> Claim:
     holds = (m["comparison"].proved and not m["depends_on"]
              and m["comparison_ee_at_origin"].proved)
     evidence = {k: (v.as_dict() if k.startswith("comparison") else v) for k, v in m.items()}
+    evidence = {"exam": ev.claims.printed["q2-min"], **evidence}
     return Claim(
-        "q2-min", "text after eq. (8)",
-        "the minimum of ||pdd0||^2 is at q2 = -d_c2 (arbitrary q1), where the end "
+        "q2-min", pack_source("q2-min"),
+        "the minimum of ||pdd0||^2 is at the printed q2 (arbitrary q1), where the end "
         "effector is at the origin; this value is independent of m2, I1 and I2",
         Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
         method="symbolic: the tau-term of eq. (8) is (q2 + d_c2)^2 tau^2 / M11^2 >= 0; "

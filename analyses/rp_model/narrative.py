@@ -31,11 +31,12 @@ def pinocchio_table(pin) -> Table:
 TOPICS = {"T": "the kinetic energy", "eq-3": "the inertia matrix",
           "c": "the Coriolis and centrifugal terms", "U2": "the potential energy",
           "eq-4-underbrace": "the label of the underbrace", "eq-4": "the gravity vector",
-          "eq-5": "the joint acceleration from rest", "eq-6": "the end-effector acceleration",
+          "eq-5": "the joint acceleration from rest", "p": "the end-effector position",
+          "pdot": "the end-effector velocity", "eq-6": "the end-effector acceleration",
           "eq-7": "its squared norm", "eq-8": "the squared norm at alpha = 0",
           "eq-8-addends": "the two addends of eq. (8)",
           "eq-8-q2-only": "the dependence on q2 alone",
-          "q2-min": "the minimum at q2 = -d_c2"}
+          "q2-min": "the minimiser of the squared norm"}
 
 
 def claim_name(claim) -> str:

@@ -91,29 +91,30 @@ exercises:
 
 # The official solution's statements, as printed, in the safe expression syntax of the
 # answers (never evaluated as Python): id (rp-model: the claim that checks it; h-extrema
-# names its own), source (where it is printed), question (which it answers) and expr.  Eq. (6) is garbled in the text and
+# names its own), source (where it is printed: the claims name it so), question (which it
+# answers) and expr.  eq-4-underbrace is a pair: the factor under the brace and its label.  Eq. (6) is garbled in the text and
 # (7) is printed over the joint accelerations, so rp-model composes both from (5).
 statements:
-  - {id: T, source: "the kinetic energy before eq. (3)", question: "1.1",
+  - {id: T, source: "text before eq. (3)", question: "1.1",
      expr: "I1*dq1**2/2 + (I2 + m2*q2**2)*dq1**2/2 + m2*dq2**2/2"}
   - {id: eq-3, source: "eq. (3)", question: "1.1", expr: "[[I1 + I2 + m2*q2**2, 0], [0, m2]]"}
-  - {id: c, source: "the Coriolis and centrifugal vector after eq. (3)", question: "1.1",
+  - {id: c, source: "text after eq. (3)", question: "1.1",
      expr: "[2*m2*q2*dq1*dq2, -m2*q2*dq1**2]"}
-  - {id: U2, source: "U_2 before eq. (4)", question: "1.1", expr: "m2*g0*sin(alpha)*q2*sin(q1)"}
-  - {id: eq-4-underbrace, source: "the underbrace before eq. (4): the factor and its label",
+  - {id: U2, source: "text before eq. (4)", question: "1.1", expr: "m2*g0*sin(alpha)*q2*sin(q1)"}
+  - {id: eq-4-underbrace, source: "underbrace before eq. (4)",
      question: "1.1", expr: "[g0*sin(alpha), q2*sin(q1)]"}
   - {id: eq-4, source: "eq. (4)", question: "1.1", expr: "m2*g0*sin(alpha)*[q2*cos(q1), sin(q1)]"}
   - {id: eq-5, source: "eq. (5)", question: "1.2",
      expr: "[(tau - m2*g0*sin(alpha)*q2*cos(q1))/(I1 + I2 + m2*q2**2), (F - m2*g0*sin(alpha)*sin(q1))/m2]"}
-  - {id: p, source: "the end-effector position after eq. (5)", question: "1.3.a",
+  - {id: p, source: "text before eq. (6)", question: "1.3.a",
      expr: "(q2 + d_c2)*[cos(q1), sin(q1)]"}
-  - {id: pdot, source: "the end-effector velocity after eq. (5)", question: "1.3.a",
+  - {id: pdot, source: "text before eq. (6)", question: "1.3.a",
      expr: "dq2*[cos(q1), sin(q1)] + (q2 + d_c2)*dq1*[-sin(q1), cos(q1)]"}
   - {id: eq-8, source: "eq. (8)", question: "1.3.a",
      expr: "F**2/m2**2 + (q2 + d_c2)**2/(I1 + I2 + m2*q2**2)**2*tau**2"}
-  - {id: eq-8-addends, source: "the two addends of eq. (8)", question: "1.3.a",
+  - {id: eq-8-addends, source: "text after eq. (8)", question: "1.3.a",
      expr: "[F/m2, (q2 + d_c2)*tau/(I1 + I2 + m2*q2**2)]"}
-  - {id: q2-min, source: "the minimiser after eq. (8)", question: "1.3.a", expr: "-d_c2"}
+  - {id: q2-min, source: "text after eq. (8)", question: "1.3.a", expr: "-d_c2"}
   - {id: h-general, source: "h(q2) after eq. (8), first form", question: "1.3.b",
      expr: "((q2 + d_c2)/(I1 + I2 + m2*q2**2))**2"}
   - {id: h-rod, source: "h(q2) after eq. (8), for the uniform rod", question: "1.3.b",
