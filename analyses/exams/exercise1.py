@@ -169,6 +169,16 @@ def default(name: str) -> PackDefault:
     return PackDefault(name)
 
 
+def describe_domain(names) -> str:
+    """The pack's ranges of the symbols ``names`` as prose reads them.
+
+    >>> describe_domain(("q2", "alpha"))
+    'q2 in [-L2, L2], alpha in [0, pi/2]'
+    """
+    ranges = setting().ranges
+    return ", ".join(f"{n} in [{ranges[n][0]}, {ranges[n][1]}]" for n in names if n in ranges)
+
+
 def domain():
     """The comparison domain of the pack in use (a :class:`~robocheck.analyses.core.compare.Domain`)."""
     return _domain(setting())

@@ -14,12 +14,16 @@ from dataclasses import dataclass
 from robocheck.analyses.core.compare import POINTS, claim_verdict
 from robocheck.analyses.core.result import Claim, Verdict
 
-#: how every compared claim is decided
-METHOD = ("expression comparator: structural identity, else derived and printed forms "
-          f"evaluated at {POINTS} seeded points of the exam's domain (q2 in [-L2, L2], "
-          "d_c2 in [0, L2], alpha in [0, pi/2], masses and inertias > 0), then a symbolic "
-          "proof that derived minus printed is 0 (expand; numerator modulo "
-          "sin(q1)^2 + cos(q1)^2 - 1; cancel; simplify)")
+def method_text() -> str:
+    """How every compared claim is decided, naming the pack's domain's ranges that bound
+    the configuration (the stroke, the centre of mass, the tilt)."""
+    from robocheck.analyses.exams.exercise1 import describe_domain
+
+    return ("expression comparator: structural identity, else derived and printed forms "
+            f"evaluated at {POINTS} seeded points of the exam's domain "
+            f"({describe_domain(('q2', 'd_c2', 'alpha'))}, masses and inertias > 0), then a "
+            "symbolic proof that derived minus printed is 0 (expand; numerator modulo "
+            "sin(q1)^2 + cos(q1)^2 - 1; cancel; simplify)")
 
 
 @dataclass(frozen=True)
@@ -118,7 +122,7 @@ def compared(st: Statement, printed, comparison, *, holds: str | None = None,
                Verdict.DOES_NOT_HOLD: st.fails}.get(verdict) or _undecided(comparison)
     # the derived side is in the quantities; the evidence keeps the printed side
     evidence = {"exam": printed, "comparison": comparison.as_dict(), **(extra or {})}
-    return Claim(st.id, st.source or pack_source(st.id), st.statement, verdict, method=METHOD,
+    return Claim(st.id, st.source or pack_source(st.id), st.statement, verdict, method=method_text(),
                  evidence=evidence, finding=finding)
 
 
@@ -140,7 +144,7 @@ def underbrace(ev) -> Claim:
         "eq-4-underbrace", pack_source("eq-4-underbrace"),
         "the factor (g0 sin alpha) is labelled, by an underbrace, as q2 sin q1",
         Verdict.HOLDS if same else Verdict.UNDECIDED,
-        method="labelled factor against label, with the " + METHOD,
+        method="labelled factor against label, with the " + method_text(),
         evidence={"labelled": labelled, "label": label, "comparison": comparison.as_dict()},
         finding=("Undecided: most likely a text-extraction artefact. Read literally the label "
                  "is wrong (g0 sin(alpha), an acceleration, is not q2 sin q1, a length), but "
