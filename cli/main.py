@@ -415,7 +415,8 @@ def _said_written(ctx, summary, written: list[Path]) -> int:
 
 @cli.group("exam")
 def exam_group() -> None:
-    """Exam packs: every fact of an exam (its questions, answer keys, rubric) as files.
+    """Exam packs: every fact of an exam as files (questions, answer keys, rubric, Exercise
+    1's parameters and domain, Exercise 2's method, thresholds and gains).
 
     \b
     Examples:
@@ -453,7 +454,7 @@ def exam_new_cmd(ctx, dest, source) -> int:
 @_verbosity
 @click.pass_context
 def exam_check_cmd(ctx, folder) -> int:
-    """Read and check the exam pack in FOLDER: its exam.yaml and its rubric.
+    """Read and check the exam pack in FOLDER: exam.yaml, the rubric, exercise1.yaml, method.yaml.
 
     A problem is one line naming the file, the key and the line (exit 2);
     a sound pack prints what it holds, and names any declared law or residual
