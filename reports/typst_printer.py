@@ -88,6 +88,36 @@ def typst_string(text: Any) -> str:
     return f'"{s}"'
 
 
+#: a power of numbers whose exponent is above this is never evaluated by the printer
+HUGE_EXPONENT = 64
+
+
+def _huge_power(expr) -> bool:
+    """Whether ``expr`` holds an unevaluated power of numbers that sympy would compute if
+    the printer rearranged the expression (``-expr``, ``fraction``): ``5**(3**40)`` is an
+    integer of 10^19 bits.  Printed as written instead, its size is its text's.
+
+    >>> import sympy as sp
+    >>> _huge_power(sp.Mul(2, sp.Pow(5, sp.Pow(3, 40, evaluate=False), evaluate=False), evaluate=False))
+    True
+    >>> _huge_power(sp.Symbol("x") * sp.Integer(5)**2)
+    False
+    """
+    from sympy import Pow
+
+    for p in expr.atoms(Pow):
+        if p.free_symbols:
+            continue
+        if not p.exp.is_Number:
+            return True
+        try:
+            if abs(float(p.exp)) > HUGE_EXPONENT:
+                return True
+        except (OverflowError, TypeError):
+            return True
+    return False
+
+
 def _group(s: str) -> str:
     """Wrap ``s`` in parentheses unless it is one token (for ``^``, ``/``)."""
     if _INT.match(s) or re.match(r"^[A-Za-z]$", s) or s in GREEK:
@@ -355,6 +385,8 @@ class TypstPrinter(Printer):
         args = expr.args
         if args and (args[0] is S.One or any(isinstance(a, Number) for a in args[1:])):
             return self._print_factors(args)  # unevaluated: keep every factor
+        if _huge_power(expr):  # negating or splitting it would evaluate a power of numbers
+            return self._print_factors(args)
         sign = ""
         if expr.could_extract_minus_sign():
             expr = -expr

@@ -180,6 +180,19 @@ def test_forms_compile_one_by_one_for_a_clear_message(i):
     typst_pkg.compile(f"$ {typst(e)} $".encode(), ignore_system_fonts=True)
 
 
+def test_a_power_of_numbers_is_printed_as_written():
+    """A power tower of numbers is never evaluated by the printer (negating the product
+    to print its sign once computed 5**(3**40), an integer of 10^19 bits)."""
+    import typst as typst_pkg
+
+    tower = sp.Pow(5, sp.Pow(3, 40, evaluate=False), evaluate=False)
+    for e in (sp.Mul(-2, tower, q1, evaluate=False), sp.Mul(q1, tower, evaluate=False),
+              sp.Eq(sp.Mul(-1, tower, q2, evaluate=False), q1, evaluate=False)):
+        text = typst(e)
+        assert len(text) < 200 and "40" in text, text
+        typst_pkg.compile(f"$ {text} $".encode(), ignore_system_fonts=True)
+
+
 # -- property: any expression tree over the exam's symbols prints to valid Typst ----
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
@@ -227,9 +240,9 @@ _EXPRS = st.one_of(
 )
 
 
-# derandomized: with --hypothesis-seed=9 an example's printing builds an astronomically
-# large integer (mpmath converting it in _print_int; 23 GB when CI's worker was killed),
-# a printer defect left open; a fixed draw keeps the suite's run one run
+# derandomized, so the suite's run is one run (--hypothesis-seed=N draws others: seeds
+# 1 to 20 pass); seed 9 found the printer evaluating a power tower into an integer of
+# billions of bits (23 GB), fixed: test_a_power_of_numbers_is_printed_as_written
 @settings(max_examples=8, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow,
                                                                 HealthCheck.filter_too_much])
 @given(st.lists(_EXPRS, min_size=15, max_size=15))
