@@ -42,8 +42,8 @@ REDUCED = {
     "rp-model": {"samples": "20", "alpha": "pi/5"},
     "h-extrema": {"ratios": "50,23,1,0.01", "samples": "200", "seed": "3"},
     # relative to the checkout (the run's working directory), so the pin holds in any clone
-    "collision-episodes": {"episodes": "examples/episodes/hover-hysteresis.yaml,"
-                                       "examples/episodes/severe-ee-impact.yaml", "seed": "7"},
+    "collision-episodes": {"episodes": "analyses/exams/robotics2_2017_09_21/episodes/hover-hysteresis.yaml,"
+                                       "analyses/exams/robotics2_2017_09_21/episodes/severe-ee-impact.yaml", "seed": "7"},
 }
 
 #: Relative tolerance of every float that is not round-off.  Why 1e-6: across CPUs the

@@ -27,17 +27,19 @@ def one_line(result) -> str:
 def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     dest = tmp_path / "mine"
     done = invoke("exam", "new", dest)
-    assert done.exit_code == 0 and "5 files" in done.stdout
-    assert sorted(p.name for p in dest.iterdir()) == ["exam.txt", "exam.yaml", "exercise1.yaml",
-                                                      "method.yaml", "rubric.yaml"]
-    assert all((dest / p.name).read_bytes() == p.read_bytes() for p in dest.iterdir()
-               for p in [PACK / p.name])
+    files = sorted(p.relative_to(dest).as_posix() for p in dest.rglob("*") if p.is_file())
+    episodes = sorted(p.name for p in (PACK / "episodes").glob("*.yaml"))
+    assert done.exit_code == 0 and f"{5 + len(episodes)} files" in done.stdout, done.output
+    assert files == sorted(["exam.txt", "exam.yaml", "exercise1.yaml", "method.yaml",
+                            "rubric.yaml"] + [f"episodes/{n}" for n in episodes])
+    assert len(episodes) > 5
+    assert all((dest / f).read_bytes() == (PACK / f).read_bytes() for f in files)
     checked = invoke("exam", "check", dest)
     e = exam()
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.strip() == (f"{e.id}: {e.title}: 2 exercises, {len(e.questions)} questions, "
                                       f"{len(e.keys)} answer keys, 17 statements, a method of 3 laws "
-                                      "and 5 rules, 25 points")
+                                      f"and 5 rules, {len(episodes)} episodes, 25 points")
 
 
 def test_an_edited_pack_is_read_with_its_edits(tmp_path):
@@ -222,7 +224,7 @@ def test_check_names_a_declared_law_the_kernels_do_not_implement(tmp_path):
 def _episodes_run(out, *exam_args):
     import json
 
-    ep = Path(__file__).resolve().parents[1] / "examples" / "episodes"
+    ep = PACK / "episodes"
     done = invoke("run", "collision-episodes", *exam_args, "-p",
                   f"episodes={ep / 'mild-forearm-contact.yaml'},{ep / 'severe-ee-impact.yaml'}",
                   "-p", "studies=0", "-f", "json", "-o", out, "-q")
@@ -383,11 +385,10 @@ def test_a_broken_exercise1_setting_is_one_line(tmp_path, old, new, fragment):
 
 
 def _pack_with_episodes(tmp_path, episode_text):
-    pack = _pack(tmp_path, method_edits=[
-        ("  thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}\n",
-         "  thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}\n  episodes: episodes\n")])
-    (pack / "episodes").mkdir()
-    (pack / "episodes" / "lean-on-forearm.yaml").write_text(episode_text)
+    """A pack whose suite is a folder of its own, of one episode."""
+    pack = _pack(tmp_path, method_edits=[("  episodes: episodes\n", "  episodes: mine\n")])
+    (pack / "mine").mkdir()
+    (pack / "mine" / "lean-on-forearm.yaml").write_text(episode_text)
     return pack
 
 

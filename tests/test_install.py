@@ -54,9 +54,11 @@ def test_collision_episodes_and_report_run_from_another_folder(built_reports):
     assert ended["returncode"] == 0, ended["stderr"]
     data = json.loads((out / "collision-episodes.json").read_text())
     assert data["data"]["robot"]["file"] == "examples/robots/lwr6r.urdf"
-    shipped = sorted(p.name for p in (ROOT / "examples" / "episodes").glob("*.yaml"))
+    shipped = sorted(p.name for p in (ROOT / "analyses" / "exams" / "robotics2_2017_09_21" /
+                                      "episodes").glob("*.yaml"))
     assert sorted(Path(e["source"]).name for e in data["data"]["episodes"]) == shipped
-    assert all(e["source"].startswith("examples/episodes/") for e in data["data"]["episodes"])
+    assert all(e["source"].startswith("exams/robotics2_2017_09_21/episodes/")
+               for e in data["data"]["episodes"])
     for name in ("rp-model", "h-extrema", "collision-episodes"):
         for ext in ("html", "pdf", "json"):
             assert (out / f"{name}.{ext}").stat().st_size > 1000

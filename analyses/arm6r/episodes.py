@@ -9,7 +9,7 @@ the rest the defaults of the dataclasses below; numbers may be written as text s
 evaluated).  Any problem raises :class:`~analyses.errors.InputError` with
 one line naming the file and the field::
 
-    examples/episodes/x.yaml: thresholds.r_mild: must be > r_low (0.5), got 0.3
+    my-episodes/x.yaml: thresholds.r_mild: must be > r_low (0.5), got 0.3
 
 Contacts name their site by role (``site: forearm``), by joint (``joint: 3``) or
 by link; a role's link and point, and the defaults of the fields the file
@@ -49,12 +49,12 @@ from robocheck.analyses.arm6r.friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH,
 from robocheck.analyses.arm6r.robot import HOME
 from robocheck.analyses.arm6r import statemachine
 from robocheck.analyses.arm6r.statemachine import Thresholds
-from robocheck.analyses.core.data import builtin_path, display_path
+from robocheck.analyses.core.data import builtin_pack_path, display_path
 from robocheck.analyses.core.errors import InputError
 from robocheck.analyses.core.params import check_bounds, read_yaml, to_real
 
-#: the built-in suite
-BUILTIN_DIR = builtin_path("episodes")
+#: the built-in suite: the built-in exam pack's episodes
+BUILTIN_DIR = builtin_pack_path("episodes")
 #: the force profiles of a contact (see :mod:`.contact`)
 PROFILES = ("ramp", "pulse", "spring")
 
@@ -240,8 +240,8 @@ class _Bad(Exception):
 
 
 def builtin_paths() -> list[Path]:
-    """The episode suite's files, in name order: the exam pack's own suite when it
-    declares one (``method.yaml``, ``setting.episodes``), else the built-in suite."""
+    """The episode suite's files, in name order: the exam pack's suite (``method.yaml``,
+    ``setting.episodes``), else the built-in one."""
     own = statemachine._method().episodes
     return sorted((own or BUILTIN_DIR).glob("*.yaml"))
 

@@ -40,8 +40,8 @@ SUMMARY = ("6R arm of Ex. 2 through contact: laws (11)-(13), residual (9), state
            "every switch audited")
 
 PARAMS = (
-    path_list("episodes", (), "episode YAML files (default: the exam pack's suite, else the built-in one in "
-              "examples/episodes/)"),
+    path_list("episodes", (), "episode YAML files (default: the exam pack's suite; the built-in one is "
+              "exams/robotics2_2017_09_21/episodes/)"),
     text("robot", "", "URDF of a 6-DOF serial arm (default: the built-in examples/robots/lwr6r.urdf)"),
     text("robot_profile", "", "robot profile YAML (default: NAME.profile.yaml next to the URDF, "
          "the built-in one of a named robot, or derived); overrides the one next to the URDF"),

@@ -1,15 +1,17 @@
-"""The built-in data shipped with robocheck: the robot and the episode suite.
+"""The built-in data shipped with robocheck: the robots, the example submissions, and
+the built-in exam pack (its episode suite).
 
-They are package data of ``robocheck.examples`` (the top-level ``examples/``
-folder of the checkout), found with :mod:`importlib.resources`, so an
-installed wheel finds them wherever it lives.  Reports name a built-in file
-as ``examples/...`` whatever the working directory, so the same command
-gives the same bytes from a checkout and from an install.
+The robots and submissions are package data of ``robocheck.examples`` (the top-level
+``examples/`` folder of the checkout), the exam packs of ``robocheck.analyses.exams``,
+found with :mod:`importlib.resources`, so an installed wheel finds them wherever it
+lives.  Reports name a built-in file as ``examples/...`` or ``exams/<pack>/...``
+whatever the working directory, so the same command gives the same bytes from a
+checkout and from an install.
 
 >>> builtin_path("robots", "lwr6r.urdf").name
 'lwr6r.urdf'
->>> display_path(builtin_path("episodes", "hover-hysteresis.yaml"))
-'examples/episodes/hover-hysteresis.yaml'
+>>> display_path(builtin_pack_path("episodes", "hover-hysteresis.yaml"))
+'exams/robotics2_2017_09_21/episodes/hover-hysteresis.yaml'
 """
 
 from __future__ import annotations
@@ -20,8 +22,8 @@ from pathlib import Path
 
 from robocheck.analyses.core.errors import InputError
 
-#: the folders of built-in data (episodes, the robot, example exam submissions), as
-#: copied out by ``robocheck examples``
+#: the folders ``robocheck examples`` copies out: the exam pack's episodes, the robots and
+#: the example exam submissions
 BUILTIN_FOLDERS = ("episodes", "robots", "submissions")
 #: where ``robocheck examples`` puts a copy of the exam pack's rubric, to edit and give to
 #: ``robocheck grade --rubric``
@@ -38,17 +40,31 @@ def builtin_path(*parts: str) -> Path:
     return builtin_root().joinpath(*parts)
 
 
+def packs_root() -> Path:
+    """The folder holding the built-in exam packs."""
+    return Path(str(files("robocheck.analyses.exams")))
+
+
+def builtin_pack_path(*parts: str) -> Path:
+    """A file or folder of the built-in exam pack, e.g. ``builtin_pack_path("episodes")``."""
+    from robocheck.analyses.exams import BUILTIN, BUILTIN_PACKS
+
+    return BUILTIN_PACKS[BUILTIN].joinpath(*parts)
+
+
 def display_path(path: str | Path) -> str:
     """The path as a reader should see it.
 
-    Built-in files read ``examples/<folder>/<file>``; other files are shown
+    Built-in files read ``examples/<folder>/<file>`` (a built-in exam pack's
+    ``exams/<pack>/<file>``); other files are shown
     relative to the working directory when inside it, else as given.
     """
     p = Path(path)
-    try:
-        return "examples/" + p.resolve().relative_to(builtin_root().resolve()).as_posix()
-    except ValueError:
-        pass
+    for prefix, root in (("examples/", builtin_root()), ("exams/", packs_root())):
+        try:
+            return prefix + p.resolve().relative_to(root.resolve()).as_posix()
+        except ValueError:
+            pass
     try:
         return str(p.resolve().relative_to(Path.cwd()))
     except ValueError:
@@ -78,8 +94,9 @@ def copy_examples(dest: str | Path) -> list[Path]:
     own = exam().method.episodes if exam().method is not None else None
     try:
         for folder in BUILTIN_FOLDERS:
-            # the exam pack's own episode suite, when it has one, is the one to edit
-            source = own if folder == "episodes" and own is not None else builtin_path(folder)
+            # the episodes are the exam pack's suite (the built-in pack's without one)
+            source = (own or builtin_pack_path("episodes")) if folder == "episodes" \
+                else builtin_path(folder)
             for f in sorted(source.iterdir()):
                 if f.is_file() and f.suffix in (".yaml", ".urdf"):
                     target = dest / folder / f.name

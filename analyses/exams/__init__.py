@@ -436,12 +436,18 @@ def copy_pack(source: str, dest: str | Path) -> list[Path]:
         raise UnknownNameError("exam pack", source, BUILTIN_PACKS)
     dest = empty_destination(dest)
     written = []
+    root = BUILTIN_PACKS[source]
     try:
         dest.mkdir(parents=True, exist_ok=True)
-        for f in sorted(BUILTIN_PACKS[source].iterdir()):
+        # the pack's files and its folders' (the episodes), nothing else (no caches)
+        for f in sorted(root.iterdir()) + sorted(x for d in sorted(root.iterdir())
+                                                 if d.is_dir() and not d.name.startswith(("_", "."))
+                                                 for x in d.iterdir()):
             if f.is_file() and f.suffix in (".yaml", ".txt"):
-                shutil.copyfile(f, dest / f.name)
-                written.append(dest / f.name)
+                target = dest / f.relative_to(root)
+                target.parent.mkdir(parents=True, exist_ok=True)
+                shutil.copyfile(f, target)
+                written.append(target)
     except OSError as exc:
         raise InputError(f"{dest}: cannot copy the exam pack there ({exc.strerror or exc})") from None
     return written

@@ -109,8 +109,10 @@ transitions:
   - {key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_mild, accepted: true}
 
 # the setting of the episodes: the thresholds [N m] and the diagonals of the gains (a
-# number: the same on every joint), which an episode file may override
+# number: the same on every joint), which an episode file may override, and the folder of
+# the pack's episode suite (collision-episodes runs it by default)
 setting:
+  episodes: episodes
   thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
   gains:
     K_P: [400.0, 400.0, 400.0, 100.0, 100.0, 100.0]
