@@ -73,10 +73,12 @@ def test_examples_copies_the_shipped_data(installed, tmp_path):
     copied = sorted(p.relative_to(work / "mine").as_posix() for p in (work / "mine").rglob("*") if p.is_file())
     shipped = sorted(p.relative_to(ROOT / "examples").as_posix() for p in (ROOT / "examples").rglob("*")
                      if p.suffix in (".yaml", ".urdf"))
-    # and the exam pack's rubric, to edit and give to grade --rubric
-    assert copied == sorted(shipped + ["rubrics/default.yaml"]) and len(shipped) >= 9
-    pack_rubric = ROOT / "analyses" / "exams" / "robotics2_2017_09_21" / "rubric.yaml"
-    assert (work / "mine" / "rubrics" / "default.yaml").read_bytes() == pack_rubric.read_bytes()
+    pack = ROOT / "analyses" / "exams" / "robotics2_2017_09_21"
+    # the exam pack's episodes, and its rubric, to edit and give to grade --rubric
+    episodes = sorted(f"episodes/{p.name}" for p in (pack / "episodes").glob("*.yaml"))
+    assert copied == sorted(shipped + episodes + ["rubrics/default.yaml"])
+    assert len(shipped) >= 9 and len(episodes) >= 9
+    assert (work / "mine" / "rubrics" / "default.yaml").read_bytes() == (pack / "rubric.yaml").read_bytes()
     again = _run([installed["bin"], "examples", "mine"], work)
     assert again.returncode == 2 and len(again.stderr.strip().splitlines()) == 1
     assert "not empty" in again.stderr
