@@ -434,3 +434,23 @@ def test_a_pack_without_a_method_or_setting_is_one_line(tmp_path):
     line = one_line(invoke("run", "rp-model", "--exam", pack, "-o", tmp_path / "o"))
     assert "exam.yaml: exercise1: the pack declares no exercise1" in line
     assert not (tmp_path / "o").exists()
+
+
+def test_the_pack_names_the_arm_of_its_episodes(tmp_path):
+    import json
+
+    pack = _pack(tmp_path, method_edits=[("  robot: lwr6r\n", "  robot: ur3\n")])
+    episode = pack / "episodes" / "mild-forearm-contact.yaml"
+    done = invoke("run", "collision-episodes", "--exam", pack, "-p", f"episodes={episode}",
+                  "-p", "studies=0", "-f", "json", "-o", tmp_path / "out", "-q")
+    assert done.exit_code == 0, done.output
+    robot = json.loads((tmp_path / "out" / "collision-episodes.json").read_text())["data"]["robot"]
+    assert robot["name"] == "ur3" and robot["profile"]["source"] == "examples/robots/ur3.profile.yaml"
+    # --robot still overrides the pack's arm
+    done = invoke("run", "collision-episodes", "--exam", pack, "--robot", "lwr6r", "-p",
+                  f"episodes={episode}", "-p", "studies=0", "-f", "json", "-o", tmp_path / "o2", "-q")
+    assert json.loads((tmp_path / "o2" / "collision-episodes.json").read_text())["data"]["robot"]["name"] == "lwr6r"
+    bad = _pack(tmp_path / "b", method_edits=[("  robot: lwr6r\n", "  robot: ur99\n")])
+    line = one_line(invoke("run", "collision-episodes", "--exam", bad, "-p", f"episodes={episode}",
+                           "-p", "studies=0", "-o", tmp_path / "o3"))
+    assert "ur99" in line and not (tmp_path / "o3").exists()

@@ -251,7 +251,7 @@ def torque_ratio(robot, profile, role, force=None) -> float:
     from robocheck.analyses.arm6r.profile import load_profile_for
     from robocheck.analyses.arm6r.robot import load_robot
 
-    builtin = load_profile_for("lwr6r")
+    builtin = load_profile_for(None)  # the default robot's
     return (reference_torque(robot, profile, role, force)
             / reference_torque(builtin.robot or load_robot(), builtin, role, force))
 

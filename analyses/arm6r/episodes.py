@@ -290,7 +290,7 @@ def _builtin_profile():
     from robocheck.analyses.arm6r.profile import load_profile_for
 
     if not _BUILTIN:
-        _BUILTIN.append(load_profile_for("lwr6r"))
+        _BUILTIN.append(load_profile_for(None))  # the default robot's
     return _BUILTIN[0]
 
 

@@ -221,13 +221,13 @@ def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, 
     ``ee_frame`` (an option) overrides the profile's frame; ``robot`` is the
     loaded :class:`.robot.Robot` if the caller has it.  ``InputError`` on a bad file.
     """
-    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, load_robot, robot_file
+    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, DEFAULT_ROBOT, load_robot, robot_file
     from robocheck.analyses.core.data import builtin_path
 
     if not robot_name_or_path and profile_file is not None:
         # a profile given alone names its robot by its urdf key (else the built-in arm)
         robot_name_or_path = _urdf_of(Path(profile_file)) or None
-    text = str(robot_name_or_path or "lwr6r")
+    text = str(robot_name_or_path or DEFAULT_ROBOT)
     if text.endswith((".yaml", ".yml")) and profile_file is None:
         profile_file, data, where = Path(text), *_read_profile(Path(text))
         urdf_key = data.get("urdf")

@@ -81,6 +81,8 @@ def _native_stderr_silenced():
         os.close(devnull)
 
 
+#: the robot of a run that names none: robocheck's own arm
+DEFAULT_ROBOT = "lwr6r"
 #: the arms robocheck knows by name: the built-in one, and URDFs shipped by the
 #: ``example-robot-data`` package (PyPI), each with its default end-effector frame
 BUILTIN_ROBOTS = {
@@ -101,7 +103,7 @@ def robot_file(name_or_path: str | Path | None) -> tuple[Path, str, str]:
     >>> path.name, frame, name
     ('lwr6r.urdf', 'tool0', 'lwr6r')
     """
-    text = str(name_or_path) if name_or_path else "lwr6r"
+    text = str(name_or_path) if name_or_path else DEFAULT_ROBOT
     if text in BUILTIN_ROBOTS:
         source, rel, frame = BUILTIN_ROBOTS[text]
         if source == "robocheck":

@@ -161,7 +161,7 @@ def robot_setup(params):
     parameter overrides the profile's frame when it was set (not left at its default)."""
     sources = getattr(params, "sources", {}) or {}
     explicit = sources.get("ee_frame", "default") != "default"
-    text = str(params["robot"] or "")
+    text = str(params["robot"] or pack_robot())
     given = str(params["robot_profile"] or "") if "robot_profile" in params else ""
     return _robot_setup(text, str(params["ee_frame"]) if explicit else "",
                         _files_stamp(text) + _files_stamp(given), given)
@@ -188,9 +188,19 @@ def robot_job_fields(params) -> dict:
     """``robot`` and ``ee_frame`` of a :class:`Job`: the URDF to load in a worker (empty:
     the built-in arm) and the frame the profile resolved."""
     robot, profile = robot_setup(params)
-    if not params["robot"] and profile.ee_frame == "tool0":
+    if not (params["robot"] or pack_robot()) and profile.ee_frame == "tool0":
         return {"robot": "", "ee_frame": params["ee_frame"]}
     return {"robot": robot.urdf, "ee_frame": robot.ee_frame}
+
+
+def pack_robot() -> str:
+    """The exam pack's arm for the episodes (``method.yaml``, ``setting.robot``); "" when it
+    is the default robot (the built-in exam's), so a run's jobs and JSON name none."""
+    from robocheck.analyses.arm6r.robot import DEFAULT_ROBOT
+    from robocheck.analyses.exams.method import method
+
+    robot = method().robot
+    return "" if robot == DEFAULT_ROBOT else robot
 
 
 @functools.lru_cache(maxsize=8)

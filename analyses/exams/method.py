@@ -104,6 +104,8 @@ class Method:
     rules: tuple = field(default=())
     #: the pack's own episode suite (a folder of episode files), or None: the built-in one
     episodes: Path | None = None
+    #: the arm of the episodes: a robot's name or a file of the pack; "" the built-in arm
+    robot: str = ""
 
     @property
     def initial(self) -> str:
@@ -201,10 +203,11 @@ class _MethodReader:
         transitions, rules = self.transitions(top["transitions"], states)
         thresholds, gains = self.setting(top["setting"], symbols)
         episodes = self.episodes(top["setting"], path.parent)
+        robot = self.robot(top["setting"], path.parent)
         printed_names = {n: str(v["print"]) for n, v in top["symbols"].items()
                          if isinstance(v, dict) and "print" in v}
         return Method(path, symbols, printed_names, residual, dynamics, laws, defs, states, transitions,
-                      thresholds, gains, rules, episodes)
+                      thresholds, gains, rules, episodes, robot)
 
     def episodes(self, spec, folder: Path) -> Path | None:
         """The pack's episode folder: a plain name beside method.yaml holding episode files."""
@@ -216,6 +219,20 @@ class _MethodReader:
         if not (folder / name).is_dir() or not any((folder / name).glob("*.yaml")):
             self.r.fail(path, f"{name} is not a folder of episode files (*.yaml) in the pack")
         return folder / name
+
+    def robot(self, spec, folder: Path) -> str:
+        """The episodes' arm: a robot's name (checked when a run loads it), or a URDF or
+        profile file beside method.yaml (its path)."""
+        if "robot" not in spec:
+            return ""
+        name, path = spec["robot"], ("setting", "robot")
+        if not isinstance(name, str) or not re.fullmatch(r"[\w.-]{1,64}", name) or name.startswith("."):
+            self.r.fail(path, f"must be a robot's name or a file beside method.yaml, got {str(name)[:40]!r}")
+        if name.endswith((".urdf", ".yaml", ".yml")):
+            if not (folder / name).is_file():
+                self.r.fail(path, f"{name} is not in the pack's folder")
+            return str(folder / name)
+        return name
 
     def symbols(self, items) -> dict:
         r = self.r
@@ -312,7 +329,8 @@ class _MethodReader:
         from robocheck.analyses.arm6r.statemachine import Thresholds
 
         r = self.r
-        r.mapping(spec, ("setting",), {"thresholds", "gains", "episodes"}, {"thresholds", "gains"})
+        r.mapping(spec, ("setting",), {"thresholds", "gains", "episodes", "robot"},
+                  {"thresholds", "gains"})
         th = r.mapping(spec["thresholds"], ("setting", "thresholds"), set(THRESHOLD_NAMES),
                        set(THRESHOLD_NAMES))
         for k, v in th.items():

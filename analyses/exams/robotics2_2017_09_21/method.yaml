@@ -108,10 +108,13 @@ transitions:
   - {key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}
   - {key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_mild, accepted: true}
 
-# the setting of the episodes: the thresholds [N m] and the diagonals of the gains (a
-# number: the same on every joint), which an episode file may override, and the folder of
-# the pack's episode suite (collision-episodes runs it by default)
+# the setting of the episodes: the arm (a robot robocheck knows by name, or a URDF or
+# robot-profile file of the pack; collision-episodes' --robot overrides it), the thresholds
+# [N m] and the diagonals of the gains (a number: the same on every joint), which an
+# episode file may override, and the folder of the pack's episode suite (collision-episodes
+# runs it by default)
 setting:
+  robot: lwr6r
   episodes: episodes
   thresholds: {r_low: 1.0, r_mild: 2.0, r_severe: 6.0}
   gains:
