@@ -43,7 +43,13 @@ browser:
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing >/dev/null; \
 	  else echo "not installed:$$missing: some tests will skip (apt-get install$$missing)"; fi; fi
 
-bench: bytecode
+BENCH_STAMP := $(VENV)/.bench-stamp
+$(BENCH_STAMP): $(STAMP)
+	$(PY) -m pip install --quiet -e '.[bench]'
+	touch $(BENCH_STAMP)
+
+# the speed table; the bench extra brings the peer (MuJoCo) a user would compare with
+bench: bytecode $(BENCH_STAMP)
 	$(PY) benchmarks/run.py
 
 clean:
