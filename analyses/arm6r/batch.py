@@ -100,11 +100,9 @@ from robocheck.analyses.arm6r.trace import Transition
 #: the records besides a Trace's that simulate_batch can keep for the audits, each (n, 6)
 AUDIT_RECORDS = ("q_m", "tau_null")
 
-try:  # NumPy's einsum kernel itself: the wrapper's dispatch costs more than a product of
-    # these sizes (1.5 us a call), and the batch makes about a dozen a period
-    from numpy._core._multiarray_umath import c_einsum as _einsum
-except ImportError:  # (another NumPy)
-    _einsum = np.einsum
+# NumPy's public einsum (no private module): at N = 32 its wrapper costs no more than the
+# kernel it calls (5.8 against 5.7 us a product, measured), and it is the same kernel
+_einsum = np.einsum
 
 _PI = math.pi
 _LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
