@@ -91,6 +91,7 @@ from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, sca
 from robocheck.analyses.arm6r.sensors import Sensors
 # RECORDS: the records simulate_batch can keep per sample, each (n, 6): the reference's
 from robocheck.analyses.arm6r.simulator import MEAN_POINTS, RECORDS, _period_mean_torque
+from robocheck.analyses.arm6r.friction import friction_torque, net_torque
 from robocheck.analyses.arm6r.observer import observer_inputs_batch, observer_step_batch
 from robocheck.analyses.arm6r.statemachine import next_state, table
 from robocheck.analyses.exams.method import keep_band
@@ -756,7 +757,7 @@ class _ControllerSide:
         """The residual ``r_k`` (N, 6) of eq. (9), trapezoidal (:class:`.observer.ResidualObserver`),
         the friction model's torque and the momentum ``M qdot_m``."""
         E, dt = self.E, self.dt
-        tf = E.cfv * vm + E.cfc * np.tanh(vm * E.cinv)
+        tf = friction_torque(E.cfv, E.cfc, E.cinv, vm)
         mom, beta = observer_inputs_batch(M, C, g, tf, vm)
         if k == 0:
             self.p0, self.S, self.beta = mom.copy(), np.zeros_like(mom), beta
@@ -1098,8 +1099,7 @@ def _accel(L, t, q, v, tau, rows, full, tc=None, only=None):
     (N, 6): friction batched, contacts per contact (``tc``: known contact torques, (N, 6),
     or None: evaluate them, of the episodes ``only`` (a bool mask) if given)."""
     E = L.E
-    tt = tau - E.fv * v
-    tt -= E.fc * np.tanh(v * E.inv_vs)
+    tt = net_torque(tau, E.fv, E.fc, E.inv_vs, v)
     if tc is False:
         pass
     elif tc is not None:
@@ -1132,14 +1132,13 @@ def _rk4_pool_all(L, t, tau, tc, has):
     operations as :func:`_rk4_batch`, the same bits, less glue."""
     E, h, contacts = L.E, L.dt, L.contacts
     h2, h6, hh6 = h / 2, h / 6, h * h / 6
-    fv, fc, inv, tanh = E.fv, E.fc, E.inv_vs, np.tanh
+    fv, fc, inv = E.fv, E.fc, E.inv_vs
     aba, pool = pin.abaInParallel, L.pool
     q, v = L.q, L.v
     if L.stage_buffers is None:  # the four accelerations' arrays, reused every period
         L.stage_buffers = [np.empty(q.shape) for _ in range(4)]
     a1, a2, a3, a4 = L.stage_buffers
-    tt = tau - fv * v
-    tt -= fc * tanh(v * inv)
+    tt = net_torque(tau, fv, fc, inv, v)
     if has is not None:
         tt += tc
     aba(1, pool, q.T, v.T, tt.T, a1.T)
@@ -1147,8 +1146,7 @@ def _rk4_pool_all(L, t, tau, tc, has):
 
     def stage(ts, qs, vs, out):
         """The accelerations at a later stage (its contacts evaluated there) into ``out``."""
-        tt = tau - fv * vs
-        tt -= fc * tanh(vs * inv)
+        tt = net_torque(tau, fv, fc, inv, vs)
         if with_contacts:
             act = contacts.acting(ts)
             if act:

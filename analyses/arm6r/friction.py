@@ -51,7 +51,7 @@ class Friction:
 
     def torque(self, qdot) -> np.ndarray:
         """``tau_f(qdot)`` [N m], shape (6,), for ``qdot`` (6,) [rad/s]."""
-        return self._fv * qdot + self._fc * np.tanh(qdot * self._inv_vs)
+        return friction_torque(self._fv, self._fc, self._inv_vs, qdot)
 
     def vectors(self):
         """``(F_v, F_c, 1 / v_s)`` as (6,) arrays, for a loop that inlines :meth:`torque`
@@ -65,3 +65,23 @@ class Friction:
 
 
 NO_FRICTION = Friction((0.0,) * 6, (0.0,) * 6, DEFAULT_V_SMOOTH)
+
+
+def friction_torque(fv, fc, inv_vs, qdot) -> np.ndarray:
+    """``F_v qdot + F_c tanh(qdot / v_s)`` [N m] for ``qdot`` (6,) or a stack (N, 6), the
+    coefficients (6,) or (N, 6): the one formula of the friction model (the controller's
+    copy of it, and :meth:`Friction.torque`)."""
+    return fv * qdot + fc * np.tanh(qdot * inv_vs)
+
+
+def net_torque(tau, fv, fc, inv_vs, qdot) -> np.ndarray:
+    """``tau - tau_f(qdot)``, what the plant's dynamics receive, in two in-place steps (the
+    RK4 stages call it four times a period); the same shapes as :func:`friction_torque`.
+
+    >>> f = Friction((0.5,) * 6, (0.2,) * 6, 0.05)
+    >>> bool(np.allclose(net_torque(np.ones(6), *f.vectors(), np.ones(6)), 1 - f.torque(np.ones(6))))
+    True
+    """
+    out = tau - fv * qdot
+    out -= fc * np.tanh(qdot * inv_vs)
+    return out

@@ -28,7 +28,7 @@ import pinocchio as pin
 from scipy.linalg.blas import daxpy
 
 from robocheck.analyses.arm6r.contact import Contact
-from robocheck.analyses.arm6r.friction import Friction
+from robocheck.analyses.arm6r.friction import Friction, net_torque
 from robocheck.analyses.arm6r.robot import frame_id
 
 
@@ -113,12 +113,11 @@ def plant_rk4(model, data, fv, fc, inv_vs, contacts, dt: float):
       scheme as ``q + h/6 (v1 + 2 v2 + 2 v3 + v4)`` in fewer operations.
     """
     nv = model.nv
-    aba, tanh, axpy = pin.aba, np.tanh, daxpy
+    aba, axpy = pin.aba, daxpy
 
     def accel(t, q, v, tau, acting, tc):
         """``qdd`` at ``(t, q, v)``; ``tc`` the known contact torque, or None: sum ``acting``."""
-        tt = tau - fv * v
-        tt -= fc * tanh(v * inv_vs)
+        tt = net_torque(tau, fv, fc, inv_vs, v)
         if tc is None:
             for c in acting:
                 if c.start < t < c.t_end:  # c.may_act(t)
