@@ -36,7 +36,7 @@ from robocheck.analyses.arm6r.contact import contact_torque
 from robocheck.analyses.arm6r.observer import ResidualObserver, observer_inputs
 from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors
-from robocheck.analyses.arm6r.statemachine import next_state
+from robocheck.analyses.arm6r.statemachine import transition_function
 from robocheck.analyses.arm6r.task import task_terms
 from robocheck.analyses.arm6r.trace import Trace, Transition
 from robocheck.analyses.core.errors import SimulationDiverged
@@ -457,7 +457,7 @@ class ControlLoop:
         XD, XD_DOT, XD_DDOT = (list(a) for a in self.desired)
         cmodel, cdata, crobot = self.robot.model, self.data, self.robot
         friction_torque = self.friction.torque
-        th, b_to_a = ep.thresholds, ep.b_to_a
+        transition = transition_function(ep.thresholds, ep.b_to_a)
         K = self.observer_gain
         obs = ResidualObserver(K, dt, "trapezoidal", True)
         obs_euler = ResidualObserver(K, dt, "euler", True) if euler_shadow else None
@@ -488,7 +488,7 @@ class ControlLoop:
                 r = obs.update(mom, beta, tau_prev)
                 r_eu = obs_euler.update(mom, beta, tau_prev) if obs_euler is not None else None
             nr = sqrt(r.dot(r))
-            new, cond = next_state(state, nr, th, b_to_a)
+            new, cond = transition(state, nr)
             if new != state:
                 log.transitions.append(Transition(k, float(t), state, new, float(nr), cond))
                 state = new

@@ -89,17 +89,35 @@ def _table(m, th: Thresholds, b_to_a: str) -> dict:
 def next_state(state: str, norm_r: float, th: Thresholds, b_to_a: str = ""):
     """The state after observing ``norm_r`` [N m] in ``state``, and the condition that fired (or None).
 
-    The one transition function: the simulator calls it at every control period, the
-    replay over a recorded trace; ``b_to_a`` names the alternative rule ("" the default).
+    The one transition function (:func:`transition_function` for a run, which the
+    simulator calls every control period); ``b_to_a`` names the alternative rule ("" the
+    default).
     """
-    try:
-        rows = _table(_method(), th, b_to_a)[state]
-    except KeyError:
-        raise ValueError(f"unknown state {state!r}") from None
-    for target, lo, lo_closed, hi, hi_closed, label in rows:
-        if (norm_r >= lo if lo_closed else norm_r > lo) and (norm_r <= hi if hi_closed else norm_r < hi):
-            return target, label
-    return state, None
+    return transition_function(th, b_to_a)(state, norm_r)
+
+
+def transition_function(th: Thresholds, b_to_a: str = ""):
+    """:func:`next_state` for one run's thresholds and rule, the rules looked up once:
+    ``f(state, norm_r) -> (state, condition or None)`` (the simulator calls it every
+    control period; the look-up of the pack in use is a third of a call).
+
+    >>> f = transition_function(Thresholds(1.0, 1.5, 8.0))
+    >>> f("A", 1.6), f("B", 1.2)
+    (('B', 'r_mild <= ||r|| < r_severe'), ('B', None))
+    """
+    table = _table(_method(), th, b_to_a)
+
+    def transition(state: str, norm_r: float):
+        rows = table.get(state)
+        if rows is None:
+            raise ValueError(f"unknown state {state!r}")
+        for target, lo, lo_closed, hi, hi_closed, label in rows:
+            if (norm_r >= lo if lo_closed else norm_r > lo) and \
+                    (norm_r <= hi if hi_closed else norm_r < hi):
+                return target, label
+        return state, None
+
+    return transition
 
 
 def condition_holds(condition: str, norm_r: float, th: Thresholds) -> bool:
@@ -123,9 +141,10 @@ def replay(norms, th: Thresholds, b_to_a: str = "", initial: str = "") -> list[s
     ['A', 'B', 'B', 'A', 'C']
     """
     state = initial or states()[0]
+    transition = transition_function(th, b_to_a)
     out = []
     for n in norms:
-        state, _ = next_state(state, float(n), th, b_to_a)
+        state, _ = transition(state, float(n))
         out.append(state)
     return out
 
