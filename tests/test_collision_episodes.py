@@ -244,8 +244,6 @@ def test_import_is_cheap():
 def test_claims_on_the_text_around_the_switching_rules(suite):
     """Expected values from the exam pack's setting (method.yaml, read here as plain YAML)
     and the exam's eq. (10), not the code."""
-    import math
-
     import yaml
 
     from robocheck.analyses.exams import BUILTIN, BUILTIN_PACKS

@@ -227,7 +227,7 @@ def false_alarms(trace, episode, quiet=None) -> int:
     """Every departure from A without contact: a rise of ``||r||`` to r_low in A away
     from contacts, and a transition out of A away from contacts (a jump straight to B
     or C), counted once per excursion above r_low."""
-    th, t, nr = episode.thresholds, trace.t, trace.norm_r
+    th, nr = episode.thresholds, trace.norm_r
     quiet = quiet_mask(trace, episode) if quiet is None else quiet
     above = quiet & (nr >= th.r_low)
     count = int(np.sum(above[1:] & ~above[:-1]) + (1 if above[0] else 0))

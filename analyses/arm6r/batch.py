@@ -85,7 +85,6 @@ import numpy as np
 import pinocchio as pin
 
 from robocheck.analyses.arm6r import control as ctl
-from robocheck.analyses.arm6r.contact import pulse_level, ramp_level
 from robocheck.analyses.arm6r.plant import Plant
 from robocheck.analyses.arm6r.robot import Robot, crba_fills_both_triangles, scaled_model, symmetrised
 from robocheck.analyses.arm6r.sensors import Sensors

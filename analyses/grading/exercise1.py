@@ -49,7 +49,7 @@ from typing import Any
 import sympy as sp
 
 from robocheck.analyses.core.compare import equivalent
-from robocheck.analyses.core.symbols import I1, I2, L2, alpha, d_c2, dq1, dq2, m2
+from robocheck.analyses.core.symbols import I2, L2, alpha, d_c2, dq1, dq2, m2
 from robocheck.analyses.grading.keys import answer_key
 from robocheck.analyses.grading.parse import ParseError, parse_answer
 from robocheck.analyses.exams import exam
