@@ -175,7 +175,7 @@ def _use_exam(ctx: click.Context, param: click.Parameter, value: Path | None):
     its worker processes by $ROBOCHECK_EXAM; the variable is put back when it ends."""
     if value is None:
         return None
-    from robocheck.analyses.exams import EXAM_ENV, load_exam, statement_forms
+    from robocheck.analyses.exams import load_exam, statement_forms, using
 
     pack = load_exam(value)
     statement_forms(pack)  # a statement that does not parse: one line now, not in a worker
@@ -183,16 +183,7 @@ def _use_exam(ctx: click.Context, param: click.Parameter, value: Path | None):
         from robocheck.analyses.grading.keys import check_judged
 
         check_judged(pack)
-    before = os.environ.get(EXAM_ENV)
-    os.environ[EXAM_ENV] = str(Path(value).resolve())
-
-    def put_back() -> None:
-        if before is None:
-            os.environ.pop(EXAM_ENV, None)
-        else:
-            os.environ[EXAM_ENV] = before
-
-    ctx.call_on_close(put_back)
+    ctx.with_resource(using(Path(value).resolve()))  # put back when the command ends
     return pack
 
 

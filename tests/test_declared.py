@@ -88,13 +88,14 @@ def test_a_transition_function_that_drifts_is_caught(monkeypatch):
 
 
 def test_the_compiled_bands_keep_a_state_exactly_where_no_rule_fires():
-    from robocheck.analyses.exams.method import fires, keep_band
+    from robocheck.analyses.exams.method import keep_band
 
     th = statemachine.Thresholds(1.0, 2.0, 6.0)
     for rule in statemachine.rules():
         table = statemachine.table(th, rule)
+        step = statemachine.transition_function(th, rule)
         for state, rows in table.items():
             lo, hi = keep_band(rows)
             for n in np.linspace(0, 8, 801).tolist() + [1.0, 2.0, 6.0]:
                 if lo <= n < hi:  # the batch skips the table inside the band
-                    assert not any(fires(row, n) for row in rows), (state, n)
+                    assert step(state, n) == (state, None), (state, n)

@@ -138,19 +138,14 @@ def _observer(m, s, rng, k_obs, record) -> None:
         r = obs.update(p, beta, tau)
         pb, betab = observer.observer_inputs_batch(state["M"][None], state["C"][None], state["g"][None],
                                                    state["tau_f"][None], state["dq"][None])
-        S_b, r_b = observer_step(S_b, r_b, beta_b, betab, tau[None], pb, p0_b, k_obs[None])
+        S_b, r_b = observer.observer_step_batch(S_b, r_b, beta_b, betab, tau[None], pb, p0_b,
+                                                k_obs[None], DT)
         beta_b = betab
         col = columns(state)
         prev["held"] = tau.reshape(-1, 1)
         prev = declared_step(m, col, prev, DT)
         record("observer.ResidualObserver (9)", m.residual.source, r, prev["r"])
         record("observer.observer_step_batch (9)", m.residual.source, r_b[0], prev["r"])
-
-
-def observer_step(S, r, beta_prev, beta, tau_prev, p, p0, K):
-    from robocheck.analyses.arm6r.observer import observer_step_batch
-
-    return observer_step_batch(S, r, beta_prev, beta, tau_prev, p, p0, K, DT)
 
 
 def transition_disagreements(seed: int = 0, count: int = 2000) -> dict:
@@ -170,7 +165,7 @@ def transition_disagreements(seed: int = 0, count: int = 2000) -> dict:
     rules = m.rules or ("",)
     for _ in range(count):
         lo = float(rng.uniform(0.01, 5))
-        th = Thresholds(lo, lo + float(rng.uniform(0.01, 5)), 0.0 + lo + float(rng.uniform(5.1, 20)))
+        th = Thresholds(lo, lo + float(rng.uniform(0.01, 5)), lo + float(rng.uniform(5.1, 20)))
         pick = rng.integers(4)
         level = float([th.r_low, th.r_mild, th.r_severe][rng.integers(3)])
         norm = (level if pick == 0 else float(np.nextafter(level, -np.inf)) if pick == 1
@@ -178,10 +173,8 @@ def transition_disagreements(seed: int = 0, count: int = 2000) -> dict:
         state = m.states[rng.integers(len(m.states))]
         rule = rules[rng.integers(len(rules))]
         want = state, None
-        chosen = rule or (m.rules[0] if m.rules else "")
-        for t in m.transitions:
-            if t.source == state and (not t.rule or t.rule == chosen) and \
-                    bool(holds(t.tree, {"norm_r": norm, **asdict(th)})):
+        for t in m.in_force(rule):
+            if t.source == state and bool(holds(t.tree, {"norm_r": norm, **asdict(th)})):
                 want = t.target, t.label
                 break
         got = next_state(state, norm, th, rule)

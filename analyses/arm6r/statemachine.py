@@ -30,7 +30,6 @@ Examples
 
 from __future__ import annotations
 
-import functools
 from dataclasses import asdict, dataclass
 
 import numpy as np
@@ -79,9 +78,8 @@ def table(th: Thresholds, b_to_a: str = "") -> dict:
     return _table(_method(), th, b_to_a)
 
 
-@functools.lru_cache(maxsize=512)
 def _table(m, th: Thresholds, b_to_a: str) -> dict:
-    from robocheck.analyses.exams.method import transition_table
+    from robocheck.analyses.exams.method import transition_table  # (cached there)
 
     return transition_table(m, asdict(th), b_to_a)
 

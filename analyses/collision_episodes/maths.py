@@ -61,7 +61,7 @@ def quantities():
     momentum = m.sympy(res.momentum)
     p_0 = sp.MatrixSymbol("p_0", n, 1)  # the initial generalized momentum M(q(0)) qdot(0)
     rows = [
-        ("residual_eq9", mul(K, add(momentum, neg(integral))),
+        ("residual_eq9", printed("residual", m),
          f"{res.source} as printed: {res.meaning} (no initial momentum)", r),
         ("residual_eq9_with_p0", mul(K, add(momentum, neg(p_0), neg(integral))),
          f"{res.source} as implemented: with the initial momentum p_0 = M(q(0)) q̇(0) "
@@ -91,7 +91,7 @@ def quantities():
                ("A", "C"): "switch from A to C: a severe collision",
                ("B", "C"): "switch from B to C: the collision becomes severe",
                ("B", "A"): "switch back from B to A (r_low < r_mild gives hysteresis)"}
-    rules = [t for t in m.transitions if not (t.rule and t.rule != m.rules[0])]
+    rules = m.in_force()
     rules.sort(key=lambda t: list(meaning).index((t.source, t.target))
                if (t.source, t.target) in meaning else len(meaning))
     for t in rules:

@@ -31,7 +31,6 @@ import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
 from robocheck.analyses.grading.conditions import CONDITION_NAMES
 
 #: the thresholds a condition compares ``norm_r`` with (the condition syntax's names)
@@ -42,8 +41,8 @@ THRESHOLD_NAMES = tuple(n for n in CONDITION_NAMES if n != "norm_r")
 class Law:
     """One declared expression: ``name`` (a state, ``rdot``, a definition), the answer
     ``key`` that asks for it (or ""), ``source`` (where the exam prints it), ``text`` (the
-    safe syntax), ``tree`` (its parsed law), ``meaning``; ``printed``/``printed_tree``
-    the form as printed, when it differs."""
+    safe syntax), ``tree`` (its parsed law), ``meaning``; ``printed_tree`` the form as
+    printed, when it differs."""
 
     name: str
     key: str
@@ -51,7 +50,6 @@ class Law:
     text: str
     tree: object
     meaning: str = ""
-    printed: str = ""
     printed_tree: object = None
 
 
@@ -82,8 +80,6 @@ class Residual:
     integrand: object
     held: str
     meaning: str
-    momentum_text: str
-    integrand_text: str
 
 
 @dataclass(frozen=True, eq=False)
@@ -124,6 +120,12 @@ class Method:
             if t.key == key and not t.accepted:
                 return t.text
         raise KeyError(key)
+
+    def in_force(self, rule: str = "") -> list:
+        """The transition rules in force, in order, with the alternative ``rule`` ("" the
+        default: each pair's first) chosen."""
+        chosen = rule or (self.rules[0] if self.rules else "")
+        return [t for t in self.transitions if not t.rule or t.rule == chosen]
 
     def variants(self, key: str) -> list:
         """The accepted alternatives of an answer key's rule."""
@@ -180,8 +182,7 @@ class _MethodReader:
         residual = Residual(r.text(res["source"], ("residual", "source")), res["gain"],
                             self.law(res["momentum"], ("residual", "momentum"), names, symbols),
                             self.law(res["integrand"], ("residual", "integrand"), names, symbols),
-                            res["held"], str(res.get("meaning", "")).strip(),
-                            str(res["momentum"]).strip(), str(res["integrand"]).strip())
+                            res["held"], str(res.get("meaning", "")).strip())
         dyn = r.mapping(top["dynamics"], ("dynamics",), {"key", "source", "rdot"}, {"source", "rdot"})
         dynamics = Law("rdot", str(dyn.get("key", "")), r.text(dyn["source"], ("dynamics", "source")),
                        str(dyn["rdot"]).strip(),
@@ -263,9 +264,12 @@ class _MethodReader:
             tree = parse_law(text, names)
         except ParseError as exc:
             self.r.fail(path, str(exc))
-        shape = _shape_of(tree, {n: s for n, (s, _) in symbols.items()})
-        if isinstance(shape, str):
-            self.r.fail(path, shape)
+        try:
+            to_sympy(tree, {n: s for n, (s, _) in symbols.items()})
+        except (ValueError, TypeError) as exc:  # sympy's ShapeError is a ValueError
+            from robocheck.analyses.grading.laws import law_text
+
+            self.r.fail(path, f"{law_text(tree)}: the sizes do not match ({exc})")
         return tree
 
     def state_law(self, state, spec, names, symbols) -> Law:
@@ -283,7 +287,7 @@ class _MethodReader:
                 r.fail(path + ("printed",), str(exc))
         return Law(state, str(spec.get("key", "")), r.text(spec["source"], path + ("source",)),
                    " ".join(str(spec["tau"]).split()), tree, " ".join(str(spec.get("meaning", "")).split()),
-                   " ".join(str(spec.get("printed", "")).split()), printed_tree)
+                   printed_tree)
 
     def transitions(self, items, states):
         from robocheck.analyses.grading.conditions import parse_condition
@@ -353,16 +357,6 @@ class _MethodReader:
                 r.fail(path, f"must be a positive number or {rows} of them (a diagonal)")
             gains[k] = float(values[0]) if not isinstance(v, list) else tuple(float(x) for x in values)
         return {k: float(v) for k, v in th.items()}, gains
-
-
-def _shape_of(tree, shapes: dict, conform: bool = False):
-    """The shape of ``tree`` from the symbols' shapes, or a message naming the mismatch."""
-    from robocheck.analyses.grading import laws as L
-
-    try:
-        return to_sympy(tree, shapes).shape
-    except (ValueError, TypeError) as exc:  # sympy's ShapeError is a ValueError
-        return f"{L.law_text(tree)}: the sizes do not match ({exc})"
 
 
 # ---------------------------------------------------------------------------
@@ -442,6 +436,35 @@ def condition_sympy(tree):
     return build(tree)
 
 
+_FLIP = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
+
+
+def _oriented(comparison):
+    """``(op, other)`` of a comparison read with ``norm_r`` on the left (``r_low > norm_r``
+    is ``norm_r < r_low``); ValueError unless exactly one side is ``norm_r`` alone and the
+    other does not mention it."""
+    from robocheck.analyses.grading import conditions as K
+
+    def is_norm(o):
+        return isinstance(o, K.Var) and o.name == "norm_r"
+
+    if is_norm(comparison.left):
+        op, other = comparison.op, comparison.right
+    elif is_norm(comparison.right):
+        op, other = _FLIP[comparison.op], comparison.left
+    else:
+        raise ValueError("each comparison compares norm_r with the thresholds")
+    if "norm_r" in K._operand_text(other):
+        raise ValueError("norm_r is compared with the thresholds, not with itself")
+    return op, other
+
+
+def _comparisons(tree) -> tuple:
+    from robocheck.analyses.grading.conditions import AllOf
+
+    return tree.parts if isinstance(tree, AllOf) else (tree,)
+
+
 def condition_label(tree) -> str:
     """The condition as traces and reports print it: ``||r||`` for ``norm_r``, two
     comparisons that share their middle operand chained.
@@ -450,26 +473,13 @@ def condition_label(tree) -> str:
     >>> condition_label(parse_condition("norm_r >= r_mild and norm_r < r_severe"))
     'r_mild <= ||r|| < r_severe'
     """
-    from robocheck.analyses.grading import conditions as K
+    from robocheck.analyses.grading.conditions import _operand_text as text
 
-    flip = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}
-
-    def side(c):  # norm_r on the left
-        if isinstance(c.left, K.Var) and c.left.name == "norm_r":
-            return c
-        if isinstance(c.right, K.Var) and c.right.name == "norm_r":
-            return K.Comparison(c.right, flip[c.op], c.left)
-        raise ValueError("each comparison compares norm_r with the thresholds")
-
-    def text(o):
-        return "||r||" if isinstance(o, K.Var) and o.name == "norm_r" else \
-            K._operand_text(o).replace("norm_r", "||r||")
-
-    parts = [side(c) for c in (tree.parts if isinstance(tree, K.AllOf) else (tree,))]
-    if len(parts) == 2 and {parts[0].op[0], parts[1].op[0]} == {"<", ">"}:
-        lower, upper = (parts[0], parts[1]) if parts[0].op[0] == ">" else (parts[1], parts[0])
-        return f"{text(lower.right)} {flip[lower.op]} ||r|| {upper.op} {text(upper.right)}"
-    return " and ".join(f"||r|| {p.op} {text(p.right)}" for p in parts)
+    parts = [_oriented(c) for c in _comparisons(tree)]
+    if len(parts) == 2 and {parts[0][0][0], parts[1][0][0]} == {"<", ">"}:
+        lower, upper = (parts[0], parts[1]) if parts[0][0][0] == ">" else (parts[1], parts[0])
+        return f"{text(lower[1])} {_FLIP[lower[0]]} ||r|| {upper[0]} {text(upper[1])}"
+    return " and ".join(f"||r|| {op} {text(other)}" for op, other in parts)
 
 
 # ---------------------------------------------------------------------------
@@ -477,25 +487,14 @@ def condition_label(tree) -> str:
 
 def _band(tree, thresholds: dict):
     """The condition as a band of ``||r||``: ``(lo, lo_closed, hi, hi_closed)``."""
-    from robocheck.analyses.grading import conditions as K
-    import numpy as np
+    from robocheck.analyses.grading.conditions import _value
 
     lo, lo_closed, hi, hi_closed = -math.inf, False, math.inf, False
-    values = dict(thresholds)
-    for c in tree.parts if isinstance(tree, K.AllOf) else (tree,):
-        if isinstance(c.left, K.Var) and c.left.name == "norm_r":
-            op, other = c.op, c.right
-        elif isinstance(c.right, K.Var) and c.right.name == "norm_r":
-            op, other = {"<": ">", "<=": ">=", ">": "<", ">=": "<="}[c.op], c.left
-        else:
-            raise ValueError("each comparison compares norm_r with the thresholds")
-        values["norm_r"] = 0.0
-        try:
-            bound = float(K._value(other, values))
-        except KeyError:
-            raise ValueError("norm_r is compared with the thresholds, not with itself") from None
-        if "norm_r" in K._operand_text(other) or not np.isfinite(bound):
-            raise ValueError("norm_r is compared with the thresholds, not with itself")
+    for c in _comparisons(tree):
+        op, other = _oriented(c)
+        bound = float(_value(other, thresholds))
+        if not math.isfinite(bound):
+            raise ValueError(f"a bound of norm_r is not a finite number ({bound})")
         if op in (">", ">="):
             if bound > lo or (bound == lo and op == ">"):
                 lo, lo_closed = bound, op == ">="
@@ -515,18 +514,9 @@ def transition_table(m: Method, thresholds: dict, rule: str = "") -> dict:
 def _table(m: Method, thresholds: tuple, rule: str) -> dict:
     th = dict(thresholds)
     out: dict = {s: [] for s in m.states}
-    chosen = rule or (m.rules[0] if m.rules else "")
-    for t in m.transitions:
-        if t.rule and t.rule != chosen:
-            continue
+    for t in m.in_force(rule):
         out[t.source].append((t.target, *_band(t.tree, th), t.label))
     return {s: tuple(v) for s, v in out.items()}
-
-
-def fires(row, norm_r: float) -> bool:
-    """Whether a row of :func:`transition_table` fires at ``norm_r``."""
-    _, lo, lo_closed, hi, hi_closed, _ = row
-    return (norm_r >= lo if lo_closed else norm_r > lo) and (norm_r <= hi if hi_closed else norm_r < hi)
 
 
 def keep_band(rows) -> tuple[float, float]:
@@ -563,12 +553,9 @@ def declared_step(m: Method, values: dict, prev: dict, dt: float) -> dict:
     zero = np.zeros((n, 1))
     gain = np.asarray(values[res.gain], float)
 
-    def integrand(r, held):
-        return evaluate(res.integrand, {**values, "r": r, res.held: held})
-
-    rest = integrand(zero, zero)
-    unit = [integrand(np.eye(n)[:, [j]], zero) - rest for j in range(n)]
-    dR = np.hstack(unit)  # d integrand / d r (the identity in (9))
+    at_rest = {**values, res.held: zero}
+    rest = evaluate(res.integrand, {**at_rest, "r": zero})
+    dR = _derivative(res.integrand, "r", n, at_rest)  # d integrand / d r (the identity in (9))
     base = prev["S"] + dt * prev["held"] + dt / 2 * (prev["rest"] + rest + dR @ prev["r"])
     momentum = evaluate(res.momentum, values)
     # r = K (p - p0 - base - dt/2 dR r)  =>  (I + K dR dt/2) r = K (p - p0 - base)
@@ -579,17 +566,23 @@ def declared_step(m: Method, values: dict, prev: dict, dt: float) -> dict:
 # ---------------------------------------------------------------------------
 # the declared residual as coefficients, for the audits' closed forms
 
+def _derivative(tree, wrt: str, n: int, values: dict):
+    """The (constant) derivative of the affine ``tree`` along the ``n``-vector ``wrt`` at
+    ``values``, column by column."""
+    import numpy as np
+
+    from robocheck.analyses.grading.laws import evaluate
+
+    zero = evaluate(tree, {**values, wrt: np.zeros((n, 1))})
+    return np.hstack([evaluate(tree, {**values, wrt: np.eye(n)[:, [j]]}) - zero for j in range(n)])
+
+
 def _diagonal(m: Method, tree, wrt: str, values: dict, what: str):
     """The derivative of the affine ``tree`` along ``wrt``, as its diagonal (a ValueError
     names ``what`` when it is not diagonal)."""
     import numpy as np
 
-    from robocheck.analyses.grading.laws import evaluate
-
-    n = m.symbols[wrt][0][0]
-    zero = evaluate(tree, {**values, wrt: np.zeros((n, 1))})
-    cols = [evaluate(tree, {**values, wrt: np.eye(n)[:, [j]]}) - zero for j in range(n)]
-    D = np.hstack(cols)
+    D = _derivative(tree, wrt, m.symbols[wrt][0][0], values)
     if np.count_nonzero(D - np.diag(np.diag(D))):
         raise ValueError(f"{what}: not diagonal in {wrt}, which the audits' closed forms need")
     return np.diag(D).copy()
