@@ -164,6 +164,11 @@ def exam() -> Exam:
     return _pack(os.environ.get(EXAM_ENV) or "")
 
 
+def folder_in_use() -> Path:
+    """The folder of the exam pack in use, without reading it (:func:`exam` reads it)."""
+    return Path(os.environ.get(EXAM_ENV) or BUILTIN_PACKS[BUILTIN])
+
+
 def part(name: str, needed_by: str):
     """The part ``name`` (``"method"``, ``"exercise1"``) of the pack in use; InputError
     naming exam.yaml when the pack does not declare it (``needed_by`` says who needs it)."""

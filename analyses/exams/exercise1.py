@@ -143,11 +143,9 @@ class PackDefault:
 def _texts() -> dict:
     """Parameter name -> the text of its default in the pack in use's exercise1.yaml (the
     YAML only: nothing parsed as maths); empty when the pack has none."""
-    import os
+    from robocheck.analyses.exams import folder_in_use
 
-    from robocheck.analyses.exams import BUILTIN, BUILTIN_PACKS, EXAM_ENV
-
-    return _texts_of(os.environ.get(EXAM_ENV) or str(BUILTIN_PACKS[BUILTIN]))
+    return _texts_of(str(folder_in_use()))
 
 
 @functools.lru_cache(maxsize=8)
