@@ -58,11 +58,17 @@ def studies_only(tmp_path, text, name, studies, **options):
 
 
 def test_severity_verdict_can_hold_and_fail():
-    # separable and inside the bands: holds; a mild case below r_mild: approximately; a
-    # severe case below a detected mild one (the ranges overlap): does not hold
+    # thresholds (1, 2, 6): separable and inside the bands: holds.  A mild case detected only
+    # (1.5) or undetected (0.5) is the exam's detect-and-continue band, no error; a mild case
+    # in C (7) or a severe one short of C (5.5) is misclassified; a severe case below a
+    # detected mild one (the ranges overlap): does not hold
     assert cc.severity_verdict([(3.0, "mild"), (9.0, "severe")], TH)[0] is Verdict.HOLDS
-    v, bad, overlap = cc.severity_verdict([(3.0, "mild"), (1.5, "mild"), (9.0, "severe")], TH)
-    assert v is Verdict.HOLDS_APPROXIMATELY and bad == [(1.5, "mild")] and not overlap
+    assert cc.severity_verdict([(3.0, "mild"), (1.5, "mild"), (0.5, "mild"), (9.0, "severe")],
+                               TH)[0] is Verdict.HOLDS
+    v, bad, overlap = cc.severity_verdict([(3.0, "mild"), (7.0, "mild"), (9.0, "severe")], TH)
+    assert v is Verdict.HOLDS_APPROXIMATELY and bad == [(7.0, "mild")] and not overlap
+    v, bad, overlap = cc.severity_verdict([(1.5, "mild"), (0.5, "severe"), (9.0, "severe")], TH)
+    assert v is Verdict.HOLDS_APPROXIMATELY and bad == [(0.5, "severe")] and not overlap
     assert cc.severity_verdict([(3.0, "mild"), (2.5, "severe")], TH)[0] is Verdict.DOES_NOT_HOLD
 
 
@@ -81,6 +87,21 @@ def test_contact_torque_against_the_joint_axes():
     tau = [np.cross(z, p - o).dot(F) if i < 3 else 0.0 for i, (o, z) in enumerate(axes)]
     got = cc.contact_torque_norm(robot, q, "forearm_link", (0.06, 0.0, 0.1), F)
     assert got == pytest.approx(np.linalg.norm(tau), rel=1e-12)
+
+
+def test_kinetic_energy_against_pinocchio():
+    """0.5 qdot^T M qdot from the CRBA against Pinocchio's own kinetic energy (RNEA-side)."""
+    import pinocchio as pin
+
+    from robocheck.analyses.collision_episodes.claims import kinetic_energies
+
+    robot = load_robot()
+    rng = np.random.default_rng(7)
+    q = np.array(HOME) + rng.uniform(-1, 1, (5, 6))
+    v = rng.uniform(-2, 2, (5, 6))
+    data = robot.model.createData()
+    ref = [pin.computeKineticEnergy(robot.model, data, qi, vi) for qi, vi in zip(q, v)]
+    assert np.allclose(kinetic_energies(robot, q, v), ref, rtol=1e-10, atol=0)
 
 
 def test_projector_rank_and_a_planted_wrong_projector():

@@ -135,7 +135,14 @@ def test_claims(suite):
     assert hy.verdict is Verdict.HOLDS
     pair = hy.evidence["pairs"][0]
     assert pair["switches_r_mild"] > pair["switches_r_low"] == 2
-    assert res.claim("eq13-stop").verdict is Verdict.HOLDS
+    stop = res.claim("eq13-stop")
+    assert stop.verdict is Verdict.HOLDS
+    nf = stop.evidence["without_friction"]
+    # without friction nor damping, once the contact is lost and r has decayed, law (13) is
+    # g compensation plus a vanishing K_r r: nothing dissipates, so the kinetic energy stays
+    # (physics, not the code) while the speed may change as energy moves between joints
+    assert nf["stopped"] is False and nf["energy_conserved"] is True
+    assert "kinetic energy stays" in stop.finding
     # eq. (10) from encoder signals fails where a decided residual audit fails
     resid = [res.check(f"{e['name']}:residual").passed for e in res.data["episodes"]]
     assert res.claim("eq10-first-order").verdict is (
@@ -320,7 +327,10 @@ def test_the_coverage_claims_on_the_suite(suite):
     # the simulated steady ||r|| of a held push matches ||J_c^T F|| at the configuration
     assert len(spread.evidence["simulated_check"]) == 3
     assert all(c["relative_gap"] < 0.02 for c in spread.evidence["simulated_check"])
-    assert spread.evidence["misclassified"] > 0 and "misclassified" in spread.finding
+    assert spread.evidence["misclassified"] > 0 and "do not reach C" in spread.finding
+    # one-sided: the misclassified are the mild cases in C and the severe ones short of it
+    assert spread.evidence["misclassified"] == (spread.evidence["mild_reaching_C"]
+                                                + spread.evidence["severe_not_reaching_C"])
     assert res.claim("b-redundancy").evidence["ranks"] == [3]
     floor = res.claim("r-low-floor")
     assert len([r for r in floor.evidence["runs"] if r["factor"] == "seed"]) == 2 * 3

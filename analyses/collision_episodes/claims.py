@@ -6,6 +6,8 @@ sentences built from the same numbers.
 
 from __future__ import annotations
 
+import numpy as np
+
 
 from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
@@ -464,10 +466,31 @@ def hysteresis(ev) -> Claim:
         "oscillation around r_mild the text describes.")
 
 
-def _without_friction(ev):
-    """``(evidence, stopped)`` of the re-run without friction (``({}, None)`` if none)."""
-    import numpy as np
+#: kinetic energy counts as kept (no energy fed in) when it varies by less than this fraction
+#: in C once the contact is lost: what remains is the sensing noise of r through K_r r
+ENERGY_CONSERVED = 0.1
+#: r counts as decayed this many time constants 1/K after the contact is lost
+R_DECAYED = 5.0
+#: every this many samples the kinetic energy of the frictionless re-run is evaluated
+ENERGY_EVERY = 10
 
+
+def kinetic_energies(robot, q, qdot) -> np.ndarray:
+    """``0.5 qdot^T M(q) qdot`` [J] of each row, with Pinocchio's CRBA."""
+    import pinocchio as pin
+
+    data = robot.new_data()
+    out = np.empty(len(q))
+    for i, (qi, vi) in enumerate(zip(q, qdot)):
+        M = pin.crba(robot.model, data, np.asarray(qi, float))
+        M = np.triu(M) + np.triu(M, 1).T
+        out[i] = 0.5 * float(vi @ M @ vi)
+    return out
+
+
+def _without_friction(ev):
+    """``(evidence, stopped)`` of the re-run without friction (``({}, None)`` if none): the
+    joint speed and, once the contact is lost in C, the kinetic energy (conserved or not)."""
     nf = ev.extra.get("nofriction")
     if nf is None:
         return {}, None
@@ -478,9 +501,56 @@ def _without_friction(ev):
     inC = np.nonzero(tr.state == 2)[0]
     k_after = min(len(speed) - 1, int(inC[0] + round(0.05 / tr.dt))) if inC.size else 0
     stopped = tr.t_stop is not None
-    return ({"episode": nf.name, "stopped": stopped,
-             "joint_speed_50ms_into_C": float(speed[k_after]),
-             "final_joint_speed": float(speed[-1]), "max_joint_speed": float(speed.max())}, stopped)
+    out = {"episode": nf.name, "stopped": stopped,
+           "joint_speed_50ms_into_C": float(speed[k_after]),
+           "final_joint_speed": float(speed[-1]), "max_joint_speed": float(speed.max())}
+    # in C, the contact lost for good, and r decayed (5 time constants 1/K: below 1 %)
+    touching = np.nonzero(tr.force != 0.0)[0]
+    k0 = max(int(inC[0]) if inC.size else len(speed), int(touching[-1]) + 1 if touching.size else 0)
+    k0 += int(round(R_DECAYED / float(np.min(tr.observer_gain)) / tr.dt))
+    free = np.arange(k0, len(speed))
+    if inC.size and free.size >= 2:
+        ks = free[::ENERGY_EVERY]
+        E = kinetic_energies(ev.robot, tr.q[ks], tr.qdot[ks])
+        out.update({"t_contact_lost_in_C": float(tr.t[free[0]]), "energy_samples": int(ks.size),
+                    "kinetic_energy_J": [float(E.min()), float(E.max())],
+                    "speed_after_contact_lost": [float(speed[free].min()), float(speed[free].max())],
+                    "energy_conserved": bool(E.max() - E.min() <= ENERGY_CONSERVED * max(E.max(), 1e-12))})
+    return out, stopped
+
+
+def _friction_alone(ev):
+    """The damping study's d = 0 run (friction alone dissipates), or None."""
+    from robocheck.analyses.collision_episodes.studies import rows_of
+
+    rows = rows_of(ev.studies.get("damping") or [], "metrics")
+    return next((r for r in rows if r["factor"] == "damping" and r["value"] == 0.0), None)
+
+
+def _nofriction_text(nf_ev) -> str:
+    if nf_ev.get("error"):
+        return f" Without friction the simulation of {nf_ev['episode']} diverged."
+    if not nf_ev:
+        return ""
+    text = (f" The same episode without friction (and without the joint damping) does not stop: "
+            f"||qdot|| is {nf_ev['joint_speed_50ms_into_C']:.3g} rad/s 50 ms into C and "
+            f"{nf_ev['final_joint_speed']:.3g} rad/s at the end (up to {nf_ev['max_joint_speed']:.3g})")
+    E = nf_ev.get("kinetic_energy_J")
+    if E is None:
+        return text + "."
+    lo, hi = nf_ev["speed_after_contact_lost"]
+    change = (E[1] - E[0]) / max(E[1], 1e-12)
+    if nf_ev["energy_conserved"]:
+        return text + (f"; once the contact is lost and r has decayed (t = "
+                       f"{nf_ev['t_contact_lost_in_C']:.3f} s) the kinetic energy stays within "
+                       f"{E[0]:.4g} to {E[1]:.4g} J ({100 * change:.1f} %, the residual's sensing "
+                       f"noise through K_r r) while ||qdot|| ranges {lo:.3g} to {hi:.3g} rad/s: "
+                       "nothing dissipates, and the speed changes because the energy moves between "
+                       "joints of different inertia, not because energy is fed in.")
+    return text + (f"; once the contact is lost and r has decayed (t = "
+                   f"{nf_ev['t_contact_lost_in_C']:.3f} s) the kinetic energy goes from {E[0]:.4g} "
+                   f"to {E[1]:.4g} J ({100 * change:.1f} %; ||qdot|| {lo:.3g} to {hi:.3g} rad/s): "
+                   "K_r r, fed back from the residual's errors, changes it.")
 
 
 def stop(ev) -> Claim:
@@ -495,30 +565,28 @@ def stop(ev) -> Claim:
               "time_to_stop": r["audit"]["control"].get("time_to_stop")} for r in cs]
     all_stop = all(s["time_to_stop"] is not None for s in stops)
     nf_ev, nf_stopped = _without_friction(ev)
+    alone = _friction_alone(ev)
     verdict = Verdict.HOLDS if all_stop and nf_stopped is False else (
         Verdict.HOLDS_APPROXIMATELY if all_stop else Verdict.DOES_NOT_HOLD)
     ctrl = ev.c_episode.control if ev.c_episode else None
-    text_nf = ""
-    if nf_ev.get("error"):
-        text_nf = f" Without friction the simulation of {nf_ev['episode']} diverged."
-    elif nf_ev:
-        grew = nf_ev["max_joint_speed"] > 1.5 * nf_ev["joint_speed_50ms_into_C"]
-        text_nf = (f" The same episode without friction (and without the joint damping) "
-                   f"does not stop: ||qdot|| is "
-                   f"{nf_ev['joint_speed_50ms_into_C']:.3g} rad/s 50 ms into C and still "
-                   f"{nf_ev['final_joint_speed']:.3g} rad/s at the end"
-                   + (f" (up to {nf_ev['max_joint_speed']:.3g} rad/s: with nothing to "
-                      "dissipate energy, the residual's small errors fed back through K_r r "
-                      "add to it)." if grew else "."))
+    name, _ = ev.study_bases.get("damping", (None, None))
+    text_alone = ("" if alone is None or alone.get("valid") is False
+                  else f" Friction alone (law (13) without the damping, on {name}): the arm "
+                  + ("stops " f"{alone['time_to_stop']:.3f} s after entering C."
+                     if alone.get("time_to_stop") is not None else "has not stopped when the run ends."))
     return Claim(
         "eq13-stop", "text after eq. (13)", statement, verdict,
         f"episodes reaching C (joint damping d = {ctrl.damping if ctrl else 0:g} 1/s), "
         f"stop when ||qdot|| < {ctrl.stop_speed if ctrl else 0:g} rad/s for "
-        f"{ctrl.stop_hold if ctrl else 0:g} s; and a re-run without friction",
-        {"episodes": stops, "without_friction": nf_ev},
-        "; ".join(f"{s['name']} stops {s['time_to_stop']:.2f} s after entering C"
-                  if s["time_to_stop"] is not None else f"{s['name']} does not stop"
-                  for s in stops) + "." + text_nf)
+        f"{ctrl.stop_hold if ctrl else 0:g} s; the damping study's run with d = 0 (friction alone); "
+        "a re-run without friction, its kinetic energy 0.5 qdot^T M(q) qdot by Pinocchio's CRBA",
+        {"episodes": stops, "friction_alone": None if alone is None else
+         {"episode": name, "time_to_stop": alone.get("time_to_stop"), "valid": alone.get("valid")},
+         "without_friction": nf_ev},
+        "With friction and damping: " + "; ".join(
+            f"{s['name']} stops {s['time_to_stop']:.2f} s after entering C"
+            if s["time_to_stop"] is not None else f"{s['name']} does not stop"
+            for s in stops) + "." + text_alone + _nofriction_text(nf_ev))
 
 
 #: the study metric each studied claim's robustness table shows

@@ -86,21 +86,36 @@ def severity_class(norm_r: float, th) -> str:
 def severity_verdict(cases, th):
     """``(verdict, misclassified, overlap)`` of ``[(||r||, "mild" | "severe"), ...]``.
 
-    A mild case is misclassified outside [r_mild, r_severe), a severe one below
-    r_severe.  Does not hold when the detected ranges of the two levels overlap (no
-    fixed threshold separates them); holds when none is misclassified.
+    The thresholds' job is one-sided: a mild contact must not be treated as a collision
+    (reach C) and a severe one must be (reach C).  A mild contact that is detected only, or
+    not detected, is not misclassified: below r_mild the exam detects and continues.  So a
+    mild case is misclassified in C, a severe one anywhere else.  Does not hold when the
+    detected ranges of the two levels overlap (no fixed threshold separates them); holds
+    when none is misclassified.
     """
     from robocheck.analyses.arm6r.statemachine import next_state
 
     goes = {n: next_state("A", n, th)[0] for n, _ in cases}  # the declared rules, from A
-    bad = [(n, lv) for n, lv in cases if (lv == "mild") != (goes[n] == "B")
-           and not (lv == "severe" and goes[n] == "C")]
+    bad = [(n, lv) for n, lv in cases if (lv == "mild") == (goes[n] == "C")]
     mild = [n for n, lv in cases if lv == "mild" and n >= th.r_low]
     severe = [n for n, lv in cases if lv == "severe" and n >= th.r_low]
     overlap = bool(mild and severe and max(mild) >= min(severe))
     verdict = (Verdict.DOES_NOT_HOLD if overlap else Verdict.HOLDS if not bad
                else Verdict.HOLDS_APPROXIMATELY)
     return verdict, bad, overlap
+
+
+def _class_counts(cases, level, th) -> dict:
+    out: dict = {}
+    for c in cases:
+        if c[3] == level:
+            k = severity_class(c[4], th)
+            out[k] = out.get(k, 0) + 1
+    return out
+
+
+def _counts_text(counts: dict) -> str:
+    return ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
 
 
 def contact_torque_norm(robot, q, link: str, point, force) -> float:
@@ -154,11 +169,10 @@ def severity_spread(ev) -> Claim:
     verdict, bad, overlap = severity_verdict([(c[4], c[3]) for c in cases], th)
     mild = [c[4] for c in cases if c[3] == "mild"]
     sev = [c[4] for c in cases if c[3] == "severe"]
-    counts = {}
-    for c in cases:
-        if c[3] == "mild":
-            k = severity_class(c[4], th)
-            counts[k] = counts.get(k, 0) + 1
+    counts = _class_counts(cases, "mild", th)
+    severe_counts = _class_counts(cases, "severe", th)
+    mild_in_c = counts.get("severe (C)", 0)
+    severe_short = sum(v for k, v in severe_counts.items() if k != "severe (C)")
     own = contact_torque_norm(ev.robot, q, ep.contacts[0].link, ep.contacts[0].point, ep.contacts[0].force)
     checks = []
     for r in _rows(ev, "spread", True):
@@ -172,20 +186,22 @@ def severity_spread(ev) -> Claim:
            + ", ".join(f"{c['case']} {c['simulated_steady_r_N_m']:.3g} vs {c['pinocchio_N_m']:.3g} N m"
                        for c in checks) if checks else
            "; the simulated check was not run (studies = 0)" if not int(ev.params["studies"]) else "")
-    n_mild = len(mild)
+    n_mild, n_sev = len(mild), len(sev)
     evidence = {"configuration": list(q), "force_mild_N": F, "force_severe_N": SEVERE_FACTOR * F,
                 "cases": len(cases), "links": sorted({c[0] for c in cases}),
                 "directions": list(DIRECTIONS), "points": [list(p) for p in POINTS],
                 "mild_range_N_m": [min(mild), max(mild)], "severe_range_N_m": [min(sev), max(sev)],
-                "mild_classes": counts, "misclassified": len(bad), "overlap": overlap,
+                "mild_classes": counts, "severe_classes": severe_counts,
+                "mild_reaching_C": mild_in_c, "severe_not_reaching_C": severe_short,
+                "misclassified": len(bad), "overlap": overlap,
                 "misclassified_cases": [
                     {"link": c[0], "point": list(c[1]), "direction": c[2], "level": c[3],
                      "norm_r_N_m": c[4], "class": severity_class(c[4], th)}
                     for c in cases if (c[4], c[3]) in set(bad)],
                 "episode_site_N_m": own, "simulated_check": checks,
                 "conditions": (f"holds at the episode's own site ({own:.2f} N m, "
-                               f"{severity_class(own, th)}); misclassifies {len(bad)} of {len(cases)} "
-                               "cases across the arm")}
+                               f"{severity_class(own, th)}); across the arm {mild_in_c} of {n_mild} "
+                               f"mild cases reach C and {severe_short} of {n_sev} severe ones do not")}
     return Claim(
         "severity-spread", source, statement, verdict,
         f"||J_c^T F|| with Pinocchio at {name}'s initial configuration, for {F:g} N (the episode's "
@@ -193,11 +209,13 @@ def severity_spread(ev) -> Claim:
         f"{len(DIRECTIONS)} world directions, classified by the thresholds{sim}", evidence,
         f"The same {F:g} N force gives ||r|| = ||J_c^T F|| from {min(mild):.2g} to {max(mild):.2g} N m "
         f"depending on where and in which direction it acts; {SEVERE_FACTOR * F:g} N gives {min(sev):.2g} "
-        f"to {max(sev):.2g} N m. Of the {n_mild} mild cases, "
-        + ", ".join(f"{v} are {k}" for k, v in sorted(counts.items()))
-        + f"; {len(bad)} of {len(cases)} cases are misclassified by the fixed thresholds "
-        f"({th.r_low:g}, {th.r_mild:g}, {th.r_severe:g} N m)"
-        + (", and the detected ranges of the two levels overlap, so no fixed threshold set separates "
+        f"to {max(sev):.2g} N m. With the fixed thresholds ({th.r_low:g}, {th.r_mild:g}, "
+        f"{th.r_severe:g} N m) the failure is one-sided: {mild_in_c} of {n_mild} mild cases reach C "
+        f"(mild: {_counts_text(counts)}; detected only and undetected are the exam's "
+        f"detect-and-continue band, no error), while {severe_short} of {n_sev} severe cases "
+        f"({100 * severe_short / max(n_sev, 1):.0f} %) do not reach C (severe: "
+        f"{_counts_text(severe_counts)})"
+        + ("; the detected ranges of the two levels overlap, so no fixed threshold set separates "
            "them: ||r|| measures the joint torque of the contact, not its severity" if overlap else "")
         + f". At the episode's own site it is {own:.2f} N m ({severity_class(own, th)}).")
 
