@@ -3,6 +3,7 @@
 never dropped."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -78,7 +79,11 @@ def test_study_plan_has_ideal_realistic_seeds_and_one_factor_sweeps(tmp_path):
     eq12 = [s for s in plan.studies if s.study == "eq12"]
     factors = [s.factor for s in eq12]
     assert factors.count("ideal") == 1 and factors.count("realistic") == 1 and factors.count("seed") == 4
-    assert all(s.job.ideal_sensors == (s.factor == "ideal") for s in eq12)
+    # the method's factors are swept with ideal sensing (the exam's continuous-time statement
+    # first); the sensing's own factors, the realistic run and the seeds with the episode's
+    sensing = ("velocity_filter_hz", "noise_std", "realistic", "seed")
+    assert all(s.job.ideal_sensors == (s.factor not in sensing) for s in eq12)
+    assert {s.factor for s in eq12 if s.job.ideal_sensors} == {"ideal", "observer_gain", "r_low", "law"}
     assert len({s.job.seed for s in eq12 if s.factor == "seed"}) == 4
     # one factor at a time: a filter run differs from the base only in its filter
     base = next(s for s in eq12 if s.factor == "realistic").job.episode
@@ -315,3 +320,34 @@ def test_run_validity_reads_the_urdf_limits_and_the_singularity():
     out = run_validity(replace(tr, q=q, qdot=0 * tr.qdot, tau=0 * tr.tau), robot)
     assert out["valid"] is False and "kinematic singularity" in out["violations"][-1]
     assert out["min_sigma_p"] < SINGULAR_SIGMA
+
+
+def _decay_trace(r0, floor, K=50.0, dt=1e-3):
+    """A synthetic run: quiet ||r|| (noise up to ``floor``), a contact, then r0 e^(-K t)
+    on top of the same noise."""
+    rng = np.random.default_rng(3)
+    n, k1, k2 = 800, 300, 400
+    t = np.arange(n) * dt
+    tau_c = np.zeros((n, 6))
+    tau_c[k1:k2, 0] = 1.0
+    norm_r = floor * rng.uniform(0.0, 1.0, n)
+    norm_r[k1:k2] = r0
+    norm_r[k2:] += r0 * np.exp(-K * (t[k2:] - t[k2]))
+    ep = SimpleNamespace(control=SimpleNamespace(observer_gain=np.full(6, K)))
+    return SimpleNamespace(t=t, dt=dt, tau_c=tau_c, norm_r=norm_r), ep
+
+
+def test_the_decay_is_measured_above_the_noise_floor_only():
+    """Far above the floor all three time constants give the rate K; a decay that starts
+    near the floor keeps only the time constants whose expected value stays 3x above it,
+    and one that sinks into it within one time constant decides nothing (and says why)."""
+    from robocheck.analyses.collision_episodes.studies import decay_outcome
+
+    high = decay_outcome(*_decay_trace(100.0, 0.01))["eq10-decay"]
+    assert high["time_constants"] == [1, 2, 3] and high["holds"] is True
+    assert high["decay_rates"] == pytest.approx([50.0] * 3, rel=0.01)
+    assert 0.009 < high["noise_floor"] <= 0.01
+    mid = decay_outcome(*_decay_trace(2.0, 0.1))["eq10-decay"]
+    assert mid["time_constants"] == [1]  # 2 e^-2 = 0.27 < 3 x 0.1
+    low = decay_outcome(*_decay_trace(0.4, 0.1))["eq10-decay"]
+    assert low["holds"] is None and "noise floor" in low["reason"]

@@ -11,7 +11,7 @@ import numpy as np
 
 from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
-from robocheck.analyses.collision_episodes.studies import DECAY_TOL, RECOVERY_TOL
+from robocheck.analyses.collision_episodes.studies import DECAY_TOL, FLOOR_FACTOR, RECOVERY_TOL
 from robocheck.analyses.core.result import Claim, Verdict, round_off
 
 
@@ -303,18 +303,26 @@ def decay(ev) -> Claim:
     ideal, real = _row(rows, "ideal"), _row(rows, "realistic")
 
     def rate(r):
-        rates = (r or {}).get("decay_rates")
-        return "n/a" if not rates else f"{rates[0]:.2f}, {rates[1]:.2f}, {rates[2]:.2f}"
+        r = r or {}
+        if not r.get("decay_rates"):
+            return "not measured" + (f" ({r['reason']})" if r.get("reason") else "")
+        return (", ".join(f"{x:.2f}" for x in r["decay_rates"]) + " over "
+                + ", ".join(str(m) for m in r["time_constants"]) + " time constants "
+                f"(||r|| {r['norm_r_at_end']:.2g} N m at the contact's end, noise floor "
+                f"{r['noise_floor']:.2g} N m)")
 
     return Claim(
         "eq10-decay", "text after eq. (10)", statement, verdict,
         "||r|| one, two and three time constants 1/K after the contact ends, against "
-        f"e^(-K t) (within {100 * DECAY_TOL:g} % of K): ideal sensing, the episode's sensing, "
-        "seeds, velocity filter, K and noise swept", ev_,
-        f"On {name} (K = {ideal.get('K', float('nan')):g} 1/s) the decay rates over 1, 2, 3 time "
-        f"constants are {rate(ideal)} with ideal sensing and {rate(real)} with the episode's "
-        f"sensing. Conditions: {conditions}. (9) => (10) is exact in continuous time for any "
-        "p(0); a gap appears only through the velocity estimated from encoder positions.")
+        f"e^(-K t) (within {100 * DECAY_TOL:g} % of K), each only while the decay it expects stays "
+        f"{FLOOR_FACTOR:g} times above the run's noise floor (the 95th percentile of ||r|| before "
+        "the contact): ideal sensing, the episode's sensing, seeds, velocity filter, K and noise "
+        "swept", ev_,
+        f"On {name} (K = {ideal.get('K', float('nan')):g} 1/s) the decay rates are {rate(ideal)} "
+        f"with ideal sensing, the exam's continuous-time setting, and {rate(real)} with the "
+        f"episode's sensing. Conditions: {conditions}. (9) => (10) is exact in continuous time "
+        "for any p(0); with sensing the decay can be measured only down to the floor the "
+        "velocity estimated from encoder positions leaves.")
 
 
 def recovery(ev) -> Claim:
@@ -392,10 +400,14 @@ def direct_severe(ev) -> Claim:
     verdict = Verdict.HOLDS_APPROXIMATELY if verdict is Verdict.HOLDS and slow else verdict
     return Claim(
         "direct-severe", "condition A => C", statement, verdict,
-        "study of the severe impact: ideal sensing, seeds, impact force (x0.3 to x3) and K swept; "
+        "study of the severe impact: ideal sensing, the episode's sensing, seeds; impact force "
+        "(x0.3 to x3) and K swept with ideal sensing; "
         "each run's first switch out of A against the prediction from the true contact torque: "
         "the state machine replayed on the first-order response (10) of each period's mean tau_c",
         {"exam": printed("A->C"), **ev_},
+        "In continuous time ||r|| is continuous (it obeys (10)) and must pass through the band "
+        "[r_mild, r_severe) on its way up, so an A -> C arc exists only because the state machine "
+        "reads ||r|| once per control period. "
         f"A severe collision goes A -> C directly only if ||r|| rises across the band [r_mild, "
         f"r_severe) within one control period: a period-mean ||tau_c|| of at least "
         f"(r_severe - r_mild)/(K dt) = {needed:.0f} N m on {name}, and nearly r_severe/(K dt) from "

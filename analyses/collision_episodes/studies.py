@@ -35,6 +35,9 @@ from typing import Any
 SEED_NOISE = 5e-7
 #: relative error of the decay rate, and of the recovery against its closed form, that still holds
 DECAY_TOL = 0.05
+#: a decay is measured only while the e^-K t it expects stays this many times above the
+#: run's noise floor (:func:`noise_floor`)
+FLOOR_FACTOR = 3.0
 RECOVERY_TOL = 0.1
 #: the one-factor-at-a-time sweeps of each study: (factor, values)
 SWEEPS = {
@@ -134,9 +137,21 @@ def plan_studies(params, base: dict, job_for) -> list[StudyJob]:
                 variant(ep, "seed", i), episode_seed(params["seed"] + 1 + i, ep.name), False, duration)))
         for factor, values in SWEEPS[study]:
             for v in values:
-                out.append(StudyJob(study, factor, v,
-                                    job_for(variant(ep, factor, v), seed0, False, duration)))
+                out.append(StudyJob(study, factor, v, job_for(
+                    variant(ep, factor, v), seed0, sweep_sensing(factor) == "ideal", duration)))
     return out
+
+
+#: the factors that are the sensing itself: swept with the episode's sensing
+SENSING_FACTORS = ("velocity_filter_hz", "noise_std")
+
+
+def sweep_sensing(factor: str) -> str:
+    """The sensing a sweep of ``factor`` runs with: a factor of the method (a gain, a force,
+    a threshold, the law) with ideal sensing, so it is judged on the exam's continuous-time
+    statement first; a factor of the sensing with the episode's sensing.  (The ideal,
+    realistic and seed runs say what the sensing changes.)"""
+    return "episode" if factor in SENSING_FACTORS else "ideal"
 
 
 # -- outcomes: a trace reduced to the numbers of each claim ------------------------
@@ -181,8 +196,23 @@ def end_of_contact(trace) -> int:
     return int(nz[-1]) + 1 if nz.size else 0
 
 
+def noise_floor(trace, K: float) -> float:
+    """The quiet ``||r||`` of a run [N m]: the 95th percentile before its first contact,
+    past the start's transient (5 time constants 1/K); 0 with fewer than 10 such samples."""
+    import numpy as np
+
+    tc = np.linalg.norm(trace.tau_c, axis=1)
+    touch = np.nonzero(tc > 1e-9)[0]
+    k1 = int(touch[0]) if touch.size else len(trace.t)
+    k0 = int(round(5.0 / (K * trace.dt)))
+    quiet = trace.norm_r[k0:k1]
+    return float(np.percentile(quiet, 95)) if quiet.size >= 10 else 0.0
+
+
 def decay_outcome(trace, ep) -> dict:
-    """||r|| 1, 2, 3 time constants after the contact ends, against e^-K t."""
+    """||r|| 1, 2, 3 time constants after the contact ends, against e^-K t: each only while
+    the decay it expects stays ``FLOOR_FACTOR`` times above the run's noise floor (below
+    it the ratio measures the sensing, not eq. (10)); undecided if none does."""
     import numpy as np
 
     K = float(np.min(ep.control.observer_gain))
@@ -191,12 +221,20 @@ def decay_outcome(trace, ep) -> dict:
     if k_end == 0 or k_end + 3 * lag >= len(trace.t):
         return {"eq10-decay": {"holds": None, "reason": "too few samples after the contact"}}
     r0 = float(trace.norm_r[k_end])
-    ratios = [float(trace.norm_r[k_end + m * lag]) / r0 for m in (1, 2, 3)]
-    rates = [-math.log(max(x, 1e-300)) / (m / K) for m, x in zip((1, 2, 3), ratios)]
+    floor = noise_floor(trace, K)
+    ms = [m for m in (1, 2, 3) if r0 * math.exp(-m) >= FLOOR_FACTOR * floor]
+    base = {"K": K, "norm_r_at_end": r0, "noise_floor": floor,
+            "t_contact_end": float(trace.t[k_end]), "time_constants": ms}
+    if not ms:
+        return {"eq10-decay": {"holds": None, **base, "decay_rates": [],
+                               "reason": f"||r|| at the contact's end ({r0:.2g} N m) decays into "
+                                         f"the noise floor ({floor:.2g} N m) within one time "
+                                         "constant: not measurable above it"}}
+    ratios = [float(trace.norm_r[k_end + m * lag]) / r0 for m in ms]
+    rates = [-math.log(max(x, 1e-300)) / (m / K) for m, x in zip(ms, ratios)]
     err = max(abs(rate - K) / K for rate in rates)
-    return {"eq10-decay": {"holds": err <= DECAY_TOL, "K": K, "decay_rates": rates,
-                           "max_relative_rate_error": err, "norm_r_at_end": r0,
-                           "t_contact_end": float(trace.t[k_end])}}
+    return {"eq10-decay": {"holds": err <= DECAY_TOL, **base, "decay_rates": rates,
+                           "max_relative_rate_error": err}}
 
 
 def eq9_outcome(trace, ep) -> dict:
@@ -353,10 +391,15 @@ def decide(rows: list[dict]):
     real = next((r for r in rows if r["factor"] == "realistic"), None)
     if real is not None and real["holds"] is not None:
         parts.append(("holds" if real["holds"] else "fails") + " with the episode's sensing")
+    elif real is not None and real.get("valid") is not False and real.get("reason"):
+        parts.append(f"undecided with the episode's sensing ({real['reason']})")
     seeds = [r for r in rows if r["factor"] == "seed" and r.get("valid") is not False]
     if seeds:
         ok = sum(1 for r in seeds if r["holds"])
-        parts.append(f"holds in {ok} of {len(seeds)} noise seeds")
+        n = sum(1 for r in seeds if r["holds"] is not None)
+        parts.append(f"undecided in all {len(seeds)} noise seeds" if n == 0 else
+                     f"holds in {ok} of {n} noise seeds" + (
+                         f" ({len(seeds) - n} undecided)" if n < len(seeds) else ""))
     table = []
     for r in rows:
         if r["factor"] == "seed":
@@ -370,10 +413,15 @@ def decide(rows: list[dict]):
         fr = [r for r in rows if r["factor"] == f]
         good = [_fmt(r["value"]) for r in fr if r["holds"]]
         bad = [_fmt(r["value"]) for r in fr if r["holds"] is False]
-        text = FACTOR_NAMES.get(f, f) + ": " + ", ".join(
+        open_ = [_fmt(r["value"]) for r in fr if r["holds"] is None and r.get("valid") is not False
+                 and r.get("reason")]
+        label = FACTOR_NAMES.get(f, f) + (" (ideal sensing)" if all(
+            r.get("ideal_sensors") for r in fr) else "")
+        text = label + ": " + ", ".join(
             x for x in ((f"holds for {', '.join(good)}" if good else ""),
-                        (f"fails for {', '.join(bad)}" if bad else "")) if x)
-        if good or bad:
+                        (f"fails for {', '.join(bad)}" if bad else ""),
+                        (f"undecided for {', '.join(open_)}" if open_ else "")) if x)
+        if good or bad or open_:
             parts.append(text)
     if invalid:
         first = invalid[0]
@@ -409,7 +457,8 @@ def rows_of(results: list[dict], claim: str) -> list[dict]:
         o = res["outcomes"].get(claim) if res["ok"] else None
         row = {"factor": res["factor"], "value": res["value"], "seed": res["seed"],
                "holds": None if o is None else o.get("holds"),
-               "valid": res.get("valid", res["ok"]), "violations": list(res.get("violations", ()))}
+               "valid": res.get("valid", res["ok"]), "violations": list(res.get("violations", ())),
+               "ideal_sensors": bool(res.get("ideal_sensors", False))}
         if o:
             row.update({k: v for k, v in o.items() if k != "holds"})
         else:
