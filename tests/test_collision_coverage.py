@@ -191,7 +191,15 @@ def test_floor_and_linearisation_with_planted_defects(tmp_path, monkeypatch):
     from robocheck.analyses.arm6r import control
 
     ok = studies_only(tmp_path, QUIET.format(r_low=1.0), "quiet", ("floor", "linear"))
-    assert cc.r_low_floor(ok).verdict is Verdict.HOLDS
+    floor = cc.r_low_floor(ok)
+    # smooth free motion stays below r_low; a step of the desired pose (the linearisation
+    # study, no contact) is judged against the same r_low, run by run
+    steps = floor.evidence["pose_steps"]
+    assert steps and all(r["peak_norm_r"] > 0 for r in steps)
+    over = [r for r in steps if r["peak_norm_r"] >= 1.0]
+    assert floor.verdict is (Verdict.HOLDS_APPROXIMATELY if over else Verdict.HOLDS)
+    assert ("holds for smooth motion only" in floor.finding) == bool(over)
+    assert all(r["floor"] < 1.0 for r in floor.evidence["runs"] if r["factor"] in ("ideal", "realistic"))
     lin = cc.exact_linearisation(ok)
     assert lin.evidence["ideal_sensing"]["relative_deviation"] < cc.LINEAR_TOL
     assert lin.evidence["order_in_dt"] > 0.8  # the gap is the sampling's: it shrinks with dt

@@ -210,3 +210,50 @@ def test_r_mild_slightly_above_is_undecided_when_no_touch_reaches_the_band():
     some[1, :5] = 1.0
     seen = r_mild_slightly_above(SimpleNamespace(metrics=metrics(some), best=0, best_slight=1))
     assert seen.verdict is Verdict.HOLDS  # the same error with and without the restriction
+
+
+def test_hysteresis_holds_only_where_exercised():
+    # two sets; switches per contact with B -> A at r_low (h) and at r_mild (nh).  Equal at
+    # the recommended set 0 but fewer at set 1: not exercised where recommended, holds
+    # approximately; fewer at set 0 too: holds; more anywhere: does not hold
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from robocheck.analyses.core.result import Verdict
+    from robocheck.analyses.threshold_roc.claims import hysteresis
+
+    def verdict(h, nh):
+        m = SimpleNamespace(sets=np.array([[1.0, 2.0, 6.0], [1.0, 1.1, 6.0]]), n={"mild": 10},
+                            switches_per_contact={"mild": np.array(h)},
+                            switches_per_contact_no_hysteresis={"mild": np.array(nh)})
+        return hysteresis(SimpleNamespace(metrics=m, best=0))
+
+    equal_here = verdict([0.77, 1.0], [0.77, 3.0])
+    assert equal_here.verdict is Verdict.HOLDS_APPROXIMATELY
+    assert "not exercised" in equal_here.finding
+    assert equal_here.evidence["largest_reduction"] == pytest.approx(2.0)
+    assert verdict([1.0, 1.0], [2.0, 3.0]).verdict is Verdict.HOLDS
+    assert verdict([1.0, 4.0], [2.0, 3.0]).verdict is Verdict.DOES_NOT_HOLD
+
+
+def test_few_false_positives_needs_enough_free_motion():
+    # zero false detections in 16 s bounds the rate to 3/16 s = 675/h (95 %): not "few"; the
+    # same in 3 h bounds it to 1/h
+    from types import SimpleNamespace
+
+    import numpy as np
+
+    from robocheck.analyses.core.result import Verdict
+    from robocheck.analyses.threshold_roc.claims import r_low_above_noise
+
+    def claim(free_time):
+        m = SimpleNamespace(sets=np.array([[1.0, 2.0, 6.0]]), false_detections=np.array([0.0]),
+                            free_time=free_time, p_detect={"mild": np.array([1.0]),
+                                                           "severe": np.array([1.0])})
+        return r_low_above_noise(SimpleNamespace(metrics=m, noise={("exact", "none"): 0.2}))
+
+    short = claim(16.0)
+    assert short.verdict is Verdict.HOLDS_APPROXIMATELY and "675/h" in short.finding
+    assert "not shown" in short.finding
+    assert claim(3 * 3600.0).verdict is Verdict.HOLDS

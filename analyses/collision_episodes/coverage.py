@@ -378,7 +378,9 @@ def linear_outcome(trace, job) -> dict:
     cf = closed_form_error(e[0], edot0, np.asarray(c.kp), np.asarray(c.kd), idx * trace.dt)
     scale = float(np.max(np.abs(e[0]))) or 1.0
     dev = np.abs(e[idx] - cf) / scale
+    k = int(np.argmax(trace.norm_r))
     return {"metrics": {"relative_deviation": float(dev.max()), "stayed_in_A": bool(inA.all()),
+                        "peak_norm_r": float(trace.norm_r[k]), "peak_norm_r_t": float(trace.t[k]),
                         "window_s": float(idx[-1] * trace.dt), "error_0": float(np.linalg.norm(e[0])),
                         "error_end": float(np.linalg.norm(e[idx[-1]])), "states": _visited(trace)}}
 

@@ -523,16 +523,48 @@ def r_low_floor(ev) -> Claim:
     verdict = (Verdict.HOLDS if all(r["holds"] for r in base) else
                Verdict.DOES_NOT_HOLD if not all(r["holds"] for r in base if r["factor"] in ("ideal", "realistic"))
                else Verdict.HOLDS_APPROXIMATELY)
+    # the floor is measured on smooth motion; the linearisation study's pose steps are free
+    # motion too (no contact), with the accelerations of a step: a false detection there
+    # bounds the claim to smooth motion
+    steps, false = _step_detections(ev)
+    if false:
+        parts.append("pose steps without contact (the eq11-linear runs): " + ", ".join(false)
+                     + f"; {len(false)} of {len(steps)} detect a contact that is not there")
+        if verdict is Verdict.HOLDS:
+            verdict = Verdict.HOLDS_APPROXIMATELY
+    elif steps:
+        parts.append(f"pose steps without contact (the eq11-linear runs): peak ||r|| up to "
+                     f"{max(r['peak_norm_r'] for r in steps):.2g} N m, below r_low in all {len(steps)}")
     conditions = "; ".join(parts)
     margin = min(r["r_low"] for r in rows) / max(worst.values())
     return Claim(
         "r-low-floor", "text on r_low", statement, verdict,
         "the largest ||r|| without contact, on free motion and on the mismatched model, with ideal "
         "sensing (the model floor), the episode's sensing and seeds (noise + model), and the noise "
-        "and velocity filter swept, against each episode's r_low",
-        {"study": "floor / floor-mismatch", "conditions": conditions, "worst_floor_N_m": worst,
-         "margin_r_low_over_floor": margin, "runs": rows},
-        f"{conditions}. r_low sits {margin:.2g} times above the worst floor measured.")
+        "and velocity filter swept, against each episode's r_low; and the peak ||r|| of the "
+        "linearisation study's pose steps (free motion with a step's accelerations)",
+        {"study": "floor / floor-mismatch / linear", "conditions": conditions, "worst_floor_N_m": worst,
+         "margin_r_low_over_floor": margin, "runs": rows, "pose_steps": steps},
+        f"{conditions}. r_low sits {margin:.2g} times above the worst floor of smooth motion"
+        + (", which holds for smooth motion only: a step of the desired pose raises ||r|| "
+           "above r_low with no contact." if false else "."))
+
+
+def _step_detections(ev):
+    """``(runs, texts)``: the linearisation study's valid runs (no contact, a step of the
+    desired pose) with their peak ||r||, and a text for each that reached r_low."""
+    from robocheck.analyses.collision_episodes.studies import FACTOR_NAMES
+
+    name, _ = _base(ev, "linear")
+    ep = next((e for e in ev.episodes if e.name == name), None)
+    if ep is None:
+        return [], []
+    r_low = ep.thresholds.r_low
+    steps = [r for r in _rows(ev, "linear", True) if r.get("peak_norm_r") is not None]
+    false = [f"{FACTOR_NAMES.get(r['factor'], r['factor'])} {r['value']}: ||r|| = "
+             f"{r['peak_norm_r']:.3g} N m at t = {r['peak_norm_r_t']:.3f} s (states {r['states']})"
+             for r in steps if r["peak_norm_r"] >= r_low]
+    return steps, false
 
 
 # -- law (11) exact; B => C; the redundancy of B ------------------------------------------------

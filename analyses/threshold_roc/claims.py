@@ -16,6 +16,9 @@ from robocheck.analyses.threshold_roc.compute import SLIGHTLY, rule_of_three
 SOURCE = "text after 0 < r_low < r_mild < r_severe"
 #: the detection probability of mild contacts and impacts that counts as reliable
 RELIABLE = 0.9
+#: "few false positives": at most this many false detections per hour, shown by the
+#: 95 % bound of the free-motion time (one per minute of operation)
+FEW_PER_HOUR = 60.0
 
 
 def all_claims(ev) -> list[Claim]:
@@ -48,13 +51,23 @@ def r_low_above_noise(ev) -> Claim:
     pd = {c: float(m.p_detect[c][g]) for c in ("mild", "severe")}
     ev_.update(smallest_r_low_without_false_detection=rl, p_detect=pd)
     reliable = all(v >= RELIABLE for v in pd.values())
-    verdict = Verdict.HOLDS if reliable else Verdict.HOLDS_APPROXIMATELY
+    bound = rule_of_three(m.free_time)
+    # zero false detections in a short time bounds the rate only loosely: "few" is shown
+    # only when the 95 % bound is below FEW_PER_HOUR
+    shown_few = bound <= FEW_PER_HOUR
+    needed_s = 3.0 * 3600.0 / FEW_PER_HOUR
+    verdict = Verdict.HOLDS if reliable and shown_few else Verdict.HOLDS_APPROXIMATELY
     finding = (f"The largest free-motion ||r|| is {peak:.3g} N m (sensing '{worst[0]}', model "
                f"'{worst[1]}'); from r_low = {rl:.3g} N m no false detection occurred in "
-               f"{m.free_time:.0f} s of free motion (95 % bound {rule_of_three(m.free_time):.0f}/h), "
+               f"{m.free_time:.0f} s of free motion (95 % bound {bound:.0f}/h), "
                f"and it detects {pd['mild']:.0%} of mild contacts and {pd['severe']:.0%} of impacts"
-               + ("." if reliable else f", below the {RELIABLE:.0%} that counts as reliable: "
-                  "the margin over the noise costs detections."))
+               + ("" if reliable else f", below the {RELIABLE:.0%} that counts as reliable: "
+                  "the margin over the noise costs detections")
+               + ("." if shown_few else
+                  f". Few false positives is not shown: {m.free_time:.0f} s without one bounds the "
+                  f"rate only to {bound:.0f}/h (95 %); a bound of {FEW_PER_HOUR:g}/h needs "
+                  f"{needed_s:.0f} s of free motion without a false detection."))
+    ev_.update(few_per_hour=FEW_PER_HOUR, few_shown=shown_few)
     return Claim("r-low-above-noise", SOURCE, statement, verdict,
                  "campaign: upcrossings of r_low in free motion; detection within each contact's "
                  "window (exact: before any switch)", ev_, finding)
@@ -126,8 +139,19 @@ def hysteresis(ev) -> Claim:
         return Claim("hysteresis-r-low", SOURCE, statement, Verdict.UNDECIDED, method, evidence,
                      "No contact's ||r|| oscillated around r_mild in this campaign: the two "
                      "rules switched equally often.")
-    verdict = Verdict.HOLDS if with_h <= without and more == 0 else Verdict.DOES_NOT_HOLD
+    gain = grid_nh - grid_h
+    top = int(np.nanargmax(gain))
+    evidence.update(largest_reduction=float(gain[top]), largest_reduction_set=m.sets[top].tolist())
+    here = with_h < without - 1e-12  # exercised at the recommended set
+    verdict = (Verdict.DOES_NOT_HOLD if more > 0 or with_h > without + 1e-12 else
+               Verdict.HOLDS if here else Verdict.HOLDS_APPROXIMATELY)
     return Claim("hysteresis-r-low", SOURCE, statement, verdict, method, evidence,
                  f"At the recommended set a contact switches into B {with_h:.2f} times on average "
-                 f"with B -> A at r_low against {without:.2f} at r_mild; over the grid the "
-                 f"hysteresis switches less in {fewer:.0%} of the sets and more in {more:.0%}.")
+                 f"with B -> A at r_low against {without:.2f} at r_mild"
+                 + ("" if here else " (no contact's ||r|| oscillated around r_mild there: not "
+                    "exercised at this set)")
+                 + f"; over the grid the hysteresis switches less in {fewer:.0%} of the sets "
+                 f"(at most {gain[top]:.2f} fewer per contact, at "
+                 + "(" + ", ".join(f"{x:.3g}" for x in m.sets[top]) + ") N m) and more in "
+                 f"{more:.0%}." + ("" if here else " It holds where ||r|| does oscillate around "
+                                   "r_mild, which the recommended set does not show."))
