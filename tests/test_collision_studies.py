@@ -339,15 +339,17 @@ def _decay_trace(r0, floor, K=50.0, dt=1e-3):
 
 def test_the_decay_is_measured_above_the_noise_floor_only():
     """Far above the floor all three time constants give the rate K; a decay that starts
-    near the floor keeps only the time constants whose expected value stays 3x above it,
-    and one that sinks into it within one time constant decides nothing (and says why)."""
+    nearer the floor keeps only the time constants where the floor moves the rate by less
+    than half the tolerance, and one too close to it decides nothing (and says why)."""
     from robocheck.analyses.collision_episodes.studies import decay_outcome
 
     high = decay_outcome(*_decay_trace(100.0, 0.01))["eq10-decay"]
     assert high["time_constants"] == [1, 2, 3] and high["holds"] is True
     assert high["decay_rates"] == pytest.approx([50.0] * 3, rel=0.01)
     assert 0.009 < high["noise_floor"] <= 0.01
-    mid = decay_outcome(*_decay_trace(2.0, 0.1))["eq10-decay"]
-    assert mid["time_constants"] == [1]  # 2 e^-2 = 0.27 < 3 x 0.1
+    # the floor 0.1 may move the rate over m time constants by 0.1 / (m y): within half the
+    # 5 % tolerance needs y = 20 e^-m >= 0.1 / (m 0.025): m = 1 (7.4 >= 4), 2 (2.7 >= 2), not 3
+    mid = decay_outcome(*_decay_trace(20.0, 0.1))["eq10-decay"]
+    assert mid["time_constants"] == [1, 2]
     low = decay_outcome(*_decay_trace(0.4, 0.1))["eq10-decay"]
     assert low["holds"] is None and "noise floor" in low["reason"]

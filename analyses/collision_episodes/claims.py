@@ -11,7 +11,7 @@ import numpy as np
 
 from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
-from robocheck.analyses.collision_episodes.studies import DECAY_TOL, FLOOR_FACTOR, RECOVERY_TOL
+from robocheck.analyses.collision_episodes.studies import DECAY_TOL, NOISE_SHARE, RECOVERY_TOL
 from robocheck.analyses.core.result import Claim, Verdict, round_off
 
 
@@ -307,17 +307,18 @@ def decay(ev) -> Claim:
         if not r.get("decay_rates"):
             return "not measured" + (f" ({r['reason']})" if r.get("reason") else "")
         return (", ".join(f"{x:.2f}" for x in r["decay_rates"]) + " over "
-                + ", ".join(str(m) for m in r["time_constants"]) + " time constants "
+                + ", ".join(str(m) for m in r["time_constants"])
+                + (" time constant " if len(r["time_constants"]) == 1 else " time constants ")
                 f"(||r|| {r['norm_r_at_end']:.2g} N m at the contact's end, noise floor "
                 f"{r['noise_floor']:.2g} N m)")
 
     return Claim(
         "eq10-decay", "text after eq. (10)", statement, verdict,
         "||r|| one, two and three time constants 1/K after the contact ends, against "
-        f"e^(-K t) (within {100 * DECAY_TOL:g} % of K), each only while the decay it expects stays "
-        f"{FLOOR_FACTOR:g} times above the run's noise floor (the 95th percentile of ||r|| before "
-        "the contact): ideal sensing, the episode's sensing, seeds, velocity filter, K and noise "
-        "swept", ev_,
+        f"e^(-K t) (within {100 * DECAY_TOL:g} % of K), each only where the run's noise floor (the "
+        "95th percentile of ||r|| before the contact) can move the rate by at most "
+        f"{100 * NOISE_SHARE * DECAY_TOL:g} %: ideal sensing, the episode's sensing, seeds, velocity "
+        "filter, K and noise swept", ev_,
         f"On {name} (K = {ideal.get('K', float('nan')):g} 1/s) the decay rates are {rate(ideal)} "
         f"with ideal sensing, the exam's continuous-time setting, and {rate(real)} with the "
         f"episode's sensing. Conditions: {conditions}. (9) => (10) is exact in continuous time "
@@ -414,7 +415,8 @@ def direct_severe(ev) -> Claim:
         f"rest; a weaker impact that still reaches r_severe goes A -> B -> C (the B -> C condition "
         f"catches it) and one weaker still only A -> B. The prediction matches {agree} of "
         f"{len(decided)} runs that reached C. Conditions: {conditions}."
-        + (f" In the suite, {', '.join(r['name'] for r in slow)} go A -> B -> C." if slow else ""))
+        + (f" In the suite, {', '.join(r['name'] for r in slow)} "
+           f"{'goes' if len(slow) == 1 else 'go'} A -> B -> C." if slow else ""))
 
 
 def _same_but_b_to_a(a, b) -> bool:

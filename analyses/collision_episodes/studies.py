@@ -35,9 +35,11 @@ from typing import Any
 SEED_NOISE = 5e-7
 #: relative error of the decay rate, and of the recovery against its closed form, that still holds
 DECAY_TOL = 0.05
-#: a decay is measured only while the e^-K t it expects stays this many times above the
-#: run's noise floor (:func:`noise_floor`)
-FLOOR_FACTOR = 3.0
+#: a decay rate is measured over m time constants only where the run's noise floor
+#: (:func:`noise_floor`) can move it by at most this share of DECAY_TOL: an additive floor
+#: delta on the expected value y shifts the rate measured over m time constants by about
+#: delta / (m y) of K, so the expected value must be at least delta / (m NOISE_SHARE DECAY_TOL)
+NOISE_SHARE = 0.5
 RECOVERY_TOL = 0.1
 #: the one-factor-at-a-time sweeps of each study: (factor, values)
 SWEEPS = {
@@ -210,9 +212,9 @@ def noise_floor(trace, K: float) -> float:
 
 
 def decay_outcome(trace, ep) -> dict:
-    """||r|| 1, 2, 3 time constants after the contact ends, against e^-K t: each only while
-    the decay it expects stays ``FLOOR_FACTOR`` times above the run's noise floor (below
-    it the ratio measures the sensing, not eq. (10)); undecided if none does."""
+    """||r|| 1, 2, 3 time constants after the contact ends, against e^-K t: each only where
+    the run's noise floor moves the rate by at most ``NOISE_SHARE`` of the tolerance (below
+    that the ratio measures the sensing, not eq. (10)); undecided if none does."""
     import numpy as np
 
     K = float(np.min(ep.control.observer_gain))
@@ -222,14 +224,14 @@ def decay_outcome(trace, ep) -> dict:
         return {"eq10-decay": {"holds": None, "reason": "too few samples after the contact"}}
     r0 = float(trace.norm_r[k_end])
     floor = noise_floor(trace, K)
-    ms = [m for m in (1, 2, 3) if r0 * math.exp(-m) >= FLOOR_FACTOR * floor]
+    ms = [m for m in (1, 2, 3) if r0 * math.exp(-m) * m * NOISE_SHARE * DECAY_TOL >= floor]
     base = {"K": K, "norm_r_at_end": r0, "noise_floor": floor,
             "t_contact_end": float(trace.t[k_end]), "time_constants": ms}
     if not ms:
         return {"eq10-decay": {"holds": None, **base, "decay_rates": [],
-                               "reason": f"||r|| at the contact's end ({r0:.2g} N m) decays into "
-                                         f"the noise floor ({floor:.2g} N m) within one time "
-                                         "constant: not measurable above it"}}
+                               "reason": f"||r|| at the contact's end ({r0:.2g} N m) is too close "
+                                         f"to the noise floor ({floor:.2g} N m) to measure a "
+                                         f"decay rate within {100 * DECAY_TOL:g} %"}}
     ratios = [float(trace.norm_r[k_end + m * lag]) / r0 for m in ms]
     rates = [-math.log(max(x, 1e-300)) / (m / K) for m, x in zip(ms, ratios)]
     err = max(abs(rate - K) / K for rate in rates)
