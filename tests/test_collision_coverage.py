@@ -222,3 +222,33 @@ def test_studies_zero_leaves_the_studied_coverage_claims_undecided(tmp_path):
                 "b-to-c", "eq10-large-k"):
         c = res.claim(cid)
         assert c.verdict is Verdict.UNDECIDED, cid
+
+
+def test_null_space_claim_tells_a_reaction_from_a_gravity_collapse():
+    """eq12-null-space: the printed law against tau_0 = 0.  Drift that goes away without
+    tau_0 is the reaction (holds); drift that stays, or a run that leaves its limits in B,
+    is not (does not hold), read at the moment the region was left."""
+    def result(law, drift, valid=True, t_invalid=None):
+        curve = [[1.0 + 0.1 * i, drift * i / 10, 0.2 * i] for i in range(11)]
+        m = {"states": "A B A", "visited_B": True, "t_enter_B": 1.0, "drift_curve": curve,
+             "orientation_drift_B_rad": drift, "peak_speed_B": 2.0, "position_error_B_m": 1e-3,
+             "elbow_travel_B_rad": 0.1}
+        return {"study": "drift", "factor": "law", "value": law, "seed": 0, "ok": True,
+                "outcomes": {"metrics": m}, "valid": valid, "t_invalid": t_invalid,
+                "violations": [] if valid else ["joint_5 position -2.41 rad beyond its limit -2 at t = 1.5 s"]}
+
+    def claim(*results):
+        ev = SimpleNamespace(params={"studies": 1}, studies={"drift": list(results)},
+                             study_bases={"drift": ("hover", 3.0)})
+        return cc.null_space_behaviour(ev)
+
+    reaction = claim(result("printed", 0.5), result("tau_0 = 0", 0.05))
+    assert reaction.verdict is Verdict.HOLDS and reaction.evidence["gravity_share"] == pytest.approx(0.1)
+    sag = claim(result("printed", 0.5), result("tau_0 = 0", 0.45))
+    assert sag.verdict is Verdict.DOES_NOT_HOLD and "gravity collapse" in sag.finding
+    out = claim(result("printed", 2.0, False, 1.5), result("tau_0 = 0", 0.05))
+    p = next(n for n in out.evidence["runs"] if n["law"] == "printed")
+    assert out.verdict is Verdict.DOES_NOT_HOLD and p["after_entering_B_s"] == pytest.approx(0.5)
+    assert p["drift_rad"] == pytest.approx(1.0)  # the drift when it left the region, not after
+    before = claim(result("printed", 2.0, False, 0.5), result("tau_0 = 0", 0.05))
+    assert before.verdict is Verdict.UNDECIDED

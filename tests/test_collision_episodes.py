@@ -338,6 +338,14 @@ def test_the_coverage_claims_on_the_suite(suite):
     task = res.claim("eq12-task-space-compensation")
     assert "tau_0 = 0" in task.finding and "gravity sag" in task.finding
     assert any(t.id == "robustness-eq12-drift" for t in res.tables)
+    # law (12) as printed: its null space has no gravity compensation, so the self-motion in
+    # B is there with tau_0 = 0 as well (a gravity collapse, not a reaction to the contact)
+    null = res.claim("eq12-null-space")
+    runs = {n["law"]: n for n in null.evidence["runs"]}
+    assert null.verdict is Verdict.DOES_NOT_HOLD
+    assert runs["tau_0 = 0"]["drift_rad"] > 0.5 * runs["printed"]["drift_rad"] > 0
+    for n in runs.values():  # each read up to the moment it left the valid region, if it did
+        assert n["left_valid_region_in_B"] == (n["t_invalid"] is not None and n["t_invalid"] >= n["t_enter_B"])
 
 
 @pytest.mark.parametrize("files", [1, 2])

@@ -292,7 +292,7 @@ def limits_audit(trace, episode) -> dict:
     """The URDF's joint position, velocity and effort limits at every sample.
 
     Every violated limit is listed once, at its worst sample: joint, kind,
-    time [s], value and limit.  Position and velocity are the true ones,
+    time [s], value and limit, and when it was first left (``t_first``).  Position and velocity are the true ones,
     effort the commanded torque.  Without recorded limits (``trace.limits``
     None) the audit is not exercised (``passed`` None).
     """
@@ -313,8 +313,10 @@ def limits_audit(trace, episode) -> dict:
                 worst[f"{kind}_{lim['names'][j]}"] = float(np.max(np.abs(x[:, j])))
                 continue
             k = int(np.argmax(over[:, j]))
+            first = int(np.argmax(over[:, j] > 0))
             out.append({"joint": lim["names"][j], "kind": kind, "t": float(trace.t[k]),
-                        "value": float(x[k, j]), "limit": float(b[j] if x[k, j] > 0 else a[j])})
+                        "value": float(x[k, j]), "limit": float(b[j] if x[k, j] > 0 else a[j]),
+                        "t_first": float(trace.t[first])})
     return {"passed": not out, "violations": out,
             "largest_fraction_of_limit": _fractions(checks)}
 
@@ -529,21 +531,24 @@ VALIDITY_EVERY = 10
 
 def run_validity(trace, robot, every: int = VALIDITY_EVERY) -> dict:
     """Whether a run stayed in the region where its outcome means something about the
-    method: ``{"valid", "violations", "min_sigma", "min_sigma_p"}``.
+    method: ``{"valid", "violations", "min_sigma", "min_sigma_p", "t_invalid"}`` (when it
+    first left the region, None if it never did).
 
     A run is invalid if it leaves the URDF's position, velocity or effort limits
     (:func:`limits_audit`: the true ``q``, ``qdot``, the commanded torque) or comes closer
     than :data:`SINGULAR_SIGMA` to a kinematic singularity (the smallest singular value of
     the geometric Jacobian ``J`` and of ``J_p``, every ``every`` samples and at the last,
     along the true motion of ``robot``).  ``violations``: one line each, the worst sample
-    of each violated limit and the first sample near the singularity."""
+    of each violated limit and the first sample near the singularity, in the order they
+    were first left."""
     import pinocchio as pin
 
-    out = []
+    out, first = [], []
     for v in limits_audit(trace, None)["violations"]:
         unit = {"position": "rad", "velocity": "rad/s", "effort": "N m"}[v["kind"]]
         out.append(f"{v['joint']} {v['kind']} {v['value']:.3g} {unit} beyond its limit "
                    f"{v['limit']:.3g} at t = {v['t']:.3f} s")
+        first.append(v["t_first"])
     ks = sorted(set(range(0, len(trace.t), every)) | {len(trace.t) - 1})
     data = robot.model.createData()
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -557,5 +562,9 @@ def run_validity(trace, robot, every: int = VALIDITY_EVERY) -> dict:
         i = int(near[0])
         out.append(f"near a kinematic singularity at t = {trace.t[ks[i]]:.3f} s: smallest singular "
                    f"value of J {s[i]:.3g}, of J_p {sp[i]:.3g} (below {SINGULAR_SIGMA:g})")
+        first.append(float(trace.t[ks[i]]))
+    # in the order they were first left: violations[0] is the one that ended the valid run
+    order = sorted(range(len(out)), key=lambda i: first[i])
+    out = [out[i] for i in order]
     return {"valid": not out, "violations": out, "min_sigma": float(s.min()),
-            "min_sigma_p": float(sp.min())}
+            "min_sigma_p": float(sp.min()), "t_invalid": min(first) if first else None}

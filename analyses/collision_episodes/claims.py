@@ -309,7 +309,7 @@ def decay(ev) -> Claim:
         return (", ".join(f"{x:.2f}" for x in r["decay_rates"]) + " over "
                 + ", ".join(str(m) for m in r["time_constants"])
                 + (" time constant " if len(r["time_constants"]) == 1 else " time constants ")
-                f"(||r|| {r['norm_r_at_end']:.2g} N m at the contact's end, noise floor "
+                + f"(||r|| {r['norm_r_at_end']:.2g} N m at the contact's end, noise floor "
                 f"{r['noise_floor']:.2g} N m)")
 
     return Claim(

@@ -52,6 +52,8 @@ SWEEPS = {
                ("control_rate", (1000.0, 2000.0, 4000.0))),
     "b-to-c": (("stiffness", (100.0, 250.0, 500.0, 1000.0)),),
 }
+#: every this many samples of B the drift study keeps its drift and peak speed so far
+DRIFT_EVERY = 10
 #: law B's parts of the drift study: (tau_0 = K_r r?, null-space gravity compensation?, d_0 [1/s])
 DRIFT_LAWS = {"printed": (True, False, 0.0), "tau_0 = 0": (False, False, 0.0),
               "+ null gravity comp.": (True, True, 0.0), "tau_0 = 0, + null gravity comp.": (False, True, 0.0),
@@ -423,7 +425,15 @@ def drift_outcome(trace, job) -> dict:
         return {"metrics": {"states": _visited(trace), "visited_B": False}}
     ep_err = np.linalg.norm(trace.e[inB, :3], axis=1)
     eo = np.max(np.abs(trace.e[inB, 3:]), axis=1)
-    return {"metrics": {"states": _visited(trace), "visited_B": True,
+    kB = np.flatnonzero(inB)
+    speed = np.linalg.norm(trace.qdot[kB], axis=1)
+    # the drift and the peak speed so far, every DRIFT_EVERY samples of B: read at the moment
+    # a run leaves the valid region (eq12-null-space)
+    pick = np.arange(0, kB.size, DRIFT_EVERY)
+    curve = np.column_stack([trace.t[kB[pick]], np.maximum.accumulate(eo)[pick],
+                             np.maximum.accumulate(speed)[pick]])
+    return {"metrics": {"states": _visited(trace), "visited_B": True, "t_enter_B": float(trace.t[kB[0]]),
+                        "drift_curve": curve.tolist(),
                         "position_error_B_m": float(ep_err.max()), "orientation_drift_B_rad": float(eo.max()),
                         "elbow_travel_B_rad": float(np.ptp(trace.q[inB, 2])),
                         "peak_speed_B": float(np.linalg.norm(trace.qdot[inB], axis=1).max())}}

@@ -709,8 +709,8 @@ def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
 def coverage_claims(ev) -> list[Claim]:
     """The claims of this module, in report order."""
     return [severity_spread(ev), r_low_floor(ev), large_k(ev), exact_linearisation(ev),
-            redundancy(ev), b_to_c(ev), gravity_cancelled(ev), reaction_scales(ev),
-            damping_tradeoff(ev)]
+            redundancy(ev), b_to_c(ev), null_space_behaviour(ev), gravity_cancelled(ev),
+            reaction_scales(ev), damping_tradeoff(ev)]
 
 
 def coverage_tables(ev) -> list[Table]:
@@ -838,3 +838,85 @@ def drift_finding(ev):
             f"compliance to tau_0 = K_r r accounts for "
             f"{d('tool (both)') - d('tau_0 = 0, both'):.2f} rad.")
     return text, share > 0.5
+
+
+# -- eq. (12) as printed: what moves in the null space -----------------------------------------
+
+
+def _at(curve, t):
+    """The drift and peak speed so far of a drift curve at time ``t`` (the last point before)."""
+    pts = [p for p in curve if p[0] <= t + 1e-12] or curve[:1]
+    return pts[-1][1], pts[-1][2]
+
+
+def _null_run(r) -> dict:
+    """One drift-study run, read up to the moment it left the valid region (if it did, in B)."""
+    t_inv, t_b = r.get("t_invalid"), r.get("t_enter_B")
+    left_in_b = t_inv is not None and t_b is not None and t_inv >= t_b
+    drift, speed = _at(r["drift_curve"], t_inv) if left_in_b else (
+        r["orientation_drift_B_rad"], r["peak_speed_B"])
+    return {"law": r["value"], "states": r["states"], "valid": r.get("valid") is not False,
+            "whole_B_drift_rad": r["orientation_drift_B_rad"], "whole_B_peak_speed_rad_s": r["peak_speed_B"],
+            "left_valid_region_in_B": left_in_b, "t_enter_B": t_b, "t_invalid": t_inv,
+            "after_entering_B_s": None if not left_in_b else t_inv - t_b,
+            "drift_rad": drift, "peak_speed_rad_s": speed, "violations": r.get("violations", [])}
+
+
+def _null_text(n) -> str:
+    where = (f"leaves the valid region {n['after_entering_B_s']:.2f} s after entering B "
+             f"(first left: {(n['violations'] or ['?'])[0]}), having drifted {n['drift_rad']:.2f} rad at up to "
+             f"{n['peak_speed_rad_s']:.2g} rad/s (the run goes on to {n['whole_B_drift_rad']:.2f} rad "
+             f"at up to {n['whole_B_peak_speed_rad_s']:.2g} rad/s beyond it, not counted)"
+             if n["left_valid_region_in_B"] else
+             f"drifts {n['drift_rad']:.2f} rad at up to {n['peak_speed_rad_s']:.2g} rad/s"
+             + ("" if n["valid"] else f" (invalid before B: {(n['violations'] or ['?'])[0]})"))
+    return f"{n['law']}: {where}"
+
+
+def null_space_behaviour(ev) -> Claim:
+    """Law (12) as printed: is the null-space motion in B the reaction to tau_0 = K_r r?
+
+    The drift study (ideal sensing) runs the printed law with tau_0 = K_r r and with
+    tau_0 = 0: if the arm moves as far (or leaves its limits as soon) without tau_0, what
+    moves it is gravity in the uncompensated null space, not a reaction to the contact.
+    A run is read up to the moment it leaves the valid region: leaving it in B, under the
+    law being judged, is the finding, and what follows is not counted."""
+    statement = ("in state B, the torque tau_0 = K_r r projected in the dynamic null space of the "
+                 "position task gives a reaction to the collision torque consistent with that task "
+                 "(law (12) as printed: nothing else acts in the null space)")
+    source = "text after eq. (12)"
+    rows = {r["value"]: r for r in drift_rows(ev)}
+    if "printed" not in rows or "tau_0 = 0" not in rows:
+        return _undecided("eq12-null-space", source, statement,
+                          "No episode of this run visits B under law (12): nothing to study.", ev)
+    runs = {k: _null_run(r) for k, r in rows.items()}
+    p, z = runs["printed"], runs["tau_0 = 0"]
+    name, _ = _base(ev, "drift")
+    evidence = {"study": "drift", "base_episode": name, "runs": list(runs.values())}
+    if not p["valid"] and not p["left_valid_region_in_B"]:
+        return Claim("eq12-null-space", source, statement, Verdict.UNDECIDED, "drift study", evidence,
+                     f"The printed law's run left the valid region before B: {_null_text(p)}.")
+    share = z["drift_rad"] / max(p["drift_rad"], 1e-12)
+    sag = share > 0.5 or z["left_valid_region_in_B"]
+    verdict = Verdict.DOES_NOT_HOLD if p["left_valid_region_in_B"] or sag else Verdict.HOLDS
+    evidence.update(gravity_share=share, sag_dominates=sag)
+    others = [runs[k] for k in ("+ null gravity comp.", "+ null damping", "tool (both)", "tau_0 = 0, both")
+              if k in runs]
+    both, both0 = runs.get("tool (both)"), runs.get("tau_0 = 0, both")
+    comp = ("" if not (both and both0) or both["left_valid_region_in_B"] else
+            f" With null-space gravity compensation and damping (the tool's law B) the null space "
+            f"carries tau_0: {both['drift_rad']:.2f} rad, {both0['drift_rad']:.2f} rad of it with "
+            f"tau_0 = 0, so {max(0.0, both['drift_rad'] - both0['drift_rad']):.2f} rad is the "
+            "reaction to the contact.")
+    return Claim(
+        "eq12-null-space", source, statement, verdict,
+        f"the drift study on {name} (ideal sensing): law (12) as printed with tau_0 = K_r r and with "
+        "tau_0 = 0, and with null-space gravity compensation and/or damping added; orientation drift "
+        "and peak joint speed in B, each run read up to the moment it leaves the valid region (URDF "
+        "limits, singularity)", evidence,
+        f"As printed the null space carries no gravity compensation: {_null_text(p)}; "
+        f"{_null_text(z)}"
+        + (f". Without tau_0 the arm moves {100 * share:.0f} % as far: the self-motion is a gravity "
+           "collapse, not a reaction to the contact" if sag else
+           f". Without tau_0 it moves {100 * share:.0f} % as far: the self-motion is the reaction")
+        + ". " + "; ".join(_null_text(n) for n in others) + "." + comp)

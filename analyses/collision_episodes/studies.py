@@ -460,7 +460,7 @@ def rows_of(results: list[dict], claim: str) -> list[dict]:
         row = {"factor": res["factor"], "value": res["value"], "seed": res["seed"],
                "holds": None if o is None else o.get("holds"),
                "valid": res.get("valid", res["ok"]), "violations": list(res.get("violations", ())),
-               "ideal_sensors": bool(res.get("ideal_sensors", False))}
+               "ideal_sensors": bool(res.get("ideal_sensors", False)), "t_invalid": res.get("t_invalid")}
         if o:
             row.update({k: v for k, v in o.items() if k != "holds"})
         else:

@@ -158,13 +158,14 @@ def finish_study(sj, out) -> dict:
     res = {"study": sj.study, "factor": sj.factor, "value": sj.value, "seed": sj.job.seed,
            "ideal_sensors": sj.job.ideal_sensors, "ok": out.ok}
     if not out.ok:
-        res.update({"error": out.error, "outcomes": {}, "valid": False,
+        res.update({"error": out.error, "outcomes": {}, "valid": False, "t_invalid": None,
                     "violations": [f"diverged: {out.error}"]})
         return res
     # every run audited for physical validity: one outside the valid region never decides
     validity = run_validity(out.trace, robot_for(sj.job.robot, sj.job.ee_frame))
     res.update(valid=validity["valid"], violations=validity["violations"],
-               min_sigma=validity["min_sigma"], min_sigma_p=validity["min_sigma_p"])
+               t_invalid=validity["t_invalid"], min_sigma=validity["min_sigma"],
+               min_sigma_p=validity["min_sigma_p"])
     if sj.study in coverage.OUTCOMES:
         res["outcomes"] = coverage.OUTCOMES[sj.study](out.trace, sj.job)
     else:
