@@ -252,3 +252,31 @@ def test_null_space_claim_tells_a_reaction_from_a_gravity_collapse():
     assert p["drift_rad"] == pytest.approx(1.0)  # the drift when it left the region, not after
     before = claim(result("printed", 2.0, False, 0.5), result("tau_0 = 0", 0.05))
     assert before.verdict is Verdict.UNDECIDED
+
+
+def test_retreat_of_an_arm_that_does_not_move_or_moves_along_the_push():
+    """The contact point's retreat after entering C: zero for an arm held still; for a
+    motion of joint 1 alone, the tool point's displacement by the joint's own kinematics."""
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.episodes import ContactSpec
+    from robocheck.analyses.collision_episodes.claims import retreat
+
+    robot = load_robot()
+    n, dt = 400, 1e-3
+    q = np.tile(np.array(HOME, float), (n, 1))
+    state = np.zeros(n, dtype=np.int8)
+    state[100:] = 2
+    c = ContactSpec(link="tool0", profile="ramp", force=(0.0, 10.0, 0.0))
+    still = retreat(robot, SimpleNamespace(t=np.arange(n) * dt, dt=dt, state=state, q=q), c)
+    assert still["away_at_window_m"] == 0.0 and still["max_away_m"] == 0.0
+    q = q.copy()
+    q[100:, 0] += np.linspace(0.0, 0.2, n - 100)  # joint 1 turns 0.2 rad in C
+    moved = retreat(robot, SimpleNamespace(t=np.arange(n) * dt, dt=dt, state=state, q=q), c)
+    data = robot.model.createData()
+    f = robot.model.getFrameId("tool0")
+    ends = []
+    for k in (100, n - 1):
+        pin.framesForwardKinematics(robot.model, data, q[k])
+        ends.append(data.oMf[f].translation.copy())
+    assert moved["away_at_end_m"] == pytest.approx((ends[1] - ends[0])[1], abs=1e-12)

@@ -135,6 +135,13 @@ def test_claims(suite):
     assert hy.verdict is Verdict.HOLDS
     pair = hy.evidence["pairs"][0]
     assert pair["switches_r_mild"] > pair["switches_r_low"] == 2
+    away = res.claim("c-moves-away")
+    # every C episode from a contact: the contact point ends up on the free side of where it
+    # was hit, along the direction the obstacle pushed (Pinocchio's kinematics of the motion)
+    assert away.verdict is Verdict.HOLDS
+    assert {r["name"] for r in away.evidence["episodes"]} >= {"growing-contact", "severe-ee-impact"}
+    for r in away.evidence["episodes"]:
+        assert r["max_away_m"] >= r["away_at_window_m"] > 0 and r["away_at_end_m"] > 0
     stop = res.claim("eq13-stop")
     assert stop.verdict is Verdict.HOLDS
     nf = stop.evidence["without_friction"]

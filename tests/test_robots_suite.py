@@ -100,7 +100,7 @@ def suite_outcomes(robot):
     params = resolve_params(load("collision-episodes"), options={"robot": robot, "studies": "0"})
     _, episodes = load_inputs(params)
     plan = plan_jobs(params, episodes, quantities_only=True)
-    assert len(plan.jobs[:plan.n_episodes]) == 9
+    assert len(plan.jobs[:plan.n_episodes]) == len(list(BUILTIN_DIR.glob("*.yaml")))
     wrong, failed, undecided, results = {}, {}, {}, {}
     for job in plan.jobs[:plan.n_episodes]:
         res = results[job.episode.name] = run_item(replace(job, audit=True))

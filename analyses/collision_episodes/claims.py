@@ -21,7 +21,7 @@ def all_claims(ev) -> list[Claim]:
 
     claims = [projector(ev), *null_space_gravity(ev), initial_momentum(ev), first_order(ev),
               decay(ev), recovery(ev), detect_before_switch(ev), direct_severe(ev),
-              hysteresis(ev), stop(ev), *coverage_claims(ev)]
+              hysteresis(ev), stop(ev), moves_away(ev), *coverage_claims(ev)]
     # a builder that finds no evidence returns an undecided claim, never nothing
     missing = [c for c in claims if not isinstance(c, Claim)]
     if missing:
@@ -490,16 +490,11 @@ ENERGY_EVERY = 10
 
 
 def kinetic_energies(robot, q, qdot) -> np.ndarray:
-    """``0.5 qdot^T M(q) qdot`` [J] of each row, with Pinocchio's CRBA."""
-    import pinocchio as pin
+    """``0.5 qdot^T M(q) qdot`` [J] of each row, ``M`` from Pinocchio's CRBA."""
+    from robocheck.analyses.arm6r.robot import inertia_matrix
 
     data = robot.new_data()
-    out = np.empty(len(q))
-    for i, (qi, vi) in enumerate(zip(q, qdot)):
-        M = pin.crba(robot.model, data, np.asarray(qi, float))
-        M = np.triu(M) + np.triu(M, 1).T
-        out[i] = 0.5 * float(vi @ M @ vi)
-    return out
+    return np.array([0.5 * float(v @ inertia_matrix(robot, data, qi) @ v) for qi, v in zip(q, qdot)])
 
 
 def _without_friction(ev):
@@ -571,12 +566,13 @@ def stop(ev) -> Claim:
     """Text after eq. (13): in C the arm stops thanks to friction (and not without it)."""
     statement = ("in state C, with tau = g + K_r r, once the contact is lost r goes to zero "
                  "and, thanks to friction, the robot comes to a stop in zero gravity")
-    cs = [rec for _, _, rec, _ in ev.simulated() if "C" in rec["states"]]
+    cs = [(ep, rec) for _, ep, rec, _ in ev.simulated() if "C" in rec["states"]]
     if not cs:
         return Claim("eq13-stop", "text after eq. (13)", statement, Verdict.UNDECIDED,
                      "needs an episode reaching C", {}, "No episode of this run reached C.")
-    stops = [{"name": r["name"], "t_enter_C": r["audit"]["control"].get("t_enter_C"),
-              "time_to_stop": r["audit"]["control"].get("time_to_stop")} for r in cs]
+    stops = [{"name": r["name"], "damping": float(ep.control.damping),
+              "t_enter_C": r["audit"]["control"].get("t_enter_C"),
+              "time_to_stop": r["audit"]["control"].get("time_to_stop")} for ep, r in cs]
     all_stop = all(s["time_to_stop"] is not None for s in stops)
     nf_ev, nf_stopped = _without_friction(ev)
     alone = _friction_alone(ev)
@@ -585,22 +581,114 @@ def stop(ev) -> Claim:
     ctrl = ev.c_episode.control if ev.c_episode else None
     name, _ = ev.study_bases.get("damping", (None, None))
     text_alone = ("" if alone is None or alone.get("valid") is False
-                  else f" Friction alone (law (13) without the damping, on {name}): the arm "
+                  else f" Friction alone in the damping study (law (13) with d = 0, ideal sensing, on {name}): the arm "
                   + ("stops " f"{alone['time_to_stop']:.3f} s after entering C."
                      if alone.get("time_to_stop") is not None else "has not stopped when the run ends."))
     return Claim(
         "eq13-stop", "text after eq. (13)", statement, verdict,
-        f"episodes reaching C (joint damping d = {ctrl.damping if ctrl else 0:g} 1/s), "
+        "episodes reaching C (each with its own joint damping d of law (13)), "
         f"stop when ||qdot|| < {ctrl.stop_speed if ctrl else 0:g} rad/s for "
         f"{ctrl.stop_hold if ctrl else 0:g} s; the damping study's run with d = 0 (friction alone); "
         "a re-run without friction, its kinetic energy 0.5 qdot^T M(q) qdot by Pinocchio's CRBA",
         {"episodes": stops, "friction_alone": None if alone is None else
          {"episode": name, "time_to_stop": alone.get("time_to_stop"), "valid": alone.get("valid")},
          "without_friction": nf_ev},
-        "With friction and damping: " + "; ".join(
-            f"{s['name']} stops {s['time_to_stop']:.2f} s after entering C"
-            if s["time_to_stop"] is not None else f"{s['name']} does not stop"
+        "; ".join(
+            f"{s['name']} (damping d = {s['damping']:g} 1/s"
+            + (", friction alone" if s["damping"] == 0 else "") + ") "
+            + (f"stops {s['time_to_stop']:.2f} s after entering C" if s["time_to_stop"] is not None
+               else "does not stop")
             for s in stops) + "." + text_alone + _nofriction_text(nf_ev))
+
+
+#: how long after entering C the contact point's retreat is read [s] (the reaction's window
+#: is the first 0.1 s; this one covers the bounce, before friction has stopped the arm)
+AWAY_WINDOW = 0.3
+
+
+def site_positions(robot, q, link: str, point) -> np.ndarray:
+    """World positions (n, 3) [m] of ``point`` (in ``link``'s frame) along the rows of ``q``."""
+    import pinocchio as pin
+
+    from robocheck.analyses.arm6r.robot import frame_id
+
+    model, data = robot.model, robot.new_data()
+    f = frame_id(model, link)
+    out = np.empty((len(q), 3))
+    for i, qi in enumerate(q):
+        pin.framesForwardKinematics(model, data, np.asarray(qi, float))
+        out[i] = data.oMf[f].act(np.asarray(point, float))
+    return out
+
+
+def away_direction(contact) -> np.ndarray:
+    """The unit world direction "away from the collision area" of a contact: the direction
+    the obstacle pushes the robot (a force profile's force, a spring wall's normal)."""
+    d = np.asarray(contact.normal if contact.profile == "spring" else contact.force, float)
+    return d / max(float(np.linalg.norm(d)), 1e-300)
+
+
+def retreat(robot, trace, contact, every: int = 5) -> dict:
+    """The contact point after entering C: its displacement along :func:`away_direction`
+    [m] from where it was at the entry, at :data:`AWAY_WINDOW`, its largest, and at the end,
+    and the sideways part at the window (None if the run never entered C)."""
+    inC = np.flatnonzero(trace.state == 2)
+    if not inC.size:
+        return {}
+    k0 = int(inC[0])
+    ks = np.unique(np.append(np.arange(k0, len(trace.t), every), len(trace.t) - 1))
+    p = site_positions(robot, trace.q[ks], contact.link, contact.point)
+    u = away_direction(contact)
+    d = (p - p[0]) @ u
+    kw = min(len(ks) - 1, int(round(AWAY_WINDOW / (trace.dt * every))))
+    side = np.linalg.norm((p[kw] - p[0]) - d[kw] * u)
+    return {"t_enter_C": float(trace.t[k0]), "away_at_window_m": float(d[kw]), "max_away_m": float(d.max()),
+            "away_at_end_m": float(d[-1]), "sideways_at_window_m": float(side),
+            "min_away_m": float(d.min()), "window_s": float(trace.t[ks[kw]] - trace.t[k0])}
+
+
+def _contact_at_entry(ep, t_c):
+    """The contact that sent the arm to C: the last one to start before the entry."""
+    started = [c for c in ep.contacts if c.start <= t_c + 1e-12]
+    return max(started, key=lambda c: c.start) if started else None
+
+
+def moves_away(ev) -> Claim:
+    """The state diagram's C: the robot abandons the task by bouncing away from the
+    collision area -- the contact point's distance from where it was, along the direction
+    the obstacle pushed, after entering C."""
+    statement = ("when a severe collision occurs the robot abandons the task completely by "
+                 "bouncing away from the collision area (state C) and then stops")
+    source = "text on the state diagram, state C"
+    rows = []
+    for i, ep, rec, out in ev.simulated():
+        if "C" not in rec["states"] or not ep.contacts:
+            continue
+        t_c = next(t["t"] for t in rec["transitions"] if t["to"] == "C")
+        c = _contact_at_entry(ep, t_c)
+        if c is None:
+            continue
+        rows.append({"name": ep.name, "link": c.link, "point": list(c.point),
+                     "direction": away_direction(c).tolist(), **retreat(ev.robot, out.trace, c)})
+    if not rows:
+        return Claim("c-moves-away", source, statement, Verdict.UNDECIDED,
+                     "needs an episode with a contact reaching C", {},
+                     "No episode of this run reached C from a contact.")
+    ok = [r["away_at_window_m"] > 0 and r["away_at_end_m"] > 0 for r in rows]
+    verdict = Verdict.HOLDS if all(ok) else Verdict.DOES_NOT_HOLD if not any(ok) else Verdict.HOLDS_APPROXIMATELY
+    return Claim(
+        "c-moves-away", source, statement, verdict,
+        "on every episode reaching C from a contact: the contact point's position (Pinocchio's "
+        "forward kinematics along the recorded motion) projected on the direction the obstacle "
+        f"pushed (a force's direction, a wall's normal), from the entry into C: at {AWAY_WINDOW:g} s, "
+        "its largest and at the end of the run",
+        {"episodes": rows, "window_s": AWAY_WINDOW},
+        "; ".join(f"{r['name']}: the contact point on {r['link']} is "
+                  f"{1000 * r['away_at_window_m']:.1f} mm " + ("away from" if r["away_at_window_m"] > 0
+                                                               else "towards")
+                  + f" the collision area {r['window_s']:.2f} s after entering C (up to "
+                  f"{1000 * r['max_away_m']:.1f} mm; {1000 * r['away_at_end_m']:.1f} mm when the run ends; "
+                  f"{1000 * r['sideways_at_window_m']:.1f} mm sideways)" for r in rows) + ".")
 
 
 #: the study metric each studied claim's robustness table shows

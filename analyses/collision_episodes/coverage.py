@@ -48,6 +48,8 @@ SWEEPS = {
     "damping": (("damping", (0.0, 2.0, 5.0, 10.0, 20.0, 40.0)),),
     "large-k": (("observer_gain", (10.0, 20.0, 50.0, 100.0, 200.0, 500.0)),),
     "floor": (("noise_std", (0.0, 5e-7, 2e-6, 5e-6)), ("velocity_filter_hz", (0.0, 100.0, 300.0))),
+    # each part of the model error alone, ideal sensing: what each leaves in (9)
+    "floor-mismatch": (("mismatch_part", ("masses only", "friction only")),),
     "linear": (("step_scale", (0.3, 1.0, 3.0)), ("gain_scale", (0.5, 1.0, 2.0)),
                ("control_rate", (1000.0, 2000.0, 4000.0))),
     "b-to-c": (("stiffness", (100.0, 250.0, 500.0, 1000.0)),),
@@ -147,12 +149,13 @@ def coverage_bases(episodes, b_ep, ret) -> dict:
     ``b_ep`` the B episode (eq12's), ``ret`` the strongest contact that ends
     and goes B -> A (the decay study's).
     """
+    from robocheck.analyses.collision_episodes.plan import exact_model
+
     direct = next((e for e in episodes if tuple(e.expected_states[:2]) == ("A", "C") and e.contacts),
                   None) or next((e for e in episodes if "C" in e.expected_states and e.contacts), None)
     free = [e for e in episodes if not e.contacts and e.trajectory.mode == "rest"]
-    plain = next((e for e in free if e.mismatch.mass_scale == 1 and e.mismatch.friction_scale == 1),
-                 None)
-    mism = next((e for e in free if e.mismatch.mass_scale != 1 or e.mismatch.friction_scale != 1), None)
+    plain = next((e for e in free if exact_model(e)), None)
+    mism = next((e for e in free if not exact_model(e)), None)
     seq_bc = next((e for e in episodes if any(a == "B" and b == "C" for a, b in
                                               zip(e.expected_states, e.expected_states[1:]))), None)
 
@@ -187,6 +190,10 @@ def cover_variant(ep, factor: str, value):
                                           else c for c in ep.contacts))
     if factor in ("step_scale", "control_rate"):
         return ep
+    if factor == "mismatch_part":  # one part of the episode's model error, the other exact
+        m = ep.mismatch
+        return replace(ep, mismatch=replace(m, friction_scale=1.0) if value == "masses only"
+                       else replace(m, mass_scale=1.0))
     if factor == "force_scale-passive":  # the impact alone: no reaction (K_r = 0)
         ep = variant(ep, "force_scale", value)
         return replace(ep, control=replace(ep.control, reaction_gain=0.0))
@@ -268,7 +275,8 @@ def plan_coverage(params, bases: dict, job_for) -> list:
                     duration, ())))
         for factor, values in SWEEPS.get(study, ()):
             for v in values:
-                ideal = study in ("damping", "large-k") or factor in ("stiffness", "control_rate")
+                ideal = study in ("damping", "large-k") or factor in ("stiffness", "control_rate",
+                                                                       "mismatch_part")
                 job = job_for(cover_variant(ep, factor, v), seed0, ideal, duration,
                               _controller(study, factor, v))
                 if factor == "control_rate":

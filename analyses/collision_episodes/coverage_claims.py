@@ -511,6 +511,12 @@ def r_low_floor(ev) -> Claim:
         parts.append(f"{label}: floor {_f(ideal and ideal['floor'])} N m with ideal sensing, up to "
                      f"{top:.3g} N m over the episode's sensing and {len(seeds)} seeds "
                      f"({sum(1 for r in seeds if r['holds'])} of {len(seeds)} below r_low = {rs[0]['r_low']:g})")
+        parts_ = [r for r in rs if r["factor"] == "mismatch_part"]
+        if parts_ and ideal:
+            parts.append(f"{label}, each part of the model error alone (ideal sensing): floor "
+                         + ", ".join(f"{r['floor']:.3g} N m with the {r['value'].replace(' only', '')} "
+                                     "wrong" for r in parts_)
+                         + f" (both: {ideal['floor']:.3g})")
         for f in ("noise_std", "velocity_filter_hz"):
             sw = [r for r in rs if r["factor"] == f]
             if sw:

@@ -292,7 +292,11 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
     for key, rate in (("order_dt", base["control_rate"]), ("order_2dt", base["control_rate"] / 2)):
         extra(key, Job(free, **dict(base, control_rate=rate), seed=0, ideal_sensors=True,
                        euler_shadow=True, audit=False))
-    b_ep, c_ep = _b_episode(episodes), next((e for e in episodes if "C" in e.expected_states), None)
+    # the studies and variants take their base from the episodes with the exact model first:
+    # they judge the method under the exam's premise (model (1) known); a mismatched
+    # episode is a base only when no exact one fits
+    ordered = sorted(episodes, key=lambda e: not exact_model(e))
+    b_ep, c_ep = _b_episode(ordered), next((e for e in ordered if "C" in e.expected_states), None)
     studies, bases = (), {}
     if full:
         for key, ep, suffix, changes in _variants(b_ep, c_ep):
@@ -301,7 +305,7 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
                   f"variant {variant.name}")
         from robocheck.analyses.collision_episodes.studies import plan_studies
 
-        bases = study_bases(episodes, b_ep)
+        bases = study_bases(ordered, b_ep)
 
         def job_for(ep, seed, ideal, duration):
             return Job(ep, seed=seed, ideal_sensors=ideal, audit=False, duration=duration,
@@ -310,7 +314,7 @@ def plan_jobs(params, episodes, *, quantities_only: bool = False) -> Plan:
         from robocheck.analyses.collision_episodes.coverage import coverage_bases, plan_coverage
 
         ret = bases["decay"][0]
-        cover = coverage_bases(episodes, b_ep, ret)
+        cover = coverage_bases(ordered, b_ep, ret)
 
         def cover_job(ep, seed, ideal, duration, controller):
             return Job(ep, seed=seed, ideal_sensors=ideal, audit=False, duration=duration,
@@ -337,7 +341,8 @@ def study_bases(episodes, b_ep) -> dict:
             and all(math.isfinite(c.t_end) for c in e.contacts)
 
     back = [e for e in episodes if returns(e)]
-    ret = max(back, key=lambda e: max(math.hypot(*c.force) for c in e.contacts), default=None)
+    ret = max(back, key=lambda e: (exact_model(e), max(math.hypot(*c.force) for c in e.contacts)),
+              default=None)
     moving = next((e for e in episodes if e.trajectory.mode == "moving"), None)
     direct = next((e for e in episodes if tuple(e.expected_states[:2]) == ("A", "C") and e.contacts),
                   None)
@@ -354,6 +359,11 @@ def study_bases(episodes, b_ep) -> dict:
                    min(direct.duration, min(c.start for c in direct.contacts) + 0.1)),
         "recovery": (ret, None),
     }
+
+
+def exact_model(e) -> bool:
+    """Whether an episode's controller and observer use the plant's own model."""
+    return e.mismatch.mass_scale == 1 and e.mismatch.friction_scale == 1
 
 
 def _b_episode(episodes):

@@ -71,7 +71,8 @@ FACTOR_NAMES = {"velocity_filter_hz": "velocity filter [Hz]", "observer_gain": "
                 "gain_scale": "K_P, K_D (x s^2, x s)", "seed": "noise seed", "ideal": "ideal sensing",
                 "realistic": "the episode's sensing", "damping": "damping d of law (13) [1/s]",
                 "stiffness": "wall stiffness [N/m]", "control_rate": "control rate [Hz]",
-                "step_scale": "desired-pose step (x 1 cm, 0.02 rad)"}
+                "step_scale": "desired-pose step (x 1 cm, 0.02 rad)",
+                "mismatch_part": "model error"}
 _LAWS = {"printed": ("printed", 0.0, 0.0), "printed + null damping": ("tool", 20.0, 0.0),
          "printed + null gravity compensation": ("tool", 0.0, 1.0), "tool (both)": ("tool", 20.0, 1.0)}
 
