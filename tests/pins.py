@@ -106,6 +106,10 @@ ROUND_OFF = [
      "work-energy imbalance of RK4 at 1 ms over 0.4 s, J; 9e-9 (energy change 8.5 J)"),
     ("$.checks[dynamics-energy-balance].evidence.relative_error", 1e-7,
      "the same imbalance, relative; 1e-9"),
+    ("$.claims[jacobian-nonsingular].evidence.study_runs_near[*].min_sigma*", 0.01,
+     "a study run's smallest singular value once it came within SINGULAR_SIGMA of a kinematic "
+     "singularity: there Lambda and J^-1 amplify round-off by up to 1/sigma^2 (2e-5 relative "
+     "at sigma 5e-5 across CPUs), so it is pinned as the bound that listed it"),
     ("$.data.robot.wrist_axes_distance_m", 1e-12,
      "distance between the wrist axes of a spherical wrist; 1e-16 m"),
     ("$.quantities[wrist_axes_distance].value", 1e-12, "the same distance"),

@@ -280,3 +280,34 @@ def test_retreat_of_an_arm_that_does_not_move_or_moves_along_the_push():
         pin.framesForwardKinematics(robot.model, data, q[k])
         ends.append(data.oMf[f].translation.copy())
     assert moved["away_at_end_m"] == pytest.approx((ends[1] - ends[0])[1], abs=1e-12)
+
+
+def test_law_independence_and_jacobian_claims_can_fail():
+    """r-law-independent fails when one law's residual leaves (10) by more than the
+    tolerance; jacobian-nonsingular fails when an episode's own motion nears a singularity."""
+    from robocheck.analyses.arm6r.episodes import parse_episode
+
+    ep = parse_episode({"name": "e", "duration": 1.0, "expected_states": ["A"],
+                        "thresholds": {"r_low": 1.0, "r_mild": 2.0, "r_severe": 6.0}}, "test")
+
+    def drift(law, gap):
+        m = {"states": "A B A", "visited_B": True, "t_enter_B": 0.5, "drift_curve": [[0.5, 0.1, 1.0]],
+             "orientation_drift_B_rad": 0.1, "peak_speed_B": 1.0, "residual_gap_curve": [[0.0, 0.0], [1.0, gap]],
+             "peak_tau_c": 2.0}
+        return {"study": "drift", "factor": "law", "value": law, "seed": 0, "ok": True,
+                "outcomes": {"metrics": m}, "valid": True, "t_invalid": None, "violations": [],
+                "min_sigma": 0.2, "min_sigma_p": 0.3}
+
+    def ev(gaps, sigma=0.2):
+        rec = {"audit": {"singularity": {"watched": True, "min_sigma": sigma, "min_sigma_t": 0.3,
+                                         "max_abs_pitch": 0.5, "pitch_margin_rad": 1.07}}}
+        out = SimpleNamespace(ok=True)
+        return SimpleNamespace(params={"studies": 1}, episodes=[ep], study_bases={"drift": ("e", None)},
+                               studies={"drift": [drift(f"law {i}", g) for i, g in enumerate(gaps)]},
+                               simulated=lambda: [(0, ep, rec, out)])
+
+    tol = ep.audit.residual_tolerance
+    assert cc.law_independence(ev([1e-4, 0.5 * tol])).verdict is Verdict.HOLDS
+    assert cc.law_independence(ev([1e-4, 2 * tol])).verdict is Verdict.DOES_NOT_HOLD
+    assert cc.jacobian_nonsingular(ev([1e-4])).verdict is Verdict.HOLDS
+    assert cc.jacobian_nonsingular(ev([1e-4], sigma=0.001)).verdict is Verdict.DOES_NOT_HOLD

@@ -135,6 +135,18 @@ def test_claims(suite):
     assert hy.verdict is Verdict.HOLDS
     pair = hy.evidence["pairs"][0]
     assert pair["switches_r_mild"] > pair["switches_r_low"] == 2
+    # eq. (2): J nonsingular along the suite's own motions; the printed law (12)'s study runs
+    # are the ones that leave it (its self-motion has no gravity compensation)
+    jac = res.claim("jacobian-nonsingular")
+    assert jac.verdict in (Verdict.HOLDS, Verdict.HOLDS_APPROXIMATELY)
+    assert all(e["min_sigma"] >= jac.evidence["threshold"] for e in jac.evidence["episodes"])
+    assert (jac.verdict is Verdict.HOLDS_APPROXIMATELY) == bool(jac.evidence["study_runs_near"])
+    assert any(r["study"] == "drift" and r["value"] == "printed" for r in jac.evidence["study_runs_near"])
+    # (9) reads the applied torque whatever the law: under every law the residual follows
+    # eq. (10)'s response to the true tau_c (ideal sensing, the laws of B and of C)
+    indep = res.claim("r-law-independent")
+    assert indep.verdict is Verdict.HOLDS and len(indep.evidence["runs"]) >= 9
+    assert {r["states"] for r in indep.evidence["runs"]} >= {"A B A", "A C"}
     away = res.claim("c-moves-away")
     # every C episode from a contact: the contact point ends up on the free side of where it
     # was hit, along the direction the obstacle pushed (Pinocchio's kinematics of the motion)

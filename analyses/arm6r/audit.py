@@ -111,6 +111,15 @@ def replay_audit(trace, episode) -> dict:
     }
 
 
+def residual_reference(trace) -> np.ndarray:
+    """Eq. (10)'s response to the true contact torque of a run (n, 6): driven by each
+    period's mean ``tau_c`` where the run recorded it (a contact faster than a period),
+    else by the samples (:func:`first_order_response`)."""
+    if trace.tau_c_mean is not None:
+        return period_mean_response(trace.tau_c_mean, trace.observer_gain, trace.dt)
+    return first_order_response(trace.tau_c, trace.observer_gain, trace.dt)
+
+
 def residual_audit(trace, episode) -> dict:
     """``r`` against :func:`first_order_response` of the true ``tau_c``, within the
     episode's absolute tolerance; the reference response is returned as ``r_ref`` (n, 6).
@@ -122,10 +131,7 @@ def residual_audit(trace, episode) -> dict:
     is part of ``r``): ``passed`` is None, the deviation is still measured.
     """
     th = episode.thresholds
-    if trace.tau_c_mean is not None:
-        r_ref = period_mean_response(trace.tau_c_mean, trace.observer_gain, trace.dt)
-    else:
-        r_ref = first_order_response(trace.tau_c, trace.observer_gain, trace.dt)
+    r_ref = residual_reference(trace)
     err = np.linalg.norm(trace.r - r_ref, axis=1)
     above = (trace.norm_r >= th.r_severe) & (np.linalg.norm(r_ref, axis=1) >= th.r_severe)
     judged = np.where(above, 0.0, err)

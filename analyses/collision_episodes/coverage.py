@@ -344,7 +344,8 @@ def reaction_outcome(trace, job) -> dict:
         "bias_window_s": float(trace.t[kb] - trace.t[k]),
         "time_to_stop": None if trace.t_stop is None else float(trace.t_stop - trace.t[k]),
         "time_in_C": float(trace.t[-1] - trace.t[k]), "end_speed": float(speed[-1]),
-        "duration": float(trace.t[-1])}}
+        "duration": float(trace.t[-1]), "residual_gap": residual_gap_curve(trace)[-1][1],
+        "peak_tau_c": float(np.linalg.norm(trace.tau_c, axis=1).max())}}
 
 
 def large_k_outcome(trace, job) -> dict:
@@ -425,6 +426,18 @@ def b_to_c_outcome(trace, job) -> dict:
                         "peak_tau_c": float(np.linalg.norm(trace.tau_c, axis=1).max())}}
 
 
+def residual_gap_curve(trace, every: int = DRIFT_EVERY) -> list:
+    """``[[t, largest ||r - r_ref|| so far]]`` every ``every`` samples: the residual against
+    eq. (10)'s response to the true ``tau_c`` (:func:`~analyses.arm6r.audit.residual_reference`),
+    whatever law produced the motion (r-law-independent)."""
+    from robocheck.analyses.arm6r.audit import residual_reference
+
+    ref = residual_reference(trace)
+    gap = np.maximum.accumulate(np.linalg.norm(trace.r - ref, axis=1))
+    ks = np.unique(np.append(np.arange(0, len(gap), every), len(gap) - 1))
+    return np.column_stack([trace.t[ks], gap[ks]]).tolist()
+
+
 def drift_outcome(trace, job) -> dict:
     """In B: position error, orientation drift, elbow travel, and the largest null-space
     joint speed (how fast the self-motion ran)."""
@@ -441,6 +454,8 @@ def drift_outcome(trace, job) -> dict:
     curve = np.column_stack([trace.t[kB[pick]], np.maximum.accumulate(eo)[pick],
                              np.maximum.accumulate(speed)[pick]])
     return {"metrics": {"states": _visited(trace), "visited_B": True, "t_enter_B": float(trace.t[kB[0]]),
+                        "residual_gap_curve": residual_gap_curve(trace),
+                        "peak_tau_c": float(np.linalg.norm(trace.tau_c, axis=1).max()),
                         "drift_curve": curve.tolist(),
                         "position_error_B_m": float(ep_err.max()), "orientation_drift_B_rad": float(eo.max()),
                         "elbow_travel_B_rad": float(np.ptp(trace.q[inB, 2])),

@@ -714,9 +714,10 @@ def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
 
 def coverage_claims(ev) -> list[Claim]:
     """The claims of this module, in report order."""
-    return [severity_spread(ev), r_low_floor(ev), large_k(ev), exact_linearisation(ev),
-            redundancy(ev), b_to_c(ev), null_space_behaviour(ev), gravity_cancelled(ev),
-            reaction_scales(ev), damping_tradeoff(ev)]
+    return [jacobian_nonsingular(ev), severity_spread(ev), r_low_floor(ev), large_k(ev),
+            exact_linearisation(ev),
+            redundancy(ev), b_to_c(ev), null_space_behaviour(ev), law_independence(ev),
+            gravity_cancelled(ev), reaction_scales(ev), damping_tradeoff(ev)]
 
 
 def coverage_tables(ev) -> list[Table]:
@@ -926,3 +927,125 @@ def null_space_behaviour(ev) -> Claim:
            "collapse, not a reaction to the contact" if sag else
            f". Without tau_0 it moves {100 * share:.0f} % as far: the self-motion is the reaction")
         + ". " + "; ".join(_null_text(n) for n in others) + "." + comp)
+
+
+# -- r does not depend on the law that runs ------------------------------------------------------
+
+
+def law_independence_rows(ev) -> list[dict]:
+    """Each run of the same contact under another law (ideal sensing): the drift study's laws B
+    (read up to the moment a run left the valid region) and the eq13 / eq13-nog pair of law
+    (13) with and without g (valid runs only), with ``||r - r_ref||``'s largest value."""
+    out = []
+    for r in drift_rows(ev):
+        t_inv = r.get("t_invalid")
+        pts = [p for p in r["residual_gap_curve"] if t_inv is None or p[0] <= t_inv + 1e-12]
+        if pts:
+            out.append({"study": "drift", "law": f"law B {r['value']}", "states": r["states"],
+                        "gap_N_m": pts[-1][1], "read_to_s": pts[-1][0], "peak_tau_c": r["peak_tau_c"],
+                        "valid": r.get("valid") is not False})
+    for study, law in (("eq13", "law (13)"), ("eq13-nog", "law (13) without g")):
+        r = _find(_rows(ev, study, True), "ideal")
+        if r is not None and r.get("residual_gap") is not None:
+            out.append({"study": study, "law": law, "states": r["states"], "gap_N_m": r["residual_gap"],
+                        "read_to_s": r.get("duration"), "peak_tau_c": r.get("peak_tau_c"), "valid": True})
+    return out
+
+
+def law_independence(ev) -> Claim:
+    """Text after eq. (9): tau is the torque applied in any state, so r and (10) do not depend
+    on the law: under every law the residual must stay on eq. (10)'s response to the true
+    tau_c within the episode's residual tolerance."""
+    statement = ("the residual (9) uses the actual control torque tau applied in any of the states "
+                 "A, B or C, so r, and its dynamics (10), do not depend on which control law is active")
+    source = "text after eq. (9)"
+    rows = law_independence_rows(ev)
+    if not rows:
+        return _undecided("r-law-independent", source, statement,
+                          "No study of this run runs one contact under several laws.", ev)
+    bases = [_base(ev, "drift")[0], _base(ev, "eq13")[0]]
+    tol = min(float(e.audit.residual_tolerance) for e in ev.episodes if e.name in bases)
+    worst = max(rows, key=lambda r: r["gap_N_m"])
+    verdict = Verdict.HOLDS if worst["gap_N_m"] <= tol else Verdict.DOES_NOT_HOLD
+    return Claim(
+        "r-law-independent", source, statement, verdict,
+        "the same contact under each law, ideal sensing: the drift study's seven variants of law B "
+        "(A B A) and law (13) with and without g (A C); ||r - r_ref||, r_ref eq. (10)'s trapezoidal "
+        "response to the true tau_c, over each run (up to the moment it left the valid region), "
+        f"against the episodes' residual tolerance {tol:g} N m",
+        {"runs": rows, "tolerance_N_m": tol, "worst": worst},
+        f"Under {len(rows)} laws the residual stays within {worst['gap_N_m']:.2g} N m of eq. (10)'s "
+        f"response to the true tau_c (worst: {worst['law']}; peak ||tau_c|| up to "
+        f"{max(r['peak_tau_c'] or 0 for r in rows):.3g} N m; tolerance {tol:g} N m): "
+        + ", ".join(f"{r['law']} {r['gap_N_m']:.2g}" for r in rows)
+        + (". The law changes the motion and so tau_c, not how r follows it." if verdict is Verdict.HOLDS
+           else ". Under at least one law r leaves (10): the residual depends on the law."))
+
+
+# -- J nonsingular in the region of interest --------------------------------------------------------
+
+
+def _study_sigmas(ev) -> list[dict]:
+    """Every study run's smallest singular values of J and J_p along its true motion."""
+    out = []
+    for study, results in ev.studies.items():
+        for res in results:
+            if res.get("min_sigma") is None:
+                continue
+            out.append({"study": study, "factor": res["factor"], "value": res["value"],
+                        "min_sigma": res["min_sigma"], "min_sigma_p": res["min_sigma_p"]})
+    return out
+
+
+def jacobian_nonsingular(ev) -> Claim:
+    """Eq. (2): the analytic Jacobian J is nonsingular in the region of interest.  The ZYX
+    analytic J is singular where the geometric one is, or at pitch +-pi/2; law (11) inverts
+    it and law (12) inverts J_p M^-1 J_p^T.  Audited along every episode (the singularity
+    watch) and every study run (the validity audit)."""
+    from robocheck.analyses.arm6r.audit import PITCH_MARGIN, SINGULAR_SIGMA
+
+    statement = "the 6x6 analytic Jacobian J(q) is nonsingular in the region of interest"
+    source = "statement, eq. (2)"
+    eps = []
+    for _, ep, rec, _ in ev.simulated():
+        w = rec["audit"].get("singularity") or {}
+        if w.get("watched") and w.get("min_sigma") is not None:
+            eps.append({"name": ep.name, "min_sigma": w["min_sigma"], "min_sigma_t": w["min_sigma_t"],
+                        "max_abs_pitch": w["max_abs_pitch"], "pitch_margin": w["pitch_margin_rad"]})
+    if not eps:
+        return Claim("jacobian-nonsingular", source, statement, Verdict.UNDECIDED,
+                     "singularity watch", {}, "No episode of this run was watched for singularities.")
+    runs = _study_sigmas(ev)
+    near_ep = [e for e in eps if e["min_sigma"] < SINGULAR_SIGMA or e["pitch_margin"] < PITCH_MARGIN]
+    near_runs = [r for r in runs if min(r["min_sigma"], r["min_sigma_p"]) < SINGULAR_SIGMA]
+    verdict = (Verdict.DOES_NOT_HOLD if near_ep else Verdict.HOLDS_APPROXIMATELY if near_runs
+               else Verdict.HOLDS)
+    lo = min(eps, key=lambda e: e["min_sigma"])
+    pitch = max(eps, key=lambda e: e["max_abs_pitch"])
+    from robocheck.analyses.collision_episodes.studies import FACTOR_NAMES, _fmt
+
+    by_study = {}
+    for r in near_runs:
+        by_study.setdefault(r["study"], []).append(r)
+    runs_text = (f"; of {len(runs)} study runs, {len(near_runs)} came closer than {SINGULAR_SIGMA:g} "
+                 "(the studies push the method beyond the suite's motions): "
+                 + ", ".join(f"{st} {len(rs)} of {sum(1 for r in runs if r['study'] == st)} (smallest "
+                             f"{min(min(r['min_sigma'], r['min_sigma_p']) for r in rs):.2g}, e.g. "
+                             f"{FACTOR_NAMES.get(rs[0]['factor'], rs[0]['factor'])} {_fmt(rs[0]['value'])})"
+                             for st, rs in by_study.items())
+                 if near_runs else
+                 f"; every one of {len(runs)} study runs stays above {SINGULAR_SIGMA:g} (smallest "
+                 f"{min((min(r['min_sigma'], r['min_sigma_p']) for r in runs), default=float('nan')):.3g})"
+                 if runs else "")
+    return Claim(
+        "jacobian-nonsingular", source, statement, verdict,
+        "the smallest singular value of the geometric Jacobian (Pinocchio, sampled along the true "
+        f"motion) against {SINGULAR_SIGMA:g}, and the ZYX pitch against +-pi/2 (within "
+        f"{PITCH_MARGIN:g} rad), on every episode; the study runs' J and J_p from their validity audit",
+        {"episodes": eps, "study_runs_near": near_runs, "study_runs": len(runs),
+         "threshold": SINGULAR_SIGMA, "pitch_margin": PITCH_MARGIN},
+        f"Along the {len(eps)} episodes the smallest singular value of J is {lo['min_sigma']:.3g} "
+        f"({lo['name']}, t = {lo['min_sigma_t']:.3f} s) and |pitch| at most {pitch['max_abs_pitch']:.3g} "
+        f"rad ({pitch['name']})"
+        + (": " + ", ".join(e["name"] for e in near_ep) + " come near a singularity of J"
+           if near_ep else ": the suite's region of interest is nonsingular") + runs_text + ".")
