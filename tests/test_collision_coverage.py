@@ -311,3 +311,17 @@ def test_law_independence_and_jacobian_claims_can_fail():
     assert cc.law_independence(ev([1e-4, 2 * tol])).verdict is Verdict.DOES_NOT_HOLD
     assert cc.jacobian_nonsingular(ev([1e-4])).verdict is Verdict.HOLDS
     assert cc.jacobian_nonsingular(ev([1e-4], sigma=0.001)).verdict is Verdict.DOES_NOT_HOLD
+
+
+def test_spherical_wrist_claim_on_a_spherical_and_an_offset_wrist():
+    """The built-in arm's wrist axes meet at one point; a UR5's do not (its wrist_2 axis is
+    offset from wrist_1's by the link length d5 ~ 0.09 m): the claim says so for each."""
+    from robocheck.analyses.arm6r.robot import robot_file, wrist_centre_distance
+    from robocheck.analyses.collision_episodes.claims import spherical_wrist
+
+    lwr = spherical_wrist(SimpleNamespace(spherical_distance=wrist_centre_distance(load_robot(), HOME)))
+    assert lwr.verdict is Verdict.HOLDS
+    ur5 = load_robot(robot_file("ur5")[0])
+    d = wrist_centre_distance(ur5, np.zeros(6))
+    assert d > 0.01
+    assert spherical_wrist(SimpleNamespace(spherical_distance=d)).verdict is Verdict.DOES_NOT_HOLD

@@ -19,7 +19,7 @@ def all_claims(ev) -> list[Claim]:
     """Every claim that applies to this run, in report order."""
     from robocheck.analyses.collision_episodes.coverage_claims import coverage_claims
 
-    claims = [projector(ev), *null_space_gravity(ev), initial_momentum(ev), first_order(ev),
+    claims = [spherical_wrist(ev), projector(ev), *null_space_gravity(ev), initial_momentum(ev), first_order(ev),
               decay(ev), recovery(ev), detect_before_switch(ev), direct_severe(ev),
               hysteresis(ev), stop(ev), moves_away(ev), *coverage_claims(ev)]
     # a builder that finds no evidence returns an undecided claim, never nothing
@@ -27,6 +27,28 @@ def all_claims(ev) -> list[Claim]:
     if missing:
         raise TypeError(f"a claim builder returned {missing[0]!r} instead of a Claim")
     return claims
+
+
+#: a wrist counts as spherical when its three axes pass within this of one point [m]
+SPHERICAL_TOL = 1e-9
+
+
+def spherical_wrist(ev) -> Claim:
+    """The problem statement: a 6R arm with a spherical wrist (the axes of joints 4, 5, 6
+    meet at one point), checked on the robot of this run."""
+    statement = "the arm is a 6R robot with a spherical wrist (the axes of joints 4, 5 and 6 meet at one point)"
+    d = float(ev.spherical_distance)
+    holds = d < SPHERICAL_TOL
+    return Claim(
+        "spherical-wrist", "problem statement", statement,
+        Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
+        "the least-squares common point of the three wrist axes (Pinocchio's joint placements at the "
+        f"first episode's initial configuration) and its largest distance to an axis, against {SPHERICAL_TOL:g} m",
+        {"wrist_axes_distance_m": d, "tolerance_m": SPHERICAL_TOL},
+        f"The wrist axes meet within {d:.2g} m: " + (
+            "a spherical wrist, as the exam states." if holds else
+            "not a spherical wrist; nothing in the method needs one (the laws and the residual use the "
+            "whole model), but a force through the wrist centre then loads the wrist joints."))
 
 
 def _returns_to_a(ev) -> list[int]:
