@@ -113,10 +113,11 @@ ROUND_OFF = [
     ("$.data.robot.wrist_axes_distance_m", 1e-12,
      "distance between the wrist axes of a spherical wrist; 1e-16 m"),
     ("$.quantities[wrist_axes_distance].value", 1e-12, "the same distance"),
+    ("$.claims[spherical-wrist].evidence.wrist_axes_distance_m", 1e-12, "the same distance"),
 ]
 
 #: Keys of small floats that are stated, not computed (tolerances, step sizes): exact.
-CONSTANTS = {"tolerance", "rtol", "atol", "dt_s"}
+CONSTANTS = {"tolerance", "tolerance_m", "rtol", "atol", "dt_s"}
 
 
 def _pattern(glob: str) -> re.Pattern:

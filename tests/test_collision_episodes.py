@@ -363,8 +363,13 @@ def test_the_coverage_claims_on_the_suite(suite):
     runs = {n["law"]: n for n in null.evidence["runs"]}
     assert null.verdict is Verdict.DOES_NOT_HOLD
     assert runs["tau_0 = 0"]["drift_rad"] > 0.5 * runs["printed"]["drift_rad"] > 0
-    for n in runs.values():  # each read up to the moment it left the valid region, if it did
-        assert n["left_valid_region_in_B"] == (n["t_invalid"] is not None and n["t_invalid"] >= n["t_enter_B"])
+    # each read up to the moment it left the valid region, if it did: no further than all of B
+    for n in runs.values():
+        assert n["drift_rad"] <= n["whole_B_drift_rad"]
+        if n["after_entering_B_s"] is None:  # it stayed in the region through B: all of B read
+            assert n["drift_rad"] == n["whole_B_drift_rad"]
+        else:
+            assert n["first_violation"] and n["after_entering_B_s"] >= 0
 
 
 @pytest.mark.parametrize("files", [1, 2])

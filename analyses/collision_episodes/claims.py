@@ -690,8 +690,10 @@ def moves_away(ev) -> Claim:
         c = _contact_at_entry(ep, t_c)
         if c is None:
             continue
-        rows.append({"name": ep.name, "link": c.link, "point": list(c.point),
-                     "direction": away_direction(c).tolist(), **retreat(ev.robot, out.trace, c)})
+        got = retreat(ev.robot, out.trace, c)
+        rows.append({"name": ep.name, "link": c.link, **{k: got[k] for k in (
+            "t_enter_C", "away_at_window_m", "max_away_m", "away_at_end_m", "sideways_at_window_m",
+            "window_s")}})
     if not rows:
         return Claim("c-moves-away", source, statement, Verdict.UNDECIDED,
                      "needs an episode with a contact reaching C", {},

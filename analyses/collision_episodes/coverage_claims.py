@@ -869,6 +869,15 @@ def _null_run(r) -> dict:
             "drift_rad": drift, "peak_speed_rad_s": speed, "violations": r.get("violations", [])}
 
 
+def _null_row(n) -> dict:
+    """A drift-study run as its evidence row: ``after_entering_B_s`` None if it stayed in the
+    valid region through B; the drift and peak speed up to then, and over all of B."""
+    return {"law": n["law"], "states": n["states"], "after_entering_B_s": n["after_entering_B_s"],
+            "drift_rad": n["drift_rad"], "peak_speed_rad_s": n["peak_speed_rad_s"],
+            "whole_B_drift_rad": n["whole_B_drift_rad"],
+            "first_violation": (n["violations"] or [""])[0]}
+
+
 def _null_text(n) -> str:
     where = (f"leaves the valid region {n['after_entering_B_s']:.2f} s after entering B "
              f"(first left: {(n['violations'] or ['?'])[0]}), having drifted {n['drift_rad']:.2f} rad at up to "
@@ -899,7 +908,7 @@ def null_space_behaviour(ev) -> Claim:
     runs = {k: _null_run(r) for k, r in rows.items()}
     p, z = runs["printed"], runs["tau_0 = 0"]
     name, _ = _base(ev, "drift")
-    evidence = {"study": "drift", "base_episode": name, "runs": list(runs.values())}
+    evidence = {"study": "drift", "base_episode": name, "runs": [_null_row(n) for n in runs.values()]}
     if not p["valid"] and not p["left_valid_region_in_B"]:
         return Claim("eq12-null-space", source, statement, Verdict.UNDECIDED, "drift study", evidence,
                      f"The printed law's run left the valid region before B: {_null_text(p)}.")
