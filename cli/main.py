@@ -986,11 +986,18 @@ class _executor:
         if exc_type is not None and not issubclass(exc_type, Exception):
             # interrupted (Ctrl-C, SIGTERM): stop the workers now, do not wait for them
             processes = list((getattr(self.pool, "_processes", None) or {}).values())
+            manager = getattr(self.pool, "_executor_manager_thread", None)
             self.pool.shutdown(wait=False, cancel_futures=True)
             for p in processes:
                 p.terminate()
             for p in processes:
                 p.join(timeout=5)
+            # Wait for the pool's manager thread to see its workers gone and close its wakeup
+            # pipe: otherwise Python's exit hook for process pools writes to that pipe while
+            # the thread closes it (unlocked in CPython 3.11, gh-125451), and the user sees
+            # "OSError: [Errno 9] Bad file descriptor" after "robocheck: aborted"
+            if manager is not None:
+                manager.join(timeout=5)
         else:
             self.pool.shutdown(wait=True, cancel_futures=True)
         return False

@@ -199,9 +199,26 @@ def _item(key: str, value: Any, depth: int) -> Item:
     if (isinstance(data, list) and data and depth < 2
             and all(isinstance(r, dict) and r for r in data)):
         columns = list(dict.fromkeys(k for r in data for k in r))
-        cells = [[short_text(r.get(c), EVIDENCE_DIGITS) for c in columns] for r in data]
+        cells = [[cell_text(r.get(c)) for c in columns] for r in data]
         return Item(key, "rows", Rows(columns, cells))
     return Item(key, "text", short_text(data, EVIDENCE_DIGITS))
+
+
+def cell_text(value: Any) -> str:
+    """A table cell: :func:`short_text`, except that a list of sentences (a run's violations,
+    in the order they happened) shows its first and how many follow -- the whole list stays
+    in the JSON, and a cell of twenty sentences would be a page tall.
+
+    >>> cell_text(["joint_5 velocity 17 rad/s", "joint_3 velocity 5.7 rad/s"]), cell_text([])
+    ('joint_5 velocity 17 rad/s (and 1 more)', '[]')
+    >>> cell_text(["joint_5 velocity 17 rad/s"]), cell_text([0.5, 2])
+    ('joint_5 velocity 17 rad/s', '[0.5, 2]')
+    """
+    value = plain(value)
+    if isinstance(value, list) and value and all(isinstance(v, str) and " " in v for v in value):
+        more = f" (and {len(value) - 1} more)" if len(value) > 1 else ""
+        return prose(value[0]) + more
+    return short_text(value, EVIDENCE_DIGITS)
 
 
 def short_text(value: Any, digits: int = EVIDENCE_DIGITS) -> str:

@@ -249,7 +249,7 @@ def test_null_space_claim_tells_a_reaction_from_a_gravity_collapse():
     out = claim(result("printed", 2.0, False, 1.5), result("tau_0 = 0", 0.05))
     p = next(n for n in out.evidence["runs"] if n["law"] == "printed")
     assert out.verdict is Verdict.DOES_NOT_HOLD and p["after_entering_B_s"] == pytest.approx(0.5)
-    assert p["whole_B_drift_rad"] == 2.0 and "beyond its limit" in p["first_violation"]
+    assert p["whole_B_drift_rad"] == 2.0 and "beyond its limit" in p["violations"][0] and p["valid"] is False
     assert p["drift_rad"] == pytest.approx(1.0)  # the drift when it left the region, not after
     before = claim(result("printed", 2.0, False, 0.5), result("tau_0 = 0", 0.05))
     assert before.verdict is Verdict.UNDECIDED

@@ -369,7 +369,7 @@ def test_the_coverage_claims_on_the_suite(suite):
         if n["after_entering_B_s"] is None:  # it stayed in the region through B: all of B read
             assert n["drift_rad"] == n["whole_B_drift_rad"]
         else:
-            assert n["first_violation"] and n["after_entering_B_s"] >= 0
+            assert n["violations"] and not n["valid"] and n["after_entering_B_s"] >= 0
 
 
 @pytest.mark.parametrize("files", [1, 2])
@@ -483,3 +483,32 @@ def test_inputs_are_read_once_and_again_when_a_file_changes(tmp_path, monkeypatc
     from robocheck.analyses.collision_episodes.plan import _content_stamp
 
     assert _content_stamp(fifo) is None and _content_stamp(tmp_path / "missing.yaml") is None
+
+
+def test_every_study_run_says_whether_it_stayed_valid(suite):
+    """Issue 23, done-when 1: every simulated run in a claim's evidence (a row with the states
+    it visited) carries ``valid``, and an invalid one names what it left (URDF limits,
+    singularity, divergence); at least the known leavers (law (12) as printed, the 100 N/m
+    wall) are among the invalid ones, so the walk sees study rows at all."""
+    res, _ = suite
+    rows = []
+
+    def walk(x, cid):
+        if isinstance(x, dict):
+            if "states" in x:
+                rows.append((cid, x))
+            for v in x.values():
+                walk(v, cid)
+        elif isinstance(x, (list, tuple)):
+            for v in x:
+                walk(v, cid)
+
+    for c in res.claims:
+        walk(c.evidence, c.id)
+    assert len(rows) > 100
+    for cid, row in rows:
+        assert row.get("valid") in (True, False), (cid, row)
+        if row["valid"] is False:
+            assert row.get("violations") and all(isinstance(v, str) and v for v in row["violations"]), (cid, row)
+    invalid = {cid for cid, row in rows if row["valid"] is False}
+    assert {"eq12-null-space", "b-to-c"} <= invalid

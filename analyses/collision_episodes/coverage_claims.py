@@ -871,11 +871,12 @@ def _null_run(r) -> dict:
 
 def _null_row(n) -> dict:
     """A drift-study run as its evidence row: ``after_entering_B_s`` None if it stayed in the
-    valid region through B; the drift and peak speed up to then, and over all of B."""
+    valid region through B; the drift and peak speed up to then, and over all of B; ``valid``
+    and, in the order first left, the ``violations``."""
     return {"law": n["law"], "states": n["states"], "after_entering_B_s": n["after_entering_B_s"],
             "drift_rad": n["drift_rad"], "peak_speed_rad_s": n["peak_speed_rad_s"],
-            "whole_B_drift_rad": n["whole_B_drift_rad"],
-            "first_violation": (n["violations"] or [""])[0]}
+            "whole_B_drift_rad": n["whole_B_drift_rad"], "valid": n["valid"],
+            "violations": n["violations"]}
 
 
 def _null_text(n) -> str:
@@ -952,7 +953,7 @@ def law_independence_rows(ev) -> list[dict]:
         if pts:
             out.append({"study": "drift", "law": f"law B {r['value']}", "states": r["states"],
                         "gap_N_m": pts[-1][1], "read_to_s": pts[-1][0], "peak_tau_c": r["peak_tau_c"],
-                        "valid": r.get("valid") is not False})
+                        "valid": r.get("valid") is not False, "violations": r.get("violations", [])})
     for study, law in (("eq13", "law (13)"), ("eq13-nog", "law (13) without g")):
         r = _find(_rows(ev, study, True), "ideal")
         if r is not None and r.get("residual_gap") is not None:
