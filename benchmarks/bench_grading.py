@@ -2,7 +2,7 @@
 
 - a sandbox worker's start (Python + sympy + the parser imported once);
 - 200 sandboxed calls of a trivial function (the pipe round trip per call);
-- 200 hostile condition answers judged ``invalid`` through the sandbox (``9**9**9``,
+- 200 hostile condition answers judged ``unreadable`` through the sandbox (``9**9**9``,
   ``__import__('os')``, deep nesting ...): the issue's target is under 1 s each;
 - a timeout: a 10 s sleep stopped at 0.5 s, and the fresh worker after it;
 - 200 generated submissions (answers drawn from the four examples, each text
@@ -45,8 +45,8 @@ def hostile():
     for k in range(200):
         # a library judge (this file is loaded by path, so the worker could not import a judge of its own)
         j = judge_in_sandbox(judge_condition, "trans_BA", HOSTILE[k % len(HOSTILE)], sandbox=box)
-        if j.verdict is not Verdict.INVALID:
-            raise AssertionError(f"{HOSTILE[k % len(HOSTILE)][:20]!r} was not invalid")
+        if j.verdict is not Verdict.UNREADABLE:
+            raise AssertionError(f"{HOSTILE[k % len(HOSTILE)][:20]!r} was not unreadable")
     return {"answers": 200}
 
 
@@ -112,7 +112,7 @@ def class_2_jobs():
 BENCHMARKS = [
     ("grading: sandbox worker start (sympy and the parser imported)", None, start),
     ("grading: 200 sandboxed calls of a trivial function", None, round_trips),
-    ("grading: 200 hostile answers judged invalid in the sandbox", 200 * 1.0, hostile),
+    ("grading: 200 hostile answers judged unreadable in the sandbox", 200 * 1.0, hostile),
     ("grading: a 10 s sleep stopped at 0.5 s, then a fresh worker", 0.5 + 2.0, timeout),
     ("grading: 200 generated submissions, 1 job", None, class_1_job),
     ("grading: 200 generated submissions, 2 jobs", 60.0, class_2_jobs),

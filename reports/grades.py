@@ -33,7 +33,7 @@ GRADE_FORMATS = ("csv", "json", "html", "pdf", "gradescope")
 #: characters that make a spreadsheet read a cell as a formula
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 #: verdicts in the order the summary lists them
-VERDICTS = ("correct", "incorrect", "invalid", "undecided", "missing")
+VERDICTS = ("correct", "incorrect", "unreadable", "undecided", "missing")
 
 
 def parse_grade_formats(text: str) -> list[str]:
@@ -440,7 +440,7 @@ def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str],
 # -- PDF -----------------------------------------------------------------------------
 
 #: verdict -> colour of its label in the PDF (the HTML's colours)
-VERDICT_COLOURS = {"correct": "#1a7f37", "incorrect": "#cf222e", "invalid": "#57606a",
+VERDICT_COLOURS = {"correct": "#1a7f37", "incorrect": "#cf222e", "unreadable": "#57606a",
                    "undecided": "#9a6700", "missing": "#57606a"}
 
 

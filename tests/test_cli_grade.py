@@ -96,7 +96,7 @@ def test_every_read_answer_is_typeset(graded):
         for e in sub["entries"]:
             given, reference = _answer_block(text, e["key"])
             assert "<math" in reference, (sub["file"], e["key"])
-            read = e["verdict"] not in ("invalid", "missing", "undecided")
+            read = e["verdict"] not in ("unreadable", "missing", "undecided")
             assert ("<math" in given) == read, (sub["file"], e["key"], e["verdict"])
             checked += read
     assert checked >= 40  # four example files and the hostile one, most answers read
@@ -116,7 +116,7 @@ def test_a_hostile_name_and_answer_are_shown_literally_and_never_run(graded):
     _, out, doc = graded
     sub = next(s for s in doc["submissions"] if s["file"].endswith("zz-hostile.yaml"))
     m = next(e for e in sub["entries"] if e["key"] == "M")
-    assert sub["student"] == HOSTILE_NAME and m["answer"] == HOSTILE_ANSWER and m["verdict"] == "invalid"
+    assert sub["student"] == HOSTILE_NAME and m["answer"] == HOSTILE_ANSWER and m["verdict"] == "unreadable"
     page = next((out / "students").glob("*zz-hostile.html")).read_text()
     assert "<b>" not in page and "&lt;b&gt;&amp;&#34;&#39;#[" in page
     given, _ = _answer_block(page, "M")
@@ -142,7 +142,7 @@ def test_the_students_slips_are_found(graded):
     assert bruno["trans_AB"]["verdict"] == "incorrect"
     chiara = {e["key"]: e for s in doc["submissions"] if s["file"].endswith("chiara-example.yaml")
               for e in s["entries"]}
-    assert chiara["g"]["verdict"] == "invalid" and chiara["qdd0"]["verdict"] == "missing"
+    assert chiara["g"]["verdict"] == "unreadable" and chiara["qdd0"]["verdict"] == "missing"
     page = next((out / "students").glob("*chiara*.html")).read_text()
     assert "Chiara &lt;Example&gt; &amp; co" in page and "<Example>" not in page
     rows = list(csv.reader(io.StringIO((out / "grades.csv").read_text())))

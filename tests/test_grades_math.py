@@ -67,7 +67,7 @@ def test_every_printed_form_compiles_and_converts():
 
 
 def test_an_unread_answer_is_never_typeset():
-    sub = {"entries": [{"key": "M", "verdict": "invalid", "score": 0.0, "max_score": 2.0,
+    sub = {"entries": [{"key": "M", "verdict": "unreadable", "score": 0.0, "max_score": 2.0,
                         "method": "parse", "feedback": "no", "answer": "q1 +", "answer_format": "text",
                         "reference": "m2"}]}
     m2 = parse_expression("m2")
@@ -85,7 +85,7 @@ NAMES = ['<b>&"\'#[', '$x$ #eval("1")', *HOSTILE]
 def _batch():
     subs = [{"file": f"s{k}.yaml", "student": name, "status": "graded", "error": "",
              "score": 0.0, "max_score": 2.0,
-             "entries": [{"key": "M", "verdict": "invalid", "score": 0.0, "max_score": 2.0,
+             "entries": [{"key": "M", "verdict": "unreadable", "score": 0.0, "max_score": 2.0,
                           "method": "parse", "feedback": f"about {name}", "answer": name,
                           "answer_format": "text", "reference": "[[I1, 0], [0, m2]]"}]}
             for k, name in enumerate(NAMES)]

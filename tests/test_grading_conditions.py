@@ -82,7 +82,7 @@ def test_refused_conditions_are_invalid_with_a_reason(text):
     with pytest.raises(ParseError):
         parse_condition(text)
     j = judge_condition("trans_BA", text)
-    assert j.verdict is Verdict.INVALID and j.evidence["reason"]
+    assert j.verdict is Verdict.UNREADABLE and j.evidence["reason"]
 
 
 def test_the_grid_straddles_every_threshold():

@@ -115,7 +115,7 @@ def test_latex_answers_are_judged():
 def test_hostile_answers_are_invalid():
     for text in ("__import__('os').system('true')", "q1.__class__", "(lambda: 1)()", "q1**99999",
                  "(" * 500 + "q1" + ")" * 500, "q1+" * 2000):
-        assert judge_exercise1("q2_min", text).verdict.value == "invalid"
+        assert judge_exercise1("q2_min", text).verdict.value == "unreadable"
 
 
 def test_a_regrade_gives_the_same_judgement():

@@ -92,5 +92,5 @@ def test_hostile_laws_are_invalid_fast():
     for text in ("__import__('os')", "J.__class__", "inv(" * 200 + "M" + ")" * 200, "M @ " * 2000 + "g",
                  "(lambda x: x)(g)", "g + 1"):
         start = time.perf_counter()
-        assert judge_exercise2("tau_C", text).verdict.value == "invalid"
+        assert judge_exercise2("tau_C", text).verdict.value == "unreadable"
         assert time.perf_counter() - start < 1.0

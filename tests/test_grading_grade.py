@@ -72,7 +72,7 @@ def test_bruno_has_his_slips(examples):
 def test_chiara_partial_hostile_and_unknown(examples):
     chiara = examples[0]["chiara-example.yaml"]
     v = _verdicts(chiara)
-    assert v["g"] == "invalid" and v["C"] == "correct" and "c" not in v
+    assert v["g"] == "unreadable" and v["C"] == "correct" and "c" not in v
     assert v["qdd0"] == v["tau_A"] == "missing"
     assert chiara.unknown_keys == ("energy",)
     assert examples[1].summary()["unknown_keys"] == {chiara.file: ["energy"]}
@@ -110,7 +110,7 @@ def test_a_batch_survives_bad_files_and_a_regrade_gives_the_same_bytes(tmp_path)
     assert "b.yaml:" in bad["b.yaml"] and "malformed" in bad["b.yaml"]
     assert "c.yaml:1" in bad["c.yaml"] and "student" in bad["c.yaml"]
     d = next(s for s in first.submissions if s.file.endswith("d.yaml"))
-    assert _verdicts(d)["M"] == "invalid" and _verdicts(d)["q2_min"] == "correct"
+    assert _verdicts(d)["M"] == "unreadable" and _verdicts(d)["q2_min"] == "correct"
     again = grade_batch([tmp_path])
     assert first.json_text() == again.json_text()
     assert first.summary()["unreadable"] == 2
@@ -141,7 +141,7 @@ def test_a_hostile_answer_is_invalid_in_under_a_second(tmp_path):
         for key, text in hostile.items():
             start = time.perf_counter()
             j = judge_in_sandbox(judge_answer, key, text, sandbox=box, timeout=5.0)
-            assert j.verdict.value == "invalid", (key, j.feedback)
+            assert j.verdict.value == "unreadable", (key, j.feedback)
             assert time.perf_counter() - start < 1.0, key
     assert not (tmp_path / "pwned").exists()
 

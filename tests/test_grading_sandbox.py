@@ -96,7 +96,7 @@ def test_judge_in_sandbox_maps_outcomes_to_verdicts(box):
     ok = judge_in_sandbox(parse_judge, "M", "m2", sandbox=box, max_score=2.0)
     assert ok.verdict is Verdict.CORRECT and ok.score == 2.0
     invalid = judge_in_sandbox(parse_judge, "M", "9**9**9", sandbox=box)
-    assert invalid.verdict is Verdict.INVALID and "exponent" in invalid.evidence["reason"]
+    assert invalid.verdict is Verdict.UNREADABLE and "exponent" in invalid.evidence["reason"]
     slow = judge_in_sandbox(sleep_judge, "M", 10, sandbox=box, timeout=0.5)
     assert slow.verdict is Verdict.UNDECIDED and "within 0.5 s" in slow.feedback
     crashed = judge_in_sandbox(crash_judge, "M", 3, sandbox=box)

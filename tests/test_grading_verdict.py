@@ -10,7 +10,7 @@ from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 
 def test_the_five_verdicts():
-    assert [v.value for v in Verdict] == ["correct", "incorrect", "invalid", "undecided", "missing"]
+    assert [v.value for v in Verdict] == ["correct", "incorrect", "unreadable", "undecided", "missing"]
 
 
 def test_a_judgement_checks_its_score_and_verdict():
@@ -33,7 +33,7 @@ def test_the_record_is_the_json_entry_of_issue_9():
 
 
 def test_missing_invalid_undecided_score_nothing_and_say_why():
-    for j in (AnswerJudgement.missing("M", 2.0), AnswerJudgement.invalid("M", "bad", 2.0),
+    for j in (AnswerJudgement.missing("M", 2.0), AnswerJudgement.unreadable("M", "bad", 2.0),
               AnswerJudgement.undecided("M", "timed out", 2.0)):
         assert j.score == 0.0 and j.max_score == 2.0 and j.feedback
     assert "teacher" in AnswerJudgement.undecided("M", "timed out").feedback

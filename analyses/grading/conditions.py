@@ -326,12 +326,12 @@ def judge_condition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement
     ``"accepted_variant"``), ``incorrect`` (with the first disagreeing point
     in ``evidence["first_disagreement"]`` and, when recognised,
     ``evidence["recognised"]``: ``missing_upper_bound``,
-    ``missing_lower_bound`` or ``boundary``), or ``invalid`` (refused text).
+    ``missing_lower_bound`` or ``boundary``), or ``unreadable`` (refused text).
     """
     try:
         condition = parse_condition(answer) if isinstance(answer, str) else answer
     except ParseError as exc:
-        return AnswerJudgement.invalid(key, exc.reason, max_score)
+        return AnswerJudgement.unreadable(key, exc.reason, max_score)
     text = reference(key)
     expected = parse_condition(text)
     result = compare_conditions(condition, expected)

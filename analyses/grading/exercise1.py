@@ -197,13 +197,13 @@ def judge_exercise1(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
     ``shape``); vectors and matrices are judged entry by entry and score
     ``max_score`` times the fraction of right entries.  ``evidence`` holds
     ``entries`` (one record per entry), ``recognised`` (error ids) and
-    ``seed``.  Raises nothing for bad text: a refused answer is ``invalid``.
+    ``seed``.  Raises nothing for bad text: a refused answer is ``unreadable``.
     """
     spec = answer_key(key)
     try:
         value = parse_answer(key, answer)
     except ParseError as exc:
-        return AnswerJudgement.invalid(key, exc.reason, max_score)
+        return AnswerJudgement.unreadable(key, exc.reason, max_score)
     seed = answer_seed(key, answer)
     refs = references()
     if key == "C":

@@ -179,7 +179,7 @@ def judge_exercise2(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
     try:
         law = parse_answer(key, answer)
     except ParseError as exc:
-        return AnswerJudgement.invalid(key, exc.reason, max_score)
+        return AnswerJudgement.unreadable(key, exc.reason, max_score)
     seed = answer_seed(key, answer)
     states = random_states(seed)
     evidence: dict[str, Any] = {"seed": seed, "states": len(states), "reference": reference(key),

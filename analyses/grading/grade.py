@@ -65,7 +65,7 @@ def judge_answer(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudgeme
     from robocheck.analyses.grading.parse import ParseError, parse_answer
 
     judged = _judge_by_kind(key, answer, max_score)
-    if judged.verdict is Verdict.INVALID:
+    if judged.verdict is Verdict.UNREADABLE:
         return judged
     try:
         parsed = parse_answer(key, answer)  # cached: the judge has just parsed it
@@ -241,7 +241,7 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
         if answered is None:
             entries.append(AnswerJudgement.missing(key, points))
         elif answered in sub.problems:
-            entries.append(AnswerJudgement.invalid(answered, sub.problems[answered], points,
+            entries.append(AnswerJudgement.unreadable(answered, sub.problems[answered], points,
                                                    method="submission"))
         else:
             box.call(warm_up, timeout=WARM_UP_TIMEOUT)

@@ -271,7 +271,7 @@ def judge_in_sandbox(judge: Callable[..., AnswerJudgement], key: str, answer: An
 
     A timeout or a crash gives ``undecided`` with the reason; a
     :class:`~robocheck.analyses.grading.parse.ParseError` raised by the judge
-    gives ``invalid``; any other exception ``undecided`` naming it.
+    gives ``unreadable``; any other exception ``undecided`` naming it.
     ``sandbox=None`` uses :func:`shared_sandbox`.
     """
     box = sandbox if sandbox is not None else shared_sandbox()
@@ -282,7 +282,7 @@ def judge_in_sandbox(judge: Callable[..., AnswerJudgement], key: str, answer: An
         return AnswerJudgement.undecided(key, f"the judge returned {type(outcome.value).__name__}",
                                          max_score)
     if outcome.status == "error" and outcome.error_type.endswith("ParseError"):
-        return AnswerJudgement.invalid(key, outcome.message, max_score)
+        return AnswerJudgement.unreadable(key, outcome.message, max_score)
     reason = (outcome.message if outcome.status != "error"
               else f"judging failed: {outcome.error_type.rsplit('.', 1)[-1]}: {outcome.message}")
     return AnswerJudgement.undecided(key, reason, max_score)

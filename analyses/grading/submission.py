@@ -20,7 +20,7 @@ submission needs.
 
 An answer is text, ``{latex: text}`` (:class:`Latex`), or a plain YAML
 number (``crossover_ratio: 23`` reads as the text ``"23"``).  An answer of
-another type makes that entry a *problem* (judged ``invalid`` with the
+another type makes that entry a *problem* (judged ``unreadable`` with the
 reason), not the file; an unknown key is listed in ``unknown_keys`` and
 ignored.
 """

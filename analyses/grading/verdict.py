@@ -21,14 +21,14 @@ from typing import Any, Mapping
 class Verdict(enum.Enum):
     """The outcome of judging one answer.
 
-    ``invalid``: the answer could not be read (refused by the parser, wrong
+    ``unreadable``: the answer could not be read (refused by the parser, wrong
     type); ``undecided``: judging ran out of time or failed, listed for the
     teacher's review, never a silent zero; ``missing``: no answer given.
     """
 
     CORRECT = "correct"
     INCORRECT = "incorrect"
-    INVALID = "invalid"
+    UNREADABLE = "unreadable"
     UNDECIDED = "undecided"
     MISSING = "missing"
 
@@ -90,14 +90,14 @@ class AnswerJudgement:
         return cls(key, Verdict.MISSING, 0.0, max_score, "submission", "no answer given")
 
     @classmethod
-    def invalid(cls, key: str, reason: str, max_score: float = 1.0,
+    def unreadable(cls, key: str, reason: str, max_score: float = 1.0,
                 method: str = "parse") -> "AnswerJudgement":
         """An answer that could not be read, with the reason.
 
-        >>> AnswerJudgement.invalid("M", "unknown name 'x'").feedback
+        >>> AnswerJudgement.unreadable("M", "unknown name 'x'").feedback
         "the answer could not be read: unknown name 'x'"
         """
-        return cls(key, Verdict.INVALID, 0.0, max_score, method,
+        return cls(key, Verdict.UNREADABLE, 0.0, max_score, method,
                    f"the answer could not be read: {reason}", {"reason": reason})
 
     @classmethod
