@@ -1,0 +1,20 @@
+# a phone keyboard: unicode symbols, sub- and superscripts, a leading NAME =
+student: "Dmitri Ivanov"
+exam: robotics2-2017-09-21
+answers:
+  M: "M = [[I₁ + I₂ + m₂·q₂², 0], [0, m₂]]"
+  c: "c = [2·m₂·q₂·dq1·dq2, −m₂·q₂·dq1²]"
+  g: "g = [m₂·g₀·sin(α)·q₂·cos(q₁), m₂·g₀·sin(α)·sin(q₁)]"
+  qdd0: "[(τ − m₂·g₀·sin(α)·q₂·cos(q₁))/(I₁ + I₂ + m₂·q₂²), (F − m₂·g₀·sin(α)·sin(q₁))/m₂]"
+  pdd0_norm2: "F²/m₂² + (q₂ + d_c2)²·τ²/(I₁ + I₂ + m₂·q₂²)²"
+  q2_min: "q2_min = -d_c2"
+  q2_max: "−L2/2 + sqrt((L2/2)² + I1/m2 + L2²/12)"
+  crossover_ratio: "I1/I2 = 23"
+  rdot: "K @ (tau_c − r)"
+  tau_A: "tau_A = M @ inv(J) @ (ddx_d + K_D @ (dx_d − J @ dq) + K_P @ (x_d − f) − Jdot @ dq) + C @ dq + g + tau_f"
+  tau_B: "J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d − J_p @ dq) + K_Pp @ (p_d − f_p) − Jdot_p @ dq + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I − J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0"
+  tau_C: "tau_C = g + K_r @ r"
+  trans_AB: "r_mild ≤ ‖r‖ < r_severe"
+  trans_AC: "‖r‖ ≥ r_severe"
+  trans_BC: "‖r‖ ≥ r_severe"
+  trans_BA: "‖r‖ < r_low"

@@ -1,0 +1,20 @@
+# a hurried script: blanks, prose where a formula is asked, a few right answers
+student: "Greta Müller"
+exam: robotics2-2017-09-21
+answers:
+  M: "the inertia matrix is diagonal"
+  c: ""
+  g: "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"
+  qdd0: "see the sheet"
+  pdd0_norm2: ""
+  q2_min: "-d_c2"
+  q2_max: ""
+  crossover_ratio: "23"
+  rdot: "K @ (tau_c - r)"
+  tau_A: ""
+  tau_B: ""
+  tau_C: "g + K_r @ r"
+  trans_AB: "norm_r >= r_mild and norm_r < r_severe"
+  trans_AC: "norm_r >= r_severe"
+  trans_BC: "norm_r >= r_severe"
+  trans_BA: ""

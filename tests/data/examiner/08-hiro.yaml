@@ -1,0 +1,20 @@
+# the factorisation C instead of c, expanded forms, decimals, another grouping of the laws
+student: "Hiro Tanaka"
+exam: robotics2-2017-09-21
+answers:
+  M: "[[I1 + I2 + m2*q2*q2, 0], [0, m2]]"
+  C: "[[m2*q2*dq2, m2*q2*dq1], [-m2*q2*dq1, 0]]"
+  g: "[m2*g0*q2*sin(alpha)*cos(q1), m2*g0*sin(alpha)*sin(q1)]"
+  qdd0: "[tau/(I1 + I2 + m2*q2**2) - m2*g0*sin(alpha)*q2*cos(q1)/(I1 + I2 + m2*q2**2), F/m2 - g0*sin(alpha)*sin(q1)]"
+  pdd0_norm2: "F**2/m2**2 + tau**2*(q2**2 + 2*q2*d_c2 + d_c2**2)/(I1 + I2 + m2*q2**2)**2"
+  q2_min: "-0.5*L2"
+  q2_max: "-0.5*L2 + sqrt(L2**2/3 + I1/m2)"
+  crossover_ratio: "23.0"
+  rdot: "K @ tau_c - K @ r"
+  tau_A: "M @ inv(J) @ (ddx_d - Jdot @ dq + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f)) + C @ dq + g + tau_f"
+  tau_B: "J_p.T @ Lambda @ (ddp_d - Jdot_p @ dq + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p)) + J_p.T @ Lambda @ J_p @ inv(M) @ (C @ dq + g + tau_f) + tau_0 - J_p.T @ Lambda @ J_p @ inv(M) @ tau_0"
+  tau_C: "g + 1*K_r @ r"
+  trans_AB: "norm_r < r_severe and norm_r >= r_mild"
+  trans_AC: "r_severe <= norm_r"
+  trans_BC: "norm_r >= r_severe"
+  trans_BA: "r_low > norm_r"

@@ -1,0 +1,20 @@
+# wrong physics, well typed: every answer readable, most of them wrong
+student: "Lena Schmidt"
+exam: robotics2-2017-09-21
+answers:
+  M: "[[I1 + I2 + m2*q2**2, 0], [0, I2 + m2]]"
+  c: "[2*m2*q2*dq1*dq2, 0]"
+  g: "[m2*g0*cos(alpha)*q2*cos(q1), m2*g0*cos(alpha)*sin(q1)]"
+  qdd0: "[tau/(I1 + I2 + m2*q2**2), F/m2]"
+  pdd0_norm2: "F**2/m2**2 + tau**2/(I1 + I2 + m2*q2**2)**2"
+  q2_min: "0"
+  q2_max: "L2"
+  crossover_ratio: "12"
+  rdot: "K @ tau_c"
+  tau_A: "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq)"
+  tau_B: "J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq)"
+  tau_C: "g - K_r @ r"
+  trans_AB: "norm_r >= r_low and norm_r < r_mild"
+  trans_AC: "norm_r >= r_mild"
+  trans_BC: "norm_r >= r_mild"
+  trans_BA: "norm_r < 0.5*r_low"
