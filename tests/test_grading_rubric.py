@@ -77,3 +77,60 @@ def test_rules_and_partial_credit():
     r = parse_rubric(data)
     j = AnswerJudgement("M", Verdict.INCORRECT, 0.75, 1.0, "numeric", "x", {"recognised": ["offdiagonal_M"]})
     assert r.apply(j).score == 1.5
+
+
+@pytest.mark.parametrize("value", [-0.1, 1.5, "half", True, float("nan")])
+def test_the_unreadable_fraction_is_validated(value):
+    data = _valid()
+    data["unreadable"] = value
+    with pytest.raises(InputError) as exc:
+        parse_rubric(data, "r.yaml")
+    text = str(exc.value)
+    assert text.startswith("r.yaml: unreadable: must be a fraction of the points in [0, 1]")
+    assert "\n" not in text
+
+
+def test_unreadable_answers_earn_the_rubrics_fraction():
+    # default 0: the pack's rubric gives nothing for an answer nobody could read
+    j = AnswerJudgement.unreadable("tau_B", "unknown name 'x'", 1.0)
+    assert default_rubric().unreadable == 0.0 and default_rubric().apply(j).score == 0.0
+    data = _valid()
+    data["unreadable"] = 0.4
+    data["keys"]["tau_B"] = {"points": 3}
+    out = parse_rubric(data).apply(j)
+    # 0.4 of 3 points, by hand: 1.2
+    assert out.score == pytest.approx(1.2) and out.max_score == 3.0
+    assert out.verdict is Verdict.UNREADABLE and out.evidence["unreadable_credit"] == 0.4
+    # only unreadable answers: an incorrect or missing one is not raised to the floor
+    wrong = AnswerJudgement("tau_B", Verdict.INCORRECT, 0.0, 1.0, "numeric", "x", {"recognised": []})
+    assert parse_rubric(data).apply(wrong).score == 0.0
+    assert parse_rubric(data).apply(AnswerJudgement.missing("tau_B", 1.0)).score == 0.0
+
+
+def test_the_boundary_rule_gives_half_by_default_on_every_condition():
+    r = default_rubric()
+    for key in ("trans_AB", "trans_AC", "trans_BC", "trans_BA"):
+        j = AnswerJudgement(key, Verdict.INCORRECT, 0.0, 1.0, "grid", "at ||r|| = 6",
+                            {"recognised": ["boundary"]})
+        out = r.apply(j)
+        assert out.score == 0.5 * r.points(key) and out.evidence["rule"] == "boundary"
+
+
+def test_the_rule_gives_at_least_its_score_as_the_docs_say():
+    # off-diagonal M: 3 of 4 entries right is 1.5 of 2 points, above the rule's 0.25 x 2
+    r = default_rubric()
+    j = AnswerJudgement("M", Verdict.INCORRECT, 0.75, 1.0, "numeric", "M[1,2] is wrong",
+                        {"recognised": ["offdiagonal_M"]})
+    assert r.apply(j).score == 1.5
+    j = AnswerJudgement("M", Verdict.INCORRECT, 0.0, 1.0, "numeric", "all wrong",
+                        {"recognised": ["offdiagonal_M"]})
+    assert r.apply(j).score == 0.5
+    from robocheck.analyses.grading import rubric as R
+    assert "instead" not in R.__doc__
+    assert "instead" not in r_text()
+
+
+def r_text():
+    from robocheck.analyses.exams import exam
+
+    return exam().rubric.read_text()

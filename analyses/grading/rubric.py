@@ -3,6 +3,7 @@
 A rubric file (the default is the exam pack's, ``analyses/exams/<pack>/rubric.yaml``)::
 
     name: default
+    unreadable: 0           # the fraction of a key's points an unreadable answer earns
     keys:
       c:
         points: 2
@@ -12,11 +13,17 @@ A rubric file (the default is the exam pack's, ``analyses/exams/<pack>/rubric.ya
 
 Every key of the exam except ``C`` must be listed (``c`` covers an answer
 given as ``C``).  ``rules`` are tried in order; the first whose ``when``
-names an error the judge recognised (``evidence["recognised"]``) gives
-``score`` (a fraction of ``points``) instead of the judged score and adds
-its ``feedback``: a potential response tree of depth one, as in STACK, and
-no more, so a rubric stays easy to read.  A rule never applies to a
-correct answer, and never lowers a score.
+names an error the judge recognised (``evidence["recognised"]``) applies:
+the answer earns at least ``score`` (a fraction of ``points``) -- the larger
+of that and the judged score (the fraction of right entries, say), so a rule
+never lowers a score -- and its ``feedback`` is added: a potential response
+tree of depth one, as in STACK, and no more, so a rubric stays easy to read.
+A rule never applies to a correct answer.
+
+``unreadable`` (top level, default 0) is the fraction of a key's points an
+answer that could not be read (:attr:`Verdict.UNREADABLE`) earns: such
+answers are listed for the teacher's review, and a rubric may give them a
+floor of credit meanwhile; ``evidence["unreadable_credit"]`` records it.
 
 >>> r = default_rubric()
 >>> r.name, r.max_score
@@ -37,11 +44,14 @@ from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 #: the keys a rubric gives points to (``C`` is scored as ``c``)
 SCORED_KEYS = tuple(k for k in KEYS if k != "C")
 #: every error id a judge may recognise, so a rule's ``when`` can be checked
-RECOGNISED_IDS = ("coriolis_factor_2", "gravity_sign", "offdiagonal_M", "I2_forgotten",
-                  "scalar_for_vector", "taylor_estimate", "boundary_case_ignored",
-                  "sign_error_10", "missing_jdot_dq", "projector_full_J",
+RECOGNISED_IDS = ("coriolis_factor_2", "coriolis_sign", "gravity_sign", "offdiagonal_M",
+                  "I2_forgotten", "scalar_for_vector", "taylor_estimate", "boundary_case_ignored",
+                  "sign_error_10", "missing_jdot_dq", "projector_full_J", "gains_of_6d_task",
+                  "transposed_jacobian", "missing_projector",
                   "projector_not_dynamically_consistent", "gravity_missing_13",
-                  "missing_upper_bound", "missing_lower_bound", "boundary", "no_hysteresis")
+                  "missing_term", "sign_error", "accepted_variant",
+                  "missing_upper_bound", "missing_lower_bound", "boundary", "no_hysteresis",
+                  "hysteresis_wrong_threshold", "wrong_threshold")
 PARTIAL = ("entry", "none")
 MAX_RULES = 10
 
@@ -66,11 +76,13 @@ class KeyRubric:
 
 @dataclass(frozen=True)
 class Rubric:
-    """A validated rubric: ``name``, ``keys`` (key -> :class:`KeyRubric`), ``source`` (file)."""
+    """A validated rubric: ``name``, ``keys`` (key -> :class:`KeyRubric`), ``source`` (file),
+    ``unreadable`` (the fraction of the points an unreadable answer earns)."""
 
     name: str
     keys: dict
     source: str = ""
+    unreadable: float = 0.0
 
     @property
     def max_score(self) -> float:
@@ -89,6 +101,10 @@ class Rubric:
         ...                     {"recognised": ["coriolis_factor_2"]})
         >>> default_rubric().apply(j).score
         1.0
+        >>> r = replace(default_rubric(), unreadable=0.25)
+        >>> u = r.apply(AnswerJudgement.unreadable("g", "unknown name 'x'"))
+        >>> u.score, u.max_score, u.evidence["unreadable_credit"]
+        (0.5, 2.0, 0.25)
         """
         spec = self.keys["c" if judgement.key == "C" else judgement.key]
         j = judgement
@@ -97,6 +113,9 @@ class Rubric:
             j = replace(j, score=j.score * scale, max_score=spec.points)
         if j.verdict is Verdict.CORRECT:
             return replace(j, score=spec.points)
+        if j.verdict is Verdict.UNREADABLE:
+            return replace(j, score=self.unreadable * spec.points,
+                           evidence={**j.evidence, "unreadable_credit": self.unreadable})
         if spec.partial == "none":
             j = replace(j, score=0.0)
         recognised = j.evidence.get("recognised") or []
@@ -139,9 +158,9 @@ def parse_rubric(data, where: str = "rubric") -> Rubric:
     """
     if not isinstance(data, dict):
         raise InputError(f"{where}: a rubric is a mapping with 'name' and 'keys'")
-    unknown = sorted(set(map(str, data)) - {"name", "keys"})
+    unknown = sorted(set(map(str, data)) - {"name", "keys", "unreadable"})
     if unknown:
-        raise InputError(f"{where}: unknown field {unknown[0]!r} (valid: name, keys)")
+        raise InputError(f"{where}: unknown field {unknown[0][:40]!r} (valid: name, keys, unreadable)")
     name = data.get("name", "")
     if not isinstance(name, str) or not name.strip() or len(name) > 100:
         raise InputError(f"{where}: name: must be a nonempty text of at most 100 characters")
@@ -157,7 +176,15 @@ def parse_rubric(data, where: str = "rubric") -> Rubric:
     if missing:
         raise InputError(f"{where}: keys: missing {', '.join(missing)}")
     parsed = {k: _key(keys[k], f"{where}: keys.{k}") for k in SCORED_KEYS}
-    return Rubric(name.strip(), parsed, where)
+    unreadable = _fraction(data.get("unreadable", 0), f"{where}: unreadable")
+    return Rubric(name.strip(), parsed, where, unreadable)
+
+
+def _fraction(value, where: str) -> float:
+    """``value`` as a fraction of the points in [0, 1]; :class:`InputError` naming ``where``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 1:
+        raise InputError(f"{where}: must be a fraction of the points in [0, 1], got {str(value)[:20]}")
+    return float(value)
 
 
 def _mapping(spec, where: str, required: str, optional: tuple[str, ...]) -> None:
@@ -191,9 +218,7 @@ def _rule(spec, where: str) -> Rule:
     if when not in RECOGNISED_IDS:
         raise InputError(f"{where}.when: not a recognised error: {str(when)[:40]} "
                          f"(valid: {', '.join(RECOGNISED_IDS)})")
-    score = spec.get("score")
-    if isinstance(score, bool) or not isinstance(score, (int, float)) or not 0 <= score <= 1:
-        raise InputError(f"{where}.score: must be a fraction of the points in [0, 1], got {str(score)[:20]}")
+    score = _fraction(spec.get("score"), f"{where}.score")
     feedback = spec.get("feedback", "")
     if not isinstance(feedback, str) or len(feedback) > 500:
         raise InputError(f"{where}.feedback: must be a text of at most 500 characters")
