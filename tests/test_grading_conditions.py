@@ -52,7 +52,7 @@ def test_common_errors_are_incorrect_with_the_disagreeing_value(key, text, at, s
 def test_a_condition_without_its_upper_bound_is_recognised():
     j = judge_condition("trans_AB", "norm_r >= r_mild")
     assert j.evidence["recognised"] == "missing_upper_bound"
-    assert "without its upper bound" in j.feedback
+    assert "Missing upper bound" in j.feedback and "r_severe" in j.feedback
 
 
 def test_a_slip_only_at_the_threshold_is_recognised():
@@ -113,3 +113,84 @@ def test_compare_and_print():
     assert c.agree and c.first is None and c.points == len(grid()["norm_r"])
     assert condition_text(parse_condition("r_mild <= norm_r < r_severe")) == \
         "r_mild <= norm_r and norm_r < r_severe"
+
+
+def test_a_latex_answer_on_a_transition_key_never_crashes_the_judge():
+    # issue 24: {latex: ...} was passed on as a condition: AttributeError 'left' to the student
+    from robocheck.analyses.grading.conditions import judge_transition
+    from robocheck.analyses.grading.submission import Latex
+
+    for raw in (Latex(r"\|r\| < r_{low}"), Latex(r"\frac{1}{0"), "$\\|r\\| \\ge r_{severe}$"):
+        j = judge_transition("trans_BA", raw)
+        assert j.verdict in (Verdict.CORRECT, Verdict.INCORRECT, Verdict.UNREADABLE)
+        assert "Error" not in j.feedback and "left" not in j.feedback
+
+
+def test_the_judge_reads_answers_through_the_one_dispatch(monkeypatch):
+    # the judge must call parse.parse_answer on a raw answer, never parse_condition itself
+    from robocheck.analyses.grading import conditions as K
+
+    seen = []
+
+    def spy(key, raw):
+        seen.append((key, raw))
+        return K.parse_condition(raw)
+
+    monkeypatch.setattr(K, "parse_answer", spy)
+    assert judge_condition("trans_AC", "norm_r >= r_severe").verdict is Verdict.CORRECT
+    assert seen == [("trans_AC", "norm_r >= r_severe")]
+
+
+#: one threshold written for another, everything else right (exam text: A => B at
+#: r_mild <= ||r|| < r_severe, B => A at ||r|| < r_low, A => C and B => C at ||r|| >= r_severe)
+SWAPS = [
+    ("trans_BA", "norm_r < r_severe", "r_low", "r_severe", True),
+    ("trans_AB", "r_low <= norm_r < r_severe", "r_mild", "r_low", True),
+    ("trans_AC", "norm_r >= r_mild", "r_severe", "r_mild", False),
+    ("trans_BC", "norm_r >= r_low", "r_severe", "r_low", False),
+]
+
+
+@pytest.mark.parametrize("key, text, old, new, hysteresis", SWAPS)
+def test_a_wrong_threshold_is_named_and_on_A_B_called_hysteresis(key, text, old, new, hysteresis):
+    j = judge_condition(key, text)
+    assert j.verdict is Verdict.INCORRECT and j.score == 0
+    assert f"{new} where the reference has {old}" in j.feedback
+    if hysteresis:
+        assert j.evidence["recognised"] == "hysteresis_wrong_threshold"
+        assert "Hysteresis on the wrong threshold" in j.feedback
+        # the pair is named from the pack: A -> B enters at r_mild, B -> A returns below r_low
+        assert "r_mild <= norm_r < r_severe" in j.feedback and "norm_r < r_low" in j.feedback
+    else:
+        assert j.evidence["recognised"] == "wrong_threshold" and "hysteresis" not in j.feedback.lower()
+
+
+def test_two_errors_get_no_single_cause():
+    # wrong threshold and a strict/non-strict slip together: neither name is claimed
+    for key, text in (("trans_BA", "norm_r <= r_severe"), ("trans_AC", "norm_r > r_mild"),
+                      ("trans_AB", "norm_r > r_mild")):  # no upper bound and > for >=
+        j = judge_condition(key, text)
+        assert j.verdict is Verdict.INCORRECT and "recognised" not in j.evidence, j.feedback
+        assert "Hysteresis" not in j.feedback and "only at a threshold" not in j.feedback
+        assert "Missing" not in j.feedback
+
+
+def test_at_the_threshold_of_the_accepted_variant_is_a_boundary_slip():
+    # B -> A may be ||r|| < r_mild (exam text); <= r_mild differs from it at r_mild only
+    j = judge_condition("trans_BA", "norm_r <= r_mild")
+    assert j.verdict is Verdict.INCORRECT and j.evidence["recognised"] == "boundary"
+    assert judge_condition("trans_BA", "norm_r <= r_low").evidence["recognised"] == "boundary"
+
+
+def test_a_missing_lower_bound_is_named():
+    j = judge_condition("trans_AB", "norm_r < r_severe")
+    assert j.evidence["recognised"] == "missing_lower_bound"
+    assert "Missing lower bound" in j.feedback and "r_mild" in j.feedback
+
+
+def test_the_boundary_slip_earns_the_rubrics_half():
+    from robocheck.analyses.grading.conditions import judge_transition
+    from robocheck.analyses.grading.rubric import default_rubric
+
+    j = default_rubric().apply(judge_transition("trans_AC", "norm_r > r_severe"))
+    assert j.score == 0.5 and "threshold itself" in j.feedback

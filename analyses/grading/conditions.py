@@ -12,10 +12,20 @@ both are evaluated on a grid that straddles each threshold (the thresholds
 themselves, values a relative 1e-6 below and above, midpoints, zero and
 well above ``r_severe``) for several threshold triples ``r_low < r_mild <
 r_severe``; the first point where they disagree is reported with what each
-side says.  Recognised slips get their own feedback: a condition without its
-upper (or lower) bound, one that differs only at a threshold itself (``<``
-for ``<=``), and for B -> A the variant ``norm_r < r_mild`` that the exam
-allows, accepted with a note that it removes the hysteresis.
+side says.  Recognised slips get their own feedback, in words that name the
+error class: a *missing upper bound* or *missing lower bound* (naming the
+bound), one that differs only *at a threshold itself* (``<`` for ``<=``,
+against the reference or an accepted variant), a *wrong threshold* (one
+threshold written for another, the rest right; between two states with rules
+both ways, A <-> B, that is the *hysteresis on the wrong threshold*), and for
+B -> A the variant ``norm_r < r_mild`` that the exam allows, accepted with a
+note that it removes the hysteresis.  A slip is named only when it is the
+answer's one difference: an answer with two errors gets the counterexample,
+never a single cause.
+
+An answer is read through :func:`~robocheck.analyses.grading.parse.parse_answer`
+(text, LaTeX, the key's one grammar); the pack's references are trusted text
+and are read with :func:`parse_condition` directly.
 
 >>> judge_condition("trans_AB", "norm_r >= r_mild and norm_r < r_severe").verdict
 <Verdict.CORRECT: 'correct'>
@@ -37,8 +47,8 @@ from typing import Mapping, Union
 
 import numpy as np
 
-from robocheck.analyses.grading.parse import (ParseError, literal_number, read_tree, refuse,
-                                              refuse_node, refuse_operator)
+from robocheck.analyses.grading.parse import (ParseError, literal_number, parse_answer, read_tree,
+                                              refuse, refuse_node, refuse_operator)
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: the names a condition may use
@@ -320,18 +330,30 @@ def _drop(condition: Condition, upper: bool) -> Condition | None:
 
 
 def judge_condition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement:
-    """Judge a condition answer (text or :data:`Condition`) for ``key`` against its :func:`reference`.
+    """Judge a condition answer (raw text, a ``{latex: ...}`` answer, or a parsed
+    :data:`Condition`) for ``key`` against its :func:`reference`.
 
     The verdict is ``correct`` (``evidence["outcome"]`` ``"correct"`` or
     ``"accepted_variant"``), ``incorrect`` (with the first disagreeing point
     in ``evidence["first_disagreement"]`` and, when recognised,
     ``evidence["recognised"]``: ``missing_upper_bound``,
-    ``missing_lower_bound`` or ``boundary``), or ``unreadable`` (refused text).
+    ``missing_lower_bound``, ``boundary``, ``wrong_threshold`` or
+    ``hysteresis_wrong_threshold``), or ``unreadable`` (refused text).
+
+    >>> j = judge_condition("trans_BA", "norm_r < r_severe")
+    >>> j.evidence["recognised"], "hysteresis" in j.feedback
+    ('hysteresis_wrong_threshold', True)
     """
-    try:
-        condition = parse_condition(answer) if isinstance(answer, str) else answer
-    except ParseError as exc:
-        return AnswerJudgement.unreadable(key, exc.reason, max_score)
+    if isinstance(answer, (Comparison, AllOf)):
+        condition = answer
+    else:
+        try:
+            condition = parse_answer(key, answer)
+        except ParseError as exc:
+            return AnswerJudgement.unreadable(key, exc.reason, max_score)
+        if not isinstance(condition, (Comparison, AllOf)):  # defensive: one grammar per key
+            return AnswerJudgement.unreadable(key, "a condition compares ||r|| with thresholds, "
+                                              "e.g. norm_r < r_low", max_score)
     text = reference(key)
     expected = parse_condition(text)
     result = compare_conditions(condition, expected)
@@ -339,33 +361,103 @@ def judge_condition(key: str, answer, max_score: float = 1.0) -> AnswerJudgement
     if result.agree:
         return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid", "correct",
                                {**evidence, "outcome": "correct"})
-    for variant in accepted_variants(key):
+    variants = accepted_variants(key)
+    for variant in variants:
         if compare_conditions(condition, parse_condition(variant)).agree:
             return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "grid",
                                    VARIANT_FEEDBACK, {**evidence, "outcome": "accepted_variant",
                                                       "variant": variant})
     first = result.first
     evidence.update(outcome="incorrect", first_disagreement=first.__dict__.copy())
-    recognised, hint = _recognise(condition, expected, result)
+    recognised, hint = _recognise(key, condition, expected, result, variants)
     if recognised:
         evidence["recognised"] = recognised
     feedback = f"{first.describe()}; the reference is {text}" + (f". {hint}" if hint else "")
     return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "grid", feedback, evidence)
 
 
-def _recognise(condition: Condition, reference: Condition, result: ConditionComparison):
-    """A recognised slip, as ``(name, feedback)``, or ``("", "")``."""
-    for upper, name, hint in ((True, "missing_upper_bound",
-                               "A condition without its upper bound: it also holds where a stronger "
-                               "reaction is required"),
-                              (False, "missing_lower_bound", "A condition without its lower bound")):
+def _recognise(key: str, condition: Condition, reference: Condition, result: ConditionComparison,
+               variants=()):
+    """The answer's one recognised slip, as ``(name, feedback)``, or ``("", "")``: named only
+    when correcting that slip alone makes the answer agree with the reference."""
+    for upper, name in ((True, "missing_upper_bound"), (False, "missing_lower_bound")):
         loose = _drop(reference, upper)
         if loose is not None and compare_conditions(condition, loose).agree:
+            which = "upper" if upper else "lower"
+            bound = " and ".join(_operand_text(b) for b in _bounds(reference, upper))
+            hint = (f"Missing {which} bound: the condition has no {which} bound {bound}")
+            if upper:
+                hint += ", so it also holds where a stronger reaction is required"
             return name, hint
-    if result.at_thresholds_only:
+    if result.at_thresholds_only or any(
+            compare_conditions(condition, parse_condition(v)).at_thresholds_only for v in variants):
         return "boundary", "It differs only at a threshold itself: check < against <="
+    swap = _threshold_swap(condition, reference)
+    if swap:
+        old, new = swap
+        pair = _hysteresis_pair(key)
+        if pair:
+            return "hysteresis_wrong_threshold", (
+                f"Hysteresis on the wrong threshold: {new} where the reference has {old}; "
+                f"{pair}")
+        return "wrong_threshold", f"Wrong threshold: {new} where the reference has {old}"
     return "", ""
 
+
+def _bounds(condition: Condition, upper: bool) -> list:
+    """The operands that bound ``norm_r`` from above (or below) in ``condition``."""
+    out = []
+    for part in condition.parts if isinstance(condition, AllOf) else (condition,):
+        below = part.op in ("<", "<=")
+        if part.left == Var("norm_r") and below == upper:
+            out.append(part.right)
+        elif part.right == Var("norm_r") and below != upper:
+            out.append(part.left)
+    return out
+
+
+def _renamed(node, old: str, new: str):
+    """``node`` (a condition or operand) with the threshold ``old`` written ``new``."""
+    if isinstance(node, Var):
+        return Var(new) if node.name == old else node
+    if isinstance(node, Const):
+        return node
+    if isinstance(node, Arith):
+        return Arith(node.op, _renamed(node.left, old, new), _renamed(node.right, old, new))
+    if isinstance(node, Comparison):
+        return Comparison(_renamed(node.left, old, new), node.op, _renamed(node.right, old, new))
+    return AllOf(tuple(_renamed(p, old, new) for p in node.parts))
+
+
+def _threshold_swap(condition: Condition, reference: Condition):
+    """``(old, new)`` when ``condition`` is the reference with one threshold written for
+    another (every other comparison right), else None."""
+    used = [n for n in CONDITION_NAMES[1:] if f" {n}" in f" {condition_text(reference)}"]
+    for old in used:
+        for new in CONDITION_NAMES[1:]:
+            if new != old and compare_conditions(condition, _renamed(reference, old, new)).agree:
+                return old, new
+    return None
+
+
+def _hysteresis_pair(key: str) -> str:
+    """For the rule of ``key`` between two states that have rules both ways (A <-> B in this
+    exam), a sentence saying what the pair's hysteresis is; "" for any other rule."""
+    from robocheck.analyses.exams.method import method
+
+    m = method()
+    mine = [t for t in m.transitions if t.key == key and not t.accepted]
+    if not mine:
+        return ""
+    a, b = mine[0].source, mine[0].target
+    back = [t for t in m.transitions if (t.source, t.target) == (b, a) and not t.accepted]
+    if not back:
+        return ""
+    enter, leave = (mine[0], back[0]) if not mine[0].rule else (back[0], mine[0])
+    return (f"{enter.source} -> {enter.target} when {enter.text} and {leave.source} -> "
+            f"{leave.target} when {leave.text} are a hysteresis pair: the return fires below "
+            f"the threshold that entered, so that ||r|| hovering near one threshold does not "
+            f"switch back and forth")
 
 
 # ---------------------------------------------------------------------------
