@@ -5,10 +5,14 @@
 - 200 hostile condition answers judged ``unreadable`` through the sandbox (``9**9**9``,
   ``__import__('os')``, deep nesting ...): the issue's target is under 1 s each;
 - a timeout: a 10 s sleep stopped at 0.5 s, and the fresh worker after it;
-- 200 generated submissions (answers drawn from the four examples, each text
-  written in one of a few equivalent ways, so not every comparison is cached)
-  graded with 1 job and with 2 (a process pool handed in through ``RunContext``,
-  as the CLI does): the issue's target is under 60 s with 2 jobs.
+- 200 generated submissions (answers drawn from the four examples and, in a checkout,
+  the examiner's 14 of ``tests/data/examiner``: text, LaTeX on every key, unicode; each
+  Exercise 1 text written in one of a few equivalent ways, so not every comparison is
+  cached) graded with 1 job and with 2 (a process pool handed in through ``RunContext``,
+  as the CLI does): the issue's target is under 60 s with 2 jobs;
+- the same 200 through ``robocheck grade -j 2`` with every format (csv, json, html, pdf,
+  gradescope: the class report and a feedback page per student in HTML and PDF), as a
+  teacher runs it (issue 24, item 7: under 60 s).
 """
 
 from robocheck.analyses.grading.conditions import judge_condition
@@ -73,8 +77,10 @@ def _class_folder() -> str:
         from robocheck.analyses.core.data import builtin_path
         from robocheck.analyses.grading.keys import KEYS
 
-        sources = [yaml.safe_load(p.read_text())["answers"]
-                   for p in sorted(builtin_path("submissions").glob("*.yaml"))]
+        examiner = Path(__file__).resolve().parents[1] / "tests" / "data" / "examiner"
+        files = sorted(builtin_path("submissions").glob("*.yaml")) + sorted(
+            p for p in examiner.glob("*.yaml") if p.name != "marks.yaml")
+        sources = [yaml.safe_load(p.read_text())["answers"] for p in files]
         rng = random.Random(2017)
         folder = Path(tempfile.mkdtemp(prefix="robocheck-bench-"))
         for n in range(200):
@@ -109,6 +115,27 @@ def class_2_jobs():
     return {"submissions": len(result.submissions), "mean score": result.summary()["mean_score"]}
 
 
+def class_every_format():
+    """``robocheck grade FOLDER -j 2 -f csv,json,html,pdf,gradescope`` in a fresh process."""
+    import shutil
+    import subprocess
+    import sys
+    import tempfile
+    from pathlib import Path
+
+    out = Path(tempfile.mkdtemp(prefix="robocheck-bench-grades-"))
+    try:
+        exe = Path(sys.executable).with_name("robocheck")
+        done = subprocess.run([str(exe), "grade", _class_folder(), "-o", str(out), "-j", "2", "-q",
+                               "-f", "csv,json,html,pdf,gradescope"], capture_output=True, text=True)
+        if done.returncode not in (0, 1):  # 1: a submission below --min-score or unreadable
+            raise AssertionError(done.stderr[-500:])
+        pages = len(list((out / "students").glob("*")))
+        return {"student files": pages}
+    finally:
+        shutil.rmtree(out, ignore_errors=True)
+
+
 BENCHMARKS = [
     ("grading: sandbox worker start (sympy and the parser imported)", None, start),
     ("grading: 200 sandboxed calls of a trivial function", None, round_trips),
@@ -116,4 +143,5 @@ BENCHMARKS = [
     ("grading: a 10 s sleep stopped at 0.5 s, then a fresh worker", 0.5 + 2.0, timeout),
     ("grading: 200 generated submissions, 1 job", None, class_1_job),
     ("grading: 200 generated submissions, 2 jobs", 60.0, class_2_jobs),
+    ("grading: 200 submissions, every format (robocheck grade -j 2)", 60.0, class_every_format),
 ]
