@@ -179,7 +179,7 @@ def run_link(env: Mapping[str, str]) -> str | None:
         return None
     server, repo, run = (env[k] for k in keys)
     if not re.fullmatch(r"https://[\w.-]+(:\d+)?", server) or not re.fullmatch(r"[\w.-]+/[\w.-]+", repo) \
-            or not run.isdigit():
+            or not (run.isascii() and run.isdigit()):
         return None
     return f"{server}/{repo}/actions/runs/{run}"
 

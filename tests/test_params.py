@@ -67,6 +67,26 @@ def test_real_list_forms():
             spec.convert(bad)
 
 
+@pytest.mark.parametrize("digits", ["\u0663", "\u00b3", "\uff13", "\u09e9"])  # Arabic-Indic, superscript, fullwidth, Bengali 3
+def test_counts_and_integers_take_ascii_digits_only(digits):
+    """Issue 26, item 4: str.isdigit (and int) take any script's digits; a count, an
+    integer and a number are ASCII, as the README says."""
+    for bad, spec in ((f"1:2:{digits}", real_list("r", (1.0,), "", "")),
+                      (digits, integer("n", 1, "", "n")), (f"1{digits}", integer("n", 1, "", "n")),
+                      (digits, real("x", 1.0, "", "x"))):
+        with pytest.raises(ValueError):
+            spec.convert(bad)
+
+
+def test_a_distinct_list_refuses_a_value_given_twice():
+    spec = real_list("ratios", (1.0,), "", "", distinct=True)
+    assert spec.convert("1:3:3") == (1.0, 2.0, 3.0)
+    for bad in ("1,1,1", "2,1,2.0", "1:1:3", [3, 3]):
+        with pytest.raises(ValueError, match="given twice"):
+            spec.convert(bad)
+    assert real_list("x", (1.0,), "", "").convert("1,1") == (1.0, 1.0)  # where repeats are meant
+
+
 def test_integer_boolean_and_paths(tmp_path):
     assert integer("n", 1, "", "n", ge=1).convert("12") == 12
     for bad in ("1.5", "x", "0", True):

@@ -270,11 +270,21 @@ def boolean(name, default, meaning) -> ParamSpec:
 
 
 def real_list(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=None,
-              allow_range=True, max_count=100_000) -> ParamSpec:
+              allow_range=True, max_count=100_000, distinct=False) -> ParamSpec:
     """A non-empty list of reals: ``"50,20,10"`` or a YAML list.
 
     With ``allow_range``, ``"start:stop:count"`` gives ``count`` evenly spaced
-    values and ``"start:stop:count:log"`` logarithmically spaced ones.
+    values and ``"start:stop:count:log"`` logarithmically spaced ones.  With
+    ``distinct``, a value given twice is refused (a study of the same value twice
+    is a typing slip, and its rows would repeat).
+
+    >>> spec = real_list("ratios", (1.0,), "", "", distinct=True)
+    >>> spec.convert("1,2")
+    (1.0, 2.0)
+    >>> spec.convert("1,2,1")
+    Traceback (most recent call last):
+    ...
+    ValueError: each value once: 1 is given twice
     """
 
     def convert(raw):
@@ -299,6 +309,9 @@ def real_list(name, default, unit, meaning, *, gt=None, ge=None, lt=None, le=Non
             raise ValueError(f"at most {max_count} values, got {len(values)}")
         for v in values:
             check_bounds(v, gt, ge, lt, le)
+        if distinct and len(set(values)) < len(values):
+            twice = next(v for i, v in enumerate(values) if v in values[:i])
+            raise ValueError(f"each value once: {twice:g} is given twice")
         return tuple(values)
 
     forms = "list a,b,c" + (" or start:stop:count[:log]" if allow_range else "")
@@ -313,7 +326,8 @@ def _parse_range(text: str, max_count: int) -> list[float]:
         raise ValueError(f"expected start:stop:count or start:stop:count:log, got {shown(text)}")
     start, stop = to_real(parts[0]), to_real(parts[1])
     count_text = parts[2].strip()
-    if not count_text.isdigit() or not (1 <= int(count_text) <= max_count):
+    # ASCII digits only, as everywhere (str.isdigit also takes '٣' and '³')
+    if not (count_text.isascii() and count_text.isdigit()) or not (1 <= int(count_text) <= max_count):
         raise ValueError(f"range count must be a whole number from 1 to {max_count}, got {shown(parts[2])}")
     count = int(count_text)
     log = len(parts) == 4 and parts[3].strip() == "log"

@@ -57,7 +57,7 @@ H_GRID_RATIOS = 50
 PARAMS = (
     M2, L2, D_C2, I2,
     real_list("ratios", EXAM_RATIOS, "", "inertia ratios I1/I2 to study", ge=1e-6, le=1e6,
-              max_count=1000),
+              max_count=1000, distinct=True),
     real("Tmax", default("Tmax"), "N m", "torque bound of motor 1, |tau| <= Tmax", gt=0,
          le=EFFORT["le"]),
     real("Fmax", default("Fmax"), "N", "force bound of motor 2, |F| <= Fmax", gt=0,
