@@ -149,3 +149,31 @@ def test_a_pack_that_is_not_yaml_or_not_there_is_one_line(tmp_path):
     (tmp_path / "exam.yaml").write_text("id: [unclosed\n")
     with pytest.raises(InputError, match="exam.yaml:"):
         load_exam(tmp_path)
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("      - tau: g + K_r @ r - D @ dq\n", "      - tau: g + K_r @ r - D @ q2\n",
+     "laws.C.accepted.0.tau:"),
+    ("      - tau: g + K_r @ r - K_D @ dq\n", "      - tau: g + K_r @ r - J_p @ dq\n",
+     "laws.C.accepted.1.tau: g + K_r @ r - J_p @ dq: the sizes do not match"),
+    ("      gains_of_6d_task: {rename: {K_P: K_Pp, K_D: K_Dp}}\n",
+     "      gains_of_6d_task: {rename: {K_P: K_Ppp}}\n", "laws.B.slips.gains_of_6d_task.rename: must name declared symbols"),
+    ("      transposed_jacobian: {transpose: [J_p]}\n", "      transposed_jacobian: {flip: [J_p]}\n",
+     "laws.B.slips.transposed_jacobian: must be one of"),
+])
+def test_the_method_s_allowances_and_slips_are_checked_at_their_line(tmp_path, old, new, message):
+    from robocheck.analyses.exams.method import method
+
+    shutil.copytree(PACK.parent, tmp_path / "pack")
+    path = tmp_path / "pack" / "method.yaml"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(InputError) as err:
+        load_exam(tmp_path / "pack").method  # noqa: B018
+    line = str(err.value)
+    assert "method.yaml:" in line and message in line and "\n" not in line, line
+    # the declared allowance and slips of the built-in pack, as the exam's text says them
+    m = method()
+    assert [t for t, _ in m.laws["C"].accepted] == ["g + K_r @ r - D @ dq", "g + K_r @ r - K_D @ dq"]
+    assert dict((i, n) for i, _, n in m.laws["B"].slips)["projector_full_J"] == (("J", "J_p"),)

@@ -42,7 +42,8 @@ TABLE = [
     ("tau_C", "g + K_r @ r", "correct", []),
     ("tau_C", "K_r @ r + g", "correct", []),
     ("tau_C", "K_r @ r", "incorrect", ["gravity_missing_13"]),
-    ("tau_C", "g - K_r @ r", "incorrect", []),
+    # the exam (13) has + K_r r: the sign of that one term is flipped
+    ("tau_C", "g - K_r @ r", "incorrect", ["sign_error"]),
 ]
 
 
@@ -94,3 +95,120 @@ def test_hostile_laws_are_invalid_fast():
         start = time.perf_counter()
         assert judge_exercise2("tau_C", text).verdict.value == "unreadable"
         assert time.perf_counter() - start < 1.0
+
+
+# --- the solution's allowances, slips that earn credit only alone, feedback words (issue 24) ---
+
+def _graded(key, answer):
+    from robocheck.analyses.grading.rubric import default_rubric
+
+    return default_rubric().apply(judge_exercise2(key, answer, 1.0))
+
+
+@pytest.mark.parametrize("answer", ["g + K_r @ r - K_D @ dq", "g + K_r @ r - D @ dq",
+                                    "K_r @ r - D @ dq + g", "g + K_r @ r - (D @ dq)"])
+def test_law_13_with_the_joint_damping_the_solution_allows_is_correct_with_a_note(answer):
+    # exam text after (13): "Joint velocity damping can be added so as to anticipate the
+    # instant when the robot is finally at rest"
+    j = judge_exercise2("tau_C", answer, 1.0)
+    assert j.verdict.value == "correct" and j.score == 1.0, j.feedback
+    assert j.evidence["outcome"] == "accepted_variant" and "damping" in j.feedback
+
+
+def test_damping_of_the_wrong_sign_or_without_gravity_is_named():
+    j = judge_exercise2("tau_C", "g + K_r @ r + D @ dq")
+    assert j.verdict.value == "incorrect" and "sign error" in j.feedback and "D @ dq" in j.feedback
+    j = judge_exercise2("tau_C", "K_r @ r - K_D @ dq")
+    assert j.evidence["recognised"] == ["gravity_missing_13"] and "gravity" in j.feedback
+
+
+PRINTED_B = TAU_B.replace("(I - J_p.T @ Lambda @ J_p", "(I - J.T @ Lambda @ J")
+# the printed (12) read with its parenthesis where it is printed: J_p M^-1 (C dq + g + tau_f),
+# a 3-vector, added to the 6-vector torques
+PAREN_J = (f"J_p.T @ Lambda @ ({TASK_B}) + J_p @ inv(M) @ (C @ dq + g + tau_f)"
+           " + (I - J.T @ Lambda @ J @ inv(M)) @ tau_0")
+PAREN_JP = PAREN_J.replace("(I - J.T @ Lambda @ J @", "(I - J_p.T @ Lambda @ J_p @")
+
+
+def test_the_printed_projector_earns_credit_only_as_the_only_difference():
+    alone = _graded("tau_B", PRINTED_B)
+    assert alone.evidence["recognised"] == ["projector_full_J"] and alone.score == 1.5
+    # the same slip with the printed parenthesis: a shape error beside it, and the same
+    # grouping with J_p scores the same
+    with_paren, paren = _graded("tau_B", PAREN_J), _graded("tau_B", PAREN_JP)
+    assert with_paren.score == paren.score == 0.0
+    assert with_paren.evidence["recognised"] == [] == paren.evidence["recognised"]
+    assert "(6, 6) @ (3, 3)" in with_paren.feedback and "J is written where the law has J_p" in with_paren.feedback
+    assert "(3, 1)" in paren.feedback
+    assert "official solution" not in with_paren.feedback
+
+
+GAINS_B = TAU_B.replace("K_Dp", "K_D").replace("K_Pp", "K_P")
+
+
+def test_the_gains_of_the_6d_task_in_law_12_are_a_named_slip():
+    j = _graded("tau_B", GAINS_B)
+    assert j.evidence["recognised"] == ["gains_of_6d_task"] and j.score == 1.5
+    assert "wrong gain names" in j.feedback and "K_Pp" in j.feedback and "(6, 6) @ (3, 1)" in j.feedback
+    # one name only is still that slip
+    assert judge_exercise2("tau_B", TAU_B.replace("K_Pp", "K_P")).evidence["recognised"] == ["gains_of_6d_task"]
+
+
+def test_a_slip_with_another_error_is_said_but_not_credited():
+    j = _graded("tau_B", GAINS_B.replace(" - Jdot_p @ dq", ""))
+    assert j.evidence["recognised"] == [] and j.score == 0.0
+    assert "wrong gain names" in j.feedback and "Jdot" in j.feedback and "two or more errors" in j.feedback
+    both = _graded("tau_B", GAINS_B.replace("(I - J_p.T @ Lambda @ J_p", "(I - J.T @ Lambda @ J"))
+    assert both.evidence["recognised"] == [] and both.score == 0.0
+    assert both.evidence["slips"] == ["projector_full_J", "gains_of_6d_task"]
+    assert "two slips" in both.feedback and "gain names" in both.feedback and "J_p" in both.feedback
+
+
+@pytest.mark.parametrize("key, answer, written, meant", [
+    ("tau_B", TAU_B.replace("J_p.T @ Lambda @ (", "J_p @ Lambda @ (", 1), "J_p", "J_p.T"),
+    ("tau_B", TAU_B.replace("J_p.T @ Lambda @ J_p @", "J_p.T @ Lambda @ J_p.T @"), "J_p.T", "J_p"),
+    ("tau_A", TAU_A.replace("M @ inv(J)", "M @ inv(J.T)"), "J.T", "J"),
+])
+def test_a_transposed_jacobian_is_named(key, answer, written, meant):
+    j = judge_exercise2(key, answer)
+    assert j.verdict.value == "incorrect" and j.evidence["recognised"] == ["transposed_jacobian"]
+    assert f"transposed Jacobian: {written} is written where the law has {meant}" in j.feedback
+
+
+def test_a_transposed_jacobian_with_another_error_claims_no_single_cause():
+    j = judge_exercise2("tau_A", TAU_A.replace("M @ inv(J)", "M @ inv(J.T)").replace(" - Jdot @ dq", ""))
+    assert j.evidence["recognised"] == [] and "transposed" not in j.feedback
+
+
+def test_tau_0_without_the_projector_is_a_missing_projector():
+    for unprojected in ("tau_0", "K_r @ r"):
+        j = judge_exercise2("tau_B", TAU_B.replace("(I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0",
+                                                   unprojected))
+        assert j.evidence["recognised"] == ["missing_projector"] and "missing projector" in j.feedback
+
+
+@pytest.mark.parametrize("key, answer, recognised, words", [
+    # (11) has + C dq: the Coriolis term with its sign flipped
+    ("tau_A", TAU_A.replace("+ C @ dq", "- C @ dq"), "sign_error", "sign error: the term C @ dq"),
+    ("tau_A", TAU_A.replace(" - Jdot @ dq", ""), "missing_jdot_dq", "the term -Jdot dq is missing"),
+    ("tau_A", TAU_A.replace(" + g", ""), "missing_term", "missing term: the term g is missing"),
+    ("tau_B", TAU_B.replace(" - Jdot_p @ dq", ""), "missing_jdot_dq", "the term -Jdot dq is missing"),
+    ("tau_C", "K_r @ r", "gravity_missing_13", "the gravity term is missing from (13)"),
+    ("rdot", "K @ (r - tau_c)", "sign_error_10", "sign error in (10)"),
+    ("rdot", "K @ tau_c", "missing_term", "the term -r is missing"),
+])
+def test_feedback_names_the_error_class(key, answer, recognised, words):
+    j = judge_exercise2(key, answer)
+    assert j.evidence["recognised"] == [recognised] and words in j.feedback
+
+
+def test_two_errors_in_a_law_get_numbers_not_a_cause():
+    j = judge_exercise2("tau_A", TAU_A.replace("+ C @ dq", "- C @ dq").replace(" - Jdot @ dq", ""))
+    assert j.evidence["recognised"] == [] and "sign error" not in j.feedback and "missing" not in j.feedback
+    assert "your answer gives" in j.feedback
+
+
+def test_the_official_laws_are_still_correct():
+    for key, answer in (("tau_A", TAU_A), ("tau_B", TAU_B), ("tau_C", "g + K_r @ r"),
+                        ("rdot", "K @ (tau_c - r)")):
+        assert judge_exercise2(key, answer).verdict.value == "correct"

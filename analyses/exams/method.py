@@ -42,7 +42,10 @@ class Law:
     """One declared expression: ``name`` (a state, ``rdot``, a definition), the answer
     ``key`` that asks for it (or ""), ``source`` (where the exam prints it), ``text`` (the
     safe syntax), ``tree`` (its parsed law), ``meaning``; ``printed_tree`` the form as
-    printed, when it differs."""
+    printed, when it differs; ``accepted`` the variants the solution allows, as ``(text,
+    note)`` pairs (law (13) with joint damping); ``slips`` the recognised slips of an
+    answer, as ``(id, kind, names)``: ``rename`` (``names`` pairs ``(written, meant)``: a
+    name written for another) or ``transpose`` (``names`` whose transpose is mistaken)."""
 
     name: str
     key: str
@@ -51,6 +54,8 @@ class Law:
     tree: object
     meaning: str = ""
     printed_tree: object = None
+    accepted: tuple = ()
+    slips: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -131,6 +136,13 @@ class Method:
         """The accepted alternatives of an answer key's rule."""
         return [t for t in self.transitions if t.key == key and t.accepted]
 
+    def law_of(self, key: str):
+        """The declared :class:`Law` an answer key asks for, or None (a condition's key)."""
+        for law in (self.dynamics, *self.laws.values()):
+            if law.key == key:
+                return law
+        return None
+
     def shapes(self) -> dict:
         return {n: s for n, (s, _) in self.symbols.items()}
 
@@ -151,7 +163,8 @@ def method() -> Method:
 
 _TOP = {"exercise", "symbols", "residual", "dynamics", "laws", "definitions", "states",
         "transitions", "setting"}
-_LAW = {"key", "source", "tau", "printed", "meaning"}
+_LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips"}
+_SLIP_KINDS = ("rename", "transpose")
 _RULE = {"key", "from", "to", "when", "rule", "accepted"}
 
 
@@ -287,7 +300,49 @@ class _MethodReader:
                 r.fail(path + ("printed",), str(exc))
         return Law(state, str(spec.get("key", "")), r.text(spec["source"], path + ("source",)),
                    " ".join(str(spec["tau"]).split()), tree, " ".join(str(spec.get("meaning", "")).split()),
-                   printed_tree)
+                   printed_tree, self.accepted(spec.get("accepted"), path + ("accepted",), names, symbols),
+                   self.slips(spec.get("slips"), path + ("slips",), symbols))
+
+    def accepted(self, items, path, names, symbols) -> tuple:
+        """The variants a law's solution allows: a list of ``{tau, note}``, each a law that
+        conforms (shape-checked like the law)."""
+        if items is None:
+            return ()
+        if not isinstance(items, list) or not items:
+            self.r.fail(path, "must be a list of {tau: law, note: text}")
+        out = []
+        for i, spec in enumerate(items):
+            self.r.mapping(spec, path + (i,), {"tau", "note"}, {"tau", "note"})
+            self.law(spec["tau"], path + (i, "tau"), names, symbols)
+            out.append((" ".join(str(spec["tau"]).split()), self.r.text(spec["note"], path + (i, "note"))))
+        return tuple(out)
+
+    def slips(self, items, path, symbols) -> tuple:
+        """The recognised slips of a law's answers: ``id: {rename: {written: meant}}`` or
+        ``id: {transpose: [names]}``, over declared symbols."""
+        if items is None:
+            return ()
+        if not isinstance(items, dict) or not items:
+            self.r.fail(path, "must be a mapping of slip ids to {rename: ...} or {transpose: ...}")
+        out = []
+        for sid, spec in items.items():
+            where = path + (sid,)
+            if not isinstance(sid, str) or not sid.isidentifier():
+                self.r.fail(where, "a slip id is a name (letters, digits, _)")
+            if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in _SLIP_KINDS:
+                self.r.fail(where, f"must be one of {{rename: {{written: meant}}}} or {{transpose: [names]}}")
+            kind, value = next(iter(spec.items()))
+            if kind == "rename":
+                ok = isinstance(value, dict) and value and all(
+                    a in symbols and b in symbols and a != b for a, b in value.items())
+                names_ = tuple(value.items()) if ok else ()
+            else:
+                ok = isinstance(value, list) and value and all(v in symbols for v in value)
+                names_ = tuple(value) if ok else ()
+            if not ok:
+                self.r.fail(where + (kind,), "must name declared symbols")
+            out.append((sid, kind, names_))
+        return tuple(out)
 
     def transitions(self, items, states):
         from robocheck.analyses.grading.conditions import parse_condition

@@ -40,6 +40,7 @@ import numpy as np
 from robocheck.analyses.grading.exercise1 import answer_seed
 from robocheck.analyses.grading.laws import LawEvaluationError, evaluate, law_text, parse_law
 from robocheck.analyses.grading.parse import ParseError, parse_answer
+from robocheck.analyses.grading.rubric import RECOGNISED_IDS
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: random states per answer
@@ -60,29 +61,67 @@ def reference(key: str) -> str:
     return method().reference(key)
 
 
-def mutations(key: str) -> dict[str, str]:
-    """Recognised error id -> the reference law of ``key`` with that error."""
-    ref = reference(key)
-    out = {"rdot": {"sign_error_10": ref.replace("(tau_c - r)", "(r - tau_c)")},
-           "tau_A": {"missing_jdot_dq": ref.replace(" - Jdot @ dq", "")},
-           "tau_B": {"missing_jdot_dq": ref.replace(" - Jdot_p @ dq", "")},
-           "tau_C": {"gravity_missing_13": ref.replace("g + ", "", 1)}}.get(key, {})
-    return {e: text for e, text in out.items() if text != ref}
+def accepted(key: str) -> tuple:
+    """The variants of ``key``'s law that the solution allows, as ``(text, note)`` pairs
+    (the pack's ``accepted``: law (13) with joint damping).
+
+    >>> [text for text, _ in accepted("tau_C")]
+    ['g + K_r @ r - D @ dq', 'g + K_r @ r - K_D @ dq']
+    """
+    from robocheck.analyses.exams.method import method
+
+    law = method().law_of(key)
+    return law.accepted if law is not None else ()
+
+
+def slips(key: str) -> tuple:
+    """The recognised slips of ``key``'s answers, ``(id, kind, names)`` (the pack's ``slips``)."""
+    from robocheck.analyses.exams.method import method
+
+    law = method().law_of(key)
+    return law.slips if law is not None else ()
+
+
+#: the reference's projected null-space torque of (12), and that torque unprojected
+_PROJECTED, _UNPROJECTED = "(I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0", "tau_0"
+
+
+def mutations(key: str) -> list[tuple[str, str]]:
+    """``(error id, law text)``: the reference law of ``key`` and each accepted variant with
+    that recognised error (law (13) without gravity, with or without the damping).
+
+    >>> mutations("tau_C")
+    [('gravity_missing_13', 'K_r @ r'), ('gravity_missing_13', 'K_r @ r - D @ dq'), ('gravity_missing_13', 'K_r @ r - K_D @ dq')]
+    """
+    out: list[tuple[str, str]] = []
+    for ref in (reference(key), *(text for text, _ in accepted(key))):
+        found = {"rdot": {"sign_error_10": ref.replace("(tau_c - r)", "(r - tau_c)")},
+                 "tau_A": {"missing_jdot_dq": ref.replace(" - Jdot @ dq", "")},
+                 "tau_B": {"missing_jdot_dq": ref.replace(" - Jdot_p @ dq", ""),
+                           "missing_projector": ref.replace(_PROJECTED, _UNPROJECTED)},
+                 "tau_C": {"gravity_missing_13": ref.replace("g + ", "", 1)}}.get(key, {})
+        out += [(e, text) for e, text in found.items() if text != ref]
+    return out
 
 
 RECOGNISED = {
     "sign_error_10": "sign error in (10): the residual obeys rdot = K (tau_c - r), so that r "
                      "follows the collision torque tau_c with the stable first-order dynamics",
-    "missing_jdot_dq": "the term -Jdot dq is missing: the task acceleration is J ddq + Jdot dq, "
-                       "so the inverse has to subtract Jdot dq",
+    "missing_jdot_dq": "missing term: the term -Jdot dq is missing: the task acceleration is "
+                       "J ddq + Jdot dq, so the inverse has to subtract Jdot dq",
     "projector_full_J": "dimensions: J^T Lambda multiplies a 6x6 J^T by the 3x3 Lambda of the "
                         "position task; the projector needs the 3x6 J_p (I - J_p^T Lambda J_p M^-1). "
                         "The official solution's printed (12) has the same slip",
+    "gains_of_6d_task": "wrong gain names: K_P and K_D are the 6x6 gains of the 6-D task of (11); "
+                        "the 3-D position task of (12) has its own 3x3 gains K_Pp, K_Dp",
+    "transposed_jacobian": "transposed Jacobian",
+    "missing_projector": "missing projector: tau_0 is added without the null-space projector "
+                         "N^T = I - J_p^T Lambda J_p M^-1, so it also accelerates the end effector",
     "projector_not_dynamically_consistent": "the null-space projector is not dynamically "
                                             "consistent: tau_0 still accelerates the end effector "
                                             "(J_p M^-1 N^T tau_0 != 0); use N^T = I - J_p^T Lambda J_p M^-1",
-    "gravity_missing_13": "the gravity term is missing from (13): tau = g + K_r r, so that the "
-                          "robot does not fall while it reacts",
+    "gravity_missing_13": "missing term: the gravity term is missing from (13): tau = g + K_r r, "
+                          "so that the robot does not fall while it reacts",
 }
 
 
@@ -130,6 +169,8 @@ def random_states(seed: int, count: int = STATES) -> list[dict[str, np.ndarray]]
                         ("ddp_d", 3), ("tau_c", 6), ("r", 6), ("tau_f", 6)):
             s[name] = rng.uniform(-1, 1, n)
         s["tau_0"] = s["K_r"] @ s["r"]
+        # from its own stream, so that the states drawn before D was declared stay the same
+        s["D"] = _spd(np.random.default_rng((seed, len(states))), 6)
         states.append(s)
     return states
 
@@ -174,7 +215,9 @@ def judge_exercise2(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
 
     ``method`` is ``"numeric"`` (or ``"shape"`` when the law cannot be
     evaluated); ``evidence`` holds the seed, the number of states, the first
-    disagreement (state, component, both values) and ``recognised``.
+    disagreement (state, component, both values) and ``recognised``; an
+    answer matching a variant the solution allows has ``outcome``
+    ``"accepted_variant"`` and the ``variant``.
     """
     try:
         law = parse_answer(key, answer)
@@ -184,45 +227,342 @@ def judge_exercise2(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
     states = random_states(seed)
     evidence: dict[str, Any] = {"seed": seed, "states": len(states), "reference": reference(key),
                                 "recognised": []}
-    expected = _values(_law(reference(key)), states)
+    targets = _targets(key, states)
+    values = _try_values(law, states)
+    if values is not None:
+        hit = _matching_target(key, law, values, targets, states)
+        if hit is not None:
+            text, note = hit
+            if not note:
+                feedback = "correct (task-space and null-space parts)" if key == "tau_B" else "correct"
+                return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "numeric",
+                                       feedback, evidence)
+            return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "numeric", note,
+                                   {**evidence, "outcome": "accepted_variant", "variant": text})
+    found, repaired = _slips_of(key, law, values is not None, targets, states)
+    if found:
+        message = "" if values is not None else _evaluation_error(law, states)
+        return _slipped(key, found, message, max_score, evidence)
+    if values is None:
+        message = _evaluation_error(law, states)
+        if repaired is None:
+            return _unevaluable(key, law, message, max_score, evidence)
+        # a slip made it evaluable, but it is wrong besides: both are said, no single cause
+        ids, tree = repaired
+        j = _judge_values(key, tree, _values(tree, states), states, max_score, dict(evidence))
+        said = "; ".join(_slip_words(key, i, law) for i in ids)
+        extra = j.evidence.get("recognised") or []
+        feedback = (f"two or more errors: {said}; corrected for that, the law is still wrong: "
+                    f"{j.feedback}" if not extra else
+                    f"two or more errors: {said}; and {j.feedback}")
+        evidence.update({k: v for k, v in j.evidence.items() if k != "recognised"},
+                        error=message, slips=list(ids), also=list(extra))
+        return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape", feedback, evidence)
+    return _judge_values(key, law, values, states, max_score, evidence)
+
+
+def _targets(key, states) -> list:
+    """``(text, note, tree, values)`` of the reference (note "") and each accepted variant."""
+    out = []
+    for text, note in ((reference(key), ""), *accepted(key)):
+        tree = _law(text)
+        out.append((text, note, tree, _values(tree, states)))
+    return out
+
+
+def _try_values(law, states):
     try:
-        values = _values(law, states)
+        return _values(law, states)
+    except LawEvaluationError:
+        return None
+
+
+def _evaluation_error(law, states) -> str:
+    try:
+        _values(law, states)
     except LawEvaluationError as exc:
-        return _unevaluable(key, law, str(exc), max_score, evidence)
-    if key == "tau_B":
-        return _judge_b(law, values, expected, states, max_score, evidence)
-    if all(_close(a, b) for a, b in zip(values, expected)):
-        return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "numeric", "correct",
-                               evidence)
-    return _incorrect(key, values, expected, states, max_score, evidence)
+        return str(exc)
+    return ""
+
+
+def _agree(key, law, values, target_tree, target_values, states) -> bool:
+    """Whether a law agrees with a target at every state (law B: through its two parts)."""
+    if values[0].shape != target_values[0].shape:
+        return False
+    if key != "tau_B":
+        return all(_close(a, b) for a, b in zip(values, target_values))
+    task_ok, null_ok = _b_parts(law, values, target_tree, target_values, states)[:2]
+    return task_ok and null_ok
+
+
+def _matching_target(key, law, values, targets, states):
+    for text, note, tree, target_values in targets:
+        if _agree(key, law, values, tree, target_values, states):
+            return text, note
+    return None
+
+
+def _slip_trees(law, kind: str, names: tuple) -> list:
+    """The answer with one slip corrected: every occurrence renamed (``rename``), or one
+    occurrence's transpose undone or added (``transpose``: one tree per occurrence); empty
+    when the answer does not use the names."""
+    from robocheck.analyses.grading import laws as L
+
+    if kind == "rename":
+        mapping = dict(names)
+        if not any(n in mapping for n in _names_in(law)):
+            return []
+        return [_rewrite(law, lambda t: L.Name(mapping[t.name])
+                         if isinstance(t, L.Name) and t.name in mapping else None)]
+    out = []
+    count = _count(law, lambda t: (isinstance(t, L.Transpose) and isinstance(t.arg, L.Name)
+                                   and t.arg.name in names)
+                   or (isinstance(t, L.Name) and t.name in names))
+    for k in range(count):
+        out.append(_toggle(law, names, k))
+    return out
+
+
+def _names_in(law) -> set:
+    from robocheck.analyses.grading import laws as L
+
+    found = set()
+
+    def visit(t):
+        if isinstance(t, L.Name):
+            found.add(t.name)
+        for child in _children(t):
+            visit(child)
+    visit(law)
+    return found
+
+
+def _children(t) -> tuple:
+    from robocheck.analyses.grading import laws as L
+
+    if isinstance(t, L.Add):
+        return t.terms
+    if isinstance(t, L.MatMul):
+        return t.factors
+    if isinstance(t, (L.Neg, L.Scale, L.Inv, L.Transpose)):
+        return (t.arg,)
+    return ()
+
+
+def _rebuilt(t, children):
+    from robocheck.analyses.grading import laws as L
+
+    if isinstance(t, L.Add):
+        return L.Add(tuple(children))
+    if isinstance(t, L.MatMul):
+        return L.MatMul(tuple(children))
+    if isinstance(t, L.Scale):
+        return L.Scale(t.factor, children[0])
+    return type(t)(children[0]) if children else t
+
+
+def _rewrite(t, change):
+    """``t`` with every node for which ``change`` gives a replacement replaced (top first)."""
+    new = change(t)
+    if new is not None:
+        return new
+    kids = _children(t)
+    return _rebuilt(t, [_rewrite(c, change) for c in kids]) if kids else t
+
+
+def _count(t, match) -> int:
+    if match(t):
+        return 1
+    return sum(_count(c, match) for c in _children(t))
+
+
+def _toggle(law, names, which: int):
+    """``law`` with occurrence ``which`` of a name of ``names`` transposed (or ``X.T`` untransposed)."""
+    from robocheck.analyses.grading import laws as L
+
+    seen = [0]
+
+    def change(t):
+        if isinstance(t, L.Transpose) and isinstance(t.arg, L.Name) and t.arg.name in names:
+            hit, seen[0] = seen[0] == which, seen[0] + 1
+            return t.arg if hit else t
+        if isinstance(t, L.Name) and t.name in names:
+            hit, seen[0] = seen[0] == which, seen[0] + 1
+            return L.Transpose(t) if hit else t
+        return None
+    return _rewrite(law, change)
+
+
+def _slips_of(key, law, evaluable: bool, targets, states):
+    """``(ids, None)`` when correcting the slips ``ids`` (one, or two together) makes the
+    answer agree with the law or an accepted variant, else ``((), repaired)``: ``repaired``
+    ``(ids, tree)`` the first correction that makes an unevaluable answer evaluable (or None)."""
+    from itertools import combinations
+
+    singles = [(sid, _slip_trees(law, kind, names)) for sid, kind, names in slips(key)]
+    singles = [(sid, trees) for sid, trees in singles if trees]
+    candidates = [((sid,), tree) for sid, trees in singles for tree in trees]
+    by_id = {sid: (kind, names) for sid, kind, names in slips(key)}
+    for (a, trees), (b, _) in combinations(singles, 2):
+        candidates += [((a, b), t2) for t1 in trees for t2 in _slip_trees(t1, *by_id[b])]
+    repaired = None
+    for ids, tree in candidates[:64]:
+        values = _try_values(tree, states)
+        if values is None:
+            continue
+        if _matching_target(key, tree, values, targets, states) is not None:
+            return (ids, tree, law), None
+        if not evaluable and repaired is None:
+            repaired = (ids, tree)
+    return (), repaired
+
+
+def _slip_words(key, sid, law, tree=None) -> str:
+    """What a slip is, in words: the pack's own ids have their sentence; any other is said
+    from its declaration (names written for others)."""
+    if sid == "transposed_jacobian" and tree is not None:
+        before, after = _toggled_names(law, tree)
+        return (f"transposed Jacobian: {before} is written where the law has {after}"
+                if before else "transposed Jacobian")
+    if sid in RECOGNISED:
+        return RECOGNISED[sid]
+    for s_id, kind, names in slips(key):
+        if s_id == sid and kind == "rename":
+            return "; ".join(f"{a} written where the law has {b}" for a, b in names)
+    return sid.replace("_", " ")
+
+
+def _toggled_names(law, tree) -> tuple[str, str]:
+    """The first factor where ``law`` and its corrected ``tree`` differ, as text of both."""
+    from robocheck.analyses.grading import laws as L
+
+    if law == tree:
+        return "", ""
+    a, b = _children(law), _children(tree)
+    if type(law) is not type(tree) or len(a) != len(b) or not a:
+        return law_text(law), law_text(tree)
+    if isinstance(law, L.Transpose) != isinstance(tree, L.Transpose):
+        return law_text(law), law_text(tree)
+    for x, y in zip(a, b):
+        if x != y:
+            return _toggled_names(x, y)
+    return "", ""
+
+
+def _slipped(key, found, message, max_score, evidence):
+    """An answer whose only difference from the law is the slip(s) ``found``; ``message``
+    why it cannot be evaluated as written ("" if it can)."""
+    ids, tree, law = found
+    words = [_slip_words(key, i, law, tree) for i in ids]
+    evidence["slips"] = list(ids)
+    if len(ids) == 1:
+        # the one difference: recognised, so a rubric rule may credit it
+        evidence["recognised"] = list(ids)
+        feedback = f"{words[0]}; that is the answer's only slip: corrected, the law is right"
+    else:
+        # two slips together: both said, neither is the answer's only difference
+        feedback = "two slips together: " + "; and ".join(words)
+    if message:
+        evidence["error"] = message
+        feedback += f" (as written: {message})"
+    return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape" if message else "numeric",
+                           feedback, evidence)
 
 
 def _unevaluable(key, law, message, max_score, evidence):
-    text = law_text(law)
-    if key == "tau_B" and "J.T @ Lambda" in text:
-        evidence["recognised"] = ["projector_full_J"]
-        feedback = f"{RECOGNISED['projector_full_J']} ({message})"
-    else:
-        feedback = f"the law cannot be evaluated: {message}"
     evidence["error"] = message
+    also = [f"{a} is written where the law has {b}" for sid, kind, names in slips(key)
+            if kind == "rename" for a, b in names
+            if a in _names_in(law) and a not in _names_in(_law(reference(key)))]
+    feedback = f"the law cannot be evaluated: {message}"
+    if also:
+        feedback += f" (also, {'; '.join(also)})"
     return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape", feedback, evidence)
 
 
-def _incorrect(key, values, reference, states, max_score, evidence, detail=""):
-    for error, text in mutations(key).items():
-        if all(_close(a, b) for a, b in zip(values, _values(_law(text), states))):
-            evidence["recognised"] = [error]
-            break
-    first = _first_difference(values, reference)
-    if not first:  # shapes differ
-        shapes = f"{values[0].shape} against {reference[0].shape}"
+def _judge_values(key, law, values, states, max_score, evidence):
+    """An evaluable answer that matches neither the law nor a variant, nor a slip of it."""
+    expected = _values(_law(reference(key)), states)
+    if values[0].shape != expected[0].shape:
+        shapes = f"{values[0].shape} against {expected[0].shape}"
         evidence["shape"] = shapes
         return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape",
                                f"the law has shape {shapes} of the reference", evidence)
+    detail = ""
+    if key == "tau_B":
+        task_ok, null_ok, task, task_ref, null, null_ref = _b_parts(
+            law, values, _law(reference(key)), expected, states)
+        evidence.update(task_space_part=task_ok, null_space_part=null_ok)
+        if task_ok:
+            detail = _describe(_first_difference(null, null_ref),
+                               " (null-space part, the torque from tau_0)")
+        else:
+            detail = _describe(_first_difference(task, task_ref), " (task-space part J_p M^-1 tau)")
+    found = _mutation_of(key, values, states)
+    if found:
+        error, words = found
+        evidence["recognised"] = [error] if error in RECOGNISED_IDS else []
+        evidence["error_class"] = error
+    elif key == "tau_B" and not _null_space_only(null, states):
+        # tau_0 reaches the end effector: the projector is not dynamically consistent
+        error = "projector_not_dynamically_consistent"
+        evidence["recognised"] = [error]
+        words = RECOGNISED[error]
+    else:
+        words = ""
+    first = _first_difference(values, expected)
     evidence["first_disagreement"] = first
-    feedback = "; ".join([RECOGNISED[r] for r in evidence["recognised"]]
-                         + [detail or _describe(first)])
+    feedback = "; ".join([w for w in (words,) if w] + [detail or _describe(first)])
     return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "numeric", feedback, evidence)
+
+
+def _null_space_only(null, states) -> bool:
+    leak = _parts(null, states)
+    return all(np.linalg.norm(t) <= 1e-6 * max(1.0, np.linalg.norm(n)) for t, n in zip(leak, null))
+
+
+def _mutation_of(key, values, states):
+    """``(id, words)`` when the answer is the law (or a variant) with one recognised error:
+    a named one of :func:`mutations`, else one term of the law missing (``missing_term``)
+    or with its sign flipped (``sign_error``), the term named; None otherwise."""
+    for error, text in mutations(key):
+        if all(_close(a, b) for a, b in zip(values, _values(_law(text), states))):
+            return error, RECOGNISED[error]
+    for text, _ in ((reference(key), ""), *accepted(key)):
+        for kind, term, tree in _term_mutations(_law(text)):
+            other = _try_values(tree, states)
+            if other is not None and all(_close(a, b) for a, b in zip(values, other)):
+                shown = law_text(term)
+                if kind == "missing_term":
+                    return kind, f"missing term: the term {shown} is missing"
+                return kind, f"sign error: the term {shown} has the wrong sign"
+    return None
+
+
+def _term_mutations(law):
+    """``(kind, term, tree)``: ``law`` with one term of one of its sums dropped
+    (``missing_term``) or negated (``sign_error``), and the whole law negated."""
+    from robocheck.analyses.grading import laws as L
+
+    sums = []
+
+    def visit(t):
+        if isinstance(t, L.Add):
+            sums.append(t)
+        for c in _children(t):
+            visit(c)
+    visit(law)
+    for s in sums:
+        for k, term in enumerate(s.terms):
+            rest = s.terms[:k] + s.terms[k + 1:]
+            dropped = rest[0] if len(rest) == 1 else L.Add(rest)
+            flipped = term.arg if isinstance(term, L.Neg) else L.Neg(term)
+            negated = L.Add(s.terms[:k] + (flipped,) + s.terms[k + 1:])
+            shown = term.arg if isinstance(term, L.Neg) else term
+            for kind, new in (("missing_term", dropped), ("sign_error", negated)):
+                yield kind, (term if kind == "missing_term" else shown), \
+                    _rewrite(law, lambda t, s=s, new=new: new if t is s else None)
+    yield "sign_error", law, L.Neg(law)
 
 
 def _parts(values, states):
@@ -230,28 +570,12 @@ def _parts(values, states):
     return [s["J_p"] @ np.linalg.solve(s["M"], v) for v, s in zip(values, states)]
 
 
-def _judge_b(law, values, expected, states, max_score, evidence):
-    if values[0].shape != expected[0].shape:
-        return _incorrect("tau_B", values, expected, states, max_score, evidence)
+def _b_parts(law, values, target_tree, target_values, states):
+    """Law B's two parts against a target: ``(task_ok, null_ok, task, task_ref, null, null_ref)``."""
     without = [{**s, "tau_0": np.zeros(6), "r": np.zeros(6)} for s in states]
     null = [v - w for v, w in zip(values, _values(law, without))]
-    null_ref = [v - w for v, w in zip(expected, _values(_law(reference("tau_B")), without))]
-    task, task_ref = _parts(values, states), _parts(expected, states)
+    null_ref = [v - w for v, w in zip(target_values, _values(target_tree, without))]
+    task, task_ref = _parts(values, states), _parts(target_values, states)
     task_ok = all(_close(a, b) for a, b in zip(task, task_ref))
     null_ok = all(_close(a, b) for a, b in zip(null, null_ref))
-    evidence.update(task_space_part=task_ok, null_space_part=null_ok)
-    if task_ok and null_ok:
-        return AnswerJudgement("tau_B", Verdict.CORRECT, max_score, max_score, "numeric",
-                               "correct (task-space and null-space parts)", evidence)
-    if task_ok:
-        detail = _describe(_first_difference(null, null_ref), " (null-space part, the torque from tau_0)")
-    else:
-        detail = _describe(_first_difference(task, task_ref), " (task-space part J_p M^-1 tau)")
-    leak = _parts(null, states)
-    if not all(np.linalg.norm(t) <= 1e-6 * max(1.0, np.linalg.norm(n)) for t, n in zip(leak, null)):
-        # tau_0 reaches the end effector: the projector is not dynamically consistent
-        evidence["recognised"] = ["projector_not_dynamically_consistent"]
-        feedback = f"{RECOGNISED['projector_not_dynamically_consistent']}; {detail}"
-        return AnswerJudgement("tau_B", Verdict.INCORRECT, 0.0, max_score, "numeric", feedback,
-                               evidence)
-    return _incorrect("tau_B", values, expected, states, max_score, evidence, detail)
+    return task_ok, null_ok, task, task_ref, null, null_ref

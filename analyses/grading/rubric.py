@@ -49,7 +49,7 @@ RECOGNISED_IDS = ("coriolis_factor_2", "coriolis_sign", "gravity_sign", "offdiag
                   "sign_error_10", "missing_jdot_dq", "projector_full_J", "gains_of_6d_task",
                   "transposed_jacobian", "missing_projector",
                   "projector_not_dynamically_consistent", "gravity_missing_13",
-                  "missing_term", "sign_error", "accepted_variant",
+                  "missing_term", "sign_error",
                   "missing_upper_bound", "missing_lower_bound", "boundary", "no_hysteresis",
                   "hysteresis_wrong_threshold", "wrong_threshold")
 PARTIAL = ("entry", "none")

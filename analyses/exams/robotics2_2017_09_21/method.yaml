@@ -44,6 +44,7 @@ symbols:
   K_Pp: {shape: [3, 3], meaning: "the proportional gain of law (12), > 0", print: "K_P,p"}
   K_Dp: {shape: [3, 3], meaning: "the derivative gain of law (12), > 0", print: "K_D,p"}
   K_r: {shape: [6, 6], meaning: "the reaction gain of laws (12) and (13), > 0"}
+  D: {shape: [6, 6], meaning: "a joint velocity damping gain, > 0 (the damping the text after eq. (13) allows)"}
 
 # eq. (9): r = K (M dq - int_0^t integrand ds); ``held`` is the input held over each
 # control period (the commanded torque), the rest of the integrand is the state's
@@ -62,12 +63,19 @@ dynamics:
   source: eq. (10)
   rdot: K @ (tau_c - r)
 
-# the laws of the states; ``key`` is the answer key that asks for the law
+# the laws of the states; ``key`` is the answer key that asks for the law.  ``accepted``:
+# the variants the solution itself allows (an answer matching one is correct, with the
+# note); ``slips``: slips an answer is recognised by, named only when correcting them
+# makes the answer agree with the law (or an accepted variant) -- ``rename``: a name
+# written where another belongs, ``transpose``: a matrix written transposed (or not)
+# where the law has it the other way
 laws:
   A:
     key: tau_A
     source: eq. (11)
     tau: M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) + C @ dq + g + tau_f
+    slips:
+      transposed_jacobian: {transpose: [J]}
     meaning: Cartesian feedback linearization of the 6-D task x = (p, phi), gains K_P, K_D > 0
   B:
     key: tau_B
@@ -81,6 +89,12 @@ laws:
     printed: >-
       J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq
       + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J.T @ Lambda @ J @ inv(M)) @ tau_0
+    slips:
+      # the printed slip: the 6 x 6 J where the projector needs J_p
+      projector_full_J: {rename: {J: J_p}}
+      # the 6 x 6 gains of (11) where (12) has its 3 x 3 K_Pp, K_Dp
+      gains_of_6d_task: {rename: {K_P: K_Pp, K_D: K_Dp}}
+      transposed_jacobian: {transpose: [J_p]}
     meaning: >-
       position task through J_p, tau_0 = K_r r projected by the dynamically consistent
       null-space projector
@@ -88,6 +102,16 @@ laws:
     key: tau_C
     source: eq. (13)
     tau: g + K_r @ r
+    # the text after (13): "Joint velocity damping can be added so as to anticipate the
+    # instant when the robot is finally at rest, but this will limit quick reaction to
+    # collisions": a damping gain D > 0, or written with the name of a derivative gain
+    accepted:
+      - tau: g + K_r @ r - D @ dq
+        note: &damping >-
+          accepted with the joint velocity damping the solution allows after (13): the robot
+          comes to rest sooner, at the price of a slower reaction to the collision
+      - tau: g + K_r @ r - K_D @ dq
+        note: *damping
     meaning: gravity compensation plus the reaction K_r r; the task is abandoned
 
 # what the laws use, defined by the solution
