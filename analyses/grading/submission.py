@@ -10,13 +10,19 @@ A submission is YAML (issue 9)::
       trans_BA: "norm_r < r_low"
 
 :func:`read_submission` returns a :class:`Submission` or, for a file that
-cannot be read as one (missing, not UTF-8, over :data:`MAX_BYTES`, malformed
-YAML, aliases, nesting, wrong types, another exam), an :class:`Unreadable`
-with a one-line reason naming the file and line.  The file is read with the
-project's safe YAML reader (:func:`robocheck.analyses.core.yamlsafe.load_text`:
-no language tags); YAML aliases are refused (a submission has no use for
-them, and an alias bomb is then harmless), and so is nesting deeper than a
-submission needs.
+cannot be read as one (missing, not a regular file, not UTF-8, over
+:data:`MAX_BYTES`, malformed YAML, aliases, nesting outside the answers, wrong
+types, another exam), an :class:`Unreadable` with a one-line reason naming the
+file and line.  The YAML is parsed by PyYAML's event parser (libyaml's when
+present) and composed here without recursion, then built with the safe
+constructor (no language tags); aliases are refused (a submission has no use
+for them, and an alias bomb is then harmless).
+
+Limits are per answer where one answer is at fault: a YAML structure under one
+answer key nested deeper than :data:`MAX_YAML_DEPTH`, or holding more than
+:data:`MAX_ANSWER_NODES` values, or text longer than the parser's limit, makes
+that entry a *problem*; the other answers are read.  A quoted answer full of
+brackets is just text to YAML (the answer parser then judges it alone).
 
 An answer is text, ``{latex: text}`` (:class:`Latex`), or a plain YAML
 number (``crossover_ratio: 23`` reads as the text ``"23"``).  An answer of
@@ -27,12 +33,15 @@ ignored.
 
 from __future__ import annotations
 
+import os
+import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Union
 
 from robocheck.analyses.core.errors import InputError
-from robocheck.analyses.core.yamlsafe import load_text
+from robocheck.analyses.core.yamlsafe import check_unique_keys
 from robocheck.analyses.exams import exam as current_exam
 from robocheck.analyses.grading.keys import KEYS
 from robocheck.analyses.grading.parse import MAX_TEXT, echo
@@ -110,19 +119,58 @@ def submission_bytes(path: str | Path, where: str | None = None) -> bytes:
     once; InputError naming the file otherwise.  What a grading job carries to a worker,
     which may be on another machine (``--scheduler tcp://``)."""
     path, where = Path(path), where or str(path)
+    if not (path.exists() or path.is_symlink()):
+        raise InputError(f"{where}: no such file")
+    why = not_a_file(path)
+    if why:
+        raise InputError(f"{where}: {why}; not read")
     try:
-        if not path.is_file():
-            raise InputError(f"{where}: not a file" if path.exists() else f"{where}: no such file")
-        size = path.stat().st_size
-        if size <= MAX_BYTES:
-            with open(path, "rb") as fh:
-                raw = fh.read(MAX_BYTES + 1)
+        # O_NONBLOCK: a FIFO put in the file's place since the look above cannot block the open
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_NOCTTY", 0))
+        with open(fd, "rb") as fh:
+            if not stat.S_ISREG(os.fstat(fh.fileno()).st_mode):
+                raise InputError(f"{where}: not a regular file; not read")
+            size = os.fstat(fh.fileno()).st_size
+            raw = fh.read(MAX_BYTES + 1) if size <= MAX_BYTES else b""
             size = max(size, len(raw))
     except OSError as exc:
-        raise InputError(f"{where}: cannot read ({exc.strerror or exc})") from None
+        raise InputError(f"{where}: cannot read ({exc.strerror or 'no access'})") from None
     if size > MAX_BYTES:
         raise InputError(f"{where}: larger than {MAX_BYTES // 1000} kB ({size} bytes)")
     return raw
+
+
+def not_a_file(path: str | Path) -> str:
+    """Why ``path`` is not a regular file (or a link to one), from its metadata alone; "" if it is.
+
+    >>> not_a_file("/dev/null"), not_a_file("/")
+    ('a character device, not a file', 'a folder, not a file')
+    """
+    def kind(mode: int) -> str:
+        for test, name in ((stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a named pipe (FIFO)"),
+                           (stat.S_ISSOCK, "a socket"), (stat.S_ISCHR, "a character device"),
+                           (stat.S_ISBLK, "a block device")):
+            if test(mode):
+                return name
+        return "not a regular file"
+
+    try:
+        own = os.lstat(path)
+    except OSError as exc:
+        return f"cannot be looked at ({exc.strerror or 'no access'})"
+    if not stat.S_ISLNK(own.st_mode):
+        return "" if stat.S_ISREG(own.st_mode) else f"{kind(own.st_mode)}, not a file"
+    try:
+        target = os.stat(path)
+    except OSError:
+        return "a broken link, not a file"
+    if stat.S_ISREG(target.st_mode):
+        return ""
+    try:
+        where = f" ({echo(os.readlink(path))})"
+    except OSError:
+        where = ""
+    return f"a link to {kind(target.st_mode)}{where}, not a file"
 
 
 def parse_submission(raw: bytes, where: str) -> Submission | Unreadable:
@@ -141,13 +189,23 @@ def _parse(raw: bytes, where: str) -> Submission:
 
     if len(raw) > MAX_BYTES:
         raise InputError(f"{where}: larger than {MAX_BYTES // 1000} kB ({len(raw)} bytes)")
-    _check_flow_depth(raw, where)
+    if _fast_parser() is None:
+        _check_flow_depth(raw, where)
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError:
-        raise InputError(f"{where}: cannot read submission (UnicodeDecodeError: not UTF-8 text)") from None
-    data, node = load_text(text, where)
-    _check_nodes(node, where)
+        raise InputError(f"{where}: cannot read submission (not UTF-8 text)") from None
+    node, flagged = _compose(text, where)
+    if not isinstance(node, yaml.MappingNode):
+        _construct(node, where)  # a tag or a malformed value says so first
+        raise InputError(f"{where}:1: expected a mapping with student, exam and answers")
+    check_unique_keys(node, where)
+    answers_node = next((v for k, v in node.value if k.value == "answers"), None)
+    # each answer is built on its own: a value that cannot be built is that entry's problem
+    entries = []
+    if isinstance(answers_node, yaml.MappingNode):
+        entries, answers_node.value = answers_node.value, []
+    data = _construct(node, where)
     if not isinstance(data, dict):
         raise InputError(f"{where}:1: expected a mapping with student, exam and answers")
     lines = _lines(node)
@@ -156,60 +214,337 @@ def _parse(raw: bytes, where: str) -> Submission:
     expected = current_exam().id  # the pack in use
     if exam != expected:
         raise InputError(f"{where}:{lines.get('exam', 1)}: exam must be {expected}, got {echo(exam)}")
-    answers_node = next((v for k, v in node.value if k.value == "answers"), None)
-    raw = data.get("answers")
-    if raw is None:
+    if data.get("answers") is None and answers_node is None:
         raise InputError(f"{where}: no answers (a mapping of key: answer)")
-    if not isinstance(raw, dict) or not isinstance(answers_node, yaml.MappingNode):
+    if not isinstance(answers_node, yaml.MappingNode):
+        if data.get("answers") is None:
+            raise InputError(f"{where}: no answers (a mapping of key: answer)")
         raise InputError(f"{where}:{lines.get('answers', 1)}: answers must be a mapping of key: answer")
-    answer_lines = _lines(answers_node)
     answers, unknown, problems = {}, [], {}
-    for key, value in raw.items():
+    for key_node, value_node in entries:
+        key = _construct(key_node, where)
         if not isinstance(key, str):
             raise InputError(f"{where}: an answer key must be text, got {echo(repr(key))}")
-        line = f"{where}:{answer_lines.get(key, '?')}"
+        line = f"{where}:{key_node.start_mark.line + 1}"
         if key not in KEYS:
             unknown.append(key)
             continue
+        if key in flagged:
+            problems[key] = f"{line}: {flagged[key]}"
+            continue
         try:
-            answers[key] = _answer(value)
-        except ValueError as exc:
-            problems[key] = f"{line}: {exc}"
+            answers[key] = _answer(_construct(value_node, where))
+        except (ValueError, InputError) as exc:
+            problems[key] = f"{line}: {exc}".replace(f"{line}: {where}:", f"{where}:")
     return Submission(where, student, exam, answers, tuple(unknown), problems)
 
 
-#: deepest nesting of [ and { in the text (quoted or not) before YAML sees it
+#: most YAML nodes under one answer (an answer is one text, or {latex: text}: 3 nodes)
+MAX_ANSWER_NODES = 50
+#: how an answer that is a YAML structure nested too deeply is refused
+TOO_DEEP = (f"answer nested too deeply (more than {MAX_YAML_DEPTH} levels of YAML lists or "
+            "mappings); an answer is text, or {latex: text}")
+#: how an answer with too many YAML values is refused
+TOO_BIG = (f"answer has more than {MAX_ANSWER_NODES} YAML values; an answer is text, "
+           "or {latex: text}")
+
+
+def _fast_parser():
+    """PyYAML's libyaml parser when it is there (C, fast, its own nesting limit of 1000),
+    else None."""
+    import yaml
+
+    return getattr(yaml, "CSafeLoader", None) if getattr(yaml, "__with_libyaml__", False) else None
+
+
+def _construct(node, where: str):
+    """The Python value of a composed node (PyYAML's safe constructor: no language tags)."""
+    import yaml
+
+    if node is None:
+        return None
+    loader = yaml.SafeLoader("")
+    try:
+        return loader.construct_document(node)
+    except yaml.YAMLError as exc:
+        raise _malformed(where, exc) from None
+    except (ValueError, TypeError, OverflowError) as exc:  # e.g. a date 2017-13-45
+        line = node.start_mark.line + 1
+        raise InputError(f"{where}:{line}: malformed YAML: a value that cannot be read "
+                         f"({echo(str(exc))})") from None
+    finally:
+        loader.dispose()
+
+
+def _malformed(where: str, exc) -> InputError:
+    mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+    line = f":{mark.line + 1}" if mark is not None else ""
+    problem = getattr(exc, "problem", None) or "invalid YAML"
+    return InputError(f"{where}{line}: malformed YAML: {problem}")
+
+
+class _TooDeep(Exception):
+    """libyaml's nesting limit was reached: inside answer ``key`` (None: elsewhere), whose
+    value spans ``text[start:end]`` (None when it cannot be told)."""
+
+    def __init__(self, key, line, span):
+        super().__init__(key)
+        self.key, self.line, self.span = key, line, span
+
+
+def _compose(text: str, where: str):
+    """``(root node, flagged)``: the document's node tree, built from the parser's events
+    without recursion, and ``flagged``, answer key -> why that answer is refused.
+
+    The limits are per answer where an answer is at fault: a YAML structure under one
+    answer key nested deeper than :data:`MAX_YAML_DEPTH` (or deeper than libyaml's 1000,
+    which stops its parser: that answer's value is blanked and the text parsed again) or
+    holding more than :data:`MAX_ANSWER_NODES` values is not built, and that answer is
+    flagged; the other answers are read.  Only what makes the file unreadable as a
+    submission refuses the file: malformed YAML, aliases, nesting outside the answers,
+    more than :data:`MAX_YAML_NODES` values, more than one document.
+    """
+    flagged: dict[str, str] = {}
+    for _ in range(MAX_REPARSE):
+        try:
+            return _compose_once(text, where, flagged), flagged
+        except _TooDeep as deep:
+            if deep.key is None or deep.span is None or deep.key in flagged:
+                raise InputError(f"{where}:{deep.line}: nested too deeply to be a submission") from None
+            flagged[deep.key] = TOO_DEEP
+            start, end = deep.span
+            text = text[:start] + "~" + re.sub(r"[^\n]", " ", text[start + 1:end]) + text[end:]
+    raise InputError(f"{where}: nested too deeply to be a submission (more than {MAX_REPARSE} "
+                     "answers are)")
+
+
+#: most answers blanked for libyaml's nesting limit before the file is refused
+MAX_REPARSE = 20
+
+
+class _Open:
+    """A collection being built: its node, depth, pending mapping key, the answer it is in."""
+
+    __slots__ = ("node", "depth", "key", "answer", "answers")
+
+    def __init__(self, node, depth, answer, answers):
+        self.node, self.depth, self.key, self.answer, self.answers = node, depth, None, answer, answers
+
+
+def _compose_once(text: str, where: str, flagged: dict):
+    import yaml
+    from yaml import events as ev
+    from yaml import nodes as yn
+
+    resolver = yaml.SafeLoader("")
+    events = yaml.parse(text, Loader=_fast_parser() or yaml.SafeLoader)
+    stack: list[_Open] = []
+    root, documents, total, skip = None, 0, 0, 0
+    per_answer: dict[str, int] = {}
+
+    def attach(node):
+        nonlocal root
+        if not stack:
+            root = node
+            return
+        top = stack[-1]
+        if isinstance(top.node, yn.MappingNode):
+            if top.key is None:
+                top.key = node
+            else:
+                top.node.value.append((top.key, node))
+                top.key = None
+        else:
+            top.node.value.append(node)
+
+    def context():
+        """(answer key the next node belongs to, whether it is the answers mapping)"""
+        if not stack:
+            return None, False
+        top = stack[-1]
+        if top.answers and top.key is not None:  # the value of one answer
+            return (top.key.value if isinstance(top.key, yn.ScalarNode) else None), False
+        is_answers = (top.depth == 1 and top.key is not None and isinstance(top.key, yn.ScalarNode)
+                      and top.key.value == "answers")
+        return top.answer, is_answers
+
+    while True:
+        try:
+            event = next(events)
+        except StopIteration:
+            break
+        except yaml.YAMLError as exc:
+            if "maximum nesting depth" in str(getattr(exc, "problem", "")):
+                raise _too_deep(text, stack, exc) from None
+            raise _malformed(where, exc) from None
+        line = event.start_mark.line + 1
+        if skip:
+            if isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent)):
+                skip += 1
+            elif isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
+                skip -= 1
+            continue
+        if isinstance(event, ev.DocumentStartEvent):
+            documents += 1
+            if documents > 1:
+                raise InputError(f"{where}:{line}: malformed YAML: more than one document")
+            continue
+        if isinstance(event, (ev.StreamStartEvent, ev.StreamEndEvent, ev.DocumentEndEvent)):
+            continue
+        if isinstance(event, ev.AliasEvent):
+            raise InputError(f"{where}:{line}: YAML aliases are not allowed in a submission")
+        if isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
+            stack.pop().node.end_mark = event.end_mark
+            continue
+        answer, is_answers = context()
+        depth = len(stack) + 1
+        opens = isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent))
+        if answer is not None:
+            per_answer[answer] = per_answer.get(answer, 0) + 1
+            why = (TOO_DEEP if opens and depth > MAX_YAML_DEPTH
+                   else TOO_BIG if per_answer[answer] > MAX_ANSWER_NODES else None)
+            if why:
+                flagged.setdefault(answer, why)
+                skip = 1 if opens else 0
+                continue
+        elif opens and depth > MAX_YAML_DEPTH:
+            raise InputError(f"{where}:{line}: nested too deeply to be a submission")
+        total += 1
+        if total > MAX_YAML_NODES:
+            raise InputError(f"{where}: more than {MAX_YAML_NODES} YAML nodes")
+        tag = event.tag
+        if isinstance(event, ev.ScalarEvent):
+            if tag is None or tag == "!":
+                tag = resolver.resolve(yn.ScalarNode, event.value, event.implicit)
+            attach(yn.ScalarNode(tag, event.value, event.start_mark, event.end_mark,
+                                 style=event.style))
+            continue
+        kind = yn.SequenceNode if isinstance(event, ev.SequenceStartEvent) else yn.MappingNode
+        if tag is None or tag == "!":
+            tag = resolver.resolve(kind, None, event.implicit)
+        node = kind(tag, [], event.start_mark, None, flow_style=event.flow_style)
+        attach(node)
+        stack.append(_Open(node, depth, answer, is_answers))
+    resolver.dispose()
+    return root
+
+
+def _too_deep(text: str, stack: list, exc) -> _TooDeep:
+    """Where libyaml's nesting limit struck: the answer it is in and that answer's span."""
+    from yaml import nodes as yn
+
+    line = exc.problem_mark.line + 1 if getattr(exc, "problem_mark", None) else 1
+    answers = next((o for o in stack if o.answers), None)
+    if answers is None:
+        return _TooDeep(None, line, None)
+    if answers.key is not None:  # the answer's value has not started yet: it starts after "key:"
+        key_node, value_start = answers.key, None
+    elif stack[-1] is not answers and answers.node.value:  # inside the last answer's value
+        key_node, value = answers.node.value[-1]
+        value_start = _offset(text, value.start_mark)
+    else:
+        return _TooDeep(None, line, None)
+    if not isinstance(key_node, yn.ScalarNode):
+        return _TooDeep(None, line, None)
+    if value_start is None:
+        value_start = _value_start(text, _offset(text, key_node.end_mark))
+    end = _value_end(text, value_start, key_node.start_mark.column)
+    return _TooDeep(key_node.value, key_node.start_mark.line + 1,
+                    None if end is None else (value_start, end))
+
+
+def _offset(text: str, mark) -> int:
+    """The character offset of a parser mark, from its line and column (the same for the C
+    and the Python parser)."""
+    start = 0
+    for _ in range(mark.line):
+        start = text.index("\n", start) + 1
+    return start + mark.column
+
+
+def _value_start(text: str, i: int) -> int:
+    """Where a mapping value starts after its key ends at ``i``: past ``:``, blanks, comments,
+    anchors and tags."""
+    n = len(text)
+    while i < n:
+        c = text[i]
+        if c in " \t\r\n:":
+            i += 1
+        elif c == "#":
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+        elif c in "&!":
+            while i < n and text[i] not in " \t\r\n":
+                i += 1
+        else:
+            break
+    return i
+
+
+def _value_end(text: str, start: int, key_column: int) -> int | None:
+    """The end of a value starting at ``start``: a flow collection's closing bracket (None if
+    it never closes), else the next line indented no deeper than its key."""
+    if start < len(text) and text[start] in "[{":
+        return _flow_end(text, start)
+    for m in re.finditer(r"\n([ \t]*)([^ \t\r\n#])", text[start:]):
+        if len(m.group(1)) <= key_column:
+            return start + m.start() + 1
+    return len(text)
+
+
+def _flow_end(text: str, i: int) -> int | None:
+    """The offset after the bracket closing the flow collection opened at ``text[i]``.
+
+    Inside flow context a plain scalar cannot hold ``[]{},``, so counting brackets is exact
+    once quoted scalars (a quote that starts a value) and comments are stepped over.
+    """
+    depth, n, prev = 0, len(text), "["
+    while i < n:
+        c = text[i]
+        if c in "[{":
+            depth += 1
+        elif c in "]}":
+            depth -= 1
+            if depth == 0:
+                return i + 1
+        elif c in "\"'" and prev in "[{,:?":
+            j = i + 1
+            while j < n:
+                if c == '"' and text[j] == "\\":
+                    j += 2
+                    continue
+                if text[j] == c:
+                    if c == "'" and text[j + 1:j + 2] == "'":
+                        j += 2
+                        continue
+                    break
+                j += 1
+            i, prev = j + 1, c
+            continue
+        elif c == "#" and text[i - 1] in " \t\n":
+            j = text.find("\n", i)
+            i = n if j < 0 else j
+            continue
+        if c not in " \t\r\n":
+            prev = c
+        i += 1
+    return None
+
+
+#: deepest nesting of [ and { in the text (quoted or not) before YAML sees it, when PyYAML
+#: has no libyaml (its Python scanner slows down quadratically on deep flow collections)
 MAX_FLOW_DEPTH = 100
 
 
 def _check_flow_depth(raw: bytes, where: str) -> None:
-    """Refuse ``[[[[...`` before the YAML composer recurses into it (slow, then RecursionError)."""
+    """Refuse ``[[[[...`` before PyYAML's Python scanner spends seconds on it (only without
+    libyaml, whose parser is fast and stops at 1000 levels itself)."""
     depth = line = 0
     for k, byte in enumerate(raw):
         depth += (byte in b"[{") - (byte in b"]}")
         if depth > MAX_FLOW_DEPTH:
             line = raw.count(b"\n", 0, k) + 1
             raise InputError(f"{where}:{line}: nested too deeply to be a submission")
-
-
-def _check_nodes(root, where: str) -> None:
-    """Refuse aliases (a node reached twice), deep nesting and too many nodes, without recursion."""
-    if root is None:
-        return
-    seen, stack = set(), [(root, 1)]
-    while stack:
-        node, depth = stack.pop()
-        if id(node) in seen:
-            raise InputError(f"{where}:{node.start_mark.line + 1}: YAML aliases are not allowed in a submission")
-        seen.add(id(node))
-        if depth > MAX_YAML_DEPTH:
-            raise InputError(f"{where}:{node.start_mark.line + 1}: nested too deeply to be a submission")
-        if len(seen) > MAX_YAML_NODES:
-            raise InputError(f"{where}: more than {MAX_YAML_NODES} YAML nodes")
-        if isinstance(node.value, list):
-            for item in node.value:
-                children = item if isinstance(item, tuple) else (item,)
-                stack.extend((c, depth + 1) for c in children)
 
 
 def _lines(mapping_node) -> dict:
