@@ -10,7 +10,7 @@ import pytest
 
 from robocheck.analyses.grading.parse import parse_expression
 from robocheck.analyses.grading.sandbox import Sandbox, judge_in_sandbox
-from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+from robocheck.analyses.grading.verdict import NOT_JUDGED, AnswerJudgement, Verdict, exception_names
 
 
 def sleeper(seconds):
@@ -100,9 +100,56 @@ def test_judge_in_sandbox_maps_outcomes_to_verdicts(box):
     slow = judge_in_sandbox(sleep_judge, "M", 10, sandbox=box, timeout=0.5)
     assert slow.verdict is Verdict.UNDECIDED and "within 0.5 s" in slow.feedback
     crashed = judge_in_sandbox(crash_judge, "M", 3, sandbox=box)
-    assert crashed.verdict is Verdict.UNDECIDED and "stopped" in crashed.evidence["reason"]
+    assert crashed.verdict is Verdict.UNDECIDED and "stopped" in crashed.evidence["detail"]
     failed = judge_in_sandbox(failing_judge, "M", "x", sandbox=box)
-    assert failed.verdict is Verdict.UNDECIDED and "KeyError" in failed.evidence["reason"]
+    assert failed.verdict is Verdict.UNDECIDED and failed.evidence["detail"] == "KeyError: 'x'"
+
+
+@pytest.mark.parametrize("judge, answer", [
+    ("failing_judge", "x"), ("attribute_judge", "x"), ("crash_judge", 3), ("none_judge", "x"),
+    ("recursing_judge", "x"), ("memory_judge", "x")])
+def test_a_failure_of_the_tool_is_undecided_with_no_exception_name_for_the_student(box, judge, answer):
+    """The issue's leak: 'judging failed: AttributeError: ...' reached the student. The student
+    reads a neutral sentence; the teacher gets the detail."""
+    j = judge_in_sandbox(globals()[judge], "tau_B", answer, sandbox=box, max_score=3.0)
+    assert j.verdict is Verdict.UNDECIDED and j.score == 0.0 and j.needs_review
+    assert j.feedback == NOT_JUDGED and exception_names(j.feedback) == []
+    assert j.evidence["detail"] and exception_names(j.evidence["reason"]) == []
+    if judge == "attribute_judge":
+        assert j.evidence["detail"] == "AttributeError: 'Latex' object has no attribute 'left'"
+
+
+def test_a_parse_refusal_is_unreadable_with_the_parsers_reason(box):
+    j = judge_in_sandbox(parse_judge, "M", "q1 +* q2", sandbox=box)
+    assert j.verdict is Verdict.UNREADABLE and "could not be read" in j.feedback
+    assert exception_names(j.feedback) == []
+
+
+def test_a_worker_that_cannot_start_is_undecided_not_a_crash_of_the_batch():
+    with Sandbox(timeout=1.0, preload=("robocheck.no_such_module",), startup_timeout=30) as broken:
+        j = judge_in_sandbox(parse_judge, "M", "m2", sandbox=broken)
+    assert j.verdict is Verdict.UNDECIDED and j.feedback == NOT_JUDGED
+    assert "did not start" in j.evidence["detail"]
+
+
+class Latex:
+    pass
+
+
+def attribute_judge(key, answer, max_score=1.0):
+    return Latex().left  # the issue's crash: 'Latex' object has no attribute 'left'
+
+
+def none_judge(key, answer, max_score=1.0):
+    return None
+
+
+def recursing_judge(key, answer, max_score=1.0):
+    return recursing_judge(key, answer, max_score)
+
+
+def memory_judge(key, answer, max_score=1.0):
+    raise MemoryError("out of memory")
 
 
 def crash_judge(key, answer, max_score=1.0):

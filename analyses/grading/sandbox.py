@@ -68,7 +68,8 @@ class Outcome:
 
     ``status`` is ``"ok"`` (``value`` holds the result), ``"error"`` (the
     function raised: ``error_type`` is its qualified name, ``message`` its
-    text), ``"timeout"`` or ``"crashed"`` (``message`` says how);
+    text, ``error_classes`` the qualified names of its classes), ``"timeout"``
+    or ``"crashed"`` (``message`` says how);
     ``elapsed`` is the wall-clock time of the call in seconds.
     """
 
@@ -77,6 +78,8 @@ class Outcome:
     error_type: str = ""
     message: str = ""
     elapsed: float = 0.0
+    #: the qualified names of the error's classes, itself first (its MRO)
+    error_classes: tuple = ()
 
     @property
     def ok(self) -> bool:
@@ -153,7 +156,8 @@ class Sandbox:
             elapsed = time.perf_counter() - start
             if reply[0] == "ok":
                 return Outcome("ok", reply[1], elapsed=elapsed)
-            return Outcome("error", None, reply[1], reply[2], elapsed)
+            return Outcome("error", None, reply[1], reply[2], elapsed,
+                           tuple(reply[3]) if len(reply) > 3 else (reply[1],))
 
     def close(self) -> None:
         """Stop the worker (a later :meth:`call` starts a new one)."""
@@ -269,23 +273,41 @@ def judge_in_sandbox(judge: Callable[..., AnswerJudgement], key: str, answer: An
                      max_score: float = 1.0, **kwargs) -> AnswerJudgement:
     """``judge(key, answer, max_score=..., **kwargs)`` in a sandbox, as an :class:`AnswerJudgement`.
 
-    A timeout or a crash gives ``undecided`` with the reason; a
-    :class:`~robocheck.analyses.grading.parse.ParseError` raised by the judge
-    gives ``unreadable``; any other exception ``undecided`` naming it.
-    ``sandbox=None`` uses :func:`shared_sandbox`.
+    A :class:`~robocheck.analyses.grading.parse.ParseError` raised by the judge
+    gives ``unreadable`` with the parser's reason (meant for the student); a
+    timeout gives ``undecided`` saying so.  Anything else -- another exception
+    of the judge, a worker that stopped, a judge that returned no judgement, a
+    worker that could not start -- is a failure of the tool, not of the answer:
+    :meth:`AnswerJudgement.failed <robocheck.analyses.grading.verdict.AnswerJudgement.failed>`,
+    a neutral sentence for the student and the exception in ``evidence["detail"]``
+    for the teacher.  ``sandbox=None`` uses :func:`shared_sandbox`.
+
+    >>> j = judge_in_sandbox(_failing_judge, "M", "x", sandbox=None)
+    >>> j.verdict.value, j.feedback, j.evidence["detail"]
+    ('undecided', "could not be judged automatically; listed for the teacher's review", "KeyError: 'x'")
     """
     box = sandbox if sandbox is not None else shared_sandbox()
-    outcome = box.call(judge, key, answer, timeout=timeout, max_score=max_score, **kwargs)
+    try:
+        outcome = box.call(judge, key, answer, timeout=timeout, max_score=max_score, **kwargs)
+    except SandboxError as exc:
+        return AnswerJudgement.failed(key, str(exc), max_score)
     if outcome.ok:
         if isinstance(outcome.value, AnswerJudgement):
             return outcome.value
-        return AnswerJudgement.undecided(key, f"the judge returned {type(outcome.value).__name__}",
-                                         max_score)
-    if outcome.status == "error" and outcome.error_type.endswith("ParseError"):
+        return AnswerJudgement.failed(key, f"the judge returned {type(outcome.value).__name__}, "
+                                      "not a judgement", max_score)
+    if outcome.status == "error" and any(c.endswith("grading.parse.ParseError") for c in outcome.error_classes):
         return AnswerJudgement.unreadable(key, outcome.message, max_score)
-    reason = (outcome.message if outcome.status != "error"
-              else f"judging failed: {outcome.error_type.rsplit('.', 1)[-1]}: {outcome.message}")
-    return AnswerJudgement.undecided(key, reason, max_score)
+    if outcome.status == "timeout":
+        return AnswerJudgement.undecided(key, outcome.message, max_score)
+    detail = (outcome.message if outcome.status != "error"
+              else f"{outcome.error_type.rsplit('.', 1)[-1]}: {outcome.message}")
+    return AnswerJudgement.failed(key, detail, max_score)
+
+
+def _failing_judge(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudgement:
+    """A judge that fails inside (for the examples and tests)."""
+    raise KeyError(answer)
 
 
 def _sleep_judge(key: str, answer: float, max_score: float = 1.0) -> AnswerJudgement:
@@ -327,8 +349,8 @@ def _worker(fd_in: int, fd_out: int) -> None:
         try:
             answer = ("ok", func(*args, **kwargs))
         except Exception as exc:
-            kind = type(exc)
-            answer = ("error", f"{kind.__module__}.{kind.__qualname__}", str(exc)[:500])
+            names = [f"{k.__module__}.{k.__qualname__}" for k in type(exc).__mro__]
+            answer = ("error", names[0], str(exc)[:500], names)
         try:
             reply.send(answer)
         except Exception as exc:  # an unpicklable result
