@@ -177,3 +177,25 @@ def test_the_method_s_allowances_and_slips_are_checked_at_their_line(tmp_path, o
     m = method()
     assert [t for t, _ in m.laws["C"].accepted] == ["g + K_r @ r - D @ dq", "g + K_r @ r - K_D @ dq"]
     assert dict((i, n) for i, _, n in m.laws["B"].slips)["projector_full_J"] == (("J", "J_p"),)
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("  q2_min: {d_c2: default, I2: default}\n", "  q2_min: {d_c3: default}\n",
+     "fixed.q2_min.d_c3: 'd_c3' is not a symbol of the exam's notation"),
+    ("  q2_min: {d_c2: default, I2: default}\n", "  q2_min: {q2: default}\n",
+     "fixed.q2_min.q2: default: q2 has no parameter formula above"),
+    ("  q2_min: {d_c2: default, I2: default}\n", "  q2_min: {d_c2: __import__}\n",
+     "fixed.q2_min.d_c2:"),
+])
+def test_what_a_question_fixes_is_checked_at_its_line(tmp_path, old, new, message):
+    from robocheck.analyses.exams.exercise1 import load_exercise1
+
+    shutil.copytree(PACK.parent, tmp_path / "pack")
+    path = tmp_path / "pack" / "exercise1.yaml"
+    text = path.read_text()
+    assert old in text
+    path.write_text(text.replace(old, new, 1))
+    with pytest.raises(InputError) as err:
+        load_exam(tmp_path / "pack").exercise1  # noqa: B018
+    line = str(err.value)
+    assert "exercise1.yaml:" in line and message in line and "\n" not in line, line

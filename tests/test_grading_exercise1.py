@@ -165,3 +165,69 @@ def test_single_term_mutations_are_not_correct(key, which, how):
         mutated = expr + 1
     text = _with_first(key, mutated)
     assert judge_exercise1(key, text).verdict.value != "correct", text
+
+
+# --- question 1.3's fixed values, one mechanism; feedback words (issue 24) ---
+
+@pytest.mark.parametrize("key, answer", [
+    # exam text after (8): q2_min = -d_c2, and for the uniform rod of point ii) d_c2 = L2/2
+    ("q2_min", "-L2/2"),
+    ("q2_min", "-0.5*L2"),
+    ("q2_max", "-L2/2 + sqrt(L2**2/3 + I1/m2)"),
+    ("q2_max", "-d_c2 + sqrt(d_c2**2 + (I1 + I2)/m2)"),
+    # (8) with the rod's d_c2 and I2 written out
+    ("pdd0_norm2", "F**2/m2**2 + (q2 + L2/2)**2*tau**2/(I1 + m2*L2**2/12 + m2*q2**2)**2"),
+    ("crossover_ratio", "L2*m2*(L2 + 2*d_c2)/I2 - 1"),
+])
+def test_the_rod_is_substituted_for_every_key_of_question_1_3(key, answer):
+    j = judge_exercise1(key, answer)
+    assert j.verdict.value == "correct", j.feedback
+
+
+def test_the_substitution_is_read_from_the_pack_and_names_real_keys():
+    from robocheck.analyses.exams import exam
+    from robocheck.analyses.exams.exercise1 import setting
+
+    fixed = setting().fixed
+    assert set(fixed) <= set(exam().keys)
+    # the rod of point ii (exam text): I2 = m2 L2^2/12; the centre of a uniform rod: L2/2
+    from robocheck.analyses.core.symbols import L2, alpha, m2
+
+    for key in ("q2_min", "q2_max", "crossover_ratio", "pdd0_norm2"):
+        subs = {s.name: v for s, v in setting().substitution(key).items()}
+        assert subs["d_c2"].subs(L2, 2) == 1                 # L2/2
+        assert subs["I2"].subs({L2: 1, m2: 12}) == 1          # m2 L2^2/12
+    assert setting().substitution("pdd0_norm2")[alpha] == 0
+    assert setting().substitution("M") == {} and setting().substitution("qdd0") == {}
+    # q2_min wrong stays wrong under the rod
+    assert judge_exercise1("q2_min", "L2/2").verdict.value == "incorrect"
+    assert judge_exercise1("q2_min", "-L2").verdict.value == "incorrect"
+
+
+def test_a_sign_error_in_c_is_named():
+    # c = (2 m2 q2 dq1 dq2, -m2 q2 dq1^2) (exam, text after (3)); both signs flipped
+    j = judge_exercise1("c", "[-2*m2*q2*dq1*dq2, m2*q2*dq1**2]", 2.0)
+    assert j.evidence["recognised"] == ["coriolis_sign"] and j.score == 0
+    assert j.feedback.count("sign error") == 2 and "c[1]" in j.feedback and "c[2]" in j.feedback
+    j = judge_exercise1("c", "[2*m2*q2*dq1*dq2, m2*q2*dq1**2]", 2.0)
+    assert j.evidence["recognised"] == ["coriolis_sign"] and j.score == 1.0
+    assert "c[2] is wrong: sign error" in j.feedback and "c[1]" not in j.feedback
+
+
+def test_the_factor_and_the_sign_are_said_at_their_entry():
+    j = judge_exercise1("c", "[m2*q2*dq1*dq2, -m2*q2*dq1**2]", 2.0)
+    assert "c[1] is wrong: wrong factor" in j.feedback
+    j = judge_exercise1("g", "[-m2*g0*sin(alpha)*q2*cos(q1), -m2*g0*sin(alpha)*sin(q1)]")
+    assert j.feedback.count("sign error") == 2
+
+
+def test_a_recognised_slip_beside_another_error_is_said_but_not_credited():
+    from robocheck.analyses.grading.rubric import default_rubric
+
+    # c[1] lost its factor 2, c[2] is wrong in another way (dq2 for dq1)
+    j = judge_exercise1("c", "[m2*q2*dq1*dq2, -m2*q2*dq2**2]", 2.0)
+    assert "wrong factor" in j.feedback and "c[2] is wrong (" in j.feedback
+    assert j.evidence["recognised"] == [] and j.evidence["named"] == ["coriolis_factor_2"]
+    assert default_rubric().apply(j).score == 0.0
+    # alone, the rubric's half credit (rubric.yaml: coriolis_factor_2, 0.5 of 2 points)
+    assert default_rubric().apply(judge_exercise1("c", "[m2*q2*dq1*dq2, -m2*q2*dq1**2]", 2.0)).score == 1.0

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from robocheck.analyses.core.errors import InputError
@@ -25,11 +25,24 @@ from robocheck.analyses.core.errors import InputError
 @dataclass(frozen=True, eq=False)
 class Exercise1:
     """The setting read from ``exercise1.yaml``: parameter name -> (text, sympy, line),
-    and symbol -> (low, high, log) of the domain."""
+    symbol -> (low, high, log) of the domain, and ``fixed``: answer key -> {symbol: sympy
+    value}, what the key's question fixes before an answer is compared."""
 
     path: Path
     parameters: dict
     ranges: dict
+    fixed: dict = field(default_factory=dict)
+
+    def substitution(self, key: str) -> dict:
+        """What the question of answer ``key`` fixes, as a sympy substitution (symbol -> value).
+
+        >>> setting().substitution("q2_min")
+        {d_c2: L2/2, I2: L2**2*m2/12}
+        >>> setting().substitution("M")
+        {}
+        """
+        names = _names()
+        return {names[n]: v for n, v in self.fixed.get(key, {}).items()}
 
 
 def _names():
@@ -45,7 +58,7 @@ def load_exercise1(path: Path, reader_cls) -> Exercise1:
 
     data, node = yamlsafe.load(path, "exam setting")
     r = reader_cls(str(path), node)
-    top = r.mapping(data, (), {"parameters", "domain"}, {"parameters", "domain"})
+    top = r.mapping(data, (), {"parameters", "domain", "fixed"}, {"parameters", "domain"})
     params, known = {}, {}
     if not isinstance(top["parameters"], dict):
         r.fail(("parameters",), "must be a mapping of parameter names")
@@ -85,7 +98,34 @@ def load_exercise1(path: Path, reader_cls) -> Exercise1:
         if lo.is_number and hi.is_number and not float(lo) < float(hi):
             r.fail(path_, "must have low < high")
         ranges[name] = (lo, hi, log)
-    return Exercise1(path, params, ranges)
+    return Exercise1(path, params, ranges, _fixed(r, top.get("fixed"), params))
+
+
+def _fixed(r, spec, params) -> dict:
+    """``fixed``: answer key -> {symbol: formula, or ``default`` (its parameter's formula)}."""
+    if spec is None:
+        return {}
+    if not isinstance(spec, dict):
+        r.fail(("fixed",), "must be a mapping of answer keys to {symbol: value}")
+    out = {}
+    for key, subs in spec.items():
+        path_ = ("fixed", key)
+        if not isinstance(key, str) or not key.isidentifier():
+            r.fail(path_, "must be an answer key's name")
+        if not isinstance(subs, dict) or not subs:
+            r.fail(path_, "must be a mapping {symbol: value}")
+        out[key] = {}
+        for name, value in subs.items():
+            where = path_ + (name,)
+            if name not in _names():
+                r.fail(where, f"{str(name)[:30]!r} is not a symbol of the exam's notation")
+            if value == "default":
+                if name not in params:
+                    r.fail(where, f"default: {name} has no parameter formula above")
+                out[key][name] = params[name][1]
+            else:
+                out[key][name] = _expression(r, value, where)
+    return out
 
 
 def _expression(r, value, path):

@@ -1,9 +1,12 @@
 """Judging Exercise 1 answers against the derived references, entry by entry.
 
 Each answer is parsed safely (:func:`~robocheck.analyses.grading.parse.parse_answer`),
-what the question fixes is substituted (``alpha = 0`` for ``pdd0_norm2``;
-the uniform thin rod ``d_c2 = L2/2``, ``I2 = m2 L2^2/12`` for ``q2_max`` and
-``crossover_ratio``), and each entry is compared with the reference through
+what the question fixes is substituted into the answer and the reference alike (the
+pack's ``exercise1.yaml`` ``fixed``: for question 1.3, ``alpha = 0`` and the uniform
+thin rod ``d_c2 = L2/2``, ``I2 = m2 L2^2/12``, on ``pdd0_norm2``, ``q2_min``,
+``q2_max`` and ``crossover_ratio`` alike: one mechanism, so ``q2_min = -L2/2`` is
+``-d_c2`` for the rod as the rod's ``q2_max`` is its general form), and each entry is
+compared with the reference through
 :func:`~robocheck.analyses.core.compare.equivalent` over
 :func:`~robocheck.analyses.rp.domain.exam_domain`.  The references come from
 the analyses (``rp-model``, ``h-extrema``) through
@@ -26,9 +29,12 @@ What is accepted, and why
   ``L2 m2 (L2 + 2 d_c2)/I2 - 1``.
 
 Recognised common errors (ids in ``evidence["recognised"]``, used by the
-rubric): ``coriolis_factor_2``, ``gravity_sign``, ``offdiagonal_M``,
-``I2_forgotten``, ``scalar_for_vector``, ``taylor_estimate``,
-``boundary_case_ignored``.
+rubric): ``coriolis_factor_2``, ``coriolis_sign``, ``gravity_sign``,
+``offdiagonal_M``, ``I2_forgotten``, ``scalar_for_vector``, ``taylor_estimate``,
+``boundary_case_ignored``.  The feedback names the error class (wrong factor, sign
+error, missing term) beside the entry it is found in; an answer's ids are
+``recognised`` (so a rubric rule may credit them) only when they explain every wrong
+entry: with another error beside them, the words stay, the credit does not.
 
 Seeds come from the exam, the key and the answer's text, so a regrade
 draws the same points and gives the same verdicts.
@@ -61,17 +67,18 @@ from robocheck.analyses.rp.domain import exam_domain
 BUDGET = 2.0
 #: random test points per entry
 POINTS = 24
-#: the uniform thin rod of point iii
-ROD = {d_c2: L2 / 2, I2: m2 * L2**2 / 12}
 
 #: recognised error id -> what the student is told
 RECOGNISED = {
-    "coriolis_factor_2": "the Coriolis term 2 m2 q2 dq1 dq2 has lost its factor 2 "
+    "coriolis_factor_2": "wrong factor: the Coriolis term 2 m2 q2 dq1 dq2 has lost its factor 2 "
                          "(it collects the two equal Christoffel terms of joint 1)",
-    "gravity_sign": "gravity has the wrong sign: g = dU/dq with U = m2 g0 sin(alpha) q2 sin(q1)",
+    "coriolis_sign": "sign error in the Coriolis and centrifugal vector: "
+                     "c = (2 m2 q2 dq1 dq2, -m2 q2 dq1^2)",
+    "gravity_sign": "sign error: gravity has the wrong sign: g = dU/dq with "
+                    "U = m2 g0 sin(alpha) q2 sin(q1)",
     "offdiagonal_M": "M of this RP robot is diagonal: the prismatic axis passes through the "
                      "revolute axis, so there is no inertial coupling",
-    "I2_forgotten": "the inertia I2 of link 2 about the joint axis is missing",
+    "I2_forgotten": "missing term: the inertia I2 of link 2 about the joint axis is missing",
     "scalar_for_vector": "a single expression where a vector is asked",
     "taylor_estimate": "L2/12 is the first-order (Taylor) estimate of the maximiser, not the "
                        "maximiser; solve dh/dq2 = 0 exactly",
@@ -100,7 +107,8 @@ def references() -> dict[str, Any]:
         "M": rp["M"], "c": rp["c"], "C": rp["c"], "g": rp["g"], "qdd0": rp["qdd0"],
         # C is judged through C dq = c; this factorisation is only shown beside a C answer
         "C_factorisation": rp["C"],
-        "pdd0_norm2": rp["pdd0_norm2"].subs(alpha, 0), "q2_min": rp["q2_min"],
+        # what the question fixes (alpha = 0, the rod) is substituted when judging
+        "pdd0_norm2": rp["pdd0_norm2"], "q2_min": rp["q2_min"],
         # the interior root for the rod, and the clipped maximiser
         "q2_max": h["q2_plus_rod"], "q2_max_clipped": h["q2_max_rod"],
         "crossover_ratio": sp.Integer(h["crossover_ratio_rod"]),
@@ -115,11 +123,15 @@ def _as_matrix(x):
 
 
 def _substituted(key: str, x):
-    if key == "pdd0_norm2":
-        return x.subs(alpha, 0)
-    if key in ("q2_max", "crossover_ratio"):
-        return x.subs(ROD)
-    return x
+    """``x`` with what the question of ``key`` fixes substituted (the pack's ``fixed``).
+
+    >>> _substituted("q2_min", -d_c2), _substituted("M", -d_c2)
+    (-L2/2, -d_c2)
+    """
+    from robocheck.analyses.exams.exercise1 import setting
+
+    fixed = setting().substitution(key)
+    return x.subs(fixed) if fixed and hasattr(x, "subs") else x
 
 
 def _describe_point(counter: dict) -> str:
@@ -213,7 +225,8 @@ def judge_exercise1(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
     if key == "crossover_ratio":
         return _judge_crossover(value, refs, max_score, seed)
     if spec.shape is None:
-        return _judge_scalar(key, _substituted(key, value), refs[key], max_score, seed)
+        return _judge_scalar(key, _substituted(key, value), _substituted(key, refs[key]), max_score,
+                             seed)
     return _judge_entries(key, _substituted(key, value), refs[key], spec.shape, max_score, seed)
 
 
@@ -241,7 +254,7 @@ def _judge_scalar(key, value, ref, max_score, seed, *, recognised=(), note=""):
 
 def _recognise_scalar(key, value, seed) -> list[str]:
     refs = references()
-    if key == "pdd0_norm2" and _same(value, refs[key].subs(I2, 0), seed):
+    if key == "pdd0_norm2" and _same(value, _substituted(key, refs[key].subs(I2, 0)), seed):
         return ["I2_forgotten"]
     return []
 
@@ -252,6 +265,8 @@ def _entry_ref_variants(key: str, ref: sp.Matrix, i: int, j: int) -> dict[str, s
     out = {}
     if key == "c" and i == 0:
         out["coriolis_factor_2"] = e / 2
+    if key == "c" and e != 0:
+        out["coriolis_sign"] = -e
     if key == "g":
         out["gravity_sign"] = -e
     if e.has(I2):
@@ -286,15 +301,20 @@ def _judge_entries(key, value, ref, shape, max_score, seed):
                     hits.append("offdiagonal_M")
                 record["recognised"] = hits
                 found += [h for h in hits if h not in found]
-                wrong.append(f"{name} is wrong ({_why(ev)})")
+                words = "".join(f"{RECOGNISED[h]}; " for h in hits)
+                wrong.append(f"{name} is wrong: {words}{_why(ev)}" if hits
+                             else f"{name} is wrong ({_why(ev)})")
             entries.append(record)
     right = sum(e["correct"] for e in entries)
-    evidence = {"seed": seed, "entries": entries, "recognised": found}
+    # ids a rubric may credit only when they explain every wrong entry
+    explained = all(e["correct"] or e.get("recognised") for e in entries)
+    evidence = {"seed": seed, "entries": entries, "recognised": found if explained else [],
+                "named": found}
     method = _deciding_layer(layers, [e["correct"] for e in entries])
     if right == len(entries):
         return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, method, "correct", evidence)
     score = max_score * right / len(entries)
-    feedback = "; ".join([RECOGNISED[r] for r in found] + wrong)
+    feedback = "; ".join(wrong)
     if right:
         feedback += f" ({right} of {len(entries)} entries right)"
     return AnswerJudgement(key, Verdict.INCORRECT, score, max_score, method, feedback, evidence)
@@ -351,19 +371,26 @@ def _judge_q2_max(value, refs, max_score, seed):
 
 
 def _judge_crossover(value, refs, max_score, seed):
-    if not isinstance(value, sp.MatrixBase) and _same(value, refs["crossover_ratio_general"], seed):
-        return _judge_scalar("crossover_ratio", value, refs["crossover_ratio_general"], max_score,
-                             seed)
+    # the general L2 m2 (L2 + 2 d_c2)/I2 - 1 is 23 for the rod, like any right form
     return _judge_scalar("crossover_ratio", _substituted("crossover_ratio", value),
-                         refs["crossover_ratio"], max_score, seed)
+                         _substituted("crossover_ratio", refs["crossover_ratio"]), max_score, seed)
 
 
 def reference_texts() -> dict[str, str]:
-    """The Exercise 1 references as answer text the parser reads back (``c``, not ``C``)."""
+    """The Exercise 1 references as answer text the parser reads back (``c``, not ``C``):
+    what the question sets to a number (``alpha = 0``) substituted, the rod's ``d_c2``
+    and ``I2`` kept as the solution writes them (``q2_min = -d_c2``).
+
+    >>> reference_texts()["pdd0_norm2"]
+    'F**2/m2**2 + tau**2*(d_c2 + q2)**2/(I1 + I2 + m2*q2**2)**2'
+    """
+    from robocheck.analyses.exams.exercise1 import setting
+
     refs = references()
     out = {}
     for key in ("M", "c", "g", "qdd0", "pdd0_norm2", "q2_min", "q2_max", "crossover_ratio"):
-        ref = refs[key]
+        numbers = {s: v for s, v in setting().substitution(key).items() if v.is_number}
+        ref = refs[key].subs(numbers) if numbers else refs[key]
         if isinstance(ref, sp.MatrixBase):
             out[key] = _list_text(ref.tolist(), ref.cols == 1)
         else:

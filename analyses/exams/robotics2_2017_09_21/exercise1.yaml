@@ -39,3 +39,15 @@ domain:
   Tmax: {log: [0.1, 10]}
   Fmax: {log: [0.1, 10]}
   t: [0, 10]
+
+# what a question fixes, substituted into an answer and into its reference before they are
+# compared: answer key -> {symbol: value}, the value a formula or `default`, the symbol's
+# parameter formula above.  Question 1.3 fixes i) alpha = 0 and ii) the uniform thin rod
+# (d_c2 = L2/2, I2 = m2 L2^2/12) for all its parts: ||pdd0||^2, the minimiser, the
+# maximiser and the crossover alike (so q2_min = -L2/2 is -d_c2 for the rod, as
+# q2_max's rod form is its general form)
+fixed:
+  pdd0_norm2: {alpha: 0, d_c2: default, I2: default}
+  q2_min: {d_c2: default, I2: default}
+  q2_max: {d_c2: default, I2: default}
+  crossover_ratio: {d_c2: default, I2: default}
