@@ -57,13 +57,17 @@ class Kind(enum.Enum):
 
 @dataclass(frozen=True)
 class AnswerKey:
-    """One answer key: ``name``, ``exercise`` (1 or 2), ``kind``, ``shape`` (Ex. 1), ``meaning``."""
+    """One answer key: ``name``, ``exercise`` (1 or 2), ``kind``, ``shape`` (Ex. 1), ``meaning``,
+    ``names`` (what an answer may call the quantity in a leading ``NAME =``)."""
 
     name: str
     exercise: int
     kind: Kind
     meaning: str
     shape: tuple[int, int] | None = None
+    #: the names a leading ``NAME =`` of an answer may give the quantity (the first is
+    #: the one messages suggest); the key's own name is always accepted
+    names: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -212,7 +216,7 @@ _TOP = {"id", "title", "course", "date", "source", "duration", "rubric", "method
 _STATEMENT = {"id", "source", "question", "expr"}
 _EXERCISE = {"number", "title", "statement", "figure", "questions"}
 _QUESTION = {"id", "text", "keys", "answered_by", "questions"}
-_KEY = {"name", "kind", "shape", "meaning"}
+_KEY = {"name", "kind", "shape", "meaning", "names"}
 
 
 class _Reader:
@@ -365,9 +369,12 @@ class _Reader:
             if shape is not None and not (isinstance(shape, list) and len(shape) == 2 and all(
                     isinstance(n, int) and not isinstance(n, bool) and 1 <= n <= 12 for n in shape)):
                 self.fail(path + ("shape",), "must be [rows, columns], integers 1 to 12")
+            names = self.names(spec.get("names", []), path + ("names",))
+            if not all(n.strip() and len(n) <= 40 for n in names):
+                self.fail(path + ("names",), "must be names of 1 to 40 characters")
             keys[name] = AnswerKey(name, exercise_of.get(name, 0), kind,
                                    self.text(spec["meaning"], path + ("meaning",)),
-                                   tuple(shape) if shape else None)
+                                   tuple(shape) if shape else None, names)
         return keys
 
     def consistent(self, questions, keys) -> None:

@@ -127,23 +127,25 @@ statements:
      expr: "-L2/2 + sqrt((L2/2)**2 + I1/m2 + L2**2/12)"}
 
 # What a submission answers: name, kind (how the answer is written and judged:
-# expression, vector, matrix, law, condition), shape (rows, columns) of an
-# Exercise 1 answer, and its meaning.
+# expression, vector, matrix, law, condition), names (what an answer may call the
+# quantity in a leading "NAME = ...", text or LaTeX, compared after
+# robocheck.analyses.grading.normalise.canonical_name; the first is the one messages
+# suggest), shape (rows, columns) of an Exercise 1 answer, and its meaning.
 answer_keys:
-  - {name: M, kind: matrix, shape: [2, 2], meaning: "inertia matrix M(q)"}
-  - {name: c, kind: vector, shape: [2, 1], meaning: "Coriolis and centrifugal vector c(q, dq)"}
-  - {name: C, kind: matrix, shape: [2, 2], meaning: "a factorisation C(q, dq) with C dq = c"}
-  - {name: g, kind: vector, shape: [2, 1], meaning: "gravity vector g(q) on the plane tilted by alpha"}
-  - {name: qdd0, kind: vector, shape: [2, 1], meaning: "joint acceleration from rest"}
-  - {name: pdd0_norm2, kind: expression, meaning: "||pdd0||^2 from rest for alpha = 0"}
-  - {name: q2_min, kind: expression, meaning: "minimiser q2* of ||pdd0||^2"}
-  - {name: q2_max, kind: expression, meaning: "maximiser q2* of h(q2) for the uniform rod"}
-  - {name: crossover_ratio, kind: expression, meaning: "I1/I2 at which the maximum reaches q2 = L2"}
-  - {name: rdot, kind: law, meaning: "residual dynamics (10)"}
-  - {name: tau_A, kind: law, meaning: "control law of state A (11)"}
-  - {name: tau_B, kind: law, meaning: "control law of state B (12)"}
-  - {name: tau_C, kind: law, meaning: "control law of state C (13)"}
-  - {name: trans_AB, kind: condition, meaning: "transition A -> B"}
-  - {name: trans_AC, kind: condition, meaning: "transition A -> C"}
-  - {name: trans_BC, kind: condition, meaning: "transition B -> C"}
-  - {name: trans_BA, kind: condition, meaning: "transition B -> A"}
+  - {name: M, kind: matrix, names: [M, "M(q)"], shape: [2, 2], meaning: "inertia matrix M(q)"}
+  - {name: c, kind: vector, names: [c, "c(q, dq)"], shape: [2, 1], meaning: "Coriolis and centrifugal vector c(q, dq)"}
+  - {name: C, kind: matrix, names: [C, "C(q, dq)"], shape: [2, 2], meaning: "a factorisation C(q, dq) with C dq = c"}
+  - {name: g, kind: vector, names: [g, "g(q)"], shape: [2, 1], meaning: "gravity vector g(q) on the plane tilted by alpha"}
+  - {name: qdd0, kind: vector, names: [qdd0, ddq, qdd, "ddq(0)", ddq_0, qdd_0, "\\ddot{q}_0", "\\ddot{q}(0)"], shape: [2, 1], meaning: "joint acceleration from rest"}
+  - {name: pdd0_norm2, kind: expression, names: [pdd0_norm2, "||ddp_0||^2", "||pdd0||^2", "||ddp||^2", "||ddp(0)||^2", "\\|\\ddot{p}_0\\|^2"], meaning: "||pdd0||^2 from rest for alpha = 0"}
+  - {name: q2_min, kind: expression, names: [q2_min, q2min, "q2_min^*", q_min, "q_min^*", "q_{2,min}^*"], meaning: "minimiser q2* of ||pdd0||^2"}
+  - {name: q2_max, kind: expression, names: [q2_max, q2max, "q2_max^*", q_max, "q_max^*", "q_{2,max}^*"], meaning: "maximiser q2* of h(q2) for the uniform rod"}
+  - {name: crossover_ratio, kind: expression, names: [I1/I2, crossover_ratio, "\\frac{I_1}{I_2}"], meaning: "I1/I2 at which the maximum reaches q2 = L2"}
+  - {name: rdot, kind: law, names: [rdot, dr, r_dot, "dr/dt", "\\dot{r}"], meaning: "residual dynamics (10)"}
+  - {name: tau_A, kind: law, names: [tau_A, tau], meaning: "control law of state A (11)"}
+  - {name: tau_B, kind: law, names: [tau_B, tau], meaning: "control law of state B (12)"}
+  - {name: tau_C, kind: law, names: [tau_C, tau], meaning: "control law of state C (13)"}
+  - {name: trans_AB, kind: condition, names: [trans_AB], meaning: "transition A -> B"}
+  - {name: trans_AC, kind: condition, names: [trans_AC], meaning: "transition A -> C"}
+  - {name: trans_BC, kind: condition, names: [trans_BC], meaning: "transition B -> C"}
+  - {name: trans_BA, kind: condition, names: [trans_BA], meaning: "transition B -> A"}

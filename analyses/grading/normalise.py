@@ -1,0 +1,359 @@
+r"""One rule for how an answer may be typed: unicode, a leading name, norms, juxtaposition.
+
+Every answer, to every key, text or LaTeX, goes through this module before a
+parser sees it (:func:`robocheck.analyses.grading.parse.parse_answer`).  It
+only *rewrites text into text*: what comes out is read by the safe parsers of
+:mod:`~robocheck.analyses.grading.parse` (and the LaTeX translator of
+:mod:`~robocheck.analyses.grading.latex`), whose whitelists and bounds decide
+what is accepted.  Nothing here evaluates anything.
+
+1. Unicode (:func:`normalise_unicode`), the table :data:`UNICODE` first:
+
+   ============================  =====================  ==========================
+   typed                         read in a text answer  read in a LaTeX answer
+   ============================  =====================  ==========================
+   Greek letters ``α τ Λ π φ``   ``alpha tau Lambda``   ``\alpha \tau \Lambda``
+   subscript digits ``q₁``       ``q1``                 ``q_{1}``
+   superscript digits ``q²``     ``q^2`` (a power)      ``q^{2}``
+   superscript ``ᵀ``, ``⁻¹``     ``.T``, ``^-1``        ``^{T}``, ``^{-1}``
+   ``·  ×  ∙  ⋅``                ``*``                  ``\cdot``
+   ``≤ ≥``                       ``<= >=``              ``\le \ge``
+   ``∧``                         ``and``                ``\land``
+   ``−`` and other dashes        ``-``                  ``-``
+   ``‖``                         ``||``                 ``\|``
+   ``≠``, ``∨``, ``¬``           refused, with the reason
+   ============================  =====================  ==========================
+
+   Then any other character whose compatibility form (NFKC) is an ASCII
+   letter or digit -- fullwidth ``ｑ１``, mathematical bold or italic ``𝐪𝟏``
+   -- is that letter or digit (so ``𝐪1`` is ``q1`` everywhere: Python's own
+   identifier normalisation, which did this for some answers and not others,
+   is no longer the rule); a mathematical Greek letter (``𝛂``) is its Greek
+   letter, then the table; every Unicode space (non-breaking, thin, ...) is a
+   space; zero-width characters are dropped.  Any other non-ASCII character
+   is refused, named by its Unicode name.
+
+2. A leading name (:func:`strip_leading_name`): ``NAME = ...``, ``NAME(q) =
+   ...`` or ``NAME := ...``, when ``NAME`` is one of the names the exam pack
+   declares for the key (``answer_keys[*].names`` in exam.yaml, compared after
+   :func:`canonical_name`), is dropped; any other leading ``X =`` is refused
+   with the names expected.
+
+3. Norms on condition keys (:func:`read_norms`): ``norm(r)``, ``||r||``,
+   ``|r|`` are ``norm_r`` (LaTeX norms are read by the translator).
+
+4. Juxtaposition in a text answer (:func:`explicit_products`): two operands
+   written side by side are a product, as in LaTeX and on paper: ``2 m2 q2``
+   is ``2*m2*q2`` and ``2(q2 + d_c2)`` is ``2*(q2 + d_c2)`` on Exercise 1 and
+   condition keys; on a law key it is the matrix product ``@``, except next to
+   a plain number (``*``).  A name of a function followed by ``(`` is a call
+   (``sin(q1)``); a function without parentheses (``sin q1``) is refused with
+   ``write sin(q1)``; on a law key a documented name followed by its
+   arguments, ``M(q)``, ``C(q, dq)``, ``p_d(t)``, is that name.  Nothing is
+   inserted before ``[`` (``[a, b] [c, d]`` is a forgotten comma, not a product).
+
+5. Prose (:func:`refuse_prose`): a text with two or more words that are not
+   names of the exam (``the inertia matrix is ...``) is refused with what to
+   write instead.
+
+>>> normalise_unicode("τ − m₂·g₀·sin(α)·q₂²")
+'tau - m2*g0*sin(alpha)*q2^2'
+>>> normalise_unicode("ｑ１ + 𝐪2")
+'q1 + q2'
+>>> normalise_unicode("‖r‖ ≥ r_mild", latex=True)
+'\\|r\\| \\ge  r_mild'
+>>> normalise_unicode("norm_r ≠ r_low")
+Traceback (most recent call last):
+...
+robocheck.analyses.grading.parse.ParseError: '≠' (not equal) is not a condition of this exam: use < <= > >=
+>>> explicit_products("2 m2 q2^2 + 2(q2 + d_c2)", "ex1")
+'2*m2*q2^2 + 2*(q2 + d_c2)'
+>>> explicit_products("2 K_r r + M(q) ddq", "law")
+'2*K_r @ r + M @ ddq'
+"""
+
+from __future__ import annotations
+
+import re
+import unicodedata
+
+from robocheck.analyses.grading.parse import ParseError, echo
+
+#: Greek letters -> their names (the exam's notation spells them out)
+GREEK = {
+    "α": "alpha", "β": "beta", "γ": "gamma", "δ": "delta", "ε": "epsilon", "ϵ": "epsilon",
+    "ζ": "zeta", "η": "eta", "θ": "theta", "ϑ": "theta", "ι": "iota", "κ": "kappa",
+    "λ": "lambda", "μ": "mu", "ν": "nu", "ξ": "xi", "π": "pi", "ρ": "rho", "σ": "sigma",
+    "τ": "tau", "υ": "upsilon", "φ": "phi", "ϕ": "phi", "χ": "chi", "ψ": "psi", "ω": "omega",
+    "Γ": "Gamma", "Δ": "Delta", "Θ": "Theta", "Λ": "Lambda", "Ξ": "Xi", "Π": "Pi",
+    "Σ": "Sigma", "Φ": "Phi", "Ψ": "Psi", "Ω": "Omega",
+}
+_SUB = dict(zip("₀₁₂₃₄₅₆₇₈₉", "0123456789"))
+_SUP = dict(zip("⁰¹²³⁴⁵⁶⁷⁸⁹", "0123456789"))
+
+#: character -> (text form, LaTeX form); Greek letters and sub/superscript digits are
+#: added below, and runs of sub/superscript digits are read as one number
+UNICODE: dict[str, tuple[str, str]] = {
+    "·": ("*", r"\cdot "), "⋅": ("*", r"\cdot "), "∙": ("*", r"\cdot "), "×": ("*", r"\cdot "),
+    "∗": ("*", "*"), "÷": ("/", "/"), "⁄": ("/", "/"), "∕": ("/", "/"),
+    "≤": ("<=", r"\le "), "⩽": ("<=", r"\le "), "≥": (">=", r"\ge "), "⩾": (">=", r"\ge "),
+    "∧": (" and ", r"\land "),
+    "−": ("-", "-"), "–": ("-", "-"), "—": ("-", "-"), "‐": ("-", "-"), "‑": ("-", "-"),
+    "‒": ("-", "-"), "﹣": ("-", "-"), "－": ("-", "-"), "＋": ("+", "+"),
+    "‖": ("||", r"\|"), "∥": ("||", r"\|"),
+    "ᵀ": (".T", "^{T}"), "⊤": (".T", r"^{T}"),
+    "⁻": ("^-", "^-"), "₊": ("+", "+"), "₋": ("-", "-"),
+    "√": ("sqrt", r"\sqrt "), "′": ("'", "'"), "’": ("'", "'"),
+    "≔": (" := ", " := "),
+}
+UNICODE.update({g: (name, f"\\{name} ") for g, name in GREEK.items()})
+
+#: characters refused with a reason (the conditions of this exam need none of them)
+REFUSED = {
+    "≠": "'≠' (not equal) is not a condition of this exam: use < <= > >=",
+    "∨": "'∨' (or) is not read: a condition is one comparison, a chain, or several joined by 'and'",
+    "¬": "'¬' (not) is not read: write the comparison the other way round (< for >=)",
+    "≈": "'≈' is not read: write the exact value",
+    "∞": "'∞' is not a value of this exam",
+}
+
+_ZERO_WIDTH = {"\u200b", "\u200c", "\u200d", "\u2060", "\ufeff", "\u00ad"}
+
+
+def normalise_unicode(text: str, latex: bool = False) -> str:
+    """``text`` in ASCII by the table of the module docstring; :class:`ParseError` naming
+    a character that has no reading.
+
+    >>> normalise_unicode("q₁₂ + I²")
+    'q12 + I^2'
+    >>> normalise_unicode("I₁ + m₂ q²", latex=True)
+    'I_{1} + m_{2} q^{2}'
+    """
+    if text.isascii():
+        return text
+    out, i = [], 0
+    while i < len(text):
+        ch = text[i]
+        if ch in _SUB or ch in _SUP:
+            table = _SUB if ch in _SUB else _SUP
+            j = i
+            while j < len(text) and text[j] in table:
+                j += 1
+            digits = "".join(table[c] for c in text[i:j])
+            if table is _SUB:
+                out.append(f"_{{{digits}}}" if latex else digits)
+            else:
+                # a superscript digit after ⁻ continues the exponent: x⁻¹ is x^-1
+                joined = out and out[-1] in ("^-",)
+                out.append(f"{{{digits}}}" if latex and joined else
+                           digits if joined else f"^{{{digits}}}" if latex else f"^{digits}")
+            i = j
+            continue
+        out.append(_one(ch, latex))
+        i += 1
+    return "".join(out)
+
+
+def _one(ch: str, latex: bool) -> str:
+    if ch.isascii():
+        return ch
+    if ch in REFUSED:
+        raise ParseError(REFUSED[ch])
+    if ch in UNICODE:
+        return UNICODE[ch][1 if latex else 0]
+    if ch in _ZERO_WIDTH:
+        return ""
+    if unicodedata.category(ch) == "Zs" or ch in "\u2028\u2029":
+        return " "
+    compat = unicodedata.normalize("NFKC", ch)
+    if compat != ch and len(compat) == 1:
+        if compat.isascii() and compat.isalnum():
+            return compat
+        if compat in UNICODE and compat in GREEK:
+            return UNICODE[compat][1 if latex else 0]
+    name = unicodedata.name(ch, "").lower()
+    described = f"{echo(ch)} ({name})" if name else echo(ch)
+    raise ParseError(f"character {described} has no reading in an answer: write it with the "
+                     "exam's names in plain letters (e.g. alpha, q1, <=)")
+
+
+# ---------------------------------------------------------------------------
+# a leading name
+
+
+#: commands that only style a name (their argument is the name)
+_STYLE = re.compile(r"\\(?:mathrm|text|textrm|mathit|mathbf|boldsymbol|bm|mathsf|operatorname|"
+                    r"mathbb|mathcal|bf|rm|it)\b\s*")
+_DOTS = re.compile(r"\\(ddot|dot)\s*(?:\{\s*\\?([A-Za-z]+)\s*\}|\\?([A-Za-z]+))")
+_SPACING = re.compile(r"\\[,;:! ]|\\q?quad\b|~")
+
+
+def canonical_name(text: str) -> str:
+    r"""A name as typed, reduced so that its spellings compare equal: ``\tau_{C}``,
+    ``\tau_C`` and ``tau_C`` are ``tauC``; ``\ddot{q}(0)`` is ``ddq(0)``;
+    ``\|\ddot{p}_0\|^2``, ``||ddp_0||**2`` and ``norm(ddp0)^2`` are ``||ddp0||^2``.
+
+    >>> canonical_name(r"\tau_{C}"), canonical_name("tau_C")
+    ('tauC', 'tauC')
+    >>> canonical_name(r"c(q, \dot{q})"), canonical_name(r"\frac{I_1}{I_2}"), canonical_name("I1/I2")
+    ('c(qdq)', 'I1/I2', 'I1/I2')
+    >>> canonical_name(r"\|\ddot{p}_0\|^2") == canonical_name("norm(ddp_0)**2")
+    True
+    """
+    s = normalise_unicode(text, latex=True)
+    s = _SPACING.sub("", s)
+    s = re.sub(r"\\[dt]?frac\s*\{([^{}]*)\}\s*\{([^{}]*)\}", r"\1/\2", s)
+    s = _DOTS.sub(lambda m: ("dd" if m[1] == "ddot" else "d") + (m[2] or m[3]), s)
+    s = re.sub(r"\\(?:lVert|rVert|Vert|\|)", "||", s)
+    s = re.sub(r"\\(?:left|right|big|Big|bigl|bigr|Bigl|Bigr)\b", "", s)
+    s = _STYLE.sub("", s)
+    s = s.replace("\\", "").replace("**", "^")
+    s = re.sub(r"norm\s*\(([^()]*)\)", r"||\1||", s)
+    s = re.sub(r"\^\s*\{?\s*\*\s*\}?", "", s)
+    return re.sub(r"[\s{}_,*]", "", s)
+
+
+#: a leading "X =" or "X :=": the first "=" that is not part of <= >= == != => =<
+_LEADING = re.compile(r"^(?P<lhs>[^=<>!]*?)(?P<op>:=|\\coloneqq|(?<![<>!=:])=(?![=<>]))")
+
+
+def strip_leading_name(text: str, key: str, names: tuple[str, ...]) -> str:
+    r"""``text`` without a leading ``NAME =`` that names the key's quantity.
+
+    ``names`` are the names the pack declares for ``key``; a leading ``X =`` whose
+    ``X`` is not one of them is refused (:class:`ParseError`) naming them.
+
+    >>> strip_leading_name("M(q) = [[m2, 0], [0, m2]]", "M", ("M", "M(q)"))
+    '[[m2, 0], [0, m2]]'
+    >>> strip_leading_name(r"\tau_C := g", "tau_C", ("tau_C", "tau"))
+    'g'
+    >>> strip_leading_name("c = [0, 0]", "M", ("M", "M(q)"))
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: the answer to M starts with "c =": write the value alone, or M = ... (the names accepted: M, M(q))
+    """
+    match = _LEADING.match(text)
+    if match is None or not match["lhs"].strip():
+        return text
+    lhs = match["lhs"].strip()
+    if canonical_name(lhs) in {canonical_name(n) for n in (key,) + tuple(names)}:
+        rest = text[match.end():].strip()
+        if not rest:
+            raise ParseError(f"nothing after {echo(lhs + ' =')}: write the value of {key}")
+        return rest
+    accepted = ", ".join(dict.fromkeys((key,) + tuple(names)))
+    raise ParseError(f"the answer to {key} starts with {echo(lhs + ' =')}: write the value alone, "
+                     f"or {key} = ... (the names accepted: {accepted})")
+
+
+# ---------------------------------------------------------------------------
+# text answers: norms, juxtaposition, prose
+
+
+_NORMS = (re.compile(r"\bnorm\s*\(\s*r\s*\)"), re.compile(r"\|\|\s*r\s*\|\|"),
+          re.compile(r"(?<!\|)\|\s*r\s*\|(?!\|)"))
+
+
+def read_norms(text: str) -> str:
+    """``norm(r)``, ``||r||`` and ``|r|`` in a condition's text, as ``norm_r``.
+
+    >>> read_norms("||r|| >= r_mild and norm(r) < r_severe")
+    'norm_r >= r_mild and norm_r < r_severe'
+    """
+    for pattern in _NORMS:
+        text = pattern.sub("norm_r", text)
+    return text
+
+
+_TOKEN = re.compile(r"(?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|(?P<name>[A-Za-z_]\w*)|"
+                    r"(?P<space>\s+)|(?P<other>.)", re.S)
+#: Python's keywords: never an operand (``and`` joins conditions; the others are refused later)
+_KEYWORDS = {"and", "or", "not", "in", "is", "if", "else", "for", "lambda", "True", "False",
+             "None", "await", "yield", "from", "import", "as", "async", "del", "global",
+             "with", "while", "def", "class", "return", "pass", "raise", "try", "except",
+             "finally", "assert", "break", "continue", "elif", "nonlocal"}
+#: what a law's documented name may be followed by, read as its arguments: M(q), C(q, dq)
+_LAW_ARGUMENTS = re.compile(r"\(\s*(?:q|dq|t)(?:\s*,\s*(?:q|dq|t))*\s*\)")
+
+
+def _functions(grammar: str) -> set[str]:
+    from robocheck.analyses.grading.parse import FUNCTIONS
+
+    return {"inv"} if grammar == "law" else set(FUNCTIONS) if grammar == "ex1" else set()
+
+
+def explicit_products(text: str, grammar: str) -> str:
+    """``text`` with a product operator between operands written side by side.
+
+    ``*`` on Exercise 1 and condition keys; on a law key ``@``, or ``*`` when
+    either side is a plain number.  See rule 4 of the module docstring.
+
+    >>> explicit_products("m2 q2 (q2 + d_c2) sin(q1)", "ex1")
+    'm2*q2*(q2 + d_c2)*sin(q1)'
+    >>> explicit_products("J.T Lambda (ddp_d - Jdot_p dq)", "law")
+    'J.T @ Lambda @ (ddp_d - Jdot_p @ dq)'
+    >>> explicit_products("sin q1", "ex1")
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: sin is a function: write sin(q1)
+    """
+    functions = _functions(grammar)
+    if grammar == "law":
+        from robocheck.analyses.grading.laws import law_names
+
+        names = set(law_names())
+        text = re.sub(r"\b([A-Za-z_]\w*)\s*" + _LAW_ARGUMENTS.pattern,
+                      lambda m: m[1] if m[1] in names else m[0], text)
+    tokens = [(m.lastgroup, m.group()) for m in _TOKEN.finditer(text)]
+    out, last = [], None  # last: (kind, text) of the previous non-space token
+    for kind, value in tokens:
+        if kind == "space":
+            out.append(value)
+            continue
+        if last is not None and _operand_end(last) and _operand_start(kind, value):
+            if last[0] == "name" and last[1] in functions:
+                if value != "(":
+                    raise ParseError(f"{last[1]} is a function: write {last[1]}({value})")
+            else:
+                number = last[0] == "num" or kind == "num"
+                op = "@" if grammar == "law" and not number else "*"
+                while out and out[-1].isspace():
+                    out.pop()
+                out.append(f" {op} " if op == "@" else op)
+        out.append(value)
+        last = (kind, value)
+    return "".join(out)
+
+
+def _operand_end(token: tuple[str, str]) -> bool:
+    kind, value = token
+    return (kind == "num" or (kind == "name" and value not in _KEYWORDS)
+            or value in (")", "]"))
+
+
+def _operand_start(kind: str, value: str) -> bool:
+    return kind == "num" or (kind == "name" and value not in _KEYWORDS) or value == "("
+
+
+_WORD = re.compile(r"(?<![\w.\\])[A-Za-z]{2,}(?![\w(])")
+#: what a LaTeX answer's prose check skips: commands, environments' names, subscripts
+_LATEX_NOT_WORDS = re.compile(r"\\(?:begin|end)\s*\{[^{}]*\}|\\[A-Za-z]+|_\s*\{[^{}]*\}|_\s*[A-Za-z]+")
+
+
+def refuse_prose(text: str, latex: bool, known: set[str]) -> None:
+    """Refuse a text that reads as a sentence: two or more words that are not names of the
+    exam (``known``), nor Python's operators ``and``/``or``/``not``.
+
+    >>> refuse_prose("the inertia matrix is [[m2, 0], [0, m2]]", False, {"m2"})
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: this reads as prose ("the", "inertia", ...): write only the formula, in the exam's names with explicit operators (e.g. 2*m2*q2)
+    >>> refuse_prose(r"r_{mild} \\le \\|r\\| \\text{and} \\|r\\| < r_{severe}", True, set())
+    """
+    if latex:
+        text = _LATEX_NOT_WORDS.sub(" ", text)
+    words = [w for w in _WORD.findall(text) if w not in known and w not in _KEYWORDS]
+    if len(words) >= 2:
+        shown = ", ".join(echo(w, 12) for w in words[:2])
+        raise ParseError(f"this reads as prose ({shown}, ...): write only the formula, in the "
+                         "exam's names with explicit operators (e.g. 2*m2*q2)")
