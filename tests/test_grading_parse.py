@@ -163,8 +163,36 @@ def test_parse_answer_dispatches_on_the_key():
     assert parse_answer("q2_min", "$-\\frac{L_2}{2}$") == -L2 / 2
     assert isinstance(parse_answer("tau_C", "K_r @ r"), MatMul)
     assert isinstance(parse_answer("trans_AB", "r_mild <= norm_r < r_severe"), AllOf)
-    with pytest.raises(ParseError, match="LaTeX answers are read for Exercise 1"):
-        parse_answer("tau_C", Latex("K_r r"))
+    # issue 24: LaTeX is read on every key (it used to be refused on laws and conditions,
+    # and a LaTeX condition crashed the judge); juxtaposition in a law is the matrix product
+    assert parse_answer("tau_C", Latex("K_r r")) == parse_answer("tau_C", "K_r @ r")
+    assert parse_answer("trans_AB", Latex(r"r_{mild} \le \|r\| < r_{severe}")) \
+        == parse_answer("trans_AB", "r_mild <= norm_r < r_severe")
+
+
+def test_diag_is_a_diagonal_matrix():
+    assert parse_expression("diag(I1 + I2 + m2*q2**2, m2)") == sp.Matrix([[I1 + I2 + m2 * q2**2, 0], [0, m2]])
+    with pytest.raises(ParseError, match="a matrix entry must be an expression"):
+        parse_expression("diag([q1, q2], q1)")
+
+
+def test_the_text_grammar_stays_strict_only_parse_answer_reads_juxtaposition():
+    # parse_expression is the strict text grammar the pack and the translator use;
+    # the typing rule (juxtaposition, unicode, a leading name) belongs to parse_answer
+    with pytest.raises(ParseError):
+        parse_expression("2 m2 q2")
+    assert parse_answer("q2_min", "2 m2 q2") == 2 * m2 * q2
+
+
+@pytest.mark.parametrize("text", list(HOSTILE.values())[:-1], ids=list(HOSTILE)[:-1])
+def test_hostile_text_is_refused_by_parse_answer_too(text):
+    # the typing rule (juxtaposition, unicode, names) must not open any door
+    start = time.perf_counter()
+    with pytest.raises(ParseError) as info:
+        parse_answer("pdd0_norm2", text)
+    assert time.perf_counter() - start < 1.0
+    reason = info.value.reason
+    assert reason and "\n" not in reason and len(reason) < 240
 
 
 # -- property: whatever sympy prints from the whitelist, the parser reads back

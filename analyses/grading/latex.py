@@ -1,271 +1,947 @@
-r"""LaTeX answers: sympy's Lark-based LaTeX parser, then the whitelist of the text parser.
+r"""LaTeX answers, on every key: a small tokenizer and translator into the answers' text syntax.
 
-A student may answer an Exercise 1 key in LaTeX (``{latex: "..."}`` in the
-submission, or text in ``$...$``).  The text is bounded like any answer, more
-tightly (:data:`MAX_LATEX` characters, :data:`MAX_LATEX_DEPTH` levels: the
-Lark parser is slow, see there; digits as for text), its commands checked against a short list, the exam's
-spellings mapped to the documented symbols (``q_1``, ``\dot{q}_1``,
-``\ddot{q}_2``, ``I_1``, ``m_2``, ``d_{c2}``, ``L_2``, ``g_0``, ``\alpha``,
-``\tau``, ``F``, ``T_{max}``, ``F_{max}``, ``\pi``), and it is parsed by
-``sympy.parsing.latex.parse_latex(..., backend="lark")`` with sympy's
-automatic evaluation switched off, so ``10^{10^{10}}`` is only a tree.  That
-tree is then rebuilt through the same guarded operations as a text answer
-(names, functions and exponents whitelisted, numbers bounded).
+A student may answer any key in LaTeX (``{latex: "..."}``, text in ``$...$``,
+``\(...\)`` or ``\[...\]``, or text that holds a LaTeX command such as
+``\frac``).  :func:`latex_to_text` translates it into the text syntax of the
+key's grammar -- Exercise 1 (:func:`~robocheck.analyses.grading.parse.parse_expression`),
+laws (:func:`~robocheck.analyses.grading.laws.parse_law`) or conditions
+(:func:`~robocheck.analyses.grading.conditions.parse_condition`) -- and that
+text goes through the same parser as a typed answer.
 
-Where the Lark grammar is ambiguous (``\sin \alpha q_2``: is ``q_2`` inside
-the sine?), the answer is refused with a hint to add parentheses.
+Why a translator rather than sympy's LaTeX parser: one grammar serves every
+key (a law is a product of matrices, a condition a chain of comparisons,
+neither of which sympy's LaTeX grammar builds); the text parsers' whitelists
+and bounds then hold every safety property, with nothing new to trust; it is
+linear in the length of the answer (sympy's Lark grammar took about 5 ms per
+character and was ambiguous where students are not: ``\sin(\alpha) q_2``);
+and its refusals are ours, one line naming what to write.
 
+What is read (anything else is refused, naming it):
+
+- numbers ``2``, ``0.5``; names: letters with sub- and superscripts, with or
+  without braces (``q_1``, ``q_{1}``, ``d_{c2}``, ``d_{c,2}``, ``K_{P,p}``,
+  ``T_{\max}``, ``r_{\text{mild}}``), Greek commands (``\alpha \tau \Lambda
+  \pi \phi``), ``\dot q_1``, ``\dot{q}_{1}``, ``\dot{q_1}``, ``\ddot{x}_d``,
+  ``\dot{J}_p``, styled names (``\mathrm{}``, ``\text{}``, ``\mathbf{}``,
+  ``\boldsymbol{}``, ``\operatorname{}``) as the name they style.  A name is
+  read against the key's names: a run of letters is one name if the key
+  knows it (``dq``, ``Lambda``), else one symbol per letter (``mg`` is ``m
+  g``); a subscript without braces is the letters or digits that follow
+  (``d_c2``, ``K_Dp``, ``q_12``) when that makes a name, else one character;
+- ``+ - * / \cdot \times \ast \div``, juxtaposition (``m_2 g_0``, ``2(q_2 +
+  d_{c2})``), ``\frac \dfrac \tfrac``, ``\sqrt{}``, ``\sqrt[n]{}``, powers
+  ``^2``, ``^{...}``, groups ``( ) [ ] { }`` with ``\left \right \big``...,
+  matrices ``pmatrix bmatrix matrix Bmatrix array`` with ``&`` and ``\\``;
+- functions ``\sin \cos \tan`` (and ``\sin^2``), ``\max \min``.  The argument
+  of a function is its parenthesised group, or without parentheses the next
+  atom with its sub- and superscripts (``\sin \alpha``, ``\cos q_1``,
+  ``\sin q_1^2`` is sin(q1^2)); when another factor follows that atom with no
+  operator (``\sin \alpha q_2``) it is ambiguous and refused with a hint to
+  add parentheses, unless a spacing command (``\, \; \quad``), another
+  function or an operator separates them: the printed ``g_{0} \sin \alpha \,
+  q_{2}`` is g0*sin(alpha)*q2;
+- spacing ``\, \; \: \! \quad \qquad \ ~`` is a separator, nothing more;
+- on law keys: juxtaposition and ``\cdot`` are the matrix product ``@``
+  (``*`` next to a plain number), ``X^T``, ``X^{T}``, ``X^\top`` the
+  transpose, ``X^{-1}`` the inverse, ``X^{-T}`` both, a division only by a
+  number, and a name followed by its arguments ``M(q)``, ``C(q, \dot q)``,
+  ``p_d(t)`` is the name;
+- on condition keys: ``\|r\|``, ``\lVert r \rVert``, ``\left\| r \right\|``,
+  ``|r|``, ``\lvert r \rvert``, ``\mathrm{norm}(r)`` are ``norm_r``; ``< > \lt
+  \gt \le \leq \leqslant \ge \geq \geqslant``, chained (``r_{mild} \le \|r\| <
+  r_{severe}``), and ``\land \wedge \text{and}``;
+- on Exercise 1 keys a matrix times a scalar (``m_2 \begin{pmatrix} ...
+  \end{pmatrix}``), a row matrix or a tuple transposed (``(a, b)^T``) as a
+  column, ``\operatorname{diag}(a, b)``.
+
+Limits: the text is at most :data:`~robocheck.analyses.grading.parse.MAX_TEXT`
+characters, :data:`MAX_TOKENS` tokens, groups nested at most
+:data:`~robocheck.analyses.grading.parse.MAX_DEPTH` deep (counted, so never a
+``RecursionError``), numbers of at most
+:data:`~robocheck.analyses.grading.parse.MAX_DIGITS` digits; the translated
+text then meets the text parser's own bounds (exponents, digits, tree size).
+
+>>> latex_to_text(r"g_{0} \sin \alpha \, q_{2}", "ex1")
+'g0*sin(alpha)*q2'
+>>> latex_to_text(r"C(q, \dot q) \dot{q} + \tau_f", "law")
+'C @ dq + tau_f'
+>>> latex_to_text(r"r_{mild} \le \|r\| < r_{severe}", "condition")
+'r_mild <= norm_r < r_severe'
 >>> parse_latex_answer(r"\frac{\tau}{I_1 + I_2 + m_2 q_2^2}")
 tau/(I1 + I2 + m2*q2**2)
->>> parse_latex_answer(r"2 m_2 q_2 \dot{q}_1 \dot{q}_2")
-2*dq1*dq2*m2*q2
->>> parse_latex_answer(r"10^{10^{10}}")
+>>> parse_latex_answer(r"\sin \alpha q_2")
 Traceback (most recent call last):
 ...
-robocheck.analyses.grading.parse.ParseError: an exponent must be a plain number such as 2, -1 or 1/2
+robocheck.analyses.grading.parse.ParseError: ambiguous argument of \sin: write \sin(\alpha) q_2 or \sin(\alpha q_2), or separate them with \,
 """
 
 from __future__ import annotations
 
+import difflib
 import re
-from fractions import Fraction
-from functools import reduce
 
-import sympy as sp
+from robocheck.analyses.grading.parse import MAX_DEPTH, MAX_DIGITS, MAX_MATRIX, ParseError, bounded_text, echo
 
-from robocheck.analyses.core.symbols import BY_NAME
-from robocheck.analyses.grading.parse import (MAX_DEPTH, MAX_DIGITS, MAX_EXPONENT, Built, ParseError,
-                                              bounded_text, checked, echo, matrix, power)
+#: most tokens of a LaTeX answer
+MAX_TOKENS = 1500
 
-_Q = r"\s*_\s*\{?\s*([12])\s*\}?"
-#: the exam's LaTeX spellings -> placeholder names the Lark grammar reads as one symbol
-_SPELLINGS = (
-    (re.compile(r"\\(d?dot)\s*\{\s*q\s*\}" + _Q), r"z_{\1q\2}"),
-    (re.compile(r"\\(d?dot)\s*\{\s*q" + _Q + r"\s*\}"), r"z_{\1q\2}"),
-    (re.compile(r"\\(d?dot)\s+q" + _Q), r"z_{\1q\2}"),
-    (re.compile(r"d\s*_\s*\{\s*c\s*,?\s*_?\s*\{?\s*2\s*\}?\s*\}"), "z_{dctwo}"),
-    (re.compile(r"([TF])\s*_\s*\{\s*(?:\\max|max|\\mathrm\{max\}|\\text\{max\})\s*\}"), r"z_{\1max}"),
-    (re.compile(r"\\pi(?![A-Za-z])"), "z_{pi}"),
-    (re.compile(r"(?<!\\)\\[,;!: ]|\\quad|\\qquad"), " "),
-)
-_DIGIT_WORD = {"1": "one", "2": "two"}
-#: commands left after the spellings are mapped, that the answer may use
-_COMMANDS = {"frac", "dfrac", "tfrac", "sqrt", "sin", "cos", "tan", "cdot", "times", "left",
-             "right", "alpha", "tau", "max", "min", "begin", "end"}
-_ENVIRONMENTS = {"pmatrix", "bmatrix", "matrix"}
-_ALLOWED_CHARS = re.compile(r"[A-Za-z0-9\s+\-*/^_{}()\[\].,&\\]")
-
-#: the names the Lark parser gives -> the documented symbols
-LATEX_NAMES = {
-    "q_{1}": BY_NAME["q1"], "q_{2}": BY_NAME["q2"], "I_{1}": BY_NAME["I1"], "I_{2}": BY_NAME["I2"],
-    "m_{2}": BY_NAME["m2"], "L_{2}": BY_NAME["L2"], "g_{0}": BY_NAME["g0"],
-    "alpha": BY_NAME["alpha"], "tau": BY_NAME["tau"], "F": BY_NAME["F"],
-    "z_{dotqone}": BY_NAME["dq1"], "z_{dotqtwo}": BY_NAME["dq2"],
-    "z_{ddotqone}": BY_NAME["ddq1"], "z_{ddotqtwo}": BY_NAME["ddq2"],
-    "z_{dctwo}": BY_NAME["d_c2"], "z_{Tmax}": BY_NAME["Tmax"], "z_{Fmax}": BY_NAME["Fmax"],
-    "z_{pi}": sp.pi,
+_GREEK = {"alpha", "beta", "gamma", "delta", "epsilon", "varepsilon", "zeta", "eta", "theta",
+          "vartheta", "iota", "kappa", "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau",
+          "upsilon", "phi", "varphi", "chi", "psi", "omega", "Gamma", "Delta", "Theta",
+          "Lambda", "Xi", "Pi", "Sigma", "Phi", "Psi", "Omega"}
+_GREEK_NAME = {"varepsilon": "epsilon", "vartheta": "theta", "varphi": "phi"}
+_SPACING = {",", ";", ":", "!", " ", "quad", "qquad", "enspace", "thinspace", "medspace",
+            "thickspace", "negthinspace", "displaystyle", "textstyle", "nonumber"}
+_SIZING = {"left", "right", "big", "Big", "bigg", "Bigg", "bigl", "bigr", "Bigl", "Bigr",
+           "biggl", "biggr", "Biggl", "Biggr", "middle"}
+_STYLES = {"mathrm", "text", "textrm", "mathit", "mathbf", "boldsymbol", "bm", "mathsf",
+           "operatorname", "mathbb", "mathcal", "textbf", "textit", "mathnormal", "vec"}
+_RELATIONS = {"le": "<=", "leq": "<=", "leqslant": "<=", "lt": "<", "ge": ">=", "geq": ">=",
+              "geqslant": ">=", "gt": ">"}
+_FUNCTIONS = {"sin", "cos", "tan", "max", "min"}
+_MATRICES = {"pmatrix", "bmatrix", "matrix", "Bmatrix", "array", "smallmatrix"}
+_REFUSED = {
+    "neq": "'\\neq' is not a condition of this exam: use < \\le > \\ge",
+    "ne": "'\\ne' is not a condition of this exam: use < \\le > \\ge",
+    "lor": "'or' is not read: a condition is one comparison, a chain, or several joined by \\land",
+    "vee": "'or' is not read: a condition is one comparison, a chain, or several joined by \\land",
+    "neg": "'not' is not read: write the comparison the other way round (< for \\ge)",
+    "lnot": "'not' is not read: write the comparison the other way round (< for \\ge)",
+    "approx": "'\\approx' is not read: write the exact value",
+    "infty": "\\infty is not a value of this exam",
 }
-_FUNCTIONS = {sp.sin: sp.sin, sp.cos: sp.cos, sp.tan: sp.tan, sp.Max: sp.Max, sp.Min: sp.Min}
 
 
-def _map_spellings(text: str) -> str:
-    for pattern, replacement in _SPELLINGS:
-        text = pattern.sub(replacement, text)
-    # placeholders spell digits as words: the Lark grammar reads z_{ddotq1} as a product
-    text = re.sub(r"z_\{(d?dotq)([12])\}", lambda m: f"z_{{{m[1]}{_DIGIT_WORD[m[2]]}}}", text)
-    return _wrap_functions(text)
+class _Tok:
+    __slots__ = ("kind", "value", "spaced", "start", "end")
+
+    def __init__(self, kind, value, spaced, start, end):
+        self.kind, self.value, self.spaced, self.start, self.end = kind, value, spaced, start, end
+
+    def __repr__(self):
+        return f"{self.kind}:{self.value}"
 
 
-_FUNCTION_HEAD = re.compile(r"\\(sin|cos|tan)(\s*\^\s*(?:\{[^{}]*\}|\w))?\s*")
-_ATOM = re.compile(r"\\[A-Za-z]+|[A-Za-z](?:\s*_\s*(?:\{[^{}]*\}|\w))?")
+_STYLED_WORD = re.compile(r"\s*\{\s*([A-Za-z0-9]+(?:\s+[A-Za-z0-9]+)*)\s*\}")
 
 
-def _wrap_functions(text: str) -> str:
-    r"""Each ``\sin(...)``, ``\sin^2(...)``, ``\sin \alpha`` wrapped in parentheses.
+def tokens(text: str) -> list[_Tok]:
+    r"""The tokens of a LaTeX answer: kinds ``num letter cmd sym norm abs row and or rel``.
 
-    The Lark grammar reads ``\sin(\alpha) q_2`` as ``sin(alpha*q_2)``; the
-    exam (and every reader) means ``sin(alpha)*q_2``, so the call is closed
-    off: its argument is the parenthesised group, or one symbol.
+    Spacing commands are dropped, marking the next token ``spaced``; ``\left``
+    and the other sizing commands are dropped (``\left.`` too); a styled word
+    (``\mathrm{max}``) is one ``letter`` token, ``\text{and}`` an ``and``.
 
-    >>> _wrap_functions(r"\sin(\alpha) q_2 \cos q_1")
-    '(\\sin(\\alpha)) q_2 (\\cos(q_1))'
+    >>> [str(t) for t in tokens(r"\left\| r \right\| \ge r_{\text{mild}}")]
+    ['norm:||', 'letter:r', 'norm:||', 'rel:>=', 'letter:r', 'sym:_', 'sym:{', 'letter:mild', 'sym:}']
     """
-    out, i = [], 0
-    while True:
-        m = _FUNCTION_HEAD.search(text, i)
-        if m is None:
-            return "".join(out) + text[i:]
-        out.append(text[i:m.start()])
-        j = m.end()
-        power = (m[2] or "").strip()
-        if text.startswith(("(", "\\left("), j):
-            end = _closing(text, j)
-            argument = text[j:end]
-            if argument.startswith("\\left("):
-                argument = "(" + argument[len("\\left("):-len("\\right)")] + ")"
-            out.append(f"(\\{m[1]}{power}{argument})")
-            i = end
+    out: list[_Tok] = []
+    i, n, spaced = 0, len(text), False
+
+    def add(kind, value, start, end):
+        nonlocal spaced
+        out.append(_Tok(kind, value, spaced, start, end))
+        spaced = False
+        if len(out) > MAX_TOKENS:
+            raise ParseError(f"LaTeX answer too long (more than {MAX_TOKENS} symbols)")
+
+    while i < n:
+        ch = text[i]
+        if ch.isspace():
+            i += 1
             continue
-        atom = _ATOM.match(text, j)
-        if atom is None:
-            raise ParseError(f"the argument of \\{m[1]} is not clear: write \\{m[1]}(...)")
-        out.append(f"(\\{m[1]}{power}({atom[0]}))")
-        i = atom.end()
+        if ch == "~":
+            spaced, i = True, i + 1
+            continue
+        if ch == "\\":
+            m = re.compile(r"[A-Za-z]+").match(text, i + 1)
+            if m:
+                cmd, j = m[0], m.end()
+            elif i + 1 < n:
+                cmd, j = text[i + 1], i + 2
+            else:
+                raise ParseError("a lone backslash at the end of a LaTeX answer")
+            if cmd in _SPACING:
+                spaced, i = True, j
+                continue
+            if cmd in _SIZING:
+                k = j
+                while k < n and text[k].isspace():
+                    k += 1
+                i = k + 1 if text.startswith(".", k) else j
+                continue
+            if cmd in _STYLES:
+                word = _STYLED_WORD.match(text, j)
+                if word:
+                    content = word[1]
+                    if content in ("and", "und", "et"):
+                        add("and", "and", i, word.end())
+                    elif content in ("or",):
+                        raise ParseError(_REFUSED["lor"])
+                    elif " " in content:
+                        raise ParseError(f"\\{cmd}{{{echo(content, 20)[1:-1]}}} reads as prose: "
+                                         "write only the formula, in the exam's names")
+                    else:
+                        add("letter", content, i, word.end())
+                    i = word.end()
+                    continue
+                i = j  # a style around more than a word: transparent, its group stays
+                continue
+            if cmd in ("|", "Vert", "lVert", "rVert"):
+                add("norm", "||", i, j)
+            elif cmd in ("vert", "lvert", "rvert"):
+                add("abs", "|", i, j)
+            elif cmd == "\\":
+                add("row", "\\\\", i, j)
+            elif cmd in ("{", "lbrace"):
+                add("sym", "(", i, j)
+            elif cmd in ("}", "rbrace"):
+                add("sym", ")", i, j)
+            elif cmd in ("cdot", "times", "ast", "cdotp"):
+                add("sym", "*", i, j)
+            elif cmd == "div":
+                add("sym", "/", i, j)
+            elif cmd in _RELATIONS:
+                add("rel", _RELATIONS[cmd], i, j)
+            elif cmd in ("land", "wedge"):
+                add("and", "and", i, j)
+            elif cmd in _REFUSED:
+                raise ParseError(_REFUSED[cmd])
+            elif cmd == "coloneqq":
+                add("sym", "=", i, j)
+            else:
+                add("cmd", cmd, i, j)
+            i = j
+            continue
+        if ch.isdigit() or (ch == "." and i + 1 < n and text[i + 1].isdigit()):
+            m = re.compile(r"\d*\.?\d+|\d+\.?").match(text, i)
+            digits = sum(c.isdigit() for c in m[0])
+            if digits > MAX_DIGITS:
+                raise ParseError(f"number with more than {MAX_DIGITS} digits")
+            add("num", m[0].rstrip(".") if m[0].endswith(".") else m[0], i, m.end())
+            i = m.end()
+            continue
+        if ch.isascii() and ch.isalpha():
+            m = re.compile(r"[A-Za-z]+").match(text, i)
+            word = m[0]
+            add("and" if word == "and" else "letter", word, i, m.end())
+            i = m.end()
+            continue
+        if ch == "|":
+            if text.startswith("||", i):
+                add("norm", "||", i, i + 2)
+                i += 2
+            else:
+                add("abs", "|", i, i + 1)
+                i += 1
+            continue
+        if ch in "<>" :
+            if text.startswith("=", i + 1):
+                add("rel", ch + "=", i, i + 2)
+                i += 2
+            else:
+                add("rel", ch, i, i + 1)
+                i += 1
+            continue
+        if ch in "+-*/^_{}()[]&,=':!.;":
+            add("sym", ch, i, i + 1)
+            i += 1
+            continue
+        if ch == "%":
+            raise ParseError("'%' (a LaTeX comment) is not read in an answer")
+        raise ParseError(f"character {echo(ch)} not read in a LaTeX answer")
+    return out
 
 
-def _closing(text: str, start: int) -> int:
-    """The index just after the parenthesis (or ``\\right)``) closing the one at ``start``."""
-    depth, k = 0, start
-    while k < len(text):
-        if text.startswith("\\left(", k) or text[k] == "(":
-            depth += 1
-            k += len("\\left(") if text[k] == "\\" else 1
-        elif text.startswith("\\right)", k) or text[k] == ")":
-            depth -= 1
-            k += len("\\right)") if text[k] == "\\" else 1
-            if depth == 0:
-                return k
-        else:
-            k += 1
-    raise ParseError("unbalanced parentheses in a LaTeX answer")
+_END = _Tok("end", "", False, -1, -1)
 
 
-#: longest LaTeX answer accepted, in characters.  Lower than for text answers on purpose:
-#: the Lark (Earley) parser takes about 5 ms per character here (measured: 163 characters
-#: nested 20 deep 0.8-1.4 s, 543 characters 1.8 s), so 300 covers the exam's answers in
-#: LaTeX (qdd0 as a pmatrix is about 150) and keeps a parse near a second
-MAX_LATEX = 300
-#: deepest nesting of { ( [ in a LaTeX answer (the exam's need at most 4)
-MAX_LATEX_DEPTH = 12
+class _Parser:
+    """Recursive descent over the tokens; nodes are tuples ``(kind, ...)``; depth counted."""
+
+    def __init__(self, toks: list[_Tok], grammar: str, names: set[str]):
+        self.toks, self.i, self.grammar, self.names = toks, 0, grammar, names
+        self.depth, self.closers = 0, []
+
+    # -- token helpers
+    @property
+    def tok(self) -> _Tok:
+        return self.toks[self.i] if self.i < len(self.toks) else _END
+
+    def next(self) -> _Tok:
+        t = self.tok
+        self.i += 1
+        return t
+
+    def is_(self, kind, value=None, tok=None) -> bool:
+        t = tok or self.tok
+        return t.kind == kind and (value is None or t.value == value)
+
+    def expect(self, kind, value, what):
+        if not self.is_(kind, value):
+            found = "the end" if self.tok is _END else echo(self.tok.value)
+            raise ParseError(f"LaTeX: expected {what}, found {found}")
+        return self.next()
+
+    def enter(self):
+        self.depth += 1
+        if self.depth > MAX_DEPTH:
+            raise ParseError(f"formula nested too deeply (more than {MAX_DEPTH} levels)")
+
+    # -- grammar
+    def top(self):
+        node = self.conjunction()
+        if self.tok is not _END:
+            t = self.tok
+            what = {"row": "\\\\ (a new row) outside a matrix", "sym": f"{echo(t.value)} here",
+                    "rel": f"{echo(t.value)} here"}.get(t.kind, echo(t.value))
+            raise ParseError(f"LaTeX: unexpected {what}")
+        return node
+
+    def conjunction(self):
+        parts = [self.relation()]
+        while self.is_("and"):
+            self.next()
+            parts.append(self.relation())
+        return parts[0] if len(parts) == 1 else ("and", parts)
+
+    def relation(self):
+        chain = [self.expr()]
+        while self.is_("rel"):
+            chain += [self.next().value, self.expr()]
+        return chain[0] if len(chain) == 1 else ("rel", chain)
+
+    def expr(self):
+        self.enter()
+        terms = []
+        sign = "+"
+        if self.is_("sym", "+") or self.is_("sym", "-"):
+            sign = self.next().value
+        terms.append((sign, self.term()))
+        while self.is_("sym", "+") or self.is_("sym", "-"):
+            sign = self.next().value
+            terms.append((sign, self.term()))
+        self.depth -= 1
+        if len(terms) == 1:
+            return terms[0][1] if sign == "+" else ("neg", terms[0][1])
+        return ("add", terms)
+
+    def term(self):
+        items = [("", self.factor())]
+        while True:
+            if self.is_("sym", "*") or self.is_("sym", "/"):
+                op = self.next().value
+                items.append((op, self.factor()))
+            elif self.can_start():
+                items.append(("", self.postfix()))
+            else:
+                break
+        return items[0][1] if len(items) == 1 else ("mul", items)
+
+    def factor(self):
+        if self.is_("sym", "-") or self.is_("sym", "+"):
+            sign = self.next().value
+            self.enter()
+            inner = self.factor()
+            self.depth -= 1
+            return ("neg", inner) if sign == "-" else inner
+        return self.postfix()
+
+    def can_start(self, tok=None) -> bool:
+        t = tok or self.tok
+        if t.kind in ("num", "letter"):
+            return True
+        if t.kind == "sym":
+            return t.value in "([{"
+        if t.kind in ("norm", "abs"):
+            return not (self.closers and self.closers[-1] == t.kind)
+        return t.kind == "cmd" and t.value not in ("end",)
+
+    def postfix(self):
+        node = self.atom()
+        while True:
+            if self.grammar == "law" and self.is_("sym", "(") and _named(node) and self.drop_arguments():
+                continue
+            if self.is_("sym", "^"):
+                self.next()
+                node = ("pow", node, self.script())
+            elif self.is_("sym", "_"):
+                base = _unwrap(node)
+                if base[0] == "sym" and base[2] is None:
+                    self.next()
+                    node = self.subscripted(base)
+                elif base[0] == "norm":
+                    self.next()
+                    sub = self.subscript_text(base[0], "")
+                    if sub != "2":
+                        raise ParseError(f"LaTeX: \\|...\\|_{sub} is not read; the norm is the 2-norm")
+                else:
+                    raise ParseError("LaTeX: a subscript only on a name (write q_1, K_{D})")
+            elif self.is_("sym", "'"):
+                raise ParseError("LaTeX: a prime ' is not read: write \\dot q for a derivative")
+            elif self.is_("sym", "!"):
+                raise ParseError("LaTeX: factorials (!) are not read in an answer")
+            else:
+                return node
+
+    def drop_arguments(self) -> bool:
+        """On a law key, ``M(q)``, ``C(q, \\dot q)``, ``p_d(t)``, ``J^{-1}(q)``: the
+        arguments after a name are skipped (True), unless they are not ``q``, ``\\dot q``, ``t``."""
+        save, depth, closers = self.i, self.depth, len(self.closers)
+        try:
+            group = self.group("(", ")")
+        except ParseError:
+            group = ("group", ("num", "0"))
+        items = group[1] if group[0] == "tuple" else [group[1]]
+        if all(_unwrap(x)[0] == "sym" and resolve(_unwrap(x)[1], _unwrap(x)[2], _unwrap(x)[3],
+                                                  {"q", "dq", "t"}) for x in items):
+            return True
+        self.i, self.depth = save, depth
+        del self.closers[closers:]
+        return False
+
+    def script(self):
+        """A superscript: a brace group, or one character (``^2``, ``^T``), ``^-1`` too."""
+        if self.is_("sym", "{"):
+            return self.group("{", "}")
+        if self.is_("sym", "-"):
+            self.next()
+            return ("neg", self.script_atom())
+        return self.script_atom()
+
+    def script_atom(self):
+        t = self.tok
+        if t.kind == "num" and len(t.value) > 1 and "." not in t.value:
+            self.split(1)  # x^23 is x^{2} 3, as TeX reads it
+        if t.kind == "letter" and len(t.value) > 1:
+            self.split(1)
+        if t.kind == "sym" and t.value == "*":
+            self.next()
+            return ("sym", "*", None, 0)
+        return self.atom()
+
+    def split(self, k: int):
+        t = self.tok
+        head = _Tok(t.kind, t.value[:k], t.spaced, t.start, t.start + k)
+        tail = _Tok(t.kind, t.value[k:], False, t.start + k, t.end)
+        self.toks[self.i:self.i + 1] = [head, tail]
+
+    def group(self, opening: str, closing: str):
+        self.expect("sym", opening, opening)
+        self.enter()
+        self.closers.append(closing)
+        items = [self.conjunction()]
+        while self.is_("sym", ","):
+            self.next()
+            items.append(self.conjunction())
+        self.closers.pop()
+        self.expect("sym", closing, f"{closing} to close {opening}")
+        self.depth -= 1
+        return ("group", items[0]) if len(items) == 1 else ("tuple", items)
+
+    def atom(self):
+        t = self.tok
+        if t.kind == "num":
+            self.next()
+            return ("num", t.value)
+        if t.kind == "letter":
+            return self.word()
+        if t.kind == "sym":
+            if t.value == "(":
+                return self.group("(", ")")
+            if t.value == "[":
+                return self.group("[", "]")
+            if t.value == "{":
+                return self.group("{", "}")
+        if t.kind in ("norm", "abs"):
+            self.next()
+            self.enter()
+            self.closers.append(t.kind)
+            inner = self.expr()
+            self.closers.pop()
+            self.depth -= 1
+            self.expect(t.kind, None, "the closing " + ("\\|" if t.kind == "norm" else "|"))
+            return (t.kind, inner)
+        if t.kind == "cmd":
+            return self.command()
+        if t.kind == "row":
+            raise ParseError("LaTeX: \\\\ (a new row) only inside a matrix: "
+                             "\\begin{pmatrix} a \\\\ b \\end{pmatrix}")
+        found = "the end" if t is _END else echo(t.value)
+        raise ParseError(f"LaTeX: expected a value, found {found}")
+
+    def word(self):
+        t = self.next()
+        w = t.value
+        if w in _FUNCTIONS | {"sqrt", "inv", "diag", "norm"} and self.is_("sym", "("):
+            return self.function(w)
+        if w in _FUNCTIONS | {"sqrt", "inv", "diag", "norm"} and self.grammar != "law":
+            return self.function(w)
+        # the whole run of letters a name, with its subscript?
+        if self.is_("sym", "_"):
+            save = self.i
+            self.next()
+            sub = self.peek_subscript(w)
+            if sub is not None and resolve(w, sub, 0, self.names):
+                return ("sym", w, sub, 0)
+            self.i = save
+        if len(w) == 1 or w in self.names or resolve(w, None, 0, self.names):
+            return ("sym", w, None, 0)
+        # else one symbol per letter: the rest of the run follows, juxtaposed
+        self.i -= 1
+        self.split(1)
+        self.next()
+        return ("sym", w[0], None, 0)
+
+    def subscripted(self, base):
+        name, _, dots = base[1], base[2], base[3]
+        sub = self.peek_subscript(name, dots)
+        if sub is None:
+            raise ParseError("LaTeX: a subscript not understood: write it as letters and digits, "
+                             "e.g. q_1, d_{c2}, K_{D}")
+        return ("sym", name, sub, dots)
+
+    def peek_subscript(self, base: str, dots: int = 0):
+        """Read the subscript after ``_`` (consumed): its text, or None."""
+        t = self.tok
+        if t.kind == "sym" and t.value == "{":
+            self.next()
+            parts, depth = [], 1
+            while True:
+                t = self.next()
+                if t is _END:
+                    raise ParseError("LaTeX: a subscript { is not closed")
+                if t.kind == "sym" and t.value == "{":
+                    depth += 1
+                elif t.kind == "sym" and t.value == "}":
+                    depth -= 1
+                    if depth == 0:
+                        break
+                elif t.kind in ("letter", "num"):
+                    parts.append(t.value)
+                elif t.kind == "cmd" and (t.value in _GREEK or t.value in ("max", "min")):
+                    parts.append(_GREEK_NAME.get(t.value, t.value))
+                elif t.kind == "sym" and t.value in ",_":
+                    continue
+                elif t.kind == "sym" and t.value == "*":
+                    parts.append("x")
+                else:
+                    return None
+                if len(parts) > 8:
+                    return None
+            return "".join(parts)
+        if t.kind == "num":
+            self.next()
+            return t.value
+        if t.kind == "cmd" and (t.value in _GREEK or t.value in ("max", "min")):
+            self.next()
+            return _GREEK_NAME.get(t.value, t.value)
+        if t.kind == "letter":
+            # the letters (and digits right after) when that makes a name, else one letter
+            run = t.value
+            nxt = self.toks[self.i + 1] if self.i + 1 < len(self.toks) else _END
+            if nxt.kind == "num" and nxt.start == t.end and resolve(base, run + nxt.value, dots, self.names):
+                self.i += 2
+                return run + nxt.value
+            if len(run) > 1 and not resolve(base, run, dots, self.names):
+                self.split(1)
+                run = run[0]
+            self.next()
+            return run
+        return None
+
+    def command(self):
+        t = self.next()
+        c = t.value
+        if c in _GREEK:
+            return ("sym", _GREEK_NAME.get(c, c), None, 0)
+        if c in ("top", "intercal", "mathsf"):
+            return ("sym", "T", None, 0)
+        if c in ("dot", "ddot"):
+            self.enter()
+            inner = _unwrap(self.group("{", "}") if self.is_("sym", "{") else self.atom())
+            self.depth -= 1
+            if inner[0] != "sym":
+                raise ParseError(f"LaTeX: \\{c} only over a name (\\{c} q_1, \\{c}{{q}}_1)")
+            return ("sym", inner[1], inner[2], inner[3] + (2 if c == "ddot" else 1))
+        if c in ("frac", "dfrac", "tfrac", "cfrac"):
+            return ("frac", self.argument(), self.argument())
+        if c == "sqrt":
+            index = None
+            if self.is_("sym", "["):
+                index = self.group("[", "]")
+            return ("sqrt", self.argument(), index)
+        if c in _FUNCTIONS:
+            return self.function(c)
+        if c == "begin":
+            return self.environment()
+        if c in ("arcsin", "arccos", "arctan", "exp", "log", "ln", "sinh", "cosh", "tanh",
+                 "cot", "sec", "csc"):
+            raise ParseError(f"LaTeX: \\{c} is not a function of this exam's answers "
+                             "(sin, cos, tan, sqrt, max, min)")
+        if c == "end":
+            raise ParseError("LaTeX: \\end without its \\begin")
+        raise ParseError(f"LaTeX command {echo(chr(92) + c)} is not read in an answer")
+
+    def argument(self):
+        """The argument of ``\\frac`` or ``\\sqrt``: a brace group, or one character."""
+        if self.is_("sym", "{"):
+            return self.group("{", "}")
+        t = self.tok
+        if t.kind in ("num", "letter") and len(t.value) > 1:
+            self.split(1)
+        return self.atom()
+
+    def function(self, name: str):
+        power = None
+        if self.is_("sym", "^"):
+            self.next()
+            power = self.script()
+        if self.is_("sym", "(") or self.is_("sym", "["):
+            arg = self.group(self.tok.value, ")" if self.tok.value == "(" else "]")
+            return ("func", name, arg, power)
+        if self.is_("sym", "{"):
+            return ("func", name, self.group("{", "}"), power)
+        if name in ("max", "min", "diag", "inv", "norm"):
+            raise ParseError(f"LaTeX: write \\{name}(...) with its arguments in parentheses")
+        self.enter()
+        arg = self.postfix()
+        self.depth -= 1
+        nxt = self.tok
+        if self.can_start(nxt) and not nxt.spaced and not (
+                nxt.kind == "cmd" and nxt.value in _FUNCTIONS | {"frac", "dfrac", "tfrac", "sqrt"}):
+            shown = _show(arg)
+            try:
+                after = _show(self.postfix())
+            except ParseError:
+                after = "..."
+            raise ParseError(f"ambiguous argument of \\{name}: write \\{name}({shown}) {after} or "
+                             f"\\{name}({shown} {after}), or separate them with \\,")
+        return ("func", name, ("group", arg), power)
+
+    def environment(self):
+        self.expect("sym", "{", "{ after \\begin")
+        name = self.tok.value if self.tok.kind == "letter" else ""
+        self.next()
+        if self.is_("sym", "*"):
+            self.next()
+        self.expect("sym", "}", "} after the environment's name")
+        if name not in _MATRICES:
+            raise ParseError(f"LaTeX environment {echo(name)} not read; write a matrix as "
+                             "\\begin{pmatrix} a & b \\\\ c & d \\end{pmatrix}")
+        if name == "array" and self.is_("sym", "{"):
+            while not self.is_("sym", "}"):
+                if self.next() is _END:
+                    raise ParseError("LaTeX: the column spec of array is not closed")
+            self.next()
+        self.enter()
+        rows, row = [], []
+        while True:
+            if self.is_("cmd", "end"):
+                break
+            self.closers.append("&")
+            row.append(self.conjunction())
+            self.closers.pop()
+            if self.is_("sym", "&"):
+                self.next()
+                continue
+            if self.is_("row"):
+                self.next()
+                rows.append(row)
+                row = []
+                if len(rows) > MAX_MATRIX:
+                    break
+                continue
+            if not self.is_("cmd", "end"):
+                found = "the end" if self.tok is _END else echo(self.tok.value)
+                raise ParseError(f"LaTeX: expected & or \\\\ or \\end{{{name}}} in a matrix, found {found}")
+        if row:
+            rows.append(row)
+        self.expect("cmd", "end", f"\\end{{{name}}}")
+        self.expect("sym", "{", "{ after \\end")
+        if not (self.tok.kind == "letter" and self.tok.value == name):
+            raise ParseError(f"LaTeX: \\begin{{{name}}} closed by another environment")
+        self.next()
+        if self.is_("sym", "*"):
+            self.next()
+        self.expect("sym", "}", "}")
+        self.depth -= 1
+        if not rows or len(rows) > MAX_MATRIX or any(len(r) > MAX_MATRIX for r in rows):
+            raise ParseError(f"a matrix of 1 to {MAX_MATRIX} rows and columns")
+        if len({len(r) for r in rows}) != 1:
+            raise ParseError("a matrix needs rows of equal length")
+        return ("matrix", rows)
 
 
-def _check_text(text: str) -> str:
+def _named(node) -> bool:
+    """A name, or a name transposed or inverted (what arguments may follow in a law)."""
+    node = _unwrap(node)
+    while node[0] == "pow":
+        node = _unwrap(node[1])
+    return node[0] == "sym"
+
+
+def _unwrap(node):
+    while node[0] == "group":
+        node = node[1]
+    return node
+
+
+def _show(node) -> str:
+    """A short LaTeX-ish rendering of a node, for a hint."""
+    node = _unwrap(node)
+    if node[0] == "sym":
+        base = node[1] if len(node[1]) == 1 else f"\\{node[1]}"
+        dots = {0: "", 1: "\\dot ", 2: "\\ddot "}[min(node[3], 2)]
+        return f"{dots}{base}" + (f"_{node[2]}" if node[2] and len(node[2]) == 1 else
+                                  f"_{{{node[2]}}}" if node[2] else "")
+    if node[0] == "num":
+        return node[1]
+    return "..."
+
+
+def resolve(base: str, sub: str | None, dots: int, names: set[str]) -> str | None:
+    """The documented name a LaTeX name is, among ``names``, or None.
+
+    >>> resolve("q", "1", 1, {"dq1"}), resolve("J", "p", 1, {"Jdot_p"}), resolve("K", "Pp", 0, {"K_Pp"})
+    ('dq1', 'Jdot_p', 'K_Pp')
+    """
+    pre = "d" * dots
+    if sub:
+        candidates = [f"{pre}{base}_{sub}", f"{pre}{base}{sub}"]
+        if dots == 1:
+            candidates.append(f"{base}dot_{sub}")
+        if base == "I" and re.fullmatch(r"\d+(x\d+)?|n", sub):
+            candidates.append("I")
+    else:
+        candidates = [pre + base] + ([f"{base}dot"] if dots == 1 else [])
+    return next((c for c in candidates if c in names), None)
+
+
+def _plain_number(node) -> bool:
+    node = _unwrap(node)
+    if node[0] == "num":
+        return True
+    if node[0] == "neg":
+        return _plain_number(node[1])
+    if node[0] == "frac":
+        return _plain_number(node[1]) and _plain_number(node[2])
+    if node[0] == "mul":
+        return all(_plain_number(f) for _, f in node[1])
+    return False
+
+
+class _Emitter:
+    """Nodes -> the text syntax of one grammar."""
+
+    def __init__(self, grammar: str, names: set[str]):
+        self.grammar, self.names = grammar, names
+
+    def emit(self, node) -> str:
+        return getattr(self, "_" + node[0])(node)
+
+    def wrap(self, node) -> str:
+        text = self.emit(node)
+        return text if _unwrap(node)[0] in ("num", "sym", "func", "matrix", "norm", "abs") \
+            and not text.startswith("-") else f"({text})"
+
+    def _num(self, node):
+        return node[1]
+
+    def _sym(self, node):
+        _, base, sub, dots = node
+        name = resolve(base, sub, dots, self.names)
+        if name is not None:
+            return name
+        shown = _show(node)
+        if self.grammar == "condition" and base == "r" and not sub and not dots:
+            raise ParseError("a condition compares the norm of r: write \\|r\\| (or norm_r), not r")
+        if base == "T" and not sub:
+            raise ParseError("LaTeX: ^T is a transpose, read only as an exponent (J^T)")
+        guess = (f"{base}_{sub}" if sub else base)
+        close = difflib.get_close_matches(("d" * dots) + guess.replace("_", ""),
+                                          sorted(self.names), n=1, cutoff=0.6)
+        hint = f"; did you mean {close[0]}?" if close else ""
+        kind = {"ex1": "the exam's symbols", "law": "the exam's matrices",
+                "condition": "norm_r r_low r_mild r_severe"}[self.grammar]
+        raise ParseError(f"unknown name {echo(shown)} (not one of {kind}){hint}")
+
+    def _group(self, node):
+        return f"({self.emit(node[1])})"
+
+    def _tuple(self, node):
+        raise ParseError("LaTeX: a list (a, b) only as arguments of \\max, \\min or as (a, b)^T; "
+                         "write a vector as \\begin{pmatrix} a \\\\ b \\end{pmatrix}")
+
+    def _neg(self, node):
+        return f"-{self.wrap(node[1])}"
+
+    def _add(self, node):
+        parts = []
+        for k, (sign, term) in enumerate(node[1]):
+            text = self.wrap(term) if _unwrap(term)[0] == "neg" else self.emit(term)
+            parts.append(("-" if sign == "-" else "") + text if k == 0 else f"{sign} {text}")
+        return " ".join(parts)
+
+    def _mul(self, node):
+        items = node[1]
+        if self.grammar != "law":
+            out = self.wrap(items[0][1])
+            for op, f in items[1:]:
+                out += ("/" if op == "/" else "*") + self.wrap(f)
+            return out
+        numbers, matrices, divisors = [], [], []
+        for op, f in items:
+            if op == "/":
+                if not _plain_number(f):
+                    raise ParseError("a law divides only by a number; write X^{-1} for an inverse")
+                divisors.append(self.wrap(f))
+            elif _plain_number(f):
+                numbers.append(self.wrap(f))
+            else:
+                matrices.append(self.wrap(f))
+        text = " @ ".join(matrices)
+        if numbers:
+            text = "*".join(numbers) + (f"*({text})" if matrices else "")
+        for d in divisors:
+            text = f"({text})/{d}"
+        return text
+
+    def _frac(self, node):
+        if self.grammar == "law" and not _plain_number(node[2]):
+            raise ParseError("a law divides only by a number; write X^{-1} for an inverse")
+        return f"({self.emit(node[1])})/({self.emit(node[2])})"
+
+    def _pow(self, node):
+        base, exponent = node[1], _unwrap(node[2])
+        transpose = exponent[0] == "sym" and exponent[1] == "T" and not exponent[2]
+        if self.grammar == "law":
+            if transpose:
+                return f"{self.wrap(base)}.T"
+            if exponent[0] == "neg":
+                inner = _unwrap(exponent[1])
+                if inner == ("num", "1"):
+                    return f"inv({self.emit(base)})"
+                if inner[0] == "sym" and inner[1] == "T" and not inner[2]:
+                    return f"inv({self.emit(base)}).T"
+            raise ParseError("in a law, a power only as X^T (transpose) or X^{-1} (inverse)")
+        if transpose and self.grammar == "ex1":
+            b = _unwrap(base)
+            if b[0] == "tuple":
+                return "[" + ", ".join(self.emit(e) for e in b[1]) + "]"
+            if b[0] == "matrix" and len(b[1]) == 1:
+                return "[" + ", ".join(self.emit(e) for e in b[1][0]) + "]"
+            if b[0] == "matrix":
+                cols = list(zip(*b[1]))
+                return "[" + ", ".join("[" + ", ".join(self.emit(e) for e in c) + "]" for c in cols) + "]"
+            raise ParseError("LaTeX: ^T (a transpose) only of a matrix or a list (a, b)^T")
+        if exponent[0] == "sym" and exponent[1] == "*":
+            raise ParseError("LaTeX: ^* marks a name (q_2^*), not a value: write the value alone")
+        return f"{self.wrap(base)}**({self.emit(node[2])})"
+
+    def _func(self, node):
+        _, name, arg, power = node
+        if self.grammar == "law":
+            if name == "inv":
+                return f"inv({self.emit(_unwrap(arg))})"
+            raise ParseError(f"a law has no functions ({name}); write X^{{-1}}, X^T, and products")
+        if name == "norm":
+            return self._norm(("norm", _unwrap(arg)))
+        if self.grammar == "condition":
+            raise ParseError(f"a condition has no functions ({name}); compare \\|r\\| with the thresholds")
+        if name == "inv":
+            raise ParseError("inv is for Exercise 2 laws; write 1/x here")
+        a = _unwrap(arg)
+        args = a[1] if a[0] == "tuple" else [a]
+        text = {"max": "Max", "min": "Min"}.get(name, name) + "(" + ", ".join(self.emit(x) for x in args) + ")"
+        if power is not None:
+            p = _unwrap(power)
+            if p[0] == "neg" and _unwrap(p[1]) == ("num", "1"):
+                raise ParseError(f"LaTeX: \\{name}^{{-1}} (an inverse function) is not read; "
+                                 f"write 1/\\{name}(x) for the reciprocal")
+            text = f"{text}**({self.emit(power)})"
+        return text
+
+    def _sqrt(self, node):
+        if self.grammar != "ex1":
+            raise ParseError("a square root only in an Exercise 1 answer")
+        _, arg, index = node
+        if index is None:
+            return f"sqrt({self.emit(arg)})"
+        return f"({self.emit(arg)})**(1/{self.wrap(index)})"
+
+    def _matrix(self, node):
+        if self.grammar != "ex1":
+            raise ParseError("a matrix of entries only in an Exercise 1 answer; a law is written "
+                             "with the exam's names (M, J_p, ...)")
+        rows = node[1]
+        if all(len(r) == 1 for r in rows):
+            return "[" + ", ".join(self.emit(r[0]) for r in rows) + "]"
+        return "[" + ", ".join("[" + ", ".join(self.emit(e) for e in r) + "]" for r in rows) + "]"
+
+    def _norm(self, node):
+        inner = _unwrap(node[1])
+        if self.grammar != "condition":
+            raise ParseError("a norm \\|...\\| is read only in the transition conditions (\\|r\\|)")
+        if inner[0] == "sym" and inner[1] == "r" and not inner[2] and not inner[3]:
+            return "norm_r"
+        raise ParseError("a condition uses the norm of r only: \\|r\\|")
+
+    _abs = _norm
+
+    def _rel(self, node):
+        if self.grammar != "condition":
+            raise ParseError("a comparison is not a value: write the value alone")
+        chain = node[1]
+        return " ".join(self.emit(x) if k % 2 == 0 else x for k, x in enumerate(chain))
+
+    def _and(self, node):
+        if self.grammar != "condition":
+            raise ParseError("'and' joins conditions only: write the value alone")
+        return " and ".join(f"({self.emit(p)})" if _unwrap(p)[0] == "rel" and len(node[1]) > 1
+                            else self.emit(p) for p in node[1])
+
+
+def grammar_names(grammar: str) -> set[str]:
+    """The names an answer of ``grammar`` may use (what a LaTeX name is resolved to)."""
+    if grammar == "law":
+        from robocheck.analyses.grading.laws import law_names
+
+        return set(law_names())
+    if grammar == "condition":
+        from robocheck.analyses.grading.conditions import CONDITION_NAMES
+
+        return set(CONDITION_NAMES)
+    from robocheck.analyses.grading.parse import NAMES
+
+    return set(NAMES)
+
+
+def latex_to_text(text: str, grammar: str = "ex1") -> str:
+    r"""A LaTeX answer in the text syntax of ``grammar`` (``"ex1"``, ``"law"``,
+    ``"condition"``); :class:`~robocheck.analyses.grading.parse.ParseError` naming what
+    cannot be read.
+
+    >>> latex_to_text(r"m_2 \begin{pmatrix} q_2 \cos q_1 \\ \sin q_1 \end{pmatrix}")
+    'm2*[q2*cos(q1), sin(q1)]'
+    >>> latex_to_text(r"J_p^T \Lambda \left(\ddot{p}_d - \dot{J}_p \dot{q}\right)", "law")
+    '(J_p.T) @ Lambda @ ((ddp_d - Jdot_p @ dq))'
+    """
     source = bounded_text(text, "a LaTeX answer")
-    if len(source) > MAX_LATEX:
-        raise ParseError(f"LaTeX answer longer than {MAX_LATEX} characters ({len(source)} given); "
-                         "write a long answer as text")
-    mapped = _map_spellings(source)
-    for ch in mapped:
-        if not _ALLOWED_CHARS.fullmatch(ch):
-            raise ParseError(f"character {echo(ch)} not allowed in a LaTeX answer")
-    for command in re.findall(r"\\([A-Za-z]+)", mapped):
-        if command not in _COMMANDS:
-            raise ParseError(f"LaTeX command {echo(chr(92) + command)} not allowed")
-    for env in re.findall(r"\\(?:begin|end)\s*\{([^}]*)\}", mapped):
-        if env not in _ENVIRONMENTS:
-            raise ParseError(f"LaTeX environment {echo(env)} not allowed; use pmatrix")
-    if any(len(run) > MAX_DIGITS for run in re.findall(r"\d+", mapped)):
-        raise ParseError(f"number with more than {MAX_DIGITS} digits")
-    depth = 0
-    for ch in mapped:
-        depth += ch in "{([" and 1 or -(ch in "})]")
-        if depth > MAX_LATEX_DEPTH:
-            raise ParseError(f"formula nested too deeply (more than {MAX_LATEX_DEPTH} levels)")
-    return mapped
+    names = grammar_names(grammar)
+    parser = _Parser(tokens(source), grammar, names)
+    if not parser.toks:
+        raise ParseError("empty answer")
+    tree = parser.top()
+    return _Emitter(grammar, names).emit(tree)
 
 
-def parse_latex_answer(text: str) -> sp.Basic:
-    """An Exercise 1 answer written in LaTeX, as a sympy expression or ``ImmutableMatrix``.
-
-    Raises :class:`~robocheck.analyses.grading.parse.ParseError` (refused
-    command, name, exponent; ambiguous or unreadable LaTeX).
+def parse_latex_answer(text: str, grammar: str = "ex1"):
+    """An answer written in LaTeX, parsed by ``grammar``'s text parser after translation.
 
     >>> parse_latex_answer(r"\\begin{pmatrix} I_1 + I_2 + m_2 q_2^2 & 0 \\\\ 0 & m_2 \\end{pmatrix}").shape
     (2, 2)
     """
-    mapped = _check_text(text)
-    import sympy.physics.quantum  # noqa: F401  the Lark transformer imports it; not under evaluate(False)
-    from sympy.core.parameters import evaluate
-    from sympy.parsing.latex import parse_latex
+    from robocheck.analyses.grading.parse import parse_translated
 
-    try:
-        with evaluate(False):
-            tree = parse_latex(mapped, backend="lark")
-    except Exception as exc:  # the Lark parser raises many kinds; all mean "not read"
-        first = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
-        raise ParseError(f"LaTeX not understood ({first[:60]})") from None
-    result = _rebuild(tree, 0).value
-    if not isinstance(result, (sp.Expr, sp.MatrixBase)):
-        raise ParseError("a LaTeX answer must be an expression or a matrix")
-    if result.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
-        raise ParseError(f"division by zero: {echo(text)}")
-    return result
-
-
-def _rebuild(e, depth: int) -> Built:
-    """The unevaluated sympy tree of the Lark parser, rebuilt through the guarded operations."""
-    if depth > MAX_DEPTH:
-        raise ParseError(f"formula nested too deeply (more than {MAX_DEPTH} levels)")
-    if getattr(e, "data", None) == "_ambig":
-        return _resolve(e.children, depth)
-    if not isinstance(e, (sp.Basic, sp.MatrixBase)):
-        raise ParseError("LaTeX not understood")
-    if isinstance(e, sp.MatrixBase):
-        return matrix([[_rebuild(x, depth + 1) for x in e.row(i)] for i in range(e.rows)])
-    if isinstance(e, sp.Symbol):
-        if str(e) not in LATEX_NAMES:
-            raise ParseError(f"unknown name {echo(str(e))} (not one of the exam's symbols)")
-        return Built(LATEX_NAMES[str(e)], 1)
-    if isinstance(e, (sp.Integer, sp.Rational, sp.Float)):
-        value = _number(e)
-        return Built(sp.Rational(value.numerator, value.denominator),
-                     len(str(abs(value.numerator))) + len(str(value.denominator)))
-    if e is sp.pi:
-        return Built(sp.pi, 1)
-    if isinstance(e, sp.Pow):
-        exponent = _number(e.args[1])
-        if abs(exponent.numerator) > MAX_EXPONENT or exponent.denominator > MAX_EXPONENT:
-            raise ParseError(f"exponent too large (at most {MAX_EXPONENT} in absolute value)")
-        return power(_rebuild(e.args[0], depth + 1), exponent)
-    args = [_rebuild(a, depth + 1) for a in e.args]
-    if isinstance(e, (sp.Add, sp.Mul)):
-        op = (lambda a, b: a + b) if isinstance(e, sp.Add) else (lambda a, b: a * b)
-        digits = (max(a.digits for a in args) + len(args)) if isinstance(e, sp.Add) \
-            else sum(a.digits for a in args)
-        return checked(digits, lambda: reduce(op, (a.value for a in args)))
-    if e.func in _FUNCTIONS:
-        return checked(max(a.digits for a in args), lambda: _FUNCTIONS[e.func](*(a.value for a in args)))
-    raise ParseError(f"{type(e).__name__} not allowed in an answer")
-
-
-#: most readings of an ambiguous LaTeX text that are compared
-MAX_READINGS = 16
-
-
-def _resolve(readings, depth: int) -> Built:
-    """One reading of an ambiguous text, if every reading that can be built is the same.
-
-    The Lark grammar returns ``a \\cdot b \\cdot c`` grouped both ways, and
-    ``g_0 (x)`` as a call and a product; readings with an unknown function
-    are dropped, and the rest must agree after sympy's evaluation.
-    """
-    if len(readings) > MAX_READINGS:
-        raise ParseError("ambiguous LaTeX: write the products with \\cdot and parentheses")
-    built = []
-    for reading in readings:
-        try:
-            built.append(_rebuild(reading, depth + 1))
-        except ParseError:
-            continue
-    if not built or any(b.value != built[0].value for b in built[1:]):
-        raise ParseError("ambiguous LaTeX: write the products with \\cdot and parentheses, "
-                         "e.g. \\sin(\\alpha) \\cdot q_2")
-    return built[0]
-
-
-def _number(e) -> Fraction:
-    """The exact value of a number of the Lark tree: literals and unevaluated ``+ * **-1`` of them."""
-    if isinstance(e, (sp.Integer, sp.Rational)):
-        return Fraction(int(e.p), int(e.q))
-    if isinstance(e, sp.Float):
-        return Fraction(str(e))
-    if isinstance(e, sp.Mul) and e.args:
-        return reduce(lambda a, b: a * b, (_number(a) for a in e.args))
-    if isinstance(e, sp.Add) and e.args:
-        return sum((_number(a) for a in e.args), Fraction(0))
-    if isinstance(e, sp.Pow) and e.args[1] == -1:
-        base = _number(e.args[0])
-        if base == 0:
-            raise ParseError("division by zero")
-        return 1 / base
-    raise ParseError("an exponent must be a plain number such as 2, -1 or 1/2")
+    return parse_translated(latex_to_text(text, grammar), grammar)

@@ -20,8 +20,9 @@ The Exercise 1 grammar (this module):
   ``m2*q2^2`` is ``m2*q2**2``, and messages show it as ``**``);
   an exponent is a plain number (``2``, ``-1``, ``1/2``, ``Rational(3, 2)``)
   of at most :data:`MAX_EXPONENT` in absolute value and denominator;
-- calls ``sqrt sin cos tan atan2 Rational Min Max Piecewise Matrix``
+- calls ``sqrt sin cos tan atan2 Rational Min Max Piecewise Matrix diag``
   with checked arity; ``Rational`` of two integers, the second not zero;
+  ``diag(a, b)`` the diagonal matrix of its entries;
 - lists: ``[a, b]`` is a column vector, ``[[a, b], [c, d]]`` a matrix of
   equal-length rows; ``Matrix([...])`` the same;
 - ``Piecewise((value, condition), ..., (value, True))``, conditions with
@@ -34,10 +35,14 @@ sympy's automatic evaluation stays cheap.  (Mul of ``2**64`` by itself 64
 times is refused before anything is computed.)
 
 Exercise 2 laws are parsed by :func:`robocheck.analyses.grading.laws.parse_law`,
-conditions by :func:`robocheck.analyses.grading.conditions.parse_condition`,
-LaTeX by :func:`robocheck.analyses.grading.latex.parse_latex_answer`; they
-share :func:`read_tree` and :class:`ParseError`; :func:`parse_answer`
-dispatches on the key.
+conditions by :func:`robocheck.analyses.grading.conditions.parse_condition`;
+they share :func:`read_tree` and :class:`ParseError`.  :func:`parse_answer`
+reads a submitted answer to a key: it applies the one typing rule of
+:mod:`robocheck.analyses.grading.normalise` (unicode, a leading ``NAME =``,
+norms, juxtaposition), translates LaTeX with
+:func:`robocheck.analyses.grading.latex.latex_to_text`, and hands the text to
+the key's parser; the text grammars above stay strict (``parse_expression``
+itself reads ``2*m2``, not ``2 m2``).
 
 Examples
 --------
@@ -50,7 +55,7 @@ True
 >>> parse_expression("__import__('os')")
 Traceback (most recent call last):
 ...
-robocheck.analyses.grading.parse.ParseError: calls only to sqrt, sin, cos, tan, atan2, Rational, Min, Max, Piecewise, Matrix: "__import__('os')"
+robocheck.analyses.grading.parse.ParseError: calls only to sqrt, sin, cos, tan, atan2, Rational, Min, Max, Piecewise, Matrix, diag: "__import__('os')"
 >>> parse_expression("2^99999")
 Traceback (most recent call last):
 ...
@@ -287,7 +292,7 @@ FUNCTIONS: dict[str, tuple[Callable | None, int, int]] = {
     "sqrt": (sp.sqrt, 1, 1), "sin": (sp.sin, 1, 1), "cos": (sp.cos, 1, 1),
     "tan": (sp.tan, 1, 1), "atan2": (_atan2, 2, 2), "Rational": (None, 2, 2),
     "Min": (sp.Min, 1, 8), "Max": (sp.Max, 1, 8), "Piecewise": (None, 1, 8),
-    "Matrix": (None, 1, 1),
+    "Matrix": (None, 1, 1), "diag": (None, 1, MAX_MATRIX),
 }
 
 
@@ -332,7 +337,8 @@ def matrix(rows: list[list[Built]]) -> Built:
                          "(Exercise 1 asks for 2-vectors and 2 x 2 matrices)")
     for r in rows:
         for e in r:
-            if not isinstance(e.value, sp.Expr):
+            # (an ImmutableMatrix is an Expr too: a matrix inside a matrix is refused here)
+            if not isinstance(e.value, sp.Expr) or isinstance(e.value, (sp.MatrixBase, sp.MatrixExpr)):
                 raise ParseError("a matrix entry must be an expression")
     digits = max(e.digits for r in rows for e in r)
     return checked(digits, lambda: sp.ImmutableMatrix([[e.value for e in r] for r in rows]))
@@ -449,6 +455,14 @@ class _Ex1:
                          len(str(abs(value.numerator))) + len(str(value.denominator)))
         if fname == "Piecewise":
             return self._piecewise(node)
+        if fname == "diag":
+            entries = [self.build(a) for a in node.args]
+            zero = Built(sp.Integer(0), 1)
+            try:
+                return matrix([[e if i == j else zero for j in range(len(entries))]
+                               for i, e in enumerate(entries)])
+            except ParseError as exc:
+                raise refuse(node, self.source, exc.reason) from None
         if fname == "Matrix":
             if not isinstance(node.args[0], ast.List):
                 raise refuse(node, self.source, "Matrix takes a list: Matrix([[a, b], [c, d]])")
@@ -486,7 +500,8 @@ class _Ex1:
 
     def _Compare(self, node, condition):
         if not condition:
-            raise refuse(node, self.source, "a comparison only as a condition of Piecewise")
+            raise refuse(node, self.source, "a comparison is not a value (a comparison only as a "
+                                            "condition of Piecewise)")
         relations = {ast.Lt: sp.Lt, ast.LtE: sp.Le, ast.Gt: sp.Gt, ast.GtE: sp.Ge}
         parts, left = [], self.build(node.left)
         for op, right_node in zip(node.ops, node.comparators):
@@ -511,17 +526,31 @@ class _Ex1:
 
 
 def parse_answer(key: str, raw: Any):
-    """Parse the raw answer to ``key`` by the key's kind.
+    """Parse the raw answer to ``key`` by the key's grammar, text or LaTeX alike.
 
-    ``raw`` is text, a :class:`~robocheck.analyses.grading.submission.Latex`
-    answer, or text in ``$...$`` (read as LaTeX).  Returns a sympy object
-    (Exercise 1), a law tree (:mod:`~robocheck.analyses.grading.laws`) or a
-    condition (:mod:`~robocheck.analyses.grading.conditions`).
+    ``raw`` is text or a :class:`~robocheck.analyses.grading.submission.Latex`
+    answer; text in ``$...$``, ``\\(...\\)`` or ``\\[...\\]``, or text with a
+    LaTeX command (a backslash, which no text answer uses), is read as LaTeX.
+    The one rule of :mod:`~robocheck.analyses.grading.normalise` applies first to
+    every key: unicode table, a leading ``NAME =`` of the asked quantity (the
+    pack's ``answer_keys[*].names``), norms, juxtaposition as a product.  LaTeX
+    is translated into the key's text syntax by
+    :func:`~robocheck.analyses.grading.latex.latex_to_text`; the text is read by
+    :func:`parse_expression` (Exercise 1),
+    :func:`~robocheck.analyses.grading.laws.parse_law` or
+    :func:`~robocheck.analyses.grading.conditions.parse_condition`.  Returns a
+    sympy object, a law tree or a condition; :class:`ParseError` otherwise.
 
     >>> parse_answer("q2_min", "-d_c2")
     -d_c2
     >>> parse_answer("q2_min", "$-\\\\frac{L_2}{2}$")
     -L2/2
+    >>> parse_answer("M", "M(q) = [[I₁ + I₂ + m₂ q₂², 0], [0, m₂]]")
+    Matrix([
+    [I1 + I2 + m2*q2**2,  0],
+    [                 0, m2]])
+    >>> parse_answer("trans_AB", r"$\\|r\\| \\ge r_{mild} \\land \\|r\\| < r_{severe}$")  # doctest: +ELLIPSIS
+    AllOf(parts=(Comparison(left=Var(name='norm_r'), op='>=', right=Var(name='r_mild')), ...))
     """
     return _parse_answer(key, raw) if _hashable(raw) else _parse_uncached(key, raw)
 
@@ -541,27 +570,83 @@ def _parse_answer(key: str, raw: Any):
     return _parse_uncached(key, raw)
 
 
-def _parse_uncached(key: str, raw: Any):
-    from robocheck.analyses.grading.keys import answer_key
+#: the delimiters that mark a text answer as LaTeX
+_LATEX_DELIMITERS = (("$$", "$$"), ("$", "$"), ("\\(", "\\)"), ("\\[", "\\]"))
 
-    grammar = answer_key(key).kind.grammar
+
+def answer_source(raw: Any) -> tuple[str, bool]:
+    """The text of a raw answer and whether it is LaTeX (see :func:`parse_answer`).
+
+    >>> answer_source("  $q_1$ "), answer_source("q1"), answer_source(r"\\frac{1}{2}")
+    (('q_1', True), ('q1', False), ('\\\\frac{1}{2}', True))
+    """
     latex_text = getattr(raw, "latex", None)
-    if latex_text is None and isinstance(raw, str):
-        stripped = raw.strip()
-        if len(stripped) >= 2 and stripped[0] == stripped[-1] == "$":
-            latex_text = stripped.strip("$")
-    if latex_text is not None:
-        if grammar != "ex1":
-            raise ParseError("LaTeX answers are read for Exercise 1 keys only; write the text form")
-        from robocheck.analyses.grading.latex import parse_latex_answer
+    latex = isinstance(latex_text, str)
+    text = bounded_text(latex_text if latex else raw, "a LaTeX answer" if latex else "an answer")
+    for opening, closing in _LATEX_DELIMITERS:
+        if len(text) > len(opening) + len(closing) and text.startswith(opening) and text.endswith(closing):
+            text, latex = text[len(opening):-len(closing)].strip(), True
+            break
+    if not text:
+        raise ParseError("empty answer")
+    return text, latex or "\\" in text
 
-        return parse_latex_answer(latex_text)
+
+def parse_translated(text: str, grammar: str):
+    """Text in the syntax of ``grammar`` (``"ex1"``, ``"law"``, ``"condition"``), parsed."""
     if grammar == "law":
         from robocheck.analyses.grading.laws import parse_law
 
-        return parse_law(raw)
+        return parse_law(text)
     if grammar == "condition":
         from robocheck.analyses.grading.conditions import parse_condition
 
-        return parse_condition(raw)
-    return parse_expression(raw)
+        return parse_condition(text)
+    return parse_expression(text)
+
+
+def _parse_uncached(key: str, raw: Any):
+    from robocheck.analyses.grading import normalise
+    from robocheck.analyses.grading.keys import answer_key
+
+    spec = answer_key(key)
+    grammar = spec.kind.grammar
+    text, latex = answer_source(raw)
+    text = normalise.normalise_unicode(text, latex=latex)
+    text = normalise.strip_leading_name(text, key, spec.names)
+    latex = latex or "\\" in text
+    known = _known_words(grammar, spec.names)
+    if not latex:
+        normalise.refuse_prose(text, False, known)
+    try:
+        if latex:
+            from robocheck.analyses.grading.latex import latex_to_text
+
+            try:
+                text = latex_to_text(text, grammar)
+            except ParseError as exc:
+                if exc.reason.startswith("unknown name"):  # letters of a sentence, read as symbols?
+                    normalise.refuse_prose(text, True, known)
+                raise
+        else:
+            if grammar == "condition":
+                text = normalise.read_norms(text)
+            text = normalise.explicit_products(text, grammar)
+        return parse_translated(text, grammar)
+    except ParseError as exc:
+        if grammar == "ex1" and exc.reason.startswith("a comparison"):
+            shown = spec.names[0] if spec.names else key
+            raise ParseError(f"a comparison is not an answer to {key}: write its value alone, "
+                             f"or {shown} = value") from None
+        raise
+
+
+@functools.lru_cache(maxsize=8)
+def _known_words(grammar: str, names: tuple[str, ...]) -> frozenset:
+    from robocheck.analyses.grading.latex import grammar_names
+
+    words = set(grammar_names(grammar)) | set(FUNCTIONS) | {"inv", "norm", "diag", "max", "min",
+                                                            "sqrt", "T", "top"}
+    for n in names:
+        words |= set(re.findall(r"[A-Za-z]+", n))
+    return frozenset(words)
