@@ -14,7 +14,16 @@ position and a sanitised stem, never from the student's name.
 ...        "entries": [{"key": "M", "verdict": "correct", "score": 1.0, "max_score": 1.0,
 ...                     "method": "structural", "feedback": "right"}]}]}
 >>> print(grade_csv(doc).decode().splitlines()[1])
-a.yaml,'=HYPERLINK(1),graded,1,1,2,
+a.yaml,'=HYPERLINK(1),graded,1,1,2,,
+
+Nothing is scored 0 in silence: every answer that could not be read
+(``unreadable``) or not judged (``undecided``) is on one review list
+(:func:`review_items`), shown in every format -- the CSV's ``review`` column,
+the JSON's ``summary.review``, a banner on the class page and on the student's
+page, a section of the class PDF and a note on the student's, and in the
+Gradescope results as hidden-until-published tests tagged ``needs-review``.
+The ``detail`` of a failure inside the tool (an exception) is the teacher's: it
+is in the JSON only, never on a student's page.
 """
 
 from __future__ import annotations
@@ -34,6 +43,10 @@ GRADE_FORMATS = ("csv", "json", "html", "pdf", "gradescope")
 _FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
 #: verdicts in the order the summary lists them
 VERDICTS = ("correct", "incorrect", "unreadable", "undecided", "missing")
+#: the verdicts that put an answer on the teacher's review list
+REVIEW_VERDICTS = ("unreadable", "undecided")
+#: Gradescope: a test the teacher must review is shown once the grades are published
+REVIEW_VISIBILITY = "after_published"
 
 
 def parse_grade_formats(text: str) -> list[str]:
@@ -71,18 +84,58 @@ def keys_of(doc: Mapping[str, Any]) -> list[str]:
     return keys
 
 
+def review_items(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """The answers listed for the teacher's review: the batch's own list
+    (``summary.review``), or, for a document without one, read off the entries.
+
+    Each ``{"file", "student", "key", "verdict", "reason", "answer", "answer_format",
+    "score", "max_score"}`` (and ``"detail"`` when the tool failed: the teacher's).
+
+    >>> doc = {"submissions": [{"file": "a.yaml", "student": "A", "status": "graded",
+    ...        "entries": [{"key": "M", "verdict": "unreadable", "score": 0.5, "max_score": 2.0,
+    ...                     "feedback": "the answer could not be read: x", "answer": "x"}]}]}
+    >>> [(r["key"], r["verdict"], r["score"]) for r in review_items(doc)]
+    [('M', 'unreadable', 0.5)]
+    """
+    summary = doc.get("summary") or {}
+    if "review" in summary:
+        return list(summary["review"])
+    return [{"file": sub["file"], "student": sub.get("student", ""), "key": e["key"],
+             "verdict": e["verdict"], "reason": e.get("feedback", ""), "answer": e.get("answer"),
+             "answer_format": e.get("answer_format", "text"), "score": e.get("score"),
+             "max_score": e.get("max_score")}
+            for sub in doc["submissions"] if sub.get("status") == "graded"
+            for e in sub.get("entries", []) if e["verdict"] in REVIEW_VERDICTS]
+
+
+def skipped_items(doc: Mapping[str, Any]) -> list[dict[str, str]]:
+    """The folder entries that were not files (a FIFO, a link to a device), listed, not read."""
+    return list((doc.get("summary") or {}).get("skipped", []))
+
+
+def _review_cell(sub: Mapping[str, Any]) -> str:
+    """``M: unreadable; tau_B: undecided``: the submission's answers on the review list."""
+    return "; ".join(f"{e['key']}: {e['verdict']}" for e in sub.get("entries", [])
+                     if e["verdict"] in REVIEW_VERDICTS)
+
+
 def grade_csv(doc: Mapping[str, Any]) -> bytes:
-    """The class sheet: one row per submission, a column per key, the total."""
+    """The class sheet: one row per submission, a column per key, the total, the reason a
+    file is unreadable, and ``review``: the answers the teacher must look at.  A folder
+    entry that is not a file is a row of status ``skipped`` with the reason."""
     keys = keys_of(doc)
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
-    w.writerow(["file", "student", "status", *keys, "score", "max_score", "error"])
+    w.writerow(["file", "student", "status", *keys, "score", "max_score", "error", "review"])
     for sub in doc["submissions"]:
         by_key = {e["key"]: e for e in sub.get("entries", [])}
         w.writerow([spreadsheet_safe(sub["file"]), spreadsheet_safe(sub["student"]),
                     sub["status"], *(_number(by_key[k]["score"]) if k in by_key else "" for k in keys),
                     _number(sub.get("score")), _number(sub.get("max_score")),
-                    spreadsheet_safe(sub.get("error") or "")])
+                    spreadsheet_safe(sub.get("error") or ""), spreadsheet_safe(_review_cell(sub))])
+    for item in skipped_items(doc):
+        w.writerow([spreadsheet_safe(item["file"]), "", "skipped", *([""] * len(keys)), "", "",
+                    spreadsheet_safe(item["reason"]), ""])
     return buf.getvalue().encode("utf-8")
 
 
@@ -92,12 +145,30 @@ def grade_json(doc: Mapping[str, Any]) -> bytes:
 
 
 def gradescope_results(sub: Mapping[str, Any]) -> bytes:
-    """Gradescope's ``results.json`` of one submission: score and one test per key."""
-    tests = [{"name": e["key"], "score": e["score"], "max_score": e["max_score"],
-              "output": f"{e['verdict']}: {e['feedback']}".strip()} for e in sub.get("entries", [])]
+    """Gradescope's ``results.json`` of one submission: score and one test per key.
+
+    An answer on the review list (unreadable, undecided) is a test tagged
+    ``needs-review``, shown to the student only once the grades are published
+    (``visibility: after_published``), so the teacher can look at it first; the
+    submission's ``output`` says which, and ``extra_data.review`` lists them.
+    """
+    tests, review = [], []
+    for e in sub.get("entries", []):
+        test = {"name": e["key"], "score": e["score"], "max_score": e["max_score"],
+                "output": f"{e['verdict']}: {e['feedback']}".strip()}
+        if e["verdict"] in REVIEW_VERDICTS:
+            test.update(visibility=REVIEW_VISIBILITY, tags=["needs-review"])
+            if "teacher's review" not in test["output"]:
+                test["output"] += " (listed for the teacher's review)"
+            review.append({"key": e["key"], "verdict": e["verdict"]})
+        tests.append(test)
     out = {"score": sub.get("score") or 0.0, "tests": tests}
     if sub["status"] != "graded":
         out["output"] = f"the submission could not be read: {sub.get('error', '')}"
+    elif review:
+        out["output"] = (f"{len(review)} answer{'' if len(review) == 1 else 's'} listed for the "
+                         f"teacher's review: {', '.join(r['key'] for r in review)}")
+        out["extra_data"] = {"review": review}
     return (json.dumps(out, indent=1, sort_keys=True, ensure_ascii=False) + "\n").encode("utf-8")
 
 
@@ -113,6 +184,14 @@ def page_names(doc: Mapping[str, Any]) -> list[str]:
         stem = re.sub(r"[^a-z0-9]+", "-", stem.lower()).strip("-")[:40] or "submission"
         names.append(f"{i:03d}-{stem}")
     return names
+
+
+def student_review(sub: Mapping[str, Any]) -> list[dict[str, Any]]:
+    """What a student's page says is under review: key, verdict, points -- and no reason or
+    detail beyond the entry's own feedback (the tool's failures are the teacher's)."""
+    return [{"key": e["key"], "verdict": e["verdict"], "score": e["score"],
+             "max_score": e["max_score"]}
+            for e in sub.get("entries", []) if e["verdict"] in REVIEW_VERDICTS]
 
 
 def class_summary(doc: Mapping[str, Any]) -> dict[str, Any]:
@@ -139,7 +218,8 @@ def class_summary(doc: Mapping[str, Any]) -> dict[str, Any]:
             "per_key": per_key, "histogram": list(hist.get("counts", [])),
             "edges": list(hist.get("edges", [])),
             "frequent_errors": list(summary.get("frequent_errors", [])),
-            "undecided": list(summary.get("undecided", []))}
+            "undecided": list(summary.get("undecided", [])),
+            "review": review_items(doc), "skipped": skipped_items(doc)}
 
 
 # -- answers typeset as math ----------------------------------------------------------
@@ -431,7 +511,8 @@ def render_grade_files(doc: Mapping[str, Any], formats: Sequence[str],
                                           peak=max(summary["histogram"], default=0) or 1, pdf=pdf)
         for name, sub, objs in zip(names, doc["submissions"], parsed):
             files[f"students/{name}.html"] = render_page("student.html.j2", sub=sub, name=name, pdf=pdf,
-                                                         entries=entry_views(sub, objs, "html"))
+                                                         entries=entry_views(sub, objs, "html"),
+                                                         review=student_review(sub))
     if "pdf" in formats:
         files.update(grade_pdfs(doc, names, parsed, threads=threads, progress=progress))
     return files
@@ -468,7 +549,8 @@ def _typst_document(template: str, **context: Any):
 
 def student_typst(sub: Mapping[str, Any], parsed: Mapping[str, tuple] | None = None):
     """The Typst document of one student's feedback sheet (see :func:`entry_views`)."""
-    return _typst_document("student.typ.j2", sub=sub, entries=entry_views(sub, parsed, "typst"))
+    return _typst_document("student.typ.j2", sub=sub, entries=entry_views(sub, parsed, "typst"),
+                           review=student_review(sub))
 
 
 def summary_typst(doc: Mapping[str, Any]):
