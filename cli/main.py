@@ -132,7 +132,8 @@ def cli(ctx: click.Context, quiet: bool, verbose: bool) -> None:
 
 @cli.command("list")
 def list_cmd() -> int:
-    """List every analysis with its parameters (name, default, unit, meaning).
+    """List every analysis with its parameters (name, default, unit, meaning), and the
+    range of every number an episode file may give.
 
     \b
     Example:
@@ -151,6 +152,13 @@ def list_cmd() -> int:
             click.echo(f"  {pname:<{widths[0]}}  {default:<{widths[1]}}  {unit:<{widths[2]}}  "
                        f"{meaning}" + (f" ({allowed})" if allowed else ""))
         click.echo("")
+    from robocheck.analyses.arm6r.episodes import RANGES
+
+    click.echo("episode files (collision-episodes -p episodes=FILE): the range of every number "
+               "(each entry of a list)")
+    width = max(map(len, RANGES))
+    for key, rng in RANGES.items():
+        click.echo(f"  {key:<{width}}  {rng.text()}")
     return EXIT_OK
 
 
@@ -529,8 +537,11 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
     Every answer is read by a safe parser (never evaluated), judged in a worker
     process under a hard time limit, and scored by the rubric. A file that cannot
     be read is listed as unreadable with the reason; the others are graded and
-    every output is written. Exit 0 when every file was graded (and scored at
-    least --min-score), 1 otherwise, 2 for bad usage.
+    every output is written. Every answer that could not be read or judged is
+    on the teacher's review list in every format; a folder entry that is not a
+    file (a FIFO, a link to a device) is skipped, listed, never read. Exit 0
+    when every file was graded (and scored at least --min-score), 1 otherwise,
+    2 for bad usage.
 
     \b
     Examples:
@@ -541,18 +552,23 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
       robocheck answer-keys > key.yaml
     """
     from robocheck.analyses.core.registry import RunContext
-    from robocheck.analyses.grading.grade import DEFAULT_TIMEOUT, grade_batch, submission_files
+    from robocheck.analyses.grading.grade import DEFAULT_TIMEOUT, find_submissions, grade_batch
     from robocheck.analyses.grading.rubric import default_rubric, load_rubric
     from robocheck.reports.grades import parse_grade_formats, render_grade_files
     from robocheck.reports.writer import check_writable, write_files
+
+    import re
 
     quiet, verbose = ctx.obj["quiet"], ctx.obj["verbose"]
     fmts = parse_grade_formats(formats)
     spec = _work_options(jobs, scheduler, None, False, out_dir)["scheduler"]
     rubric = load_rubric(rubric_file) if rubric_file else default_rubric()
-    files = submission_files(paths)  # a missing path is bad usage: before any work
+    files, skipped = find_submissions(paths)  # a missing path is bad usage: before any work
     if not files:
-        raise click.UsageError(f"no .yaml submission files in {', '.join(map(str, paths))}")
+        raise click.UsageError(f"no .yaml submission files in {', '.join(map(str, paths))}"
+                               + (f" ({len(skipped)} skipped: not files)" if skipped else ""))
+    for item in skipped if not quiet else ():  # never read (a FIFO would block): listed
+        click.echo(f"robocheck: warning: skipped {item['file']}: {item['reason']}", err=True)
     check_writable(out_dir)
     progress = Progress(enabled=not quiet, verbose=verbose)
     progress.start(f"grading {len(files)} submission{'' if len(files) == 1 else 's'}")
@@ -563,6 +579,13 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
                             timeout=timeout or DEFAULT_TIMEOUT)
     progress.done("grading", "done")
     doc = batch.as_json()
+    review = doc["summary"]["review"]
+    # the teacher's log: what failed inside the tool, with the detail no student page shows
+    for item in review if not quiet else ():
+        if item.get("detail"):
+            detail = re.sub(r"[\x00-\x1f\x7f-\x9f]", "?", item["detail"])[:300]
+            click.echo(f"robocheck: warning: {item['file']}: {item['key']}: judging failed "
+                       f"({detail}); listed for review", err=True)
     if "pdf" in fmts:
         progress.start("typesetting")
     rendered = render_grade_files(doc, fmts, batch.parsed(), threads=jobs or os.cpu_count() or 1,
@@ -576,10 +599,13 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
         s = doc["summary"]
         click.echo(f"graded {s['graded']} of {s['submissions']} submissions (mean {s['mean_score']:g} "
                    f"of {s['max_score']:g})" + (f"; {len(unreadable)} unreadable" if unreadable else "")
-                   + (f"; {len(low)} below {min_score:g}" if low else ""))
+                   + (f"; {len(skipped)} skipped (not files)" if skipped else "")
+                   + (f"; {len(low)} below {min_score:g}" if low else "")
+                   + (f"; {len(review)} answer{'' if len(review) == 1 else 's'} to review"
+                      if review else ""))
         for p in (written if verbose else [p for p in written if p.parent == Path(out_dir)]):
             click.echo(f"  wrote {p}")
-    return EXIT_FAILED if unreadable or low else EXIT_OK
+    return EXIT_FAILED if unreadable or skipped or low else EXIT_OK
 
 
 @cli.command("answer-keys")

@@ -59,7 +59,7 @@ def test_defaults_and_text_numbers(tmp_path):
 
 @pytest.mark.parametrize("change, field", [
     ({"thresholds": {"r_low": 1.0, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_mild: must be > r_low (1), got 0.5"),
-    ({"thresholds": {"r_low": 0.0, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_low: must be > 0, got 0"),
+    ({"thresholds": {"r_low": 0.0, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_low: must be > 0 and <= 10000, got 0 [N m]"),
     ({"thresholds": {"r_low": -1, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_low: must be > 0"),
     ({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 2}}, "thresholds.r_severe: must be > r_mild (2), got 2"),
     ({"thresholds": {"r_low": 1, "r_mild": 2}}, "thresholds.r_severe: missing"),
@@ -92,6 +92,20 @@ def test_defaults_and_text_numbers(tmp_path):
     ({"mismatch": {"mass_scale": 0}}, "mismatch.mass_scale: must be > 0"),
     ({"sensors": {"noise_std": -1e-6}}, "sensors.noise_std: must be >= 0"),
     ({"control": {"kp": [1, 2]}}, "control.kp: expected a list of 6 numbers"),
+    # issue 26, item 3: impossible values are refused with their range, not simulated
+    ({"contacts": [{"link": "tool0", "profile": "pulse", "force": [0, 0, 1e9]}]},
+     "contacts[0].force[2]: must be >= -2000 and <= 2000, got 1e+09 [N]"),
+    ({"contacts": [{"link": "tool0", "profile": "pulse", "force": [1e300, 0, 0]}]},
+     "contacts[0].force[0]: must be >= -2000 and <= 2000"),
+    ({"sensors": {"noise_std": 1e12}}, "sensors.noise_std: must be >= 0 and <= 0.0001, got 1e+12 [rad]"),
+    ({"sensors": {"velocity_filter_hz": 1e9}}, "sensors.velocity_filter_hz: must be >= 0 and <= 10000"),
+    ({"contacts": [{"link": "tool0", "profile": "spring", "normal": [1, 0, 0], "stiffness": 1e12}]},
+     "contacts[0].stiffness: must be >= 0 and <= 1e+06, got 1e+12 [N/m]"),
+    ({"control": {"kp": 1e12}}, "control.kp: must be > 0 and <= 100000"),
+    ({"control": {"observer_gain": 1e9}}, "control.observer_gain: must be > 0 and <= 1000"),
+    ({"duration": 1e6}, "duration: must be > 0 and <= 60, got 1e+06 [s]"),
+    ({"contacts": [{"link": "tool0", "profile": "ramp", "force": [1, 0, 0], "rise": 1e5}]},
+     "contacts[0].rise: must be > 0 and <= 60"),
 ])
 def test_bad_fields_name_file_and_field(tmp_path, change, field):
     p = write(tmp_path, dict(GOOD, **change), "bad.yaml")

@@ -140,10 +140,18 @@ def residual_audit(trace, episode) -> dict:
     k = int(np.argmax(judged))
     mm = episode.mismatch
     exact_model = mm.mass_scale == 1.0 and mm.friction_scale == 1.0
+    passed = bool(judged.max() <= tol)
+    if not exact_model:
+        reason = ("not exercised: the controller's model is mismatched on purpose, and eq. (10) "
+                  "assumes the exact model")
+    elif not passed:
+        reason = (f"||r - r_ref|| reaches {judged.max():.3g} N m at t = {trace.t[k]:.3f} s, "
+                  f"beyond {tol:.3g} N m")
+    else:
+        reason = ""
     return {
-        "passed": bool(judged.max() <= tol) if exact_model else None,
-        "reason": "" if exact_model else ("not exercised: the controller's model is mismatched on "
-                                          "purpose, and eq. (10) assumes the exact model"),
+        "passed": passed if exact_model else None,
+        "reason": reason,
         "max_error": float(judged.max()),
         "max_error_t": float(trace.t[k]),
         "rms_error": float(np.sqrt(np.mean(err ** 2))),

@@ -51,12 +51,101 @@ from robocheck.analyses.arm6r import statemachine
 from robocheck.analyses.arm6r.statemachine import Thresholds
 from robocheck.analyses.core.data import builtin_pack_path, display_path
 from robocheck.analyses.core.errors import InputError
-from robocheck.analyses.core.params import check_bounds, read_yaml, to_real
+from robocheck.analyses.core.params import _bounds_message, check_bounds, read_yaml, to_real
 
 #: the built-in suite: the built-in exam pack's episodes
 BUILTIN_DIR = builtin_pack_path("episodes")
 #: the force profiles of a contact (see :mod:`.contact`)
 PROFILES = ("ramp", "pulse", "spring")
+
+
+@dataclass(frozen=True)
+class Range:
+    """The values an episode file may give a number: bounds (``None``: unbounded) and unit."""
+
+    unit: str
+    gt: float | None = None
+    ge: float | None = None
+    lt: float | None = None
+    le: float | None = None
+
+    @property
+    def bounds(self) -> dict:
+        return {"gt": self.gt, "ge": self.ge, "lt": self.lt, "le": self.le}
+
+    def text(self) -> str:
+        """``">= 0 and <= 1e+04 [N]"``."""
+        return _bounds_message(self.gt, self.ge, self.lt, self.le) + (f" [{self.unit}]" if self.unit else "")
+
+
+_TIME = Range("s", ge=0, le=60)
+_SPAN = Range("s", gt=0, le=60)
+#: every number an episode file may give (a list's entries each; ``contacts[]`` is any
+#: contact), and its range: what a contact episode of a lightweight arm can physically be
+#: (forces up to 2 kN, four times the exam's severe impact; encoder noise up to 1e-4 rad)
+#: and what the simulator integrates at its default 1 kHz (gains with K dt, K_D dt <= 1; a
+#: contact force of 1e9 N, a noise of 1e12 rad or a gain of 1e12 would only make it
+#: diverge).  Inside the ranges the method may still do badly (findings, with their
+#: numbers: the residual under a noise of 1e-5 rad departs from eq. (10) by about 9 N m).  Outside it the file is refused
+#: with one line naming the file, the key and the range (exit 2); ``robocheck list`` and
+#: the README show this table.  Relations between values (r_low < r_mild < r_severe, a
+#: contact's start before the end of the episode, end after start) are checked besides.
+RANGES: dict[str, Range] = {
+    "duration": Range("s", gt=0, le=60),
+    "thresholds.r_low": Range("N m", gt=0, le=1e4),
+    "thresholds.r_mild": Range("N m", gt=0, le=1e4),
+    "thresholds.r_severe": Range("N m", gt=0, le=1e4),
+    "initial.q": Range("rad", ge=-2 * math.pi, le=2 * math.pi),
+    "trajectory.amplitude": Range("m, rad", ge=-1, le=1),
+    "trajectory.frequency": Range("Hz", ge=0, le=50),
+    "sensors.encoder_resolution": Range("rad", ge=0, le=1e-3),
+    "sensors.noise_std": Range("rad", ge=0, le=1e-4),
+    "sensors.velocity_filter_hz": Range("Hz (0: none)", ge=0, le=1e4),
+    "mismatch.mass_scale": Range("", gt=0, le=10),
+    "mismatch.friction_scale": Range("", ge=0, le=10),
+    "friction.viscous": Range("N m s/rad", ge=0, le=1e3),
+    "friction.coulomb": Range("N m", ge=0, le=1e3),
+    "friction.v_smooth": Range("rad/s", gt=0, le=10),
+    "control.kp": Range("1/s^2", gt=0, le=1e5),
+    "control.kd": Range("1/s", gt=0, le=1e3),
+    "control.kp_pos": Range("1/s^2", gt=0, le=1e5),
+    "control.kd_pos": Range("1/s", gt=0, le=1e3),
+    "control.observer_gain": Range("1/s", gt=0, le=1e3),
+    "control.reaction_gain": Range("", ge=0, le=1e3),
+    "control.damping": Range("1/s", ge=0, le=1e3),
+    "control.null_damping": Range("1/s", ge=0, le=1e3),
+    "control.null_gravity_compensation": Range("", ge=0, le=1),
+    "control.stop_speed": Range("rad/s", gt=0, le=10),
+    "control.stop_hold": Range("s", ge=0, le=10),
+    "audit.residual_tolerance": Range("N m", gt=0, le=1e4),
+    "audit.tracking_tolerance": Range("m", gt=0, le=10),
+    "audit.orientation_tolerance": Range("rad", gt=0, le=10),
+    "audit.position_tolerance_b": Range("m", gt=0, le=10),
+    "contacts[].point": Range("m", ge=-10, le=10),
+    "contacts[].fraction": Range("", ge=0, le=1),
+    "contacts[].force": Range("N", ge=-2000, le=2000),
+    "contacts[].normal": Range("", ge=-1e3, le=1e3),
+    "contacts[].start": _TIME,
+    "contacts[].rise": _SPAN,
+    "contacts[].hold": _TIME,
+    "contacts[].fall": _SPAN,
+    "contacts[].width": _SPAN,
+    "contacts[].end": Range("s", gt=0, le=60),
+    "contacts[].ripple": Range("", ge=0, lt=1),
+    "contacts[].ripple_frequency": Range("Hz", ge=0, le=1e3),
+    "contacts[].stiffness": Range("N/m", ge=0, le=1e6),
+    "contacts[].offset": Range("m", ge=-1, le=1),
+}
+
+
+def range_of(field_: str) -> Range:
+    """The :data:`RANGES` entry of a field as a message names it (``contacts[2].force[0]``).
+
+    >>> range_of("contacts[2].force[0]").text()
+    '>= -2000 and <= 2000 [N]'
+    """
+    generic = re.sub(r"\[\d+\]$", "", re.sub(r"^contacts\[\d+\]", "contacts[]", field_))
+    return RANGES[generic]
 
 
 @dataclass(frozen=True)
@@ -323,7 +412,7 @@ def _parse(data, where, profile=None) -> Episode:
         if not isinstance(data["description"], str):
             raise _Bad("description", "expected text")
         out["description"] = data["description"].strip()
-    duration = _real(data["duration"], "duration", gt=0, le=60) if "duration" in data else 2.0
+    duration = _real(data["duration"], "duration") if "duration" in data else 2.0
     out["duration"] = duration
     out["expected_states"] = _expected_states(data)
     thresholds = _thresholds(data, float(prof.threshold_scale))
@@ -338,7 +427,7 @@ def _parse(data, where, profile=None) -> Episode:
     out["trajectory"] = _trajectory(data, tuple(prof.trajectory_amplitude),
                                     float(getattr(prof, "amplitude_scale", 1.0)))
     sensors = {"encoder_resolution": float(prof.encoder_resolution)}
-    sensors.update({key: _real(val, f"sensors.{key}", ge=0)
+    sensors.update({key: _real(val, f"sensors.{key}")
                     for key, val in _mapping(data, "sensors", _names(SensorSpec)).items()})
     out["sensors"] = SensorSpec(**sensors)
     out["mismatch"] = _mismatch(data)
@@ -406,7 +495,7 @@ def _trajectory(data, amplitude, scale: float = 1.0) -> TrajectorySpec:
         given = _vector(tr["amplitude"], "trajectory.amplitude", 6)
         out["amplitude"] = tuple(given) if scale == 1.0 else tuple(a * scale for a in given)
     if "frequency" in tr:
-        out["frequency"] = _real(tr["frequency"], "trajectory.frequency", ge=0, le=50)
+        out["frequency"] = _real(tr["frequency"], "trajectory.frequency")
     if "mode" in tr:
         if tr["mode"] not in ("rest", "moving"):
             raise _Bad("trajectory.mode", f"expected rest or moving, got {tr['mode']!r}")
@@ -418,9 +507,9 @@ def _mismatch(data) -> MismatchSpec:
     mm = _mapping(data, "mismatch", _names(MismatchSpec))
     out = {}
     if "mass_scale" in mm:
-        out["mass_scale"] = _real(mm["mass_scale"], "mismatch.mass_scale", gt=0, le=10)
+        out["mass_scale"] = _real(mm["mass_scale"], "mismatch.mass_scale")
     if "friction_scale" in mm:
-        out["friction_scale"] = _real(mm["friction_scale"], "mismatch.friction_scale", ge=0, le=10)
+        out["friction_scale"] = _real(mm["friction_scale"], "mismatch.friction_scale")
     return MismatchSpec(**out)
 
 
@@ -431,9 +520,9 @@ def _friction(data, default: Friction) -> Friction:
     out = {"viscous": default.viscous, "coulomb": default.coulomb, "v_smooth": default.v_smooth}
     for key in ("viscous", "coulomb"):
         if key in fr:
-            out[key] = tuple(_vector(fr[key], f"friction.{key}", 6, ge=0))
+            out[key] = tuple(_vector(fr[key], f"friction.{key}", 6))
     if "v_smooth" in fr:
-        out["v_smooth"] = _real(fr["v_smooth"], "friction.v_smooth", gt=0)
+        out["v_smooth"] = _real(fr["v_smooth"], "friction.v_smooth")
     return Friction(**out)
 
 
@@ -486,11 +575,9 @@ def _control(data, null_damping: float = ControlSpec.null_damping) -> ControlSpe
                 raise _Bad("control.law_b", f"expected one of {', '.join(CONTROLLERS)}, got {val!r}")
             out[key] = val
         elif key in _SIZES:
-            out[key] = tuple(_vector(val, f"control.{key}", _SIZES[key], gt=0, broadcast=True))
-        elif key in ("stop_speed",):
-            out[key] = _real(val, f"control.{key}", gt=0)
+            out[key] = tuple(_vector(val, f"control.{key}", _SIZES[key], broadcast=True))
         else:
-            out[key] = _real(val, f"control.{key}", ge=0)
+            out[key] = _real(val, f"control.{key}")
     return default_control(**out)
 
 
@@ -509,7 +596,7 @@ def _audit(data, thresholds: Thresholds) -> AuditSpec:
     reason = au.get("residual_tolerance_reason", "")
     if not isinstance(reason, str):
         raise _Bad("audit.residual_tolerance_reason", "expected text")
-    out = {key: _real(val, f"audit.{key}", gt=0) for key, val in au.items()
+    out = {key: _real(val, f"audit.{key}") for key, val in au.items()
            if key != "residual_tolerance_reason"}
     cap = 0.5 * guarded_band(thresholds)
     if out.get("residual_tolerance") is None:
@@ -545,11 +632,10 @@ def _contact(c, i, duration, prof) -> ContactSpec:
                 # forces at a role are written for the built-in arm: raised where the
                 # thresholds were raised above this site's torque ratio (see the profile)
                 out[key] = tuple(x * prof.force_scale[out["site"]] for x in out[key])
-    for key, kw in (("start", {"ge": 0}), ("rise", {"gt": 0}), ("hold", {"ge": 0}),
-                    ("fall", {"gt": 0}), ("width", {"gt": 0}), ("ripple", {"ge": 0, "lt": 1}),
-                    ("ripple_frequency", {"ge": 0}), ("stiffness", {"ge": 0}), ("offset", {})):
+    for key in ("start", "rise", "hold", "fall", "width", "ripple", "ripple_frequency",
+                "stiffness", "offset"):
         if key in c:
-            out[key] = _real(c[key], f"{f}.{key}", **kw)
+            out[key] = _real(c[key], f"{f}.{key}")
     spec = ContactSpec(**out)
     if "end" in c and c["end"] is not None:
         spec = ContactSpec(**out, end=_real(c["end"], f"{f}.end", gt=spec.start))
@@ -581,7 +667,7 @@ def _site(c: dict, f: str, prof) -> dict:
     if "point" in c and "fraction" in c:
         raise _Bad(f + ".fraction", "give point or fraction, not both")
     point = tuple(_vector(c["point"], f"{f}.point", 3)) if "point" in c else None
-    fraction = _real(c["fraction"], f"{f}.fraction", ge=0, le=1) if "fraction" in c else None
+    fraction = _real(c["fraction"], f"{f}.fraction") if "fraction" in c else None
     if key == "link":
         if not isinstance(c["link"], str) or not c["link"]:
             raise _Bad(f + ".link", "missing or not a link name")
@@ -633,16 +719,24 @@ def _mapping(data: dict, key: str, valid) -> dict:
     return val
 
 
-def _real(raw, field: str, *, gt=None, ge=None, lt=None, le=None) -> float:
+def _real(raw, field: str, **extra) -> float:
+    """A number of the file, within its :data:`RANGES` entry and any ``extra`` bound
+    (``gt=start`` for an end)."""
+    rng = range_of(field)
     try:
-        return check_bounds(to_real(raw), gt, ge, lt, le)
+        x = to_real(raw)
+        check_bounds(x, **rng.bounds)
+        if extra:
+            check_bounds(x, **extra)
+        return x
     except ValueError as exc:
-        raise _Bad(field, str(exc)) from None
+        unit = f" [{rng.unit}]" if rng.unit and "must be" in str(exc) else ""
+        raise _Bad(field, f"{exc}{unit}") from None
 
 
-def _vector(raw, field: str, size: int, broadcast: bool = False, **bounds) -> list[float]:
+def _vector(raw, field: str, size: int, broadcast: bool = False) -> list[float]:
     if broadcast and not isinstance(raw, list):
-        return [_real(raw, field, **bounds)] * size
+        return [_real(raw, field)] * size
     if not isinstance(raw, list) or len(raw) != size:
-        raise _Bad(field, f"expected a list of {size} numbers, got {raw!r}")
-    return [_real(v, f"{field}[{i}]", **bounds) for i, v in enumerate(raw)]
+        raise _Bad(field, f"expected a list of {size} numbers, got {str(raw)[:60]}")
+    return [_real(v, f"{field}[{i}]") for i, v in enumerate(raw)]
