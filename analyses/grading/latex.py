@@ -38,7 +38,7 @@ What is read (anything else is refused, naming it):
   ``\sin q_1^2`` is sin(q1^2)); when another factor follows that atom with no
   operator (``\sin \alpha q_2``) it is ambiguous and refused with a hint to
   add parentheses, unless a spacing command (``\, \; \quad``), another
-  function or an operator separates them: the printed ``g_{0} \sin \alpha \,
+  function, a matrix or an operator separates them: the printed ``g_{0} \sin \alpha \,
   q_{2}`` is g0*sin(alpha)*q2;
 - spacing ``\, \; \: \! \quad \qquad \ ~`` is a separator, nothing more;
 - on law keys: juxtaposition and ``\cdot`` are the matrix product ``@``
@@ -372,7 +372,7 @@ class _Parser:
                     node = self.subscripted(base)
                 elif base[0] == "norm":
                     self.next()
-                    sub = self.subscript_text(base[0], "")
+                    sub = self.peek_subscript("")
                     if sub != "2":
                         raise ParseError(f"LaTeX: \\|...\\|_{sub} is not read; the norm is the 2-norm")
                 else:
@@ -609,7 +609,7 @@ class _Parser:
         self.depth -= 1
         nxt = self.tok
         if self.can_start(nxt) and not nxt.spaced and not (
-                nxt.kind == "cmd" and nxt.value in _FUNCTIONS | {"frac", "dfrac", "tfrac", "sqrt"}):
+                nxt.kind == "cmd" and nxt.value in _FUNCTIONS | {"frac", "dfrac", "tfrac", "sqrt", "begin"}):
             shown = _show(arg)
             try:
                 after = _show(self.postfix())
@@ -760,7 +760,7 @@ class _Emitter:
             raise ParseError("LaTeX: ^T is a transpose, read only as an exponent (J^T)")
         guess = (f"{base}_{sub}" if sub else base)
         close = difflib.get_close_matches(("d" * dots) + guess.replace("_", ""),
-                                          sorted(self.names), n=1, cutoff=0.6)
+                                          sorted(self.names), n=1, cutoff=0.5)
         hint = f"; did you mean {close[0]}?" if close else ""
         kind = {"ex1": "the exam's symbols", "law": "the exam's matrices",
                 "condition": "norm_r r_low r_mild r_severe"}[self.grammar]
