@@ -134,3 +134,48 @@ def r_text():
     from robocheck.analyses.exams import exam
 
     return exam().rubric.read_text()
+
+
+def test_every_recognised_id_has_words_a_student_reads():
+    # each id the rubric can name is produced by a judge whose feedback names the error
+    # class (issue 24, item 6): answers with exactly that error, words by hand
+    from robocheck.analyses.grading.conditions import judge_transition
+    from robocheck.analyses.grading.exercise1 import judge_exercise1
+    from robocheck.analyses.grading.exercise2 import judge_exercise2
+
+    b = ("J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq"
+         " + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0")
+    cases = {
+        "coriolis_factor_2": (judge_exercise1, "c", "[m2*q2*dq1*dq2, -m2*q2*dq1**2]", "wrong factor"),
+        "coriolis_sign": (judge_exercise1, "c", "[-2*m2*q2*dq1*dq2, m2*q2*dq1**2]", "sign error"),
+        "gravity_sign": (judge_exercise1, "g", "[-m2*g0*sin(alpha)*q2*cos(q1), -m2*g0*sin(alpha)*sin(q1)]",
+                         "sign error"),
+        "I2_forgotten": (judge_exercise1, "M", "[[I1 + m2*q2**2, 0], [0, m2]]", "missing term"),
+        "sign_error_10": (judge_exercise2, "rdot", "K @ (r - tau_c)", "sign error"),
+        "missing_jdot_dq": (judge_exercise2, "tau_B", b.replace(" - Jdot_p @ dq", ""), "missing"),
+        "projector_full_J": (judge_exercise2, "tau_B", b.replace("J_p.T @ Lambda @ J_p @", "J.T @ Lambda @ J @"),
+                             "J_p"),
+        "gains_of_6d_task": (judge_exercise2, "tau_B", b.replace("K_Pp", "K_P"), "wrong gain names"),
+        "transposed_jacobian": (judge_exercise2, "tau_B", b.replace("J_p.T @ Lambda @ (", "J_p @ Lambda @ ("),
+                                "transposed Jacobian"),
+        "missing_projector": (judge_exercise2, "tau_B",
+                              b.replace("(I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0", "tau_0"),
+                              "missing projector"),
+        "gravity_missing_13": (judge_exercise2, "tau_C", "K_r @ r", "gravity term is missing"),
+        "missing_term": (judge_exercise2, "tau_A", "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + "
+                         "K_P @ (x_d - f) - Jdot @ dq) + C @ dq + tau_f", "the term g is missing"),
+        "sign_error": (judge_exercise2, "tau_C", "g - K_r @ r", "sign error"),
+        "missing_upper_bound": (judge_transition, "trans_AB", "norm_r >= r_mild", "Missing upper bound"),
+        "missing_lower_bound": (judge_transition, "trans_AB", "norm_r < r_severe", "Missing lower bound"),
+        "boundary": (judge_transition, "trans_BC", "norm_r > r_severe", "at a threshold itself"),
+        "hysteresis_wrong_threshold": (judge_transition, "trans_BA", "norm_r < r_severe",
+                                       "Hysteresis on the wrong threshold"),
+        "wrong_threshold": (judge_transition, "trans_AC", "norm_r >= r_mild", "Wrong threshold"),
+        "no_hysteresis": (judge_transition, "trans_BA", "norm_r < r_mild", "hysteresis"),
+    }
+    from robocheck.analyses.grading.rubric import RECOGNISED_IDS
+
+    for rid, (judge, key, answer, words) in cases.items():
+        j = judge(key, answer, 1.0)
+        assert rid in j.evidence["recognised"] and words in j.feedback, (rid, j.feedback)
+        assert rid in RECOGNISED_IDS

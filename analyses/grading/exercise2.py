@@ -19,10 +19,42 @@ Law B is compared through two parts: its task-space part ``J_p M^-1 tau``
 correct algebraic form is accepted, and so is a law that also compensates
 ``C dq + g + tau_f`` in the null space (the tool's own law B).
 
-Recognised errors (``evidence["recognised"]``): ``sign_error_10``,
-``missing_jdot_dq``, ``projector_full_J`` (the printed (12) with the 6x6
-``J``: the official solution's own slip), ``projector_not_dynamically_consistent``,
-``gravity_missing_13``.
+The solution's allowances are part of the reference: the pack declares the
+variants a law's solution allows (``method.yaml`` ``accepted``: law (13) with
+the joint velocity damping ``- D dq`` or ``- K_D dq`` the text after (13)
+allows), and an answer matching one is correct, with the pack's note.
+
+Credit that follows the error -- the rules, as a teacher would apply them:
+
+1. *A slip earns credit only as the answer's one difference.*  The pack
+   declares the slips of each law (``slips``: ``projector_full_J``, the
+   printed (12)'s 6x6 ``J`` where the projector needs ``J_p``;
+   ``gains_of_6d_task``, the 6x6 ``K_P, K_D`` of (11) where (12) has its
+   3x3 ``K_Pp, K_Dp``; ``transposed_jacobian``, ``J_p`` for ``J_p.T`` or
+   the reverse).  The answer with the slip corrected is judged like any
+   answer; only when it then agrees with the law (or an allowed variant)
+   is the slip ``recognised`` -- the id a rubric rule may credit.  So the
+   printed (12) copied as printed earns the rubric's share, because the
+   solution itself makes that slip and nothing else is wrong; the printed
+   (12) read with its misplaced parenthesis (``J_p M^-1 (C dq + g +
+   tau_f)``, a 3-vector, added to 6-vectors) is a second error, and scores
+   what the same grouping with ``J_p`` scores: 0.
+2. *Two slips together* are both said ("two slips together: ..."), with no
+   recognised id: neither is the answer's only difference.
+3. *A slip beside another error* ("two or more errors: ..."): the slip is
+   said, the rest judged on the corrected law, nothing recognised.
+4. *One error in an evaluable law* is named when the law with exactly that
+   error reproduces the answer at every state: the named errors
+   ``sign_error_10``, ``missing_jdot_dq``, ``missing_projector`` (``tau_0``
+   added without the projector), ``gravity_missing_13``; else one term of
+   one of the law's sums missing (``missing_term``) or with its sign flipped
+   (``sign_error``), the term named (the Coriolis term of (11) ``C dq`` with
+   its sign flipped, say); for law B, a null-space torque that still reaches
+   the end effector (``projector_not_dynamically_consistent``).  An answer
+   with two errors gets the first disagreement in numbers and no cause.
+5. A law that cannot be evaluated, and no declared slip repairs, is said as
+   such (the operands and their shapes), naming a slip's name where it
+   appears (``J is written where the law has J_p``), with no credit.
 
 >>> judge_exercise2("tau_C", "g + K_r @ r").verdict.value
 'correct'
