@@ -1,6 +1,7 @@
 """Grading submissions and batches: the examples score what their comments say, bad files never stop a batch."""
 
 import json
+from pathlib import Path
 import shutil
 import time
 from concurrent.futures import ThreadPoolExecutor
@@ -194,3 +195,132 @@ def test_entries_carry_the_texts_and_what_the_parser_built(examples):
     bruno = {e.key: e for e in examples[0]["bruno-example.yaml"].entries}
     assert bruno["pdd0_norm2"].answer_format == "latex" and "\\frac" in bruno["pdd0_norm2"].answer
     assert type(bruno["tau_C"].answer_parsed).__name__ == "MatMul"  # K_r @ r, a law tree
+
+
+# -- nothing scored 0 in silence; no exception name reaches a student (issue 24) ----------------
+
+def crashing_judge(key, answer, max_score=1.0):
+    """A judge with the issue's bugs: an AttributeError on a LaTeX law, a ZeroDivisionError, a
+    worker that dies; the other keys are judged correct."""
+    from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+
+    if key == "tau_B":
+        raise AttributeError("'Latex' object has no attribute 'left'")
+    if key == "M":
+        return 1 / 0
+    if key == "g":
+        import os
+
+        os._exit(3)
+    if key == "c":
+        # a judge that lets the exception slip into its own feedback
+        return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "numeric",
+                               "judging failed: sympy.matrices.common.ShapeError: (6, 6) @ (3, 1)")
+    return AnswerJudgement(key, Verdict.CORRECT, max_score, max_score, "test", "right")
+
+
+@pytest.fixture(scope="module")
+def crashed(tmp_path_factory):
+    from robocheck.analyses.grading.grade import ClassResult
+
+    d = tmp_path_factory.mktemp("crash")
+    shutil.copy(SUBMISSIONS / "official.yaml", d / "official.yaml")
+    with Sandbox() as box:
+        graded = grade_submission(read_submission(d / "official.yaml"), sandbox=box,
+                                  judge=crashing_judge, timeout=20.0)
+    rubric = default_rubric()
+    return graded, ClassResult([graded], rubric.name, rubric.max_score)
+
+
+def test_a_crashing_judge_is_undecided_and_listed_with_the_detail_for_the_teacher(crashed):
+    graded, result = crashed
+    v = _verdicts(graded)
+    assert {k for k, x in v.items() if x != "correct"} == {"M", "c", "g", "tau_B"}
+    assert {v[k] for k in ("M", "c", "g", "tau_B")} == {"undecided"}
+    review = {r["key"]: r for r in result.summary()["review"]}
+    assert set(review) == {"M", "c", "g", "tau_B"}
+    assert review["tau_B"]["detail"] == "AttributeError: 'Latex' object has no attribute 'left'"
+    assert review["M"]["detail"].startswith("ZeroDivisionError")
+    assert "stopped" in review["g"]["detail"] and "ShapeError" in review["c"]["detail"]
+    assert review["tau_B"]["answer"].startswith("J_p.T @ Lambda") and review["tau_B"]["student"]
+    assert graded.score == sum(e.max_score for e in graded.entries if e.key not in review)
+
+
+def test_no_exception_name_reaches_a_student_facing_field_or_page(crashed):
+    from pypdf import PdfReader
+    import io
+    import re
+
+    from robocheck.analyses.grading.verdict import exception_names
+    from robocheck.reports.grades import page_names, render_grade_files
+
+    graded, result = crashed
+    doc = result.as_json()
+    for e in doc["submissions"][0]["entries"]:  # what the student's page and Gradescope show
+        for field in ("feedback", "method", "verdict"):
+            assert exception_names(e[field]) == [], (e["key"], field, e[field])
+    files = render_grade_files(doc, ["html", "pdf", "gradescope"], result.parsed())
+    name = page_names(doc)[0]
+    page = re.sub(r"<[^>]+>", " ", files[f"students/{name}.html"].decode())
+    sheet = " ".join(p.extract_text() for p in PdfReader(io.BytesIO(files[f"students/{name}.pdf"])).pages)
+    gradescope = files[f"gradescope/{name}/results.json"].decode()
+    for text in (page, sheet, gradescope):
+        assert exception_names(text) == [] and "Traceback" not in text
+        assert "teacher" in text  # and each says who will look at them
+    # the teacher's JSON has them
+    assert "AttributeError" in json.dumps(doc["summary"]["review"])
+
+
+def test_an_answer_of_the_wrong_type_gets_the_rubrics_unreadable_credit(tmp_path):
+    from dataclasses import replace
+
+    p = tmp_path / "typed.yaml"
+    p.write_text("student: Typed\nexam: robotics2-2017-09-21\nanswers:\n  M: [1, 2]\n  q2_min: '-d_c2'\n")
+    rubric = replace(default_rubric(), unreadable=0.25)
+    result = grade_batch([p], rubric)
+    m = next(e for e in result.submissions[0].entries if e.key == "M")
+    assert m.verdict.value == "unreadable" and m.score == 0.25 * rubric.points("M")
+    [item] = [r for r in result.summary()["review"] if r["key"] == "M"]
+    assert item["score"] == 0.25 * rubric.points("M") and "got a list" in item["reason"]
+
+
+OFFICIAL_TEXT = (SUBMISSIONS / "official.yaml").read_text()
+
+
+@pytest.mark.parametrize("deep", [
+    '"' + "[" * 300 + "q1" + "]" * 300 + '"',    # the issue's case: quoted, text to YAML
+    "[" * 300 + "q1" + "]" * 300,                # a YAML structure, 300 deep
+    "[" * 3000 + "q1" + "]" * 3000,              # past libyaml's nesting limit
+])
+def test_one_deep_answer_is_refused_alone_and_the_fifteen_others_are_judged(tmp_path, deep):
+    line = next(r for r in OFFICIAL_TEXT.splitlines() if r.startswith("  M: "))
+    p = tmp_path / "deep.yaml"
+    p.write_text(OFFICIAL_TEXT.replace(line, "  M: " + deep))
+    sub = grade_batch([p]).submissions[0]
+    assert sub.status == "graded", sub.error
+    v = _verdicts(sub)
+    assert v.pop("M") == "unreadable"
+    assert len(v) == 15 and set(v.values()) == {"correct"}  # the official solution's answers
+    m = next(e for e in sub.entries if e.key == "M")
+    assert "deep" in m.feedback or "nested" in m.feedback, m.feedback
+
+
+def test_a_fifo_and_a_dev_zero_link_in_a_folder_are_skipped_and_listed(tmp_path):
+    import os
+    import threading
+
+    shutil.copy(SUBMISSIONS / "official.yaml", tmp_path / "a.yaml")
+    os.mkfifo(tmp_path / "pipe.yaml")
+    os.symlink("/dev/zero", tmp_path / "zero.yaml")
+    (tmp_path / "dir.yaml").mkdir()
+    out = {}
+    worker = threading.Thread(target=lambda: out.update(result=grade_batch([tmp_path])), daemon=True)
+    worker.start()
+    worker.join(120)  # a FIFO opened for reading would block here for ever
+    assert not worker.is_alive(), "grading blocked on a folder entry that is not a file"
+    result = out["result"]
+    assert [s.file for s in result.submissions] == [str(tmp_path / "a.yaml")]
+    skipped = {Path(s["file"]).name: s["reason"] for s in result.summary()["skipped"]}
+    assert set(skipped) == {"dir.yaml", "pipe.yaml", "zero.yaml"}
+    assert "named pipe" in skipped["pipe.yaml"] and "/dev/zero" in skipped["zero.yaml"]
+    assert "folder" in skipped["dir.yaml"] and all("not read" in r for r in skipped.values())

@@ -9,7 +9,12 @@
 - :func:`grade_batch` reads files or folders of ``.yaml`` submissions and
   grades them through ``ctx.map`` (the executor handed in by the caller; no
   pool is created here); a file that cannot be read is ``unreadable`` with
-  the reason and never stops the batch;
+  the reason and never stops the batch, and a folder entry that is not a
+  file (a FIFO, a link to ``/dev/zero``) is skipped unread and listed;
+- nothing is scored 0 in silence: every answer that could not be read or
+  judged is on :attr:`ClassResult.review`, whatever the failure (the judge's
+  exception, the sandbox's, the rubric's: the answer's ``undecided``, never the
+  batch's end, and never an exception name on the student's page);
 - :func:`answer_keys` gives the reference answers in the submission format.
 
 The JSON of a batch (:meth:`ClassResult.as_json`) is the issue's, each
@@ -39,8 +44,8 @@ from robocheck.analyses.grading.keys import KEYS, Kind, answer_key
 from robocheck.analyses.grading.rubric import SCORED_KEYS, Rubric, default_rubric
 from robocheck.analyses.grading.sandbox import DEFAULT_TIMEOUT, Sandbox, judge_in_sandbox, shared_sandbox
 from robocheck.analyses.exams import exam
-from robocheck.analyses.grading.submission import (Latex, Submission, Unreadable, parse_submission,
-                                                   submission_bytes)
+from robocheck.analyses.grading.submission import (Latex, Submission, Unreadable, not_a_file,
+                                                   parse_submission, submission_bytes)
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: points are rounded to this many decimals in the results (no float noise in the JSON)
@@ -231,7 +236,10 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
     if isinstance(sub, Unreadable):
         return GradedSubmission(sub.file, "", "unreadable", sub.reason, 0.0, rubric.max_score)
     box = sandbox if sandbox is not None else shared_sandbox()
-    refs = _references(box)
+    try:
+        refs = _references(box)
+    except Exception:  # no references: the pages show none; the answers are still judged
+        refs = {}
     entries = []
     for key in SCORED_KEYS:
         answered = key if key in sub.answers or key in sub.problems else None
@@ -241,38 +249,90 @@ def grade_submission(sub: Submission | Unreadable, rubric: Rubric | None = None,
         if answered is None:
             entries.append(AnswerJudgement.missing(key, points))
         elif answered in sub.problems:
-            entries.append(AnswerJudgement.unreadable(answered, sub.problems[answered], points,
-                                                   method="submission"))
+            entries.append(_scored(rubric, AnswerJudgement.unreadable(
+                answered, sub.problems[answered], points, method="submission")))
         else:
-            box.call(warm_up, timeout=WARM_UP_TIMEOUT)
-            judged = judge_in_sandbox(judge, answered, sub.answers[answered], sandbox=box,
-                                      timeout=timeout, max_score=points)
-            entries.append(rubric.apply(judged))
+            entries.append(_judged(judge, answered, sub.answers[answered], box, timeout, points,
+                                   rubric))
     entries = [_with_texts(e, sub.answers.get(e.key), refs) for e in entries]
     score = round(sum(e.score for e in entries), DIGITS)
     return GradedSubmission(sub.file, sub.student, "graded", "", score, rubric.max_score, entries,
                             tuple(sub.unknown_keys))
 
 
+def _judged(judge, key: str, answer: Any, box: Sandbox, timeout: float, points: float,
+            rubric: Rubric) -> AnswerJudgement:
+    """One answer judged in ``box`` and scored; whatever fails in the tool on the way is
+    the answer's ``undecided`` (listed for review, the detail for the teacher), never the
+    batch's end and never an exception name on the student's page."""
+    try:
+        box.call(warm_up, timeout=WARM_UP_TIMEOUT)
+        judged = judge_in_sandbox(judge, key, answer, sandbox=box, timeout=timeout,
+                                  max_score=points)
+    except Exception as exc:  # the sandbox itself failed: the tool's failure, not the answer's
+        judged = AnswerJudgement.failed(key, f"{type(exc).__name__}: {exc}", points)
+    text = answer.latex if isinstance(answer, Latex) else answer if isinstance(answer, str) else None
+    return _scored(rubric, judged.for_student(text))
+
+
+def _scored(rubric: Rubric, judged: AnswerJudgement) -> AnswerJudgement:
+    """``judged`` scored by ``rubric`` (which gives unreadable answers their settable credit);
+    a rubric that fails on it leaves the judgement as it is, listed for review."""
+    try:
+        return rubric.apply(judged)
+    except Exception as exc:
+        return AnswerJudgement.failed(judged.key, f"scoring failed: {type(exc).__name__}: {exc}",
+                                      judged.max_score, judged.method)
+
+
 def submission_files(paths: Iterable[str | Path]) -> list[str]:
     """The ``.yaml`` files named by ``paths`` (files as given, folders' ``*.yaml`` sorted).
 
     Raises :class:`InputError` for a path that does not exist (bad usage,
-    not a bad submission) or more than :data:`MAX_FILES` files.
+    not a bad submission) or more than :data:`MAX_FILES` files.  What a folder
+    holds that is not a regular file is left out: see :func:`find_submissions`.
+    """
+    return find_submissions(paths)[0]
+
+
+def find_submissions(paths: Iterable[str | Path]) -> tuple[list[str], list[dict[str, str]]]:
+    """``(files, skipped)``: the submission files of ``paths``, and the entries of its folders
+    named ``*.yaml`` that are not regular files, each ``{"file", "reason"}``.
+
+    A named pipe, a socket, a device, a link to one (``/dev/zero``), a broken link or a
+    folder called ``x.yaml`` is skipped -- looked at with ``lstat``/``stat`` only, never
+    opened, so a FIFO cannot block the batch -- and listed, so that nothing is dropped in
+    silence.  A path given by name is graded as given (an unreadable one is listed as an
+    unreadable submission with the reason).
+
+    >>> import os, tempfile
+    >>> d = tempfile.mkdtemp()
+    >>> os.mkfifo(os.path.join(d, "pipe.yaml")); os.symlink("/dev/zero", os.path.join(d, "z.yaml"))
+    >>> _ = open(os.path.join(d, "a.yaml"), "w").write("student: A")
+    >>> files, skipped = find_submissions([d])
+    >>> [os.path.basename(f) for f in files], [(os.path.basename(s["file"]), s["reason"]) for s in skipped]
+    (['a.yaml'], [('pipe.yaml', 'a named pipe (FIFO), not a file: not read'), ('z.yaml', 'a link to a character device ("/dev/zero"), not a file: not read')])
     """
     files: list[str] = []
+    skipped: list[dict[str, str]] = []
     for p in paths:
         path = Path(p)
         if path.is_dir():
-            files += [str(f) for f in sorted(path.iterdir())
-                      if f.suffix in (".yaml", ".yml") and f.is_file()]
-        elif path.exists():
+            for f in sorted(path.iterdir()):
+                if f.suffix not in (".yaml", ".yml"):
+                    continue
+                why = not_a_file(f)
+                if why:
+                    skipped.append({"file": str(f), "reason": f"{why}: not read"})
+                else:
+                    files.append(str(f))
+        elif path.exists() or path.is_symlink():
             files.append(str(path))
         else:
             raise InputError(f"{p}: no such file or folder")
         if len(files) > MAX_FILES:
             raise InputError(f"more than {MAX_FILES} submission files; grade them in parts")
-    return files
+    return files, skipped
 
 
 def _grade_file(job: tuple) -> GradedSubmission:
@@ -315,11 +375,11 @@ def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=N
 
     rubric = rubric or default_rubric()
     ctx = ctx or RunContext()
-    files = submission_files(paths)
+    files, skipped = find_submissions(paths)
     # the files are read here, once, and travel as bytes: a worker needs no shared disk
     graded = ctx.map(_grade_file, [(f, _read_for_job(f), rubric, timeout) for f in files],
                      labels=files)
-    return ClassResult(graded, rubric.name, rubric.max_score)
+    return ClassResult(graded, rubric.name, rubric.max_score, tuple(skipped))
 
 
 @dataclass(frozen=True)
@@ -333,6 +393,9 @@ class ClassResult:
     rubric_name : str
     max_score : float
         Points of a perfect submission.
+    skipped : tuple of dict
+        The folder entries named ``*.yaml`` that are not files (a FIFO, a link to a
+        device, a folder), each ``{"file", "reason"}``: listed, never read.
 
     Attributes
     ----------
@@ -348,6 +411,7 @@ class ClassResult:
     submissions: list
     rubric_name: str
     max_score: float
+    skipped: tuple = ()
 
     @property
     def graded(self) -> list:
@@ -381,6 +445,32 @@ class ClassResult:
             counts[min(int(s.score / top * HISTOGRAM_BINS), HISTOGRAM_BINS - 1)] += 1
         return {"edges": edges, "counts": counts}
 
+    @property
+    def review(self) -> list[dict[str, Any]]:
+        """The answers the teacher must look at: every one that could not be read
+        (``unreadable``, whatever credit the rubric gave it) or not judged (``undecided``:
+        time out, or judging failed inside the tool), in file and exam order.
+
+        Each ``{"file", "student", "key", "verdict", "reason", "answer", "answer_format",
+        "score", "max_score"}``, plus ``"detail"`` (the exception's type and message) when
+        the judging failed inside the tool: the teacher's, never on a student's page.
+        ``answer`` is the text as written (untrusted: every format escapes it).
+        """
+        items = []
+        for s in self.graded:
+            for e in s.entries:
+                if not e.needs_review:
+                    continue
+                item = {"file": s.file, "student": s.student, "key": e.key,
+                        "verdict": e.verdict.value,
+                        "reason": str(e.evidence.get("reason") or e.feedback),
+                        "answer": e.answer, "answer_format": e.answer_format,
+                        "score": round(e.score, DIGITS), "max_score": e.max_score}
+                if e.evidence.get("detail"):
+                    item["detail"] = str(e.evidence["detail"])
+                items.append(item)
+        return items
+
     def summary(self) -> dict[str, Any]:
         """The class summary block of the JSON."""
         graded = self.graded
@@ -395,6 +485,8 @@ class ClassResult:
             "histogram": self.histogram,
             "undecided": [{"file": s.file, "key": e.key} for s in graded for e in s.entries
                           if e.verdict is Verdict.UNDECIDED],
+            "review": self.review,
+            "skipped": [dict(x) for x in self.skipped],
             "unknown_keys": {s.file: list(s.unknown_keys) for s in graded if s.unknown_keys},
         }
 
