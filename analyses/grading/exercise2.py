@@ -247,7 +247,9 @@ def judge_exercise2(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
 
     ``method`` is ``"numeric"`` (or ``"shape"`` when the law cannot be
     evaluated); ``evidence`` holds the seed, the number of states, the first
-    disagreement (state, component, both values) and ``recognised``; an
+    disagreement (state, component, both values), ``recognised`` (the ids a rubric
+    may credit: the answer's one error) and ``named`` (every error the feedback
+    names, credited or not); an
     answer matching a variant the solution allows has ``outcome``
     ``"accepted_variant"`` and the ``variant``.
     """
@@ -288,7 +290,8 @@ def judge_exercise2(key: str, answer: Any, max_score: float = 1.0) -> AnswerJudg
                     f"{j.feedback}" if not extra else
                     f"two or more errors: {said}; and {j.feedback}")
         evidence.update({k: v for k, v in j.evidence.items() if k != "recognised"},
-                        error=message, slips=list(ids), also=list(extra))
+                        error=message, slips=list(ids), also=list(extra),
+                        named=list(ids) + [e for e in extra if e not in ids])
         return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape", feedback, evidence)
     return _judge_values(key, law, values, states, max_score, evidence)
 
@@ -486,7 +489,7 @@ def _slipped(key, found, message, max_score, evidence):
     why it cannot be evaluated as written ("" if it can)."""
     ids, tree, law = found
     words = [_slip_words(key, i, law, tree) for i in ids]
-    evidence["slips"] = list(ids)
+    evidence["slips"] = evidence["named"] = list(ids)
     if len(ids) == 1:
         # the one difference: recognised, so a rubric rule may credit it
         evidence["recognised"] = list(ids)
@@ -535,10 +538,11 @@ def _judge_values(key, law, values, states, max_score, evidence):
         error, words = found
         evidence["recognised"] = [error] if error in RECOGNISED_IDS else []
         evidence["error_class"] = error
+        evidence["named"] = [error]
     elif key == "tau_B" and not _null_space_only(null, states):
         # tau_0 reaches the end effector: the projector is not dynamically consistent
         error = "projector_not_dynamically_consistent"
-        evidence["recognised"] = [error]
+        evidence["recognised"] = evidence["named"] = [error]
         words = RECOGNISED[error]
     else:
         words = ""
