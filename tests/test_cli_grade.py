@@ -1,10 +1,13 @@
 """robocheck grade and answer-keys through the real command line (CliRunner)."""
 
 import csv
+import html
 import io
 import json
+import os
 import re
 import shutil
+import threading
 from pathlib import Path
 
 import pytest
@@ -41,8 +44,22 @@ def graded(tmp_path_factory):
     (folder / "zz-hostile.yaml").write_text(yaml.safe_dump(
         {"student": HOSTILE_NAME, "exam": "robotics2-2017-09-21",
          "answers": {"M": HOSTILE_ANSWER, "q2_min": "-d_c2"}}))
-    result = invoke("grade", folder, "-o", out, "-f", "csv,json,html,pdf,gradescope", "-j", "1", "-q")
+    # folder entries that are not files: skipped and listed, never read (a FIFO would block)
+    os.mkfifo(folder / "zz-pipe.yaml")
+    os.symlink("/dev/zero", folder / "zz-zero.yaml")
+    result = _in_time(lambda: invoke("grade", folder, "-o", out, "-f", "csv,json,html,pdf,gradescope",
+                                     "-j", "1", "-q"), 600)
     return result, out, json.loads((out / "grades.json").read_text())
+
+
+def _in_time(call, seconds):
+    """``call()``, failing (not hanging) when it does not return within ``seconds``."""
+    box = {}
+    worker = threading.Thread(target=lambda: box.update(value=call()), daemon=True)
+    worker.start()
+    worker.join(seconds)
+    assert not worker.is_alive(), f"did not return within {seconds} s (blocked on a FIFO?)"
+    return box["value"]
 
 
 def test_a_batch_with_an_unreadable_file_grades_the_rest_and_exits_1(graded):
@@ -189,3 +206,89 @@ def test_a_bad_rubric_names_its_field(tmp_path):
     line = one_line_error(invoke("grade", SUBMISSIONS / "official.yaml", "--rubric", rubric, "-o",
                                  tmp_path / "out"))
     assert "r.yaml" in line and "M" in line
+
+
+# -- the review list in every format; skipped entries; the teacher's log (issue 24) -------------
+
+def _review(doc):
+    return {(Path(r["file"]).name, r["key"]): r for r in doc["summary"]["review"]}
+
+
+def test_the_review_list_is_in_the_json(graded):
+    _, _, doc = graded
+    review = _review(doc)
+    # Chiara's g (code, refused) and the hostile M: unreadable, on the list with the text as written
+    assert review[("chiara-example.yaml", "g")]["verdict"] == "unreadable"
+    assert review[("chiara-example.yaml", "g")]["answer"] == "__import__('os').system('echo pwned')"
+    assert review[("zz-hostile.yaml", "M")]["answer"] == HOSTILE_ANSWER
+    assert review[("zz-hostile.yaml", "M")]["student"] == HOSTILE_NAME
+    # every unreadable or undecided entry is on it, and nothing else
+    listed = {(Path(s["file"]).name, e["key"]) for s in doc["submissions"] for e in s["entries"]
+              if e["verdict"] in ("unreadable", "undecided")}
+    assert set(review) == listed
+    for r in review.values():
+        assert r["reason"] and r["max_score"] > 0 and 0 <= r["score"] <= r["max_score"]
+    skipped = {Path(k["file"]).name: k["reason"] for k in doc["summary"]["skipped"]}
+    assert set(skipped) == {"zz-pipe.yaml", "zz-zero.yaml"}
+    assert "named pipe" in skipped["zz-pipe.yaml"] and "/dev/zero" in skipped["zz-zero.yaml"]
+
+
+def test_the_review_list_is_in_the_csv(graded):
+    _, out, doc = graded
+    rows = {Path(r["file"]).name: r for r in csv.DictReader(io.StringIO((out / "grades.csv").read_text()))}
+    for (name, key), r in _review(doc).items():
+        assert f"{key}: {r['verdict']}" in rows[name]["review"].split("; ")
+    assert rows["official.yaml"]["review"] == ""
+    assert rows["zz-pipe.yaml"]["status"] == rows["zz-zero.yaml"]["status"] == "skipped"
+
+
+def test_the_review_list_opens_the_class_page(graded):
+    _, out, doc = graded
+    page = (out / "index.html").read_text()
+    banner = page[page.index('<section id="review"'):page.index('<section id="submissions"')]
+    text = html.unescape(re.sub(r"<[^>]+>", " ", banner))
+    n = len(doc["summary"]["review"])
+    assert f"{n} answer{'' if n == 1 else 's'} for the teacher's review" in text
+    assert len(re.findall(r"<tr><td", banner)) == n
+    assert "&lt;b&gt;&amp;&#34;&#39;#[" in banner and HOSTILE_ANSWER not in banner  # escaped
+    assert "zz-pipe.yaml" in banner and "zz-zero.yaml" in banner
+
+
+def test_the_review_list_is_in_the_class_pdf_and_the_students_pages(graded):
+    _, out, doc = graded
+    summary = _pdf_text(out / "grades.pdf")
+    assert "for the teacher's review" in summary and HOSTILE_ANSWER in summary
+    assert summary.index("for the teacher's review") < summary.index("Submissions")
+    page = next((out / "students").glob("*chiara-example.html")).read_text()
+    assert 'id="review"' in page and 'href="#answer-g"' in page
+    assert "listed for the teacher's review" in _pdf_text(next((out / "students").glob("*chiara-example.pdf")))
+    official = next((out / "students").glob("*official.html")).read_text()
+    assert 'id="review"' not in official
+
+
+def test_the_review_list_flags_gradescope_tests(graded):
+    _, out, _ = graded
+    chiara = json.loads(next((out / "gradescope").glob("*chiara-example/results.json")).read_text())
+    g = next(t for t in chiara["tests"] if t["name"] == "g")
+    assert g["visibility"] == "after_published" and g["tags"] == ["needs-review"]
+    assert {"key": "g", "verdict": "unreadable"} in chiara["extra_data"]["review"]
+
+
+def test_skipped_entries_are_warned_about_and_counted(tmp_path):
+    folder = tmp_path / "subs"
+    folder.mkdir()
+    shutil.copy(SUBMISSIONS / "official.yaml", folder / "a.yaml")
+    os.mkfifo(folder / "pipe.yaml")
+    os.symlink("/dev/zero", folder / "zero.yaml")
+    done = _in_time(lambda: invoke("grade", folder, "-o", tmp_path / "out", "-f", "json", "-j", "1"), 300)
+    assert done.exit_code == 1, done.output  # not every file of the folder was graded
+    warnings = [line for line in done.stderr.splitlines() if "warning: skipped" in line]
+    assert len(warnings) == 2 and any("pipe.yaml: a named pipe" in w for w in warnings)
+    assert "2 skipped (not files)" in done.stdout
+    assert all("Traceback" not in line for line in done.stderr.splitlines())
+
+
+def test_a_folder_of_nothing_but_fifos_is_one_line_of_bad_usage(tmp_path):
+    os.mkfifo(tmp_path / "pipe.yaml")
+    line = one_line_error(_in_time(lambda: invoke("grade", tmp_path, "-o", tmp_path / "out"), 60))
+    assert "no .yaml submission files" in line and "1 skipped" in line

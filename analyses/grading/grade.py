@@ -352,7 +352,7 @@ def _read_for_job(path: str):
 
 
 def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=None, *,
-                timeout: float = DEFAULT_TIMEOUT) -> "ClassResult":
+                timeout: float = DEFAULT_TIMEOUT, skipped: Iterable[dict] = ()) -> "ClassResult":
     """Grade every submission file of ``paths`` (files or folders of ``.yaml``).
 
     Parameters
@@ -364,6 +364,9 @@ def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=N
         Its ``map`` runs the files (in parallel with an executor); default serial.
     timeout : float
         Hard limit per judged answer, seconds.
+    skipped : iterable of dict
+        Entries the caller found and skipped already (``{"file", "reason"}``, from
+        :func:`find_submissions` on the folders it resolved into ``paths``), listed first.
 
     Returns
     -------
@@ -375,7 +378,8 @@ def grade_batch(paths: Iterable[str | Path], rubric: Rubric | None = None, ctx=N
 
     rubric = rubric or default_rubric()
     ctx = ctx or RunContext()
-    files, skipped = find_submissions(paths)
+    files, found = find_submissions(paths)
+    skipped = [*skipped, *found]
     # the files are read here, once, and travel as bytes: a worker needs no shared disk
     graded = ctx.map(_grade_file, [(f, _read_for_job(f), rubric, timeout) for f in files],
                      labels=files)
