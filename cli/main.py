@@ -576,7 +576,7 @@ def grade_cmd(ctx, paths, rubric_file, out_dir, formats, jobs, scheduler, min_sc
     with pool as executor:
         batch = grade_batch(files, rubric, RunContext(executor=executor, progress=progress.update,
                                                       workers=pool.workers),
-                            timeout=timeout or DEFAULT_TIMEOUT)
+                            timeout=timeout or DEFAULT_TIMEOUT, skipped=skipped)
     progress.done("grading", "done")
     doc = batch.as_json()
     review = doc["summary"]["review"]
