@@ -16,7 +16,7 @@ what is accepted.  Nothing here evaluates anything.
    subscript digits ``q₁``       ``q1``                 ``q_{1}``
    superscript digits ``q²``     ``q^2`` (a power)      ``q^{2}``
    superscript ``ᵀ``, ``⁻¹``     ``.T``, ``^-1``        ``^{T}``, ``^{-1}``
-   ``·  ×  ∙  ⋅``                ``*``                  ``\cdot``
+   ``·  ×  ∙  ⋅``                ``*`` (see below)      ``\cdot``
    ``≤ ≥``                       ``<= >=``              ``\le \ge``
    ``∧``                         ``and``                ``\land``
    ``−`` and other dashes        ``-``                  ``-``
@@ -24,7 +24,9 @@ what is accepted.  Nothing here evaluates anything.
    ``≠``, ``∨``, ``¬``           refused, with the reason
    ============================  =====================  ==========================
 
-   Then any other character whose compatibility form (NFKC) is an ASCII
+   On a law key a product sign in a text answer is read as two factors side by side
+   (rule 4: ``@``, or ``*`` by a number), as ``\cdot`` is in LaTeX: ``K_r·r`` is
+   ``K_r @ r``.  Then any other character whose compatibility form (NFKC) is an ASCII
    letter or digit -- fullwidth ``ｑ１``, mathematical bold or italic ``𝐪𝟏``
    -- is that letter or digit (so ``𝐪1`` is ``q1`` everywhere: Python's own
    identifier normalisation, which did this for some answers and not others,
@@ -120,9 +122,15 @@ REFUSED = {
 _ZERO_WIDTH = {"\u200b", "\u200c", "\u200d", "\u2060", "\ufeff", "\u00ad"}
 
 
-def normalise_unicode(text: str, latex: bool = False) -> str:
+#: the product signs; on a law key, in text, a product sign is juxtaposition (``@``, or
+#: ``*`` by a number), as ``\cdot`` is in LaTeX
+PRODUCT_SIGNS = "·⋅∙×"
+
+
+def normalise_unicode(text: str, latex: bool = False, law: bool = False) -> str:
     """``text`` in ASCII by the table of the module docstring; :class:`ParseError` naming
-    a character that has no reading.
+    a character that has no reading.  With ``law`` (a text answer to a law key) the
+    product signs stay, for :func:`explicit_products` to read as juxtaposition.
 
     >>> normalise_unicode("q₁₂ + I²")
     'q12 + I^2'
@@ -149,7 +157,7 @@ def normalise_unicode(text: str, latex: bool = False) -> str:
                            digits if joined else f"^{{{digits}}}" if latex else f"^{digits}")
             i = j
             continue
-        out.append(_one(ch, latex))
+        out.append(ch if law and not latex and ch in PRODUCT_SIGNS else _one(ch, latex))
         i += 1
     return "".join(out)
 
@@ -241,7 +249,7 @@ def strip_leading_name(text: str, key: str, names: tuple[str, ...]) -> str:
         if not rest:
             raise ParseError(f"nothing after {echo(lhs + ' =')}: write the value of {key}")
         return rest
-    accepted = ", ".join(dict.fromkeys((key,) + tuple(names)))
+    accepted = ", ".join(list(dict.fromkeys((key,) + tuple(names)))[:4])
     raise ParseError(f"the answer to {key} starts with {echo(lhs + ' =')}: write the value alone, "
                      f"or {key} = ... (the names accepted: {accepted})")
 
@@ -298,6 +306,15 @@ def explicit_products(text: str, grammar: str) -> str:
     robocheck.analyses.grading.parse.ParseError: sin is a function: write sin(q1)
     """
     functions = _functions(grammar)
+    if grammar == "law" and any(c in text for c in PRODUCT_SIGNS):
+        sign = re.compile(f"[{PRODUCT_SIGNS}]")
+        for m in sign.finditer(text):
+            before, after = text[:m.start()].rstrip(), text[m.end():].lstrip()
+            if not (before and (before[-1].isalnum() or before[-1] in ")_")
+                    and after and (after[0].isalnum() or after[0] in "(_")):
+                raise ParseError(f"a product sign {echo(m[0])} stands between two factors: "
+                                 "write K_r·r or K_r @ r")
+        text = sign.sub(" ", text)
     if grammar == "law":
         from robocheck.analyses.grading.laws import law_names
 

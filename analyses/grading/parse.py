@@ -612,12 +612,11 @@ def _parse_uncached(key: str, raw: Any):
     spec = answer_key(key)
     grammar = spec.kind.grammar
     text, latex = answer_source(raw)
-    text = normalise.normalise_unicode(text, latex=latex)
-    text = normalise.strip_leading_name(text, key, spec.names)
-    latex = latex or "\\" in text
+    text = normalise.normalise_unicode(text, latex=latex, law=grammar == "law")
     known = _known_words(grammar, spec.names)
     if not latex:
         normalise.refuse_prose(text, False, known)
+    text = normalise.strip_leading_name(text, key, spec.names)
     try:
         if latex:
             from robocheck.analyses.grading.latex import latex_to_text
