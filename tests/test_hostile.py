@@ -196,3 +196,37 @@ def test_signal_stops_the_pool_and_leaves_nothing(signum, code, last, tmp_path):
     assert not [k for k in kids if Path(f"/proc/{k}").exists()
                 and "zombie" not in Path(f"/proc/{k}/status").read_text().lower()]
     assert not out.exists()
+
+
+# -- grading: hostile folders and files are listed, never read whole, never a traceback ---------
+
+def test_grade_a_hostile_folder_lists_what_it_skips_and_judges_the_rest(tmp_path):
+    """A FIFO, a link to /dev/zero and a folder named x.yaml among the submissions, and a file
+    whose one answer is a YAML structure 5000 deep: the command returns (no blocking read),
+    exit 1, lists every one in the JSON, and judges the deep file's other answers."""
+    import json
+
+    root = Path(__file__).resolve().parents[1]
+    official = (root / "examples" / "submissions" / "official.yaml").read_text()
+    subs = tmp_path / "subs"
+    subs.mkdir()
+    (subs / "a.yaml").write_text(official)
+    line = next(r for r in official.splitlines() if r.startswith("  tau_B: "))
+    (subs / "deep.yaml").write_text(official.replace(line, "  tau_B: " + "[" * 5000 + "]" * 5000))
+    os.mkfifo(subs / "pipe.yaml")
+    os.symlink("/dev/zero", subs / "zero.yaml")
+    (subs / "dir.yaml").mkdir()
+    out = tmp_path / "out"
+    proc, seconds = robocheck("grade", str(subs), "-o", str(out), "-f", "json,csv", "-j", "1",
+                              timeout=300)
+    assert proc.returncode == 1, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+    doc = json.loads((out / "grades.json").read_text())
+    skipped = {Path(s["file"]).name for s in doc["summary"]["skipped"]}
+    assert skipped == {"pipe.yaml", "zero.yaml", "dir.yaml"}
+    assert sum("warning: skipped" in x for x in proc.stderr.splitlines()) == 3
+    deep = next(s for s in doc["submissions"] if s["file"].endswith("deep.yaml"))
+    verdicts = {e["key"]: e["verdict"] for e in deep["entries"]}
+    assert deep["status"] == "graded" and verdicts.pop("tau_B") == "unreadable"
+    assert set(verdicts.values()) == {"correct"} and len(verdicts) == 15
+    assert [(Path(r["file"]).name, r["key"]) for r in doc["summary"]["review"]] == [("deep.yaml", "tau_B")]
