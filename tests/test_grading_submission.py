@@ -278,3 +278,15 @@ def test_a_path_that_is_not_a_file_is_refused_unread(tmp_path, make, fragment):
     out = read_submission(path)  # a FIFO opened for reading would block here
     assert time.perf_counter() - start < 2.0
     assert isinstance(out, Unreadable) and fragment in out.reason and "not read" in out.reason
+
+
+def test_a_gap_of_the_reader_is_a_listed_unreadable_file_never_an_exception(tmp_path, monkeypatch):
+    import robocheck.analyses.grading.submission as submission
+
+    def broken(text, where):
+        raise AttributeError("'MappingNode' object has no attribute 'x'")
+
+    monkeypatch.setattr(submission, "_compose", broken)
+    out = read_submission(_write(tmp_path, GOOD))
+    assert isinstance(out, Unreadable) and "teacher's review" in out.reason
+    assert exception_names(out.reason) == []

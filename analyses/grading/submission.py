@@ -182,6 +182,9 @@ def parse_submission(raw: bytes, where: str) -> Submission | Unreadable:
         return Unreadable(where, str(exc))
     except RecursionError:
         return Unreadable(where, f"{where}: nested too deeply to be a submission")
+    except Exception:  # a gap of this reader, not of the file: listed, and the batch goes on
+        return Unreadable(where, f"{where}: could not be read automatically; listed for the "
+                                 "teacher's review")
 
 
 def _parse(raw: bytes, where: str) -> Submission:
