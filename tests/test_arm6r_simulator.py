@@ -178,8 +178,12 @@ def test_the_plant_s_inlined_friction_is_friction_torque(robot):
 def test_divergence_is_an_exception_not_a_dict(robot):
     """A wall of 1e15 N/m pressed 1 cm in: explicit RK4 at 1 kHz is unstable on it
     (|h sqrt(k / m)| >> 2.8) and the state overflows -- SimulationDiverged, one line."""
-    s = spec(duration=0.2, contacts=[{"link": "tool0", "profile": "spring", "stiffness": 1e15,
+    from dataclasses import replace
+
+    s = spec(duration=0.2, contacts=[{"link": "tool0", "profile": "spring", "stiffness": 1e5,
                                       "normal": [-1, 0, 0], "start": 0.01, "offset": 0.01}])
+    # past an episode file's range (1e6 N/m), which refuses it: set on the parsed spec
+    s = replace(s, contacts=(replace(s.contacts[0], stiffness=1e15),))
     with pytest.raises(SimulationDiverged) as err:
         simulate(robot, s)
     assert str(err.value).startswith("episode t: ") and "\n" not in str(err.value)

@@ -437,10 +437,14 @@ contacts:
 """
 
 
-def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path):
+def test_a_failed_episode_is_a_failing_check_and_the_run_goes_on(tmp_path, monkeypatch):
     """A simulation that diverges (a 1e15 N/m wall: explicit RK4 is unstable on it) is
     one failing check, NAME:simulation, with the one-line reason; the other episode is
-    still simulated and audited."""
+    still simulated and audited.  (Such a wall is outside an episode file's range, which
+    refuses it up front; the range is lifted here to reach the simulator's own guard.)"""
+    from robocheck.analyses.arm6r import episodes
+
+    monkeypatch.setitem(episodes.RANGES, "contacts[].stiffness", episodes.Range("N/m", ge=0))
     bad, good = tmp_path / "blow-up.yaml", tmp_path / "short-1.yaml"
     bad.write_text(DIVERGING)
     good.write_text(SHORT.format(n=1))

@@ -228,6 +228,22 @@ def test_the_blow_keeps_the_profiles_impulse_in_half_a_control_period(robot):
     assert f / np.linalg.norm(f) == pytest.approx(np.array(u) / np.linalg.norm(u), abs=1e-9)
 
 
+@pytest.mark.parametrize("robot", ["ur10", "jaco"])
+def test_the_peak_force_is_the_blow_that_was_applied(robot):
+    """Issue 26: the 0.5 ms blow falls between two control samples, which read 0 N; the
+    metric is the profile's peak: the file's 499.9 N times the profile's impulse scale,
+    times 3 for the 1.5 ms of the file's ramp compressed into 0.5 ms (a peak level of 1)."""
+    from robocheck.analyses.arm6r.profile import load_profile_for
+
+    scale = load_profile_for(robot).impact[1]
+    ep, res = audited(robot, "severe-ee-impact", 1.0)
+    written = float(np.linalg.norm([-322.5, 0.0, -382.0]))
+    assert res.metrics["peak_force"] == pytest.approx(scale * written * 1.5e-3 / 0.5e-3, rel=1e-6)
+    # the caption's "as run" names that force and the compressed timing, not the file's
+    assert f"{scale * written * 3:.3g} N" in ep.contacts[0].describe()
+    assert "held 0.333 ms" in ep.contacts[0].describe()
+
+
 def test_the_suite_constants_are_the_blow_the_file_writes():
     """The derivation's reference blow (profile.SUITE_*) is the one in severe-ee-impact.yaml."""
     import yaml

@@ -267,6 +267,53 @@ def false_alarms(trace, episode, quiet=None) -> int:
     return count
 
 
+#: points per contact on which a scripted force profile is evaluated for its peak
+PROFILE_POINTS = 4001
+
+
+def applied_force(episode, t) -> np.ndarray:
+    """The summed magnitude [N] of the episode's scripted (ramp and pulse) contact forces at
+    times ``t``, from their profiles (:mod:`.contact`): what the plant was given, whatever
+    the control samples saw.  Springs are left out (their force follows the motion)."""
+    from robocheck.analyses.arm6r.contact import pulse_levels, ramp_levels
+
+    t = np.asarray(t, float)
+    total = np.zeros_like(t)
+    for c in episode.contacts:
+        size = float(np.linalg.norm(c.force))
+        if c.profile == "pulse":
+            total += size * pulse_levels(t, c.start, c.width)
+        elif c.profile == "ramp":
+            total += size * ramp_levels(t, c.start, c.rise, c.hold, c.fall, c.ripple, c.ripple_frequency)
+    return total
+
+
+def peak_force(trace, episode) -> float:
+    """The largest contact force of the run [N]: the recorded samples' and, for scripted
+    contacts, their profiles' over each contact's whole window (up to the run's end) -- a
+    blow shorter than a control period falls between samples (issue 26: 0.0 N for a 0.5 ms
+    blow on a UR10).
+
+    >>> from robocheck.analyses.arm6r.episodes import parse_episode
+    >>> ep = parse_episode({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 6},
+    ...     "expected_states": ["A"], "duration": 0.01, "contacts": [{"link": "tool0",
+    ...     "profile": "pulse", "force": [0, 0, -300], "start": 0.0041, "width": 0.0005}]}, "x")
+    >>> class T: t = np.arange(11) * 1e-3; force = np.zeros(11)
+    >>> round(peak_force(T, ep), 6)
+    300.0
+    """
+    peak = float(np.max(trace.force)) if len(trace.force) else 0.0
+    end = float(trace.t[-1]) if len(trace.t) else 0.0
+    grids = [np.linspace(c.start, min(c.t_end, end), PROFILE_POINTS) for c in episode.contacts
+             if c.profile in ("ramp", "pulse") and c.start < end]
+    # each profile's own peak instant too (mid-pulse, end of rise), so a grid cannot miss it
+    marks = [c.start + (c.width / 2 if c.profile == "pulse" else c.rise) for c in episode.contacts]
+    if grids:
+        t = np.concatenate(grids + [np.array([x for x in marks if x <= end])])
+        peak = max(peak, float(applied_force(episode, t).max()))
+    return peak
+
+
 def episode_metrics(trace, episode) -> dict:
     """Detection delay, transition times, switches, peak force, false alarms, noise floor."""
     th = episode.thresholds
@@ -283,7 +330,7 @@ def episode_metrics(trace, episode) -> dict:
         m["t_detect"] = m["detection_delay"] = None
     m["transition_times"] = [tr.t for tr in trace.transitions]
     m["switches"] = len(trace.transitions)
-    m["peak_force"] = float(trace.force.max())
+    m["peak_force"] = peak_force(trace, episode)
     quiet = quiet_mask(trace, episode)
     m["false_alarms"] = false_alarms(trace, episode, quiet)
     m["noise_floor"] = float(nr[quiet].max()) if quiet.any() else None

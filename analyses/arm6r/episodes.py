@@ -44,6 +44,8 @@ from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from robocheck.analyses.arm6r.control import CONTROLLERS
 from robocheck.analyses.arm6r.friction import DEFAULT_COULOMB, DEFAULT_V_SMOOTH, DEFAULT_VISCOUS, Friction
 from robocheck.analyses.arm6r.robot import HOME
@@ -191,6 +193,30 @@ class ContactSpec:
     end: float = math.inf
     #: how the file named the contact site: a role (``forearm``), ``joint 3``, or "" (a link)
     site: str = ""
+
+    def describe(self) -> str:
+        """What this contact is, as it runs (after the robot profile mapped it): profile,
+        link, size, direction and timing, for captions.
+
+        >>> ContactSpec("tool0", "pulse", force=(0.0, 0.0, -300.0), start=0.3, width=0.0005).describe()
+        'a pulse on tool0 of 300 N along (0, 0, -1) from t = 0.3 s for 0.5 ms'
+        """
+        def ms(x):
+            return f"{1e3 * x:.3g} ms" if x < 0.1 else f"{x:.3g} s"
+
+        if self.profile == "spring":
+            n = np.asarray(self.normal, float)
+            direction = ", ".join(f"{x:.2g}" for x in n / np.linalg.norm(n))
+            end = "" if math.isinf(self.end) else f" until t = {self.end:.3g} s"
+            return (f"a wall of {self.stiffness:.3g} N/m on {self.link}, normal ({direction}), "
+                    f"from t = {self.start:.3g} s{end}")
+        f = np.asarray(self.force, float)
+        size = float(np.linalg.norm(f))
+        direction = ", ".join(f"{x:.2g}" for x in f / size) if size else "0, 0, 0"
+        timing = (f"for {ms(self.width)}" if self.profile == "pulse" else
+                  f"rising over {ms(self.rise)}, held {ms(self.hold)}, released over {ms(self.fall)}")
+        return (f"a {self.profile} on {self.link} of {size:.3g} N along ({direction}) "
+                f"from t = {self.start:.3g} s {timing}")
 
     @property
     def t_end(self) -> float:

@@ -122,6 +122,7 @@ def episode_record(episode, outcome, stride: int, not_applicable: str = "") -> d
            "expected_states": episode.expected_states,
            "r_low": th.r_low, "r_mild": th.r_mild, "r_severe": th.r_severe,
            "b_to_a": episode.b_to_a, "duration": episode.duration,
+           "contacts_as_run": [c.describe() for c in episode.contacts],
            "trace": f"collision-episodes/{name}.csv", "trace_stride": stride}
     if not_applicable:
         rec["not_applicable"] = not_applicable

@@ -21,12 +21,19 @@ def episode_figures(ev) -> list[Figure]:
     """The figure of every episode that ran, with its caption."""
     return [Figure(
         f"episode-{rec['name']}", f"Episode {rec['name']}",
-        f"{rec['description'] or rec['name']}. Top left: ||r|| with the thresholds "
+        f"{rec['description'] or rec['name']}" + _as_run(rec) + ". Top left: ||r|| with the thresholds "
         f"r_low = {rec['r_low']:g}, r_mild = {rec['r_mild']:g}, r_severe = "
         f"{rec['r_severe']:g} N m, time in B shaded yellow, in C red. Top right: r (solid) "
         "and the true collision torque tau_c (dashed) per joint" + _between_samples(out.trace)
         + ". Bottom: task errors (position, orientation) and joint torques.", out.figure_svg)
         for _, _, rec, out in ev.simulated()]
+
+
+def _as_run(rec) -> str:
+    """The contacts as they ran on this robot (the profile may have scaled, turned or
+    compressed what the file wrote, which the description quotes)."""
+    runs = rec.get("contacts_as_run") or []
+    return ("; as run: " + "; ".join(runs)) if runs else ""
 
 
 def _between_samples(trace) -> str:
