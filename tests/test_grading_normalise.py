@@ -99,6 +99,8 @@ ACCEPTED = {
     "I1/I2 =": ("crossover_ratio", "I1/I2 = 23", sp.Integer(23)),
     "crossover_ratio =": ("crossover_ratio", "crossover_ratio = 23", sp.Integer(23)),
     "q2_min^* =": ("q2_min", "q2_min^* = -d_c2", -d_c2),
+    "q2 =": ("q2_max", "q2 = L2", L2),
+    "LaTeX q_2^* =": ("q2_min", Latex(r"q_2^* = -d_{c2}"), -d_c2),
     "unicode name": ("q2_min", "q₂,min = −d_c2", -d_c2),
     "LaTeX ddot q_0": ("qdd0", Latex(r"\ddot{q}_0 = \begin{pmatrix} \tau/(I_1 + I_2 + m_2 q_2^2) \\ F/m_2 \end{pmatrix}"),
                        sp.Matrix([tau / (I1 + I2 + m2 * q2**2), F / m2])),
@@ -148,8 +150,9 @@ def test_every_key_declares_its_names_once_in_the_pack_and_they_canonicalise_apa
         assert key.names and key.name in key.names, key.name
         for name in key.names:
             c = canonical_name(name)
-            # one canonical name means one quantity (tau is shared by the three laws only)
-            if c in seen and c != "tau":
+            # one canonical name means one quantity (tau is shared by the three laws, q2
+            # by its minimiser and maximiser, and nothing else)
+            if c in seen and c not in ("tau", "q2"):
                 assert seen[c] == key.name, (name, seen[c], key.name)
             seen[c] = key.name
 

@@ -84,6 +84,8 @@ from robocheck.analyses.grading.parse import MAX_DEPTH, MAX_DIGITS, MAX_MATRIX, 
 
 #: most tokens of a LaTeX answer
 MAX_TOKENS = 1500
+#: most powers in a row on one base (x^2^2...: each nests the tree one level)
+MAX_SCRIPTS = 4
 
 _GREEK = {"alpha", "beta", "gamma", "delta", "epsilon", "varepsilon", "zeta", "eta", "theta",
           "vartheta", "iota", "kappa", "lambda", "mu", "nu", "xi", "pi", "rho", "sigma", "tau",
@@ -291,6 +293,8 @@ class _Parser:
     # -- grammar
     def top(self):
         node = self.conjunction()
+        if self.grammar == "condition" and self.is_("sym", ","):
+            raise ParseError("LaTeX: join two comparisons with \\land or \\text{and}, not a comma")
         if self.tok is not _END:
             t = self.tok
             what = {"row": "\\\\ (a new row) outside a matrix", "sym": f"{echo(t.value)} here",
@@ -358,13 +362,15 @@ class _Parser:
         return t.kind == "cmd" and t.value not in ("end",)
 
     def postfix(self):
-        node = self.atom()
+        node, powers = self.atom(), 0
         while True:
+            if powers > MAX_SCRIPTS:
+                raise ParseError(f"LaTeX: more than {MAX_SCRIPTS} powers in a row; use parentheses")
             if self.grammar == "law" and self.is_("sym", "(") and _named(node) and self.drop_arguments():
                 continue
             if self.is_("sym", "^"):
                 self.next()
-                node = ("pow", node, self.script())
+                node, powers = ("pow", node, self.script()), powers + 1
             elif self.is_("sym", "_"):
                 base = _unwrap(node)
                 if base[0] == "sym" and base[2] is None:
@@ -590,7 +596,10 @@ class _Parser:
         t = self.tok
         if t.kind in ("num", "letter") and len(t.value) > 1:
             self.split(1)
-        return self.atom()
+        self.enter()  # \sqrt\sqrt\sqrt... nests without braces
+        node = self.atom()
+        self.depth -= 1
+        return node
 
     def function(self, name: str):
         power = None
@@ -932,8 +941,10 @@ def latex_to_text(text: str, grammar: str = "ex1") -> str:
     parser = _Parser(tokens(source), grammar, names)
     if not parser.toks:
         raise ParseError("empty answer")
-    tree = parser.top()
-    return _Emitter(grammar, names).emit(tree)
+    try:
+        return _Emitter(grammar, names).emit(parser.top())
+    except RecursionError:  # a safety net: every nesting is counted against MAX_DEPTH first
+        raise ParseError(f"formula nested too deeply (more than {MAX_DEPTH} levels)") from None
 
 
 def parse_latex_answer(text: str, grammar: str = "ex1"):

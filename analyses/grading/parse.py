@@ -313,8 +313,23 @@ def checked(digits: int, make: Callable[[], Any], node: ast.AST | None = None,
     try:
         return Built(make(), digits)
     except (TypeError, ValueError, ArithmeticError, AttributeError) as exc:
-        what = f"cannot combine these parts ({str(exc).splitlines()[0][:60] if str(exc) else type(exc).__name__})"
+        # sympy's own words, cut at a word and never an exception's class name
+        detail = shortened((str(exc).splitlines() or [""])[0], 60)
+        what = "cannot combine these parts" + (f" ({detail})" if detail else "") + \
+            ": check the shapes and the operators"
         raise refuse(node, source, what) if node is not None else ParseError(what)
+
+
+def shortened(text: str, limit: int) -> str:
+    """``text`` cut at a word boundary to at most ``limit`` characters, with "..." if cut.
+
+    >>> shortened("Matrix size mismatch: (2, 1) + (2, 2)", 24)
+    'Matrix size mismatch:...'
+    """
+    if len(text) <= limit:
+        return text
+    cut = text[:limit].rsplit(" ", 1)[0] if " " in text[:limit] else text[:limit]
+    return cut.rstrip(" ,;(") + "..."
 
 
 def power(base: Built, exponent: Fraction) -> Built:
@@ -594,6 +609,9 @@ def answer_source(raw: Any) -> tuple[str, bool]:
 
 def parse_translated(text: str, grammar: str):
     """Text in the syntax of ``grammar`` (``"ex1"``, ``"law"``, ``"condition"``), parsed."""
+    if len(text) > MAX_TEXT:
+        raise ParseError(f"answer too long once read ({len(text)} characters, at most {MAX_TEXT}): "
+                         "write it shorter, e.g. without repeated terms")
     if grammar == "law":
         from robocheck.analyses.grading.laws import parse_law
 

@@ -138,8 +138,8 @@ answer_keys:
   - {name: g, kind: vector, names: [g, "g(q)"], shape: [2, 1], meaning: "gravity vector g(q) on the plane tilted by alpha"}
   - {name: qdd0, kind: vector, names: [qdd0, ddq, qdd, "ddq(0)", ddq_0, qdd_0, "\\ddot{q}_0", "\\ddot{q}(0)"], shape: [2, 1], meaning: "joint acceleration from rest"}
   - {name: pdd0_norm2, kind: expression, names: [pdd0_norm2, "||ddp_0||^2", "||pdd0||^2", "||ddp||^2", "||ddp(0)||^2", "\\|\\ddot{p}_0\\|^2"], meaning: "||pdd0||^2 from rest for alpha = 0"}
-  - {name: q2_min, kind: expression, names: [q2_min, q2min, "q2_min^*", q_min, "q_min^*", "q_{2,min}^*"], meaning: "minimiser q2* of ||pdd0||^2"}
-  - {name: q2_max, kind: expression, names: [q2_max, q2max, "q2_max^*", q_max, "q_max^*", "q_{2,max}^*"], meaning: "maximiser q2* of h(q2) for the uniform rod"}
+  - {name: q2_min, kind: expression, names: [q2_min, q2, q2min, q_min, "q_{2,min}^*", "q_2^*"], meaning: "minimiser q2* of ||pdd0||^2"}
+  - {name: q2_max, kind: expression, names: [q2_max, q2, q2max, q_max, "q_{2,max}^*", "q_2^*"], meaning: "maximiser q2* of h(q2) for the uniform rod"}
   - {name: crossover_ratio, kind: expression, names: [I1/I2, crossover_ratio, "\\frac{I_1}{I_2}"], meaning: "I1/I2 at which the maximum reaches q2 = L2"}
   - {name: rdot, kind: law, names: [rdot, dr, r_dot, "dr/dt", "\\dot{r}"], meaning: "residual dynamics (10)"}
   - {name: tau_A, kind: law, names: [tau_A, tau], meaning: "control law of state A (11)"}
