@@ -119,6 +119,9 @@ def test_position_is_forward_kinematics_of_a_hand_chain(robot):
     (lambda t: t.replace('<parent link="wrist1_link"/><child link="wrist2_link"/>',
                          '<parent link="upper_arm_link"/><child link="wrist2_link"/>'), "serial"),
     (lambda t: t[: len(t) // 2], "URDF"),
+    # issue 26: a prismatic joint is refused, not called revolute
+    (lambda t: t.replace('<joint name="joint_3" type="revolute">', '<joint name="joint_3" type="prismatic">'),
+     "joint joint_3 is prismatic: Exercise 2's arm is 6R"),
 ])
 def test_bad_robot_files(tmp_path, edit, words):
     p = tmp_path / "bad.urdf"
@@ -127,6 +130,16 @@ def test_bad_robot_files(tmp_path, edit, words):
         rb.load_robot(p)
     msg = str(err.value)
     assert "bad.urdf" in msg and words in msg and "\n" not in msg
+
+
+def test_the_chain_is_described_from_the_model(robot):
+    """The report's sentence on the chain comes from the joints Pinocchio built."""
+    assert rb.chain_text(robot.model) == ("6 revolute joints (joint_1, joint_2, joint_3, joint_4, "
+                                          "joint_5, joint_6) in a serial chain")
+    m = pin.Model()
+    j = m.addJoint(0, pin.JointModelRZ(), pin.SE3.Identity(), "a")
+    m.addJoint(j, pin.JointModelPrismaticUnaligned(1.0, 0.0, 0.0), pin.SE3.Identity(), "b")
+    assert rb.chain_text(m) == "1 revolute joint and 1 prismatic joint (a, b) in a serial chain"
 
 
 def test_missing_frame_and_file(tmp_path):

@@ -203,8 +203,32 @@ def frame_id(model, name: str) -> int:
     return min(ids, key=lambda i: (rank.get(model.frames[i].type, len(rank)), i))
 
 
+def joint_kind(joint) -> str:
+    """``"revolute"`` (about a principal or any axis, bounded or not), ``"prismatic"``, or
+    Pinocchio's name of the joint type.
+
+    >>> joint_kind(pin.JointModelRZ()), joint_kind(pin.JointModelPX())
+    ('revolute', 'prismatic')
+    """
+    name = joint.shortname()
+    if name.startswith(("JointModelR", "JointModelRevolute")):
+        return "revolute"
+    if name.startswith(("JointModelP", "JointModelPrismatic")) and "Planar" not in name:
+        return "prismatic"
+    return name.removeprefix("JointModel")
+
+
+def chain_text(model) -> str:
+    """The arm's chain as the model has it, for the report: ``"6 revolute joints (joint_1,
+    ..., joint_6) in a serial chain"``."""
+    kinds = [joint_kind(model.joints[i]) for i in range(1, model.njoints)]
+    counts = {k: kinds.count(k) for k in dict.fromkeys(kinds)}
+    what = " and ".join(f"{n} {k} joint{'s' * (n != 1)}" for k, n in counts.items())
+    return f"{what} ({', '.join(model.names[1:])}) in a serial chain"
+
+
 def _check_chain(model, where: str) -> None:
-    """6 one-DOF joints in a serial chain, or one line saying what the model is instead."""
+    """6 revolute joints in a serial chain, or one line saying what the model is instead."""
     if model.nv != 6 or model.njoints != 7:
         raise InputError(f"{where}: not a 6-DOF arm: {model.njoints - 1} actuated joints "
                          f"({model.nv} degrees of freedom); robocheck needs 6 one-DOF joints")
@@ -214,6 +238,11 @@ def _check_chain(model, where: str) -> None:
                              f"{model.names[model.parents[i]]}, not {model.names[i - 1]}")
         if model.joints[i].nv != 1:
             raise InputError(f"{where}: joint {model.names[i]} is not a 1-DOF joint")
+        kind = joint_kind(model.joints[i])
+        if kind != "revolute":
+            raise InputError(f"{where}: joint {model.names[i]} is {kind}: Exercise 2's arm is 6R "
+                             "(six revolute joints), and its analyses (the task Jacobian, the "
+                             "joint-space reflex of law (13), the profiles) assume revolute joints")
 
 
 def link_of_joint(model, i: int) -> str:

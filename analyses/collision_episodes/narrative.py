@@ -227,10 +227,12 @@ def sections(ev) -> list[Section]:
 
 
 def _robot_paragraphs(ev) -> list[str]:
+    from robocheck.analyses.arm6r.robot import chain_text
+
     d = ev.spherical_distance
     return [
-        f"Robot: {robot_name(ev)} ({ev.robot.path}), end-effector frame {ev.robot.ee_frame}, 6 revolute "
-        "joints in a serial chain, rigid-body dynamics from Pinocchio (crba, "
+        f"Robot: {robot_name(ev)} ({ev.robot.path}), end-effector frame {ev.robot.ee_frame}, "
+        f"{chain_text(ev.robot.model)}, rigid-body dynamics from Pinocchio (crba, "
         "computeCoriolisMatrix, computeGeneralizedGravity, aba). "
         + (f"The wrist is spherical: the axes of joints 4, 5 and 6 meet in one point "
            f"(distance {round_off(d, 1e-12)} m)." if d < 1e-9 else
