@@ -10,6 +10,8 @@ import time
 
 import pytest
 import sympy as sp
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
 
 from robocheck.analyses.core.symbols import (F, I1, I2, L2, Fmax, Tmax, alpha, d_c2, ddq2, dq1, dq2, g0,
                                              m2, q1, q2, tau)
@@ -255,3 +257,44 @@ def test_messages_name_what_to_write():
         parse_answer("trans_BA", Latex(r"r < r_{low}"))
     with pytest.raises(ParseError, match="not a condition of this exam"):
         parse_answer("trans_BA", Latex(r"\|r\| \neq r_{low}"))
+
+
+# -- property: what sympy's own LaTeX printer writes (in the exam's spellings), the
+#    translator reads back to the same expression; sympy's printer is the oracle
+
+SPELLINGS = {q1: "q_{1}", q2: "q_{2}", dq1: r"\dot{q}_{1}", dq2: r"\dot{q}_{2}", I1: "I_{1}", I2: "I_{2}",
+             m2: "m_{2}", d_c2: "d_{c2}", L2: "L_{2}", g0: "g_{0}", alpha: r"\alpha", tau: r"\tau", F: "F",
+             Tmax: r"T_{\max}", Fmax: r"F_{max}"}
+_leaves = st.one_of(st.sampled_from(sorted(SPELLINGS, key=str)), st.integers(-20, 20).map(sp.Integer),
+                    st.tuples(st.integers(-9, 9), st.integers(1, 9)).map(lambda t: sp.Rational(*t)),
+                    st.just(sp.pi))
+
+
+def _extend(children):
+    return st.one_of(
+        st.tuples(children, children).map(lambda t: t[0] + t[1]),
+        st.tuples(children, children).map(lambda t: t[0] * t[1]),
+        st.tuples(children, children).map(lambda t: t[0] - t[1]),
+        st.tuples(children, st.sampled_from(sorted(SPELLINGS, key=str))).map(lambda t: t[0] / t[1]),
+        st.tuples(children, st.integers(-4, 4)).map(lambda t: t[0] ** t[1]),
+        st.tuples(children, st.sampled_from([sp.Rational(1, 2), sp.Rational(-3, 2), sp.Rational(1, 3)])).map(
+            lambda t: t[0] ** t[1]),
+        children.map(sp.sin), children.map(sp.cos), children.map(sp.tan), children.map(sp.sqrt),
+    )
+
+
+@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+@given(st.recursive(_leaves, _extend, max_leaves=6))
+def test_what_sympy_prints_in_latex_reads_back(expr):
+    assume(not expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo, sp.I) and expr.is_finite is not False)
+    assume(all(not (isinstance(p, sp.Pow) and p.exp.is_Rational and (abs(p.exp.p) > 64 or p.exp.q > 64))
+               for p in sp.preorder_traversal(expr)))
+    assume(all(type(n) in (sp.Symbol, sp.Integer, sp.Rational, sp.Add, sp.Mul, sp.Pow, sp.sin, sp.cos, sp.tan,
+                           type(sp.pi), type(sp.S.Half), type(sp.S.One), type(sp.S.NegativeOne), type(sp.S.Zero))
+               for n in sp.preorder_traversal(expr)))
+    text = sp.latex(expr, symbol_names=SPELLINGS)
+    assume(len(text) <= MAX_TEXT)
+    got = parse_latex_answer(text)
+    if got != expr:  # the same value, grouped otherwise by sympy's evaluation: compare at points
+        point = {s: sp.Rational(k + 2, 7) for k, s in enumerate(SPELLINGS)}
+        assert sp.N((got - expr).subs(point), 30) == pytest.approx(0, abs=1e-20), text

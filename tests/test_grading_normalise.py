@@ -214,7 +214,7 @@ STILL_REFUSED = {
     "prose": ("M", "the mass matrix is diagonal", "this reads as prose"),
     "prose before a formula": ("q2_min", "the minimum is at q2 = -d_c2", "this reads as prose"),
     "prose in LaTeX": ("q2_min", Latex(r"\text{the minimum is } -d_{c2}"), "reads as prose"),
-    "not": ("trans_BA", "not norm_r >= r_low", "use < <= > >="),
+    "not": ("trans_BA", "not norm_r >= r_low", "'not' is not read: write the comparison the other way round"),
 }
 
 

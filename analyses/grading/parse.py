@@ -68,6 +68,7 @@ import ast
 import difflib
 import functools
 import re
+import warnings
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any, Callable
@@ -149,7 +150,9 @@ def read_tree(text: Any, limit: int = MAX_TEXT) -> tuple[ast.expr, str]:
     """
     source = bounded_text(text, limit=limit)
     try:
-        tree = ast.parse(source, mode="eval")
+        with warnings.catch_warnings():  # "invalid decimal literal" and such: the refusal says it
+            warnings.simplefilter("ignore", SyntaxWarning)
+            tree = ast.parse(source, mode="eval")
     except SyntaxError as exc:
         where = f" at column {exc.offset}" if exc.offset and "nested" not in exc.msg else ""
         raise ParseError(f"not a formula: {exc.msg}{where}") from None
@@ -648,6 +651,8 @@ def _parse_uncached(key: str, raw: Any):
         else:
             if grammar == "condition":
                 text = normalise.read_norms(text)
+                if re.search(r"\bnot\b", text):
+                    raise ParseError(normalise.REFUSED["¬"].replace("'¬' (not)", "'not'"))
             text = normalise.explicit_products(text, grammar)
         return parse_translated(text, grammar)
     except ParseError as exc:
