@@ -29,3 +29,16 @@
   {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
 14-nadia.yaml:
   {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 0, q2_min: 0, q2_max: 0, crossover_ratio: 0, rdot: 0, tau_A: 0, tau_B: 0, tau_C: 0, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+# second batch, written and committed before it was graded
+15-omar.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+16-paula.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+17-quentin.yaml:
+  {M: 2, c: 2, g: 0, qdd0: 2, pdd0_norm2: 0, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 0, tau_B: 1.5, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+18-rui.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+19-sara.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+20-tomas.yaml:
+  {M: 2, c: 0, g: 1, qdd0: 1, pdd0_norm2: 0, q2_min: 0, q2_max: 0, crossover_ratio: 0, rdot: 0, tau_A: 2, tau_B: 0, tau_C: 1, trans_AB: 0.5, trans_AC: 1, trans_BC: 1, trans_BA: 1}

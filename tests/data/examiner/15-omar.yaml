@@ -1,0 +1,20 @@
+# function notation from the lecture notes: M(q), g(q), C(q, dq); * between a gain and a vector
+student: "Omar Farouk"
+exam: robotics2-2017-09-21
+answers:
+  M: "M(q) = [[I1 + I2 + m2*q2^2, 0], [0, m2]]"
+  c: "c(q, dq) = [2*m2*q2*dq1*dq2, -m2*q2*dq1^2]"
+  g: "g(q) = [m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"
+  qdd0: "[(tau - m2*g0*sin(alpha)*q2*cos(q1))/(I1 + I2 + m2*q2^2), (F - m2*g0*sin(alpha)*sin(q1))/m2]"
+  pdd0_norm2: "(F/m2)^2 + (tau*(q2 + d_c2)/(I1 + I2 + m2*q2^2))^2"
+  q2_min: "q2 = -d_c2"
+  q2_max: "q2 = sqrt(I1/m2 + L2^2/3) - L2/2"
+  crossover_ratio: "I1 = 23*I2"
+  rdot: "K*(tau_c - r)"
+  tau_A: "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) + C @ dq + g + tau_f"
+  tau_B: "J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0"
+  tau_C: "g + K_r*r"
+  trans_AB: "r_mild <= norm_r < r_severe"
+  trans_AC: "norm_r >= r_severe"
+  trans_BC: "norm_r >= r_severe"
+  trans_BA: "norm_r < r_low"

@@ -1,0 +1,20 @@
+# a phone again: Greek letters and symbols typed straight, ≥ and ≤, unicode minus
+student: "Rui Chen"
+exam: robotics2-2017-09-21
+answers:
+  M: "[[I1 + I2 + m2*q2², 0], [0, m2]]"
+  c: "[2*m2*q2*dq1*dq2, −m2*q2*dq1²]"
+  g: "[m2*g0*sin(α)*q2*cos(q1), m2*g0*sin(α)*sin(q1)]"
+  qdd0: "[(τ − m2*g0*sin(α)*q2*cos(q1))/(I1 + I2 + m2*q2²), (F − m2*g0*sin(α)*sin(q1))/m2]"
+  pdd0_norm2: "F²/m2² + τ²*(q2 + d_c2)²/(I1 + I2 + m2*q2²)²"
+  q2_min: "−d_c2"
+  q2_max: "−L2/2 + √(L2²/3 + I1/m2)"
+  crossover_ratio: "23"
+  rdot: "K @ (τ_c − r)"
+  tau_A: "M @ inv(J) @ (ddx_d + K_D @ (dx_d − J @ dq) + K_P @ (x_d − f) − Jdot @ dq) + C @ dq + g + τ_f"
+  tau_B: "J_p.T @ Λ @ (ddp_d + K_Dp @ (dp_d − J_p @ dq) + K_Pp @ (p_d − f_p) − Jdot_p @ dq + J_p @ inv(M) @ (C @ dq + g + τ_f)) + (I − J_p.T @ Λ @ J_p @ inv(M)) @ τ_0"
+  tau_C: "g + K_r @ r"
+  trans_AB: "r_mild ≤ norm_r < r_severe"
+  trans_AC: "norm_r ≥ r_severe"
+  trans_BC: "norm_r ≥ r_severe"
+  trans_BA: "norm_r < r_low"

@@ -1,0 +1,20 @@
+# a strong student who writes the conditions her own way
+student: "Sara Lindqvist"
+exam: robotics2-2017-09-21
+answers:
+  M: "[[I1 + I2 + m2*q2**2, 0], [0, m2]]"
+  C: "[[0, 2*m2*q2*dq1], [-m2*q2*dq1, 0]]"
+  g: "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"
+  qdd0: "[(tau - m2*g0*sin(alpha)*q2*cos(q1))/(I1 + I2 + m2*q2**2), (F - m2*g0*sin(alpha)*sin(q1))/m2]"
+  pdd0_norm2: "F**2/m2**2 + (q2 + d_c2)**2*tau**2/(I1 + I2 + m2*q2**2)**2"
+  q2_min: "-d_c2"
+  q2_max: "-L2/2 + sqrt(L2**2/4 + I1/m2 + L2**2/12)"
+  crossover_ratio: "23"
+  rdot: "K @ (tau_c - r)"
+  tau_A: "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) + C @ dq + g + tau_f"
+  tau_B: "J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0"
+  tau_C: "g + K_r @ r"
+  trans_AB: "norm_r < r_severe and r_mild <= norm_r"
+  trans_AC: "not norm_r < r_severe"
+  trans_BC: "r_severe <= norm_r"
+  trans_BA: "norm_r < r_low"

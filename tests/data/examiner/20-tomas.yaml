@@ -1,0 +1,20 @@
+# the lowest scores of the class: partial work, signs and factors wrong
+student: "Tomás Novak"
+exam: robotics2-2017-09-21
+answers:
+  M: "[[I1 + I2 + m2*q2**2, 0], [0, m2]]"
+  c: "[-2*m2*q2*dq1*dq2, m2*q2*dq1**2]"
+  g: "[m2*g0*sin(alpha)*q2*cos(q1), 0]"
+  qdd0: "[tau/(I1 + I2 + m2*q2**2), (F - m2*g0*sin(alpha)*sin(q1))/m2]"
+  pdd0_norm2: "F**2/m2**2"
+  q2_min: "-L2"
+  q2_max: ""
+  crossover_ratio: ""
+  rdot: "-K @ r"
+  tau_A: "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) + C @ dq + g + tau_f"
+  tau_B: ""
+  tau_C: "g + K_r @ r"
+  trans_AB: "norm_r >= r_mild"
+  trans_AC: "norm_r >= r_severe"
+  trans_BC: "norm_r >= r_severe"
+  trans_BA: "norm_r < r_mild"
