@@ -131,6 +131,18 @@ def test_the_official_laws_in_latex_are_judged_correct():
         assert judge(key, Latex(forms[0])).verdict.value == "correct", key
 
 
+def test_bold_and_styled_names_and_arguments_after_a_name():
+    assert parse_answer("tau_C", Latex(r"\boldsymbol{\tau}_C = \boldsymbol{g}(\boldsymbol{q}) + \boldsymbol{K}_r "
+                                       r"\boldsymbol{r}")) == parse_answer("tau_C", "g + K_r @ r")
+    assert parse_answer("rdot", Latex(r"\dot{\mathbf{r}} = \mathbf{K}(\boldsymbol{\tau}_c - \mathbf{r})")) \
+        == parse_answer("rdot", "K @ (tau_c - r)")
+    assert parse_answer("trans_BA", Latex(r"\|\mathbf{r}(t)\| < r_\text{low}")) == parse_answer("trans_BA", "norm_r < r_low")
+    assert parse_answer("M", Latex(r"\mathbf{M}(\mathbf{q}) = \left[\begin{array}{cc} I_1+I_2+m_2q_2^2 & 0 \\ 0 & m_2 "
+                                   r"\end{array}\right]")) == sp.Matrix([[I1 + I2 + m2 * q2**2, 0], [0, m2]])
+    with pytest.raises(ParseError, match="did you mean K_r"):
+        parse_answer("tau_C", Latex(r"g + K_R r"))
+
+
 def test_reading_a_law_juxtaposition_is_the_matrix_product_a_number_scales():
     assert latex_to_text(r"2 K_r r", "law") == "2*(K_r @ r)"
     assert parse_answer("tau_C", Latex(r"g + 0.5 K_r r")) == parse_answer("tau_C", "g + 0.5*(K_r @ r)")

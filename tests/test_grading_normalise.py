@@ -186,6 +186,11 @@ JUXTAPOSED = {
                          "M @ inv(J) @ (ddx_d - Jdot @ dq) + C @ dq + g + tau_f"),
     "a law: transposes": ("tau_B", "J_p.T Lambda J_p", "J_p.T @ Lambda @ J_p"),
     "a condition": ("trans_BA", "norm_r < 0.5 (r_low + r_mild)", "norm_r < 0.5*(r_low + r_mild)"),
+    "a law: ^T and ^-1 as in LaTeX": ("tau_B", "(I - J_p^T Lambda J_p M^-1) tau_0",
+                                      "(I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0"),
+    "a law: ^(-1) and ^{T}": ("tau_B", "J_p^{T} Lambda J_p M^(-1) tau_0", "J_p.T @ Lambda @ J_p @ inv(M) @ tau_0"),
+    "a law: unicode transpose and inverse": ("tau_B", "J_pᵀ Λ J_p M⁻¹ τ_0", "J_p.T @ Lambda @ J_p @ inv(M) @ tau_0"),
+    "a condition: &&": ("trans_AB", "||r|| >= r_mild && ||r|| < r_severe", "norm_r >= r_mild and norm_r < r_severe"),
 }
 
 

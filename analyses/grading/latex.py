@@ -45,7 +45,7 @@ What is read (anything else is refused, naming it):
   (``*`` next to a plain number), ``X^T``, ``X^{T}``, ``X^\top`` the
   transpose, ``X^{-1}`` the inverse, ``X^{-T}`` both, a division only by a
   number, and a name followed by its arguments ``M(q)``, ``C(q, \dot q)``,
-  ``p_d(t)`` is the name;
+  ``p_d(t)`` is the name (on condition keys too: ``\|r(t)\|``);
 - on condition keys: ``\|r\|``, ``\lVert r \rVert``, ``\left\| r \right\|``,
   ``|r|``, ``\lvert r \rvert``, ``\mathrm{norm}(r)`` are ``norm_r``; ``< > \lt
   \gt \le \leq \leqslant \ge \geq \geqslant``, chained (``r_{mild} \le \|r\| <
@@ -366,7 +366,7 @@ class _Parser:
         while True:
             if powers > MAX_SCRIPTS:
                 raise ParseError(f"LaTeX: more than {MAX_SCRIPTS} powers in a row; use parentheses")
-            if self.grammar == "law" and self.is_("sym", "(") and _named(node) and self.drop_arguments():
+            if self.grammar != "ex1" and self.is_("sym", "(") and _named(node) and self.drop_arguments():
                 continue
             if self.is_("sym", "^"):
                 self.next()
@@ -767,9 +767,9 @@ class _Emitter:
             raise ParseError("a condition compares the norm of r: write \\|r\\| (or norm_r), not r")
         if base == "T" and not sub:
             raise ParseError("LaTeX: ^T is a transpose, read only as an exponent (J^T)")
-        guess = (f"{base}_{sub}" if sub else base)
-        close = difflib.get_close_matches(("d" * dots) + guess.replace("_", ""),
-                                          sorted(self.names), n=1, cutoff=0.5)
+        guess = ("d" * dots) + (f"{base}_{sub}" if sub else base)
+        close = (difflib.get_close_matches(guess, sorted(self.names), n=1, cutoff=0.6)
+                 or difflib.get_close_matches(guess.replace("_", ""), sorted(self.names), n=1, cutoff=0.5))
         hint = f"; did you mean {close[0]}?" if close else ""
         kind = {"ex1": "the exam's symbols", "law": "the exam's matrices",
                 "condition": "norm_r r_low r_mild r_severe"}[self.grammar]

@@ -53,6 +53,8 @@ what is accepted.  Nothing here evaluates anything.
    ``write sin(q1)``; on a law key a documented name followed by its
    arguments, ``M(q)``, ``C(q, dq)``, ``p_d(t)``, is that name.  Nothing is
    inserted before ``[`` (``[a, b] [c, d]`` is a forgotten comma, not a product).
+   On a law key ``X^T`` is ``X.T`` and ``X^-1`` (``X^(-1)``) is ``inv(X)``, as in
+   LaTeX; on a condition key ``&&`` is ``and``.
 
 5. Prose (:func:`refuse_prose`): a text with two or more words that are not
    names of the exam (``the inertia matrix is ...``) is refused with what to
@@ -207,14 +209,18 @@ def canonical_name(text: str) -> str:
     ('c(qdq)', 'I1/I2', 'I1/I2')
     >>> canonical_name(r"\|\ddot{p}_0\|^2") == canonical_name("norm(ddp_0)**2")
     True
+    >>> canonical_name(r"\boldsymbol{\tau}_C"), canonical_name(r"\dot{\mathbf{r}}")
+    ('tauC', 'dr')
     """
     s = normalise_unicode(text, latex=True)
     s = _SPACING.sub("", s)
+    s = _STYLE.sub("", s)
+    for _ in range(3):  # {{r}} left by a style inside a group
+        s = re.sub(r"\{\s*(\{[^{}]*\})\s*\}", r"\1", s)
     s = re.sub(r"\\[dt]?frac\s*\{([^{}]*)\}\s*\{([^{}]*)\}", r"\1/\2", s)
     s = _DOTS.sub(lambda m: ("dd" if m[1] == "ddot" else "d") + (m[2] or m[3]), s)
     s = re.sub(r"\\(?:lVert|rVert|Vert|\|)", "||", s)
     s = re.sub(r"\\(?:left|right|big|Big|bigl|bigr|Bigl|Bigr)\b", "", s)
-    s = _STYLE.sub("", s)
     s = s.replace("\\", "").replace("**", "^")
     s = re.sub(r"norm\s*\(([^()]*)\)", r"||\1||", s)
     s = re.sub(r"\^\s*\{?\s*\*\s*\}?", "", s)
@@ -300,6 +306,8 @@ def explicit_products(text: str, grammar: str) -> str:
     'm2*q2*(q2 + d_c2)*sin(q1)'
     >>> explicit_products("J.T Lambda (ddp_d - Jdot_p dq)", "law")
     'J.T @ Lambda @ (ddp_d - Jdot_p @ dq)'
+    >>> explicit_products("J_p^T Lambda J_p M^-1", "law")
+    'J_p.T @ Lambda @ J_p @ inv(M)'
     >>> explicit_products("sin q1", "ex1")
     Traceback (most recent call last):
     ...
@@ -315,10 +323,16 @@ def explicit_products(text: str, grammar: str) -> str:
                 raise ParseError(f"a product sign {echo(m[0])} stands between two factors: "
                                  "write K_r·r or K_r @ r")
         text = sign.sub(" ", text)
+    if grammar == "condition":
+        text = text.replace("&&", " and ")
     if grammar == "law":
         from robocheck.analyses.grading.laws import law_names
 
         names = set(law_names())
+        # X^T and X^-1 as students write them: X.T and inv(X), as in LaTeX
+        text = re.sub(r"(\b[A-Za-z_]\w*|\))\s*\^\s*(?:T\b|\{\s*T\s*\})", r"\1.T", text)
+        text = re.sub(r"\b([A-Za-z_]\w*)\s*\^\s*(?:-\s*1\b|\(\s*-\s*1\s*\)|\{\s*-\s*1\s*\})",
+                      r"inv(\1)", text)
         text = re.sub(r"\b([A-Za-z_]\w*)\s*" + _LAW_ARGUMENTS.pattern,
                       lambda m: m[1] if m[1] in names else m[0], text)
     tokens = [(m.lastgroup, m.group()) for m in _TOKEN.finditer(text)]

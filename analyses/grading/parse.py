@@ -583,7 +583,7 @@ def _hashable(raw: Any) -> bool:
 
 @functools.lru_cache(maxsize=64)
 def _parse_answer(key: str, raw: Any):
-    # cached: a judged answer is parsed again for typesetting (LaTeX takes ~0.3 s);
+    # cached: a judged answer is parsed again for typesetting (the worker, then the report);
     # the objects built are immutable (sympy, frozen dataclasses), so sharing is safe
     return _parse_uncached(key, raw)
 
