@@ -91,7 +91,6 @@ def test_the_tree_is_what_was_written():
 
 
 @pytest.mark.parametrize("text, reason", [
-    ("K_r * r", "use @ for the matrix product"),
     ("M ** 2", "'**' not allowed"),
     ("M.I", "only X.T"),
     ("M.__class__", "only X.T"),
@@ -132,3 +131,16 @@ def _extend(children):
 def test_printed_laws_parse_back_to_the_same_tree(text):
     law = parse_law(text)
     assert parse_law(law_text(law)) == law, law_text(law)
+
+
+def test_a_star_between_matrices_is_their_product():
+    """Students write K_r*r for K_r r; the laws have no elementwise product, so * between
+    two matrices is the matrix product (a number times a matrix stays a scaling), and the
+    shapes are checked as for @."""
+    import numpy as np
+
+    assert parse_law("g + K_r*r") == parse_law("g + K_r @ r")
+    assert parse_law("2*K_r*r") == parse_law("2*K_r @ r")
+    assert parse_law("M*inv(J)*(ddx_d - Jdot*dq)") == parse_law("M @ inv(J) @ (ddx_d - Jdot @ dq)")
+    with pytest.raises(LawEvaluationError, match=r"\(6, 6\) @ \(3, 3\)"):
+        evaluate(parse_law("J.T * Lambda"), {"J": np.eye(6), "Lambda": np.eye(3)})

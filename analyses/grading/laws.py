@@ -5,8 +5,8 @@ An answer such as ``J.T @ Lambda @ (ddx_d - Jdot @ dq) + g`` is parsed
 evaluated as Python) into frozen dataclasses -- :class:`Name`,
 :class:`Add`, :class:`Neg`, :class:`Scale`, :class:`MatMul`, :class:`Inv`,
 :class:`Transpose` -- over the documented names (:func:`law_names`: the pack's), with
-``@`` for the matrix product, ``inv(X)``, ``X.T``, ``+ -``, and ``*`` or
-``/`` by a plain number.  A tree can be
+``@`` (or ``*``, as students write it: the laws hold no elementwise product) for the
+matrix product, ``inv(X)``, ``X.T``, ``+ -``, ``*`` or ``/`` by a plain number.  A tree can be
 
 - evaluated with :func:`evaluate` given ``name -> ndarray`` (vectors are
   columns; a 1-D array is taken as one), with shapes checked: a mismatch is
@@ -120,10 +120,8 @@ def parse_law(text, names=None) -> Law:
 
     >>> parse_law("M @ inv(J) @ (ddx_d - Jdot @ dq) + C @ dq + g + tau_f")  # doctest: +ELLIPSIS
     Add(terms=(MatMul(factors=(Name(name='M'), Inv(arg=Name(name='J')), Add(...))), ...))
-    >>> parse_law("K_r * r")
-    Traceback (most recent call last):
-    ...
-    robocheck.analyses.grading.parse.ParseError: * multiplies by a number; use @ for the matrix product: "K_r * r"
+    >>> parse_law("K_r * r") == parse_law("K_r @ r")  # * between matrices is their product
+    True
     """
     node, source = read_tree(text)
     law = _LawBuilder(source, tuple(law_names() if names is None else names)).build(node)
@@ -192,7 +190,9 @@ class _LawBuilder:
             if isinstance(a, Fraction) or isinstance(b, Fraction):
                 factor, law = (a, b) if isinstance(a, Fraction) else (b, a)
                 return _scale(factor, law)
-            raise refuse(node, self.source, "* multiplies by a number; use @ for the matrix product")
+            # the exam writes a product by juxtaposition and means the matrix product, as
+            # a student's K_r*r does: there is no elementwise product in these laws
+            return MatMul(_factors(a) + _factors(b))
         if isinstance(op, ast.Div):
             if not isinstance(b, Fraction) or b == 0:
                 raise refuse(node, self.source, "/ only by a nonzero number; write inv(X) for an inverse")
