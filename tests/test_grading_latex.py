@@ -310,3 +310,15 @@ def test_what_sympy_prints_in_latex_reads_back(expr):
     if got != expr:  # the same value, grouped otherwise by sympy's evaluation: compare at points
         point = {s: sp.Rational(k + 2, 7) for k, s in enumerate(SPELLINGS)}
         assert sp.N((got - expr).subs(point), 30) == pytest.approx(0, abs=1e-20), text
+
+
+@pytest.mark.parametrize("key, text", [("tau_C", "M(" * 25 + "r" + ")" * 25),
+                                       ("trans_AB", r"\|" + "r(" * 25 + "t" + ")" * 25 + r"\| < r_{low}"),
+                                       ("q2_min", r"\sin(" * 25 + "q_1" + ")" * 25)])
+def test_nested_arguments_are_read_in_linear_time(key, text, timed):
+    # a name followed by (...) is checked for arguments by a scan, not a trial parse, which
+    # took exponential time on nested M(M(M(...))) (1.1 s at 14 levels, 6.9 s at 18)
+    try:
+        parse_answer(key, Latex(text))
+    except ParseError as exc:
+        assert "\n" not in exc.reason

@@ -391,19 +391,37 @@ class _Parser:
                 return node
 
     def drop_arguments(self) -> bool:
-        """On a law key, ``M(q)``, ``C(q, \\dot q)``, ``p_d(t)``, ``J^{-1}(q)``: the
-        arguments after a name are skipped (True), unless they are not ``q``, ``\\dot q``, ``t``."""
-        save, depth, closers = self.i, self.depth, len(self.closers)
-        try:
-            group = self.group("(", ")")
-        except ParseError:
-            group = ("group", ("num", "0"))
-        items = group[1] if group[0] == "tuple" else [group[1]]
-        if all(_unwrap(x)[0] == "sym" and resolve(_unwrap(x)[1], _unwrap(x)[2], _unwrap(x)[3],
-                                                  {"q", "dq", "t"}) for x in items):
-            return True
-        self.i, self.depth = save, depth
-        del self.closers[closers:]
+        """On law and condition keys, ``M(q)``, ``C(q, \\dot q)``, ``p_d(t)``, ``J^{-1}(q)``:
+        the arguments after a name are skipped (True) when they are ``q``, ``\\dot q``, ``t``.
+
+        A linear scan of the tokens, no parse: trying a parse here at every name would
+        take exponential time on nested ``M(M(M(...)))``.
+        """
+        toks, j, seen = self.toks, self.i + 1, False
+        while j < len(toks):
+            t = toks[j]
+            if t.kind == "sym" and t.value == ")":
+                if seen:
+                    self.i = j + 1
+                return seen
+            if t.kind == "letter" and t.value in ("q", "t", "dq"):
+                seen, j = True, j + 1
+            elif t.kind == "cmd" and t.value == "dot":
+                k = j + 1
+                braced = k < len(toks) and toks[k].kind == "sym" and toks[k].value == "{"
+                k += braced
+                if not (k < len(toks) and toks[k].kind == "letter" and toks[k].value == "q"):
+                    return False
+                k += 1
+                if braced:
+                    if not (k < len(toks) and toks[k].kind == "sym" and toks[k].value == "}"):
+                        return False
+                    k += 1
+                seen, j = True, k
+            elif t.kind == "sym" and t.value == ",":
+                j += 1
+            else:
+                return False
         return False
 
     def script(self):
