@@ -324,3 +324,19 @@ def test_a_fifo_and_a_dev_zero_link_in_a_folder_are_skipped_and_listed(tmp_path)
     assert set(skipped) == {"dir.yaml", "pipe.yaml", "zero.yaml"}
     assert "named pipe" in skipped["pipe.yaml"] and "/dev/zero" in skipped["zero.yaml"]
     assert "folder" in skipped["dir.yaml"] and all("not read" in r for r in skipped.values())
+
+
+def test_frequent_errors_count_the_errors_named_beside_another():
+    """An answer with two errors gets no credit for either (the rubric's rules need the one
+    difference) but the class summary still counts both, once each."""
+    from robocheck.analyses.grading.grade import ClassResult, GradedSubmission
+    from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
+
+    two = AnswerJudgement("c", Verdict.INCORRECT, 0.0, 2.0, "numeric", "two errors",
+                          {"named": ["coriolis_factor_2", "coriolis_sign"]})
+    one = AnswerJudgement("c", Verdict.INCORRECT, 1.0, 2.0, "numeric", "one error",
+                          {"recognised": ["coriolis_factor_2"], "named": ["coriolis_factor_2"]})
+    subs = [GradedSubmission(f"{i}.yaml", "s", "graded", "", 0.0, 25.0, [j])
+            for i, j in enumerate((two, one))]
+    assert dict(ClassResult(subs, "default", 25.0).frequent_errors) == {
+        "coriolis_factor_2": 2, "coriolis_sign": 1}

@@ -435,9 +435,11 @@ class ClassResult:
 
     @property
     def frequent_errors(self) -> list[tuple[str, int]]:
-        # notes on accepted answers (no_hysteresis, boundary_case_ignored) count too
+        # notes on accepted answers (no_hysteresis, boundary_case_ignored) count too, and the
+        # errors named beside another one (``named``: not credited, still made)
         counts = Counter(r for s in self.graded for e in s.entries
-                         for r in (e.evidence.get("recognised") or []))
+                         for r in dict.fromkeys((e.evidence.get("named") or [])
+                                                + (e.evidence.get("recognised") or [])))
         return sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))
 
     @property
