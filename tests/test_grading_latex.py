@@ -215,7 +215,6 @@ HOSTILE = {
     "mismatched environment": r"\begin{pmatrix} q_1 \end{bmatrix}",
     "comment": r"q_1 % \input{x}",
     "lone backslash": "q_1 \\",
-    "dollar inside": r"q_1 $ q_2",
     "not text": 3,
     "nested norms": r"\|\|\|r\|\|\|",
     "inverse sine": r"\sin^{-1} q_1",
@@ -322,3 +321,13 @@ def test_nested_arguments_are_read_in_linear_time(key, text, timed):
         parse_answer(key, Latex(text))
     except ParseError as exc:
         assert "\n" not in exc.reason
+
+
+def test_math_mode_wrappers_and_a_full_stop_are_not_part_of_the_answer():
+    official = parse_answer("tau_C", "g + K_r @ r")
+    for text in (r"$\tau_C = g + K_r r$.", r"\[ \tau_C = g + K_r r \]", r"\( g + K_r r \)",
+                 r"\begin{equation} \tau_C &= g + K_r r. \end{equation}", r"$$g + K_r\, r$$",
+                 r"\begin{align*} \tau &= g(q) + K_r r \end{align*}"):
+        assert parse_answer("tau_C", text) == official, text
+    assert parse_answer("q2_min", "-d_c2.") == -d_c2
+    assert parse_answer("q2_min", "2.") == 2

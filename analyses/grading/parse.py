@@ -597,6 +597,8 @@ def answer_source(raw: Any) -> tuple[str, bool]:
 
     >>> answer_source("  $q_1$ "), answer_source("q1"), answer_source(r"\\frac{1}{2}")
     (('q_1', True), ('q1', False), ('\\\\frac{1}{2}', True))
+    >>> answer_source(r"\\begin{equation} \\tau_C &= g + K_r r. \\end{equation}")
+    ('\\\\tau_C = g + K_r r', True)
     """
     latex_text = getattr(raw, "latex", None)
     latex = isinstance(latex_text, str)
@@ -605,9 +607,20 @@ def answer_source(raw: Any) -> tuple[str, bool]:
         if len(text) > len(opening) + len(closing) and text.startswith(opening) and text.endswith(closing):
             text, latex = text[len(opening):-len(closing)].strip(), True
             break
+    latex = latex or "\\" in text
+    if latex:
+        # math-mode wrappers say nothing about the answer: $ inside, equation/align
+        # environments, the & of an aligned "&="
+        text = _MATH_WRAPPERS.sub(" ", text.replace("$", " ")).replace("&=", "=").strip()
+    # a sentence's full stop (or comma) after the answer
+    if not re.search(r"(?<![\w.])\d+\.\s*$", text):  # (not the point of a number: 2.)
+        text = re.sub(r"\s*[.,;]\s*$", "", text)
     if not text:
         raise ParseError("empty answer")
-    return text, latex or "\\" in text
+    return text, latex
+
+
+_MATH_WRAPPERS = re.compile(r"\\(?:begin|end)\s*\{(?:equation|align|gather|displaymath|math|split)\*?\}")
 
 
 def parse_translated(text: str, grammar: str):
