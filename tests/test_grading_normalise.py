@@ -64,7 +64,6 @@ def test_unicode_in_latex_answers_follows_the_same_table():
 REFUSED_CHARS = {
     "not equal": ("trans_BA", "norm_r ≠ r_low", "not a condition of this exam: use < <= > >="),
     "or": ("trans_BA", "norm_r < r_low ∨ norm_r > r_severe", "'∨' (or) is not read"),
-    "not": ("trans_BA", "¬(norm_r >= r_low)", "'¬' (not) is not read"),
     "approximately": ("q2_min", "q2 ≈ 0", "write the exact value"),
     "an arrow": ("q2_min", "q1 → q2", "has no reading in an answer"),
     "a CJK character": ("q2_min", "q1 + 中", "has no reading in an answer"),
@@ -219,7 +218,13 @@ STILL_REFUSED = {
     "prose": ("M", "the mass matrix is diagonal", "this reads as prose"),
     "prose before a formula": ("q2_min", "the minimum is at q2 = -d_c2", "this reads as prose"),
     "prose in LaTeX": ("q2_min", Latex(r"\text{the minimum is } -d_{c2}"), "reads as prose"),
-    "not": ("trans_BA", "not norm_r >= r_low", "'not' is not read: write the comparison the other way round"),
+    "not before an and": ("trans_AB", "not (norm_r < r_mild or norm_r >= r_severe)",
+                          "write the comparison the other way round"),
+    "not before a chain": ("trans_AB", "not r_mild <= norm_r < r_severe", "write the comparison the other way round"),
+    "not in LaTeX before a chain": ("trans_AB", Latex(r"\lnot r_{mild} \le \|r\| < r_{severe}"),
+                                    "write the comparison the other way round"),
+    "not on an Exercise 1 key": ("q2_min", "not q1 < 2", "not"),
+    "a ratio the other way up": ("crossover_ratio", "I2 = I1/23", "or I1/I2 = ..."),
 }
 
 
@@ -229,6 +234,33 @@ def test_what_is_still_refused_says_what_to_write(key, raw, message):
         parse_answer(key, raw)
     assert message in info.value.reason
     assert "\n" not in info.value.reason
+
+
+NOT = {
+    "text": ("trans_AC", "not norm_r < r_severe", "write norm_r >= r_severe (the same set of values)"),
+    "text, parenthesised": ("trans_BA", "not (norm_r >= r_low)", "write norm_r < r_low"),
+    "text, inside an and": ("trans_AB", "norm_r >= r_mild and not norm_r >= r_severe",
+                            "write norm_r >= r_mild and norm_r < r_severe"),
+    "unicode": ("trans_AC", "¬(‖r‖ < r_severe)", "write norm_r >= r_severe"),
+    "LaTeX lnot": ("trans_AC", Latex(r"\lnot (\|r\| < r_{severe})"), "write norm_r >= r_severe"),
+    "LaTeX neg": ("trans_BA", Latex(r"\neg \|r\| \ge r_{low}"), "write norm_r < r_low"),
+    "LaTeX text not": ("trans_BA", Latex(r"\text{not}\ \|r\| > r_{low}"), "write norm_r <= r_low"),
+}
+
+
+@pytest.mark.parametrize("key, raw, message", NOT.values(), ids=NOT.keys())
+def test_not_is_refused_with_the_comparison_turned_round_as_what_to_write(key, raw, message):
+    # 'not' stays refused (conditions.py's decision); the message gives the same set of
+    # ||r|| values written the other way round
+    with pytest.raises(ParseError) as info:
+        parse_answer(key, raw)
+    assert message in info.value.reason
+
+
+@pytest.mark.parametrize("raw", ["I1 = 23*I2", "I1 = 23 I2", Latex(r"I_1 = 23 I_2"), Latex(r"I_{1} = 23\,I_{2}")])
+def test_a_ratio_stated_as_an_equation_is_its_value(raw):
+    # the pack names the quantity I1/I2; "I1 = 23*I2" states it (the examiner: full marks)
+    assert parse_answer("crossover_ratio", raw) == 23
 
 
 def test_diag_is_read_as_a_diagonal_matrix():

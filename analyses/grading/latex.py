@@ -49,7 +49,8 @@ What is read (anything else is refused, naming it):
 - on condition keys: ``\|r\|``, ``\lVert r \rVert``, ``\left\| r \right\|``,
   ``|r|``, ``\lvert r \rvert``, ``\mathrm{norm}(r)`` are ``norm_r``; ``< > \lt
   \gt \le \leq \leqslant \ge \geq \geqslant``, chained (``r_{mild} \le \|r\| <
-  r_{severe}``), and ``\land \wedge \text{and}``;
+  r_{severe}``), and ``\land \wedge \text{and}``; ``\lnot \neg \text{not}``
+  are refused as in text, with the comparison turned round as what to write;
 - on Exercise 1 keys a matrix times a scalar (``m_2 \begin{pmatrix} ...
   \end{pmatrix}``), a row matrix or a tuple transposed (``(a, b)^T``) as a
   column, ``\operatorname{diag}(a, b)``.
@@ -107,8 +108,6 @@ _REFUSED = {
     "ne": "'\\ne' is not a condition of this exam: use < \\le > \\ge",
     "lor": "'or' is not read: a condition is one comparison, a chain, or several joined by \\land",
     "vee": "'or' is not read: a condition is one comparison, a chain, or several joined by \\land",
-    "neg": "'not' is not read: write the comparison the other way round (< for \\ge)",
-    "lnot": "'not' is not read: write the comparison the other way round (< for \\ge)",
     "approx": "'\\approx' is not read: write the exact value",
     "infty": "\\infty is not a value of this exam",
 }
@@ -178,6 +177,8 @@ def tokens(text: str) -> list[_Tok]:
                     content = word[1]
                     if content in ("and", "und", "et"):
                         add("and", "and", i, word.end())
+                    elif content == "not":
+                        add("not", "not", i, word.end())
                     elif content in ("or",):
                         raise ParseError(_REFUSED["lor"])
                     elif " " in content:
@@ -207,6 +208,8 @@ def tokens(text: str) -> list[_Tok]:
                 add("rel", _RELATIONS[cmd], i, j)
             elif cmd in ("land", "wedge"):
                 add("and", "and", i, j)
+            elif cmd in ("lnot", "neg"):
+                add("not", "not", i, j)
             elif cmd in _REFUSED:
                 raise ParseError(_REFUSED[cmd])
             elif cmd == "coloneqq":
@@ -310,6 +313,12 @@ class _Parser:
         return parts[0] if len(parts) == 1 else ("and", parts)
 
     def relation(self):
+        if self.is_("not"):
+            self.next()
+            self.enter()
+            inner = self.relation()
+            self.depth -= 1
+            return ("not", inner)
         chain = [self.expr()]
         while self.is_("rel"):
             chain += [self.next().value, self.expr()]
@@ -921,6 +930,18 @@ class _Emitter:
             raise ParseError("a comparison is not a value: write the value alone")
         chain = node[1]
         return " ".join(self.emit(x) if k % 2 == 0 else x for k, x in enumerate(chain))
+
+    def _not(self, node):
+        inner = _unwrap(node[1])
+        if self.grammar != "condition":
+            raise ParseError("'not' belongs to conditions only: write the value alone")
+        # refused, as in a text answer (the conditions module's decision), saying what to write
+        turned = {"<": ">=", "<=": ">", ">": "<=", ">=": "<"}
+        if inner[0] == "rel" and len(inner[1]) == 3:
+            text = self._rel(("rel", [inner[1][0], turned[inner[1][1]], inner[1][2]]))
+            raise ParseError(f"'not' is not read: write {text} (the same set of values)")
+        raise ParseError("'not' is not read: write the comparison the other way round "
+                         "(\\|r\\| \\ge r_{low} for \\lnot \\|r\\| < r_{low}), joined by \\land")
 
     def _and(self, node):
         if self.grammar != "condition":

@@ -18,10 +18,11 @@ what is accepted.  Nothing here evaluates anything.
    superscript ``ᵀ``, ``⁻¹``     ``.T``, ``^-1``        ``^{T}``, ``^{-1}``
    ``·  ×  ∙  ⋅``                ``*`` (see below)      ``\cdot``
    ``≤ ≥``                       ``<= >=``              ``\le \ge``
-   ``∧``                         ``and``                ``\land``
+   ``∧``, ``¬``                  ``and``, ``not``       ``\land``, ``\lnot``
+                                 (``not``: rule 3)
    ``−`` and other dashes        ``-``                  ``-``
    ``‖``                         ``||``                 ``\|``
-   ``≠``, ``∨``, ``¬``           refused, with the reason
+   ``≠``, ``∨``                  refused, with the reason
    ============================  =====================  ==========================
 
    On a law key a product sign in a text answer is read as two factors side by side
@@ -38,11 +39,15 @@ what is accepted.  Nothing here evaluates anything.
 2. A leading name (:func:`strip_leading_name`): ``NAME = ...``, ``NAME(q) =
    ...`` or ``NAME := ...``, when ``NAME`` is one of the names the exam pack
    declares for the key (``answer_keys[*].names`` in exam.yaml, compared after
-   :func:`canonical_name`), is dropped; any other leading ``X =`` is refused
-   with the names expected.
+   :func:`canonical_name`), is dropped; for a ratio ``N/D`` among them, ``N =
+   value`` is read as ``value / D`` (``I1 = 23*I2``); any other leading ``X =``
+   is refused with the names expected.
 
 3. Norms on condition keys (:func:`read_norms`): ``norm(r)``, ``||r||``,
-   ``|r|`` are ``norm_r`` (LaTeX norms are read by the translator).
+   ``|r|`` are ``norm_r`` (LaTeX norms are read by the translator).  ``not``
+   is refused (as the conditions module decides), with the comparison turned
+   round as what to write (:func:`refuse_not`: ``not norm_r < r_severe``: write
+   ``norm_r >= r_severe``).
 
 4. Juxtaposition in a text answer (:func:`explicit_products`): two operands
    written side by side are a product, as in LaTeX and on paper: ``2 m2 q2``
@@ -78,10 +83,11 @@ robocheck.analyses.grading.parse.ParseError: '≠' (not equal) is not a conditio
 
 from __future__ import annotations
 
+import ast
 import re
 import unicodedata
 
-from robocheck.analyses.grading.parse import ParseError, echo
+from robocheck.analyses.grading.parse import ParseError, echo, shortened
 
 #: Greek letters -> their names (the exam's notation spells them out)
 GREEK = {
@@ -101,7 +107,7 @@ UNICODE: dict[str, tuple[str, str]] = {
     "·": ("*", r"\cdot "), "⋅": ("*", r"\cdot "), "∙": ("*", r"\cdot "), "×": ("*", r"\cdot "),
     "∗": ("*", "*"), "÷": ("/", "/"), "⁄": ("/", "/"), "∕": ("/", "/"),
     "≤": ("<=", r"\le "), "⩽": ("<=", r"\le "), "≥": (">=", r"\ge "), "⩾": (">=", r"\ge "),
-    "∧": (" and ", r"\land "),
+    "∧": (" and ", r"\land "), "¬": (" not ", r"\lnot "),
     "−": ("-", "-"), "–": ("-", "-"), "—": ("-", "-"), "‐": ("-", "-"), "‑": ("-", "-"),
     "‒": ("-", "-"), "﹣": ("-", "-"), "－": ("-", "-"), "＋": ("+", "+"),
     "‖": ("||", r"\|"), "∥": ("||", r"\|"),
@@ -116,7 +122,6 @@ UNICODE.update({g: (name, f"\\{name} ") for g, name in GREEK.items()})
 REFUSED = {
     "≠": "'≠' (not equal) is not a condition of this exam: use < <= > >=",
     "∨": "'∨' (or) is not read: a condition is one comparison, a chain, or several joined by 'and'",
-    "¬": "'¬' (not) is not read: write the comparison the other way round (< for >=)",
     "≈": "'≈' is not read: write the exact value",
     "∞": "'∞' is not a value of this exam",
 }
@@ -227,11 +232,78 @@ def canonical_name(text: str) -> str:
     return re.sub(r"[\s{}_,*]", "", s)
 
 
+_NEGATED = {ast.Lt: ast.GtE, ast.LtE: ast.Gt, ast.Gt: ast.LtE, ast.GtE: ast.Lt}
+NOT_MESSAGE = ("'not' is not read: write the comparison the other way round "
+               "(norm_r >= r_low for not norm_r < r_low), joined by 'and'")
+
+
+def refuse_not(text: str) -> None:
+    """Refuse a condition with ``not``, saying what to write: the comparison turned round
+    when ``not`` stands before one comparison (``not norm_r < r_severe``: write
+    ``norm_r >= r_severe``, the same set of values).  The text is read with the parser's
+    bounded :func:`~robocheck.analyses.grading.parse.read_tree` and printed back with
+    :func:`ast.unparse`: nothing is evaluated.
+
+    ``not`` stays refused, as :mod:`~robocheck.analyses.grading.conditions` decides; the
+    suggestion is the turned comparison, so accepting it instead would be one line here.
+
+    >>> refuse_not("not norm_r < r_severe")
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: 'not' is not read: write norm_r >= r_severe (the same set of values)
+    >>> refuse_not("norm_r >= r_mild and not (norm_r >= r_severe)")
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: 'not' is not read: write norm_r >= r_mild and norm_r < r_severe (the same set of values)
+    """
+    from robocheck.analyses.grading.parse import read_tree
+
+    tree, _ = read_tree(text)
+
+    class Turn(ast.NodeTransformer):
+        def visit_UnaryOp(self, node):
+            if not isinstance(node.op, ast.Not):
+                return self.generic_visit(node)
+            inner = node.operand
+            if (isinstance(inner, ast.Compare) and len(inner.ops) == 1
+                    and type(inner.ops[0]) in _NEGATED):
+                return ast.Compare(inner.left, [_NEGATED[type(inner.ops[0])]()], inner.comparators)
+            raise ParseError(NOT_MESSAGE)
+
+    turned = ast.unparse(Turn().visit(tree))
+    raise ParseError(f"'not' is not read: write {shortened(turned, 80)} (the same set of values)")
+
+
+def strip_leading_ratio(text: str, key: str, names: tuple[str, ...], latex: bool) -> str | None:
+    """For a key whose quantity is a ratio ``N/D`` (a name of the pack such as ``I1/I2``),
+    an answer ``N = value`` states it too (``I1 = 23*I2``): it is read as ``value / D``;
+    None when ``text`` is not of that form.
+
+    >>> strip_leading_ratio("I1 = 23*I2", "crossover_ratio", ("I1/I2",), False)
+    '(23*I2)/(I2)'
+    >>> strip_leading_ratio("I_1 = 23 I_2", "crossover_ratio", ("I1/I2",), True)
+    '\\\\frac{23 I_2}{I_{2}}'
+    """
+    match = _LEADING.match(text)
+    if match is None:
+        return None
+    lhs, rest = canonical_name(match["lhs"]), text[match.end():].strip()
+    for name in names:
+        parts = re.fullmatch(r"\s*([A-Za-z]\w*)\s*/\s*([A-Za-z]\w*)\s*", name)
+        if parts and rest and canonical_name(parts[1]) == lhs:
+            below = parts[2]
+            if latex:
+                spelled = re.sub(r"^([A-Za-z]+)_?(\d+)$", r"\1_{\2}", below)
+                return f"\\frac{{{rest}}}{{{spelled}}}"
+            return f"({rest})/({below})"
+    return None
+
+
 #: a leading "X =" or "X :=": the first "=" that is not part of <= >= == != => =<
 _LEADING = re.compile(r"^(?P<lhs>[^=<>!]*?)(?P<op>:=|\\coloneqq|(?<![<>!=:])=(?![=<>]))")
 
 
-def strip_leading_name(text: str, key: str, names: tuple[str, ...]) -> str:
+def strip_leading_name(text: str, key: str, names: tuple[str, ...], latex: bool = False) -> str:
     r"""``text`` without a leading ``NAME =`` that names the key's quantity.
 
     ``names`` are the names the pack declares for ``key``; a leading ``X =`` whose
@@ -255,9 +327,13 @@ def strip_leading_name(text: str, key: str, names: tuple[str, ...]) -> str:
         if not rest:
             raise ParseError(f"nothing after {echo(lhs + ' =')}: write the value of {key}")
         return rest
-    accepted = ", ".join(list(dict.fromkeys((key,) + tuple(names)))[:4])
+    ratio = strip_leading_ratio(text, key, names, latex or "\\" in text)
+    if ratio is not None:
+        return ratio
+    accepted = ", ".join(list(dict.fromkeys(tuple(names) + (key,)))[:4])
+    shown = names[0] if names else key
     raise ParseError(f"the answer to {key} starts with {echo(lhs + ' =')}: write the value alone, "
-                     f"or {key} = ... (the names accepted: {accepted})")
+                     f"or {shown} = ... (the names accepted: {accepted})")
 
 
 # ---------------------------------------------------------------------------

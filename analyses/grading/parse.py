@@ -650,7 +650,7 @@ def _parse_uncached(key: str, raw: Any):
     known = _known_words(grammar, spec.names)
     if not latex:
         normalise.refuse_prose(text, False, known)
-    text = normalise.strip_leading_name(text, key, spec.names)
+    text = normalise.strip_leading_name(text, key, spec.names, latex)
     try:
         if latex:
             from robocheck.analyses.grading.latex import latex_to_text
@@ -665,7 +665,7 @@ def _parse_uncached(key: str, raw: Any):
             if grammar == "condition":
                 text = normalise.read_norms(text)
                 if re.search(r"\bnot\b", text):
-                    raise ParseError(normalise.REFUSED["¬"].replace("'¬' (not)", "'not'"))
+                    normalise.refuse_not(text)
             text = normalise.explicit_products(text, grammar)
         return parse_translated(text, grammar)
     except ParseError as exc:
