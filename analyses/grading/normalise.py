@@ -7,6 +7,13 @@ only *rewrites text into text*: what comes out is read by the safe parsers of
 :mod:`~robocheck.analyses.grading.latex`), whose whitelists and bounds decide
 what is accepted.  Nothing here evaluates anything.
 
+The steps, in order (:func:`~robocheck.analyses.grading.parse.parse_answer` runs them):
+the answer's text and whether it is LaTeX (``{latex: ...}``, ``$...$``, ``\(...\)``,
+``\[...\]``, or a backslash anywhere; math-mode wrappers and a final full stop
+dropped: :func:`~robocheck.analyses.grading.parse.answer_source`), then 1 (unicode),
+5 (prose, text answers), 2 (a leading name), then for LaTeX the translator, for
+text 3 and 4; then the key's parser.
+
 1. Unicode (:func:`normalise_unicode`), the table :data:`UNICODE` first:
 
    ============================  =====================  ==========================
