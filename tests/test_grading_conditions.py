@@ -74,7 +74,7 @@ def test_a_number_instead_of_a_threshold_fails_on_another_triple():
     assert j.evidence["first_disagreement"]["r_severe"] != 4.0
 
 
-@pytest.mark.parametrize("text", ["not norm_r < r_low", "norm_r < r_low or norm_r > r_severe",
+@pytest.mark.parametrize("text", ["not (norm_r < r_low and norm_r < r_mild)", "norm_r < r_low or norm_r > r_severe",
                                   "norm_r == r_low", "norm_r != r_low", "norm_r", "r < r_low",
                                   "__import__('os')", "norm_r.real < 1", "(norm_r < 1) < 2",
                                   "norm_r < 'r_low'", "norm_r < r_low " * 300])
@@ -83,6 +83,16 @@ def test_refused_conditions_are_invalid_with_a_reason(text):
         parse_condition(text)
     j = judge_condition("trans_BA", text)
     assert j.verdict is Verdict.UNREADABLE and j.evidence["reason"]
+
+
+def test_not_before_one_comparison_is_judged_as_that_comparison_turned_round():
+    """The grammar itself has no 'not' (parse_condition refuses it); an answer reads it
+    before one comparison as that comparison turned round, the same set of values."""
+    with pytest.raises(ParseError):
+        parse_condition("not norm_r < r_severe")
+    assert judge_condition("trans_AC", "not norm_r < r_severe").verdict is Verdict.CORRECT
+    assert judge_condition("trans_BA", "not norm_r >= r_low").verdict is Verdict.CORRECT
+    assert judge_condition("trans_BA", "not norm_r > r_low").verdict is Verdict.INCORRECT  # <= r_low
 
 
 def test_the_grid_straddles_every_threshold():

@@ -237,24 +237,23 @@ def test_what_is_still_refused_says_what_to_write(key, raw, message):
 
 
 NOT = {
-    "text": ("trans_AC", "not norm_r < r_severe", "write norm_r >= r_severe (the same set of values)"),
-    "text, parenthesised": ("trans_BA", "not (norm_r >= r_low)", "write norm_r < r_low"),
+    "text": ("trans_AC", "not norm_r < r_severe", "norm_r >= r_severe"),
+    "text, parenthesised": ("trans_BA", "not (norm_r >= r_low)", "norm_r < r_low"),
     "text, inside an and": ("trans_AB", "norm_r >= r_mild and not norm_r >= r_severe",
-                            "write norm_r >= r_mild and norm_r < r_severe"),
-    "unicode": ("trans_AC", "¬(‖r‖ < r_severe)", "write norm_r >= r_severe"),
-    "LaTeX lnot": ("trans_AC", Latex(r"\lnot (\|r\| < r_{severe})"), "write norm_r >= r_severe"),
-    "LaTeX neg": ("trans_BA", Latex(r"\neg \|r\| \ge r_{low}"), "write norm_r < r_low"),
-    "LaTeX text not": ("trans_BA", Latex(r"\text{not}\ \|r\| > r_{low}"), "write norm_r <= r_low"),
+                            "norm_r >= r_mild and norm_r < r_severe"),
+    "unicode": ("trans_AC", "¬(‖r‖ < r_severe)", "norm_r >= r_severe"),
+    "LaTeX lnot": ("trans_AC", Latex(r"\lnot (\|r\| < r_{severe})"), "norm_r >= r_severe"),
+    "LaTeX neg": ("trans_BA", Latex(r"\neg \|r\| \ge r_{low}"), "norm_r < r_low"),
+    "LaTeX text not": ("trans_BA", Latex(r"\text{not}\ \|r\| > r_{low}"), "norm_r <= r_low"),
 }
 
 
-@pytest.mark.parametrize("key, raw, message", NOT.values(), ids=NOT.keys())
-def test_not_is_refused_with_the_comparison_turned_round_as_what_to_write(key, raw, message):
-    # 'not' stays refused (conditions.py's decision); the message gives the same set of
-    # ||r|| values written the other way round
-    with pytest.raises(ParseError) as info:
-        parse_answer(key, raw)
-    assert message in info.value.reason
+@pytest.mark.parametrize("key, raw, turned", NOT.values(), ids=NOT.keys())
+def test_not_before_one_comparison_is_that_comparison_turned_round(key, raw, turned):
+    # the same set of ||r|| values (the reals are ordered): the examiner gives it full marks
+    from robocheck.analyses.grading.conditions import parse_condition
+
+    assert parse_answer(key, raw) == parse_condition(turned)
 
 
 @pytest.mark.parametrize("raw", ["I1 = 23*I2", "I1 = 23 I2", Latex(r"I_1 = 23 I_2"), Latex(r"I_{1} = 23\,I_{2}")])

@@ -3,9 +3,12 @@
 A condition answer (``trans_AB`` ...) is a comparison, a chained comparison
 or an ``and`` of them over ``norm_r r_low r_mild r_severe`` and plain
 numbers (``+ - * /`` allowed in the operands, e.g. ``0.5*(r_low + r_mild)``);
-``or`` and ``not`` are refused on purpose: no condition of the exam needs
-them, and a refusal with a reason teaches more than a grid verdict on a
-tangle.
+``or`` is refused on purpose: no condition of the exam needs it, and a
+refusal with a reason teaches more than a grid verdict on a tangle.  The
+grammar has no ``not`` either; an answer's ``not`` before one comparison is
+read as that comparison turned round, the same set of values
+(:func:`~robocheck.analyses.grading.normalise.turn_not`), and refused before
+anything else.
 
 Judging compares the answer with the reference as *sets of ||r|| values*:
 both are evaluated on a grid that straddles each threshold (the thresholds

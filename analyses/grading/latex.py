@@ -935,13 +935,14 @@ class _Emitter:
         inner = _unwrap(node[1])
         if self.grammar != "condition":
             raise ParseError("'not' belongs to conditions only: write the value alone")
-        # refused, as in a text answer (the conditions module's decision), saying what to write
+        # before one comparison: that comparison turned round, the same set of values (as
+        # normalise.turn_not reads a text answer); before anything else refused
         turned = {"<": ">=", "<=": ">", ">": "<=", ">=": "<"}
         if inner[0] == "rel" and len(inner[1]) == 3:
-            text = self._rel(("rel", [inner[1][0], turned[inner[1][1]], inner[1][2]]))
-            raise ParseError(f"'not' is not read: write {text} (the same set of values)")
-        raise ParseError("'not' is not read: write the comparison the other way round "
-                         "(\\|r\\| \\ge r_{low} for \\lnot \\|r\\| < r_{low}), joined by \\land")
+            return self._rel(("rel", [inner[1][0], turned[inner[1][1]], inner[1][2]]))
+        raise ParseError("'not' is read before one comparison only: write the comparison the "
+                         "other way round (\\|r\\| \\ge r_{low} for \\lnot \\|r\\| < r_{low}), "
+                         "joined by \\land")
 
     def _and(self, node):
         if self.grammar != "condition":

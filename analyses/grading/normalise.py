@@ -52,9 +52,9 @@ text 3 and 4; then the key's parser.
 
 3. Norms on condition keys (:func:`read_norms`): ``norm(r)``, ``||r||``,
    ``|r|`` are ``norm_r`` (LaTeX norms are read by the translator).  ``not``
-   is refused (as the conditions module decides), with the comparison turned
-   round as what to write (:func:`refuse_not`: ``not norm_r < r_severe``: write
-   ``norm_r >= r_severe``).
+   before one comparison is that comparison turned round (:func:`turn_not`:
+   ``not norm_r < r_severe`` is ``norm_r >= r_severe``, the same set); before
+   anything else it is refused, saying what to write.
 
 4. Juxtaposition in a text answer (:func:`explicit_products`): two operands
    written side by side are a product, as in LaTeX and on paper: ``2 m2 q2``
@@ -240,28 +240,26 @@ def canonical_name(text: str) -> str:
 
 
 _NEGATED = {ast.Lt: ast.GtE, ast.LtE: ast.Gt, ast.Gt: ast.LtE, ast.GtE: ast.Lt}
-NOT_MESSAGE = ("'not' is not read: write the comparison the other way round "
-               "(norm_r >= r_low for not norm_r < r_low), joined by 'and'")
+NOT_MESSAGE = ("'not' is read before one comparison only: write the comparison the other way "
+               "round (norm_r >= r_low for not norm_r < r_low), joined by 'and'")
 
 
-def refuse_not(text: str) -> None:
-    """Refuse a condition with ``not``, saying what to write: the comparison turned round
-    when ``not`` stands before one comparison (``not norm_r < r_severe``: write
-    ``norm_r >= r_severe``, the same set of values).  The text is read with the parser's
-    bounded :func:`~robocheck.analyses.grading.parse.read_tree` and printed back with
-    :func:`ast.unparse`: nothing is evaluated.
+def turn_not(text: str) -> str:
+    """A condition with ``not`` before single comparisons, with each of them turned round:
+    ``not norm_r < r_severe`` is ``norm_r >= r_severe``, the same set of values (the
+    reals are ordered), so it is judged as written by the student.  A ``not`` before
+    anything else (an ``and``, a chain) is refused, saying what to write.  The text is
+    read with the parser's bounded :func:`~robocheck.analyses.grading.parse.read_tree`
+    and printed back with :func:`ast.unparse`: nothing is evaluated.
 
-    ``not`` stays refused, as :mod:`~robocheck.analyses.grading.conditions` decides; the
-    suggestion is the turned comparison, so accepting it instead would be one line here.
-
-    >>> refuse_not("not norm_r < r_severe")
+    >>> turn_not("not norm_r < r_severe")
+    'norm_r >= r_severe'
+    >>> turn_not("norm_r >= r_mild and not (norm_r >= r_severe)")
+    'norm_r >= r_mild and norm_r < r_severe'
+    >>> turn_not("not r_mild <= norm_r < r_severe")
     Traceback (most recent call last):
     ...
-    robocheck.analyses.grading.parse.ParseError: 'not' is not read: write norm_r >= r_severe (the same set of values)
-    >>> refuse_not("norm_r >= r_mild and not (norm_r >= r_severe)")
-    Traceback (most recent call last):
-    ...
-    robocheck.analyses.grading.parse.ParseError: 'not' is not read: write norm_r >= r_mild and norm_r < r_severe (the same set of values)
+    robocheck.analyses.grading.parse.ParseError: 'not' is read before one comparison only: write the comparison the other way round (norm_r >= r_low for not norm_r < r_low), joined by 'and'
     """
     from robocheck.analyses.grading.parse import read_tree
 
@@ -277,8 +275,7 @@ def refuse_not(text: str) -> None:
                 return ast.Compare(inner.left, [_NEGATED[type(inner.ops[0])]()], inner.comparators)
             raise ParseError(NOT_MESSAGE)
 
-    turned = ast.unparse(Turn().visit(tree))
-    raise ParseError(f"'not' is not read: write {shortened(turned, 80)} (the same set of values)")
+    return ast.unparse(Turn().visit(tree))
 
 
 def strip_leading_ratio(text: str, key: str, names: tuple[str, ...], latex: bool) -> str | None:

@@ -665,7 +665,7 @@ def _parse_uncached(key: str, raw: Any):
             if grammar == "condition":
                 text = normalise.read_norms(text)
                 if re.search(r"\bnot\b", text):
-                    normalise.refuse_not(text)
+                    text = normalise.turn_not(text)
             text = normalise.explicit_products(text, grammar)
         return parse_translated(text, grammar)
     except ParseError as exc:
