@@ -107,7 +107,7 @@ def _line_of(folder: Path, fragment: str) -> int:
      "answered by 'rp-modl', which is not an analysis"),
     ("{name: q2_min, kind: expression,", "{name: q2_min, kind: scalar,", "name: q2_min",
      "answer_keys.6.kind: must be one of expression, vector, matrix, law, condition, got 'scalar'"),
-    ("{name: qdd0, kind: vector, shape: [2, 1],", "{name: qdd0, kind: vector,", "name: qdd0",
+    ('"\\\\ddot{q}(0)"], shape: [2, 1],', '"\\\\ddot{q}(0)"],', "name: qdd0",
      "a vector or matrix key needs its shape"),
     ("keys: [qdd0]", "keys: [qdd0, M]", None, "'M' is asked for by questions 1.1 and 1.2"),
     ("keys: [qdd0]", "keys: [qdd1]", None, "question 1.2 asks for 'qdd1', which is not declared"),
