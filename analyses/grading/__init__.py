@@ -4,7 +4,11 @@
 - ``submission``: a submission file read safely (``Submission`` or ``Unreadable``);
 - ``parse``: submitted text -> sympy objects without evaluating it (the
   Exercise 1 grammar, the shared limits and ``ParseError``, ``parse_answer``);
-- ``latex``: LaTeX answers through sympy's Lark parser, then the same whitelist;
+- ``normalise``: the one typing rule applied to every answer before it is parsed (the
+  unicode table, a leading ``NAME =`` of the asked quantity, norms, ``not`` before a
+  comparison, products written side by side);
+- ``latex``: LaTeX answers on every key: a tokenizer and translator into the key's
+  text syntax, then the same parsers and whitelists;
 - ``laws``: Exercise 2 laws as a typed matrix-expression tree, evaluated with numpy;
 - ``conditions``: transition conditions, evaluated on arrays of ||r|| and judged on a grid;
 - ``verdict``: ``Verdict`` and ``AnswerJudgement``;
