@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import contextlib
 import os
+import re
 import sys
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -56,6 +57,11 @@ class Robot:
     continuous: tuple[bool, ...] = (False,) * 6
     #: the URDF file, absolute (what a worker process loads again)
     urdf: str = ""
+    #: the joints locked out of the URDF's model (``pin.buildReducedModel``), ``(name,
+    #: value)`` pairs [rad or m], in the order given: part of the robot's identity
+    locked: tuple = ()
+    #: the unit of each locked joint's value (``rad`` or ``m``), parallel to ``locked``
+    locked_units: tuple = ()
 
     def new_data(self):
         """A fresh Pinocchio ``Data`` workspace for this model."""
@@ -123,7 +129,8 @@ def robot_file(name_or_path: str | Path | None) -> tuple[Path, str, str]:
     return p, DEFAULT_EE_FRAME, p.stem
 
 
-def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> Robot:
+def load_robot(path: str | Path | None = None, ee_frame: str | None = None,
+               lock_joints=None, lock_source: str = "") -> Robot:
     """Load a 6-DOF serial arm from a URDF file (or a robot's name) and check it.
 
     Parameters
@@ -133,6 +140,11 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
         ``examples/robots/lwr6r.urdf`` when empty.
     ee_frame : str, optional
         Name of the end-effector frame (default: the named robot's, else ``tool0``).
+    lock_joints : str, mapping or sequence of (name, value), optional
+        Joints to lock before the arm is checked (a gripper's): ``"NAME[=VALUE],..."``
+        (:func:`parse_lock_joints`), ``{name: value or None}`` or pairs; see
+        :func:`locked_model`.  ``lock_source`` names where they were given, for messages
+        (default ``FILE: lock_joints``).
 
     Continuous joints (Pinocchio's unbounded revolute joints, ``(cos, sin)`` in
     ``q``) are replaced by revolute joints about the same axis without position
@@ -142,10 +154,42 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
     ------
     InputError
         One line naming the file and what is wrong: unreadable or malformed
-        URDF, not 6 one-DOF joints in a serial chain, a link without positive
-        mass and positive-definite inertia, no frame of that name, or a frame
-        that not every joint moves.
+        URDF, a bad lock, not 6 one-DOF joints in a serial chain (naming the
+        joints that look like a gripper's, to lock), a link without positive
+        mass and positive-definite inertia, no frame of that name, a frame
+        that not every joint moves, or a frame on a gripper's jaw.
     """
+    p, where, urdf_model, ee = _read_urdf(path, ee_frame)
+    mimic = mimic_joints(p)
+    locked, units = (), ()
+    if lock_joints:
+        urdf_model, locked, units = locked_model(urdf_model, lock_joints, where,
+                                                 lock_source or f"{where}: lock_joints")
+    _check_chain(urdf_model, where, ee, mimic)
+    model, continuous = angle_model(urdf_model)
+    _check_inertias(model, where)
+    if not model.existFrame(ee):
+        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
+        raise InputError(f"{where}: no frame {ee[:60]!r} (links: {', '.join(bodies)})")
+    fid = frame_id(model, ee)
+    last = model.frames[fid].parentJoint
+    if last != model.njoints - 1:
+        moved = {0: "no joint", 1: "joint 1"}.get(last, f"joints 1..{last}")
+        tail = model.names[model.njoints - 1]
+        hint = (f"; {tail} moves a gripper (its name says so), so the arm has "
+                f"{model.njoints - 2} joints and Exercise 2's arm has 6"
+                if looks_like_gripper(tail) or tail in mimic else "")
+        raise InputError(f"{where}: frame {ee!r} is moved by {moved} only, not by all 6: the "
+                         f"end-effector frame must sit after the last joint ({tail}){hint}")
+    links = tuple(f.name for f in model.frames if f.type == pin.FrameType.BODY)
+    return Robot(model=model, path=where, ee_frame=ee, ee_id=fid, links=links,
+                 continuous=tuple(continuous), urdf=str(p.resolve()), locked=locked,
+                 locked_units=units)
+
+
+def _read_urdf(path, ee_frame):
+    """``(file, where, Pinocchio model, end-effector frame)`` of a robot's URDF as
+    written (no joint locked, nothing checked), or one line saying why not."""
     p, default_frame, name = robot_file(path)
     ee = ee_frame or default_frame
     where = display_path(p)
@@ -159,24 +203,223 @@ def load_robot(path: str | Path | None = None, ee_frame: str | None = None) -> R
         with _native_stderr_silenced():  # urdfdom prints parse errors on fd 2
             urdf_model = pin.buildModelFromUrdf(str(p))
     except Exception as exc:  # Pinocchio raises ValueError/RuntimeError with long text
-        first = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        first = str(exc).strip().splitlines()[0] if str(exc).strip() else "unreadable"
         raise InputError(f"{where}: not a readable URDF robot ({first[:120]})") from None
-    _check_chain(urdf_model, where)
-    model, continuous = angle_model(urdf_model)
-    _check_inertias(model, where)
-    if not model.existFrame(ee):
-        bodies = [f.name for f in model.frames if f.type == pin.FrameType.BODY]
-        raise InputError(f"{where}: no frame {ee[:60]!r} (links: {', '.join(bodies)})")
-    fid = frame_id(model, ee)
-    last = model.frames[fid].parentJoint
-    if last != model.njoints - 1:
-        moved = {0: "no joint", 1: "joint 1"}.get(last, f"joints 1..{last}")
-        raise InputError(f"{where}: frame {ee!r} is moved by {moved} only, not by all 6: the "
-                         f"end-effector frame must sit after the last joint "
-                         f"({model.names[model.njoints - 1]})")
-    links = tuple(f.name for f in model.frames if f.type == pin.FrameType.BODY)
-    return Robot(model=model, path=where, ee_frame=ee, ee_id=fid, links=links,
-                 continuous=tuple(continuous), urdf=str(p.resolve()))
+    return p, where, urdf_model, ee
+
+
+# ---------------------------------------------------------------------------
+# grippers: told apart from the arm, and locked
+
+
+#: words of a joint's name that say it moves a gripper, not the arm
+GRIPPER_WORDS = ("gripper", "grip", "finger", "fingers", "fingertip", "jaw", "jaws", "hand",
+                 "knuckle", "claw", "thumb")
+
+
+def looks_like_gripper(name: str) -> bool:
+    """Whether a joint's name says it moves a gripper: one of its words (split at
+    non-letters and at lower-to-upper case changes) is in :data:`GRIPPER_WORDS`.
+
+    >>> [looks_like_gripper(n) for n in ("jointGripper", "panda_finger_joint1", "gripper",
+    ...                                  "wrist_3_joint", "arm_left_7_joint", "handle_joint")]
+    [True, True, True, False, False, False]
+    """
+    words = re.findall(r"[A-Z]?[a-z]+|[A-Z]+(?![a-z])", str(name))
+    return any(w.lower() in GRIPPER_WORDS for w in words)
+
+
+def mimic_joints(path) -> frozenset:
+    """The names of the URDF's joints that carry a ``<mimic>`` element (they follow
+    another joint: a gripper's linkage), empty if the file cannot be read as XML.
+
+    The file has been parsed by urdfdom already and is at most 10 MB; expat (2.4 or
+    later) refuses entity-expansion bombs and reads no external entity.
+    """
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(str(path)).getroot()
+    except (ET.ParseError, OSError, ValueError):
+        return frozenset()
+    return frozenset(j.get("name", "") for j in root.iter("joint") if j.find("mimic") is not None)
+
+
+def _ancestors(model, joint: int) -> set:
+    """``joint`` and the joints it hangs from (not the universe)."""
+    out = set()
+    while joint > 0:
+        out.add(joint)
+        joint = int(model.parents[joint])
+    return out
+
+
+def gripper_joints(model, ee_frame: str | None = None, mimic=frozenset()) -> dict:
+    """``{joint name: why}`` of the joints of ``model`` that look like a gripper's, in the
+    model's order: a joint that moves no frame the end-effector frame depends on (not
+    the frame's parent joint nor one it hangs from; only when the frame exists and is
+    moved by some joint), a joint whose name says gripper, finger, jaw, hand ...
+    (:func:`looks_like_gripper`), or one the URDF marks as mimic (``mimic``: names).
+    """
+    ancestors = None
+    if ee_frame and model.existFrame(ee_frame):
+        parent = model.frames[frame_id(model, ee_frame)].parentJoint
+        if parent > 0:
+            ancestors = _ancestors(model, parent)
+    out = {}
+    for i in range(1, model.njoints):
+        name, why = model.names[i], []
+        if ancestors is not None and i not in ancestors:
+            why.append(f"it moves no frame {ee_frame} depends on")
+        if looks_like_gripper(name):
+            why.append("its name says so")
+        if name in mimic:
+            why.append("the URDF marks it as mimic")
+        if why:
+            out[name] = ", ".join(why)
+    return out
+
+
+def proposed_locks(path=None, ee_frame: str | None = None) -> dict:
+    """``{joint name: why}``: the joints to lock so that the URDF's arm is a 6-DOF one --
+    its gripper's (:func:`gripper_joints`), when exactly 6 one-DOF joints remain -- else
+    ``{}`` (nothing to propose: a 6-DOF arm already, a redundant arm, too few joints).
+    What ``robocheck robot-profile`` proposes; InputError if the file is unreadable."""
+    p, _, model, ee = _read_urdf(path, ee_frame)
+    grip = gripper_joints(model, ee, mimic_joints(p))
+    arm = [i for i in range(1, model.njoints) if model.names[i] not in grip]
+    if not grip or len(arm) != 6 or any(model.joints[i].nv != 1 for i in range(1, model.njoints)):
+        return {}
+    return grip
+
+
+def parse_lock_joints(text: str, where: str = "lock_joints") -> tuple:
+    """``"NAME[=VALUE],..."`` as ``((name, value text or None), ...)``; ``InputError`` on
+    an empty name.  The values are read by :func:`locked_model` (the safe number reader).
+
+    >>> parse_lock_joints("jointGripper, finger = pi/4")
+    (('jointGripper', None), ('finger', 'pi/4'))
+    """
+    out = []
+    parts = str(text).split(",")
+    for part in parts:
+        name, eq, value = part.partition("=")
+        name = name.strip()
+        if not name:
+            if len(parts) == 1 and not eq:
+                continue  # the empty text: nothing locked
+            raise InputError(f"{where}: a joint name is missing in {_shown(text)} "
+                             "(expected NAME[=VALUE],...)")
+        out.append((name, value.strip() if eq else None))
+    return tuple(out)
+
+
+def _shown(text, n: int = 60) -> str:
+    text = str(text)
+    return repr(text if len(text) <= n else text[:n] + "...")
+
+
+def lock_items(lock_joints, where: str = "lock_joints") -> tuple:
+    """``((name, raw value or None), ...)`` of a lock specification: the text
+    ``NAME[=VALUE],...``, a mapping ``{name: value or None}``, or pairs."""
+    if lock_joints is None:
+        return ()
+    if isinstance(lock_joints, str):
+        return parse_lock_joints(lock_joints, where)
+    if isinstance(lock_joints, dict):
+        items = tuple(lock_joints.items())
+    else:
+        items = tuple(tuple(x) for x in lock_joints)
+    for item in items:
+        if len(item) != 2 or not isinstance(item[0], str) or not item[0].strip():
+            raise InputError(f"{where}: expected joint names, each with a value or nothing "
+                             "(a mapping NAME: VALUE or null)")
+    return tuple((name.strip(), value) for name, value in items)
+
+
+def lock_default(lower: float, upper: float) -> float:
+    """The value a joint is locked at when none is given: 0 if it lies within the joint's
+    limits, else the middle of its range.
+
+    >>> lock_default(-1.5707, 0.0), lock_default(0.2, 0.6)
+    (0.0, 0.4)
+    """
+    if lower <= 0.0 <= upper:
+        return 0.0
+    return round(0.5 * (lower + upper), 12)
+
+
+def locked_model(model, lock_joints, where: str, source: str = ""):
+    """``(reduced model, locked, units)``: ``model`` with the named joints locked at their
+    values (``pin.buildReducedModel``: the locked joints' bodies are merged into the link
+    they hang from, their frames kept), ``locked`` the ``(name, value)`` pairs and
+    ``units`` their units (``rad``, ``m``).
+
+    A value is read by the safe number reader (:func:`~analyses.core.params.to_real`:
+    numbers and arithmetic of numbers and pi), must lie within the joint's URDF limits
+    (a continuous joint: any angle) and defaults to :func:`lock_default`.  An unknown
+    joint, a joint locked twice, a joint of more than one degree of freedom, a value that
+    is not a number or out of range: ``InputError``, one line naming the joint.
+    """
+    from robocheck.analyses.core.params import to_real
+
+    source = source or f"{where}: lock_joints"
+    items = lock_items(lock_joints, source)
+    inwhere = "" if source.startswith(where) else f" in {where}"
+    q = pin.neutral(model)
+    ids, locked, units, seen = [], [], [], set()
+    for name, raw in items:
+        shown = _shown(name, 40)
+        if name == "universe" or not model.existJointName(name):
+            names = ", ".join(model.names[1:])
+            raise InputError(f"{source}: {shown}: no such joint{inwhere} (joints: {names[:300]})")
+        if name in seen:
+            raise InputError(f"{source}: {shown} is locked twice")
+        seen.add(name)
+        i = model.getJointId(name)
+        joint = model.joints[i]
+        kind = joint_kind(joint)
+        if joint.nv != 1 or kind not in ("revolute", "prismatic"):
+            raise InputError(f"{source}: {shown} is a {kind} joint of {joint.nv} degrees of "
+                             "freedom: only a revolute or prismatic joint can be locked")
+        unit = "m" if kind == "prismatic" else "rad"
+        continuous = joint.nq == 2
+        lo, hi = ((-np.inf, np.inf) if continuous else
+                  (float(model.lowerPositionLimit[joint.idx_q]),
+                   float(model.upperPositionLimit[joint.idx_q])))
+        if raw is None:
+            value = lock_default(lo, hi) if np.isfinite(lo + hi) else 0.0
+        else:
+            try:
+                value = to_real(raw)
+            except ValueError as exc:
+                raise InputError(f"{source}: {shown}: {exc}") from None
+        if not lo <= value <= hi:
+            raise InputError(f"{source}: {shown} = {value:.6g} {unit} is outside the joint's "
+                             f"limits [{lo:.6g}, {hi:.6g}] {unit}{inwhere}")
+        if continuous:
+            q[joint.idx_q:joint.idx_q + 2] = (np.cos(value), np.sin(value))
+        else:
+            q[joint.idx_q] = value
+        ids.append(i)
+        locked.append((name, float(value) + 0.0))
+        units.append(unit)
+    if not ids:
+        return model, (), ()
+    try:
+        reduced = pin.buildReducedModel(model, sorted(ids), q)
+    except (ValueError, RuntimeError) as exc:  # e.g. a link and a joint of one name
+        first = (str(exc).strip().splitlines() or ["refused"])[0]
+        raise InputError(f"{source}: Pinocchio cannot lock {_names([n for n, _ in locked])} in "
+                         f"this model ({first[:120]})") from None
+    return reduced, tuple(locked), tuple(units)
+
+
+def locked_text(robot) -> str:
+    """The locked joints and their values, for the report: ``"jointGripper = 0 rad"``."""
+    units = robot.locked_units or ("rad",) * len(robot.locked)
+    return ", ".join(f"{name} = {value:.4g} {unit}"
+                     for (name, value), unit in zip(robot.locked, units))
 
 
 #: which of several frames of one name :func:`frame_id` takes: a link first
@@ -227,11 +470,25 @@ def chain_text(model) -> str:
     return f"{what} ({', '.join(model.names[1:])}) in a serial chain"
 
 
-def _check_chain(model, where: str) -> None:
-    """6 revolute joints in a serial chain, or one line saying what the model is instead."""
-    if model.nv != 6 or model.njoints != 7:
-        raise InputError(f"{where}: not a 6-DOF arm: {model.njoints - 1} actuated joints "
-                         f"({model.nv} degrees of freedom); robocheck needs 6 one-DOF joints")
+def _names(names) -> str:
+    """``a``, ``a and b``, ``a, b and c`` (each name cut to 60 characters)."""
+    names = [str(n)[:60] for n in names]
+    if not names:
+        return "none"
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
+
+
+def _check_chain(model, where: str, ee_frame: str | None = None, mimic=frozenset()) -> None:
+    """6 revolute joints in a serial chain, or one line saying what the model is instead.
+
+    Too many joints: the joints that look like a gripper's (:func:`gripper_joints`) are
+    named, with the flag that locks them, or the arm's own joints are counted (a
+    redundant arm stays refused).  An end-effector frame that a gripper's joint moves
+    (a jaw) is refused: a gripper's jaw is not an arm joint.
+    """
+    n = model.njoints - 1
+    if model.nv != 6 or n != 6:
+        raise InputError(_count_message(model, where, ee_frame, mimic))
     for i in range(1, model.njoints):
         if model.parents[i] != i - 1:
             raise InputError(f"{where}: not a serial chain: joint {model.names[i]} hangs from "
@@ -243,6 +500,46 @@ def _check_chain(model, where: str) -> None:
             raise InputError(f"{where}: joint {model.names[i]} is {kind}: Exercise 2's arm is 6R "
                              "(six revolute joints), and its analyses (the task Jacobian, the "
                              "joint-space reflex of law (13), the profiles) assume revolute joints")
+    if ee_frame and model.existFrame(ee_frame):
+        chain = sorted(_ancestors(model, model.frames[frame_id(model, ee_frame)].parentJoint))
+        jaw = [i for i in chain if looks_like_gripper(model.names[i]) or model.names[i] in mimic]
+        if jaw:
+            g = jaw[0]
+            arm = int(model.parents[g])
+            instead = (f"use a frame of the arm instead, e.g. {link_of_joint(model, arm)!r} "
+                       f"(the link of {model.names[arm]})" if arm > 0 else "use a frame of the arm")
+            raise InputError(f"{where}: frame {ee_frame!r} is moved by {model.names[g]}, a "
+                             f"gripper's joint: a gripper's jaw is not an arm joint; {instead}, "
+                             f"and the arm then has {arm} joint{'s' * (arm != 1)} "
+                             "(Exercise 2's arm has 6)")
+
+
+def _count_message(model, where, ee_frame, mimic) -> str:
+    """Why a model with other than 6 one-DOF joints is not the exam's arm, and the way
+    forward: the gripper's joints to lock, or the count of the arm's own joints."""
+    n = model.njoints - 1
+    head = f"{where}: not a 6-DOF arm: {n} actuated joint{'s' * (n != 1)}"
+    generic = f"{head} ({model.nv} degrees of freedom); robocheck needs 6 one-DOF joints"
+    grip = gripper_joints(model, ee_frame, mimic)
+    arm = [model.names[i] for i in range(1, model.njoints) if model.names[i] not in grip]
+    flag = f"--lock-joints {','.join(grip)}"
+    they = "it" if len(grip) == 1 else "them"
+    moves = f"{_names(grip)} {'moves' if len(grip) == 1 else 'move'} a gripper, not the arm"
+    if grip and len(arm) == 6:
+        return f"{head}; {moves}: lock {they} with {flag} (or lock_joints: in the robot profile)"
+    if len(arm) > 6:
+        known = model.existFrame(ee_frame) if ee_frame else False
+        why = ("" if grip or known else
+               f" (none looks like a gripper's by its name or a mimic tag, and no frame "
+               f"{str(ee_frame)[:60]!r} tells which ones move the end effector)")
+        count = "all the arm's" if len(arm) == n else f"{len(arm)} arm joints"
+        out = (f"{head}, {count} (a redundant arm){why}: Exercise 2's arm has 6; "
+               "locking an arm joint changes the arm")
+        return out + (f"; {moves}: lock {they} besides ({flag})" if grip else "")
+    if grip:
+        return (f"{head}, {len(arm)} of them the arm's ({_names(arm) if arm else 'none'}) and "
+                f"{_names(grip)} a gripper's: Exercise 2's arm has 6 joints")
+    return generic
 
 
 def link_of_joint(model, i: int) -> str:
