@@ -284,10 +284,13 @@ def _run_options(fn):
 @click.option("--robot-profile", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Robot profile YAML; overrides the one next to the URDF "
                    "(same as -p robot_profile=FILE).")
+@click.option("--lock-joints", default=None, metavar="NAME[=VALUE],...",
+              help="Lock these joints of --robot (a gripper's) at VALUE [rad or m; default 0, or "
+                   "the middle of the range]; same as -p lock_joints=...")
 @_run_options
 @click.pass_context
 def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-            robot, ee_frame, robot_profile, junit_file, github, scheduler, cache_dir,
+            robot, ee_frame, robot_profile, lock_joints, junit_file, github, scheduler, cache_dir,
             resume, allow_long) -> int:
     """Run one analysis NAME and write its report.
 
@@ -302,24 +305,25 @@ def run_cmd(ctx, name, assignments, config_file, out_dir, formats, strict_claims
       robocheck run h-extrema -p ratios=0.01:100:50:log
       robocheck run collision-episodes --robot arm.urdf --ee-frame tool0 --jobs 2
       robocheck run collision-episodes --robot ur5 --robot-profile my_ur5.profile.yaml
+      robocheck run collision-episodes --robot z1.urdf --ee-frame link06 --lock-joints jointGripper
       robocheck run rp-model --junit out/junit.xml --github
       robocheck run threshold-roc -p size=20 --resume --scheduler local:2
     """
     with _annotated_errors(_github_mode(github)):
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         return _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claims, jobs,
-                        (robot, ee_frame, robot_profile, allow_long or None),
+                        (robot, ee_frame, robot_profile, allow_long or None, lock_joints),
                         _CiOutputs(junit_file, _github_mode(github)))
 
 
 _ROBOT_FLAGS = (("--robot", "robot"), ("--ee-frame", "ee_frame"), ("--robot-profile", "robot_profile"),
-                ("--allow-long", "allow_long"))
+                ("--allow-long", "allow_long"), ("--lock-joints", "lock_joints"))
 
 
 def _robot_options(module, values, options: dict) -> dict:
-    """Put the robot flags (``values``: --robot, --ee-frame, --robot-profile, and
-    --allow-long) into ``options``; a flag given to an analysis without a robot is a
-    usage error."""
+    """Put the robot flags (``values``: --robot, --ee-frame, --robot-profile,
+    --allow-long and --lock-joints) into ``options``; a flag given to an analysis without
+    a robot is a usage error."""
     for (flag, key), value in zip(_ROBOT_FLAGS, values):
         if value is not None:
             if key not in {s.name for s in module.PARAMS}:
@@ -354,9 +358,12 @@ def _run_one(ctx, name, assignments, config_file, out_dir, formats, strict_claim
 @click.option("--ee-frame", default=None, metavar="NAME", help="End-effector frame of --robot.")
 @click.option("--robot-profile", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Robot profile YAML for collision-episodes; overrides the one next to the URDF.")
+@click.option("--lock-joints", default=None, metavar="NAME[=VALUE],...",
+              help="Lock these joints of --robot (a gripper's) at VALUE [rad or m].")
 @click.pass_context
 def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
-               robot, ee_frame, robot_profile, scheduler, cache_dir, resume, allow_long) -> int:
+               robot, ee_frame, robot_profile, lock_joints, scheduler, cache_dir, resume,
+               allow_long) -> int:
     """Run every analysis with its defaults and write all reports and an index.
 
     This is what 'make report' calls. out/index.html links every file.
@@ -373,7 +380,7 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
     with _annotated_errors(_github_mode(github)):
         ctx.obj["work"] = _work_options(jobs, scheduler, cache_dir, resume, out_dir)
         fmts = parse_formats(formats)
-        robot_values = (robot, ee_frame, robot_profile, allow_long or None)
+        robot_values = (robot, ee_frame, robot_profile, allow_long or None, lock_joints)
         work, options = [], []
         for m in (registry.load(n) for n in registry.available()):
             options.append(_robot_options(m, robot_values, {})
@@ -721,23 +728,30 @@ def diff_cmd(ctx, old, new, fmt, rtol, atol, github) -> int:
 @click.argument("robot")
 @click.option("--ee-frame", default=None, metavar="NAME",
               help="End-effector frame (default: the robot's, tool0 for a URDF file).")
+@click.option("--lock-joints", default=None, metavar="NAME[=VALUE],...",
+              help="Lock these joints (a gripper's) at VALUE [rad or m; default 0, or the middle "
+                   "of the range]; default: the gripper's joints of an arm of 6 joints plus a "
+                   "gripper, proposed.")
 @_verbosity
-def robot_profile_cmd(robot, ee_frame) -> int:
+def robot_profile_cmd(robot, ee_frame, lock_joints) -> int:
     """Print the profile derived from ROBOT's URDF as YAML, to start a profile from.
 
     ROBOT is a URDF file or a built-in name (lwr6r, ur3, ur5, ur10, jaco). Every
     key is derived, even where a profile exists: home pose (largest smallest
     singular value of J inside the limits), trajectory amplitudes, friction,
     threshold scale (noise floor and a reference contact) and contact sites.
-    Save it as NAME.profile.yaml next to NAME.urdf, edit, and run with --robot.
+    An arm of 6 joints plus a gripper's gets lock_joints: its gripper's joints,
+    proposed (a comment says so). Save it as NAME.profile.yaml next to
+    NAME.urdf, edit, and run with --robot (or --robot-profile FILE).
 
     \b
     Example:
       robocheck robot-profile ur5 > ur5.profile.yaml
+      robocheck robot-profile z1.urdf --ee-frame link06 > z1.profile.yaml
     """
     from robocheck.analyses.arm6r.profile import derived_profile
 
-    click.echo(derived_profile(robot, ee_frame).as_yaml(), nl=False)
+    click.echo(derived_profile(robot, ee_frame, lock_joints or None).as_yaml(), nl=False)
     return EXIT_OK
 
 

@@ -78,7 +78,7 @@ SUITE_IMPULSE = float(np.linalg.norm(SUITE_IMPACT)) * (SUITE_IMPACT_TIMES[0] / 2
                                                        + SUITE_IMPACT_TIMES[2] / 2)
 #: a ramp or pulse at the end effector that is over within this time is a blow [s]
 BLOW_MAX_DURATION = 5.0e-3
-_KEYS = ("robot", "urdf", "ee_frame", "home", "trajectory_amplitude", "friction", "encoder_resolution",
+_KEYS = ("robot", "urdf", "ee_frame", "lock_joints", "home", "trajectory_amplitude", "friction", "encoder_resolution",
          "threshold_scale", "sites", "force_scale", "impact", "not_applicable", "null_damping")
 
 
@@ -119,6 +119,8 @@ class RobotProfile:
     urdf: str = ""
     #: the loaded :class:`.robot.Robot` (resolves ``joint:`` and ``fraction:`` sites)
     robot: object = field(default=None, compare=False, repr=False)
+    #: the joints locked out of the URDF's model, ``(name, value)`` pairs (the robot's)
+    lock_joints: tuple = ()
 
     def ee_force(self, force) -> tuple:
         """An end-effector force or wall normal written for the built-in arm, on this robot:
@@ -167,7 +169,10 @@ class RobotProfile:
 
         f = self.friction
         doc = {"robot": self.name, **({"urdf": self.urdf} if self.urdf else {}),
-               "ee_frame": self.ee_frame, "home": _floats(self.home),
+               "ee_frame": self.ee_frame,
+               **({"lock_joints": {n: round(float(v), 12) + 0.0 for n, v in self.lock_joints}}
+                  if self.lock_joints else {}),
+               "home": _floats(self.home),
                "trajectory_amplitude": _floats(self.trajectory_amplitude),
                "friction": {"viscous": _floats(f.viscous), "coulomb": _floats(f.coulomb),
                             "v_smooth": float(f.v_smooth)},
@@ -211,15 +216,18 @@ def _floats(v) -> list:
     return [round(float(x), 6) + 0.0 for x in v]  # + 0.0: no "-0.0" in the file
 
 
-def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, robot=None):
+def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, robot=None,
+                     lock_joints=None):
     """The profile of a robot: ``profile_file`` if given, else its own (next to the
     URDF as ``NAME.profile.yaml``, or the built-in one of a robot named in
     :data:`.robot.BUILTIN_ROBOTS`), with every key it lacks derived from the URDF.
 
     ``robot_name_or_path`` may also be a profile file itself (``.yaml``): its
     ``urdf`` key names the robot (a name, or a path relative to the profile).
-    ``ee_frame`` (an option) overrides the profile's frame; ``robot`` is the
-    loaded :class:`.robot.Robot` if the caller has it.  ``InputError`` on a bad file.
+    ``ee_frame`` (an option) overrides the profile's frame, ``lock_joints`` (an option,
+    ``NAME[=VALUE],...``) the profile's ``lock_joints`` (a mapping NAME: VALUE or null);
+    ``robot`` is the loaded :class:`.robot.Robot` if the caller has it.  ``InputError`` on
+    a bad file or a bad lock.
     """
     from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, DEFAULT_ROBOT, load_robot, robot_file
     from robocheck.analyses.core.data import builtin_path
@@ -245,9 +253,26 @@ def load_profile_for(robot_name_or_path=None, profile_file=None, ee_frame=None, 
     frame = ee_frame or data.get("ee_frame") or default_frame
     if not isinstance(frame, str):
         raise InputError(f"{where}: ee_frame: expected a frame name")
-    if robot is None or robot.ee_frame != frame:
-        robot = load_robot(text if text in BUILTIN_ROBOTS else urdf, frame)
+    if lock_joints:
+        locks, source = lock_joints, "lock_joints"
+    else:
+        locks, source = _lock_key(data.get("lock_joints"), where), f"{where}: lock_joints"
+    if robot is None or robot.ee_frame != frame or bool(locks) != bool(robot.locked):
+        robot = load_robot(text if text in BUILTIN_ROBOTS else urdf, frame, locks or None,
+                           lock_source=source if locks else "")
     return parse_profile(data, where, robot, name)
+
+
+def _lock_key(raw, where):
+    """A profile's ``lock_joints``: ``{joint name: value or null}`` (null or absent: none);
+    the values are read and checked against the joints' limits by
+    :func:`.robot.locked_model`."""
+    if raw is None:
+        return {}
+    if not isinstance(raw, dict) or not all(isinstance(k, str) and k.strip() for k in raw):
+        raise InputError(f"{where}: lock_joints: expected a mapping of joint names to values "
+                         "(a number, or null for the default)")
+    return dict(raw)
 
 
 def _urdf_of(path: Path) -> str:
@@ -261,13 +286,29 @@ def _urdf_of(path: Path) -> str:
     return key if key in BUILTIN_ROBOTS else str(path.parent / key)
 
 
-def derived_profile(robot_name_or_path, ee_frame=None) -> RobotProfile:
-    """The profile of a robot (URDF file or name) with every key derived from its URDF."""
-    from robocheck.analyses.arm6r.robot import BUILTIN_ROBOTS, load_robot, robot_file
+def derived_profile(robot_name_or_path, ee_frame=None, lock_joints=None) -> RobotProfile:
+    """The profile of a robot (URDF file or name) with every key derived from its URDF.
+
+    ``lock_joints`` (``NAME[=VALUE],...``) locks joints as given; without it, an arm of 6
+    joints plus a gripper's gets its gripper's joints locked at their defaults
+    (:func:`.robot.proposed_locks`), said in the evidence (a comment of the YAML)."""
+    from robocheck.analyses.arm6r.robot import (BUILTIN_ROBOTS, load_robot, locked_text,
+                                                proposed_locks, robot_file)
 
     path, _, name = robot_file(robot_name_or_path)
     urdf = name if str(robot_name_or_path) in BUILTIN_ROBOTS else path.name
-    return replace(derive_profile(load_robot(robot_name_or_path, ee_frame), name), urdf=urdf)
+    proposal = {} if lock_joints else proposed_locks(robot_name_or_path, ee_frame)
+    locks = lock_joints or tuple((n, None) for n in proposal)
+    robot = load_robot(robot_name_or_path, ee_frame, locks or None,
+                       lock_source="lock_joints" if lock_joints else "")
+    p = replace(derive_profile(robot, name), urdf=urdf)
+    if proposal:
+        why = "; ".join(f"{n}: {w}" for n, w in proposal.items())
+        p = replace(p, derived=("lock_joints", *p.derived),
+                    evidence={"lock_joints": f"proposed, not given: {locked_text(robot)} "
+                              f"(the gripper's joints, each at 0 if within its limits, else the "
+                              f"middle of its range; {why})", **p.evidence})
+    return p
 
 
 def _read_profile(path: Path):
@@ -324,7 +365,8 @@ def parse_profile(data: dict, where: str, robot, name: str) -> RobotProfile:
                            "impact", "not_applicable",
                            "null_damping") if k not in fields_]
     base = RobotProfile(name=name, ee_frame=robot.ee_frame, home=fields_.get("home", ()),
-                        source=where, robot=robot, **{k: v for k, v in fields_.items() if k != "home"})
+                        source=where, robot=robot, lock_joints=tuple(robot.locked),
+                        **{k: v for k, v in fields_.items() if k != "home"})
     if missing:
         base = derive_profile(robot, name, base, missing)
     return base
@@ -471,7 +513,8 @@ def derive_profile(robot, name: str, base: RobotProfile | None = None, keys=None
     keys = list(keys or ("home", "trajectory_amplitude", "friction", "threshold_scale", "sites", "force_scale",
                          "impact", "not_applicable",
                          "null_damping"))
-    p = base or RobotProfile(name=name, ee_frame=robot.ee_frame, home=(), robot=robot)
+    p = base or RobotProfile(name=name, ee_frame=robot.ee_frame, home=(), robot=robot,
+                             lock_joints=tuple(getattr(robot, "locked", ())))
     ev = dict(p.evidence)
     if "home" in keys:
         home, sigma = derive.home_pose(robot)

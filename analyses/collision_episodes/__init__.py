@@ -46,6 +46,9 @@ PARAMS = (
     text("robot_profile", "", "robot profile YAML (default: NAME.profile.yaml next to the URDF, "
          "the built-in one of a named robot, or derived); overrides the one next to the URDF"),
     text("ee_frame", "tool0", "end-effector frame of the robot"),
+    text("lock_joints", "", "joints locked out of the URDF, NAME[=VALUE],... (a gripper's; value "
+         "[rad or m] within the joint's limits, default 0 or the middle of its range); "
+         "overrides the profile's lock_joints"),
     real("control_rate", 1000.0, "Hz", "control and residual rate (zero-order hold)", ge=100, le=20000),
     integer("substeps", 1, "", "RK4 steps of the plant per control period", ge=1, le=32),
     integer("seed", 2017, "", "seed of the sensor noise (each episode: seed and its name)", ge=0,

@@ -57,6 +57,10 @@ def data(ev) -> dict:
     robot = {"name": robot_name(ev), "file": ev.robot.path, "ee_frame": ev.robot.ee_frame,
              "spherical_wrist": bool(ev.spherical_distance < 1e-9),
              "wrist_axes_distance_m": ev.spherical_distance}
+    units = getattr(ev.robot, "locked_units", ()) or ()
+    if getattr(ev.robot, "locked", ()):  # the joints locked out of the URDF, when any
+        robot["locked_joints"] = [{"joint": n, "value": v, "unit": u}
+                                  for (n, v), u in zip(ev.robot.locked, units)]
     if ev.profile is not None:
         import yaml
 
@@ -227,12 +231,15 @@ def sections(ev) -> list[Section]:
 
 
 def _robot_paragraphs(ev) -> list[str]:
-    from robocheck.analyses.arm6r.robot import chain_text
+    from robocheck.analyses.arm6r.robot import chain_text, locked_text
 
     d = ev.spherical_distance
+    locked = (f"; joints locked: {locked_text(ev.robot)} (Pinocchio's buildReducedModel: "
+              "their links move with the one they hang from)" if getattr(ev.robot, "locked", ())
+              else "")
     return [
         f"Robot: {robot_name(ev)} ({ev.robot.path}), end-effector frame {ev.robot.ee_frame}, "
-        f"{chain_text(ev.robot.model)}, rigid-body dynamics from Pinocchio (crba, "
+        f"{chain_text(ev.robot.model)}{locked}, rigid-body dynamics from Pinocchio (crba, "
         "computeCoriolisMatrix, computeGeneralizedGravity, aba). "
         + (f"The wrist is spherical: the axes of joints 4, 5 and 6 meet in one point "
            f"(distance {round_off(d, 1e-12)} m)." if d < 1e-9 else

@@ -34,8 +34,9 @@ POSITION_TOLERANCE_B = 0.02
 class Job:
     """One simulation: an episode and how to run it (see :func:`.worker.run_item`).
 
-    ``robot`` and ``ee_frame`` name the arm (empty: the built-in one);
-    ``control_rate`` [Hz]; ``audit`` runs the audits and metrics, ``figure``
+    ``robot`` and ``ee_frame`` name the arm (empty: the built-in one), ``locked`` the
+    joints locked out of its URDF (``(name, value)`` pairs, :attr:`.robot.Robot.locked`:
+    a worker loads the same reduced model); ``control_rate`` [Hz]; ``audit`` runs the audits and metrics, ``figure``
     also draws the episode's figure.
     """
 
@@ -55,6 +56,8 @@ class Job:
     watch_every: int = 10
     #: a controller variant (:func:`.coverage.make_controller`; empty: the episode's own)
     controller: tuple = ()
+    #: the joints locked out of the URDF's model, ``(name, value)`` pairs (part of the arm)
+    locked: tuple = ()
 
     def seconds(self) -> float:
         """How long this job's run simulates [s]: its ``duration``, else its episode's."""
@@ -158,13 +161,16 @@ def _load_episodes(paths, robot, profile) -> list:
 def robot_setup(params):
     """``(robot, profile)`` of a run: the ``robot`` parameter (a URDF, a robot's name, or a
     profile file naming its URDF) and its profile (given, or derived); the ``ee_frame``
-    parameter overrides the profile's frame when it was set (not left at its default)."""
+    parameter overrides the profile's frame when it was set (not left at its default), the
+    ``lock_joints`` parameter (``NAME[=VALUE],...``) the profile's ``lock_joints`` when
+    not empty."""
     sources = getattr(params, "sources", {}) or {}
     explicit = sources.get("ee_frame", "default") != "default"
     text = str(params["robot"] or pack_robot())
     given = str(params["robot_profile"] or "") if "robot_profile" in params else ""
+    locks = str(params["lock_joints"] or "").strip() if "lock_joints" in params else ""
     return _robot_setup(text, str(params["ee_frame"]) if explicit else "",
-                        _files_stamp(text) + _files_stamp(given), given)
+                        _files_stamp(text) + _files_stamp(given), given, locks)
 
 
 def _files_stamp(text: str) -> tuple:
@@ -185,12 +191,13 @@ def _files_stamp(text: str) -> tuple:
 
 
 def robot_job_fields(params) -> dict:
-    """``robot`` and ``ee_frame`` of a :class:`Job`: the URDF to load in a worker (empty:
-    the built-in arm) and the frame the profile resolved."""
+    """``robot``, ``ee_frame`` and ``locked`` of a :class:`Job`: the URDF to load in a
+    worker (empty: the built-in arm), the frame the profile resolved and the joints locked
+    (with their values, so that a worker builds the same reduced model)."""
     robot, profile = robot_setup(params)
-    if not (params["robot"] or pack_robot()) and profile.ee_frame == "tool0":
-        return {"robot": "", "ee_frame": params["ee_frame"]}
-    return {"robot": robot.urdf, "ee_frame": robot.ee_frame}
+    if not (params["robot"] or pack_robot()) and profile.ee_frame == "tool0" and not robot.locked:
+        return {"robot": "", "ee_frame": params["ee_frame"], "locked": ()}
+    return {"robot": robot.urdf, "ee_frame": robot.ee_frame, "locked": tuple(robot.locked)}
 
 
 def pack_robot() -> str:
@@ -204,11 +211,12 @@ def pack_robot() -> str:
 
 
 @functools.lru_cache(maxsize=8)
-def _robot_setup(robot_text: str, ee_frame: str, _stamp: tuple = (), profile_file: str = ""):
+def _robot_setup(robot_text: str, ee_frame: str, _stamp: tuple = (), profile_file: str = "",
+                 lock_joints: str = ""):
     from robocheck.analyses.arm6r.profile import load_profile_for
 
     profile = load_profile_for(robot_text or None, profile_file=profile_file or None,
-                               ee_frame=ee_frame or None)
+                               ee_frame=ee_frame or None, lock_joints=lock_joints or None)
     return profile.robot, profile
 
 
@@ -408,7 +416,7 @@ class SharedRun:
 
 def _run_key(job: Job) -> tuple:
     key = (job.episode, job.seed, job.ideal_sensors, job.control_rate, job.substeps,
-           job.controller, job.robot, job.ee_frame)
+           job.controller, job.robot, job.ee_frame, job.locked)
     try:
         hash(key)
     except TypeError:  # an episode with an unhashable part: a run of its own
@@ -496,7 +504,8 @@ def batchable(job: Job) -> bool:
 
 
 def batch_runs(runs, size: int = BATCH_SIZE) -> list[Batch]:
-    """:func:`share_runs`' runs in batches: the batchable runs of one arm, control rate and
+    """:func:`share_runs`' runs in batches: the batchable runs of one arm (file, frame,
+    locked joints), control rate and
     sub-steps in lockstep batches of at most ``size`` (split evenly, runs of similar
     length together: a batch lasts as long as its longest run), every other run alone;
     the costliest first.
@@ -515,7 +524,8 @@ def batch_runs(runs, size: int = BATCH_SIZE) -> list[Batch]:
     for run in runs:
         j = run.job
         if batchable(j):
-            groups.setdefault((j.robot, j.ee_frame, j.control_rate, j.substeps), []).append(run)
+            groups.setdefault((j.robot, j.ee_frame, j.locked, j.control_rate, j.substeps),
+                              []).append(run)
         else:
             out.append(Batch((run,), float(run.steps)))
     for group in groups.values():

@@ -16,9 +16,11 @@ from typing import Any
 
 from robocheck.analyses.collision_episodes.plan import Batch, SharedRun, job_of
 
-#: per worker process: robots by (file, frame), plants by (robot, friction, sites)
+#: per worker process: robots by (file, frame, locked joints), plants by (robot, friction,
+#: sites); the locks last asked for each (file, frame)
 _ROBOTS: dict = {}
 _PLANTS: dict = {}
+_LAST_LOCKS: dict = {}
 
 
 @dataclass(frozen=True)
@@ -51,13 +53,20 @@ class FailedEpisode:
         return self.job.episode.name
 
 
-def robot_for(path: str, ee_frame: str):
-    """The arm of a job, loaded once per process."""
+def robot_for(path: str, ee_frame: str, locked=None):
+    """The arm of a job (its ``robot``, ``ee_frame`` and ``locked``), loaded once per process.
+
+    ``locked`` None: the locks this process last loaded the file and frame with (what a
+    caller that names only the file and frame means: the arm of the batch it serves)."""
     from robocheck.analyses.arm6r.robot import load_robot
 
-    key = (path, ee_frame)
+    if locked is None:
+        locked = _LAST_LOCKS.get((path, ee_frame), ())
+    locked = tuple(tuple(x) for x in locked)
+    _LAST_LOCKS[(path, ee_frame)] = locked
+    key = (path, ee_frame, locked)
     if key not in _ROBOTS:
-        _ROBOTS[key] = load_robot(path or None, ee_frame or None)
+        _ROBOTS[key] = load_robot(path or None, ee_frame or None, locked or None)
     return _ROBOTS[key]
 
 
@@ -66,9 +75,10 @@ def plant_for(job):
     from robocheck.analyses.arm6r.plant import Plant
 
     ep = job.episode
-    key = (job.robot, job.ee_frame, ep.friction, tuple((c.link, c.point) for c in ep.contacts))
+    key = (job.robot, job.ee_frame, job.locked, ep.friction,
+           tuple((c.link, c.point) for c in ep.contacts))
     if key not in _PLANTS:
-        _PLANTS[key] = Plant.for_episode(robot_for(job.robot, job.ee_frame), ep)
+        _PLANTS[key] = Plant.for_episode(robot_for(job.robot, job.ee_frame, job.locked), ep)
     return _PLANTS[key]
 
 
@@ -99,7 +109,7 @@ def run_batch(batch) -> list:
     first = jobs[0]
     with _no_cycle_collection():
         traces = simulate_batch(
-            robot_for(first.robot, first.ee_frame), [j.episode for j in jobs], [j.seed for j in jobs],
+            robot_for(first.robot, first.ee_frame, first.locked), [j.episode for j in jobs], [j.seed for j in jobs],
             control_rate=first.control_rate, substeps=first.substeps,
             ideal_sensors=[j.ideal_sensors for j in jobs],
             controllers=[_controller(j) for j in jobs], duration=[j.seconds() for j in jobs],
@@ -162,7 +172,7 @@ def finish_study(sj, out) -> dict:
                     "violations": [f"diverged: {out.error}"]})
         return res
     # every run audited for physical validity: one outside the valid region never decides
-    validity = run_validity(out.trace, robot_for(sj.job.robot, sj.job.ee_frame))
+    validity = run_validity(out.trace, robot_for(sj.job.robot, sj.job.ee_frame, sj.job.locked))
     res.update(valid=validity["valid"], violations=validity["violations"],
                t_invalid=validity["t_invalid"], min_sigma=validity["min_sigma"],
                min_sigma_p=validity["min_sigma_p"])
