@@ -1,6 +1,6 @@
 """Grading against an examiner (issue 24, done-when): the agreement with hand marks.
 
-``tests/data/examiner`` holds 20 realistic submissions (320 answers) and the points an
+``tests/data/examiner`` holds 24 realistic submissions (384 answers) and the points an
 examiner gave each answer under the pack's rubric, written before the tool graded them
 (see its README for the marking notes).  The tool must give the examiner's points on at
 least 97 % of the answers, and every answer where it does not must be on the teacher's
@@ -47,9 +47,9 @@ def _differences(data, marks):
 
 def test_every_answer_is_marked(graded):
     data, marks = graded
-    assert len(data["submissions"]) == len(marks) == 20
+    assert len(data["submissions"]) == len(marks) == 24
     per_key, _, _ = _differences(data, marks)
-    assert sum(per_key.values()) == 20 * 16 and all(n == 20 for n in per_key.values())
+    assert sum(per_key.values()) == 24 * 16 and all(n == 24 for n in per_key.values())
 
 
 def test_the_tool_agrees_with_the_examiner(graded):

@@ -42,3 +42,12 @@
   {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
 20-tomas.yaml:
   {M: 2, c: 0, g: 1, qdd0: 1, pdd0_norm2: 0, q2_min: 0, q2_max: 0, crossover_ratio: 0, rdot: 0, tau_A: 2, tau_B: 0, tau_C: 1, trans_AB: 0.5, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+# third batch, written and committed before it was graded; no engineer saw it before
+21-uma.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+22-viktor.yaml:
+  {M: 1.5, c: 2, g: 2, qdd0: 1, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 0.5, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+23-wen.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 1, tau_A: 2, tau_B: 3, tau_C: 1, trans_AB: 1, trans_AC: 1, trans_BC: 1, trans_BA: 1}
+24-xenia.yaml:
+  {M: 2, c: 2, g: 2, qdd0: 2, pdd0_norm2: 2, q2_min: 1, q2_max: 2, crossover_ratio: 1, rdot: 0.5, tau_A: 0, tau_B: 3, tau_C: 0, trans_AB: 0, trans_AC: 1, trans_BC: 0, trans_BA: 1}

@@ -1,0 +1,20 @@
+# solid Exercise 1, shaky Exercise 2
+student: "Xenia Popescu"
+exam: robotics2-2017-09-21
+answers:
+  M: "[[I1 + I2 + m2*q2**2, 0], [0, m2]]"
+  c: "[2*m2*q2*dq1*dq2, -m2*q2*dq1**2]"
+  g: "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"
+  qdd0: "[(tau - m2*g0*sin(alpha)*q2*cos(q1))/(I1 + I2 + m2*q2**2), (F - m2*g0*sin(alpha)*sin(q1))/m2]"
+  pdd0_norm2: "F**2/m2**2 + (q2 + d_c2)**2*tau**2/(I1 + I2 + m2*q2**2)**2"
+  q2_min: "-d_c2"
+  q2_max: "-L2/2 + sqrt(L2**2/3 + I1/m2)"
+  crossover_ratio: "23"
+  rdot: "K @ (r - tau_c)"
+  tau_A: "M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq)"
+  tau_B: "J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ K_r @ r"
+  tau_C: "K_r @ r - g"
+  trans_AB: "norm_r >= r_low and norm_r < r_severe"
+  trans_AC: "norm_r >= r_severe"
+  trans_BC: "norm_r >= r_mild"
+  trans_BA: "norm_r < r_low"
