@@ -289,3 +289,35 @@ def test_any_typed_text_is_read_or_refused_with_one_line(text, key, latex):
         for name in ("Error:", "Exception", "Traceback"):
             assert name not in exc.reason
     assert time.perf_counter() - start < 1.0
+
+
+CODE = {
+    "numpy function": ("g", "[m2*g0*np.sin(alpha)*q2*np.cos(q1), m2*g0*np.sin(alpha)*np.sin(q1)]",
+                       "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"),
+    "math and sympy": ("q2_max", "-L2/2 + math.sqrt(L2**2/3 + I1/m2)", "-L2/2 + sqrt(L2**2/3 + I1/m2)"),
+    "numpy.linalg in a law": ("tau_C", "g + K_r @ np.linalg.inv(M) @ M @ r", "g + K_r @ inv(M) @ M @ r"),
+    "MATLAB matrix": ("M", "[I1 + I2 + m2*q2^2, 0; 0, m2]", "[[I1 + I2 + m2*q2^2, 0], [0, m2]]"),
+    "MATLAB column": ("c", "[2*m2*q2*dq1*dq2; -m2*q2*dq1^2]", "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]"),
+    "MATLAB rows of calls": ("g", "[m2*g0*sin(alpha)*q2*cos(q1); m2*g0*sin(alpha)*sin(q1)]",
+                             "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"),
+    "MATLAB transpose": ("tau_B", "J_p'*Lambda*(ddp_d - Jdot_p*dq) + (I - J_p'*Lambda*J_p*inv(M))*tau_0",
+                         "J_p.T @ Lambda @ (ddp_d - Jdot_p @ dq) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0"),
+}
+
+
+@pytest.mark.parametrize("key, typed, plain", CODE.values(), ids=CODE.keys())
+def test_code_spellings_read_as_the_text_syntax(key, typed, plain):
+    """Rule 6: what students copy from a notebook or MATLAB is the same answer."""
+    assert parse_answer(key, typed) == parse_answer(key, plain)
+
+
+@pytest.mark.parametrize("key, typed", [
+    ("M", "np.__import__('os')"), ("M", "np.linalg.inv(q1)"), ("tau_C", "np.system('true')"),
+    ("M", "[q1, q2; q1]"), ("M", "[q1, q2; q1; ]"), ("trans_BA", "norm_r' < r_low"),
+])
+def test_code_spellings_open_no_door(key, typed):
+    # the rewrite ends in the same whitelists: a module prefix before anything else, a
+    # ragged MATLAB matrix, a quote outside a law are still refused, in one line
+    with pytest.raises(ParseError) as info:
+        parse_answer(key, typed)
+    assert "\n" not in info.value.reason

@@ -11,8 +11,8 @@ The steps, in order (:func:`~robocheck.analyses.grading.parse.parse_answer` runs
 the answer's text and whether it is LaTeX (``{latex: ...}``, ``$...$``, ``\(...\)``,
 ``\[...\]``, or a backslash anywhere; math-mode wrappers and a final full stop
 dropped: :func:`~robocheck.analyses.grading.parse.answer_source`), then 1 (unicode),
-5 (prose, text answers), 2 (a leading name), then for LaTeX the translator, for
-text 3 and 4; then the key's parser.
+6 (code spellings, text answers), 5 (prose, text answers), 2 (a leading name), then for
+LaTeX the translator, for text 3 and 4; then the key's parser.
 
 1. Unicode (:func:`normalise_unicode`), the table :data:`UNICODE` first:
 
@@ -86,6 +86,12 @@ robocheck.analyses.grading.parse.ParseError: '≠' (not equal) is not a conditio
 '2*m2*q2^2 + 2*(q2 + d_c2)'
 >>> explicit_products("2 K_r r + M(q) ddq", "law")
 '2*K_r @ r + M @ ddq'
+
+6. Code spellings in a text answer (:func:`code_spellings`), as students copy them from
+   a notebook or MATLAB: a module before a function the grammar has (``np.sin(q1)``,
+   ``numpy.sqrt``, ``math.cos``, ``np.linalg.inv(J)``, ``sp.sqrt``) is the function;
+   MATLAB's rows (``[a, b; c, d]`` is ``[[a, b], [c, d]]``, ``[a; b]`` the column
+   ``[a, b]``); on a law key MATLAB's transpose ``J_p'`` is ``J_p.T``.
 """
 
 from __future__ import annotations
@@ -468,3 +474,84 @@ def refuse_prose(text: str, latex: bool, known: set[str]) -> None:
         shown = ", ".join(echo(w, 12) for w in words[:2])
         raise ParseError(f"this reads as prose ({shown}, ...): write only the formula, in the "
                          "exam's names with explicit operators (e.g. 2*m2*q2)")
+
+
+#: a module before a function call, as copied from code: np.sin(, numpy.linalg.inv(, math.cos(
+_MODULE_PREFIX = re.compile(r"\b(?:np|numpy|math|sp|sympy|cmath|scipy)\s*\.\s*(?:linalg\s*\.\s*)?"
+                            r"(?=[A-Za-z_]\w*\s*\()")
+#: MATLAB's transpose after a name, a closing bracket or another transpose
+_MATLAB_TRANSPOSE = re.compile(r"(?<=[\w)\]])'")
+
+
+def code_spellings(text: str, grammar: str) -> str:
+    """Rule 6: a text answer's code spellings as the text syntax (see the module docstring).
+
+    >>> code_spellings("m2*g0*np.sin(alpha)*math.cos(q1)", "ex1")
+    'm2*g0*sin(alpha)*cos(q1)'
+    >>> code_spellings("[I1 + m2*q2^2, 0; 0, m2]", "ex1")
+    '[[I1 + m2*q2^2, 0], [0, m2]]'
+    >>> code_spellings("[2*q2; -q1]", "ex1")
+    '[2*q2, -q1]'
+    >>> code_spellings("J_p'*Lambda*(J_p*inv(M))'", "law")
+    'J_p.T*Lambda*(J_p*inv(M)).T'
+    """
+    text = _MODULE_PREFIX.sub("", text)
+    if ";" in text:
+        text = _matlab_rows(text)
+    if grammar == "law" and "'" in text:
+        text = _MATLAB_TRANSPOSE.sub(".T", text)
+    return text
+
+
+def _matlab_rows(text: str) -> str:
+    """Each ``[...]`` whose own level holds a ``;`` written as rows (``[[...], [...]]``, or a
+    column ``[a, b]`` when every row has one entry); one linear scan, the brackets left
+    as they are otherwise (the parser refuses what is still wrong)."""
+    out, stack = [], []  # stack: for each open '[', the index in out where its body starts
+    for ch in text:
+        if ch == "[":
+            out.append(ch)
+            stack.append(len(out))
+        elif ch == "]" and stack:
+            start = stack.pop()
+            body = "".join(out[start:])
+            if ";" in _own_level(body):
+                rows = [r.strip() for r in _split_own_level(body, ";")]
+                if all("," not in _own_level(r) for r in rows):
+                    body = ", ".join(rows)
+                else:
+                    body = ", ".join(f"[{r}]" for r in rows)
+            del out[start:]
+            out.append(body + "]")
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+def _own_level(body: str) -> str:
+    """``body`` with everything inside nested brackets or parentheses removed."""
+    depth, kept = 0, []
+    for ch in body:
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        elif depth == 0:
+            kept.append(ch)
+    return "".join(kept)
+
+
+def _split_own_level(body: str, sep: str) -> list[str]:
+    parts, depth, cur = [], 0, []
+    for ch in body:
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        if ch == sep and depth == 0:
+            parts.append("".join(cur))
+            cur = []
+        else:
+            cur.append(ch)
+    parts.append("".join(cur))
+    return parts

@@ -649,6 +649,7 @@ def _parse_uncached(key: str, raw: Any):
     text = normalise.normalise_unicode(text, latex=latex, law=grammar == "law")
     known = _known_words(grammar, spec.names)
     if not latex:
+        text = normalise.code_spellings(text, grammar)
         normalise.refuse_prose(text, False, known)
     text = normalise.strip_leading_name(text, key, spec.names, latex)
     try:
