@@ -532,7 +532,7 @@ def _count_message(model, where, ee_frame, mimic) -> str:
         why = ("" if grip or known else
                f" (none looks like a gripper's by its name or a mimic tag, and no frame "
                f"{str(ee_frame)[:60]!r} tells which ones move the end effector)")
-        count = "all the arm's" if len(arm) == n else f"{len(arm)} arm joints"
+        count = f"all {n} arm joints" if len(arm) == n else f"{len(arm)} arm joints"
         out = (f"{head}, {count} (a redundant arm){why}: Exercise 2's arm has 6; "
                "locking an arm joint changes the arm")
         return out + (f"; {moves}: lock {they} besides ({flag})" if grip else "")
