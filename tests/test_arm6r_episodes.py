@@ -59,7 +59,7 @@ def test_defaults_and_text_numbers(tmp_path):
 
 @pytest.mark.parametrize("change, field", [
     ({"thresholds": {"r_low": 1.0, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_mild: must be > r_low (1), got 0.5"),
-    ({"thresholds": {"r_low": 0.0, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_low: must be > 0 and <= 10000, got 0 [N m]"),
+    ({"thresholds": {"r_low": 0.0, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_low: must be > 0 and <= 1e+09, got 0 [N m]"),
     ({"thresholds": {"r_low": -1, "r_mild": 0.5, "r_severe": 6.0}}, "thresholds.r_low: must be > 0"),
     ({"thresholds": {"r_low": 1, "r_mild": 2, "r_severe": 2}}, "thresholds.r_severe: must be > r_mild (2), got 2"),
     ({"thresholds": {"r_low": 1, "r_mild": 2}}, "thresholds.r_severe: missing"),

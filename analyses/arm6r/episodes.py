@@ -94,9 +94,9 @@ _SPAN = Range("s", gt=0, le=60)
 #: contact's start before the end of the episode, end after start) are checked besides.
 RANGES: dict[str, Range] = {
     "duration": Range("s", gt=0, le=60),
-    "thresholds.r_low": Range("N m", gt=0, le=1e4),
-    "thresholds.r_mild": Range("N m", gt=0, le=1e4),
-    "thresholds.r_severe": Range("N m", gt=0, le=1e4),
+    "thresholds.r_low": Range("N m", gt=0, le=1e9),
+    "thresholds.r_mild": Range("N m", gt=0, le=1e9),
+    "thresholds.r_severe": Range("N m", gt=0, le=1e9),
     "initial.q": Range("rad", ge=-2 * math.pi, le=2 * math.pi),
     "trajectory.amplitude": Range("m, rad", ge=-1, le=1),
     "trajectory.frequency": Range("Hz", ge=0, le=50),
