@@ -88,11 +88,14 @@ def test_the_report_pages_name_the_exam_from_its_pack(monkeypatch):
     assert base.template_environment("typst", autoescape=False).globals["exam"]() is renamed
 
 
-def _edited(tmp_path, old: str, new: str) -> Path:
+def _edited(tmp_path, old: str, new: str, name: str = "exam.yaml") -> Path:
+    """A copy of the built-in pack in ``tmp_path`` with ``old`` replaced by ``new`` in its
+    file ``name``."""
     shutil.copytree(PACK.parent, tmp_path, dirs_exist_ok=True)
-    text = PACK.read_text()
+    path = tmp_path / name
+    text = path.read_text()
     assert old in text, old
-    (tmp_path / "exam.yaml").write_text(text.replace(old, new, 1))
+    path.write_text(text.replace(old, new, 1))
     return tmp_path
 
 
@@ -164,13 +167,8 @@ def test_a_pack_that_is_not_yaml_or_not_there_is_one_line(tmp_path):
 def test_the_method_s_allowances_and_slips_are_checked_at_their_line(tmp_path, old, new, message):
     from robocheck.analyses.exams.method import method
 
-    shutil.copytree(PACK.parent, tmp_path / "pack")
-    path = tmp_path / "pack" / "method.yaml"
-    text = path.read_text()
-    assert old in text
-    path.write_text(text.replace(old, new, 1))
     with pytest.raises(InputError) as err:
-        load_exam(tmp_path / "pack").method  # noqa: B018
+        load_exam(_edited(tmp_path, old, new, "method.yaml")).method  # noqa: B018
     line = str(err.value)
     assert "method.yaml:" in line and message in line and "\n" not in line, line
     # the declared allowance and slips of the built-in pack, as the exam's text says them
@@ -190,12 +188,7 @@ def test_the_method_s_allowances_and_slips_are_checked_at_their_line(tmp_path, o
 def test_what_a_question_fixes_is_checked_at_its_line(tmp_path, old, new, message):
     from robocheck.analyses.exams.exercise1 import load_exercise1
 
-    shutil.copytree(PACK.parent, tmp_path / "pack")
-    path = tmp_path / "pack" / "exercise1.yaml"
-    text = path.read_text()
-    assert old in text
-    path.write_text(text.replace(old, new, 1))
     with pytest.raises(InputError) as err:
-        load_exam(tmp_path / "pack").exercise1  # noqa: B018
+        load_exam(_edited(tmp_path, old, new, "exercise1.yaml")).exercise1  # noqa: B018
     line = str(err.value)
     assert "exercise1.yaml:" in line and message in line and "\n" not in line, line
