@@ -152,7 +152,7 @@ def list_cmd() -> int:
             click.echo(f"  {pname:<{widths[0]}}  {default:<{widths[1]}}  {unit:<{widths[2]}}  "
                        f"{meaning}" + (f" ({allowed})" if allowed else ""))
         click.echo("")
-    from robocheck.analyses.arm6r.episodes import RANGES
+    from robocheck.analyses.arm6r.ranges import RANGES
 
     click.echo("episode files (collision-episodes -p episodes=FILE): the range of every number "
                "(each entry of a list)")

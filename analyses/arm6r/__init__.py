@@ -17,7 +17,8 @@ One module per quantity or stage, composed by :mod:`.simulator`:
 * :mod:`.statemachine` -- thresholds and the transition rules of Fig. 2;
 * :mod:`.simulator` -- fixed-rate control loop, returns a :class:`.trace.Trace`;
 * :mod:`.trace` -- what an episode leaves behind (arrays, transitions);
-* :mod:`.episodes` -- episode YAML files parsed into frozen dataclasses;
+* :mod:`.episodes` -- episode YAML files parsed into frozen dataclasses (:mod:`.ranges`:
+  the range of each of their numbers);
 * :mod:`.audit` -- replay and residual audits, metrics (on a trace);
 * :mod:`.figures` -- the per-episode plot (drawing only).
 

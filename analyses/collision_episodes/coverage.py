@@ -328,7 +328,7 @@ def reaction_outcome(trace, job) -> dict:
     dt = trace.dt
     kw = min(len(trace.t) - 1, k + int(round(REACTION_WINDOW / dt)))
     kb = min(len(trace.t) - 1, k + int(round(BIAS_WINDOW / dt)))
-    robot = robot_for(job.robot, job.ee_frame)
+    robot = robot_for(job.robot, job.ee_frame, job.locked)
     M = inertia_matrix(robot, robot.new_data(), trace.q[k])
     # the reaction law's own acceleration direction M^-1 K_r r (g cancelled), against the
     # joint travel it produced over the window
