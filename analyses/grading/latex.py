@@ -124,6 +124,30 @@ class _Tok:
 
 
 _STYLED_WORD = re.compile(r"\s*\{\s*([A-Za-z0-9]+(?:\s+[A-Za-z0-9]+)*)\s*\}")
+_LETTERS = re.compile(r"[A-Za-z]+")
+_NUMBER = re.compile(r"\d*\.?\d+|\d+\.?")
+#: commands read as one token of their own: command -> (kind, value)
+_COMMAND_TOKENS = {
+    **dict.fromkeys(("|", "Vert", "lVert", "rVert"), ("norm", "||")),
+    **dict.fromkeys(("vert", "lvert", "rvert"), ("abs", "|")),
+    "\\": ("row", "\\\\"),
+    **dict.fromkeys(("{", "lbrace"), ("sym", "(")),
+    **dict.fromkeys(("}", "rbrace"), ("sym", ")")),
+    **dict.fromkeys(("cdot", "times", "ast", "cdotp"), ("sym", "*")),
+    "div": ("sym", "/"),
+    **{cmd: ("rel", rel) for cmd, rel in _RELATIONS.items()},
+    **dict.fromkeys(("land", "wedge"), ("and", "and")),
+    **dict.fromkeys(("lnot", "neg"), ("not", "not")),
+    "coloneqq": ("sym", "="),
+}
+#: operators outside commands, two characters before one: text -> (kind, value)
+_OPERATORS = {
+    "||": ("norm", "||"), "|": ("abs", "|"),
+    "<=": ("rel", "<="), "<": ("rel", "<"), ">=": ("rel", ">="), ">": ("rel", ">"),
+    **{ch: ("sym", ch) for ch in "+-*/^_{}()[]&,=':!.;"},
+}
+#: styled words that are a connective, not a name: ``\text{and}``
+_STYLED_CONNECTIVES = {"and": "and", "und": "and", "et": "and", "not": "not"}
 
 
 def tokens(text: str) -> list[_Tok]:
@@ -136,139 +160,109 @@ def tokens(text: str) -> list[_Tok]:
     >>> [str(t) for t in tokens(r"\left\| r \right\| \ge r_{\text{mild}}")]
     ['norm:||', 'letter:r', 'norm:||', 'rel:>=', 'letter:r', 'sym:_', 'sym:{', 'letter:mild', 'sym:}']
     """
-    out: list[_Tok] = []
-    i, n, spaced = 0, len(text), False
+    lexer, i = _Lexer(text), 0
+    while i < len(text):
+        i = lexer.step(i)
+    return lexer.out
 
-    def add(kind, value, start, end):
-        nonlocal spaced
-        out.append(_Tok(kind, value, spaced, start, end))
-        spaced = False
-        if len(out) > MAX_TOKENS:
+
+class _Lexer:
+    """The state of :func:`tokens`: the tokens so far and whether a spacing precedes the next.
+
+    Each reader takes the offset where its token starts and returns the offset after it.
+    """
+
+    def __init__(self, text: str):
+        self.text, self.out, self.spaced = text, [], False
+
+    def add(self, kind, value, start, end) -> int:
+        self.out.append(_Tok(kind, value, self.spaced, start, end))
+        self.spaced = False
+        if len(self.out) > MAX_TOKENS:
             raise ParseError(f"LaTeX answer too long (more than {MAX_TOKENS} symbols)")
+        return end
 
-    while i < n:
-        ch = text[i]
+    def step(self, i: int) -> int:
+        """Read the token (or the blank, or the spacing) at ``i``."""
+        text, ch = self.text, self.text[i]
         if ch.isspace():
-            i += 1
-            continue
+            return i + 1
         if ch == "~":
-            spaced, i = True, i + 1
-            continue
+            self.spaced = True
+            return i + 1
         if ch == "\\":
-            m = re.compile(r"[A-Za-z]+").match(text, i + 1)
-            if m:
-                cmd, j = m[0], m.end()
-            elif i + 1 < n:
-                cmd, j = text[i + 1], i + 2
-            else:
-                raise ParseError("a lone backslash at the end of a LaTeX answer")
-            if cmd in _SPACING:
-                spaced, i = True, j
-                continue
-            if cmd in _SIZING:
-                k = j
-                while k < n and text[k].isspace():
-                    k += 1
-                i = k + 1 if text.startswith(".", k) else j
-                continue
-            if cmd in _STYLES:
-                word = _STYLED_WORD.match(text, j)
-                if word:
-                    content = word[1]
-                    if content in ("and", "und", "et"):
-                        add("and", "and", i, word.end())
-                    elif content == "not":
-                        add("not", "not", i, word.end())
-                    elif content in ("or",):
-                        raise ParseError(_REFUSED["lor"])
-                    elif " " in content:
-                        raise ParseError(f"\\{cmd}{{{echo(content, 20)[1:-1]}}} reads as prose: "
-                                         "write only the formula, in the exam's names")
-                    else:
-                        add("letter", content, i, word.end())
-                    i = word.end()
-                    continue
-                i = j  # a style around more than a word: transparent, its group stays
-                continue
-            if cmd in ("|", "Vert", "lVert", "rVert"):
-                add("norm", "||", i, j)
-            elif cmd in ("vert", "lvert", "rvert"):
-                add("abs", "|", i, j)
-            elif cmd == "\\":
-                add("row", "\\\\", i, j)
-            elif cmd in ("{", "lbrace"):
-                add("sym", "(", i, j)
-            elif cmd in ("}", "rbrace"):
-                add("sym", ")", i, j)
-            elif cmd in ("cdot", "times", "ast", "cdotp"):
-                add("sym", "*", i, j)
-            elif cmd == "div":
-                add("sym", "/", i, j)
-            elif cmd in _RELATIONS:
-                add("rel", _RELATIONS[cmd], i, j)
-            elif cmd in ("land", "wedge"):
-                add("and", "and", i, j)
-            elif cmd in ("lnot", "neg"):
-                add("not", "not", i, j)
-            elif cmd in _REFUSED:
-                raise ParseError(_REFUSED[cmd])
-            elif cmd == "coloneqq":
-                add("sym", "=", i, j)
-            else:
-                add("cmd", cmd, i, j)
-            i = j
-            continue
-        if ch.isdigit() or (ch == "." and i + 1 < n and text[i + 1].isdigit()):
-            m = re.compile(r"\d*\.?\d+|\d+\.?").match(text, i)
-            digits = sum(c.isdigit() for c in m[0])
-            if digits > MAX_DIGITS:
-                raise ParseError(f"number with more than {MAX_DIGITS} digits")
-            add("num", m[0].rstrip(".") if m[0].endswith(".") else m[0], i, m.end())
-            i = m.end()
-            continue
+            return self.command(i)
+        if ch.isdigit() or (ch == "." and i + 1 < len(text) and text[i + 1].isdigit()):
+            return self.number(i)
         if ch.isascii() and ch.isalpha():
-            m = re.compile(r"[A-Za-z]+").match(text, i)
-            word = m[0]
-            add("and" if word == "and" else "letter", word, i, m.end())
-            i = m.end()
-            continue
-        if ch == "|":
-            if text.startswith("||", i):
-                add("norm", "||", i, i + 2)
-                i += 2
-            else:
-                add("abs", "|", i, i + 1)
-                i += 1
-            continue
-        if ch in "<>" :
-            if text.startswith("=", i + 1):
-                add("rel", ch + "=", i, i + 2)
-                i += 2
-            else:
-                add("rel", ch, i, i + 1)
-                i += 1
-            continue
-        if ch in "+-*/^_{}()[]&,=':!.;":
-            add("sym", ch, i, i + 1)
-            i += 1
-            continue
+            m = _LETTERS.match(text, i)
+            return self.add("and" if m[0] == "and" else "letter", m[0], i, m.end())
+        op = text[i:i + 2] if text[i:i + 2] in _OPERATORS else ch
+        if op in _OPERATORS:
+            return self.add(*_OPERATORS[op], i, i + len(op))
         if ch == "%":
             raise ParseError("'%' (a LaTeX comment) is not read in an answer")
         raise ParseError(f"character {echo(ch)} not read in a LaTeX answer")
-    return out
+
+    def number(self, i: int) -> int:
+        m = _NUMBER.match(self.text, i)
+        if sum(c.isdigit() for c in m[0]) > MAX_DIGITS:
+            raise ParseError(f"number with more than {MAX_DIGITS} digits")
+        return self.add("num", m[0].rstrip("."), i, m.end())
+
+    def command(self, i: int) -> int:
+        """A backslash command: a word of letters, or the one character after the backslash."""
+        text = self.text
+        m = _LETTERS.match(text, i + 1)
+        if m:
+            cmd, j = m[0], m.end()
+        elif i + 1 < len(text):
+            cmd, j = text[i + 1], i + 2
+        else:
+            raise ParseError("a lone backslash at the end of a LaTeX answer")
+        if cmd in _SPACING:
+            self.spaced = True
+            return j
+        if cmd in _SIZING:  # dropped, its delimiter read as a token; \left. dropped whole
+            k = j
+            while k < len(text) and text[k].isspace():
+                k += 1
+            return k + 1 if text.startswith(".", k) else j
+        if cmd in _STYLES:
+            return self.styled(cmd, i, j)
+        if cmd in _REFUSED:
+            raise ParseError(_REFUSED[cmd])
+        return self.add(*_COMMAND_TOKENS.get(cmd, ("cmd", cmd)), i, j)
+
+    def styled(self, cmd: str, i: int, j: int) -> int:
+        r"""A style command ending at ``j``: around one word (``\mathrm{max}``, ``\text{and}``)
+        the word is the token; around more than a word it is transparent, its group stays."""
+        word = _STYLED_WORD.match(self.text, j)
+        if not word:
+            return j
+        content = word[1]
+        if content in _STYLED_CONNECTIVES:
+            kind = _STYLED_CONNECTIVES[content]
+            return self.add(kind, kind, i, word.end())
+        if content == "or":
+            raise ParseError(_REFUSED["lor"])
+        if " " in content:
+            raise ParseError(f"\\{cmd}{{{echo(content, 20)[1:-1]}}} reads as prose: "
+                             "write only the formula, in the exam's names")
+        return self.add("letter", content, i, word.end())
 
 
 _END = _Tok("end", "", False, -1, -1)
 
 
-class _Parser:
-    """Recursive descent over the tokens; nodes are tuples ``(kind, ...)``; depth counted."""
+class _Cursor:
+    """The token cursor of the parser, and its limits: the nesting depth counted against
+    :data:`~robocheck.analyses.grading.parse.MAX_DEPTH`, the closers of the groups open."""
 
     def __init__(self, toks: list[_Tok], grammar: str, names: set[str]):
         self.toks, self.i, self.grammar, self.names = toks, 0, grammar, names
         self.depth, self.closers = 0, []
 
-    # -- token helpers
     @property
     def tok(self) -> _Tok:
         return self.toks[self.i] if self.i < len(self.toks) else _END
@@ -293,7 +287,16 @@ class _Parser:
         if self.depth > MAX_DEPTH:
             raise ParseError(f"formula nested too deeply (more than {MAX_DEPTH} levels)")
 
-    # -- grammar
+    def split(self, k: int):
+        t = self.tok
+        head = _Tok(t.kind, t.value[:k], t.spaced, t.start, t.start + k)
+        tail = _Tok(t.kind, t.value[k:], False, t.start + k, t.end)
+        self.toks[self.i:self.i + 1] = [head, tail]
+
+
+class _Relations(_Cursor):
+    r"""The top of the grammar, conditions: comparisons (chained), ``\lnot``, joined by ``\land``."""
+
     def top(self):
         node = self.conjunction()
         if self.grammar == "condition" and self.is_("sym", ","):
@@ -323,6 +326,11 @@ class _Parser:
         while self.is_("rel"):
             chain += [self.next().value, self.expr()]
         return chain[0] if len(chain) == 1 else ("rel", chain)
+
+
+class _Products(_Cursor):
+    """Sums, products (juxtaposed or not), signs, and what follows an atom: powers,
+    subscripts, a name's arguments on law and condition keys (``M(q)``)."""
 
     def expr(self):
         self.enter()
@@ -453,11 +461,9 @@ class _Parser:
             return ("sym", "*", None, 0)
         return self.atom()
 
-    def split(self, k: int):
-        t = self.tok
-        head = _Tok(t.kind, t.value[:k], t.spaced, t.start, t.start + k)
-        tail = _Tok(t.kind, t.value[k:], False, t.start + k, t.end)
-        self.toks[self.i:self.i + 1] = [head, tail]
+
+class _Atoms(_Cursor):
+    """Numbers, groups, norms and names with their subscripts."""
 
     def group(self, opening: str, closing: str):
         self.expect("sym", opening, opening)
@@ -538,31 +544,7 @@ class _Parser:
         """Read the subscript after ``_`` (consumed): its text, or None."""
         t = self.tok
         if t.kind == "sym" and t.value == "{":
-            self.next()
-            parts, depth = [], 1
-            while True:
-                t = self.next()
-                if t is _END:
-                    raise ParseError("LaTeX: a subscript { is not closed")
-                if t.kind == "sym" and t.value == "{":
-                    depth += 1
-                elif t.kind == "sym" and t.value == "}":
-                    depth -= 1
-                    if depth == 0:
-                        break
-                elif t.kind in ("letter", "num"):
-                    parts.append(t.value)
-                elif t.kind == "cmd" and (t.value in _GREEK or t.value in ("max", "min")):
-                    parts.append(_GREEK_NAME.get(t.value, t.value))
-                elif t.kind == "sym" and t.value in ",_":
-                    continue
-                elif t.kind == "sym" and t.value == "*":
-                    parts.append("x")
-                else:
-                    return None
-                if len(parts) > 8:
-                    return None
-            return "".join(parts)
+            return self.braced_subscript()
         if t.kind == "num":
             self.next()
             return t.value
@@ -582,6 +564,40 @@ class _Parser:
             self.next()
             return run
         return None
+
+    def braced_subscript(self):
+        """Read a subscript in braces, ``{`` to its ``}``: its text (letters, digits, Greek
+        names, ``*`` as ``x``; commas and ``_`` dropped), or None."""
+        self.next()
+        parts, depth = [], 1
+        while True:
+            t = self.next()
+            if t is _END:
+                raise ParseError("LaTeX: a subscript { is not closed")
+            if t.kind == "sym" and t.value == "{":
+                depth += 1
+            elif t.kind == "sym" and t.value == "}":
+                depth -= 1
+                if depth == 0:
+                    break
+            elif t.kind in ("letter", "num"):
+                parts.append(t.value)
+            elif t.kind == "cmd" and (t.value in _GREEK or t.value in ("max", "min")):
+                parts.append(_GREEK_NAME.get(t.value, t.value))
+            elif t.kind == "sym" and t.value in ",_":
+                continue
+            elif t.kind == "sym" and t.value == "*":
+                parts.append("x")
+            else:
+                return None
+            if len(parts) > 8:
+                return None
+        return "".join(parts)
+
+
+class _Commands(_Cursor):
+    r"""Backslash commands: Greek names, dots, fractions, roots, functions (``\begin`` is a
+    :class:`_Matrices` environment)."""
 
     def command(self):
         t = self.next()
@@ -655,6 +671,11 @@ class _Parser:
                              f"\\{name}({shown} {after}), or separate them with \\,")
         return ("func", name, ("group", arg), power)
 
+
+class _Matrices(_Cursor):
+    r"""Matrices: ``\begin{pmatrix} a & b \\ c & d \end{pmatrix}`` and the other environments of
+    :data:`_MATRICES`, entries separated by ``&``, rows by ``\\``."""
+
     def environment(self):
         self.expect("sym", "{", "{ after \\begin")
         name = self.tok.value if self.tok.kind == "letter" else ""
@@ -671,6 +692,25 @@ class _Parser:
                     raise ParseError("LaTeX: the column spec of array is not closed")
             self.next()
         self.enter()
+        rows = self.matrix_rows(name)
+        self.expect("cmd", "end", f"\\end{{{name}}}")
+        self.expect("sym", "{", "{ after \\end")
+        if not (self.tok.kind == "letter" and self.tok.value == name):
+            raise ParseError(f"LaTeX: \\begin{{{name}}} closed by another environment")
+        self.next()
+        if self.is_("sym", "*"):
+            self.next()
+        self.expect("sym", "}", "}")
+        self.depth -= 1
+        if not rows or len(rows) > MAX_MATRIX or any(len(r) > MAX_MATRIX for r in rows):
+            raise ParseError(f"a matrix of 1 to {MAX_MATRIX} rows and columns")
+        if len({len(r) for r in rows}) != 1:
+            raise ParseError("a matrix needs rows of equal length")
+        return ("matrix", rows)
+
+    def matrix_rows(self, name: str) -> list[list]:
+        """The rows of environment ``name`` up to its ``\\end`` (at most one row more than
+        :data:`~robocheck.analyses.grading.parse.MAX_MATRIX`)."""
         rows, row = [], []
         while True:
             if self.is_("cmd", "end"):
@@ -693,20 +733,16 @@ class _Parser:
                 raise ParseError(f"LaTeX: expected & or \\\\ or \\end{{{name}}} in a matrix, found {found}")
         if row:
             rows.append(row)
-        self.expect("cmd", "end", f"\\end{{{name}}}")
-        self.expect("sym", "{", "{ after \\end")
-        if not (self.tok.kind == "letter" and self.tok.value == name):
-            raise ParseError(f"LaTeX: \\begin{{{name}}} closed by another environment")
-        self.next()
-        if self.is_("sym", "*"):
-            self.next()
-        self.expect("sym", "}", "}")
-        self.depth -= 1
-        if not rows or len(rows) > MAX_MATRIX or any(len(r) > MAX_MATRIX for r in rows):
-            raise ParseError(f"a matrix of 1 to {MAX_MATRIX} rows and columns")
-        if len({len(r) for r in rows}) != 1:
-            raise ParseError("a matrix needs rows of equal length")
-        return ("matrix", rows)
+        return rows
+
+
+class _Parser(_Relations, _Products, _Atoms, _Commands, _Matrices):
+    """Recursive descent over the tokens; nodes are tuples ``(kind, ...)``; depth counted.
+
+    One class per level of the grammar, from the top: :class:`_Relations`,
+    :class:`_Products`, :class:`_Atoms`, :class:`_Commands`, :class:`_Matrices`, over the
+    :class:`_Cursor`; each level calls into the others through ``self``.
+    """
 
 
 def _named(node) -> bool:

@@ -310,7 +310,7 @@ def _compose(text: str, where: str):
     flagged: dict[str, str] = {}
     for _ in range(MAX_REPARSE):
         try:
-            return _compose_once(text, where, flagged), flagged
+            return _Composer(text, where, flagged).compose(), flagged
         except _TooDeep as deep:
             if deep.key is None or deep.span is None or deep.key in flagged:
                 raise InputError(f"{where}:{deep.line}: nested too deeply to be a submission") from None
@@ -334,23 +334,127 @@ class _Open:
         self.node, self.depth, self.key, self.answer, self.answers = node, depth, None, answer, answers
 
 
-def _compose_once(text: str, where: str, flagged: dict):
-    import yaml
-    from yaml import events as ev
-    from yaml import nodes as yn
+class _Composer:
+    """One parse of :func:`_compose`: the node tree built from the parser's events, event by
+    event, without recursion; the limits checked on each node as it comes.
 
-    resolver = yaml.SafeLoader("")
-    events = yaml.parse(text, Loader=_fast_parser() or yaml.SafeLoader)
-    stack: list[_Open] = []
-    root, documents, total, skip = None, 0, 0, 0
-    per_answer: dict[str, int] = {}
+    An answer over a limit is added to ``flagged`` (answer key -> why) and its events are
+    skipped; a limit struck outside the answers refuses the file (InputError).
+    """
 
-    def attach(node):
-        nonlocal root
-        if not stack:
-            root = node
+    def __init__(self, text: str, where: str, flagged: dict):
+        import yaml
+
+        self.text, self.where, self.flagged = text, where, flagged
+        self.resolver = yaml.SafeLoader("")
+        self.stack: list[_Open] = []
+        self.root, self.documents, self.total, self.skip = None, 0, 0, 0
+        self.per_answer: dict[str, int] = {}
+
+    def compose(self):
+        """The root node of the document (None if it has none)."""
+        import yaml
+
+        events = yaml.parse(self.text, Loader=_fast_parser() or yaml.SafeLoader)
+        while True:
+            try:
+                event = next(events)
+            except StopIteration:
+                break
+            except yaml.YAMLError as exc:
+                if "maximum nesting depth" in str(getattr(exc, "problem", "")):
+                    raise _too_deep(self.text, self.stack, exc) from None
+                raise _malformed(self.where, exc) from None
+            self.event(event)
+        self.resolver.dispose()
+        return self.root
+
+    def event(self, event) -> None:
+        from yaml import events as ev
+
+        line = event.start_mark.line + 1
+        if self.skip:  # inside an answer flagged: its collections are only counted to their end
+            if isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent)):
+                self.skip += 1
+            elif isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
+                self.skip -= 1
+        elif isinstance(event, ev.DocumentStartEvent):
+            self.documents += 1
+            if self.documents > 1:
+                raise InputError(f"{self.where}:{line}: malformed YAML: more than one document")
+        elif isinstance(event, (ev.StreamStartEvent, ev.StreamEndEvent, ev.DocumentEndEvent)):
+            pass
+        elif isinstance(event, ev.AliasEvent):
+            raise InputError(f"{self.where}:{line}: YAML aliases are not allowed in a submission")
+        elif isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
+            self.stack.pop().node.end_mark = event.end_mark
+        else:
+            self.node(event, line)
+
+    def node(self, event, line: int) -> None:
+        """A scalar, or the start of a sequence or a mapping: built and attached, if it is
+        within the limits."""
+        from yaml import events as ev
+        from yaml import nodes as yn
+
+        answer, is_answers = self.context()
+        depth = len(self.stack) + 1
+        opens = isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent))
+        if not self.admit(answer, opens, depth, line):
             return
-        top = stack[-1]
+        tag = event.tag
+        if isinstance(event, ev.ScalarEvent):
+            if tag is None or tag == "!":
+                tag = self.resolver.resolve(yn.ScalarNode, event.value, event.implicit)
+            self.attach(yn.ScalarNode(tag, event.value, event.start_mark, event.end_mark,
+                                      style=event.style))
+            return
+        kind = yn.SequenceNode if isinstance(event, ev.SequenceStartEvent) else yn.MappingNode
+        if tag is None or tag == "!":
+            tag = self.resolver.resolve(kind, None, event.implicit)
+        node = kind(tag, [], event.start_mark, None, flow_style=event.flow_style)
+        self.attach(node)
+        self.stack.append(_Open(node, depth, answer, is_answers))
+
+    def admit(self, answer, opens: bool, depth: int, line: int) -> bool:
+        """Whether a node at ``depth`` (in ``answer``, or None) is within the limits; an answer
+        over them is flagged and the rest of its value skipped (False)."""
+        if answer is not None:
+            self.per_answer[answer] = self.per_answer.get(answer, 0) + 1
+            why = (TOO_DEEP if opens and depth > MAX_YAML_DEPTH
+                   else TOO_BIG if self.per_answer[answer] > MAX_ANSWER_NODES else None)
+            if why:
+                self.flagged.setdefault(answer, why)
+                self.skip = 1 if opens else 0
+                return False
+        elif opens and depth > MAX_YAML_DEPTH:
+            raise InputError(f"{self.where}:{line}: nested too deeply to be a submission")
+        self.total += 1
+        if self.total > MAX_YAML_NODES:
+            raise InputError(f"{self.where}: more than {MAX_YAML_NODES} YAML nodes")
+        return True
+
+    def context(self):
+        """(answer key the next node belongs to, whether it is the answers mapping)"""
+        from yaml import nodes as yn
+
+        if not self.stack:
+            return None, False
+        top = self.stack[-1]
+        if top.answers and top.key is not None:  # the value of one answer
+            return (top.key.value if isinstance(top.key, yn.ScalarNode) else None), False
+        is_answers = (top.depth == 1 and top.key is not None and isinstance(top.key, yn.ScalarNode)
+                      and top.key.value == "answers")
+        return top.answer, is_answers
+
+    def attach(self, node) -> None:
+        """``node`` as the root, or the next item, key or value of the collection open."""
+        from yaml import nodes as yn
+
+        if not self.stack:
+            self.root = node
+            return
+        top = self.stack[-1]
         if isinstance(top.node, yn.MappingNode):
             if top.key is None:
                 top.key = node
@@ -359,77 +463,6 @@ def _compose_once(text: str, where: str, flagged: dict):
                 top.key = None
         else:
             top.node.value.append(node)
-
-    def context():
-        """(answer key the next node belongs to, whether it is the answers mapping)"""
-        if not stack:
-            return None, False
-        top = stack[-1]
-        if top.answers and top.key is not None:  # the value of one answer
-            return (top.key.value if isinstance(top.key, yn.ScalarNode) else None), False
-        is_answers = (top.depth == 1 and top.key is not None and isinstance(top.key, yn.ScalarNode)
-                      and top.key.value == "answers")
-        return top.answer, is_answers
-
-    while True:
-        try:
-            event = next(events)
-        except StopIteration:
-            break
-        except yaml.YAMLError as exc:
-            if "maximum nesting depth" in str(getattr(exc, "problem", "")):
-                raise _too_deep(text, stack, exc) from None
-            raise _malformed(where, exc) from None
-        line = event.start_mark.line + 1
-        if skip:
-            if isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent)):
-                skip += 1
-            elif isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
-                skip -= 1
-            continue
-        if isinstance(event, ev.DocumentStartEvent):
-            documents += 1
-            if documents > 1:
-                raise InputError(f"{where}:{line}: malformed YAML: more than one document")
-            continue
-        if isinstance(event, (ev.StreamStartEvent, ev.StreamEndEvent, ev.DocumentEndEvent)):
-            continue
-        if isinstance(event, ev.AliasEvent):
-            raise InputError(f"{where}:{line}: YAML aliases are not allowed in a submission")
-        if isinstance(event, (ev.SequenceEndEvent, ev.MappingEndEvent)):
-            stack.pop().node.end_mark = event.end_mark
-            continue
-        answer, is_answers = context()
-        depth = len(stack) + 1
-        opens = isinstance(event, (ev.SequenceStartEvent, ev.MappingStartEvent))
-        if answer is not None:
-            per_answer[answer] = per_answer.get(answer, 0) + 1
-            why = (TOO_DEEP if opens and depth > MAX_YAML_DEPTH
-                   else TOO_BIG if per_answer[answer] > MAX_ANSWER_NODES else None)
-            if why:
-                flagged.setdefault(answer, why)
-                skip = 1 if opens else 0
-                continue
-        elif opens and depth > MAX_YAML_DEPTH:
-            raise InputError(f"{where}:{line}: nested too deeply to be a submission")
-        total += 1
-        if total > MAX_YAML_NODES:
-            raise InputError(f"{where}: more than {MAX_YAML_NODES} YAML nodes")
-        tag = event.tag
-        if isinstance(event, ev.ScalarEvent):
-            if tag is None or tag == "!":
-                tag = resolver.resolve(yn.ScalarNode, event.value, event.implicit)
-            attach(yn.ScalarNode(tag, event.value, event.start_mark, event.end_mark,
-                                 style=event.style))
-            continue
-        kind = yn.SequenceNode if isinstance(event, ev.SequenceStartEvent) else yn.MappingNode
-        if tag is None or tag == "!":
-            tag = resolver.resolve(kind, None, event.implicit)
-        node = kind(tag, [], event.start_mark, None, flow_style=event.flow_style)
-        attach(node)
-        stack.append(_Open(node, depth, answer, is_answers))
-    resolver.dispose()
-    return root
 
 
 def _too_deep(text: str, stack: list, exc) -> _TooDeep:
