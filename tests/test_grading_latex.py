@@ -331,3 +331,12 @@ def test_math_mode_wrappers_and_a_full_stop_are_not_part_of_the_answer():
         assert parse_answer("tau_C", text) == official, text
     assert parse_answer("q2_min", "-d_c2.") == -d_c2
     assert parse_answer("q2_min", "2.") == 2
+
+
+@pytest.mark.parametrize("text", ["\u00b2", "\u0663", "3\u0663", "q_1^\u00b3", "\uff13"])
+def test_digits_of_other_scripts_are_refused_in_one_line_not_crashed_on(text):
+    # str.isdigit (and the regex \d) take them; the translator reads ASCII digits only
+    # (through parse_answer the typing rule maps the superscripts and fullwidth digits first)
+    with pytest.raises(ParseError) as info:
+        latex_to_text(text, "ex1")
+    assert "\n" not in info.value.reason

@@ -125,7 +125,8 @@ class _Tok:
 
 _STYLED_WORD = re.compile(r"\s*\{\s*([A-Za-z0-9]+(?:\s+[A-Za-z0-9]+)*)\s*\}")
 _LETTERS = re.compile(r"[A-Za-z]+")
-_NUMBER = re.compile(r"\d*\.?\d+|\d+\.?")
+_DIGITS = frozenset("0123456789")
+_NUMBER = re.compile(r"[0-9]*\.?[0-9]+|[0-9]+\.?")
 #: commands read as one token of their own: command -> (kind, value)
 _COMMAND_TOKENS = {
     **dict.fromkeys(("|", "Vert", "lVert", "rVert"), ("norm", "||")),
@@ -192,8 +193,8 @@ class _Lexer:
             return i + 1
         if ch == "\\":
             return self.command(i)
-        if ch.isdigit() or (ch == "." and i + 1 < len(text) and text[i + 1].isdigit()):
-            return self.number(i)
+        if ch in _DIGITS or (ch == "." and i + 1 < len(text) and text[i + 1] in _DIGITS):
+            return self.number(i)  # ASCII digits only: str.isdigit takes '²' and '٣' too
         if ch.isascii() and ch.isalpha():
             m = _LETTERS.match(text, i)
             return self.add("and" if m[0] == "and" else "letter", m[0], i, m.end())
