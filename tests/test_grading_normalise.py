@@ -300,6 +300,9 @@ CODE = {
     "MATLAB column": ("c", "[2*m2*q2*dq1*dq2; -m2*q2*dq1^2]", "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]"),
     "MATLAB rows of calls": ("g", "[m2*g0*sin(alpha)*q2*cos(q1); m2*g0*sin(alpha)*sin(q1)]",
                              "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"),
+    "MATLAB rows with spaces": ("M", "[I1 + I2 + m2*q2^2 0; 0 m2]", "[[I1 + I2 + m2*q2^2, 0], [0, m2]]"),
+    "MATLAB column, a sign against its entry": ("c", "[2*m2*q2*dq1*dq2; -m2*q2*dq1^2]",
+                                                "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]"),
     "MATLAB transpose": ("tau_B", "J_p'*Lambda*(ddp_d - Jdot_p*dq) + (I - J_p'*Lambda*J_p*inv(M))*tau_0",
                          "J_p.T @ Lambda @ (ddp_d - Jdot_p @ dq) + (I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0"),
 }
@@ -321,3 +324,15 @@ def test_code_spellings_open_no_door(key, typed):
     with pytest.raises(ParseError) as info:
         parse_answer(key, typed)
     assert "\n" not in info.value.reason
+
+
+def test_an_answer_of_another_shape_is_incorrect_and_on_the_review_list():
+    """A row written MATLAB-style without ';' ([a -b]) reads as one entry: the shape differs
+    from the question's, which may be a notation read otherwise -- 0 points, and the teacher
+    is asked to look (needs_review, with the reason)."""
+    from robocheck.analyses.grading.grade import judge_answer
+
+    j = judge_answer("c", "[2*m2*q2*dq1*dq2 -m2*q2*dq1^2]", 2.0)
+    assert j.verdict.value == "incorrect" and j.score == 0 and j.needs_review
+    assert "shape 1x1" in j.evidence["review"]
+    assert not judge_answer("c", "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]", 2.0).needs_review

@@ -284,7 +284,11 @@ def _judge_entries(key, value, ref, shape, max_score, seed):
     if matrix.shape != ref.shape:
         return AnswerJudgement(key, Verdict.INCORRECT, 0.0, max_score, "shape",
                                f"shape {matrix.shape[0]}x{matrix.shape[1]}, the question asks for "
-                               f"{ref.shape[0]}x{ref.shape[1]}", {"seed": seed, "recognised": []})
+                               f"{ref.shape[0]}x{ref.shape[1]}",
+                               {"seed": seed, "recognised": [],
+                                "review": f"an answer of shape {matrix.shape[0]}x{matrix.shape[1]} "
+                                          f"where {ref.shape[0]}x{ref.shape[1]} is asked: check how "
+                                          "it was written (a notation read otherwise?)"})
     entries, found, wrong, layers = [], [], [], []
     for i in range(ref.rows):
         for j in range(ref.cols):

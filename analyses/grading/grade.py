@@ -454,8 +454,9 @@ class ClassResult:
     @property
     def review(self) -> list[dict[str, Any]]:
         """The answers the teacher must look at: every one that could not be read
-        (``unreadable``, whatever credit the rubric gave it) or not judged (``undecided``:
-        time out, or judging failed inside the tool), in file and exam order.
+        (``unreadable``, whatever credit the rubric gave it), not judged (``undecided``:
+        time out, or judging failed inside the tool), or whose judge asks for a look (an
+        answer of another shape than the question asks), in file and exam order.
 
         Each ``{"file", "student", "key", "verdict", "reason", "answer", "answer_format",
         "score", "max_score"}``, plus ``"detail"`` (the exception's type and message) when
@@ -469,7 +470,8 @@ class ClassResult:
                     continue
                 item = {"file": s.file, "student": s.student, "key": e.key,
                         "verdict": e.verdict.value,
-                        "reason": str(e.evidence.get("reason") or e.feedback),
+                        "reason": str(e.evidence.get("reason") or e.evidence.get("review")
+                                      or e.feedback),
                         "answer": e.answer, "answer_format": e.answer_format,
                         "score": round(e.score, DIGITS), "max_score": e.max_score}
                 if e.evidence.get("detail"):

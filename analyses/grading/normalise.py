@@ -91,7 +91,9 @@ robocheck.analyses.grading.parse.ParseError: '≠' (not equal) is not a conditio
    a notebook or MATLAB: a module before a function the grammar has (``np.sin(q1)``,
    ``numpy.sqrt``, ``math.cos``, ``np.linalg.inv(J)``, ``sp.sqrt``) is the function;
    MATLAB's rows (``[a, b; c, d]`` is ``[[a, b], [c, d]]``, ``[a; b]`` the column
-   ``[a, b]``); on a law key MATLAB's transpose ``J_p'`` is ``J_p.T``.
+   ``[a, b]``; without commas, spaces separate a row's entries as in MATLAB:
+   ``[a 0; 0 b]``, ``[a -b]`` two entries, ``[a - b]`` one); on a law key MATLAB's
+   transpose ``J_p'`` is ``J_p.T``.
 """
 
 from __future__ import annotations
@@ -518,6 +520,9 @@ def _matlab_rows(text: str) -> str:
             if ";" in _own_level(body):
                 rows = [r.strip() for r in _split_own_level(body, ";")]
                 if all("," not in _own_level(r) for r in rows):
+                    # MATLAB's own rule: without commas, spaces separate a row's entries
+                    rows = [", ".join(_matlab_entries(r)) for r in rows]
+                if all("," not in _own_level(r) for r in rows):
                     body = ", ".join(rows)
                 else:
                     body = ", ".join(f"[{r}]" for r in rows)
@@ -526,6 +531,44 @@ def _matlab_rows(text: str) -> str:
         else:
             out.append(ch)
     return "".join(out)
+
+
+_BINARY = set("+-*/^@(,=<>")
+
+
+def _matlab_entries(row: str) -> list[str]:
+    """A MATLAB row's entries, split at spaces as MATLAB splits them: a space separates two
+    entries unless an operator stands next to it -- but a sign written against what follows
+    (``a -b``) starts an entry, as in MATLAB (``[a - b]`` is one entry, ``[a -b]`` two).
+
+    >>> _matlab_entries("I1+I2+m2*q2^2 0"), _matlab_entries("a -b"), _matlab_entries("a - b")
+    (['I1+I2+m2*q2^2', '0'], ['a', '-b'], ['a - b'])
+    """
+    entries, cur, depth, i, n = [], [], 0, 0, len(row)
+    while i < n:
+        ch = row[i]
+        if ch in "([":
+            depth += 1
+        elif ch in ")]":
+            depth -= 1
+        if ch.isspace() and depth == 0:
+            j = i
+            while j < n and row[j].isspace():
+                j += 1
+            prev = "".join(cur).rstrip()[-1:]
+            nxt = row[j:j + 1]
+            signed = nxt in "+-" and j + 1 < n and not row[j + 1].isspace()
+            if prev and nxt and prev not in _BINARY and (nxt not in _BINARY | set(")]") or signed):
+                entries.append("".join(cur).strip())
+                cur = []
+            else:
+                cur.append(" ")
+            i = j
+            continue
+        cur.append(ch)
+        i += 1
+    entries.append("".join(cur).strip())
+    return [e for e in entries if e]
 
 
 def _own_level(body: str) -> str:

@@ -156,8 +156,16 @@ class AnswerJudgement:
 
     @property
     def needs_review(self) -> bool:
-        """Whether the teacher must look at it: it could not be read, or not judged."""
-        return self.verdict in (Verdict.UNREADABLE, Verdict.UNDECIDED)
+        """Whether the teacher must look at it: it could not be read, or not judged, or its
+        judge asks for a look (``evidence["review"]``, the reason: e.g. an answer of another
+        shape than the question asks, which may be a notation read otherwise).
+
+        >>> AnswerJudgement("M", Verdict.INCORRECT, 0.0, 2.0, "shape", "shape 2x1",
+        ...                 {"review": "another shape"}).needs_review
+        True
+        """
+        return (self.verdict in (Verdict.UNREADABLE, Verdict.UNDECIDED)
+                or bool(self.evidence.get("review")))
 
     def for_student(self, answer_text: str | None = None) -> "AnswerJudgement":
         """This judgement, or :meth:`failed` if its feedback names a Python exception.
