@@ -336,3 +336,23 @@ def test_an_answer_of_another_shape_is_incorrect_and_on_the_review_list():
     assert j.verdict.value == "incorrect" and j.score == 0 and j.needs_review
     assert "shape 1x1" in j.evidence["review"]
     assert not judge_answer("c", "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]", 2.0).needs_review
+
+
+INTERVALS = {
+    "text": ("trans_AB", "||r|| in [r_mild, r_severe)", "r_mild <= norm_r < r_severe"),
+    "unicode": ("trans_AB", "‖r‖ ∈ [r_mild, r_severe)", "r_mild <= norm_r < r_severe"),
+    "open above": ("trans_AC", "norm_r in [r_severe, inf)", "r_severe <= norm_r"),
+    "both open": ("trans_AB", "norm_r in (r_mild, r_severe)", "r_mild < norm_r < r_severe"),
+    "closed above": ("trans_AB", "norm_r in (r_mild, r_severe]", "r_mild < norm_r <= r_severe"),
+    "LaTeX": ("trans_AB", Latex(r"\|r\| \in [r_{mild}, r_{severe})"), "r_mild <= norm_r < r_severe"),
+    "LaTeX, left right and infinity": ("trans_AC", Latex(r"\left\| r \right\| \in \left[ r_{severe}, \infty \right)"),
+                                       "r_severe <= norm_r"),
+}
+
+
+@pytest.mark.parametrize("key, typed, plain", INTERVALS.values(), ids=INTERVALS.keys())
+def test_a_condition_written_as_an_interval_is_its_comparisons(key, typed, plain):
+    """||r|| in [a, b): a square bracket includes its end, a round one excludes it."""
+    from robocheck.analyses.grading.conditions import parse_condition
+
+    assert parse_answer(key, typed) == parse_condition(plain)

@@ -129,7 +129,7 @@ UNICODE: dict[str, tuple[str, str]] = {
     "ᵀ": (".T", "^{T}"), "⊤": (".T", r"^{T}"),
     "⁻": ("^-", "^-"), "₊": ("+", "+"), "₋": ("-", "-"),
     "√": ("sqrt", r"\sqrt "), "′": ("'", "'"), "’": ("'", "'"),
-    "≔": (" := ", " := "),
+    "≔": (" := ", " := "), "∈": (" in ", r"\in "),
 }
 UNICODE.update({g: (name, f"\\{name} ") for g, name in GREEK.items()})
 
@@ -364,7 +364,31 @@ def read_norms(text: str) -> str:
     """
     for pattern in _NORMS:
         text = pattern.sub("norm_r", text)
-    return text
+    return read_intervals(text)
+
+
+#: ``norm_r in [a, b)`` (any of the four brackets' combinations, ``b`` may be ``inf``)
+_INTERVAL = re.compile(r"\bnorm_r\s+in\s*([\[(])\s*([^,\[\]()]+?)\s*,\s*([^,\[\]()]+?)\s*([\])])")
+
+
+def read_intervals(text: str) -> str:
+    """``norm_r in [a, b)`` (``∈`` too) as the comparisons it means, ``a <= norm_r < b``:
+    a square bracket includes its end, a round one excludes it; an end ``inf`` (or
+    ``oo``) drops that side.  The ends are left as written for the parser.
+
+    >>> read_intervals("norm_r in [r_mild, r_severe)")
+    'r_mild <= norm_r < r_severe'
+    >>> read_intervals("norm_r in [r_severe, inf)")
+    'r_severe <= norm_r'
+    >>> read_intervals("norm_r in (0, r_low)")
+    '0 < norm_r < r_low'
+    """
+    def comparisons(m):
+        low = "" if m[2].strip() in ("-inf", "-oo") else f"{m[2]} {'<=' if m[1] == '[' else '<'} "
+        high = "" if m[3].strip() in ("inf", "+inf", "oo") else f" {'<=' if m[4] == ']' else '<'} {m[3]}"
+        return f"{low}norm_r{high}"
+
+    return _INTERVAL.sub(comparisons, text)
 
 
 _TOKEN = re.compile(r"(?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|(?P<name>[A-Za-z_]\w*)|"
@@ -598,3 +622,27 @@ def _split_own_level(body: str, sep: str) -> list[str]:
             cur.append(ch)
     parts.append("".join(cur))
     return parts
+
+
+#: a whole LaTeX condition ``X \in [a, b)`` (``\left[`` and ``\right)`` too)
+_LATEX_INTERVAL = re.compile(r"^(?P<x>.+?)\\in\s*(?:\\left)?\s*(?P<lo>[\[(])(?P<a>[^,]+),(?P<b>[^,]+?)"
+                             r"(?:\\right)?\s*(?P<hi>[\])])\s*$", re.S)
+_LE, _LT = r"\le", "<"
+
+
+def latex_interval(text: str) -> str:
+    r"""A LaTeX condition written as an interval, ``\|r\| \in [r_{mild}, r_{severe})``, as
+    the comparisons it means (:func:`read_intervals` for text); anything else unchanged.
+
+    >>> print(latex_interval(r"\|r\| \in [r_{mild}, r_{severe})"))
+    {r_{mild}} \le {\|r\|} < {r_{severe}}
+    >>> print(latex_interval(r"\|r\| \ge r_{low}"))
+    \|r\| \ge r_{low}
+    """
+    m = _LATEX_INTERVAL.match(text.strip())
+    if m is None:
+        return text
+    x, a, b = m["x"].strip(), m["a"].strip(), m["b"].strip()
+    low = "" if a in ("-\\infty", "-inf") else "{%s} %s " % (a, _LE if m["lo"] == "[" else _LT)
+    high = "" if b in ("\\infty", "+\\infty", "inf") else " %s {%s}" % (_LE if m["hi"] == "]" else _LT, b)
+    return "%s{%s}%s" % (low, x, high)

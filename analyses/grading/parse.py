@@ -71,7 +71,7 @@ import re
 import warnings
 from dataclasses import dataclass
 from fractions import Fraction
-from typing import Any, Callable
+from typing import Any, Callable, Mapping
 
 import sympy as sp
 
@@ -372,10 +372,21 @@ def finish(result: Built, source: str) -> Any:
     return value
 
 
-def parse_expression(text: Any) -> sp.Basic:
+def parse_expression(text: Any, *, names: Mapping[str, sp.Basic] | None = None) -> sp.Basic:
     """An Exercise 1 answer as a sympy expression or ``ImmutableMatrix``.
 
     See the module docstring for the grammar; raises :class:`ParseError`.
+    ``names`` (name -> sympy object) replaces the exam's symbols :data:`NAMES` as the
+    names the text may use (a robot description's declared symbols; add ``"pi"`` to
+    allow it); by default the exam's.
+
+    >>> l1 = sp.Symbol("l1", positive=True)
+    >>> parse_expression("l1/2", names={"l1": l1}) == l1 / 2
+    True
+    >>> parse_expression("m2", names={"l1": l1})
+    Traceback (most recent call last):
+    ...
+    robocheck.analyses.grading.parse.ParseError: unknown name (not a declared symbol): "m2"
 
     >>> parse_expression("[2*m2*q2*dq1*dq2, -m2*q2*dq1**2]").shape
     (2, 1)
@@ -390,14 +401,17 @@ def parse_expression(text: Any) -> sp.Basic:
     # (the length limit applies to the text as written)
     written = bounded_text(text)
     node, source = read_tree(written.replace("^", "**"), limit=2 * MAX_TEXT)
-    return finish(_Ex1(source).build(node), source)
+    return finish(_Ex1(source, names=names).build(node), source)
 
 
 class _Ex1:
     """The Exercise 1 builder: one method per accepted node type."""
 
-    def __init__(self, source: str):
+    def __init__(self, source: str, names: Mapping[str, sp.Basic] | None = None):
         self.source = source
+        #: the names the text may use: the exam's, or the caller's own (declared) ones
+        self.names = NAMES if names is None else names
+        self.declared = names is not None
 
     def build(self, node: ast.AST, condition: bool = False) -> Built:
         method = getattr(self, "_" + type(node).__name__, None)
@@ -414,13 +428,14 @@ class _Ex1:
                      len(str(abs(value.numerator))) + len(str(value.denominator)))
 
     def _Name(self, node):
-        if node.id in NAMES:
-            return Built(NAMES[node.id], 1)
+        if node.id in self.names:
+            return Built(self.names[node.id], 1)
         if node.id in FUNCTIONS:
             raise refuse(node, self.source, f"{node.id} is a function: write {node.id}(...)")
-        close = difflib.get_close_matches(node.id, NAMES, n=1)
+        close = difflib.get_close_matches(node.id, self.names, n=1)
         hint = f"; did you mean {close[0]}?" if close else ""
-        raise refuse(node, self.source, f"unknown name (not one of the exam's symbols){hint}")
+        what = "a declared symbol" if self.declared else "one of the exam's symbols"
+        raise refuse(node, self.source, f"unknown name (not {what}){hint}")
 
     def _UnaryOp(self, node):
         if not isinstance(node.op, (ast.USub, ast.UAdd)):
@@ -656,6 +671,8 @@ def _parse_uncached(key: str, raw: Any):
         if latex:
             from robocheck.analyses.grading.latex import latex_to_text
 
+            if grammar == "condition":
+                text = normalise.latex_interval(text)
             try:
                 text = latex_to_text(text, grammar)
             except ParseError as exc:
