@@ -199,8 +199,11 @@ def test_juxtaposition_is_a_product_on_every_key(key, text, twin):
 
 
 def test_juxtaposition_has_limits_that_say_what_to_write():
+    # a function before one plain atom takes it (sin q1 is sin(q1)); before a product of
+    # atoms it is ambiguous and refused, saying what to write
+    assert parse_answer("q2_min", "sin q1") == parse_answer("q2_min", "sin(q1)")
     with pytest.raises(ParseError, match=r"sin is a function: write sin\(q1\)"):
-        parse_answer("q2_min", "sin q1")
+        parse_answer("q2_min", "sin q1 q2")
     # a forgotten comma between rows is not a product
     with pytest.raises(ParseError):
         parse_answer("M", "[[m2, 0] [0, m2]]")
@@ -356,3 +359,28 @@ def test_a_condition_written_as_an_interval_is_its_comparisons(key, typed, plain
     from robocheck.analyses.grading.conditions import parse_condition
 
     assert parse_answer(key, typed) == parse_condition(plain)
+
+
+SPELLED = {
+    "underscored indices": ("M", "[[I_1 + I_2 + m_2*q_2^2, 0], [0, m_2]]", "[[I1 + I2 + m2*q2^2, 0], [0, m2]]"),
+    "dots written out": ("c", "[2*m2*q2*q1dot*q2_dot, -m2*q2*qdot1^2]", "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]"),
+    "a combining dot": ("c", "[2 m2 q2 q\u03071 q\u03072, \u2212m2 q2 q\u03071\u00b2]", "[2*m2*q2*dq1*dq2, -m2*q2*dq1^2]"),
+    "a subscript ends its name": ("pdd0_norm2", "F\u00b2/m\u2082\u00b2 + \u03c4\u00b2(q\u2082+d_c2)\u00b2/(I\u2081+I\u2082+m\u2082q\u2082\u00b2)\u00b2",
+                                  "F**2/m2**2 + tau**2*(q2 + d_c2)**2/(I1 + I2 + m2*q2**2)**2"),
+    "a function before one atom": ("g", "[m2*g0*sin(alpha)*q2*cos q1, m2*g0*sin(alpha)*sin q1]",
+                                   "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"),
+    "a factor before a bracket": ("g", "m2 g0 sin(alpha) [q2 cos(q1), sin(q1)]",
+                                  "[m2*g0*sin(alpha)*q2*cos(q1), m2*g0*sin(alpha)*sin(q1)]"),
+}
+
+
+@pytest.mark.parametrize("key, typed, plain", SPELLED.values(), ids=SPELLED.keys())
+def test_spellings_of_the_exam_s_names_are_the_names(key, typed, plain):
+    assert parse_answer(key, typed) == parse_answer(key, plain)
+
+
+def test_a_spelling_that_is_not_a_name_stays_unknown():
+    # only a token whose alias is one of the key's names changes: q3dot, x_1 stay refused
+    for typed in ("q3dot*q1", "x_1 + q1", "[m2 g0, 0] [0, 1]"):
+        with pytest.raises(ParseError):
+            parse_answer("q2_min", typed)

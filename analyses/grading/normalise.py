@@ -149,6 +149,9 @@ _ZERO_WIDTH = {"\u200b", "\u200c", "\u200d", "\u2060", "\ufeff", "\u00ad"}
 PRODUCT_SIGNS = "·⋅∙×"
 
 
+_COMBINING_DOTS = re.compile("([A-Za-z])([\u0307\u0308])")
+
+
 def normalise_unicode(text: str, latex: bool = False, law: bool = False) -> str:
     """``text`` in ASCII by the table of the module docstring; :class:`ParseError` naming
     a character that has no reading.  With ``law`` (a text answer to a law key) the
@@ -158,9 +161,16 @@ def normalise_unicode(text: str, latex: bool = False, law: bool = False) -> str:
     'q12 + I^2'
     >>> normalise_unicode("I₁ + m₂ q²", latex=True)
     'I_{1} + m_{2} q^{2}'
+    >>> normalise_unicode("2 m2 q2 q\u03071 q\u03072"), normalise_unicode("q\u03081")
+    ('2 m2 q2 dq1 dq2', 'ddq1')
+    >>> normalise_unicode("m₂g₀ + m₂q₂²")
+    'm2 g0 + m2 q2^2'
     """
     if text.isascii():
         return text
+    # a combining dot above a letter is its time derivative, as on paper: q̇1 is dq1, q̈1 ddq1
+    text = _COMBINING_DOTS.sub(lambda m: (r"\%s{%s}" % ("ddot" if m[2] == "\u0308" else "dot", m[1]))
+                               if latex else ("dd" if m[2] == "\u0308" else "d") + m[1], text)
     out, i = [], 0
     while i < len(text):
         ch = text[i]
@@ -171,7 +181,9 @@ def normalise_unicode(text: str, latex: bool = False, law: bool = False) -> str:
                 j += 1
             digits = "".join(table[c] for c in text[i:j])
             if table is _SUB:
-                out.append(f"_{{{digits}}}" if latex else digits)
+                # a subscript ends its name: m₂g₀ is m2 g0 (side by side: a product)
+                follows = j < len(text) and (text[j].isalpha() or text[j] in _SUB)
+                out.append(f"_{{{digits}}}" if latex else digits + (" " if follows else ""))
             else:
                 # a superscript digit after ⁻ continues the exponent: x⁻¹ is x^-1
                 joined = out and out[-1] in ("^-",)
@@ -646,3 +658,52 @@ def latex_interval(text: str) -> str:
     low = "" if a in ("-\\infty", "-inf") else "{%s} %s " % (a, _LE if m["lo"] == "[" else _LT)
     high = "" if b in ("\\infty", "+\\infty", "inf") else " %s {%s}" % (_LE if m["hi"] == "]" else _LT, b)
     return "%s{%s}%s" % (low, x, high)
+
+
+#: a function of the text grammar written without parentheses before one plain atom that
+#: nothing else multiplies (``sin q1``, ``cos alpha``): the atom is its argument
+_BARE_FUNCTION = re.compile(r"\b(sin|cos|tan|sqrt)\s+([A-Za-z_]\w*|\d+(?:\.\d+)?)"
+                            r"(?=\s*(?:$|[-+*/),\]<>=;]|and\b))")
+#: a name, number or closing parenthesis, spaces, then ``[``: a product (``m2 g0 [q2, 1]``),
+#: never an index; not after a keyword (``norm_r in [a, b)``) nor after ``]`` (a comma
+#: forgotten between two rows is refused, not multiplied)
+_PRODUCT_BRACKET = re.compile(r"(?<=[\w)])(?<!\bin)(?<!\band)(?<!\bor)(?<!\bnot)(\s+)(?=\[)")
+
+
+def name_aliases(text: str, names) -> str:
+    """A text answer's spellings of the exam's names as the names: an underscore before the
+    index (``q_1``, ``I_1``, ``m_2``, ``g_0``, ``dq_1``), a dot written out (``q1dot``,
+    ``q1_dot``, ``qdot1``, ``q1ddot``), ``dc2`` for ``d_c2``; then a function written without
+    parentheses before one plain atom (``sin q1``) and an operand before a bracket
+    (``m2 g0 [q2, 1]``, a product).  Only a token that is not itself a name and whose alias
+    is one of ``names`` changes.
+
+    >>> name_aliases("2*m_2*q_2*q1dot*q2_dot + g_0*sin q1", {"m2", "q2", "dq1", "dq2", "g0", "q1"})
+    '2*m2*q2*dq1*dq2 + g0*sin(q1)'
+    >>> name_aliases("m2 g0 [q2, 1]", {"m2", "g0", "q2"})
+    'm2 g0*[q2, 1]'
+    """
+    def alias(m):
+        word = m[0]
+        if word in names:
+            return word
+        for candidate in _aliases_of(word):
+            if candidate in names:
+                return candidate
+        return word
+
+    text = re.sub(r"\b[A-Za-z_]\w*\b", alias, text)
+    text = _BARE_FUNCTION.sub(r"\1(\2)", text)
+    return _PRODUCT_BRACKET.sub("*", text)
+
+
+def _aliases_of(word: str) -> list[str]:
+    """What ``word`` may spell (see :func:`name_aliases`), most literal first."""
+    out = [re.sub(r"_(?=\d+$)", "", word), word.replace("_", "")]
+    m = re.fullmatch(r"([A-Za-z]+?)_?(\d*)_?(dot|ddot|d|dd)_?(\d*)", word)
+    if m and (m[2] or m[4]):
+        prefix = "dd" if m[3] in ("ddot", "dd") else "d"
+        out.append(f"{prefix}{m[1]}{m[2] or m[4]}")
+    if re.fullmatch(r"dc_?2", word):
+        out.append("d_c2")
+    return out

@@ -665,6 +665,7 @@ def _parse_uncached(key: str, raw: Any):
     known = _known_words(grammar, spec.names)
     if not latex:
         text = normalise.code_spellings(text, grammar)
+        text = normalise.name_aliases(text, known)
         normalise.refuse_prose(text, False, known)
     text = normalise.strip_leading_name(text, key, spec.names, latex)
     try:
