@@ -383,8 +383,10 @@ def report_cmd(ctx, out_dir, formats, strict_claims, jobs, junit_file, github,
         robot_values = (robot, ee_frame, robot_profile, allow_long or None, lock_joints)
         work, options = [], []
         for m in (registry.load(n) for n in registry.available()):
+            # the URDF arms' flags (an analysis with an end-effector frame): dynamic-model's
+            # robot is a DH description, not --robot's URDF
             options.append(_robot_options(m, robot_values, {})
-                           if "robot" in {s.name for s in m.PARAMS} else {})
+                           if "ee_frame" in {s.name for s in m.PARAMS} else {})
             work.append((m, registry.resolve_params(m, options=options[-1])))
         return _run_and_write(ctx, work, fmts, out_dir, strict_claims, jobs, index=True,
                               ci=_CiOutputs(junit_file, _github_mode(github)), options=options)

@@ -22,9 +22,9 @@ from pathlib import Path
 
 from robocheck.analyses.core.errors import InputError
 
-#: the folders ``robocheck examples`` copies out: the exam pack's episodes, the robots and
-#: the example exam submissions
-BUILTIN_FOLDERS = ("episodes", "robots", "submissions")
+#: the folders ``robocheck examples`` copies out: the exam pack's episodes, the robots (URDFs
+#: and profiles; DH descriptions for dynamic-model in robots/dh) and the example exam submissions
+BUILTIN_FOLDERS = ("episodes", "robots", "robots/dh", "submissions")
 #: where ``robocheck examples`` puts a copy of the exam pack's rubric, to edit and give to
 #: ``robocheck grade --rubric``
 RUBRIC_COPY = "rubrics/default.yaml"

@@ -46,6 +46,7 @@ ANALYSES: dict[str, str] = {
     "h-extrema": "robocheck.analyses.h_extrema",
     "collision-episodes": "robocheck.analyses.collision_episodes",
     "threshold-roc": "robocheck.analyses.threshold_roc",
+    "dynamic-model": "robocheck.analyses.dynamic_model",
 }
 
 
