@@ -140,13 +140,24 @@ def textbook_from(terms: dict, v: TrigVars, group=None) -> sp.Expr:
     ``m2*(d2**2 + 2*d2*l1*cos(q2) + l1**2)``."""
     order = sorted(terms, key=lambda k: (sum(map(abs, k)), tuple(-x for x in k)))
     if not group:
-        return sp.Add(*(_harmonic_term(terms[k], k, v, sp.factor_terms) for k in order))
+        return sp.Add(*(_harmonic_term(terms[k], k, v, _tidy) for k in order))
     groups: dict = {}
     for k in order:
         for part, (A, B) in _split(terms[k], list(group)).items():
             groups.setdefault(part, []).append(_harmonic_term((A, B), k, v, lambda e: e))
-    return sp.Add(*(part * sp.factor_terms(sp.Add(*pieces)) if part != 1 else
+    return sp.Add(*(part * _tidy(sp.Add(*pieces)) if part != 1 else
                     textbook_from(_regroup(pieces, v), v) for part, pieces in groups.items()))
+
+
+def _tidy(e) -> sp.Expr:
+    """Common factors out; a small polynomial free of the angles factored when that is
+    shorter (``a1**2 + 2*a1*c1 + c1**2`` -> ``(a1 + c1)**2``)."""
+    e = sp.factor_terms(e)
+    if not e.has(sp.sin, sp.cos) and len(sp.Add.make_args(sp.expand(e))) <= 24:
+        factored = sp.factor(e)
+        if sp.count_ops(factored) < sp.count_ops(e):
+            return factored
+    return e
 
 
 def _harmonic_term(AB, k, v, tidy):
