@@ -233,3 +233,30 @@ def test_reference_by_name_and_examples_copy_the_descriptions(tmp_path):
         assert f"ex/robots/dh/{name}.yaml" in written
     copied = read_description(tmp_path / "ex" / "robots" / "dh" / "planar-3R.yaml")
     assert copied.n == 3
+
+
+def test_positive_definiteness_judges_only_physical_draws(two_r):
+    from robocheck.analyses.dynamic_model.checks import mass_matrix_spd
+    from robocheck.analyses.dynamics import pinocchio_model as pm
+    from robocheck.analyses.dynamics import properties
+
+    robot = parse_text(GOOD_WITH_PRODUCT, "product.yaml")
+    dyn = lagrange_model(robot)
+    k = robot.symbols["k"]
+    samples = pm.draw_samples(robot, 0, 3)
+    bad = [({**v, k: 5.0}, q, dq, ddq) for v, q, dq, ddq in samples]  # Ixy = 5 > Ixx
+    spd = properties.positive_definiteness(dyn, samples + bad, pm.numeric_model(dyn))
+    assert spd["samples"] == 3 and spd["non_physical_draws_skipped"] == 3
+    assert spd["min_eigenvalue"] > 0 and mass_matrix_spd(spd).passed
+    none = properties.positive_definiteness(dyn, bad, pm.numeric_model(dyn))
+    assert mass_matrix_spd(none).passed is None  # nothing judged: undecided, never a pass
+
+
+GOOD_WITH_PRODUCT = """\
+joints: [{type: R, a: 1}, {type: R, alpha: pi/2}]
+links:
+  - {mass: 1, com: [-0.5, 0, 0], inertia: {zz: 0.1}}
+  - {mass: 1, com: [0, 0, 0.2], inertia: {xx: 1, yy: 1, zz: 1, xy: k}}
+gravity: [0, 0, -9.81]
+real: [k]
+"""

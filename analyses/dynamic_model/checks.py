@@ -42,12 +42,14 @@ def pinocchio(ev) -> Check:
 
 
 def mass_matrix_spd(spd: dict) -> Check:
+    # no physical draw: nothing was tested, so the check is undecided, never a pass
+    judged = spd["samples"] > 0
     return Check(
         "mass-matrix-spd",
         f"M(q) is symmetric and positive definite at the {spd['samples']} sampled states and "
-        "parameter draws",
+        "parameter draws of physical links (mass >= 0, inertia positive semidefinite)",
         passed=bool(spd["symbolic_symmetric"] and spd["min_eigenvalue"] > 0
-                    and spd["max_asymmetry"] == 0),
+                    and spd["max_asymmetry"] == 0) if judged else None,
         method="symbolic M = M^T; numeric smallest eigenvalue of M (numpy eigvalsh)",
         evidence=dict(spd))
 

@@ -106,8 +106,10 @@ def sections(ev, checks) -> list[Section]:
         f"the DH rows, the link inertias at their centres of mass), agrees on M, c, C, g and "
         f"the inverse dynamics at {rep.count} random states and parameter draws (seed "
         f"{rep.seed}): worst relative residual {round_off(worst, 1e-12)}.",
-        f"M is positive definite at every sample (smallest eigenvalue "
-        f"{ev.spd['min_eigenvalue']:.3g}); dM/dt - 2C is "
+        f"M is positive definite at the {ev.spd['samples']} samples of physical links "
+        f"(smallest eigenvalue {ev.spd['min_eigenvalue']:.3g}"
+        + (f"; {ev.spd['non_physical_draws_skipped']} non-physical draws not judged"
+           if ev.spd["non_physical_draws_skipped"] else "") + "); dM/dt - 2C is "
         + ("skew-symmetric identically" if not ev.skew else "NOT skew-symmetric")
         + f"; along an integrated motion T + U changes by the input work within relative "
         f"{round_off(ev.energy['relative_residual'], 1e-10)}."]

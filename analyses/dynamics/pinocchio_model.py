@@ -40,7 +40,8 @@ def draw(robot, rng) -> dict:
     return {s: float(rng.uniform(lo, hi)) for s, (lo, hi) in parameter_ranges(robot).items()}
 
 
-def _number(expr, values) -> float:
+def numeric_value(expr, values) -> float:
+    """``expr`` at ``values`` (Symbol -> float)."""
     return float(sp.sympify(expr).xreplace({k: sp.Float(v, 20) for k, v in values.items()}))
 
 
@@ -57,7 +58,8 @@ def _rot(axis: str, angle: float) -> np.ndarray:
 
 def _split_row(pin, joint, values, convention):
     """``(pre, post)`` SE3 of one DH row at the parameter values."""
-    a, alpha, d, theta = (_number(getattr(joint, k), values) for k in ("a", "alpha", "d", "theta"))
+    a, alpha, d, theta = (numeric_value(getattr(joint, k), values)
+                          for k in ("a", "alpha", "d", "theta"))
     turn = _se3(pin, _rot("z", theta), [0, 0, d])
     twist = _se3(pin, _rot("x", alpha), [a, 0, 0])
     if convention == "modified":
@@ -76,13 +78,13 @@ def build_model(robot, values: dict):
         pre, post = _split_row(pin, joint, values, robot.convention)
         kind = pin.JointModelRZ() if joint.type == "R" else pin.JointModelPZ()
         jid = model.addJoint(parent, kind, post_before * pre, f"q{i}")
-        inertia = np.array([[_number(e, values) for e in row]
+        inertia = np.array([[numeric_value(e, values) for e in row]
                             for row in link.inertia.tolist()])
-        com = [_number(e, values) for e in link.com]
-        model.appendBodyToJoint(jid, pin.Inertia(_number(link.mass, values), np.array(com),
-                                                 inertia), post)
+        com = [numeric_value(e, values) for e in link.com]
+        mass = numeric_value(link.mass, values)
+        model.appendBodyToJoint(jid, pin.Inertia(mass, np.array(com), inertia), post)
         parent, post_before = jid, post
-    model.gravity.linear = np.array([_number(e, values) for e in robot.gravity])
+    model.gravity.linear = np.array([numeric_value(e, values) for e in robot.gravity])
     return model
 
 

@@ -32,15 +32,31 @@ def skew_residual(dyn, C=None) -> list:
             if not is_zero(S[a, b], dyn.vars)]
 
 
+def physical(robot, values) -> bool:
+    """Whether every link has a mass >= 0 and a positive semidefinite inertia at ``values``
+    (a draw of real products of inertia may give a body no rigid body has)."""
+    from robocheck.analyses.dynamics.pinocchio_model import numeric_value
+
+    for link in robot.links:
+        I = np.array([[numeric_value(e, values) for e in row] for row in link.inertia.tolist()])
+        if numeric_value(link.mass, values) < 0 or np.min(np.linalg.eigvalsh(I)) < -1e-12:
+            return False
+    return True
+
+
 def positive_definiteness(dyn, samples, evaluate) -> dict:
-    """The smallest eigenvalue of M (and the asymmetry) over ``samples`` of
-    :func:`.pinocchio_model.draw_samples`."""
-    worst, asym = np.inf, 0.0
+    """The smallest eigenvalue of M (and the asymmetry) over the physical ``samples`` of
+    :func:`.pinocchio_model.draw_samples` (the others are counted, not judged)."""
+    worst, asym, judged = np.inf, 0.0, 0
     for values, q, dq, ddq in samples:
+        if not physical(dyn.robot, values):
+            continue
+        judged += 1
         M = evaluate(q, dq, ddq, values)["M"]
         asym = max(asym, float(np.max(np.abs(M - M.T))))
         worst = min(worst, float(np.min(np.linalg.eigvalsh((M + M.T) / 2))))
-    return {"samples": len(samples), "min_eigenvalue": worst, "max_asymmetry": asym,
+    return {"samples": judged, "non_physical_draws_skipped": len(samples) - judged,
+            "min_eigenvalue": worst, "max_asymmetry": asym,
             "symbolic_symmetric": bool(sp.Matrix(dyn.M) == sp.Matrix(dyn.M).T)}
 
 
