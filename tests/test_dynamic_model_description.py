@@ -129,3 +129,11 @@ def test_the_cli_refuses_a_bad_description_with_exit_2_and_one_line(tmp_path):
     result = CliRunner().invoke(cli, ["run", "dynamic-model", "-p", "robot=nosuch", "-o",
                                       str(tmp_path / "o")], catch_exceptions=False)
     assert result.exit_code == 2 and "parameter robot" in result.stderr
+
+
+def test_the_listed_robots_are_the_built_in_ones():
+    from robocheck.analyses import dynamic_model
+
+    spec = next(s for s in dynamic_model.PARAMS if s.name == "robot")
+    listed = spec.allowed.split(", or ")[1].split(", ")
+    assert sorted(listed) == sorted(builtin_robots()) and spec.default in listed

@@ -48,8 +48,9 @@ def _robot(raw: Any) -> str:
 
 
 PARAMS = (
-    ParamSpec("robot", DEFAULT_ROBOT, "", "robot description: a .yaml file or a built-in name",
-              _robot, "robot", "", "a .yaml file or a built-in name (robocheck examples)"),
+    ParamSpec("robot", DEFAULT_ROBOT, "", "the robot's DH description (robocheck examples copies "
+              "the built-in ones into DIR/robots/dh)", _robot, "robot", "",
+              "FILE.yaml, or rp-inclined, planar-2R, PR, planar-3R, RRR-anthropomorphic"),
     integer("seed", 2017, "", "seed of the random states and parameter draws", ge=0),
     integer("samples", 12, "", "random states and parameter draws of the Pinocchio "
             "cross-check and the positive-definiteness check", ge=4, le=500),
