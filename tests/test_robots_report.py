@@ -109,7 +109,9 @@ def test_report_robot_reaches_collision_episodes_only(monkeypatch, tmp_path):
     res, seen = captured_work(monkeypatch, "report", "--robot", "ur10", "--out", str(tmp_path))
     assert res.exit_code == 0, res.output
     assert seen["collision-episodes"]["robot"] == "ur10"
-    assert all("robot" not in dict(p) for n, p in seen.items() if n != "collision-episodes")
+    # (dynamic-model's robot parameter is a description file, and keeps its default)
+    assert all(dict(p).get("robot") != "ur10" for n, p in seen.items() if n != "collision-episodes")
+    assert dict(seen["dynamic-model"])["robot"] == "planar-2R"
 
 
 def test_run_robot_profile_flag_and_a_bad_profile(monkeypatch, tmp_path):
