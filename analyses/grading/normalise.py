@@ -580,14 +580,11 @@ def _matlab_entries(row: str) -> list[str]:
     >>> _matlab_entries("I1+I2+m2*q2^2 0"), _matlab_entries("a -b"), _matlab_entries("a - b")
     (['I1+I2+m2*q2^2', '0'], ['a', '-b'], ['a - b'])
     """
-    entries, cur, depth, i, n = [], [], 0, 0, len(row)
+    entries, cur, i, n = [], [], 0, len(row)
+    own = _own_level_mask(row)
     while i < n:
         ch = row[i]
-        if ch in "([":
-            depth += 1
-        elif ch in ")]":
-            depth -= 1
-        if ch.isspace() and depth == 0:
+        if ch.isspace() and own[i]:
             j = i
             while j < n and row[j].isspace():
                 j += 1
@@ -607,27 +604,31 @@ def _matlab_entries(row: str) -> list[str]:
     return [e for e in entries if e]
 
 
-def _own_level(body: str) -> str:
-    """``body`` with everything inside nested brackets or parentheses removed."""
-    depth, kept = 0, []
+def _own_level_mask(body: str) -> list[bool]:
+    """For each character of ``body``, whether it stands at ``body``'s own level (outside
+    every nested bracket and parenthesis; the brackets themselves are not)."""
+    mask, depth = [], 0
     for ch in body:
         if ch in "([":
             depth += 1
+            mask.append(False)
         elif ch in ")]":
             depth -= 1
-        elif depth == 0:
-            kept.append(ch)
-    return "".join(kept)
+            mask.append(False)
+        else:
+            mask.append(depth == 0)
+    return mask
+
+
+def _own_level(body: str) -> str:
+    """``body`` with everything inside nested brackets or parentheses removed."""
+    return "".join(ch for ch, own in zip(body, _own_level_mask(body)) if own)
 
 
 def _split_own_level(body: str, sep: str) -> list[str]:
-    parts, depth, cur = [], 0, []
-    for ch in body:
-        if ch in "([":
-            depth += 1
-        elif ch in ")]":
-            depth -= 1
-        if ch == sep and depth == 0:
+    parts, cur = [], []
+    for ch, own in zip(body, _own_level_mask(body)):
+        if ch == sep and own:
             parts.append("".join(cur))
             cur = []
         else:
