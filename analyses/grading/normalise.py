@@ -61,10 +61,13 @@ LaTeX the translator, for text 3 and 4; then the key's parser.
    is ``2*m2*q2`` and ``2(q2 + d_c2)`` is ``2*(q2 + d_c2)`` on Exercise 1 and
    condition keys; on a law key it is the matrix product ``@``, except next to
    a plain number (``*``).  A name of a function followed by ``(`` is a call
-   (``sin(q1)``); a function without parentheses (``sin q1``) is refused with
-   ``write sin(q1)``; on a law key a documented name followed by its
-   arguments, ``M(q)``, ``C(q, dq)``, ``p_d(t)``, is that name.  Nothing is
-   inserted before ``[`` (``[a, b] [c, d]`` is a forgotten comma, not a product).
+   (``sin(q1)``); a function before one plain atom that nothing else multiplies
+   takes it (``sin q1`` is ``sin(q1)``, as ``\sin q_1`` in LaTeX), and before
+   anything else (``sin q1 q2``, ``sin q1^2``) is refused with ``write sin(q1)``;
+   on a law key a documented name followed by its arguments, ``M(q)``,
+   ``C(q, dq)``, ``p_d(t)``, is that name.  A factor, a space, then ``[`` is a
+   product (``m2 g0 [q2, 1]``); nothing is inserted between two brackets
+   (``[a, b] [c, d]`` is a forgotten comma, not a product) nor without a space.
    On a law key ``X^T`` is ``X.T`` and ``X^-1`` (``X^(-1)``) is ``inv(X)``, as in
    LaTeX; on a condition key ``&&`` is ``and``.
 
@@ -432,7 +435,9 @@ def explicit_products(text: str, grammar: str) -> str:
     'J.T @ Lambda @ (ddp_d - Jdot_p @ dq)'
     >>> explicit_products("J_p^T Lambda J_p M^-1", "law")
     'J_p.T @ Lambda @ J_p @ inv(M)'
-    >>> explicit_products("sin q1", "ex1")
+    >>> explicit_products("sin q1 + m2 g0 [q2, 1]", "ex1")
+    'sin(q1) + m2*g0*[q2, 1]'
+    >>> explicit_products("sin q1 q2", "ex1")
     Traceback (most recent call last):
     ...
     robocheck.analyses.grading.parse.ParseError: sin is a function: write sin(q1)
@@ -460,15 +465,28 @@ def explicit_products(text: str, grammar: str) -> str:
         text = re.sub(r"\b([A-Za-z_]\w*)\s*" + _LAW_ARGUMENTS.pattern,
                       lambda m: m[1] if m[1] in names else m[0], text)
     tokens = [(m.lastgroup, m.group()) for m in _TOKEN.finditer(text)]
+    solid = [k for k, (kind, _) in enumerate(tokens) if kind != "space"]  # non-space positions
     out, last = [], None  # last: (kind, text) of the previous non-space token
-    for kind, value in tokens:
-        if kind == "space":
-            out.append(value)
-            continue
-        if last is not None and _operand_end(last) and _operand_start(kind, value):
+    for n, k in enumerate(solid):
+        kind, value = tokens[k]
+        spaced = k > 0 and tokens[k - 1][0] == "space"
+        if spaced:
+            out.append(tokens[k - 1][1])
+        # a bracket after a space and a factor (not after a row: a forgotten comma) multiplies
+        starts = _operand_start(kind, value) or (value == "[" and spaced and last is not None
+                                                 and last[1] != "]")
+        if last is not None and _operand_end(last) and starts:
             if last[0] == "name" and last[1] in functions:
                 if value != "(":
-                    raise ParseError(f"{last[1]} is a function: write {last[1]}({value})")
+                    # a function before one plain atom that nothing else multiplies takes it
+                    # (sin q1), as the LaTeX translator reads \sin q_1; anything else is refused
+                    if not (kind in ("name", "num") and _ends_an_argument(tokens, solid, n)):
+                        raise ParseError(f"{last[1]} is a function: write {last[1]}({value})")
+                    while out and out[-1].isspace():
+                        out.pop()
+                    out.append(f"({value})")
+                    last = ("other", ")")
+                    continue
             else:
                 number = last[0] == "num" or kind == "num"
                 op = "@" if grammar == "law" and not number else "*"
@@ -478,6 +496,19 @@ def explicit_products(text: str, grammar: str) -> str:
         out.append(value)
         last = (kind, value)
     return "".join(out)
+
+
+def _ends_an_argument(tokens, solid, n: int) -> bool:
+    """Whether the non-space token after ``solid[n]`` ends a brace-less argument there: the
+    end, a closing bracket, a comma, a comparison, ``and`` or a sum, product or quotient
+    sign -- not a power (``sin q1**2`` and ``sin q1^2`` are ambiguous) nor another factor."""
+    if n + 1 == len(solid):
+        return True
+    value = tokens[solid[n + 1]][1]
+    if value in ("*", "^") and n + 2 < len(solid) and tokens[solid[n + 2]][1] == "*" \
+            or value == "^":
+        return False
+    return value in ("-", "+", "*", "/", ")", "]", ",", "<", ">", "=", ";", "and")
 
 
 def _operand_end(token: tuple[str, str]) -> bool:
@@ -661,28 +692,14 @@ def latex_interval(text: str) -> str:
     return "%s{%s}%s" % (low, x, high)
 
 
-#: a function of the text grammar written without parentheses before one plain atom that
-#: nothing else multiplies (``sin q1``, ``cos alpha``): the atom is its argument
-_BARE_FUNCTION = re.compile(r"\b(sin|cos|tan|sqrt)\s+([A-Za-z_]\w*|\d+(?:\.\d+)?)"
-                            r"(?=\s*(?:$|[-+*/),\]<>=;]|and\b))")
-#: a name, number or closing parenthesis, spaces, then ``[``: a product (``m2 g0 [q2, 1]``),
-#: never an index; not after a keyword (``norm_r in [a, b)``) nor after ``]`` (a comma
-#: forgotten between two rows is refused, not multiplied)
-_PRODUCT_BRACKET = re.compile(r"(?<=[\w)])(?<!\bin)(?<!\band)(?<!\bor)(?<!\bnot)(\s+)(?=\[)")
-
-
 def name_aliases(text: str, names) -> str:
     """A text answer's spellings of the exam's names as the names: an underscore before the
     index (``q_1``, ``I_1``, ``m_2``, ``g_0``, ``dq_1``), a dot written out (``q1dot``,
-    ``q1_dot``, ``qdot1``, ``q1ddot``), ``dc2`` for ``d_c2``; then a function written without
-    parentheses before one plain atom (``sin q1``) and an operand before a bracket
-    (``m2 g0 [q2, 1]``, a product).  Only a token that is not itself a name and whose alias
-    is one of ``names`` changes.
+    ``q1_dot``, ``qdot1``, ``q1ddot``), ``dc2`` for ``d_c2``.  Only a token that is not
+    itself a name and whose alias is one of ``names`` changes.
 
-    >>> name_aliases("2*m_2*q_2*q1dot*q2_dot + g_0*sin q1", {"m2", "q2", "dq1", "dq2", "g0", "q1"})
-    '2*m2*q2*dq1*dq2 + g0*sin(q1)'
-    >>> name_aliases("m2 g0 [q2, 1]", {"m2", "g0", "q2"})
-    'm2 g0*[q2, 1]'
+    >>> name_aliases("2*m_2*q_2*q1dot*q2_dot + g_0", {"m2", "q2", "dq1", "dq2", "g0"})
+    '2*m2*q2*dq1*dq2 + g0'
     """
     def alias(m):
         word = m[0]
@@ -693,9 +710,7 @@ def name_aliases(text: str, names) -> str:
                 return candidate
         return word
 
-    text = re.sub(r"\b[A-Za-z_]\w*\b", alias, text)
-    text = _BARE_FUNCTION.sub(r"\1(\2)", text)
-    return _PRODUCT_BRACKET.sub("*", text)
+    return re.sub(r"\b[A-Za-z_]\w*\b", alias, text)
 
 
 def _aliases_of(word: str) -> list[str]:
