@@ -398,12 +398,20 @@ def read_intervals(text: str) -> str:
     >>> read_intervals("norm_r in (0, r_low)")
     '0 < norm_r < r_low'
     """
-    def comparisons(m):
-        low = "" if m[2].strip() in ("-inf", "-oo") else f"{m[2]} {'<=' if m[1] == '[' else '<'} "
-        high = "" if m[3].strip() in ("inf", "+inf", "oo") else f" {'<=' if m[4] == ']' else '<'} {m[3]}"
-        return f"{low}norm_r{high}"
+    return _INTERVAL.sub(lambda m: _interval("norm_r", *m.groups(), "<="), text)
 
-    return _INTERVAL.sub(comparisons, text)
+
+#: the ends of an interval that leave its side open for good (text and LaTeX)
+_INFINITE = {"-inf", "-oo", "inf", "+inf", "oo", "-\\infty", "\\infty", "+\\infty"}
+
+
+def _interval(x: str, lo: str, a: str, b: str, hi: str, le: str) -> str:
+    """``x in [a, b)`` and its kin as comparisons: a square bracket includes its end (``le``,
+    the syntax's ``<=``), a round one excludes it (``<``), an infinite end drops its side."""
+    a, b = a.strip(), b.strip()
+    low = "" if a in _INFINITE else f"{a} {le if lo == '[' else '<'} "
+    high = "" if b in _INFINITE else f" {le if hi == ']' else '<'} {b}"
+    return f"{low}{x}{high}"
 
 
 _TOKEN = re.compile(r"(?P<num>(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)|(?P<name>[A-Za-z_]\w*)|"
@@ -671,7 +679,6 @@ def _split_own_level(body: str, sep: str) -> list[str]:
 #: a whole LaTeX condition ``X \in [a, b)`` (``\left[`` and ``\right)`` too)
 _LATEX_INTERVAL = re.compile(r"^(?P<x>.+?)\\in\s*(?:\\left)?\s*(?P<lo>[\[(])(?P<a>[^,]+),(?P<b>[^,]+?)"
                              r"(?:\\right)?\s*(?P<hi>[\])])\s*$", re.S)
-_LE, _LT = r"\le", "<"
 
 
 def latex_interval(text: str) -> str:
@@ -686,10 +693,8 @@ def latex_interval(text: str) -> str:
     m = _LATEX_INTERVAL.match(text.strip())
     if m is None:
         return text
-    x, a, b = m["x"].strip(), m["a"].strip(), m["b"].strip()
-    low = "" if a in ("-\\infty", "-inf") else "{%s} %s " % (a, _LE if m["lo"] == "[" else _LT)
-    high = "" if b in ("\\infty", "+\\infty", "inf") else " %s {%s}" % (_LE if m["hi"] == "]" else _LT, b)
-    return "%s{%s}%s" % (low, x, high)
+    braced = {k: m[k].strip() if m[k].strip() in _INFINITE else "{%s}" % m[k].strip() for k in "ab"}
+    return _interval("{%s}" % m["x"].strip(), m["lo"], braced["a"], braced["b"], m["hi"], r"\le")
 
 
 def name_aliases(text: str, names) -> str:
