@@ -304,12 +304,13 @@ def peak_force(trace, episode) -> float:
     """
     peak = float(np.max(trace.force)) if len(trace.force) else 0.0
     end = float(trace.t[-1]) if len(trace.t) else 0.0
-    grids = [np.linspace(c.start, min(c.t_end, end), PROFILE_POINTS) for c in episode.contacts
-             if c.profile in ("ramp", "pulse") and c.start < end]
-    # each profile's own peak instant too (mid-pulse, end of rise), so a grid cannot miss it
-    marks = [c.start + (c.width / 2 if c.profile == "pulse" else c.rise) for c in episode.contacts]
-    if grids:
-        t = np.concatenate(grids + [np.array([x for x in marks if x <= end])])
+    scripted = [c for c in episode.contacts if c.profile in ("ramp", "pulse") and c.start < end]
+    if scripted:
+        # each window on a grid, and each profile's own peak instant (mid-pulse, end of rise),
+        # so a grid cannot miss it
+        marks = [c.start + (c.width / 2 if c.profile == "pulse" else c.rise) for c in scripted]
+        t = np.concatenate([np.linspace(c.start, min(c.t_end, end), PROFILE_POINTS) for c in scripted]
+                           + [np.array([x for x in marks if x <= end])])
         peak = max(peak, float(applied_force(episode, t).max()))
     return peak
 
