@@ -3,12 +3,11 @@
 
 Side by side, in one run:
 
-* the floor: the Pinocchio calls of one step alone, per episode -- the
-  controller side as the batch makes them (``crba``, ``computeCoriolisMatrix``,
-  gravity, ``forwardKinematics``, the end-effector frame terms) and the four
-  ABA of RK4 through ``pin.abaInParallel`` over the N episodes; the notes also
-  give the per-episode simulator's own calls (``pin.aba`` one at a time, and
-  ``computeJointJacobians``);
+* the floor: the Pinocchio calls of one step alone, per episode -- the calls the run
+  itself makes, counted on a run of their own and replayed (:mod:`pinocchio_floor`): the
+  controller side's (``crba``, ``computeCoriolisMatrix``, gravity, the end-effector frame
+  terms), the ABA of RK4 (``pin.abaInParallel`` over the N episodes; ``pin.aba`` one at a
+  time in the per-episode simulator) and the contact Jacobians;
 * today's per-episode step (``analyses.arm6r.simulator.simulate``);
 * the batched episode-step (``analyses.arm6r.simulator.simulate_batch``), free motion (state A) and
   a mixed A/B/C batch (the suite's contact episodes: A -> B -> A, A -> C, free),
@@ -16,9 +15,10 @@ Side by side, in one run:
 
 Target (issue 14): >= 40x real time per core at 1 kHz for the batched mixed
 path at N >= 32, i.e. <= 25 us per episode-step, printed met / not met in the
-notes with the ratio to the floor of the same N measured right after the run
+notes with the ratio to the floor of the same run measured right after it
 (on a shared machine the load changes between rows; a ratio taken at one moment
-is the steadier figure).  The campaign's rows are in ``bench_campaign.py``.
+is the steadier figure); issue 22's targets: <= 2x the floor for the per-episode step,
+<= 1.5x for the mixed batch at N = 32.  The campaign's rows are in ``bench_campaign.py``.
 
 Also, without a target: the N = 32 mixed batch with every record (the claim studies'
 runs), and small mixed batches (N = 2, 5, 20: the studies'
@@ -31,9 +31,7 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
-import numpy as np
-import pinocchio as pin
-
+import pinocchio_floor
 from robocheck.analyses.arm6r.simulator import simulate_batch
 from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode, parse_episode
 from robocheck.analyses.arm6r.plant import Plant
@@ -54,119 +52,63 @@ _FREE = parse_episode({"name": "free", "duration": DURATION, "expected_states": 
 _MIXED = [replace(load_episode(BUILTIN_DIR / f), duration=DURATION)
           for f in ("mild-forearm-contact.yaml", "severe-ee-impact.yaml", "free-motion-noise.yaml")]
 _MIXED = [replace(ep, contacts=tuple(replace(c, start=0.1) for c in ep.contacts)) for ep in _MIXED]
-_FLOOR: dict = {}
-_CONTACT_FRAMES: list = []  # the frames of the counted contact Jacobians (:func:`_contact_calls`)
-
-
-def _per_step(wall, n=N, contact_calls=0.0, ratio_target=None):
-    """The figures of a batched run of ``n`` episodes, with its ratio to the floor of ``n``
-    episodes measured right after it (the same moment of a shared machine's load), that
-    floor holding the run's own contact Jacobians (``contact_calls`` per step, counted by
-    :func:`_contact_calls`); ``ratio_target``: issue 22's bound on that ratio."""
-    us = 1e6 * wall / (n * STEPS)
-    floor_us = _floor_calls(n, 100, contact_calls=contact_calls)
-    out = {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us,
-           f"target <= {TARGET_US:g} us": "met" if us <= TARGET_US else "not met",
-           "floor (same moment) [us]": floor_us, "x floor": us / floor_us}
-    if contact_calls:
-        out["contact Jacobians per step (in the floor)"] = contact_calls
-    if ratio_target is not None:
-        out[f"target <= {ratio_target:g}x floor"] = "met" if us <= ratio_target * floor_us else "not met"
-    return out
-
-
-def _contact_calls(run) -> float:
-    """The contact Jacobians (``pin.computeFrameJacobian``, one per acting contact and RK4
-    stage) a run makes per step: Pinocchio calls of the step, so part of its floor.  Counted
-    on a run of their own (the counter would slow the timed one)."""
-    real, frames = pin.computeFrameJacobian, []
-
-    def counted(*args):
-        frames.append((args[0], args[3]))  # (the plant's model: it holds the contact frames)
-        return real(*args)
-
-    pin.computeFrameJacobian = counted
-    try:
-        run()
-    finally:
-        pin.computeFrameJacobian = real
-    # the floor calls these frames, each with a workspace of its own model
-    _CONTACT_FRAMES[:] = [(m, m.createData(), f) for m, f in frames[::max(1, len(frames) // 64)]]
-    return len(frames) / STEPS
-
-
-def _floor_calls(n, steps, single=False, contact_calls=0.0):
-    """The Pinocchio calls of ``steps`` steps of ``n`` episodes [us per episode-step]: the
-    batch's (``single``: the per-episode simulator's, ``pin.aba`` one at a time and
-    ``computeJointJacobians``), and ``contact_calls`` contact Jacobians per step (at the
-    episodes' states in turn)."""
-    model = _ROBOT.model
-    datas = [model.createData() for _ in range(n)]
-    rng = np.random.default_rng(0)
-    Q, V, T = rng.uniform(-1, 1, (n, 6)), rng.normal(size=(n, 6)), rng.normal(size=(n, 6))
-    lwa, z, fid = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED, np.zeros(6), _ROBOT.ee_id
-    pool = pin.ModelPool(model, 1)
-    Qf, Vf, Tf = (np.asfortranarray(a.T) for a in (Q, V, T))
-    crba, cor, grav, fk, jj = (pin.crba, pin.computeCoriolisMatrix, pin.computeGeneralizedGravity,
-                               pin.forwardKinematics, pin.computeJointJacobians)
-    place, fjac, facc, aba = (pin.updateFramePlacement, pin.getFrameJacobian,
-                              pin.getFrameClassicalAcceleration, pin.aba)
-    cfj, owed, made = pin.computeFrameJacobian, 0.0, 0
-    frames = _CONTACT_FRAMES or [(model, datas[0], fid)]
+def _with_floor(run, n, ratio_target=None):
+    """Time ``run()`` (a run of ``n`` episodes), then count its Pinocchio calls on a run of
+    their own and replay them (:mod:`pinocchio_floor`: the floor at the same moment of the
+    machine's load); the figures per episode-step, with ``ratio_target``, issue 22's bound
+    on the ratio to the floor."""
     t0 = time.perf_counter()
-    for _ in range(steps):
-        owed += contact_calls
-        while owed >= 1.0:
-            m, d, f = frames[made % len(frames)]
-            cfj(m, d, Q[made % n], f, lwa)
-            owed, made = owed - 1.0, made + 1
-        for d, q, v, tau in zip(datas, Q, V, T):
-            crba(model, d, q), cor(model, d, q, v), grav(model, d, q), fk(model, d, q, v, z)
-            if single:
-                jj(model, d)
-            place(model, d, fid), fjac(model, d, fid, lwa), facc(model, d, fid, lwa)
-            if single:
-                for _ in range(4):
-                    aba(model, d, q, v, tau)
-        if not single:
-            for _ in range(4):
-                pin.abaInParallel(1, pool, Qf, Vf, Tf)
-    return 1e6 * (time.perf_counter() - t0) / (n * steps)
+    out = run()
+    wall = time.perf_counter() - t0
+    calls = pinocchio_floor.count(run)
+    floor_us = pinocchio_floor.replay(calls) / (n * calls.steps)
+    us = 1e6 * wall / (n * STEPS)
+    res = {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us,
+           "floor (same moment) [us]": floor_us, "x floor": us / floor_us,
+           "Pinocchio calls per episode-step": sum(calls.counts.values()) / (n * calls.steps)}
+    if ratio_target is not None:
+        res[f"target <= {ratio_target:g}x floor"] = "met" if us <= ratio_target * floor_us else "not met"
+    return res, out
+
+
+def _batch(eps, **kw):
+    return lambda: simulate_batch(_ROBOT, eps, list(range(len(eps))), aba="pool", **kw)
+
+
+def _per_step(run, n=N, ratio_target=None, rt_target=True):
+    """:func:`_with_floor`'s figures, with issue 14's target of 25 us per episode-step."""
+    res, out = _with_floor(run, n, ratio_target)
+    if rt_target:
+        res[f"target <= {TARGET_US:g} us"] = "met" if res["us/episode-step"] <= TARGET_US else "not met"
+    return res, out
 
 
 def floor():
-    """The Pinocchio calls of one step of N episodes, nothing else."""
-    batch_us, single_us = _floor_calls(N, STEPS), _floor_calls(N, STEPS, single=True)
-    _FLOOR["us"] = min(batch_us, _FLOOR.get("us", batch_us))
-    _FLOOR["single"] = min(single_us, _FLOOR.get("single", single_us))
+    """The Pinocchio calls of one step of N free episodes (the state-A batch's, counted and
+    replayed), and the per-episode simulator's."""
+    batch = pinocchio_floor.count(_batch([_FREE] * N, record=()))
+    plant = Plant.for_episode(_ROBOT, _FREE)
+    single = pinocchio_floor.count(lambda: simulate(plant, _FREE, seed=0, watch_every=0))
+    batch_us = pinocchio_floor.replay(batch) / (N * batch.steps)
     return {"us/episode-step": batch_us, "real-time factor per core": 1e3 / batch_us,
-            "the per-episode simulator's calls [us/episode-step]": single_us}
+            "calls per step": ", ".join(f"{k} {v:.3g}" for k, v in batch.per_step().items()),
+            "the per-episode simulator's calls [us/episode-step]":
+                pinocchio_floor.replay(single) / single.steps}
 
 
 def per_episode():
     plant = Plant.for_episode(_ROBOT, _FREE)
-    t0 = time.perf_counter()
-    simulate(plant, _FREE, seed=0, watch_every=0)
-    us = 1e6 * (time.perf_counter() - t0) / STEPS
-    own = _floor_calls(1, 200, single=True)
-    return {"us/episode-step": us, "real-time factor per core": 1e3 / us,
-            "its own floor (same moment) [us]": own, "x its own floor": us / own,
-            "target <= 2x its own floor": "met" if us <= 2 * own else "not met"}
+    res, _ = _with_floor(lambda: simulate(plant, _FREE, seed=0, watch_every=0), 1, ratio_target=2)
+    return res
 
 
 def batched_free():
-    t0 = time.perf_counter()
-    simulate_batch(_ROBOT, [_FREE] * N, list(range(N)), aba="pool", record=())
-    return _per_step(time.perf_counter() - t0)
+    return _per_step(_batch([_FREE] * N, record=()))[0]
 
 
 def _mixed(n):
     eps = [_MIXED[i % len(_MIXED)] for i in range(n)]
-    t0 = time.perf_counter()
-    out = simulate_batch(_ROBOT, eps, list(range(n)), aba="pool", record=())
-    wall = time.perf_counter() - t0
-    calls = _contact_calls(lambda: simulate_batch(_ROBOT, eps, list(range(n)), aba="pool", record=()))
-    res = _per_step(wall, n, calls, ratio_target=1.5 if n == N else None)
+    res, out = _per_step(_batch(eps, record=()), n, ratio_target=1.5 if n == N else None)
     res["episodes visiting B, C"] = (f"{sum(1 in o.state for o in out)}, "
                                      f"{sum(2 in o.state for o in out)}")
     return res
@@ -214,10 +156,7 @@ def batched_small_20():
 def batched_mixed_recorded():
     """The N = 32 mixed batch with every record (the studies' runs)."""
     eps = [_MIXED[i % len(_MIXED)] for i in range(N)]
-    t0 = time.perf_counter()
-    simulate_batch(_ROBOT, eps, list(range(N)), aba="pool")
-    res = _per_step(time.perf_counter() - t0)
-    return {k: v for k, v in res.items() if not k.startswith("target")}  # (issue 14's is unrecorded)
+    return _per_step(_batch(eps), rt_target=False)[0]  # (issue 14's target is unrecorded)
 
 
 def batched_mixed_large():

@@ -28,6 +28,7 @@ def _load(path: Path):
 
 
 def main(argv: list[str]) -> int:
+    sys.path.insert(0, str(HERE))  # (the benchmarks' shared modules, e.g. pinocchio_floor)
     only = argv[1:]  # optional substrings selecting cases
     rows = []
     for path in sorted(HERE.glob("bench_*.py")):
