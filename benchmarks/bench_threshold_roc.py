@@ -61,7 +61,7 @@ def _with_floor(run, n, ratio_target=None):
     out = run()
     wall = time.perf_counter() - t0
     calls = pinocchio_floor.count(run)
-    floor_us = pinocchio_floor.replay(calls) / (n * calls.steps)
+    floor_us = pinocchio_floor.replay(calls) / n
     us = 1e6 * wall / (n * STEPS)
     res = {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us,
            "floor (same moment) [us]": floor_us, "x floor": us / floor_us,
@@ -89,11 +89,11 @@ def floor():
     batch = pinocchio_floor.count(_batch([_FREE] * N, record=()))
     plant = Plant.for_episode(_ROBOT, _FREE)
     single = pinocchio_floor.count(lambda: simulate(plant, _FREE, seed=0, watch_every=0))
-    batch_us = pinocchio_floor.replay(batch) / (N * batch.steps)
+    batch_us = pinocchio_floor.replay(batch) / N
     return {"us/episode-step": batch_us, "real-time factor per core": 1e3 / batch_us,
             "calls per step": ", ".join(f"{k} {v:.3g}" for k, v in batch.per_step().items()),
             "the per-episode simulator's calls [us/episode-step]":
-                pinocchio_floor.replay(single) / single.steps}
+                pinocchio_floor.replay(single)}
 
 
 def per_episode():
