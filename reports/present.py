@@ -149,6 +149,10 @@ _PROSE_SIGNS = (
      lambda m: {"ddq": "q̈", "qdd": "q̈", "dq": "q̇", "pdd": "p̈", "pdot": "ṗ"}[m.group(1)]
      + m.group(2)),
     (re.compile(r"\|\|"), lambda m: "‖"),
+    # a number in e-notation as :func:`fmt_number` prints it (1e-09 as 10⁻⁹, 7e+02 as 700),
+    # where it stands as a number (not inside a word, a hash or a version)
+    (re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?e[-+]?\d+)(?![\w.])"),
+     lambda m: _printed(m.group(1))),
 )
 
 
@@ -164,6 +168,12 @@ def prose(text: Any) -> str:
     '‖p̈0‖² at α = 0, M⁻¹ (dU/dq)ᵀ, c(q, q̇), τ ≠ 0, q̈0'
     >>> prose("<!-- --> {{ 7*7 }} *bold* a->b")
     '<!-- --> {{ 7*7 }} *bold* a->b'
+
+    Numbers in e-notation read as the tables print them; a word, a hash or a version
+    that contains one is left alone:
+
+    >>> prose("below 1e-09, 1.2e-04 N m, up to 7e+02 rad/s, noise 2e-6; run 3e4f, v1.2e-3")
+    'below 10⁻⁹, 1.2×10⁻⁴ N m, up to 700 rad/s, noise 2×10⁻⁶; run 3e4f, v1.2e-3'
     """
     if text is None:
         return ""

@@ -50,6 +50,19 @@ def test_the_raw_pattern_can_fail():
     assert any(p.search("x = 2*q2**2 and True, nan, points_tested: 0") for p in RAW)
 
 
+#: a number as Python's %g spells it (1e-09, 1.2e-04, 7e+02): the tables print 10⁻⁹, and
+#: so must the prose
+E_NOTATION = re.compile(r"(?<![\w.])\d+(?:\.\d+)?e[-+]?\d+(?![\w.])")
+
+
+@pytest.mark.parametrize("name", list(TARGETS))
+def test_no_number_is_printed_in_e_notation(reports, name):
+    _, text = _pdf_text(reports / f"{name}.pdf")
+    found = [text[max(0, m.start() - 40):m.end() + 10] for m in E_NOTATION.finditer(text)]
+    assert not found, found
+    assert E_NOTATION.search("below 1e-09 and 1.2e-04 N m")  # (the pattern can fail)
+
+
 @pytest.mark.parametrize("name", ["rp-model", "h-extrema"])
 def test_every_analysis_opens_with_the_question_and_its_answer(reports, name):
     import json
