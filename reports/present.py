@@ -11,6 +11,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+from robocheck.analyses.core.numbers import book_form, printed
 from robocheck.analyses.core.result import Check, Claim, Verdict, plain
 
 STATUS_LABEL = {True: "pass", False: "FAIL", None: "undecided"}
@@ -50,29 +51,8 @@ def fmt_number(x: Any, digits: int = DIGITS) -> str:
             return UNDEFINED_WORD
         if math.isinf(x):
             return "∞" if x > 0 else "−∞"
-        return _printed(f"{x:.{digits}g}")
+        return printed(x, digits)
     return str(x)
-
-
-_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
-
-
-def _printed(text: str) -> str:
-    """``%g`` text as a book prints it: ``1e-09`` as 10⁻⁹, ``2.452e+04`` as 24520, and
-    ``-`` as a minus sign.
-
-    >>> _printed("1e-09"), _printed("-3.5e-12"), _printed("2.452e+04"), _printed("1.5e+12")
-    ('10⁻⁹', '−3.5×10⁻¹²', '24520', '1.5×10¹²')
-    """
-    if "e" in text:
-        mantissa, exponent = text.split("e")
-        power = int(exponent)
-        if 0 < power < 9:  # a large number reads whole: its digits are the rounded ones
-            return _printed(f"{float(text):.0f}")
-        scale = "10" + str(power).translate(_SUPERSCRIPT)
-        text = scale if mantissa in ("1", "-1") and mantissa == "1" else (
-            "-" + scale if mantissa == "-1" else f"{mantissa}×{scale}")
-    return text.replace("-", "−")
 
 
 def fmt_value(value: Any, max_items: int = 8) -> str:
@@ -152,7 +132,7 @@ _PROSE_SIGNS = (
     # a number in e-notation as :func:`fmt_number` prints it (1e-09 as 10⁻⁹, 7e+02 as 700),
     # where it stands as a number (not inside a word, a hash or a version)
     (re.compile(r"(?<![\w.])(-?\d+(?:\.\d+)?e[-+]?\d+)(?![\w.])"),
-     lambda m: _printed(m.group(1))),
+     lambda m: book_form(m.group(1))),
 )
 
 

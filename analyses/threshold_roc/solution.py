@@ -7,8 +7,7 @@ Every number here is printed to :data:`DIGITS` significant digits, as in the tab
 
 from __future__ import annotations
 
-import math
-
+from robocheck.analyses.core.numbers import printed, significant
 from robocheck.analyses.core.result import Answer
 from robocheck.analyses.exams.method import method
 from robocheck.analyses.threshold_roc import metrics as mt
@@ -26,28 +25,22 @@ ANSWER = ["condition_A_to_B", "condition_A_to_C", "condition_B_to_C", "condition
 CHECK = "first-transition-exact"
 
 
-def sig(x, digits: int = DIGITS) -> float:
-    """``x`` rounded to ``digits`` significant digits (NaN and infinities as they are).
+def sig(x, digits: int = DIGITS):
+    """``x`` rounded to ``digits`` significant digits (:func:`~robocheck.analyses.core.numbers.significant`).
 
     >>> sig(1.7955), sig(12825.0), sig(0.23333), sig(float("nan")) != sig(float("nan"))
     (1.8, 12800, 0.233, True)
     """
-    x = float(x)
-    if not math.isfinite(x) or x == 0:
-        return x
-    v = float(f"{x:.{digits}g}")
-    # a whole number of 100 or more as an integer: printed as digits, not 1.28e+04
-    return int(v) if v.is_integer() and abs(v) >= 10 ** (digits - 1) else v
+    return significant(x, digits)
 
 
 def num(x, digits: int = DIGITS) -> str:
-    """``x`` as printed: :func:`sig`'s digits, no exponent below a million.
+    """``x`` as printed, to ``digits`` significant digits (:func:`~robocheck.analyses.core.numbers.printed`).
 
-    >>> num(1.7955), num(12825.0), num(9.0684), num(16.0)
-    ('1.8', '12800', '9.07', '16')
+    >>> num(1.7955), num(12825.0), num(9.0684), num(16.0), num(-2e-5)
+    ('1.8', '12800', '9.07', '16', '−2×10⁻⁵')
     """
-    v = sig(x, digits)
-    return f"{v:.0f}" if abs(v) >= 10 ** (digits - 1) else f"{v:g}"
+    return printed(x, digits)
 
 
 def pct(x) -> str:
