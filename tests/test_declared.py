@@ -119,3 +119,19 @@ def test_the_derivations_say_the_rules_the_pack_declares(tmp_path, monkeypatch):
     ep = SimpleNamespace(thresholds=SimpleNamespace(r_low=1.0, r_mild=2.0, r_severe=6.0))
     text = derivation(SimpleNamespace(episodes=[ep]))[-1]
     assert "B → A when ‖r‖ < r_mild" in text and "hysteresis" not in text
+
+
+def test_the_threshold_quantities_say_the_rules_the_pack_declares(tmp_path, monkeypatch):
+    # threshold-roc's r_low, r_mild, r_severe are described by the rules that name them, read
+    # from the pack in use: with B -> A moved to r_mild, r_low no longer claims it
+    from robocheck.analyses.threshold_roc.quantities import quantity_table
+
+    meaning = {k: m for k, m, _, _ in quantity_table()}
+    assert "B → A when ‖r‖ < r_low" in meaning["r_low"]
+    assert "A → C and B → C when ‖r‖ >= r_severe" in meaning["r_severe"]
+    pack = _edited_pack(tmp_path, '{key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}',
+                        '{key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_low}')
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    meaning = {k: m for k, m, _, _ in quantity_table()}
+    assert "B → A" not in meaning["r_low"] and "detection threshold" in meaning["r_low"]
+    assert "B → A when ‖r‖ < r_mild" in meaning["r_mild"]

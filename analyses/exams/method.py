@@ -140,12 +140,18 @@ class Method:
         >>> method().rules_text()
         'A → C and B → C when ‖r‖ >= r_severe; A → B when r_mild <= ‖r‖ < r_severe; B → A when ‖r‖ < r_low (a hysteresis: below another threshold than the one that led to B)'
         """
-        said: dict = {}
-        for t in self.in_force(rule):
-            said.setdefault(t.label.replace("||r||", "‖r‖"), []).append(f"{t.source} → {t.target}")
-        out = "; ".join(f"{' and '.join(moves)} when {when}" for when, moves in said.items())
+        out = _said(self.in_force(rule))
         return out + (" (a hysteresis: below another threshold than the one that led to B)"
                       if self._hysteresis(rule) else "")
+
+    def rules_naming(self, name: str, rule: str = "") -> str:
+        """The rules in force whose condition names the threshold ``name``, said as
+        :meth:`rules_text` says them ("" if none does).
+
+        >>> method().rules_naming("r_low"), method().rules_naming("r_mild")
+        ('B → A when ‖r‖ < r_low', 'A → B when r_mild <= ‖r‖ < r_severe')
+        """
+        return _said([t for t in self.in_force(rule) if name in re.findall(r"\w+", t.text)])
 
     def _hysteresis(self, rule: str) -> bool:
         """Whether B -> A (the rule in force) names none of the thresholds of A -> B."""
@@ -170,6 +176,14 @@ class Method:
     def sympy(self, tree, conform: bool = False):
         """A declared tree as sympy (:func:`to_sympy`) over the names the reports print."""
         return to_sympy(tree, self.shapes(), conform, self.printed_names)
+
+
+def _said(rules) -> str:
+    """Rules as one clause for a reader, those of one condition said together, in order."""
+    said: dict = {}
+    for t in rules:
+        said.setdefault(t.label.replace("||r||", "‖r‖"), []).append(f"{t.source} → {t.target}")
+    return "; ".join(f"{' and '.join(moves)} when {when}" for when, moves in said.items())
 
 
 def method() -> Method:

@@ -1,6 +1,6 @@
 """The threshold-roc quantities: the recommended set and what it costs, by key.
 
-One row per quantity, ``(key, meaning, unit, lhs)``; the values come from the
+One row per quantity, ``(key, meaning, unit, lhs)`` (:func:`quantity_table`); the values come from the
 evidence (:func:`quantity_values`, the dict :func:`analyses.threshold_roc.reference`
 returns), every number to :data:`.solution.DIGITS` significant digits, as the text and the
 tables print it (the grid's exact values are in the data).  The transition conditions of
@@ -14,14 +14,24 @@ import math
 import sympy as sp
 
 from robocheck.analyses.core.result import Quantity
+from robocheck.analyses.exams.method import method
 from robocheck.analyses.threshold_roc import metrics as mt
 
+#: what this analysis itself reads each threshold as, besides the pack's rules naming it
+_OWN_USE = {"r_low": "the detection threshold (t_detect is the first ‖r‖ >= r_low)"}
+
+
+def _threshold_meaning(name: str) -> str:
+    """``recommended <name>: `` its own use here, then the pack's rules that name it (the
+    rules are declared once, in the pack: a pack whose B -> A waits for r_mild says so)."""
+    said = [x for x in (_OWN_USE.get(name, ""), method().rules_naming(name)) if x]
+    return f"recommended {name}: " + "; ".join(said)
+
+
+#: the thresholds, whose meanings come from the pack in use (:func:`quantity_table`)
+THRESHOLDS = ("r_low", "r_mild", "r_severe")
+#: the other quantities, ``(key, meaning, unit, lhs)``
 QUANTITIES = (
-    ("r_low", "recommended r_low: the detection threshold (t_detect is the first ‖r‖ >= r_low) "
-     "and the B → A threshold", "N m", sp.Symbol("r_low")),
-    ("r_mild", "recommended r_mild: A → B when r_mild <= ‖r‖ < r_severe", "N m", sp.Symbol("r_mild")),
-    ("r_severe", "recommended r_severe: A → C and B → C when ‖r‖ >= r_severe", "N m",
-     sp.Symbol("r_severe")),
     ("mild_ratio", "r_mild / r_low of the recommended set", "", None),
     ("false_detections_per_hour", "upcrossings of r_low per hour of free motion (recommended set)", "1/h", None),
     ("false_switches_per_hour", "A → B or A → C switches per hour of free motion (recommended set)", "1/h", None),
@@ -39,7 +49,7 @@ QUANTITIES = (
 
 
 def quantity_values(ev) -> dict:
-    """The value of every quantity of :data:`QUANTITIES`, by key."""
+    """The value of every quantity of :func:`quantity_table`, by key."""
     m, g = ev.metrics, ev.best
     rl, rm, rs = (float(x) for x in m.sets[g])
     delay = float(mt.reaction_delay(m)[g])
@@ -62,4 +72,10 @@ def quantities(ev) -> list[Quantity]:
     from robocheck.analyses.threshold_roc.solution import sig
 
     values = {k: sig(v) if isinstance(v, float) else v for k, v in quantity_values(ev).items()}
-    return conditions() + Quantity.from_table(QUANTITIES, values)
+    return conditions() + Quantity.from_table(quantity_table(), values)
+
+
+def quantity_table() -> tuple:
+    """Every quantity's ``(key, meaning, unit, lhs)``, in report order: the thresholds (their
+    meanings read from the pack in use when asked), then :data:`QUANTITIES`."""
+    return tuple((k, _threshold_meaning(k), "N m", sp.Symbol(k)) for k in THRESHOLDS) + QUANTITIES
