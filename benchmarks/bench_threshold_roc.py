@@ -28,6 +28,7 @@ after each (``x simulate`` < 1: the batch is the cheaper way).
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import replace
 
@@ -52,16 +53,26 @@ _FREE = parse_episode({"name": "free", "duration": DURATION, "expected_states": 
 _MIXED = [replace(load_episode(BUILTIN_DIR / f), duration=DURATION)
           for f in ("mild-forearm-contact.yaml", "severe-ee-impact.yaml", "free-motion-noise.yaml")]
 _MIXED = [replace(ep, contacts=tuple(replace(c, start=0.1) for c in ep.contacts)) for ep in _MIXED]
+#: timed runs of a row, each followed by its floor's replay: the fastest of each counts (a
+#: shared machine's load changes within seconds; the minimum of interleaved pairs is the
+#: steadier ratio)
+PAIRS = 3
+#: (so run.py times each row once: the pairs are its repeats)
+REPEATS = 1
+
+
 def _with_floor(run, n, ratio_target=None):
-    """Time ``run()`` (a run of ``n`` episodes), then count its Pinocchio calls on a run of
-    their own and replay them (:mod:`pinocchio_floor`: the floor at the same moment of the
-    machine's load); the figures per episode-step, with ``ratio_target``, issue 22's bound
-    on the ratio to the floor."""
-    t0 = time.perf_counter()
-    out = run()
-    wall = time.perf_counter() - t0
+    """Time ``run()`` (a run of ``n`` episodes) and its floor: its Pinocchio calls counted on
+    a run of their own, then :data:`PAIRS` times a timed run followed by a replay of those
+    calls (:mod:`pinocchio_floor`), the fastest of each; the figures per episode-step,
+    with ``ratio_target``, issue 22's bound on the ratio to the floor."""
     calls = pinocchio_floor.count(run)
-    floor_us = pinocchio_floor.replay(calls) / n
+    wall, floor_us = math.inf, math.inf
+    for _ in range(PAIRS):
+        t0 = time.perf_counter()
+        out = run()
+        wall = min(wall, time.perf_counter() - t0)
+        floor_us = min(floor_us, pinocchio_floor.replay(calls) / n)
     us = 1e6 * wall / (n * STEPS)
     res = {"us/episode-step": us, "real-time factor per core": 1e6 / 1000 / us,
            "floor (same moment) [us]": floor_us, "x floor": us / floor_us,
@@ -89,11 +100,11 @@ def floor():
     batch = pinocchio_floor.count(_batch([_FREE] * N, record=()))
     plant = Plant.for_episode(_ROBOT, _FREE)
     single = pinocchio_floor.count(lambda: simulate(plant, _FREE, seed=0, watch_every=0))
-    batch_us = pinocchio_floor.replay(batch) / N
+    batch_us = min(pinocchio_floor.replay(batch) for _ in range(PAIRS)) / N
     return {"us/episode-step": batch_us, "real-time factor per core": 1e3 / batch_us,
             "calls per step": ", ".join(f"{k} {v:.3g}" for k, v in batch.per_step().items()),
             "the per-episode simulator's calls [us/episode-step]":
-                pinocchio_floor.replay(single)}
+                min(pinocchio_floor.replay(single) for _ in range(PAIRS))}
 
 
 def per_episode():
@@ -133,10 +144,12 @@ def _small(n):
     record kept (what a study reads), against the per-episode simulator at the same
     moment; no target (the 25 us target is for N >= 32)."""
     eps = [_MIXED[i % len(_MIXED)] for i in range(n)]
-    t0 = time.perf_counter()
-    simulate_batch(_ROBOT, eps, list(range(n)), aba="pool")
-    us = 1e6 * (time.perf_counter() - t0) / (n * STEPS)
-    ref = _simulate_us(_MIXED)
+    us, ref = math.inf, math.inf
+    for _ in range(PAIRS):  # interleaved, the fastest of each
+        t0 = time.perf_counter()
+        simulate_batch(_ROBOT, eps, list(range(n)), aba="pool")
+        us = min(us, 1e6 * (time.perf_counter() - t0) / (n * STEPS))
+        ref = min(ref, _simulate_us(_MIXED))
     return {"us/episode-step": us, "per-episode simulate (same moment) [us]": ref,
             "x simulate": us / ref}
 

@@ -33,11 +33,12 @@ def main(argv: list[str]) -> int:
     rows = []
     for path in sorted(HERE.glob("bench_*.py")):
         module = _load(path)
+        repeats = getattr(module, "REPEATS", REPEATS)  # (a module that repeats inside says 1)
         for label, target, fn in module.BENCHMARKS:
             if only and not any(o in label for o in only):
                 continue
             best, extra = float("inf"), {}
-            for _ in range(REPEATS):
+            for _ in range(repeats):
                 t0 = time.perf_counter()
                 out = fn() or {}
                 elapsed = time.perf_counter() - t0
