@@ -50,7 +50,7 @@ def result_document(result: Result) -> dict[str, Any]:
                     "evidence": plain(c.evidence)} for c in result.claims],
         "answers": [{"question": a.question, "answer": list(a.answer),
                      "derivation": list(a.derivation), "check": a.check, "claims": list(a.claims),
-                     "verdict": a.verdict} for a in result.answers],
+                     "verdict": a.verdict, "figures": list(a.figures)} for a in result.answers],
         "tables": [{"id": t.id, "title": t.title, "caption": t.caption,
                     "columns": [{"key": k, "heading": h} for k, h in t.columns],
                     "rows": plain(t.rows), "appendix": t.appendix} for t in result.tables],

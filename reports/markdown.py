@@ -90,9 +90,9 @@ def _quoted(questions) -> list[str]:
     return out
 
 
-def _answer(a) -> list[str]:
-    """One answered question: the question, the answer typeset, the derivation, the check,
-    the official statements and the verdict."""
+def _answer(a, result) -> list[str]:
+    """One answered question: the question, the answer typeset (and the figures that show
+    it), the derivation, the check, the official statements and the verdict."""
     out = [f"## {md_escape(a.title)}", ""]
     if a.question is not None:
         out += _quoted([(a.question, a.context)])
@@ -100,6 +100,8 @@ def _answer(a) -> list[str]:
         lhs = f"{latex(q.lhs)} = " if q.lhs is not None else ""
         value = latex(q.value) if q.is_symbolic else md_escape(fmt_value(q.value))
         out += ["$$", lhs + value, "$$", ""]
+    for f in a.figures:
+        out += [f"![{md_escape(f.title)}]({figure_path(result, f.id)})", ""]
     out += [md_escape(prose(p)) + "\n" for p in a.derivation]
     if a.check is not None:
         out += [f"Independent check ({check_outcome(a.check)}): {md_escape(prose(a.check.statement))}", ""]
@@ -131,7 +133,7 @@ class MarkdownExporter(Exporter):
         if plan.questions:
             out += _quoted([(q, ctx) for q, ctx in question_texts(plan.questions)])
         for a in plan.answers:
-            out += _answer(a)
+            out += _answer(a, result)
         out += ["## Appendix: the evidence", ""]
         out += ["### Parameters", ""]
         out += _table(["name", "value", "unit", "meaning", "source"],

@@ -486,7 +486,7 @@ def typst_source(result: Result, part: str = "solution") -> TypstDocument:
 
     printer = TypstPrinter({"float_digits": DIGITS, "mat_delim": "["})
     plan = solution(result)
-    shown = plan.figures if part == "solution" else plan.appendix_figures
+    shown = plan.answer_figures + plan.figures if part == "solution" else plan.appendix_figures
     figures = {}
     files = {"preamble.typ": (templates.ROOT / "typst" / "preamble.typ").read_text("utf-8")}
     for n, f in enumerate(result.figures, start=1):

@@ -217,6 +217,8 @@ class AnswerView:
     verdict: str
     #: the texts the question is quoted under that an earlier answer has not quoted
     context: list[str] = field(default_factory=list)
+    #: the figures that show the answer, set after its answer lines
+    figures: list = field(default_factory=list)
 
     @property
     def anchor(self) -> str:
@@ -250,8 +252,13 @@ class Plan:
     appendix_quantities: list[Quantity] = field(default_factory=list)
 
     def figure_number(self, figure) -> int:
-        """Figures are numbered in reading order: the solution's, then the appendix's."""
-        return (self.figures + self.appendix_figures).index(figure) + 1
+        """Figures are numbered in reading order: the answers', the solution's, then the
+        appendix's."""
+        return (self.answer_figures + self.figures + self.appendix_figures).index(figure) + 1
+
+    @property
+    def answer_figures(self) -> list:
+        return [f for a in self.answers for f in a.figures]
 
     def table_number(self, table) -> int:
         return (self.tables + self.appendix_tables).index(table) + 1
@@ -270,7 +277,8 @@ def solution(result: Result) -> Plan:
             a.question, questions.get(a.question),
             [q for q in (_lookup(result.quantities, k, "key") for k in a.answer) if q],
             list(a.derivation), _lookup(result.checks, a.check) if a.check else None,
-            [c for c in (_lookup(result.claims, k) for k in a.claims) if c], a.verdict))
+            [c for c in (_lookup(result.claims, k) for k in a.claims) if c], a.verdict,
+            figures=[f for f in (_lookup(result.figures, k) for k in a.figures) if f]))
     for view, (_, ctx) in zip([a for a in answers if a.question is not None],
                               question_texts(a.question for a in answers)):
         view.context = ctx
@@ -278,10 +286,11 @@ def solution(result: Result) -> Plan:
     shown_quantities = {q.key for a in answers for q in a.quantities}
     plan = Plan(answers, [] if answers else list(result.questions))
     plan.sections = [s for s in result.sections if not s.appendix]
-    plan.figures = [f for f in result.figures if not f.appendix]
+    shown_figures = {f.id for a in answers for f in a.figures}
+    plan.figures = [f for f in result.figures if not f.appendix and f.id not in shown_figures]
     plan.tables = [t for t in result.tables if not t.appendix]
     plan.appendix_sections = [s for s in result.sections if s.appendix]
-    plan.appendix_figures = [f for f in result.figures if f.appendix]
+    plan.appendix_figures = [f for f in result.figures if f.appendix and f.id not in shown_figures]
     plan.appendix_tables = [t for t in result.tables if t.appendix]
     plan.other_claims = [c for c in result.claims if c.id not in shown_claims]
     rest = [q for q in result.quantities if q.key not in shown_quantities]

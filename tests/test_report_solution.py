@@ -204,3 +204,24 @@ def test_the_solution_puts_appendix_parts_in_the_appendix():
     assert [c.id for c in plan.other_claims] == ["b"]  # "a" stands beside the answer
     assert [q.key for q in plan.appendix_quantities] == ["y"]
     assert plan.answers[0].check.id == "k" and plan.answers[0].title == "9.9"  # not a pack question
+
+
+@pytest.mark.parametrize("name", ["rp-model", "h-extrema", "collision-episodes", "threshold-roc"])
+def test_an_answers_figures_stand_in_its_answer_and_are_numbered_first(reports, name):
+    import json
+
+    doc = json.loads((reports / f"{name}.json").read_text())
+    shown = [f for a in doc["answers"] for f in a["figures"]]
+    assert shown, f"{name}: no answer names a figure"
+    assert set(shown) <= {f["id"] for f in doc["figures"]}
+    html = (reports / f"{name}.html").read_text()
+    for n, fid in enumerate(shown, start=1):
+        # the figure is drawn once, numbered in reading order from the first answer ...
+        assert html.count(f'<figure id="figure-{fid}">') == 1, fid
+        at = html.index(f'<figure id="figure-{fid}">')
+        assert re.search(rf"<figcaption><strong>Figure {n}:", html[at:at + 200_000]), fid
+        # ... inside the section of the answer that names it
+        section = html.rindex('<section class="answer"', 0, at)
+        assert "</section>" not in html[section:at], fid
+    numbers = re.findall(r"(?s)<figcaption><strong>Figure (\d+):", html)
+    assert [int(x) for x in numbers] == list(range(1, len(numbers) + 1))

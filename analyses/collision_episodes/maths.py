@@ -182,6 +182,10 @@ def _factor_of(tree, name: str):
     return None
 
 
+#: the id of :func:`state_diagram`'s figure
+STATE_DIAGRAM = "state-diagram"
+
+
 def state_diagram(thresholds=None):
     """The state diagram A/B/C with the switching conditions on its edges (the exam's
     Fig. 2), as a :class:`~analyses.core.result.Figure`.
@@ -236,7 +240,7 @@ def state_diagram(thresholds=None):
                     "r_severe = {:g} N m.".format(*thresholds))
     from robocheck.analyses.arm6r.figures import mark_type
 
-    out = Figure.from_matplotlib(fig, "state-diagram", "State diagram A/B/C", caption)
+    out = Figure.from_matplotlib(fig, STATE_DIAGRAM, "State diagram A/B/C", caption)
     out.svg = mark_type(out.svg, 10.0)  # its smallest text: the laws in the circles
     return out
 

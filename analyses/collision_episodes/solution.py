@@ -12,6 +12,7 @@ from collections import Counter
 
 import sympy as sp
 
+from robocheck.analyses.collision_episodes.maths import STATE_DIAGRAM
 from robocheck.analyses.core.result import Answer, Quantity, Verdict
 
 #: the exam question this analysis answers (with threshold-roc)
@@ -44,7 +45,7 @@ SHORT = {
 }
 #: the figures kept in the solution: the state diagram and the two decisive episodes (the
 #: hysteresis of B ⇄ A, the severe impact to C)
-SOLUTION_FIGURES = ("state-diagram", "episode-hover-hysteresis", "episode-severe-ee-impact")
+SOLUTION_FIGURES = (STATE_DIAGRAM, "episode-hover-hysteresis", "episode-severe-ee-impact")
 #: the sections kept in the solution (the robot and task: the verdict's conditions)
 SOLUTION_SECTIONS = ("robot",)
 
@@ -136,10 +137,13 @@ def verdict(ev, claims) -> str:
     approx = [SHORT.get(i, by_id[i].source) for i in CLAIMS
               if i in by_id and by_id[i].verdict is Verdict.HOLDS_APPROXIMATELY]
     wrong = list(dict.fromkeys(wrong))
+    from robocheck.analyses.exams.method import method
+
     rate = ev.params["control_rate"]
-    out = (f"The laws (11)-(13) with the conditions of Fig. 2 give the behaviour asked on "
-           f"{len(recs)} episodes of the {robot_name(ev)} arm at {rate:g} Hz (states as expected "
-           f"in {matched}, every audit passed in {ok})")
+    laws = ", ".join(law.source for law in method().laws.values())
+    out = (f"The laws of {laws} with the conditions of the exam's state diagram give the "
+           f"behaviour asked on {len(recs)} episodes of the {robot_name(ev)} arm at {rate:g} Hz "
+           f"(states as expected in {matched}, every audit passed in {ok})")
     if wrong:
         out += "; what does not hold: " + "; ".join(wrong)
     if approx:
@@ -151,7 +155,8 @@ def answers(ev, claims) -> list[Answer]:
     """The worked solution: one :class:`Answer`, question 2."""
     present = {c.id for c in claims}
     return [Answer(QUESTION, list(ANSWER), derivation(ev), CHECK,
-                   [i for i in CLAIMS if i in present], verdict(ev, claims))]
+                   [i for i in CLAIMS if i in present], verdict(ev, claims),
+                   figures=[STATE_DIAGRAM])]
 
 
 def mark_appendix(res) -> None:

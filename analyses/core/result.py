@@ -281,7 +281,9 @@ class Answer:
     answer, in one line each; ``derivation`` is prose in textbook order (the same
     notation filters as a section's paragraphs); ``check`` the id of the one
     independent check shown beside it; ``claims`` the ids of the official
-    statements set beside it; ``verdict`` one sentence: the verdict with its conditions.
+    statements set beside it; ``verdict`` one sentence: the verdict with its conditions;
+    ``figures`` the ids of the figures that show the answer (a state diagram, the curve
+    whose extrema are asked), set right after its answer lines.
     """
 
     question: str
@@ -290,6 +292,7 @@ class Answer:
     check: str = ""
     claims: list[str] = field(default_factory=list)
     verdict: str = ""
+    figures: list[str] = field(default_factory=list)
 
 
 @dataclass

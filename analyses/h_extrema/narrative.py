@@ -6,6 +6,7 @@ import math
 
 from robocheck.analyses.core.result import Answer, Section, Table
 from robocheck.analyses.h_extrema import EXAM
+from robocheck.analyses.rp.h_figures import H_PROFILES
 
 #: columns of the ratios table: (key, heading)
 #: (the rows keep every field; the minimiser -d_c2 and the radial term Fmax²/m2², the same
@@ -71,7 +72,7 @@ def answers(ev, claims) -> list[Answer]:
     return [Answer("1.3.b", ["q2_min", "q2_plus_rod", "q2_max_limit_I1_to_0_rod", "crossover_ratio_rod"],
                    _balance(ev.numbers) + _against_the_exam(ev)[:2],
                    check="closed-form-vs-scipy-ratios", claims=list(ANSWER_CLAIMS),
-                   verdict=verdict)]
+                   verdict=verdict, figures=[H_PROFILES])]
 
 
 def _balance(nb) -> list[str]:

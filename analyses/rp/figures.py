@@ -22,6 +22,9 @@ FIGSIZE = (6.4, 3.5)
 # rasterise the maps, once more before the SVG is drawn (half the drawing time).
 
 
+#: the ids of the two ‖p̈0‖² figures (question 1.3.a's answer)
+NORM_MAP, NORM_ALONG_Q2 = "pdd0-norm-map", "pdd0-norm-along-q2"
+
 def _evaluate(norm2: Callable, params: Mapping[str, float], q1, q2, alpha: float):
     """The squared norm on arrays q1, q2 (broadcast) at the given alpha."""
     value = norm2(*numeric_args(params, q1=q1, q2=q2, dq1=0.0, dq2=0.0, alpha=alpha))
@@ -71,7 +74,7 @@ def norm_over_configurations(norm2: Callable, params: Mapping[str, float], *,
                f"(left: no dependence on q1) and alpha = {tilt:.4g} rad (right). "
                f"The dashed line is q2 = -d_c2 = {-params['d_c2']:g} m. Both panels share "
                f"one logarithmic colour scale.")
-    return Figure.from_matplotlib(fig, id="pdd0-norm-map",
+    return Figure.from_matplotlib(fig, id=NORM_MAP,
                                   title="‖p̈0‖² over the configurations", caption=caption)
 
 
@@ -110,5 +113,5 @@ def norm_along_q2(norm2: Callable, params: Mapping[str, float], q2_min: float, *
                    f"end effector is on the axis of joint 1." if params["tau"] != 0 else
                    "With tau = 0 the alpha = 0 curve is flat (F^2/m2^2): every q2 is a "
                    "minimiser; q2 = -d_c2 is marked for reference."))
-    return Figure.from_matplotlib(fig, id="pdd0-norm-along-q2",
+    return Figure.from_matplotlib(fig, id=NORM_ALONG_Q2,
                                   title="‖p̈0‖² along q2", caption=caption)

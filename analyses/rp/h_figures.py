@@ -21,6 +21,9 @@ SIZE = (6.4, 3.5)
 # text once more before the SVG is drawn, two thirds of the drawing time.
 
 
+#: the id of the h(q2) profiles figure (the answer of question 1.3.b's)
+H_PROFILES = "h-profiles"
+
 def _thin(values, limit: int = MAX_CURVES):
     """At most ``limit`` values, evenly spread, ends kept.
 
@@ -78,7 +81,7 @@ def h_profiles_figure(ratios, *, m2, L2, d_c2, I2) -> Figure:
                f"I2 = {I2:.4g} kg m^2. Dots: the maximum over the stroke; dashed: the stroke "
                f"ends +-L2; dotted: the minimum at -d_c2."
                + (f" At most {MAX_CURVES} curves per panel, evenly chosen." if thinned else ""))
-    return Figure.from_matplotlib(fig, "h-profiles", "h(q2) for various ratios I1/I2 (Fig. 3)",
+    return Figure.from_matplotlib(fig, H_PROFILES, "h(q2) for various ratios I1/I2 (Fig. 3)",
                                   caption)
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from robocheck.analyses.core.result import Answer, Section, Table, round_off
+from robocheck.analyses.rp.figures import NORM_ALONG_Q2, NORM_MAP
 
 #: the Pinocchio algorithm each cross-checked quantity is compared with
 PINOCCHIO_FUNCTIONS = {"M": "crba", "c": "nonLinearEffects - computeGeneralizedGravity",
@@ -151,6 +152,7 @@ def answers(ev, claims) -> list[Answer]:
             "on the axis of joint 1 and motor 1 cannot accelerate it: there the norm is "
             "least, F²/m2², whatever m2, I1 and I2 (for τ ≠ 0; with τ = 0 every q2 gives it)."],
             check="pdd0-norm-independent-of-q1", claims=list(ANSWER_CLAIMS["1.3.a"]),
+            figures=[NORM_MAP, NORM_ALONG_Q2],
             verdict=_verdict(claims, ANSWER_CLAIMS["1.3.a"],
                              "Eqs. (6)-(8) and the minimiser q2* = −d_c2 hold at α = 0, "
                              "the setting of the question (the minimiser needs τ ≠ 0); on a "

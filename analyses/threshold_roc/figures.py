@@ -22,6 +22,9 @@ FONT_PT, SMALL_PT = 12.0, 11.5
 # tight box, would each measure every text once more before the SVG is drawn.
 
 
+#: the id of the ROC figure (the answer's)
+ROC = "roc"
+
 def _figure(plt):
     """Two panels stacked, the text sizes of :data:`FONT_PT`."""
     fig, axes = plt.subplots(2, 1, figsize=(WIDTH_IN, 2 * PANEL_IN + 0.4))
@@ -90,7 +93,7 @@ def roc_figure(ev) -> Figure:
         ax.set_ylim(-0.03, 1.03)
         ax.yaxis.set_major_formatter(PercentFormatter(1.0))
     return Figure.from_matplotlib(
-        fig, "roc", "ROC curves of the thresholds",
+        fig, ROC, "ROC curves of the thresholds",
         f"Top: the share of the contacts of each class detected within the contact's window "
         f"against the false detections (upcrossings of r_low) per hour of free motion, one point "
         f"per r_low; below the noise floor ‖r‖ stays above r_low and the upcrossings fall again, "

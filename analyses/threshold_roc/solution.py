@@ -12,6 +12,7 @@ from robocheck.analyses.core.result import Answer
 from robocheck.analyses.exams.method import method
 from robocheck.analyses.threshold_roc import metrics as mt
 from robocheck.analyses.threshold_roc.compute import rule_of_three
+from robocheck.analyses.threshold_roc.figures import ROC
 from robocheck.analyses.threshold_roc.scenarios import MILD_FORCE, SEVERE_FORCE
 
 #: significant digits of every number this report prints (text and tables alike)
@@ -81,8 +82,8 @@ def verdict(ev) -> str:
     alarms = (f"no false detection in {num(m.free_time)} s of free motion (fewer than "
               f"{num(rule_of_three(m.free_time))} per hour at 95 %)" if fd == 0 else
               f"{num(fd)} false detections per hour of free motion")
-    return (f"The conditions of Fig. 2 with (r_low, r_mild, r_severe) = {thresholds(m, g)} give "
-            f"{alarms}, but {shortcomings(ev)}: a trade-off measured on {len(ev.contact)} contact "
+    return (f"The conditions of the exam's state diagram with (r_low, r_mild, r_severe) = "
+            f"{thresholds(m, g)} give {alarms}, but {shortcomings(ev)}: a trade-off measured on {len(ev.contact)} contact "
             f"and {len(ev.free)} free-motion runs at {num(ev.params['control_rate'])} Hz, not the "
             f"reliable detection and classification the exam's wording promises.")
 
@@ -95,8 +96,8 @@ def derivation(ev) -> list[str]:
     c = costs(ev)
     delay = float(mt.reaction_delay(m)[g])
     return [
-        "The transitions of Fig. 2 compare the norm of the momentum residual, ‖r‖, with three "
-        f"thresholds 0 < r_low < r_mild < r_severe: {method().rules_text()}. The exam fixes "
+        "The transitions of the exam's state diagram compare the norm of the momentum residual, "
+        f"‖r‖, with three thresholds 0 < r_low < r_mild < r_severe: {method().rules_text()}. The exam fixes "
         "their order, not their values: r_low above the noise and the model uncertainty, "
         "r_mild only slightly above r_low, r_severe for severe collisions.",
         f"r_low: in free motion ‖r‖ is not zero but the noise of differentiated encoder "
@@ -123,4 +124,4 @@ def answers(ev) -> list[Answer]:
     """The worked solution: one :class:`Answer`, question 2's thresholds."""
     return [Answer(QUESTION, list(ANSWER), derivation(ev), CHECK,
                    ["r-low-above-noise", "r-mild-slightly-above", "hysteresis-r-low"],
-                   verdict(ev))]
+                   verdict(ev), figures=[ROC])]
