@@ -14,6 +14,7 @@ import sympy as sp
 
 from robocheck.analyses.collision_episodes.maths import STATE_DIAGRAM
 from robocheck.analyses.core.result import Answer, Quantity, Verdict
+from robocheck.analyses.exams.method import method
 
 #: the exam question this analysis answers (with threshold-roc)
 QUESTION = "2"
@@ -98,8 +99,6 @@ def derivation(ev) -> list[str]:
     """The answer derived in textbook order: residual, its dynamics, the laws A, B, C, the
     conditions.  The laws and the rules themselves are the pack's, typeset in the answer
     above; the rules are said here from the pack too (:meth:`~.exams.method.Method.rules_text`)."""
-    from robocheck.analyses.exams.method import method
-
     m = method()
     th = {q.key: q.value for q in threshold_quantities(ev)}
     return [
@@ -137,8 +136,6 @@ def verdict(ev, claims) -> str:
     approx = [SHORT.get(i, by_id[i].source) for i in CLAIMS
               if i in by_id and by_id[i].verdict is Verdict.HOLDS_APPROXIMATELY]
     wrong = list(dict.fromkeys(wrong))
-    from robocheck.analyses.exams.method import method
-
     rate = ev.params["control_rate"]
     laws = ", ".join(law.source for law in method().laws.values())
     out = (f"The laws of {laws} with the conditions of the exam's state diagram give the "
