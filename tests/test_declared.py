@@ -135,3 +135,32 @@ def test_the_threshold_quantities_say_the_rules_the_pack_declares(tmp_path, monk
     meaning = {k: m for k, m, _, _ in quantity_table()}
     assert "B → A" not in meaning["r_low"] and "detection threshold" in meaning["r_low"]
     assert "B → A when ‖r‖ < r_mild" in meaning["r_mild"]
+
+
+def test_the_collision_answer_says_the_laws_and_thresholds_the_pack_declares(tmp_path, monkeypatch):
+    # collision-episodes' derivation and threshold meanings are the pack's: a pack that says
+    # its own reasoning for law (13) (and none for law (12)) is quoted, law (12) falls back
+    # to its declared meaning, and r_low's rule is the one the pack declares
+    from types import SimpleNamespace
+
+    from robocheck.analyses.collision_episodes.solution import derivation, threshold_quantities
+
+    ep = SimpleNamespace(thresholds=SimpleNamespace(r_low=1.0, r_mild=2.0, r_severe=6.0))
+    ev = SimpleNamespace(episodes=[ep])
+    before = derivation(ev)
+    assert before[3].startswith("State C, eq. (13): the task is abandoned")
+    pack = _edited_pack(tmp_path, "      the task is abandoned: gravity is cancelled",
+                        "      stop the arm where it is: gravity is cancelled")
+    text = (pack / "method.yaml").read_text()
+    start = text.index("    derivation: >-\n      the 3-D position task")
+    end = text.index("  C:\n", start)
+    (pack / "method.yaml").write_text(text[:start] + text[end:].replace(
+        '{key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}',
+        '{key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_low}'))
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    after = derivation(ev)
+    assert after[3].startswith("State C, eq. (13): stop the arm where it is") and after[0] == before[0]
+    assert after[2] == ("State B, eq. (12): position task through J_p, tau_0 = K_r r projected by "
+                        "the dynamically consistent null-space projector.")
+    meaning = {q.key: q.meaning for q in threshold_quantities(ev)}
+    assert "B → A" not in meaning["r_low"] and "B → A when ‖r‖ < r_mild" in meaning["r_mild"]

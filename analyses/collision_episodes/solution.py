@@ -90,37 +90,31 @@ def threshold_quantities(ev) -> list[Quantity]:
     (values, count), = sets.most_common(1) or [((float("nan"),) * 3, 0)]
     share = "every episode" if count == len(ev.episodes) else f"{count} of {len(ev.episodes)} episodes"
     names = ("r_low", "r_mild", "r_severe")
-    what = ("detection and B → A", "A → B", "A → C and B → C")
-    return [Quantity(n, float(f"{v:.3g}"), f"threshold of {w} on ‖r‖, as {share} ran (to 3 "
+    m = method()  # what each threshold is for: the pack's rules that name it
+    what = [m.rules_naming(n) or "named by no rule of the pack" for n in names]
+    return [Quantity(n, float(f"{v:.3g}"), f"threshold on ‖r‖ ({w}), as {share} ran (to 3 "
                      "significant digits)", "N m", sp.Symbol(n)) for n, v, w in zip(names, values, what)]
 
 
 def derivation(ev) -> list[str]:
-    """The answer derived in textbook order: residual, its dynamics, the laws A, B, C, the
-    conditions.  The laws and the rules themselves are the pack's, typeset in the answer
-    above; the rules are said here from the pack too (:meth:`~.exams.method.Method.rules_text`)."""
+    """The answer derived in textbook order: the residual, the law of each state, the
+    conditions.  Every paragraph is the pack's (:class:`~.exams.method.Method`): the worked
+    answer's reasoning for the residual and each law where the pack gives it, else their
+    meanings; the rules said from the pack (:meth:`~.exams.method.Method.rules_text`),
+    with the thresholds the episodes ran with."""
     m = method()
     th = {q.key: q.value for q in threshold_quantities(ev)}
-    return [
-        "The robot has encoders only, so a contact is seen through the momentum residual r of "
-        "(9), computed from q, q̇ and the commanded τ, with K > 0 diagonal and the initial "
-        "momentum p_0 = M(q(0)) q̇(0). Since Ṁ = C + Cᵀ, it obeys (10), a first-order filter of "
-        "the collision torque τ_c = J_cᵀ(q) F, so r ≈ τ_c for a large K and r → 0 once the "
-        "contact is lost, whatever law is active.",
-        "State A, law (11): the 6-D task x = (p, φ) by Cartesian feedback linearisation, so the "
-        "task error obeys ë + K_D ė + K_P e = 0 wherever J is nonsingular.",
-        "State B, law (12): the 3-D position task alone, through J_p and its task inertia Λ, and "
-        "the reaction τ_0 through the dynamically consistent projector Nᵀ: J_p M⁻¹ Nᵀ τ_0 = 0, "
-        "so the reaction cannot move the position; the orientation complies in the n - m = "
-        "6 - 3 = 3 directions left. The exam prints the projector with the 6 × 6 J beside the "
-        "3 × 3 Λ, sizes that do not match; read with J_p it is the law above.",
-        "State C, law (13): the task is abandoned: gravity is cancelled and the arm is pushed "
-        "along r, away from the collision; once the contact is lost r → 0 and friction (or an "
-        "added damping -D q̇) brings it to rest." + (" C is final." if m.final("C") else ""),
-        f"Transitions: ‖r‖ against 0 < r_low < r_mild < r_severe: {m.rules_text()}. The "
-        f"episodes ran with r_low = {th['r_low']:.3g}, r_mild = {th['r_mild']:.3g} and "
-        f"r_severe = {th['r_severe']:.3g} N m.",
-    ]
+    res = m.residual
+    out = [res.derivation or f"The residual r of {res.source}: {res.meaning}."]
+    for state, law in m.laws.items():
+        said = law.derivation or f"{law.meaning}."
+        out.append(f"State {state}, {law.source}: {said}"
+                   + (f" {state} is final." if m.final(state) else ""))
+    names = [n for n in m.thresholds if n in th]
+    out.append(f"Transitions: ‖r‖ against the thresholds {', '.join(names)}: {m.rules_text()}. "
+               "The episodes ran with " + ", ".join(f"{n} = {th[n]:.3g}" for n in names)
+               + " N m.")
+    return out
 
 
 def verdict(ev, claims) -> str:

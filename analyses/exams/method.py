@@ -45,7 +45,9 @@ class Law:
     printed, when it differs; ``accepted`` the variants the solution allows, as ``(text,
     note)`` pairs (law (13) with joint damping); ``slips`` the recognised slips of an
     answer, as ``(id, kind, names)``: ``rename`` (``names`` pairs ``(written, meant)``: a
-    name written for another) or ``transpose`` (``names`` whose transpose is mistaken)."""
+    name written for another) or ``transpose`` (``names`` whose transpose is mistaken);
+    ``derivation`` the solution's reasoning for the law, as the worked answer says it ("":
+    the answer says its ``meaning``)."""
 
     name: str
     key: str
@@ -56,6 +58,7 @@ class Law:
     printed_tree: object = None
     accepted: tuple = ()
     slips: tuple = ()
+    derivation: str = ""
 
 
 @dataclass(frozen=True)
@@ -77,7 +80,8 @@ class Rule:
 @dataclass(frozen=True)
 class Residual:
     """The residual ``r = K (momentum - int integrand ds)``: ``gain`` (a symbol),
-    ``momentum`` and ``integrand`` (trees), ``held`` (the input held over a period)."""
+    ``momentum`` and ``integrand`` (trees), ``held`` (the input held over a period);
+    ``derivation`` the solution's reasoning for it and its dynamics ("": its ``meaning``)."""
 
     source: str
     gain: str
@@ -85,6 +89,7 @@ class Residual:
     integrand: object
     held: str
     meaning: str
+    derivation: str = ""
 
 
 @dataclass(frozen=True, eq=False)
@@ -198,7 +203,7 @@ def method() -> Method:
 
 _TOP = {"exercise", "symbols", "residual", "dynamics", "laws", "definitions", "states",
         "transitions", "setting"}
-_LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips"}
+_LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips", "derivation"}
 _SLIP_KINDS = ("rename", "transpose")
 _RULE = {"key", "from", "to", "when", "rule", "accepted"}
 
@@ -222,7 +227,7 @@ class _MethodReader:
         symbols = self.symbols(top["symbols"])
         names = tuple(symbols)
         res = r.mapping(top["residual"], ("residual",), {"source", "gain", "momentum", "integrand",
-                                                         "held", "meaning"},
+                                                         "held", "meaning", "derivation"},
                         {"source", "gain", "momentum", "integrand", "held"})
         for k in ("gain", "held"):
             if res[k] not in symbols:
@@ -230,7 +235,8 @@ class _MethodReader:
         residual = Residual(r.text(res["source"], ("residual", "source")), res["gain"],
                             self.law(res["momentum"], ("residual", "momentum"), names, symbols),
                             self.law(res["integrand"], ("residual", "integrand"), names, symbols),
-                            res["held"], str(res.get("meaning", "")).strip())
+                            res["held"], str(res.get("meaning", "")).strip(),
+                            self.prose(res.get("derivation"), ("residual", "derivation")))
         dyn = r.mapping(top["dynamics"], ("dynamics",), {"key", "source", "rdot"}, {"source", "rdot"})
         dynamics = Law("rdot", str(dyn.get("key", "")), r.text(dyn["source"], ("dynamics", "source")),
                        str(dyn["rdot"]).strip(),
@@ -336,7 +342,12 @@ class _MethodReader:
         return Law(state, str(spec.get("key", "")), r.text(spec["source"], path + ("source",)),
                    " ".join(str(spec["tau"]).split()), tree, " ".join(str(spec.get("meaning", "")).split()),
                    printed_tree, self.accepted(spec.get("accepted"), path + ("accepted",), names, symbols),
-                   self.slips(spec.get("slips"), path + ("slips",), symbols))
+                   self.slips(spec.get("slips"), path + ("slips",), symbols),
+                   self.prose(spec.get("derivation"), path + ("derivation",)))
+
+    def prose(self, text, path) -> str:
+        """A paragraph of the worked answer (optional: ""), its lines joined."""
+        return "" if text is None else " ".join(self.r.text(text, path).split())
 
     def accepted(self, items, path, names, symbols) -> tuple:
         """The variants a law's solution allows: a list of ``{tau, note}``, each a law that

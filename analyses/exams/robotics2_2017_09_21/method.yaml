@@ -60,6 +60,13 @@ residual:
   held: tau
   meaning: >-
     the momentum residual from encoder signals, with K > 0 diagonal
+  # the worked answer's reasoning (a report's Derivation), here and under each law
+  derivation: >-
+    The robot has encoders only, so a contact is seen through the momentum residual r of
+    (9), computed from q, q̇ and the commanded τ, with K > 0 diagonal and the initial
+    momentum p_0 = M(q(0)) q̇(0). Since Ṁ = C + Cᵀ, it obeys (10), a first-order filter of
+    the collision torque τ_c = J_cᵀ(q) F, so r ≈ τ_c for a large K and r → 0 once the
+    contact is lost, whatever law is active.
 
 # eq. (10), what (9) implies: the residual is a first-order filter of tau_c
 dynamics:
@@ -81,6 +88,9 @@ laws:
     slips:
       transposed_jacobian: {transpose: [J]}
     meaning: Cartesian feedback linearization of the 6-D task x = (p, phi), gains K_P, K_D > 0
+    derivation: >-
+      the 6-D task x = (p, φ) by Cartesian feedback linearisation, so the task error obeys
+      ë + K_D ė + K_P e = 0 wherever J is nonsingular.
   B:
     key: tau_B
     source: eq. (12)
@@ -102,6 +112,12 @@ laws:
     meaning: >-
       position task through J_p, tau_0 = K_r r projected by the dynamically consistent
       null-space projector
+    derivation: >-
+      the 3-D position task alone, through J_p and its task inertia Λ, and the reaction
+      τ_0 through the dynamically consistent projector Nᵀ: J_p M⁻¹ Nᵀ τ_0 = 0, so the
+      reaction cannot move the position; the orientation complies in the n - m = 6 - 3 = 3
+      directions left. The exam prints the projector with the 6 × 6 J beside the 3 × 3 Λ,
+      sizes that do not match; read with J_p it is the law above.
   C:
     key: tau_C
     source: eq. (13)
@@ -117,6 +133,10 @@ laws:
       - tau: g + K_r @ r - K_D @ dq
         note: *damping
     meaning: gravity compensation plus the reaction K_r r; the task is abandoned
+    derivation: >-
+      the task is abandoned: gravity is cancelled and the arm is pushed along r, away from
+      the collision; once the contact is lost r → 0 and friction (or an added damping
+      -D q̇) brings it to rest.
 
 # what the laws use, defined by the solution
 definitions:
