@@ -221,3 +221,41 @@ def test_the_official_laws_are_still_correct():
     for key, answer in (("tau_A", TAU_A), ("tau_B", TAU_B), ("tau_C", "g + K_r @ r"),
                         ("rdot", "K @ (tau_c - r)")):
         assert judge_exercise2(key, answer).verdict.value == "correct"
+
+
+def test_a_teachers_pack_names_and_credits_its_own_errors(tmp_path, monkeypatch):
+    # the errors an answer is recognised by are the pack's (method.yaml errors): a teacher's
+    # pack that declares law (11) without its Coriolis term names it in its own words, and
+    # its rubric may credit it; the built-in pack does not know that id
+    from robocheck.analyses.core.errors import InputError
+    from robocheck.analyses.exams import EXAM_ENV, copy_pack, exam
+    from robocheck.analyses.grading.rubric import load_rubric
+
+    answer = TAU_A.replace(" + C @ dq", "")
+    builtin = judge_exercise2("tau_A", answer)
+    assert builtin.evidence["recognised"] == ["missing_term"] and "C @ dq" in builtin.feedback
+    pack = tmp_path / "pack"
+    copy_pack(exam().id, pack)
+    rubric = (pack / "rubric.yaml").read_text()
+    credit = '      - {when: missing_jdot_dq, score: 0.5, feedback: "Half credit: the law is right but for -Jdot dq."}\n'
+    assert credit in rubric
+    rubric = rubric.replace(credit, credit + "      - {when: coriolis_missing_11, score: 0.25}\n", 1)
+    (tmp_path / "alone.yaml").write_text(rubric)  # (a rubric outside a pack: the built-in's ids)
+    with pytest.raises(InputError, match="not a recognised error: coriolis_missing_11"):
+        load_rubric(tmp_path / "alone.yaml")
+    (pack / "rubric.yaml").write_text(rubric)
+    text = (pack / "method.yaml").read_text()
+    old = "    errors:\n      missing_jdot_dq:\n        drop: Jdot @ dq\n"
+    assert old in text
+    (pack / "method.yaml").write_text(text.replace(old, (
+        "    errors:\n      coriolis_missing_11:\n        drop: C @ dq\n"
+        "        says: the Coriolis terms are not compensated\n" + old[len("    errors:\n"):]), 1))
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    j = judge_exercise2("tau_A", answer)
+    assert j.evidence["recognised"] == ["coriolis_missing_11"], j.evidence
+    assert j.feedback.startswith("the Coriolis terms are not compensated")
+    scored = load_rubric(pack / "rubric.yaml").apply(j)
+    assert scored.evidence["rule"] == "coriolis_missing_11" and scored.score == pytest.approx(0.25 * scored.max_score)
+    # the pack's other errors are still recognised, with the words it gives them
+    j = judge_exercise2("tau_A", TAU_A.replace(" - Jdot @ dq", ""))
+    assert j.evidence["recognised"] == ["missing_jdot_dq"] and "subtract Jdot dq" in j.feedback

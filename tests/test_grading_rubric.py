@@ -173,9 +173,9 @@ def test_every_recognised_id_has_words_a_student_reads():
         "wrong_threshold": (judge_transition, "trans_AC", "norm_r >= r_mild", "Wrong threshold"),
         "no_hysteresis": (judge_transition, "trans_BA", "norm_r < r_mild", "hysteresis"),
     }
-    from robocheck.analyses.grading.rubric import RECOGNISED_IDS
+    from robocheck.analyses.grading.rubric import recognised_ids
 
     for rid, (judge, key, answer, words) in cases.items():
         j = judge(key, answer, 1.0)
         assert rid in j.evidence["recognised"] and words in j.feedback, (rid, j.feedback)
-        assert rid in RECOGNISED_IDS
+        assert rid in recognised_ids()

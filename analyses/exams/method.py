@@ -47,7 +47,10 @@ class Law:
     answer, as ``(id, kind, names)``: ``rename`` (``names`` pairs ``(written, meant)``: a
     name written for another) or ``transpose`` (``names`` whose transpose is mistaken);
     ``derivation`` the solution's reasoning for the law, as the worked answer says it ("":
-    the answer says its ``meaning``)."""
+    the answer says its ``meaning``); ``errors`` the errors an answer is recognised by, as
+    ``(id, kind, term, new)``: ``drop`` (``term`` missing from its sum) or ``replace``
+    (``term`` written as ``new``), trees; ``words`` what a slip or an error is, in the
+    feedback's words, as ``(id, text)``."""
 
     name: str
     key: str
@@ -59,6 +62,8 @@ class Law:
     accepted: tuple = ()
     slips: tuple = ()
     derivation: str = ""
+    errors: tuple = ()
+    words: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -168,6 +173,11 @@ class Method:
         """The accepted alternatives of an answer key's rule."""
         return [t for t in self.transitions if t.key == key and t.accepted]
 
+    def error_ids(self) -> tuple:
+        """Every slip and error id the pack's laws declare (ids a rubric rule may credit)."""
+        out = [x[0] for law in (self.dynamics, *self.laws.values()) for x in (*law.slips, *law.errors)]
+        return tuple(dict.fromkeys(out))
+
     def law_of(self, key: str):
         """The declared :class:`Law` an answer key asks for, or None (a condition's key)."""
         for law in (self.dynamics, *self.laws.values()):
@@ -203,7 +213,7 @@ def method() -> Method:
 
 _TOP = {"exercise", "symbols", "residual", "dynamics", "laws", "definitions", "states",
         "transitions", "setting"}
-_LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips", "derivation"}
+_LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips", "derivation", "errors"}
 _SLIP_KINDS = ("rename", "transpose")
 _RULE = {"key", "from", "to", "when", "rule", "accepted"}
 
@@ -217,7 +227,102 @@ def load_method(path: Path, reader_cls) -> Method:
     return _MethodReader(str(path), node, reader_cls).method(data, path)
 
 
-class _MethodReader:
+class _LawParts:
+    """What a law of ``method.yaml`` may declare besides its expression: the variants its
+    solution allows, the slips and errors an answer is recognised by, a paragraph of the
+    worked answer (a part of :class:`_MethodReader`, whose ``r`` and ``law`` it uses)."""
+
+    def errors(self, items, path, tree, names) -> tuple[tuple, tuple]:
+        """The errors an answer to a law is recognised by, ``id: {drop: term, says: text}``
+        or ``id: {replace: [term, written], says: text}`` (the term a sub-expression of the
+        law, in its syntax), and their words: ``(errors, words)``."""
+        from robocheck.analyses.grading.laws import count_nodes, dropped, parse_law
+        from robocheck.analyses.grading.parse import ParseError
+
+        if items is None:
+            return (), ()
+        if not isinstance(items, dict) or not items:
+            self.r.fail(path, "must be a mapping of error ids to {drop: ...} or {replace: ...}")
+        out, words = [], []
+        for eid, spec in items.items():
+            where = path + (eid,)
+            self._id(eid, where)
+            kinds = [k for k in ("drop", "replace") if isinstance(spec, dict) and k in spec]
+            if len(kinds) != 1:
+                self.r.fail(where, "must be one of {drop: term, says: ...} or "
+                                   "{replace: [term, written], says: ...}")
+            kind = kinds[0]
+            self.r.mapping(spec, where, {kind, "says"}, {kind, "says"})
+            texts = [spec[kind]] if kind == "drop" else spec[kind]
+            if not isinstance(texts, list) or len(texts) != (1 if kind == "drop" else 2):
+                self.r.fail(where + (kind,), "must be a list of two sub-expressions: [term, written]")
+            try:
+                trees = [parse_law(str(t), names) for t in texts]
+            except ParseError as exc:
+                self.r.fail(where + (kind,), str(exc))
+            term = trees[0]
+            if (dropped(tree, term) == tree if kind == "drop"
+                    else not count_nodes(tree, lambda t: t == term)):
+                self.r.fail(where + (kind,), f"{str(texts[0])[:40]!r} is not a "
+                            f"{'term of a sum' if kind == 'drop' else 'sub-expression'} of the law")
+            out.append((eid, kind, term, trees[1] if kind == "replace" else None))
+            words.append((eid, self.prose(spec["says"], where + ("says",))))
+        return tuple(out), tuple(words)
+
+    def _id(self, name, where):
+        if not isinstance(name, str) or not name.isidentifier():
+            self.r.fail(where, "an id is a name (letters, digits, _)")
+
+    def prose(self, text, path) -> str:
+        """A paragraph of the worked answer (optional: ""), its lines joined."""
+        return "" if text is None else " ".join(self.r.text(text, path).split())
+
+    def accepted(self, items, path, names, symbols) -> tuple:
+        """The variants a law's solution allows: a list of ``{tau, note}``, each a law that
+        conforms (shape-checked like the law)."""
+        if items is None:
+            return ()
+        if not isinstance(items, list) or not items:
+            self.r.fail(path, "must be a list of {tau: law, note: text}")
+        out = []
+        for i, spec in enumerate(items):
+            self.r.mapping(spec, path + (i,), {"tau", "note"}, {"tau", "note"})
+            self.law(spec["tau"], path + (i, "tau"), names, symbols)
+            out.append((" ".join(str(spec["tau"]).split()), self.r.text(spec["note"], path + (i, "note"))))
+        return tuple(out)
+
+    def slips(self, items, path, symbols) -> tuple[tuple, tuple]:
+        """The recognised slips of a law's answers: ``id: {rename: {written: meant}}`` or
+        ``id: {transpose: [names]}``, over declared symbols, each with its words (``says``,
+        optional): ``(slips, words)``."""
+        if items is None:
+            return (), ()
+        if not isinstance(items, dict) or not items:
+            self.r.fail(path, "must be a mapping of slip ids to {rename: ...} or {transpose: ...}")
+        out, words = [], []
+        for sid, spec in items.items():
+            where = path + (sid,)
+            self._id(sid, where)
+            kinds = [k for k in _SLIP_KINDS if isinstance(spec, dict) and k in spec]
+            if len(kinds) != 1 or set(spec) - {kinds[0], "says"}:
+                self.r.fail(where, f"must be one of {{rename: {{written: meant}}}} or {{transpose: [names]}}")
+            kind, value = kinds[0], spec[kinds[0]]
+            if "says" in spec:
+                words.append((sid, self.prose(spec["says"], where + ("says",))))
+            if kind == "rename":
+                ok = isinstance(value, dict) and value and all(
+                    a in symbols and b in symbols and a != b for a, b in value.items())
+                names_ = tuple(value.items()) if ok else ()
+            else:
+                ok = isinstance(value, list) and value and all(v in symbols for v in value)
+                names_ = tuple(value) if ok else ()
+            if not ok:
+                self.r.fail(where + (kind,), "must name declared symbols")
+            out.append((sid, kind, names_))
+        return tuple(out), tuple(words)
+
+
+class _MethodReader(_LawParts):
     def __init__(self, where, node, reader_cls):
         self.r = reader_cls(where, node)
 
@@ -237,10 +342,12 @@ class _MethodReader:
                             self.law(res["integrand"], ("residual", "integrand"), names, symbols),
                             res["held"], str(res.get("meaning", "")).strip(),
                             self.prose(res.get("derivation"), ("residual", "derivation")))
-        dyn = r.mapping(top["dynamics"], ("dynamics",), {"key", "source", "rdot"}, {"source", "rdot"})
+        dyn = r.mapping(top["dynamics"], ("dynamics",), {"key", "source", "rdot", "errors"},
+                        {"source", "rdot"})
+        tree = self.law(dyn["rdot"], ("dynamics", "rdot"), names, symbols)
+        errors, words = self.errors(dyn.get("errors"), ("dynamics", "errors"), tree, names)
         dynamics = Law("rdot", str(dyn.get("key", "")), r.text(dyn["source"], ("dynamics", "source")),
-                       str(dyn["rdot"]).strip(),
-                       self.law(dyn["rdot"], ("dynamics", "rdot"), names, symbols))
+                       str(dyn["rdot"]).strip(), tree, errors=errors, words=words)
         states = r.names(top["states"], ("states",))
         if len(states) < 2 or len(set(states)) != len(states):
             r.fail(("states",), "must name two or more different states")
@@ -339,56 +446,13 @@ class _MethodReader:
                 printed_tree = parse_law(spec["printed"], names)
             except ParseError as exc:
                 r.fail(path + ("printed",), str(exc))
+        slips, slip_words = self.slips(spec.get("slips"), path + ("slips",), symbols)
+        errors, error_words = self.errors(spec.get("errors"), path + ("errors",), tree, names)
         return Law(state, str(spec.get("key", "")), r.text(spec["source"], path + ("source",)),
                    " ".join(str(spec["tau"]).split()), tree, " ".join(str(spec.get("meaning", "")).split()),
                    printed_tree, self.accepted(spec.get("accepted"), path + ("accepted",), names, symbols),
-                   self.slips(spec.get("slips"), path + ("slips",), symbols),
-                   self.prose(spec.get("derivation"), path + ("derivation",)))
-
-    def prose(self, text, path) -> str:
-        """A paragraph of the worked answer (optional: ""), its lines joined."""
-        return "" if text is None else " ".join(self.r.text(text, path).split())
-
-    def accepted(self, items, path, names, symbols) -> tuple:
-        """The variants a law's solution allows: a list of ``{tau, note}``, each a law that
-        conforms (shape-checked like the law)."""
-        if items is None:
-            return ()
-        if not isinstance(items, list) or not items:
-            self.r.fail(path, "must be a list of {tau: law, note: text}")
-        out = []
-        for i, spec in enumerate(items):
-            self.r.mapping(spec, path + (i,), {"tau", "note"}, {"tau", "note"})
-            self.law(spec["tau"], path + (i, "tau"), names, symbols)
-            out.append((" ".join(str(spec["tau"]).split()), self.r.text(spec["note"], path + (i, "note"))))
-        return tuple(out)
-
-    def slips(self, items, path, symbols) -> tuple:
-        """The recognised slips of a law's answers: ``id: {rename: {written: meant}}`` or
-        ``id: {transpose: [names]}``, over declared symbols."""
-        if items is None:
-            return ()
-        if not isinstance(items, dict) or not items:
-            self.r.fail(path, "must be a mapping of slip ids to {rename: ...} or {transpose: ...}")
-        out = []
-        for sid, spec in items.items():
-            where = path + (sid,)
-            if not isinstance(sid, str) or not sid.isidentifier():
-                self.r.fail(where, "a slip id is a name (letters, digits, _)")
-            if not isinstance(spec, dict) or len(spec) != 1 or next(iter(spec)) not in _SLIP_KINDS:
-                self.r.fail(where, f"must be one of {{rename: {{written: meant}}}} or {{transpose: [names]}}")
-            kind, value = next(iter(spec.items()))
-            if kind == "rename":
-                ok = isinstance(value, dict) and value and all(
-                    a in symbols and b in symbols and a != b for a, b in value.items())
-                names_ = tuple(value.items()) if ok else ()
-            else:
-                ok = isinstance(value, list) and value and all(v in symbols for v in value)
-                names_ = tuple(value) if ok else ()
-            if not ok:
-                self.r.fail(where + (kind,), "must name declared symbols")
-            out.append((sid, kind, names_))
-        return tuple(out)
+                   slips, self.prose(spec.get("derivation"), path + ("derivation",)), errors,
+                   slip_words + error_words)
 
     def transitions(self, items, states):
         from robocheck.analyses.grading.conditions import parse_condition

@@ -44,9 +44,11 @@ Credit that follows the error -- the rules, as a teacher would apply them:
 3. *A slip beside another error* ("two or more errors: ..."): the slip is
    said, the rest judged on the corrected law, nothing recognised.
 4. *One error in an evaluable law* is named when the law with exactly that
-   error reproduces the answer at every state: the named errors
-   ``sign_error_10``, ``missing_jdot_dq``, ``missing_projector`` (``tau_0``
-   added without the projector), ``gravity_missing_13``; else one term of
+   error reproduces the answer at every state: the errors the pack declares
+   (``method.yaml`` ``errors``, each with its words: a term dropped, as
+   ``gravity_missing_13``, or a sub-expression written as another, as
+   ``sign_error_10`` and ``missing_projector``, ``tau_0`` added without the
+   projector); else one term of
    one of the law's sums missing (``missing_term``) or with its sign flipped
    (``sign_error``), the term named (the Coriolis term of (11) ``C dq`` with
    its sign flipped, say); for law B, a null-space torque that still reaches
@@ -70,9 +72,10 @@ from typing import Any
 import numpy as np
 
 from robocheck.analyses.grading.exercise1 import answer_seed
-from robocheck.analyses.grading.laws import LawEvaluationError, evaluate, law_text, parse_law
+from robocheck.analyses.grading.laws import (LawEvaluationError, children, count_nodes, evaluate,
+                                             law_text, parse_law, rewrite)
 from robocheck.analyses.grading.parse import ParseError, parse_answer
-from robocheck.analyses.grading.rubric import RECOGNISED_IDS
+from robocheck.analyses.grading.rubric import recognised_ids
 from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: random states per answer
@@ -114,47 +117,48 @@ def slips(key: str) -> tuple:
     return law.slips if law is not None else ()
 
 
-#: the reference's projected null-space torque of (12), and that torque unprojected
-_PROJECTED, _UNPROJECTED = "(I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0", "tau_0"
+def mutations(key: str) -> list[tuple[str, object]]:
+    """``(error id, law tree)``: the reference law of ``key`` and each accepted variant with
+    one of the errors the pack declares for it (``errors``: a term dropped, a sub-expression
+    written as another) -- law (13) without gravity, with or without the damping.
 
-
-def mutations(key: str) -> list[tuple[str, str]]:
-    """``(error id, law text)``: the reference law of ``key`` and each accepted variant with
-    that recognised error (law (13) without gravity, with or without the damping).
-
-    >>> mutations("tau_C")
+    >>> [(e, law_text(t)) for e, t in mutations("tau_C")]
     [('gravity_missing_13', 'K_r @ r'), ('gravity_missing_13', 'K_r @ r - D @ dq'), ('gravity_missing_13', 'K_r @ r - K_D @ dq')]
     """
-    out: list[tuple[str, str]] = []
+    from robocheck.analyses.exams.method import method
+    from robocheck.analyses.grading.laws import dropped
+
+    law = method().law_of(key)
+    if law is None:
+        return []
+    out: list[tuple[str, object]] = []
     for ref in (reference(key), *(text for text, _ in accepted(key))):
-        found = {"rdot": {"sign_error_10": ref.replace("(tau_c - r)", "(r - tau_c)")},
-                 "tau_A": {"missing_jdot_dq": ref.replace(" - Jdot @ dq", "")},
-                 "tau_B": {"missing_jdot_dq": ref.replace(" - Jdot_p @ dq", ""),
-                           "missing_projector": ref.replace(_PROJECTED, _UNPROJECTED)},
-                 "tau_C": {"gravity_missing_13": ref.replace("g + ", "", 1)}}.get(key, {})
-        out += [(e, text) for e, text in found.items() if text != ref]
+        tree = _law(ref)
+        for eid, kind, term, new in law.errors:
+            wrong = (dropped(tree, term) if kind == "drop"
+                     else rewrite(tree, lambda t, term=term, new=new: new if t == term else None))
+            if wrong != tree:
+                out.append((eid, wrong))
     return out
 
 
+#: what the judges' own errors are, in the feedback's words (the pack's slips and errors say
+#: their own: :func:`_words`)
 RECOGNISED = {
-    "sign_error_10": "sign error in (10): the residual obeys rdot = K (tau_c - r), so that r "
-                     "follows the collision torque tau_c with the stable first-order dynamics",
-    "missing_jdot_dq": "missing term: the term -Jdot dq is missing: the task acceleration is "
-                       "J ddq + Jdot dq, so the inverse has to subtract Jdot dq",
-    "projector_full_J": "dimensions: J^T Lambda multiplies a 6x6 J^T by the 3x3 Lambda of the "
-                        "position task; the projector needs the 3x6 J_p (I - J_p^T Lambda J_p M^-1). "
-                        "The official solution's printed (12) has the same slip",
-    "gains_of_6d_task": "wrong gain names: K_P and K_D are the 6x6 gains of the 6-D task of (11); "
-                        "the 3-D position task of (12) has its own 3x3 gains K_Pp, K_Dp",
     "transposed_jacobian": "transposed Jacobian",
-    "missing_projector": "missing projector: tau_0 is added without the null-space projector "
-                         "N^T = I - J_p^T Lambda J_p M^-1, so it also accelerates the end effector",
     "projector_not_dynamically_consistent": "the null-space projector is not dynamically "
                                             "consistent: tau_0 still accelerates the end effector "
                                             "(J_p M^-1 N^T tau_0 != 0); use N^T = I - J_p^T Lambda J_p M^-1",
-    "gravity_missing_13": "missing term: the gravity term is missing from (13): tau = g + K_r r, "
-                          "so that the robot does not fall while it reacts",
 }
+
+
+def _words(key: str, eid: str) -> str:
+    """An error's or slip's words: the pack's (``says``), else the judges' own, else its id."""
+    from robocheck.analyses.exams.method import method
+
+    law = method().law_of(key)
+    said = dict(law.words) if law is not None else {}
+    return said.get(eid) or RECOGNISED.get(eid) or eid.replace("_", " ")
 
 
 @functools.lru_cache(maxsize=1)
@@ -359,10 +363,10 @@ def _slip_trees(law, kind: str, names: tuple) -> list:
         mapping = dict(names)
         if not any(n in mapping for n in _names_in(law)):
             return []
-        return [_rewrite(law, lambda t: L.Name(mapping[t.name])
+        return [rewrite(law, lambda t: L.Name(mapping[t.name])
                          if isinstance(t, L.Name) and t.name in mapping else None)]
     out = []
-    count = _count(law, lambda t: (isinstance(t, L.Transpose) and isinstance(t.arg, L.Name)
+    count = count_nodes(law, lambda t: (isinstance(t, L.Transpose) and isinstance(t.arg, L.Name)
                                    and t.arg.name in names)
                    or (isinstance(t, L.Name) and t.name in names))
     for k in range(count):
@@ -378,49 +382,10 @@ def _names_in(law) -> set:
     def visit(t):
         if isinstance(t, L.Name):
             found.add(t.name)
-        for child in _children(t):
+        for child in children(t):
             visit(child)
     visit(law)
     return found
-
-
-def _children(t) -> tuple:
-    from robocheck.analyses.grading import laws as L
-
-    if isinstance(t, L.Add):
-        return t.terms
-    if isinstance(t, L.MatMul):
-        return t.factors
-    if isinstance(t, (L.Neg, L.Scale, L.Inv, L.Transpose)):
-        return (t.arg,)
-    return ()
-
-
-def _rebuilt(t, children):
-    from robocheck.analyses.grading import laws as L
-
-    if isinstance(t, L.Add):
-        return L.Add(tuple(children))
-    if isinstance(t, L.MatMul):
-        return L.MatMul(tuple(children))
-    if isinstance(t, L.Scale):
-        return L.Scale(t.factor, children[0])
-    return type(t)(children[0]) if children else t
-
-
-def _rewrite(t, change):
-    """``t`` with every node for which ``change`` gives a replacement replaced (top first)."""
-    new = change(t)
-    if new is not None:
-        return new
-    kids = _children(t)
-    return _rebuilt(t, [_rewrite(c, change) for c in kids]) if kids else t
-
-
-def _count(t, match) -> int:
-    if match(t):
-        return 1
-    return sum(_count(c, match) for c in _children(t))
 
 
 def _toggle(law, names, which: int):
@@ -437,7 +402,7 @@ def _toggle(law, names, which: int):
             hit, seen[0] = seen[0] == which, seen[0] + 1
             return L.Transpose(t) if hit else t
         return None
-    return _rewrite(law, change)
+    return rewrite(law, change)
 
 
 def _slips_of(key, law, evaluable: bool, targets, states):
@@ -471,12 +436,10 @@ def _slip_words(key, sid, law, tree=None) -> str:
         before, after = _toggled_names(law, tree)
         return (f"transposed Jacobian: {before} is written where the law has {after}"
                 if before else "transposed Jacobian")
-    if sid in RECOGNISED:
-        return RECOGNISED[sid]
     for s_id, kind, names in slips(key):
-        if s_id == sid and kind == "rename":
+        if s_id == sid and kind == "rename" and _words(key, sid) == sid.replace("_", " "):
             return "; ".join(f"{a} written where the law has {b}" for a, b in names)
-    return sid.replace("_", " ")
+    return _words(key, sid)
 
 
 def _toggled_names(law, tree) -> tuple[str, str]:
@@ -485,7 +448,7 @@ def _toggled_names(law, tree) -> tuple[str, str]:
 
     if law == tree:
         return "", ""
-    a, b = _children(law), _children(tree)
+    a, b = children(law), children(tree)
     if type(law) is not type(tree) or len(a) != len(b) or not a:
         return law_text(law), law_text(tree)
     if isinstance(law, L.Transpose) != isinstance(tree, L.Transpose):
@@ -548,14 +511,14 @@ def _judge_values(key, law, values, states, max_score, evidence):
     found = _mutation_of(key, values, states)
     if found:
         error, words = found
-        evidence["recognised"] = [error] if error in RECOGNISED_IDS else []
+        evidence["recognised"] = [error] if error in recognised_ids() else []
         evidence["error_class"] = error
         evidence["named"] = [error]
     elif key == "tau_B" and not _null_space_only(null, states):
         # tau_0 reaches the end effector: the projector is not dynamically consistent
         error = "projector_not_dynamically_consistent"
         evidence["recognised"] = evidence["named"] = [error]
-        words = RECOGNISED[error]
+        words = _words(key, error)
     else:
         words = ""
     first = _first_difference(values, expected)
@@ -573,9 +536,9 @@ def _mutation_of(key, values, states):
     """``(id, words)`` when the answer is the law (or a variant) with one recognised error:
     a named one of :func:`mutations`, else one term of the law missing (``missing_term``)
     or with its sign flipped (``sign_error``), the term named; None otherwise."""
-    for error, text in mutations(key):
-        if all(_close(a, b) for a, b in zip(values, _values(_law(text), states))):
-            return error, RECOGNISED[error]
+    for error, tree in mutations(key):
+        if all(_close(a, b) for a, b in zip(values, _values(tree, states))):
+            return error, _words(key, error)
     for text, _ in ((reference(key), ""), *accepted(key)):
         for kind, term, tree in _term_mutations(_law(text)):
             other = _try_values(tree, states)
@@ -597,7 +560,7 @@ def _term_mutations(law):
     def visit(t):
         if isinstance(t, L.Add):
             sums.append(t)
-        for c in _children(t):
+        for c in children(t):
             visit(c)
     visit(law)
     for s in sums:
@@ -609,7 +572,7 @@ def _term_mutations(law):
             shown = term.arg if isinstance(term, L.Neg) else term
             for kind, new in (("missing_term", dropped), ("sign_error", negated)):
                 yield kind, (term if kind == "missing_term" else shown), \
-                    _rewrite(law, lambda t, s=s, new=new: new if t is s else None)
+                    rewrite(law, lambda t, s=s, new=new: new if t is s else None)
     yield "sign_error", law, L.Neg(law)
 
 

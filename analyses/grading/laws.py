@@ -112,6 +112,61 @@ class Transpose:
 Law = Union[Name, Add, Neg, Scale, MatMul, Inv, Transpose]
 
 
+def children(t) -> tuple:
+    """The sub-laws of ``t`` (its terms, factors or argument; none for a name)."""
+    if isinstance(t, Add):
+        return t.terms
+    if isinstance(t, MatMul):
+        return t.factors
+    if isinstance(t, (Neg, Scale, Inv, Transpose)):
+        return (t.arg,)
+    return ()
+
+
+def _rebuilt(t, kids):
+    if isinstance(t, Add):
+        return Add(tuple(kids))
+    if isinstance(t, MatMul):
+        return MatMul(tuple(kids))
+    if isinstance(t, Scale):
+        return Scale(t.factor, kids[0])
+    return type(t)(kids[0]) if kids else t
+
+
+def rewrite(t, change):
+    """``t`` with every node for which ``change`` gives a replacement replaced (top first)."""
+    new = change(t)
+    if new is not None:
+        return new
+    kids = children(t)
+    return _rebuilt(t, [rewrite(c, change) for c in kids]) if kids else t
+
+
+def count_nodes(t, match) -> int:
+    """How many nodes of ``t`` ``match`` (a node that matches is not searched further)."""
+    if match(t):
+        return 1
+    return sum(count_nodes(c, match) for c in children(t))
+
+
+def dropped(t, term):
+    """``t`` with ``term`` (or its negation) taken out of every sum that holds it: a law with
+    that term missing (``t`` itself if no sum holds it).
+
+    >>> law_text(dropped(parse_law("g + K_r @ r - D @ dq"), parse_law("D @ dq")))
+    'g + K_r @ r'
+    """
+    def change(node):
+        if not isinstance(node, Add):
+            return None
+        kept = tuple(rewrite(x, change) for x in node.terms
+                     if x != term and not (isinstance(x, Neg) and x.arg == term))
+        if len(kept) == len(node.terms):
+            return None
+        return kept[0] if len(kept) == 1 else Add(kept) if kept else node
+    return rewrite(t, change)
+
+
 def parse_law(text, names=None) -> Law:
     """An Exercise 2 answer as a :data:`Law` tree; :class:`~robocheck.analyses.grading.parse.ParseError` if refused.
 

@@ -43,15 +43,22 @@ from robocheck.analyses.grading.verdict import AnswerJudgement, Verdict
 
 #: the keys a rubric gives points to (``C`` is scored as ``c``)
 SCORED_KEYS = tuple(k for k in KEYS if k != "C")
-#: every error id a judge may recognise, so a rule's ``when`` can be checked
+#: every error id the judges themselves may recognise; with the slips and errors the pack's
+#: laws declare (:func:`recognised_ids`), the ids a rule's ``when`` may name
 RECOGNISED_IDS = ("coriolis_factor_2", "coriolis_sign", "gravity_sign", "offdiagonal_M",
                   "I2_forgotten", "scalar_for_vector", "taylor_estimate", "boundary_case_ignored",
-                  "sign_error_10", "missing_jdot_dq", "projector_full_J", "gains_of_6d_task",
-                  "transposed_jacobian", "missing_projector",
-                  "projector_not_dynamically_consistent", "gravity_missing_13",
-                  "missing_term", "sign_error",
+                  "projector_not_dynamically_consistent", "missing_term", "sign_error",
                   "missing_upper_bound", "missing_lower_bound", "boundary", "no_hysteresis",
                   "hysteresis_wrong_threshold", "wrong_threshold")
+
+
+def recognised_ids() -> tuple:
+    """The error ids a rubric rule may credit: the judges' own (:data:`RECOGNISED_IDS`) and the
+    slips and errors the laws of the pack in use declare (``method.yaml``; none without one)."""
+    from robocheck.analyses.exams import exam
+
+    m = exam().method
+    return RECOGNISED_IDS + (m.error_ids() if m is not None else ())
 PARTIAL = ("entry", "none")
 MAX_RULES = 10
 
@@ -224,9 +231,10 @@ def _key(spec, where: str) -> KeyRubric:
 def _rule(spec, where: str) -> Rule:
     _mapping(spec, where, "when, score", ("feedback",))
     when = spec.get("when")
-    if when not in RECOGNISED_IDS:
+    valid = recognised_ids()
+    if when not in valid:
         raise InputError(f"{where}.when: not a recognised error: {str(when)[:40]} "
-                         f"(valid: {', '.join(RECOGNISED_IDS)})")
+                         f"(valid: {', '.join(valid)})")
     score = _fraction(spec.get("score"), f"{where}.score")
     feedback = spec.get("feedback", "")
     if not isinstance(feedback, str) or len(feedback) > 500:

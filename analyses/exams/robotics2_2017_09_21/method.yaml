@@ -73,6 +73,14 @@ dynamics:
   key: rdot
   source: eq. (10)
   rdot: K @ (tau_c - r)
+  # errors an answer is recognised by (a rubric rule may credit one): ``drop`` a term of a
+  # sum missing, ``replace`` a sub-expression written as another; ``says`` the feedback
+  errors:
+    sign_error_10:
+      replace: [tau_c - r, r - tau_c]
+      says: >-
+        sign error in (10): the residual obeys rdot = K (tau_c - r), so that r follows the
+        collision torque tau_c with the stable first-order dynamics
 
 # the laws of the states; ``key`` is the answer key that asks for the law.  ``accepted``:
 # the variants the solution itself allows (an answer matching one is correct, with the
@@ -87,6 +95,12 @@ laws:
     tau: M @ inv(J) @ (ddx_d + K_D @ (dx_d - J @ dq) + K_P @ (x_d - f) - Jdot @ dq) + C @ dq + g + tau_f
     slips:
       transposed_jacobian: {transpose: [J]}
+    errors:
+      missing_jdot_dq:
+        drop: Jdot @ dq
+        says: >-
+          missing term: the term -Jdot dq is missing: the task acceleration is J ddq + Jdot dq,
+          so the inverse has to subtract Jdot dq
     meaning: Cartesian feedback linearization of the 6-D task x = (p, phi), gains K_P, K_D > 0
     derivation: >-
       the 6-D task x = (p, φ) by Cartesian feedback linearisation, so the task error obeys
@@ -105,10 +119,30 @@ laws:
       + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J.T @ Lambda @ J @ inv(M)) @ tau_0
     slips:
       # the printed slip: the 6 x 6 J where the projector needs J_p
-      projector_full_J: {rename: {J: J_p}}
+      projector_full_J:
+        rename: {J: J_p}
+        says: >-
+          dimensions: J^T Lambda multiplies a 6x6 J^T by the 3x3 Lambda of the position task;
+          the projector needs the 3x6 J_p (I - J_p^T Lambda J_p M^-1). The official
+          solution's printed (12) has the same slip
       # the 6 x 6 gains of (11) where (12) has its 3 x 3 K_Pp, K_Dp
-      gains_of_6d_task: {rename: {K_P: K_Pp, K_D: K_Dp}}
+      gains_of_6d_task:
+        rename: {K_P: K_Pp, K_D: K_Dp}
+        says: >-
+          wrong gain names: K_P and K_D are the 6x6 gains of the 6-D task of (11); the 3-D
+          position task of (12) has its own 3x3 gains K_Pp, K_Dp
       transposed_jacobian: {transpose: [J_p]}
+    errors:
+      missing_jdot_dq:
+        drop: Jdot_p @ dq
+        says: >-
+          missing term: the term -Jdot dq is missing: the task acceleration is J ddq + Jdot dq,
+          so the inverse has to subtract Jdot dq
+      missing_projector:
+        replace: ["(I - J_p.T @ Lambda @ J_p @ inv(M)) @ tau_0", tau_0]
+        says: >-
+          missing projector: tau_0 is added without the null-space projector
+          N^T = I - J_p^T Lambda J_p M^-1, so it also accelerates the end effector
     meaning: >-
       position task through J_p, tau_0 = K_r r projected by the dynamically consistent
       null-space projector
@@ -132,6 +166,12 @@ laws:
           comes to rest sooner, at the price of a slower reaction to the collision
       - tau: g + K_r @ r - K_D @ dq
         note: *damping
+    errors:
+      gravity_missing_13:
+        drop: g
+        says: >-
+          missing term: the gravity term is missing from (13): tau = g + K_r r, so that the
+          robot does not fall while it reacts
     meaning: gravity compensation plus the reaction K_r r; the task is abandoned
     derivation: >-
       the task is abandoned: gravity is cancelled and the arm is pushed along r, away from
