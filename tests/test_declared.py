@@ -164,3 +164,48 @@ def test_the_collision_answer_says_the_laws_and_thresholds_the_pack_declares(tmp
                         "the dynamically consistent null-space projector.")
     meaning = {q.key: q.meaning for q in threshold_quantities(ev)}
     assert "B → A" not in meaning["r_low"] and "B → A when ‖r‖ < r_mild" in meaning["r_mild"]
+
+
+def test_the_claims_are_the_statements_the_pack_declares(tmp_path, monkeypatch):
+    # the official solution's Exercise 2 statements are the pack's (method.yaml statements):
+    # a statement the pack drops leaves its study's claim out, an edited one is said as
+    # edited, and one no study decides stands undecided, said so
+    from robocheck.analyses.core.result import Claim, Verdict
+    from robocheck.analyses.exams.method import declared_claims, said
+
+    source, says = said("eq13-gravity")
+    assert source == "text before eq. (13)" and says.startswith("in state C gravity must be cancelled")
+    built = [Claim(cid, *said(cid), Verdict.HOLDS, "m") for cid in ("eq13-gravity", "hysteresis")]
+    assert [c.id for c in declared_claims(built)] == ["eq13-gravity", "hysteresis"]
+    pack = _edited_pack(tmp_path, "  - id: eq13-gravity\n", "  - id: eq13-gravity-gone\n")
+    text = (pack / "method.yaml").read_text()
+    head = '  - id: hysteresis\n    source: "text after the switching conditions"\n    says: >-\n'
+    assert head in text
+    (pack / "method.yaml").write_text(text.replace(head, head + "      as edited,\n", 1))
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    assert said("eq13-gravity") == ("", "")
+    assert said("hysteresis")[1].startswith("as edited, using r_low for B → A")
+    out = declared_claims([Claim(cid, *said(cid), Verdict.HOLDS, "m") for cid in ("eq13-gravity", "hysteresis")],
+                          decided_elsewhere=())
+    ids = [c.id for c in out]
+    assert "eq13-gravity" not in ids and ids[0] == "hysteresis"
+    assert out[0].statement.startswith("as edited")
+    gone = next(c for c in out if c.id == "eq13-gravity-gone")
+    assert gone.verdict is Verdict.UNDECIDED and "No study" in gone.finding
+    assert gone.source == "text before eq. (13)"
+
+
+@pytest.mark.parametrize("old, new, message", [
+    ("  - id: eq13-gravity\n", "  - id: Eq 13!\n", "statements.22.id: a statement id is a short name"),
+    ("  - id: eq13-damping\n", "  - id: eq13-gravity\n", "statement 'eq13-gravity' declared twice"),
+    ("    source: \"text after eq. (13)\"\n    says: >-\n      joint velocity",
+     "    where: \"text after eq. (13)\"\n    says: >-\n      joint velocity", "statements.24.where: unknown key"),
+])
+def test_a_malformed_statement_is_refused_at_its_line(tmp_path, old, new, message):
+    from robocheck.analyses.core.errors import InputError
+    from robocheck.analyses.exams import load_exam
+
+    with pytest.raises(InputError) as err:
+        load_exam(_edited_pack(tmp_path, old, new)).method  # noqa: B018
+    line = str(err.value)
+    assert "method.yaml" in line and message in line and "\n" not in line, line

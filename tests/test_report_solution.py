@@ -225,3 +225,23 @@ def test_an_answers_figures_stand_in_its_answer_and_are_numbered_first(reports, 
         assert "</section>" not in html[section:at], fid
     numbers = re.findall(r"(?s)<figcaption><strong>Figure (\d+):", html)
     assert [int(x) for x in numbers] == list(range(1, len(numbers) + 1))
+
+
+def test_every_statement_of_the_pack_is_decided_once_by_a_study(reports):
+    # the built-in pack's Exercise 2 statements (method.yaml) are each decided by exactly one
+    # analysis, with the pack's words; none is left to the "no study" fallback
+    import json
+
+    from robocheck.analyses.exams.method import method
+    from robocheck.analyses.threshold_roc.claims import STUDIED
+
+    declared = method().statements
+    seen = []
+    for name in ("collision-episodes", "threshold-roc"):
+        for c in json.loads((reports / f"{name}.json").read_text())["claims"]:
+            seen.append(c["id"])
+            assert (c["source"], c["statement"]) == declared[c["id"]], c["id"]
+            assert c["method"] != "no study", c["id"]
+    assert sorted(seen) == sorted(declared)
+    roc = [c["id"] for c in json.loads((reports / "threshold-roc.json").read_text())["claims"]]
+    assert tuple(roc) == STUDIED

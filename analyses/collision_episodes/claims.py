@@ -13,10 +13,12 @@ from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
 from robocheck.analyses.collision_episodes.studies import DECAY_TOL, NOISE_SHARE, RECOVERY_TOL
 from robocheck.analyses.core.result import Claim, Verdict, round_off
+from robocheck.analyses.exams.method import declared_claims, said
 
 
 def all_claims(ev) -> list[Claim]:
-    """Every claim that applies to this run, in report order."""
+    """Every claim that applies to this run, in report order, of the statements the exam
+    pack declares (``method.yaml`` ``statements``: what each says, and where)."""
     from robocheck.analyses.collision_episodes.coverage_claims import coverage_claims
 
     claims = [spherical_wrist(ev), projector(ev), *null_space_gravity(ev), initial_momentum(ev), first_order(ev),
@@ -26,7 +28,11 @@ def all_claims(ev) -> list[Claim]:
     missing = [c for c in claims if not isinstance(c, Claim)]
     if missing:
         raise TypeError(f"a claim builder returned {missing[0]!r} instead of a Claim")
-    return claims
+    # the statements the pack declares: of them, those no study here or in threshold-roc
+    # decides stand undecided
+    from robocheck.analyses.threshold_roc.claims import STUDIED
+
+    return declared_claims(claims, STUDIED)
 
 
 #: a wrist counts as spherical when its three axes pass within this of one point [m]
@@ -36,11 +42,11 @@ SPHERICAL_TOL = 1e-9
 def spherical_wrist(ev) -> Claim:
     """The problem statement: a 6R arm with a spherical wrist (the axes of joints 4, 5, 6
     meet at one point), checked on the robot of this run."""
-    statement = "the arm is a 6R robot with a spherical wrist (the axes of joints 4, 5 and 6 meet at one point)"
+    source, statement = said("spherical-wrist")
     d = float(ev.spherical_distance)
     holds = d < SPHERICAL_TOL
     return Claim(
-        "spherical-wrist", "problem statement", statement,
+        "spherical-wrist", source, statement,
         Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
         "the least-squares common point of the three wrist axes (Pinocchio's joint placements at the "
         f"first episode's initial configuration) and its largest distance to an axis, against {SPHERICAL_TOL:g} m",
@@ -80,9 +86,7 @@ def projector(ev) -> Claim:
                   f"J_p M⁻¹ Nᵀ τ_0 stayed {round_off(max(nulls), 1e-11)} at all {n_samples} "
                   "samples in B." if nulls else "")
     return Claim(
-        "eq12-projector", "eq. (12)",
-        "the null-space torque is projected by I - Jᵀ(q) Λ(q) J(q) M⁻¹(q), with the "
-        "6 × 6 analytic Jacobian J and the 3 × 3 task inertia Λ = (J_p M⁻¹ J_pᵀ)⁻¹",
+        "eq12-projector", *said("eq12-projector"),
         Verdict.DOES_NOT_HOLD if not defined else Verdict.UNDECIDED,
         "dimension check of the printed product at the initial configuration",
         {"exam": printed("projector"),
@@ -164,10 +168,11 @@ _CLAIM_STUDY = {"eq12-reflex-cycle": "eq12", "eq12-task-space-compensation": "eq
 def null_space_gravity(ev) -> list[Claim]:
     """Law (12) as printed: the position task and the A-B-A cycle, decided by the eq12 study."""
     claims = []
-    for cid, statement in _B_STATEMENTS:
+    for cid in _B_CLAIMS:
+        source, statement = said(cid)
         st = _study(ev, "eq12", cid)
         if st is None:
-            claims.append(_no_study(cid, "eq. (12)", statement,
+            claims.append(_no_study(cid, source, statement,
                                     "No episode of this run visits B: nothing to study.", ev))
             continue
         rows, name, duration, verdict, conditions = st
@@ -184,19 +189,11 @@ def null_space_gravity(ev) -> list[Claim]:
                                "not compliance to τ_0")
             finding, _ = _task_space_finding(ev, rows, name, conditions)
         evidence = _study_evidence(ev, "eq12", rows, name, duration, conditions, metric)
-        claims.append(Claim(cid, "eq. (12)" if cid != "eq12-reflex-cycle" else
-                            "eq. (12) and the B → A condition", statement, verdict, _B_METHOD,
-                            evidence, finding))
+        claims.append(Claim(cid, source, statement, verdict, _B_METHOD, evidence, finding))
     return claims
 
 
-_B_STATEMENTS = (
-    ("eq12-task-space-compensation",
-     "in state B, law (12) keeps the 3-D position task (C q̇ + g + τ_f compensated "
-     "through J_p M⁻¹ (C q̇ + g + τ_f)) while the orientation complies to τ_0 = K_r r"),
-    ("eq12-reflex-cycle",
-     "with law (12) and τ_0 = K_r r, a mild contact is accommodated in B and the robot "
-     "returns to A once the contact is gone, switching once each way"))
+_B_CLAIMS = ("eq12-task-space-compensation", "eq12-reflex-cycle")
 
 _B_METHOD = ("study of the printed law (τ_0 = K_r r, no null-space compensation, no damping) "
              "on the B episode: ideal sensing, the episode's sensing, noise seeds, and one "
@@ -240,10 +237,8 @@ def _task_space_finding(ev, rows, name, conditions):
 
 def initial_momentum(ev) -> Claim:
     """Eq. (9) without p(0), decided by the eq9 study (start speed and K swept)."""
-    statement = ("r(t) = K (M(q) q̇ - ∫₀ᵗ (τ + Cᵀ q̇ - g - τ_f + r) ds), "
-                 "without the initial momentum M(q(0)) q̇(0), monitors collisions without "
-                 "false alarms from the start of the motion")
-    got = _studied(ev, "eq9", "eq9-initial-momentum", "eq. (9)", statement,
+    source, statement = said("eq9-initial-momentum")
+    got = _studied(ev, "eq9", "eq9-initial-momentum", source, statement,
                    "No episode of this run starts in motion (trajectory.mode: moving).", "norm_r0_without_p0")
     if isinstance(got, Claim):
         return got
@@ -265,7 +260,7 @@ def initial_momentum(ev) -> Claim:
                       + f"; the study on {name} (its own start speed, swept): " + conditions)
         ev_ = dict(ev_, conditions=conditions)
     return Claim(
-        "eq9-initial-momentum", "eq. (9)", statement, verdict,
+        "eq9-initial-momentum", source, statement, verdict,
         "study of the shadow residual without p(0) (exact in closed form alongside the "
         "residual): ideal sensing, seeds, start speed and K swept", {"exam": printed("residual"), **ev_},
         f"Exact for a start at rest (speed x 0: ‖r(0)‖ = "
@@ -291,13 +286,8 @@ def first_order(ev) -> Claim:
     ok = all(r["audit"]["residual"]["passed"] for r in audited)
     ok = ok and o.trapezoidal[0] <= FREE_MOTION_FRACTION * min(
         ep.thresholds.r_low for ep in ev.episodes)
-    from robocheck.analyses.exams.method import method, plain
-
-    dyn = method().dynamics
     return Claim(
-        "eq10-first-order", dyn.source,
-        f"the residual obeys ṙ = {plain(dyn.tree).replace('tau', 'τ')}: a first-order (low-pass) estimate of the "
-        "collision torque, τ_c ~ r for large K",
+        "eq10-first-order", *said("eq10-first-order"),
         Verdict.HOLDS_APPROXIMATELY if ok else Verdict.DOES_NOT_HOLD,
         "residual audit against the true τ_c of every episode; free-motion run",
         {"exam": printed("rdot"), "free_motion_max_norm_r": o.trapezoidal[0], "order": o.order_trapezoidal,
@@ -314,9 +304,8 @@ def first_order(ev) -> Claim:
 
 def decay(ev) -> Claim:
     """Text after eq. (10): once tau_c is zero, r decays as e^(-K t); the decay study."""
-    statement = ("if at some time t the collision torque τ_c returns to zero, each "
-                 "component of r decays exponentially to zero (rate K, eq. (10))")
-    got = _studied(ev, "decay", "eq10-decay", "text after eq. (10)", statement,
+    source, statement = said("eq10-decay")
+    got = _studied(ev, "decay", "eq10-decay", source, statement,
                    "No episode of this run has a contact that ends and returns to A.",
                    "max_relative_rate_error")
     if isinstance(got, Claim):
@@ -335,7 +324,7 @@ def decay(ev) -> Claim:
                 f"{r['noise_floor']:.2g} N m)")
 
     return Claim(
-        "eq10-decay", "text after eq. (10)", statement, verdict,
+        "eq10-decay", source, statement, verdict,
         "‖r‖ one, two and three time constants 1/K after the contact ends, against "
         f"e^(-K t) (within {100 * DECAY_TOL:g} % of K), each only where the run's noise floor (the "
         "95th percentile of ‖r‖ before the contact) can move the rate by at most "
@@ -350,9 +339,8 @@ def decay(ev) -> Claim:
 
 def recovery(ev) -> Claim:
     """Text after eq. (11): the recovery against the closed-form error dynamics; the study."""
-    statement = ("the PD action of law (11) recovers exponentially the task error left "
-                 "when the task is resumed (coming back to A from B)")
-    got = _studied(ev, "recovery", "eq11-recovery", "text after eq. (11)", statement,
+    source, statement = said("eq11-recovery")
+    got = _studied(ev, "recovery", "eq11-recovery", source, statement,
                    "No episode of this run returns from B to A.", "relative_deviation")
     if isinstance(got, Claim):
         return got
@@ -364,7 +352,7 @@ def recovery(ev) -> Claim:
         return "n/a" if d is None else f"{100 * d:.1f} %"
 
     return Claim(
-        "eq11-recovery", "text after eq. (11)", statement, verdict,
+        "eq11-recovery", source, statement, verdict,
         f"the task error over the {RECOVERY_WINDOW:g} s after B → A against the closed-form "
         "solution of ë + K_D ė + K_P e = 0 from the error and its rate at the switch "
         f"(largest gap, relative to the error at the switch, within {100 * RECOVERY_TOL:g} %); "
@@ -379,22 +367,20 @@ def recovery(ev) -> Claim:
 
 def detect_before_switch(ev) -> Claim:
     """r_mild slightly above r_low: a contact is detected but the task goes on."""
-    statement = ("with r_mild slightly above r_low, a contact can be detected (‖r‖ >= "
-                 "r_low) without being treated as a collision, so the robot continues the "
-                 "original task in A")
+    source, statement = said("detect-before-switch")
     rows = []
     for rec in ev.records:
         m = rec.get("metrics", {})
         if m.get("t_detect") is not None and m.get("transition_times"):
             rows.append((rec["name"], m["t_detect"], m["transition_times"][0]))
     if not rows:
-        return Claim("detect-before-switch", "text on the thresholds", statement,
+        return Claim("detect-before-switch", source, statement,
                      Verdict.UNDECIDED, "needs an episode with a detected contact", {},
                      "No episode detected a contact.")
     gaps = [(n, td, tt, tt - td) for n, td, tt in rows]
     best = max(gaps, key=lambda g: g[3])
     return Claim(
-        "detect-before-switch", "text on the thresholds", statement,
+        "detect-before-switch", source, statement,
         Verdict.HOLDS if best[3] > 0 else Verdict.DOES_NOT_HOLD,
         "detection time (‖r‖ >= r_low) against the first transition, per episode",
         {"episodes": [{"name": n, "t_detect": td, "t_first_transition": tt, "in_A_for_s": g}
@@ -406,9 +392,8 @@ def detect_before_switch(ev) -> Claim:
 def direct_severe(ev) -> Claim:
     """A -> C needs ||r|| to jump the band [r_mild, r_severe) within one period; the study
     sweeps the impact force and K against that prediction."""
-    statement = ("when a severe collision occurs during normal operation the robot goes "
-                 "from A directly to C (condition ‖r‖ >= r_severe)")
-    got = _studied(ev, "direct", "direct-severe", "condition A ⇒ C", statement,
+    source, statement = said("direct-severe")
+    got = _studied(ev, "direct", "direct-severe", source, statement,
                    "No episode of this run is expected to go A → C.", "states")
     if isinstance(got, Claim):
         return got
@@ -422,7 +407,7 @@ def direct_severe(ev) -> Claim:
     needed = ideal.get("tau_c_needed_N_m", float("nan"))
     verdict = Verdict.HOLDS_APPROXIMATELY if verdict is Verdict.HOLDS and slow else verdict
     return Claim(
-        "direct-severe", "condition A ⇒ C", statement, verdict,
+        "direct-severe", source, statement, verdict,
         "study of the severe impact: ideal sensing, the episode's sensing, seeds; impact force "
         "(x0.3 to x3) and K swept with ideal sensing; "
         "each run's first switch out of A against the prediction from the true contact torque: "
@@ -467,26 +452,24 @@ def _hysteresis_pair(ev, i, j) -> dict:
 
 def hysteresis(ev) -> Claim:
     """B -> A at r_low rather than r_mild: fewer switches, on paired episodes."""
-    statement = ("using r_low for B → A (rather than r_mild) introduces hysteresis, so the "
-                 "robot avoids switching several times between A and B when ‖r‖ oscillates "
-                 "around r_mild")
+    source, statement = said("hysteresis")
     eps = ev.episodes
     pairs = [(i, j) for i, a in enumerate(eps) for j, b in enumerate(eps)
              if a.b_to_a == "r_low" and b.b_to_a == "r_mild" and _same_but_b_to_a(a, b)]
     if not pairs:
-        return Claim("hysteresis", "text after the switching conditions", statement,
+        return Claim("hysteresis", source, statement,
                      Verdict.UNDECIDED, "needs two episodes that differ only in b_to_a", {},
                      "No such pair of episodes in this run.")
     found = [_hysteresis_pair(ev, i, j) for i, j in pairs if ev.outcomes[i].ok and ev.outcomes[j].ok]
     if not found:
-        return Claim("hysteresis", "text after the switching conditions", statement,
+        return Claim("hysteresis", source, statement,
                      Verdict.UNDECIDED, "paired episodes differing only in b_to_a",
                      {"pairs": [[ev.episodes[i].name, ev.episodes[j].name] for i, j in pairs]},
                      "The paired episodes did not simulate to their end.")
     holds = all(e["switches_r_mild"] > e["switches_r_low"] for e in found)
     e = found[0]
     return Claim(
-        "hysteresis", "text after the switching conditions", statement,
+        "hysteresis", source, statement,
         Verdict.HOLDS if holds else Verdict.DOES_NOT_HOLD,
         "paired episodes differing only in the B → A threshold; replay of the r_mild rule "
         "on the hysteresis episode's own ‖r‖ trace",
@@ -586,11 +569,10 @@ def _nofriction_text(nf_ev) -> str:
 
 def stop(ev) -> Claim:
     """Text after eq. (13): in C the arm stops thanks to friction (and not without it)."""
-    statement = ("in state C, with τ = g + K_r r, once the contact is lost r goes to zero "
-                 "and, thanks to friction, the robot comes to a stop in zero gravity")
+    source, statement = said("eq13-stop")
     cs = [(ep, rec) for _, ep, rec, _ in ev.simulated() if "C" in rec["states"]]
     if not cs:
-        return Claim("eq13-stop", "text after eq. (13)", statement, Verdict.UNDECIDED,
+        return Claim("eq13-stop", source, statement, Verdict.UNDECIDED,
                      "needs an episode reaching C", {}, "No episode of this run reached C.")
     stops = [{"name": r["name"], "damping": float(ep.control.damping),
               "t_enter_C": r["audit"]["control"].get("t_enter_C"),
@@ -607,7 +589,7 @@ def stop(ev) -> Claim:
                   + ("stops " f"{alone['time_to_stop']:.3f} s after entering C."
                      if alone.get("time_to_stop") is not None else "has not stopped when the run ends."))
     return Claim(
-        "eq13-stop", "text after eq. (13)", statement, verdict,
+        "eq13-stop", source, statement, verdict,
         "episodes reaching C (each with its own joint damping d of law (13)), "
         f"stop when ‖q̇‖ < {ctrl.stop_speed if ctrl else 0:g} rad/s for "
         f"{ctrl.stop_hold if ctrl else 0:g} s; the damping study's run with d = 0 (friction alone); "
@@ -679,9 +661,7 @@ def moves_away(ev) -> Claim:
     """The state diagram's C: the robot abandons the task by bouncing away from the
     collision area -- the contact point's distance from where it was, along the direction
     the obstacle pushed, after entering C."""
-    statement = ("when a severe collision occurs the robot abandons the task completely by "
-                 "bouncing away from the collision area (state C) and then stops")
-    source = "text on the state diagram, state C"
+    source, statement = said("c-moves-away")
     rows = []
     for i, ep, rec, out in ev.simulated():
         if "C" not in rec["states"] or not ep.contacts:

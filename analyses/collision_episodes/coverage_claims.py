@@ -23,6 +23,7 @@ import numpy as np
 from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.studies import rows_of, valid_rows, void_invalid
 from robocheck.analyses.core.result import Claim, Table, Verdict
+from robocheck.analyses.exams.method import said
 
 #: the severe level of the spread: this many times the episode's (mild) force
 SEVERE_FACTOR = 10.0
@@ -155,9 +156,7 @@ def spread_cases(robot, q, F: float):
 
 def severity_spread(ev) -> Claim:
     """Text on the thresholds: ||r|| small for mild collisions, large for severe ones."""
-    statement = ("mild collisions generate small values of ‖r‖ and severe collisions large "
-                 "ones, so the fixed thresholds r_mild and r_severe on ‖r‖ tell them apart")
-    source = "text on the thresholds"
+    source, statement = said("severity-spread")
     name, _ = _base(ev, "spread")
     ep = next((e for e in ev.episodes if e.name == name), None)
     if ep is None or not ep.contacts:
@@ -254,18 +253,17 @@ def gravity_cancelled(ev) -> Claim:
     from robocheck.analyses.collision_episodes.coverage import BIAS_WINDOW
     from robocheck.analyses.collision_episodes.studies import decide
 
-    statement = ("in state C gravity must be cancelled (τ = g + K_r r, eq. (13)) to avoid a "
-                 "reaction biased by gravity")
+    source, statement = said("eq13-gravity")
     rows = gravity_rows(ev)
     if not rows:
-        return _undecided("eq13-gravity", "text before eq. (13)", statement,
+        return _undecided("eq13-gravity", source, statement,
                           "No episode of this run enters C: nothing to study.", ev)
     verdict, conditions, _ = decide(rows)
     ideal = _find(rows, "ideal")
     name, duration = _base(ev, "eq13")
     stop_w = "does not stop" if ideal["stops_without_g"] is None else f"stops after {ideal['stops_without_g']:.2f} s"
     return Claim(
-        "eq13-gravity", "text before eq. (13)", statement, verdict,
+        "eq13-gravity", source, statement, verdict,
         f"the C episode with law (13) as printed and with g left out (τ = K_r r - d M q̇), paired "
         f"runs (ideal sensing, the episode's sensing, seeds): the joint travel {BIAS_WINDOW:g} s after "
         f"entering C; biased if it changes by more than {100 * BIAS_MIN:g} %",
@@ -279,8 +277,7 @@ def gravity_cancelled(ev) -> Claim:
 
 def reaction_scales(ev) -> Claim:
     """Law (13): the reaction stronger or weaker with the intensity (and direction) of r."""
-    statement = ("in state C the robot reacts more or less strongly depending on the intensity "
-                 "(and direction in the joint space) of r")
+    source, statement = said("eq13-reaction")
     rows = sorted([r for r in _rows(ev, "eq13", True) if r["factor"] == "force_scale"
                    and r.get("entered_C")], key=lambda r: r["value"])
     passive = {r["value"]: r for r in _rows(ev, "eq13", True) if r["factor"] == "force_scale-passive"
@@ -292,7 +289,7 @@ def reaction_scales(ev) -> Claim:
                f"Only {len(rows)} of the {len(rows) + len(left)} impact-force runs that enter C stay "
                f"in the valid region; the others do not count (first: force x {left[0]['value']:g}: "
                f"{(left[0].get('violations') or ['?'])[0]}).")
-        return _undecided("eq13-reaction", "text before eq. (13)", statement, why, ev)
+        return _undecided("eq13-reaction", source, statement, why, ev)
     table = reaction_rows(rows, passive)
     travels = [t["reaction_travel"] for t in table]
     ok = None not in travels and all(b > a for a, b in zip(travels, travels[1:]))
@@ -372,11 +369,10 @@ def damping_tradeoff(ev) -> Claim:
     from robocheck.analyses.collision_episodes.coverage import REACTION_WINDOW
     from robocheck.analyses.collision_episodes.studies import decide
 
-    statement = ("joint velocity damping added in state C anticipates the instant the robot is at "
-                 "rest, but limits the quick reaction to the collision")
+    source, statement = said("eq13-damping")
     rows = damping_rows(ev)
     if not rows:
-        return _undecided("eq13-damping", "text after eq. (13)", statement,
+        return _undecided("eq13-damping", source, statement,
                           "No episode of this run enters C: nothing to study.", ev)
     verdict, conditions, _ = decide(rows)
     sweep = [r for r in rows if r["factor"] == "damping"]
@@ -384,7 +380,7 @@ def damping_tradeoff(ev) -> Claim:
     name, duration = _base(ev, "damping")
     stop0 = _stop_text(d0)
     return Claim(
-        "eq13-damping", "text after eq. (13)", statement, verdict,
+        "eq13-damping", source, statement, verdict,
         f"the damping d of law (13) swept with ideal sensing on the C episode, against d = 0; the "
         f"episode's sensing and seeds against d = 0 with the same sensing: time to stop and the joint "
         f"travel over the first {REACTION_WINDOW:g} s in C (the reaction)",
@@ -432,14 +428,14 @@ def large_k_verdict(ideal_errors, realistic_errors):
 
 
 def large_k(ev) -> Claim:
-    statement = "for a sufficiently large K, (10) gives τ_c ~ r: r is a proxy of the collision torque"
+    source, statement = said("eq10-large-k")
     rows = _rows(ev, "large-k", True)
     ideal = [(r["value"], r["tracking_error"]) for r in rows if r["factor"] == "observer_gain"
              and r.get("tracking_error") is not None]
     real_rows = [r for r in rows if r["factor"] == "observer_gain-realistic"
                  and r.get("tracking_error") is not None]
     if len(ideal) < 2:
-        return _undecided("eq10-large-k", "text after eq. (10)", statement,
+        return _undecided("eq10-large-k", source, statement,
                           "No episode of this run has a contact that ends: nothing to study.", ev)
     name, duration = _base(ev, "large-k")
     th = next(e for e in ev.episodes if e.name == name).thresholds
@@ -458,7 +454,7 @@ def large_k(ev) -> Claim:
     cond += (f"; the quiet ‖r‖ reaches r_low for K = {', '.join(noisy)}" if noisy else "")
     best = min(real, key=lambda x: x[1]) if real else None
     return Claim(
-        "eq10-large-k", "text after eq. (10)", statement, verdict,
+        "eq10-large-k", source, statement, verdict,
         f"the observer gain K swept on the contact episode: the RMS of ‖r - τ_c‖ during the "
         f"contact relative to the RMS ‖τ_c‖ (within {100 * TRACK_TOL:g} %), with ideal and with "
         f"the episode's sensing; and the quiet ‖r‖ before the contact (the noise K passes), which "
@@ -490,12 +486,10 @@ def floor_rows(ev) -> list[dict]:
 
 
 def r_low_floor(ev) -> Claim:
-    statement = ("r_low is chosen above the floor of ‖r‖ left by position noise, numerical "
-                 "differentiation and model uncertainty, so contacts are detected with few or no "
-                 "false positives")
+    source, statement = said("r-low-floor")
     rows = floor_rows(ev)
     if not rows:
-        return _undecided("r-low-floor", "text on r_low", statement,
+        return _undecided("r-low-floor", source, statement,
                           "No episode of this run is free of contact: nothing to study.", ev)
     from robocheck.analyses.collision_episodes.studies import FACTOR_NAMES
 
@@ -544,7 +538,7 @@ def r_low_floor(ev) -> Claim:
     conditions = "; ".join(parts)
     margin = min(r["r_low"] for r in rows) / max(worst.values())
     return Claim(
-        "r-low-floor", "text on r_low", statement, verdict,
+        "r-low-floor", source, statement, verdict,
         "the largest ‖r‖ without contact, on free motion and on the mismatched model, with ideal "
         "sensing (the model floor), the episode's sensing and seeds (noise + model), and the noise "
         "and velocity filter swept, against each episode's r_low; and the peak ‖r‖ of the "
@@ -587,11 +581,10 @@ def linear_rows(ev) -> list[dict]:
 def exact_linearisation(ev) -> Claim:
     from robocheck.analyses.collision_episodes.studies import decide
 
-    statement = ("law (11) makes the task error obey ë + K_D ė + K_P e = 0 exactly (Cartesian "
-                 "feedback linearisation)")
+    source, statement = said("eq11-linear")
     rows = linear_rows(ev)
     if not any(r["holds"] is not None for r in rows):
-        return _undecided("eq11-linear", "eq. (11)", statement,
+        return _undecided("eq11-linear", source, statement,
                           "No contact-free episode in this run: nothing to study.", ev)
     verdict, conditions, _ = decide(rows)
     ideal, real = _find(rows, "ideal"), _find(rows, "realistic")
@@ -601,7 +594,7 @@ def exact_linearisation(ev) -> Claim:
              if len(rates) >= 2 and rates[-1][1] > 0 else None)
     name, duration = _base(ev, "linear")
     return Claim(
-        "eq11-linear", "eq. (11)", statement, verdict,
+        "eq11-linear", source, statement, verdict,
         f"free motion after a step of the desired pose at t = 0 (1 cm, 0.02 rad per component): "
         f"the recorded e + delta in A against the closed form from e(0) + delta, e'(0) = 0, over "
         f"{_f(ideal and ideal.get('window_s'))} s (largest gap relative to the step, within "
@@ -633,18 +626,17 @@ def b_to_c_rows(ev) -> list[dict]:
 def b_to_c(ev) -> Claim:
     from robocheck.analyses.collision_episodes.studies import decide
 
-    statement = ("while in B, if the interaction force increases further (‖r‖ >= r_severe) the "
-                 "robot abandons the orientation task too and switches to C")
+    source, statement = said("b-to-c")
     rows = b_to_c_rows(ev)
     if not any(r["holds"] is not None for r in rows):
-        return _undecided("b-to-c", "condition B ⇒ C", statement,
+        return _undecided("b-to-c", source, statement,
                           "No episode of this run is expected to go B → C.", ev)
     verdict, conditions, _ = decide(rows)
     ideal = _find(rows, "ideal")
     sweep = [r for r in rows if r["factor"] == "stiffness"]
     name, duration = _base(ev, "b-to-c")
     return Claim(
-        "b-to-c", "condition B ⇒ C", statement, verdict,
+        "b-to-c", source, statement, verdict,
         "the growing contact (a wall pushed by the position task of B): ideal sensing, the episode's "
         "sensing, seeds and the wall stiffness swept; a run decides when it visits B and stays in "
         "the valid region (URDF limits, away from a kinematic singularity); it fails if the "
@@ -679,8 +671,7 @@ def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
     from robocheck.analyses.arm6r.robot import inertia_matrix
     from robocheck.analyses.arm6r.task import task_terms
 
-    statement = ("in state B the task has dimension m = 3 and the robot n = 6 commands: the "
-                 "degree of redundancy is n - m = 3 (the null space that τ_0 acts in)")
+    source, statement = said("b-redundancy")
     data = ev.robot.new_data()
     ranks, kernel, names, samples = [], [], [], 0
     for _, ep, rec, out in ev.simulated():
@@ -696,11 +687,11 @@ def redundancy(ev, projector=consistent_projector, every: int = 25) -> Claim:
             kernel.append(6 - int(np.linalg.matrix_rank(J[:3])))
             samples += 1
     if not samples:
-        return Claim("b-redundancy", "text on state B", statement, Verdict.UNDECIDED,
+        return Claim("b-redundancy", source, statement, Verdict.UNDECIDED,
                      "rank of the projector", {}, "No episode of this run visits B.")
     ok = all(r == 3 for r in ranks) and ranks == kernel
     return Claim(
-        "b-redundancy", "text on state B", statement, Verdict.HOLDS if ok else Verdict.DOES_NOT_HOLD,
+        "b-redundancy", source, statement, Verdict.HOLDS if ok else Verdict.DOES_NOT_HOLD,
         f"the rank of Nᵀ = I - J_pᵀ Λ J_p M⁻¹ (singular values above {RANK_TOL:g}; a "
         f"projector's nonzero ones are >= 1) with Pinocchio's M and J at every {every}th sample in B, against the dimension "
         "of the kernel of J_p (6 - rank J_p)",
@@ -898,10 +889,7 @@ def null_space_behaviour(ev) -> Claim:
     moves it is gravity in the uncompensated null space, not a reaction to the contact.
     A run is read up to the moment it leaves the valid region: leaving it in B, under the
     law being judged, is the finding, and what follows is not counted."""
-    statement = ("in state B, the torque τ_0 = K_r r projected in the dynamic null space of the "
-                 "position task gives a reaction to the collision torque consistent with that task "
-                 "(law (12) as printed: nothing else acts in the null space)")
-    source = "text after eq. (12)"
+    source, statement = said("eq12-null-space")
     rows = {r["value"]: r for r in drift_rows(ev)}
     if "printed" not in rows or "tau_0 = 0" not in rows:
         return _undecided("eq12-null-space", source, statement,
@@ -967,9 +955,7 @@ def law_independence(ev) -> Claim:
     """Text after eq. (9): tau is the torque applied in any state, so r and (10) do not depend
     on the law: under every law the residual must stay on eq. (10)'s response to the true
     tau_c within the episode's residual tolerance."""
-    statement = ("the residual (9) uses the actual control torque τ applied in any of the states "
-                 "A, B or C, so r, and its dynamics (10), do not depend on which control law is active")
-    source = "text after eq. (9)"
+    source, statement = said("r-law-independent")
     rows = law_independence_rows(ev)
     if not rows:
         return _undecided("r-law-independent", source, statement,
@@ -1015,8 +1001,7 @@ def jacobian_nonsingular(ev) -> Claim:
     watch) and every study run (the validity audit)."""
     from robocheck.analyses.arm6r.audit import PITCH_MARGIN, SINGULAR_SIGMA
 
-    statement = "the 6 × 6 analytic Jacobian J(q) is nonsingular in the region of interest"
-    source = "statement, eq. (2)"
+    source, statement = said("jacobian-nonsingular")
     eps = []
     for _, ep, rec, _ in ev.simulated():
         w = rec["audit"].get("singularity") or {}

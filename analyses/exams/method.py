@@ -117,6 +117,14 @@ class Method:
     episodes: Path | None = None
     #: the arm of the episodes: a robot's name or a file of the pack; "" the built-in arm
     robot: str = ""
+    #: the official solution's statements on the method, in order: id -> (source, says)
+    statements: dict = field(default_factory=dict)
+
+    def said(self, cid: str) -> tuple[str, str]:
+        """``(source, says)`` of the solution's statement ``cid``: where it is printed and what
+        it says, as the pack declares it; ``("", "")`` if the pack does not declare it (its
+        study's claim is then left out: :func:`declared_claims`)."""
+        return self.statements.get(cid, ("", ""))
 
     @property
     def initial(self) -> str:
@@ -201,6 +209,32 @@ def _said(rules) -> str:
     return "; ".join(f"{' and '.join(moves)} when {when}" for when, moves in said.items())
 
 
+def said(cid: str) -> tuple[str, str]:
+    """``(source, says)`` of the official solution's statement ``cid`` in the pack in use
+    (:meth:`Method.said`)."""
+    return method().said(cid)
+
+
+def declared_claims(built: list, decided_elsewhere: tuple | None = None) -> list:
+    """The claims of ``built`` whose statement the pack in use declares (a study whose
+    statement the pack does not make is left out), in their order; with
+    ``decided_elsewhere`` (the ids another analysis decides), then every other statement the
+    pack declares, undecided: no study of robocheck's decides it, and the report says so."""
+    from robocheck.analyses.core.result import Claim, Verdict
+
+    m = method()
+    out = [c for c in built if c.id in m.statements]
+    if decided_elsewhere is None:
+        return out
+    known = {c.id for c in built} | set(decided_elsewhere)
+    for cid, (source, says) in m.statements.items():
+        if cid not in known:
+            out.append(Claim(cid, source, says, Verdict.UNDECIDED, "no study", {},
+                             "No study of robocheck's decides this statement: it stands here as "
+                             "the exam pack declares it, undecided."))
+    return out
+
+
 def method() -> Method:
     """The method of the exam pack in use (:func:`robocheck.analyses.exams.exam`)."""
     from robocheck.analyses.exams import part
@@ -212,7 +246,7 @@ def method() -> Method:
 # reading
 
 _TOP = {"exercise", "symbols", "residual", "dynamics", "laws", "definitions", "states",
-        "transitions", "setting"}
+        "transitions", "setting", "statements"}
 _LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips", "derivation", "errors"}
 _SLIP_KINDS = ("rename", "transpose")
 _RULE = {"key", "from", "to", "when", "rule", "accepted"}
@@ -328,7 +362,7 @@ class _MethodReader(_LawParts):
 
     def method(self, data, path) -> Method:
         r = self.r
-        top = r.mapping(data, (), _TOP, _TOP - {"definitions", "exercise"})
+        top = r.mapping(data, (), _TOP, _TOP - {"definitions", "exercise", "statements"})
         symbols = self.symbols(top["symbols"])
         names = tuple(symbols)
         res = r.mapping(top["residual"], ("residual",), {"source", "gain", "momentum", "integrand",
@@ -369,7 +403,26 @@ class _MethodReader(_LawParts):
         printed_names = {n: str(v["print"]) for n, v in top["symbols"].items()
                          if isinstance(v, dict) and "print" in v}
         return Method(path, symbols, printed_names, residual, dynamics, laws, defs, states, transitions,
-                      thresholds, gains, rules, episodes, robot)
+                      thresholds, gains, rules, episodes, robot, self.statements(top.get("statements")))
+
+    def statements(self, items) -> dict:
+        """The solution's statements: a list of ``{id, source, says}``, ids unique."""
+        if items is None:
+            return {}
+        if not isinstance(items, list):
+            self.r.fail(("statements",), "must be a list of {id, source, says}")
+        out = {}
+        for i, spec in enumerate(items):
+            path = ("statements", i)
+            self.r.mapping(spec, path, {"id", "source", "says"}, {"id", "source", "says"})
+            sid = spec["id"]
+            if not isinstance(sid, str) or not re.fullmatch(r"[a-z0-9][a-z0-9_-]{0,60}", sid):
+                self.r.fail(path + ("id",), "a statement id is a short name (a-z, 0-9, - and _)")
+            if sid in out:
+                self.r.fail(path + ("id",), f"statement {sid!r} declared twice")
+            out[sid] = (self.prose(spec["source"], path + ("source",)),
+                        self.prose(spec["says"], path + ("says",)))
+        return out
 
     def episodes(self, spec, folder: Path) -> Path | None:
         """The pack's episode folder: a plain name beside method.yaml holding episode files."""

@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from robocheck.analyses.core.result import Claim, Verdict
+from robocheck.analyses.exams.method import declared_claims, said
 from robocheck.analyses.threshold_roc.compute import SLIGHTLY, rule_of_three
 from robocheck.analyses.threshold_roc.solution import num, pct
 
-SOURCE = "text after 0 < r_low < r_mild < r_severe"
 #: the detection probability of mild contacts and impacts that counts as reliable
 RELIABLE = 0.9
 #: "few false positives": at most this many false detections per hour, shown by the
@@ -22,9 +22,13 @@ RELIABLE = 0.9
 FEW_PER_HOUR = 60.0
 
 
+#: the statements of the pack (``method.yaml`` ``statements``) this analysis decides
+STUDIED = ("r-low-above-noise", "r-mild-slightly-above", "hysteresis-r-low")
+
+
 def all_claims(ev) -> list[Claim]:
-    """The claims in report order."""
-    return [r_low_above_noise(ev), r_mild_slightly_above(ev), hysteresis(ev)]
+    """The claims in report order, of the statements the pack declares."""
+    return declared_claims([r_low_above_noise(ev), r_mild_slightly_above(ev), hysteresis(ev)])
 
 
 def _set(m, g) -> str:
@@ -33,8 +37,7 @@ def _set(m, g) -> str:
 
 def r_low_above_noise(ev) -> Claim:
     m = ev.metrics
-    statement = ("r_low, chosen above the noise of position sensing and velocity estimation and "
-                 "the model uncertainty, detects contacts reliably with few false positives")
+    source, statement = said("r-low-above-noise")
     zero = np.nonzero(m.false_detections == 0)[0]
     peak = max(ev.noise.values()) if ev.noise else float("nan")
     worst = max(ev.noise, key=ev.noise.get) if ev.noise else ("", "")
@@ -43,7 +46,7 @@ def r_low_above_noise(ev) -> Claim:
            "noise_by_draw": [{"sensing": s, "mismatch": mm, "max_norm_r": v}
                              for (s, mm), v in ev.noise.items()]}
     if not len(zero):
-        return Claim("r-low-above-noise", SOURCE + ", on r_low", statement, Verdict.DOES_NOT_HOLD,
+        return Claim("r-low-above-noise", source, statement, Verdict.DOES_NOT_HOLD,
                      "campaign: upcrossings of r_low in free motion", ev_,
                      f"Every r_low of the grid (up to {m.sets[:, 0].max():.3g} N m) is crossed in "
                      f"free motion: the noise and mismatch peak is {num(peak)} N m.")
@@ -74,22 +77,21 @@ def r_low_above_noise(ev) -> Claim:
                   f"rate only to {num(bound)}/h (95 %); a bound of {FEW_PER_HOUR:g}/h needs "
                   f"{num(needed_s)} s of free motion without a false detection."))
     ev_.update(few_per_hour=FEW_PER_HOUR, few_shown=shown_few)
-    return Claim("r-low-above-noise", SOURCE + ", on r_low", statement, verdict,
+    return Claim("r-low-above-noise", source, statement, verdict,
                  "campaign: upcrossings of r_low in free motion; detection within each contact's "
                  "window (exact: before any switch)", ev_, finding)
 
 
 def r_mild_slightly_above(ev) -> Claim:
     m = ev.metrics
-    statement = ("r_mild is chosen only slightly above r_low, so that the control system may "
-                 "detect a contact but not yet consider it as a collision")
+    source, statement = said("r-mild-slightly-above")
     b, s = ev.best, ev.best_slight
     one_run = 1.0 / (3 * max(1, min(v for v in m.n.values() if v) if any(m.n.values()) else 1))
     ratio = float(m.sets[b, 1] / m.sets[b, 0])
     evidence = {"best": m.sets[b].tolist(), "best_ratio": ratio, "best_error": float(m.error[b]),
                 "slightly": SLIGHTLY, "one_run_of_error": one_run}
     if s is None:
-        return Claim("r-mild-slightly-above", SOURCE + ", on r_mild", statement, Verdict.UNDECIDED,
+        return Claim("r-mild-slightly-above", source, statement, Verdict.UNDECIDED,
                      "campaign", evidence, f"No set of the grid has r_mild <= {SLIGHTLY} r_low.")
     gap = float(m.error[s] - m.error[b])
     touch = {g: float(np.mean(m.p_detect["touch"][g])) for g in (b, s)} if "touch" in m.p_detect else {}
@@ -100,7 +102,7 @@ def r_mild_slightly_above(ev) -> Claim:
     if not touch.get(s):
         # the statement is about the band [r_low, r_mild): a touch detected there lets the task
         # go on; with no gentle touch in it the band was never exercised
-        return Claim("r-mild-slightly-above", SOURCE + ", on r_mild", statement, Verdict.UNDECIDED, "campaign",
+        return Claim("r-mild-slightly-above", source, statement, Verdict.UNDECIDED, "campaign",
                      dict(evidence, band_N_m=band, not_exercised="no gentle touch was detected: "
                           "the band between r_low and r_mild was never used"),
                      "Not exercised: no gentle touch was detected in the band between r_low "
@@ -118,7 +120,7 @@ def r_mild_slightly_above(ev) -> Claim:
                + ("A slight margin costs nothing measurable here (within one run per class)."
                   if holds else f"Keeping r_mild slightly above r_low costs {pct(gap)} of error: "
                   "a wider band between r_low and r_mild classifies better for this noise."))
-    return Claim("r-mild-slightly-above", SOURCE + ", on r_mild", statement, verdict,
+    return Claim("r-mild-slightly-above", source, statement, verdict,
                  "campaign: error rate (worst state against the desired one; open-loop estimate "
                  "after the first switch) of the best set with and without the restriction",
                  evidence, finding)
@@ -126,8 +128,7 @@ def r_mild_slightly_above(ev) -> Claim:
 
 def hysteresis(ev) -> Claim:
     m = ev.metrics
-    statement = ("using r_low (rather than r_mild) for B → A introduces hysteresis, so the robot "
-                 "avoids switching several times between A and B when ‖r‖ oscillates around r_mild")
+    source, statement = said("hysteresis-r-low")
     g = ev.best
     classes = [c for c in m.switches_per_contact if not np.isnan(m.switches_per_contact[c][g])]
     w = {c: m.n[c] for c in classes}
@@ -144,7 +145,7 @@ def hysteresis(ev) -> Claim:
     method = ("campaign: A → B switches per contact, state machine replayed on the open-loop "
               "traces with B → A at r_low and at r_mild (an estimate after the first switch)")
     if with_h == without and fewer == 0:
-        return Claim("hysteresis-r-low", SOURCE + ", on B → A", statement, Verdict.UNDECIDED, method, evidence,
+        return Claim("hysteresis-r-low", source, statement, Verdict.UNDECIDED, method, evidence,
                      "No contact's ‖r‖ oscillated around r_mild in this campaign: the two "
                      "rules switched equally often.")
     gain = grid_nh - grid_h
@@ -153,7 +154,7 @@ def hysteresis(ev) -> Claim:
     here = with_h < without - 1e-12  # exercised at the recommended set
     verdict = (Verdict.DOES_NOT_HOLD if more > 0 or with_h > without + 1e-12 else
                Verdict.HOLDS if here else Verdict.HOLDS_APPROXIMATELY)
-    return Claim("hysteresis-r-low", SOURCE + ", on B → A", statement, verdict, method, evidence,
+    return Claim("hysteresis-r-low", source, statement, verdict, method, evidence,
                  f"At the recommended set a contact switches into B {num(with_h)} times on average "
                  f"with B → A at r_low against {num(without)} at r_mild"
                  + ("" if here else " (no contact's ‖r‖ oscillated around r_mild there: not "

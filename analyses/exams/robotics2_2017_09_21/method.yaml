@@ -216,3 +216,149 @@ setting:
     K_Dp: 40.0
     K: 50.0
     K_r: 0.5
+
+# The official solution's statements on the method, as printed: what each says and where.
+# A study of robocheck's decides each by its id (collision-episodes' and threshold-roc's
+# claims); one no study decides is reported undecided, and a study whose statement the
+# pack does not declare is left out of the reports.
+statements:
+  - id: spherical-wrist
+    source: "problem statement"
+    says: >-
+      the arm is a 6R robot with a spherical wrist (the axes of joints 4, 5 and 6 meet at
+      one point)
+  - id: eq12-projector
+    source: "eq. (12)"
+    says: >-
+      the null-space torque is projected by I - Jᵀ(q) Λ(q) J(q) M⁻¹(q), with the 6 × 6
+      analytic Jacobian J and the 3 × 3 task inertia Λ = (J_p M⁻¹ J_pᵀ)⁻¹
+  - id: eq12-task-space-compensation
+    source: "eq. (12)"
+    says: >-
+      in state B, law (12) keeps the 3-D position task (C q̇ + g + τ_f compensated through
+      J_p M⁻¹ (C q̇ + g + τ_f)) while the orientation complies to τ_0 = K_r r
+  - id: eq12-reflex-cycle
+    source: "eq. (12) and the B → A condition"
+    says: >-
+      with law (12) and τ_0 = K_r r, a mild contact is accommodated in B and the robot
+      returns to A once the contact is gone, switching once each way
+  - id: eq9-initial-momentum
+    source: "eq. (9)"
+    says: >-
+      r(t) = K (M(q) q̇ - ∫₀ᵗ (τ + Cᵀ q̇ - g - τ_f + r) ds), without the initial momentum
+      M(q(0)) q̇(0), monitors collisions without false alarms from the start of the motion
+  - id: eq10-first-order
+    source: "eq. (10)"
+    says: >-
+      the residual obeys ṙ = K (τ_c - r): a first-order (low-pass) estimate of the
+      collision torque, τ_c ~ r for large K
+  - id: eq10-decay
+    source: "text after eq. (10)"
+    says: >-
+      if at some time t the collision torque τ_c returns to zero, each component of r
+      decays exponentially to zero (rate K, eq. (10))
+  - id: eq11-recovery
+    source: "text after eq. (11)"
+    says: >-
+      the PD action of law (11) recovers exponentially the task error left when the task
+      is resumed (coming back to A from B)
+  - id: detect-before-switch
+    source: "text on the thresholds"
+    says: >-
+      with r_mild slightly above r_low, a contact can be detected (‖r‖ >= r_low) without
+      being treated as a collision, so the robot continues the original task in A
+  - id: direct-severe
+    source: "condition A ⇒ C"
+    says: >-
+      when a severe collision occurs during normal operation the robot goes from A
+      directly to C (condition ‖r‖ >= r_severe)
+  - id: hysteresis
+    source: "text after the switching conditions"
+    says: >-
+      using r_low for B → A (rather than r_mild) introduces hysteresis, so the robot
+      avoids switching several times between A and B when ‖r‖ oscillates around r_mild
+  - id: eq13-stop
+    source: "text after eq. (13)"
+    says: >-
+      in state C, with τ = g + K_r r, once the contact is lost r goes to zero and, thanks
+      to friction, the robot comes to a stop in zero gravity
+  - id: c-moves-away
+    source: "text on the state diagram, state C"
+    says: >-
+      when a severe collision occurs the robot abandons the task completely by bouncing
+      away from the collision area (state C) and then stops
+  - id: jacobian-nonsingular
+    source: "statement, eq. (2)"
+    says: >-
+      the 6 × 6 analytic Jacobian J(q) is nonsingular in the region of interest
+  - id: severity-spread
+    source: "text on the thresholds"
+    says: >-
+      mild collisions generate small values of ‖r‖ and severe collisions large ones, so
+      the fixed thresholds r_mild and r_severe on ‖r‖ tell them apart
+  - id: r-low-floor
+    source: "text on r_low"
+    says: >-
+      r_low is chosen above the floor of ‖r‖ left by position noise, numerical
+      differentiation and model uncertainty, so contacts are detected with few or no false
+      positives
+  - id: eq10-large-k
+    source: "text after eq. (10)"
+    says: >-
+      for a sufficiently large K, (10) gives τ_c ~ r: r is a proxy of the collision torque
+  - id: eq11-linear
+    source: "eq. (11)"
+    says: >-
+      law (11) makes the task error obey ë + K_D ė + K_P e = 0 exactly (Cartesian feedback
+      linearisation)
+  - id: b-redundancy
+    source: "text on state B"
+    says: >-
+      in state B the task has dimension m = 3 and the robot n = 6 commands: the degree of
+      redundancy is n - m = 3 (the null space that τ_0 acts in)
+  - id: b-to-c
+    source: "condition B ⇒ C"
+    says: >-
+      while in B, if the interaction force increases further (‖r‖ >= r_severe) the robot
+      abandons the orientation task too and switches to C
+  - id: eq12-null-space
+    source: "text after eq. (12)"
+    says: >-
+      in state B, the torque τ_0 = K_r r projected in the dynamic null space of the
+      position task gives a reaction to the collision torque consistent with that task
+      (law (12) as printed: nothing else acts in the null space)
+  - id: r-law-independent
+    source: "text after eq. (9)"
+    says: >-
+      the residual (9) uses the actual control torque τ applied in any of the states A, B
+      or C, so r, and its dynamics (10), do not depend on which control law is active
+  - id: eq13-gravity
+    source: "text before eq. (13)"
+    says: >-
+      in state C gravity must be cancelled (τ = g + K_r r, eq. (13)) to avoid a reaction
+      biased by gravity
+  - id: eq13-reaction
+    source: "text before eq. (13)"
+    says: >-
+      in state C the robot reacts more or less strongly depending on the intensity (and
+      direction in the joint space) of r
+  - id: eq13-damping
+    source: "text after eq. (13)"
+    says: >-
+      joint velocity damping added in state C anticipates the instant the robot is at
+      rest, but limits the quick reaction to the collision
+  - id: r-low-above-noise
+    source: "text after 0 < r_low < r_mild < r_severe, on r_low"
+    says: >-
+      r_low, chosen above the noise of position sensing and velocity estimation and the
+      model uncertainty, detects contacts reliably with few false positives
+  - id: r-mild-slightly-above
+    source: "text after 0 < r_low < r_mild < r_severe, on r_mild"
+    says: >-
+      r_mild is chosen only slightly above r_low, so that the control system may detect a
+      contact but not yet consider it as a collision
+  - id: hysteresis-r-low
+    source: "text after 0 < r_low < r_mild < r_severe, on B → A"
+    says: >-
+      using r_low (rather than r_mild) for B → A introduces hysteresis, so the robot
+      avoids switching several times between A and B when ‖r‖ oscillates around r_mild
