@@ -511,11 +511,12 @@ def exam_check_cmd(ctx, folder) -> int:
     if not ctx.obj["quiet"]:
         points = f", {rubric.max_score:g} points" if rubric else ", no rubric"
         m = pack.method
-        method = (f", a method of {len(m.laws)} laws and {len(m.transitions)} rules"
+        method = (f", a method of {len(m.laws)} laws, {len(m.transitions)} rules and "
+                  f"{len(m.statements)} statements"
                   if m is not None else "") + (f", {suite} episodes" if suite else "")
         click.echo(f"{pack.id}: {pack.title}: {len(pack.exercises)} exercises, "
                    f"{len(pack.questions)} questions, {len(pack.keys)} answer keys, "
-                   f"{len(pack.statements)} statements{method}{points}")
+                   f"{len(pack.statements)} printed formulas{method}{points}")
         for line in _kernel_notes(pack):
             click.echo(line)
     return EXIT_OK

@@ -38,8 +38,9 @@ def test_new_copies_the_pack_and_check_reads_it(tmp_path):
     e = exam()
     assert checked.exit_code == 0, checked.output
     assert checked.stdout.strip() == (f"{e.id}: {e.title}: 2 exercises, {len(e.questions)} questions, "
-                                      f"{len(e.keys)} answer keys, 17 statements, a method of 3 laws "
-                                      f"and 5 rules, {len(episodes)} episodes, 25 points")
+                                      f"{len(e.keys)} answer keys, 17 printed formulas, a method of 3 "
+                                      f"laws, 5 rules and 28 statements, {len(episodes)} episodes, "
+                                      "25 points")
 
 
 def test_an_edited_pack_is_read_with_its_edits(tmp_path):
