@@ -275,17 +275,10 @@ class _LawParts:
 
         if items is None:
             return (), ()
-        if not isinstance(items, dict) or not items:
-            self.r.fail(path, "must be a mapping of error ids to {drop: ...} or {replace: ...}")
         out, words = [], []
-        for eid, spec in items.items():
-            where = path + (eid,)
-            self._id(eid, where)
-            kinds = [k for k in ("drop", "replace") if isinstance(spec, dict) and k in spec]
-            if len(kinds) != 1:
-                self.r.fail(where, "must be one of {drop: term, says: ...} or "
-                                   "{replace: [term, written], says: ...}")
-            kind = kinds[0]
+        for eid, where, kind, spec in self._entries(
+                items, path, ("drop", "replace"), "error ids to {drop: ...} or {replace: ...}",
+                "{drop: term, says: ...} or {replace: [term, written], says: ...}"):
             self.r.mapping(spec, where, {kind, "says"}, {kind, "says"})
             texts = [spec[kind]] if kind == "drop" else spec[kind]
             if not isinstance(texts, list) or len(texts) != (1 if kind == "drop" else 2):
@@ -302,6 +295,20 @@ class _LawParts:
             out.append((eid, kind, term, trees[1] if kind == "replace" else None))
             words.append((eid, self.prose(spec["says"], where + ("says",))))
         return tuple(out), tuple(words)
+
+    def _entries(self, items, path, kinds, mapping: str, shapes: str):
+        """``(id, where, kind, spec)`` of a mapping of ids to specs, each with exactly one key
+        of ``kinds`` besides an optional ``says`` (``mapping``, ``shapes``: what the
+        messages say the mapping and a spec must be)."""
+        if not isinstance(items, dict) or not items:
+            self.r.fail(path, f"must be a mapping of {mapping}")
+        for name, spec in items.items():
+            where = path + (name,)
+            self._id(name, where)
+            found = [k for k in kinds if isinstance(spec, dict) and k in spec]
+            if len(found) != 1 or set(spec) - {found[0], "says"}:
+                self.r.fail(where, f"must be one of {shapes}")
+            yield name, where, found[0], spec
 
     def _id(self, name, where):
         if not isinstance(name, str) or not name.isidentifier():
@@ -331,16 +338,11 @@ class _LawParts:
         optional): ``(slips, words)``."""
         if items is None:
             return (), ()
-        if not isinstance(items, dict) or not items:
-            self.r.fail(path, "must be a mapping of slip ids to {rename: ...} or {transpose: ...}")
         out, words = [], []
-        for sid, spec in items.items():
-            where = path + (sid,)
-            self._id(sid, where)
-            kinds = [k for k in _SLIP_KINDS if isinstance(spec, dict) and k in spec]
-            if len(kinds) != 1 or set(spec) - {kinds[0], "says"}:
-                self.r.fail(where, f"must be one of {{rename: {{written: meant}}}} or {{transpose: [names]}}")
-            kind, value = kinds[0], spec[kinds[0]]
+        for sid, where, kind, spec in self._entries(
+                items, path, _SLIP_KINDS, "slip ids to {rename: ...} or {transpose: ...}",
+                "{rename: {written: meant}} or {transpose: [names]}"):
+            value = spec[kind]
             if "says" in spec:
                 words.append((sid, self.prose(spec["says"], where + ("says",))))
             if kind == "rename":
