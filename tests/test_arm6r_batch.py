@@ -112,6 +112,24 @@ def test_batched_task_terms_are_task_terms():
             np.testing.assert_allclose(a[i], b, rtol=0, atol=1e-12)
 
 
+def test_one_episode_s_task_terms_are_its_row_of_a_stack_bit_for_bit():
+    # at N = 1 the algebra runs on Python floats, for more on arrays: the same bits
+    from robocheck.analyses.arm6r.simulator import _Episodes, _model_terms
+    from robocheck.analyses.arm6r.task import task_terms_batch
+
+    eps = _free_and_contacts(0.4)
+    E = _Episodes(ROBOT, eps, [0] * len(eps), 1e-3, 401, np.arange(401) * 1e-3)
+    E1 = _Episodes(ROBOT, eps[2:3], [0], 1e-3, 401, np.arange(401) * 1e-3)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        q = np.array(eps[0].initial_q) + rng.uniform(-0.5, 0.5, (len(eps), 6))
+        v = rng.normal(0, 2, (len(eps), 6))
+        many = task_terms_batch(_model_terms(E, None, q, v)[3], v)
+        one = task_terms_batch(_model_terms(E1, None, q[2:3], v[2:3])[3], v[2:3])
+        for a, b in zip(many, one):
+            assert a[2:3].tobytes() == b.tobytes()
+
+
 def test_an_episode_gives_the_same_bits_whatever_its_batch():
     # so that a campaign's numbers do not depend on its chunking or on the executor
     eps = _free_and_contacts(0.25)

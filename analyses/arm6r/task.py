@@ -186,37 +186,58 @@ def task_terms_batch(raw, vm):
     its frame Jacobian (N, 6, 6, world-aligned; transformed in place) and classical
     acceleration at ``qddot = 0`` (N, 6), at the velocities ``vm`` (N, 6): the ZYX-angle
     algebra of :func:`task_terms` on arrays (a test holds it to task_terms), the same
-    operations whatever N (so an episode's bits do not depend on its batch)."""
+    operations whatever N, so an episode's bits do not depend on its batch.
+
+    The per-episode numbers of the algebra (the angles' cosines and sines, the angular
+    rates, the terms of ``Tdot phidot``) are Python floats for one episode and (N,) arrays
+    for more, through the same expressions: + - * / round alike on both (IEEE 754, one
+    operation at a time), and at N = 1 a float costs a few percent of a NumPy call."""
     R, p, J, acc = raw
-    r00, r10, r20 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0]
+    n = len(R)
     # x and Jdot qdot written in place (no stacking of columns afterwards)
-    x, jdqd = np.empty((len(R), 6)), np.empty((len(R), 6))
+    x, jdqd = np.empty((n, 6)), np.empty((n, 6))
     x[:, :3], jdqd[:, :3] = p, acc[:, :3]
+    r00, r10, r20 = R[:, 0, 0], R[:, 1, 0], R[:, 2, 0]
     np.arctan2(r10, r00, out=x[:, 3])  # yaw
     np.arctan2(-r20, np.hypot(r00, r10), out=x[:, 4])  # pitch
     np.arctan2(R[:, 2, 1], R[:, 2, 2], out=x[:, 5])  # roll
     cos, sin = np.cos(x[:, 3:5]), np.sin(x[:, 3:5])  # yaw and pitch at once
-    ca, cb, sa, sb = cos[:, 0], cos[:, 1], sin[:, 0], sin[:, 1]
+    if n == 1:
+        (ca, cb), (sa, sb) = cos[0].tolist(), sin[0].tolist()
+        a3, a4, a5 = acc[0, 3:].tolist()
+        col = _same
+    else:
+        ca, cb, sa, sb = cos[:, 0], cos[:, 1], sin[:, 0], sin[:, 1]
+        a3, a4, a5 = acc[:, 3], acc[:, 4], acc[:, 5]
+        col = _column
     k = 1.0 / cb
     # T^-1 on the angular rows of J: row 5 = k (ca J3 + sa J4), row 3 = sb row 5 + J5,
     # row 4 = ca J4 - sa J3 (zyx_rate_matrix_inverse, its zeros written out)
     J3, J4, J5 = J[:, 3], J[:, 4], J[:, 5]
-    ca_, sa_ = ca[:, None], sa[:, None]
-    row5 = (ca * k)[:, None] * J3 + (sa * k)[:, None] * J4
-    row4 = ca_ * J4 - sa_ * J3
-    np.multiply(sb[:, None], row5, out=J3)
+    row5 = col(ca * k) * J3 + col(sa * k) * J4
+    row4 = col(ca) * J4 - col(sa) * J3
+    np.multiply(col(sb), row5, out=J3)
     J3 += J5
     J[:, 4], J[:, 5] = row4, row5
     xdot = np.matvec(J, vm)
-    da, db, dc = xdot[:, 3], xdot[:, 4], xdot[:, 5]
+    da, db, dc = xdot[0, 3:].tolist() if n == 1 else (xdot[:, 3], xdot[:, 4], xdot[:, 5])
     # w = alpha - Tdot phidot (zyx_rate_matrix_dot), then T^-1 w as above
     P, Q, S = da * db, cb * da, sb * db
-    w0 = acc[:, 3] + ca * P + (sa * Q + ca * S) * dc
-    w1 = acc[:, 4] + sa * P - (ca * Q - sa * S) * dc
-    u = np.multiply(ca * w0 + sa * w1, k, out=jdqd[:, 5])
-    np.add(u * sb, acc[:, 5] + cb * db * dc, out=jdqd[:, 3])
-    np.subtract(ca * w1, sa * w0, out=jdqd[:, 4])
+    w0 = a3 + ca * P + (sa * Q + ca * S) * dc
+    w1 = a4 + sa * P - (ca * Q - sa * S) * dc
+    u = (ca * w0 + sa * w1) * k
+    jdqd[:, 5] = u
+    jdqd[:, 3] = u * sb + (a5 + cb * db * dc)
+    jdqd[:, 4] = ca * w1 - sa * w0
     return x, J, jdqd, xdot
+
+
+def _same(x):
+    return x
+
+
+def _column(x):
+    return x[:, None]
 
 
 def wrap_batch(e):
