@@ -209,3 +209,23 @@ def test_a_malformed_statement_is_refused_at_its_line(tmp_path, old, new, messag
         load_exam(_edited_pack(tmp_path, old, new)).method  # noqa: B018
     line = str(err.value)
     assert "method.yaml" in line and message in line and "\n" not in line, line
+
+
+def test_the_collision_answer_lists_the_pack_s_laws_and_conditions(tmp_path, monkeypatch):
+    # the answer's formulas are the pack's laws by their own sources, whatever they are
+    # numbered, and B -> A is called a hysteresis only where the pack's rule is one
+    from robocheck.analyses.collision_episodes.maths import answer_keys, conditions, quantities
+
+    keys = answer_keys(quantities())
+    assert keys[:3] == ["residual_eq9_with_p0", "residual_dynamics_eq10", "law_A_eq11"]
+    assert "law_B_eq12" in keys and "law_B_eq12_printed" not in keys and "residual_eq9" not in keys
+    assert "hysteresis" in {q.key: q.meaning for q in conditions()}["condition_B_to_A"]
+    pack = _edited_pack(tmp_path, "    source: eq. (11)\n", "    source: eq. (5)\n")
+    text = (pack / "method.yaml").read_text()
+    (pack / "method.yaml").write_text(text.replace(
+        '{key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}',
+        '{key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_low}'))
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    keys = answer_keys(quantities())
+    assert "law_A_eq5" in keys and "law_A_eq11" not in keys
+    assert "hysteresis" not in {q.key: q.meaning for q in conditions()}["condition_B_to_A"]

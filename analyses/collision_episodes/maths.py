@@ -64,6 +64,18 @@ def textbook(text: str) -> str:
     return text
 
 
+#: the key of the residual as printed, and the suffix of a law's key as printed: forms the
+#: evidence shows beside the answer's (:func:`answer_keys`)
+PRINTED_RESIDUAL, PRINTED = "residual_eq9", "_printed"
+
+
+def answer_keys(qs) -> list[str]:
+    """The keys of the quantities ``qs`` (:func:`quantities`) that answer the question, in
+    their order: every formula as implemented and every condition, not the forms as
+    printed."""
+    return [q.key for q in qs if q.key != PRINTED_RESIDUAL and not q.key.endswith(PRINTED)]
+
+
 def quantities():
     """The method's formulas as :class:`~analyses.core.result.Quantity` objects, in the
     exam's order, built from the pack's declaration (:func:`~robocheck.analyses.exams.method.method`;
@@ -79,7 +91,7 @@ def quantities():
     momentum = m.sympy(res.momentum)
     p_0 = sp.MatrixSymbol("p_0", n, 1)  # the initial generalized momentum M(q(0)) qdot(0)
     rows = [
-        ("residual_eq9", printed("residual", m),
+        (PRINTED_RESIDUAL, printed("residual", m),
          f"{res.source} as printed: {textbook(res.meaning)} (no initial momentum)", r),
         ("residual_eq9_with_p0", mul(K, add(momentum, neg(p_0), neg(integral))),
          f"{res.source} as implemented: with the initial momentum p_0 = M(q(0)) q̇(0) "
@@ -98,7 +110,7 @@ def quantities():
             rows.append(("task_inertia", m.sympy(m.definitions["Lambda"].tree), "the 3 × 3 task "
                          "inertia of the position task, Λ = (J_p M⁻¹ J_pᵀ)⁻¹",
                          sp.MatrixSymbol("Lambda", *m.symbols["Lambda"][0])))
-        rows.append((key + "_printed", m.sympy(law.printed_tree, conform=True),
+        rows.append((key + PRINTED, m.sympy(law.printed_tree, conform=True),
                      f"{law.source} as printed (brackets balanced): the projector uses the 6 × 6 "
                      "Jacobian J with the 3 × 3 Λ, whose sizes do not match", tau))
         rows.append((key, m.sympy(law.tree), f"{law.source} as implemented: "
@@ -125,7 +137,9 @@ def conditions(m=None):
     meaning = {("A", "B"): "switch from A to B: a mild collision",
                ("A", "C"): "switch from A to C: a severe collision",
                ("B", "C"): "switch from B to C: the collision becomes severe",
-               ("B", "A"): "switch back from B to A (r_low < r_mild gives hysteresis)"}
+               ("B", "A"): "switch back from B to A" + (
+                   " (below another threshold than the one that led to B: a hysteresis)"
+                   if m.hysteresis() else "")}
     rules = m.in_force()
     rules.sort(key=lambda t: list(meaning).index((t.source, t.target))
                if (t.source, t.target) in meaning else len(meaning))

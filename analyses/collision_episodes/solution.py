@@ -18,11 +18,6 @@ from robocheck.analyses.exams.method import method
 
 #: the exam question this analysis answers (with threshold-roc)
 QUESTION = "2"
-#: the quantities typeset as the answer, in the order of the derivation
-ANSWER = ["residual_eq9_with_p0", "residual_dynamics_eq10", "law_A_eq11", "task_inertia",
-          "law_B_eq12", "null_space_projector", "law_C_eq13", "condition_A_to_B",
-          "condition_A_to_C", "condition_B_to_C", "condition_B_to_A", "r_low", "r_mild",
-          "r_severe"]
 #: the independent check beside the answer: the simulator's laws, observer and transition
 #: function evaluated against the exam pack's declaration of them at random states
 CHECK = "kernels-follow-the-method"
@@ -145,7 +140,11 @@ def verdict(ev, claims) -> str:
 def answers(ev, claims) -> list[Answer]:
     """The worked solution: one :class:`Answer`, question 2."""
     present = {c.id for c in claims}
-    return [Answer(QUESTION, list(ANSWER), derivation(ev), CHECK,
+    from robocheck.analyses.collision_episodes.maths import answer_keys, quantities
+
+    # the method's formulas as implemented and its conditions (the pack's), then the thresholds
+    keys = answer_keys(quantities()) + [q.key for q in threshold_quantities(ev)]
+    return [Answer(QUESTION, keys, derivation(ev), CHECK,
                    [i for i in CLAIMS if i in present], verdict(ev, claims),
                    figures=[STATE_DIAGRAM])]
 

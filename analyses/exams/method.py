@@ -160,7 +160,7 @@ class Method:
         """
         out = _said(self.in_force(rule))
         return out + (" (a hysteresis: below another threshold than the one that led to B)"
-                      if self._hysteresis(rule) else "")
+                      if self.hysteresis(rule) else "")
 
     def rules_naming(self, name: str, rule: str = "") -> str:
         """The rules in force whose condition names the threshold ``name``, said as
@@ -171,7 +171,7 @@ class Method:
         """
         return _said([t for t in self.in_force(rule) if name in re.findall(r"\w+", t.text)])
 
-    def _hysteresis(self, rule: str) -> bool:
+    def hysteresis(self, rule: str = "") -> bool:
         """Whether B -> A (the rule in force) names none of the thresholds of A -> B."""
         names = {t.source + t.target: set(re.findall(r"\w+", t.text)) & set(self.thresholds)
                  for t in self.in_force(rule)}
