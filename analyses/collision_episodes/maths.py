@@ -107,19 +107,20 @@ def quantities():
                          f"{textbook(law.meaning)}", tau))
             continue
         if "Lambda" in m.definitions:
-            rows.append(("task_inertia", m.sympy(m.definitions["Lambda"].tree), "the 3 × 3 task "
-                         "inertia of the position task, Λ = (J_p M⁻¹ J_pᵀ)⁻¹",
-                         sp.MatrixSymbol("Lambda", *m.symbols["Lambda"][0])))
+            (rows_, cols), what = m.symbols["Lambda"]
+            rows.append(("task_inertia", m.sympy(m.definitions["Lambda"].tree),
+                         f"{textbook(what)} ({rows_} × {cols}, {m.definitions['Lambda'].source})",
+                         sp.MatrixSymbol("Lambda", rows_, cols)))
         rows.append((key + PRINTED, m.sympy(law.printed_tree, conform=True),
-                     f"{law.source} as printed (brackets balanced): the projector uses the 6 × 6 "
-                     "Jacobian J with the 3 × 3 Λ, whose sizes do not match", tau))
+                     f"{law.source} as printed (brackets balanced)"
+                     + (f": {textbook(law.printed_note)}" if law.printed_note else ""), tau))
         rows.append((key, m.sympy(law.tree), f"{law.source} as implemented: "
                      f"{textbook(law.meaning)}", tau))
         projector = _factor_of(law.tree, "tau_0")
         if projector is not None:
             rows.append(("null_space_projector", m.sympy(projector), "the dynamically "
-                         "consistent projector Nᵀ of law (12): J_p M⁻¹ Nᵀ = 0, so τ_0 leaves "
-                         "the position task's acceleration alone", sp.Symbol("N^T")))
+                         f"consistent projector Nᵀ of {law.source}: J_p M⁻¹ Nᵀ = 0, so τ_0 "
+                         "leaves the position task's acceleration alone", sp.Symbol("N^T")))
     return [Quantity(key, value, meaning, "", lhs) for key, value, meaning, lhs in rows] + conditions(m)
 
 

@@ -64,6 +64,8 @@ class Law:
     derivation: str = ""
     errors: tuple = ()
     words: tuple = ()
+    #: what the form as printed gets wrong, in the pack's words ("" if it says nothing)
+    printed_note: str = ""
 
 
 @dataclass(frozen=True)
@@ -247,7 +249,8 @@ def method() -> Method:
 
 _TOP = {"exercise", "symbols", "residual", "dynamics", "laws", "definitions", "states",
         "transitions", "setting", "statements"}
-_LAW = {"key", "source", "tau", "printed", "meaning", "accepted", "slips", "derivation", "errors"}
+_LAW = {"key", "source", "tau", "printed", "printed_note", "meaning", "accepted", "slips",
+        "derivation", "errors"}
 _SLIP_KINDS = ("rename", "transpose")
 _RULE = {"key", "from", "to", "when", "rule", "accepted"}
 
@@ -507,7 +510,7 @@ class _MethodReader(_LawParts):
                    " ".join(str(spec["tau"]).split()), tree, " ".join(str(spec.get("meaning", "")).split()),
                    printed_tree, self.accepted(spec.get("accepted"), path + ("accepted",), names, symbols),
                    slips, self.prose(spec.get("derivation"), path + ("derivation",)), errors,
-                   slip_words + error_words)
+                   slip_words + error_words, self.prose(spec.get("printed_note"), path + ("printed_note",)))
 
     def transitions(self, items, states):
         from robocheck.analyses.grading.conditions import parse_condition

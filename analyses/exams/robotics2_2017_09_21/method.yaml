@@ -117,6 +117,8 @@ laws:
     printed: >-
       J_p.T @ Lambda @ (ddp_d + K_Dp @ (dp_d - J_p @ dq) + K_Pp @ (p_d - f_p) - Jdot_p @ dq
       + J_p @ inv(M) @ (C @ dq + g + tau_f)) + (I - J.T @ Lambda @ J @ inv(M)) @ tau_0
+    printed_note: >-
+      the projector uses the 6 × 6 Jacobian J with the 3 × 3 Λ, whose sizes do not match
     slips:
       # the printed slip: the 6 x 6 J where the projector needs J_p
       projector_full_J:
