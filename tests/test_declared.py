@@ -229,3 +229,27 @@ def test_the_collision_answer_lists_the_pack_s_laws_and_conditions(tmp_path, mon
     keys = answer_keys(quantities())
     assert "law_A_eq5" in keys and "law_A_eq11" not in keys
     assert "hysteresis" not in {q.key: q.meaning for q in conditions()}["condition_B_to_A"]
+
+
+def test_a_study_whose_statements_the_pack_drops_is_not_run(tmp_path, monkeypatch):
+    # the decay study decides eq10-decay alone: a pack without that statement plans none
+    # of its runs, and the other studies stay
+    from robocheck.analyses.collision_episodes.studies import STUDY_CLAIMS, plan_studies
+
+    assert STUDY_CLAIMS["decay"] == ("eq10-decay",)
+    params = {"study_seeds": 1, "seed": 0}
+    base = {s: (_study_episode(), 0.1) for s in STUDY_CLAIMS}
+
+    def planned():
+        return {j.study for j in plan_studies(params, base, lambda ep, seed, ideal, d: (ep.name, seed))}
+
+    assert planned() == set(STUDY_CLAIMS)
+    pack = _edited_pack(tmp_path, "  - id: eq10-decay\n", "  - id: eq10-decay-unstudied\n")
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    assert planned() == set(STUDY_CLAIMS) - {"decay"}
+
+
+def _study_episode():
+    from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
+
+    return load_episode(BUILTIN_DIR / "mild-forearm-contact.yaml")

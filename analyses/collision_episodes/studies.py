@@ -121,16 +121,19 @@ def variant(ep, factor: str, value):
 
 def plan_studies(params, base: dict, job_for) -> list[StudyJob]:
     """The study jobs: for each study whose base episode exists (``base[study]``, an
-    episode and a duration), the ideal run, the realistic run, the seeds, the sweeps.
+    episode and a duration) and one of whose claims the exam pack states
+    (:data:`STUDY_CLAIMS`), the ideal run, the realistic run, the seeds, the sweeps.
 
     ``job_for(episode, seed, ideal, duration)`` makes the :class:`.plan.Job`.
     """
     from robocheck.analyses.collision_episodes.plan import episode_seed
+    from robocheck.analyses.exams.method import method
 
+    stated = method().statements
     n_seeds = int(params["study_seeds"])
     out = []
     for study, (ep, duration) in base.items():
-        if ep is None:
+        if ep is None or not any(c in stated for c in STUDY_CLAIMS.get(study, ())):
             continue
         seed0 = episode_seed(params["seed"], ep.name)
         out.append(StudyJob(study, "ideal", "exact", job_for(ep, seed0, True, duration)))
