@@ -517,9 +517,19 @@ def exam_check_cmd(ctx, folder) -> int:
         click.echo(f"{pack.id}: {pack.title}: {len(pack.exercises)} exercises, "
                    f"{len(pack.questions)} questions, {len(pack.keys)} answer keys, "
                    f"{len(pack.statements)} printed formulas{method}{points}")
-        for line in _kernel_notes(pack):
+        for line in _kernel_notes(pack) + _unstudied_notes(pack):
             click.echo(line)
     return EXIT_OK
+
+
+def _unstudied_notes(pack) -> list[str]:
+    """A note per statement of ``pack``'s method that no study of robocheck's decides."""
+    if pack.method is None:
+        return []
+    from robocheck.analyses.collision_episodes.claims import unstudied
+
+    return [f"note: no study of robocheck decides statement {cid} ({pack.method.said(cid)[0]}): "
+            "the reports show it undecided" for cid in unstudied(pack.method)]
 
 
 def _check_pack_episodes(pack) -> int:

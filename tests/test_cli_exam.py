@@ -467,3 +467,17 @@ def test_an_analysis_that_answers_none_of_the_pack_s_questions_is_one_line(tmp_p
     line = one_line(invoke("run", name, "--exam", "robotics2-2017-09-21-2r", "-o", out, "-q"))
     assert f"{name} answers no question of the exam pack robotics2-2017-09-21-2r" in line
     assert "dynamic-model" in line and not out.exists()
+
+
+def test_check_names_a_statement_no_study_decides(tmp_path):
+    # a teacher's statement robocheck has no study for is said at check, and stays undecided
+    dest = tmp_path / "pack"
+    assert invoke("exam", "new", dest).exit_code == 0
+    path = dest / "method.yaml"
+    text = path.read_text()
+    path.write_text(text + "  - id: eq14-new\n    source: \"eq. (14)\"\n    says: the arm never falls\n")
+    checked = invoke("exam", "check", dest)
+    assert checked.exit_code == 0, checked.output
+    assert ("note: no study of robocheck decides statement eq14-new (eq. (14)): the reports "
+            "show it undecided") in checked.stdout
+    assert "note: no study" not in invoke("exam", "check", PACK).stdout

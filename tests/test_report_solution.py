@@ -245,3 +245,13 @@ def test_every_statement_of_the_pack_is_decided_once_by_a_study(reports):
     assert sorted(seen) == sorted(declared)
     roc = [c["id"] for c in json.loads((reports / "threshold-roc.json").read_text())["claims"]]
     assert tuple(roc) == STUDIED
+
+
+def test_the_studied_lists_are_the_claims_each_analysis_builds(reports):
+    # collision-episodes' STUDIED (what exam check reads) is what its run builds, in order
+    import json
+
+    from robocheck.analyses.collision_episodes.claims import STUDIED
+
+    built = [c["id"] for c in json.loads((reports / "collision-episodes.json").read_text())["claims"]]
+    assert tuple(built) == STUDIED

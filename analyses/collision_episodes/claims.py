@@ -16,6 +16,24 @@ from robocheck.analyses.core.result import Claim, Verdict, round_off
 from robocheck.analyses.exams.method import declared_claims, said
 
 
+#: the statements of the pack (``method.yaml`` ``statements``) this analysis decides, in
+#: report order (a test holds it to the claims :func:`all_claims` builds)
+STUDIED = ("spherical-wrist", "eq12-projector", "eq12-task-space-compensation",
+           "eq12-reflex-cycle", "eq9-initial-momentum", "eq10-first-order", "eq10-decay",
+           "eq11-recovery", "detect-before-switch", "direct-severe", "hysteresis", "eq13-stop",
+           "c-moves-away", "jacobian-nonsingular", "severity-spread", "r-low-floor",
+           "eq10-large-k", "eq11-linear", "b-redundancy", "b-to-c", "eq12-null-space",
+           "r-law-independent", "eq13-gravity", "eq13-reaction", "eq13-damping")
+
+
+def unstudied(m) -> list[str]:
+    """The statements of the method ``m`` that no study of robocheck's decides (neither
+    collision-episodes' nor threshold-roc's): the reports show them undecided."""
+    from robocheck.analyses.threshold_roc.claims import STUDIED as ROC
+
+    return [cid for cid in m.statements if cid not in STUDIED and cid not in ROC]
+
+
 def all_claims(ev) -> list[Claim]:
     """Every claim that applies to this run, in report order, of the statements the exam
     pack declares (``method.yaml`` ``statements``: what each says, and where)."""
