@@ -185,8 +185,11 @@ def test_the_claims_are_the_statements_the_pack_declares(tmp_path, monkeypatch):
     monkeypatch.setenv(EXAM_ENV, str(pack))
     assert said("eq13-gravity") == ("", "")
     assert said("hysteresis")[1].startswith("as edited, using r_low for B → A")
+    from robocheck.analyses.collision_episodes.claims import unstudied
+    from robocheck.analyses.exams.method import method
+
     out = declared_claims([Claim(cid, *said(cid), Verdict.HOLDS, "m") for cid in ("eq13-gravity", "hysteresis")],
-                          decided_elsewhere=())
+                          unstudied(method()))
     ids = [c.id for c in out]
     assert "eq13-gravity" not in ids and ids[0] == "hysteresis"
     assert out[0].statement.startswith("as edited")
@@ -253,3 +256,27 @@ def _study_episode():
     from robocheck.analyses.arm6r.episodes import BUILTIN_DIR, load_episode
 
     return load_episode(BUILTIN_DIR / "mild-forearm-contact.yaml")
+
+
+def test_the_state_diagram_draws_the_pack_s_laws_and_rules(tmp_path, monkeypatch):
+    # the diagram's circles name the pack's laws and its edges carry the pack's conditions
+    # (read from the SVG's text comments, as matplotlib writes each label)
+    import re
+
+    from robocheck.analyses.collision_episodes.maths import state_diagram
+
+    def labels():
+        return re.findall(r"<!-- ([^>]{1,80}) -->", state_diagram().svg)
+
+    before = labels()
+    assert "law (11)" in before and r"$\|r\| &lt; r_{\mathrm{low}}$" in before
+    assert r"$r_{\mathrm{mild}} \leq \|r\| &lt; r_{\mathrm{severe}}$" in before
+    pack = _edited_pack(tmp_path, "    source: eq. (11)\n", "    source: eq. (5)\n")
+    text = (pack / "method.yaml").read_text()
+    (pack / "method.yaml").write_text(text.replace(
+        '{key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}',
+        '{key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_low}'))
+    monkeypatch.setenv(EXAM_ENV, str(pack))
+    after = labels()
+    assert "law (5)" in after and "law (11)" not in after
+    assert r"$\|r\| &lt; r_{\mathrm{mild}}$" in after and not any("low" in x for x in after)

@@ -97,8 +97,8 @@ def run(params, ctx=None):
     res.figures = figures.episode_figures(ev)
     res.attachments = narrative.csv_attachments(ev)
     res.sections = narrative.sections(ev)
-    maths.typeset_method(res, drawn[0] if drawn else None)  # (9)-(13), the state diagram
-    res.answers = solution.answers(ev, res.claims)
+    formulas = maths.typeset_method(res, drawn[0] if drawn else None)  # and the state diagram
+    res.answers = solution.answers(ev, res.claims, formulas)
     solution.mark_appendix(res)
     return res
 

@@ -205,21 +205,24 @@ def state_diagram(thresholds=None):
     """The state diagram A/B/C with the switching conditions on its edges (the exam's
     Fig. 2), as a :class:`~analyses.core.result.Figure`.
 
-    ``thresholds`` (``r_low, r_mild, r_severe`` in N m), when given, are named in
+    The laws and the conditions are the pack's (the sources of its laws, its rules in
+    force); ``thresholds`` (``r_low, r_mild, r_severe`` in N m), when given, are named in
     the caption.
     """
     from matplotlib.patches import Circle, FancyArrowPatch
 
     from robocheck.analyses.core.result import Figure, pyplot
+    from robocheck.analyses.exams.method import method
 
     import math
 
+    m = method()
     plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.6, 3.2))
     radius = 0.95
     centres = {"A": (0.0, 0.0), "B": (4.4, 0.0), "C": (2.2, -2.9)}
-    names = {"A": "full task\nlaw (11)", "B": "position\ntask only\nlaw (12)",
-             "C": "reaction\nlaw (13)"}
+    roles = {"A": "full task", "B": "position\ntask only", "C": "reaction"}
+    names = {s: f"{roles[s]}\n{m.laws[s].source.replace('eq.', 'law')}" for s in centres}
     fill = {"A": "#ffffff", "B": "#d4e6f4", "C": "#f6d3c4"}  # as the episodes shade them
     for s, (x, y) in centres.items():
         ax.add_patch(Circle((x, y), radius, facecolor=fill[s], edgecolor="#333333", lw=1.2))
@@ -240,16 +243,22 @@ def state_diagram(thresholds=None):
                                      color="#333333", shrinkA=0, shrinkB=0))
         ax.text(*at, label, ha=ha, va="center", fontsize=11)
 
-    edge("A", "B", r"$r_{\mathrm{mild}} \leq \|r\| < r_{\mathrm{severe}}$", 0.45, (2.2, 1.0))
-    edge("B", "A", r"$\|r\| < r_{\mathrm{low}}$", 0.45, (2.2, -0.95))
-    edge("A", "C", r"$\|r\| \geq r_{\mathrm{severe}}$", 0.0, (0.7, -1.75), ha="right")
-    edge("B", "C", r"$\|r\| \geq r_{\mathrm{severe}}$", 0.0, (3.7, -1.75), ha="left")
+    # where each edge runs and its condition stands: (tilt, label position, alignment)
+    place = {("A", "B"): (0.45, (2.2, 1.0), "center"), ("B", "A"): (0.45, (2.2, -0.95), "center"),
+             ("A", "C"): (0.0, (0.7, -1.75), "right"), ("B", "C"): (0.0, (3.7, -1.75), "left")}
+    for t in m.in_force():
+        (xa, ya), (xb, yb) = centres[t.source], centres[t.target]
+        # (a rule between other states than these: an edge tilted off the straight one, its
+        # condition at its middle)
+        middle = ((xa + xb) / 2, (ya + yb) / 2)
+        tilt, at, ha = place.get((t.source, t.target), (0.3, middle, "center"))
+        edge(t.source, t.target, _mathtext(t.label), tilt, at, ha=ha)
     ax.set_xlim(-1.6, 6.0)
     ax.set_ylim(-4.0, 1.45)
     ax.set_aspect("equal")
     ax.axis("off")
     caption = ("The states and the switching conditions on ‖r‖ of the official solution "
-               "(the exam's Fig. 2). C is final: no condition leaves it.")
+               "(the exam's Fig. 2)." + (" C is final: no condition leaves it." if m.final("C") else ""))
     if thresholds:
         caption += (" Thresholds of the built-in episodes: r_low = {:g}, r_mild = {:g}, "
                     "r_severe = {:g} N m.".format(*thresholds))
@@ -260,9 +269,21 @@ def state_diagram(thresholds=None):
     return out
 
 
-def typeset_method(result, diagram=None) -> None:
+def _mathtext(label: str) -> str:
+    """A condition as :func:`~.exams.method.condition_label` prints it (``r_mild <= ||r|| <
+    r_severe``) in matplotlib's mathtext: the norm's bars, the signs, the thresholds'
+    subscripts upright."""
+    import re
+
+    out = label.replace("||r||", r"\|r\|").replace("<=", r"\leq").replace(">=", r"\geq")
+    return "$" + re.sub(r"\b([a-z])_([a-z]+)\b", r"\1_{\\mathrm{\2}}", out) + "$"
+
+
+def typeset_method(result, diagram=None) -> list:
     """Put the method's formulas first among ``result``'s quantities and the state
     diagram (``diagram``, or drawn now) first among its figures (the one hook of
-    :func:`..run`)."""
-    result.quantities = quantities() + list(result.quantities)
+    :func:`..run`); the formulas put there (what the answer lists: :func:`answer_keys`)."""
+    method_quantities = quantities()
+    result.quantities = method_quantities + list(result.quantities)
     result.figures = [diagram or state_diagram()] + list(result.figures)
+    return method_quantities

@@ -137,13 +137,14 @@ def verdict(ev, claims) -> str:
     return out + "."
 
 
-def answers(ev, claims) -> list[Answer]:
-    """The worked solution: one :class:`Answer`, question 2."""
-    present = {c.id for c in claims}
-    from robocheck.analyses.collision_episodes.maths import answer_keys, quantities
+def answers(ev, claims, formulas) -> list[Answer]:
+    """The worked solution: one :class:`Answer`, question 2; ``formulas`` the method's
+    quantities (:func:`.maths.quantities`), of which the answer lists those as implemented
+    and the conditions, then the thresholds."""
+    from robocheck.analyses.collision_episodes.maths import answer_keys
 
-    # the method's formulas as implemented and its conditions (the pack's), then the thresholds
-    keys = answer_keys(quantities()) + [q.key for q in threshold_quantities(ev)]
+    present = {c.id for c in claims}
+    keys = answer_keys(formulas) + [q.key for q in threshold_quantities(ev)]
     return [Answer(QUESTION, keys, derivation(ev), CHECK,
                    [i for i in CLAIMS if i in present], verdict(ev, claims),
                    figures=[STATE_DIAGRAM])]
