@@ -13,7 +13,7 @@ from robocheck.analyses.collision_episodes.maths import printed
 from robocheck.analyses.collision_episodes.plan import FREE_MOTION_FRACTION, RECOVERY_WINDOW
 from robocheck.analyses.collision_episodes.studies import DECAY_TOL, NOISE_SHARE, RECOVERY_TOL
 from robocheck.analyses.core.result import Claim, Verdict, round_off
-from robocheck.analyses.exams.method import declared_claims, said
+from robocheck.analyses.exams.method import declared_claims, method, said
 
 
 #: the statements of the pack (``method.yaml`` ``statements``) this analysis decides, in
@@ -48,9 +48,7 @@ def all_claims(ev) -> list[Claim]:
         raise TypeError(f"a claim builder returned {missing[0]!r} instead of a Claim")
     # the statements the pack declares: of them, those no study here or in threshold-roc
     # decides stand undecided
-    from robocheck.analyses.threshold_roc.claims import STUDIED
-
-    return declared_claims(claims, STUDIED)
+    return declared_claims(claims, unstudied(method()))
 
 
 #: a wrist counts as spherical when its three axes pass within this of one point [m]

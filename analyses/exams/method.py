@@ -217,24 +217,19 @@ def said(cid: str) -> tuple[str, str]:
     return method().said(cid)
 
 
-def declared_claims(built: list, decided_elsewhere: tuple | None = None) -> list:
+def declared_claims(built: list, undecided=()) -> list:
     """The claims of ``built`` whose statement the pack in use declares (a study whose
-    statement the pack does not make is left out), in their order; with
-    ``decided_elsewhere`` (the ids another analysis decides), then every other statement the
-    pack declares, undecided: no study of robocheck's decides it, and the report says so."""
+    statement the pack does not make is left out), in their order, then the statements
+    ``undecided`` (ids the pack declares and no study of robocheck's decides:
+    :func:`~robocheck.analyses.collision_episodes.claims.unstudied`), each undecided and
+    saying so."""
     from robocheck.analyses.core.result import Claim, Verdict
 
     m = method()
-    out = [c for c in built if c.id in m.statements]
-    if decided_elsewhere is None:
-        return out
-    known = {c.id for c in built} | set(decided_elsewhere)
-    for cid, (source, says) in m.statements.items():
-        if cid not in known:
-            out.append(Claim(cid, source, says, Verdict.UNDECIDED, "no study", {},
-                             "No study of robocheck's decides this statement: it stands here as "
-                             "the exam pack declares it, undecided."))
-    return out
+    return [c for c in built if c.id in m.statements] + [
+        Claim(cid, *m.said(cid), Verdict.UNDECIDED, "no study", {},
+              "No study of robocheck's decides this statement: it stands here as the exam "
+              "pack declares it, undecided.") for cid in undecided]
 
 
 def method() -> Method:

@@ -145,7 +145,6 @@ def mutations(key: str) -> list[tuple[str, object]]:
 #: what the judges' own errors are, in the feedback's words (the pack's slips and errors say
 #: their own: :func:`_words`)
 RECOGNISED = {
-    "transposed_jacobian": "transposed Jacobian",
     "projector_not_dynamically_consistent": "the null-space projector is not dynamically "
                                             "consistent: tau_0 still accelerates the end effector "
                                             "(J_p M^-1 N^T tau_0 != 0); use N^T = I - J_p^T Lambda J_p M^-1",
@@ -154,11 +153,15 @@ RECOGNISED = {
 
 def _words(key: str, eid: str) -> str:
     """An error's or slip's words: the pack's (``says``), else the judges' own, else its id."""
+    return _pack_words(key).get(eid) or RECOGNISED.get(eid) or eid.replace("_", " ")
+
+
+def _pack_words(key: str) -> dict:
+    """What the pack says each slip and error of ``key``'s law is (``says``), by id."""
     from robocheck.analyses.exams.method import method
 
     law = method().law_of(key)
-    said = dict(law.words) if law is not None else {}
-    return said.get(eid) or RECOGNISED.get(eid) or eid.replace("_", " ")
+    return dict(law.words) if law is not None else {}
 
 
 @functools.lru_cache(maxsize=1)
@@ -430,15 +433,15 @@ def _slips_of(key, law, evaluable: bool, targets, states):
 
 
 def _slip_words(key, sid, law, tree=None) -> str:
-    """What a slip is, in words: the pack's own ids have their sentence; any other is said
-    from its declaration (names written for others)."""
-    if sid == "transposed_jacobian" and tree is not None:
-        before, after = _toggled_names(law, tree)
+    """What a slip is, in words: a transpose by the factor it toggles; a slip the pack gives
+    words (``says``) by them; a rename it does not by the names written for others."""
+    kind, names = next(((k, n) for s_id, k, n in slips(key) if s_id == sid), ("", ()))
+    if kind == "transpose" and (tree is not None or sid not in _pack_words(key)):
+        before, after = _toggled_names(law, tree) if tree is not None else ("", "")
         return (f"transposed Jacobian: {before} is written where the law has {after}"
                 if before else "transposed Jacobian")
-    for s_id, kind, names in slips(key):
-        if s_id == sid and kind == "rename" and _words(key, sid) == sid.replace("_", " "):
-            return "; ".join(f"{a} written where the law has {b}" for a, b in names)
+    if kind == "rename" and sid not in _pack_words(key):
+        return "; ".join(f"{a} written where the law has {b}" for a, b in names)
     return _words(key, sid)
 
 
