@@ -223,12 +223,7 @@ def test_the_collision_answer_lists_the_pack_s_laws_and_conditions(tmp_path, mon
     assert keys[:3] == ["residual_eq9_with_p0", "residual_dynamics_eq10", "law_A_eq11"]
     assert "law_B_eq12" in keys and "law_B_eq12_printed" not in keys and "residual_eq9" not in keys
     assert "hysteresis" in {q.key: q.meaning for q in conditions()}["condition_B_to_A"]
-    pack = _edited_pack(tmp_path, "    source: eq. (11)\n", "    source: eq. (5)\n")
-    text = (pack / "method.yaml").read_text()
-    (pack / "method.yaml").write_text(text.replace(
-        '{key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}',
-        '{key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_low}'))
-    monkeypatch.setenv(EXAM_ENV, str(pack))
+    monkeypatch.setenv(EXAM_ENV, str(_renumbered_without_hysteresis(tmp_path)))
     keys = answer_keys(quantities())
     assert "law_A_eq5" in keys and "law_A_eq11" not in keys
     assert "hysteresis" not in {q.key: q.meaning for q in conditions()}["condition_B_to_A"]
@@ -271,12 +266,17 @@ def test_the_state_diagram_draws_the_pack_s_laws_and_rules(tmp_path, monkeypatch
     before = labels()
     assert "law (11)" in before and r"$\|r\| &lt; r_{\mathrm{low}}$" in before
     assert r"$r_{\mathrm{mild}} \leq \|r\| &lt; r_{\mathrm{severe}}$" in before
+    monkeypatch.setenv(EXAM_ENV, str(_renumbered_without_hysteresis(tmp_path)))
+    after = labels()
+    assert "law (5)" in after and "law (11)" not in after
+    assert r"$\|r\| &lt; r_{\mathrm{mild}}$" in after and not any("low" in x for x in after)
+
+
+def _renumbered_without_hysteresis(tmp_path):
+    """A copy of the pack whose law A is eq. (5) and whose B -> A waits for r_mild."""
     pack = _edited_pack(tmp_path, "    source: eq. (11)\n", "    source: eq. (5)\n")
     text = (pack / "method.yaml").read_text()
     (pack / "method.yaml").write_text(text.replace(
         '{key: trans_BA, from: B, to: A, when: "norm_r < r_low", rule: r_low}',
         '{key: trans_BA, from: B, to: A, when: "norm_r < r_mild", rule: r_low}'))
-    monkeypatch.setenv(EXAM_ENV, str(pack))
-    after = labels()
-    assert "law (5)" in after and "law (11)" not in after
-    assert r"$\|r\| &lt; r_{\mathrm{mild}}$" in after and not any("low" in x for x in after)
+    return pack
